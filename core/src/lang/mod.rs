@@ -1,0 +1,11 @@
+//! The planning language (`.spl`, see `language.md`): sources, tokens, syntax, and the checks
+//! that turn a syntax tree into a [`crate::model::Program`].
+
+pub mod ast;
+pub mod error;
+pub mod lexer;
+pub mod parser;
+pub mod source;
+
+pub use error::LangError;
+pub use source::Source;

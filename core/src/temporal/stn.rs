@@ -1,0 +1,418 @@
+//! A simple temporal network (difference constraints) built for search.
+//!
+//! The network keeps the full matrix of shortest distances `d(x, y)` — the tightest upper bound
+//! on `t(y) − t(x)` — so that every bound and every pairwise distance is one load. Adding a
+//! constraint `t(v) − t(u) ≤ w`:
+//!
+//! - is refused at once, touching nothing, when it closes a negative cycle (`d(v, u) + w < 0`);
+//! - otherwise updates only the rows that reach `u` more cheaply through the new edge and the
+//!   columns `v` reaches more cheaply (the standard incremental all-pairs update), writing each
+//!   changed cell's old value to a trail.
+//!
+//! [`Stn::restore`] pops the trail back to a [`Checkpoint`]: undo costs what the changes cost,
+//! never a copy of the network. Time points are dense `u32` ids; point 0 is the origin, and
+//! every point lies in `[0, horizon]`, so every distance is finite and fits an `i32`.
+
+use super::allen::{Range, INF, NEG_INF};
+
+/// A time point of a network: a dense index, 0 being the origin.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct TimePoint(pub u32);
+
+impl TimePoint {
+    /// The origin, time 0.
+    pub const ORIGIN: TimePoint = TimePoint(0);
+
+    fn ix(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// A position in the trail to come back to with [`Stn::restore`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub struct Checkpoint(usize);
+
+/// A constraint that would make the network inconsistent; the network is left unchanged.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("inconsistent: {to:?} − {from:?} ≤ {bound} closes a negative cycle")]
+pub struct Inconsistent {
+    /// Tail of the refused edge.
+    pub from: TimePoint,
+    /// Head of the refused edge.
+    pub to: TimePoint,
+    /// Its weight.
+    pub bound: i64,
+}
+
+/// The largest horizon a network accepts (`language.md`: at most 2^29).
+pub const MAX_HORIZON: i64 = 1 << 29;
+
+/// One trail entry: a cell and its old value, or (cell == u32::MAX) "a point was added".
+#[derive(Clone, Copy, Debug)]
+struct Entry {
+    cell: u32,
+    old: i32,
+}
+
+const POINT_ADDED: u32 = u32::MAX;
+
+/// A simple temporal network with incremental all-pairs propagation and trail-based undo.
+#[derive(Clone, Debug)]
+pub struct Stn {
+    horizon: i32,
+    n: usize,
+    cap: usize,
+    /// `d[i * cap + j]`: the tightest upper bound on `t(j) − t(i)`.
+    d: Vec<i32>,
+    trail: Vec<Entry>,
+    rows: Vec<u32>,
+    cols: Vec<u32>,
+}
+
+impl Stn {
+    /// A network with only the origin, for times in `[0, horizon]` (clamped to
+    /// `[0, MAX_HORIZON]`).
+    pub fn new(horizon: i64) -> Stn {
+        Stn::with_capacity(horizon, 16)
+    }
+
+    /// As [`Stn::new`], with room for `points` time points before any reallocation.
+    pub fn with_capacity(horizon: i64, points: usize) -> Stn {
+        let cap = points.max(1);
+        let mut d = vec![0; cap * cap];
+        d[0] = 0;
+        Stn {
+            horizon: horizon.clamp(0, MAX_HORIZON) as i32,
+            n: 1,
+            cap,
+            d,
+            trail: Vec::new(),
+            rows: Vec::new(),
+            cols: Vec::new(),
+        }
+    }
+
+    /// The horizon: every point lies in `[0, horizon]`.
+    pub fn horizon(&self) -> i64 {
+        i64::from(self.horizon)
+    }
+
+    /// How many points, the origin included.
+    pub fn len(&self) -> usize {
+        self.n
+    }
+
+    /// Never true: the origin is always there.
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    #[inline]
+    fn at(&self, i: usize, j: usize) -> i32 {
+        self.d[i * self.cap + j]
+    }
+
+    /// The tightest upper bound on `t(y) − t(x)`.
+    #[inline]
+    pub fn distance(&self, x: TimePoint, y: TimePoint) -> i64 {
+        i64::from(self.at(x.ix(), y.ix()))
+    }
+
+    /// The earliest time of `p`.
+    #[inline]
+    pub fn lower(&self, p: TimePoint) -> i64 {
+        -i64::from(self.at(p.ix(), 0))
+    }
+
+    /// The latest time of `p`.
+    #[inline]
+    pub fn upper(&self, p: TimePoint) -> i64 {
+        i64::from(self.at(0, p.ix()))
+    }
+
+    /// `[lower, upper]` of `p`.
+    pub fn bounds(&self, p: TimePoint) -> (i64, i64) {
+        (self.lower(p), self.upper(p))
+    }
+
+    /// A new point in `[0, horizon]`, unrelated to the others.
+    pub fn add_point(&mut self) -> TimePoint {
+        if self.n == self.cap {
+            self.grow();
+        }
+        let p = self.n;
+        let h = self.horizon;
+        for i in 0..p {
+            // d(i, p) = d(i, 0) + H; d(p, j) = d(0, j).
+            let v = self.at(i, 0) + h;
+            self.d[i * self.cap + p] = v;
+            self.d[p * self.cap + i] = self.at(0, i);
+        }
+        self.d[p * self.cap + p] = 0;
+        self.n += 1;
+        self.trail.push(Entry {
+            cell: POINT_ADDED,
+            old: 0,
+        });
+        TimePoint(p as u32)
+    }
+
+    fn grow(&mut self) {
+        let cap = self.cap * 2;
+        let mut d = vec![0; cap * cap];
+        for i in 0..self.n {
+            d[i * cap..i * cap + self.n].copy_from_slice(&self.d[i * self.cap..i * self.cap + self.n]);
+        }
+        self.d = d;
+        self.cap = cap;
+    }
+
+    /// Where the trail is now.
+    pub fn checkpoint(&self) -> Checkpoint {
+        Checkpoint(self.trail.len())
+    }
+
+    /// Undoes every change since `cp`, points added included.
+    pub fn restore(&mut self, cp: Checkpoint) {
+        while self.trail.len() > cp.0 {
+            let Some(e) = self.trail.pop() else { break };
+            if e.cell == POINT_ADDED {
+                self.n -= 1;
+            } else {
+                self.d[e.cell as usize] = e.old;
+            }
+        }
+    }
+
+    /// Would `t(v) − t(u) ≤ w` keep the network consistent?
+    pub fn admits_edge(&self, u: TimePoint, v: TimePoint, w: i64) -> bool {
+        self.distance(v, u) + w >= 0
+    }
+
+    /// Posts `t(y) − t(x) ∈ range` (either side may be unbounded).
+    pub fn constrain(&mut self, x: TimePoint, y: TimePoint, range: Range) -> Result<(), Inconsistent> {
+        if range.lo > range.hi {
+            return Err(Inconsistent {
+                from: x,
+                to: y,
+                bound: range.hi,
+            });
+        }
+        // Check both directions before touching anything, so a refusal leaves no trace.
+        if range.hi != INF && !self.admits_edge(x, y, range.hi) {
+            return Err(Inconsistent {
+                from: x,
+                to: y,
+                bound: range.hi,
+            });
+        }
+        if range.lo != NEG_INF && !self.admits_edge(y, x, -range.lo) {
+            return Err(Inconsistent {
+                from: y,
+                to: x,
+                bound: -range.lo,
+            });
+        }
+        if range.hi != INF {
+            self.add_edge(x, y, range.hi)?;
+        }
+        if range.lo != NEG_INF {
+            self.add_edge(y, x, -range.lo)?;
+        }
+        Ok(())
+    }
+
+    /// Posts `t(p) ∈ range`.
+    pub fn bound(&mut self, p: TimePoint, range: Range) -> Result<(), Inconsistent> {
+        self.constrain(TimePoint::ORIGIN, p, range)
+    }
+
+    /// Posts `t(v) − t(u) ≤ w` and propagates it to every pair.
+    pub fn add_edge(&mut self, u: TimePoint, v: TimePoint, w: i64) -> Result<(), Inconsistent> {
+        let (ui, vi) = (u.ix(), v.ix());
+        if w >= i64::from(self.at(ui, vi)) {
+            return Ok(()); // implied already (also covers every w above the horizon)
+        }
+        if !self.admits_edge(u, v, w) {
+            return Err(Inconsistent {
+                from: u,
+                to: v,
+                bound: w,
+            });
+        }
+        // Here -H <= -d(v,u) <= w < d(u,v) <= H, so w fits an i32 and so do the sums below.
+        let w = w as i32;
+        let n = self.n;
+        let cap = self.cap;
+        self.rows.clear();
+        self.cols.clear();
+        for i in 0..n {
+            if self.d[i * cap + ui] + w < self.d[i * cap + vi] {
+                self.rows.push(i as u32);
+            }
+        }
+        let (urow, vrow) = (ui * cap, vi * cap);
+        for j in 0..n {
+            if w + self.d[vrow + j] < self.d[urow + j] {
+                self.cols.push(j as u32);
+            }
+        }
+        for &i in &self.rows {
+            let i = i as usize;
+            let via = self.d[i * cap + ui] + w;
+            for &j in &self.cols {
+                let j = j as usize;
+                let cell = i * cap + j;
+                let cand = via + self.d[vrow + j];
+                if cand < self.d[cell] {
+                    self.trail.push(Entry {
+                        cell: cell as u32,
+                        old: self.d[cell],
+                    });
+                    self.d[cell] = cand;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The earliest-time solution: every point at its lower bound (a solution of any
+    /// consistent network).
+    pub fn earliest(&self, p: TimePoint) -> i64 {
+        self.lower(p)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// The reference: Floyd–Warshall from scratch over every constraint posted so far.
+    fn floyd_warshall(n: usize, h: i64, edges: &[(usize, usize, i64)]) -> Option<Vec<Vec<i64>>> {
+        const BIG: i64 = i64::MAX / 4;
+        let mut d = vec![vec![BIG; n]; n];
+        for (i, row) in d.iter_mut().enumerate() {
+            row[i] = 0;
+        }
+        for p in 1..n {
+            d[0][p] = d[0][p].min(h);
+            d[p][0] = d[p][0].min(0);
+        }
+        for &(u, v, w) in edges {
+            d[u][v] = d[u][v].min(w);
+        }
+        for k in 0..n {
+            for i in 0..n {
+                for j in 0..n {
+                    let c = d[i][k] + d[k][j];
+                    if c < d[i][j] {
+                        d[i][j] = c;
+                    }
+                }
+            }
+        }
+        (0..n).all(|i| d[i][i] >= 0).then_some(d)
+    }
+
+    #[test]
+    fn bounds_follow_constraints_and_undo_restores_them() {
+        let mut stn = Stn::new(100);
+        let a = stn.add_point();
+        let b = stn.add_point();
+        stn.bound(a, Range::new(10, 20)).unwrap();
+        let cp = stn.checkpoint();
+        stn.constrain(a, b, Range::new(5, 5)).unwrap();
+        assert_eq!(stn.bounds(b), (15, 25));
+        assert_eq!(stn.distance(a, b), 5);
+        stn.restore(cp);
+        assert_eq!(stn.bounds(b), (0, 100));
+        assert_eq!(stn.bounds(a), (10, 20));
+    }
+
+    #[test]
+    fn a_negative_cycle_is_refused_and_leaves_the_network_untouched() {
+        let mut stn = Stn::new(100);
+        let a = stn.add_point();
+        let b = stn.add_point();
+        stn.constrain(a, b, Range::at_least(10)).unwrap();
+        let before = stn.checkpoint();
+        let err = stn.constrain(b, a, Range::at_least(1)).unwrap_err();
+        assert_eq!(err.from, a);
+        assert_eq!(stn.checkpoint(), before);
+        assert_eq!(stn.distance(b, a), -10);
+    }
+
+    #[test]
+    fn points_past_the_horizon_are_inconsistent() {
+        let mut stn = Stn::new(10);
+        let a = stn.add_point();
+        assert!(stn.bound(a, Range::exact(11)).is_err());
+        assert!(stn.bound(a, Range::exact(10)).is_ok());
+    }
+
+    #[test]
+    fn growing_keeps_every_distance() {
+        let mut stn = Stn::with_capacity(1000, 2);
+        let pts: Vec<_> = (0..40).map(|_| stn.add_point()).collect();
+        for w in pts.windows(2) {
+            stn.constrain(w[0], w[1], Range::new(1, 3)).unwrap();
+        }
+        assert_eq!(stn.lower(pts[39]), 39);
+        assert_eq!(stn.distance(pts[0], pts[39]), 117);
+    }
+
+    #[derive(Clone, Debug)]
+    enum Op {
+        Edge(usize, usize, i64),
+        Checkpoint,
+        Restore,
+    }
+
+    fn ops(n: usize) -> impl Strategy<Value = Vec<Op>> {
+        let op = prop_oneof![
+            6 => (0..n, 0..n, -30i64..60).prop_map(|(u, v, w)| Op::Edge(u, v, w)),
+            1 => Just(Op::Checkpoint),
+            1 => Just(Op::Restore),
+        ];
+        proptest::collection::vec(op, 0..60)
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(300))]
+        /// Against Floyd–Warshall on random networks with checkpoints and undo: the same
+        /// verdict for every edge, the same distances after every step.
+        #[test]
+        fn matches_floyd_warshall_with_undo(n in 2usize..9, script in ops(9)) {
+            let h = 50;
+            let mut stn = Stn::with_capacity(h, 3);
+            for _ in 1..n { stn.add_point(); }
+            let mut edges: Vec<(usize, usize, i64)> = Vec::new();
+            let mut saved: Vec<(Checkpoint, usize)> = Vec::new();
+            for op in script {
+                match op {
+                    Op::Edge(u, v, w) => {
+                        let (u, v) = (u % n, v % n);
+                        let mut with = edges.clone();
+                        with.push((u, v, w));
+                        let reference = floyd_warshall(n, h, &with);
+                        let got = stn.add_edge(TimePoint(u as u32), TimePoint(v as u32), w);
+                        prop_assert_eq!(got.is_ok(), reference.is_some());
+                        if got.is_ok() { edges = with; }
+                    }
+                    Op::Checkpoint => saved.push((stn.checkpoint(), edges.len())),
+                    Op::Restore => if let Some((cp, len)) = saved.pop() {
+                        stn.restore(cp);
+                        edges.truncate(len);
+                    },
+                }
+                let reference = floyd_warshall(n, h, &edges).expect("kept consistent");
+                for (i, row) in reference.iter().enumerate() {
+                    for (j, want) in row.iter().enumerate() {
+                        prop_assert_eq!(stn.distance(TimePoint(i as u32), TimePoint(j as u32)), *want);
+                    }
+                }
+            }
+        }
+    }
+}
