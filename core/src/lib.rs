@@ -5,5 +5,9 @@
 
 #![warn(missing_docs)]
 
+pub mod check;
 pub mod lang;
+pub mod model;
+pub mod scene;
+pub mod spatial;
 pub mod temporal;

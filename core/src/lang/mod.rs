@@ -5,7 +5,14 @@ pub mod ast;
 pub mod error;
 pub mod lexer;
 pub mod parser;
+pub mod resolve;
 pub mod source;
 
 pub use error::LangError;
 pub use source::Source;
+
+/// Parses and checks `sources`, read in order as one program.
+pub fn read(sources: &[Source]) -> Result<crate::model::Program, LangError> {
+    let decls = parser::parse(sources)?;
+    resolve::resolve(sources, &decls)
+}

@@ -2,3 +2,22 @@
 
 pub mod allen;
 pub mod stn;
+
+use allen::{Difference, End, Relation};
+use stn::{Inconsistent, Stn, TimePoint};
+
+/// Posts one relation between two intervals `(a⁻, a⁺)` and `(b⁻, b⁺)` of one network.
+pub fn post(stn: &mut Stn, rel: &Relation, a: (TimePoint, TimePoint), b: (TimePoint, TimePoint)) -> Result<(), Inconsistent> {
+    for Difference { x, y, range } in rel.differences() {
+        let pt = |e: End| match e {
+            End::AStart => a.0,
+            End::AEnd => a.1,
+            End::BStart => b.0,
+            End::BEnd => b.1,
+        };
+        // x − y ∈ range  ⇔  t(x) − t(y) ∈ range: from y to x.
+        stn.constrain(pt(y), pt(x), range)?;
+    }
+    Ok(())
+}
+

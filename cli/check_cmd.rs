@@ -1,0 +1,103 @@
+//! `spatula check`: print what the core's check found, as text or JSON.
+
+use serde_json::{json, Value};
+use spatula_core::check::{check, CheckReport};
+use spatula_core::spatial::layout::CornerBounds;
+
+use crate::{inputs, EXIT_BAD_INPUT, EXIT_NO, EXIT_OK};
+
+/// Runs the command; returns the exit status.
+pub fn run(files: &[String], as_json: bool) -> u8 {
+    let program = match inputs::read_program(files) {
+        Ok(p) => p,
+        Err(msg) => {
+            eprintln!("error: {msg}");
+            return EXIT_BAD_INPUT;
+        }
+    };
+    let report = check(&program);
+    if as_json {
+        println!("{}", to_json(&report));
+    } else {
+        print!("{}", to_text(&report));
+    }
+    if report.consistent {
+        EXIT_OK
+    } else {
+        EXIT_NO
+    }
+}
+
+/// The `rect` object of the JSON output.
+pub fn rect_json(r: &CornerBounds) -> Value {
+    json!({"x1": [r[0].0, r[0].1], "x2": [r[1].0, r[1].1], "y1": [r[2].0, r[2].1], "y2": [r[3].0, r[3].1]})
+}
+
+fn to_json(r: &CheckReport) -> Value {
+    let fluents: Vec<Value> = r
+        .fluents
+        .iter()
+        .map(|f| {
+            let mut v = json!({"label": f.label, "start": [f.start.0, f.start.1], "end": [f.end.0, f.end.1]});
+            if let Some(rect) = &f.rect {
+                v["rect"] = rect_json(rect);
+            }
+            v
+        })
+        .collect();
+    let layouts: Vec<Value> = r
+        .layouts
+        .iter()
+        .map(|l| {
+            json!({
+                "support": l.support,
+                "consistent": l.consistent,
+                "replace": l.repairs.first().map(|(names, _)| names.clone()).unwrap_or_default(),
+                "repairs": l.repairs.iter().map(|(names, rig)| json!({"objects": names, "rigidity": rig})).collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    let mut out = json!({"consistent": r.consistent, "fluents": fluents, "layouts": layouts});
+    if let Some(fault) = &r.temporal_fault {
+        out["temporal_fault"] = json!(fault);
+    }
+    out
+}
+
+fn bounds(b: (i64, i64)) -> String {
+    format!("[{}, {}]", b.0, b.1)
+}
+
+fn to_text(r: &CheckReport) -> String {
+    use std::fmt::Write;
+    let mut s = String::new();
+    let _ = writeln!(s, "{}", if r.consistent { "consistent" } else { "NOT consistent" });
+    if let Some(fault) = &r.temporal_fault {
+        let _ = writeln!(s, "time: {fault}");
+    }
+    for l in &r.layouts {
+        if l.consistent {
+            let _ = writeln!(s, "layout on {}: adheres to the knowledge", l.support);
+        } else if let Some((names, _)) = l.repairs.first() {
+            let _ = writeln!(
+                s,
+                "layout on {}: breaks the knowledge; re-place {} to restore it",
+                l.support,
+                names.join(" and ")
+            );
+            for (alt, rig) in &l.repairs[1..] {
+                let _ = writeln!(s, "  (or re-place {}, rigidity {rig:.4})", alt.join(" and "));
+            }
+        } else {
+            let _ = writeln!(s, "layout on {}: breaks the knowledge, and no re-placement restores it", l.support);
+        }
+    }
+    let _ = writeln!(s, "\n{:<12} {:>16} {:>16}  place", "fluent", "start", "end");
+    for f in &r.fluents {
+        let rect = f.rect.map_or(String::new(), |r| {
+            format!("x1 {} x2 {} y1 {} y2 {}", bounds(r[0]), bounds(r[1]), bounds(r[2]), bounds(r[3]))
+        });
+        let _ = writeln!(s, "{:<12} {:>16} {:>16}  {rect}", f.label, bounds(f.start), bounds(f.end));
+    }
+    s
+}

@@ -1,0 +1,36 @@
+//! `spatula`: the command line. Thin glue: read the arguments, read the files, call the core,
+//! print. See `README.md` and the CLI spec for the commands and exit codes.
+
+mod args;
+mod check_cmd;
+mod inputs;
+
+use std::process::ExitCode;
+
+/// Exit status: the plan was found or the check passed.
+pub const EXIT_OK: u8 = 0;
+/// Exit status: no plan exists, or the check found an inconsistency.
+pub const EXIT_NO: u8 = 1;
+/// Exit status: the input is wrong.
+pub const EXIT_BAD_INPUT: u8 = 2;
+/// Exit status: the time limit ran out.
+pub const EXIT_TIMEOUT: u8 = 3;
+
+fn main() -> ExitCode {
+    let argv: Vec<String> = std::env::args().skip(1).collect();
+    let cmd = match args::parse(&argv) {
+        Ok(cmd) => cmd,
+        Err(msg) => {
+            eprintln!("spatula: {msg}\n\n{}", args::USAGE);
+            return ExitCode::from(EXIT_BAD_INPUT);
+        }
+    };
+    let code = match cmd {
+        args::Command::Help => {
+            println!("{}", args::USAGE);
+            EXIT_OK
+        }
+        args::Command::Check { files, json } => check_cmd::run(&files, json),
+    };
+    ExitCode::from(code)
+}

@@ -1,0 +1,181 @@
+//! `spatula check`: propagate what the problem states, with no search and no planning.
+//!
+//! Time: one network with every fluent and goal of the problem and the `constraint` lines.
+//! Space: on every bounded support, the observations and goals on it form one layout under the
+//! general spatial knowledge; when the observations break it, the fewest objects whose
+//! re-placement restores it are reported (most flexible first).
+
+use crate::model::{LabelConstraint, LabelRef, Program, UnaryKind};
+use crate::scene::{build_layout, scenes};
+use crate::spatial::layout::CornerBounds;
+use crate::spatial::repair::{minimal_repairs, try_keep};
+use crate::temporal::allen::Range;
+use crate::temporal::post;
+use crate::temporal::stn::{Stn, TimePoint};
+
+/// Bounds of one fluent or goal of the problem.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct FluentBounds {
+    /// Its label.
+    pub label: String,
+    /// Bounds of its start.
+    pub start: (i64, i64),
+    /// Bounds of its end.
+    pub end: (i64, i64),
+    /// For a spatial fluent on a bounded support: the bounds of the place its object takes.
+    pub rect: Option<CornerBounds>,
+}
+
+/// The verdict on one support's layout.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LayoutVerdict {
+    /// The support's name.
+    pub support: String,
+    /// Whether the observations and goals on it adhere to the knowledge as they are.
+    pub consistent: bool,
+    /// When not: each set of fewest objects whose re-placement restores it, most flexible
+    /// first, with its rigidity. Empty when no re-placement can (or none is needed).
+    pub repairs: Vec<(Vec<String>, f64)>,
+}
+
+/// What `spatula check` found.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CheckReport {
+    /// Temporally consistent and every layout adheres.
+    pub consistent: bool,
+    /// Why the temporal network is inconsistent, if it is.
+    pub temporal_fault: Option<String>,
+    /// Every fluent, then every goal, in declaration order.
+    pub fluents: Vec<FluentBounds>,
+    /// One verdict per bounded support with something on it.
+    pub layouts: Vec<LayoutVerdict>,
+}
+
+/// Runs the check.
+pub fn check(program: &Program) -> CheckReport {
+    let all: Vec<(&crate::model::FluentDef, LabelRef)> = program
+        .fluents
+        .iter()
+        .enumerate()
+        .map(|(i, f)| (f, LabelRef::Fluent(i)))
+        .chain(program.goals.iter().enumerate().map(|(i, g)| (g, LabelRef::Goal(i))))
+        .collect();
+    let mut stn = Stn::with_capacity(program.horizon, 2 * all.len() + 1);
+    let points: Vec<(TimePoint, TimePoint)> = all.iter().map(|_| (stn.add_point(), stn.add_point())).collect();
+    let index = |r: LabelRef| match r {
+        LabelRef::Fluent(i) => i,
+        LabelRef::Goal(i) => program.fluents.len() + i,
+    };
+    let mut temporal_fault = None;
+    let mut fault = |what: String| {
+        if temporal_fault.is_none() {
+            temporal_fault = Some(what);
+        }
+    };
+    for ((f, _), &(s, e)) in all.iter().zip(&points) {
+        let ok = stn.constrain(s, e, Range::at_least(0)).is_ok()
+            && stn.bound(s, f.start).is_ok()
+            && stn.bound(e, f.end).is_ok();
+        if !ok {
+            fault(format!("the bounds of `{}` cannot hold", f.label));
+        }
+    }
+    for c in &program.constraints {
+        let ok = match c {
+            LabelConstraint::Relation(a, rel, b) => post(&mut stn, rel, points[index(*a)], points[index(*b)]).is_ok(),
+            LabelConstraint::Unary(kind, a, range) => {
+                let (s, e) = points[index(*a)];
+                match kind {
+                    UnaryKind::Duration => stn.constrain(s, e, *range).is_ok(),
+                    UnaryKind::Release => stn.bound(s, *range).is_ok(),
+                    UnaryKind::Deadline => stn.bound(e, *range).is_ok(),
+                }
+            }
+        };
+        if !ok {
+            let (a, b) = match c {
+                LabelConstraint::Relation(a, _, b) => (*a, Some(*b)),
+                LabelConstraint::Unary(_, a, _) => (*a, None),
+            };
+            let name = |r: LabelRef| all[index(r)].0.label.clone();
+            fault(match b {
+                Some(b) => format!("the constraint between `{}` and `{}` cannot hold", name(a), name(b)),
+                None => format!("the constraint on `{}` cannot hold", name(a)),
+            });
+        }
+    }
+    let mut fluents: Vec<FluentBounds> = all
+        .iter()
+        .zip(&points)
+        .map(|((f, _), &(s, e))| FluentBounds {
+            label: f.label.clone(),
+            start: stn.bounds(s),
+            end: stn.bounds(e),
+            rect: None,
+        })
+        .collect();
+
+    let mut layouts = Vec::new();
+    for scene in scenes(program) {
+        let support = program.objects[scene.support.ix()].name.clone();
+        let Ok((mut layout, sightings)) = build_layout(program, &scene) else {
+            layouts.push(LayoutVerdict {
+                support,
+                consistent: false,
+                repairs: Vec::new(),
+            });
+            continue;
+        };
+        let consistent = try_keep(&mut layout, &sightings, &[]).is_some();
+        let repairs = if consistent {
+            Vec::new()
+        } else {
+            minimal_repairs(&mut layout, &sightings).unwrap_or_default()
+        };
+        // Report the places of the layout as it is, or as the best repair leaves it.
+        let moved: Vec<usize> = repairs.first().map(|r| r.moved.clone()).unwrap_or_default();
+        let cp = layout.checkpoint();
+        let kept = sightings
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| !moved.contains(i))
+            .all(|(_, s)| layout.equal(s.rect, s.place).is_ok());
+        if kept {
+            for (k, &(fi, _)) in scene.observed.iter().enumerate() {
+                let r = if moved.contains(&k) {
+                    sightings[k].rect
+                } else {
+                    sightings[k].place
+                };
+                fluents[fi].rect = Some(layout.bounds(r));
+            }
+            for &(gi, obj) in &scene.goals {
+                if let Some(place) = layout.place(program.objects[obj.ix()].concept) {
+                    fluents[program.fluents.len() + gi].rect = Some(layout.bounds(place));
+                }
+            }
+        }
+        layout.restore(cp);
+        layouts.push(LayoutVerdict {
+            support,
+            consistent,
+            repairs: repairs
+                .iter()
+                .map(|r| {
+                    let names = r
+                        .moved
+                        .iter()
+                        .map(|&i| program.objects[sightings[i].object.ix()].name.clone())
+                        .collect();
+                    (names, r.rigidity)
+                })
+                .collect(),
+        });
+    }
+    CheckReport {
+        consistent: temporal_fault.is_none() && layouts.iter().all(|l| l.consistent),
+        temporal_fault,
+        fluents,
+        layouts,
+    }
+}

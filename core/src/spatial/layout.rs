@@ -1,0 +1,264 @@
+//! The layout of one bounded support under the general spatial knowledge (ARA+).
+//!
+//! A rectangle is two intervals, one per axis, and each axis is one [`Stn`]: `size` is a
+//! duration, `at` absolute bounds, and `A <rx, ry> B` posts `rx` on the x network and `ry` on
+//! the y network. Every concept of the knowledge, the support's own and the concepts of the
+//! objects on the support each stand for one *place*; an object that stays where it was seen
+//! takes its concept's place (equal rectangles). Observed rectangles are rectangles of their own,
+//! so that a plan can leave an observation out of the layout when it re-places the object.
+
+use crate::model::{ConceptId, ObjectId, Program, RectBounds};
+use crate::temporal::allen::{Range, Relation};
+use crate::temporal::post;
+use crate::temporal::stn::{Checkpoint, Inconsistent, Stn, TimePoint};
+
+/// The four corner coordinates of a rectangle as points of the two axis networks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RectVars {
+    /// Lower-left x, in the x network.
+    pub x1: TimePoint,
+    /// Upper-right x, in the x network.
+    pub x2: TimePoint,
+    /// Lower-left y, in the y network.
+    pub y1: TimePoint,
+    /// Upper-right y, in the y network.
+    pub y2: TimePoint,
+}
+
+/// One of the two axes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Axis {
+    /// Horizontal.
+    X,
+    /// Vertical.
+    Y,
+}
+
+/// Propagated bounds of the four corners: `[x1, x2, y1, y2]`, each `(lo, hi)`.
+pub type CornerBounds = [(i64, i64); 4];
+
+/// A side on which to keep rectangle `a` apart from rectangle `b`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Side {
+    /// `a.x2 <= b.x1`.
+    Left,
+    /// `b.x2 <= a.x1`.
+    Right,
+    /// `a.y2 <= b.y1`.
+    Below,
+    /// `b.y2 <= a.y1`.
+    Above,
+}
+
+impl Side {
+    /// All four, in the order resolvers try them.
+    pub const ALL: [Side; 4] = [Side::Left, Side::Right, Side::Below, Side::Above];
+}
+
+/// A checkpoint of both axis networks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct LayoutCheckpoint(Checkpoint, Checkpoint);
+
+/// The spatial network of one bounded support.
+#[derive(Clone, Debug)]
+pub struct Layout {
+    /// The support.
+    pub support: ObjectId,
+    x: Stn,
+    y: Stn,
+    /// Place of each concept that has one, indexed by concept id.
+    place_of: Vec<Option<RectVars>>,
+    /// The concepts with a place, in creation order (the support's first).
+    places: Vec<ConceptId>,
+}
+
+impl Layout {
+    /// The layout of `support` with the knowledge of `program`; places for the support's
+    /// concept, every concept of the knowledge, and `extra` concepts (those of the objects on
+    /// the support). Fails only when the knowledge itself is inconsistent on this support.
+    pub fn new(program: &Program, support: ObjectId, extra: &[ConceptId]) -> Result<Layout, Inconsistent> {
+        let cap = 2 * (program.concepts.len() + 8) + 1;
+        let mut l = Layout {
+            support,
+            x: Stn::with_capacity(program.space, cap),
+            y: Stn::with_capacity(program.space, cap),
+            place_of: vec![None; program.concepts.len()],
+            places: Vec::new(),
+        };
+        let own = program.objects[support.ix()].concept;
+        l.ensure_place(program, own)?;
+        if let Some(at) = &program.objects[support.ix()].at {
+            let r = l.place(own).ok_or(Inconsistent {
+                from: TimePoint::ORIGIN,
+                to: TimePoint::ORIGIN,
+                bound: 0,
+            })?;
+            l.pin(r, at)?;
+        }
+        for rule in &program.knowledge {
+            l.ensure_place(program, rule.a)?;
+            l.ensure_place(program, rule.b)?;
+        }
+        for c in extra {
+            l.ensure_place(program, *c)?;
+        }
+        for rule in &program.knowledge {
+            if let (Some(a), Some(b)) = (l.place(rule.a), l.place(rule.b)) {
+                l.relate(a, &rule.rx, &rule.ry, b)?;
+            }
+        }
+        Ok(l)
+    }
+
+    /// The place of a concept, creating it (with its `size`) if it has none yet.
+    fn ensure_place(&mut self, program: &Program, c: ConceptId) -> Result<RectVars, Inconsistent> {
+        if let Some(r) = self.place(c) {
+            return Ok(r);
+        }
+        let r = self.add_rect();
+        if let Some((w, h)) = program.concepts[c.ix()].size {
+            self.x.constrain(r.x1, r.x2, w)?;
+            self.y.constrain(r.y1, r.y2, h)?;
+        }
+        self.place_of[c.ix()] = Some(r);
+        self.places.push(c);
+        Ok(r)
+    }
+
+    /// The place of concept `c`, if the layout has one.
+    pub fn place(&self, c: ConceptId) -> Option<RectVars> {
+        self.place_of.get(c.ix()).copied().flatten()
+    }
+
+    /// The concepts with a place, the support's first.
+    pub fn places(&self) -> &[ConceptId] {
+        &self.places
+    }
+
+    /// A new free rectangle inside `[0, space]²` (for an observation).
+    pub fn add_rect(&mut self) -> RectVars {
+        let x1 = self.x.add_point();
+        let x2 = self.x.add_point();
+        let y1 = self.y.add_point();
+        let y2 = self.y.add_point();
+        // A fresh pair of points cannot be inconsistent with `x2 - x1 >= 0`.
+        let _ = self.x.constrain(x1, x2, Range::at_least(0));
+        let _ = self.y.constrain(y1, y2, Range::at_least(0));
+        RectVars { x1, x2, y1, y2 }
+    }
+
+    /// Posts `at`: absolute bounds on the four corners.
+    pub fn pin(&mut self, r: RectVars, at: &RectBounds) -> Result<(), Inconsistent> {
+        self.x.bound(r.x1, at[0])?;
+        self.x.bound(r.x2, at[1])?;
+        self.y.bound(r.y1, at[2])?;
+        self.y.bound(r.y2, at[3])
+    }
+
+    /// Posts `a <rx, ry> b`.
+    pub fn relate(&mut self, a: RectVars, rx: &Relation, ry: &Relation, b: RectVars) -> Result<(), Inconsistent> {
+        post(&mut self.x, rx, (a.x1, a.x2), (b.x1, b.x2))?;
+        post(&mut self.y, ry, (a.y1, a.y2), (b.y1, b.y2))
+    }
+
+    /// Posts `a = b` on both axes.
+    pub fn equal(&mut self, a: RectVars, b: RectVars) -> Result<(), Inconsistent> {
+        let z = Range::exact(0);
+        self.x.constrain(a.x1, b.x1, z)?;
+        self.x.constrain(a.x2, b.x2, z)?;
+        self.y.constrain(a.y1, b.y1, z)?;
+        self.y.constrain(a.y2, b.y2, z)
+    }
+
+    /// Keeps `a` on `side` of `b` (touching allowed).
+    pub fn separate(&mut self, a: RectVars, side: Side, b: RectVars) -> Result<(), Inconsistent> {
+        let ge0 = Range::at_least(0);
+        match side {
+            Side::Left => self.x.constrain(a.x2, b.x1, ge0),
+            Side::Right => self.x.constrain(b.x2, a.x1, ge0),
+            Side::Below => self.y.constrain(a.y2, b.y1, ge0),
+            Side::Above => self.y.constrain(b.y2, a.y1, ge0),
+        }
+    }
+
+    /// How much room keeping `a` on `side` of `b` leaves: the largest gap it allows
+    /// (negative: impossible).
+    pub fn separation_slack(&self, a: RectVars, side: Side, b: RectVars) -> i64 {
+        match side {
+            Side::Left => self.x.distance(a.x2, b.x1),
+            Side::Right => self.x.distance(b.x2, a.x1),
+            Side::Below => self.y.distance(a.y2, b.y1),
+            Side::Above => self.y.distance(b.y2, a.y1),
+        }
+    }
+
+    /// Can `a` and `b` intersect (overlap on both axes; touching is not intersecting)?
+    pub fn may_intersect(&self, a: RectVars, b: RectVars) -> bool {
+        self.x.distance(a.x1, b.x2) > 0
+            && self.x.distance(b.x1, a.x2) > 0
+            && self.y.distance(a.y1, b.y2) > 0
+            && self.y.distance(b.y1, a.y2) > 0
+    }
+
+    /// The propagated bounds of a rectangle's corners.
+    pub fn bounds(&self, r: RectVars) -> CornerBounds {
+        [
+            self.x.bounds(r.x1),
+            self.x.bounds(r.x2),
+            self.y.bounds(r.y1),
+            self.y.bounds(r.y2),
+        ]
+    }
+
+    /// The network of one axis.
+    pub fn axis(&self, axis: Axis) -> &Stn {
+        match axis {
+            Axis::X => &self.x,
+            Axis::Y => &self.y,
+        }
+    }
+
+    /// The network of one axis, to post on.
+    pub fn axis_mut(&mut self, axis: Axis) -> &mut Stn {
+        match axis {
+            Axis::X => &mut self.x,
+            Axis::Y => &mut self.y,
+        }
+    }
+
+    /// Where both networks are now.
+    pub fn checkpoint(&self) -> LayoutCheckpoint {
+        LayoutCheckpoint(self.x.checkpoint(), self.y.checkpoint())
+    }
+
+    /// Undoes everything since `cp`.
+    pub fn restore(&mut self, cp: LayoutCheckpoint) {
+        self.x.restore(cp.0);
+        self.y.restore(cp.1);
+    }
+
+    /// Rigidity (`language.md`): the root mean square of `1 / (1 + ub − lb)` over the four corner
+    /// coordinates of every place, the support's own included. 1 is rigid, near 0 flexible.
+    pub fn rigidity(&self) -> f64 {
+        let mut sum = 0.0;
+        let mut count = 0usize;
+        for c in &self.places {
+            let Some(r) = self.place(*c) else { continue };
+            for (lo, hi) in self.bounds(r) {
+                let v = 1.0 / (1.0 + (hi - lo) as f64);
+                sum += v * v;
+                count += 1;
+            }
+        }
+        if count == 0 {
+            0.0
+        } else {
+            (sum / count as f64).sqrt()
+        }
+    }
+}
+
+/// Exact corner bounds of a rectangle given as four coordinates.
+pub fn exact_rect(x1: i64, x2: i64, y1: i64, y2: i64) -> RectBounds {
+    [Range::exact(x1), Range::exact(x2), Range::exact(y1), Range::exact(y2)]
+}

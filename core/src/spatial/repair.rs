@@ -1,0 +1,114 @@
+//! Which observed objects to re-place so that a support's layout adheres to the knowledge.
+//!
+//! A *repair* is a set of observed objects whose observations are left out of the layout (their
+//! places become free, to be filled by new placement goals) such that the layout is
+//! consistent. Repairs are offered fewest objects first, then most flexible first (lowest
+//! rigidity). One piece serves `spatula check` (the best repairs) and the planner (every
+//! repair, in order, as the resolvers of an adherence conflict).
+
+use super::layout::{Layout, RectVars};
+use crate::model::ObjectId;
+
+/// An object seen on the support: its observed rectangle and the place of its concept.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Sighting {
+    /// The object.
+    pub object: ObjectId,
+    /// Its observed rectangle.
+    pub rect: RectVars,
+    /// The place of its concept.
+    pub place: RectVars,
+    /// Whether a plan may re-place it.
+    pub movable: bool,
+}
+
+/// A set of objects to re-place and the rigidity of the layout it leaves.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Repair {
+    /// Indices into the sightings, ascending.
+    pub moved: Vec<usize>,
+    /// Rigidity of the repaired layout (lower is more flexible).
+    pub rigidity: f64,
+}
+
+/// Keeps every sighting not in `moved` (its observation takes its place) and reports the
+/// rigidity if the layout is consistent. The layout is left as it was.
+pub fn try_keep(layout: &mut Layout, sightings: &[Sighting], moved: &[usize]) -> Option<f64> {
+    let cp = layout.checkpoint();
+    let ok = sightings
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| !moved.contains(i))
+        .all(|(_, s)| layout.equal(s.rect, s.place).is_ok());
+    let rigidity = ok.then(|| layout.rigidity());
+    layout.restore(cp);
+    rigidity
+}
+
+/// Sightings that cannot stay even alone: every repair contains them.
+pub fn forced(layout: &mut Layout, sightings: &[Sighting]) -> Vec<usize> {
+    (0..sightings.len())
+        .filter(|&i| {
+            let cp = layout.checkpoint();
+            let ok = layout.equal(sightings[i].rect, sightings[i].place).is_ok();
+            layout.restore(cp);
+            !ok
+        })
+        .collect()
+}
+
+/// Every repair that moves exactly `k` objects, most flexible first (ties: lowest indices
+/// first). A repair must contain every `forced` index and only movable sightings.
+pub fn repairs_of_size(layout: &mut Layout, sightings: &[Sighting], forced: &[usize], k: usize) -> Vec<Repair> {
+    let mut out = Vec::new();
+    if forced.len() > k || forced.iter().any(|&i| !sightings[i].movable) {
+        return out;
+    }
+    let free: Vec<usize> = (0..sightings.len())
+        .filter(|i| sightings[*i].movable && !forced.contains(i))
+        .collect();
+    let extra = k - forced.len();
+    if extra > free.len() {
+        return out;
+    }
+    // Lexicographic combinations of `extra` among `free`.
+    let mut pick: Vec<usize> = (0..extra).collect();
+    let mut moved: Vec<usize> = Vec::with_capacity(k);
+    loop {
+        moved.clear();
+        moved.extend_from_slice(forced);
+        moved.extend(pick.iter().map(|&p| free[p]));
+        moved.sort_unstable();
+        if let Some(rigidity) = try_keep(layout, sightings, &moved) {
+            out.push(Repair {
+                moved: moved.clone(),
+                rigidity,
+            });
+        }
+        // Next combination.
+        let mut i = extra;
+        loop {
+            if i == 0 {
+                out.sort_by(|a, b| a.rigidity.total_cmp(&b.rigidity).then_with(|| a.moved.cmp(&b.moved)));
+                return out;
+            }
+            i -= 1;
+            if pick[i] < free.len() - extra + i {
+                pick[i] += 1;
+                for j in i + 1..extra {
+                    pick[j] = pick[j - 1] + 1;
+                }
+                break;
+            }
+        }
+    }
+}
+
+/// The repairs with the fewest objects, most flexible first; `None` when even re-placing every
+/// movable object cannot make the layout consistent.
+pub fn minimal_repairs(layout: &mut Layout, sightings: &[Sighting]) -> Option<Vec<Repair>> {
+    let forced = forced(layout, sightings);
+    (forced.len()..=sightings.len())
+        .map(|k| repairs_of_size(layout, sightings, &forced, k))
+        .find(|r| !r.is_empty())
+}
