@@ -10,6 +10,8 @@ pub enum Command {
         /// Print JSON.
         json: bool,
     },
+    /// `spatula plan FILE... [--json] [--svg OUT] [--timeout-ms N]`.
+    Plan(crate::plan_cmd::PlanArgs),
     /// `--help`.
     Help,
 }
@@ -31,9 +33,19 @@ pub fn parse(argv: &[String]) -> Result<Command, String> {
     }
     let mut files = Vec::new();
     let mut json = false;
-    for a in rest {
+    let mut svg = None;
+    let mut timeout_ms = None;
+    let mut it = rest.iter();
+    while let Some(a) = it.next() {
         match a.as_str() {
             "--json" => json = true,
+            "--svg" if cmd == "plan" => {
+                svg = Some(it.next().ok_or("`--svg` expects a file name")?.clone());
+            }
+            "--timeout-ms" if cmd == "plan" => {
+                let v = it.next().ok_or("`--timeout-ms` expects a number of milliseconds")?;
+                timeout_ms = Some(v.parse::<u64>().map_err(|_| format!("`--timeout-ms` expects a number of milliseconds, found `{v}`"))?);
+            }
             opt if opt.starts_with("--") => return Err(format!("unknown option `{opt}` for `{cmd}`")),
             file => files.push(file.to_string()),
         }
@@ -43,6 +55,12 @@ pub fn parse(argv: &[String]) -> Result<Command, String> {
     }
     match cmd.as_str() {
         "check" => Ok(Command::Check { files, json }),
+        "plan" => Ok(Command::Plan(crate::plan_cmd::PlanArgs {
+            files,
+            json,
+            svg,
+            timeout_ms,
+        })),
         other => Err(format!("unknown command `{other}`: expected `plan` or `check`")),
     }
 }

@@ -4,6 +4,7 @@
 mod args;
 mod check_cmd;
 mod inputs;
+mod plan_cmd;
 
 use std::process::ExitCode;
 
@@ -31,6 +32,7 @@ fn main() -> ExitCode {
             EXIT_OK
         }
         args::Command::Check { files, json } => check_cmd::run(&files, json),
+        args::Command::Plan(p) => plan_cmd::run(&p),
     };
     ExitCode::from(code)
 }

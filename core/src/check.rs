@@ -5,12 +5,12 @@
 //! general spatial knowledge; when the observations break it, the fewest objects whose
 //! re-placement restores it are reported (most flexible first).
 
-use crate::model::{LabelConstraint, LabelRef, Program, UnaryKind};
+use crate::model::{LabelConstraint, LabelRef, Program};
 use crate::scene::{build_layout, scenes};
 use crate::spatial::layout::CornerBounds;
 use crate::spatial::repair::{minimal_repairs, try_keep};
 use crate::temporal::allen::Range;
-use crate::temporal::post;
+use crate::temporal::{post, post_unary};
 use crate::temporal::stn::{Stn, TimePoint};
 
 /// Bounds of one fluent or goal of the problem.
@@ -85,11 +85,7 @@ pub fn check(program: &Program) -> CheckReport {
             LabelConstraint::Relation(a, rel, b) => post(&mut stn, rel, points[index(*a)], points[index(*b)]).is_ok(),
             LabelConstraint::Unary(kind, a, range) => {
                 let (s, e) = points[index(*a)];
-                match kind {
-                    UnaryKind::Duration => stn.constrain(s, e, *range).is_ok(),
-                    UnaryKind::Release => stn.bound(s, *range).is_ok(),
-                    UnaryKind::Deadline => stn.bound(e, *range).is_ok(),
-                }
+                post_unary(&mut stn, *kind, s, e, *range).is_ok()
             }
         };
         if !ok {

@@ -8,6 +8,7 @@
 pub mod check;
 pub mod lang;
 pub mod model;
+pub mod plan;
 pub mod scene;
 pub mod spatial;
 pub mod temporal;

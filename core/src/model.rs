@@ -185,7 +185,7 @@ pub enum Part {
 }
 
 /// Which bound a unary constraint sets.
-pub use crate::lang::ast::UnaryKind;
+pub use crate::temporal::UnaryKind;
 
 /// An operator (Definition 7 of the paper).
 #[derive(Clone, Debug, PartialEq, Eq)]

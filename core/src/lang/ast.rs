@@ -123,16 +123,7 @@ pub enum ConceptFlag {
     Movable,
 }
 
-/// A unary temporal constraint keyword.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum UnaryKind {
-    /// `duration [l,u]`: end − start.
-    Duration,
-    /// `release [l,u]`: the start.
-    Release,
-    /// `deadline [l,u]`: the end.
-    Deadline,
-}
+pub use crate::temporal::UnaryKind;
 
 /// One line of an operator's body.
 #[derive(Clone, Debug, PartialEq, Eq)]

@@ -201,13 +201,14 @@ impl<'a> Lexer<'a> {
                     self.bump();
                     match self.peek() {
                         Some(c) if is_name_start(c) => TokenKind::Var(self.plain_name()),
-                        found => return Err(self.error(
-                            self.span(),
-                            format!(
-                                "expected a variable name (`[a-z_][a-z0-9_]*`) after `?`, found {}",
-                                describe_char(found)
-                            ),
-                        )),
+                        found => {
+                            let found = describe_char(found);
+                            let message = format!(
+                                "expected a variable name (`[a-z_][a-z0-9_]*`) after `?`, \
+                                 found {found}"
+                            );
+                            return Err(self.error(self.span(), message));
+                        }
                     }
                 }
                 '-' | '0'..='9' => self.integer(span)?,
@@ -333,8 +334,8 @@ fn unexpected_char(c: char) -> String {
             .to_string()
     } else {
         format!(
-            "found {}, expected a name, a `?variable`, an integer, one of `( ) [ ] {{ }} < > , : =` \
-             or a `#` comment",
+            "found {}, expected a name, a `?variable`, an integer, one of \
+             `( ) [ ] {{ }} < > , : =` or a `#` comment",
             describe_char(Some(c))
         )
     }

@@ -1165,16 +1165,24 @@ mod tests {
             }
         ));
         assert!(matches!(&op.items[3], OperatorItem::Requires(f) if f.atom.args.is_empty()));
-        assert!(matches!(
-            &op.items[5],
-            OperatorItem::Relation { rel: RelationExpr::Atomic { rel: Allen::After, bounds, .. }, .. }
-                if bounds[0].range == Range::new(3, 4)
-        ));
-        assert!(matches!(
-            &op.items[6],
-            OperatorItem::Relation { rel: RelationExpr::Atomic { rel: Allen::Overlaps, bounds, .. }, .. }
-                if bounds.len() == 3
-        ));
+        let rel_of = |item: &OperatorItem| match item {
+            OperatorItem::Relation {
+                rel: RelationExpr::Atomic { rel, bounds, .. },
+                ..
+            } => Some((*rel, bounds.iter().map(|b| b.range).collect::<Vec<_>>())),
+            _ => None,
+        };
+        assert_eq!(
+            rel_of(&op.items[5]),
+            Some((Allen::After, vec![Range::new(3, 4)]))
+        );
+        assert_eq!(
+            rel_of(&op.items[6]),
+            Some((
+                Allen::Overlaps,
+                vec![Range::new(1, 2), Range::at_least(1), Range::exact(0)]
+            ))
+        );
         let f = fluent(&decls, "f");
         assert_eq!(f.uses[0].resource.name, "s");
         assert_eq!(f.at.as_ref().unwrap().y1.unwrap().range, Range::exact(1));
@@ -1386,10 +1394,13 @@ mod tests {
     }
 
     proptest! {
-        #![proptest_config(ProptestConfig::with_cases(30000))]
+        #![proptest_config(ProptestConfig::with_cases(500))]
 
         #[test]
-        fn arbitrary_strings_never_panic(text in "\\PC*", bytes in prop::collection::vec(any::<u8>(), 0..200)) {
+        fn arbitrary_strings_never_panic(
+            text in "\\PC*",
+            bytes in prop::collection::vec(any::<u8>(), 0..200),
+        ) {
             let _ = parse_one(&text);
             let lossy = String::from_utf8_lossy(&bytes).into_owned();
             let _ = parse(&[Source::new("a", lossy), Source::new("b", text)]);

@@ -21,3 +21,23 @@ pub fn post(stn: &mut Stn, rel: &Relation, a: (TimePoint, TimePoint), b: (TimePo
     Ok(())
 }
 
+
+/// A unary temporal constraint keyword.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum UnaryKind {
+    /// `duration [l,u]`: end − start.
+    Duration,
+    /// `release [l,u]`: the start.
+    Release,
+    /// `deadline [l,u]`: the end.
+    Deadline,
+}
+
+/// Posts a unary constraint on the interval `(s, e)`.
+pub fn post_unary(stn: &mut Stn, kind: UnaryKind, s: TimePoint, e: TimePoint, range: allen::Range) -> Result<(), Inconsistent> {
+    match kind {
+        UnaryKind::Duration => stn.constrain(s, e, range),
+        UnaryKind::Release => stn.bound(s, range),
+        UnaryKind::Deadline => stn.bound(e, range),
+    }
+}

@@ -1,0 +1,98 @@
+//! `spatula plan`: plan, then print the plan as a table or JSON, and draw it if asked.
+
+use std::time::Duration;
+
+use spatula_core::plan::{json, plan, Options, Outcome, Plan, Report};
+
+use crate::{inputs, EXIT_BAD_INPUT, EXIT_NO, EXIT_OK, EXIT_TIMEOUT};
+
+/// What `plan` was asked.
+#[derive(Debug, PartialEq, Eq)]
+pub struct PlanArgs {
+    /// Input files, in order.
+    pub files: Vec<String>,
+    /// Print JSON.
+    pub json: bool,
+    /// Draw to this SVG file.
+    pub svg: Option<String>,
+    /// Time limit.
+    pub timeout_ms: Option<u64>,
+}
+
+/// Runs the command; returns the exit status.
+pub fn run(args: &PlanArgs) -> u8 {
+    let program = match inputs::read_program(&args.files) {
+        Ok(p) => p,
+        Err(msg) => {
+            eprintln!("error: {msg}");
+            return EXIT_BAD_INPUT;
+        }
+    };
+    let options = Options {
+        timeout: args.timeout_ms.map(Duration::from_millis),
+    };
+    let report = plan(&program, &options);
+    if args.json {
+        println!("{}", json::report(&report));
+    } else {
+        print!("{}", to_text(&report));
+    }
+    match &report.outcome {
+        Outcome::Plan(_) => EXIT_OK,
+        Outcome::Infeasible { .. } => EXIT_NO,
+        Outcome::Timeout => EXIT_TIMEOUT,
+    }
+}
+
+fn to_text(r: &Report) -> String {
+    use std::fmt::Write;
+    let mut s = String::new();
+    let stats = format!(
+        "{} search nodes, {} backtracks, {} µs",
+        r.stats.nodes, r.stats.backtracks, r.stats.micros
+    );
+    match &r.outcome {
+        Outcome::Infeasible { reason } => {
+            let _ = writeln!(s, "infeasible: {reason}\n({stats})");
+        }
+        Outcome::Timeout => {
+            let _ = writeln!(s, "timeout: the time limit ran out before a plan was found or refuted\n({stats})");
+        }
+        Outcome::Plan(plan) => write_plan(&mut s, plan, &stats),
+    }
+    s
+}
+
+fn write_plan(s: &mut String, plan: &Plan, stats: &str) {
+    use std::fmt::Write;
+    let _ = writeln!(s, "plan: {} actions ({stats})\n", plan.actions.len());
+    let _ = writeln!(s, "{:>4}  {:>7} {:>7}  {:<32} {:>15} {:>15}", "", "at", "until", "action", "start", "end");
+    for (i, a) in plan.actions.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "{:>4}  {:>7} {:>7}  {:<32} {:>15} {:>15}",
+            format!("a{}", i + 1),
+            a.at.0,
+            a.at.1,
+            format!("{}({})", a.name, a.args.join(", ")),
+            format!("[{}, {}]", a.start.0, a.start.1),
+            format!("[{}, {}]", a.end.0, a.end.1),
+        );
+    }
+    if !plan.placements.is_empty() {
+        let _ = writeln!(s, "\nplacements at the end:");
+        for p in &plan.placements {
+            let _ = writeln!(
+                s,
+                "  {:<10} on {:<8} x [{:>3}, {:>3}]  y [{:>3}, {:>3}]{}",
+                p.object,
+                p.support,
+                p.rect[0],
+                p.rect[1],
+                p.rect[2],
+                p.rect[3],
+                if p.moved { "  (placed by the plan)" } else { "" }
+            );
+        }
+    }
+}

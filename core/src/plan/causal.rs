@@ -1,0 +1,265 @@
+//! Causal feasibility by goal regression (Section III-D of the paper).
+//!
+//! An open goal or precondition is settled by *unification* with a fluent of the same ground
+//! atom already in the network (the two become one fluent), or by *expansion*: a ground
+//! operator whose effect is the goal. The operator's variables are bound by matching that
+//! effect; variables the effect leaves free are ground over the objects that can fill their
+//! places (what the network's fluents hold at that argument position, and every support for
+//! the support of `on`).
+//!
+//! Guard against infinite regress: an expansion may not repeat a ground action that is already
+//! on its own chain of regression (the action it serves, the action that one serves, ...). The
+//! same operator may still be used again for other arguments, and the same ground action again
+//! on another chain. Intermediate placements on a bounded support are not invented: a
+//! precondition `on(x, s)` with `s` bounded is settled only by unification, with an observation
+//! or a goal the layout already accounts for.
+
+use super::conflict::Resolver;
+use super::network::{NodeId, NodeKind, Origin};
+use super::Planner;
+use crate::model::{Arg, GroundAtom, ObjectId, OperatorId, Part, Usage, UsageTemplate};
+use crate::temporal::stn::Inconsistent;
+use crate::temporal::{post, post_unary};
+
+/// The open goals, in the order they entered the network.
+pub fn open_goals<'a>(p: &'a Planner<'_>) -> impl Iterator<Item = NodeId> + 'a {
+    p.net
+        .nodes
+        .iter()
+        .enumerate()
+        .filter(|(_, n)| !n.supported && n.alias.is_none())
+        .map(|(i, _)| i as NodeId)
+}
+
+fn atom_of<'a>(p: &'a Planner<'_>, n: NodeId) -> Option<&'a GroundAtom> {
+    match &p.net.nodes[n as usize].kind {
+        NodeKind::Fluent(a) => Some(a),
+        NodeKind::Action { .. } => None,
+    }
+}
+
+/// Every resolver of open goal `goal`, unifications first (oldest fluent first), then
+/// expansions (operators in declaration order, arguments in object order).
+pub fn resolvers(p: &Planner, goal: NodeId, out: &mut Vec<Resolver>) {
+    let Some(atom) = atom_of(p, goal) else { return };
+    for (i, n) in p.net.nodes.iter().enumerate() {
+        let i = i as NodeId;
+        if i != goal && n.alias.is_none() && matches!(&n.kind, NodeKind::Fluent(a) if a == atom) {
+            out.push(Resolver::Unify { goal, with: i });
+        }
+    }
+    let node = &p.net.nodes[goal as usize];
+    let bounded_place = p
+        .program
+        .spatial_args(atom)
+        .is_some_and(|(_, s)| p.program.is_bounded_support(s));
+    if bounded_place && node.origin == Origin::Precondition {
+        return;
+    }
+    for (oi, op) in p.program.operators.iter().enumerate() {
+        for (ei, eff) in op.achieves.iter().enumerate() {
+            if eff.predicate != atom.predicate || eff.args.len() != atom.args.len() {
+                continue;
+            }
+            let mut binding: Vec<Option<ObjectId>> = vec![None; op.params.len()];
+            let matches = eff.args.iter().zip(&atom.args).all(|(a, v)| match a {
+                Arg::Const(c) => c == v,
+                Arg::Param(k) => match binding[*k] {
+                    Some(b) => b == *v,
+                    None => {
+                        binding[*k] = Some(*v);
+                        true
+                    }
+                },
+            });
+            if !matches {
+                continue;
+            }
+            let op_id = OperatorId(oi as u32);
+            let domains: Vec<Vec<ObjectId>> = (0..op.params.len())
+                .map(|k| match binding[k] {
+                    Some(v) => vec![v],
+                    None => candidates(p, op_id, k),
+                })
+                .collect();
+            if domains.iter().any(|d| d.is_empty()) {
+                continue;
+            }
+            // Every combination of the domains, first parameter slowest (an odometer).
+            let mut pick = vec![0usize; domains.len()];
+            'combos: loop {
+                let args: Vec<ObjectId> = pick.iter().zip(&domains).map(|(&i, d)| d[i]).collect();
+                if !on_regression_chain(p, goal, op_id, &args) {
+                    out.push(Resolver::Expand {
+                        goal,
+                        op: op_id,
+                        effect: ei,
+                        args,
+                    });
+                }
+                let mut k = domains.len();
+                loop {
+                    if k == 0 {
+                        break 'combos;
+                    }
+                    k -= 1;
+                    pick[k] += 1;
+                    if pick[k] < domains[k].len() {
+                        continue 'combos;
+                    }
+                    pick[k] = 0;
+                }
+            }
+        }
+    }
+}
+
+/// Objects that can fill parameter `k` of operator `op`: those found at the same argument
+/// position of the network's fluents with the predicate of a precondition using `k`, plus
+/// every support where `k` is the support of `on`; every object if nothing says.
+fn candidates(p: &Planner, op: OperatorId, k: usize) -> Vec<ObjectId> {
+    let def = &p.program.operators[op.ix()];
+    let mut out: Vec<ObjectId> = Vec::new();
+    let mut constrained = false;
+    for t in &def.requires {
+        for (pos, a) in t.args.iter().enumerate() {
+            if *a != Arg::Param(k) {
+                continue;
+            }
+            constrained = true;
+            if Some(t.predicate) == p.program.on && pos == 1 {
+                out.extend(
+                    (0..p.program.objects.len())
+                        .map(|o| ObjectId(o as u32))
+                        .filter(|&o| p.program.is_support(o)),
+                );
+            }
+            for n in &p.net.nodes {
+                if let (NodeKind::Fluent(atom), None) = (&n.kind, n.alias) {
+                    if atom.predicate == t.predicate {
+                        if let Some(o) = atom.args.get(pos) {
+                            out.push(*o);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    if !constrained {
+        out.extend((0..p.program.objects.len()).map(|o| ObjectId(o as u32)));
+    }
+    out.sort();
+    out.dedup();
+    out
+}
+
+/// Is the ground action `op(args)` already on the regression chain above `goal`?
+fn on_regression_chain(p: &Planner, goal: NodeId, op: OperatorId, args: &[ObjectId]) -> bool {
+    let mut cur = p.net.nodes[goal as usize].parent;
+    while let Some(action) = cur {
+        let node = &p.net.nodes[action as usize];
+        if let NodeKind::Action { op: o, args: a } = &node.kind {
+            if *o == op && a == args {
+                return true;
+            }
+        }
+        // The action's parent is the fluent it serves; that fluent's parent is the next action.
+        cur = node.parent.and_then(|f| p.net.nodes[f as usize].parent);
+    }
+    false
+}
+
+fn ground(args: &[Arg], binding: &[ObjectId]) -> Vec<ObjectId> {
+    args.iter()
+        .map(|a| match a {
+            Arg::Const(c) => *c,
+            Arg::Param(k) => binding[*k],
+        })
+        .collect()
+}
+
+fn ground_uses(uses: &[UsageTemplate], binding: &[ObjectId]) -> Vec<Usage> {
+    uses.iter()
+        .map(|u| Usage {
+            resource: u.resource,
+            args: ground(&u.args, binding),
+            amount: u.amount,
+        })
+        .collect()
+}
+
+/// Adds the ground action `op(args)` whose effect `effect` is `goal`: the action, its
+/// preconditions (open), its other effects, their resource usage and the operator's
+/// constraints.
+pub fn expand(p: &mut Planner, goal: NodeId, op: OperatorId, effect: usize, args: &[ObjectId]) -> Result<(), Inconsistent> {
+    let program = p.program;
+    let def = &program.operators[op.ix()];
+    let action = p.net.add_node(
+        NodeKind::Action {
+            op,
+            args: args.to_vec(),
+        },
+        def.name.clone(),
+        Origin::Action,
+        Some(goal),
+        true,
+    );
+    let uses = ground_uses(&def.uses, args);
+    p.add_uses(action, &uses);
+    let mut requires = Vec::with_capacity(def.requires.len());
+    for t in &def.requires {
+        let atom = GroundAtom {
+            predicate: t.predicate,
+            args: ground(&t.args, args),
+        };
+        let n = p.net.add_node(NodeKind::Fluent(atom), t.label.clone(), Origin::Precondition, Some(action), false);
+        requires.push(n);
+    }
+    let mut achieves = Vec::with_capacity(def.achieves.len());
+    for (i, t) in def.achieves.iter().enumerate() {
+        let uses = ground_uses(&t.uses, args);
+        let n = if i == effect {
+            p.net.set_supported(goal);
+            // The goal takes the effect's usage, but for what it already declares.
+            for u in &uses {
+                let inst = p.net.instance(program, u.resource, &u.args);
+                let declared = p.net.instances[inst as usize].users.iter().any(|(n, _)| *n == goal);
+                if !declared {
+                    p.net.add_user(inst, goal, u.amount);
+                }
+            }
+            goal
+        } else {
+            let atom = GroundAtom {
+                predicate: t.predicate,
+                args: ground(&t.args, args),
+            };
+            let n = p.net.add_node(NodeKind::Fluent(atom), t.label.clone(), Origin::Effect, Some(action), true);
+            p.add_uses(n, &uses);
+            n
+        };
+        achieves.push(n);
+    }
+    let interval = |p: &Planner, part: Part| {
+        let n = match part {
+            Part::This => action,
+            Part::Requires(k) => requires[k],
+            Part::Achieves(k) => achieves[k],
+        };
+        (p.net.nodes[n as usize].start, p.net.nodes[n as usize].end)
+    };
+    for (a, rel, b) in &def.relations {
+        let (ia, ib) = (interval(p, *a), interval(p, *b));
+        post(&mut p.net.stn, rel, ia, ib)?;
+    }
+    for (kind, part, range) in &def.unary {
+        let (s, e) = interval(p, *part);
+        post_unary(&mut p.net.stn, *kind, s, e, *range)?;
+    }
+    Ok(())
+}
+
+/// Settles `goal` as the fluent `with`.
+pub fn unify(p: &mut Planner, goal: NodeId, with: NodeId) -> Result<(), Inconsistent> {
+    p.net.unify(goal, with)
+}

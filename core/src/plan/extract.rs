@@ -1,0 +1,203 @@
+//! From a network with no conflict left to a plan: most-centred placements, the earliest-time
+//! schedule, and the plan as plain data (names, bounds, usages).
+
+use super::network::{NodeId, NodeKind, Origin};
+use super::Planner;
+use crate::model::Usage;
+use crate::spatial::layout::CornerBounds;
+use crate::spatial::placement::place_most_centred;
+
+/// An action of the plan.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct PlanAction {
+    /// Its node in the network.
+    pub node: NodeId,
+    /// The operator's name.
+    pub name: String,
+    /// Its arguments' names.
+    pub args: Vec<String>,
+    /// Bounds of its start.
+    pub start: (i64, i64),
+    /// Bounds of its end.
+    pub end: (i64, i64),
+    /// What it uses: `(resource, amount)`, `located(fork1)` style names.
+    pub uses: Vec<(String, i64)>,
+    /// Its scheduled start and end (the earliest-time solution).
+    pub at: (i64, i64),
+}
+
+/// A fluent of the plan's network.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct PlanFluent {
+    /// Its node in the network.
+    pub node: NodeId,
+    /// The problem's label, or `action.label` for one an action brought.
+    pub label: String,
+    /// Its predicate.
+    pub predicate: String,
+    /// Its arguments' names.
+    pub args: Vec<String>,
+    /// Where it comes from.
+    pub origin: Origin,
+    /// Bounds of its start.
+    pub start: (i64, i64),
+    /// Bounds of its end.
+    pub end: (i64, i64),
+    /// What it uses.
+    pub uses: Vec<(String, i64)>,
+    /// For a spatial fluent on a bounded support: propagated corner bounds.
+    pub rect: Option<CornerBounds>,
+    /// For a spatial fluent on a bounded support: the most-centred rectangle `[x1, x2, y1, y2]`.
+    pub placement: Option<[i64; 4]>,
+    /// Its scheduled start and end.
+    pub at: (i64, i64),
+}
+
+/// Where an object stands at the end of the plan.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Placement {
+    /// The object.
+    pub object: String,
+    /// The bounded support.
+    pub support: String,
+    /// `[x1, x2, y1, y2]`.
+    pub rect: [i64; 4],
+    /// Whether the plan put it there.
+    pub moved: bool,
+}
+
+/// A feasible plan.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Plan {
+    /// The horizon.
+    pub horizon: i64,
+    /// Actions, by earliest start, then name and arguments.
+    pub actions: Vec<PlanAction>,
+    /// Fluents, in the order they entered the network.
+    pub fluents: Vec<PlanFluent>,
+    /// Final placements on bounded supports, by support then object.
+    pub placements: Vec<Placement>,
+}
+
+/// Extracts the plan; fixes placements in the layouts (the planner is done with them).
+pub fn extract(p: &mut Planner) -> Plan {
+    let program = p.program;
+    let name = |o: &crate::model::ObjectId| program.objects[o.ix()].name.clone();
+    // Corner bounds before any placement is fixed, then placements: final fluents first (goals,
+    // re-placements, objects that stay), each fixed before the next is chosen.
+    let mut rects: Vec<Option<CornerBounds>> = vec![None; p.net.nodes.len()];
+    let mut placements: Vec<Option<[i64; 4]>> = vec![None; p.net.nodes.len()];
+    let mut finals = Vec::new();
+    for k in 0..p.net.supports.len() {
+        let support = p.net.supports[k].support;
+        let fluents = p.net.supports[k].fluents.clone();
+        for f in &fluents {
+            rects[f.node as usize] = Some(p.net.supports[k].layout.bounds(f.rect));
+        }
+        let replaced = |o| {
+            fluents
+                .iter()
+                .any(|g| g.object == o && matches!(p.net.nodes[g.node as usize].origin, Origin::Replacement | Origin::Goal))
+        };
+        let mut order: Vec<(bool, usize)> = fluents
+            .iter()
+            .enumerate()
+            .map(|(i, f)| {
+                let node = &p.net.nodes[f.node as usize];
+                let is_final = node.alias.is_none()
+                    && match node.origin {
+                        Origin::Goal | Origin::Replacement => true,
+                        Origin::Observed => !replaced(f.object) && !crate::scene::has_goal(program, f.object),
+                        _ => false,
+                    };
+                (!is_final, i)
+            })
+            .collect();
+        order.sort();
+        for (not_final, i) in order {
+            let f = fluents[i];
+            let layout = &mut p.net.supports[k].layout;
+            let rect = place_most_centred(layout, f.rect).unwrap_or_else(|_| {
+                let b = layout.bounds(f.rect);
+                [b[0].0, b[1].0, b[2].0, b[3].0]
+            });
+            placements[f.node as usize] = Some(rect);
+            if !not_final {
+                let origin = p.net.nodes[f.node as usize].origin;
+                finals.push(Placement {
+                    object: name(&f.object),
+                    support: name(&support),
+                    rect,
+                    moved: origin != Origin::Observed,
+                });
+            }
+        }
+    }
+    finals.sort_by(|a, b| (&a.support, &a.object).cmp(&(&b.support, &b.object)));
+
+    let uses_of = |n: NodeId| -> Vec<(String, i64)> {
+        p.net
+            .instances
+            .iter()
+            .flat_map(|inst| {
+                inst.users.iter().filter(move |(u, _)| *u == n).map(move |(_, amount)| {
+                    let key = program.usage_key(&Usage {
+                        resource: inst.resource,
+                        args: inst.args.clone(),
+                        amount: *amount,
+                    });
+                    (key, *amount)
+                })
+            })
+            .collect()
+    };
+    let mut actions = Vec::new();
+    let mut fluents = Vec::new();
+    for (i, node) in p.net.nodes.iter().enumerate() {
+        let n = i as NodeId;
+        if node.alias.is_some() {
+            continue;
+        }
+        let (start, end) = p.net.interval_bounds(n);
+        let at = (start.0, end.0);
+        match &node.kind {
+            NodeKind::Action { op, args } => actions.push(PlanAction {
+                node: n,
+                name: program.operators[op.ix()].name.clone(),
+                args: args.iter().map(name).collect(),
+                start,
+                end,
+                uses: uses_of(n),
+                at,
+            }),
+            NodeKind::Fluent(atom) => {
+                let label = match (node.origin, node.parent) {
+                    (Origin::Precondition | Origin::Effect, Some(a)) => {
+                        format!("{}#{}.{}", p.net.nodes[a as usize].label, a, node.label)
+                    }
+                    _ => node.label.clone(),
+                };
+                fluents.push(PlanFluent {
+                    node: n,
+                    label,
+                    predicate: program.predicates[atom.predicate.ix()].name.clone(),
+                    args: atom.args.iter().map(name).collect(),
+                    origin: node.origin,
+                    start,
+                    end,
+                    uses: uses_of(n),
+                    rect: rects[i],
+                    placement: placements[i],
+                    at,
+                })
+            }
+        }
+    }
+    actions.sort_by(|a, b| (a.start.0, &a.name, &a.args).cmp(&(b.start.0, &b.name, &b.args)));
+    Plan {
+        horizon: p.net.horizon(),
+        actions,
+        fluents,
+        placements: finals,
+    }
+}

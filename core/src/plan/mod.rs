@@ -1,0 +1,260 @@
+//! The planner (Section IV of the paper): a backtracking search over conflicts and resolvers
+//! on one common network of time, space, resources and causality.
+//!
+//! - [`network`]: the common constraint network and its trail;
+//! - [`conflict`]: conflicts and resolvers;
+//! - [`adherence`], [`feasibility`], [`causal`], [`resource`]: each finds its conflicts and
+//!   their resolvers, and applies a resolver;
+//! - [`search`]: which conflict next, which resolver first, backtracking;
+//! - [`extract`]: most-centred placements, the schedule, the plan as data;
+//! - [`json`]: the plan as the JSON of the CLI spec.
+//!
+//! ```
+//! use spatula_core::lang::{read, Source};
+//! use spatula_core::plan::{plan, Options, Outcome};
+//! let src = Source::new("tiny.spl", "
+//!     resource arm = 1
+//!     operator wave(?who)
+//!       duration [2, inf)
+//!       uses arm 1
+//!       achieves g: greeted(?who)
+//!       this meets g
+//!     end
+//!     concept person
+//!     object ann : person
+//!     goal hello: greeted(ann)
+//! ");
+//! let program = read(&[src]).unwrap();
+//! let report = plan(&program, &Options::default());
+//! let Outcome::Plan(p) = &report.outcome else { panic!("no plan") };
+//! assert_eq!(p.actions.len(), 1);
+//! assert_eq!(p.actions[0].name, "wave");
+//! ```
+
+pub mod adherence;
+pub mod causal;
+pub mod conflict;
+pub mod extract;
+pub mod feasibility;
+pub mod json;
+pub mod network;
+pub mod resource;
+pub mod search;
+
+use std::time::Duration;
+
+use crate::model::{LabelConstraint, LabelRef, Program, Usage};
+use crate::scene::{build_layout, has_goal, scenes};
+use crate::spatial::repair::{forced, Sighting};
+use crate::temporal::allen::Range;
+use crate::temporal::{post, post_unary};
+use crate::temporal::stn::Inconsistent;
+pub use extract::Plan;
+use network::{Network, NodeId, NodeKind, Origin, SpatialFluent, SupportNet};
+
+/// How to plan.
+#[derive(Clone, Debug, Default)]
+pub struct Options {
+    /// Stop with [`Outcome::Timeout`] after this long.
+    pub timeout: Option<Duration>,
+}
+
+/// Search effort.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Stats {
+    /// Resolvers tried (search nodes).
+    pub nodes: u64,
+    /// Choice points abandoned.
+    pub backtracks: u64,
+    /// Wall time of planning, in microseconds.
+    pub micros: u64,
+}
+
+/// How planning ended.
+#[derive(Clone, Debug)]
+pub enum Outcome {
+    /// A feasible plan.
+    Plan(Plan),
+    /// The search proved that no plan exists.
+    Infeasible {
+        /// One line naming the conflict that could not be resolved.
+        reason: String,
+    },
+    /// The time limit ran out first.
+    Timeout,
+}
+
+/// The outcome and the effort it took.
+#[derive(Clone, Debug)]
+pub struct Report {
+    /// Plan, infeasible or timeout.
+    pub outcome: Outcome,
+    /// Search effort.
+    pub stats: Stats,
+}
+
+/// What the planner knows of one bounded support beyond its network: the objects seen there
+/// that a plan may keep or re-place (objects that a goal takes elsewhere are left out).
+#[derive(Clone, Debug)]
+pub struct SupportInfo {
+    /// The sightings that take part in adherence.
+    pub sightings: Vec<Sighting>,
+    /// The observation node of each sighting.
+    pub nodes: Vec<NodeId>,
+    /// Sightings that no layout can keep: every repair re-places them.
+    pub forced: Vec<usize>,
+}
+
+/// A planning problem being searched: the program, the common network, and per-support facts.
+pub struct Planner<'p> {
+    /// The program.
+    pub program: &'p Program,
+    /// The common network.
+    pub net: Network,
+    /// Per bounded support (same index as `net.supports`).
+    pub supports: Vec<SupportInfo>,
+}
+
+/// Plans `program`.
+pub fn plan(program: &Program, options: &Options) -> Report {
+    let started = std::time::Instant::now();
+    let mut report = match Planner::new(program) {
+        Ok(mut planner) => search::run(&mut planner, options, started),
+        Err(reason) => Report {
+            outcome: Outcome::Infeasible { reason },
+            stats: Stats::default(),
+        },
+    };
+    report.stats.micros = started.elapsed().as_micros() as u64;
+    report
+}
+
+impl<'p> Planner<'p> {
+    /// The initial network: every fluent and goal of the problem, their constraints, and one
+    /// layout per bounded support. Fails (with the reason) when that alone is inconsistent.
+    pub fn new(program: &'p Program) -> Result<Planner<'p>, String> {
+        let mut nets = Vec::new();
+        let mut sightings_all = Vec::new();
+        for scene in scenes(program) {
+            let (layout, sightings) = build_layout(program, &scene).map_err(|_| {
+                format!(
+                    "the knowledge or the observations on `{}` are inconsistent in themselves",
+                    program.objects[scene.support.ix()].name
+                )
+            })?;
+            sightings_all.push((scene, sightings));
+            nets.push(SupportNet {
+                support: sightings_all.last().map_or(crate::model::ObjectId(0), |s| s.0.support),
+                layout,
+                fluents: Vec::new(),
+            });
+        }
+        let n_supports = nets.len();
+        let mut planner = Planner {
+            program,
+            net: Network::new(program, nets, n_supports),
+            supports: Vec::new(),
+        };
+        let h = program.horizon;
+        let bad = |what: &str, label: &str| format!("the bounds of {what} `{label}` cannot hold");
+        let mut label_nodes = Vec::new();
+        for f in &program.fluents {
+            let spatial = program.spatial_args(&f.atom);
+            let observed = f.at.is_some() && spatial.is_some_and(|(_, s)| program.is_bounded_support(s));
+            let origin = if observed { Origin::Observed } else { Origin::Initial };
+            let n = planner.add_problem_fluent(f, origin).map_err(|_| bad("fluent", &f.label))?;
+            label_nodes.push(n);
+        }
+        for g in &program.goals {
+            let n = planner.add_problem_fluent(g, Origin::Goal).map_err(|_| bad("goal", &g.label))?;
+            // A goal holds at the end of the plan.
+            let end = planner.net.nodes[n as usize].end;
+            planner
+                .net
+                .stn
+                .bound(end, Range::exact(h))
+                .map_err(|_| format!("goal `{}` cannot hold until the horizon", g.label))?;
+            label_nodes.push(n);
+        }
+        for c in &program.constraints {
+            let node = |r: &LabelRef| match r {
+                LabelRef::Fluent(i) => label_nodes[*i],
+                LabelRef::Goal(i) => label_nodes[program.fluents.len() + *i],
+            };
+            let iv = |n: NodeId, net: &Network| (net.nodes[n as usize].start, net.nodes[n as usize].end);
+            let ok = match c {
+                LabelConstraint::Relation(a, rel, b) => {
+                    let (a, b) = (iv(node(a), &planner.net), iv(node(b), &planner.net));
+                    post(&mut planner.net.stn, rel, a, b).is_ok()
+                }
+                LabelConstraint::Unary(kind, a, range) => {
+                    let (s, e) = iv(node(a), &planner.net);
+                    post_unary(&mut planner.net.stn, *kind, s, e, *range).is_ok()
+                }
+            };
+            if !ok {
+                return Err("the problem's `constraint` lines are inconsistent".into());
+            }
+        }
+        // Spatial fluents and adherence facts per support.
+        for (k, (scene, sightings)) in sightings_all.into_iter().enumerate() {
+            let mut info = SupportInfo {
+                sightings: Vec::new(),
+                nodes: Vec::new(),
+                forced: Vec::new(),
+            };
+            for (&(fi, obj), s) in scene.observed.iter().zip(&sightings) {
+                let node = label_nodes[fi];
+                planner.net.add_spatial(
+                    k,
+                    SpatialFluent {
+                        node,
+                        object: obj,
+                        rect: s.rect,
+                    },
+                );
+                if !has_goal(program, obj) {
+                    info.sightings.push(*s);
+                    info.nodes.push(node);
+                }
+            }
+            for &(gi, obj) in &scene.goals {
+                let node = label_nodes[program.fluents.len() + gi];
+                let concept = program.objects[obj.ix()].concept;
+                if let Some(place) = planner.net.supports[k].layout.place(concept) {
+                    planner.net.add_spatial(
+                        k,
+                        SpatialFluent {
+                            node,
+                            object: obj,
+                            rect: place,
+                        },
+                    );
+                }
+            }
+            info.forced = forced(&mut planner.net.supports[k].layout, &info.sightings);
+            planner.supports.push(info);
+        }
+        Ok(planner)
+    }
+
+    fn add_problem_fluent(&mut self, f: &crate::model::FluentDef, origin: Origin) -> Result<NodeId, Inconsistent> {
+        let supported = origin != Origin::Goal;
+        let n = self
+            .net
+            .add_node(NodeKind::Fluent(f.atom.clone()), f.label.clone(), origin, None, supported);
+        let (s, e) = (self.net.nodes[n as usize].start, self.net.nodes[n as usize].end);
+        self.net.stn.bound(s, f.start)?;
+        self.net.stn.bound(e, f.end)?;
+        self.add_uses(n, &f.uses);
+        Ok(n)
+    }
+
+    /// Registers ground usages of node `n`.
+    pub fn add_uses(&mut self, n: NodeId, uses: &[Usage]) {
+        for u in uses {
+            let i = self.net.instance(self.program, u.resource, &u.args);
+            self.net.add_user(i, n, u.amount);
+        }
+    }
+}

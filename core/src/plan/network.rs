@@ -1,0 +1,334 @@
+//! The common constraint network of a search (Definition 2 of the paper): fluents and actions
+//! as intervals of one temporal network, spatial fluents as rectangles of their support's
+//! layout, resource users per resource instance, and one trail to undo all of it.
+//!
+//! Every mutation goes through this module and leaves an undo record, so a search node's
+//! checkpoint is a handful of integers and backtracking costs what the node changed.
+
+use crate::model::{GroundAtom, ObjectId, OperatorId, Program, ResourceId};
+use crate::spatial::layout::{Layout, LayoutCheckpoint, RectVars};
+use crate::temporal::allen::Range;
+use crate::temporal::stn::{Checkpoint, Inconsistent, Stn, TimePoint};
+
+/// A node of the network: a fluent or an action, by index.
+pub type NodeId = u32;
+
+/// Where a fluent comes from (the JSON plan's `origin`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Origin {
+    /// An initial fluent of the problem (no `at`).
+    Initial,
+    /// An observation: a spatial fluent with `at` on a bounded support.
+    Observed,
+    /// A goal of the problem.
+    Goal,
+    /// A precondition of an action in the plan.
+    Precondition,
+    /// An effect of an action in the plan.
+    Effect,
+    /// A new placement goal made by adherence to the spatial knowledge.
+    Replacement,
+    /// An action.
+    Action,
+}
+
+impl Origin {
+    /// The name used in the JSON plan.
+    pub fn name(self) -> &'static str {
+        match self {
+            Origin::Initial => "initial",
+            Origin::Observed => "observed",
+            Origin::Goal => "goal",
+            Origin::Precondition => "precondition",
+            Origin::Effect => "effect",
+            Origin::Replacement => "replacement",
+            Origin::Action => "action",
+        }
+    }
+}
+
+/// What a node stands for.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum NodeKind {
+    /// A fluent: what holds.
+    Fluent(GroundAtom),
+    /// An action: a ground operator.
+    Action {
+        /// The operator.
+        op: OperatorId,
+        /// Its arguments, one per parameter.
+        args: Vec<ObjectId>,
+    },
+}
+
+/// A fluent or an action in the network.
+#[derive(Clone, Debug)]
+pub struct Node {
+    /// Fluent or action.
+    pub kind: NodeKind,
+    /// The problem's label, or the operator's local label (`h`, `o`).
+    pub label: String,
+    /// Where it comes from.
+    pub origin: Origin,
+    /// Start point.
+    pub start: TimePoint,
+    /// End point.
+    pub end: TimePoint,
+    /// For a precondition: the action that requires it. For an action: the fluent it was
+    /// added to support. Used to guard against regress loops.
+    pub parent: Option<NodeId>,
+    /// Whether causal support is settled (always true but for goals and preconditions).
+    pub supported: bool,
+    /// When unified with another fluent: that fluent (this node then only aliases it).
+    pub alias: Option<NodeId>,
+}
+
+/// A dense id for a ground resource instance (`arm`, `located(cup1)`).
+pub type InstanceId = u32;
+
+/// A resource instance and the nodes using it.
+#[derive(Clone, Debug)]
+pub struct Instance {
+    /// The declared resource.
+    pub resource: ResourceId,
+    /// The instance's arguments.
+    pub args: Vec<ObjectId>,
+    /// Capacity.
+    pub capacity: i64,
+    /// Users and amounts.
+    pub users: Vec<(NodeId, i64)>,
+}
+
+/// A spatial fluent on a bounded support: its node, object and rectangle in that layout.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SpatialFluent {
+    /// The fluent's node.
+    pub node: NodeId,
+    /// The object placed.
+    pub object: ObjectId,
+    /// Its rectangle: an observed rectangle, or the place of the object's concept.
+    pub rect: RectVars,
+}
+
+/// One bounded support's part of the network.
+#[derive(Clone, Debug)]
+pub struct SupportNet {
+    /// The support.
+    pub support: ObjectId,
+    /// Its layout.
+    pub layout: Layout,
+    /// The spatial fluents on it.
+    pub fluents: Vec<SpatialFluent>,
+}
+
+#[derive(Clone, Copy, Debug)]
+enum Undo {
+    NodeAdded,
+    Supported(NodeId),
+    Alias(NodeId),
+    UserAdded(InstanceId),
+    InstanceAdded,
+    SpatialAdded(u32),
+    Flag(u32),
+}
+
+/// A checkpoint of the whole network.
+#[derive(Clone, Copy, Debug)]
+pub struct Mark {
+    stn: Checkpoint,
+    trail: usize,
+    layouts: usize,
+}
+
+/// The network.
+#[derive(Clone, Debug)]
+pub struct Network {
+    /// Time.
+    pub stn: Stn,
+    /// Fluents and actions.
+    pub nodes: Vec<Node>,
+    /// Resource instances.
+    pub instances: Vec<Instance>,
+    /// Bounded supports.
+    pub supports: Vec<SupportNet>,
+    /// Small per-problem flags the search sets (e.g. "adherence decided on support k").
+    pub flags: Vec<bool>,
+    trail: Vec<Undo>,
+    layout_marks: Vec<LayoutCheckpoint>,
+}
+
+impl Network {
+    /// An empty network for `program`, with the given supports.
+    pub fn new(program: &Program, supports: Vec<SupportNet>, flags: usize) -> Network {
+        Network {
+            stn: Stn::with_capacity(program.horizon, 64),
+            nodes: Vec::new(),
+            instances: Vec::new(),
+            supports,
+            flags: vec![false; flags],
+            trail: Vec::new(),
+            layout_marks: Vec::new(),
+        }
+    }
+
+    /// The horizon.
+    pub fn horizon(&self) -> i64 {
+        self.stn.horizon()
+    }
+
+    /// Where everything is now.
+    pub fn mark(&mut self) -> Mark {
+        let layouts = self.layout_marks.len();
+        for s in &self.supports {
+            self.layout_marks.push(s.layout.checkpoint());
+        }
+        Mark {
+            stn: self.stn.checkpoint(),
+            trail: self.trail.len(),
+            layouts,
+        }
+    }
+
+    /// Undoes everything since `m` (which stays valid for another restore).
+    pub fn restore(&mut self, m: Mark) {
+        self.stn.restore(m.stn);
+        for (k, s) in self.supports.iter_mut().enumerate() {
+            if let Some(cp) = self.layout_marks.get(m.layouts + k) {
+                s.layout.restore(*cp);
+            }
+        }
+        while self.trail.len() > m.trail {
+            let Some(u) = self.trail.pop() else { break };
+            match u {
+                Undo::NodeAdded => {
+                    self.nodes.pop();
+                }
+                Undo::Supported(n) => self.nodes[n as usize].supported = false,
+                Undo::Alias(n) => self.nodes[n as usize].alias = None,
+                Undo::UserAdded(i) => {
+                    self.instances[i as usize].users.pop();
+                }
+                Undo::InstanceAdded => {
+                    self.instances.pop();
+                }
+                Undo::SpatialAdded(k) => {
+                    self.supports[k as usize].fluents.pop();
+                }
+                Undo::Flag(k) => self.flags[k as usize] = false,
+            }
+        }
+    }
+
+    /// Drops the layout checkpoints taken by `mark` calls after `m` (when `m` is popped).
+    pub fn forget(&mut self, m: Mark) {
+        self.layout_marks.truncate(m.layouts);
+    }
+
+    /// Adds a node with a fresh interval (`end >= start`).
+    pub fn add_node(&mut self, kind: NodeKind, label: String, origin: Origin, parent: Option<NodeId>, supported: bool) -> NodeId {
+        let start = self.stn.add_point();
+        let end = self.stn.add_point();
+        // Two fresh points: `end − start >= 0` cannot fail.
+        let _ = self.stn.constrain(start, end, Range::at_least(0));
+        self.nodes.push(Node {
+            kind,
+            label,
+            origin,
+            start,
+            end,
+            parent,
+            supported,
+            alias: None,
+        });
+        self.trail.push(Undo::NodeAdded);
+        (self.nodes.len() - 1) as NodeId
+    }
+
+    /// Marks a goal or precondition as supported.
+    pub fn set_supported(&mut self, n: NodeId) {
+        if !self.nodes[n as usize].supported {
+            self.nodes[n as usize].supported = true;
+            self.trail.push(Undo::Supported(n));
+        }
+    }
+
+    /// Makes `n` an alias of `target` (unification): same interval, and `n` no longer counts.
+    pub fn unify(&mut self, n: NodeId, target: NodeId) -> Result<(), Inconsistent> {
+        let (a, b) = (&self.nodes[n as usize], &self.nodes[target as usize]);
+        let (as_, ae, bs, be) = (a.start, a.end, b.start, b.end);
+        self.stn.constrain(as_, bs, Range::exact(0))?;
+        self.stn.constrain(ae, be, Range::exact(0))?;
+        self.nodes[n as usize].alias = Some(target);
+        self.trail.push(Undo::Alias(n));
+        self.set_supported(n);
+        Ok(())
+    }
+
+    /// The instance of `resource(args)`, created on first use.
+    pub fn instance(&mut self, program: &Program, resource: ResourceId, args: &[ObjectId]) -> InstanceId {
+        if let Some(i) = self.instances.iter().position(|x| x.resource == resource && x.args == args) {
+            return i as InstanceId;
+        }
+        self.instances.push(Instance {
+            resource,
+            args: args.to_vec(),
+            capacity: program.resources[resource.ix()].capacity,
+            users: Vec::new(),
+        });
+        self.trail.push(Undo::InstanceAdded);
+        (self.instances.len() - 1) as InstanceId
+    }
+
+    /// Records that `n` uses `amount` of instance `i`.
+    pub fn add_user(&mut self, i: InstanceId, n: NodeId, amount: i64) {
+        self.instances[i as usize].users.push((n, amount));
+        self.trail.push(Undo::UserAdded(i));
+    }
+
+    /// Registers a spatial fluent on bounded support `k`.
+    pub fn add_spatial(&mut self, k: usize, f: SpatialFluent) {
+        self.supports[k].fluents.push(f);
+        self.trail.push(Undo::SpatialAdded(k as u32));
+    }
+
+    /// Sets flag `k`.
+    pub fn set_flag(&mut self, k: usize) {
+        if !self.flags[k] {
+            self.flags[k] = true;
+            self.trail.push(Undo::Flag(k as u32));
+        }
+    }
+
+    /// The node a node stands for (itself, or what it was unified with).
+    pub fn root(&self, mut n: NodeId) -> NodeId {
+        while let Some(a) = self.nodes[n as usize].alias {
+            n = a;
+        }
+        n
+    }
+
+    /// Can the intervals of `a` and `b` overlap (each starts before the other ends)?
+    pub fn may_overlap(&self, a: NodeId, b: NodeId) -> bool {
+        let (a, b) = (&self.nodes[a as usize], &self.nodes[b as usize]);
+        self.stn.distance(a.start, b.end) > 0 && self.stn.distance(b.start, a.end) > 0
+    }
+
+    /// The room `a` before `b` (a ends no later than b starts) would leave: the largest
+    /// `b.start − a.end` still possible. Negative: impossible.
+    pub fn precedence_slack(&self, a: NodeId, b: NodeId) -> i64 {
+        let (a, b) = (&self.nodes[a as usize], &self.nodes[b as usize]);
+        self.stn.distance(a.end, b.start)
+    }
+
+    /// Posts `a` before `b`: a ends no later than b starts (intervals that meet do not overlap).
+    pub fn precede(&mut self, a: NodeId, b: NodeId) -> Result<(), Inconsistent> {
+        let (ae, bs) = (self.nodes[a as usize].end, self.nodes[b as usize].start);
+        self.stn.constrain(ae, bs, Range::at_least(0))
+    }
+
+    /// Bounds of a node's start and end.
+    pub fn interval_bounds(&self, n: NodeId) -> ((i64, i64), (i64, i64)) {
+        let node = &self.nodes[n as usize];
+        (self.stn.bounds(node.start), self.stn.bounds(node.end))
+    }
+}

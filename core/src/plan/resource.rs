@@ -1,0 +1,98 @@
+//! Resource feasibility by precedence constraint posting (Section III-A of the paper).
+//!
+//! A conflict is a minimal critical set: users of one resource instance that may all overlap
+//! in time and together use more than its capacity. Its resolvers are precedences `a before b`
+//! between two of its members, tried in the order of the temporal room they leave (Cesta,
+//! Oddi & Smith: most slack first). Detection reads the network's distances only; it builds
+//! nothing.
+
+use super::conflict::Resolver;
+use super::network::{InstanceId, Network, NodeId};
+
+/// Calls `f(instance, users)` for every minimal critical set; stops early when `f` returns
+/// `false`. `buf` is scratch space reused across calls.
+pub fn for_each_conflict(net: &Network, buf: &mut Vec<NodeId>, f: &mut dyn FnMut(InstanceId, &[NodeId]) -> bool) {
+    for (i, inst) in net.instances.iter().enumerate() {
+        let users = &inst.users;
+        for (k, &(u, amount)) in users.iter().enumerate() {
+            if net.nodes[u as usize].alias.is_some() {
+                continue;
+            }
+            buf.clear();
+            buf.push(u);
+            if amount > inst.capacity {
+                if !f(i as InstanceId, buf) {
+                    return;
+                }
+                continue;
+            }
+            if !extend(net, users, inst.capacity, k + 1, amount, buf, &mut |set| f(i as InstanceId, set)) {
+                return;
+            }
+        }
+    }
+}
+
+/// Grows the clique in `buf` (whose usage is `sum`) with users after `from`; reports each
+/// clique whose usage first exceeds `cap`. Returns `false` when told to stop.
+fn extend(
+    net: &Network,
+    users: &[(NodeId, i64)],
+    cap: i64,
+    from: usize,
+    sum: i64,
+    buf: &mut Vec<NodeId>,
+    f: &mut dyn FnMut(&[NodeId]) -> bool,
+) -> bool {
+    for (j, &(v, amount)) in users.iter().enumerate().skip(from) {
+        if net.nodes[v as usize].alias.is_some() || !buf.iter().all(|&u| net.may_overlap(u, v)) {
+            continue;
+        }
+        buf.push(v);
+        let go_on = if sum + amount > cap {
+            f(buf)
+        } else {
+            extend(net, users, cap, j + 1, sum + amount, buf, f)
+        };
+        buf.pop();
+        if !go_on {
+            return false;
+        }
+    }
+    true
+}
+
+/// How many precedences could resolve the set, and the most room one of them leaves.
+pub fn score(net: &Network, users: &[NodeId]) -> (usize, i64) {
+    let mut count = 0;
+    let mut best = i64::MIN;
+    for &a in users {
+        for &b in users {
+            if a != b {
+                let slack = net.precedence_slack(a, b);
+                if slack >= 0 {
+                    count += 1;
+                    best = best.max(slack);
+                }
+            }
+        }
+    }
+    (count, best)
+}
+
+/// The resolvers of a critical set: every admissible precedence, most slack first.
+pub fn resolvers(net: &Network, users: &[NodeId], out: &mut Vec<Resolver>) {
+    let mut scored: Vec<(i64, NodeId, NodeId)> = Vec::new();
+    for &a in users {
+        for &b in users {
+            if a != b {
+                let slack = net.precedence_slack(a, b);
+                if slack >= 0 {
+                    scored.push((slack, a, b));
+                }
+            }
+        }
+    }
+    scored.sort_by(|x, y| y.0.cmp(&x.0).then((x.1, x.2).cmp(&(y.1, y.2))));
+    out.extend(scored.into_iter().map(|(_, before, after)| Resolver::Precede { before, after }));
+}

@@ -1,0 +1,287 @@
+//! The backtracking search (Algorithm *Backtrack* of the paper), iterative and complete.
+//!
+//! Conflict choice (h_conf): first every support's adherence decision (it creates the
+//! placement goals everything else depends on); then any spatial or resource conflict with no
+//! resolver left (a dead end: backtrack now) or exactly one (apply it: it is implied); then
+//! spatial feasibility, most constrained first; then open goals, oldest first; then resource
+//! conflicts, least slack first. Resolver order (h_res) is each module's: repairs by size and
+//! rigidity, precedences by slack, unifications before expansions.
+//!
+//! Every resolver is applied to the one network and undone through its trail on backtrack.
+//! The search is deterministic: the same program gives the same plan.
+
+use std::time::Instant;
+
+use super::conflict::{Conflict, Resolver};
+use super::network::{Mark, NodeId, NodeKind};
+use super::{adherence, causal, extract, feasibility, resource};
+use super::{Options, Outcome, Planner, Report, Stats};
+
+struct Choice {
+    mark: Mark,
+    conflict: Conflict,
+    resolvers: Vec<Resolver>,
+    next: usize,
+    /// For an adherence decision: the repair size to offer once these run out.
+    next_size: usize,
+}
+
+enum Selection {
+    Done,
+    Pick(Conflict),
+    DeadEnd(Conflict),
+}
+
+/// Searches from the planner's initial network.
+pub fn run(p: &mut Planner, options: &Options, started: Instant) -> Report {
+    let mut stats = Stats::default();
+    let mut stack: Vec<Choice> = Vec::new();
+    let mut buf: Vec<NodeId> = Vec::new();
+    let mut spare: Vec<Vec<Resolver>> = Vec::new();
+    let deadline = options.timeout.map(|t| started + t);
+    loop {
+        if deadline.is_some_and(|d| Instant::now() >= d) {
+            return Report {
+                outcome: Outcome::Timeout,
+                stats,
+            };
+        }
+        let (conflict, dead) = match select(p, &mut buf) {
+            Selection::Done => {
+                let plan = extract::extract(p);
+                return Report {
+                    outcome: Outcome::Plan(plan),
+                    stats,
+                };
+            }
+            Selection::Pick(c) => (c, false),
+            Selection::DeadEnd(c) => (c, true),
+        };
+        let mark = p.net.mark();
+        let mut resolvers = spare.pop().unwrap_or_default();
+        resolvers.clear();
+        let mut next_size = usize::MAX;
+        if !dead {
+            next_size = generate(p, &conflict, &mut resolvers, None);
+        }
+        stack.push(Choice {
+            mark,
+            conflict,
+            resolvers,
+            next: 0,
+            next_size,
+        });
+        // Try the next resolver of the deepest choice; backtrack while none applies.
+        loop {
+            let Some(top) = stack.last_mut() else {
+                return Report {
+                    outcome: Outcome::Infeasible {
+                        reason: "no plan: every resolver of every conflict was tried".into(),
+                    },
+                    stats,
+                };
+            };
+            p.net.restore(top.mark);
+            if top.next == top.resolvers.len() && top.next_size != usize::MAX {
+                // An adherence decision offers its larger repairs only now.
+                let size = top.next_size;
+                let conflict = top.conflict.clone();
+                let mut fresh = std::mem::take(&mut top.resolvers);
+                fresh.clear();
+                let next_size = generate(p, &conflict, &mut fresh, Some(size));
+                if let Some(t) = stack.last_mut() {
+                    t.resolvers = fresh;
+                    t.next = 0;
+                    t.next_size = next_size;
+                }
+                continue;
+            }
+            if top.next == top.resolvers.len() {
+                let Some(done) = stack.pop() else { continue };
+                p.net.forget(done.mark);
+                stats.backtracks += 1;
+                if stack.is_empty() {
+                    return Report {
+                        outcome: Outcome::Infeasible {
+                            reason: describe(p, &done.conflict),
+                        },
+                        stats,
+                    };
+                }
+                spare.push(done.resolvers);
+                continue;
+            }
+            let r = top.resolvers[top.next].clone();
+            top.next += 1;
+            stats.nodes += 1;
+            if apply(p, &r).is_ok() {
+                break;
+            }
+        }
+    }
+}
+
+/// Fills `out` with the conflict's resolvers; for adherence, those of repair size `size`
+/// (default: the smallest possible). Returns the next repair size to offer, or `usize::MAX`.
+fn generate(p: &mut Planner, c: &Conflict, out: &mut Vec<Resolver>, size: Option<usize>) -> usize {
+    match c {
+        Conflict::Adherence { support } => {
+            let max = adherence::max_size(p, *support);
+            let mut size = size.unwrap_or_else(|| adherence::min_size(p, *support));
+            // Skip sizes with no repair at all.
+            while size <= max {
+                adherence::resolvers(p, *support, size, out);
+                size += 1;
+                if !out.is_empty() {
+                    break;
+                }
+            }
+            if size <= max {
+                size
+            } else {
+                usize::MAX
+            }
+        }
+        Conflict::Spatial { support, a, b } => {
+            feasibility::resolvers(&p.net, *support, *a, *b, out);
+            usize::MAX
+        }
+        Conflict::Causal { goal } => {
+            causal::resolvers(p, *goal, out);
+            usize::MAX
+        }
+        Conflict::Resource { users, .. } => {
+            resource::resolvers(&p.net, users, out);
+            usize::MAX
+        }
+    }
+}
+
+fn apply(p: &mut Planner, r: &Resolver) -> Result<(), crate::temporal::stn::Inconsistent> {
+    match r {
+        Resolver::Repair { support, moved } => adherence::apply(p, *support, moved),
+        Resolver::Precede { before, after } => p.net.precede(*before, *after),
+        Resolver::Separate { support, a, side, b } => p.net.supports[*support].layout.separate(*a, *side, *b),
+        Resolver::Unify { goal, with } => causal::unify(p, *goal, *with),
+        Resolver::Expand { goal, op, effect, args } => causal::expand(p, *goal, *op, *effect, args),
+    }
+}
+
+/// Which conflict to branch on next.
+fn select(p: &Planner, buf: &mut Vec<NodeId>) -> Selection {
+    if let Some(support) = adherence::undecided(p) {
+        return Selection::Pick(Conflict::Adherence { support });
+    }
+    let mut dead: Option<Conflict> = None;
+    let mut forced: Option<Conflict> = None;
+    let mut best_spatial: Option<((usize, i64), Conflict)> = None;
+    feasibility::for_each_conflict(&p.net, &mut |k, a, b| {
+        let (count, slack) = feasibility::score(&p.net, k, a, b);
+        let c = Conflict::Spatial {
+            support: k,
+            a: a.node,
+            b: b.node,
+        };
+        if count == 0 {
+            dead = Some(c);
+            return false;
+        }
+        if count == 1 && forced.is_none() {
+            forced = Some(c.clone());
+        }
+        if best_spatial.as_ref().is_none_or(|(key, _)| (count, slack) < *key) {
+            best_spatial = Some(((count, slack), c));
+        }
+        true
+    });
+    if let Some(c) = dead {
+        return Selection::DeadEnd(c);
+    }
+    let mut best_resource: Option<(i64, Conflict)> = None;
+    resource::for_each_conflict(&p.net, buf, &mut |instance, users| {
+        let (count, slack) = resource::score(&p.net, users);
+        if count == 0 || (count == 1 && forced.is_none()) {
+            let c = Conflict::Resource {
+                instance,
+                users: users.to_vec(),
+            };
+            if count == 0 {
+                dead = Some(c);
+                return false;
+            }
+            forced = Some(c);
+        }
+        if best_resource.as_ref().is_none_or(|(s, _)| slack < *s) {
+            best_resource = Some((
+                slack,
+                Conflict::Resource {
+                    instance,
+                    users: users.to_vec(),
+                },
+            ));
+        }
+        true
+    });
+    if let Some(c) = dead {
+        return Selection::DeadEnd(c);
+    }
+    if let Some(c) = forced {
+        return Selection::Pick(c);
+    }
+    if let Some((_, c)) = best_spatial {
+        return Selection::Pick(c);
+    }
+    if let Some(goal) = causal::open_goals(p).next() {
+        return Selection::Pick(Conflict::Causal { goal });
+    }
+    if let Some((_, c)) = best_resource {
+        return Selection::Pick(c);
+    }
+    Selection::Done
+}
+
+/// A node as a person reads it: `pick(fork1, table1)`, `holding(cup1)`.
+pub fn node_text(p: &Planner, n: NodeId) -> String {
+    let program = p.program;
+    match &p.net.nodes[n as usize].kind {
+        NodeKind::Fluent(atom) => program.atom_text(atom),
+        NodeKind::Action { op, args } => {
+            let names: Vec<&str> = args.iter().map(|o| program.objects[o.ix()].name.as_str()).collect();
+            format!("{}({})", program.operators[op.ix()].name, names.join(", "))
+        }
+    }
+}
+
+/// One line naming the conflict that could not be resolved.
+fn describe(p: &Planner, c: &Conflict) -> String {
+    let program = p.program;
+    match c {
+        Conflict::Adherence { support } => {
+            let s = &program.objects[p.net.supports[*support].support.ix()].name;
+            format!("adherence on {s}: no re-placement of the movable objects seen on {s} gives a layout that a plan can reach")
+        }
+        Conflict::Spatial { support, a, b } => {
+            let s = &program.objects[p.net.supports[*support].support.ix()].name;
+            format!(
+                "spatial feasibility on {s}: {} and {} can be neither apart in space nor one after the other",
+                node_text(p, *a),
+                node_text(p, *b)
+            )
+        }
+        Conflict::Causal { goal } => format!("causal: nothing in the domain can achieve {}", node_text(p, *goal)),
+        Conflict::Resource { instance, users } => {
+            let inst = &p.net.instances[*instance as usize];
+            let key = program.usage_key(&crate::model::Usage {
+                resource: inst.resource,
+                args: inst.args.clone(),
+                amount: 0,
+            });
+            let who: Vec<String> = users.iter().map(|u| node_text(p, *u)).collect();
+            format!(
+                "resource {key} (capacity {}) is over-used by {}, and no ordering of them is possible",
+                inst.capacity,
+                who.join(" and ")
+            )
+        }
+    }
+}
