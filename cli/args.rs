@@ -43,10 +43,16 @@ pub fn parse(argv: &[String]) -> Result<Command, String> {
                 svg = Some(it.next().ok_or("`--svg` expects a file name")?.clone());
             }
             "--timeout-ms" if cmd == "plan" => {
-                let v = it.next().ok_or("`--timeout-ms` expects a number of milliseconds")?;
-                timeout_ms = Some(v.parse::<u64>().map_err(|_| format!("`--timeout-ms` expects a number of milliseconds, found `{v}`"))?);
+                let v = it
+                    .next()
+                    .ok_or("`--timeout-ms` expects a number of milliseconds")?;
+                timeout_ms = Some(v.parse::<u64>().map_err(|_| {
+                    format!("`--timeout-ms` expects a number of milliseconds, found `{v}`")
+                })?);
             }
-            opt if opt.starts_with("--") => return Err(format!("unknown option `{opt}` for `{cmd}`")),
+            opt if opt.starts_with("--") => {
+                return Err(format!("unknown option `{opt}` for `{cmd}`"))
+            }
             file => files.push(file.to_string()),
         }
     }
@@ -61,6 +67,8 @@ pub fn parse(argv: &[String]) -> Result<Command, String> {
             svg,
             timeout_ms,
         })),
-        other => Err(format!("unknown command `{other}`: expected `plan` or `check`")),
+        other => Err(format!(
+            "unknown command `{other}`: expected `plan` or `check`"
+        )),
     }
 }

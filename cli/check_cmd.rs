@@ -71,7 +71,15 @@ fn bounds(b: (i64, i64)) -> String {
 fn to_text(r: &CheckReport) -> String {
     use std::fmt::Write;
     let mut s = String::new();
-    let _ = writeln!(s, "{}", if r.consistent { "consistent" } else { "NOT consistent" });
+    let _ = writeln!(
+        s,
+        "{}",
+        if r.consistent {
+            "consistent"
+        } else {
+            "NOT consistent"
+        }
+    );
     if let Some(fault) = &r.temporal_fault {
         let _ = writeln!(s, "time: {fault}");
     }
@@ -86,18 +94,38 @@ fn to_text(r: &CheckReport) -> String {
                 names.join(" and ")
             );
             for (alt, rig) in &l.repairs[1..] {
-                let _ = writeln!(s, "  (or re-place {}, rigidity {rig:.4})", alt.join(" and "));
+                let _ = writeln!(
+                    s,
+                    "  (or re-place {}, rigidity {rig:.4})",
+                    alt.join(" and ")
+                );
             }
         } else {
-            let _ = writeln!(s, "layout on {}: breaks the knowledge, and no re-placement restores it", l.support);
+            let _ = writeln!(
+                s,
+                "layout on {}: breaks the knowledge, and no re-placement restores it",
+                l.support
+            );
         }
     }
     let _ = writeln!(s, "\n{:<12} {:>16} {:>16}  place", "fluent", "start", "end");
     for f in &r.fluents {
         let rect = f.rect.map_or(String::new(), |r| {
-            format!("x1 {} x2 {} y1 {} y2 {}", bounds(r[0]), bounds(r[1]), bounds(r[2]), bounds(r[3]))
+            format!(
+                "x1 {} x2 {} y1 {} y2 {}",
+                bounds(r[0]),
+                bounds(r[1]),
+                bounds(r[2]),
+                bounds(r[3])
+            )
         });
-        let _ = writeln!(s, "{:<12} {:>16} {:>16}  {rect}", f.label, bounds(f.start), bounds(f.end));
+        let _ = writeln!(
+            s,
+            "{:<12} {:>16} {:>16}  {rect}",
+            f.label,
+            bounds(f.start),
+            bounds(f.end)
+        );
     }
     s
 }

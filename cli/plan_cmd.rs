@@ -56,7 +56,10 @@ fn to_text(r: &Report) -> String {
             let _ = writeln!(s, "infeasible: {reason}\n({stats})");
         }
         Outcome::Timeout => {
-            let _ = writeln!(s, "timeout: the time limit ran out before a plan was found or refuted\n({stats})");
+            let _ = writeln!(
+                s,
+                "timeout: the time limit ran out before a plan was found or refuted\n({stats})"
+            );
         }
         Outcome::Plan(plan) => write_plan(&mut s, plan, &stats),
     }
@@ -66,7 +69,11 @@ fn to_text(r: &Report) -> String {
 fn write_plan(s: &mut String, plan: &Plan, stats: &str) {
     use std::fmt::Write;
     let _ = writeln!(s, "plan: {} actions ({stats})\n", plan.actions.len());
-    let _ = writeln!(s, "{:>4}  {:>7} {:>7}  {:<32} {:>15} {:>15}", "", "at", "until", "action", "start", "end");
+    let _ = writeln!(
+        s,
+        "{:>4}  {:>7} {:>7}  {:<32} {:>15} {:>15}",
+        "", "at", "until", "action", "start", "end"
+    );
     for (i, a) in plan.actions.iter().enumerate() {
         let _ = writeln!(
             s,
@@ -91,7 +98,11 @@ fn write_plan(s: &mut String, plan: &Plan, stats: &str) {
                 p.rect[1],
                 p.rect[2],
                 p.rect[3],
-                if p.moved { "  (placed by the plan)" } else { "" }
+                if p.moved {
+                    "  (placed by the plan)"
+                } else {
+                    ""
+                }
             );
         }
     }

@@ -10,7 +10,8 @@ fn chain(n: usize) -> (Stn, Vec<TimePoint>) {
     let mut stn = Stn::with_capacity(100_000, n + 1);
     let pts: Vec<TimePoint> = (0..n).map(|_| stn.add_point()).collect();
     for w in pts.windows(2) {
-        stn.constrain(w[0], w[1], Range::new(1, 50)).expect("a chain is consistent");
+        stn.constrain(w[0], w[1], Range::new(1, 50))
+            .expect("a chain is consistent");
     }
     (stn, pts)
 }

@@ -10,8 +10,8 @@ use crate::scene::{build_layout, scenes};
 use crate::spatial::layout::CornerBounds;
 use crate::spatial::repair::{minimal_repairs, try_keep};
 use crate::temporal::allen::Range;
-use crate::temporal::{post, post_unary};
 use crate::temporal::stn::{Stn, TimePoint};
+use crate::temporal::{post, post_unary};
 
 /// Bounds of one fluent or goal of the problem.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -58,10 +58,19 @@ pub fn check(program: &Program) -> CheckReport {
         .iter()
         .enumerate()
         .map(|(i, f)| (f, LabelRef::Fluent(i)))
-        .chain(program.goals.iter().enumerate().map(|(i, g)| (g, LabelRef::Goal(i))))
+        .chain(
+            program
+                .goals
+                .iter()
+                .enumerate()
+                .map(|(i, g)| (g, LabelRef::Goal(i))),
+        )
         .collect();
     let mut stn = Stn::with_capacity(program.horizon, 2 * all.len() + 1);
-    let points: Vec<(TimePoint, TimePoint)> = all.iter().map(|_| (stn.add_point(), stn.add_point())).collect();
+    let points: Vec<(TimePoint, TimePoint)> = all
+        .iter()
+        .map(|_| (stn.add_point(), stn.add_point()))
+        .collect();
     let index = |r: LabelRef| match r {
         LabelRef::Fluent(i) => i,
         LabelRef::Goal(i) => program.fluents.len() + i,
@@ -82,7 +91,9 @@ pub fn check(program: &Program) -> CheckReport {
     }
     for c in &program.constraints {
         let ok = match c {
-            LabelConstraint::Relation(a, rel, b) => post(&mut stn, rel, points[index(*a)], points[index(*b)]).is_ok(),
+            LabelConstraint::Relation(a, rel, b) => {
+                post(&mut stn, rel, points[index(*a)], points[index(*b)]).is_ok()
+            }
             LabelConstraint::Unary(kind, a, range) => {
                 let (s, e) = points[index(*a)];
                 post_unary(&mut stn, *kind, s, e, *range).is_ok()
@@ -95,7 +106,11 @@ pub fn check(program: &Program) -> CheckReport {
             };
             let name = |r: LabelRef| all[index(r)].0.label.clone();
             fault(match b {
-                Some(b) => format!("the constraint between `{}` and `{}` cannot hold", name(a), name(b)),
+                Some(b) => format!(
+                    "the constraint between `{}` and `{}` cannot hold",
+                    name(a),
+                    name(b)
+                ),
                 None => format!("the constraint on `{}` cannot hold", name(a)),
             });
         }

@@ -73,7 +73,10 @@ pub fn has_goal(program: &Program, obj: ObjectId) -> bool {
 /// The layout of a scene's support with one rectangle per observation, pinned where it was
 /// seen. Sightings are in the scene's order; an object that a goal asks for is not movable
 /// here (it moves because of its goal, not to repair the layout).
-pub fn build_layout(program: &Program, scene: &SupportScene) -> Result<(Layout, Vec<Sighting>), Inconsistent> {
+pub fn build_layout(
+    program: &Program,
+    scene: &SupportScene,
+) -> Result<(Layout, Vec<Sighting>), Inconsistent> {
     let mut layout = Layout::new(program, scene.support, &scene.concepts(program))?;
     let mut sightings = Vec::with_capacity(scene.observed.len());
     for &(fi, obj) in &scene.observed {

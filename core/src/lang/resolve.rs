@@ -110,7 +110,11 @@ impl<'s> Resolver<'s> {
         for d in decls {
             match d {
                 Decl::ConstraintRelation { a, rel, b } => {
-                    let c = LabelConstraint::Relation(self.label(a)?, self.relation(rel)?, self.label(b)?);
+                    let c = LabelConstraint::Relation(
+                        self.label(a)?,
+                        self.relation(rel)?,
+                        self.label(b)?,
+                    );
                     self.p.constraints.push(c);
                 }
                 Decl::ConstraintUnary { kind, label, bound } => {
@@ -124,9 +128,16 @@ impl<'s> Resolver<'s> {
         Ok(self.p)
     }
 
-    fn concept(&mut self, name: &Ident, flags: &[(ast::ConceptFlag, Span)]) -> Result<(), LangError> {
+    fn concept(
+        &mut self,
+        name: &Ident,
+        flags: &[(ast::ConceptFlag, Span)],
+    ) -> Result<(), LangError> {
         if self.concepts.contains_key(&name.name) {
-            return Err(self.err(name.span, format!("concept `{}` is declared twice", name.name)));
+            return Err(self.err(
+                name.span,
+                format!("concept `{}` is declared twice", name.name),
+            ));
         }
         use ast::ConceptFlag as F;
         let has = |f: F| flags.iter().any(|(g, _)| *g == f);
@@ -134,7 +145,10 @@ impl<'s> Resolver<'s> {
             if has(F::Fixed) || has(F::Movable) {
                 return Err(self.err(
                     name.span,
-                    format!("concept `{}`: a support is neither `fixed` nor `movable`", name.name),
+                    format!(
+                        "concept `{}`: a support is neither `fixed` nor `movable`",
+                        name.name
+                    ),
                 ));
             }
             ConceptKind::Support {
@@ -144,7 +158,10 @@ impl<'s> Resolver<'s> {
             return Err(self.err(*span, "`unbounded` is only for a `support` concept"));
         } else if has(F::Fixed) {
             if has(F::Movable) {
-                return Err(self.err(name.span, format!("concept `{}` cannot be both fixed and movable", name.name)));
+                return Err(self.err(
+                    name.span,
+                    format!("concept `{}` cannot be both fixed and movable", name.name),
+                ));
             }
             ConceptKind::Fixed
         } else {
@@ -162,10 +179,16 @@ impl<'s> Resolver<'s> {
 
     fn resource(&mut self, name: &Ident, params: &[Ident], capacity: i64) -> Result<(), LangError> {
         if self.resources.contains_key(&name.name) {
-            return Err(self.err(name.span, format!("resource `{}` is declared twice", name.name)));
+            return Err(self.err(
+                name.span,
+                format!("resource `{}` is declared twice", name.name),
+            ));
         }
         if capacity < 0 {
-            return Err(self.err(name.span, format!("resource `{}`: expected a capacity of 0 or more", name.name)));
+            return Err(self.err(
+                name.span,
+                format!("resource `{}`: expected a capacity of 0 or more", name.name),
+            ));
         }
         let id = ResourceId(self.p.resources.len() as u32);
         self.p.resources.push(Resource {
@@ -177,9 +200,17 @@ impl<'s> Resolver<'s> {
         Ok(())
     }
 
-    fn object(&mut self, name: &Ident, concept: &Ident, at: Option<&ast::RectBounds>) -> Result<(), LangError> {
+    fn object(
+        &mut self,
+        name: &Ident,
+        concept: &Ident,
+        at: Option<&ast::RectBounds>,
+    ) -> Result<(), LangError> {
         if self.objects.contains_key(&name.name) {
-            return Err(self.err(name.span, format!("object `{}` is declared twice", name.name)));
+            return Err(self.err(
+                name.span,
+                format!("object `{}` is declared twice", name.name),
+            ));
         }
         let c = self.concept_id(concept)?;
         let id = ObjectId(self.p.objects.len() as u32);
@@ -196,7 +227,10 @@ impl<'s> Resolver<'s> {
         self.concepts.get(&name.name).copied().ok_or_else(|| {
             self.err(
                 name.span,
-                format!("unknown concept `{}`: expected a concept declared with `concept {}`", name.name, name.name),
+                format!(
+                    "unknown concept `{}`: expected a concept declared with `concept {}`",
+                    name.name, name.name
+                ),
             )
         })
     }
@@ -205,7 +239,10 @@ impl<'s> Resolver<'s> {
         self.objects.get(&name.name).copied().ok_or_else(|| {
             self.err(
                 name.span,
-                format!("unknown object `{}`: expected an object declared with `object {} : CONCEPT`", name.name, name.name),
+                format!(
+                    "unknown object `{}`: expected an object declared with `object {} : CONCEPT`",
+                    name.name, name.name
+                ),
             )
         })
     }
@@ -214,7 +251,10 @@ impl<'s> Resolver<'s> {
         self.labels.get(&name.name).copied().ok_or_else(|| {
             self.err(
                 name.span,
-                format!("unknown label `{}`: expected the label of a `fluent` or `goal`", name.name),
+                format!(
+                    "unknown label `{}`: expected the label of a `fluent` or `goal`",
+                    name.name
+                ),
             )
         })
     }
@@ -251,7 +291,10 @@ impl<'s> Resolver<'s> {
                         ),
                     ));
                 }
-                Ok(Relation::Atomic(*rel, bounds.iter().map(|b| b.range).collect()))
+                Ok(Relation::Atomic(
+                    *rel,
+                    bounds.iter().map(|b| b.range).collect(),
+                ))
             }
             RelationExpr::Set { members, span } => {
                 let rels: Vec<_> = members.iter().map(|(r, _)| *r).collect();
@@ -271,24 +314,44 @@ impl<'s> Resolver<'s> {
         }
     }
 
-    fn usage(&self, u: &ast::ResourceUse, arg: &mut dyn FnMut(&Term) -> Result<Arg, LangError>) -> Result<UsageTemplate, LangError> {
-        let id = self.resources.get(&u.resource.name).copied().ok_or_else(|| {
-            self.err(
-                u.resource.span,
-                format!("unknown resource `{}`: expected a resource declared with `resource`", u.resource.name),
-            )
-        })?;
+    fn usage(
+        &self,
+        u: &ast::ResourceUse,
+        arg: &mut dyn FnMut(&Term) -> Result<Arg, LangError>,
+    ) -> Result<UsageTemplate, LangError> {
+        let id = self
+            .resources
+            .get(&u.resource.name)
+            .copied()
+            .ok_or_else(|| {
+                self.err(
+                    u.resource.span,
+                    format!(
+                        "unknown resource `{}`: expected a resource declared with `resource`",
+                        u.resource.name
+                    ),
+                )
+            })?;
         let decl = &self.p.resources[id.ix()];
         if decl.arity != u.args.len() {
             return Err(self.err(
                 u.resource.span,
-                format!("resource `{}` takes {} argument(s), found {}", decl.name, decl.arity, u.args.len()),
+                format!(
+                    "resource `{}` takes {} argument(s), found {}",
+                    decl.name,
+                    decl.arity,
+                    u.args.len()
+                ),
             ));
         }
         if u.amount < 0 {
             return Err(self.err(u.resource.span, "expected a usage of 0 or more"));
         }
-        let args = u.args.iter().map(&mut *arg).collect::<Result<Vec<_>, _>>()?;
+        let args = u
+            .args
+            .iter()
+            .map(&mut *arg)
+            .collect::<Result<Vec<_>, _>>()?;
         Ok(UsageTemplate {
             resource: id,
             args,
@@ -302,7 +365,10 @@ impl<'s> Resolver<'s> {
             let first = *first;
             return Err(self.err(
                 name.span,
-                format!("operator `{}` is declared twice (first at line {})", name.name, first.line),
+                format!(
+                    "operator `{}` is declared twice (first at line {})",
+                    name.name, first.line
+                ),
             ));
         }
         self.operators.insert(name.name.clone(), name.span);
@@ -310,20 +376,38 @@ impl<'s> Resolver<'s> {
         for t in &op.head.args {
             match t {
                 Term::Var(v) if !params.contains(&v.name) => params.push(v.name.clone()),
-                Term::Var(v) => return Err(self.err(v.span, format!("parameter `?{}` appears twice in the head", v.name))),
+                Term::Var(v) => {
+                    return Err(self.err(
+                        v.span,
+                        format!("parameter `?{}` appears twice in the head", v.name),
+                    ))
+                }
                 Term::Const(c) => {
-                    return Err(self.err(c.span, format!("expected a variable `?name` in the operator head, found `{}`", c.name)))
+                    return Err(self.err(
+                        c.span,
+                        format!(
+                            "expected a variable `?name` in the operator head, found `{}`",
+                            c.name
+                        ),
+                    ))
                 }
             }
         }
         let arg_of = |r: &Resolver, t: &Term| -> Result<Arg, LangError> {
             match t {
-                Term::Var(v) => params.iter().position(|p| *p == v.name).map(Arg::Param).ok_or_else(|| {
-                    r.err(
-                        v.span,
-                        format!("variable `?{}` is not in the head of operator `{}`", v.name, op.head.predicate.name),
-                    )
-                }),
+                Term::Var(v) => params
+                    .iter()
+                    .position(|p| *p == v.name)
+                    .map(Arg::Param)
+                    .ok_or_else(|| {
+                        r.err(
+                            v.span,
+                            format!(
+                                "variable `?{}` is not in the head of operator `{}`",
+                                v.name, op.head.predicate.name
+                            ),
+                        )
+                    }),
                 Term::Const(c) => r.object_id(c).map(Arg::Const),
             }
         };
@@ -341,9 +425,17 @@ impl<'s> Resolver<'s> {
             match item {
                 ast::OperatorItem::Requires(la) | ast::OperatorItem::Achieves(la) => {
                     if la.label.name == "this" || labels.contains_key(&la.label.name) {
-                        return Err(self.err(la.label.span, format!("label `{}` is used twice in this operator", la.label.name)));
+                        return Err(self.err(
+                            la.label.span,
+                            format!("label `{}` is used twice in this operator", la.label.name),
+                        ));
                     }
-                    let args = la.atom.args.iter().map(|t| arg_of(self, t)).collect::<Result<Vec<_>, _>>()?;
+                    let args = la
+                        .atom
+                        .args
+                        .iter()
+                        .map(|t| arg_of(self, t))
+                        .collect::<Result<Vec<_>, _>>()?;
                     let uses = la
                         .uses
                         .iter()
@@ -387,7 +479,11 @@ impl<'s> Resolver<'s> {
                         def.uses.push(t);
                     }
                 }
-                ast::OperatorItem::Unary { kind, target, bound } => {
+                ast::OperatorItem::Unary {
+                    kind,
+                    target,
+                    bound,
+                } => {
                     let p = match target {
                         None => Part::This,
                         Some(id) => part(self, id)?,
@@ -408,7 +504,10 @@ impl<'s> Resolver<'s> {
 
     fn fluent(&mut self, f: &ast::FluentDecl, goal: bool) -> Result<(), LangError> {
         if self.labels.contains_key(&f.label.name) || f.label.name == "this" {
-            return Err(self.err(f.label.span, format!("label `{}` is used twice", f.label.name)));
+            return Err(self.err(
+                f.label.span,
+                format!("label `{}` is used twice", f.label.name),
+            ));
         }
         let mut args = Vec::new();
         for t in &f.atom.args {
@@ -430,7 +529,10 @@ impl<'s> Resolver<'s> {
             .map(|u| {
                 self.usage(u, &mut |t| match t {
                     Term::Const(c) => self.object_id(c).map(Arg::Const),
-                    Term::Var(v) => Err(self.err(v.span, format!("expected an object name, found `?{}`", v.name))),
+                    Term::Var(v) => Err(self.err(
+                        v.span,
+                        format!("expected an object name, found `?{}`", v.name),
+                    )),
                 })
             })
             .collect::<Result<Vec<_>, _>>()?
@@ -465,12 +567,18 @@ impl<'s> Resolver<'s> {
                 ));
             }
             if self.p.is_support(obj) {
-                return Err(self.err(f.atom.predicate.span, "a support is never on another object"));
+                return Err(self.err(
+                    f.atom.predicate.span,
+                    "a support is never on another object",
+                ));
             }
         }
         if let Some(at) = &f.at {
             if spatial.is_none() {
-                return Err(self.err(at.span, "`at` is only for a spatial fluent `on(object, support)`"));
+                return Err(self.err(
+                    at.span,
+                    "`at` is only for a spatial fluent `on(object, support)`",
+                ));
             }
         }
         let (start, end) = match f.interval {
@@ -501,7 +609,9 @@ impl<'s> Resolver<'s> {
     fn one_object_per_concept_and_support(&self) -> Result<(), LangError> {
         let mut seen: HashMap<(ObjectId, ConceptId), ObjectId> = HashMap::new();
         for f in self.p.fluents.iter().chain(&self.p.goals) {
-            let Some((obj, support)) = self.p.spatial_args(&f.atom) else { continue };
+            let Some((obj, support)) = self.p.spatial_args(&f.atom) else {
+                continue;
+            };
             if !self.p.is_bounded_support(support) {
                 continue;
             }

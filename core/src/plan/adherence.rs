@@ -23,7 +23,12 @@ pub fn undecided(p: &Planner) -> Option<usize> {
 /// The repairs of support `k` that re-place exactly `size` objects, in heuristic order.
 pub fn resolvers(p: &mut Planner, k: usize, size: usize, out: &mut Vec<Resolver>) {
     let info = &p.supports[k];
-    let repairs = repairs_of_size(&mut p.net.supports[k].layout, &info.sightings, &info.forced, size);
+    let repairs = repairs_of_size(
+        &mut p.net.supports[k].layout,
+        &info.sightings,
+        &info.forced,
+        size,
+    );
     out.extend(repairs.into_iter().map(|r| Resolver::Repair {
         support: k,
         moved: r.moved,
@@ -60,8 +65,17 @@ pub fn apply(p: &mut Planner, k: usize, moved: &[usize]) -> Result<(), Inconsist
             args: vec![s.object, support],
         };
         let label = format!("{}_replaced", p.net.nodes[obs as usize].label);
-        let goal = p.net.add_node(NodeKind::Fluent(atom), label, Origin::Replacement, None, false);
-        let (gs, ge) = (p.net.nodes[goal as usize].start, p.net.nodes[goal as usize].end);
+        let goal = p.net.add_node(
+            NodeKind::Fluent(atom),
+            label,
+            Origin::Replacement,
+            None,
+            false,
+        );
+        let (gs, ge) = (
+            p.net.nodes[goal as usize].start,
+            p.net.nodes[goal as usize].end,
+        );
         let oe = p.net.nodes[obs as usize].end;
         p.net.stn.constrain(oe, gs, Range::POSITIVE)?;
         p.net.stn.bound(ge, Range::exact(h))?;

@@ -191,7 +191,13 @@ fn ground_uses(uses: &[UsageTemplate], binding: &[ObjectId]) -> Vec<Usage> {
 /// Adds the ground action `op(args)` whose effect `effect` is `goal`: the action, its
 /// preconditions (open), its other effects, their resource usage and the operator's
 /// constraints.
-pub fn expand(p: &mut Planner, goal: NodeId, op: OperatorId, effect: usize, args: &[ObjectId]) -> Result<(), Inconsistent> {
+pub fn expand(
+    p: &mut Planner,
+    goal: NodeId,
+    op: OperatorId,
+    effect: usize,
+    args: &[ObjectId],
+) -> Result<(), Inconsistent> {
     let program = p.program;
     let def = &program.operators[op.ix()];
     let action = p.net.add_node(
@@ -212,7 +218,13 @@ pub fn expand(p: &mut Planner, goal: NodeId, op: OperatorId, effect: usize, args
             predicate: t.predicate,
             args: ground(&t.args, args),
         };
-        let n = p.net.add_node(NodeKind::Fluent(atom), t.label.clone(), Origin::Precondition, Some(action), false);
+        let n = p.net.add_node(
+            NodeKind::Fluent(atom),
+            t.label.clone(),
+            Origin::Precondition,
+            Some(action),
+            false,
+        );
         requires.push(n);
     }
     let mut achieves = Vec::with_capacity(def.achieves.len());
@@ -223,7 +235,10 @@ pub fn expand(p: &mut Planner, goal: NodeId, op: OperatorId, effect: usize, args
             // The goal takes the effect's usage, but for what it already declares.
             for u in &uses {
                 let inst = p.net.instance(program, u.resource, &u.args);
-                let declared = p.net.instances[inst as usize].users.iter().any(|(n, _)| *n == goal);
+                let declared = p.net.instances[inst as usize]
+                    .users
+                    .iter()
+                    .any(|(n, _)| *n == goal);
                 if !declared {
                     p.net.add_user(inst, goal, u.amount);
                 }
@@ -234,7 +249,13 @@ pub fn expand(p: &mut Planner, goal: NodeId, op: OperatorId, effect: usize, args
                 predicate: t.predicate,
                 args: ground(&t.args, args),
             };
-            let n = p.net.add_node(NodeKind::Fluent(atom), t.label.clone(), Origin::Effect, Some(action), true);
+            let n = p.net.add_node(
+                NodeKind::Fluent(atom),
+                t.label.clone(),
+                Origin::Effect,
+                Some(action),
+                true,
+            );
             p.add_uses(n, &uses);
             n
         };

@@ -95,9 +95,13 @@ pub fn extract(p: &mut Planner) -> Plan {
             rects[f.node as usize] = Some(p.net.supports[k].layout.bounds(f.rect));
         }
         let replaced = |o| {
-            fluents
-                .iter()
-                .any(|g| g.object == o && matches!(p.net.nodes[g.node as usize].origin, Origin::Replacement | Origin::Goal))
+            fluents.iter().any(|g| {
+                g.object == o
+                    && matches!(
+                        p.net.nodes[g.node as usize].origin,
+                        Origin::Replacement | Origin::Goal
+                    )
+            })
         };
         let mut order: Vec<(bool, usize)> = fluents
             .iter()
@@ -107,7 +111,9 @@ pub fn extract(p: &mut Planner) -> Plan {
                 let is_final = node.alias.is_none()
                     && match node.origin {
                         Origin::Goal | Origin::Replacement => true,
-                        Origin::Observed => !replaced(f.object) && !crate::scene::has_goal(program, f.object),
+                        Origin::Observed => {
+                            !replaced(f.object) && !crate::scene::has_goal(program, f.object)
+                        }
                         _ => false,
                     };
                 (!is_final, i)
@@ -140,14 +146,17 @@ pub fn extract(p: &mut Planner) -> Plan {
             .instances
             .iter()
             .flat_map(|inst| {
-                inst.users.iter().filter(move |(u, _)| *u == n).map(move |(_, amount)| {
-                    let key = program.usage_key(&Usage {
-                        resource: inst.resource,
-                        args: inst.args.clone(),
-                        amount: *amount,
-                    });
-                    (key, *amount)
-                })
+                inst.users
+                    .iter()
+                    .filter(move |(u, _)| *u == n)
+                    .map(move |(_, amount)| {
+                        let key = program.usage_key(&Usage {
+                            resource: inst.resource,
+                            args: inst.args.clone(),
+                            amount: *amount,
+                        });
+                        (key, *amount)
+                    })
             })
             .collect()
     };

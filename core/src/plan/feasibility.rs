@@ -11,7 +11,10 @@ use super::network::{Network, NodeId, SpatialFluent};
 use crate::spatial::layout::Side;
 
 /// Calls `f(support, a, b)` for every conflicting pair; stops when `f` returns `false`.
-pub fn for_each_conflict(net: &Network, f: &mut dyn FnMut(usize, &SpatialFluent, &SpatialFluent) -> bool) {
+pub fn for_each_conflict(
+    net: &Network,
+    f: &mut dyn FnMut(usize, &SpatialFluent, &SpatialFluent) -> bool,
+) {
     for (k, s) in net.supports.iter().enumerate() {
         for (i, a) in s.fluents.iter().enumerate() {
             if net.nodes[a.node as usize].alias.is_some() {
@@ -21,7 +24,10 @@ pub fn for_each_conflict(net: &Network, f: &mut dyn FnMut(usize, &SpatialFluent,
                 if a.object == b.object || net.nodes[b.node as usize].alias.is_some() {
                     continue;
                 }
-                if net.may_overlap(a.node, b.node) && s.layout.may_intersect(a.rect, b.rect) && !f(k, a, b) {
+                if net.may_overlap(a.node, b.node)
+                    && s.layout.may_intersect(a.rect, b.rect)
+                    && !f(k, a, b)
+                {
                     return;
                 }
             }
@@ -32,7 +38,10 @@ pub fn for_each_conflict(net: &Network, f: &mut dyn FnMut(usize, &SpatialFluent,
 /// How many resolvers the pair has, and the most room one of them leaves in time.
 pub fn score(net: &Network, k: usize, a: &SpatialFluent, b: &SpatialFluent) -> (usize, i64) {
     let layout = &net.supports[k].layout;
-    let times = [net.precedence_slack(a.node, b.node), net.precedence_slack(b.node, a.node)];
+    let times = [
+        net.precedence_slack(a.node, b.node),
+        net.precedence_slack(b.node, a.node),
+    ];
     let count = times.iter().filter(|s| **s >= 0).count()
         + Side::ALL
             .iter()
@@ -43,22 +52,34 @@ pub fn score(net: &Network, k: usize, a: &SpatialFluent, b: &SpatialFluent) -> (
 
 /// The resolvers of a conflicting pair: time orders, then sides, each most slack first.
 pub fn resolvers(net: &Network, k: usize, a: NodeId, b: NodeId, out: &mut Vec<Resolver>) {
-    let find = |n: NodeId| net.supports[k].fluents.iter().find(|f| f.node == n).copied();
-    let (Some(fa), Some(fb)) = (find(a), find(b)) else { return };
+    let find = |n: NodeId| {
+        net.supports[k]
+            .fluents
+            .iter()
+            .find(|f| f.node == n)
+            .copied()
+    };
+    let (Some(fa), Some(fb)) = (find(a), find(b)) else {
+        return;
+    };
     let mut times: Vec<(i64, NodeId, NodeId)> = [(a, b), (b, a)]
         .iter()
         .map(|&(x, y)| (net.precedence_slack(x, y), x, y))
         .filter(|t| t.0 >= 0)
         .collect();
-    times.sort_by(|x, y| y.0.cmp(&x.0));
-    out.extend(times.into_iter().map(|(_, before, after)| Resolver::Precede { before, after }));
+    times.sort_by_key(|t| std::cmp::Reverse(t.0));
+    out.extend(
+        times
+            .into_iter()
+            .map(|(_, before, after)| Resolver::Precede { before, after }),
+    );
     let layout = &net.supports[k].layout;
     let mut sides: Vec<(i64, Side)> = Side::ALL
         .iter()
         .map(|&s| (layout.separation_slack(fa.rect, s, fb.rect), s))
         .filter(|t| t.0 >= 0)
         .collect();
-    sides.sort_by(|x, y| y.0.cmp(&x.0));
+    sides.sort_by_key(|t| std::cmp::Reverse(t.0));
     out.extend(sides.into_iter().map(|(_, side)| Resolver::Separate {
         support: k,
         a: fa.rect,

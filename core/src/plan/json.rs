@@ -38,7 +38,9 @@ pub fn report(r: &Report) -> Value {
     let stats = json!({"search_nodes": r.stats.nodes, "backtracks": r.stats.backtracks, "micros": r.stats.micros});
     match &r.outcome {
         Outcome::Plan(plan) => plan_json(plan, stats),
-        Outcome::Infeasible { reason } => json!({"status": "infeasible", "reason": reason, "stats": stats}),
+        Outcome::Infeasible { reason } => {
+            json!({"status": "infeasible", "reason": reason, "stats": stats})
+        }
         Outcome::Timeout => json!({"status": "timeout", "stats": stats}),
     }
 }

@@ -47,8 +47,8 @@ use crate::model::{LabelConstraint, LabelRef, Program, Usage};
 use crate::scene::{build_layout, has_goal, scenes};
 use crate::spatial::repair::{forced, Sighting};
 use crate::temporal::allen::Range;
-use crate::temporal::{post, post_unary};
 use crate::temporal::stn::Inconsistent;
+use crate::temporal::{post, post_unary};
 pub use extract::Plan;
 use network::{Network, NodeId, NodeKind, Origin, SpatialFluent, SupportNet};
 
@@ -144,7 +144,9 @@ impl<'p> Planner<'p> {
             })?;
             sightings_all.push((scene, sightings));
             nets.push(SupportNet {
-                support: sightings_all.last().map_or(crate::model::ObjectId(0), |s| s.0.support),
+                support: sightings_all
+                    .last()
+                    .map_or(crate::model::ObjectId(0), |s| s.0.support),
                 layout,
                 fluents: Vec::new(),
             });
@@ -160,13 +162,22 @@ impl<'p> Planner<'p> {
         let mut label_nodes = Vec::new();
         for f in &program.fluents {
             let spatial = program.spatial_args(&f.atom);
-            let observed = f.at.is_some() && spatial.is_some_and(|(_, s)| program.is_bounded_support(s));
-            let origin = if observed { Origin::Observed } else { Origin::Initial };
-            let n = planner.add_problem_fluent(f, origin).map_err(|_| bad("fluent", &f.label))?;
+            let observed =
+                f.at.is_some() && spatial.is_some_and(|(_, s)| program.is_bounded_support(s));
+            let origin = if observed {
+                Origin::Observed
+            } else {
+                Origin::Initial
+            };
+            let n = planner
+                .add_problem_fluent(f, origin)
+                .map_err(|_| bad("fluent", &f.label))?;
             label_nodes.push(n);
         }
         for g in &program.goals {
-            let n = planner.add_problem_fluent(g, Origin::Goal).map_err(|_| bad("goal", &g.label))?;
+            let n = planner
+                .add_problem_fluent(g, Origin::Goal)
+                .map_err(|_| bad("goal", &g.label))?;
             // A goal holds at the end of the plan.
             let end = planner.net.nodes[n as usize].end;
             planner
@@ -181,7 +192,8 @@ impl<'p> Planner<'p> {
                 LabelRef::Fluent(i) => label_nodes[*i],
                 LabelRef::Goal(i) => label_nodes[program.fluents.len() + *i],
             };
-            let iv = |n: NodeId, net: &Network| (net.nodes[n as usize].start, net.nodes[n as usize].end);
+            let iv =
+                |n: NodeId, net: &Network| (net.nodes[n as usize].start, net.nodes[n as usize].end);
             let ok = match c {
                 LabelConstraint::Relation(a, rel, b) => {
                     let (a, b) = (iv(node(a), &planner.net), iv(node(b), &planner.net));
@@ -238,12 +250,23 @@ impl<'p> Planner<'p> {
         Ok(planner)
     }
 
-    fn add_problem_fluent(&mut self, f: &crate::model::FluentDef, origin: Origin) -> Result<NodeId, Inconsistent> {
+    fn add_problem_fluent(
+        &mut self,
+        f: &crate::model::FluentDef,
+        origin: Origin,
+    ) -> Result<NodeId, Inconsistent> {
         let supported = origin != Origin::Goal;
-        let n = self
-            .net
-            .add_node(NodeKind::Fluent(f.atom.clone()), f.label.clone(), origin, None, supported);
-        let (s, e) = (self.net.nodes[n as usize].start, self.net.nodes[n as usize].end);
+        let n = self.net.add_node(
+            NodeKind::Fluent(f.atom.clone()),
+            f.label.clone(),
+            origin,
+            None,
+            supported,
+        );
+        let (s, e) = (
+            self.net.nodes[n as usize].start,
+            self.net.nodes[n as usize].end,
+        );
         self.net.stn.bound(s, f.start)?;
         self.net.stn.bound(e, f.end)?;
         self.add_uses(n, &f.uses);

@@ -225,7 +225,14 @@ impl Network {
     }
 
     /// Adds a node with a fresh interval (`end >= start`).
-    pub fn add_node(&mut self, kind: NodeKind, label: String, origin: Origin, parent: Option<NodeId>, supported: bool) -> NodeId {
+    pub fn add_node(
+        &mut self,
+        kind: NodeKind,
+        label: String,
+        origin: Origin,
+        parent: Option<NodeId>,
+        supported: bool,
+    ) -> NodeId {
         let start = self.stn.add_point();
         let end = self.stn.add_point();
         // Two fresh points: `end − start >= 0` cannot fail.
@@ -265,8 +272,17 @@ impl Network {
     }
 
     /// The instance of `resource(args)`, created on first use.
-    pub fn instance(&mut self, program: &Program, resource: ResourceId, args: &[ObjectId]) -> InstanceId {
-        if let Some(i) = self.instances.iter().position(|x| x.resource == resource && x.args == args) {
+    pub fn instance(
+        &mut self,
+        program: &Program,
+        resource: ResourceId,
+        args: &[ObjectId],
+    ) -> InstanceId {
+        if let Some(i) = self
+            .instances
+            .iter()
+            .position(|x| x.resource == resource && x.args == args)
+        {
             return i as InstanceId;
         }
         self.instances.push(Instance {

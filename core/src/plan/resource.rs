@@ -11,7 +11,11 @@ use super::network::{InstanceId, Network, NodeId};
 
 /// Calls `f(instance, users)` for every minimal critical set; stops early when `f` returns
 /// `false`. `buf` is scratch space reused across calls.
-pub fn for_each_conflict(net: &Network, buf: &mut Vec<NodeId>, f: &mut dyn FnMut(InstanceId, &[NodeId]) -> bool) {
+pub fn for_each_conflict(
+    net: &Network,
+    buf: &mut Vec<NodeId>,
+    f: &mut dyn FnMut(InstanceId, &[NodeId]) -> bool,
+) {
     for (i, inst) in net.instances.iter().enumerate() {
         let users = &inst.users;
         for (k, &(u, amount)) in users.iter().enumerate() {
@@ -26,7 +30,9 @@ pub fn for_each_conflict(net: &Network, buf: &mut Vec<NodeId>, f: &mut dyn FnMut
                 }
                 continue;
             }
-            if !extend(net, users, inst.capacity, k + 1, amount, buf, &mut |set| f(i as InstanceId, set)) {
+            if !extend(net, users, inst.capacity, k + 1, amount, buf, &mut |set| {
+                f(i as InstanceId, set)
+            }) {
                 return;
             }
         }
@@ -94,5 +100,9 @@ pub fn resolvers(net: &Network, users: &[NodeId], out: &mut Vec<Resolver>) {
         }
     }
     scored.sort_by(|x, y| y.0.cmp(&x.0).then((x.1, x.2).cmp(&(y.1, y.2))));
-    out.extend(scored.into_iter().map(|(_, before, after)| Resolver::Precede { before, after }));
+    out.extend(
+        scored
+            .into_iter()
+            .map(|(_, before, after)| Resolver::Precede { before, after }),
+    );
 }

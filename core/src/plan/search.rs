@@ -161,9 +161,19 @@ fn apply(p: &mut Planner, r: &Resolver) -> Result<(), crate::temporal::stn::Inco
     match r {
         Resolver::Repair { support, moved } => adherence::apply(p, *support, moved),
         Resolver::Precede { before, after } => p.net.precede(*before, *after),
-        Resolver::Separate { support, a, side, b } => p.net.supports[*support].layout.separate(*a, *side, *b),
+        Resolver::Separate {
+            support,
+            a,
+            side,
+            b,
+        } => p.net.supports[*support].layout.separate(*a, *side, *b),
         Resolver::Unify { goal, with } => causal::unify(p, *goal, *with),
-        Resolver::Expand { goal, op, effect, args } => causal::expand(p, *goal, *op, *effect, args),
+        Resolver::Expand {
+            goal,
+            op,
+            effect,
+            args,
+        } => causal::expand(p, *goal, *op, *effect, args),
     }
 }
 
@@ -189,7 +199,10 @@ fn select(p: &Planner, buf: &mut Vec<NodeId>) -> Selection {
         if count == 1 && forced.is_none() {
             forced = Some(c.clone());
         }
-        if best_spatial.as_ref().is_none_or(|(key, _)| (count, slack) < *key) {
+        if best_spatial
+            .as_ref()
+            .is_none_or(|(key, _)| (count, slack) < *key)
+        {
             best_spatial = Some(((count, slack), c));
         }
         true
@@ -246,7 +259,10 @@ pub fn node_text(p: &Planner, n: NodeId) -> String {
     match &p.net.nodes[n as usize].kind {
         NodeKind::Fluent(atom) => program.atom_text(atom),
         NodeKind::Action { op, args } => {
-            let names: Vec<&str> = args.iter().map(|o| program.objects[o.ix()].name.as_str()).collect();
+            let names: Vec<&str> = args
+                .iter()
+                .map(|o| program.objects[o.ix()].name.as_str())
+                .collect();
             format!("{}({})", program.operators[op.ix()].name, names.join(", "))
         }
     }
@@ -268,7 +284,10 @@ fn describe(p: &Planner, c: &Conflict) -> String {
                 node_text(p, *b)
             )
         }
-        Conflict::Causal { goal } => format!("causal: nothing in the domain can achieve {}", node_text(p, *goal)),
+        Conflict::Causal { goal } => format!(
+            "causal: nothing in the domain can achieve {}",
+            node_text(p, *goal)
+        ),
         Conflict::Resource { instance, users } => {
             let inst = &p.net.instances[*instance as usize];
             let key = program.usage_key(&crate::model::Usage {

@@ -76,7 +76,11 @@ impl Layout {
     /// The layout of `support` with the knowledge of `program`; places for the support's
     /// concept, every concept of the knowledge, and `extra` concepts (those of the objects on
     /// the support). Fails only when the knowledge itself is inconsistent on this support.
-    pub fn new(program: &Program, support: ObjectId, extra: &[ConceptId]) -> Result<Layout, Inconsistent> {
+    pub fn new(
+        program: &Program,
+        support: ObjectId,
+        extra: &[ConceptId],
+    ) -> Result<Layout, Inconsistent> {
         let cap = 2 * (program.concepts.len() + 8) + 1;
         let mut l = Layout {
             support,
@@ -156,7 +160,13 @@ impl Layout {
     }
 
     /// Posts `a <rx, ry> b`.
-    pub fn relate(&mut self, a: RectVars, rx: &Relation, ry: &Relation, b: RectVars) -> Result<(), Inconsistent> {
+    pub fn relate(
+        &mut self,
+        a: RectVars,
+        rx: &Relation,
+        ry: &Relation,
+        b: RectVars,
+    ) -> Result<(), Inconsistent> {
         post(&mut self.x, rx, (a.x1, a.x2), (b.x1, b.x2))?;
         post(&mut self.y, ry, (a.y1, a.y2), (b.y1, b.y2))
     }
@@ -260,5 +270,10 @@ impl Layout {
 
 /// Exact corner bounds of a rectangle given as four coordinates.
 pub fn exact_rect(x1: i64, x2: i64, y1: i64, y2: i64) -> RectBounds {
-    [Range::exact(x1), Range::exact(x2), Range::exact(y1), Range::exact(y2)]
+    [
+        Range::exact(x1),
+        Range::exact(x2),
+        Range::exact(y1),
+        Range::exact(y2),
+    ]
 }

@@ -79,7 +79,12 @@ pub fn most_centred(stn: &Stn, s: TimePoint, e: TimePoint) -> (i64, i64) {
     let boxed = Polygon {
         v: {
             let mut v = [(0.0, 0.0); MAX_VERTICES];
-            v[..4].copy_from_slice(&[(f(ls), f(le)), (f(us), f(le)), (f(us), f(ue)), (f(ls), f(ue))]);
+            v[..4].copy_from_slice(&[
+                (f(ls), f(le)),
+                (f(us), f(le)),
+                (f(us), f(ue)),
+                (f(ls), f(ue)),
+            ]);
             v
         },
         n: 4,

@@ -59,7 +59,12 @@ pub fn forced(layout: &mut Layout, sightings: &[Sighting]) -> Vec<usize> {
 
 /// Every repair that moves exactly `k` objects, most flexible first (ties: lowest indices
 /// first). A repair must contain every `forced` index and only movable sightings.
-pub fn repairs_of_size(layout: &mut Layout, sightings: &[Sighting], forced: &[usize], k: usize) -> Vec<Repair> {
+pub fn repairs_of_size(
+    layout: &mut Layout,
+    sightings: &[Sighting],
+    forced: &[usize],
+    k: usize,
+) -> Vec<Repair> {
     let mut out = Vec::new();
     if forced.len() > k || forced.iter().any(|&i| !sightings[i].movable) {
         return out;
@@ -89,7 +94,11 @@ pub fn repairs_of_size(layout: &mut Layout, sightings: &[Sighting], forced: &[us
         let mut i = extra;
         loop {
             if i == 0 {
-                out.sort_by(|a, b| a.rigidity.total_cmp(&b.rigidity).then_with(|| a.moved.cmp(&b.moved)));
+                out.sort_by(|a, b| {
+                    a.rigidity
+                        .total_cmp(&b.rigidity)
+                        .then_with(|| a.moved.cmp(&b.moved))
+                });
                 return out;
             }
             i -= 1;

@@ -128,10 +128,9 @@ impl Allen {
 
     /// Reads a relation name: long (`met-by`), short (`mi`) or the paper's inverse (`m^-1`).
     pub fn from_name(name: &str) -> Option<Allen> {
-        let name = name.strip_suffix("^-1").map_or_else(
-            || name.to_string(),
-            |base| format!("{base}i"),
-        );
+        let name = name
+            .strip_suffix("^-1")
+            .map_or_else(|| name.to_string(), |base| format!("{base}i"));
         Some(match name.as_str() {
             "before" | "b" => Allen::Before,
             "after" | "bi" => Allen::After,
@@ -254,7 +253,12 @@ pub struct NotConvex {
 }
 
 /// The four differences D0..D3 as (x, y) pairs: D0 = b⁻−a⁻, D1 = b⁺−a⁻, D2 = b⁻−a⁺, D3 = b⁺−a⁺.
-const DIFFS: [(End, End); 4] = [(BStart, AStart), (BEnd, AStart), (BStart, AEnd), (BEnd, AEnd)];
+const DIFFS: [(End, End); 4] = [
+    (BStart, AStart),
+    (BEnd, AStart),
+    (BStart, AEnd),
+    (BEnd, AEnd),
+];
 
 /// The per-difference hull of a set of atomic relations, as `(min sign, max sign)` pairs.
 fn sign_hull(rels: &[Allen]) -> [(i8, i8); 4] {
@@ -400,7 +404,11 @@ mod tests {
     #[test]
     fn before_or_after_is_not_convex_and_names_its_hull() {
         let err = Relation::convex_set(&[Allen::Before, Allen::After]).unwrap_err();
-        assert_eq!(err.hull.len(), 13, "the hull of before|after is every relation");
+        assert_eq!(
+            err.hull.len(),
+            13,
+            "the hull of before|after is every relation"
+        );
         let err = Relation::convex_set(&[Allen::Before, Allen::Overlaps]).unwrap_err();
         assert_eq!(err.hull, vec![Allen::Before, Allen::Meets, Allen::Overlaps]);
     }

@@ -7,7 +7,12 @@ use allen::{Difference, End, Relation};
 use stn::{Inconsistent, Stn, TimePoint};
 
 /// Posts one relation between two intervals `(a⁻, a⁺)` and `(b⁻, b⁺)` of one network.
-pub fn post(stn: &mut Stn, rel: &Relation, a: (TimePoint, TimePoint), b: (TimePoint, TimePoint)) -> Result<(), Inconsistent> {
+pub fn post(
+    stn: &mut Stn,
+    rel: &Relation,
+    a: (TimePoint, TimePoint),
+    b: (TimePoint, TimePoint),
+) -> Result<(), Inconsistent> {
     for Difference { x, y, range } in rel.differences() {
         let pt = |e: End| match e {
             End::AStart => a.0,
@@ -21,7 +26,6 @@ pub fn post(stn: &mut Stn, rel: &Relation, a: (TimePoint, TimePoint), b: (TimePo
     Ok(())
 }
 
-
 /// A unary temporal constraint keyword.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum UnaryKind {
@@ -34,7 +38,13 @@ pub enum UnaryKind {
 }
 
 /// Posts a unary constraint on the interval `(s, e)`.
-pub fn post_unary(stn: &mut Stn, kind: UnaryKind, s: TimePoint, e: TimePoint, range: allen::Range) -> Result<(), Inconsistent> {
+pub fn post_unary(
+    stn: &mut Stn,
+    kind: UnaryKind,
+    s: TimePoint,
+    e: TimePoint,
+    range: allen::Range,
+) -> Result<(), Inconsistent> {
     match kind {
         UnaryKind::Duration => stn.constrain(s, e, range),
         UnaryKind::Release => stn.bound(s, range),

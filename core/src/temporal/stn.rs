@@ -161,7 +161,8 @@ impl Stn {
         let cap = self.cap * 2;
         let mut d = vec![0; cap * cap];
         for i in 0..self.n {
-            d[i * cap..i * cap + self.n].copy_from_slice(&self.d[i * self.cap..i * self.cap + self.n]);
+            d[i * cap..i * cap + self.n]
+                .copy_from_slice(&self.d[i * self.cap..i * self.cap + self.n]);
         }
         self.d = d;
         self.cap = cap;
@@ -190,7 +191,12 @@ impl Stn {
     }
 
     /// Posts `t(y) − t(x) ∈ range` (either side may be unbounded).
-    pub fn constrain(&mut self, x: TimePoint, y: TimePoint, range: Range) -> Result<(), Inconsistent> {
+    pub fn constrain(
+        &mut self,
+        x: TimePoint,
+        y: TimePoint,
+        range: Range,
+    ) -> Result<(), Inconsistent> {
         if range.lo > range.hi {
             return Err(Inconsistent {
                 from: x,
@@ -295,9 +301,11 @@ mod tests {
         for (i, row) in d.iter_mut().enumerate() {
             row[i] = 0;
         }
-        for p in 1..n {
-            d[0][p] = d[0][p].min(h);
-            d[p][0] = d[p][0].min(0);
+        for row in d.iter_mut().skip(1) {
+            row[0] = row[0].min(0);
+        }
+        for cell in d[0].iter_mut().skip(1) {
+            *cell = (*cell).min(h);
         }
         for &(u, v, w) in edges {
             d[u][v] = d[u][v].min(w);
