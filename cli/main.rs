@@ -5,6 +5,7 @@ mod args;
 mod check_cmd;
 mod inputs;
 mod plan_cmd;
+mod svg;
 
 use std::process::ExitCode;
 

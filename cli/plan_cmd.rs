@@ -37,6 +37,18 @@ pub fn run(args: &PlanArgs) -> u8 {
     } else {
         print!("{}", to_text(&report));
     }
+    if let Some(path) = &args.svg {
+        match &report.outcome {
+            Outcome::Plan(p) => {
+                if let Err(e) = std::fs::write(path, crate::svg::render(&program, p)) {
+                    eprintln!("error: cannot write {path}: {e}");
+                    return EXIT_BAD_INPUT;
+                }
+            }
+            Outcome::Infeasible { .. } => eprintln!("no plan: {path} not written"),
+            Outcome::Timeout => eprintln!("timeout: {path} not written"),
+        }
+    }
     match &report.outcome {
         Outcome::Plan(_) => EXIT_OK,
         Outcome::Infeasible { .. } => EXIT_NO,

@@ -164,6 +164,14 @@ impl Stn {
             d[i * cap..i * cap + self.n]
                 .copy_from_slice(&self.d[i * self.cap..i * self.cap + self.n]);
         }
+        // Trail entries name cells by their index in the matrix: re-index them too.
+        let old = self.cap;
+        for e in &mut self.trail {
+            if e.cell != POINT_ADDED {
+                let (i, j) = (e.cell as usize / old, e.cell as usize % old);
+                e.cell = (i * cap + j) as u32;
+            }
+        }
         self.d = d;
         self.cap = cap;
     }
@@ -373,17 +381,19 @@ mod tests {
     #[derive(Clone, Debug)]
     enum Op {
         Edge(usize, usize, i64),
+        AddPoint,
         Checkpoint,
         Restore,
     }
 
     fn ops(n: usize) -> impl Strategy<Value = Vec<Op>> {
         let op = prop_oneof![
-            6 => (0..n, 0..n, -30i64..60).prop_map(|(u, v, w)| Op::Edge(u, v, w)),
+            6 => (0..n, 0..n, -5i64..40).prop_map(|(u, v, w)| Op::Edge(u, v, w)),
             1 => Just(Op::Checkpoint),
+            1 => Just(Op::AddPoint),
             1 => Just(Op::Restore),
         ];
-        proptest::collection::vec(op, 0..60)
+        proptest::collection::vec(op, 0..200)
     }
 
     proptest! {
@@ -391,14 +401,19 @@ mod tests {
         /// Against Floyd–Warshall on random networks with checkpoints and undo: the same
         /// verdict for every edge, the same distances after every step.
         #[test]
-        fn matches_floyd_warshall_with_undo(n in 2usize..9, script in ops(9)) {
+        fn matches_floyd_warshall_with_undo(n0 in 2usize..12, script in ops(40)) {
             let h = 50;
             let mut stn = Stn::with_capacity(h, 3);
-            for _ in 1..n { stn.add_point(); }
+            for _ in 1..n0 { stn.add_point(); }
+            let mut n = n0;
             let mut edges: Vec<(usize, usize, i64)> = Vec::new();
-            let mut saved: Vec<(Checkpoint, usize)> = Vec::new();
+            let mut saved: Vec<(Checkpoint, usize, usize)> = Vec::new();
             for op in script {
                 match op {
+                    Op::AddPoint => {
+                        prop_assert_eq!(stn.add_point(), TimePoint(n as u32));
+                        n += 1;
+                    }
                     Op::Edge(u, v, w) => {
                         let (u, v) = (u % n, v % n);
                         let mut with = edges.clone();
@@ -408,12 +423,14 @@ mod tests {
                         prop_assert_eq!(got.is_ok(), reference.is_some());
                         if got.is_ok() { edges = with; }
                     }
-                    Op::Checkpoint => saved.push((stn.checkpoint(), edges.len())),
-                    Op::Restore => if let Some((cp, len)) = saved.pop() {
+                    Op::Checkpoint => saved.push((stn.checkpoint(), edges.len(), n)),
+                    Op::Restore => if let Some((cp, len, points)) = saved.pop() {
                         stn.restore(cp);
                         edges.truncate(len);
+                        n = points;
                     },
                 }
+                prop_assert_eq!(stn.len(), n);
                 let reference = floyd_warshall(n, h, &edges).expect("kept consistent");
                 for (i, row) in reference.iter().enumerate() {
                     for (j, want) in row.iter().enumerate() {

@@ -1,0 +1,118 @@
+//! Planner → monitors: what the planner is doing, and how fast.
+//!
+//! Service `spatula/<robot>/status` (see [`crate::services`]); latched (history 1).
+
+use iceoryx2::prelude::ZeroCopySend;
+
+use crate::error::MessageError;
+use crate::limits::REASON_LEN;
+use crate::name::Text;
+use crate::perception_to_planner::check_fingerprint;
+
+/// The planner's state.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u32)]
+pub enum PlannerState {
+    /// Nothing to do: no goal.
+    Idle = 1,
+    /// Searching for a plan.
+    Planning = 2,
+    /// A plan is out and being executed.
+    Executing = 3,
+    /// Every goal holds.
+    Done = 4,
+    /// No plan exists for the current goals and observations (`last_reason` says why).
+    Infeasible = 5,
+}
+
+impl PlannerState {
+    /// The state for a wire value.
+    ///
+    /// # Errors
+    /// [`MessageError::BadEnum`] (`field: "state"`).
+    pub fn from_u32(value: u32) -> Result<PlannerState, MessageError> {
+        match value {
+            1 => Ok(PlannerState::Idle),
+            2 => Ok(PlannerState::Planning),
+            3 => Ok(PlannerState::Executing),
+            4 => Ok(PlannerState::Done),
+            5 => Ok(PlannerState::Infeasible),
+            _ => Err(MessageError::BadEnum {
+                field: "state",
+                index: 0,
+                value,
+            }),
+        }
+    }
+}
+
+/// The planner's status and counters.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, ZeroCopySend, bytemuck::Pod, bytemuck::Zeroable)]
+#[type_name("spatula_PlannerStatus_v1")]
+pub struct PlannerStatus {
+    /// Domain fingerprint ([`crate::fingerprint::fingerprint`]).
+    pub fingerprint: u64,
+    /// Sequence number, increasing.
+    pub seq: u64,
+    /// [`PlannerState`]: 1 idle, 2 planning, 3 executing, 4 done, 5 infeasible.
+    pub state: u32,
+    /// Explicit padding, zero.
+    pub _pad: u32,
+    /// The current plan's id (0: none yet).
+    pub plan_id: u64,
+    /// Last observation-to-plan latency, microseconds.
+    pub last_latency_us: u64,
+    /// Time spent in the last planning call, microseconds.
+    pub last_planning_us: u64,
+    /// Observations received.
+    pub observations: u64,
+    /// Plans computed from scratch or repaired.
+    pub replans: u64,
+    /// Observations after which the current plan was kept.
+    pub plans_kept: u64,
+    /// Messages refused by validation.
+    pub rejected: u64,
+    /// Why the last plan failed or was replaced (free text, may be empty).
+    pub last_reason: Text<REASON_LEN>,
+}
+
+const _: () = assert!(core::mem::size_of::<PlannerStatus>() == 240);
+const _: () = assert!(core::mem::align_of::<PlannerStatus>() == 8);
+
+impl PlannerStatus {
+    /// A status in `state` with all counters zero.
+    pub fn new(fingerprint: u64, seq: u64, state: PlannerState) -> Self {
+        let mut s: PlannerStatus = bytemuck::Zeroable::zeroed();
+        s.fingerprint = fingerprint;
+        s.seq = seq;
+        s.state = state as u32;
+        s
+    }
+
+    /// The state.
+    ///
+    /// # Errors
+    /// [`MessageError::BadEnum`] for an unknown value.
+    pub fn state(&self) -> Result<PlannerState, MessageError> {
+        PlannerState::from_u32(self.state)
+    }
+
+    /// Sets `last_reason`, truncated to [`REASON_LEN`] bytes at a character boundary.
+    pub fn set_reason(&mut self, reason: &str) {
+        self.last_reason = Text::new(reason);
+    }
+
+    /// Checks the status: fingerprint, `state`, `last_reason` (UTF-8, zero-padded).
+    ///
+    /// # Errors
+    /// The first fault found, as a [`MessageError`].
+    pub fn validate(&self, expected_fingerprint: u64) -> Result<(), MessageError> {
+        check_fingerprint(expected_fingerprint, self.fingerprint)?;
+        self.state()?;
+        self.last_reason
+            .as_str()
+            .map_err(|e| e.at("last_reason", 0))?;
+        Ok(())
+    }
+}

@@ -1,0 +1,239 @@
+//! How planning ends when there is no plan: `infeasible` (exit 1, with a reason naming what
+//! clashes) and `timeout` (exit 3). Each problem is written here; each infeasible one has a
+//! feasible twin, so the test shows what makes the difference.
+
+use serde_json::Value;
+
+use crate::util;
+
+/// `plan --json` on one file with `text`.
+fn plan_text(test: &str, name: &str, text: &str, extra: &[&str]) -> (util::Run, Value, String) {
+    let file = util::write_spl(test, name, text);
+    let mut args = vec!["--json"];
+    args.extend_from_slice(extra);
+    let run = util::spatula_on("plan", std::slice::from_ref(&file), &args);
+    let json = run.json();
+    let path = file.display().to_string();
+    (run, json, path)
+}
+
+/// Asserts an infeasible outcome: exit 1, `{"status": "infeasible", "reason": ..., "stats"}`
+/// and nothing else, accepted by `validate-plan --status infeasible` (and rejected as a plan).
+/// Returns the reason.
+fn assert_infeasible(test: &str, run: &util::Run, json: &Value, file: &str) -> String {
+    assert_eq!(run.code, 1, "no plan exists: exit 1\n{}{}", run.stdout, run.stderr);
+    assert_eq!(json["status"], "infeasible", "{json}");
+    let mut keys: Vec<&String> = json.as_object().expect("object").keys().collect();
+    keys.sort();
+    assert_eq!(
+        keys,
+        ["reason", "stats", "status"],
+        "an infeasible outcome carries its reason and stats only: {json}"
+    );
+    let files = [std::path::PathBuf::from(file)];
+    util::assert_valid(test, &run.stdout, &files, &["--status", "infeasible"]);
+    let (ok, text) = util::validate(test, &run.stdout, &files, &[]);
+    assert!(!ok, "validate-plan must not take `infeasible` for a plan: {text}");
+    json["reason"]
+        .as_str()
+        .filter(|r| !r.trim().is_empty())
+        .unwrap_or_else(|| panic!("a non-empty reason: {json}"))
+        .to_string()
+}
+
+/// Does `text` contain `word` as a whole word?
+fn has_word(text: &str, word: &str) -> bool {
+    text.split(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+        .any(|w| w == word)
+}
+
+/// Two objects held from 0 to 10 with one arm: no ordering can separate two intervals that
+/// are both pinned to [0, 10]. The goal holds from the start and needs nothing.
+fn two_holdings(capacity: u32) -> String {
+    format!(
+        "resource arm = {capacity}
+concept thing
+object a : thing
+object b : thing
+fluent ready: ready() [[0,0],[1,inf)]
+fluent ha: holding(a) [[0,0],[10,10]] uses arm 1
+fluent hb: holding(b) [[0,0],[10,10]] uses arm 1
+goal g: ready()
+"
+    )
+}
+
+#[test]
+fn resource_conflict_that_no_ordering_resolves_is_infeasible() {
+    let t = "resource_conflict";
+    let (run, json, file) = plan_text(t, "arm1.spl", &two_holdings(1), &[]);
+    let reason = assert_infeasible(t, &run, &json, &file);
+    assert!(has_word(&reason, "arm"), "the reason names the resource `arm`: {reason}");
+    // With two arms both can be held: the same problem plans.
+    let (run, json, _) = plan_text(t, "arm2.spl", &two_holdings(2), &[]);
+    assert_eq!(run.code, 0, "{json}");
+    assert_eq!(json["status"], "plan");
+}
+
+/// A bounded table where the knowledge keeps every monitor 5 from the edges, a `fixed` monitor
+/// seen in the corner, and a cup to put on the table.
+fn monitor_in_the_corner(monitor: &str) -> String {
+    format!(
+        "horizon 1000
+space 100
+resource arm = 1
+resource located(?obj) = 1
+concept table support
+concept monitor {monitor}
+concept cup
+size table [50,50] x [50,50]
+size monitor [10,10] x [10,10]
+size cup [5,5] x [5,5]
+spatial monitor <d[5,inf)[5,inf), d[5,inf)[5,inf)> table
+spatial cup <d[5,inf)[5,inf), d[5,inf)[5,inf)> table
+operator pick(?obj, ?loc)
+  duration [5, inf)
+  uses arm 1
+  requires o: on(?obj, ?loc) uses located(?obj) 1
+  achieves h: holding(?obj) uses arm 1, located(?obj) 1
+  this {{overlapped-by, finishes}} o
+  h met-by this
+end
+operator place(?obj, ?loc)
+  duration [5, inf)
+  uses arm 1
+  requires h: holding(?obj) uses arm 1, located(?obj) 1
+  achieves o: on(?obj, ?loc) uses located(?obj) 1
+  this met-by h
+  this {{starts, overlaps}} o
+end
+object table1 : table at [0,50] x [0,50]
+object mon1 : monitor
+object cup1 : cup
+fluent held: holding(cup1) [[0,0],[1,inf)] uses arm 1, located(cup1) 1
+fluent m: on(mon1, table1) [[0,0],[1,inf)] at [0,10] x [0,10] uses located(mon1) 1
+goal g: on(cup1, table1)
+"
+    )
+}
+
+#[test]
+fn layout_that_no_re_placement_fixes_is_infeasible() {
+    let t = "fixed_layout";
+    let (run, json, file) = plan_text(t, "fixed.spl", &monitor_in_the_corner("fixed"), &[]);
+    let reason = assert_infeasible(t, &run, &json, &file);
+    assert!(
+        reason.contains("adherence") && has_word(&reason, "table1"),
+        "the reason names adherence on table1: {reason}"
+    );
+    // `check` sees the same: table1's layout is broken and no repair exists.
+    let (crun, report) = util::check_json(&[std::path::PathBuf::from(&file)]);
+    assert_eq!(crun.code, 1, "{report}");
+    let l = &report["layouts"][0];
+    assert_eq!(l["support"], "table1", "{report}");
+    assert_eq!(l["consistent"], false, "{report}");
+    assert_eq!(l["repairs"], serde_json::json!([]), "{report}");
+    // A movable monitor is simply re-placed.
+    let (run, json, file) = plan_text(t, "movable.spl", &monitor_in_the_corner(""), &[]);
+    assert_eq!(run.code, 0, "{json}");
+    util::assert_valid(t, &run.stdout, &[file.into()], &["--moved", "mon1"]);
+}
+
+#[test]
+fn goal_that_nothing_achieves_is_infeasible() {
+    let t = "no_achiever";
+    let text = "resource arm = 1
+concept thing
+object a : thing
+operator cheer(?x)
+  duration [1, inf)
+  uses arm 1
+  achieves g: cheered(?x)
+  this meets g
+end
+goal g: happy(a)
+";
+    let (run, json, file) = plan_text(t, "happy.spl", text, &[]);
+    let reason = assert_infeasible(t, &run, &json, &file);
+    assert!(
+        reason.contains("happy(a)"),
+        "the reason names the goal nothing achieves: {reason}"
+    );
+    // The goal an operator does achieve plans.
+    let (run, json, _) = plan_text(t, "cheer.spl", &text.replace("happy", "cheered"), &[]);
+    assert_eq!(run.code, 0, "{json}");
+    assert_eq!(json["actions"][0]["name"], "cheer", "{json}");
+}
+
+/// `boxes` boxes to carry one at a time from one shelf to another.
+fn carry_boxes(boxes: usize) -> String {
+    let mut s = String::from(
+        "resource arm = 1
+resource located(?obj) = 1
+concept shelf support unbounded
+concept box
+operator pick(?obj, ?loc)
+  duration [5, inf)
+  uses arm 1
+  requires o: on(?obj, ?loc) uses located(?obj) 1
+  achieves h: holding(?obj) uses arm 1, located(?obj) 1
+  this {overlapped-by, finishes} o
+  h met-by this
+end
+operator place(?obj, ?loc)
+  duration [5, inf)
+  uses arm 1
+  requires h: holding(?obj) uses arm 1, located(?obj) 1
+  achieves o: on(?obj, ?loc) uses located(?obj) 1
+  this met-by h
+  this {starts, overlaps} o
+end
+object left : shelf
+object right : shelf
+",
+    );
+    for i in 0..boxes {
+        s += &format!(
+            "object box{i} : box\n\
+             fluent at{i}: on(box{i}, left) [[0,0],[1,inf)] uses located(box{i}) 1\n\
+             goal g{i}: on(box{i}, right)\n"
+        );
+    }
+    s
+}
+
+fn assert_timeout(run: &util::Run, json: &Value) {
+    assert_eq!(run.code, 3, "the time limit ran out: exit 3\n{}{}", run.stdout, run.stderr);
+    assert_eq!(json["status"], "timeout", "{json}");
+    let mut keys: Vec<&String> = json.as_object().expect("object").keys().collect();
+    keys.sort();
+    assert_eq!(keys, ["stats", "status"], "a timeout carries stats only: {json}");
+}
+
+#[test]
+fn zero_time_limit_stops_before_the_plan() {
+    let t = "timeout";
+    let text = carry_boxes(6);
+    let (run, json, _) = plan_text(t, "boxes.spl", &text, &["--timeout-ms", "0"]);
+    assert_timeout(&run, &json);
+    // With time enough the same problem plans: 6 picks and 6 places.
+    let (run, json, _) = plan_text(t, "boxes.spl", &text, &["--timeout-ms", "60000"]);
+    assert_eq!(run.code, 0, "{json}");
+    assert_eq!(json["actions"].as_array().map(Vec::len), Some(12), "{json}");
+    // And an experiment of the paper.
+    let run = util::spatula_on("plan", &util::experiment(1), &["--json", "--timeout-ms", "0"]);
+    assert_timeout(&run, &run.json());
+}
+
+#[test]
+fn timeout_and_infeasible_print_a_line_without_json() {
+    let t = "text_outcomes";
+    let file = util::write_spl(t, "arm1.spl", &two_holdings(1));
+    let run = util::spatula_on("plan", std::slice::from_ref(&file), &[]);
+    assert_eq!(run.code, 1);
+    assert!(run.stdout.starts_with("infeasible:"), "{}", run.stdout);
+    assert!(has_word(&run.stdout, "arm"), "{}", run.stdout);
+    let run = util::spatula_on("plan", &util::experiment(1), &["--timeout-ms", "0"]);
+    assert_eq!(run.code, 3);
+    assert!(run.stdout.starts_with("timeout"), "{}", run.stdout);
+}
