@@ -144,7 +144,7 @@ fn esc(s: &str) -> String {
 
 /// Rough width of `s` at font size `size` (no font metrics without a font).
 fn text_w(s: &str, size: f64) -> f64 {
-    s.chars().count() as f64 * size * 0.58
+    s.chars().count() as f64 * size * 0.55
 }
 
 /// `#rrggbb` scaled towards black by `k` (0 black, 1 unchanged).
@@ -409,7 +409,7 @@ fn draw_table(out: &mut String, t: &Table, scale: f64, colours: &Colours, y: f64
         }
         let _ = writeln!(
             out,
-            r#"<rect class="region" data-object="{}" x="{x:.1}" y="{y:.1}" width="{w:.1}" height="{h:.1}" fill="{c}" fill-opacity="0.16" stroke="{c}" stroke-opacity="0.7" stroke-width="1" stroke-dasharray="2,2"><title>{}: region its place may take</title></rect>"#,
+            r#"<rect class="region" data-object="{}" x="{x:.1}" y="{y:.1}" width="{w:.1}" height="{h:.1}" fill="{c}" fill-opacity="0.2" stroke="{c}" stroke-opacity="0.7" stroke-width="1" stroke-dasharray="2,2"><title>{}: region its place may take</title></rect>"#,
             esc(&r.object),
             esc(&r.object)
         );
@@ -433,11 +433,12 @@ fn draw_table(out: &mut String, t: &Table, scale: f64, colours: &Colours, y: f64
             draw_ghost(out, &after, old, colours, Some(&note));
         }
     }
-    for (it, moved) in &t.after {
-        draw_object(out, &after, it, colours, *moved);
-    }
+    // Arrows under the objects: their heads stop at the new rectangle's edge.
     for (from, to) in arrows {
         draw_move_arrow(out, &after, from, to);
+    }
+    for (it, moved) in &t.after {
+        draw_object(out, &after, it, colours, *moved);
     }
     let _ = writeln!(out, "</g>");
     let y = draw_table_legend(out, t, colours, top + ph + 34.0);
@@ -574,13 +575,16 @@ fn draw_move_arrow(out: &mut String, f: &Frame, from: [i64; 4], to: [i64; 4]) {
     if t1 - t0 < 0.15 {
         (t0, t1) = (0.0, 1.0);
     }
+    // Bent a little to the left of the way it goes, so that two objects swapping places get
+    // two arrows apart.
+    let (sx, sy) = (x0 + dx * t0, y0 + dy * t0);
+    let (ex, ey) = (x0 + dx * t1, y0 + dy * t1);
+    let (mx, my) = ((sx + ex) / 2.0, (sy + ey) / 2.0);
+    let bend = 0.15;
+    let (cx, cy) = (mx + (ey - sy) * bend, my - (ex - sx) * bend);
     let _ = writeln!(
         out,
-        r#"<line class="move-arrow" x1="{:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{INK}" stroke-width="1.8" marker-end="url(#arrow)"/>"#,
-        x0 + dx * t0,
-        y0 + dy * t0,
-        x0 + dx * t1,
-        y0 + dy * t1
+        r#"<path class="move-arrow" d="M{sx:.1},{sy:.1} Q{cx:.1},{cy:.1} {ex:.1},{ey:.1}" fill="none" stroke="{INK}" stroke-width="1.8" marker-end="url(#arrow)"/>"#
     );
 }
 
@@ -593,7 +597,7 @@ fn draw_label(
     weight: &str,
 ) {
     let size = FONT;
-    let tw = text_w(text, size);
+    let tw = text_w(text, size) * if weight == "bold" { 1.12 } else { 1.0 };
     let (cx, cy) = (x + w / 2.0, y + h / 2.0);
     let t = esc(text);
     if tw + 4.0 <= w && size + 2.0 <= h {
@@ -751,7 +755,8 @@ struct Bar {
     open: bool,
     /// The label on one line, and the same on two lines if it has a natural break.
     label: String,
-    label2: Option<(String, String)>,
+    /// Labels on several lines to try inside the bar, in order of preference.
+    stacks: Vec<Vec<String>>,
     fill: &'static str,
     opacity: f64,
     stroke: String,
@@ -801,11 +806,11 @@ struct Placed {
 }
 
 /// Text size inside the timeline's bars.
-const BAR_FONT: f64 = 10.5;
+const BAR_FONT: f64 = 10.0;
 
 /// Places a bar and its label: inside on one line, inside on two, else right of the bar, or
 /// left of it when the right would run off the picture.
-fn place_bar(b: &Bar, ts: &TimeScale, two_lines: bool) -> Placed {
+fn place_bar(b: &Bar, ts: &TimeScale, max_lines: usize) -> Placed {
     let x0 = ts.x(b.start);
     let x1 = ts.x(b.end).max(x0 + 3.0);
     let w = x1 - x0;
@@ -818,12 +823,13 @@ fn place_bar(b: &Bar, ts: &TimeScale, two_lines: bool) -> Placed {
         lo: x0,
         hi: x1 + tail,
     };
-    if text_w(&b.label, BAR_FONT) + 6.0 <= w {
-        return inside(vec![b.label.clone()]);
-    }
-    if let (true, Some((a, c))) = (two_lines, &b.label2) {
-        if text_w(a, BAR_FONT).max(text_w(c, BAR_FONT)) + 6.0 <= w {
-            return inside(vec![a.clone(), c.clone()]);
+    for stack in b.stacks.iter().filter(|st| st.len() <= max_lines) {
+        let widest = stack
+            .iter()
+            .map(|l| text_w(l, BAR_FONT))
+            .fold(0.0, f64::max);
+        if widest + 5.0 <= w {
+            return inside(stack.clone());
         }
     }
     let tw = text_w(&b.label, BAR_FONT);
@@ -883,7 +889,15 @@ fn timeline_rows(program: &Program, plan: &Plan, colours: &Colours, cap: i64) ->
             start: a.at.0,
             end: a.at.1,
             open: false,
-            label2: Some((a.name.clone(), a.args.join(", "))),
+            stacks: {
+                let mut one_per_arg = vec![a.name.clone()];
+                one_per_arg.extend(a.args.iter().cloned());
+                vec![
+                    vec![a.name.clone(), a.args.join(", ")],
+                    vec![label.clone()],
+                    one_per_arg,
+                ]
+            },
             title: format!(
                 "{label}: {} → {} (start in [{}, {}], end in [{}, {}])",
                 a.at.0, a.at.1, a.start.0, a.start.1, a.end.0, a.end.1
@@ -912,7 +926,7 @@ fn timeline_rows(program: &Program, plan: &Plan, colours: &Colours, cap: i64) ->
             name,
             swatch: None,
             bars,
-            bar_h: 30.0,
+            bar_h: 34.0,
         });
     }
     let unused: Vec<Bar> = plan
@@ -926,7 +940,7 @@ fn timeline_rows(program: &Program, plan: &Plan, colours: &Colours, cap: i64) ->
             name: "other actions".to_string(),
             swatch: None,
             bars: unused,
-            bar_h: 30.0,
+            bar_h: 34.0,
         });
     }
     // Fluents: per object, then those about supports only (the robot's place, ...).
@@ -965,8 +979,8 @@ fn timeline_rows(program: &Program, plan: &Plan, colours: &Colours, cap: i64) ->
                 f.origin.name(),
                 f.at.0
             ),
+            stacks: vec![vec![label.clone()]],
             label,
-            label2: None,
             fill,
             opacity,
             stroke,
@@ -1048,14 +1062,14 @@ fn draw_timeline(
     // Lay out every row's lanes first, to know the height for the grid.
     let mut laid: Vec<(Vec<(Placed, usize)>, usize)> = Vec::new();
     for row in &rows {
-        let two = row.bar_h >= 28.0;
+        let max_lines = if row.bar_h >= 28.0 { 3 } else { 1 };
         let mut order: Vec<usize> = (0..row.bars.len()).collect();
         order.sort_by_key(|&i| (row.bars[i].start, row.bars[i].end, i));
         // Each lane: the room taken on it so far; a bar goes on the first lane where it fits.
         let mut lanes: Vec<Vec<(f64, f64)>> = Vec::new();
         let mut placed = Vec::new();
         for i in order {
-            let p = place_bar(&row.bars[i], &ts, two);
+            let p = place_bar(&row.bars[i], &ts, max_lines);
             let free = |lane: &Vec<(f64, f64)>| {
                 lane.iter()
                     .all(|&(lo, hi)| hi <= p.lo + 0.01 || p.hi <= lo + 0.01)
@@ -1211,7 +1225,7 @@ fn draw_bar(out: &mut String, b: &Bar, p: &Placed, y: f64, h: f64) {
         Side::Left => (p.x0 - 4.0, "end"),
     };
     for (k, line) in p.lines.iter().enumerate() {
-        let base = y + h / 2.0 + size * 0.35 + (k as f64 - (n - 1.0) / 2.0) * (size + 1.0);
+        let base = y + h / 2.0 + size * 0.35 + (k as f64 - (n - 1.0) / 2.0) * (size + 0.5);
         let _ = writeln!(
             out,
             r#"<text x="{x:.1}" y="{base:.1}" font-size="{size}" text-anchor="{anchor}" fill="{INK}">{}</text>"#,

@@ -13,7 +13,7 @@ use crate::util;
 /// stderr of `check`.
 fn bad(test: &str, text: &str, line: u32, col: u32, phrases: &[&str]) -> String {
     let file = util::write_spl(test, &format!("{test}.spl"), text);
-    bad_file(&file, &[file.clone()], line, col, phrases)
+    bad_file(&file, std::slice::from_ref(&file), line, col, phrases)
 }
 
 fn bad_file(at: &Path, files: &[PathBuf], line: u32, col: u32, phrases: &[&str]) -> String {
@@ -233,10 +233,10 @@ fn empty_file() {
 fn bytes_that_are_not_utf8() {
     let t = "not_utf8";
     let file = util::write_raw(t, "raw.spl", &[0xff, 0xfe]);
-    bad_file(&file, &[file.clone()], 1, 1, &["UTF-8"]);
+    bad_file(&file, std::slice::from_ref(&file), 1, 1, &["UTF-8"]);
     // A bad byte further on is placed on its line: `# caf\xe9` has it in column 6 of line 2.
     let file = util::write_raw(t, "later.spl", b"concept cup\n# caf\xe9\n");
-    bad_file(&file, &[file.clone()], 2, 6, &["UTF-8"]);
+    bad_file(&file, std::slice::from_ref(&file), 2, 6, &["UTF-8"]);
 }
 
 #[test]
@@ -323,8 +323,30 @@ enum Edit {
 }
 
 const PIECES: &[&str] = &[
-    " ", "\n", ":", ",", "[", "]", "(", ")", "{", "}", "?", "#", "-", "0", "7", "99999999999",
-    "a", "z", "inf", "end", "é", "\u{0}", "<", ">",
+    " ",
+    "\n",
+    ":",
+    ",",
+    "[",
+    "]",
+    "(",
+    ")",
+    "{",
+    "}",
+    "?",
+    "#",
+    "-",
+    "0",
+    "7",
+    "99999999999",
+    "a",
+    "z",
+    "inf",
+    "end",
+    "é",
+    "\u{0}",
+    "<",
+    ">",
 ];
 
 fn edit() -> impl Strategy<Value = Edit> {
@@ -361,7 +383,9 @@ fn names_a_position(stderr: &str, files: &[PathBuf]) -> bool {
         stderr.match_indices(&key).any(|(i, _)| {
             let rest = &stderr[i + key.len()..];
             let mut parts = rest.splitn(3, ':');
-            let num = |s: Option<&str>| s.is_some_and(|s| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit()));
+            let num = |s: Option<&str>| {
+                s.is_some_and(|s| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit()))
+            };
             num(parts.next()) && num(parts.next()) && parts.next().is_some()
         })
     })

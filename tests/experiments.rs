@@ -161,7 +161,10 @@ fn exp3_only_the_knife_moves_between_fork_and_cup() {
         ["knife1"],
         "only the knife is re-placed"
     );
-    assert!(touching(&acts, "pick", "fork1").is_empty(), "fork1 is never picked");
+    assert!(
+        touching(&acts, "pick", "fork1").is_empty(),
+        "fork1 is never picked"
+    );
     let [fx1, fx2, ..] = coords(fork);
     let [kx1, kx2, ..] = coords(placement(&plan, "knife1"));
     let [cx1, ..] = coords(placement(&plan, "cup1"));
@@ -236,7 +239,10 @@ fn exp5_flexibility_picks_the_knife_over_the_fork() {
         coords(placement(&plan, "fork1")),
         coords(&observation(&plan, "fork1"))
     );
-    assert!(touching(&acts, "pick", "fork1").is_empty(), "fork1 is never picked");
+    assert!(
+        touching(&acts, "pick", "fork1").is_empty(),
+        "fork1 is never picked"
+    );
     assert_eq!(touching(&acts, "pick", "knife1").len(), 1);
 }
 
@@ -260,10 +266,7 @@ fn every_experiment_plans_well_under_a_second_and_reports_its_effort() {
         let micros = stats["micros"]
             .as_u64()
             .unwrap_or_else(|| panic!("experiment {n}: no stats.micros: {stats}"));
-        assert!(
-            micros < 500_000,
-            "experiment {n} took {micros} µs to plan"
-        );
+        assert!(micros < 500_000, "experiment {n} took {micros} µs to plan");
         // The whole process (start-up, parsing, printing) too, with room for a loaded machine.
         assert!(
             wall.as_secs_f64() < 5.0,
@@ -358,7 +361,10 @@ fn check_exp4_replaces_the_fork_on_table2_only() {
         .find(|l| l["support"] == "table1")
         .expect("table1 layout")
         .clone();
-    assert_eq!(t1["consistent"], true, "the cup alone on table1 adheres: {t1}");
+    assert_eq!(
+        t1["consistent"], true,
+        "the cup alone on table1 adheres: {t1}"
+    );
     assert_eq!(strings(&t1["replace"]), Vec::<String>::new());
 }
 
@@ -378,4 +384,88 @@ fn check_exp5_prefers_the_knife_and_offers_the_fork() {
         rig(&repairs[0]) < rig(fork),
         "the knife's repair is the more flexible: {l}"
     );
+}
+
+#[test]
+fn plan_json_has_the_shape_of_the_spec() {
+    let origins = [
+        "initial",
+        "observed",
+        "goal",
+        "precondition",
+        "effect",
+        "replacement",
+    ];
+    for n in 1..=5 {
+        let (_, plan) = util::plan_json(&util::experiment(n));
+        let acts = plan["actions"].as_array().expect("actions");
+        let fluents = plan["fluents"].as_array().expect("fluents");
+        let sched = plan["schedule"].as_object().expect("schedule");
+        assert_eq!(
+            sched.len(),
+            acts.len() + fluents.len(),
+            "experiment {n}: one schedule entry per action and fluent"
+        );
+        // Sorted by earliest start, then name and arguments.
+        let key = |a: &Value| {
+            (
+                a["start"][0].as_i64().expect("start"),
+                a["name"].as_str().expect("name").to_string(),
+                strings(&a["args"]),
+            )
+        };
+        for w in acts.windows(2) {
+            assert!(
+                key(&w[0]) <= key(&w[1]),
+                "experiment {n}: actions out of order: {} then {}",
+                w[0],
+                w[1]
+            );
+        }
+        for x in acts.iter().chain(fluents) {
+            let id = x["id"].as_str().expect("id");
+            let at = &sched[id];
+            let (s, e) = (at["start"].as_i64(), at["end"].as_i64());
+            let (Some(s), Some(e)) = (s, e) else {
+                panic!("experiment {n}: bad schedule for {id}: {at}")
+            };
+            let within = |b: &Value, t: i64| {
+                b[0].as_i64().is_some_and(|lo| lo <= t) && b[1].as_i64().is_some_and(|hi| t <= hi)
+            };
+            assert!(
+                s <= e && within(&x["start"], s) && within(&x["end"], e),
+                "experiment {n}: {id} scheduled at [{s}, {e}] outside its bounds: {x}"
+            );
+        }
+        for f in fluents {
+            let origin = f["origin"].as_str().expect("origin");
+            assert!(origins.contains(&origin), "experiment {n}: origin {origin}");
+            if f["predicate"] == "on" && f.get("placement").is_some() {
+                let p = &f["placement"];
+                for k in ["x1", "x2", "y1", "y2"] {
+                    let v = p[k].as_i64().expect("coordinate");
+                    assert!(
+                        f["rect"][k][0].as_i64().is_some_and(|lo| lo <= v)
+                            && f["rect"][k][1].as_i64().is_some_and(|hi| v <= hi),
+                        "experiment {n}: placement outside its rect: {f}"
+                    );
+                }
+            }
+        }
+        // Every re-placed object has a `replacement` fluent.
+        for p in plan["placements"].as_array().expect("placements") {
+            let obj = p["object"].as_str().expect("object");
+            let observed = fluents
+                .iter()
+                .any(|f| f["origin"] == "observed" && f["args"][0] == obj);
+            if p["moved"] == true && observed {
+                assert!(
+                    fluents
+                        .iter()
+                        .any(|f| f["origin"] == "replacement" && f["args"][0] == obj),
+                    "experiment {n}: {obj} is re-placed through a replacement goal"
+                );
+            }
+        }
+    }
 }

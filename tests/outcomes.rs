@@ -21,7 +21,11 @@ fn plan_text(test: &str, name: &str, text: &str, extra: &[&str]) -> (util::Run, 
 /// and nothing else, accepted by `validate-plan --status infeasible` (and rejected as a plan).
 /// Returns the reason.
 fn assert_infeasible(test: &str, run: &util::Run, json: &Value, file: &str) -> String {
-    assert_eq!(run.code, 1, "no plan exists: exit 1\n{}{}", run.stdout, run.stderr);
+    assert_eq!(
+        run.code, 1,
+        "no plan exists: exit 1\n{}{}",
+        run.stdout, run.stderr
+    );
     assert_eq!(json["status"], "infeasible", "{json}");
     let mut keys: Vec<&String> = json.as_object().expect("object").keys().collect();
     keys.sort();
@@ -33,7 +37,10 @@ fn assert_infeasible(test: &str, run: &util::Run, json: &Value, file: &str) -> S
     let files = [std::path::PathBuf::from(file)];
     util::assert_valid(test, &run.stdout, &files, &["--status", "infeasible"]);
     let (ok, text) = util::validate(test, &run.stdout, &files, &[]);
-    assert!(!ok, "validate-plan must not take `infeasible` for a plan: {text}");
+    assert!(
+        !ok,
+        "validate-plan must not take `infeasible` for a plan: {text}"
+    );
     json["reason"]
         .as_str()
         .filter(|r| !r.trim().is_empty())
@@ -68,7 +75,10 @@ fn resource_conflict_that_no_ordering_resolves_is_infeasible() {
     let t = "resource_conflict";
     let (run, json, file) = plan_text(t, "arm1.spl", &two_holdings(1), &[]);
     let reason = assert_infeasible(t, &run, &json, &file);
-    assert!(has_word(&reason, "arm"), "the reason names the resource `arm`: {reason}");
+    assert!(
+        has_word(&reason, "arm"),
+        "the reason names the resource `arm`: {reason}"
+    );
     // With two arms both can be held: the same problem plans.
     let (run, json, _) = plan_text(t, "arm2.spl", &two_holdings(2), &[]);
     assert_eq!(run.code, 0, "{json}");
@@ -203,11 +213,19 @@ object right : shelf
 }
 
 fn assert_timeout(run: &util::Run, json: &Value) {
-    assert_eq!(run.code, 3, "the time limit ran out: exit 3\n{}{}", run.stdout, run.stderr);
+    assert_eq!(
+        run.code, 3,
+        "the time limit ran out: exit 3\n{}{}",
+        run.stdout, run.stderr
+    );
     assert_eq!(json["status"], "timeout", "{json}");
     let mut keys: Vec<&String> = json.as_object().expect("object").keys().collect();
     keys.sort();
-    assert_eq!(keys, ["stats", "status"], "a timeout carries stats only: {json}");
+    assert_eq!(
+        keys,
+        ["stats", "status"],
+        "a timeout carries stats only: {json}"
+    );
 }
 
 #[test]
@@ -221,7 +239,11 @@ fn zero_time_limit_stops_before_the_plan() {
     assert_eq!(run.code, 0, "{json}");
     assert_eq!(json["actions"].as_array().map(Vec::len), Some(12), "{json}");
     // And an experiment of the paper.
-    let run = util::spatula_on("plan", &util::experiment(1), &["--json", "--timeout-ms", "0"]);
+    let run = util::spatula_on(
+        "plan",
+        &util::experiment(1),
+        &["--json", "--timeout-ms", "0"],
+    );
     assert_timeout(&run, &run.json());
 }
 

@@ -194,7 +194,12 @@ impl Act {
 
     /// Is this `name(args...)`?
     pub fn is(&self, name: &str, args: &[&str]) -> bool {
-        self.name == name && self.args.iter().map(String::as_str).eq(args.iter().copied())
+        self.name == name
+            && self
+                .args
+                .iter()
+                .map(String::as_str)
+                .eq(args.iter().copied())
     }
 }
 

@@ -9,7 +9,7 @@ use crate::limits::NAME_LEN;
 
 /// Decodes zero-padded UTF-8: the bytes up to the first zero must be UTF-8, all bytes after it
 /// must be zero.
-fn decode(bytes: &[u8], field: &'static str) -> Result<&str, MessageError> {
+fn decode<'a>(bytes: &'a [u8], field: &'static str) -> Result<&'a str, MessageError> {
     let end = bytes.iter().position(|&b| b == 0).unwrap_or(bytes.len());
     if bytes[end..].iter().any(|&b| b != 0) {
         return Err(MessageError::NotZeroPadded { field, index: 0 });

@@ -44,7 +44,11 @@ pub fn resolvers(p: &Planner, goal: NodeId, out: &mut Vec<Resolver>) {
     let Some(atom) = atom_of(p, goal) else { return };
     for (i, n) in p.net.nodes.iter().enumerate() {
         let i = i as NodeId;
-        if i != goal && n.alias.is_none() && matches!(&n.kind, NodeKind::Fluent(a) if a == atom) {
+        if i != goal
+            && n.alias.is_none()
+            && matches!(&n.kind, NodeKind::Fluent(a) if a == atom)
+            && p.net.may_be_equal(goal, i)
+        {
             out.push(Resolver::Unify { goal, with: i });
         }
     }

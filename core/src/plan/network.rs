@@ -329,6 +329,13 @@ impl Network {
         self.stn.distance(a.start, b.end) > 0 && self.stn.distance(b.start, a.end) > 0
     }
 
+    /// Can `a` and `b` be the same interval (same start, same end)?
+    pub fn may_be_equal(&self, a: NodeId, b: NodeId) -> bool {
+        let (a, b) = (&self.nodes[a as usize], &self.nodes[b as usize]);
+        let d = |x, y| self.stn.distance(x, y);
+        d(a.start, b.start) >= 0 && d(b.start, a.start) >= 0 && d(a.end, b.end) >= 0 && d(b.end, a.end) >= 0
+    }
+
     /// The room `a` before `b` (a ends no later than b starts) would leave: the largest
     /// `b.start − a.end` still possible. Negative: impossible.
     pub fn precedence_slack(&self, a: NodeId, b: NodeId) -> i64 {

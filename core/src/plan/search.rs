@@ -27,8 +27,13 @@ struct Choice {
 }
 
 enum Selection {
+    /// No conflict left.
     Done,
+    /// Branch on this conflict.
     Pick(Conflict),
+    /// Conflicts with exactly one resolver each: they are implied.
+    Forced(Vec<(Conflict, Resolver)>),
+    /// A conflict with no resolver: this node fails.
     DeadEnd(Conflict),
 }
 
@@ -39,47 +44,40 @@ pub fn run(p: &mut Planner, options: &Options, started: Instant) -> Report {
     let mut buf: Vec<NodeId> = Vec::new();
     let mut spare: Vec<Vec<Resolver>> = Vec::new();
     let deadline = options.timeout.map(|t| started + t);
+    let finish = |outcome, stats| Report { outcome, stats };
     loop {
         if deadline.is_some_and(|d| Instant::now() >= d) {
-            return Report {
-                outcome: Outcome::Timeout,
-                stats,
-            };
+            return finish(Outcome::Timeout, stats);
         }
-        let (conflict, dead) = match select(p, &mut buf) {
-            Selection::Done => {
-                let plan = extract::extract(p);
-                return Report {
-                    outcome: Outcome::Plan(plan),
-                    stats,
-                };
+        match settle(p, &mut buf) {
+            Next::Done => return finish(Outcome::Plan(extract::extract(p)), stats),
+            Next::DeadEnd(c) if stack.is_empty() => {
+                return finish(Outcome::Infeasible { reason: describe(p, &c) }, stats);
             }
-            Selection::Pick(c) => (c, false),
-            Selection::DeadEnd(c) => (c, true),
-        };
-        let mark = p.net.mark();
-        let mut resolvers = spare.pop().unwrap_or_default();
-        resolvers.clear();
-        let mut next_size = usize::MAX;
-        if !dead {
-            next_size = generate(p, &conflict, &mut resolvers, None);
+            Next::DeadEnd(_) => {}
+            Next::Pick(conflict) => {
+                let mark = p.net.mark();
+                let mut resolvers = spare.pop().unwrap_or_default();
+                resolvers.clear();
+                let next_size = generate(p, &conflict, &mut resolvers, None);
+                stack.push(Choice {
+                    mark,
+                    conflict,
+                    resolvers,
+                    next: 0,
+                    next_size,
+                });
+            }
         }
-        stack.push(Choice {
-            mark,
-            conflict,
-            resolvers,
-            next: 0,
-            next_size,
-        });
         // Try the next resolver of the deepest choice; backtrack while none applies.
         loop {
             let Some(top) = stack.last_mut() else {
-                return Report {
-                    outcome: Outcome::Infeasible {
+                return finish(
+                    Outcome::Infeasible {
                         reason: "no plan: every resolver of every conflict was tried".into(),
                     },
                     stats,
-                };
+                );
             };
             p.net.restore(top.mark);
             if top.next == top.resolvers.len() && top.next_size != usize::MAX {
@@ -101,12 +99,7 @@ pub fn run(p: &mut Planner, options: &Options, started: Instant) -> Report {
                 p.net.forget(done.mark);
                 stats.backtracks += 1;
                 if stack.is_empty() {
-                    return Report {
-                        outcome: Outcome::Infeasible {
-                            reason: describe(p, &done.conflict),
-                        },
-                        stats,
-                    };
+                    return finish(Outcome::Infeasible { reason: describe(p, &done.conflict) }, stats);
                 }
                 spare.push(done.resolvers);
                 continue;
@@ -117,6 +110,34 @@ pub fn run(p: &mut Planner, options: &Options, started: Instant) -> Report {
             if apply(p, &r).is_ok() {
                 break;
             }
+        }
+    }
+}
+
+/// What a node comes to once its implied resolvers are applied.
+enum Next {
+    Done,
+    Pick(Conflict),
+    DeadEnd(Conflict),
+}
+
+/// Applies implied resolvers (conflicts with exactly one resolver) until a real choice, a
+/// dead end, or a plan: they are propagation, not choices, and the current node's mark undoes
+/// them.
+fn settle(p: &mut Planner, buf: &mut Vec<NodeId>) -> Next {
+    loop {
+        match select(p, buf) {
+            Selection::Forced(implied) => {
+                // Found in one scan; each is re-checked, as an earlier one may have settled it.
+                for (c, r) in implied {
+                    if still_conflicts(&p.net, &c) && apply(p, &r).is_err() {
+                        return Next::DeadEnd(c);
+                    }
+                }
+            }
+            Selection::Done => return Next::Done,
+            Selection::Pick(c) => return Next::Pick(c),
+            Selection::DeadEnd(c) => return Next::DeadEnd(c),
         }
     }
 }
@@ -183,7 +204,7 @@ fn select(p: &Planner, buf: &mut Vec<NodeId>) -> Selection {
         return Selection::Pick(Conflict::Adherence { support });
     }
     let mut dead: Option<Conflict> = None;
-    let mut forced: Option<Conflict> = None;
+    let mut forced: Vec<Conflict> = Vec::new();
     let mut best_spatial: Option<((usize, i64), Conflict)> = None;
     feasibility::for_each_conflict(&p.net, &mut |k, a, b| {
         let (count, slack) = feasibility::score(&p.net, k, a, b);
@@ -196,8 +217,8 @@ fn select(p: &Planner, buf: &mut Vec<NodeId>) -> Selection {
             dead = Some(c);
             return false;
         }
-        if count == 1 && forced.is_none() {
-            forced = Some(c.clone());
+        if count == 1 {
+            forced.push(c.clone());
         }
         if best_spatial
             .as_ref()
@@ -213,7 +234,7 @@ fn select(p: &Planner, buf: &mut Vec<NodeId>) -> Selection {
     let mut best_resource: Option<(i64, Conflict)> = None;
     resource::for_each_conflict(&p.net, buf, &mut |instance, users| {
         let (count, slack) = resource::score(&p.net, users);
-        if count == 0 || (count == 1 && forced.is_none()) {
+        if count <= 1 {
             let c = Conflict::Resource {
                 instance,
                 users: users.to_vec(),
@@ -222,7 +243,7 @@ fn select(p: &Planner, buf: &mut Vec<NodeId>) -> Selection {
                 dead = Some(c);
                 return false;
             }
-            forced = Some(c);
+            forced.push(c);
         }
         if best_resource.as_ref().is_none_or(|(s, _)| slack < *s) {
             best_resource = Some((
@@ -238,8 +259,21 @@ fn select(p: &Planner, buf: &mut Vec<NodeId>) -> Selection {
     if let Some(c) = dead {
         return Selection::DeadEnd(c);
     }
-    if let Some(c) = forced {
-        return Selection::Pick(c);
+    if !forced.is_empty() {
+        let mut implied = Vec::with_capacity(forced.len());
+        for c in forced {
+            let mut one = Vec::with_capacity(1);
+            match &c {
+                Conflict::Spatial { support, a, b } => feasibility::resolvers(&p.net, *support, *a, *b, &mut one),
+                Conflict::Resource { users, .. } => resource::resolvers(&p.net, users, &mut one),
+                _ => {}
+            }
+            match one.pop() {
+                Some(r) => implied.push((c, r)),
+                None => return Selection::DeadEnd(c),
+            }
+        }
+        return Selection::Forced(implied);
     }
     if let Some((_, c)) = best_spatial {
         return Selection::Pick(c);
@@ -251,6 +285,25 @@ fn select(p: &Planner, buf: &mut Vec<NodeId>) -> Selection {
         return Selection::Pick(c);
     }
     Selection::Done
+}
+
+/// Does the conflict still hold in the network as it is now?
+fn still_conflicts(net: &super::network::Network, c: &Conflict) -> bool {
+    match c {
+        Conflict::Spatial { support, a, b } => {
+            let s = &net.supports[*support];
+            let rect = |n: NodeId| s.fluents.iter().find(|f| f.node == n).map(|f| f.rect);
+            match (rect(*a), rect(*b)) {
+                (Some(ra), Some(rb)) => net.may_overlap(*a, *b) && s.layout.may_intersect(ra, rb),
+                _ => false,
+            }
+        }
+        Conflict::Resource { users, .. } => users
+            .iter()
+            .enumerate()
+            .all(|(i, &u)| users[i + 1..].iter().all(|&v| net.may_overlap(u, v))),
+        _ => true,
+    }
 }
 
 /// A node as a person reads it: `pick(fork1, table1)`, `holding(cup1)`.

@@ -1,0 +1,466 @@
+//! iceoryx2 services: names, QoS, isolated configs, and typed ports.
+//!
+//! Every topic is a publish-subscribe service plus an event service of the same name: an
+//! [`Outbox`] publishes then notifies, an [`Inbox`] hands its [`Listener`] to a
+//! [`WaitSet`](iceoryx2::prelude::WaitSet) and [`Inbox::drain`]s when woken. Pub/sub alone never
+//! wakes anybody.
+//!
+//! | topic | service | direction | QoS |
+//! |---|---|---|---|
+//! | [`Topic::Observation`] | `spatula/<robot>/observation` | perception → planner | safe overflow, history 1, buffer 4 |
+//! | [`Topic::Goal`] | `spatula/<robot>/goal` | clients → planner | safe overflow, history 0, buffer 16 |
+//! | [`Topic::Plan`] | `spatula/<robot>/plan` | planner → control | safe overflow, history 1 (latched), buffer 2 |
+//! | [`Topic::Feedback`] | `spatula/<robot>/feedback` | control → planner | safe overflow, history 0, buffer 16 |
+//! | [`Topic::Status`] | `spatula/<robot>/status` | planner → monitors | safe overflow, history 1 (latched), buffer 2 |
+//!
+//! Every peer must create or open a service with the same [`Qos`] (or weaker requirements):
+//! QoS given on open are minimum requirements, checked against the creator's.
+
+use core::marker::PhantomData;
+
+use iceoryx2::node::NodeCreationFailure;
+use iceoryx2::port::listener::{Listener, ListenerCreateError, ListenerWaitError};
+use iceoryx2::port::notifier::{Notifier, NotifierCreateError, NotifierNotifyError};
+use iceoryx2::port::publisher::{Publisher, PublisherCreateError};
+use iceoryx2::port::subscriber::{Subscriber, SubscriberCreateError};
+use iceoryx2::port::update_connections::{ConnectionFailure, UpdateConnections};
+use iceoryx2::port::{LoanError, ReceiveError, SendError};
+use iceoryx2::prelude::*;
+use iceoryx2::service::builder::event::EventOpenOrCreateError;
+use iceoryx2::service::builder::publish_subscribe::PublishSubscribeOpenOrCreateError;
+
+use crate::error::MessageError;
+use crate::Message;
+
+/// The iceoryx2 service flavour Spatula uses: inter-process, single-threaded ports.
+pub type Transport = ipc::Service;
+
+/// Why an iceoryx2 operation failed.
+#[derive(Debug, thiserror::Error)]
+pub enum IpcError {
+    /// A robot name must be 1–64 ASCII letters, digits, `_` or `-`.
+    #[error("robot name {0:?} is not 1-64 of [A-Za-z0-9_-]")]
+    BadRobotName(String),
+    /// A prefix must be 1–64 ASCII letters, digits, `_`, `-` or `.`.
+    #[error("prefix {0:?} is not 1-64 of [A-Za-z0-9_.-]")]
+    BadPrefix(String),
+    /// iceoryx2 refused a service, node or file name.
+    #[error("{what} {name:?} is not valid: {reason}")]
+    BadName {
+        /// Which kind of name.
+        what: &'static str,
+        /// The name.
+        name: String,
+        /// Why (iceoryx2's error, formatted).
+        reason: String,
+    },
+    /// The node could not be created.
+    #[error("cannot create node: {0}")]
+    Node(#[from] NodeCreationFailure),
+    /// The publish-subscribe service could not be opened or created (e.g. `IncompatibleTypes`:
+    /// a peer uses another layout version or type name; incompatible QoS).
+    #[error("cannot open or create publish-subscribe service {service:?}: {source}")]
+    PubSubService {
+        /// The service name.
+        service: String,
+        /// Why.
+        source: PublishSubscribeOpenOrCreateError,
+    },
+    /// The event service could not be opened or created.
+    #[error("cannot open or create event service {service:?}: {source}")]
+    EventService {
+        /// The service name.
+        service: String,
+        /// Why.
+        source: EventOpenOrCreateError,
+    },
+    /// The publisher could not be created (e.g. more publishers than `max_publishers`).
+    #[error("cannot create publisher: {0}")]
+    Publisher(#[from] PublisherCreateError),
+    /// The subscriber could not be created (e.g. more subscribers than `max_subscribers`).
+    #[error("cannot create subscriber: {0}")]
+    Subscriber(#[from] SubscriberCreateError),
+    /// The notifier could not be created.
+    #[error("cannot create notifier: {0}")]
+    Notifier(#[from] NotifierCreateError),
+    /// The listener could not be created.
+    #[error("cannot create listener: {0}")]
+    Listener(#[from] ListenerCreateError),
+    /// No sample could be loaned (all loaned or the segment is exhausted).
+    #[error("cannot loan a sample: {0}")]
+    Loan(#[from] LoanError),
+    /// The sample could not be sent.
+    #[error("cannot send: {0}")]
+    Send(#[from] SendError),
+    /// The listeners could not be notified.
+    #[error("cannot notify: {0}")]
+    Notify(#[from] NotifierNotifyError),
+    /// Receiving a sample failed.
+    #[error("cannot receive: {0}")]
+    Receive(#[from] ReceiveError),
+    /// Consuming the listener's events failed.
+    #[error("cannot consume events: {0}")]
+    Wait(#[from] ListenerWaitError),
+    /// Connecting to new subscribers failed.
+    #[error("cannot update connections: {0}")]
+    Connection(#[from] ConnectionFailure),
+}
+
+/// The five topics.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Topic {
+    /// [`Observation`](crate::perception_to_planner::Observation)s, perception → planner.
+    Observation,
+    /// [`GoalRequest`](crate::client_to_planner::GoalRequest)s, clients → planner.
+    Goal,
+    /// [`PlanMessage`](crate::planner_to_control::PlanMessage)s, planner → control.
+    Plan,
+    /// [`ActionFeedback`](crate::control_to_planner::ActionFeedback), control → planner.
+    Feedback,
+    /// [`PlannerStatus`](crate::planner_status::PlannerStatus), planner → monitors.
+    Status,
+}
+
+/// The quality of service of one topic; the same for its pub/sub and its event service.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Qos {
+    /// Newest wins when a subscriber's buffer is full (never blocks the sender).
+    pub enable_safe_overflow: bool,
+    /// Samples a late subscriber gets on connecting.
+    pub history_size: usize,
+    /// Samples a subscriber can hold unread.
+    pub subscriber_max_buffer_size: usize,
+    /// Samples a subscriber can hold borrowed at once.
+    pub subscriber_max_borrowed_samples: usize,
+    /// Publishers (and notifiers) at most.
+    pub max_publishers: usize,
+    /// Subscribers (and listeners) at most.
+    pub max_subscribers: usize,
+    /// Nodes that may open the service at once.
+    pub max_nodes: usize,
+}
+
+impl Topic {
+    /// All topics.
+    pub const ALL: [Topic; 5] = [
+        Topic::Observation,
+        Topic::Goal,
+        Topic::Plan,
+        Topic::Feedback,
+        Topic::Status,
+    ];
+
+    /// The last part of the service name.
+    pub fn suffix(self) -> &'static str {
+        match self {
+            Topic::Observation => "observation",
+            Topic::Goal => "goal",
+            Topic::Plan => "plan",
+            Topic::Feedback => "feedback",
+            Topic::Status => "status",
+        }
+    }
+
+    /// The topic's QoS (see the table in the [module docs](self)).
+    pub fn qos(self) -> Qos {
+        let base = Qos {
+            enable_safe_overflow: true,
+            history_size: 0,
+            subscriber_max_buffer_size: 2,
+            subscriber_max_borrowed_samples: 2,
+            max_publishers: 2,
+            max_subscribers: 4,
+            max_nodes: 16,
+        };
+        match self {
+            Topic::Observation => Qos {
+                history_size: 1,
+                subscriber_max_buffer_size: 4,
+                ..base
+            },
+            Topic::Goal => Qos {
+                subscriber_max_buffer_size: 16,
+                max_publishers: 4,
+                max_subscribers: 2,
+                ..base
+            },
+            Topic::Plan => Qos {
+                history_size: 1,
+                ..base
+            },
+            Topic::Feedback => Qos {
+                subscriber_max_buffer_size: 16,
+                ..base
+            },
+            Topic::Status => Qos {
+                history_size: 1,
+                max_subscribers: 8,
+                ..base
+            },
+        }
+    }
+
+    /// `spatula/<robot>/<suffix>`.
+    ///
+    /// # Errors
+    /// [`IpcError::BadRobotName`] unless `robot` is 1–64 of `[A-Za-z0-9_-]`.
+    pub fn service_path(self, robot: &str) -> Result<String, IpcError> {
+        let ok = !robot.is_empty()
+            && robot.len() <= 64
+            && robot
+                .bytes()
+                .all(|b| b.is_ascii_alphanumeric() || b == b'_' || b == b'-');
+        if !ok {
+            return Err(IpcError::BadRobotName(robot.to_string()));
+        }
+        Ok(format!("spatula/{robot}/{}", self.suffix()))
+    }
+
+    /// The iceoryx2 service name [`service_path`](Self::service_path).
+    ///
+    /// # Errors
+    /// As [`service_path`](Self::service_path); [`IpcError::BadName`] if iceoryx2 refuses it.
+    pub fn service_name(self, robot: &str) -> Result<ServiceName, IpcError> {
+        let path = self.service_path(robot)?;
+        ServiceName::new(&path).map_err(|e| IpcError::BadName {
+            what: "service name",
+            name: path,
+            reason: format!("{e:?}"),
+        })
+    }
+}
+
+/// A default iceoryx2 config (no config file is read) whose files all start with `prefix`:
+/// processes with different prefixes never see each other's services (one prefix per robot, or
+/// per test).
+///
+/// # Errors
+/// [`IpcError::BadPrefix`] unless `prefix` is 1–64 of `[A-Za-z0-9_.-]`.
+pub fn config_with_prefix(prefix: &str) -> Result<Config, IpcError> {
+    let ok = !prefix.is_empty()
+        && prefix.len() <= 64
+        && prefix
+            .bytes()
+            .all(|b| b.is_ascii_alphanumeric() || b"_-.".contains(&b));
+    if !ok {
+        return Err(IpcError::BadPrefix(prefix.to_string()));
+    }
+    let mut cfg = Config::default();
+    cfg.global.prefix = FileName::new(prefix.as_bytes()).map_err(|e| IpcError::BadName {
+        what: "prefix",
+        name: prefix.to_string(),
+        reason: format!("{e:?}"),
+    })?;
+    Ok(cfg)
+}
+
+/// A prefix no other process or thread uses: `sp_<tag>_<pid>_<counter>_<nanos>_` (tag cut to
+/// 16 characters of `[A-Za-z0-9_]`). For tests, with [`config_with_prefix`] and
+/// [`remove_shm_files`].
+pub fn unique_prefix(tag: &str) -> String {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let tag: String = tag
+        .chars()
+        .filter(|c| c.is_ascii_alphanumeric() || *c == '_')
+        .take(16)
+        .collect();
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.subsec_nanos());
+    format!(
+        "sp_{tag}_{}_{}_{nanos}_",
+        std::process::id(),
+        COUNTER.fetch_add(1, Ordering::Relaxed)
+    )
+}
+
+/// Removes `/dev/shm/<prefix>*` and returns how many files went. Only for a prefix no running
+/// process uses (a test's own [`unique_prefix`]): iceoryx2 leaves a small node-counter segment
+/// per prefix behind by design.
+///
+/// # Errors
+/// Reading `/dev/shm` or removing a file failed.
+pub fn remove_shm_files(prefix: &str) -> std::io::Result<usize> {
+    if prefix.is_empty() {
+        return Ok(0);
+    }
+    let mut n = 0;
+    for entry in std::fs::read_dir("/dev/shm")? {
+        let entry = entry?;
+        if entry.file_name().as_encoded_bytes().starts_with(prefix.as_bytes()) {
+            std::fs::remove_file(entry.path())?;
+            n += 1;
+        }
+    }
+    Ok(n)
+}
+
+/// A node named `name` (≤ 128 bytes) with `config`.
+///
+/// # Errors
+/// [`IpcError::BadName`] for the name, [`IpcError::Node`] if iceoryx2 cannot create it.
+pub fn node(name: &str, config: &Config) -> Result<Node<Transport>, IpcError> {
+    let node_name = NodeName::new(name).map_err(|e| IpcError::BadName {
+        what: "node name",
+        name: name.to_string(),
+        reason: format!("{e:?}"),
+    })?;
+    Ok(NodeBuilder::new()
+        .name(&node_name)
+        .config(config)
+        .create::<Transport>()?)
+}
+
+type PubSub<T> = iceoryx2::service::port_factory::publish_subscribe::PortFactory<Transport, T, ()>;
+type Event = iceoryx2::service::port_factory::event::PortFactory<Transport>;
+
+/// Opens (or creates) the pub/sub and event services of `T`'s topic for `robot`.
+fn open_services<T: Message>(
+    node: &Node<Transport>,
+    robot: &str,
+) -> Result<(PubSub<T>, Event), IpcError> {
+    let name = T::TOPIC.service_name(robot)?;
+    let q = T::TOPIC.qos();
+    let pubsub = node
+        .service_builder(&name)
+        .publish_subscribe::<T>()
+        .enable_safe_overflow(q.enable_safe_overflow)
+        .history_size(q.history_size)
+        .subscriber_max_buffer_size(q.subscriber_max_buffer_size)
+        .subscriber_max_borrowed_samples(q.subscriber_max_borrowed_samples)
+        .max_publishers(q.max_publishers)
+        .max_subscribers(q.max_subscribers)
+        .max_nodes(q.max_nodes)
+        .open_or_create()
+        .map_err(|source| IpcError::PubSubService {
+            service: name.to_string(),
+            source,
+        })?;
+    let event = node
+        .service_builder(&name)
+        .event()
+        .max_notifiers(q.max_publishers)
+        .max_listeners(q.max_subscribers)
+        .max_nodes(q.max_nodes)
+        .open_or_create()
+        .map_err(|source| IpcError::EventService {
+            service: name.to_string(),
+            source,
+        })?;
+    Ok((pubsub, event))
+}
+
+/// The sending end of a topic: a publisher and a notifier on the same service name.
+pub struct Outbox<T: Message> {
+    publisher: Publisher<Transport, T, ()>,
+    notifier: Notifier<Transport>,
+    _event: Event,
+    _pubsub: PubSub<T>,
+}
+
+impl<T: Message> Outbox<T> {
+    /// Opens (or creates) `T`'s topic for `robot` on `node` and a publisher and notifier on it.
+    ///
+    /// # Errors
+    /// [`IpcError`] from the names, the services or the ports.
+    pub fn open(node: &Node<Transport>, robot: &str) -> Result<Self, IpcError> {
+        let (pubsub, event) = open_services::<T>(node, robot)?;
+        let publisher = pubsub.publisher_builder().max_loaned_samples(1).create()?;
+        let notifier = event.notifier_builder().create()?;
+        Ok(Outbox {
+            publisher,
+            notifier,
+            _event: event,
+            _pubsub: pubsub,
+        })
+    }
+
+    /// Publishes a copy of `msg` into a loaned sample and wakes the listeners. Returns how many
+    /// subscribers got it (0: nobody listens yet; a latched topic still keeps it as history).
+    ///
+    /// The message is not validated here: senders build messages through the constructors.
+    ///
+    /// # Errors
+    /// [`IpcError::Loan`], [`IpcError::Send`], [`IpcError::Notify`].
+    pub fn send(&self, msg: &T) -> Result<usize, IpcError> {
+        let sample = self.publisher.loan_uninit()?;
+        // write_payload copies every byte of `T`, padding included (there is none: Pod), so a
+        // reused chunk keeps nothing of the previous message.
+        let sample = sample.write_payload(*msg);
+        let delivered = sample.send()?;
+        self.notifier.notify()?;
+        Ok(delivered)
+    }
+
+    /// Connects to subscribers that appeared since the last send, delivering the history to
+    /// them now rather than with the next send.
+    ///
+    /// # Errors
+    /// [`IpcError::Connection`].
+    pub fn update_connections(&self) -> Result<(), IpcError> {
+        Ok(self.publisher.update_connections()?)
+    }
+}
+
+/// The receiving end of a topic: a subscriber and a listener on the same service name.
+pub struct Inbox<T: Message> {
+    subscriber: Subscriber<Transport, T, ()>,
+    listener: Listener<Transport>,
+    _event: Event,
+    _pubsub: PubSub<T>,
+    _marker: PhantomData<T>,
+}
+
+impl<T: Message> Inbox<T> {
+    /// Opens (or creates) `T`'s topic for `robot` on `node` and a subscriber and listener on it.
+    ///
+    /// # Errors
+    /// [`IpcError`] from the names, the services or the ports.
+    pub fn open(node: &Node<Transport>, robot: &str) -> Result<Self, IpcError> {
+        let (pubsub, event) = open_services::<T>(node, robot)?;
+        let subscriber = pubsub.subscriber_builder().create()?;
+        let listener = event.listener_builder().create()?;
+        Ok(Inbox {
+            subscriber,
+            listener,
+            _event: event,
+            _pubsub: pubsub,
+            _marker: PhantomData,
+        })
+    }
+
+    /// The listener, to attach to a [`WaitSet`](iceoryx2::prelude::WaitSet)
+    /// (`waitset.attach_notification(inbox.listener())`).
+    pub fn listener(&self) -> &Listener<Transport> {
+        &self.listener
+    }
+
+    /// Consumes the pending events, then hands every pending sample to `f`, oldest first, and
+    /// returns how many there were. Samples are not validated (see [`drain_checked`](Self::drain_checked)).
+    ///
+    /// # Errors
+    /// [`IpcError::Wait`], [`IpcError::Receive`].
+    pub fn drain(&self, mut f: impl FnMut(&T)) -> Result<usize, IpcError> {
+        self.listener.try_wait(|_| {})?;
+        let mut n = 0;
+        while let Some(sample) = self.subscriber.receive()? {
+            f(sample.payload());
+            n += 1;
+        }
+        Ok(n)
+    }
+
+    /// As [`drain`](Self::drain), but hands `f` each sample validated against
+    /// `expected_fingerprint`.
+    ///
+    /// # Errors
+    /// As [`drain`](Self::drain).
+    pub fn drain_checked(
+        &self,
+        expected_fingerprint: u64,
+        mut f: impl FnMut(Result<&T, MessageError>),
+    ) -> Result<usize, IpcError> {
+        self.drain(|m| f(m.validate(expected_fingerprint).map(|()| m)))
+    }
+}
