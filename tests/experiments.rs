@@ -452,12 +452,12 @@ fn plan_json_has_the_shape_of_the_spec() {
                 }
             }
         }
-        // Every re-placed object has a `replacement` fluent.
+        // Every object re-placed on the support it was seen on has a `replacement` fluent.
         for p in plan["placements"].as_array().expect("placements") {
             let obj = p["object"].as_str().expect("object");
-            let observed = fluents
-                .iter()
-                .any(|f| f["origin"] == "observed" && f["args"][0] == obj);
+            let observed = fluents.iter().any(|f| {
+                f["origin"] == "observed" && f["args"][0] == obj && f["args"][1] == p["support"]
+            });
             if p["moved"] == true && observed {
                 assert!(
                     fluents

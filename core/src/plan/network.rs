@@ -161,7 +161,8 @@ impl Network {
     /// An empty network for `program`, with the given supports.
     pub fn new(program: &Program, supports: Vec<SupportNet>, flags: usize) -> Network {
         Network {
-            stn: Stn::with_capacity(program.horizon, 64),
+            // Room for the problem's fluents and a few actions each before the matrix grows.
+            stn: Stn::with_capacity(program.horizon, 1 + 16 * (program.fluents.len() + program.goals.len() + 2)),
             nodes: Vec::new(),
             instances: Vec::new(),
             supports,

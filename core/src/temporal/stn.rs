@@ -67,6 +67,7 @@ pub struct Stn {
     trail: Vec<Entry>,
     rows: Vec<u32>,
     cols: Vec<u32>,
+    vals: Vec<i32>,
 }
 
 impl Stn {
@@ -89,6 +90,7 @@ impl Stn {
             trail: Vec::new(),
             rows: Vec::new(),
             cols: Vec::new(),
+            vals: Vec::new(),
         }
     }
 
@@ -266,24 +268,28 @@ impl Stn {
             }
         }
         let (urow, vrow) = (ui * cap, vi * cap);
+        self.vals.clear();
         for j in 0..n {
-            if w + self.d[vrow + j] < self.d[urow + j] {
+            let dv = self.d[vrow + j];
+            if w + dv < self.d[urow + j] {
                 self.cols.push(j as u32);
+                self.vals.push(w + dv);
             }
         }
+        let (cols, vals) = (&self.cols, &self.vals);
         for &i in &self.rows {
-            let i = i as usize;
-            let via = self.d[i * cap + ui] + w;
-            for &j in &self.cols {
-                let j = j as usize;
-                let cell = i * cap + j;
-                let cand = via + self.d[vrow + j];
-                if cand < self.d[cell] {
+            let row = &mut self.d[i as usize * cap..i as usize * cap + n];
+            let via = row[ui];
+            for (&j, &wv) in cols.iter().zip(vals) {
+                // via + w + d(v, j), with w folded into vals.
+                let cand = via + wv;
+                let cell = &mut row[j as usize];
+                if cand < *cell {
                     self.trail.push(Entry {
-                        cell: cell as u32,
-                        old: self.d[cell],
+                        cell: i * cap as u32 + j,
+                        old: *cell,
                     });
-                    self.d[cell] = cand;
+                    *cell = cand;
                 }
             }
         }
