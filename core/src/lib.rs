@@ -12,3 +12,4 @@ pub mod plan;
 pub mod scene;
 pub mod spatial;
 pub mod temporal;
+pub mod world;

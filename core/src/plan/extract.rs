@@ -12,6 +12,10 @@ use crate::spatial::placement::place_most_centred;
 pub struct PlanAction {
     /// Its node in the network.
     pub node: NodeId,
+    /// The operator.
+    pub op: crate::model::OperatorId,
+    /// Its arguments.
+    pub objects: Vec<crate::model::ObjectId>,
     /// The operator's name.
     pub name: String,
     /// Its arguments' names.
@@ -172,6 +176,8 @@ pub fn extract(p: &mut Planner) -> Plan {
         match &node.kind {
             NodeKind::Action { op, args } => actions.push(PlanAction {
                 node: n,
+                op: *op,
+                objects: args.clone(),
                 name: program.operators[op.ix()].name.clone(),
                 args: args.iter().map(name).collect(),
                 start,

@@ -1,0 +1,489 @@
+//! The planner's picture of the world while a robot runs: what holds now, what was last seen
+//! on each bounded support, and the goals; and the problem to plan from it.
+//!
+//! Replanning starts from the world as it is now: what the robot has done is part of that
+//! world (an action that succeeded has ended its preconditions and begun its effects), so a
+//! new plan never undoes finished work, and an action still running is waited for before the
+//! world is planned from again. Observations replace what was seen on their support; the
+//! planner keeps its plan unless what is seen differs from what it expects by more than a
+//! tolerance.
+
+pub mod effects;
+
+use crate::model::{Arg, FluentDef, GroundAtom, ObjectId, OperatorId, PredicateId, Program, RectBounds, Usage};
+use crate::temporal::allen::{Range, INF};
+use effects::Deletes;
+
+/// An exact rectangle `[x1, x2, y1, y2]`.
+pub type Rect = [i64; 4];
+
+/// One object seen on a support.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Seen {
+    /// The object.
+    pub object: ObjectId,
+    /// Its footprint on the support.
+    pub rect: Rect,
+}
+
+/// How an observation differs from what the planner expected on its support.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Change {
+    /// Objects seen farther than the tolerance from where they were expected.
+    pub moved: Vec<ObjectId>,
+    /// Objects seen that were not expected there.
+    pub appeared: Vec<ObjectId>,
+    /// Objects expected there and not seen.
+    pub vanished: Vec<ObjectId>,
+}
+
+impl Change {
+    /// Nothing that matters changed.
+    pub fn is_empty(&self) -> bool {
+        self.moved.is_empty() && self.appeared.is_empty() && self.vanished.is_empty()
+    }
+}
+
+/// The world model.
+#[derive(Clone, Debug)]
+pub struct World {
+    base: Program,
+    deletes: Deletes,
+    /// What holds now, but for placements on bounded supports.
+    facts: Vec<GroundAtom>,
+    /// What is on each bounded support: (support, objects).
+    seen: Vec<(ObjectId, Vec<Seen>)>,
+    /// Goals by id.
+    goals: Vec<(u64, GroundAtom)>,
+}
+
+/// A goal refers to an object or predicate the domain does not have.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum WorldError {
+    /// No such object.
+    #[error("unknown object `{0}`")]
+    UnknownObject(String),
+    /// No such predicate with that many arguments.
+    #[error("unknown predicate `{0}` with {1} argument(s)")]
+    UnknownPredicate(String, usize),
+    /// `on(x, s)` on something that is not a bounded support, from an observation.
+    #[error("`{0}` is not a bounded support")]
+    NotABoundedSupport(String),
+}
+
+impl World {
+    /// The world a program's problem describes (its fluents as what holds now, its goals).
+    pub fn new(program: &Program) -> World {
+        let mut w = World {
+            base: program.clone(),
+            deletes: Deletes::of(program),
+            facts: Vec::new(),
+            seen: Vec::new(),
+            goals: Vec::new(),
+        };
+        for f in &program.fluents {
+            match (program.spatial_args(&f.atom), &f.at) {
+                (Some((obj, s)), Some(at)) if program.is_bounded_support(s) => {
+                    let rect = [at[0].lo, at[1].lo, at[2].lo, at[3].lo];
+                    w.support_mut(s).push(Seen { object: obj, rect });
+                }
+                _ => w.facts.push(f.atom.clone()),
+            }
+        }
+        for (i, g) in program.goals.iter().enumerate() {
+            w.goals.push((i as u64, g.atom.clone()));
+        }
+        w
+    }
+
+    /// The program the world was made from.
+    pub fn program(&self) -> &Program {
+        &self.base
+    }
+
+    fn support_mut(&mut self, s: ObjectId) -> &mut Vec<Seen> {
+        if let Some(i) = self.seen.iter().position(|(k, _)| *k == s) {
+            return &mut self.seen[i].1;
+        }
+        self.seen.push((s, Vec::new()));
+        self.seen.sort_by_key(|(k, _)| *k);
+        let i = self.seen.iter().position(|(k, _)| *k == s).unwrap_or(0);
+        &mut self.seen[i].1
+    }
+
+    /// What is on support `s`, as expected now.
+    pub fn on_support(&self, s: ObjectId) -> &[Seen] {
+        self.seen.iter().find(|(k, _)| *k == s).map_or(&[], |(_, v)| v.as_slice())
+    }
+
+    /// The current goals.
+    pub fn goals(&self) -> &[(u64, GroundAtom)] {
+        &self.goals
+    }
+
+    /// What holds now, placements on bounded supports aside.
+    pub fn facts(&self) -> &[GroundAtom] {
+        &self.facts
+    }
+
+    /// Takes in what was seen on `support` (it replaces what was seen there before) and says
+    /// how it differs from what was expected, by more than `tolerance` on any corner.
+    pub fn observe(&mut self, support: ObjectId, seen: Vec<Seen>, tolerance: i64) -> Result<Change, WorldError> {
+        if !self.base.is_bounded_support(support) {
+            return Err(WorldError::NotABoundedSupport(self.base.objects[support.ix()].name.clone()));
+        }
+        let before = self.on_support(support).to_vec();
+        let mut change = Change::default();
+        for s in &seen {
+            match before.iter().find(|b| b.object == s.object) {
+                Some(b) if b.rect.iter().zip(&s.rect).any(|(x, y)| (x - y).abs() > tolerance) => change.moved.push(s.object),
+                Some(_) => {}
+                None => change.appeared.push(s.object),
+            }
+        }
+        for b in &before {
+            if !seen.iter().any(|s| s.object == b.object) {
+                change.vanished.push(b.object);
+            }
+        }
+        // An object seen here is nowhere else: it left its other supports, and every fact that
+        // competes with its being here for a unit resource (being held: `located(x)`) is over.
+        let Some(on) = self.base.on else {
+            return Err(WorldError::UnknownPredicate("on".into(), 2));
+        };
+        for s in &seen {
+            let obj = s.object;
+            for (k, v) in self.seen.iter_mut() {
+                if *k != support {
+                    v.retain(|x| x.object != obj);
+                }
+            }
+            let here = self.usage_of(&GroundAtom {
+                predicate: on,
+                args: vec![obj, support],
+            });
+            let facts = std::mem::take(&mut self.facts);
+            self.facts = facts
+                .into_iter()
+                .filter(|f| !self.competes(f, &here))
+                .collect();
+        }
+        *self.support_mut(support) = seen;
+        Ok(change)
+    }
+
+    /// Records that the ground action `op(args)` succeeded; `placed` gives the rectangle of
+    /// each object it put on a bounded support (its planned placement).
+    pub fn action_succeeded(&mut self, op: OperatorId, args: &[ObjectId], placed: &[(ObjectId, ObjectId, Rect)]) {
+        let def = &self.base.operators[op.ix()];
+        let ground = |t: &[Arg]| -> Vec<ObjectId> {
+            t.iter()
+                .map(|a| match a {
+                    Arg::Const(c) => *c,
+                    Arg::Param(k) => args.get(*k).copied().unwrap_or(ObjectId(0)),
+                })
+                .collect()
+        };
+        let mut removed = Vec::new();
+        let mut added = Vec::new();
+        for (k, t) in def.requires.iter().enumerate() {
+            if self.deletes.ends[op.ix()].get(k).copied().unwrap_or(false) {
+                removed.push(GroundAtom {
+                    predicate: t.predicate,
+                    args: ground(&t.args),
+                });
+            }
+        }
+        for t in &def.achieves {
+            added.push(GroundAtom {
+                predicate: t.predicate,
+                args: ground(&t.args),
+            });
+        }
+        for atom in removed {
+            match self.base.spatial_args(&atom) {
+                Some((obj, s)) if self.base.is_bounded_support(s) => {
+                    self.support_mut(s).retain(|x| x.object != obj);
+                }
+                _ => self.facts.retain(|f| *f != atom),
+            }
+        }
+        for atom in added {
+            match self.base.spatial_args(&atom) {
+                Some((obj, s)) if self.base.is_bounded_support(s) => {
+                    let rect = placed
+                        .iter()
+                        .find(|(o, sup, _)| *o == obj && *sup == s)
+                        .map(|(_, _, r)| *r);
+                    if let Some(rect) = rect {
+                        let v = self.support_mut(s);
+                        v.retain(|x| x.object != obj);
+                        v.push(Seen { object: obj, rect });
+                    }
+                }
+                _ => {
+                    if !self.facts.contains(&atom) {
+                        self.facts.push(atom);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Adds (or replaces) goal `id`.
+    pub fn add_goal(&mut self, id: u64, atom: GroundAtom) {
+        self.goals.retain(|(g, _)| *g != id);
+        self.goals.push((id, atom));
+    }
+
+    /// Withdraws goal `id`; false if there was none.
+    pub fn withdraw_goal(&mut self, id: u64) -> bool {
+        let before = self.goals.len();
+        self.goals.retain(|(g, _)| *g != id);
+        self.goals.len() != before
+    }
+
+    /// `predicate(args)` by names, checked against the domain.
+    pub fn atom(&self, predicate: &str, args: &[&str]) -> Result<GroundAtom, WorldError> {
+        let pred = self
+            .base
+            .predicates
+            .iter()
+            .position(|p| p.name == predicate && p.arity == args.len())
+            .ok_or_else(|| WorldError::UnknownPredicate(predicate.to_string(), args.len()))?;
+        let args = args
+            .iter()
+            .map(|a| self.base.object(a).ok_or_else(|| WorldError::UnknownObject(a.to_string())))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(GroundAtom {
+            predicate: PredicateId(pred as u32),
+            args,
+        })
+    }
+
+    /// The usage a fluent of this atom has: that of the first operator effect with its
+    /// predicate (a place's `on(?obj, ?loc) uses located(?obj) 1`), ground with its arguments.
+    fn usage_of(&self, atom: &GroundAtom) -> Vec<Usage> {
+        for op in &self.base.operators {
+            for t in &op.achieves {
+                if t.predicate != atom.predicate || t.args.len() != atom.args.len() {
+                    continue;
+                }
+                let mut binding: Vec<Option<ObjectId>> = vec![None; op.params.len()];
+                for (a, v) in t.args.iter().zip(&atom.args) {
+                    if let Arg::Param(k) = a {
+                        binding[*k] = Some(*v);
+                    }
+                }
+                return t
+                    .uses
+                    .iter()
+                    .filter_map(|u| {
+                        let args = u
+                            .args
+                            .iter()
+                            .map(|a| match a {
+                                Arg::Const(c) => Some(*c),
+                                Arg::Param(k) => binding[*k],
+                            })
+                            .collect::<Option<Vec<_>>>()?;
+                        Some(Usage {
+                            resource: u.resource,
+                            args,
+                            amount: u.amount,
+                        })
+                    })
+                    .collect();
+            }
+        }
+        Vec::new()
+    }
+
+    /// Whether fact `f` uses a unit-capacity resource instance that `usage` uses too.
+    fn competes(&self, f: &GroundAtom, usage: &[Usage]) -> bool {
+        self.usage_of(f).iter().any(|u| {
+            self.base.resources[u.resource.ix()].capacity == 1
+                && usage.iter().any(|v| v.resource == u.resource && v.args == u.args)
+        })
+    }
+
+    /// The problem to plan from now: the domain, what holds now (from time 0 of the new plan),
+    /// what is seen on each support (as observations), and the goals.
+    pub fn problem(&self) -> Program {
+        let mut p = self.base.clone();
+        p.fluents.clear();
+        p.goals.clear();
+        p.constraints.clear();
+        let now = |atom: GroundAtom, at: Option<RectBounds>, label: String, uses: Vec<Usage>| FluentDef {
+            label,
+            atom,
+            start: Range::exact(0),
+            end: Range::new(1, INF),
+            at,
+            uses,
+            span: Default::default(),
+        };
+        for (i, f) in self.facts.iter().enumerate() {
+            let uses = self.usage_of(f);
+            p.fluents.push(now(f.clone(), None, format!("now{i}"), uses));
+        }
+        let Some(on) = self.base.on else { return p };
+        for (s, objects) in &self.seen {
+            for o in objects {
+                let atom = GroundAtom {
+                    predicate: on,
+                    args: vec![o.object, *s],
+                };
+                let uses = self.usage_of(&atom);
+                let at = [
+                    Range::exact(o.rect[0]),
+                    Range::exact(o.rect[1]),
+                    Range::exact(o.rect[2]),
+                    Range::exact(o.rect[3]),
+                ];
+                let label = format!("seen_{}", self.base.objects[o.object.ix()].name);
+                p.fluents.push(now(atom, Some(at), label, uses));
+            }
+        }
+        for (id, g) in &self.goals {
+            // A placement goal already true of what is seen needs no plan: the object is an
+            // observation like any other (and re-placed if it breaks the layout).
+            if self.goal_holds(g) {
+                continue;
+            }
+            p.goals.push(FluentDef {
+                label: format!("goal{id}"),
+                atom: g.clone(),
+                start: Range::new(0, INF),
+                end: Range::new(0, INF),
+                at: None,
+                uses: Vec::new(),
+                span: Default::default(),
+            });
+        }
+        p
+    }
+
+    /// Whether every goal holds in the world as it is (a placement goal holds when its object
+    /// is seen on its support).
+    pub fn goals_hold(&self) -> bool {
+        self.goals.iter().all(|(_, g)| self.goal_holds(g))
+    }
+
+    fn goal_holds(&self, g: &GroundAtom) -> bool {
+        match self.base.spatial_args(g) {
+            Some((obj, s)) if self.base.is_bounded_support(s) => self.on_support(s).iter().any(|x| x.object == obj),
+            _ => self.facts.contains(g),
+        }
+    }
+}
+
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lang::{read, Source};
+    use crate::plan::{plan, Options, Outcome, Plan};
+
+    fn program(files: &[(&str, &str)]) -> Program {
+        let sources: Vec<Source> = files.iter().map(|(n, t)| Source::new(*n, *t)).collect();
+        read(&sources).unwrap()
+    }
+
+    fn exp1() -> Program {
+        program(&[
+            ("g5.spl", include_str!("../../../examples/domains/g5.spl")),
+            ("layout-right.spl", include_str!("../../../examples/domains/layout-right.spl")),
+            ("exp1.spl", include_str!("../../../examples/domains/exp1.spl")),
+        ])
+    }
+
+    fn plan_of(p: &Program) -> Plan {
+        match plan(p, &Options::default()).outcome {
+            Outcome::Plan(plan) => plan,
+            other => panic!("expected a plan, got {other:?}"),
+        }
+    }
+
+    /// Runs every action of the plan in order, as a controller that always succeeds would.
+    fn execute(world: &mut World, plan: &Plan) {
+        let p = world.program().clone();
+        for a in &plan.actions {
+            let placed: Vec<(ObjectId, ObjectId, Rect)> = plan
+                .placements
+                .iter()
+                .filter(|pl| a.name == "place" && a.args.first() == Some(&pl.object) && a.args.get(1) == Some(&pl.support))
+                .filter_map(|pl| Some((p.object(&pl.object)?, p.object(&pl.support)?, pl.rect)))
+                .collect();
+            world.action_succeeded(a.op, &a.objects, &placed);
+        }
+    }
+
+    #[test]
+    fn the_problem_of_a_fresh_world_plans_like_the_files() {
+        let p = exp1();
+        let world = World::new(&p);
+        let direct = plan_of(&p);
+        let again = plan_of(&world.problem());
+        let names = |pl: &Plan| pl.actions.iter().map(|a| format!("{}{:?}", a.name, a.args)).collect::<Vec<_>>();
+        assert_eq!(names(&direct), names(&again));
+    }
+
+    #[test]
+    fn after_executing_the_plan_the_goals_hold_and_nothing_is_left_to_do() {
+        let p = exp1();
+        let mut world = World::new(&p);
+        assert!(!world.goals_hold());
+        let first = plan_of(&world.problem());
+        execute(&mut world, &first);
+        assert!(world.goals_hold());
+        let table1 = p.object("table1").unwrap();
+        assert_eq!(world.on_support(table1).len(), 3, "fork, knife and cup on the table");
+        assert!(world.facts().is_empty(), "nothing held, nothing on the tray: {:?}", world.facts());
+        let rest = plan_of(&world.problem());
+        assert!(rest.actions.is_empty(), "a finished world needs no action: {:?}", rest.actions);
+    }
+
+    #[test]
+    fn half_way_replanning_never_redoes_finished_work() {
+        let p = exp1();
+        let mut world = World::new(&p);
+        let first = plan_of(&world.problem());
+        let done = 3; // place(cup1, tray1), pick(fork1, table1), place(fork1, table1)
+        let mut head = first.clone();
+        head.actions.truncate(done);
+        execute(&mut world, &head);
+        let rest = plan_of(&world.problem());
+        assert_eq!(rest.actions.len(), first.actions.len() - done);
+        assert!(!rest.actions.iter().any(|a| a.args.first().map(String::as_str) == Some("fork1")));
+    }
+
+    #[test]
+    fn an_observation_within_tolerance_changes_nothing_and_a_moved_object_is_reported() {
+        let p = exp1();
+        let mut world = World::new(&p);
+        let table1 = p.object("table1").unwrap();
+        let fork = p.object("fork1").unwrap();
+        let knife = p.object("knife1").unwrap();
+        let seen = vec![Seen { object: fork, rect: [24, 28, 11, 27] }, Seen { object: knife, rect: [32, 36, 10, 26] }];
+        assert!(world.observe(table1, seen, 1).unwrap().is_empty());
+        let moved = vec![Seen { object: fork, rect: [20, 24, 10, 26] }];
+        let change = world.observe(table1, moved, 1).unwrap();
+        assert_eq!(change.moved, vec![fork]);
+        assert_eq!(change.vanished, vec![knife]);
+    }
+
+    #[test]
+    fn an_object_seen_on_the_table_is_no_longer_held() {
+        let p = exp1();
+        let mut world = World::new(&p);
+        let table1 = p.object("table1").unwrap();
+        let cup = p.object("cup1").unwrap();
+        assert_eq!(world.facts().len(), 1);
+        let mut seen = world.on_support(table1).to_vec();
+        seen.push(Seen { object: cup, rect: [26, 32, 13, 19] });
+        let change = world.observe(table1, seen, 0).unwrap();
+        assert_eq!(change.appeared, vec![cup]);
+        assert!(world.facts().is_empty());
+    }
+}
