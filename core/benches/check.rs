@@ -11,12 +11,30 @@ const LEFT: &str = include_str!("../../examples/domains/layout-left.spl");
 
 fn layout_check(c: &mut Criterion) {
     let cases: [(&str, Vec<&str>); 6] = [
-        ("exp1", vec![G5, RIGHT, include_str!("../../examples/domains/exp1.spl")]),
-        ("exp2", vec![G5, RIGHT, include_str!("../../examples/domains/exp2.spl")]),
-        ("exp3", vec![G5, LEFT, include_str!("../../examples/domains/exp3.spl")]),
-        ("exp4", vec![PR2, include_str!("../../examples/domains/exp4.spl")]),
-        ("exp5", vec![PR2, include_str!("../../examples/domains/exp5.spl")]),
-        ("tidy7", vec![G5, RIGHT, include_str!("../../examples/domains/tidy.spl")]),
+        (
+            "exp1",
+            vec![G5, RIGHT, include_str!("../../examples/domains/exp1.spl")],
+        ),
+        (
+            "exp2",
+            vec![G5, RIGHT, include_str!("../../examples/domains/exp2.spl")],
+        ),
+        (
+            "exp3",
+            vec![G5, LEFT, include_str!("../../examples/domains/exp3.spl")],
+        ),
+        (
+            "exp4",
+            vec![PR2, include_str!("../../examples/domains/exp4.spl")],
+        ),
+        (
+            "exp5",
+            vec![PR2, include_str!("../../examples/domains/exp5.spl")],
+        ),
+        (
+            "tidy7",
+            vec![G5, RIGHT, include_str!("../../examples/domains/tidy.spl")],
+        ),
     ];
     let mut group = c.benchmark_group("check");
     for (name, texts) in cases {

@@ -110,9 +110,7 @@ pub fn fingerprint(program: &Program) -> u64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use spatula_core::model::{
-        Concept, ConceptId, Object, OperatorDef, Predicate, Resource,
-    };
+    use spatula_core::model::{Concept, ConceptId, Object, OperatorDef, Predicate, Resource};
 
     fn program() -> Program {
         Program {

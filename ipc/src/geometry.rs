@@ -234,8 +234,8 @@ mod tests {
         // support turned 90° in the robot frame: support x = robot y, support y = -robot x
         let support = Pose::from_xyz_yaw(2.0, 0.0, 0.0, FRAC_PI_2);
         // object at support (0.42, 0.18), yaw 0 in the support's frame → yaw 90° in the robot's
-        let in_robot = support.to_isometry()
-            * Pose::from_xyz_yaw(0.42, 0.18, 0.0, 0.0).to_isometry();
+        let in_robot =
+            support.to_isometry() * Pose::from_xyz_yaw(0.42, 0.18, 0.0, 0.0).to_isometry();
         let o = obj(Pose::from_isometry(&in_robot), 0.04, 0.16);
         assert_eq!(
             footprint_on_support(&o, 1, &support, CM).unwrap(),
@@ -295,7 +295,11 @@ mod tests {
         let good = obj(Pose::from_xyz_yaw(0.4, 0.2, 0.0, 0.0), 0.04, 0.16);
         assert!(matches!(
             footprint_on_support(&good, 2, &Pose::IDENTITY, CM),
-            Err(MessageError::BadEnum { field: "frame", value: 2, .. })
+            Err(MessageError::BadEnum {
+                field: "frame",
+                value: 2,
+                ..
+            })
         ));
         assert!(matches!(
             footprint_on_support(&good, 0, &Pose::IDENTITY, 0.0),
@@ -303,18 +307,27 @@ mod tests {
         ));
         assert!(matches!(
             footprint_on_support(&good, 0, &Pose::IDENTITY, f64::NAN),
-            Err(MessageError::NotFinite { field: "units_per_metre", .. })
+            Err(MessageError::NotFinite {
+                field: "units_per_metre",
+                ..
+            })
         ));
         // frame 1 needs a valid support pose
         assert!(matches!(
             footprint_on_support(&good, 1, &bytemuck::Zeroable::zeroed(), CM),
-            Err(MessageError::NotUnitQuaternion { field: "support_in_robot.rotation", .. })
+            Err(MessageError::NotUnitQuaternion {
+                field: "support_in_robot.rotation",
+                ..
+            })
         ));
         let mut bad = good;
         bad.pose.translation[1] = f64::INFINITY;
         assert!(matches!(
             footprint_on_support(&bad, 0, &Pose::IDENTITY, CM),
-            Err(MessageError::NotFinite { field: "objects.pose.translation", .. })
+            Err(MessageError::NotFinite {
+                field: "objects.pose.translation",
+                ..
+            })
         ));
         let mut bad = good;
         bad.size[0] = -0.1;

@@ -192,7 +192,11 @@ mod tests {
         let long = "b".repeat(NAME_LEN + 1);
         assert!(matches!(
             Name::new(&long),
-            Err(MessageError::NameTooLong { len: 33, max: 32, .. })
+            Err(MessageError::NameTooLong {
+                len: 33,
+                max: 32,
+                ..
+            })
         ));
         assert!(matches!(
             Name::new("a\0b"),
@@ -202,7 +206,10 @@ mod tests {
         assert_eq!(Name::new("tablé").unwrap().as_str().unwrap(), "tablé");
         // 31 ASCII + a 2-byte char = 33 bytes: refused, and the message cuts at a char boundary
         let s = format!("{}é", "x".repeat(31));
-        assert!(matches!(Name::new(&s), Err(MessageError::NameTooLong { len: 33, .. })));
+        assert!(matches!(
+            Name::new(&s),
+            Err(MessageError::NameTooLong { len: 33, .. })
+        ));
     }
 
     #[test]
@@ -211,11 +218,20 @@ mod tests {
         n.0[5] = b'x';
         assert_eq!(
             n.as_str(),
-            Err(MessageError::NotZeroPadded { field: "name", index: 0 })
+            Err(MessageError::NotZeroPadded {
+                field: "name",
+                index: 0
+            })
         );
         let mut n = Name::EMPTY;
         n.0[0] = 0xff;
-        assert_eq!(n.as_str(), Err(MessageError::NotUtf8 { field: "name", index: 0 }));
+        assert_eq!(
+            n.as_str(),
+            Err(MessageError::NotUtf8 {
+                field: "name",
+                index: 0
+            })
+        );
         assert_eq!(format!("{}", Name::new("mug").unwrap()), "mug");
         assert_eq!(format!("{:?}", Name::new("mug").unwrap()), "Name(\"mug\")");
     }
@@ -234,7 +250,10 @@ mod tests {
         t.0[3] = 1;
         assert_eq!(
             t.as_str(),
-            Err(MessageError::NotZeroPadded { field: "text", index: 0 })
+            Err(MessageError::NotZeroPadded {
+                field: "text",
+                index: 0
+            })
         );
     }
 }

@@ -43,7 +43,10 @@ impl Pose {
 
     /// Whether every number is zero (a pose that was never filled in).
     pub fn is_zero(&self) -> bool {
-        self.translation.iter().chain(&self.rotation).all(|&v| v == 0.0)
+        self.translation
+            .iter()
+            .chain(&self.rotation)
+            .all(|&v| v == 0.0)
     }
 
     /// Checks the pose as element `index`: finite numbers, unit quaternion; faults name

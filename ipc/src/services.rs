@@ -2,7 +2,7 @@
 //!
 //! Every topic is a publish-subscribe service plus an event service of the same name: an
 //! [`Outbox`] publishes then notifies, an [`Inbox`] hands its [`Listener`] to a
-//! [`WaitSet`](iceoryx2::prelude::WaitSet) and [`Inbox::drain`]s when woken. Pub/sub alone never
+//! [`WaitSet`] and [`Inbox::drain`]s when woken. Pub/sub alone never
 //! wakes anybody.
 //!
 //! | topic | service | direction | QoS |
@@ -15,8 +15,6 @@
 //!
 //! Every peer must create or open a service with the same [`Qos`] (or weaker requirements):
 //! QoS given on open are minimum requirements, checked against the creator's.
-
-use core::marker::PhantomData;
 
 use iceoryx2::node::NodeCreationFailure;
 use iceoryx2::port::listener::{Listener, ListenerCreateError, ListenerWaitError};
@@ -288,7 +286,11 @@ pub fn remove_shm_files(prefix: &str) -> std::io::Result<usize> {
     let mut n = 0;
     for entry in std::fs::read_dir("/dev/shm")? {
         let entry = entry?;
-        if entry.file_name().as_encoded_bytes().starts_with(prefix.as_bytes()) {
+        if entry
+            .file_name()
+            .as_encoded_bytes()
+            .starts_with(prefix.as_bytes())
+        {
             std::fs::remove_file(entry.path())?;
             n += 1;
         }
@@ -409,7 +411,6 @@ pub struct Inbox<T: Message> {
     listener: Listener<Transport>,
     _event: Event,
     _pubsub: PubSub<T>,
-    _marker: PhantomData<T>,
 }
 
 impl<T: Message> Inbox<T> {
@@ -426,11 +427,10 @@ impl<T: Message> Inbox<T> {
             listener,
             _event: event,
             _pubsub: pubsub,
-            _marker: PhantomData,
         })
     }
 
-    /// The listener, to attach to a [`WaitSet`](iceoryx2::prelude::WaitSet)
+    /// The listener, to attach to a [`WaitSet`]
     /// (`waitset.attach_notification(inbox.listener())`).
     pub fn listener(&self) -> &Listener<Transport> {
         &self.listener
@@ -438,6 +438,10 @@ impl<T: Message> Inbox<T> {
 
     /// Consumes the pending events, then hands every pending sample to `f`, oldest first, and
     /// returns how many there were. Samples are not validated (see [`drain_checked`](Self::drain_checked)).
+    ///
+    /// Events go first: a sample that lands meanwhile is still read now (its event merely wakes
+    /// the WaitSet once more, for a drain of 0), whereas the other order could consume the event
+    /// of a sample left unread.
     ///
     /// # Errors
     /// [`IpcError::Wait`], [`IpcError::Receive`].

@@ -15,7 +15,7 @@ use spatula_ipc::limits::*;
 use spatula_ipc::*;
 
 fn h(hex: &str) -> Vec<u8> {
-    assert!(hex.len() % 2 == 0, "odd hex literal");
+    assert!(hex.len().is_multiple_of(2), "odd hex literal");
     (0..hex.len())
         .step_by(2)
         .map(|i| u8::from_str_radix(&hex[i..i + 2], 16).unwrap())
@@ -102,14 +102,20 @@ fn pose_layout() {
 
 #[test]
 fn observed_object_layout() {
-    assert_eq!((size_of::<ObservedObject>(), align_of::<ObservedObject>()), (136, 8));
+    assert_eq!(
+        (size_of::<ObservedObject>(), align_of::<ObservedObject>()),
+        (136, 8)
+    );
     let bytes = object_golden();
     assert_eq!(bytes[64..120], pose_golden()[..]);
 }
 
 #[test]
 fn observation_layout() {
-    assert_eq!((size_of::<Observation>(), align_of::<Observation>()), (4472, 8));
+    assert_eq!(
+        (size_of::<Observation>(), align_of::<Observation>()),
+        (4472, 8)
+    );
     golden!(Observation, filled_observation(), {
         fingerprint: h("efcdab8967452301"),
         seq: h("0700000000000000"),
@@ -127,7 +133,10 @@ fn observation_layout() {
 
 #[test]
 fn goal_request_layout() {
-    assert_eq!((size_of::<GoalRequest>(), align_of::<GoalRequest>()), (184, 8));
+    assert_eq!(
+        (size_of::<GoalRequest>(), align_of::<GoalRequest>()),
+        (184, 8)
+    );
     golden!(GoalRequest, filled_goal(), {
         fingerprint: h("efcdab8967452301"),
         id: h("2a00000000000000"),
@@ -145,7 +154,10 @@ fn goal_request_layout() {
 
 #[test]
 fn planned_action_layout() {
-    assert_eq!((size_of::<PlannedAction>(), align_of::<PlannedAction>()), (336, 8));
+    assert_eq!(
+        (size_of::<PlannedAction>(), align_of::<PlannedAction>()),
+        (336, 8)
+    );
     let bytes = action_golden();
     assert_eq!(
         bytes[280..],
@@ -156,7 +168,10 @@ fn planned_action_layout() {
 
 #[test]
 fn plan_message_layout() {
-    assert_eq!((size_of::<PlanMessage>(), align_of::<PlanMessage>()), (21536, 8));
+    assert_eq!(
+        (size_of::<PlanMessage>(), align_of::<PlanMessage>()),
+        (21536, 8)
+    );
     golden!(PlanMessage, filled_plan(), {
         fingerprint: h("efcdab8967452301"),
         plan_id: h("0300000000000000"),
@@ -169,7 +184,10 @@ fn plan_message_layout() {
 
 #[test]
 fn action_feedback_layout() {
-    assert_eq!((size_of::<ActionFeedback>(), align_of::<ActionFeedback>()), (40, 8));
+    assert_eq!(
+        (size_of::<ActionFeedback>(), align_of::<ActionFeedback>()),
+        (40, 8)
+    );
     golden!(ActionFeedback, filled_feedback(), {
         fingerprint: h("efcdab8967452301"),
         plan_id: h("0300000000000000"),
@@ -182,7 +200,10 @@ fn action_feedback_layout() {
 
 #[test]
 fn planner_status_layout() {
-    assert_eq!((size_of::<PlannerStatus>(), align_of::<PlannerStatus>()), (240, 8));
+    assert_eq!(
+        (size_of::<PlannerStatus>(), align_of::<PlannerStatus>()),
+        (240, 8)
+    );
     golden!(PlannerStatus, filled_status(), {
         fingerprint: h("efcdab8967452301"),
         seq: h("0900000000000000"),
@@ -209,7 +230,10 @@ fn planner_status_layout() {
 fn names_and_text_layout() {
     assert_eq!((size_of::<Name>(), align_of::<Name>()), (NAME_LEN, 1));
     assert_eq!(
-        (size_of::<Text<REASON_LEN>>(), align_of::<Text<REASON_LEN>>()),
+        (
+            size_of::<Text<REASON_LEN>>(),
+            align_of::<Text<REASON_LEN>>()
+        ),
         (REASON_LEN, 1)
     );
     assert_eq!(
@@ -220,11 +244,26 @@ fn names_and_text_layout() {
 
 #[test]
 fn type_names() {
-    assert_eq!(<Observation as Message>::type_name(), "spatula_Observation_v1");
-    assert_eq!(<GoalRequest as Message>::type_name(), "spatula_GoalRequest_v1");
-    assert_eq!(<PlanMessage as Message>::type_name(), "spatula_PlanMessage_v1");
-    assert_eq!(<ActionFeedback as Message>::type_name(), "spatula_ActionFeedback_v1");
-    assert_eq!(<PlannerStatus as Message>::type_name(), "spatula_PlannerStatus_v1");
+    assert_eq!(
+        <Observation as Message>::type_name(),
+        "spatula_Observation_v1"
+    );
+    assert_eq!(
+        <GoalRequest as Message>::type_name(),
+        "spatula_GoalRequest_v1"
+    );
+    assert_eq!(
+        <PlanMessage as Message>::type_name(),
+        "spatula_PlanMessage_v1"
+    );
+    assert_eq!(
+        <ActionFeedback as Message>::type_name(),
+        "spatula_ActionFeedback_v1"
+    );
+    assert_eq!(
+        <PlannerStatus as Message>::type_name(),
+        "spatula_PlannerStatus_v1"
+    );
 }
 
 macro_rules! offsets {
@@ -250,7 +289,16 @@ fn write_layout_json() {
         "Observation".into(),
         offsets!(
             Observation,
-            [fingerprint, seq, capture_ns, support, frame, n_objects, support_in_robot, objects]
+            [
+                fingerprint,
+                seq,
+                capture_ns,
+                support,
+                frame,
+                n_objects,
+                support_in_robot,
+                objects
+            ]
         ),
     );
     structs.insert(
@@ -261,16 +309,40 @@ fn write_layout_json() {
         "PlannedAction".into(),
         offsets!(
             PlannedAction,
-            [name, args, n_args, has_placement, start, end, scheduled, support, rect, target_in_robot]
+            [
+                name,
+                args,
+                n_args,
+                has_placement,
+                start,
+                end,
+                scheduled,
+                support,
+                rect,
+                target_in_robot
+            ]
         ),
     );
     structs.insert(
         "PlanMessage".into(),
-        offsets!(PlanMessage, [fingerprint, plan_id, observation_seq, n_actions, _pad, actions]),
+        offsets!(
+            PlanMessage,
+            [
+                fingerprint,
+                plan_id,
+                observation_seq,
+                n_actions,
+                _pad,
+                actions
+            ]
+        ),
     );
     structs.insert(
         "ActionFeedback".into(),
-        offsets!(ActionFeedback, [fingerprint, plan_id, action, kind, time, stamp_ns]),
+        offsets!(
+            ActionFeedback,
+            [fingerprint, plan_id, action, kind, time, stamp_ns]
+        ),
     );
     structs.insert(
         "PlannerStatus".into(),

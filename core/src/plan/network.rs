@@ -162,7 +162,10 @@ impl Network {
     pub fn new(program: &Program, supports: Vec<SupportNet>, flags: usize) -> Network {
         Network {
             // Room for the problem's fluents and a few actions each before the matrix grows.
-            stn: Stn::with_capacity(program.horizon, 1 + 16 * (program.fluents.len() + program.goals.len() + 2)),
+            stn: Stn::with_capacity(
+                program.horizon,
+                1 + 16 * (program.fluents.len() + program.goals.len() + 2),
+            ),
             nodes: Vec::new(),
             instances: Vec::new(),
             supports,
@@ -334,7 +337,10 @@ impl Network {
     pub fn may_be_equal(&self, a: NodeId, b: NodeId) -> bool {
         let (a, b) = (&self.nodes[a as usize], &self.nodes[b as usize]);
         let d = |x, y| self.stn.distance(x, y);
-        d(a.start, b.start) >= 0 && d(b.start, a.start) >= 0 && d(a.end, b.end) >= 0 && d(b.end, a.end) >= 0
+        d(a.start, b.start) >= 0
+            && d(b.start, a.start) >= 0
+            && d(a.end, b.end) >= 0
+            && d(b.end, a.end) >= 0
     }
 
     /// The room `a` before `b` (a ends no later than b starts) would leave: the largest

@@ -52,7 +52,12 @@ pub fn run(p: &mut Planner, options: &Options, started: Instant) -> Report {
         match settle(p, &mut buf) {
             Next::Done => return finish(Outcome::Plan(extract::extract(p)), stats),
             Next::DeadEnd(c) if stack.is_empty() => {
-                return finish(Outcome::Infeasible { reason: describe(p, &c) }, stats);
+                return finish(
+                    Outcome::Infeasible {
+                        reason: describe(p, &c),
+                    },
+                    stats,
+                );
             }
             Next::DeadEnd(_) => {}
             Next::Pick(conflict) => {
@@ -99,7 +104,12 @@ pub fn run(p: &mut Planner, options: &Options, started: Instant) -> Report {
                 p.net.forget(done.mark);
                 stats.backtracks += 1;
                 if stack.is_empty() {
-                    return finish(Outcome::Infeasible { reason: describe(p, &done.conflict) }, stats);
+                    return finish(
+                        Outcome::Infeasible {
+                            reason: describe(p, &done.conflict),
+                        },
+                        stats,
+                    );
                 }
                 spare.push(done.resolvers);
                 continue;
@@ -264,7 +274,9 @@ fn select(p: &Planner, buf: &mut Vec<NodeId>) -> Selection {
         for c in forced {
             let mut one = Vec::with_capacity(1);
             match &c {
-                Conflict::Spatial { support, a, b } => feasibility::resolvers(&p.net, *support, *a, *b, &mut one),
+                Conflict::Spatial { support, a, b } => {
+                    feasibility::resolvers(&p.net, *support, *a, *b, &mut one)
+                }
                 Conflict::Resource { users, .. } => resource::resolvers(&p.net, users, &mut one),
                 _ => {}
             }

@@ -79,7 +79,12 @@ mod tests {
             (&program.operators[i], &d.ends[i])
         };
         let (pick, ends) = by_name("pick");
-        let labels: Vec<(&str, bool)> = pick.requires.iter().map(|t| t.label.as_str()).zip(ends.iter().copied()).collect();
+        let labels: Vec<(&str, bool)> = pick
+            .requires
+            .iter()
+            .map(|t| t.label.as_str())
+            .zip(ends.iter().copied())
+            .collect();
         assert_eq!(labels, vec![("o", true), ("r", false), ("s", false)]);
         let (_, ends) = by_name("place");
         assert_eq!(ends, &vec![true, false, false]);

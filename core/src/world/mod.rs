@@ -10,7 +10,9 @@
 
 pub mod effects;
 
-use crate::model::{Arg, FluentDef, GroundAtom, ObjectId, OperatorId, PredicateId, Program, RectBounds, Usage};
+use crate::model::{
+    Arg, FluentDef, GroundAtom, ObjectId, OperatorId, PredicateId, Program, RectBounds, Usage,
+};
 use crate::temporal::allen::{Range, INF};
 use effects::Deletes;
 
@@ -113,7 +115,10 @@ impl World {
 
     /// What is on support `s`, as expected now.
     pub fn on_support(&self, s: ObjectId) -> &[Seen] {
-        self.seen.iter().find(|(k, _)| *k == s).map_or(&[], |(_, v)| v.as_slice())
+        self.seen
+            .iter()
+            .find(|(k, _)| *k == s)
+            .map_or(&[], |(_, v)| v.as_slice())
     }
 
     /// The current goals.
@@ -128,15 +133,29 @@ impl World {
 
     /// Takes in what was seen on `support` (it replaces what was seen there before) and says
     /// how it differs from what was expected, by more than `tolerance` on any corner.
-    pub fn observe(&mut self, support: ObjectId, seen: Vec<Seen>, tolerance: i64) -> Result<Change, WorldError> {
+    pub fn observe(
+        &mut self,
+        support: ObjectId,
+        seen: Vec<Seen>,
+        tolerance: i64,
+    ) -> Result<Change, WorldError> {
         if !self.base.is_bounded_support(support) {
-            return Err(WorldError::NotABoundedSupport(self.base.objects[support.ix()].name.clone()));
+            return Err(WorldError::NotABoundedSupport(
+                self.base.objects[support.ix()].name.clone(),
+            ));
         }
         let before = self.on_support(support).to_vec();
         let mut change = Change::default();
         for s in &seen {
             match before.iter().find(|b| b.object == s.object) {
-                Some(b) if b.rect.iter().zip(&s.rect).any(|(x, y)| (x - y).abs() > tolerance) => change.moved.push(s.object),
+                Some(b)
+                    if b.rect
+                        .iter()
+                        .zip(&s.rect)
+                        .any(|(x, y)| (x - y).abs() > tolerance) =>
+                {
+                    change.moved.push(s.object)
+                }
                 Some(_) => {}
                 None => change.appeared.push(s.object),
             }
@@ -174,7 +193,12 @@ impl World {
 
     /// Records that the ground action `op(args)` succeeded; `placed` gives the rectangle of
     /// each object it put on a bounded support (its planned placement).
-    pub fn action_succeeded(&mut self, op: OperatorId, args: &[ObjectId], placed: &[(ObjectId, ObjectId, Rect)]) {
+    pub fn action_succeeded(
+        &mut self,
+        op: OperatorId,
+        args: &[ObjectId],
+        placed: &[(ObjectId, ObjectId, Rect)],
+    ) {
         let def = &self.base.operators[op.ix()];
         let ground = |t: &[Arg]| -> Vec<ObjectId> {
             t.iter()
@@ -253,7 +277,11 @@ impl World {
             .ok_or_else(|| WorldError::UnknownPredicate(predicate.to_string(), args.len()))?;
         let args = args
             .iter()
-            .map(|a| self.base.object(a).ok_or_else(|| WorldError::UnknownObject(a.to_string())))
+            .map(|a| {
+                self.base
+                    .object(a)
+                    .ok_or_else(|| WorldError::UnknownObject(a.to_string()))
+            })
             .collect::<Result<Vec<_>, _>>()?;
         Ok(GroundAtom {
             predicate: PredicateId(pred as u32),
@@ -303,7 +331,9 @@ impl World {
     fn competes(&self, f: &GroundAtom, usage: &[Usage]) -> bool {
         self.usage_of(f).iter().any(|u| {
             self.base.resources[u.resource.ix()].capacity == 1
-                && usage.iter().any(|v| v.resource == u.resource && v.args == u.args)
+                && usage
+                    .iter()
+                    .any(|v| v.resource == u.resource && v.args == u.args)
         })
     }
 
@@ -314,18 +344,20 @@ impl World {
         p.fluents.clear();
         p.goals.clear();
         p.constraints.clear();
-        let now = |atom: GroundAtom, at: Option<RectBounds>, label: String, uses: Vec<Usage>| FluentDef {
-            label,
-            atom,
-            start: Range::exact(0),
-            end: Range::new(1, INF),
-            at,
-            uses,
-            span: Default::default(),
-        };
+        let now =
+            |atom: GroundAtom, at: Option<RectBounds>, label: String, uses: Vec<Usage>| FluentDef {
+                label,
+                atom,
+                start: Range::exact(0),
+                end: Range::new(1, INF),
+                at,
+                uses,
+                span: Default::default(),
+            };
         for (i, f) in self.facts.iter().enumerate() {
             let uses = self.usage_of(f);
-            p.fluents.push(now(f.clone(), None, format!("now{i}"), uses));
+            p.fluents
+                .push(now(f.clone(), None, format!("now{i}"), uses));
         }
         let Some(on) = self.base.on else { return p };
         for (s, objects) in &self.seen {
@@ -372,12 +404,13 @@ impl World {
 
     fn goal_holds(&self, g: &GroundAtom) -> bool {
         match self.base.spatial_args(g) {
-            Some((obj, s)) if self.base.is_bounded_support(s) => self.on_support(s).iter().any(|x| x.object == obj),
+            Some((obj, s)) if self.base.is_bounded_support(s) => {
+                self.on_support(s).iter().any(|x| x.object == obj)
+            }
             _ => self.facts.contains(g),
         }
     }
 }
-
 
 #[cfg(test)]
 mod tests {
@@ -393,8 +426,14 @@ mod tests {
     fn exp1() -> Program {
         program(&[
             ("g5.spl", include_str!("../../../examples/domains/g5.spl")),
-            ("layout-right.spl", include_str!("../../../examples/domains/layout-right.spl")),
-            ("exp1.spl", include_str!("../../../examples/domains/exp1.spl")),
+            (
+                "layout-right.spl",
+                include_str!("../../../examples/domains/layout-right.spl"),
+            ),
+            (
+                "exp1.spl",
+                include_str!("../../../examples/domains/exp1.spl"),
+            ),
         ])
     }
 
@@ -412,7 +451,11 @@ mod tests {
             let placed: Vec<(ObjectId, ObjectId, Rect)> = plan
                 .placements
                 .iter()
-                .filter(|pl| a.name == "place" && a.args.first() == Some(&pl.object) && a.args.get(1) == Some(&pl.support))
+                .filter(|pl| {
+                    a.name == "place"
+                        && a.args.first() == Some(&pl.object)
+                        && a.args.get(1) == Some(&pl.support)
+                })
                 .filter_map(|pl| Some((p.object(&pl.object)?, p.object(&pl.support)?, pl.rect)))
                 .collect();
             world.action_succeeded(a.op, &a.objects, &placed);
@@ -425,7 +468,12 @@ mod tests {
         let world = World::new(&p);
         let direct = plan_of(&p);
         let again = plan_of(&world.problem());
-        let names = |pl: &Plan| pl.actions.iter().map(|a| format!("{}{:?}", a.name, a.args)).collect::<Vec<_>>();
+        let names = |pl: &Plan| {
+            pl.actions
+                .iter()
+                .map(|a| format!("{}{:?}", a.name, a.args))
+                .collect::<Vec<_>>()
+        };
         assert_eq!(names(&direct), names(&again));
     }
 
@@ -438,10 +486,22 @@ mod tests {
         execute(&mut world, &first);
         assert!(world.goals_hold());
         let table1 = p.object("table1").unwrap();
-        assert_eq!(world.on_support(table1).len(), 3, "fork, knife and cup on the table");
-        assert!(world.facts().is_empty(), "nothing held, nothing on the tray: {:?}", world.facts());
+        assert_eq!(
+            world.on_support(table1).len(),
+            3,
+            "fork, knife and cup on the table"
+        );
+        assert!(
+            world.facts().is_empty(),
+            "nothing held, nothing on the tray: {:?}",
+            world.facts()
+        );
         let rest = plan_of(&world.problem());
-        assert!(rest.actions.is_empty(), "a finished world needs no action: {:?}", rest.actions);
+        assert!(
+            rest.actions.is_empty(),
+            "a finished world needs no action: {:?}",
+            rest.actions
+        );
     }
 
     #[test]
@@ -455,7 +515,10 @@ mod tests {
         execute(&mut world, &head);
         let rest = plan_of(&world.problem());
         assert_eq!(rest.actions.len(), first.actions.len() - done);
-        assert!(!rest.actions.iter().any(|a| a.args.first().map(String::as_str) == Some("fork1")));
+        assert!(!rest
+            .actions
+            .iter()
+            .any(|a| a.args.first().map(String::as_str) == Some("fork1")));
     }
 
     #[test]
@@ -465,9 +528,21 @@ mod tests {
         let table1 = p.object("table1").unwrap();
         let fork = p.object("fork1").unwrap();
         let knife = p.object("knife1").unwrap();
-        let seen = vec![Seen { object: fork, rect: [24, 28, 11, 27] }, Seen { object: knife, rect: [32, 36, 10, 26] }];
+        let seen = vec![
+            Seen {
+                object: fork,
+                rect: [24, 28, 11, 27],
+            },
+            Seen {
+                object: knife,
+                rect: [32, 36, 10, 26],
+            },
+        ];
         assert!(world.observe(table1, seen, 1).unwrap().is_empty());
-        let moved = vec![Seen { object: fork, rect: [20, 24, 10, 26] }];
+        let moved = vec![Seen {
+            object: fork,
+            rect: [20, 24, 10, 26],
+        }];
         let change = world.observe(table1, moved, 1).unwrap();
         assert_eq!(change.moved, vec![fork]);
         assert_eq!(change.vanished, vec![knife]);
@@ -481,7 +556,10 @@ mod tests {
         let cup = p.object("cup1").unwrap();
         assert_eq!(world.facts().len(), 1);
         let mut seen = world.on_support(table1).to_vec();
-        seen.push(Seen { object: cup, rect: [26, 32, 13, 19] });
+        seen.push(Seen {
+            object: cup,
+            rect: [26, 32, 13, 19],
+        });
         let change = world.observe(table1, seen, 0).unwrap();
         assert_eq!(change.appeared, vec![cup]);
         assert!(world.facts().is_empty());
