@@ -3,8 +3,12 @@
 
 mod args;
 mod check_cmd;
+mod demo_cmd;
 mod inputs;
+mod log;
 mod plan_cmd;
+mod serve_cmd;
+mod sim_cmd;
 mod svg;
 
 use std::process::ExitCode;
@@ -32,8 +36,17 @@ fn main() -> ExitCode {
             println!("{}", args::USAGE);
             EXIT_OK
         }
-        args::Command::Check { files, json } => check_cmd::run(&files, json),
-        args::Command::Plan(p) => plan_cmd::run(&p),
+        args::Command::Check(g) => check_cmd::run(&g.files, g.flag("--json")),
+        args::Command::Plan(g) => match plan_cmd::PlanArgs::from(&g) {
+            Ok(p) => plan_cmd::run(&p),
+            Err(msg) => {
+                eprintln!("spatula: {msg}\n\n{}", args::USAGE);
+                EXIT_BAD_INPUT
+            }
+        },
+        args::Command::Serve(g) => serve_cmd::run(&g),
+        args::Command::Sim(role, g) => sim_cmd::run(&role, &g),
+        args::Command::Demo(g) => demo_cmd::run(&g),
     };
     ExitCode::from(code)
 }

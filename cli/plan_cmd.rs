@@ -19,6 +19,18 @@ pub struct PlanArgs {
     pub timeout_ms: Option<u64>,
 }
 
+impl PlanArgs {
+    /// From the command line.
+    pub fn from(g: &crate::args::Given) -> Result<PlanArgs, String> {
+        Ok(PlanArgs {
+            files: g.files.clone(),
+            json: g.flag("--json"),
+            svg: g.value("--svg").map(str::to_string),
+            timeout_ms: g.number("--timeout-ms", "a number of milliseconds")?,
+        })
+    }
+}
+
 /// Runs the command; returns the exit status.
 pub fn run(args: &PlanArgs) -> u8 {
     let program = match inputs::read_program(&args.files) {

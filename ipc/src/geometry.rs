@@ -10,10 +10,6 @@ use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vect
 use crate::error::MessageError;
 use crate::perception_to_planner::{Frame, ObservedObject, Pose};
 
-/// Slack, in domain units, before rounding outwards: a corner within this of an integer is
-/// taken as that integer, so float noise (`cos 90° ≈ 6e-17`) does not grow a rectangle by one.
-pub const ROUNDING_SLACK: f64 = 1e-6;
-
 /// Largest coordinate magnitude, in domain units, that converts exactly (2^53).
 const MAX_UNITS: f64 = 9_007_199_254_740_992.0;
 
@@ -67,7 +63,8 @@ fn to_units(value: f64, round: fn(f64) -> f64, field: &'static str) -> Result<i6
 ///
 /// The object's `size[0] × size[1]` rectangle, centred on its pose and turned with it, is
 /// projected onto the support's plane; its bounding box is scaled by `units_per_metre` and
-/// rounded outwards (x1, y1 down, x2, y2 up, after [`ROUNDING_SLACK`]). With `frame == 1` the
+/// rounded to the nearest unit. (Not outwards: a sensor's noise of a fraction of a unit would
+/// then grow every object by a unit, past the `size` the knowledge gives its concept.) With `frame == 1` the
 /// object's pose is in the robot frame and `support_in_robot` maps the support's frame to it;
 /// with `frame == 0` the pose is already in the support's frame and `support_in_robot` is not
 /// used.
@@ -121,10 +118,10 @@ pub fn footprint_on_support(
         }
     }
     Ok([
-        to_units(lo[0] + ROUNDING_SLACK, f64::floor, "footprint.x1")?,
-        to_units(hi[0] - ROUNDING_SLACK, f64::ceil, "footprint.x2")?,
-        to_units(lo[1] + ROUNDING_SLACK, f64::floor, "footprint.y1")?,
-        to_units(hi[1] - ROUNDING_SLACK, f64::ceil, "footprint.y2")?,
+        to_units(lo[0], f64::round, "footprint.x1")?,
+        to_units(hi[0], f64::round, "footprint.x2")?,
+        to_units(lo[1], f64::round, "footprint.y1")?,
+        to_units(hi[1], f64::round, "footprint.y2")?,
     ])
 }
 
@@ -195,22 +192,30 @@ mod tests {
 
     #[test]
     fn yaw_45_grows_the_box() {
-        // a 10 x 10 cm square turned 45°: half-diagonal 5√2 ≈ 7.07 cm → 8 after rounding out
+        // a 10 x 10 cm square turned 45°: half-diagonal 5√2 ≈ 7.07 cm → 7 to the nearest unit
         let o = obj(Pose::from_xyz_yaw(0.30, 0.30, 0.0, FRAC_PI_4), 0.10, 0.10);
         assert_eq!(
             footprint_on_support(&o, 0, &Pose::IDENTITY, CM).unwrap(),
-            [22, 38, 22, 38]
+            [23, 37, 23, 37]
         );
     }
 
     #[test]
-    fn non_integer_corners_round_outwards() {
+    fn non_integer_corners_round_to_the_nearest_unit() {
         let o = obj(Pose::from_xyz_yaw(0.105, 0.2, 0.0, 0.0), 0.05, 0.05);
-        // x in [8.0, 13.0]; y in [17.5, 22.5] → [17, 23]
+        // x in [8.0, 13.0]; y in [17.5, 22.5] → halves round away from zero: [18, 23]
         assert_eq!(
             footprint_on_support(&o, 0, &Pose::IDENTITY, CM).unwrap(),
-            [8, 13, 17, 23]
+            [8, 13, 18, 23]
         );
+    }
+
+    #[test]
+    fn sensor_noise_below_half_a_unit_does_not_grow_an_object() {
+        // a 4 x 16 cm fork seen 1.5 mm off: the footprint stays 4 x 16
+        let o = obj(Pose::from_xyz_yaw(0.2615, 0.1785, 0.0, 0.0), 0.04, 0.16);
+        let r = footprint_on_support(&o, 0, &Pose::IDENTITY, CM).unwrap();
+        assert_eq!((r[1] - r[0], r[3] - r[2]), (4, 16));
     }
 
     #[test]

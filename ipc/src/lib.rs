@@ -29,7 +29,9 @@ pub mod name;
 pub mod perception_to_planner;
 pub mod planner_status;
 pub mod planner_to_control;
+pub mod serve;
 pub mod services;
+pub mod sim;
 
 pub use client_to_planner::{GoalOp, GoalRequest};
 pub use control_to_planner::{ActionFeedback, FeedbackKind};

@@ -102,6 +102,12 @@ pub enum IpcError {
     /// Connecting to new subscribers failed.
     #[error("cannot update connections: {0}")]
     Connection(#[from] ConnectionFailure),
+    /// A WaitSet could not be created, attached to, or run.
+    #[error("waitset: {0}")]
+    WaitSet(String),
+    /// A thread could not be started.
+    #[error("cannot start a thread: {0}")]
+    Thread(String),
 }
 
 /// The five topics.

@@ -46,6 +46,27 @@ impl Change {
     }
 }
 
+/// `predicate(args)` by names, checked against the domain of `program`.
+pub fn atom(program: &Program, predicate: &str, args: &[&str]) -> Result<GroundAtom, WorldError> {
+    let pred = program
+        .predicates
+        .iter()
+        .position(|p| p.name == predicate && p.arity == args.len())
+        .ok_or_else(|| WorldError::UnknownPredicate(predicate.to_string(), args.len()))?;
+    let args = args
+        .iter()
+        .map(|a| {
+            program
+                .object(a)
+                .ok_or_else(|| WorldError::UnknownObject(a.to_string()))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(GroundAtom {
+        predicate: PredicateId(pred as u32),
+        args,
+    })
+}
+
 /// The world model.
 #[derive(Clone, Debug)]
 pub struct World {
@@ -131,22 +152,12 @@ impl World {
         &self.facts
     }
 
-    /// Takes in what was seen on `support` (it replaces what was seen there before) and says
-    /// how it differs from what was expected, by more than `tolerance` on any corner.
-    pub fn observe(
-        &mut self,
-        support: ObjectId,
-        seen: Vec<Seen>,
-        tolerance: i64,
-    ) -> Result<Change, WorldError> {
-        if !self.base.is_bounded_support(support) {
-            return Err(WorldError::NotABoundedSupport(
-                self.base.objects[support.ix()].name.clone(),
-            ));
-        }
-        let before = self.on_support(support).to_vec();
+    /// How what was seen on `support` differs from what is expected there, by more than
+    /// `tolerance` on any corner. Changes nothing.
+    pub fn compare(&self, support: ObjectId, seen: &[Seen], tolerance: i64) -> Change {
+        let before = self.on_support(support);
         let mut change = Change::default();
-        for s in &seen {
+        for s in seen {
             match before.iter().find(|b| b.object == s.object) {
                 Some(b)
                     if b.rect
@@ -160,11 +171,28 @@ impl World {
                 None => change.appeared.push(s.object),
             }
         }
-        for b in &before {
+        for b in before {
             if !seen.iter().any(|s| s.object == b.object) {
                 change.vanished.push(b.object);
             }
         }
+        change
+    }
+
+    /// Takes in what was seen on `support` (it replaces what was seen there before) and says
+    /// how it differs from what was expected, by more than `tolerance` on any corner.
+    pub fn observe(
+        &mut self,
+        support: ObjectId,
+        seen: Vec<Seen>,
+        tolerance: i64,
+    ) -> Result<Change, WorldError> {
+        if !self.base.is_bounded_support(support) {
+            return Err(WorldError::NotABoundedSupport(
+                self.base.objects[support.ix()].name.clone(),
+            ));
+        }
+        let change = self.compare(support, &seen, tolerance);
         // An object seen here is nowhere else: it left its other supports, and every fact that
         // competes with its being here for a unit resource (being held: `located(x)`) is over.
         let Some(on) = self.base.on else {
@@ -269,24 +297,7 @@ impl World {
 
     /// `predicate(args)` by names, checked against the domain.
     pub fn atom(&self, predicate: &str, args: &[&str]) -> Result<GroundAtom, WorldError> {
-        let pred = self
-            .base
-            .predicates
-            .iter()
-            .position(|p| p.name == predicate && p.arity == args.len())
-            .ok_or_else(|| WorldError::UnknownPredicate(predicate.to_string(), args.len()))?;
-        let args = args
-            .iter()
-            .map(|a| {
-                self.base
-                    .object(a)
-                    .ok_or_else(|| WorldError::UnknownObject(a.to_string()))
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        Ok(GroundAtom {
-            predicate: PredicateId(pred as u32),
-            args,
-        })
+        atom(&self.base, predicate, args)
     }
 
     /// The usage a fluent of this atom has: that of the first operator effect with its

@@ -1,0 +1,185 @@
+//! `spatula demo`: planner, perception and control as three processes on one iceoryx2 bus,
+//! watched until the table is set.
+
+use std::path::PathBuf;
+use std::process::{Child, Command};
+use std::time::{Duration, Instant};
+
+use iceoryx2::prelude::*;
+use spatula_ipc::services::{config_with_prefix, node, remove_shm_files, unique_prefix, Transport};
+use spatula_ipc::{Inbox, PlannerState, PlannerStatus};
+
+use crate::args::Given;
+use crate::{EXIT_BAD_INPUT, EXIT_NO, EXIT_OK};
+
+/// The files of an experiment, found under `examples/domains/` of the working directory or of
+/// the source tree the binary was built from.
+fn experiment_files(exp: &str) -> Result<Vec<String>, String> {
+    let names: &[&str] = match exp {
+        "exp1" | "exp2" => &["g5.spl", "layout-right.spl"],
+        "exp3" => &["g5.spl", "layout-left.spl"],
+        "exp4" | "exp5" => &["pr2.spl"],
+        other => {
+            return Err(format!(
+                "unknown experiment `{other}`: expected exp1 .. exp5"
+            ))
+        }
+    };
+    let dirs = [
+        PathBuf::from("examples/domains"),
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples/domains"),
+    ];
+    let dir = dirs
+        .iter()
+        .find(|d| d.join("g5.spl").is_file())
+        .ok_or("cannot find examples/domains/: run the demo from the repository")?;
+    Ok(names
+        .iter()
+        .map(|n| dir.join(n))
+        .chain(std::iter::once(dir.join(format!("{exp}.spl"))))
+        .map(|p| p.to_string_lossy().into_owned())
+        .collect())
+}
+
+fn terminate(children: &mut [Child]) {
+    for c in children.iter() {
+        // SIGTERM lets each process leave its iceoryx2 resources behind cleanly.
+        // SAFETY: kill(2) on the pid of a child we spawned and have not reaped.
+        unsafe {
+            libc::kill(c.id() as libc::pid_t, libc::SIGTERM);
+        }
+    }
+    let until = Instant::now() + Duration::from_secs(3);
+    for c in children.iter_mut() {
+        while Instant::now() < until {
+            if let Ok(Some(_)) = c.try_wait() {
+                break;
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        if let Ok(None) = c.try_wait() {
+            let _ = c.kill();
+            let _ = c.wait();
+        }
+    }
+}
+
+/// Runs the demo; returns the exit status.
+pub fn run(g: &Given) -> u8 {
+    let exp = g.value("--experiment").unwrap_or("exp1");
+    let files = match experiment_files(exp) {
+        Ok(f) => f,
+        Err(msg) => {
+            eprintln!("spatula: {msg}");
+            return EXIT_BAD_INPUT;
+        }
+    };
+    let timeout = match g.number::<u64>("--timeout-ms", "milliseconds") {
+        Ok(t) => Duration::from_millis(t.unwrap_or(60_000)),
+        Err(msg) => {
+            eprintln!("spatula: {msg}");
+            return EXIT_BAD_INPUT;
+        }
+    };
+    let Ok(exe) = std::env::current_exe() else {
+        eprintln!("spatula: cannot find my own executable");
+        return EXIT_NO;
+    };
+    let prefix = unique_prefix("demo");
+    let common = ["--robot", "demo", "--prefix", prefix.as_str()];
+    let spawn = |args: Vec<&str>| Command::new(&exe).args(args).spawn();
+    let mut serve_args = vec!["serve"];
+    serve_args.extend(files.iter().map(String::as_str));
+    serve_args.extend(common);
+    let mut perception_args = vec!["sim", "perception"];
+    perception_args.extend(files.iter().map(String::as_str));
+    perception_args.extend(common);
+    perception_args.extend(["--rate", "20"]);
+    let mut control_args = vec!["sim", "control"];
+    control_args.extend(files.iter().map(String::as_str));
+    control_args.extend(common);
+    if let Some(f) = g.value("--fail") {
+        control_args.extend(["--fail", f]);
+    }
+    println!("[demo] {exp}: planner, perception and control on prefix `{prefix}`");
+    let mut children = Vec::new();
+    for args in [serve_args, perception_args, control_args] {
+        match spawn(args) {
+            Ok(c) => children.push(c),
+            Err(e) => {
+                eprintln!("spatula: cannot start a process: {e}");
+                terminate(&mut children);
+                return EXIT_NO;
+            }
+        }
+    }
+    let outcome = watch(&prefix, timeout);
+    terminate(&mut children);
+    let _ = remove_shm_files(&prefix);
+    match outcome {
+        Ok(true) => {
+            println!("[demo] the table is set");
+            EXIT_OK
+        }
+        Ok(false) => EXIT_NO,
+        Err(e) => {
+            eprintln!("[demo] error: {e}");
+            EXIT_NO
+        }
+    }
+}
+
+/// Follows the planner's status until every goal holds (true), no plan exists or time is up
+/// (false).
+fn watch(prefix: &str, timeout: Duration) -> Result<bool, String> {
+    let iox = config_with_prefix(prefix).map_err(|e| e.to_string())?;
+    let node = node("spatula_demo", &iox).map_err(|e| e.to_string())?;
+    let status = Inbox::<PlannerStatus>::open(&node, "demo").map_err(|e| e.to_string())?;
+    let waitset = WaitSetBuilder::new()
+        .create::<Transport>()
+        .map_err(|e| format!("{e:?}"))?;
+    let _guard = waitset
+        .attach_notification(status.listener())
+        .map_err(|e| format!("{e:?}"))?;
+    let _tick = waitset
+        .attach_interval(Duration::from_millis(100))
+        .map_err(|e| format!("{e:?}"))?;
+    let started = Instant::now();
+    let mut last: Option<(u32, u64)> = None;
+    let mut verdict: Option<bool> = None;
+    waitset
+        .wait_and_process(|_id| {
+            {
+                let _ = status.drain(|s| {
+                    let key = (s.state, s.plan_id);
+                    if last != Some(key) {
+                        last = Some(key);
+                        let state = s.state().map_or("?".into(), |st| format!("{st:?}"));
+                        println!(
+                            "[demo] planner: {state}, plan {}, {} observations, {} replans, {} kept, last plan in {} µs",
+                            s.plan_id, s.observations, s.replans, s.plans_kept, s.last_planning_us
+                        );
+                    }
+                    match s.state() {
+                        Ok(PlannerState::Done) if s.plan_id > 0 => verdict = Some(true),
+                        Ok(PlannerState::Infeasible) => {
+                            println!("[demo] no plan: {}", s.last_reason.as_str().unwrap_or("?"));
+                            verdict = Some(false);
+                        }
+                        _ => {}
+                    }
+                });
+            }
+            if started.elapsed() >= timeout {
+                println!("[demo] time is up before the table was set");
+                verdict.get_or_insert(false);
+            }
+            if verdict.is_some() {
+                CallbackProgression::Stop
+            } else {
+                CallbackProgression::Continue
+            }
+        })
+        .map_err(|e| format!("{e:?}"))?;
+    Ok(verdict.unwrap_or(false))
+}

@@ -1,0 +1,129 @@
+//! From wire messages to the planner's inputs: every message is validated (fingerprint, finite
+//! numbers, counts, names) and every name resolved against the domain; a message that fails
+//! becomes [`Input::Rejected`] with the reason, never a panic.
+
+use std::time::Instant;
+
+use spatula_core::model::Program;
+use spatula_core::world::Seen;
+
+use super::session::{Input, Sighting};
+use crate::geometry::footprint_on_support;
+use crate::{ActionFeedback, GoalOp, GoalRequest, MessageError, Observation};
+
+/// Converts messages for one domain.
+#[derive(Clone, Debug)]
+pub struct Reader<'p> {
+    /// The domain.
+    pub program: &'p Program,
+    /// Its fingerprint.
+    pub fingerprint: u64,
+    /// Domain units per metre.
+    pub units_per_metre: f64,
+}
+
+impl Reader<'_> {
+    /// An observation, or why it is refused.
+    pub fn observation(&self, msg: &Observation, received: Instant) -> Input {
+        self.try_observation(msg, received)
+            .unwrap_or_else(|reason| Input::Rejected {
+                reason: format!("observation #{}: {reason}", msg.seq),
+            })
+    }
+
+    fn try_observation(&self, msg: &Observation, received: Instant) -> Result<Input, String> {
+        msg.validate(self.fingerprint).map_err(|e| e.to_string())?;
+        let support_name = msg.support.as_str().map_err(|e| e.to_string())?;
+        let support = self
+            .program
+            .object(support_name)
+            .ok_or_else(|| format!("unknown support `{support_name}`"))?;
+        if !self.program.is_bounded_support(support) {
+            return Err(format!("`{support_name}` is not a bounded support"));
+        }
+        let mut seen = Vec::with_capacity(msg.objects().len());
+        for (i, o) in msg.objects().iter().enumerate() {
+            let name = o
+                .name
+                .as_str()
+                .map_err(|e| MessageError::at(e, "objects.name", i).to_string())?;
+            let object = self
+                .program
+                .object(name)
+                .ok_or_else(|| format!("unknown object `{name}`"))?;
+            let concept = o
+                .concept
+                .as_str()
+                .map_err(|e| MessageError::at(e, "objects.concept", i).to_string())?;
+            let declared = &self.program.concept_of(object).name;
+            if !concept.is_empty() && concept != declared {
+                return Err(format!("`{name}` is a `{declared}`, not a `{concept}`"));
+            }
+            if self.program.is_support(object) {
+                return Err(format!(
+                    "`{name}` is a support, not an object on `{support_name}`"
+                ));
+            }
+            let rect =
+                footprint_on_support(o, msg.frame, &msg.support_in_robot, self.units_per_metre)
+                    .map_err(|e| MessageError::at(e, "objects.pose", i).to_string())?;
+            seen.push(Seen { object, rect });
+        }
+        Ok(Input::Observation(Sighting {
+            seq: msg.seq,
+            capture_ns: msg.capture_ns,
+            received,
+            support,
+            seen,
+            support_in_robot: msg.support_in_robot,
+        }))
+    }
+
+    /// A goal request, or why it is refused.
+    pub fn goal(&self, msg: &GoalRequest, received: Instant) -> Input {
+        let go = || -> Result<Input, String> {
+            msg.validate(self.fingerprint).map_err(|e| e.to_string())?;
+            match msg.op().map_err(|e| e.to_string())? {
+                GoalOp::Withdraw => Ok(Input::Goal {
+                    id: msg.id,
+                    atom: None,
+                    received,
+                }),
+                GoalOp::Add => {
+                    let predicate = msg.predicate.as_str().map_err(|e| e.to_string())?;
+                    let args = msg
+                        .args()
+                        .iter()
+                        .map(|a| a.as_str().map_err(|e| e.to_string()))
+                        .collect::<Result<Vec<&str>, _>>()?;
+                    let atom = spatula_core::world::atom(self.program, predicate, &args)
+                        .map_err(|e| e.to_string())?;
+                    Ok(Input::Goal {
+                        id: msg.id,
+                        atom: Some(atom),
+                        received,
+                    })
+                }
+            }
+        };
+        go().unwrap_or_else(|reason| Input::Rejected {
+            reason: format!("goal {}: {reason}", msg.id),
+        })
+    }
+
+    /// Action feedback, or why it is refused.
+    pub fn feedback(&self, msg: &ActionFeedback) -> Input {
+        let go = || -> Result<Input, String> {
+            msg.validate(self.fingerprint).map_err(|e| e.to_string())?;
+            Ok(Input::Feedback {
+                plan_id: msg.plan_id,
+                action: msg.action,
+                kind: msg.kind().map_err(|e| e.to_string())?,
+                stamp_ns: msg.stamp_ns,
+            })
+        };
+        go().unwrap_or_else(|reason| Input::Rejected {
+            reason: format!("feedback for plan {}: {reason}", msg.plan_id),
+        })
+    }
+}

@@ -1,0 +1,229 @@
+//! `spatula serve`: the planner as a robot process.
+//!
+//! Two threads, each with its own iceoryx2 node:
+//!
+//! - the **I/O thread** waits in a WaitSet on the observation, goal and feedback services (no
+//!   busy polling; SIGINT/SIGTERM end the wait cleanly), checks and converts every message
+//!   ([`inputs`]) and hands the results to the planning thread over a crossbeam channel;
+//! - the **planning thread** takes everything pending at once (a burst of observations
+//!   coalesces into the latest), runs the [`session::Session`], and publishes plans and status.
+//!
+//! Stale resources of dead processes are cleaned at start; a perception or control process that
+//! dies and comes back is picked up again by the same services.
+
+pub mod inputs;
+pub mod session;
+
+use std::time::{Duration, Instant};
+
+use crossbeam_channel::{Receiver, RecvTimeoutError};
+use iceoryx2::prelude::*;
+use spatula_core::model::Program;
+
+use crate::fingerprint::fingerprint;
+use crate::services::{config_with_prefix, node, Transport};
+use crate::{
+    ActionFeedback, GoalRequest, Inbox, IpcError, Observation, Outbox, PlanMessage, PlannerStatus,
+};
+use session::{Input, Output, Session, SessionConfig};
+
+/// How to run the planner process.
+#[derive(Clone, Debug)]
+pub struct ServeConfig {
+    /// The robot's name: services are `spatula/<robot>/...`.
+    pub robot: String,
+    /// The iceoryx2 prefix isolating this robot's processes (and tests) from others.
+    pub prefix: String,
+    /// The planning session's knobs.
+    pub session: SessionConfig,
+    /// Stop after this long (tests and demos); `None` runs until SIGINT/SIGTERM.
+    pub run_for: Option<Duration>,
+}
+
+impl ServeConfig {
+    /// Defaults for `robot` under `prefix`.
+    pub fn new(robot: &str, prefix: &str) -> ServeConfig {
+        ServeConfig {
+            robot: robot.into(),
+            prefix: prefix.into(),
+            session: SessionConfig::default(),
+            run_for: None,
+        }
+    }
+}
+
+/// What the process did, when it stops.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct ServeSummary {
+    /// Dead nodes cleaned at start.
+    pub cleaned: usize,
+    /// The session's counters at the end.
+    pub counters: session::Counters,
+}
+
+/// Removes what dead processes left under this prefix; returns how many nodes were cleaned.
+pub fn clean_dead_nodes(config: &iceoryx2::config::Config) -> usize {
+    let mut cleaned = 0;
+    let _ = Node::<Transport>::list(config, |state| {
+        if let NodeState::Dead(view) = state {
+            if view.try_remove_stale_resources().is_ok() {
+                cleaned += 1;
+            }
+        }
+        CallbackProgression::Continue
+    });
+    cleaned
+}
+
+/// Runs the planner process until SIGINT/SIGTERM (or `run_for`).
+pub fn serve(program: &Program, config: &ServeConfig) -> Result<ServeSummary, IpcError> {
+    let iox = config_with_prefix(&config.prefix)?;
+    let cleaned = clean_dead_nodes(&iox);
+    if cleaned > 0 {
+        tracing::info!("cleaned {cleaned} dead node(s) left by earlier processes");
+    }
+    let fp = fingerprint(program);
+    let (tx, rx) = crossbeam_channel::unbounded::<Input>();
+    let planning = {
+        let program = program.clone();
+        let config = config.clone();
+        let iox = iox.clone();
+        std::thread::Builder::new()
+            .name("planning".into())
+            .spawn(move || planning_thread(&program, fp, &config, &iox, rx))
+            .map_err(|e| IpcError::Thread(e.to_string()))?
+    };
+    let io = io_thread(program, fp, config, &iox, tx);
+    let counters = planning
+        .join()
+        .unwrap_or_else(|_| Ok(session::Counters::default()))?;
+    io?;
+    Ok(ServeSummary { cleaned, counters })
+}
+
+fn io_thread(
+    program: &Program,
+    fp: u64,
+    config: &ServeConfig,
+    iox: &iceoryx2::config::Config,
+    tx: crossbeam_channel::Sender<Input>,
+) -> Result<(), IpcError> {
+    let node = node("spatula_planner_io", iox)?;
+    let observations = Inbox::<Observation>::open(&node, &config.robot)?;
+    let goals = Inbox::<GoalRequest>::open(&node, &config.robot)?;
+    let feedback = Inbox::<ActionFeedback>::open(&node, &config.robot)?;
+    let reader = inputs::Reader {
+        program,
+        fingerprint: fp,
+        units_per_metre: config.session.units_per_metre,
+    };
+    let waitset = WaitSetBuilder::new()
+        .create::<Transport>()
+        .map_err(|e| IpcError::WaitSet(format!("{e:?}")))?;
+    let attach = |l| {
+        waitset
+            .attach_notification(l)
+            .map_err(|e| IpcError::WaitSet(format!("{e:?}")))
+    };
+    let obs_guard = attach(observations.listener())?;
+    let goal_guard = attach(goals.listener())?;
+    let fb_guard = attach(feedback.listener())?;
+    let deadline = config.run_for.map(|d| Instant::now() + d);
+    let stop_guard = match config.run_for {
+        Some(d) => Some(
+            waitset
+                .attach_interval(d)
+                .map_err(|e| IpcError::WaitSet(format!("{e:?}")))?,
+        ),
+        None => None,
+    };
+    let mut failure: Option<IpcError> = None;
+    let result = waitset.wait_and_process(|id| {
+        let now = Instant::now();
+        let send = |input: Input| tx.send(input).is_ok();
+        let mut ok = true;
+        if id.has_event_from(&obs_guard) {
+            if let Err(e) = observations.drain(|m| ok &= send(reader.observation(m, now))) {
+                failure = Some(e);
+            }
+        }
+        if id.has_event_from(&goal_guard) {
+            if let Err(e) = goals.drain(|m| ok &= send(reader.goal(m, now))) {
+                failure = Some(e);
+            }
+        }
+        if id.has_event_from(&fb_guard) {
+            if let Err(e) = feedback.drain(|m| ok &= send(reader.feedback(m))) {
+                failure = Some(e);
+            }
+        }
+        let timed_out = stop_guard.as_ref().is_some_and(|g| id.has_event_from(g))
+            && deadline.is_some_and(|d| now >= d);
+        if !ok || failure.is_some() || timed_out {
+            CallbackProgression::Stop
+        } else {
+            CallbackProgression::Continue
+        }
+    });
+    drop(tx); // the planning thread ends when the channel closes
+    if let Some(e) = failure {
+        return Err(e);
+    }
+    result
+        .map(|_| ())
+        .map_err(|e| IpcError::WaitSet(format!("{e:?}")))
+}
+
+fn planning_thread(
+    program: &Program,
+    fp: u64,
+    config: &ServeConfig,
+    iox: &iceoryx2::config::Config,
+    rx: Receiver<Input>,
+) -> Result<session::Counters, IpcError> {
+    let node = node("spatula_planner_out", iox)?;
+    let plans = Outbox::<PlanMessage>::open(&node, &config.robot)?;
+    let status = Outbox::<PlannerStatus>::open(&node, &config.robot)?;
+    let mut session = Session::new(program, fp, config.session.clone());
+    let mut out = Vec::new();
+    session.start(&mut out);
+    publish(&plans, &status, &mut out)?;
+    let mut connected = Instant::now();
+    loop {
+        // At least every 200 ms, hand the latched plan and status to late joiners (a process
+        // started or restarted after they were sent).
+        if connected.elapsed() >= Duration::from_millis(200) {
+            plans.update_connections()?;
+            status.update_connections()?;
+            connected = Instant::now();
+        }
+        let first = match rx.recv_timeout(Duration::from_millis(200)) {
+            Ok(input) => input,
+            Err(RecvTimeoutError::Timeout) => continue,
+            Err(RecvTimeoutError::Disconnected) => break,
+        };
+        let mut batch = vec![first];
+        batch.extend(rx.try_iter());
+        session.handle(batch, &mut out);
+        publish(&plans, &status, &mut out)?;
+    }
+    Ok(session.counters.clone())
+}
+
+fn publish(
+    plans: &Outbox<PlanMessage>,
+    status: &Outbox<PlannerStatus>,
+    out: &mut Vec<Output>,
+) -> Result<(), IpcError> {
+    for o in out.drain(..) {
+        match o {
+            Output::Plan(p) => {
+                plans.send(&p)?;
+            }
+            Output::Status(s) => {
+                status.send(&s)?;
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,521 @@
+//! The planning side of `spatula serve`, free of any transport: inputs in, messages out.
+//!
+//! A [`Session`] holds the world model, the plan being executed and the counters. It takes a
+//! batch of [`Input`]s (a burst of observations of one support counts once: the latest), updates
+//! the world, and replans only when the plan no longer fits: a goal came or went, an action
+//! failed, or what is seen differs from what is expected by more than the tolerance. While an
+//! action runs, replanning waits for its end, so a new plan always starts from a settled world.
+
+use std::time::Instant;
+
+use spatula_core::model::{GroundAtom, ObjectId, Program};
+use spatula_core::plan::{plan, Options, Outcome, Plan};
+use spatula_core::world::{Seen, World};
+
+use crate::geometry::rect_centre_in_robot;
+use crate::{FeedbackKind, Name, PlanMessage, PlannedAction, PlannerState, PlannerStatus, Pose};
+
+/// What one support looked like, already checked and converted to the domain's units.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sighting {
+    /// The observation's sequence number.
+    pub seq: u64,
+    /// When it was captured (ns since the Unix epoch, the sender's clock).
+    pub capture_ns: u64,
+    /// When it was received, for the latency figure.
+    pub received: Instant,
+    /// The support.
+    pub support: ObjectId,
+    /// What is on it.
+    pub seen: Vec<Seen>,
+    /// Where the support is in the robot frame.
+    pub support_in_robot: Pose,
+}
+
+/// One input of the planner, checked.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Input {
+    /// A support was seen.
+    Observation(Sighting),
+    /// A goal to add (`Some`) or withdraw (`None`).
+    Goal {
+        /// Its id.
+        id: u64,
+        /// The goal, or `None` to withdraw.
+        atom: Option<GroundAtom>,
+        /// When it was received.
+        received: Instant,
+    },
+    /// Control reports on an action.
+    Feedback {
+        /// The plan it belongs to.
+        plan_id: u64,
+        /// The action's index in that plan.
+        action: u32,
+        /// Started, succeeded or failed.
+        kind: FeedbackKind,
+        /// When control sent it (ns since the Unix epoch).
+        stamp_ns: u64,
+    },
+    /// A message that was refused, and why.
+    Rejected {
+        /// One line: which message, what was wrong.
+        reason: String,
+    },
+}
+
+/// What the session publishes.
+#[derive(Clone, Debug)]
+pub enum Output {
+    /// A new plan.
+    Plan(Box<PlanMessage>),
+    /// The status after a batch.
+    Status(PlannerStatus),
+}
+
+/// Knobs of a session.
+#[derive(Clone, Debug)]
+pub struct SessionConfig {
+    /// Domain units per metre (100 for a domain in centimetres).
+    pub units_per_metre: f64,
+    /// How far (domain units, any corner) an object may be seen from where it is expected
+    /// before the plan is redone.
+    pub tolerance: i64,
+    /// Time limit of one planning run.
+    pub planning_timeout: Option<std::time::Duration>,
+}
+
+impl Default for SessionConfig {
+    fn default() -> Self {
+        SessionConfig {
+            units_per_metre: 100.0,
+            tolerance: 1,
+            planning_timeout: Some(std::time::Duration::from_secs(5)),
+        }
+    }
+}
+
+struct Current {
+    id: u64,
+    plan: Plan,
+    done: Vec<bool>,
+    running: Option<usize>,
+}
+
+/// Counters and figures, as the status message reports them.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Counters {
+    /// Observations taken in (coalesced ones included).
+    pub observations: u64,
+    /// Plans made after the first.
+    pub replans: u64,
+    /// Observations after which the plan was kept.
+    pub plans_kept: u64,
+    /// Messages refused.
+    pub rejected: u64,
+    /// Input received → plan made, of the last plan, µs.
+    pub last_latency_us: u64,
+    /// Planning time of the last plan, µs.
+    pub last_planning_us: u64,
+}
+
+/// The planner's state between messages.
+pub struct Session {
+    world: World,
+    fingerprint: u64,
+    config: SessionConfig,
+    current: Option<Current>,
+    /// Plans replaced recently: control may still report on the action it was running.
+    earlier: Vec<Current>,
+    next_plan_id: u64,
+    dirty: Option<Instant>,
+    plans_made: u64,
+    last_obs_seq: u64,
+    status_seq: u64,
+    state: PlannerState,
+    reason: String,
+    support_poses: Vec<(ObjectId, Pose)>,
+    /// When the last action ended: an observation captured before it shows the world before
+    /// that action and says nothing new.
+    settled_ns: u64,
+    /// Supports whose last observation differed from what was expected: a change counts only
+    /// when the next observation confirms it (a single glitch of perception is not a reason to
+    /// replan).
+    suspect: Vec<ObjectId>,
+    /// Counters and figures.
+    pub counters: Counters,
+}
+
+impl Session {
+    /// A session on the world `program` describes; it plans at the first batch (or at
+    /// [`Session::start`]) when the problem has goals.
+    pub fn new(program: &Program, fingerprint: u64, config: SessionConfig) -> Session {
+        let world = World::new(program);
+        let has_goals = !world.goals().is_empty();
+        Session {
+            world,
+            fingerprint,
+            config,
+            current: None,
+            earlier: Vec::new(),
+            next_plan_id: 1,
+            dirty: has_goals.then(Instant::now),
+            plans_made: 0,
+            last_obs_seq: 0,
+            status_seq: 0,
+            state: PlannerState::Idle,
+            reason: String::new(),
+            support_poses: Vec::new(),
+            settled_ns: 0,
+            suspect: Vec::new(),
+            counters: Counters::default(),
+        }
+    }
+
+    /// The world model.
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// The state the status reports.
+    pub fn state(&self) -> PlannerState {
+        self.state
+    }
+
+    /// The plan being executed, with its id.
+    pub fn plan(&self) -> Option<(u64, &Plan)> {
+        self.current.as_ref().map(|c| (c.id, &c.plan))
+    }
+
+    /// Plans if a plan is due (at start: the problem's goals).
+    pub fn start(&mut self, out: &mut Vec<Output>) {
+        self.handle(Vec::new(), out);
+    }
+
+    /// Takes a batch of inputs and appends what to publish.
+    pub fn handle(&mut self, inputs: Vec<Input>, out: &mut Vec<Output>) {
+        // A burst of observations of one support: only the latest counts.
+        let latest: Vec<usize> = inputs
+            .iter()
+            .enumerate()
+            .filter_map(|(i, inp)| match inp {
+                Input::Observation(s) => {
+                    let superseded = inputs[i + 1..].iter().any(
+                        |later| matches!(later, Input::Observation(t) if t.support == s.support),
+                    );
+                    (!superseded).then_some(i)
+                }
+                _ => None,
+            })
+            .collect();
+        let mut observed = false;
+        let mut changed = false;
+        for (i, input) in inputs.into_iter().enumerate() {
+            match input {
+                Input::Observation(s) => {
+                    self.counters.observations += 1;
+                    self.last_obs_seq = self.last_obs_seq.max(s.seq);
+                    if latest.contains(&i) {
+                        observed = true;
+                        changed |= self.observe(s);
+                    }
+                }
+                Input::Goal { id, atom, received } => {
+                    let effective = match atom {
+                        Some(a) => {
+                            self.world.add_goal(id, a);
+                            true
+                        }
+                        None => self.world.withdraw_goal(id),
+                    };
+                    if effective {
+                        self.dirty.get_or_insert(received);
+                    }
+                }
+                Input::Feedback {
+                    plan_id,
+                    action,
+                    kind,
+                    stamp_ns,
+                } => {
+                    if kind != FeedbackKind::Started {
+                        self.settled_ns = self.settled_ns.max(stamp_ns);
+                    }
+                    self.feedback(plan_id, action, kind);
+                }
+                Input::Rejected { reason } => {
+                    self.counters.rejected += 1;
+                    tracing::warn!("rejected: {reason}");
+                    self.reason = reason;
+                }
+            }
+            // Replan at the first moment nothing runs, in the order things happened: the next
+            // action's start may follow in the same batch.
+            self.replan_if_due(out);
+        }
+        if observed && !changed && self.dirty.is_none() {
+            self.counters.plans_kept += 1;
+        }
+        self.replan_if_due(out);
+        self.status(out);
+    }
+
+    fn replan_if_due(&mut self, out: &mut Vec<Output>) {
+        let running = self
+            .current
+            .iter()
+            .chain(&self.earlier)
+            .any(|c| c.running.is_some());
+        if let (Some(since), false) = (self.dirty, running) {
+            self.replan(since, out);
+        }
+    }
+
+    /// Takes in one observation; true if it makes the plan unfit.
+    fn observe(&mut self, s: Sighting) -> bool {
+        if s.capture_ns < self.settled_ns {
+            return false; // taken before the last action ended: the world has moved on
+        }
+        if let Some(p) = self.support_poses.iter_mut().find(|(k, _)| *k == s.support) {
+            p.1 = s.support_in_robot;
+        } else {
+            self.support_poses.push((s.support, s.support_in_robot));
+        }
+        let change = self
+            .world
+            .compare(s.support, &s.seen, self.config.tolerance);
+        // What the running action does is expected: a pick empties a place, a place fills one.
+        let running = self
+            .current
+            .as_ref()
+            .and_then(|c| c.running.map(|i| &c.plan.actions[i]));
+        let explained = |obj: ObjectId| {
+            running.is_some_and(|a| {
+                a.objects.first() == Some(&obj) && a.objects.get(1) == Some(&s.support)
+            })
+        };
+        let differs: Vec<ObjectId> = change
+            .moved
+            .iter()
+            .chain(&change.appeared)
+            .chain(&change.vanished)
+            .copied()
+            .filter(|&o| !explained(o))
+            .collect();
+        if differs.is_empty() {
+            self.suspect.retain(|k| *k != s.support);
+            return false;
+        }
+        if !self.suspect.contains(&s.support) {
+            self.suspect.push(s.support);
+            return false; // wait for the next observation to confirm it
+        }
+        self.suspect.retain(|k| *k != s.support);
+        let program = self.world.program();
+        let expected = self.world.on_support(s.support);
+        let describe = |o: ObjectId| {
+            let was = expected.iter().find(|x| x.object == o).map(|x| x.rect);
+            let now = s.seen.iter().find(|x| x.object == o).map(|x| x.rect);
+            let name = &program.objects[o.ix()].name;
+            match (was, now) {
+                (Some(w), Some(n)) => format!("{name} expected at {w:?}, seen at {n:?}"),
+                (None, Some(n)) => format!("{name} seen at {n:?}, not expected"),
+                _ => format!("{name} expected, not seen"),
+            }
+        };
+        let what: Vec<String> = differs.iter().map(|&o| describe(o)).collect();
+        tracing::info!(
+            "observation #{} of {}: {}",
+            s.seq,
+            program.objects[s.support.ix()].name,
+            what.join("; ")
+        );
+        let support = s.support;
+        if self
+            .world
+            .observe(support, s.seen, self.config.tolerance)
+            .is_err()
+        {
+            return false;
+        }
+        self.dirty.get_or_insert(s.received);
+        true
+    }
+
+    fn feedback(&mut self, plan_id: u64, action: u32, kind: FeedbackKind) {
+        let is_current = self.current.as_ref().is_some_and(|c| c.id == plan_id);
+        let cur = if is_current {
+            self.current.as_mut()
+        } else {
+            // An action of a replaced plan, started just before its replacement came out: its
+            // effects count, and the plan made without them is redone once it ends.
+            if kind != FeedbackKind::Started {
+                self.dirty.get_or_insert_with(Instant::now);
+            }
+            self.earlier.iter_mut().find(|c| c.id == plan_id)
+        };
+        let Some(cur) = cur else { return };
+        let i = action as usize;
+        let Some(a) = cur.plan.actions.get(i) else {
+            self.counters.rejected += 1;
+            self.reason = format!(
+                "feedback for action {i} of plan {plan_id}, which has {} actions",
+                cur.plan.actions.len()
+            );
+            return;
+        };
+        match kind {
+            FeedbackKind::Started => cur.running = Some(i),
+            FeedbackKind::Succeeded => {
+                cur.running = None;
+                cur.done[i] = true;
+                let program = self.world.program();
+                let placed: Vec<(ObjectId, ObjectId, [i64; 4])> = cur
+                    .plan
+                    .placements
+                    .iter()
+                    .filter(|p| {
+                        a.args.first() == Some(&p.object) && a.args.get(1) == Some(&p.support)
+                    })
+                    .filter_map(|p| {
+                        Some((
+                            program.object(&p.object)?,
+                            program.object(&p.support)?,
+                            p.rect,
+                        ))
+                    })
+                    .collect();
+                let (op, objects) = (a.op, a.objects.clone());
+                tracing::info!("done: {}({})", a.name, a.args.join(", "));
+                self.world.action_succeeded(op, &objects, &placed);
+                if is_current && cur.done.iter().all(|d| *d) && !self.world.goals_hold() {
+                    self.dirty.get_or_insert_with(Instant::now);
+                }
+            }
+            FeedbackKind::Failed => {
+                cur.running = None;
+                self.reason = format!("action {}({}) failed", a.name, a.args.join(", "));
+                tracing::warn!("{}: replanning", self.reason);
+                self.dirty.get_or_insert_with(Instant::now);
+            }
+        }
+    }
+
+    fn replan(&mut self, since: Instant, out: &mut Vec<Output>) {
+        self.dirty = None;
+        let problem = self.world.problem();
+        let options = Options {
+            timeout: self.config.planning_timeout,
+        };
+        let started = Instant::now();
+        let report = plan(&problem, &options);
+        self.counters.last_planning_us = started.elapsed().as_micros() as u64;
+        self.counters.last_latency_us = since.elapsed().as_micros() as u64;
+        match report.outcome {
+            Outcome::Plan(p) => {
+                let id = self.next_plan_id;
+                self.next_plan_id += 1;
+                if self.plans_made > 0 {
+                    self.counters.replans += 1;
+                }
+                self.plans_made += 1;
+                tracing::info!(
+                    "plan {id}: {} actions in {} µs ({} search nodes)",
+                    p.actions.len(),
+                    self.counters.last_planning_us,
+                    report.stats.nodes
+                );
+                self.state = if p.actions.is_empty() {
+                    PlannerState::Done
+                } else {
+                    PlannerState::Executing
+                };
+                out.push(Output::Plan(Box::new(self.message(id, &p))));
+                if let Some(old) = self.current.take() {
+                    self.earlier.push(old);
+                    if self.earlier.len() > 4 {
+                        self.earlier.remove(0);
+                    }
+                }
+                self.current = Some(Current {
+                    id,
+                    done: vec![false; p.actions.len()],
+                    plan: p,
+                    running: None,
+                });
+            }
+            Outcome::Infeasible { reason } => {
+                tracing::warn!("no plan: {reason}");
+                self.state = PlannerState::Infeasible;
+                self.reason = reason;
+                self.current = None;
+            }
+            Outcome::Timeout => {
+                self.state = PlannerState::Infeasible;
+                self.reason = "planning ran out of time".into();
+                self.current = None;
+            }
+        }
+    }
+
+    fn message(&mut self, id: u64, p: &Plan) -> PlanMessage {
+        let mut msg = PlanMessage::new(self.fingerprint, id, self.last_obs_seq);
+        if p.actions.len() > crate::limits::MAX_ACTIONS {
+            self.reason = format!(
+                "plan {id} has {} actions; the message carries the first {}",
+                p.actions.len(),
+                crate::limits::MAX_ACTIONS
+            );
+        }
+        let program = self.world.program();
+        for a in p.actions.iter().take(crate::limits::MAX_ACTIONS) {
+            let name = |s: &str| Name::new(s).unwrap_or(Name::EMPTY);
+            let args: Vec<Name> = a.args.iter().map(|s| name(s)).collect();
+            let Ok(mut action) = PlannedAction::new(
+                name(&a.name),
+                &args[..args.len().min(crate::limits::MAX_ARGS)],
+                [a.start.0, a.start.1],
+                [a.end.0, a.end.1],
+                [a.at.0, a.at.1],
+            ) else {
+                continue;
+            };
+            let placement = p.placements.iter().find(|pl| {
+                a.args.first() == Some(&pl.object) && a.args.get(1) == Some(&pl.support)
+            });
+            if let Some(pl) = placement {
+                let support = program.object(&pl.support);
+                let pose = support
+                    .and_then(|s| self.support_poses.iter().find(|(k, _)| *k == s))
+                    .map_or(Pose::IDENTITY, |(_, p)| *p);
+                let target = rect_centre_in_robot(pl.rect, &pose, self.config.units_per_metre);
+                action = action.with_placement(name(&pl.support), pl.rect, target);
+            }
+            let _ = msg.push(action);
+        }
+        msg
+    }
+
+    fn status(&mut self, out: &mut Vec<Output>) {
+        if self.state == PlannerState::Executing {
+            let finished = self
+                .current
+                .as_ref()
+                .is_some_and(|c| c.done.iter().all(|d| *d));
+            if finished && self.world.goals_hold() {
+                self.state = PlannerState::Done;
+            }
+        }
+        self.status_seq += 1;
+        let mut s = PlannerStatus::new(self.fingerprint, self.status_seq, self.state);
+        s.plan_id = self.current.as_ref().map_or(0, |c| c.id);
+        s.last_latency_us = self.counters.last_latency_us;
+        s.last_planning_us = self.counters.last_planning_us;
+        s.observations = self.counters.observations;
+        s.replans = self.counters.replans;
+        s.plans_kept = self.counters.plans_kept;
+        s.rejected = self.counters.rejected;
+        s.set_reason(&self.reason);
+        out.push(Output::Status(s));
+    }
+}

@@ -1,0 +1,212 @@
+//! A perception simulator: it publishes what is on each bounded support, at a chosen rate and
+//! with noise, as [`Observation`]s; it follows the plans and feedback on the bus, so it sees the
+//! objects that control moves where control put them.
+
+use std::time::Duration;
+
+use iceoryx2::prelude::*;
+use spatula_core::model::{ObjectId, Program};
+use spatula_core::scene::scenes;
+use spatula_core::world::World;
+
+use super::{ground_action, now_ns};
+use crate::fingerprint::fingerprint;
+use crate::services::{config_with_prefix, node, Transport};
+use crate::{
+    ActionFeedback, FeedbackKind, Inbox, IpcError, Name, Observation, ObservedObject, Outbox,
+    PlanMessage, Pose,
+};
+
+/// How the simulated camera behaves.
+#[derive(Clone, Debug)]
+pub struct PerceptionConfig {
+    /// Robot name.
+    pub robot: String,
+    /// iceoryx2 prefix.
+    pub prefix: String,
+    /// Observations per second (per support).
+    pub rate_hz: f64,
+    /// Uniform noise on positions, ± metres.
+    pub noise_m: f64,
+    /// Domain units per metre.
+    pub units_per_metre: f64,
+    /// Where each support is in the robot frame (the same for all here).
+    pub support_in_robot: Pose,
+    /// Give poses in the robot frame (with the transform) rather than the support's.
+    pub robot_frame: bool,
+    /// Stop after this many rounds (`None`: until SIGINT/SIGTERM).
+    pub rounds: Option<u64>,
+    /// Seed of the noise.
+    pub seed: u64,
+}
+
+impl PerceptionConfig {
+    /// Defaults: 10 Hz, ±1 mm, a domain in centimetres, tables 60 cm ahead of the robot.
+    pub fn new(robot: &str, prefix: &str) -> PerceptionConfig {
+        PerceptionConfig {
+            robot: robot.into(),
+            prefix: prefix.into(),
+            rate_hz: 10.0,
+            noise_m: 0.001,
+            units_per_metre: 100.0,
+            support_in_robot: Pose::from_xyz_yaw(0.6, -0.3, 0.7, 0.0),
+            robot_frame: false,
+            rounds: None,
+            seed: 7,
+        }
+    }
+}
+
+/// A small deterministic generator for the noise (xorshift64*).
+struct Noise(u64);
+
+impl Noise {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        let v = self.0.wrapping_mul(0x2545_f491_4f6c_dd1d);
+        (v >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    }
+}
+
+/// The observation of one support in the simulated world.
+pub fn observe(
+    program: &Program,
+    world: &World,
+    support: ObjectId,
+    seq: u64,
+    cfg: &PerceptionConfig,
+    noise: &mut dyn FnMut() -> f64,
+) -> Observation {
+    let fp = fingerprint(program);
+    let name = |s: &str| Name::new(s).unwrap_or(Name::EMPTY);
+    let mut msg = Observation::new(fp, seq, now_ns(), name(&program.objects[support.ix()].name));
+    msg.support_in_robot = cfg.support_in_robot;
+    msg.frame = u32::from(cfg.robot_frame);
+    let upm = cfg.units_per_metre;
+    for s in world.on_support(support) {
+        let [x1, x2, y1, y2] = s.rect;
+        let cx = (x1 + x2) as f64 / 2.0 / upm + noise() * cfg.noise_m;
+        let cy = (y1 + y2) as f64 / 2.0 / upm + noise() * cfg.noise_m;
+        let mut pose = Pose::from_xyz_yaw(cx, cy, 0.0, 0.0);
+        if cfg.robot_frame {
+            pose = Pose::from_isometry(&(cfg.support_in_robot.to_isometry() * pose.to_isometry()));
+        }
+        let obj = &program.objects[s.object.ix()];
+        let o = ObservedObject::new(
+            name(&obj.name),
+            name(&program.concepts[obj.concept.ix()].name),
+            pose,
+            (x2 - x1) as f64 / upm,
+            (y2 - y1) as f64 / upm,
+        );
+        let _ = msg.push(o);
+    }
+    msg
+}
+
+/// What a planned action that succeeded does to the simulated world.
+fn apply(program: &Program, world: &mut World, a: &crate::PlannedAction) {
+    let Some((op, args)) = ground_action(program, a) else {
+        return;
+    };
+    let placed: Vec<(ObjectId, ObjectId, [i64; 4])> = if a.has_placement == 1 {
+        let support = a.support.as_str().ok().and_then(|s| program.object(s));
+        match (args.first(), support) {
+            (Some(o), Some(s)) => vec![(*o, s, a.rect)],
+            _ => Vec::new(),
+        }
+    } else {
+        Vec::new()
+    };
+    world.action_succeeded(op, &args, &placed);
+}
+
+/// Runs the simulator; returns how many observations it published.
+pub fn run_perception(program: &Program, cfg: &PerceptionConfig) -> Result<u64, IpcError> {
+    let iox = config_with_prefix(&cfg.prefix)?;
+    let node = node("spatula_perception", &iox)?;
+    let out = Outbox::<Observation>::open(&node, &cfg.robot)?;
+    let plans = Inbox::<PlanMessage>::open(&node, &cfg.robot)?;
+    let feedback = Inbox::<ActionFeedback>::open(&node, &cfg.robot)?;
+    let fp = fingerprint(program);
+    let supports: Vec<ObjectId> = scenes(program).iter().map(|s| s.support).collect();
+    let mut world = World::new(program);
+    let mut known: Vec<PlanMessage> = Vec::new();
+    let mut pending: Vec<ActionFeedback> = Vec::new();
+    let mut rng = Noise(cfg.seed.max(1));
+    let period = Duration::from_secs_f64(1.0 / cfg.rate_hz.clamp(0.1, 100_000.0));
+    let waitset = WaitSetBuilder::new()
+        .create::<Transport>()
+        .map_err(|e| IpcError::WaitSet(format!("{e:?}")))?;
+    let tick = waitset
+        .attach_interval(period)
+        .map_err(|e| IpcError::WaitSet(format!("{e:?}")))?;
+    let _plan_guard = waitset
+        .attach_notification(plans.listener())
+        .map_err(|e| IpcError::WaitSet(format!("{e:?}")))?;
+    let _fb_guard = waitset
+        .attach_notification(feedback.listener())
+        .map_err(|e| IpcError::WaitSet(format!("{e:?}")))?;
+    let mut seq = 0u64;
+    let mut failure = None;
+    waitset
+        .wait_and_process(|id| {
+            // Plans and feedback first, whatever woke us: what is published must show every
+            // action that has ended.
+            {
+                let r = plans.drain_checked(fp, |m| {
+                    if let Ok(m) = m {
+                        known.retain(|k| k.plan_id != m.plan_id);
+                        known.push(*m);
+                        if known.len() > 8 {
+                            known.remove(0);
+                        }
+                    }
+                });
+                failure = r.err().or(failure.take());
+            }
+            {
+                let r = feedback.drain_checked(fp, |m| {
+                    if let Ok(m) = m {
+                        if m.kind() == Ok(FeedbackKind::Succeeded) {
+                            pending.push(*m);
+                        }
+                    }
+                });
+                failure = r.err().or(failure.take());
+                // Feedback on a plan not received yet waits for it.
+                pending.retain(|m| {
+                    let Some(plan) = known.iter().find(|k| k.plan_id == m.plan_id) else {
+                        return true;
+                    };
+                    if let Some(a) = plan.actions().get(m.action as usize) {
+                        apply(program, &mut world, a);
+                    }
+                    false
+                });
+            }
+            // While feedback waits for its plan, what we would show is out of date.
+            if id.has_event_from(&tick) && pending.is_empty() {
+                for &s in &supports {
+                    seq += 1;
+                    let msg = observe(program, &world, s, seq, cfg, &mut || rng.next());
+                    if let Err(e) = out.send(&msg) {
+                        failure = Some(e);
+                    }
+                }
+            }
+            let done = cfg.rounds.is_some_and(|r| seq >= r * supports.len() as u64);
+            if failure.is_some() || done {
+                CallbackProgression::Stop
+            } else {
+                CallbackProgression::Continue
+            }
+        })
+        .map_err(|e| IpcError::WaitSet(format!("{e:?}")))?;
+    match failure {
+        Some(e) => Err(e),
+        None => Ok(seq),
+    }
+}
