@@ -70,7 +70,7 @@ pub enum Output {
     /// A new plan.
     Plan(Box<PlanMessage>),
     /// The status after a batch.
-    Status(PlannerStatus),
+    Status(Box<PlannerStatus>),
 }
 
 /// Knobs of a session.
@@ -516,6 +516,6 @@ impl Session {
         s.plans_kept = self.counters.plans_kept;
         s.rejected = self.counters.rejected;
         s.set_reason(&self.reason);
-        out.push(Output::Status(s));
+        out.push(Output::Status(Box::new(s)));
     }
 }
