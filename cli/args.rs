@@ -57,7 +57,7 @@ pub enum Command {
 pub const USAGE: &str = "usage:
   spatula plan FILE... [--json] [--svg OUT.svg] [--timeout-ms N]
   spatula check FILE... [--json]
-  spatula serve FILE... [--robot NAME] [--prefix P] [--units-per-metre U] [--tolerance T] [--run-ms N]
+  spatula serve FILE... [--robot NAME] [--prefix P] [--units-per-metre U] [--tolerance T] [--confirm N] [--run-ms N]
   spatula sim perception FILE... [--robot NAME] [--prefix P] [--rate HZ] [--noise-m M] [--robot-frame] [--rounds N]
   spatula sim control FILE... [--robot NAME] [--prefix P] [--tick-ms MS] [--fail ACTION] [--run-ms N]
   spatula demo [--experiment exp1|exp2|exp3|exp4|exp5] [--fail ACTION]
@@ -77,6 +77,7 @@ fn options(cmd: &str) -> &'static [(&'static str, bool)] {
             ("--tolerance", true),
             ("--run-ms", true),
             ("--timeout-ms", true),
+            ("--confirm", true),
         ],
         "perception" => &[
             IPC[0],

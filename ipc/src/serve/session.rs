@@ -83,6 +83,9 @@ pub struct SessionConfig {
     pub tolerance: i64,
     /// Time limit of one planning run.
     pub planning_timeout: Option<std::time::Duration>,
+    /// How many observations in a row must show a change before the plan is redone (1: the
+    /// first; 2, the default, rides out a single glitch of perception).
+    pub confirmations: u32,
 }
 
 impl Default for SessionConfig {
@@ -91,6 +94,7 @@ impl Default for SessionConfig {
             units_per_metre: 100.0,
             tolerance: 1,
             planning_timeout: Some(std::time::Duration::from_secs(5)),
+            confirmations: 2,
         }
     }
 }
@@ -141,7 +145,7 @@ pub struct Session {
     /// Supports whose last observation differed from what was expected: a change counts only
     /// when the next observation confirms it (a single glitch of perception is not a reason to
     /// replan).
-    suspect: Vec<ObjectId>,
+    suspect: Vec<(ObjectId, u32)>,
     /// Counters and figures.
     pub counters: Counters,
 }
@@ -303,14 +307,23 @@ impl Session {
             .filter(|&o| !explained(o))
             .collect();
         if differs.is_empty() {
-            self.suspect.retain(|k| *k != s.support);
+            self.suspect.retain(|(k, _)| *k != s.support);
             return false;
         }
-        if !self.suspect.contains(&s.support) {
-            self.suspect.push(s.support);
-            return false; // wait for the next observation to confirm it
+        let seen = match self.suspect.iter_mut().find(|(k, _)| *k == s.support) {
+            Some((_, n)) => {
+                *n += 1;
+                *n
+            }
+            None => {
+                self.suspect.push((s.support, 1));
+                1
+            }
+        };
+        if seen < self.config.confirmations {
+            return false; // wait for the next observations to confirm it
         }
-        self.suspect.retain(|k| *k != s.support);
+        self.suspect.retain(|(k, _)| *k != s.support);
         let program = self.world.program();
         let expected = self.world.on_support(s.support);
         let describe = |o: ObjectId| {
@@ -517,5 +530,146 @@ impl Session {
         s.rejected = self.counters.rejected;
         s.set_reason(&self.reason);
         out.push(Output::Status(Box::new(s)));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use spatula_core::lang::{read, Source};
+
+    fn exp1() -> Program {
+        let files = [
+            ("g5.spl", include_str!("../../../examples/domains/g5.spl")),
+            ("layout-right.spl", include_str!("../../../examples/domains/layout-right.spl")),
+            ("exp1.spl", include_str!("../../../examples/domains/exp1.spl")),
+        ];
+        let sources: Vec<Source> = files.iter().map(|(n, t)| Source::new(*n, *t)).collect();
+        read(&sources).unwrap()
+    }
+
+    fn plans(out: &[Output]) -> Vec<&PlanMessage> {
+        out.iter()
+            .filter_map(|o| match o {
+                Output::Plan(p) => Some(p.as_ref()),
+                Output::Status(_) => None,
+            })
+            .collect()
+    }
+
+    fn last_status(out: &[Output]) -> PlannerStatus {
+        out.iter()
+            .rev()
+            .find_map(|o| match o {
+                Output::Status(s) => Some(**s),
+                Output::Plan(_) => None,
+            })
+            .expect("every batch ends with a status")
+    }
+
+    fn table(p: &Program, fork_x: i64) -> Input {
+        let (fork, knife, table1) = (p.object("fork1").unwrap(), p.object("knife1").unwrap(), p.object("table1").unwrap());
+        Input::Observation(Sighting {
+            seq: 1,
+            capture_ns: u64::MAX / 2,
+            received: Instant::now(),
+            support: table1,
+            seen: vec![
+                Seen { object: fork, rect: [fork_x, fork_x + 4, 10, 26] },
+                Seen { object: knife, rect: [32, 36, 10, 26] },
+            ],
+            support_in_robot: Pose::IDENTITY,
+        })
+    }
+
+    fn started() -> (Program, Session, Vec<Output>) {
+        let p = exp1();
+        let mut s = Session::new(&p, 42, SessionConfig::default());
+        let mut out = Vec::new();
+        s.start(&mut out);
+        (p, s, out)
+    }
+
+    #[test]
+    fn the_first_plan_comes_out_at_start() {
+        let (_, s, out) = started();
+        let ps = plans(&out);
+        assert_eq!(ps.len(), 1);
+        assert_eq!(ps[0].plan_id, 1);
+        assert_eq!(ps[0].n_actions, 7);
+        assert_eq!(ps[0].fingerprint, 42);
+        assert_eq!(s.state(), PlannerState::Executing);
+        let place = ps[0].actions().iter().find(|a| a.has_placement == 1).expect("a place on the table");
+        assert_eq!(place.support.as_str().unwrap(), "table1");
+    }
+
+    #[test]
+    fn observations_that_agree_keep_the_plan_and_a_confirmed_move_replans() {
+        let (p, mut s, _) = started();
+        let mut out = Vec::new();
+        s.handle(vec![table(&p, 24), table(&p, 24)], &mut out);
+        assert!(plans(&out).is_empty());
+        assert_eq!(last_status(&out).plans_kept, 1);
+        assert_eq!(last_status(&out).observations, 2, "a burst counts every observation");
+        out.clear();
+        s.handle(vec![table(&p, 14)], &mut out);
+        assert!(plans(&out).is_empty(), "one observation is not enough");
+        s.handle(vec![table(&p, 14)], &mut out);
+        let ps = plans(&out);
+        assert_eq!(ps.len(), 1, "the second confirms the move");
+        assert_eq!(ps[0].plan_id, 2);
+        assert_eq!(last_status(&out).replans, 1);
+    }
+
+    #[test]
+    fn a_failed_action_replans_and_a_running_action_defers_replanning() {
+        let (_, mut s, _) = started();
+        let mut out = Vec::new();
+        let fb = |action, kind| Input::Feedback { plan_id: 1, action, kind, stamp_ns: 1 };
+        s.handle(vec![fb(0, FeedbackKind::Started)], &mut out);
+        s.handle(vec![Input::Goal { id: 9, atom: None, received: Instant::now() }], &mut out);
+        assert!(plans(&out).is_empty());
+        s.handle(vec![fb(0, FeedbackKind::Succeeded), fb(1, FeedbackKind::Started)], &mut out);
+        assert!(plans(&out).is_empty(), "withdrawing an unknown goal changes nothing");
+        s.handle(vec![fb(1, FeedbackKind::Failed)], &mut out);
+        let ps = plans(&out);
+        assert_eq!(ps.len(), 1);
+        assert_eq!(ps[0].n_actions, 6, "the cup is on the tray already: six actions are left");
+        assert!(last_status(&out).last_reason.as_str().unwrap().contains("failed"));
+    }
+
+    #[test]
+    fn an_observation_older_than_the_last_action_is_ignored() {
+        let (p, mut s, _) = started();
+        let mut out = Vec::new();
+        s.handle(vec![Input::Feedback { plan_id: 1, action: 0, kind: FeedbackKind::Started, stamp_ns: 10 }], &mut out);
+        s.handle(vec![Input::Feedback { plan_id: 1, action: 0, kind: FeedbackKind::Succeeded, stamp_ns: u64::MAX }], &mut out);
+        out.clear();
+        s.handle(vec![table(&p, 0), table(&p, 0)], &mut out);
+        s.handle(vec![table(&p, 0)], &mut out);
+        assert!(plans(&out).is_empty());
+    }
+
+    #[test]
+    fn a_rejected_message_is_counted_and_reported() {
+        let (_, mut s, _) = started();
+        let mut out = Vec::new();
+        s.handle(vec![Input::Rejected { reason: "observation #3: objects[0].pose is not finite".into() }], &mut out);
+        let st = last_status(&out);
+        assert_eq!(st.rejected, 1);
+        assert!(st.last_reason.as_str().unwrap().contains("not finite"));
+    }
+
+    #[test]
+    fn executing_every_action_ends_done() {
+        let (_, mut s, out) = started();
+        let n = plans(&out)[0].n_actions;
+        let mut out = Vec::new();
+        for i in 0..n {
+            s.handle(vec![Input::Feedback { plan_id: 1, action: i, kind: FeedbackKind::Started, stamp_ns: 1 }], &mut out);
+            s.handle(vec![Input::Feedback { plan_id: 1, action: i, kind: FeedbackKind::Succeeded, stamp_ns: 2 }], &mut out);
+        }
+        assert_eq!(s.state(), PlannerState::Done);
+        assert!(plans(&out).is_empty(), "no replan along the way");
     }
 }
