@@ -541,8 +541,14 @@ mod tests {
     fn exp1() -> Program {
         let files = [
             ("g5.spl", include_str!("../../../examples/domains/g5.spl")),
-            ("layout-right.spl", include_str!("../../../examples/domains/layout-right.spl")),
-            ("exp1.spl", include_str!("../../../examples/domains/exp1.spl")),
+            (
+                "layout-right.spl",
+                include_str!("../../../examples/domains/layout-right.spl"),
+            ),
+            (
+                "exp1.spl",
+                include_str!("../../../examples/domains/exp1.spl"),
+            ),
         ];
         let sources: Vec<Source> = files.iter().map(|(n, t)| Source::new(*n, *t)).collect();
         read(&sources).unwrap()
@@ -568,15 +574,25 @@ mod tests {
     }
 
     fn table(p: &Program, fork_x: i64) -> Input {
-        let (fork, knife, table1) = (p.object("fork1").unwrap(), p.object("knife1").unwrap(), p.object("table1").unwrap());
+        let (fork, knife, table1) = (
+            p.object("fork1").unwrap(),
+            p.object("knife1").unwrap(),
+            p.object("table1").unwrap(),
+        );
         Input::Observation(Sighting {
             seq: 1,
             capture_ns: u64::MAX / 2,
             received: Instant::now(),
             support: table1,
             seen: vec![
-                Seen { object: fork, rect: [fork_x, fork_x + 4, 10, 26] },
-                Seen { object: knife, rect: [32, 36, 10, 26] },
+                Seen {
+                    object: fork,
+                    rect: [fork_x, fork_x + 4, 10, 26],
+                },
+                Seen {
+                    object: knife,
+                    rect: [32, 36, 10, 26],
+                },
             ],
             support_in_robot: Pose::IDENTITY,
         })
@@ -599,7 +615,11 @@ mod tests {
         assert_eq!(ps[0].n_actions, 7);
         assert_eq!(ps[0].fingerprint, 42);
         assert_eq!(s.state(), PlannerState::Executing);
-        let place = ps[0].actions().iter().find(|a| a.has_placement == 1).expect("a place on the table");
+        let place = ps[0]
+            .actions()
+            .iter()
+            .find(|a| a.has_placement == 1)
+            .expect("a place on the table");
         assert_eq!(place.support.as_str().unwrap(), "table1");
     }
 
@@ -610,7 +630,11 @@ mod tests {
         s.handle(vec![table(&p, 24), table(&p, 24)], &mut out);
         assert!(plans(&out).is_empty());
         assert_eq!(last_status(&out).plans_kept, 1);
-        assert_eq!(last_status(&out).observations, 2, "a burst counts every observation");
+        assert_eq!(
+            last_status(&out).observations,
+            2,
+            "a burst counts every observation"
+        );
         out.clear();
         s.handle(vec![table(&p, 14)], &mut out);
         assert!(plans(&out).is_empty(), "one observation is not enough");
@@ -625,25 +649,66 @@ mod tests {
     fn a_failed_action_replans_and_a_running_action_defers_replanning() {
         let (_, mut s, _) = started();
         let mut out = Vec::new();
-        let fb = |action, kind| Input::Feedback { plan_id: 1, action, kind, stamp_ns: 1 };
+        let fb = |action, kind| Input::Feedback {
+            plan_id: 1,
+            action,
+            kind,
+            stamp_ns: 1,
+        };
         s.handle(vec![fb(0, FeedbackKind::Started)], &mut out);
-        s.handle(vec![Input::Goal { id: 9, atom: None, received: Instant::now() }], &mut out);
+        s.handle(
+            vec![Input::Goal {
+                id: 9,
+                atom: None,
+                received: Instant::now(),
+            }],
+            &mut out,
+        );
         assert!(plans(&out).is_empty());
-        s.handle(vec![fb(0, FeedbackKind::Succeeded), fb(1, FeedbackKind::Started)], &mut out);
-        assert!(plans(&out).is_empty(), "withdrawing an unknown goal changes nothing");
+        s.handle(
+            vec![fb(0, FeedbackKind::Succeeded), fb(1, FeedbackKind::Started)],
+            &mut out,
+        );
+        assert!(
+            plans(&out).is_empty(),
+            "withdrawing an unknown goal changes nothing"
+        );
         s.handle(vec![fb(1, FeedbackKind::Failed)], &mut out);
         let ps = plans(&out);
         assert_eq!(ps.len(), 1);
-        assert_eq!(ps[0].n_actions, 6, "the cup is on the tray already: six actions are left");
-        assert!(last_status(&out).last_reason.as_str().unwrap().contains("failed"));
+        assert_eq!(
+            ps[0].n_actions, 6,
+            "the cup is on the tray already: six actions are left"
+        );
+        assert!(last_status(&out)
+            .last_reason
+            .as_str()
+            .unwrap()
+            .contains("failed"));
     }
 
     #[test]
     fn an_observation_older_than_the_last_action_is_ignored() {
         let (p, mut s, _) = started();
         let mut out = Vec::new();
-        s.handle(vec![Input::Feedback { plan_id: 1, action: 0, kind: FeedbackKind::Started, stamp_ns: 10 }], &mut out);
-        s.handle(vec![Input::Feedback { plan_id: 1, action: 0, kind: FeedbackKind::Succeeded, stamp_ns: u64::MAX }], &mut out);
+        s.handle(
+            vec![Input::Feedback {
+                plan_id: 1,
+                action: 0,
+                kind: FeedbackKind::Started,
+                stamp_ns: 10,
+            }],
+            &mut out,
+        );
+        s.handle(
+            vec![Input::Feedback {
+                plan_id: 1,
+                action: 0,
+                kind: FeedbackKind::Succeeded,
+                stamp_ns: u64::MAX,
+            }],
+            &mut out,
+        );
         out.clear();
         s.handle(vec![table(&p, 0), table(&p, 0)], &mut out);
         s.handle(vec![table(&p, 0)], &mut out);
@@ -654,7 +719,12 @@ mod tests {
     fn a_rejected_message_is_counted_and_reported() {
         let (_, mut s, _) = started();
         let mut out = Vec::new();
-        s.handle(vec![Input::Rejected { reason: "observation #3: objects[0].pose is not finite".into() }], &mut out);
+        s.handle(
+            vec![Input::Rejected {
+                reason: "observation #3: objects[0].pose is not finite".into(),
+            }],
+            &mut out,
+        );
         let st = last_status(&out);
         assert_eq!(st.rejected, 1);
         assert!(st.last_reason.as_str().unwrap().contains("not finite"));
@@ -666,8 +736,24 @@ mod tests {
         let n = plans(&out)[0].n_actions;
         let mut out = Vec::new();
         for i in 0..n {
-            s.handle(vec![Input::Feedback { plan_id: 1, action: i, kind: FeedbackKind::Started, stamp_ns: 1 }], &mut out);
-            s.handle(vec![Input::Feedback { plan_id: 1, action: i, kind: FeedbackKind::Succeeded, stamp_ns: 2 }], &mut out);
+            s.handle(
+                vec![Input::Feedback {
+                    plan_id: 1,
+                    action: i,
+                    kind: FeedbackKind::Started,
+                    stamp_ns: 1,
+                }],
+                &mut out,
+            );
+            s.handle(
+                vec![Input::Feedback {
+                    plan_id: 1,
+                    action: i,
+                    kind: FeedbackKind::Succeeded,
+                    stamp_ns: 2,
+                }],
+                &mut out,
+            );
         }
         assert_eq!(s.state(), PlannerState::Done);
         assert!(plans(&out).is_empty(), "no replan along the way");

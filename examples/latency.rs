@@ -1,0 +1,212 @@
+//! End-to-end replanning latency across processes.
+//!
+//! Starts `spatula serve` on experiment 1 as its own process, then, from this process, streams
+//! observations of the table at several rates (a share of them moving the fork, which forces a
+//! new plan) and listens as control would. For each plan it measures *observation published →
+//! plan received*, and prints p50, p99, p99.9 and max per rate beside the planner's own planning
+//! time (from its status), so the cost of the transport is visible.
+//!
+//! ```sh
+//! cargo build --release && cargo run --release --example latency
+//! cargo run --release --example latency -- --seconds 3 --share 0.2 --rates 10,100,1000
+//! ```
+
+use std::collections::HashMap;
+use std::process::{Child, Command};
+use std::time::{Duration, Instant};
+
+use spatula_core::lang::{read, Source};
+use spatula_ipc::fingerprint::fingerprint;
+use spatula_ipc::services::{config_with_prefix, node, remove_shm_files, unique_prefix};
+use spatula_ipc::sim::now_ns;
+use spatula_ipc::{
+    Inbox, Name, Observation, ObservedObject, Outbox, PlanMessage, PlannerStatus, Pose,
+};
+
+const FILES: [&str; 3] = [
+    "examples/domains/g5.spl",
+    "examples/domains/layout-right.spl",
+    "examples/domains/exp1.spl",
+];
+
+/// Removes this run's shared-memory files however the run ends.
+struct Cleanup(String);
+
+impl Drop for Cleanup {
+    fn drop(&mut self) {
+        let _ = remove_shm_files(&self.0);
+    }
+}
+
+struct Planner(Child);
+
+impl Drop for Planner {
+    fn drop(&mut self) {
+        // SAFETY: kill(2) on the pid of our own child, not yet reaped.
+        unsafe {
+            libc::kill(self.0.id() as libc::pid_t, libc::SIGTERM);
+        }
+        let _ = self.0.wait();
+    }
+}
+
+fn percentile(sorted: &[u64], p: f64) -> u64 {
+    if sorted.is_empty() {
+        return 0;
+    }
+    let k = ((sorted.len() as f64 - 1.0) * p).round() as usize;
+    sorted[k.min(sorted.len() - 1)]
+}
+
+/// An observation of table1 with the fork at `fork_x` cm (the knife where exp1 has it).
+fn observation(fp: u64, seq: u64, fork_x: f64) -> Observation {
+    let name = |s: &str| Name::new(s).unwrap_or(Name::EMPTY);
+    let mut o = Observation::new(fp, seq, now_ns(), name("table1"));
+    o.support_in_robot = Pose::IDENTITY;
+    let fork = ObservedObject::new(
+        name("fork1"),
+        name("fork"),
+        Pose::from_xyz_yaw((fork_x + 2.0) / 100.0, 0.18, 0.0, 0.0),
+        0.04,
+        0.16,
+    );
+    let knife = ObservedObject::new(
+        name("knife1"),
+        name("knife"),
+        Pose::from_xyz_yaw(0.34, 0.18, 0.0, 0.0),
+        0.04,
+        0.16,
+    );
+    let _ = o.push(fork);
+    let _ = o.push(knife);
+    o
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let opt = |name: &str| {
+        args.iter()
+            .position(|a| a == name)
+            .and_then(|i| args.get(i + 1))
+            .cloned()
+    };
+    let seconds: f64 = opt("--seconds").map_or(Ok(2.0), |s| s.parse())?;
+    let share: f64 = opt("--share").map_or(Ok(0.1), |s| s.parse())?;
+    let rates: Vec<f64> = opt("--rates")
+        .unwrap_or_else(|| "10,100,1000".into())
+        .split(',')
+        .map(str::parse)
+        .collect::<Result<_, _>>()?;
+    let exe = opt("--spatula").unwrap_or_else(|| "target/release/spatula".into());
+
+    let texts: Vec<Source> = FILES
+        .iter()
+        .map(|f| Ok(Source::new(*f, std::fs::read_to_string(f)?)))
+        .collect::<Result<_, std::io::Error>>()?;
+    let program = read(&texts)?;
+    let fp = fingerprint(&program);
+    let prefix = unique_prefix("latency");
+    let _cleanup = Cleanup(prefix.clone());
+    let robot = "bench";
+    let _planner = Planner(
+        Command::new(&exe)
+            .arg("serve")
+            .args(FILES)
+            .args(["--robot", robot, "--prefix", &prefix, "--confirm", "1"])
+            .stdout(std::process::Stdio::null())
+            .spawn()
+            .map_err(|e| {
+                format!("cannot start {exe} (build it with `cargo build --release`): {e}")
+            })?,
+    );
+    let iox = config_with_prefix(&prefix)?;
+    let node = node("latency_bench", &iox)?;
+    let observations = Outbox::<Observation>::open(&node, robot)?;
+    let plans = Inbox::<PlanMessage>::open(&node, robot)?;
+    let status = Inbox::<PlannerStatus>::open(&node, robot)?;
+    // Wait for the first plan: the planner is up.
+    let up = Instant::now();
+    let mut first = false;
+    while !first && up.elapsed() < Duration::from_secs(10) {
+        plans.drain(|_| first = true)?;
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    if !first {
+        return Err("the planner did not publish a plan within 10 s".into());
+    }
+
+    println!(
+        "machine: {} logical CPUs; planner `spatula serve` on exp1 in its own process",
+        std::thread::available_parallelism().map_or(0, |n| n.get())
+    );
+    println!(
+        "{:>8} {:>8} {:>8} {:>10} {:>10} {:>10} {:>10} {:>12}",
+        "rate Hz", "sent", "plans", "p50 µs", "p99 µs", "p99.9 µs", "max µs", "planning µs"
+    );
+    let mut seq = 0u64;
+    let mut fork_x = 24.0;
+    let mut last_plan = 0u64;
+    for rate in rates {
+        let period = Duration::from_secs_f64(1.0 / rate);
+        let mut sent_at: HashMap<u64, u64> = HashMap::new();
+        let mut latencies: Vec<u64> = Vec::new();
+        let mut planning: Vec<u64> = Vec::new();
+        let start = Instant::now();
+        let mut next = start;
+        let mut sent = 0u64;
+        let mut accumulated = 0.0;
+        while start.elapsed() < Duration::from_secs_f64(seconds) {
+            seq += 1;
+            accumulated += share;
+            if accumulated >= 1.0 {
+                accumulated -= 1.0;
+                fork_x = if fork_x == 24.0 { 20.0 } else { 24.0 };
+            }
+            let msg = observation(fp, seq, fork_x);
+            sent_at.insert(seq, msg.capture_ns);
+            observations.send(&msg)?;
+            sent += 1;
+            next += period;
+            // Receive while waiting for the next send.
+            loop {
+                plans.drain(|p| {
+                    let now = now_ns();
+                    if let Some(t) = sent_at.get(&p.observation_seq) {
+                        latencies.push(now.saturating_sub(*t) / 1000);
+                    }
+                })?;
+                status.drain(|s| {
+                    if s.plan_id != last_plan {
+                        last_plan = s.plan_id;
+                        planning.push(s.last_planning_us);
+                    }
+                })?;
+                let now = Instant::now();
+                if now >= next {
+                    break;
+                }
+                std::thread::sleep((next - now).min(Duration::from_micros(200)));
+            }
+        }
+        std::thread::sleep(Duration::from_millis(200));
+        plans.drain(|p| {
+            if let Some(t) = sent_at.get(&p.observation_seq) {
+                latencies.push(now_ns().saturating_sub(*t) / 1000);
+            }
+        })?;
+        latencies.sort_unstable();
+        planning.sort_unstable();
+        println!(
+            "{:>8} {:>8} {:>8} {:>10} {:>10} {:>10} {:>10} {:>12}",
+            rate,
+            sent,
+            latencies.len(),
+            percentile(&latencies, 0.5),
+            percentile(&latencies, 0.99),
+            percentile(&latencies, 0.999),
+            latencies.last().copied().unwrap_or(0),
+            percentile(&planning, 0.5)
+        );
+    }
+    Ok(())
+}
