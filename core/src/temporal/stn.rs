@@ -10,7 +10,9 @@
 //!   changed cell's old value to a trail.
 //!
 //! [`Stn::restore`] pops the trail back to a [`Checkpoint`]: undo costs what the changes cost,
-//! never a copy of the network. Time points are dense `u32` ids; point 0 is the origin, and
+//! never a copy of the network. A cell is saved at most once between two checkpoints (each cell
+//! carries the epoch in which it was last saved), so a node that tightens one distance many
+//! times trails it once. Time points are dense `u32` ids; point 0 is the origin, and
 //! every point lies in `[0, horizon]`, so every distance is finite and fits an `i32`.
 
 use super::allen::{Range, INF, NEG_INF};
@@ -47,11 +49,13 @@ pub struct Inconsistent {
 /// The largest horizon a network accepts (`language.md`: at most 2^29).
 pub const MAX_HORIZON: i64 = 1 << 29;
 
-/// One trail entry: a cell and its old value, or (cell == u32::MAX) "a point was added".
+/// One trail entry: a cell, its old value and the epoch it was last saved in; or
+/// (cell == u32::MAX) "a point was added".
 #[derive(Clone, Copy, Debug)]
 struct Entry {
     cell: u32,
     old: i32,
+    old_stamp: u32,
 }
 
 const POINT_ADDED: u32 = u32::MAX;
@@ -64,6 +68,10 @@ pub struct Stn {
     cap: usize,
     /// `d[i * cap + j]`: the tightest upper bound on `t(j) − t(i)`.
     d: Vec<i32>,
+    /// Per cell: the epoch in which its old value was last saved to the trail.
+    stamps: Vec<u32>,
+    /// Bumped at every checkpoint and restore.
+    epoch: std::cell::Cell<u32>,
     trail: Vec<Entry>,
     rows: Vec<u32>,
     cols: Vec<u32>,
@@ -87,6 +95,8 @@ impl Stn {
             n: 1,
             cap,
             d,
+            stamps: vec![0; cap * cap],
+            epoch: std::cell::Cell::new(1),
             trail: Vec::new(),
             rows: Vec::new(),
             cols: Vec::new(),
@@ -155,6 +165,7 @@ impl Stn {
         self.trail.push(Entry {
             cell: POINT_ADDED,
             old: 0,
+            old_stamp: 0,
         });
         TimePoint(p as u32)
     }
@@ -174,12 +185,19 @@ impl Stn {
                 e.cell = (i * cap + j) as u32;
             }
         }
+        let mut stamps = vec![0; cap * cap];
+        for i in 0..self.n {
+            stamps[i * cap..i * cap + self.n]
+                .copy_from_slice(&self.stamps[i * old..i * old + self.n]);
+        }
         self.d = d;
+        self.stamps = stamps;
         self.cap = cap;
     }
 
     /// Where the trail is now.
     pub fn checkpoint(&self) -> Checkpoint {
+        self.epoch.set(self.epoch.get().wrapping_add(1));
         Checkpoint(self.trail.len())
     }
 
@@ -191,8 +209,10 @@ impl Stn {
                 self.n -= 1;
             } else {
                 self.d[e.cell as usize] = e.old;
+                self.stamps[e.cell as usize] = e.old_stamp;
             }
         }
+        self.epoch.set(self.epoch.get().wrapping_add(1));
     }
 
     /// Would `t(v) − t(u) ≤ w` keep the network consistent?
@@ -277,19 +297,26 @@ impl Stn {
             }
         }
         let (cols, vals) = (&self.cols, &self.vals);
+        let epoch = self.epoch.get();
         for &i in &self.rows {
-            let row = &mut self.d[i as usize * cap..i as usize * cap + n];
+            let base = i as usize * cap;
+            let row = &mut self.d[base..base + n];
+            let stamps = &mut self.stamps[base..base + n];
             let via = row[ui];
             for (&j, &wv) in cols.iter().zip(vals) {
                 // via + w + d(v, j), with w folded into vals.
                 let cand = via + wv;
-                let cell = &mut row[j as usize];
-                if cand < *cell {
-                    self.trail.push(Entry {
-                        cell: i * cap as u32 + j,
-                        old: *cell,
-                    });
-                    *cell = cand;
+                let j = j as usize;
+                if cand < row[j] {
+                    if stamps[j] != epoch {
+                        self.trail.push(Entry {
+                            cell: (base + j) as u32,
+                            old: row[j],
+                            old_stamp: stamps[j],
+                        });
+                        stamps[j] = epoch;
+                    }
+                    row[j] = cand;
                 }
             }
         }
