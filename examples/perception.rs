@@ -6,33 +6,18 @@
 //!     examples/domains/exp1.spl --robot demo --prefix spatula_ --rate 20
 //! ```
 
-use spatula_core::lang::{read, Source};
+#[path = "support/args.rs"]
+mod args;
+
 use spatula_ipc::sim::perception::{run_perception, PerceptionConfig};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let opt = |name: &str| {
-        args.iter()
-            .position(|a| a == name)
-            .and_then(|i| args.get(i + 1))
-            .cloned()
-    };
-    let files: Vec<&String> = args
-        .iter()
-        .enumerate()
-        .filter(|(i, a)| !a.starts_with("--") && (*i == 0 || !args[i - 1].starts_with("--")))
-        .map(|(_, a)| a)
-        .collect();
-    let sources = files
-        .iter()
-        .map(|f| Ok(Source::new(f.as_str(), std::fs::read_to_string(f)?)))
-        .collect::<Result<Vec<_>, std::io::Error>>()?;
-    let program = read(&sources)?;
-    let mut cfg = PerceptionConfig::new(
-        &opt("--robot").unwrap_or("robot".into()),
-        &opt("--prefix").unwrap_or("spatula_".into()),
-    );
-    if let Some(r) = opt("--rate") {
+    let args = args::Args::from_env();
+    let program = args.program()?;
+    let robot = args.opt("--robot").unwrap_or_else(|| "robot".into());
+    let prefix = args.opt("--prefix").unwrap_or_else(|| "spatula_".into());
+    let mut cfg = PerceptionConfig::new(&robot, &prefix);
+    if let Some(r) = args.opt("--rate") {
         cfg.rate_hz = r.parse()?;
     }
     let n = run_perception(&program, &cfg)?;
