@@ -190,3 +190,43 @@ pub fn check(program: &Program) -> CheckReport {
         layouts,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lang::{read, Source};
+
+    #[test]
+    fn experiment_1_breaks_the_layout_and_names_fork_and_knife() {
+        let p = read(&[
+            Source::new("g5.spl", include_str!("../../examples/domains/g5.spl")),
+            Source::new(
+                "r.spl",
+                include_str!("../../examples/domains/layout-right.spl"),
+            ),
+            Source::new("e.spl", include_str!("../../examples/domains/exp1.spl")),
+        ])
+        .unwrap();
+        let r = check(&p);
+        assert!(!r.consistent);
+        assert!(r.temporal_fault.is_none());
+        assert_eq!(r.layouts.len(), 1);
+        assert_eq!(r.layouts[0].repairs[0].0, ["fork1", "knife1"]);
+        let cup = r.fluents.iter().find(|f| f.label == "cup").unwrap();
+        let rect = cup.rect.expect("the cup's place, in the repaired layout");
+        assert!(
+            rect[0].0 >= 19 && rect[1].1 <= 39,
+            "between fork and knife places: {rect:?}"
+        );
+    }
+
+    #[test]
+    fn an_impossible_constraint_is_a_temporal_fault_naming_its_labels() {
+        let text = "concept c\nobject a : c\nfluent f: p(a) [[0,0],[5,5]]\nfluent g: p(a) [[0,0],[5,5]]\nconstraint f before g\n";
+        let p = read(&[Source::new("t.spl", text)]).unwrap();
+        let r = check(&p);
+        assert!(!r.consistent);
+        let fault = r.temporal_fault.unwrap();
+        assert!(fault.contains("`f`") && fault.contains("`g`"), "{fault}");
+    }
+}

@@ -642,3 +642,61 @@ fn rect_bounds(r: &ast::RectBounds) -> RectBounds {
     let get = |b: &Option<ast::Bound>| b.map_or_else(unbounded, |b| b.range);
     [get(&r.x1), get(&r.x2), get(&r.y1), get(&r.y2)]
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::lang::{read, Source};
+
+    fn error(text: &str) -> crate::lang::LangError {
+        match read(&[Source::new("t.spl", text)]) {
+            Ok(_) => panic!("expected an error for:\n{text}"),
+            Err(e) => e,
+        }
+    }
+
+    #[test]
+    fn unknown_names_point_at_the_name() {
+        let e = error("concept cup\nobject cup1 : mug\n");
+        assert_eq!((e.line, e.col), (2, 15));
+        assert!(e.message.contains("unknown concept `mug`"));
+        let e = error("concept c\nobject a : c\nfluent f: p(a) uses arm 1\n");
+        assert!(e.message.contains("unknown resource `arm`"));
+    }
+
+    #[test]
+    fn a_variable_outside_the_head_is_refused() {
+        let e = error("operator op(?x)\n  requires r: p(?y)\nend\n");
+        assert_eq!((e.line, e.col), (2, 17));
+        assert!(e.message.contains("`?y` is not in the head"));
+    }
+
+    #[test]
+    fn a_non_convex_set_names_its_hull() {
+        let e = error("concept c\nspatial c <{before, overlaps}, d> c\n");
+        assert!(
+            e.message.contains("{before, meets, overlaps}"),
+            "{}",
+            e.message
+        );
+    }
+
+    #[test]
+    fn too_many_bounds_and_duplicates_are_refused() {
+        assert!(error("concept c\nspatial c <d[1,2][3,4][5,6], d> c\n")
+            .message
+            .contains("takes 2 bounds"));
+        assert!(error("concept c\nconcept c\n")
+            .message
+            .contains("declared twice"));
+    }
+
+    #[test]
+    fn two_objects_of_one_concept_on_one_support_name_both() {
+        let text = "concept table support\nconcept cup\nobject t : table at [0,9] x [0,9]\n\
+                    object a : cup\nobject b : cup\n\
+                    fluent fa: on(a, t) at [1,2] x [1,2]\nfluent fb: on(b, t) at [5,6] x [5,6]\n";
+        let e = error(text);
+        assert!(e.message.contains("`a` and `b`"), "{}", e.message);
+        assert_eq!(e.line, 7);
+    }
+}

@@ -91,3 +91,90 @@ pub fn apply(p: &mut Planner, k: usize, moved: &[usize]) -> Result<(), Inconsist
     p.net.set_flag(k);
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plan::fixtures::{exp1, exp5};
+
+    fn names(p: &Planner, k: usize, r: &Resolver) -> Vec<String> {
+        match r {
+            Resolver::Repair { moved, .. } => moved
+                .iter()
+                .map(|&i| {
+                    p.program.objects[p.supports[k].sightings[i].object.ix()]
+                        .name
+                        .clone()
+                })
+                .collect(),
+            other => panic!("not a repair: {other:?}"),
+        }
+    }
+
+    #[test]
+    fn experiment_1_must_re_place_both_utensils() {
+        let program = exp1();
+        let mut p = Planner::new(&program).unwrap();
+        assert_eq!(undecided(&p), Some(0));
+        assert_eq!(
+            min_size(&p, 0),
+            2,
+            "each utensil alone breaks the knowledge"
+        );
+        let mut out = Vec::new();
+        resolvers(&mut p, 0, 1, &mut out);
+        assert!(out.is_empty(), "no single object repairs experiment 1");
+        resolvers(&mut p, 0, 2, &mut out);
+        assert_eq!(out.len(), 1);
+        assert_eq!(names(&p, 0, &out[0]), ["fork1", "knife1"]);
+    }
+
+    #[test]
+    fn experiment_5_offers_the_knife_first_then_the_fork() {
+        let program = exp5();
+        let mut p = Planner::new(&program).unwrap();
+        let table2 = p
+            .net
+            .supports
+            .iter()
+            .position(|s| program.objects[s.support.ix()].name == "table2")
+            .unwrap();
+        let mut out = Vec::new();
+        resolvers(&mut p, table2, 1, &mut out);
+        let order: Vec<Vec<String>> = out.iter().map(|r| names(&p, table2, r)).collect();
+        assert_eq!(
+            order,
+            [vec!["knife1".to_string()], vec!["fork1".to_string()]]
+        );
+    }
+
+    #[test]
+    fn a_repair_ties_the_kept_and_adds_a_placement_goal_per_moved_object() {
+        let program = exp5();
+        let mut p = Planner::new(&program).unwrap();
+        let k = p
+            .net
+            .supports
+            .iter()
+            .position(|s| program.objects[s.support.ix()].name == "table2")
+            .unwrap();
+        let before = p.net.nodes.len();
+        let knife = p.supports[k]
+            .sightings
+            .iter()
+            .position(|s| program.objects[s.object.ix()].name == "knife1")
+            .unwrap();
+        apply(&mut p, k, &[knife]).unwrap();
+        assert_eq!(p.net.nodes.len(), before + 1);
+        let goal = p.net.nodes.last().unwrap();
+        assert_eq!(goal.origin, crate::plan::network::Origin::Replacement);
+        assert!(!goal.supported);
+        // The fork stays: its observation lasts to the horizon.
+        let fork = p.supports[k].nodes[1 - knife];
+        assert_eq!(
+            p.net.stn.lower(p.net.nodes[fork as usize].end),
+            program.horizon
+        );
+        assert!(p.net.flags[k], "the decision is taken");
+    }
+}

@@ -288,3 +288,141 @@ pub fn expand(
 pub fn unify(p: &mut Planner, goal: NodeId, with: NodeId) -> Result<(), Inconsistent> {
     p.net.unify(goal, with)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plan::{adherence, fixtures::exp1, Planner};
+
+    #[test]
+    fn a_goal_is_expanded_by_the_operator_whose_effect_it_is() {
+        let program = exp1();
+        let mut p = Planner::new(&program).unwrap();
+        let cup = p.net.nodes.iter().position(|n| n.label == "cup").unwrap() as NodeId;
+        let mut out = Vec::new();
+        resolvers(&p, cup, &mut out);
+        let expansions: Vec<String> = out
+            .iter()
+            .filter_map(|r| match r {
+                Resolver::Expand { op, args, .. } => Some(format!(
+                    "{}{:?}",
+                    program.operators[op.ix()].name,
+                    args.iter()
+                        .map(|a| program.objects[a.ix()].name.as_str())
+                        .collect::<Vec<_>>()
+                )),
+                _ => None,
+            })
+            .collect();
+        assert_eq!(expansions, ["place[\"cup1\", \"table1\"]"]);
+        // The precondition holding(cup1) unifies with the initial holding first.
+        let Some(Resolver::Expand {
+            op, effect, args, ..
+        }) = out.first().cloned()
+        else {
+            panic!()
+        };
+        expand(&mut p, cup, op, effect, &args).unwrap();
+        let holding = open_goals(&p)
+            .find(|&g| p.net.nodes[g as usize].label == "h")
+            .unwrap();
+        let mut out = Vec::new();
+        resolvers(&p, holding, &mut out);
+        let held = p.net.nodes.iter().position(|n| n.label == "held").unwrap() as NodeId;
+        assert_eq!(
+            out[0],
+            Resolver::Unify {
+                goal: holding,
+                with: held
+            }
+        );
+        assert!(out[1..]
+            .iter()
+            .all(|r| matches!(r, Resolver::Expand { .. })));
+    }
+
+    #[test]
+    fn an_observed_placement_is_only_unified_never_invented() {
+        let program = exp1();
+        let mut p = Planner::new(&program).unwrap();
+        adherence::apply(&mut p, 0, &[0, 1]).unwrap();
+        let fork_goal = p
+            .net
+            .nodes
+            .iter()
+            .position(|n| n.label == "fork_replaced")
+            .unwrap() as NodeId;
+        let mut out = Vec::new();
+        resolvers(&p, fork_goal, &mut out);
+        let Some(Resolver::Expand {
+            op, effect, args, ..
+        }) = out
+            .iter()
+            .find(|r| matches!(r, Resolver::Expand { .. }))
+            .cloned()
+        else {
+            panic!("the fork's new place is reached by a place action")
+        };
+        expand(&mut p, fork_goal, op, effect, &args).unwrap();
+        let holding = open_goals(&p)
+            .find(|&g| p.net.nodes[g as usize].label == "h")
+            .unwrap();
+        let mut picks = Vec::new();
+        resolvers(&p, holding, &mut picks);
+        // pick(fork1, table1) and pick(fork1, tray1); then its on(fork1, table1) precondition
+        let Some(Resolver::Expand {
+            op, effect, args, ..
+        }) = picks.first().cloned()
+        else {
+            panic!()
+        };
+        expand(&mut p, holding, op, effect, &args).unwrap();
+        let on = open_goals(&p)
+            .find(|&g| p.net.nodes[g as usize].label == "o")
+            .unwrap();
+        let mut out = Vec::new();
+        resolvers(&p, on, &mut out);
+        assert!(!out.is_empty());
+        assert!(
+            out.iter().all(|r| matches!(r, Resolver::Unify { .. })),
+            "{out:?}"
+        );
+    }
+
+    #[test]
+    fn a_ground_action_does_not_repeat_on_its_own_regression_chain() {
+        let program = exp1();
+        let mut p = Planner::new(&program).unwrap();
+        let cup = p.net.nodes.iter().position(|n| n.label == "cup").unwrap() as NodeId;
+        let place = program
+            .operators
+            .iter()
+            .position(|o| o.name == "place")
+            .unwrap();
+        let pick = program
+            .operators
+            .iter()
+            .position(|o| o.name == "pick")
+            .unwrap();
+        let (cup1, table1, tray1) = (
+            program.object("cup1").unwrap(),
+            program.object("table1").unwrap(),
+            program.object("tray1").unwrap(),
+        );
+        expand(&mut p, cup, OperatorId(place as u32), 0, &[cup1, table1]).unwrap();
+        let h = open_goals(&p).last().unwrap();
+        expand(&mut p, h, OperatorId(pick as u32), 0, &[cup1, tray1]).unwrap();
+        let on_tray = open_goals(&p).last().unwrap();
+        expand(&mut p, on_tray, OperatorId(place as u32), 0, &[cup1, tray1]).unwrap();
+        let h2 = open_goals(&p).last().unwrap();
+        let mut out = Vec::new();
+        resolvers(&p, h2, &mut out);
+        let repeats = out.iter().any(|r| matches!(r, Resolver::Expand { op, args, .. } if op.ix() == pick && args == &vec![cup1, tray1]));
+        assert!(!repeats, "pick(cup1, tray1) is already on this chain");
+        let other = out.iter().any(|r| matches!(r, Resolver::Expand { op, args, .. } if op.ix() == pick && args == &vec![cup1, table1]));
+        assert!(
+            other,
+            "the same operator with other arguments is still offered"
+        );
+    }
+}

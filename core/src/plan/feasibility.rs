@@ -87,3 +87,65 @@ pub fn resolvers(net: &Network, k: usize, a: NodeId, b: NodeId, out: &mut Vec<Re
         b: fb.rect,
     }));
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plan::{adherence, fixtures::exp1, Planner};
+
+    #[test]
+    fn the_cup_and_the_utensils_it_must_wait_for_conflict_and_time_comes_first() {
+        let program = exp1();
+        let mut p = Planner::new(&program).unwrap();
+        adherence::apply(&mut p, 0, &[0, 1]).unwrap();
+        let mut pairs = Vec::new();
+        for_each_conflict(&p.net, &mut |k, a, b| {
+            pairs.push((k, a.node, b.node));
+            true
+        });
+        let cup_goal = p.net.nodes.iter().position(|n| n.label == "cup").unwrap() as NodeId;
+        let fork_obs = p.net.nodes.iter().position(|n| n.label == "fork").unwrap() as NodeId;
+        assert!(
+            pairs
+                .iter()
+                .any(|&(_, a, b)| (a, b) == (fork_obs, cup_goal) || (a, b) == (cup_goal, fork_obs)),
+            "the cup's place may meet the observed fork: {pairs:?}"
+        );
+        let mut out = Vec::new();
+        resolvers(&p.net, 0, fork_obs, cup_goal, &mut out);
+        assert!(
+            matches!(out[0], Resolver::Precede { before, after } if before == fork_obs && after == cup_goal),
+            "first: the fork leaves before the cup arrives ({:?})",
+            out[0]
+        );
+        assert!(
+            out.iter()
+                .skip(1)
+                .any(|r| matches!(r, Resolver::Separate { .. })),
+            "then sides"
+        );
+        let (count, _) = score(
+            &p.net,
+            0,
+            &p.net.supports[0].fluents[0].clone(),
+            &p.net.supports[0].fluents[2].clone(),
+        );
+        assert!(count >= 1);
+    }
+
+    #[test]
+    fn two_objects_kept_apart_by_the_knowledge_do_not_conflict() {
+        let program = exp1();
+        let mut p = Planner::new(&program).unwrap();
+        adherence::apply(&mut p, 0, &[0, 1]).unwrap();
+        let goal =
+            |label: &str| p.net.nodes.iter().position(|n| n.label == label).unwrap() as NodeId;
+        let (fork_goal, cup_goal) = (goal("fork_replaced"), goal("cup"));
+        let mut found = false;
+        for_each_conflict(&p.net, &mut |_, a, b| {
+            found |= [a.node, b.node].contains(&fork_goal) && [a.node, b.node].contains(&cup_goal);
+            true
+        });
+        assert!(!found, "fork b[10,15] cup: their places never intersect");
+    }
+}

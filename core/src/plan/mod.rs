@@ -36,6 +36,8 @@ pub mod causal;
 pub mod conflict;
 pub mod extract;
 pub mod feasibility;
+#[cfg(test)]
+pub(crate) mod fixtures;
 pub mod json;
 pub mod network;
 pub mod resource;

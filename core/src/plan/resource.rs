@@ -106,3 +106,68 @@ pub fn resolvers(net: &Network, users: &[NodeId], out: &mut Vec<Resolver>) {
             .map(|(_, before, after)| Resolver::Precede { before, after }),
     );
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plan::fixtures::program;
+    use crate::plan::Planner;
+
+    /// Three holdings of one resource: each `(start lo, start hi)`, ending 50 to 60 after it.
+    fn holdings(cap: i64, starts: [(i64, i64); 3]) -> String {
+        let mut s = format!("resource arm = {cap}\nconcept thing\n");
+        for (i, (lo, hi)) in starts.iter().enumerate() {
+            let (elo, ehi) = (lo + 50, hi + 60);
+            s += &format!("object t{i} : thing\nfluent h{i}: holding(t{i}) [[{lo},{hi}],[{elo},{ehi}]] uses arm 1\n");
+        }
+        s
+    }
+
+    fn conflicts(p: &Planner) -> Vec<Vec<NodeId>> {
+        let mut out = Vec::new();
+        let mut buf = Vec::new();
+        for_each_conflict(&p.net, &mut buf, &mut |_, users| {
+            out.push(users.to_vec());
+            true
+        });
+        out
+    }
+
+    #[test]
+    fn with_one_arm_every_overlapping_pair_is_a_critical_set() {
+        let prog = program(&[("p.spl", &holdings(1, [(0, 10), (0, 10), (150, 160)]))]);
+        let p = Planner::new(&prog).unwrap();
+        assert_eq!(
+            conflicts(&p),
+            vec![vec![0, 1]],
+            "the third starts after the others end"
+        );
+    }
+
+    #[test]
+    fn with_two_arms_only_three_at_once_over_use() {
+        let prog = program(&[("p.spl", &holdings(2, [(0, 10), (0, 10), (0, 10)]))]);
+        let p = Planner::new(&prog).unwrap();
+        assert_eq!(conflicts(&p), vec![vec![0, 1, 2]]);
+    }
+
+    #[test]
+    fn precedences_are_offered_most_slack_first() {
+        // h0 may start in [0, 40], h1 in [0, 0]: "h1 before h0" leaves more room.
+        let text = "resource arm = 1\nconcept thing\nobject a : thing\nobject b : thing\n\
+                    fluent h0: holding(a) [[0,40],[1,100]] uses arm 1\n\
+                    fluent h1: holding(b) [[0,0],[1,30]] uses arm 1\n";
+        let prog = program(&[("p.spl", text)]);
+        let p = Planner::new(&prog).unwrap();
+        let mut out = Vec::new();
+        resolvers(&p.net, &[0, 1], &mut out);
+        assert_eq!(
+            out.first(),
+            Some(&Resolver::Precede {
+                before: 1,
+                after: 0
+            })
+        );
+        assert_eq!(score(&p.net, &[0, 1]).0, out.len());
+    }
+}

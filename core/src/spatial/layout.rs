@@ -277,3 +277,96 @@ pub fn exact_rect(x1: i64, x2: i64, y1: i64, y2: i64) -> RectBounds {
         Range::exact(y2),
     ]
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lang::{read, Source};
+
+    fn table_program(extra: &str) -> Program {
+        let text = format!(
+            "space 1000\nconcept table support\nconcept cup\nsize table [100,100] x [100,100]\n\
+             object table1 : table at [0,100] x [0,100]\nobject cup1 : cup\n{extra}"
+        );
+        read(&[Source::new("t.spl", text)]).unwrap()
+    }
+
+    #[test]
+    fn a_cup_during_a_100_by_100_table_gets_1_to_99_on_every_corner() {
+        // The paper, Section II-C.
+        let p = table_program("spatial cup <d, d> table\n");
+        let layout = Layout::new(&p, p.object("table1").unwrap(), &[]).unwrap();
+        let cup = layout
+            .place(p.objects[p.object("cup1").unwrap().ix()].concept)
+            .unwrap();
+        assert_eq!(layout.bounds(cup), [(1, 99); 4]);
+    }
+
+    #[test]
+    fn separation_and_intersection_read_the_axis_networks() {
+        let p = table_program("");
+        let mut layout = Layout::new(&p, p.object("table1").unwrap(), &[]).unwrap();
+        let a = layout.add_rect();
+        let b = layout.add_rect();
+        layout
+            .pin(
+                a,
+                &[
+                    Range::exact(10),
+                    Range::exact(20),
+                    Range::exact(10),
+                    Range::exact(20),
+                ],
+            )
+            .unwrap();
+        layout
+            .pin(
+                b,
+                &[
+                    Range::new(15, 30),
+                    Range::new(25, 40),
+                    Range::exact(10),
+                    Range::exact(20),
+                ],
+            )
+            .unwrap();
+        assert!(layout.may_intersect(a, b));
+        assert_eq!(
+            layout.separation_slack(a, Side::Left, b),
+            10,
+            "b.x1 may be 30: 10 past a.x2"
+        );
+        assert!(
+            layout.separation_slack(a, Side::Below, b) < 0,
+            "same rows: cannot be below"
+        );
+        let cp = layout.checkpoint();
+        layout.separate(a, Side::Left, b).unwrap();
+        assert!(!layout.may_intersect(a, b));
+        layout.restore(cp);
+        assert!(layout.may_intersect(a, b));
+        assert!(layout.separate(a, Side::Below, b).is_err());
+    }
+
+    #[test]
+    fn rigidity_is_one_for_exact_places_and_falls_with_room() {
+        let p = table_program("");
+        let cup_concept = p.objects[p.object("cup1").unwrap().ix()].concept;
+        let mut layout = Layout::new(&p, p.object("table1").unwrap(), &[cup_concept]).unwrap();
+        let cup = layout.place(cup_concept).unwrap();
+        let loose = layout.rigidity();
+        layout
+            .pin(
+                cup,
+                &[
+                    Range::exact(1),
+                    Range::exact(2),
+                    Range::exact(1),
+                    Range::exact(2),
+                ],
+            )
+            .unwrap();
+        assert!((layout.rigidity() - 1.0).abs() < 1e-12);
+        assert!(loose < 0.75, "the table is exact, the cup free: {loose}");
+    }
+}

@@ -121,3 +121,58 @@ pub fn minimal_repairs(layout: &mut Layout, sightings: &[Sighting]) -> Option<Ve
         .map(|k| repairs_of_size(layout, sightings, &forced, k))
         .find(|r| !r.is_empty())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lang::{read, Source};
+    use crate::scene::{build_layout, scenes};
+
+    fn exp(layout: &str, problem: &str) -> crate::model::Program {
+        read(&[
+            Source::new("g5.spl", include_str!("../../../examples/domains/g5.spl")),
+            Source::new("layout.spl", layout),
+            Source::new("exp.spl", problem),
+        ])
+        .unwrap()
+    }
+
+    fn moved(p: &crate::model::Program, s: &[Sighting], r: &Repair) -> Vec<String> {
+        r.moved
+            .iter()
+            .map(|&i| p.objects[s[i].object.ix()].name.clone())
+            .collect()
+    }
+
+    #[test]
+    fn experiment_1_needs_both_utensils_moved_and_both_are_forced() {
+        let p = exp(
+            include_str!("../../../examples/domains/layout-right.spl"),
+            include_str!("../../../examples/domains/exp1.spl"),
+        );
+        let (mut layout, s) = build_layout(&p, &scenes(&p)[0]).unwrap();
+        assert!(try_keep(&mut layout, &s, &[]).is_none());
+        assert_eq!(forced(&mut layout, &s), vec![0, 1]);
+        let best = minimal_repairs(&mut layout, &s).unwrap();
+        assert_eq!(best.len(), 1);
+        assert_eq!(moved(&p, &s, &best[0]), ["fork1", "knife1"]);
+    }
+
+    #[test]
+    fn experiment_3_needs_the_knife_only_and_the_layout_is_left_as_it_was() {
+        let p = exp(
+            include_str!("../../../examples/domains/layout-left.spl"),
+            include_str!("../../../examples/domains/exp3.spl"),
+        );
+        let (mut layout, s) = build_layout(&p, &scenes(&p)[0]).unwrap();
+        let before = layout.rigidity();
+        let best = minimal_repairs(&mut layout, &s).unwrap();
+        assert_eq!(
+            best.iter().map(|r| moved(&p, &s, r)).collect::<Vec<_>>(),
+            [vec!["knife1".to_string()]]
+        );
+        assert_eq!(layout.rigidity(), before, "trying repairs leaves no trace");
+        let both = repairs_of_size(&mut layout, &s, &[], 2);
+        assert_eq!(both.len(), 1, "moving both also works, and comes later");
+    }
+}
