@@ -4,26 +4,22 @@
 use std::time::Instant;
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use spatula_core::lang::{read, Source};
 use spatula_core::model::Program;
 use spatula_core::world::Seen;
 use spatula_ipc::serve::session::{Input, Output, Session, SessionConfig, Sighting};
 use spatula_ipc::Pose;
 
-const G5: &str = include_str!("../../examples/domains/g5.spl");
-const PR2: &str = include_str!("../../examples/domains/pr2.spl");
-const RIGHT: &str = include_str!("../../examples/domains/layout-right.spl");
-const LEFT: &str = include_str!("../../examples/domains/layout-left.spl");
-
-fn program(texts: &[&str]) -> Program {
-    let sources: Vec<Source> = texts.iter().map(|t| Source::new("f.spl", *t)).collect();
-    read(&sources).expect("the bench inputs parse")
-}
+#[path = "../../examples/support/experiments.rs"]
+mod experiments;
 
 /// The observation of the support of the problem's last observation, with its first object
 /// shifted by `dx` units.
 fn sighting(p: &Program, session: &Session, dx: i64) -> Input {
-    let last = p.fluents.iter().rev().find_map(|f| p.spatial_args(&f.atom).filter(|_| f.at.is_some()));
+    let last = p
+        .fluents
+        .iter()
+        .rev()
+        .find_map(|f| p.spatial_args(&f.atom).filter(|_| f.at.is_some()));
     let (_, support) = last.expect("the problem observes a support");
     let mut seen: Vec<Seen> = session.world().on_support(support).to_vec();
     if let Some(first) = seen.first_mut() {
@@ -41,14 +37,7 @@ fn sighting(p: &Program, session: &Session, dx: i64) -> Input {
 }
 
 fn replan(c: &mut Criterion) {
-    let cases = [
-        ("exp1", program(&[G5, RIGHT, include_str!("../../examples/domains/exp1.spl")])),
-        ("exp2", program(&[G5, RIGHT, include_str!("../../examples/domains/exp2.spl")])),
-        ("exp3", program(&[G5, LEFT, include_str!("../../examples/domains/exp3.spl")])),
-        ("exp4", program(&[PR2, include_str!("../../examples/domains/exp4.spl")])),
-        ("exp5", program(&[PR2, include_str!("../../examples/domains/exp5.spl")])),
-        ("tidy7", program(&[G5, RIGHT, include_str!("../../examples/domains/tidy.spl")])),
-    ];
+    let cases = experiments::cases();
     let mut group = c.benchmark_group("replan");
     for (name, p) in &cases {
         let config = SessionConfig {
