@@ -285,6 +285,9 @@ fn select(p: &Planner, buf: &mut Vec<NodeId>) -> Selection {
                 None => return Selection::DeadEnd(c),
             }
         }
+        // Tightest first: a precedence with little room often implies the looser ones after it
+        // (a new action after the last of a chain is after all of it), which then need no edge.
+        implied.sort_by_key(|(_, r)| room(&p.net, r));
         return Selection::Forced(implied);
     }
     if let Some((_, c)) = best_spatial {
@@ -297,6 +300,15 @@ fn select(p: &Planner, buf: &mut Vec<NodeId>) -> Selection {
         return Selection::Pick(c);
     }
     Selection::Done
+}
+
+/// The room a resolver leaves (its slack), for ordering implied resolvers.
+fn room(net: &super::network::Network, r: &Resolver) -> i64 {
+    match r {
+        Resolver::Precede { before, after } => net.precedence_slack(*before, *after),
+        Resolver::Separate { support, a, side, b } => net.supports[*support].layout.separation_slack(*a, *side, *b),
+        _ => i64::MAX,
+    }
 }
 
 /// Does the conflict still hold in the network as it is now?
