@@ -11,3 +11,17 @@ mod bad_input;
 mod paper;
 // Helpers: run the binary, temporary files, the independent plan validator.
 mod util;
+// Cross-process helpers: child processes, a bus guard per test, the test process as a peer.
+mod ipc_util;
+// An observation stream to a plan: kept while observations agree, redone on a confirmed move.
+mod ipc_stream;
+// Bad messages to the planner: refused, counted and named; good ones still plan.
+mod ipc_bad_messages;
+// Processes that die and come back: perception killed and restarted; serve over stale resources.
+mod ipc_restart;
+// The three robot processes: an action failure replans; `spatula demo` sets the table.
+mod ipc_failure;
+// The Python client (tests/python/client.py) against the Rust planner.
+mod ipc_python;
+// The scaling family: every object moves, the tray once, accepted by the checker.
+mod scaling;

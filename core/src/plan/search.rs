@@ -306,7 +306,14 @@ fn select(p: &Planner, buf: &mut Vec<NodeId>) -> Selection {
 fn room(net: &super::network::Network, r: &Resolver) -> i64 {
     match r {
         Resolver::Precede { before, after } => net.precedence_slack(*before, *after),
-        Resolver::Separate { support, a, side, b } => net.supports[*support].layout.separation_slack(*a, *side, *b),
+        Resolver::Separate {
+            support,
+            a,
+            side,
+            b,
+        } => net.supports[*support]
+            .layout
+            .separation_slack(*a, *side, *b),
         _ => i64::MAX,
     }
 }

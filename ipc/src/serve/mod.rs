@@ -83,6 +83,14 @@ pub fn serve(program: &Program, config: &ServeConfig) -> Result<ServeSummary, Ip
         tracing::info!("cleaned {cleaned} dead node(s) left by earlier processes");
     }
     let fp = fingerprint(program);
+    // The inputs are open before the first plan goes out, so that no early feedback or goal
+    // (their services keep no history) is lost.
+    let node = node("spatula_planner_io", &iox)?;
+    let inboxes = Inboxes {
+        observations: Inbox::<Observation>::open(&node, &config.robot)?,
+        goals: Inbox::<GoalRequest>::open(&node, &config.robot)?,
+        feedback: Inbox::<ActionFeedback>::open(&node, &config.robot)?,
+    };
     let (tx, rx) = crossbeam_channel::unbounded::<Input>();
     let planning = {
         let program = program.clone();
@@ -93,7 +101,7 @@ pub fn serve(program: &Program, config: &ServeConfig) -> Result<ServeSummary, Ip
             .spawn(move || planning_thread(&program, fp, &config, &iox, rx))
             .map_err(|e| IpcError::Thread(e.to_string()))?
     };
-    let io = io_thread(program, fp, config, &iox, tx);
+    let io = io_thread(program, fp, config, &inboxes, tx);
     let counters = planning
         .join()
         .unwrap_or_else(|_| Ok(session::Counters::default()))?;
@@ -101,17 +109,25 @@ pub fn serve(program: &Program, config: &ServeConfig) -> Result<ServeSummary, Ip
     Ok(ServeSummary { cleaned, counters })
 }
 
+/// The planner's inputs.
+struct Inboxes {
+    observations: Inbox<Observation>,
+    goals: Inbox<GoalRequest>,
+    feedback: Inbox<ActionFeedback>,
+}
+
 fn io_thread(
     program: &Program,
     fp: u64,
     config: &ServeConfig,
-    iox: &iceoryx2::config::Config,
+    inboxes: &Inboxes,
     tx: crossbeam_channel::Sender<Input>,
 ) -> Result<(), IpcError> {
-    let node = node("spatula_planner_io", iox)?;
-    let observations = Inbox::<Observation>::open(&node, &config.robot)?;
-    let goals = Inbox::<GoalRequest>::open(&node, &config.robot)?;
-    let feedback = Inbox::<ActionFeedback>::open(&node, &config.robot)?;
+    let Inboxes {
+        observations,
+        goals,
+        feedback,
+    } = inboxes;
     let reader = inputs::Reader {
         program,
         fingerprint: fp,

@@ -280,10 +280,14 @@ impl Session {
         if s.capture_ns < self.settled_ns {
             return false; // taken before the last action ended: the world has moved on
         }
-        if let Some(p) = self.support_poses.iter_mut().find(|(k, _)| *k == s.support) {
-            p.1 = s.support_in_robot;
-        } else {
-            self.support_poses.push((s.support, s.support_in_robot));
+        // An all-zero pose means "not known" (allowed when poses are in the support's frame):
+        // keep the last one known.
+        if !s.support_in_robot.is_zero() {
+            if let Some(p) = self.support_poses.iter_mut().find(|(k, _)| *k == s.support) {
+                p.1 = s.support_in_robot;
+            } else {
+                self.support_poses.push((s.support, s.support_in_robot));
+            }
         }
         let change = self
             .world

@@ -1,0 +1,113 @@
+//! Processes that die and come back: a perception process SIGKILLed and restarted while the
+//! planner runs on; a planner started over the stale resources of a SIGKILLed one.
+
+use std::time::Duration;
+
+use spatula_ipc::GoalRequest;
+
+use crate::ipc_util::*;
+
+const SECS: fn(u64) -> Duration = Duration::from_secs;
+
+#[test]
+fn ipc_restart_perception_killed_and_restarted() {
+    let files = exp1();
+    let fp = fingerprint_of(&files);
+    let mut bus = Bus::new("restartperc");
+    let mut peer = Peer::new(&bus, fp);
+    let serve = bus.serve(&files, &[]);
+    let first = peer.plan_after(0, SECS(10));
+    let perception = bus.sim("perception", &files, &["--rate", "20"]);
+    let s = peer.status_where("observations from perception", SECS(10), |s| {
+        s.observations >= 5
+    });
+    assert_eq!(s.rejected, 0, "{}", peer.seen.summary());
+    assert!(s.plans_kept >= 1, "{}", peer.seen.summary());
+
+    // A crash: no chance to leave the bus cleanly.
+    bus.proc(perception).kill9();
+    bus.assert_alive(serve);
+    // The planner's status keeps coming: a request that changes nothing (withdrawing a goal
+    // nobody added) wakes it, and its status says the observations stopped.
+    peer.pump(Duration::from_millis(200));
+    let frozen = peer.seen.status.expect("a status").observations;
+    let statuses = peer.seen.statuses;
+    peer.send_goal(&GoalRequest::withdraw(fp, 999));
+    let woken = peer.until("a status after the goal request", SECS(5), |seen| {
+        (seen.statuses > statuses).then_some(seen.status.expect("a status"))
+    });
+    peer.pump(Duration::from_millis(300));
+    let later = peer.seen.status.expect("a status");
+    assert_eq!(
+        later.observations, frozen,
+        "observations still came after perception was killed"
+    );
+    assert_eq!(woken.plan_id, first.plan_id, "{}", peer.seen.summary());
+    assert_eq!(woken.replans, 0, "{}", peer.seen.summary());
+    bus.assert_alive(serve);
+
+    // A new perception process on the same prefix is heard again.
+    let again = bus.sim("perception", &files, &["--rate", "20"]);
+    let s = peer.status_where("observations from the new perception", SECS(10), |s| {
+        s.observations >= frozen + 5
+    });
+    bus.assert_alive(again);
+    bus.assert_alive(serve);
+    assert_eq!(s.rejected, 0, "{}", peer.seen.summary());
+    assert_eq!(s.replans, 0, "{}", peer.seen.summary());
+    assert_eq!(s.plan_id, first.plan_id, "{}", peer.seen.summary());
+    assert!(s.plans_kept > woken.plans_kept, "{}", peer.seen.summary());
+    let log = bus.proc(again).log();
+    assert!(
+        !log.contains("error"),
+        "the new perception reported an error:\n{log}"
+    );
+}
+
+#[test]
+fn ipc_restart_serve_over_the_stale_resources_of_a_killed_serve() {
+    let files = exp1();
+    let fp = fingerprint_of(&files);
+    let mut bus = Bus::new("restartserve");
+    // The peer's node lives throughout, so that it is the new planner (not a node of ours
+    // created after the crash) that meets the dead nodes.
+    let mut peer = Peer::new(&bus, fp);
+    let old = bus.serve(&files, &[]);
+    let first = peer.plan_after(0, SECS(10));
+    assert_eq!(action_texts(&first)[0], "place(cup1, tray1)");
+    peer.observe_until_counted();
+    bus.proc(old).kill9();
+
+    // Its sequence numbers start again: forget what the old one said.
+    peer.seen = Seen::default();
+    let new = bus.serve(&files, &[]);
+    assert!(
+        bus.proc(new).wait_log("cleaned 2 dead node(s)", SECS(10)),
+        "the new planner should clean the two nodes of the killed one at start:\n{}",
+        bus.logs()
+    );
+    let plan = peer.plan_after(0, SECS(10));
+    let texts = action_texts(&plan);
+    assert_eq!(texts.len(), 7, "{texts:?}");
+    assert_eq!(texts[0], "place(cup1, tray1)", "{texts:?}");
+    bus.assert_alive(new);
+
+    // It hears observations and goals, and plans from them.
+    let s = peer.observe_until_counted();
+    assert_eq!(s.rejected, 0, "{}", peer.seen.summary());
+    peer.send_goal(&GoalRequest::withdraw(fp, 0));
+    let g = GoalRequest::add(fp, 100, name("on"), &[name("cup1"), name("table1")]).unwrap();
+    peer.send_goal(&g);
+    let replanned = peer.until("the plan for goal 100", SECS(10), |seen| {
+        seen.plans
+            .iter()
+            .find(|p| p.plan_id > plan.plan_id && p.n_actions == 7)
+            .copied()
+    });
+    assert_eq!(action_texts(&replanned)[0], "place(cup1, tray1)");
+    let s = peer.status_where("the status of the new plan", SECS(5), |s| {
+        s.plan_id == replanned.plan_id
+    });
+    assert_eq!(s.replans, 2, "{}", peer.seen.summary());
+    bus.assert_alive(new);
+}
