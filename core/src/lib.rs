@@ -1,7 +1,40 @@
 //! # spatula-core
 //!
 //! The reasoning core of Spatula, a planner for robots that reasons about space, time,
-//! resources and causality together (Mansouri & Pecora, ICRA 2014).
+//! resources and causality together (Mansouri & Pecora, ICRA 2014). No I/O, no IPC.
+//!
+//! A brief overview of the principal types:
+//!
+//! - [`lang::read`] turns `.spl` sources into a checked [`model::Program`] (errors carry file,
+//!   line and column: [`lang::LangError`]);
+//! - [`temporal::stn::Stn`], the simple temporal network every reasoner shares: incremental
+//!   all-pairs propagation, O(1) bounds and distances, trail undo to any [`temporal::stn::Checkpoint`];
+//!   [`temporal::allen`] reduces Allen's relations (with bounds, and convex sets) to it;
+//! - [`spatial::layout::Layout`], the ARA+ network of one bounded support (one STN per axis, a
+//!   place per concept), with [`spatial::repair`] (which objects to re-place) and
+//!   [`spatial::placement`] (the most-centred placement);
+//! - [`check::check`], what `spatula check` reports;
+//! - [`plan::plan`], the planner: a [`plan::Report`] with an [`plan::Outcome`] (a
+//!   [`plan::Plan`], infeasible with a reason, or timeout) and search statistics;
+//! - [`world::World`], the world model a robot process replans from.
+//!
+//! One plan, from text to actions:
+//!
+//! ```
+//! use spatula_core::lang::{read, Source};
+//! use spatula_core::plan::{plan, Options, Outcome};
+//!
+//! let domain = Source::new("g5.spl", include_str!("../../examples/domains/g5.spl"));
+//! let layout = Source::new("layout-right.spl", include_str!("../../examples/domains/layout-right.spl"));
+//! let problem = Source::new("exp1.spl", include_str!("../../examples/domains/exp1.spl"));
+//! let program = read(&[domain, layout, problem]).expect("the example files are valid");
+//!
+//! let report = plan(&program, &Options::default());
+//! let Outcome::Plan(p) = report.outcome else { panic!("experiment 1 has a plan") };
+//! let steps: Vec<String> = p.actions.iter().map(|a| format!("{}({})", a.name, a.args.join(", "))).collect();
+//! assert_eq!(steps.first().map(String::as_str), Some("place(cup1, tray1)"));
+//! assert_eq!(steps.last().map(String::as_str), Some("place(cup1, table1)"));
+//! ```
 
 #![warn(missing_docs)]
 
