@@ -26,36 +26,10 @@ except ImportError as e:
     sys.exit(3)
 
 import spatula_msgs as m  # noqa: E402
+from spatula_iox import open_topic  # noqa: E402
 
 OBS_SEQ = 4242
 TIMEOUT_S = 10.0
-
-
-def open_topic(node, robot, topic, cls):
-    """The pub/sub and event services of a topic, with the QoS the Rust side uses."""
-    q = m.QOS[topic]
-    name = iox2.ServiceName.new(m.service_path(robot, topic))
-    svc = (
-        node.service_builder(name)
-        .publish_subscribe(cls)
-        .enable_safe_overflow(q["enable_safe_overflow"])
-        .history_size(q["history_size"])
-        .subscriber_max_buffer_size(q["subscriber_max_buffer_size"])
-        .subscriber_max_borrowed_samples(q["subscriber_max_borrowed_samples"])
-        .max_publishers(q["max_publishers"])
-        .max_subscribers(q["max_subscribers"])
-        .max_nodes(q["max_nodes"])
-        .open_or_create()
-    )
-    ev = (
-        node.service_builder(name)
-        .event()
-        .max_notifiers(q["max_publishers"])
-        .max_listeners(q["max_subscribers"])
-        .max_nodes(q["max_nodes"])
-        .open_or_create()
-    )
-    return svc, ev
 
 
 def action_dict(a):
