@@ -269,6 +269,9 @@ impl Network {
         let (as_, ae, bs, be) = (a.start, a.end, b.start, b.end);
         self.stn.constrain(as_, bs, Range::exact(0))?;
         self.stn.constrain(ae, be, Range::exact(0))?;
+        // The alias's points now equal the target's and are never read again.
+        self.stn.freeze(as_);
+        self.stn.freeze(ae);
         self.nodes[n as usize].alias = Some(target);
         self.trail.push(Undo::Alias(n));
         self.set_supported(n);

@@ -59,6 +59,7 @@ struct Entry {
 }
 
 const POINT_ADDED: u32 = u32::MAX;
+const POINT_FROZEN: u32 = u32::MAX - 1;
 
 /// A simple temporal network with incremental all-pairs propagation and trail-based undo.
 #[derive(Clone, Debug)]
@@ -73,6 +74,8 @@ pub struct Stn {
     /// Bumped at every checkpoint and restore.
     epoch: std::cell::Cell<u32>,
     trail: Vec<Entry>,
+    /// Points no longer kept up to date (see [`Stn::freeze`]).
+    frozen: Vec<bool>,
     rows: Vec<u32>,
     cols: Vec<u32>,
     vals: Vec<i32>,
@@ -98,6 +101,7 @@ impl Stn {
             stamps: vec![0; cap * cap],
             epoch: std::cell::Cell::new(1),
             trail: Vec::new(),
+            frozen: vec![false; cap],
             rows: Vec::new(),
             cols: Vec::new(),
             vals: Vec::new(),
@@ -161,6 +165,7 @@ impl Stn {
             self.d[p * self.cap + i] = self.at(0, i);
         }
         self.d[p * self.cap + p] = 0;
+        self.frozen[p] = false;
         self.n += 1;
         self.trail.push(Entry {
             cell: POINT_ADDED,
@@ -192,6 +197,7 @@ impl Stn {
         }
         self.d = d;
         self.stamps = stamps;
+        self.frozen.resize(cap, false);
         self.cap = cap;
     }
 
@@ -207,12 +213,28 @@ impl Stn {
             let Some(e) = self.trail.pop() else { break };
             if e.cell == POINT_ADDED {
                 self.n -= 1;
+            } else if e.cell == POINT_FROZEN {
+                self.frozen[e.old as usize] = false;
             } else {
                 self.d[e.cell as usize] = e.old;
                 self.stamps[e.cell as usize] = e.old_stamp;
             }
         }
         self.epoch.set(self.epoch.get().wrapping_add(1));
+    }
+
+    /// Stops keeping `p`'s row and column up to date, to save the work. Only for a point made
+    /// equal to another one (which stands for it in every shortest path), and never queried or
+    /// constrained again; undone by [`Stn::restore`] like any change.
+    pub fn freeze(&mut self, p: TimePoint) {
+        if !self.frozen[p.ix()] {
+            self.frozen[p.ix()] = true;
+            self.trail.push(Entry {
+                cell: POINT_FROZEN,
+                old: p.0 as i32,
+                old_stamp: 0,
+            });
+        }
     }
 
     /// Would `t(v) − t(u) ≤ w` keep the network consistent?
@@ -282,8 +304,12 @@ impl Stn {
         let cap = self.cap;
         self.rows.clear();
         self.cols.clear();
+        debug_assert!(
+            !self.frozen[ui] && !self.frozen[vi],
+            "an edge on a frozen point"
+        );
         for i in 0..n {
-            if self.d[i * cap + ui] + w < self.d[i * cap + vi] {
+            if !self.frozen[i] && self.d[i * cap + ui] + w < self.d[i * cap + vi] {
                 self.rows.push(i as u32);
             }
         }
@@ -291,7 +317,7 @@ impl Stn {
         self.vals.clear();
         for j in 0..n {
             let dv = self.d[vrow + j];
-            if w + dv < self.d[urow + j] {
+            if !self.frozen[j] && w + dv < self.d[urow + j] {
                 self.cols.push(j as u32);
                 self.vals.push(w + dv);
             }
@@ -398,6 +424,29 @@ mod tests {
         let a = stn.add_point();
         assert!(stn.bound(a, Range::exact(11)).is_err());
         assert!(stn.bound(a, Range::exact(10)).is_ok());
+    }
+
+    #[test]
+    fn a_frozen_alias_leaves_every_other_distance_exact() {
+        let mut stn = Stn::new(100);
+        let a = stn.add_point();
+        let b = stn.add_point();
+        let alias = stn.add_point();
+        stn.constrain(a, alias, Range::exact(0)).unwrap();
+        stn.constrain(alias, b, Range::new(3, 9)).unwrap();
+        let cp = stn.checkpoint();
+        stn.freeze(alias);
+        stn.constrain(a, b, Range::new(5, 6)).unwrap();
+        assert_eq!(stn.distance(a, b), 6);
+        assert_eq!(stn.distance(b, a), -5);
+        stn.restore(cp);
+        assert_eq!(stn.distance(a, b), 9);
+        stn.constrain(a, b, Range::new(5, 6)).unwrap();
+        assert_eq!(
+            stn.distance(alias, b),
+            6,
+            "not frozen any more: kept up to date"
+        );
     }
 
     #[test]
