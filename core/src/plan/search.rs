@@ -3,8 +3,8 @@
 //! Conflict choice (h_conf): first every support's adherence decision (it creates the
 //! placement goals everything else depends on); then any spatial or resource conflict with no
 //! resolver left (a dead end: backtrack now) or exactly one (apply it: it is implied); then
-//! spatial feasibility, most constrained first; then open goals, oldest first; then resource
-//! conflicts, least slack first. Resolver order (h_res) is each module's: repairs by size and
+//! spatial feasibility, most constrained first; then open goals, fewest resolvers first and the
+//! newest on ties; then resource conflicts, least slack first. Resolver order (h_res) is each module's: repairs by size and
 //! rigidity, precedences by slack, unifications before expansions.
 //!
 //! Every resolver is applied to the one network and undone through its trail on backtrack.
@@ -293,7 +293,23 @@ fn select(p: &Planner, buf: &mut Vec<NodeId>) -> Selection {
     if let Some((_, c)) = best_spatial {
         return Selection::Pick(c);
     }
-    if let Some(goal) = causal::open_goals(p).next() {
+    // Open goals: the one with the fewest resolvers first (fail first), the newest on ties
+    // (it completes the chain of regression at hand). One with a single resolver cannot be
+    // beaten: stop looking.
+    let mut best_goal: Option<(usize, NodeId)> = None;
+    let mut scratch = Vec::new();
+    let open: Vec<NodeId> = causal::open_goals(p).collect();
+    for &goal in open.iter().rev() {
+        scratch.clear();
+        causal::resolvers(p, goal, &mut scratch);
+        if best_goal.is_none_or(|(n, _)| scratch.len() < n) {
+            best_goal = Some((scratch.len(), goal));
+        }
+        if scratch.len() <= 1 {
+            break;
+        }
+    }
+    if let Some((_, goal)) = best_goal {
         return Selection::Pick(Conflict::Causal { goal });
     }
     if let Some((_, c)) = best_resource {

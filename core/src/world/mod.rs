@@ -520,16 +520,23 @@ mod tests {
         let p = exp1();
         let mut world = World::new(&p);
         let first = plan_of(&world.problem());
-        let done = 3; // place(cup1, tray1), pick(fork1, table1), place(fork1, table1)
+        // The cup to the tray, then one utensil picked and placed.
+        let done = 3;
+        let moved = first.actions[1].args[0].clone();
+        assert_eq!(
+            first.actions[2].args[0], moved,
+            "pick and place of one object: {:?}",
+            first.actions
+        );
         let mut head = first.clone();
         head.actions.truncate(done);
         execute(&mut world, &head);
         let rest = plan_of(&world.problem());
         assert_eq!(rest.actions.len(), first.actions.len() - done);
-        assert!(!rest
-            .actions
-            .iter()
-            .any(|a| a.args.first().map(String::as_str) == Some("fork1")));
+        assert!(
+            !rest.actions.iter().any(|a| a.args.first() == Some(&moved)),
+            "{moved} is not moved again"
+        );
     }
 
     #[test]
