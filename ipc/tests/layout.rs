@@ -413,4 +413,17 @@ fn write_layout_json() {
     let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("spatula-ipc-layout.json");
     let text = serde_json::to_string_pretty(&doc).unwrap();
     std::fs::write(&path, text).unwrap();
+    // The Python mirror must agree byte for byte (ipc/python/test_layout.py, ctypes only).
+    let script = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("python/test_layout.py");
+    let out = std::process::Command::new("python3")
+        .arg(&script)
+        .env("SPATULA_IPC_LAYOUT", &path)
+        .output()
+        .unwrap_or_else(|e| panic!("python3 is needed for the Python layout check: {e}"));
+    assert!(
+        out.status.success(),
+        "the Python mirror disagrees with the Rust layouts:\n{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
 }

@@ -144,14 +144,12 @@ impl<'p> Planner<'p> {
                     program.objects[scene.support.ix()].name
                 )
             })?;
-            sightings_all.push((scene, sightings));
             nets.push(SupportNet {
-                support: sightings_all
-                    .last()
-                    .map_or(crate::model::ObjectId(0), |s| s.0.support),
+                support: scene.support,
                 layout,
                 fluents: Vec::new(),
             });
+            sightings_all.push((scene, sightings));
         }
         let n_supports = nets.len();
         let mut planner = Planner {

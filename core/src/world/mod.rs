@@ -227,12 +227,17 @@ impl World {
         args: &[ObjectId],
         placed: &[(ObjectId, ObjectId, Rect)],
     ) {
-        let def = &self.base.operators[op.ix()];
+        let Some(def) = self.base.operators.get(op.ix()) else {
+            return;
+        };
+        if args.len() != def.params.len() {
+            return; // not a ground action of this operator: nothing is known to have changed
+        }
         let ground = |t: &[Arg]| -> Vec<ObjectId> {
             t.iter()
                 .map(|a| match a {
                     Arg::Const(c) => *c,
-                    Arg::Param(k) => args.get(*k).copied().unwrap_or(ObjectId(0)),
+                    Arg::Param(k) => args[*k],
                 })
                 .collect()
         };
