@@ -49,13 +49,15 @@ pub struct Inconsistent {
 /// The largest horizon a network accepts (`language.md`: at most 2^29).
 pub const MAX_HORIZON: i64 = 1 << 29;
 
-/// One trail entry: a cell, its old value and the epoch it was last saved in; or
-/// (cell == u32::MAX) "a point was added".
+/// One trail entry: a cell and its old value; or (cell == u32::MAX) "a point was added", or
+/// (cell == u32::MAX - 1) "point `old` was frozen".
+///
+/// Stamps need no restoring: epochs only grow, and restoring starts a new one, so a stamp left
+/// by an undone change never equals the epoch in force.
 #[derive(Clone, Copy, Debug)]
 struct Entry {
     cell: u32,
     old: i32,
-    old_stamp: u32,
 }
 
 const POINT_ADDED: u32 = u32::MAX;
@@ -170,7 +172,6 @@ impl Stn {
         self.trail.push(Entry {
             cell: POINT_ADDED,
             old: 0,
-            old_stamp: 0,
         });
         TimePoint(p as u32)
     }
@@ -217,7 +218,6 @@ impl Stn {
                 self.frozen[e.old as usize] = false;
             } else {
                 self.d[e.cell as usize] = e.old;
-                self.stamps[e.cell as usize] = e.old_stamp;
             }
         }
         self.epoch.set(self.epoch.get().wrapping_add(1));
@@ -232,7 +232,6 @@ impl Stn {
             self.trail.push(Entry {
                 cell: POINT_FROZEN,
                 old: p.0 as i32,
-                old_stamp: 0,
             });
         }
     }
@@ -338,7 +337,6 @@ impl Stn {
                         self.trail.push(Entry {
                             cell: (base + j) as u32,
                             old: row[j],
-                            old_stamp: stamps[j],
                         });
                         stamps[j] = epoch;
                     }
