@@ -31,6 +31,14 @@ fn main() -> ExitCode {
             return ExitCode::from(EXIT_BAD_INPUT);
         }
     };
+    if matches!(cmd, args::Command::Check(_) | args::Command::Plan(_)) {
+        // Like any filter: when the reader of our output goes away (`| head`), stop quietly
+        // instead of failing on the broken pipe.
+        // SAFETY: setting a signal's disposition to its default before any thread starts.
+        unsafe {
+            libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+        }
+    }
     let code = match cmd {
         args::Command::Help => {
             println!("{}", args::USAGE);

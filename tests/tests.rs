@@ -25,3 +25,5 @@ mod ipc_failure;
 mod ipc_python;
 // The scaling family: every object moves, the tray once, accepted by the checker.
 mod scaling;
+// Output into a pipe the reader closes early: no panic.
+mod pipes;
