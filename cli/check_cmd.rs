@@ -52,6 +52,7 @@ fn to_json(r: &CheckReport) -> Value {
             json!({
                 "support": l.support,
                 "consistent": l.consistent,
+                "breaking": l.breaking,
                 "replace": l.repairs.first().map(|(names, _)| names.clone()).unwrap_or_default(),
                 "repairs": l.repairs.iter().map(|(names, rig)| json!({"objects": names, "rigidity": rig})).collect::<Vec<_>>(),
             })
@@ -87,10 +88,16 @@ fn to_text(r: &CheckReport) -> String {
         if l.consistent {
             let _ = writeln!(s, "layout on {}: adheres to the knowledge", l.support);
         } else if let Some((names, _)) = l.repairs.first() {
+            let (what, verb) = if l.breaking.len() == 1 {
+                ("observation", "breaks")
+            } else {
+                ("observations", "break")
+            };
             let _ = writeln!(
                 s,
-                "layout on {}: breaks the knowledge; re-place {} to restore it",
+                "layout on {}: the {what} {} {verb} the knowledge; re-place {} to restore it",
                 l.support,
+                l.breaking.join(", "),
                 names.join(" and ")
             );
             for (alt, rig) in &l.repairs[1..] {

@@ -85,7 +85,10 @@ fn to_text(r: &Report) -> String {
                 "timeout: the time limit ran out before a plan was found or refuted\n({stats})"
             );
         }
-        Outcome::Plan(plan) => write_plan(&mut s, plan, &stats),
+        Outcome::Plan(plan) => {
+            let stats = format!("{stats}; {}", r.stats.settled);
+            write_plan(&mut s, plan, &stats)
+        }
     }
     s
 }

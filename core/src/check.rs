@@ -36,6 +36,8 @@ pub struct LayoutVerdict {
     /// When not: each set of fewest objects whose re-placement restores it, most flexible
     /// first, with its rigidity. Empty when no re-placement can (or none is needed).
     pub repairs: Vec<(Vec<String>, f64)>,
+    /// The labels of the observations that break it: those some fewest re-placement moves.
+    pub breaking: Vec<String>,
 }
 
 /// What `spatula check` found.
@@ -134,6 +136,7 @@ pub fn check(program: &Program) -> CheckReport {
                 support,
                 consistent: false,
                 repairs: Vec::new(),
+                breaking: Vec::new(),
             });
             continue;
         };
@@ -167,9 +170,19 @@ pub fn check(program: &Program) -> CheckReport {
             }
         }
         layout.restore(cp);
+        let mut breaking: Vec<usize> = repairs
+            .iter()
+            .flat_map(|r| r.moved.iter().copied())
+            .collect();
+        breaking.sort_unstable();
+        breaking.dedup();
         layouts.push(LayoutVerdict {
             support,
             consistent,
+            breaking: breaking
+                .iter()
+                .map(|&k| program.fluents[scene.observed[k].0].label.clone())
+                .collect(),
             repairs: repairs
                 .iter()
                 .map(|r| {

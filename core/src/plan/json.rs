@@ -35,7 +35,10 @@ pub fn ids(plan: &Plan) -> (Vec<String>, Vec<String>) {
 
 /// The whole report as JSON.
 pub fn report(r: &Report) -> Value {
-    let stats = json!({"search_nodes": r.stats.nodes, "backtracks": r.stats.backtracks, "micros": r.stats.micros});
+    let d = &r.stats.settled;
+    let stats = json!({"search_nodes": r.stats.nodes, "backtracks": r.stats.backtracks, "micros": r.stats.micros,
+                       "settled": {"adherence": d.adherence, "spatial": d.spatial, "causal": d.causal,
+                                   "resource": d.resource, "implied": d.implied}});
     match &r.outcome {
         Outcome::Plan(plan) => plan_json(plan, stats),
         Outcome::Infeasible { reason } => {

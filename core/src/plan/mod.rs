@@ -70,6 +70,34 @@ pub struct Stats {
     pub backtracks: u64,
     /// Wall time of planning, in microseconds.
     pub micros: u64,
+    /// The conflicts settled on the way to the plan (the final path of the search).
+    pub settled: Settled,
+}
+
+/// How many conflicts of each kind the plan's path settled by a choice, and how many more were
+/// implied (one resolver left: applied as propagation).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Settled {
+    /// Adherence decisions (one per bounded support).
+    pub adherence: u32,
+    /// Spatial feasibility choices.
+    pub spatial: u32,
+    /// Open goals and preconditions supported by a choice.
+    pub causal: u32,
+    /// Resource conflicts ordered by a choice.
+    pub resource: u32,
+    /// Conflicts with a single resolver, applied without a choice.
+    pub implied: u32,
+}
+
+impl std::fmt::Display for Settled {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} adherence, {} spatial, {} causal, {} resource conflicts chosen, {} implied",
+            self.adherence, self.spatial, self.causal, self.resource, self.implied
+        )
+    }
 }
 
 /// How planning ended.

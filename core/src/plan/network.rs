@@ -130,6 +130,7 @@ enum Undo {
     InstanceAdded,
     SpatialAdded(u32),
     Flag(u32),
+    Implied,
 }
 
 /// A checkpoint of the whole network.
@@ -153,6 +154,8 @@ pub struct Network {
     pub supports: Vec<SupportNet>,
     /// Small per-problem flags the search sets (e.g. "adherence decided on support k").
     pub flags: Vec<bool>,
+    /// Implied resolvers applied on the way to this state.
+    pub implied: u32,
     trail: Vec<Undo>,
     layout_marks: Vec<LayoutCheckpoint>,
 }
@@ -170,6 +173,7 @@ impl Network {
             instances: Vec::new(),
             supports,
             flags: vec![false; flags],
+            implied: 0,
             trail: Vec::new(),
             layout_marks: Vec::new(),
         }
@@ -219,6 +223,7 @@ impl Network {
                     self.supports[k as usize].fluents.pop();
                 }
                 Undo::Flag(k) => self.flags[k as usize] = false,
+                Undo::Implied => self.implied -= 1,
             }
         }
     }
@@ -312,6 +317,12 @@ impl Network {
     pub fn add_spatial(&mut self, k: usize, f: SpatialFluent) {
         self.supports[k].fluents.push(f);
         self.trail.push(Undo::SpatialAdded(k as u32));
+    }
+
+    /// Counts one implied resolver applied (undone with the rest).
+    pub fn note_implied(&mut self) {
+        self.implied += 1;
+        self.trail.push(Undo::Implied);
     }
 
     /// Sets flag `k`.

@@ -50,7 +50,10 @@ pub fn run(p: &mut Planner, options: &Options, started: Instant) -> Report {
             return finish(Outcome::Timeout, stats);
         }
         match settle(p, &mut buf) {
-            Next::Done => return finish(Outcome::Plan(extract::extract(p)), stats),
+            Next::Done => {
+                stats.settled = settled(p, &stack);
+                return finish(Outcome::Plan(extract::extract(p)), stats);
+            }
             Next::DeadEnd(c) if stack.is_empty() => {
                 return finish(
                     Outcome::Infeasible {
@@ -124,6 +127,23 @@ pub fn run(p: &mut Planner, options: &Options, started: Instant) -> Report {
     }
 }
 
+/// The conflicts the final path settled, by kind.
+fn settled(p: &Planner, stack: &[Choice]) -> super::Settled {
+    let mut s = super::Settled {
+        implied: p.net.implied,
+        ..Default::default()
+    };
+    for c in stack {
+        match c.conflict {
+            Conflict::Adherence { .. } => s.adherence += 1,
+            Conflict::Spatial { .. } => s.spatial += 1,
+            Conflict::Causal { .. } => s.causal += 1,
+            Conflict::Resource { .. } => s.resource += 1,
+        }
+    }
+    s
+}
+
 /// What a node comes to once its implied resolvers are applied.
 enum Next {
     Done,
@@ -140,8 +160,11 @@ fn settle(p: &mut Planner, buf: &mut Vec<NodeId>) -> Next {
             Selection::Forced(implied) => {
                 // Found in one scan; each is re-checked, as an earlier one may have settled it.
                 for (c, r) in implied {
-                    if still_conflicts(&p.net, &c) && apply(p, &r).is_err() {
-                        return Next::DeadEnd(c);
+                    if still_conflicts(&p.net, &c) {
+                        if apply(p, &r).is_err() {
+                            return Next::DeadEnd(c);
+                        }
+                        p.net.note_implied();
                     }
                 }
             }

@@ -436,12 +436,37 @@ impl Session {
                     self.counters.replans += 1;
                 }
                 self.plans_made += 1;
+                let moved: Vec<&str> = p
+                    .fluents
+                    .iter()
+                    .filter(|f| f.origin == spatula_core::plan::network::Origin::Replacement)
+                    .filter_map(|f| f.args.first().map(String::as_str))
+                    .collect();
                 tracing::info!(
-                    "plan {id}: {} actions in {} µs ({} search nodes)",
+                    "plan {id}: {} actions in {} µs ({} search nodes; {}){}",
                     p.actions.len(),
                     self.counters.last_planning_us,
-                    report.stats.nodes
+                    report.stats.nodes,
+                    report.stats.settled,
+                    if moved.is_empty() {
+                        String::new()
+                    } else {
+                        format!(
+                            "; re-places {} to adhere to the layout knowledge",
+                            moved.join(", ")
+                        )
+                    }
                 );
+                for (k, a) in p.actions.iter().enumerate() {
+                    tracing::info!(
+                        "  a{:<2} [{:>3}, {:>3}] {}({})",
+                        k + 1,
+                        a.at.0,
+                        a.at.1,
+                        a.name,
+                        a.args.join(", ")
+                    );
+                }
                 self.state = if p.actions.is_empty() {
                     PlannerState::Done
                 } else {
