@@ -4,8 +4,9 @@
 //! placement goals everything else depends on); then any spatial or resource conflict with no
 //! resolver left (a dead end: backtrack now) or exactly one (apply it: it is implied); then
 //! spatial feasibility, most constrained first; then open goals, fewest resolvers first and the
-//! newest on ties; then resource conflicts, least slack first. Resolver order (h_res) is each module's: repairs by size and
-//! rigidity, precedences by slack, unifications before expansions.
+//! newest on ties; then resource conflicts, least slack first. Resolver order (h_res) is each
+//! module's: repairs by size and rigidity, precedences by slack, unifications before
+//! expansions.
 //!
 //! Every resolver is applied to the one network and undone through its trail on backtrack.
 //! The search is deterministic: the same program gives the same plan.
@@ -23,7 +24,7 @@ struct Choice {
     resolvers: Vec<Resolver>,
     next: usize,
     /// For an adherence decision: the repair size to offer once these run out.
-    next_size: usize,
+    next_size: Option<usize>,
 }
 
 enum Selection {
@@ -88,9 +89,8 @@ pub fn run(p: &mut Planner, options: &Options, started: Instant) -> Report {
                 );
             };
             p.net.restore(top.mark);
-            if top.next == top.resolvers.len() && top.next_size != usize::MAX {
+            if let (true, Some(size)) = (top.next == top.resolvers.len(), top.next_size) {
                 // An adherence decision offers its larger repairs only now.
-                let size = top.next_size;
                 let conflict = top.conflict.clone();
                 let mut fresh = std::mem::take(&mut top.resolvers);
                 fresh.clear();
@@ -122,6 +122,9 @@ pub fn run(p: &mut Planner, options: &Options, started: Instant) -> Report {
             stats.nodes += 1;
             if apply(p, &r).is_ok() {
                 break;
+            }
+            if deadline.is_some_and(|d| Instant::now() >= d) {
+                return finish(Outcome::Timeout, stats);
             }
         }
     }
@@ -176,8 +179,13 @@ fn settle(p: &mut Planner, buf: &mut Vec<NodeId>) -> Next {
 }
 
 /// Fills `out` with the conflict's resolvers; for adherence, those of repair size `size`
-/// (default: the smallest possible). Returns the next repair size to offer, or `usize::MAX`.
-fn generate(p: &mut Planner, c: &Conflict, out: &mut Vec<Resolver>, size: Option<usize>) -> usize {
+/// (default: the smallest possible). Returns the next repair size to offer, if any.
+fn generate(
+    p: &mut Planner,
+    c: &Conflict,
+    out: &mut Vec<Resolver>,
+    size: Option<usize>,
+) -> Option<usize> {
     match c {
         Conflict::Adherence { support } => {
             let max = adherence::max_size(p, *support);
@@ -190,23 +198,19 @@ fn generate(p: &mut Planner, c: &Conflict, out: &mut Vec<Resolver>, size: Option
                     break;
                 }
             }
-            if size <= max {
-                size
-            } else {
-                usize::MAX
-            }
+            (size <= max).then_some(size)
         }
         Conflict::Spatial { support, a, b } => {
             feasibility::resolvers(&p.net, *support, *a, *b, out);
-            usize::MAX
+            None
         }
         Conflict::Causal { goal } => {
             causal::resolvers(p, *goal, out);
-            usize::MAX
+            None
         }
         Conflict::Resource { users, .. } => {
             resource::resolvers(&p.net, users, out);
-            usize::MAX
+            None
         }
     }
 }
