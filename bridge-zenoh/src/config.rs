@@ -175,12 +175,7 @@ impl Keys {
     /// [`BridgeError::BadRobot`] unless `robot` is 1–64 of `[A-Za-z0-9_-]` (the same rule as
     /// the iceoryx2 service names; such a name is always a valid key expression chunk).
     pub fn new(robot: &str) -> Result<Keys, BridgeError> {
-        let ok = !robot.is_empty()
-            && robot.len() <= 64
-            && robot
-                .bytes()
-                .all(|b| b.is_ascii_alphanumeric() || b == b'_' || b == b'-');
-        if !ok {
+        if !spatula_ipc::services::is_robot_name(robot) {
             return Err(BridgeError::BadRobot(robot.to_string()));
         }
         let key = |what: &str| format!("spatula/{robot}/{what}");

@@ -209,12 +209,7 @@ impl Topic {
     /// # Errors
     /// [`IpcError::BadRobotName`] unless `robot` is 1–64 of `[A-Za-z0-9_-]`.
     pub fn service_path(self, robot: &str) -> Result<String, IpcError> {
-        let ok = !robot.is_empty()
-            && robot.len() <= 64
-            && robot
-                .bytes()
-                .all(|b| b.is_ascii_alphanumeric() || b == b'_' || b == b'-');
-        if !ok {
+        if !is_robot_name(robot) {
             return Err(IpcError::BadRobotName(robot.to_string()));
         }
         Ok(format!("spatula/{robot}/{}", self.suffix()))
@@ -232,6 +227,16 @@ impl Topic {
             reason: format!("{e:?}"),
         })
     }
+}
+
+/// Whether `robot` may name a robot: 1–64 of `[A-Za-z0-9_-]` (valid in iceoryx2 service names
+/// and as one chunk of a Zenoh key expression).
+pub fn is_robot_name(robot: &str) -> bool {
+    !robot.is_empty()
+        && robot.len() <= 64
+        && robot
+            .bytes()
+            .all(|b| b.is_ascii_alphanumeric() || b == b'_' || b == b'-')
 }
 
 /// A default iceoryx2 config (no config file is read) whose files all start with `prefix`:
