@@ -186,7 +186,7 @@ impl Stn {
         // Trail entries name cells by their index in the matrix: re-index them too.
         let old = self.cap;
         for e in &mut self.trail {
-            if e.cell != POINT_ADDED {
+            if e.cell < POINT_FROZEN {
                 let (i, j) = (e.cell as usize / old, e.cell as usize % old);
                 e.cell = (i * cap + j) as u32;
             }
@@ -445,6 +445,24 @@ mod tests {
             6,
             "not frozen any more: kept up to date"
         );
+    }
+
+    #[test]
+    fn undo_across_growth_with_a_frozen_point_restores_everything() {
+        // Regression: growing the matrix re-indexed the "point frozen" markers of the trail as
+        // if they were cells, and undoing them wrote far outside the matrix.
+        let mut stn = Stn::with_capacity(100, 4);
+        let a = stn.add_point();
+        let b = stn.add_point();
+        stn.constrain(a, b, Range::exact(0)).unwrap();
+        let cp = stn.checkpoint();
+        stn.freeze(b);
+        let more: Vec<_> = (0..20).map(|_| stn.add_point()).collect();
+        stn.constrain(a, more[19], Range::new(1, 5)).unwrap();
+        stn.restore(cp);
+        assert_eq!(stn.len(), 3);
+        assert_eq!(stn.distance(a, b), 0);
+        stn.constrain(a, b, Range::exact(0)).unwrap();
     }
 
     #[test]
