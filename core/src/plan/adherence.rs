@@ -28,6 +28,7 @@ pub fn resolvers(p: &mut Planner, k: usize, size: usize, out: &mut Vec<Resolver>
         &info.sightings,
         &info.forced,
         size,
+        p.deadline,
     );
     out.extend(repairs.into_iter().map(|r| Resolver::Repair {
         support: k,

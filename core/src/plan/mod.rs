@@ -143,6 +143,8 @@ pub struct Planner<'p> {
     pub net: Network,
     /// Per bounded support (same index as `net.supports`).
     pub supports: Vec<SupportInfo>,
+    /// When the search must stop (enumerations that may take long look at it too).
+    pub deadline: Option<std::time::Instant>,
 }
 
 /// Plans `program`.
@@ -184,6 +186,7 @@ impl<'p> Planner<'p> {
             program,
             net: Network::new(program, nets, n_supports),
             supports: Vec::new(),
+            deadline: None,
         };
         let h = program.horizon;
         let bad = |what: &str, label: &str| format!("the bounds of {what} `{label}` cannot hold");

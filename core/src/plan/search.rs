@@ -45,6 +45,7 @@ pub fn run(p: &mut Planner, options: &Options, started: Instant) -> Report {
     let mut buf: Vec<NodeId> = Vec::new();
     let mut spare: Vec<Vec<Resolver>> = Vec::new();
     let deadline = options.timeout.map(|t| started + t);
+    p.deadline = deadline;
     let finish = |outcome, stats| Report { outcome, stats };
     loop {
         if deadline.is_some_and(|d| Instant::now() >= d) {
@@ -80,6 +81,11 @@ pub fn run(p: &mut Planner, options: &Options, started: Instant) -> Report {
         }
         // Try the next resolver of the deepest choice; backtrack while none applies.
         loop {
+            // Before anything is declared exhausted: a list cut short by the time limit proves
+            // nothing.
+            if deadline.is_some_and(|d| Instant::now() >= d) {
+                return finish(Outcome::Timeout, stats);
+            }
             let Some(top) = stack.last_mut() else {
                 return finish(
                     Outcome::Infeasible {
@@ -122,9 +128,6 @@ pub fn run(p: &mut Planner, options: &Options, started: Instant) -> Report {
             stats.nodes += 1;
             if apply(p, &r).is_ok() {
                 break;
-            }
-            if deadline.is_some_and(|d| Instant::now() >= d) {
-                return finish(Outcome::Timeout, stats);
             }
         }
     }

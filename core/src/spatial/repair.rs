@@ -58,12 +58,14 @@ pub fn forced(layout: &mut Layout, sightings: &[Sighting]) -> Vec<usize> {
 }
 
 /// Every repair that moves exactly `k` objects, most flexible first (ties: lowest indices
-/// first). A repair must contain every `forced` index and only movable sightings.
+/// first). A repair must contain every `forced` index and only movable sightings. The number
+/// of sets grows as a binomial: past `deadline`, the ones found so far are returned.
 pub fn repairs_of_size(
     layout: &mut Layout,
     sightings: &[Sighting],
     forced: &[usize],
     k: usize,
+    deadline: Option<std::time::Instant>,
 ) -> Vec<Repair> {
     let mut out = Vec::new();
     if forced.len() > k || forced.iter().any(|&i| !sightings[i].movable) {
@@ -89,6 +91,14 @@ pub fn repairs_of_size(
                 moved: moved.clone(),
                 rigidity,
             });
+        }
+        if deadline.is_some_and(|d| std::time::Instant::now() >= d) {
+            out.sort_by(|a, b| {
+                a.rigidity
+                    .total_cmp(&b.rigidity)
+                    .then_with(|| a.moved.cmp(&b.moved))
+            });
+            return out;
         }
         // Next combination.
         let mut i = extra;
@@ -118,7 +128,7 @@ pub fn repairs_of_size(
 pub fn minimal_repairs(layout: &mut Layout, sightings: &[Sighting]) -> Option<Vec<Repair>> {
     let forced = forced(layout, sightings);
     (forced.len()..=sightings.len())
-        .map(|k| repairs_of_size(layout, sightings, &forced, k))
+        .map(|k| repairs_of_size(layout, sightings, &forced, k, None))
         .find(|r| !r.is_empty())
 }
 
@@ -172,7 +182,7 @@ mod tests {
             [vec!["knife1".to_string()]]
         );
         assert_eq!(layout.rigidity(), before, "trying repairs leaves no trace");
-        let both = repairs_of_size(&mut layout, &s, &[], 2);
+        let both = repairs_of_size(&mut layout, &s, &[], 2, None);
         assert_eq!(both.len(), 1, "moving both also works, and comes later");
     }
 }
