@@ -118,6 +118,7 @@ impl<'s> Resolver<'s> {
                     self.p.constraints.push(c);
                 }
                 Decl::ConstraintUnary { kind, label, bound } => {
+                    self.unary_bound(*kind, bound)?;
                     let c = LabelConstraint::Unary(*kind, self.label(label)?, bound.range);
                     self.p.constraints.push(c);
                 }
@@ -126,6 +127,25 @@ impl<'s> Resolver<'s> {
         }
         self.one_object_per_concept_and_support()?;
         Ok(self.p)
+    }
+
+    /// A duration is never negative, nor a release or deadline before time 0.
+    fn unary_bound(&self, kind: ast::UnaryKind, bound: &ast::Bound) -> Result<(), LangError> {
+        if bound.range.hi < 0 {
+            let what = match kind {
+                ast::UnaryKind::Duration => "a duration",
+                ast::UnaryKind::Release => "a release time",
+                ast::UnaryKind::Deadline => "a deadline",
+            };
+            return Err(self.err(
+                bound.span,
+                format!(
+                    "bad bound {}: {what} cannot be negative; expected an upper bound of 0 or more",
+                    bound.range
+                ),
+            ));
+        }
+        Ok(())
     }
 
     fn concept(
@@ -484,6 +504,7 @@ impl<'s> Resolver<'s> {
                     target,
                     bound,
                 } => {
+                    self.unary_bound(*kind, bound)?;
                     let p = match target {
                         None => Part::This,
                         Some(id) => part(self, id)?,
@@ -652,6 +673,13 @@ mod tests {
             Ok(_) => panic!("expected an error for:\n{text}"),
             Err(e) => e,
         }
+    }
+
+    #[test]
+    fn a_negative_duration_is_a_bad_bound() {
+        let e = error("operator op()\n  duration [-5,-3]\nend\n");
+        assert_eq!((e.line, e.col), (2, 12));
+        assert!(e.message.contains("cannot be negative"), "{}", e.message);
     }
 
     #[test]

@@ -93,7 +93,10 @@ pub fn resolvers(p: &Planner, goal: NodeId, out: &mut Vec<Resolver>) {
             let mut pick = vec![0usize; domains.len()];
             'combos: loop {
                 let args: Vec<ObjectId> = pick.iter().zip(&domains).map(|(&i, d)| d[i]).collect();
-                if !on_regression_chain(p, goal, op_id, &args) {
+                if !on_regression_chain(p, goal, op_id, &args)
+                    && !idle(p, op_id, &args)
+                    && !moves_fixed(p, op_id, &args)
+                {
                     out.push(Resolver::Expand {
                         goal,
                         op: op_id,
@@ -155,6 +158,30 @@ fn candidates(p: &Planner, op: OperatorId, k: usize) -> Vec<ObjectId> {
     out.sort();
     out.dedup();
     out
+}
+
+/// Does `op(args)` achieve nothing new: one of its effects is one of its own preconditions
+/// (`move(table1, table1)`)?
+fn idle(p: &Planner, op: OperatorId, args: &[ObjectId]) -> bool {
+    let def = &p.program.operators[op.ix()];
+    def.achieves.iter().any(|e| {
+        def.requires
+            .iter()
+            .any(|r| r.predicate == e.predicate && ground(&r.args, args) == ground(&e.args, args))
+    })
+}
+
+/// Would `op(args)` take a `fixed` object from where it is (end a precondition `on(x, _)` with
+/// `x` fixed)? A plan never re-places a fixed object.
+fn moves_fixed(p: &Planner, op: OperatorId, args: &[ObjectId]) -> bool {
+    let def = &p.program.operators[op.ix()];
+    def.requires.iter().enumerate().any(|(k, r)| {
+        Some(r.predicate) == p.program.on
+            && p.ends.ends[op.ix()].get(k).copied().unwrap_or(false)
+            && ground(&r.args, args)
+                .first()
+                .is_some_and(|&o| p.program.concept_of(o).kind == crate::model::ConceptKind::Fixed)
+    })
 }
 
 /// Is the ground action `op(args)` already on the regression chain above `goal`?

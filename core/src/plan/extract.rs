@@ -70,6 +70,17 @@ pub struct Placement {
     pub moved: bool,
 }
 
+/// An object seen on a bounded support that the plan takes off it for good.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Departure {
+    /// The object.
+    pub object: String,
+    /// The bounded support it was seen on.
+    pub from: String,
+    /// The support it ends on (unbounded, so with no rectangle), if a goal says.
+    pub to: Option<String>,
+}
+
 /// A feasible plan.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Plan {
@@ -81,6 +92,8 @@ pub struct Plan {
     pub fluents: Vec<PlanFluent>,
     /// Final placements on bounded supports, by support then object.
     pub placements: Vec<Placement>,
+    /// Objects seen on a bounded support that end elsewhere (held, or on an unbounded support).
+    pub departures: Vec<Departure>,
 }
 
 /// Extracts the plan; fixes placements in the layouts (the planner is done with them).
@@ -144,6 +157,32 @@ pub fn extract(p: &mut Planner) -> Plan {
         }
     }
     finals.sort_by(|a, b| (&a.support, &a.object).cmp(&(&b.support, &b.object)));
+    let mut departures = Vec::new();
+    for s in &p.net.supports {
+        for f in &s.fluents {
+            let object = name(&f.object);
+            let observed = p.net.nodes[f.node as usize].origin == Origin::Observed;
+            if !observed || finals.iter().any(|pl| pl.object == object) {
+                continue;
+            }
+            let to = p
+                .net
+                .nodes
+                .iter()
+                .find_map(|n| match (&n.kind, n.origin, n.alias) {
+                    (NodeKind::Fluent(atom), Origin::Goal, None) => program
+                        .spatial_args(atom)
+                        .filter(|(o, _)| *o == f.object)
+                        .map(|(_, s)| name(&s)),
+                    _ => None,
+                });
+            departures.push(Departure {
+                object,
+                from: name(&s.support),
+                to,
+            });
+        }
+    }
 
     let uses_of = |n: NodeId| -> Vec<(String, i64)> {
         p.net
@@ -214,5 +253,6 @@ pub fn extract(p: &mut Planner) -> Plan {
         actions,
         fluents,
         placements: finals,
+        departures,
     }
 }

@@ -86,6 +86,12 @@ fn plan_json(plan: &Plan, stats: Value) -> Value {
             json!({"object": p.object, "support": p.support, "x1": p.rect[0], "x2": p.rect[1],
                    "y1": p.rect[2], "y2": p.rect[3], "moved": p.moved})
         })
+        // An object taken off its table for good: moved, and on no bounded support.
+        .chain(
+            plan.departures
+                .iter()
+                .map(|d| json!({"object": d.object, "support": d.to, "moved": true})),
+        )
         .collect();
     json!({"status": "plan", "horizon": plan.horizon, "actions": actions, "fluents": fluents,
            "schedule": schedule, "placements": placements, "stats": stats})

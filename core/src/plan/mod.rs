@@ -145,6 +145,8 @@ pub struct Planner<'p> {
     pub supports: Vec<SupportInfo>,
     /// When the search must stop (enumerations that may take long look at it too).
     pub deadline: Option<std::time::Instant>,
+    /// Which preconditions each operator ends (read off its constraints).
+    pub ends: crate::world::effects::Deletes,
 }
 
 /// Plans `program`.
@@ -187,6 +189,7 @@ impl<'p> Planner<'p> {
             net: Network::new(program, nets, n_supports),
             supports: Vec::new(),
             deadline: None,
+            ends: crate::world::effects::Deletes::of(program),
         };
         let h = program.horizon;
         let bad = |what: &str, label: &str| format!("the bounds of {what} `{label}` cannot hold");

@@ -44,6 +44,15 @@ pub fn run(p: &mut Planner, options: &Options, started: Instant) -> Report {
     let mut stack: Vec<Choice> = Vec::new();
     let mut buf: Vec<NodeId> = Vec::new();
     let mut spare: Vec<Vec<Resolver>> = Vec::new();
+    // Every dead end met, by description: the most frequent one explains an infeasible answer.
+    let mut dead_ends: Vec<(String, u32)> = Vec::new();
+    let mut note = |p: &Planner, c: &Conflict| {
+        let d = describe(p, c);
+        match dead_ends.iter_mut().find(|(k, _)| *k == d) {
+            Some((_, n)) => *n += 1,
+            None => dead_ends.push((d, 1)),
+        }
+    };
     let deadline = options.timeout.map(|t| started + t);
     p.deadline = deadline;
     let finish = |outcome, stats| Report { outcome, stats };
@@ -64,12 +73,15 @@ pub fn run(p: &mut Planner, options: &Options, started: Instant) -> Report {
                     stats,
                 );
             }
-            Next::DeadEnd(_) => {}
+            Next::DeadEnd(c) => note(p, &c),
             Next::Pick(conflict) => {
                 let mark = p.net.mark();
                 let mut resolvers = spare.pop().unwrap_or_default();
                 resolvers.clear();
                 let next_size = generate(p, &conflict, &mut resolvers, None);
+                if resolvers.is_empty() {
+                    note(p, &conflict);
+                }
                 stack.push(Choice {
                     mark,
                     conflict,
@@ -113,12 +125,12 @@ pub fn run(p: &mut Planner, options: &Options, started: Instant) -> Report {
                 p.net.forget(done.mark);
                 stats.backtracks += 1;
                 if stack.is_empty() {
-                    return finish(
-                        Outcome::Infeasible {
-                            reason: describe(p, &done.conflict),
-                        },
-                        stats,
-                    );
+                    // The conflict that failed most often says more than the first decision.
+                    let reason = dead_ends
+                        .iter()
+                        .max_by_key(|(_, n)| *n)
+                        .map_or_else(|| describe(p, &done.conflict), |(d, _)| d.clone());
+                    return finish(Outcome::Infeasible { reason }, stats);
                 }
                 spare.push(done.resolvers);
                 continue;
