@@ -452,4 +452,42 @@ mod tests {
             "the same operator with other arguments is still offered"
         );
     }
+
+    #[test]
+    fn a_fixed_object_is_never_taken_from_where_it_is() {
+        let program = crate::plan::fixtures::program(&[
+            ("g5.spl", include_str!("../../../examples/domains/g5.spl")),
+            ("left.spl", include_str!("../../../examples/domains/layout-left.spl")),
+            (
+                "lamp.spl",
+                "concept lamp fixed\nsize lamp [4,4] x [4,4]\nobject lamp1 : lamp\n\
+                 fluent lamp: on(lamp1, table1) [[0,0],[1,inf)] at [22,26] x [15,19] uses located(lamp1) 1\n\
+                 goal l: on(lamp1, tray1)\n",
+            ),
+        ]);
+        let report = crate::plan::plan(&program, &crate::plan::Options::default());
+        match report.outcome {
+            crate::plan::Outcome::Infeasible { reason } => {
+                assert!(reason.contains("holding(lamp1)"), "{reason}")
+            }
+            other => panic!("a fixed lamp cannot be moved to the tray: {other:?}"),
+        }
+    }
+
+    #[test]
+    fn an_action_whose_effect_is_its_own_precondition_is_never_offered() {
+        let program = crate::plan::fixtures::exp5();
+        let p = Planner::new(&program).unwrap();
+        let mv = program
+            .operators
+            .iter()
+            .position(|o| o.name == "move")
+            .unwrap();
+        let (t1, t2) = (
+            program.object("table1").unwrap(),
+            program.object("table2").unwrap(),
+        );
+        assert!(idle(&p, OperatorId(mv as u32), &[t1, t1]));
+        assert!(!idle(&p, OperatorId(mv as u32), &[t1, t2]));
+    }
 }
