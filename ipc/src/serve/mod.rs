@@ -77,6 +77,27 @@ pub fn clean_dead_nodes(config: &iceoryx2::config::Config) -> usize {
 
 /// Runs the planner process until SIGINT/SIGTERM (or `run_for`).
 pub fn serve(program: &Program, config: &ServeConfig) -> Result<ServeSummary, IpcError> {
+    // Every name a message may carry must fit its fixed-size field: refuse the domain at
+    // start rather than send empty names later.
+    let names = program
+        .objects
+        .iter()
+        .map(|o| &o.name)
+        .chain(program.concepts.iter().map(|c| &c.name))
+        .chain(program.operators.iter().map(|o| &o.name))
+        .chain(program.predicates.iter().map(|p| &p.name));
+    for name in names {
+        if name.len() > crate::limits::NAME_LEN {
+            return Err(IpcError::BadName {
+                what: "domain name",
+                name: name.clone(),
+                reason: format!(
+                    "longer than the {} bytes a message carries",
+                    crate::limits::NAME_LEN
+                ),
+            });
+        }
+    }
     let iox = config_with_prefix(&config.prefix)?;
     let cleaned = clean_dead_nodes(&iox);
     if cleaned > 0 {
