@@ -236,7 +236,11 @@ fn planning_thread(
         }
         let first = match rx.recv_timeout(Duration::from_millis(200)) {
             Ok(input) => input,
-            Err(RecvTimeoutError::Timeout) => continue,
+            Err(RecvTimeoutError::Timeout) => {
+                session.watchdog(&mut out);
+                publish(&plans, &status, &mut out)?;
+                continue;
+            }
             Err(RecvTimeoutError::Disconnected) => break,
         };
         let mut batch = vec![first];

@@ -86,6 +86,9 @@ pub struct SessionConfig {
     /// How many observations in a row must show a change before the plan is redone (1: the
     /// first; 2, the default, rides out a single glitch of perception).
     pub confirmations: u32,
+    /// An action reported started and not ended after this long is taken as failed (control
+    /// may have died mid-action), so replanning is not held up for ever.
+    pub action_timeout: std::time::Duration,
 }
 
 impl Default for SessionConfig {
@@ -95,6 +98,7 @@ impl Default for SessionConfig {
             tolerance: 1,
             planning_timeout: Some(std::time::Duration::from_secs(5)),
             confirmations: 2,
+            action_timeout: std::time::Duration::from_secs(60),
         }
     }
 }
@@ -104,6 +108,8 @@ struct Current {
     plan: Plan,
     done: Vec<bool>,
     running: Option<usize>,
+    /// When the running action started (for the watchdog).
+    running_since: Option<Instant>,
 }
 
 /// Counters and figures, as the status message reports them.
@@ -189,6 +195,36 @@ impl Session {
     /// The plan being executed, with its id.
     pub fn plan(&self) -> Option<(u64, &Plan)> {
         self.current.as_ref().map(|c| (c.id, &c.plan))
+    }
+
+    /// Takes an action that ran past the action timeout as failed; call it now and then (the
+    /// planning thread does, at least every 200 ms).
+    pub fn watchdog(&mut self, out: &mut Vec<Output>) {
+        let limit = self.config.action_timeout;
+        let mut expired = None;
+        for c in self.current.iter_mut().chain(self.earlier.iter_mut()) {
+            if let (Some(i), Some(t)) = (c.running, c.running_since) {
+                if t.elapsed() >= limit {
+                    c.running = None;
+                    c.running_since = None;
+                    expired = c
+                        .plan
+                        .actions
+                        .get(i)
+                        .map(|a| format!("{}({})", a.name, a.args.join(", ")));
+                }
+            }
+        }
+        if let Some(a) = expired {
+            self.reason = format!(
+                "action {a} started {} s ago and never ended: taken as failed",
+                limit.as_secs()
+            );
+            tracing::warn!("{}; replanning", self.reason);
+            self.dirty.get_or_insert_with(Instant::now);
+            self.replan_if_due(out);
+            self.status(out);
+        }
     }
 
     /// Plans if a plan is due (at start: the problem's goals).
@@ -382,7 +418,10 @@ impl Session {
             return;
         };
         match kind {
-            FeedbackKind::Started => cur.running = Some(i),
+            FeedbackKind::Started => {
+                cur.running = Some(i);
+                cur.running_since = Some(Instant::now());
+            }
             FeedbackKind::Succeeded => {
                 cur.running = None;
                 cur.done[i] = true;
@@ -484,6 +523,7 @@ impl Session {
                     done: vec![false; p.actions.len()],
                     plan: p,
                     running: None,
+                    running_since: None,
                 });
             }
             Outcome::Infeasible { reason } => {
@@ -786,5 +826,35 @@ mod tests {
         }
         assert_eq!(s.state(), PlannerState::Done);
         assert!(plans(&out).is_empty(), "no replan along the way");
+    }
+
+    #[test]
+    fn an_action_that_never_ends_is_taken_as_failed_by_the_watchdog() {
+        let p = exp1();
+        let config = SessionConfig {
+            action_timeout: std::time::Duration::ZERO,
+            ..SessionConfig::default()
+        };
+        let mut s = Session::new(&p, 42, config);
+        let mut out = Vec::new();
+        s.start(&mut out);
+        out.clear();
+        s.handle(
+            vec![Input::Feedback {
+                plan_id: 1,
+                action: 0,
+                kind: FeedbackKind::Started,
+                stamp_ns: 1,
+            }],
+            &mut out,
+        );
+        assert!(plans(&out).is_empty());
+        s.watchdog(&mut out);
+        assert_eq!(plans(&out).len(), 1, "replanned without the lost action");
+        assert!(last_status(&out)
+            .last_reason
+            .as_str()
+            .unwrap()
+            .contains("never ended"));
     }
 }
