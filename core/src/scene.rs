@@ -52,7 +52,7 @@ pub fn scenes(program: &Program) -> Vec<SupportScene> {
     }
     for (i, g) in program.goals.iter().enumerate() {
         if let Some((obj, support)) = program.spatial_args(&g.atom) {
-            if program.is_bounded_support(support) {
+            if program.is_bounded_support(support) && !satisfied(program, i) {
                 let k = scene_of(support, &mut out);
                 out[k].goals.push((i, obj));
             }
@@ -62,12 +62,29 @@ pub fn scenes(program: &Program) -> Vec<SupportScene> {
     out
 }
 
-/// Whether `obj` is asked for by some goal (anywhere).
-pub fn has_goal(program: &Program, obj: ObjectId) -> bool {
-    program
+/// Whether goal `i` is a placement `on(x, s)` on a bounded support where `x` is already seen:
+/// it holds as things are, and the object takes part in the layout like any other observation
+/// (re-placed on `s` if it breaks the knowledge).
+pub fn satisfied(program: &Program, i: usize) -> bool {
+    let Some((obj, support)) = program
         .goals
-        .iter()
-        .any(|g| program.spatial_args(&g.atom).is_some_and(|(o, _)| o == obj))
+        .get(i)
+        .and_then(|g| program.spatial_args(&g.atom))
+    else {
+        return false;
+    };
+    program.is_bounded_support(support)
+        && program
+            .fluents
+            .iter()
+            .any(|f| f.at.is_some() && program.spatial_args(&f.atom) == Some((obj, support)))
+}
+
+/// Whether some goal not yet satisfied asks for `obj` somewhere: the object leaves where it is.
+pub fn has_goal(program: &Program, obj: ObjectId) -> bool {
+    program.goals.iter().enumerate().any(|(i, g)| {
+        program.spatial_args(&g.atom).is_some_and(|(o, _)| o == obj) && !satisfied(program, i)
+    })
 }
 
 /// The layout of a scene's support with one rectangle per observation, pinned where it was

@@ -46,7 +46,7 @@ pub mod search;
 use std::time::Duration;
 
 use crate::model::{LabelConstraint, LabelRef, Program, Usage};
-use crate::scene::{build_layout, has_goal, scenes};
+use crate::scene::{build_layout, has_goal, satisfied, scenes};
 use crate::spatial::repair::{forced, Sighting};
 use crate::temporal::allen::Range;
 use crate::temporal::stn::Inconsistent;
@@ -208,10 +208,27 @@ impl<'p> Planner<'p> {
                 .map_err(|_| bad("fluent", &f.label))?;
             label_nodes.push(n);
         }
-        for g in &program.goals {
+        for (gi, g) in program.goals.iter().enumerate() {
             let n = planner
                 .add_problem_fluent(g, Origin::Goal)
                 .map_err(|_| bad("goal", &g.label))?;
+            if satisfied(program, gi) {
+                // Already true: the goal is its observation (an alias of it), and the object
+                // an observation like any other, kept or re-placed on this support by adherence.
+                let seen = program.spatial_args(&g.atom).and_then(|place| {
+                    program.fluents.iter().position(|f| {
+                        f.at.is_some() && program.spatial_args(&f.atom) == Some(place)
+                    })
+                });
+                if let Some(fi) = seen {
+                    planner
+                        .net
+                        .unify(n, label_nodes[fi])
+                        .map_err(|_| format!("goal `{}` cannot be its own observation", g.label))?;
+                }
+                label_nodes.push(n);
+                continue;
+            }
             // A goal holds at the end of the plan.
             let end = planner.net.nodes[n as usize].end;
             planner
@@ -313,5 +330,52 @@ impl<'p> Planner<'p> {
             let i = self.net.instance(self.program, u.resource, &u.args);
             self.net.add_user(i, n, u.amount);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plan::fixtures::program;
+
+    fn actions(text: &str) -> Vec<String> {
+        let p = program(&[
+            ("g5.spl", include_str!("../../../examples/domains/g5.spl")),
+            (
+                "right.spl",
+                include_str!("../../../examples/domains/layout-right.spl"),
+            ),
+            ("p.spl", text),
+        ]);
+        match plan(&p, &Options::default()).outcome {
+            Outcome::Plan(plan) => plan
+                .actions
+                .iter()
+                .map(|a| format!("{}({})", a.name, a.args.join(", ")))
+                .collect(),
+            other => panic!("expected a plan: {other:?}"),
+        }
+    }
+
+    const SEEN: &str = "object fork1 : fork\nobject knife1 : knife\nobject cup1 : cup\n\
+        fluent fork: on(fork1, table1) [[0,0],[1,inf)] at [10,14] x [10,26] uses located(fork1) 1\n\
+        fluent knife: on(knife1, table1) [[0,0],[1,inf)] at [32,36] x [10,26] uses located(knife1) 1\n\
+        goal cup: on(cup1, table1)\n";
+
+    #[test]
+    fn a_goal_already_seen_true_moves_its_object_only_if_the_layout_needs_it() {
+        // The cup seen where the knowledge allows it: only the knife moves.
+        let kept = format!("{SEEN}fluent cupo: on(cup1, table1) [[0,0],[1,inf)] at [25,30] x [14,20] uses located(cup1) 1\n");
+        assert_eq!(
+            actions(&kept),
+            ["pick(knife1, table1)", "place(knife1, table1)"]
+        );
+        // The cup seen in a corner the knowledge forbids: it is re-placed too.
+        let corner = format!("{SEEN}fluent cupo: on(cup1, table1) [[0,0],[1,inf)] at [45,51] x [45,51] uses located(cup1) 1\n");
+        let acts = actions(&corner);
+        assert!(
+            acts.contains(&"place(cup1, table1)".to_string()),
+            "{acts:?}"
+        );
     }
 }
