@@ -86,6 +86,20 @@ pub fn serve(program: &Program, config: &ServeConfig) -> Result<ServeSummary, Ip
         .chain(program.concepts.iter().map(|c| &c.name))
         .chain(program.operators.iter().map(|o| &o.name))
         .chain(program.predicates.iter().map(|p| &p.name));
+    if let Some(op) = program
+        .operators
+        .iter()
+        .find(|o| o.params.len() > crate::limits::MAX_ARGS)
+    {
+        return Err(IpcError::BadName {
+            what: "operator",
+            name: op.name.clone(),
+            reason: format!(
+                "has more than the {} arguments a message carries",
+                crate::limits::MAX_ARGS
+            ),
+        });
+    }
     for name in names {
         if name.len() > crate::limits::NAME_LEN {
             return Err(IpcError::BadName {

@@ -518,6 +518,10 @@ impl Session {
                         self.earlier.remove(0);
                     }
                 }
+                // A plan longer than a message carries is executed in slices: the actions sent
+                // now, then a new plan from the world they leave.
+                let mut p = p;
+                p.actions.truncate(crate::limits::MAX_ACTIONS);
                 self.current = Some(Current {
                     id,
                     done: vec![false; p.actions.len()],
