@@ -57,9 +57,54 @@ pub fn forced(layout: &mut Layout, sightings: &[Sighting]) -> Vec<usize> {
         .collect()
 }
 
+/// Pairs of free sightings (positions in `free`) that cannot both stay: every repair moves one
+/// of each pair. Found by trying each pair alone.
+fn clashes(layout: &mut Layout, sightings: &[Sighting], free: &[usize]) -> Vec<(usize, usize)> {
+    let mut out = Vec::new();
+    for a in 0..free.len() {
+        for b in a + 1..free.len() {
+            let cp = layout.checkpoint();
+            let (sa, sb) = (&sightings[free[a]], &sightings[free[b]]);
+            let ok =
+                layout.equal(sa.rect, sa.place).is_ok() && layout.equal(sb.rect, sb.place).is_ok();
+            layout.restore(cp);
+            if !ok {
+                out.push((a, b));
+            }
+        }
+    }
+    out
+}
+
+/// A lower bound on how many free sightings any repair moves: a greedy matching of the clashes
+/// (each matched pair needs one of its own).
+fn at_least(clashes: &[(usize, usize)], n: usize) -> usize {
+    let mut used = vec![false; n];
+    clashes
+        .iter()
+        .filter(|&&(a, b)| {
+            let fresh = !used[a] && !used[b];
+            if fresh {
+                used[a] = true;
+                used[b] = true;
+            }
+            fresh
+        })
+        .count()
+}
+
+fn by_rigidity(out: &mut [Repair]) {
+    out.sort_by(|a, b| {
+        a.rigidity
+            .total_cmp(&b.rigidity)
+            .then_with(|| a.moved.cmp(&b.moved))
+    });
+}
+
 /// Every repair that moves exactly `k` objects, most flexible first (ties: lowest indices
-/// first). A repair must contain every `forced` index and only movable sightings. The number
-/// of sets grows as a binomial: past `deadline`, the ones found so far are returned.
+/// first). A repair must contain every `forced` index and only movable sightings. Sets that
+/// leave two clashing sightings in place are skipped without a trial; still, the number of sets
+/// grows as a binomial: past `deadline`, the ones found so far are returned.
 pub fn repairs_of_size(
     layout: &mut Layout,
     sightings: &[Sighting],
@@ -78,37 +123,39 @@ pub fn repairs_of_size(
     if extra > free.len() {
         return out;
     }
+    let clashes = clashes(layout, sightings, &free);
+    if extra < at_least(&clashes, free.len()) {
+        return out;
+    }
     // Lexicographic combinations of `extra` among `free`.
     let mut pick: Vec<usize> = (0..extra).collect();
+    let mut chosen = vec![false; free.len()];
     let mut moved: Vec<usize> = Vec::with_capacity(k);
     loop {
-        moved.clear();
-        moved.extend_from_slice(forced);
-        moved.extend(pick.iter().map(|&p| free[p]));
-        moved.sort_unstable();
-        if let Some(rigidity) = try_keep(layout, sightings, &moved) {
-            out.push(Repair {
-                moved: moved.clone(),
-                rigidity,
-            });
-        }
-        if deadline.is_some_and(|d| std::time::Instant::now() >= d) {
-            out.sort_by(|a, b| {
-                a.rigidity
-                    .total_cmp(&b.rigidity)
-                    .then_with(|| a.moved.cmp(&b.moved))
-            });
-            return out;
+        chosen.iter_mut().for_each(|c| *c = false);
+        pick.iter().for_each(|&p| chosen[p] = true);
+        let covers = clashes.iter().all(|&(a, b)| chosen[a] || chosen[b]);
+        if covers {
+            moved.clear();
+            moved.extend_from_slice(forced);
+            moved.extend(pick.iter().map(|&p| free[p]));
+            moved.sort_unstable();
+            if let Some(rigidity) = try_keep(layout, sightings, &moved) {
+                out.push(Repair {
+                    moved: moved.clone(),
+                    rigidity,
+                });
+            }
+            if deadline.is_some_and(|d| std::time::Instant::now() >= d) {
+                by_rigidity(&mut out);
+                return out;
+            }
         }
         // Next combination.
         let mut i = extra;
         loop {
             if i == 0 {
-                out.sort_by(|a, b| {
-                    a.rigidity
-                        .total_cmp(&b.rigidity)
-                        .then_with(|| a.moved.cmp(&b.moved))
-                });
+                by_rigidity(&mut out);
                 return out;
             }
             i -= 1;
@@ -184,5 +231,30 @@ mod tests {
         assert_eq!(layout.rigidity(), before, "trying repairs leaves no trace");
         let both = repairs_of_size(&mut layout, &s, &[], 2, None);
         assert_eq!(both.len(), 1, "moving both also works, and comes later");
+    }
+
+    #[test]
+    fn objects_that_all_clash_keep_exactly_one_and_clashing_pairs_are_never_tried() {
+        // Sixteen objects seen in one spot, each concept right of the previous one: any one may
+        // stay, the fifteen others move. Without the clash pruning this enumerates every
+        // smaller set first (tens of thousands of trials).
+        let n = 16;
+        let mut text =
+            String::from("space 1000\nconcept table support\nsize table [600,600] x [600,600]\n");
+        text += "object table1 : table at [0,600] x [0,600]\n";
+        for i in 0..n {
+            text += &format!("concept c{i}\nsize c{i} [1,1] x [1,1]\nobject o{i} : c{i}\n");
+            text += &format!("fluent f{i}: on(o{i}, table1) at [300,301] x [300,301]\n");
+        }
+        for i in 0..n - 1 {
+            text += &format!("spatial c{i} <b, eq> c{}\n", i + 1);
+        }
+        let p = read(&[Source::new("many.spl", text)]).unwrap();
+        let (mut layout, s) = build_layout(&p, &scenes(&p)[0]).unwrap();
+        let free: Vec<usize> = (0..s.len()).collect();
+        assert_eq!(clashes(&mut layout, &s, &free).len(), n * (n - 1) / 2);
+        let best = minimal_repairs(&mut layout, &s).unwrap();
+        assert_eq!(best.len(), n);
+        assert!(best.iter().all(|r| r.moved.len() == n - 1));
     }
 }
