@@ -378,4 +378,31 @@ mod tests {
             "{acts:?}"
         );
     }
+
+    #[test]
+    fn refuted_orderings_are_not_explored_again_with_two_arms() {
+        // The tidy-up with two arms: the orderings of three users of the arms are not
+        // exclusive, and without posting the negation of a refuted one the search re-explored
+        // the same schedules (33 609 nodes); with it, well under a thousand.
+        let g5 = include_str!("../../../examples/domains/g5.spl")
+            .replace("resource arm = 1", "resource arm = 2");
+        let p = program(&[
+            ("g5.spl", &g5),
+            (
+                "right.spl",
+                include_str!("../../../examples/domains/layout-right.spl"),
+            ),
+            (
+                "tidy.spl",
+                include_str!("../../../examples/domains/tidy.spl"),
+            ),
+        ]);
+        let report = plan(&p, &Options::default());
+        assert!(matches!(report.outcome, Outcome::Plan(_)));
+        assert!(
+            report.stats.nodes < 1000,
+            "{} search nodes",
+            report.stats.nodes
+        );
+    }
 }

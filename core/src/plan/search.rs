@@ -136,9 +136,14 @@ pub fn run(p: &mut Planner, options: &Options, started: Instant) -> Report {
                 continue;
             }
             let r = top.resolvers[top.next].clone();
+            // The resolvers tried before this one failed: when they are constraints, their
+            // negations hold in every plan left to find (the branches become disjoint).
+            let refuted: Result<(), _> = top.resolvers[..top.next]
+                .iter()
+                .try_for_each(|q| negate(p, q));
             top.next += 1;
             stats.nodes += 1;
-            if apply(p, &r).is_ok() {
+            if refuted.is_ok() && apply(p, &r).is_ok() {
                 break;
             }
         }
@@ -247,6 +252,41 @@ fn apply(p: &mut Planner, r: &Resolver) -> Result<(), crate::temporal::stn::Inco
             effect,
             args,
         } => causal::expand(p, *goal, *op, *effect, args),
+    }
+}
+
+/// Posts the negation of a resolver that is a single constraint (a precedence, a side); the
+/// others (repairs, unifications, expansions) have none and post nothing.
+fn negate(p: &mut Planner, r: &Resolver) -> Result<(), crate::temporal::stn::Inconsistent> {
+    use crate::spatial::layout::{Axis, Side};
+    use crate::temporal::allen::Range;
+    let after_strictly = Range::at_least(1);
+    match r {
+        Resolver::Precede { before, after } => {
+            // not (before.end <= after.start): before.end − after.start >= 1
+            let (be, as_) = (
+                p.net.nodes[*before as usize].end,
+                p.net.nodes[*after as usize].start,
+            );
+            p.net.stn.constrain(as_, be, after_strictly)
+        }
+        Resolver::Separate {
+            support,
+            a,
+            side,
+            b,
+        } => {
+            let layout = &mut p.net.supports[*support].layout;
+            let (axis, lo, hi) = match side {
+                Side::Left => (Axis::X, b.x1, a.x2),
+                Side::Right => (Axis::X, a.x1, b.x2),
+                Side::Below => (Axis::Y, b.y1, a.y2),
+                Side::Above => (Axis::Y, a.y1, b.y2),
+            };
+            // not (hi <= lo): hi − lo >= 1
+            layout.axis_mut(axis).constrain(lo, hi, after_strictly)
+        }
+        _ => Ok(()),
     }
 }
 
