@@ -229,6 +229,14 @@ impl Topic {
     }
 }
 
+impl IpcError {
+    /// A WaitSet error of any kind, kept as its debug text (iceoryx2's WaitSet errors are
+    /// several types).
+    pub fn waitset(e: impl std::fmt::Debug) -> IpcError {
+        IpcError::WaitSet(format!("{e:?}"))
+    }
+}
+
 /// Whether `robot` may name a robot: 1–64 of `[A-Za-z0-9_-]` (valid in iceoryx2 service names
 /// and as one chunk of a Zenoh key expression).
 pub fn is_robot_name(robot: &str) -> bool {

@@ -321,11 +321,38 @@ mod tests {
     use super::*;
     use crate::plan::{adherence, fixtures::exp1, Planner};
 
+    /// The node labelled `label`.
+    fn node(p: &Planner, label: &str) -> NodeId {
+        p.net.nodes.iter().position(|n| n.label == label).unwrap() as NodeId
+    }
+
+    /// The open goal labelled `label`.
+    fn open(p: &Planner, label: &str) -> NodeId {
+        open_goals(p)
+            .find(|&g| p.net.nodes[g as usize].label == label)
+            .unwrap()
+    }
+
+    /// Applies the first expansion among `goal`'s resolvers.
+    fn expand_first(p: &mut Planner, goal: NodeId) {
+        let mut out = Vec::new();
+        resolvers(p, goal, &mut out);
+        let Some(Resolver::Expand {
+            op, effect, args, ..
+        }) = out
+            .into_iter()
+            .find(|r| matches!(r, Resolver::Expand { .. }))
+        else {
+            panic!("no expansion for the goal")
+        };
+        expand(p, goal, op, effect, &args).unwrap();
+    }
+
     #[test]
     fn a_goal_is_expanded_by_the_operator_whose_effect_it_is() {
         let program = exp1();
         let mut p = Planner::new(&program).unwrap();
-        let cup = p.net.nodes.iter().position(|n| n.label == "cup").unwrap() as NodeId;
+        let cup = node(&p, "cup");
         let mut out = Vec::new();
         resolvers(&p, cup, &mut out);
         let expansions: Vec<String> = out
@@ -342,25 +369,16 @@ mod tests {
             })
             .collect();
         assert_eq!(expansions, ["place[\"cup1\", \"table1\"]"]);
+        expand_first(&mut p, cup);
         // The precondition holding(cup1) unifies with the initial holding first.
-        let Some(Resolver::Expand {
-            op, effect, args, ..
-        }) = out.first().cloned()
-        else {
-            panic!()
-        };
-        expand(&mut p, cup, op, effect, &args).unwrap();
-        let holding = open_goals(&p)
-            .find(|&g| p.net.nodes[g as usize].label == "h")
-            .unwrap();
+        let holding = open(&p, "h");
         let mut out = Vec::new();
         resolvers(&p, holding, &mut out);
-        let held = p.net.nodes.iter().position(|n| n.label == "held").unwrap() as NodeId;
         assert_eq!(
             out[0],
             Resolver::Unify {
                 goal: holding,
-                with: held
+                with: node(&p, "held")
             }
         );
         assert!(out[1..]
@@ -373,40 +391,13 @@ mod tests {
         let program = exp1();
         let mut p = Planner::new(&program).unwrap();
         adherence::apply(&mut p, 0, &[0, 1]).unwrap();
-        let fork_goal = p
-            .net
-            .nodes
-            .iter()
-            .position(|n| n.label == "fork_replaced")
-            .unwrap() as NodeId;
-        let mut out = Vec::new();
-        resolvers(&p, fork_goal, &mut out);
-        let Some(Resolver::Expand {
-            op, effect, args, ..
-        }) = out
-            .iter()
-            .find(|r| matches!(r, Resolver::Expand { .. }))
-            .cloned()
-        else {
-            panic!("the fork's new place is reached by a place action")
-        };
-        expand(&mut p, fork_goal, op, effect, &args).unwrap();
-        let holding = open_goals(&p)
-            .find(|&g| p.net.nodes[g as usize].label == "h")
-            .unwrap();
-        let mut picks = Vec::new();
-        resolvers(&p, holding, &mut picks);
-        // pick(fork1, table1) and pick(fork1, tray1); then its on(fork1, table1) precondition
-        let Some(Resolver::Expand {
-            op, effect, args, ..
-        }) = picks.first().cloned()
-        else {
-            panic!()
-        };
-        expand(&mut p, holding, op, effect, &args).unwrap();
-        let on = open_goals(&p)
-            .find(|&g| p.net.nodes[g as usize].label == "o")
-            .unwrap();
+        // The fork's new place is reached by a place, which needs a pick of the fork…
+        let fork_goal = node(&p, "fork_replaced");
+        expand_first(&mut p, fork_goal);
+        let holding = open(&p, "h");
+        expand_first(&mut p, holding);
+        // …whose on(fork1, table1) precondition can only be what was seen.
+        let on = open(&p, "o");
         let mut out = Vec::new();
         resolvers(&p, on, &mut out);
         assert!(!out.is_empty());
@@ -420,7 +411,7 @@ mod tests {
     fn a_ground_action_does_not_repeat_on_its_own_regression_chain() {
         let program = exp1();
         let mut p = Planner::new(&program).unwrap();
-        let cup = p.net.nodes.iter().position(|n| n.label == "cup").unwrap() as NodeId;
+        let cup = node(&p, "cup");
         let place = program
             .operators
             .iter()

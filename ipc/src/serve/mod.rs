@@ -170,22 +170,14 @@ fn io_thread(
     };
     let waitset = WaitSetBuilder::new()
         .create::<Transport>()
-        .map_err(|e| IpcError::WaitSet(format!("{e:?}")))?;
-    let attach = |l| {
-        waitset
-            .attach_notification(l)
-            .map_err(|e| IpcError::WaitSet(format!("{e:?}")))
-    };
+        .map_err(IpcError::waitset)?;
+    let attach = |l| waitset.attach_notification(l).map_err(IpcError::waitset);
     let obs_guard = attach(observations.listener())?;
     let goal_guard = attach(goals.listener())?;
     let fb_guard = attach(feedback.listener())?;
     let deadline = config.run_for.map(|d| Instant::now() + d);
     let stop_guard = match config.run_for {
-        Some(d) => Some(
-            waitset
-                .attach_interval(d)
-                .map_err(|e| IpcError::WaitSet(format!("{e:?}")))?,
-        ),
+        Some(d) => Some(waitset.attach_interval(d).map_err(IpcError::waitset)?),
         None => None,
     };
     let mut failure: Option<IpcError> = None;
@@ -220,9 +212,7 @@ fn io_thread(
     if let Some(e) = failure {
         return Err(e);
     }
-    result
-        .map(|_| ())
-        .map_err(|e| IpcError::WaitSet(format!("{e:?}")))
+    result.map(|_| ()).map_err(IpcError::waitset)
 }
 
 fn planning_thread(

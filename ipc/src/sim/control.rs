@@ -60,14 +60,12 @@ pub fn run_control(program: &Program, cfg: &ControlConfig) -> Result<u64, IpcErr
     let fp = fingerprint(program);
     let waitset = WaitSetBuilder::new()
         .create::<Transport>()
-        .map_err(|e| IpcError::WaitSet(format!("{e:?}")))?;
+        .map_err(IpcError::waitset)?;
     let step = (cfg.tick / 4).max(Duration::from_millis(1));
-    let _tick = waitset
-        .attach_interval(step)
-        .map_err(|e| IpcError::WaitSet(format!("{e:?}")))?;
+    let _tick = waitset.attach_interval(step).map_err(IpcError::waitset)?;
     let _plan_guard = waitset
         .attach_notification(plans.listener())
-        .map_err(|e| IpcError::WaitSet(format!("{e:?}")))?;
+        .map_err(IpcError::waitset)?;
     let started = Instant::now();
     let mut plan: Option<PlanMessage> = None;
     let mut next = 0usize;
@@ -166,7 +164,7 @@ pub fn run_control(program: &Program, cfg: &ControlConfig) -> Result<u64, IpcErr
                 CallbackProgression::Continue
             }
         })
-        .map_err(|e| IpcError::WaitSet(format!("{e:?}")))?;
+        .map_err(IpcError::waitset)?;
     match failure {
         Some(e) => Err(e),
         None => Ok(completed),

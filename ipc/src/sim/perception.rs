@@ -139,16 +139,14 @@ pub fn run_perception(program: &Program, cfg: &PerceptionConfig) -> Result<u64, 
     let period = Duration::from_secs_f64(1.0 / cfg.rate_hz.clamp(0.1, 100_000.0));
     let waitset = WaitSetBuilder::new()
         .create::<Transport>()
-        .map_err(|e| IpcError::WaitSet(format!("{e:?}")))?;
-    let tick = waitset
-        .attach_interval(period)
-        .map_err(|e| IpcError::WaitSet(format!("{e:?}")))?;
+        .map_err(IpcError::waitset)?;
+    let tick = waitset.attach_interval(period).map_err(IpcError::waitset)?;
     let _plan_guard = waitset
         .attach_notification(plans.listener())
-        .map_err(|e| IpcError::WaitSet(format!("{e:?}")))?;
+        .map_err(IpcError::waitset)?;
     let _fb_guard = waitset
         .attach_notification(feedback.listener())
-        .map_err(|e| IpcError::WaitSet(format!("{e:?}")))?;
+        .map_err(IpcError::waitset)?;
     let mut seq = 0u64;
     let mut failure = None;
     waitset
@@ -204,7 +202,7 @@ pub fn run_perception(program: &Program, cfg: &PerceptionConfig) -> Result<u64, 
                 CallbackProgression::Continue
             }
         })
-        .map_err(|e| IpcError::WaitSet(format!("{e:?}")))?;
+        .map_err(IpcError::waitset)?;
     match failure {
         Some(e) => Err(e),
         None => Ok(seq),
