@@ -5,8 +5,9 @@
 
 use crate::temporal::allen::{Allen, Range};
 
-/// A position in the input: which file (index into the sources given to the parser), line and
-/// column (both counted from 1, columns in characters).
+/// A stretch of the input on one line: which file (index into the sources given to the
+/// parser), line and column where it starts (both counted from 1, columns in characters), and
+/// how many characters it covers.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub struct Span {
     /// Index of the source file in the order given.
@@ -15,6 +16,38 @@ pub struct Span {
     pub line: u32,
     /// Column, from 1, in characters.
     pub col: u32,
+    /// Length in characters; 0 for a point (such as the end of the input).
+    pub len: u32,
+}
+
+impl Span {
+    /// A point (length 0) at `file`, `line`, `col`.
+    pub fn point(file: u32, line: u32, col: u32) -> Span {
+        Span {
+            file,
+            line,
+            col,
+            len: 0,
+        }
+    }
+
+    /// The column just past the span's last character.
+    pub fn end_col(&self) -> u32 {
+        self.col.saturating_add(self.len)
+    }
+
+    /// From the start of `self` to the end of `last`, when both are on one line and `last` does
+    /// not start before `self`; otherwise `self` alone (a span never crosses lines).
+    pub fn to(self, last: Span) -> Span {
+        if last.file == self.file && last.line == self.line && last.col >= self.col {
+            Span {
+                len: last.end_col() - self.col,
+                ..self
+            }
+        } else {
+            self
+        }
+    }
 }
 
 /// A name (`cup1`, `on`, `this`) or a variable without its `?` (`obj` for `?obj`).

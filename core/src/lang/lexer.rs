@@ -1,7 +1,7 @@
 //! The tokens of a `.spl` program (see `language.md`, "Lexical").
 //!
 //! The sources of a run are read in order as one stream of tokens; every token keeps the
-//! [`Span`] (file index, line, column in characters) where it starts.
+//! [`Span`] it covers (file index, line, column and length in characters).
 
 use std::fmt;
 
@@ -84,19 +84,14 @@ impl fmt::Display for TokenKind {
 pub struct Token {
     /// What it is.
     pub kind: TokenKind,
-    /// Where it starts.
+    /// What it covers (tokens never span lines).
     pub span: Span,
-    /// Its length in characters (tokens never span lines).
-    pub len: u32,
 }
 
 impl Token {
-    /// The position just past the token's last character.
+    /// The point just past the token's last character.
     pub fn end(&self) -> Span {
-        Span {
-            col: self.span.col.saturating_add(self.len),
-            ..self.span
-        }
+        Span::point(self.span.file, self.span.line, self.span.end_col())
     }
 }
 
@@ -150,12 +145,25 @@ impl<'a> Lexer<'a> {
         self.rest().chars().next()
     }
 
+    /// The point at the current position.
     fn span(&self) -> Span {
+        Span::point(self.file, self.line, self.col)
+    }
+
+    /// The current character's span (a point at the end of the input).
+    fn char_span(&self) -> Span {
         Span {
-            file: self.file,
-            line: self.line,
-            col: self.col,
+            len: u32::from(self.peek().is_some()),
+            ..self.span()
         }
+    }
+
+    /// The span from `start` (a point) to the current position, on one line.
+    fn since(&self, start: Span) -> Span {
+        start.to(Span {
+            len: 0,
+            ..self.span()
+        })
     }
 
     /// Moves past one character.
@@ -207,7 +215,7 @@ impl<'a> Lexer<'a> {
                                 "expected a variable name (`[a-z_][a-z0-9_]*`) after `?`, \
                                  found {found}"
                             );
-                            return Err(self.error(self.span(), message));
+                            return Err(self.error(self.char_span(), message));
                         }
                     }
                 }
@@ -225,7 +233,7 @@ impl<'a> Lexer<'a> {
                         ',' => TokenKind::Comma,
                         ':' => TokenKind::Colon,
                         '=' => TokenKind::Eq,
-                        c => return Err(self.error(span, unexpected_char(c))),
+                        c => return Err(self.error(self.char_span(), unexpected_char(c))),
                     };
                     self.bump();
                     kind
@@ -235,11 +243,11 @@ impl<'a> Lexer<'a> {
                 .text
                 .get(start..self.pos)
                 .map_or(0, |s| s.chars().count());
-            tokens.push(Token {
-                kind,
-                span,
+            let span = Span {
                 len: u32::try_from(len).unwrap_or(u32::MAX),
-            });
+                ..span
+            };
+            tokens.push(Token { kind, span });
         }
         Ok(())
     }
@@ -288,7 +296,7 @@ impl<'a> Lexer<'a> {
             self.bump();
             if !self.peek().is_some_and(|c| c.is_ascii_digit()) {
                 return Err(self.error(
-                    span,
+                    self.since(span),
                     format!(
                         "expected a digit after `-` (negative integers are written `-5`), found {}",
                         describe_char(self.peek())
@@ -302,7 +310,7 @@ impl<'a> Lexer<'a> {
         let text = self.text.get(start..self.pos).unwrap_or("");
         text.parse::<i64>().map(TokenKind::Int).map_err(|_| {
             self.error(
-                span,
+                self.since(span),
                 format!(
                     "integer `{text}` is too large: expected an integer between {} and {}",
                     i64::MIN,
@@ -448,7 +456,7 @@ mod tests {
         let toks = tokenize(&[Source::new("t.spl", "a\n\tbb  met-by c")]).unwrap();
         let spans: Vec<(u32, u32, u32)> = toks
             .iter()
-            .map(|t| (t.span.line, t.span.col, t.len))
+            .map(|t| (t.span.line, t.span.col, t.span.len))
             .collect();
         assert_eq!(spans, vec![(1, 1, 1), (2, 2, 2), (2, 6, 6), (2, 13, 1)]);
         assert_eq!(toks[2].end().col, 12);
@@ -462,38 +470,20 @@ mod tests {
             Source::new("c.spl", "\n  space 7"),
         ])
         .unwrap();
-        let spans: Vec<Span> = toks.iter().map(|t| t.span).collect();
+        let spans: Vec<(u32, u32, u32, u32)> = toks
+            .iter()
+            .map(|t| (t.span.file, t.span.line, t.span.col, t.span.len))
+            .collect();
         assert_eq!(
             spans,
-            vec![
-                Span {
-                    file: 0,
-                    line: 1,
-                    col: 1
-                },
-                Span {
-                    file: 0,
-                    line: 1,
-                    col: 9
-                },
-                Span {
-                    file: 2,
-                    line: 2,
-                    col: 3
-                },
-                Span {
-                    file: 2,
-                    line: 2,
-                    col: 9
-                },
-            ]
+            vec![(0, 1, 1, 7), (0, 1, 9, 1), (2, 2, 3, 5), (2, 2, 9, 1)]
         );
     }
 
     #[test]
     fn unknown_characters_are_errors_at_their_position() {
         let e = lex_err("concept Fork");
-        assert_eq!((e.line, e.col), (1, 9));
+        assert_eq!((e.line, e.col, e.len), (1, 9, 1));
         assert!(e.message.contains("found `F`"), "{}", e.message);
         assert!(e.message.contains("lower-case"), "{}", e.message);
         let e = lex_err("object a : b\n  @x");
@@ -513,7 +503,7 @@ mod tests {
     #[test]
     fn integer_overflow_is_an_error_at_the_integer() {
         let e = lex_err("horizon\n   99999999999999999999");
-        assert_eq!((e.line, e.col), (2, 4));
+        assert_eq!((e.line, e.col, e.len), (2, 4, 20), "the whole integer");
         assert!(e.message.contains("too large"), "{}", e.message);
         assert_eq!(
             kinds("-9223372036854775808"),

@@ -7,8 +7,9 @@ pub mod lexer;
 pub mod parser;
 pub mod resolve;
 pub mod source;
+mod suggest;
 
-pub use error::LangError;
+pub use error::{Hint, LangError};
 pub use source::Source;
 
 /// Parses and checks `sources`, read in order as one program.

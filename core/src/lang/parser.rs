@@ -3,8 +3,8 @@
 //!
 //! The parser checks syntax only, plus the few facts that belong to a single token or bound:
 //! `inf` only as an upper bound, `l <= u`, integers within ±2^29 in bounds, `horizon` and
-//! `space` within `1..=2^29`. Names, arities, bound counts and convexity are left to the
-//! resolver.
+//! `space` within `1..=2^29`, resource capacities and amounts within `0..=2^29`. Names,
+//! arities, bound counts and convexity are left to the resolver.
 
 use super::ast::{
     Atom, Bound, ConceptFlag, Decl, FluentDecl, Ident, IntervalBounds, LabeledAtom, Operator,
@@ -13,9 +13,11 @@ use super::ast::{
 use super::error::LangError;
 use super::lexer::{tokenize, Token, TokenKind};
 use super::source::{file_start, Source};
+use super::suggest::did_you_mean;
 use crate::temporal::allen::{Allen, Range, INF};
 
-/// The largest magnitude of an integer in a bound, and of `horizon` and `space`: 2^29.
+/// The largest magnitude of an integer in a bound, of `horizon` and `space`, and of a resource's
+/// capacity and amounts: 2^29.
 pub const MAX_MAGNITUDE: i64 = 1 << 29;
 
 /// The keywords that begin a top-level declaration.
@@ -200,13 +202,36 @@ impl Parser<'_> {
         }
     }
 
-    /// After a declaration that may be followed by optional parts: the next token must begin a
-    /// declaration (or the input ends), otherwise "expected {options} or a declaration".
-    fn end_of_decl(&self, options: &str) -> Result<(), LangError> {
+    /// Consumes a resource capacity or amount (`what` it should be), within `0..=2^29`;
+    /// `noun` and `whose` name it in the message ("capacity", "of the resource `arm`").
+    fn quantity(&mut self, what: &str, noun: &str, whose: &str) -> Result<i64, LangError> {
+        let (v, span) = self.int(what)?;
+        if !(0..=MAX_MAGNITUDE).contains(&v) {
+            return Err(self.error_at(
+                span,
+                format!(
+                    "bad {noun} {v} {whose}: expected an integer between 0 and {MAX_MAGNITUDE} (2^29, \
+                     the bound of every number in the language)"
+                ),
+            ));
+        }
+        Ok(v)
+    }
+
+    /// After a declaration that may be followed by optional parts (introduced by `keywords`):
+    /// the next token must begin a declaration (or the input ends), otherwise "expected
+    /// {options} or a declaration", with the closest keyword to a misspelt one as a hint.
+    fn end_of_decl(&self, options: &str, keywords: &[&str]) -> Result<(), LangError> {
         match self.peek_name() {
             None if self.peek().is_none() => Ok(()),
             Some(n) if DECL_KEYWORDS.contains(&n) => Ok(()),
-            _ => Err(self.fail(&format!("{options} or a new declaration"))),
+            name => {
+                let all = keywords.iter().chain(&DECL_KEYWORDS).copied();
+                let hint = name.and_then(|n| did_you_mean(n, all, str::to_string));
+                Err(self
+                    .fail(&format!("{options} or a new declaration"))
+                    .with_hint(hint))
+            }
         }
     }
 
@@ -220,7 +245,11 @@ impl Parser<'_> {
                     "{EXPECTED_DECL} (`end` only closes an `operator`)"
                 )))
             }
-            _ => return Err(self.fail(EXPECTED_DECL)),
+            Some(n) => {
+                let hint = did_you_mean(n, DECL_KEYWORDS, str::to_string);
+                return Err(self.fail(EXPECTED_DECL).with_hint(hint));
+            }
+            None => return Err(self.fail(EXPECTED_DECL)),
         };
         let span = self.bump();
         match keyword.as_str() {
@@ -283,7 +312,11 @@ impl Parser<'_> {
             self.expect_punct(TokenKind::RParen, "or `,` after a resource parameter")?;
         }
         self.expect_punct(TokenKind::Eq, "and a capacity after the resource name")?;
-        let (capacity, _) = self.int("the capacity (an integer) after `=`")?;
+        let capacity = self.quantity(
+            "the capacity (an integer) after `=`",
+            "capacity",
+            &format!("of the resource `{}`", name.name),
+        )?;
         Ok(Decl::Resource {
             name,
             params,
@@ -298,7 +331,10 @@ impl Parser<'_> {
         while let Some(flag) = self.peek_name().and_then(concept_flag) {
             flags.push((flag, self.bump()));
         }
-        self.end_of_decl("a concept flag (`support`, `unbounded`, `fixed` or `movable`)")?;
+        self.end_of_decl(
+            "a concept flag (`support`, `unbounded`, `fixed` or `movable`)",
+            &["support", "unbounded", "fixed", "movable"],
+        )?;
         Ok(Decl::Concept { name, flags })
     }
 
@@ -312,7 +348,7 @@ impl Parser<'_> {
             None => None,
         };
         if at.is_none() {
-            self.end_of_decl("`at`")?;
+            self.end_of_decl("`at`", &["at"])?;
         }
         Ok(Decl::Object { name, concept, at })
     }
@@ -397,7 +433,7 @@ impl Parser<'_> {
         } else {
             "`at`, `uses`"
         };
-        self.end_of_decl(options)?;
+        self.end_of_decl(options, &["at", "uses"])?;
         Ok(FluentDecl {
             label,
             atom,
@@ -525,7 +561,8 @@ impl Parser<'_> {
                 "unknown relation `{name}`: expected {what}, one of {RELATION_NAMES} \
                  (or `b^-1` etc.)"
             );
-            return Err(self.error_at(self.here(), message));
+            let hint = did_you_mean(name, Allen::ALL.map(Allen::name), str::to_string);
+            return Err(self.error_at(self.here(), message).with_hint(hint));
         }
         Err(self.fail(&format!(
             "{what} (a relation such as `before[1,10]`, `met-by` or `{{starts, overlaps}}`)"
@@ -544,8 +581,11 @@ impl Parser<'_> {
                         self.bump();
                     }
                     Some(TokenKind::RBrace) => {
-                        self.bump();
-                        break;
+                        let close = self.bump();
+                        return Ok(RelationExpr::Set {
+                            members,
+                            span: span.to(close),
+                        });
                     }
                     Some(TokenKind::LBracket) => {
                         return Err(self.fail(
@@ -556,7 +596,6 @@ impl Parser<'_> {
                     _ => return Err(self.fail("`,` or `}` after a member of the set")),
                 }
             }
-            return Ok(RelationExpr::Set { members, span });
         }
         let (rel, span) = self.relation_name(what)?;
         let mut bounds = Vec::new();
@@ -606,13 +645,9 @@ impl Parser<'_> {
             }
             _ => return Err(self.fail("an integer or `inf` as the upper bound")),
         };
-        match self.peek() {
-            Some(TokenKind::RBracket) => {
-                self.bump();
-            }
-            Some(TokenKind::RParen) if hi == INF => {
-                self.bump();
-            }
+        let close = match self.peek() {
+            Some(TokenKind::RBracket) => self.bump(),
+            Some(TokenKind::RParen) if hi == INF => self.bump(),
             Some(TokenKind::RParen) => {
                 return Err(self.fail(&format!(
                     "`]` to close the bound `[{lo},{hi}]` (only `[l,inf)` ends with `)`)"
@@ -620,7 +655,8 @@ impl Parser<'_> {
             }
             _ if hi == INF => return Err(self.fail("`)` to close the bound `[l,inf)`")),
             _ => return Err(self.fail("`]` to close the bound `[l,u]`")),
-        }
+        };
+        let span = span.to(close);
         if lo > hi {
             return Err(self.error_at(
                 span,
@@ -770,10 +806,11 @@ impl Parser<'_> {
             } else {
                 Vec::new()
             };
-            let (amount, _) = self.int(&format!(
-                "the amount (an integer) of `{}` used",
-                resource.name
-            ))?;
+            let amount = self.quantity(
+                &format!("the amount (an integer) of `{}` used", resource.name),
+                "amount",
+                &format!("of `{}` used", resource.name),
+            )?;
             uses.push(ResourceUse {
                 resource,
                 args,
@@ -1106,7 +1143,8 @@ mod tests {
             Span {
                 file: 2,
                 line: 8,
-                col: 1
+                col: 1,
+                len: 6
             }
         );
         let e = parse(&[
@@ -1264,6 +1302,80 @@ mod tests {
         assert_err("horizon 536870913", 1, 9, "between 1 and 536870912");
         assert_err("space 0", 1, 7, "bad `space` 0");
         assert_err("horizon 99999999999999999999", 1, 9, "too large");
+    }
+
+    #[test]
+    fn capacities_and_amounts_are_within_two_to_the_29() {
+        assert_err(
+            "resource r = 9223372036854775806",
+            1,
+            14,
+            "bad capacity 9223372036854775806 of the resource `r`: expected an integer",
+        );
+        assert_err(
+            "resource r = 536870913",
+            1,
+            14,
+            "between 0 and 536870912 (2^29",
+        );
+        assert_err("resource r(?o) = -1", 1, 18, "bad capacity");
+        assert_err(
+            "fluent f: p() uses r 4611686018427387904",
+            1,
+            22,
+            "bad amount 4611686018427387904 of `r` used",
+        );
+        assert_err("operator o()\n uses r -2\nend", 2, 9, "between 0 and");
+        let e = parse_err("resource r = 536870913");
+        assert_eq!(e.len, 9, "the whole integer is underlined");
+        assert!(parse_one("resource r = 536870912\nfluent f: p() uses r 536870912, s 0").is_ok());
+    }
+
+    #[test]
+    fn spans_cover_the_token_or_the_whole_bound_or_set() {
+        let e = parse_err("object a : b at x1[0,1] x1[0,1]");
+        assert_eq!((e.col, e.len), (25, 2), "the repeated `x1`");
+        let e = parse_err("size cup [5,7] x [5,   3]");
+        assert_eq!((e.col, e.len), (18, 8), "the whole bound `[5,   3]`");
+        let e = parse_err("size cup [5,\n3] x [1,1]");
+        assert_eq!(
+            (e.line, e.col, e.len),
+            (1, 10, 1),
+            "a bound across lines: its `[`"
+        );
+        let decls = parse_one("constraint f {b, m} g").unwrap();
+        match &decls[0] {
+            Decl::ConstraintRelation {
+                rel: RelationExpr::Set { span, .. },
+                ..
+            } => assert_eq!((span.col, span.len), (14, 6)),
+            d => panic!("{d:?}"),
+        }
+        let e = parse_err("horizon 10\nconcept");
+        assert_eq!(
+            (e.line, e.col, e.len),
+            (2, 8, 0),
+            "the end of input is a point"
+        );
+    }
+
+    #[test]
+    fn misspelt_keywords_and_relations_get_a_suggestion() {
+        let hint = |text: &str| parse_err(text).hint.map(|h| h.to_string());
+        let dym = |s: &str| Some(format!("did you mean `{s}`?"));
+        assert_eq!(hint("concept a suport"), dym("support"));
+        assert_eq!(hint("concept a\nobjct b : a"), dym("object"));
+        assert_eq!(hint("fluen f: p()"), dym("fluent"));
+        assert_eq!(hint("fluent f: p() usse r 1"), dym("uses"));
+        assert_eq!(hint("spatial a <durring, d> b"), dym("during"));
+        assert_eq!(hint("constraint f met_by g"), dym("met-by"));
+        assert_eq!(hint("spatial a <sideways, d> b"), None);
+        assert_eq!(hint("widget a"), None);
+        assert_eq!(
+            hint("object a b"),
+            None,
+            "a missing `:` is not a misspelling"
+        );
     }
 
     #[test]

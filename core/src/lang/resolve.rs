@@ -4,12 +4,15 @@
 //! that is not in the operator's head, a constant where a variable is expected or the reverse,
 //! too many bounds on a relation, a non-convex set (the message names its convex hull), an `at`
 //! on a fluent that is not `on(object, support)`, and two objects of one concept on one support.
+//! An unknown name comes with the closest declared name of its kind, if one is close
+//! ([`super::suggest`]).
 
 use std::collections::HashMap;
 
 use super::ast::{self, Decl, Ident, RelationExpr, Span, Term};
 use super::error::LangError;
 use super::source::{file_start, Source};
+use super::suggest::did_you_mean;
 use crate::model::*;
 use crate::temporal::allen::{Range, Relation, INF, NEG_INF};
 
@@ -54,6 +57,21 @@ impl<'s> Resolver<'s> {
 
     fn err(&self, span: Span, msg: impl Into<String>) -> LangError {
         LangError::at(self.sources, span, msg)
+    }
+
+    /// An error for the unknown `name`, with the closest of `known` as a hint.
+    fn unknown<'k, V: 'k>(
+        &self,
+        name: &Ident,
+        known: impl IntoIterator<Item = (&'k String, V)>,
+        msg: String,
+    ) -> LangError {
+        let hint = did_you_mean(
+            &name.name,
+            known.into_iter().map(|(k, _)| k.as_str()),
+            |c| c.to_string(),
+        );
+        self.err(name.span, msg).with_hint(hint)
     }
 
     fn run(mut self, decls: &[Decl]) -> Result<Program, LangError> {
@@ -204,12 +222,6 @@ impl<'s> Resolver<'s> {
                 format!("resource `{}` is declared twice", name.name),
             ));
         }
-        if capacity < 0 {
-            return Err(self.err(
-                name.span,
-                format!("resource `{}`: expected a capacity of 0 or more", name.name),
-            ));
-        }
         let id = ResourceId(self.p.resources.len() as u32);
         self.p.resources.push(Resource {
             name: name.name.clone(),
@@ -245,8 +257,9 @@ impl<'s> Resolver<'s> {
 
     fn concept_id(&self, name: &Ident) -> Result<ConceptId, LangError> {
         self.concepts.get(&name.name).copied().ok_or_else(|| {
-            self.err(
-                name.span,
+            self.unknown(
+                name,
+                &self.concepts,
                 format!(
                     "unknown concept `{}`: expected a concept declared with `concept {}`",
                     name.name, name.name
@@ -257,8 +270,9 @@ impl<'s> Resolver<'s> {
 
     fn object_id(&self, name: &Ident) -> Result<ObjectId, LangError> {
         self.objects.get(&name.name).copied().ok_or_else(|| {
-            self.err(
-                name.span,
+            self.unknown(
+                name,
+                &self.objects,
                 format!(
                     "unknown object `{}`: expected an object declared with `object {} : CONCEPT`",
                     name.name, name.name
@@ -269,8 +283,9 @@ impl<'s> Resolver<'s> {
 
     fn label(&self, name: &Ident) -> Result<LabelRef, LangError> {
         self.labels.get(&name.name).copied().ok_or_else(|| {
-            self.err(
-                name.span,
+            self.unknown(
+                name,
+                &self.labels,
                 format!(
                     "unknown label `{}`: expected the label of a `fluent` or `goal`",
                     name.name
@@ -344,8 +359,9 @@ impl<'s> Resolver<'s> {
             .get(&u.resource.name)
             .copied()
             .ok_or_else(|| {
-                self.err(
-                    u.resource.span,
+                self.unknown(
+                    &u.resource,
+                    &self.resources,
                     format!(
                         "unknown resource `{}`: expected a resource declared with `resource`",
                         u.resource.name
@@ -363,9 +379,6 @@ impl<'s> Resolver<'s> {
                     u.args.len()
                 ),
             ));
-        }
-        if u.amount < 0 {
-            return Err(self.err(u.resource.span, "expected a usage of 0 or more"));
         }
         let args = u
             .args
@@ -420,6 +433,9 @@ impl<'s> Resolver<'s> {
                     .position(|p| *p == v.name)
                     .map(Arg::Param)
                     .ok_or_else(|| {
+                        let hint = did_you_mean(&v.name, params.iter().map(String::as_str), |c| {
+                            format!("?{c}")
+                        });
                         r.err(
                             v.span,
                             format!(
@@ -427,6 +443,7 @@ impl<'s> Resolver<'s> {
                                 v.name, op.head.predicate.name
                             ),
                         )
+                        .with_hint(hint)
                     }),
                 Term::Const(c) => r.object_id(c).map(Arg::Const),
             }
@@ -485,8 +502,10 @@ impl<'s> Resolver<'s> {
                 return Ok(Part::This);
             }
             labels.get(&id.name).copied().ok_or_else(|| {
-                r.err(
-                    id.span,
+                let this = "this".to_string();
+                r.unknown(
+                    id,
+                    labels.iter().chain([(&this, &Part::This)]),
                     format!("unknown label `{}`: expected `this` or a label of a `requires`/`achieves` line", id.name),
                 )
             })
@@ -689,6 +708,68 @@ mod tests {
         assert!(e.message.contains("unknown concept `mug`"));
         let e = error("concept c\nobject a : c\nfluent f: p(a) uses arm 1\n");
         assert!(e.message.contains("unknown resource `arm`"));
+    }
+
+    /// The hint of the error for `text`, as shown.
+    fn hint(text: &str) -> Option<String> {
+        error(text).hint.map(|h| h.to_string())
+    }
+
+    fn dym(name: &str) -> Option<String> {
+        Some(format!("did you mean `{name}`?"))
+    }
+
+    #[test]
+    fn a_misspelt_name_gets_the_closest_declared_name_of_its_kind() {
+        let decls =
+            "resource arm = 1\nresource located(?o) = 1\nconcept cup\nconcept table support\n\
+                     object cup1 : cup\nobject table1 : table\n";
+        // Concept: `cpu` is one swap from `cup`, and an object named `cup1` is not a concept.
+        let e = error(&format!("{decls}object cup2 : cpu\n"));
+        assert_eq!((e.line, e.col, e.len), (7, 15, 3));
+        assert_eq!(e.hint.map(|h| h.to_string()), dym("cup"));
+        // Object.
+        assert_eq!(
+            hint(&format!("{decls}fluent f: on(cup1, tabel1)\n")),
+            dym("table1")
+        );
+        // Resource, with arguments.
+        assert_eq!(
+            hint(&format!(
+                "{decls}fluent f: holding(cup1) uses locatd(cup1) 1\n"
+            )),
+            dym("located")
+        );
+        assert_eq!(
+            hint(&format!("{decls}fluent f: holding(cup1) uses ram 1\n")),
+            dym("arm")
+        );
+        // Label of a constraint.
+        assert_eq!(
+            hint(&format!(
+                "{decls}fluent held: holding(cup1)\nconstraint duration hled [1,2]\n"
+            )),
+            dym("held")
+        );
+        // Label or `this` in an operator, and a variable of its head.
+        let op = |line: &str| {
+            format!("{decls}operator pick(?obj)\n  requires h: free()\n  achieves held: holding(?obj)\n  {line}\nend\n")
+        };
+        assert_eq!(hint(&op("thsi meets held")), dym("this"));
+        assert_eq!(hint(&op("this meets hedl")), dym("held"));
+        assert_eq!(hint(&op("uses located(?ojb) 1")), dym("?obj"));
+    }
+
+    #[test]
+    fn an_unrelated_name_gets_no_suggestion() {
+        let decls = "concept cup\nconcept fork\nobject cup1 : cup\n";
+        assert_eq!(hint(&format!("{decls}object m : mug\n")), None);
+        assert_eq!(hint(&format!("{decls}fluent f: on(cup1, spoon)\n")), None);
+        // No resource is declared at all.
+        assert_eq!(hint(&format!("{decls}fluent f: p() uses arm 1\n")), None);
+        // A name of another kind is not offered: `cup1` is an object, not a concept.
+        assert_eq!(hint(&format!("{decls}object c : cup2\n")), dym("cup"));
+        assert_eq!(hint(&format!("{decls}fluent f: on(cup1, fork)\n")), None);
     }
 
     #[test]

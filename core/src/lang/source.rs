@@ -38,6 +38,8 @@ impl Source {
                     file: name,
                     line,
                     col,
+                    len: 1,
+                    hint: None,
                     message: format!(
                         "the file is not UTF-8 text (byte 0x{:02x} at offset {good}); expected a UTF-8 .spl file",
                         bytes[good]
@@ -48,11 +50,7 @@ impl Source {
     }
 }
 
-/// The span of the first character of a file, for faults of a whole file (e.g. it is empty).
+/// The point at the first character of a file, for faults of a whole file (e.g. it is empty).
 pub fn file_start(file: u32) -> Span {
-    Span {
-        file,
-        line: 1,
-        col: 1,
-    }
+    Span::point(file, 1, 1)
 }

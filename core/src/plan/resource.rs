@@ -4,7 +4,8 @@
 //! in time and together use more than its capacity. Its resolvers are precedences `a before b`
 //! between two of its members, tried in the order of the temporal room they leave (Cesta,
 //! Oddi & Smith: most slack first). Detection reads the network's distances only; it builds
-//! nothing.
+//! nothing. Usage is summed in `i128`, so no set of `i64` amounts can wrap past the capacity
+//! (the language bounds both to 2^29, but a program may be built by other means).
 
 use super::conflict::Resolver;
 use super::network::{InstanceId, Network, NodeId};
@@ -30,7 +31,8 @@ pub fn for_each_conflict(
                 }
                 continue;
             }
-            if !extend(net, users, inst.capacity, k + 1, amount, buf, &mut |set| {
+            let (cap, sum) = (i128::from(inst.capacity), i128::from(amount));
+            if !extend(net, users, cap, k + 1, sum, buf, &mut |set| {
                 f(i as InstanceId, set)
             }) {
                 return;
@@ -44,9 +46,9 @@ pub fn for_each_conflict(
 fn extend(
     net: &Network,
     users: &[(NodeId, i64)],
-    cap: i64,
+    cap: i128,
     from: usize,
-    sum: i64,
+    sum: i128,
     buf: &mut Vec<NodeId>,
     f: &mut dyn FnMut(&[NodeId]) -> bool,
 ) -> bool {
@@ -55,10 +57,11 @@ fn extend(
             continue;
         }
         buf.push(v);
-        let go_on = if sum + amount > cap {
+        let sum = sum + i128::from(amount);
+        let go_on = if sum > cap {
             f(buf)
         } else {
-            extend(net, users, cap, j + 1, sum + amount, buf, f)
+            extend(net, users, cap, j + 1, sum, buf, f)
         };
         buf.pop();
         if !go_on {
@@ -149,6 +152,26 @@ mod tests {
         let prog = program(&[("p.spl", &holdings(2, [(0, 10), (0, 10), (0, 10)]))]);
         let p = Planner::new(&prog).unwrap();
         assert_eq!(conflicts(&p), vec![vec![0, 1, 2]]);
+    }
+
+    #[test]
+    fn huge_amounts_do_not_wrap_past_the_capacity() {
+        // The fuzzer's find: capacity 2^63 - 2 and two overlapping users of 2^62 each. The
+        // language refuses such numbers; a program built otherwise is still summed exactly.
+        let mut prog = program(&[("p.spl", &holdings(1, [(0, 10), (0, 10), (150, 160)]))]);
+        prog.resources[0].capacity = i64::MAX - 1;
+        for f in &mut prog.fluents {
+            f.uses[0].amount = 1 << 62;
+        }
+        let p = Planner::new(&prog).unwrap();
+        assert_eq!(conflicts(&p), vec![vec![0, 1]], "2^62 + 2^62 > 2^63 - 2");
+        // And at i64::MAX each, three at once: the sum of two already exceeds any capacity.
+        prog.resources[0].capacity = i64::MAX;
+        for f in &mut prog.fluents {
+            f.uses[0].amount = i64::MAX;
+        }
+        let p = Planner::new(&prog).unwrap();
+        assert_eq!(conflicts(&p), vec![vec![0, 1]]);
     }
 
     #[test]
