@@ -10,8 +10,8 @@ use crate::{inputs, EXIT_BAD_INPUT, EXIT_NO, EXIT_OK};
 pub fn run(files: &[String], as_json: bool) -> u8 {
     let program = match inputs::read_program(files) {
         Ok(p) => p,
-        Err(msg) => {
-            eprintln!("error: {msg}");
+        Err(e) => {
+            e.report(as_json);
             return EXIT_BAD_INPUT;
         }
     };

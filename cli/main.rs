@@ -4,6 +4,7 @@
 mod args;
 mod check_cmd;
 mod demo_cmd;
+mod diagnostic;
 mod inputs;
 mod log;
 mod plan_cmd;

@@ -35,8 +35,8 @@ impl PlanArgs {
 pub fn run(args: &PlanArgs) -> u8 {
     let program = match inputs::read_program(&args.files) {
         Ok(p) => p,
-        Err(msg) => {
-            eprintln!("error: {msg}");
+        Err(e) => {
+            e.report(args.json);
             return EXIT_BAD_INPUT;
         }
     };

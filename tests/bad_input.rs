@@ -263,6 +263,214 @@ fn error_in_a_later_file_names_that_file_and_its_own_lines() {
     bad_file(&second, &files, 2, 15, &["unknown concept `mug`"]);
 }
 
+/// Asserts that `stderr` shows `source` (a line of the input) and, on the line below it, carets
+/// exactly under the first `span` of that line, and nothing else on the caret line.
+fn assert_caret(stderr: &str, source: &str, span: &str) {
+    let lines: Vec<&str> = stderr.lines().collect();
+    let at = lines
+        .iter()
+        .position(|l| l.ends_with(&format!("| {source}")))
+        .unwrap_or_else(|| panic!("the source line `{source}` is shown:\n{stderr}"));
+    let shown = lines[at];
+    let under = lines.get(at + 1).copied().unwrap_or("");
+    let want = shown.len() - source.len() + source.find(span).expect("span in the line");
+    let carets: Vec<usize> = under.match_indices('^').map(|(i, _)| i).collect();
+    assert_eq!(
+        carets,
+        (want..want + span.len()).collect::<Vec<_>>(),
+        "carets under `{span}`:\n{shown}\n{under}"
+    );
+    assert!(
+        under.trim_start().starts_with("| "),
+        "the caret line has the gutter: {under:?}"
+    );
+}
+
+#[test]
+fn the_caret_is_under_the_span() {
+    let err = bad(
+        "caret_name",
+        "concept cup\nobject cup1 : mug\n",
+        2,
+        15,
+        &["unknown concept `mug`"],
+    );
+    // The first line is still `error: FILE:line:col: message`, then the source and the caret.
+    assert!(err.starts_with("error: "), "{err}");
+    assert!(err
+        .lines()
+        .next()
+        .is_some_and(|l| l.contains(":2:15: unknown concept")));
+    assert_caret(&err, "object cup1 : mug", "mug");
+    assert!(err.contains(" 2 | object cup1 : mug"), "{err}");
+    // A bound is underlined whole, a token alone otherwise; tabs before it do not shift it.
+    let err = bad(
+        "caret_bound",
+        &format!("{CUP}fluent f: holding(cup1)  [[5,3],[1,inf)]\n"),
+        3,
+        27,
+        &["[5,3]"],
+    );
+    assert_caret(&err, "fluent f: holding(cup1)  [[5,3],[1,inf)]", "[5,3]");
+    let err = bad("caret_tab", "\tobject\t: cup\n", 1, 9, &["object name"]);
+    assert_caret(&err, "\tobject\t: cup", ":");
+    // The lexer's faults too: the whole integer that is too large.
+    let err = bad(
+        "caret_int",
+        "horizon 99999999999999999999\n",
+        1,
+        9,
+        &["too large"],
+    );
+    assert_caret(&err, "horizon 99999999999999999999", "99999999999999999999");
+    // No colours when stderr is not a terminal.
+    assert!(!err.contains('\x1b'), "{err:?}");
+}
+
+#[test]
+fn a_misspelt_name_gets_did_you_mean() {
+    let text = "concept cup\nconcept table support\nobject table1 : table at [0,9] x [0,9]\n\
+                object cup1 : cup\nfluent f: on(cup1, tabel1)\n";
+    let err = bad(
+        "did_you_mean_object",
+        text,
+        5,
+        20,
+        &["unknown object `tabel1`"],
+    );
+    assert_caret(&err, "fluent f: on(cup1, tabel1)", "tabel1");
+    assert_eq!(
+        err.lines().last(),
+        Some("help: did you mean `table1`?"),
+        "{err}"
+    );
+    let err = bad(
+        "did_you_mean_concept",
+        "concept cup\nobject cup1 : cpu\n",
+        2,
+        15,
+        &["help: did you mean `cup`?"],
+    );
+    assert_caret(&err, "object cup1 : cpu", "cpu");
+    bad(
+        "did_you_mean_keyword",
+        "concept cup\nobjetc cup1 : cup\n",
+        2,
+        1,
+        &["help: did you mean `object`?"],
+    );
+    bad(
+        "did_you_mean_relation",
+        &format!("{CUP}fluent f: holding(cup1)\nfluent g: holding(cup1)\nconstraint f befor g\n"),
+        5,
+        14,
+        &["unknown relation `befor`", "help: did you mean `before`?"],
+    );
+}
+
+#[test]
+fn an_unrelated_name_gets_no_suggestion() {
+    let label = format!("{CUP}fluent f: holding(cup1)\nconstraint f before zz\n");
+    for (test, text, line, col) in [
+        ("no_hint_concept", "concept cup\nobject cup1 : mug\n", 2, 15),
+        ("no_hint_label", label.as_str(), 4, 21),
+        ("no_hint_decl", "concept cup\nwidget cup1\n", 2, 1),
+    ] {
+        let err = bad(test, text, line, col, &[]);
+        assert!(
+            !err.contains("help:") && !err.contains("did you mean"),
+            "{test}: no suggestion: {err}"
+        );
+    }
+}
+
+#[test]
+fn json_gives_the_error_on_stdout_too() {
+    let t = "json_error";
+    let file = util::write_spl(t, "bad.spl", "concept cup\nobject cup1 : cpu\n");
+    for cmd in ["check", "plan"] {
+        let run = util::spatula_on(cmd, std::slice::from_ref(&file), &["--json"]);
+        assert_eq!(run.code, 2, "`{cmd} --json` exits 2: {}", run.stderr);
+        util::assert_at(&run.stderr, &file, 2, 15);
+        assert!(
+            run.stderr.contains("help: did you mean `cup`?"),
+            "{}",
+            run.stderr
+        );
+        let v = run.json();
+        assert_eq!(v["status"], "error", "{v}");
+        let e = &v["error"];
+        assert_eq!(e["file"], file.display().to_string(), "{v}");
+        assert_eq!(
+            (e["line"].as_u64(), e["col"].as_u64(), e["len"].as_u64()),
+            (Some(2), Some(15), Some(3)),
+            "{v}"
+        );
+        assert!(
+            e["message"]
+                .as_str()
+                .is_some_and(|m| m.starts_with("unknown concept `cpu`")),
+            "{v}"
+        );
+        assert_eq!(e["hint"], "did you mean `cup`?", "{v}");
+    }
+    // No hint is null; a file that cannot be read has no position.
+    let file = util::write_spl(t, "unrelated.spl", "concept cup\nobject cup1 : mug\n");
+    let v = util::spatula_on("check", std::slice::from_ref(&file), &["--json"]).json();
+    assert!(v["error"]["hint"].is_null(), "{v}");
+    let missing = util::dir(t).join("no-such-file.spl");
+    let run = util::spatula_on("plan", std::slice::from_ref(&missing), &["--json"]);
+    assert_eq!(run.code, 2);
+    let v = run.json();
+    assert_eq!(v["status"], "error");
+    assert!(v["error"]["line"].is_null(), "{v}");
+    assert!(
+        v["error"]["message"]
+            .as_str()
+            .is_some_and(|m| m.contains("cannot read")),
+        "{v}"
+    );
+}
+
+/// Fuzzing found it: a capacity of 2^63 - 2 and two overlapping users of 2^62 each made the
+/// planner's usage sum wrap, and the plan over-used the resource. Such numbers are now refused.
+#[test]
+fn capacities_and_amounts_past_two_to_the_29_are_refused() {
+    let users = "concept thing\nobject a : thing\nobject b : thing\n\
+                 fluent fa: holding(a) [[0,0],[10,10]] uses r 4611686018427387904\n\
+                 fluent fb: holding(b) [[0,0],[10,10]] uses r 4611686018427387904\n\
+                 goal g: holding(a)\n";
+    let err = bad(
+        "huge_capacity",
+        &format!("resource r = 9223372036854775806\n{users}"),
+        1,
+        14,
+        &["capacity", "9223372036854775806", "2^29"],
+    );
+    assert_caret(
+        &err,
+        "resource r = 9223372036854775806",
+        "9223372036854775806",
+    );
+    bad(
+        "huge_amount",
+        &format!("resource r = 1\n{users}"),
+        5,
+        46,
+        &["amount", "4611686018427387904", "2^29"],
+    );
+    // 2^29 itself is allowed, and two users of 2^29 over-use a capacity of 2^29: no plan.
+    let ok = util::write_spl(
+        "huge_capacity",
+        "max.spl",
+        "resource r = 536870912\nconcept thing\nobject a : thing\nobject b : thing\n\
+         fluent fa: holding(a) [[0,0],[10,10]] uses r 536870912\n\
+         fluent fb: holding(b) [[0,0],[10,10]] uses r 536870912\n",
+    );
+    let run = util::spatula_on("plan", &[ok], &[]);
+    assert_eq!(run.code, 1, "no plan: {}{}", run.stdout, run.stderr);
+}
+
 #[test]
 fn file_that_does_not_exist() {
     let missing = util::dir("missing").join("no-such-file.spl");
