@@ -1,7 +1,8 @@
 //! The tokens of a `.spl` program (see `language.md`, "Lexical").
 //!
-//! The sources of a run are read in order as one stream of tokens; every token keeps the
-//! [`Span`] it covers (file index, line, column and length in characters).
+//! The sources of a run are read in order as one stream of tokens ([`Tokens`], read lazily, one
+//! token at a time); every token keeps the [`Span`] it covers (file index, line, column and
+//! length in characters).
 
 use std::fmt;
 
@@ -95,23 +96,66 @@ impl Token {
     }
 }
 
-/// Reads every source in order as one stream of tokens. Comments and whitespace are dropped;
-/// anything that is not a token is an error at its position.
+/// Reads every source in order as one list of tokens (see [`Tokens`]).
 pub fn tokenize(sources: &[Source]) -> Result<Vec<Token>, LangError> {
-    let mut tokens = Vec::new();
-    for (file, source) in sources.iter().enumerate() {
-        let file = u32::try_from(file).unwrap_or(u32::MAX);
-        Lexer {
+    Tokens::new(sources).collect()
+}
+
+/// Every source in order as one stream of tokens, read as they are asked for. Comments and
+/// whitespace are dropped; anything that is not a token is an error at its position, and the
+/// stream ends after it.
+pub struct Tokens<'a> {
+    sources: &'a [Source],
+    /// The source being read.
+    lexer: Option<Lexer<'a>>,
+    /// The index of the next source to read.
+    next_file: usize,
+    /// An error was returned: nothing more.
+    failed: bool,
+}
+
+impl<'a> Tokens<'a> {
+    /// The tokens of `sources`, none read yet.
+    pub fn new(sources: &'a [Source]) -> Tokens<'a> {
+        Tokens {
             sources,
-            text: &source.text,
-            pos: 0,
-            file,
-            line: 1,
-            col: 1,
+            lexer: None,
+            next_file: 0,
+            failed: false,
         }
-        .run(&mut tokens)?;
     }
-    Ok(tokens)
+}
+
+impl Iterator for Tokens<'_> {
+    type Item = Result<Token, LangError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        if self.failed {
+            return None;
+        }
+        loop {
+            if let Some(lexer) = &mut self.lexer {
+                match lexer.next_token() {
+                    Some(Ok(token)) => return Some(Ok(token)),
+                    Some(Err(e)) => {
+                        self.failed = true;
+                        return Some(Err(e));
+                    }
+                    None => self.lexer = None,
+                }
+            }
+            let source = self.sources.get(self.next_file)?;
+            self.lexer = Some(Lexer {
+                sources: self.sources,
+                text: &source.text,
+                pos: 0,
+                file: u32::try_from(self.next_file).unwrap_or(u32::MAX),
+                line: 1,
+                col: 1,
+            });
+            self.next_file += 1;
+        }
+    }
 }
 
 /// The relation names written with a hyphen; a name followed by `-by` joins only into these.
@@ -189,7 +233,12 @@ impl<'a> Lexer<'a> {
         LangError::at(self.sources, span, message)
     }
 
-    fn run(mut self, tokens: &mut Vec<Token>) -> Result<(), LangError> {
+    /// The next token of this source, `None` at its end.
+    fn next_token(&mut self) -> Option<Result<Token, LangError>> {
+        self.token().transpose()
+    }
+
+    fn token(&mut self) -> Result<Option<Token>, LangError> {
         while let Some(c) = self.peek() {
             let span = self.span();
             let start = self.pos;
@@ -247,9 +296,9 @@ impl<'a> Lexer<'a> {
                 len: u32::try_from(len).unwrap_or(u32::MAX),
                 ..span
             };
-            tokens.push(Token { kind, span });
+            return Ok(Some(Token { kind, span }));
         }
-        Ok(())
+        Ok(None)
     }
 
     /// `[a-z_][a-z0-9_]*` from the current position (which holds a name start).
@@ -478,6 +527,23 @@ mod tests {
             spans,
             vec![(0, 1, 1, 7), (0, 1, 9, 1), (2, 2, 3, 5), (2, 2, 9, 1)]
         );
+    }
+
+    #[test]
+    fn the_stream_reads_lazily_and_ends_after_an_error() {
+        let sources = [
+            Source::new("a.spl", "horizon 5"),
+            Source::new("b.spl", "space @ 7"),
+        ];
+        let mut tokens = Tokens::new(&sources);
+        let first: Vec<TokenKind> = tokens.by_ref().take(3).map(|t| t.unwrap().kind).collect();
+        assert_eq!(
+            first,
+            vec![name("horizon"), TokenKind::Int(5), name("space")]
+        );
+        let e = tokens.next().unwrap().unwrap_err();
+        assert_eq!((e.file.as_str(), e.line, e.col), ("b.spl", 1, 7));
+        assert!(tokens.next().is_none(), "nothing after the error");
     }
 
     #[test]

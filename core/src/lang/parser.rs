@@ -11,7 +11,7 @@ use super::ast::{
     OperatorItem, RectBounds, RelationExpr, ResourceUse, Span, Term, UnaryKind,
 };
 use super::error::LangError;
-use super::lexer::{tokenize, Token, TokenKind};
+use super::lexer::{Token, TokenKind, Tokens};
 use super::source::{file_start, Source};
 use super::suggest::did_you_mean;
 use crate::temporal::allen::{Allen, Range, INF};
@@ -46,29 +46,39 @@ const RELATION_NAMES: &str = "before (b), after (bi), meets (m), met-by (mi), ov
 ///
 /// An input without any declaration (empty, or only comments) is an error at the start of the
 /// first file. Every error names the file, line and column of the offending token (just past
-/// the last token at the end of the input), what was expected and what was found.
+/// the last token at the end of the input), what was expected and what was found. Tokens are
+/// read as the parser needs them, so the first fault in reading order is the one reported.
 pub fn parse(sources: &[Source]) -> Result<Vec<Decl>, LangError> {
-    let tokens = tokenize(sources)?;
-    let Some(last) = tokens.last() else {
-        return Err(LangError::at(
-            sources,
-            file_start(0),
-            "the input is empty: expected a declaration such as `horizon`, `concept`, `object`, \
-             `fluent` or `goal`",
-        ));
-    };
-    let end = last.end();
     let mut parser = Parser {
         sources,
-        tokens,
-        pos: 0,
-        end,
+        tokens: Tokens::new(sources),
+        current: None,
+        lex_error: None,
+        end: file_start(0),
     };
+    parser.advance();
+    if parser.current.is_none() {
+        return Err(parser.lex_error.take().unwrap_or_else(|| {
+            LangError::at(
+                sources,
+                file_start(0),
+                "the input is empty: expected a declaration such as `horizon`, `concept`, \
+                 `object`, `fluent` or `goal`",
+            )
+        }));
+    }
     let mut decls = Vec::new();
     while parser.peek().is_some() {
-        decls.push(parser.decl()?);
+        match parser.decl() {
+            Ok(decl) => decls.push(decl),
+            // A fault of the lexer is what made the parser stop, wherever it stopped.
+            Err(e) => return Err(parser.lex_error.take().unwrap_or(e)),
+        }
     }
-    Ok(decls)
+    match parser.lex_error.take() {
+        Some(e) => Err(e),
+        None => Ok(decls),
+    }
 }
 
 /// The unary constraint keyword a name stands for.
@@ -106,20 +116,38 @@ fn show_bound(lo: i64, hi: i64) -> String {
     }
 }
 
-/// The tokens and a cursor.
+/// The stream of tokens and the one being looked at.
 struct Parser<'a> {
     sources: &'a [Source],
-    tokens: Vec<Token>,
-    pos: usize,
-    /// Just past the last token: where "end of input" is reported.
+    tokens: Tokens<'a>,
+    /// The current token; `None` at the end of the input or after a fault of the lexer.
+    current: Option<Token>,
+    /// The lexer's fault, which ends the stream: it is the error to report.
+    lex_error: Option<LangError>,
+    /// Just past the last token read: where "end of input" is reported.
     end: Span,
 }
 
 impl Parser<'_> {
     // ----------------------------------------------------------------- cursor
 
+    /// Reads the next token into `current`.
+    fn advance(&mut self) {
+        self.current = match self.tokens.next() {
+            Some(Ok(token)) => {
+                self.end = token.end();
+                Some(token)
+            }
+            Some(Err(e)) => {
+                self.lex_error = Some(e);
+                None
+            }
+            None => None,
+        };
+    }
+
     fn peek(&self) -> Option<&TokenKind> {
-        self.tokens.get(self.pos).map(|t| &t.kind)
+        self.current.as_ref().map(|t| &t.kind)
     }
 
     fn peek_name(&self) -> Option<&str> {
@@ -135,14 +163,14 @@ impl Parser<'_> {
 
     /// The span of the current token, or just past the last one at the end.
     fn here(&self) -> Span {
-        self.tokens.get(self.pos).map_or(self.end, |t| t.span)
+        self.current.as_ref().map_or(self.end, |t| t.span)
     }
 
     /// Moves past the current token and returns its span.
     fn bump(&mut self) -> Span {
         let span = self.here();
-        if self.pos < self.tokens.len() {
-            self.pos += 1;
+        if self.current.is_some() {
+            self.advance();
         }
         span
     }
@@ -1401,6 +1429,16 @@ mod tests {
         );
         // A label named like a keyword, once declared, may begin a relation line.
         assert!(parse_one("operator p()\n achieves object: q()\n object meets this\nend").is_ok());
+    }
+
+    #[test]
+    fn the_first_fault_in_reading_order_is_reported() {
+        // A syntax error before a bad character: the tokens after it are never read.
+        assert_err("object : c\nconcept Fork", 1, 8, "an object name");
+        // A bad character where the parser stops, or before a later syntax error.
+        assert_err("size cup [5,3] @", 1, 16, "found `@`");
+        assert_err("concept @\nobject : c", 1, 9, "found `@`");
+        assert_err("horizon 5\n# only\n@", 3, 1, "found `@`");
     }
 
     #[test]
