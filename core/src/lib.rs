@@ -6,7 +6,8 @@
 //! A brief overview of the principal types:
 //!
 //! - [`lang::read`] turns `.spl` sources into a checked [`model::Program`] (errors carry file,
-//!   line and column: [`lang::LangError`]);
+//!   line, column and the span's length, and a "did you mean" hint for a misspelt name:
+//!   [`lang::LangError`]);
 //! - [`temporal::stn::Stn`], the simple temporal network every reasoner shares: incremental
 //!   all-pairs propagation, O(1) bounds and distances, trail undo to any [`temporal::stn::Checkpoint`];
 //!   [`temporal::allen`] reduces Allen's relations (with bounds, and convex sets) to it;

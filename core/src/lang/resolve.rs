@@ -5,7 +5,7 @@
 //! too many bounds on a relation, a non-convex set (the message names its convex hull), an `at`
 //! on a fluent that is not `on(object, support)`, and two objects of one concept on one support.
 //! An unknown name comes with the closest declared name of its kind, if one is close
-//! ([`super::suggest`]).
+//! (by edit distance, see `suggest.rs`).
 
 use std::collections::HashMap;
 
