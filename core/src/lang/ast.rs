@@ -256,8 +256,9 @@ pub enum Decl {
         name: Ident,
         /// Its concept.
         concept: Ident,
-        /// Its fixed rectangle, for supports.
-        at: Option<RectBounds>,
+        /// Its fixed rectangle, for supports (boxed, as the fluents are, to keep every
+        /// declaration small: a large file holds millions).
+        at: Option<Box<RectBounds>>,
     },
     /// `size concept [lw,uw] x [lh,uh]`.
     Size {
@@ -282,9 +283,9 @@ pub enum Decl {
     /// An operator.
     Operator(Operator),
     /// `fluent label: atom ...`.
-    Fluent(FluentDecl),
+    Fluent(Box<FluentDecl>),
     /// `goal label: atom ...`.
-    Goal(FluentDecl),
+    Goal(Box<FluentDecl>),
     /// `constraint A rel B`.
     ConstraintRelation {
         /// Left label.

@@ -289,8 +289,8 @@ impl Parser<'_> {
             "size" => self.size(),
             "spatial" => self.spatial(),
             "operator" => Ok(Decl::Operator(self.operator(span)?)),
-            "fluent" => Ok(Decl::Fluent(self.fluent("fluent", span)?)),
-            "goal" => Ok(Decl::Goal(self.fluent("goal", span)?)),
+            "fluent" => Ok(Decl::Fluent(Box::new(self.fluent("fluent", span)?))),
+            "goal" => Ok(Decl::Goal(Box::new(self.fluent("goal", span)?))),
             _ => self.constraint(),
         }
     }
@@ -372,7 +372,7 @@ impl Parser<'_> {
         self.expect_punct(TokenKind::Colon, "after the object name")?;
         let concept = self.ident("the object's concept after `:`")?;
         let at = match self.eat_keyword("at") {
-            Some(span) => Some(self.rect(span)?),
+            Some(span) => Some(Box::new(self.rect(span)?)),
             None => None,
         };
         if at.is_none() {
@@ -913,7 +913,7 @@ mod tests {
         decls
             .iter()
             .find_map(|d| match d {
-                Decl::Fluent(f) | Decl::Goal(f) if f.label.name == label => Some(f),
+                Decl::Fluent(f) | Decl::Goal(f) if f.label.name == label => Some(&**f),
                 _ => None,
             })
             .unwrap()
@@ -1035,7 +1035,7 @@ mod tests {
             })
             .unwrap();
         assert_eq!(table.0.name, "table");
-        let at = table.1.as_ref().unwrap();
+        let at = table.1.as_deref().unwrap();
         assert_eq!(
             [exact(&at.x1), exact(&at.x2), exact(&at.y1), exact(&at.y2)],
             [0, 58, 0, 58]

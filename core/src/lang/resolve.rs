@@ -97,7 +97,7 @@ impl<'s> Resolver<'s> {
         }
         for d in decls {
             if let Decl::Object { name, concept, at } = d {
-                self.object(name, concept, at.as_ref())?;
+                self.object(name, concept, at.as_deref())?;
             }
         }
         for d in decls {
