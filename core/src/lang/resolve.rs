@@ -5,7 +5,7 @@
 //! too many bounds on a relation, a non-convex set (the message names its convex hull), an `at`
 //! on a fluent that is not `on(object, support)`, and two objects of one concept on one support.
 //! An unknown name comes with the closest declared name of its kind, if one is close
-//! ([`super::suggest`]).
+//! (by edit distance, see `suggest.rs`).
 
 use std::collections::HashMap;
 
@@ -97,7 +97,7 @@ impl<'s> Resolver<'s> {
         }
         for d in decls {
             if let Decl::Object { name, concept, at } = d {
-                self.object(name, concept, at.as_ref())?;
+                self.object(name, concept, at.as_deref())?;
             }
         }
         for d in decls {
