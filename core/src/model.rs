@@ -62,6 +62,8 @@ pub struct Concept {
     pub kind: ConceptKind,
     /// `size` knowledge: (width, height), if given.
     pub size: Option<(Range, Range)>,
+    /// Where it was declared (for messages).
+    pub span: crate::lang::ast::Span,
 }
 
 /// Bounds on the corners of a rectangle: `[x1, x2, y1, y2]`.
@@ -79,6 +81,8 @@ pub struct Object {
     pub concept: ConceptId,
     /// Its rectangle, for supports declared with `at`.
     pub at: Option<RectBounds>,
+    /// Where it was declared (for messages).
+    pub span: crate::lang::ast::Span,
 }
 
 /// A reusable resource.
@@ -99,6 +103,8 @@ pub struct Predicate {
     pub name: String,
     /// Its arity.
     pub arity: usize,
+    /// Where it is first used (predicates are not declared; for messages).
+    pub span: crate::lang::ast::Span,
 }
 
 /// A ground atom `p(o1, ..., on)`.
@@ -204,6 +210,8 @@ pub struct OperatorDef {
     pub relations: Vec<(Part, Relation, Part)>,
     /// Unary constraints on its parts.
     pub unary: Vec<(UnaryKind, Part, Range)>,
+    /// Where it was declared (for messages).
+    pub span: crate::lang::ast::Span,
 }
 
 /// A fluent or goal of the problem, by index.

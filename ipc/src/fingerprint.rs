@@ -110,6 +110,7 @@ pub fn fingerprint(program: &Program) -> u64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use spatula_core::lang::ast::Span;
     use spatula_core::model::{Concept, ConceptId, Object, OperatorDef, Predicate, Resource};
 
     fn program() -> Program {
@@ -124,11 +125,13 @@ mod tests {
                     name: "Table".into(),
                     kind: ConceptKind::Support { bounded: true },
                     size: None,
+                    span: Span::default(),
                 },
                 Concept {
                     name: "Fork".into(),
                     kind: ConceptKind::Movable,
                     size: None,
+                    span: Span::default(),
                 },
             ],
             objects: vec![
@@ -136,16 +139,19 @@ mod tests {
                     name: "table1".into(),
                     concept: ConceptId(0),
                     at: None,
+                    span: Span::default(),
                 },
                 Object {
                     name: "fork1".into(),
                     concept: ConceptId(1),
                     at: None,
+                    span: Span::default(),
                 },
             ],
             predicates: vec![Predicate {
                 name: "on".into(),
                 arity: 2,
+                span: Span::default(),
             }],
             operators: vec![OperatorDef {
                 name: "place".into(),
@@ -155,6 +161,7 @@ mod tests {
                 achieves: vec![],
                 relations: vec![],
                 unary: vec![],
+                span: Span::default(),
             }],
             ..Program::default()
         }

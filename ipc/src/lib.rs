@@ -9,6 +9,8 @@
 //!   Every message is `#[repr(C)]`, `bytemuck::Pod` (no implicit padding), has an explicit
 //!   versioned iceoryx2 type name (`spatula_<Msg>_v1`) and a `validate` method; bounds are in
 //!   [`limits`]; Python `ctypes` mirrors are in `ipc/python/spatula_msgs.py`.
+//! * [`fits`]: whether a domain fits the messages (names, arguments, objects per support),
+//!   checked at start by the planner and the bridge.
 //! * [`fingerprint`]: every message carries the domain's fingerprint so that peers built for
 //!   another domain are refused.
 //! * [`geometry`]: observed poses → integer rectangles on a support, and back.
@@ -23,6 +25,7 @@ pub mod client_to_planner;
 pub mod control_to_planner;
 pub mod error;
 pub mod fingerprint;
+pub mod fits;
 pub mod geometry;
 pub mod limits;
 pub mod name;

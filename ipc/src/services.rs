@@ -33,6 +33,13 @@ use crate::Message;
 /// The iceoryx2 service flavour Spatula uses: inter-process, single-threaded ports.
 pub type Transport = ipc::Service;
 
+/// The robot name of every process when none is given.
+pub const DEFAULT_ROBOT: &str = "robot";
+
+/// The iceoryx2 prefix of every process when none is given: shared by every Spatula process of
+/// this machine.
+pub const DEFAULT_PREFIX: &str = "spatula_";
+
 /// Why an iceoryx2 operation failed.
 #[derive(Debug, thiserror::Error)]
 pub enum IpcError {
@@ -52,6 +59,9 @@ pub enum IpcError {
         /// Why (iceoryx2's error, formatted).
         reason: String,
     },
+    /// The domain does not fit the messages (see [`crate::fits`]).
+    #[error("{0}")]
+    DoesNotFit(#[from] crate::fits::DoesNotFit),
     /// The node could not be created.
     #[error("cannot create node: {0}")]
     Node(#[from] NodeCreationFailure),

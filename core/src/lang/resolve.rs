@@ -192,6 +192,7 @@ impl<'s> Resolver<'s> {
             name: name.name.clone(),
             kind,
             size: None,
+            span: name.span,
         });
         self.concepts.insert(name.name.clone(), id);
         Ok(())
@@ -238,6 +239,7 @@ impl<'s> Resolver<'s> {
             name: name.name.clone(),
             concept: c,
             at: at.map(rect_bounds),
+            span: name.span,
         });
         self.objects.insert(name.name.clone(), id);
         Ok(())
@@ -288,6 +290,7 @@ impl<'s> Resolver<'s> {
         self.p.predicates.push(Predicate {
             name: name.name.clone(),
             arity,
+            span: name.span,
         });
         if name.name == "on" && arity == 2 {
             self.p.on = Some(id);
@@ -439,6 +442,7 @@ impl<'s> Resolver<'s> {
             achieves: Vec::new(),
             relations: Vec::new(),
             unary: Vec::new(),
+            span: name.span,
         };
         let mut labels: HashMap<String, Part> = HashMap::new();
         for item in &op.items {

@@ -77,41 +77,10 @@ pub fn clean_dead_nodes(config: &iceoryx2::config::Config) -> usize {
 
 /// Runs the planner process until SIGINT/SIGTERM (or `run_for`).
 pub fn serve(program: &Program, config: &ServeConfig) -> Result<ServeSummary, IpcError> {
-    // Every name a message may carry must fit its fixed-size field: refuse the domain at
-    // start rather than send empty names later.
-    let names = program
-        .objects
-        .iter()
-        .map(|o| &o.name)
-        .chain(program.concepts.iter().map(|c| &c.name))
-        .chain(program.operators.iter().map(|o| &o.name))
-        .chain(program.predicates.iter().map(|p| &p.name));
-    if let Some(op) = program
-        .operators
-        .iter()
-        .find(|o| o.params.len() > crate::limits::MAX_ARGS)
-    {
-        return Err(IpcError::BadName {
-            what: "operator",
-            name: op.name.clone(),
-            reason: format!(
-                "has more than the {} arguments a message carries",
-                crate::limits::MAX_ARGS
-            ),
-        });
-    }
-    for name in names {
-        if name.len() > crate::limits::NAME_LEN {
-            return Err(IpcError::BadName {
-                what: "domain name",
-                name: name.clone(),
-                reason: format!(
-                    "longer than the {} bytes a message carries",
-                    crate::limits::NAME_LEN
-                ),
-            });
-        }
-    }
+    // Every name, argument list and scene a message may carry must fit its fixed-size fields:
+    // refuse the domain at start rather than send cut names or truncated scenes later. (The
+    // command line checks first, with the file names, to exit 2.)
+    crate::fits::check(program, &[] as &[&str])?;
     let iox = config_with_prefix(&config.prefix)?;
     let cleaned = clean_dead_nodes(&iox);
     if cleaned > 0 {
