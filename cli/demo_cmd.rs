@@ -9,22 +9,54 @@ use iceoryx2::prelude::*;
 use spatula_ipc::services::{config_with_prefix, node, remove_shm_files, unique_prefix, Transport};
 use spatula_ipc::{Inbox, PlannerState, PlannerStatus};
 
-use crate::args::Given;
 use crate::{EXIT_BAD_INPUT, EXIT_NO, EXIT_OK};
+
+/// One of the paper's experiments.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Experiment {
+    /// G5: the robot holds the cup; fork and knife lie too close together for it
+    Exp1,
+    /// G5: fork and knife swapped, far enough apart for the cup
+    Exp2,
+    /// G5: the knowledge wants both utensils left of the cup; the knife lies right of it
+    Exp3,
+    /// PR2: the cup goes to table2, where the fork lies out of the layout
+    Exp4,
+    /// PR2: as exp4, with fork and knife too close together
+    Exp5,
+}
+
+impl Experiment {
+    /// `exp1` .. `exp5`, as on the command line.
+    fn name(self) -> String {
+        clap::ValueEnum::to_possible_value(&self)
+            .map_or_else(String::new, |v| v.get_name().to_string())
+    }
+}
+
+/// What `demo` was asked.
+#[derive(Clone, Debug, PartialEq, Eq, clap::Args)]
+pub struct DemoArgs {
+    /// Which experiment to run
+    #[arg(long, value_name = "EXP", value_enum, default_value_t = Experiment::Exp1)]
+    pub experiment: Experiment,
+    /// Let control fail, once, the first action written so, e.g. "pick(knife1, table1)"
+    #[arg(long, value_name = "ACTION")]
+    pub fail: Option<String>,
+    /// Give up when the table is not set after this many milliseconds
+    #[arg(long, value_name = "MS", default_value_t = 60_000)]
+    pub timeout_ms: u64,
+}
 
 /// The files of an experiment, found under `examples/domains/` of the working directory or of
 /// the source tree the binary was built from.
-fn experiment_files(exp: &str) -> Result<Vec<String>, String> {
+fn experiment_files(exp: Experiment) -> Result<Vec<String>, String> {
     let names: &[&str] = match exp {
-        "exp1" | "exp2" => &["g5.spl", "layout-right.spl"],
-        "exp3" => &["g5.spl", "layout-left.spl"],
-        "exp4" | "exp5" => &["pr2.spl"],
-        other => {
-            return Err(format!(
-                "unknown experiment `{other}`: expected exp1 .. exp5"
-            ))
-        }
+        Experiment::Exp1 | Experiment::Exp2 => &["g5.spl", "layout-right.spl"],
+        Experiment::Exp3 => &["g5.spl", "layout-left.spl"],
+        Experiment::Exp4 | Experiment::Exp5 => &["pr2.spl"],
     };
+    let exp = exp.name();
     let dirs = [
         PathBuf::from("examples/domains"),
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples/domains"),
@@ -65,22 +97,16 @@ fn terminate(children: &mut [Child]) {
 }
 
 /// Runs the demo; returns the exit status.
-pub fn run(g: &Given) -> u8 {
-    let exp = g.value("--experiment").unwrap_or("exp1");
-    let files = match experiment_files(exp) {
+pub fn run(args: &DemoArgs) -> u8 {
+    let exp = args.experiment.name();
+    let files = match experiment_files(args.experiment) {
         Ok(f) => f,
         Err(msg) => {
             eprintln!("spatula: {msg}");
             return EXIT_BAD_INPUT;
         }
     };
-    let timeout = match g.number::<u64>("--timeout-ms", "milliseconds") {
-        Ok(t) => Duration::from_millis(t.unwrap_or(60_000)),
-        Err(msg) => {
-            eprintln!("spatula: {msg}");
-            return EXIT_BAD_INPUT;
-        }
-    };
+    let timeout = Duration::from_millis(args.timeout_ms);
     let Ok(exe) = std::env::current_exe() else {
         eprintln!("spatula: cannot find my own executable");
         return EXIT_NO;
@@ -98,8 +124,8 @@ pub fn run(g: &Given) -> u8 {
     let mut control_args = vec!["sim", "control"];
     control_args.extend(files.iter().map(String::as_str));
     control_args.extend(common);
-    if let Some(f) = g.value("--fail") {
-        control_args.extend(["--fail", f]);
+    if let Some(f) = &args.fail {
+        control_args.extend(["--fail", f.as_str()]);
     }
     println!("[demo] {exp}: planner, perception and control on prefix `{prefix}`");
     let mut children = Vec::new();

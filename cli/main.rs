@@ -1,37 +1,36 @@
-//! `spatula`: the command line. Thin glue: read the arguments, read the files, call the core,
-//! print. See `README.md` and the CLI spec for the commands and exit codes.
+//! `spatula`: the command line. Thin glue: read the arguments ([`command_line`]), run the
+//! command. See `README.md` and the CLI spec for the commands and exit codes.
 
-mod args;
 mod check_cmd;
+mod command_line;
 mod demo_cmd;
 mod inputs;
 mod log;
+mod out_file;
 mod plan_cmd;
+mod robot_args;
 mod serve_cmd;
 mod sim_cmd;
 mod svg;
 
 use std::process::ExitCode;
 
+use clap::Parser;
+use command_line::{Cli, Command};
+
 /// Exit status: the plan was found or the check passed.
 pub const EXIT_OK: u8 = 0;
 /// Exit status: no plan exists, or the check found an inconsistency.
 pub const EXIT_NO: u8 = 1;
-/// Exit status: the input is wrong.
+/// Exit status: the input is wrong (clap exits with it too on a wrong command line).
 pub const EXIT_BAD_INPUT: u8 = 2;
 /// Exit status: the time limit ran out.
 pub const EXIT_TIMEOUT: u8 = 3;
 
 fn main() -> ExitCode {
-    let argv: Vec<String> = std::env::args().skip(1).collect();
-    let cmd = match args::parse(&argv) {
-        Ok(cmd) => cmd,
-        Err(msg) => {
-            eprintln!("spatula: {msg}\n\n{}", args::USAGE);
-            return ExitCode::from(EXIT_BAD_INPUT);
-        }
-    };
-    if matches!(cmd, args::Command::Check(_) | args::Command::Plan(_)) {
+    // A wrong command line: clap's message and exit 2; `--help` and `--version`: exit 0.
+    let cli = Cli::parse();
+    if cli.command.is_filter() {
         // Like any filter: when the reader of our output goes away (`| head`), stop quietly
         // instead of failing on the broken pipe.
         // SAFETY: setting a signal's disposition to its default before any thread starts.
@@ -39,22 +38,12 @@ fn main() -> ExitCode {
             libc::signal(libc::SIGPIPE, libc::SIG_DFL);
         }
     }
-    let code = match cmd {
-        args::Command::Help => {
-            println!("{}", args::USAGE);
-            EXIT_OK
-        }
-        args::Command::Check(g) => check_cmd::run(&g.files, g.flag("--json")),
-        args::Command::Plan(g) => match plan_cmd::PlanArgs::from(&g) {
-            Ok(p) => plan_cmd::run(&p),
-            Err(msg) => {
-                eprintln!("spatula: {msg}\n\n{}", args::USAGE);
-                EXIT_BAD_INPUT
-            }
-        },
-        args::Command::Serve(g) => serve_cmd::run(&g),
-        args::Command::Sim(role, g) => sim_cmd::run(&role, &g),
-        args::Command::Demo(g) => demo_cmd::run(&g),
+    let code = match &cli.command {
+        Command::Check(a) => check_cmd::run(&a.files, a.json),
+        Command::Plan(a) => plan_cmd::run(a),
+        Command::Serve(a) => serve_cmd::run(a),
+        Command::Sim { role } => sim_cmd::run(role),
+        Command::Demo(a) => demo_cmd::run(a),
     };
     ExitCode::from(code)
 }

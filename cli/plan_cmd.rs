@@ -1,38 +1,41 @@
 //! `spatula plan`: plan, then print the plan as a table or JSON, and draw it if asked.
 
+use std::path::PathBuf;
 use std::time::Duration;
 
 use spatula_core::plan::{json, plan, Options, Outcome, Plan, Report};
 
+use crate::out_file::OutFile;
 use crate::{inputs, EXIT_BAD_INPUT, EXIT_NO, EXIT_OK, EXIT_TIMEOUT};
 
 /// What `plan` was asked.
-#[derive(Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq, clap::Args)]
 pub struct PlanArgs {
-    /// Input files, in order.
+    /// The domain and problem files, read in order as one program
+    #[arg(required = true, value_name = "FILE")]
     pub files: Vec<String>,
-    /// Print JSON.
+    /// Print the plan as JSON (and nothing else on standard output)
+    #[arg(long)]
     pub json: bool,
-    /// Draw to this SVG file.
-    pub svg: Option<String>,
-    /// Time limit.
+    /// Draw the table layout before and after, and the plan's timeline, to this SVG file
+    #[arg(long, value_name = "OUT.svg")]
+    pub svg: Option<PathBuf>,
+    /// Time limit of the search, in milliseconds [default: none]
+    #[arg(long, value_name = "N")]
     pub timeout_ms: Option<u64>,
-}
-
-impl PlanArgs {
-    /// From the command line.
-    pub fn from(g: &crate::args::Given) -> Result<PlanArgs, String> {
-        Ok(PlanArgs {
-            files: g.files.clone(),
-            json: g.flag("--json"),
-            svg: g.value("--svg").map(str::to_string),
-            timeout_ms: g.number("--timeout-ms", "a number of milliseconds")?,
-        })
-    }
 }
 
 /// Runs the command; returns the exit status.
 pub fn run(args: &PlanArgs) -> u8 {
+    // The drawing's file is opened first: a path that cannot be written fails before any plan
+    // is made or printed.
+    let svg = match args.svg.as_deref().map(OutFile::claim).transpose() {
+        Ok(f) => f,
+        Err(msg) => {
+            eprintln!("error: {msg}");
+            return EXIT_BAD_INPUT;
+        }
+    };
     let program = match inputs::read_program(&args.files) {
         Ok(p) => p,
         Err(msg) => {
@@ -49,11 +52,12 @@ pub fn run(args: &PlanArgs) -> u8 {
     } else {
         print!("{}", to_text(&report));
     }
-    if let Some(path) = &args.svg {
+    if let Some(out) = svg {
+        let path = out.path().display().to_string();
         match &report.outcome {
             Outcome::Plan(p) => {
-                if let Err(e) = std::fs::write(path, crate::svg::render(&program, p)) {
-                    eprintln!("error: cannot write {path}: {e}");
+                if let Err(msg) = out.write(&crate::svg::render(&program, p)) {
+                    eprintln!("error: {msg}");
                     return EXIT_BAD_INPUT;
                 }
             }

@@ -2,37 +2,88 @@
 
 use std::time::Duration;
 
+use spatula_ipc::serve::session::SessionConfig;
 use spatula_ipc::serve::{serve, ServeConfig};
 
-use crate::args::Given;
+use crate::robot_args::{positive, BusArgs};
 use crate::{inputs, log, EXIT_BAD_INPUT, EXIT_NO, EXIT_OK};
 
-/// The iceoryx2 prefix when none is given: shared by every Spatula process of this machine.
-pub const DEFAULT_PREFIX: &str = "spatula_";
+fn defaults() -> SessionConfig {
+    SessionConfig::default()
+}
+
+fn timeout_ms_default() -> u64 {
+    defaults()
+        .planning_timeout
+        .map_or(u64::MAX, |d| u64::try_from(d.as_millis()).unwrap_or(u64::MAX))
+}
+
+/// What `serve` was asked.
+#[derive(Clone, Debug, PartialEq, clap::Args)]
+pub struct ServeArgs {
+    /// The domain and problem files, read in order as one program
+    #[arg(required = true, value_name = "FILE")]
+    pub files: Vec<String>,
+    #[command(flatten)]
+    pub bus: BusArgs,
+    /// Domain units per metre (100 for a domain in centimetres)
+    #[arg(long, value_name = "U", value_parser = positive, allow_negative_numbers = true,
+          default_value_t = defaults().units_per_metre)]
+    pub units_per_metre: f64,
+    /// How far (domain units, any corner) an object may be seen from where it is expected
+    /// before the plan is redone
+    #[arg(long, value_name = "T", value_parser = clap::value_parser!(i64).range(0..), allow_negative_numbers = true,
+          default_value_t = defaults().tolerance)]
+    pub tolerance: i64,
+    /// How many observations in a row must show a change before the plan is redone (1: the
+    /// first; 2 rides out a single glitch of perception)
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..),
+          default_value_t = defaults().confirmations)]
+    pub confirm: u32,
+    /// Time limit of one planning run, in milliseconds
+    #[arg(long, value_name = "MS", default_value_t = timeout_ms_default())]
+    pub timeout_ms: u64,
+    /// Stop after this many milliseconds [default: until SIGINT/SIGTERM]
+    #[arg(long, value_name = "MS")]
+    pub run_ms: Option<u64>,
+}
+
+impl ServeArgs {
+    /// The planner process' configuration.
+    pub fn config(&self) -> ServeConfig {
+        let mut c = ServeConfig::new(&self.bus.robot, &self.bus.prefix);
+        c.session.units_per_metre = self.units_per_metre;
+        c.session.tolerance = self.tolerance;
+        c.session.confirmations = self.confirm;
+        c.session.planning_timeout = Some(Duration::from_millis(self.timeout_ms));
+        c.run_for = self.run_ms.map(Duration::from_millis);
+        c
+    }
+}
 
 /// Runs the command; returns the exit status.
-pub fn run(g: &Given) -> u8 {
-    let program = match inputs::read_program(&g.files) {
+pub fn run(args: &ServeArgs) -> u8 {
+    let program = match inputs::read_program(&args.files) {
         Ok(p) => p,
         Err(msg) => {
             eprintln!("error: {msg}");
             return EXIT_BAD_INPUT;
         }
     };
-    let config = match config(g) {
-        Ok(c) => c,
-        Err(msg) => {
-            eprintln!("spatula: {msg}");
-            return EXIT_BAD_INPUT;
-        }
-    };
+    if let Err(e) = spatula_ipc::fits::check(&program, &args.files) {
+        eprintln!("error: {e}");
+        return EXIT_BAD_INPUT;
+    }
+    let config = args.config();
     log::init("planner");
     tracing::info!(
-        "serving robot `{}` (prefix `{}`): {} objects, {} operators",
+        "serving robot `{}` (prefix `{}`): {} objects, {} operators, a move believed after {} \
+         observation(s)",
         config.robot,
         config.prefix,
         program.objects.len(),
-        program.operators.len()
+        program.operators.len(),
+        config.session.confirmations
     );
     match serve(&program, &config) {
         Ok(summary) => {
@@ -51,27 +102,4 @@ pub fn run(g: &Given) -> u8 {
             EXIT_NO
         }
     }
-}
-
-fn config(g: &Given) -> Result<ServeConfig, String> {
-    let mut c = ServeConfig::new(
-        g.value("--robot").unwrap_or("robot"),
-        g.value("--prefix").unwrap_or(DEFAULT_PREFIX),
-    );
-    if let Some(u) = g.number::<f64>("--units-per-metre", "a positive number")? {
-        if !(u.is_finite() && u > 0.0) {
-            return Err("`--units-per-metre` expects a positive number".into());
-        }
-        c.session.units_per_metre = u;
-    }
-    if let Some(t) = g.number::<i64>("--tolerance", "a whole number of domain units")? {
-        c.session.tolerance = t.max(0);
-    }
-    if let Some(ms) = g.number::<u64>("--timeout-ms", "a number of milliseconds")? {
-        c.session.planning_timeout = Some(Duration::from_millis(ms));
-    }
-    c.run_for = g
-        .number::<u64>("--run-ms", "a number of milliseconds")?
-        .map(Duration::from_millis);
-    Ok(c)
 }

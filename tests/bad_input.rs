@@ -278,17 +278,13 @@ fn file_that_does_not_exist() {
     }
 }
 
-/// Runs `spatula ARGS` and asserts exit 2 with the usage and `phrase` on stderr.
+/// Runs `spatula ARGS` and asserts exit 2 with clap's message (which points to `--help`) and
+/// `phrase` on stderr.
 fn usage_error(args: &[&str], phrase: &str) {
     let run = util::spatula(args);
     assert_eq!(run.code, 2, "{args:?}: {}", run.stderr);
     assert!(run.stdout.is_empty(), "{args:?}: {}", run.stdout);
-    assert!(run.stderr.contains("usage:"), "{args:?}: {}", run.stderr);
-    assert!(
-        run.stderr.contains("spatula plan FILE") && run.stderr.contains("spatula check FILE"),
-        "{args:?}: the usage shows both commands: {}",
-        run.stderr
-    );
+    assert!(run.stderr.contains("--help"), "{args:?}: {}", run.stderr);
     assert!(
         run.stderr.contains(phrase),
         "{args:?}: expected `{phrase}`: {}",
@@ -301,8 +297,8 @@ fn command_line_errors_print_the_usage() {
     let g5 = util::domain("g5");
     let g5 = g5.to_str().expect("utf-8 path");
     usage_error(&[], "plan");
-    usage_error(&["plan"], "at least one");
-    usage_error(&["check", "--json"], "at least one");
+    usage_error(&["plan"], "<FILE>...");
+    usage_error(&["check", "--json"], "<FILE>...");
     usage_error(&["check", "--bogus", g5], "--bogus");
     usage_error(&["plan", g5, "--frobnicate"], "--frobnicate");
     usage_error(&["frob", g5], "frob");
@@ -311,7 +307,7 @@ fn command_line_errors_print_the_usage() {
     // And `--help` is not an error.
     let run = util::spatula(&["--help"]);
     assert_eq!(run.code, 0);
-    assert!(run.stdout.contains("usage:"), "{}", run.stdout);
+    assert!(run.stdout.contains("Usage: spatula"), "{}", run.stdout);
 }
 
 /// One edit of a text: delete, insert or replace at a position.

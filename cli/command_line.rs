@@ -1,0 +1,92 @@
+//! The command line's grammar (clap): the commands and, beside each command, its options. The
+//! usage, `--help` of every command and `--version` are generated from these types, so they
+//! cannot drift from what is parsed; a wrong command line exits 2 with clap's message.
+
+use clap::{Parser, Subcommand};
+
+use crate::demo_cmd::DemoArgs;
+use crate::plan_cmd::PlanArgs;
+use crate::serve_cmd::ServeArgs;
+use crate::sim_cmd::Role;
+use crate::{EXIT_BAD_INPUT, EXIT_NO, EXIT_OK, EXIT_TIMEOUT};
+
+/// The exit statuses of `plan` and `check`.
+fn exit_status() -> String {
+    format!(
+        "Exit status: {EXIT_OK} plan found / check passed, {EXIT_NO} no plan / inconsistent, \
+         {EXIT_BAD_INPUT} bad input, {EXIT_TIMEOUT} time limit"
+    )
+}
+
+/// The exit statuses of the robot processes.
+fn process_exit_status() -> String {
+    format!(
+        "Exit status: {EXIT_OK} stopped (SIGINT/SIGTERM or --run-ms), {EXIT_NO} failure, \
+         {EXIT_BAD_INPUT} bad input"
+    )
+}
+
+/// The exit statuses of the demo.
+fn demo_exit_status() -> String {
+    format!("Exit status: {EXIT_OK} the table is set, {EXIT_NO} it is not, {EXIT_BAD_INPUT} bad input")
+}
+
+/// Spatula: an on-robot task planner that reasons about space, time, resources and causality.
+#[derive(Debug, Parser)]
+#[command(
+    name = "spatula",
+    version,
+    propagate_version = true,
+    arg_required_else_help = true,
+    after_help = exit_status()
+)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The commands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Read the files as one program, plan, and print the plan as a table (or JSON)
+    #[command(after_help = exit_status())]
+    Plan(PlanArgs),
+    /// Check names, convexity and the problem's constraints, with no search: print the bounds
+    /// of every fluent, and the fewest objects to re-place where a layout breaks the knowledge
+    #[command(after_help = exit_status())]
+    Check(CheckArgs),
+    /// The planner as a robot process on iceoryx2: observations, goals and feedback in,
+    /// plans and status out
+    #[command(after_help = process_exit_status())]
+    Serve(ServeArgs),
+    /// A simulated robot process: perception or control
+    #[command(after_help = process_exit_status())]
+    Sim {
+        /// Which process.
+        #[command(subcommand)]
+        role: Role,
+    },
+    /// Planner, perception and control as three processes on one bus, watched until the
+    /// table is set
+    #[command(after_help = demo_exit_status())]
+    Demo(DemoArgs),
+}
+
+impl Command {
+    /// Whether the command is a filter whose output may go to a pipe (`plan`, `check`).
+    pub fn is_filter(&self) -> bool {
+        matches!(self, Command::Plan(_) | Command::Check(_))
+    }
+}
+
+/// What `check` was asked.
+#[derive(Clone, Debug, PartialEq, Eq, clap::Args)]
+pub struct CheckArgs {
+    /// The domain and problem files, read in order as one program
+    #[arg(required = true, value_name = "FILE")]
+    pub files: Vec<String>,
+    /// Print the report as JSON
+    #[arg(long)]
+    pub json: bool,
+}

@@ -1,0 +1,119 @@
+//! Options of the robot processes: the bus every one of them joins (`--robot`, `--prefix`),
+//! and those of the simulated perception and control. `spatula serve`, `spatula sim` and the
+//! `perception` and `control` examples (which include this file) parse the same ones, and each
+//! default shown by `--help` is the library's own.
+
+use std::time::Duration;
+
+use spatula_ipc::services::{DEFAULT_PREFIX, DEFAULT_ROBOT};
+use spatula_ipc::sim::control::ControlConfig;
+use spatula_ipc::sim::perception::PerceptionConfig;
+
+/// Which robot, on which iceoryx2 prefix.
+#[derive(Clone, Debug, PartialEq, Eq, clap::Args)]
+pub struct BusArgs {
+    /// Robot name: the services are spatula/NAME/...
+    #[arg(long, value_name = "NAME", default_value = DEFAULT_ROBOT)]
+    pub robot: String,
+    /// iceoryx2 prefix isolating this robot's processes from others on the machine
+    #[arg(long, value_name = "P", default_value = DEFAULT_PREFIX)]
+    pub prefix: String,
+}
+
+/// A finite number above zero.
+pub fn positive(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        _ => Err("expected a finite number above 0".into()),
+    }
+}
+
+/// A finite number of zero or more.
+pub fn non_negative(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
+        _ => Err("expected a finite number of 0 or more".into()),
+    }
+}
+
+fn perception_defaults() -> PerceptionConfig {
+    PerceptionConfig::new(DEFAULT_ROBOT, DEFAULT_PREFIX)
+}
+
+/// The simulated perception: what is on each support of the problem, with noise, following
+/// the plans control carries out.
+#[derive(Clone, Debug, PartialEq, clap::Args)]
+pub struct PerceptionArgs {
+    /// The domain and problem files, read in order as one program
+    #[arg(required = true, value_name = "FILE")]
+    pub files: Vec<String>,
+    #[command(flatten)]
+    pub bus: BusArgs,
+    /// Observations per second, of each support
+    #[arg(long, value_name = "HZ", value_parser = positive, allow_negative_numbers = true,
+          default_value_t = perception_defaults().rate_hz)]
+    pub rate: f64,
+    /// Uniform noise on positions, ± metres
+    #[arg(long, value_name = "M", value_parser = non_negative, allow_negative_numbers = true,
+          default_value_t = perception_defaults().noise_m)]
+    pub noise_m: f64,
+    /// Give poses in the robot frame (through the support's pose) rather than the support's
+    #[arg(long)]
+    pub robot_frame: bool,
+    /// Stop after this many rounds [default: until SIGINT/SIGTERM]
+    #[arg(long, value_name = "N")]
+    pub rounds: Option<u64>,
+    /// Domain units per metre (100 for a domain in centimetres)
+    #[arg(long, value_name = "U", value_parser = positive, allow_negative_numbers = true,
+          default_value_t = perception_defaults().units_per_metre)]
+    pub units_per_metre: f64,
+}
+
+impl PerceptionArgs {
+    /// The simulator's configuration.
+    pub fn config(&self) -> PerceptionConfig {
+        let mut c = PerceptionConfig::new(&self.bus.robot, &self.bus.prefix);
+        c.rate_hz = self.rate;
+        c.noise_m = self.noise_m;
+        c.robot_frame = self.robot_frame;
+        c.rounds = self.rounds;
+        c.units_per_metre = self.units_per_metre;
+        c
+    }
+}
+
+fn tick_ms_default() -> u64 {
+    let tick = ControlConfig::new(DEFAULT_ROBOT, DEFAULT_PREFIX).tick;
+    u64::try_from(tick.as_millis()).unwrap_or(u64::MAX)
+}
+
+/// The simulated control: carries out the planner's plans in simulated time and reports each
+/// action's start and end.
+#[derive(Clone, Debug, PartialEq, Eq, clap::Args)]
+pub struct ControlArgs {
+    /// The domain and problem files, read in order as one program
+    #[arg(required = true, value_name = "FILE")]
+    pub files: Vec<String>,
+    #[command(flatten)]
+    pub bus: BusArgs,
+    /// Wall time of one plan tick, in milliseconds
+    #[arg(long, value_name = "MS", default_value_t = tick_ms_default())]
+    pub tick_ms: u64,
+    /// Fail, once, the first action written so, e.g. "pick(knife1, table1)"
+    #[arg(long, value_name = "ACTION")]
+    pub fail: Option<String>,
+    /// Stop after this many milliseconds [default: until SIGINT/SIGTERM]
+    #[arg(long, value_name = "MS")]
+    pub run_ms: Option<u64>,
+}
+
+impl ControlArgs {
+    /// The simulator's configuration.
+    pub fn config(&self) -> ControlConfig {
+        let mut c = ControlConfig::new(&self.bus.robot, &self.bus.prefix);
+        c.tick = Duration::from_millis(self.tick_ms);
+        c.fail_once = self.fail.clone();
+        c.run_for = self.run_ms.map(Duration::from_millis);
+        c
+    }
+}
