@@ -28,7 +28,9 @@ fn process_exit_status() -> String {
 
 /// The exit statuses of the demo.
 fn demo_exit_status() -> String {
-    format!("Exit status: {EXIT_OK} the table is set, {EXIT_NO} it is not, {EXIT_BAD_INPUT} bad input")
+    format!(
+        "Exit status: {EXIT_OK} the table is set, {EXIT_NO} it is not, {EXIT_BAD_INPUT} bad input"
+    )
 }
 
 /// Spatula: an on-robot task planner that reasons about space, time, resources and causality.

@@ -26,9 +26,10 @@ impl OutFile {
         let fail = |e: std::io::Error| format!("cannot write {}: {e}", path.display());
         let (file, created) = match OpenOptions::new().write(true).create_new(true).open(path) {
             Ok(f) => (f, true),
-            Err(e) if e.kind() == ErrorKind::AlreadyExists => {
-                (OpenOptions::new().write(true).open(path).map_err(fail)?, false)
-            }
+            Err(e) if e.kind() == ErrorKind::AlreadyExists => (
+                OpenOptions::new().write(true).open(path).map_err(fail)?,
+                false,
+            ),
             Err(e) => return Err(fail(e)),
         };
         Ok(OutFile {

@@ -13,9 +13,9 @@ fn defaults() -> SessionConfig {
 }
 
 fn timeout_ms_default() -> u64 {
-    defaults()
-        .planning_timeout
-        .map_or(u64::MAX, |d| u64::try_from(d.as_millis()).unwrap_or(u64::MAX))
+    defaults().planning_timeout.map_or(u64::MAX, |d| {
+        u64::try_from(d.as_millis()).unwrap_or(u64::MAX)
+    })
 }
 
 /// What `serve` was asked.

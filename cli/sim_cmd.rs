@@ -52,7 +52,9 @@ pub fn run(role: &Role) -> u8 {
             );
             run_perception(&program, &c).map(|n| format!("published {n} observations"))
         }
-        Role::Control(a) => run_control(&program, &a.config()).map(|n| format!("completed {n} actions")),
+        Role::Control(a) => {
+            run_control(&program, &a.config()).map(|n| format!("completed {n} actions"))
+        }
     };
     match outcome {
         Ok(summary) => {

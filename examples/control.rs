@@ -1,5 +1,5 @@
 //! A control process: executes the planner's plans in simulated time and reports each action's
-//! start and end. The same as `spatula sim control`.
+//! start and end. The same as `spatula sim control`, with the same options (`--help`).
 //!
 //! ```sh
 //! cargo run --example control -- examples/domains/g5.spl examples/domains/layout-right.spl \
@@ -9,19 +9,21 @@
 #[path = "support/args.rs"]
 mod args;
 
-use spatula_ipc::sim::control::{run_control, ControlConfig};
+use clap::Parser;
+use spatula_ipc::sim::control::run_control;
+
+/// Executes the planner's plans in simulated time (as `spatula sim control`).
+#[derive(Parser)]
+#[command(name = "control", version)]
+struct Cli {
+    #[command(flatten)]
+    args: args::robot_args::ControlArgs,
+}
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let args = args::Args::from_env();
-    let program = args.program()?;
-    let robot = args.opt("--robot").unwrap_or_else(|| "robot".into());
-    let prefix = args.opt("--prefix").unwrap_or_else(|| "spatula_".into());
-    let mut cfg = ControlConfig::new(&robot, &prefix);
-    cfg.fail_once = args.opt("--fail");
-    if let Some(ms) = args.opt("--tick-ms") {
-        cfg.tick = std::time::Duration::from_millis(ms.parse()?);
-    }
-    let n = run_control(&program, &cfg)?;
+    let cli = Cli::parse();
+    let program = args::program(&cli.args.files)?;
+    let n = run_control(&program, &cli.args.config())?;
     println!("completed {n} actions");
     Ok(())
 }

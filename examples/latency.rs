@@ -12,9 +12,11 @@
 //! ```
 
 use std::collections::HashMap;
+use std::path::PathBuf;
 use std::process::{Child, Command};
 use std::time::{Duration, Instant};
 
+use clap::Parser;
 use spatula_core::lang::{read, Source};
 use spatula_ipc::fingerprint::fingerprint;
 use spatula_ipc::services::{config_with_prefix, node, remove_shm_files, unique_prefix};
@@ -82,22 +84,36 @@ fn observation(fp: u64, seq: u64, fork_x: f64) -> Observation {
     o
 }
 
+/// End-to-end replanning latency across processes: observation published → plan received.
+#[derive(Parser)]
+#[command(name = "latency", version)]
+struct Cli {
+    /// Seconds of observations at each rate
+    #[arg(long, value_name = "S", default_value_t = 2.0)]
+    seconds: f64,
+    /// Share of the observations that move the fork (and so force a new plan)
+    #[arg(long, value_name = "F", default_value_t = 0.1)]
+    share: f64,
+    /// Observation rates to measure, in Hz
+    #[arg(
+        long,
+        value_name = "HZ,...",
+        value_delimiter = ',',
+        default_value = "10,100,1000"
+    )]
+    rates: Vec<f64>,
+    /// The planner binary
+    #[arg(long, value_name = "PATH", default_value = "target/release/spatula")]
+    spatula: PathBuf,
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let opt = |name: &str| {
-        args.iter()
-            .position(|a| a == name)
-            .and_then(|i| args.get(i + 1))
-            .cloned()
-    };
-    let seconds: f64 = opt("--seconds").map_or(Ok(2.0), |s| s.parse())?;
-    let share: f64 = opt("--share").map_or(Ok(0.1), |s| s.parse())?;
-    let rates: Vec<f64> = opt("--rates")
-        .unwrap_or_else(|| "10,100,1000".into())
-        .split(',')
-        .map(str::parse)
-        .collect::<Result<_, _>>()?;
-    let exe = opt("--spatula").unwrap_or_else(|| "target/release/spatula".into());
+    let Cli {
+        seconds,
+        share,
+        rates,
+        spatula: exe,
+    } = Cli::parse();
 
     let texts: Vec<Source> = FILES
         .iter()
@@ -116,7 +132,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .stdout(std::process::Stdio::null())
             .spawn()
             .map_err(|e| {
-                format!("cannot start {exe} (build it with `cargo build --release`): {e}")
+                format!(
+                    "cannot start {} (build it with `cargo build --release`): {e}",
+                    exe.display()
+                )
             })?,
     );
     let iox = config_with_prefix(&prefix)?;

@@ -1,5 +1,6 @@
 //! A perception process: publishes what is on each table of the given problem, with noise, and
-//! follows the plans control carries out. The same as `spatula sim perception`.
+//! follows the plans control carries out. The same as `spatula sim perception`, with the same
+//! options (`--help`).
 //!
 //! ```sh
 //! cargo run --example perception -- examples/domains/g5.spl examples/domains/layout-right.spl \
@@ -9,18 +10,21 @@
 #[path = "support/args.rs"]
 mod args;
 
-use spatula_ipc::sim::perception::{run_perception, PerceptionConfig};
+use clap::Parser;
+use spatula_ipc::sim::perception::run_perception;
+
+/// Publishes what is on each table of the problem, with noise (as `spatula sim perception`).
+#[derive(Parser)]
+#[command(name = "perception", version)]
+struct Cli {
+    #[command(flatten)]
+    args: args::robot_args::PerceptionArgs,
+}
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let args = args::Args::from_env();
-    let program = args.program()?;
-    let robot = args.opt("--robot").unwrap_or_else(|| "robot".into());
-    let prefix = args.opt("--prefix").unwrap_or_else(|| "spatula_".into());
-    let mut cfg = PerceptionConfig::new(&robot, &prefix);
-    if let Some(r) = args.opt("--rate") {
-        cfg.rate_hz = r.parse()?;
-    }
-    let n = run_perception(&program, &cfg)?;
+    let cli = Cli::parse();
+    let program = args::program(&cli.args.files)?;
+    let n = run_perception(&program, &cli.args.config())?;
     println!("published {n} observations");
     Ok(())
 }

@@ -4,10 +4,17 @@
 #[path = "support/scaling_family.rs"]
 mod scaling_family;
 
+use clap::Parser;
+
+/// Prints one problem of the scaling family (domain and problem in one program).
+#[derive(Parser)]
+#[command(name = "scaling", version)]
+struct Cli {
+    /// How many objects lie on the shelf, each one place off
+    #[arg(value_name = "N", default_value_t = 8)]
+    n: usize,
+}
+
 fn main() {
-    let n = std::env::args()
-        .nth(1)
-        .and_then(|a| a.parse::<usize>().ok())
-        .unwrap_or(8);
-    print!("{}", scaling_family::problem(n));
+    print!("{}", scaling_family::problem(Cli::parse().n));
 }
