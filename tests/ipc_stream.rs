@@ -1,6 +1,6 @@
 //! An observation stream to a plan: `spatula serve` on experiment 1, observations of table1
 //! from the test process at about 50 Hz; the plan is kept while they agree with it and redone
-//! once a moved knife is confirmed by a second observation.
+//! once a moved knife is confirmed by a second observation, or by the first with `--confirm 1`.
 
 use std::time::Duration;
 
@@ -170,4 +170,55 @@ fn bytemuck_zeroed_pose() -> spatula_ipc::Pose {
         translation: [0.0; 3],
         rotation: [0.0; 4],
     }
+}
+
+/// `spatula serve EXTRA` on exp1: after its first plan, one observation of the knife moved 10 cm.
+/// Returns whether that one observation made a new plan, seen once the planner has counted it.
+fn one_moved_observation_replans(tag: &str, extra: &[&str]) -> bool {
+    let files = exp1();
+    let fp = fingerprint_of(&files);
+    let mut bus = Bus::new(tag);
+    let mut peer = Peer::new(&bus, fp);
+    let serve = bus.serve(&files, extra);
+    let first = peer.plan_after(0, SECS(10));
+    // The planner's inputs are open before its first plan goes out: this one observation
+    // reaches it.
+    let seq = peer.next_seq();
+    peer.send_obs(&table1(fp, seq, 10));
+    let counted = peer.status_where("the moved observation to be counted", SECS(10), |s| {
+        s.observations >= 1
+    });
+    assert_eq!(counted.observations, 1, "{}", peer.seen.summary());
+    // A plan made from it goes out before the status that counts it: take in what is left.
+    peer.until("one more look", SECS(1), |_| Some(()));
+    bus.assert_alive(serve);
+    let replanned = peer.seen.plans.iter().any(|p| p.plan_id > first.plan_id);
+    let s = peer.seen.status.expect("a status");
+    assert_eq!(
+        replanned,
+        s.replans == 1,
+        "plans and status disagree: {}",
+        peer.seen.summary()
+    );
+    if replanned {
+        let second = peer.plan_after(first.plan_id, SECS(1));
+        assert_eq!(second.observation_seq, seq, "{}", peer.seen.summary());
+    }
+    replanned
+}
+
+#[test]
+fn ipc_stream_confirm_1_replans_on_a_single_moved_observation() {
+    assert!(
+        one_moved_observation_replans("confirm1", &["--confirm", "1"]),
+        "with --confirm 1, one moved observation is enough"
+    );
+}
+
+#[test]
+fn ipc_stream_by_default_a_single_moved_observation_does_not_replan() {
+    assert!(
+        !one_moved_observation_replans("confirm2", &[]),
+        "by default (--confirm 2) one moved observation is not believed"
+    );
 }

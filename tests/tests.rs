@@ -27,3 +27,5 @@ mod ipc_python;
 mod scaling;
 // Output into a pipe the reader closes early: no panic.
 mod pipes;
+// The command line (clap): `--help` of every command, `--version`, wrong options exit 2, `--svg`.
+mod cli;

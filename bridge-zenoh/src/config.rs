@@ -1,5 +1,5 @@
-//! What the bridge is asked to do: the command line ([`parse_args`]), the Zenoh session's
-//! configuration ([`zenoh_config`]) and the key expressions ([`Keys`]).
+//! What the bridge is asked to do: the command line ([`BridgeConfig`], parsed by clap), the
+//! Zenoh session's configuration ([`zenoh_config`]) and the key expressions ([`Keys`]).
 //!
 //! # Zenoh configuration rules
 //!
@@ -18,13 +18,13 @@
 
 use std::path::PathBuf;
 
-use crate::error::{ArgsError, BridgeError};
+use crate::error::BridgeError;
 
 /// The iceoryx2 prefix when none is given: the one `spatula serve` uses by default.
-pub const DEFAULT_PREFIX: &str = "spatula_";
+pub use spatula_ipc::services::DEFAULT_PREFIX;
 
 /// The robot name when none is given: the one `spatula serve` uses by default.
-pub const DEFAULT_ROBOT: &str = "robot";
+pub use spatula_ipc::services::DEFAULT_ROBOT;
 
 /// Where the bridge listens when neither the command line nor a config file says: loopback
 /// only, Zenoh's usual port.
@@ -33,47 +33,84 @@ pub const DEFAULT_LISTEN: &str = "tcp/127.0.0.1:7447";
 /// Observations forwarded per second at most, by default.
 pub const DEFAULT_MAX_OBSERVATION_HZ: f64 = 5.0;
 
-/// Printed on `--help` and after a usage error.
-pub const USAGE: &str = "usage:
-  spatula-bridge FILE... [--robot NAME] [--prefix P]
-                 [--listen ENDPOINT]... [--connect ENDPOINT]... [--config FILE.json5]
-                 [--max-observation-hz HZ] [--allow-goals]
+const ABOUT: &str = "Forwards the planner's plan, status, observations and feedback (iceoryx2, \
+robot NAME, prefix P) to Zenoh as JSON under spatula/NAME/{plan,status,observation,feedback}; \
+answers queries on spatula/NAME/state; declares the liveliness token spatula/NAME/alive.";
 
-Forwards the planner's plan, status, observations and feedback (iceoryx2, robot NAME, prefix P)
-to Zenoh as JSON under spatula/NAME/{plan,status,observation,feedback}; answers queries on
-spatula/NAME/state; declares the liveliness token spatula/NAME/alive. FILE... are the domain
-files the planner serves (their fingerprint checks every message).
+fn exit_status() -> String {
+    format!(
+        "Exit status: {} stopped by SIGINT/SIGTERM, {} failure, {} bad input",
+        crate::EXIT_OK,
+        crate::EXIT_FAILED,
+        crate::EXIT_BAD_INPUT
+    )
+}
 
-  --robot NAME              robot name (default robot)
-  --prefix P                iceoryx2 prefix (default spatula_)
-  --listen ENDPOINT         Zenoh endpoint to listen on, repeatable (default tcp/127.0.0.1:7447,
-                            none when connecting); tcp/0.0.0.0:7447 listens on every interface
-  --connect ENDPOINT        Zenoh endpoint to connect to, repeatable (e.g. tcp/10.0.0.5:7447)
-  --config FILE             Zenoh JSON5 config file (the only way to turn scouting on)
-  --max-observation-hz HZ   forward at most HZ observations per second, the latest (default 5,
-                            0 = all)
-  --allow-goals             accept goals on spatula/NAME/goal (off: the bridge is read-only)
+/// A finite number of zero or more.
+fn non_negative(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
+        _ => Err("expected a finite number of 0 or more".into()),
+    }
+}
 
-exit status: 0 stopped by SIGINT/SIGTERM, 1 failure, 2 bad input";
-
-/// How to run the bridge.
-#[derive(Clone, Debug, PartialEq)]
+/// How to run the bridge: its command line (`spatula-bridge --help`).
+#[derive(Clone, Debug, PartialEq, clap::Parser)]
+#[command(name = "spatula-bridge", version, about = ABOUT, after_help = exit_status())]
 pub struct BridgeConfig {
     /// The domain files, in order (as `spatula serve` reads them).
+    #[arg(
+        required = true,
+        value_name = "FILE",
+        help = "The domain files the planner serves, in order (their fingerprint checks every \
+                message)"
+    )]
     pub files: Vec<String>,
     /// The robot's name: iceoryx2 services and Zenoh keys are `spatula/<robot>/...`.
+    #[arg(long, value_name = "NAME", default_value = DEFAULT_ROBOT,
+          help = "Robot name: services and keys are spatula/NAME/...")]
     pub robot: String,
     /// The iceoryx2 prefix of the robot's processes.
+    #[arg(long, value_name = "P", default_value = DEFAULT_PREFIX,
+          help = "iceoryx2 prefix of the robot's processes")]
     pub prefix: String,
     /// Zenoh endpoints to listen on (`--listen`); see the [module docs](self).
+    #[arg(
+        long,
+        value_name = "ENDPOINT",
+        help = "Zenoh endpoint to listen on, repeatable [default: tcp/127.0.0.1:7447, none when \
+                connecting]; tcp/0.0.0.0:7447 listens on every interface"
+    )]
     pub listen: Vec<String>,
     /// Zenoh endpoints to connect to (`--connect`).
+    #[arg(
+        long,
+        value_name = "ENDPOINT",
+        help = "Zenoh endpoint to connect to, repeatable (e.g. tcp/10.0.0.5:7447)"
+    )]
     pub connect: Vec<String>,
     /// A Zenoh configuration file (`--config`).
+    #[arg(
+        long = "config",
+        value_name = "FILE.json5",
+        help = "Zenoh JSON5 config file (the only way to turn scouting on)"
+    )]
     pub config_file: Option<PathBuf>,
     /// Observations forwarded per second at most, keeping the latest; `0` forwards all.
+    #[arg(
+        long,
+        value_name = "HZ",
+        value_parser = non_negative,
+        allow_negative_numbers = true,
+        default_value_t = DEFAULT_MAX_OBSERVATION_HZ,
+        help = "Forward at most HZ observations per second, the latest (0 = all)"
+    )]
     pub max_observation_hz: f64,
     /// Whether goals received on `spatula/<robot>/goal` are handed to the planner.
+    #[arg(
+        long,
+        help = "Accept goals on spatula/NAME/goal [default: off, the bridge is read-only]"
+    )]
     pub allow_goals: bool,
 }
 
@@ -93,60 +130,6 @@ impl BridgeConfig {
             allow_goals: false,
         }
     }
-}
-
-/// What the command line asks for.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Parsed {
-    /// `--help`.
-    Help,
-    /// Run the bridge.
-    Run(BridgeConfig),
-}
-
-/// Reads the command line (without the program name).
-///
-/// # Errors
-/// [`ArgsError`] naming the option at fault.
-pub fn parse_args(argv: &[String]) -> Result<Parsed, ArgsError> {
-    let mut files = Vec::new();
-    let mut c = BridgeConfig::new(Vec::new());
-    let mut it = argv.iter();
-    while let Some(a) = it.next() {
-        let mut value =
-            |name: &'static str| it.next().cloned().ok_or(ArgsError::MissingValue(name));
-        match a.as_str() {
-            "--help" | "-h" => return Ok(Parsed::Help),
-            "--robot" => c.robot = value("--robot")?,
-            "--prefix" => c.prefix = value("--prefix")?,
-            "--listen" => c.listen.push(value("--listen")?),
-            "--connect" => c.connect.push(value("--connect")?),
-            "--config" => c.config_file = Some(PathBuf::from(value("--config")?)),
-            "--max-observation-hz" => {
-                let v = value("--max-observation-hz")?;
-                c.max_observation_hz = match v.parse::<f64>() {
-                    Ok(hz) if hz.is_finite() && hz >= 0.0 => hz,
-                    _ => {
-                        return Err(ArgsError::BadValue {
-                            option: "--max-observation-hz",
-                            expected: "a number of observations per second >= 0",
-                            found: v,
-                        })
-                    }
-                };
-            }
-            "--allow-goals" => c.allow_goals = true,
-            other if other.starts_with("--") => {
-                return Err(ArgsError::UnknownOption(other.to_string()))
-            }
-            file => files.push(file.to_string()),
-        }
-    }
-    if files.is_empty() {
-        return Err(ArgsError::NoFiles);
-    }
-    c.files = files;
-    Ok(Parsed::Run(c))
 }
 
 /// The Zenoh keys of one robot.
@@ -259,16 +242,14 @@ pub fn zenoh_config(bridge: &BridgeConfig) -> Result<zenoh::Config, BridgeError>
 #[cfg(test)]
 mod tests {
     use super::*;
+    use clap::Parser;
 
-    fn args(s: &str) -> Vec<String> {
-        s.split_whitespace().map(str::to_string).collect()
+    fn parse(s: &str) -> Result<BridgeConfig, clap::Error> {
+        BridgeConfig::try_parse_from(std::iter::once("spatula-bridge").chain(s.split_whitespace()))
     }
 
     fn run(s: &str) -> BridgeConfig {
-        match parse_args(&args(s)) {
-            Ok(Parsed::Run(c)) => c,
-            other => panic!("{other:?}"),
-        }
+        parse(s).unwrap_or_else(|e| panic!("{e}"))
     }
 
     fn get(c: &zenoh::Config, key: &str) -> serde_json::Value {
@@ -295,22 +276,22 @@ mod tests {
         assert!(!d.allow_goals);
         assert_eq!(d.max_observation_hz, 5.0);
 
-        assert_eq!(parse_args(&args("--help")), Ok(Parsed::Help));
-        assert_eq!(parse_args(&args("--robot r")), Err(ArgsError::NoFiles));
-        assert_eq!(
-            parse_args(&args("d.spl --robot")),
-            Err(ArgsError::MissingValue("--robot"))
-        );
-        assert_eq!(
-            parse_args(&args("d.spl --goals")),
-            Err(ArgsError::UnknownOption("--goals".into()))
-        );
-        for bad in ["-1", "nan", "fast"] {
-            assert!(matches!(
-                parse_args(&args(&format!("d.spl --max-observation-hz {bad}"))),
-                Err(ArgsError::BadValue { .. })
-            ));
+        let kind = |s: &str| parse(s).map(|_| ()).map_err(|e| e.kind());
+        use clap::error::ErrorKind as K;
+        assert_eq!(kind("--help"), Err(K::DisplayHelp));
+        assert_eq!(kind("--version"), Err(K::DisplayVersion));
+        assert_eq!(kind("--robot r"), Err(K::MissingRequiredArgument));
+        assert_eq!(kind("d.spl --robot"), Err(K::InvalidValue));
+        assert_eq!(kind("d.spl --goals"), Err(K::UnknownArgument));
+        for bad in ["-1", "nan", "fast", "inf"] {
+            assert_eq!(
+                kind(&format!("d.spl --max-observation-hz {bad}")),
+                Err(K::ValueValidation),
+                "{bad}"
+            );
         }
+        assert_eq!(parse("d.spl --help").map_err(|e| e.exit_code()).err(), Some(0));
+        assert_eq!(parse("d.spl --goals").map_err(|e| e.exit_code()).err(), Some(2));
     }
 
     #[test]

@@ -13,12 +13,14 @@ pub struct Domain {
     pub fingerprint: u64,
 }
 
-/// Reads `files` in order as one program.
+/// Reads `files` in order as one program, refused if it does not fit the robot messages (the
+/// check `spatula serve` makes, [`spatula_ipc::fits::check`]).
 ///
 /// # Errors
 /// [`BridgeError::ReadFile`](crate::BridgeError::ReadFile) if a file cannot be read,
 /// [`BridgeError::Domain`](crate::BridgeError::Domain) (file, line, column) if they do not
-/// make a program.
+/// make a program, [`BridgeError::DoesNotFit`](crate::BridgeError::DoesNotFit) if the messages
+/// cannot carry it.
 pub fn read_domain(files: &[String]) -> Result<Domain, crate::BridgeError> {
     let mut sources = Vec::with_capacity(files.len());
     for f in files {
@@ -29,6 +31,7 @@ pub fn read_domain(files: &[String]) -> Result<Domain, crate::BridgeError> {
         sources.push(Source::from_bytes(f.clone(), bytes)?);
     }
     let program = lang::read(&sources)?;
+    spatula_ipc::fits::check(&program, files)?;
     let fingerprint = fingerprint(&program);
     Ok(Domain {
         program,

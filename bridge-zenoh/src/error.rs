@@ -1,5 +1,5 @@
-//! The bridge's error types: [`BridgeError`] for running it, [`ArgsError`] for its command
-//! line, [`GoalError`] for a goal that came in over Zenoh.
+//! The bridge's error types: [`BridgeError`] for running it, [`GoalError`] for a goal that
+//! came in over Zenoh. (Mistakes on the command line are clap's.)
 
 use spatula_ipc::{IpcError, MessageError};
 
@@ -17,6 +17,9 @@ pub enum BridgeError {
     /// The domain files do not make a program (file, line, column and what).
     #[error("{0}")]
     Domain(#[from] spatula_core::lang::LangError),
+    /// The domain does not fit the robot messages (file and line of each declaration at fault).
+    #[error("{0}")]
+    DoesNotFit(#[from] spatula_ipc::fits::DoesNotFit),
     /// The robot name cannot be part of a key expression / service name.
     #[error("robot name {0:?} is not 1-64 of [A-Za-z0-9_-]")]
     BadRobot(String),
@@ -52,30 +55,6 @@ pub enum BridgeError {
         /// What went wrong.
         reason: String,
     },
-}
-
-/// A mistake on the command line; the message says which option and what it expects.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-pub enum ArgsError {
-    /// An option that `spatula-bridge` does not have.
-    #[error("unknown option `{0}`")]
-    UnknownOption(String),
-    /// An option given without its value.
-    #[error("`{0}` expects a value")]
-    MissingValue(&'static str),
-    /// A value that does not parse.
-    #[error("`{option}` expects {expected}, found `{found}`")]
-    BadValue {
-        /// The option.
-        option: &'static str,
-        /// What it expects.
-        expected: &'static str,
-        /// What was given.
-        found: String,
-    },
-    /// No domain file was given.
-    #[error("expected at least one .spl domain file")]
-    NoFiles,
 }
 
 /// Why a goal received over Zenoh was not handed to the planner.

@@ -20,8 +20,8 @@
 //! scouting off (see [`config`]).
 //!
 //! Modules: [`config`] (command line, Zenoh configuration, keys), [`domain`] (reading the
-//! domain files), [`json`] (messages ↔ JSON), [`rate`] (the observation limiter), [`bridge`]
-//! (the loop), [`error`].
+//! domain files, refused if they do not fit the messages), [`json`] (messages ↔ JSON),
+//! [`rate`] (the observation limiter), [`bridge`] (the loop), [`error`].
 
 #![warn(missing_docs)]
 
@@ -33,9 +33,9 @@ pub mod json;
 pub mod rate;
 
 pub use bridge::{run, Counters};
-pub use config::{parse_args, zenoh_config, BridgeConfig, Keys, Parsed};
+pub use config::{zenoh_config, BridgeConfig, Keys};
 pub use domain::{read_domain, Domain};
-pub use error::{ArgsError, BridgeError, GoalError};
+pub use error::{BridgeError, GoalError};
 
 /// Exit status: stopped by SIGINT/SIGTERM.
 pub const EXIT_OK: u8 = 0;
@@ -67,18 +67,21 @@ pub fn init_logging() {
         .try_init();
 }
 
-/// The whole command: parse `argv` (without the program name), read the domain, run the
-/// bridge; returns the exit status.
-pub fn main_with_args(argv: &[String]) -> u8 {
-    let config = match parse_args(argv) {
-        Ok(Parsed::Help) => {
-            println!("{}", config::USAGE);
-            return EXIT_OK;
-        }
-        Ok(Parsed::Run(c)) => c,
+/// The whole command: parse `args` (the program name first, as `std::env::args_os` gives
+/// them), read the domain, run the bridge; returns the exit status. A wrong command line
+/// prints clap's message and returns [`EXIT_BAD_INPUT`]; `--help` and `--version` print and
+/// return [`EXIT_OK`].
+pub fn main_with_args<I, T>(args: I) -> u8
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    use clap::Parser;
+    let config = match BridgeConfig::try_parse_from(args) {
+        Ok(c) => c,
         Err(e) => {
-            eprintln!("spatula-bridge: {e}\n\n{}", config::USAGE);
-            return EXIT_BAD_INPUT;
+            let _ = e.print();
+            return u8::try_from(e.exit_code()).unwrap_or(EXIT_BAD_INPUT);
         }
     };
     let domain = match read_domain(&config.files) {
