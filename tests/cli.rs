@@ -7,7 +7,10 @@ use crate::util;
 /// Every command, and the options its `--help` must list.
 const COMMANDS: &[(&[&str], &[&str])] = &[
     (&[], &["plan", "check", "serve", "sim", "demo", "--version"]),
-    (&["plan"], &["<FILE>...", "--json", "--svg <OUT.svg>", "--timeout-ms <N>"]),
+    (
+        &["plan"],
+        &["<FILE>...", "--json", "--svg <OUT.svg>", "--timeout-ms <N>"],
+    ),
     (&["check"], &["<FILE>...", "--json"]),
     (
         &["serve"],
@@ -49,7 +52,12 @@ const COMMANDS: &[(&[&str], &[&str])] = &[
     ),
     (
         &["demo"],
-        &["--experiment <EXP>", "exp5", "--fail <ACTION>", "--timeout-ms <MS>"],
+        &[
+            "--experiment <EXP>",
+            "exp5",
+            "--fail <ACTION>",
+            "--timeout-ms <MS>",
+        ],
     ),
 ];
 
@@ -62,7 +70,11 @@ fn every_command_has_a_help_listing_its_options() {
         assert_eq!(run.code, 0, "{args:?}: {}", run.stderr);
         assert!(run.stderr.is_empty(), "{args:?}: {}", run.stderr);
         let usage = format!("Usage: spatula {}", cmd.join(" "));
-        assert!(run.stdout.contains(usage.trim_end()), "{args:?}:\n{}", run.stdout);
+        assert!(
+            run.stdout.contains(usage.trim_end()),
+            "{args:?}:\n{}",
+            run.stdout
+        );
         for o in *options {
             assert!(
                 run.stdout.contains(o),
@@ -107,10 +119,15 @@ fn the_defaults_shown_are_the_ones_used() {
 
 #[test]
 fn version() {
-    let want = format!("spatula {}\n", env!("CARGO_PKG_VERSION"));
-    for args in [&["--version"][..], &["plan", "--version"], &["sim", "control", "-V"]] {
+    let version = env!("CARGO_PKG_VERSION");
+    let run = util::spatula(&["--version"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert_eq!(run.stdout, format!("spatula {version}\n"));
+    // Every command knows it too (clap names it `spatula-plan`, ...).
+    for args in [&["plan", "--version"][..], &["sim", "control", "-V"]] {
         let run = util::spatula(args);
         assert_eq!(run.code, 0, "{args:?}: {}", run.stderr);
+        let want = format!("spatula-{} {version}\n", args[..args.len() - 1].join("-"));
         assert_eq!(run.stdout, want, "{args:?}");
     }
 }
@@ -130,7 +147,10 @@ fn refused(args: &[&str], message: &str) {
 #[test]
 fn unknown_options_and_bad_values_exit_2_with_clap_s_message() {
     let files = util::experiment(1);
-    let f: Vec<&str> = files.iter().map(|p| p.to_str().expect("utf-8 path")).collect();
+    let f: Vec<&str> = files
+        .iter()
+        .map(|p| p.to_str().expect("utf-8 path"))
+        .collect();
     let with = |cmd: &[&'static str], extra: &[&'static str]| -> Vec<&str> {
         let mut a = cmd.to_vec();
         a.extend(&f);
@@ -185,7 +205,11 @@ fn plan_svg_to_a_path_it_cannot_write_exits_2_before_planning() {
         let bad = bad.to_str().expect("utf-8 path").to_string();
         let run = util::spatula_on("plan", &files, &["--svg", &bad]);
         assert_eq!(run.code, 2, "{bad}: {}", run.stderr);
-        assert!(run.stdout.is_empty(), "{bad}: a plan was printed:\n{}", run.stdout);
+        assert!(
+            run.stdout.is_empty(),
+            "{bad}: a plan was printed:\n{}",
+            run.stdout
+        );
         assert!(
             run.stderr.contains(&format!("cannot write {bad}")),
             "{bad}: {}",

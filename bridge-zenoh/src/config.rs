@@ -290,8 +290,14 @@ mod tests {
                 "{bad}"
             );
         }
-        assert_eq!(parse("d.spl --help").map_err(|e| e.exit_code()).err(), Some(0));
-        assert_eq!(parse("d.spl --goals").map_err(|e| e.exit_code()).err(), Some(2));
+        assert_eq!(
+            parse("d.spl --help").map_err(|e| e.exit_code()).err(),
+            Some(0)
+        );
+        assert_eq!(
+            parse("d.spl --goals").map_err(|e| e.exit_code()).err(),
+            Some(2)
+        );
     }
 
     #[test]

@@ -18,7 +18,8 @@ const DOMAIN: &str = "horizon 1000\nspace 1000\nresource arm = 1\n\
 /// `domain.spl` (above: table1 is declared on line 6) and `problem.spl` (`problem`) in a fresh
 /// directory.
 fn files(test: &str, problem: &str) -> Vec<PathBuf> {
-    let dir = std::env::temp_dir().join(format!("spatula-bridge-fits-{}-{test}", std::process::id()));
+    let dir =
+        std::env::temp_dir().join(format!("spatula-bridge-fits-{}-{test}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
     let write = |name: &str, text: &str| {
         let p = dir.join(name);
@@ -50,7 +51,12 @@ fn run(program: &Path, args: &[String]) -> Output {
 fn both_refuse(files: &[PathBuf], expected: &[(&Path, u32, &str)]) {
     let prefix = unique_prefix("fits");
     let mut args: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
-    args.extend(["--robot".into(), "fits".into(), "--prefix".into(), prefix.clone()]);
+    args.extend([
+        "--robot".into(),
+        "fits".into(),
+        "--prefix".into(),
+        prefix.clone(),
+    ]);
     let mut serve_args = vec!["serve".to_string()];
     serve_args.extend(args.iter().cloned());
     let mut messages = Vec::new();
@@ -68,17 +74,33 @@ fn both_refuse(files: &[PathBuf], expected: &[(&Path, u32, &str)]) {
                 "{name}: expected `{at} ... {what}` in:\n{stderr}"
             );
         }
-        messages.push(stderr.lines().filter(|l| l.contains(".spl:")).map(str::to_string).collect::<Vec<_>>());
+        messages.push(
+            stderr
+                .lines()
+                .filter(|l| l.contains(".spl:"))
+                .map(str::to_string)
+                .collect::<Vec<_>>(),
+        );
     }
     let _ = remove_shm_files(&prefix);
-    assert_eq!(messages[0], messages[1], "serve and the bridge say different things");
+    assert_eq!(
+        messages[0], messages[1],
+        "serve and the bridge say different things"
+    );
 }
 
 #[test]
 fn a_name_longer_than_a_message_carries_is_refused_by_both() {
     let long = "c".repeat(NAME_LEN + 1);
     let f = files("name", &format!("object cup1 : cup\nobject {long} : cup\n"));
-    both_refuse(&f, &[(&f[1], 2, &format!("object `{long}` is {} bytes long", NAME_LEN + 1))]);
+    both_refuse(
+        &f,
+        &[(
+            &f[1],
+            2,
+            &format!("object `{long}` is {} bytes long", NAME_LEN + 1),
+        )],
+    );
 }
 
 #[test]
@@ -96,7 +118,10 @@ fn more_objects_on_a_support_than_an_observation_carries_are_refused_by_both() {
         })
         .collect();
     let f = files("crowded", &problem);
-    both_refuse(&f, &[(&f[0], 6, &format!("support `table1` has {n} objects"))]);
+    both_refuse(
+        &f,
+        &[(&f[0], 6, &format!("support `table1` has {n} objects"))],
+    );
 }
 
 #[test]
