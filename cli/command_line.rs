@@ -4,6 +4,7 @@
 
 use clap::{Parser, Subcommand};
 
+use crate::common_args::ProgramFiles;
 use crate::demo_cmd::DemoArgs;
 use crate::plan_cmd::PlanArgs;
 use crate::serve_cmd::ServeArgs;
@@ -85,9 +86,8 @@ impl Command {
 /// What `check` was asked.
 #[derive(Clone, Debug, PartialEq, Eq, clap::Args)]
 pub struct CheckArgs {
-    /// The domain and problem files, read in order as one program
-    #[arg(required = true, value_name = "FILE")]
-    pub files: Vec<String>,
+    #[command(flatten)]
+    pub files: ProgramFiles,
     /// Print the report as JSON
     #[arg(long)]
     pub json: bool,

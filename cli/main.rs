@@ -3,12 +3,12 @@
 
 mod check_cmd;
 mod command_line;
+mod common_args;
 mod demo_cmd;
 mod inputs;
 mod log;
 mod out_file;
 mod plan_cmd;
-mod robot_args;
 mod serve_cmd;
 mod sim_cmd;
 mod svg;

@@ -5,15 +5,15 @@ use std::time::Duration;
 
 use spatula_core::plan::{json, plan, Options, Outcome, Plan, Report};
 
+use crate::common_args::ProgramFiles;
 use crate::out_file::OutFile;
 use crate::{inputs, EXIT_BAD_INPUT, EXIT_NO, EXIT_OK, EXIT_TIMEOUT};
 
 /// What `plan` was asked.
 #[derive(Clone, Debug, PartialEq, Eq, clap::Args)]
 pub struct PlanArgs {
-    /// The domain and problem files, read in order as one program
-    #[arg(required = true, value_name = "FILE")]
-    pub files: Vec<String>,
+    #[command(flatten)]
+    pub files: ProgramFiles,
     /// Print the plan as JSON (and nothing else on standard output)
     #[arg(long)]
     pub json: bool,

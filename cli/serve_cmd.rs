@@ -5,7 +5,7 @@ use std::time::Duration;
 use spatula_ipc::serve::session::SessionConfig;
 use spatula_ipc::serve::{serve, ServeConfig};
 
-use crate::robot_args::{positive, BusArgs};
+use crate::common_args::{positive, BusArgs, ProgramFiles};
 use crate::{inputs, log, EXIT_BAD_INPUT, EXIT_NO, EXIT_OK};
 
 fn defaults() -> SessionConfig {
@@ -21,9 +21,8 @@ fn timeout_ms_default() -> u64 {
 /// What `serve` was asked.
 #[derive(Clone, Debug, PartialEq, clap::Args)]
 pub struct ServeArgs {
-    /// The domain and problem files, read in order as one program
-    #[arg(required = true, value_name = "FILE")]
-    pub files: Vec<String>,
+    #[command(flatten)]
+    pub files: ProgramFiles,
     #[command(flatten)]
     pub bus: BusArgs,
     /// Domain units per metre (100 for a domain in centimetres)
@@ -70,7 +69,7 @@ pub fn run(args: &ServeArgs) -> u8 {
             return EXIT_BAD_INPUT;
         }
     };
-    if let Err(e) = spatula_ipc::fits::check(&program, &args.files) {
+    if let Err(e) = spatula_ipc::fits::check(&program, &args.files.files) {
         eprintln!("error: {e}");
         return EXIT_BAD_INPUT;
     }

@@ -3,7 +3,7 @@
 use spatula_ipc::sim::control::run_control;
 use spatula_ipc::sim::perception::run_perception;
 
-use crate::robot_args::{ControlArgs, PerceptionArgs};
+use crate::common_args::{ControlArgs, PerceptionArgs};
 use crate::{inputs, log, EXIT_BAD_INPUT, EXIT_NO, EXIT_OK};
 
 /// Which process `sim` runs.

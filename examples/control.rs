@@ -17,7 +17,7 @@ use spatula_ipc::sim::control::run_control;
 #[command(name = "control", version)]
 struct Cli {
     #[command(flatten)]
-    args: args::robot_args::ControlArgs,
+    args: args::common_args::ControlArgs,
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

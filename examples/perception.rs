@@ -18,7 +18,7 @@ use spatula_ipc::sim::perception::run_perception;
 #[command(name = "perception", version)]
 struct Cli {
     #[command(flatten)]
-    args: args::robot_args::PerceptionArgs,
+    args: args::common_args::PerceptionArgs,
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

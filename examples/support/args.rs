@@ -1,13 +1,13 @@
 //! The examples' command line: the options of `spatula sim perception|control` (the very types
-//! of `cli/robot_args.rs`, included here), and the files given, read as one program.
+//! of `cli/common_args.rs`, included here), and the files given, read as one program.
 
 use spatula_core::lang::{read, Source};
 use spatula_core::model::Program;
 
 // Each example uses one of perception's and control's options.
 #[allow(dead_code)]
-#[path = "../../cli/robot_args.rs"]
-pub mod robot_args;
+#[path = "../../cli/common_args.rs"]
+pub mod common_args;
 
 /// Reads `files` in order as one program.
 pub fn program(files: &[String]) -> Result<Program, Box<dyn std::error::Error>> {

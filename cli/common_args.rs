@@ -1,13 +1,30 @@
-//! Options of the robot processes: the bus every one of them joins (`--robot`, `--prefix`),
-//! and those of the simulated perception and control. `spatula serve`, `spatula sim` and the
-//! `perception` and `control` examples (which include this file) parse the same ones, and each
-//! default shown by `--help` is the library's own.
+//! Arguments several commands share: the program's files, the bus every robot process joins
+//! (`--robot`, `--prefix`), and the options of the simulated perception and control, which the
+//! `perception` and `control` examples (including this file) parse too. Each default shown by
+//! `--help` is the library's own.
 
+use std::ops::Deref;
 use std::time::Duration;
 
 use spatula_ipc::services::{DEFAULT_PREFIX, DEFAULT_ROBOT};
 use spatula_ipc::sim::control::ControlConfig;
 use spatula_ipc::sim::perception::PerceptionConfig;
+
+/// The files of the program, read in order as one.
+#[derive(Clone, Debug, PartialEq, Eq, clap::Args)]
+pub struct ProgramFiles {
+    /// The domain and problem files, read in order as one program
+    #[arg(required = true, value_name = "FILE")]
+    pub files: Vec<String>,
+}
+
+impl Deref for ProgramFiles {
+    type Target = [String];
+
+    fn deref(&self) -> &[String] {
+        &self.files
+    }
+}
 
 /// Which robot, on which iceoryx2 prefix.
 #[derive(Clone, Debug, PartialEq, Eq, clap::Args)]
@@ -44,9 +61,8 @@ fn perception_defaults() -> PerceptionConfig {
 /// the plans control carries out.
 #[derive(Clone, Debug, PartialEq, clap::Args)]
 pub struct PerceptionArgs {
-    /// The domain and problem files, read in order as one program
-    #[arg(required = true, value_name = "FILE")]
-    pub files: Vec<String>,
+    #[command(flatten)]
+    pub files: ProgramFiles,
     #[command(flatten)]
     pub bus: BusArgs,
     /// Observations per second, of each support
@@ -91,9 +107,8 @@ fn tick_ms_default() -> u64 {
 /// action's start and end.
 #[derive(Clone, Debug, PartialEq, Eq, clap::Args)]
 pub struct ControlArgs {
-    /// The domain and problem files, read in order as one program
-    #[arg(required = true, value_name = "FILE")]
-    pub files: Vec<String>,
+    #[command(flatten)]
+    pub files: ProgramFiles,
     #[command(flatten)]
     pub bus: BusArgs,
     /// Wall time of one plan tick, in milliseconds
