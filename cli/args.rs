@@ -49,6 +49,8 @@ pub enum Command {
     Sim(String, Given),
     /// `spatula demo`.
     Demo(Given),
+    /// `spatula validate PLAN.json FILE... [--json]`: the plan is the first file.
+    Validate(Given),
     /// `--help`.
     Help,
 }
@@ -57,6 +59,7 @@ pub enum Command {
 pub const USAGE: &str = "usage:
   spatula plan FILE... [--json] [--svg OUT.svg] [--timeout-ms N]
   spatula check FILE... [--json]
+  spatula validate PLAN.json FILE... [--json]
   spatula serve FILE... [--robot NAME] [--prefix P] [--units-per-metre U] [--tolerance T] [--confirm N] [--run-ms N]
   spatula sim perception FILE... [--robot NAME] [--prefix P] [--rate HZ] [--noise-m M] [--robot-frame] [--rounds N]
   spatula sim control FILE... [--robot NAME] [--prefix P] [--tick-ms MS] [--fail ACTION] [--run-ms N]
@@ -68,7 +71,7 @@ exit status: 0 plan found / check passed, 1 no plan / inconsistent, 2 bad input,
 fn options(cmd: &str) -> &'static [(&'static str, bool)] {
     const IPC: [(&str, bool); 2] = [("--robot", true), ("--prefix", true)];
     match cmd {
-        "check" => &[("--json", false)],
+        "check" | "validate" => &[("--json", false)],
         "plan" => &[("--json", false), ("--svg", true), ("--timeout-ms", true)],
         "serve" => &[
             IPC[0],
@@ -144,6 +147,13 @@ pub fn parse(argv: &[String]) -> Result<Command, String> {
         "plan" => Ok(Command::Plan(read(cmd, rest)?)),
         "serve" => Ok(Command::Serve(read(cmd, rest)?)),
         "demo" => Ok(Command::Demo(read(cmd, rest)?)),
+        "validate" => {
+            let g = read(cmd, rest)?;
+            if g.files.len() < 2 {
+                return Err("`validate` expects the plan, then at least one .spl file".into());
+            }
+            Ok(Command::Validate(g))
+        }
         "sim" => match rest.split_first() {
             Some((role, rest)) if role == "perception" || role == "control" => {
                 Ok(Command::Sim(role.clone(), read(role, rest)?))

@@ -1,0 +1,261 @@
+//! The fewest objects re-placed, by the certificate's own enumeration. On each bounded support,
+//! the plan re-places a set `M` of the objects seen there (movable, and not taken away by a
+//! goal). A set `C` would do when some final layout exists with the objects of `C` (and those a
+//! goal brings) free, the others pinned where they were seen, and no two objects intersecting:
+//! backtracking over the four ways to keep each pair apart. The plan passes when no smaller set
+//! than `M` would do.
+//!
+//! Pruning, a necessary condition of this module's own: an object that cannot stay even with
+//! every other movable object free must be in `C` (forced); two that cannot both stay (their
+//! sightings intersect, or pinning both is inconsistent) need one of them in `C`, so `C` covers
+//! these pairs, and a matching of them bounds `|C|` from below. Sizes from that bound up to
+//! `|M| - 1` are enumerated, within a budget of layout solves; past it the support is
+//! [`Undecided`].
+
+use spatula_core::model::{ConceptKind, ObjectId, RectBounds};
+
+use crate::ctx::Ctx;
+use crate::finals::{goal_elsewhere, observations, Final};
+use crate::layout::{Axis, Layout};
+use crate::Undecided;
+
+/// One support's problem: objects that end there and how each may be placed.
+struct Scene<'a> {
+    cx: &'a Ctx<'a>,
+    support: ObjectId,
+    /// Every object that ends on the support.
+    objects: Vec<ObjectId>,
+    /// Where each object of `objects` was seen (`None`: brought by a goal, always free).
+    seen: Vec<Option<RectBounds>>,
+    /// Layout solves left.
+    budget: u64,
+}
+
+/// Out of budget.
+struct Spent;
+
+impl Scene<'_> {
+    fn spend(&mut self) -> Result<(), Spent> {
+        if self.budget == 0 {
+            return Err(Spent);
+        }
+        self.budget -= 1;
+        Ok(())
+    }
+
+    /// The layout with the objects at `pinned` (indices into `objects`) where they were seen.
+    fn layout(&mut self, pinned: &[usize]) -> Result<Option<(Layout, Vec<usize>)>, Spent> {
+        self.spend()?;
+        let program = self.cx.program;
+        let mut l = Layout::new(program, self.support, &self.objects);
+        let mut places = Vec::with_capacity(self.objects.len());
+        for &o in &self.objects {
+            match l.place(program.objects[o.ix()].concept) {
+                Some(p) => places.push(p),
+                None => return Ok(None),
+            }
+        }
+        for (k, &o) in self.objects.iter().enumerate() {
+            if let Some(at) = &program.objects[o.ix()].at {
+                l.pin_bounds(places[k], at);
+            }
+        }
+        for &k in pinned {
+            if let Some(at) = &self.seen[k] {
+                l.pin_bounds(places[k], at);
+            }
+        }
+        Ok(l.solve().then_some((l, places)))
+    }
+
+    /// Whether a final layout exists with `pinned` kept and no two objects intersecting.
+    fn feasible(&mut self, pinned: &[usize]) -> Result<bool, Spent> {
+        let Some((l, places)) = self.layout(pinned)? else {
+            return Ok(false);
+        };
+        let n = self.objects.len();
+        let pairs: Vec<(usize, usize)> = (0..n)
+            .flat_map(|a| (a + 1..n).map(move |b| (a, b)))
+            .collect();
+        self.apart(l, &places, &pairs)
+    }
+
+    fn apart(&mut self, l: Layout, places: &[usize], pairs: &[(usize, usize)]) -> Result<bool, Spent> {
+        let may_overlap = |a: usize, b: usize| {
+            let (ra, rb) = (l.bounds(places[a]), l.bounds(places[b]));
+            ra[0].0 < rb[1].1 && rb[0].0 < ra[1].1 && ra[2].0 < rb[3].1 && rb[2].0 < ra[3].1
+        };
+        let Some(k) = pairs.iter().position(|&(a, b)| may_overlap(a, b)) else {
+            return Ok(true);
+        };
+        let (a, b) = pairs[k];
+        let rest: Vec<(usize, usize)> = pairs[k + 1..].to_vec();
+        let ways = [
+            (a, b, Axis::X),
+            (b, a, Axis::X),
+            (a, b, Axis::Y),
+            (b, a, Axis::Y),
+        ];
+        for (first, second, axis) in ways {
+            self.spend()?;
+            let mut next = l.clone();
+            if next.separate(places[first], places[second], axis) && self.apart(next, places, &rest)? {
+                return Ok(true);
+            }
+        }
+        Ok(false)
+    }
+}
+
+/// Combinations of `from` of size `r`, in order, calling `f` on each until it returns `true`.
+fn combinations(
+    from: &[usize],
+    r: usize,
+    f: &mut dyn FnMut(&[usize]) -> Result<bool, Spent>,
+) -> Result<Option<Vec<usize>>, Spent> {
+    fn go(
+        from: &[usize],
+        r: usize,
+        start: usize,
+        cur: &mut Vec<usize>,
+        f: &mut dyn FnMut(&[usize]) -> Result<bool, Spent>,
+    ) -> Result<bool, Spent> {
+        if cur.len() == r {
+            return f(cur);
+        }
+        for i in start..from.len() {
+            if from.len() - i < r - cur.len() {
+                break;
+            }
+            cur.push(from[i]);
+            if go(from, r, i + 1, cur, f)? {
+                return Ok(true);
+            }
+            cur.pop();
+        }
+        Ok(false)
+    }
+    let mut cur = Vec::new();
+    Ok(go(from, r, 0, &mut cur, f)?.then_some(cur))
+}
+
+fn intersects(a: &RectBounds, b: &RectBounds) -> bool {
+    // Exact sightings: `lo` is the seen coordinate.
+    a[0].lo < b[1].hi && b[0].lo < a[1].hi && a[2].lo < b[3].hi && b[2].lo < a[3].hi
+}
+
+/// Checks every support; reports a smaller repair as [`crate::Violation::NotFewest`] and a
+/// support whose enumeration ran out of budget as [`Undecided`].
+pub fn check(cx: &mut Ctx, finals: &[Final], budget: u64) -> Vec<Undecided> {
+    let mut undecided = Vec::new();
+    let mut found = Vec::new();
+    for f in finals {
+        match support(cx, f, budget) {
+            Ok(Some(v)) => found.push(v),
+            Ok(None) => {}
+            Err(Spent) => undecided.push(Undecided {
+                support: cx.name(f.support).into(),
+                reason: format!(
+                    "the search for a repair with fewer objects than the plan's ran past its budget of {budget} layout solves"
+                ),
+            }),
+        }
+    }
+    cx.out.extend(found);
+    undecided
+}
+
+fn support(cx: &Ctx, f: &Final, budget: u64) -> Result<Option<crate::Violation>, Spent> {
+    let program = cx.program;
+    let mut objects = Vec::new();
+    let mut seen = Vec::new();
+    let mut candidates = Vec::new();
+    let mut always = Vec::new();
+    for (k, o, s) in observations(cx) {
+        if s != f.support || goal_elsewhere(cx, o, s) || objects.contains(&o) {
+            continue;
+        }
+        let i = objects.len();
+        objects.push(o);
+        seen.push(program.fluents[k].at);
+        if program.concept_of(o).kind == ConceptKind::Movable {
+            candidates.push(i);
+        } else {
+            always.push(i);
+        }
+    }
+    for &(o, _, _) in &f.objects {
+        if !objects.contains(&o) {
+            objects.push(o);
+            seen.push(None);
+        }
+    }
+    let moved: Vec<usize> = candidates
+        .iter()
+        .copied()
+        .filter(|&i| f.moved(cx, objects[i]))
+        .collect();
+    if moved.is_empty() {
+        return Ok(None);
+    }
+    let mut sc = Scene {
+        cx,
+        support: f.support,
+        objects,
+        seen,
+        budget,
+    };
+    let with = |extra: &[usize]| -> Vec<usize> { always.iter().chain(extra).copied().collect() };
+    let mut forced = Vec::new();
+    let mut open = Vec::new();
+    for &c in &candidates {
+        if sc.layout(&with(&[c]))?.is_none() {
+            forced.push(c);
+        } else {
+            open.push(c);
+        }
+    }
+    let mut edges = Vec::new();
+    for (k, &a) in open.iter().enumerate() {
+        for &b in &open[k + 1..] {
+            let clash = match (&sc.seen[a], &sc.seen[b]) {
+                (Some(ra), Some(rb)) => intersects(ra, rb),
+                _ => false,
+            };
+            if clash || sc.layout(&with(&[a, b]))?.is_none() {
+                edges.push((a, b));
+            }
+        }
+    }
+    let mut matched: Vec<usize> = Vec::new();
+    for &(a, b) in &edges {
+        if !matched.contains(&a) && !matched.contains(&b) {
+            matched.extend([a, b]);
+        }
+    }
+    let lower = forced.len() + matched.len() / 2;
+    tracing::debug!(support = cx.name(f.support), forced = forced.len(), pairs = edges.len(), lower, moved = moved.len(), "fewest");
+    for size in lower..moved.len() {
+        let r = size - forced.len();
+        let pick = combinations(&open, r, &mut |free: &[usize]| {
+            if !edges.iter().all(|(a, b)| free.contains(a) || free.contains(b)) {
+                return Ok(false);
+            }
+            let stay: Vec<usize> = open.iter().copied().filter(|c| !free.contains(c)).collect();
+            sc.feasible(&with(&stay))
+        })?;
+        if let Some(free) = pick {
+            let names = |v: &mut dyn Iterator<Item = usize>| -> Vec<String> {
+                let mut n: Vec<String> = v.map(|i| cx.name(sc.objects[i]).to_string()).collect();
+                n.sort();
+                n
+            };
+            return Ok(Some(crate::Violation::NotFewest {
+                support: cx.name(f.support).into(),
+                moved: names(&mut moved.iter().copied()),
+                fewer: names(&mut forced.iter().chain(&free).copied()),
+            }));
+        }
+    }
+    Ok(None)
+}
