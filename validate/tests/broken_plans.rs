@@ -1,0 +1,429 @@
+//! Real plans from the planner, accepted as they are, and hand-broken in each way the
+//! certificate checks, each rejected for the right reason (by violation kind).
+
+use serde_json::{json, Value};
+use spatula_core::lang::{read, Source};
+use spatula_core::model::{ConceptKind, Program};
+use spatula_core::plan::{json::report, plan, Options};
+use spatula_validate::{validate, validate_with, BadPlan, Report};
+
+#[path = "../../examples/support/scaling_family.rs"]
+mod scaling_family;
+
+fn domain(name: &str) -> Source {
+    let path = format!("{}/../examples/domains/{name}.spl", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    Source::new(format!("{name}.spl"), text)
+}
+
+fn program(names: &[&str], extra: &str) -> Program {
+    let mut sources: Vec<Source> = names.iter().map(|n| domain(n)).collect();
+    if !extra.is_empty() {
+        sources.push(Source::new("extra.spl", extra));
+    }
+    read(&sources).unwrap_or_else(|e| panic!("{names:?}: {e}"))
+}
+
+fn experiment(n: u32) -> Program {
+    match n {
+        1 => program(&["g5", "layout-right", "exp1"], ""),
+        2 => program(&["g5", "layout-right", "exp2"], ""),
+        3 => program(&["g5", "layout-left", "exp3"], ""),
+        4 => program(&["pr2", "exp4"], ""),
+        _ => program(&["pr2", "exp5"], ""),
+    }
+}
+
+/// The planner's plan, as `plan --json` prints it.
+fn planned(p: &Program) -> Value {
+    let r = report(&plan(p, &Options::default()));
+    assert_eq!(r["status"], "plan", "{r}");
+    r
+}
+
+fn kinds(r: &Report) -> Vec<&'static str> {
+    r.violations.iter().map(|v| v.kind()).collect()
+}
+
+fn assert_valid(p: &Program, v: &Value) {
+    let r = validate(p, v).expect("a plan");
+    assert!(r.is_valid(), "{:#?}\n{v}", r);
+}
+
+/// Asserts the edited plan is rejected, with `kind` among the reasons; returns the messages.
+fn assert_rejected(p: &Program, v: &Value, kind: &str) -> Vec<String> {
+    let r = validate(p, v).expect("a plan");
+    assert!(
+        kinds(&r).contains(&kind),
+        "expected `{kind}` among {:?}:\n{}",
+        kinds(&r),
+        r.violations.iter().map(|v| format!("  {v}\n")).collect::<String>()
+    );
+    r.violations.iter().map(|v| v.to_string()).collect()
+}
+
+/// The index of the action `name(args)`.
+fn action(v: &Value, name: &str, args: &[&str]) -> usize {
+    v["actions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .position(|a| a["name"] == name && a["args"] == json!(args))
+        .unwrap_or_else(|| panic!("no {name}{args:?} in {v}"))
+}
+
+/// The index of the fluent labelled `label`.
+fn fluent(v: &Value, label: &str) -> usize {
+    v["fluents"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .position(|f| f["label"] == label)
+        .unwrap_or_else(|| panic!("no fluent {label} in {v}"))
+}
+
+fn id(v: &Value, key: &str, i: usize) -> String {
+    v[key][i]["id"].as_str().unwrap().to_string()
+}
+
+/// The `placements` entry of `object`.
+fn entry<'v>(v: &'v mut Value, object: &str) -> &'v mut Value {
+    v["placements"]
+        .as_array_mut()
+        .unwrap()
+        .iter_mut()
+        .find(|p| p["object"] == object)
+        .unwrap_or_else(|| panic!("no placement of {object}"))
+}
+
+#[test]
+fn the_planners_plans_for_the_five_experiments_and_the_tidy_up_are_certified() {
+    for n in 1..=5 {
+        let p = experiment(n);
+        assert_valid(&p, &planned(&p));
+    }
+    let p = program(&["g5", "layout-right", "tidy"], "");
+    assert_valid(&p, &planned(&p));
+}
+
+#[test]
+fn the_scaling_family_is_certified_up_to_sixteen_objects() {
+    for n in [2usize, 3, 5, 8, 16] {
+        let p = read(&[Source::new("family.spl", scaling_family::problem(n))]).unwrap();
+        assert_valid(&p, &planned(&p));
+    }
+}
+
+#[test]
+fn an_object_taken_to_the_tray_by_its_goal_is_no_re_placement() {
+    // The README's known limit of the Python checker: the knife leaves the table for its goal.
+    let p = program(
+        &["g5", "layout-right", "exp3"],
+        "object tray2 : tray\ngoal away: on(knife1, tray2)\n",
+    );
+    let v = planned(&p);
+    let knife = v["placements"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|e| e["object"] == "knife1")
+        .cloned();
+    assert_eq!(knife.map(|k| k["moved"].clone()), Some(json!(true)), "{v}");
+    assert_valid(&p, &v);
+}
+
+#[test]
+fn a_status_other_than_plan_is_not_a_plan_and_bad_json_is_bad_input() {
+    let p = experiment(1);
+    let r = validate(&p, &json!({"status": "infeasible", "reason": "x"})).unwrap();
+    assert_eq!(kinds(&r), ["not_a_plan"]);
+    let mut v = planned(&p);
+    v["actions"][0]["start"] = json!("soon");
+    assert!(matches!(validate(&p, &v), Err(BadPlan::WrongType { .. })));
+    let mut v = planned(&p);
+    v.as_object_mut().unwrap().remove("schedule");
+    assert_eq!(validate(&p, &v), Err(BadPlan::Missing("schedule".into())));
+}
+
+#[test]
+fn an_action_that_is_no_ground_operator_is_rejected() {
+    let p = experiment(1);
+    let mut v = planned(&p);
+    v["actions"][0]["name"] = json!("teleport");
+    assert_rejected(&p, &v, "unknown_operator");
+    let mut v = planned(&p);
+    v["actions"][0]["args"] = json!(["cup1", "table9"]);
+    assert_rejected(&p, &v, "unknown_object");
+    let mut v = planned(&p);
+    v["actions"][0]["uses"] = json!({});
+    let msgs = assert_rejected(&p, &v, "wrong_uses");
+    assert!(msgs.iter().any(|m| m.starts_with("a1 place(cup1, tray1)")), "{msgs:?}");
+}
+
+#[test]
+fn a_shifted_action_breaks_its_operators_constraints() {
+    let p = experiment(1);
+    let mut v = planned(&p);
+    let a = id(&v, "actions", action(&v, "place", &["cup1", "table1"]));
+    let s = v["schedule"][&a]["start"].as_i64().unwrap();
+    v["schedule"][&a]["start"] = json!(s + 2);
+    v["schedule"][&a]["end"] = json!(s + 7);
+    let msgs = assert_rejected(&p, &v, "operator_constraint");
+    assert!(msgs.iter().any(|m| m.contains("place(cup1, table1)") && m.contains("met-by")), "{msgs:?}");
+}
+
+#[test]
+fn a_schedule_outside_its_printed_bounds_or_backwards_is_rejected() {
+    let p = experiment(1);
+    let mut v = planned(&p);
+    let a = id(&v, "actions", 0);
+    v["schedule"][&a]["start"] = json!(0);
+    assert_rejected(&p, &v, "outside_bounds");
+    let mut v = planned(&p);
+    v["schedule"][&a]["end"] = json!(0);
+    assert_rejected(&p, &v, "ends_before_start");
+}
+
+#[test]
+fn a_dropped_action_leaves_what_it_achieved_unsupported() {
+    let p = experiment(1);
+    let mut v = planned(&p);
+    let k = action(&v, "place", &["cup1", "tray1"]);
+    v["actions"].as_array_mut().unwrap().remove(k);
+    let msgs = assert_rejected(&p, &v, "unsupported");
+    assert!(msgs.iter().any(|m| m.contains("on(cup1, tray1)")), "{msgs:?}");
+}
+
+#[test]
+fn a_precondition_whose_support_is_dropped_is_rejected() {
+    // Experiment 4: without `sense(table2)`, nothing makes `sensed(table2)` true.
+    let p = experiment(4);
+    let mut v = planned(&p);
+    let k = action(&v, "sense", &["table2"]);
+    v["actions"].as_array_mut().unwrap().remove(k);
+    let msgs = assert_rejected(&p, &v, "unsupported");
+    assert!(msgs.iter().any(|m| m.contains("sensed(table2)")), "{msgs:?}");
+    // Dropping the fluent itself leaves the actions that need it without it.
+    let mut v = planned(&p);
+    let f = v["fluents"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .position(|f| f["predicate"] == "sensed" && f["args"] == json!(["table2"]))
+        .unwrap();
+    v["fluents"].as_array_mut().unwrap().remove(f);
+    let msgs = assert_rejected(&p, &v, "missing_part");
+    assert!(msgs.iter().any(|m| m.contains("requires s: sensed(table2)")), "{msgs:?}");
+}
+
+#[test]
+fn a_dropped_problem_fluent_is_named_by_its_line() {
+    let p = experiment(1);
+    let mut v = planned(&p);
+    let f = fluent(&v, "fork");
+    v["fluents"].as_array_mut().unwrap().remove(f);
+    let msgs = assert_rejected(&p, &v, "problem_fluent_missing");
+    assert!(msgs.iter().any(|m| m.starts_with("input 3:8: the fluent `fork`")), "{msgs:?}");
+}
+
+#[test]
+fn an_over_used_resource_is_rejected() {
+    let p = experiment(1);
+    let mut v = planned(&p);
+    // The fork lying on the table now also takes the arm, which holds the cup from 0.
+    let f = fluent(&v, "fork");
+    v["fluents"][f]["uses"]["arm"] = json!(1);
+    let msgs = assert_rejected(&p, &v, "over_capacity");
+    assert!(msgs.iter().any(|m| m.starts_with("arm is used 2 > 1 from time 0")), "{msgs:?}");
+}
+
+#[test]
+fn capacities_near_i64_max_do_not_wrap() {
+    let mut p = read(&[Source::new(
+        "big.spl",
+        "resource big = 10\nfluent a: p() [[0,0],[10,10]] uses big 1\nfluent b: q() [[0,0],[10,10]] uses big 1\n",
+    )])
+    .unwrap();
+    p.resources[0].capacity = i64::MAX - 1;
+    for f in &mut p.fluents {
+        f.uses[0].amount = 1 << 62;
+    }
+    let f = |id: &str, label: &str, pred: &str| {
+        json!({"id": id, "label": label, "predicate": pred, "args": [], "origin": "initial",
+               "start": [0, 0], "end": [10, 10], "uses": {"big": 1i64 << 62}})
+    };
+    let v = json!({"status": "plan", "horizon": 100000, "actions": [],
+                   "fluents": [f("f1", "a", "p"), f("f2", "b", "q")],
+                   "schedule": {"f1": {"start": 0, "end": 10}, "f2": {"start": 0, "end": 10}},
+                   "placements": []});
+    assert_rejected(&p, &v, "over_capacity");
+}
+
+#[test]
+fn two_objects_that_intersect_while_both_are_there_are_rejected() {
+    let p = experiment(1);
+    let mut v = planned(&p);
+    let fork = fluent(&v, "fork_replaced");
+    let knife = fluent(&v, "knife_replaced");
+    let rect = v["fluents"][fork]["placement"].clone();
+    v["fluents"][knife]["placement"] = rect.clone();
+    for k in ["x1", "x2", "y1", "y2"] {
+        entry(&mut v, "knife1")[k] = rect[k].clone();
+    }
+    let msgs = assert_rejected(&p, &v, "clash");
+    assert!(msgs.iter().any(|m| m.contains("on(knife1, table1)") && m.contains("on(fork1, table1)")), "{msgs:?}");
+}
+
+#[test]
+fn an_unmoved_object_whose_final_placement_changes_is_rejected() {
+    // Experiment 3 keeps the fork where it was seen.
+    let p = experiment(3);
+    let mut v = planned(&p);
+    let e = entry(&mut v, "fork1");
+    assert_eq!(e["moved"], false);
+    e["x1"] = json!(e["x1"].as_i64().unwrap() + 1);
+    e["x2"] = json!(e["x2"].as_i64().unwrap() + 1);
+    assert_rejected(&p, &v, "not_where_seen");
+    // Moving its fluent with it breaks the observation's `at`.
+    let f = fluent(&v, "fork");
+    let pl = v["fluents"][f]["placement"].clone();
+    v["fluents"][f]["placement"]["x1"] = json!(pl["x1"].as_i64().unwrap() + 1);
+    v["fluents"][f]["placement"]["x2"] = json!(pl["x2"].as_i64().unwrap() + 1);
+    assert_rejected(&p, &v, "problem_fluent_at");
+}
+
+#[test]
+fn a_final_layout_that_breaks_the_knowledge_is_rejected() {
+    // Experiment 1: the fork must lie 10..15 left of the cup; put it 4 further left.
+    let p = experiment(1);
+    let mut v = planned(&p);
+    let f = fluent(&v, "fork_replaced");
+    for k in ["x1", "x2"] {
+        let x = v["fluents"][f]["placement"][k].as_i64().unwrap() - 4;
+        v["fluents"][f]["placement"][k] = json!(x);
+        v["fluents"][f]["rect"][k] = json!([x, x]);
+        entry(&mut v, "fork1")[k] = json!(x);
+    }
+    let msgs = assert_rejected(&p, &v, "final_rule");
+    assert!(msgs.iter().any(|m| m.contains("fork <before[10,15], contains> cup")), "{msgs:?}");
+}
+
+#[test]
+fn a_wrong_moved_flag_is_rejected() {
+    let p = experiment(3);
+    let mut v = planned(&p);
+    entry(&mut v, "fork1")["moved"] = json!(true);
+    assert_rejected(&p, &v, "moved_flag");
+    let mut v = planned(&p);
+    entry(&mut v, "knife1")["moved"] = json!(false);
+    assert_rejected(&p, &v, "moved_flag");
+}
+
+/// Experiment 3's plan, edited so that it also picks the fork up and puts it back where it
+/// was: a correct plan in every way but that it re-places one object more than necessary.
+fn exp3_moving_the_fork_too(v: &Value) -> Value {
+    let mut v = v.clone();
+    let h = v["horizon"].as_i64().unwrap();
+    let last = v["actions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|a| v["schedule"][a["id"].as_str().unwrap()]["end"].as_i64().unwrap())
+        .max()
+        .unwrap();
+    let (s, m, e) = (last, last + 5, last + 10);
+    let f = fluent(&v, "fork");
+    let seen = v["fluents"][f]["placement"].clone();
+    let fid = id(&v, "fluents", f);
+    v["schedule"][&fid]["end"] = json!(s + 1);
+    v["fluents"][f]["end"] = json!([s + 1, h]);
+    let acts = v["actions"].as_array_mut().unwrap();
+    for (aid, name, t0, t1) in [("a90", "pick", s, m), ("a91", "place", m, e)] {
+        acts.push(json!({"id": aid, "name": name, "args": ["fork1", "table1"],
+                         "start": [t0, t0], "end": [t1, t1], "uses": {"arm": 1}}));
+    }
+    let rect = json!({"x1": [seen["x1"], seen["x1"]], "x2": [seen["x2"], seen["x2"]],
+                      "y1": [seen["y1"], seen["y1"]], "y2": [seen["y2"], seen["y2"]]});
+    let fl = v["fluents"].as_mut_array();
+    fl.push(json!({"id": "f90", "label": "h", "predicate": "holding", "args": ["fork1"],
+                   "origin": "precondition", "start": [m, m], "end": [m, m],
+                   "uses": {"arm": 1, "located(fork1)": 1}}));
+    fl.push(json!({"id": "f91", "label": "fork_replaced", "predicate": "on", "args": ["fork1", "table1"],
+                   "origin": "replacement", "start": [m, m], "end": [h, h],
+                   "uses": {"located(fork1)": 1}, "rect": rect, "placement": seen}));
+    for (k, t) in [("a90", (s, m)), ("a91", (m, e)), ("f90", (m, m)), ("f91", (m, h))] {
+        v["schedule"][k] = json!({"start": t.0, "end": t.1});
+    }
+    entry(&mut v, "fork1")["moved"] = json!(true);
+    v
+}
+
+trait MutArray {
+    fn as_mut_array(&mut self) -> &mut Vec<Value>;
+}
+
+impl MutArray for Value {
+    fn as_mut_array(&mut self) -> &mut Vec<Value> {
+        self.as_array_mut().expect("an array")
+    }
+}
+
+#[test]
+fn a_plan_that_re_places_an_extra_object_is_not_the_fewest() {
+    let p = experiment(3);
+    let v = exp3_moving_the_fork_too(&planned(&p));
+    let r = validate(&p, &v).unwrap();
+    assert_eq!(kinds(&r), ["not_fewest"], "{r:#?}");
+    assert_eq!(
+        r.violations[0].to_string(),
+        "the plan re-places fork1, knife1 on table1, but re-placing knife1 suffices"
+    );
+}
+
+#[test]
+fn a_fixed_object_that_the_plan_moves_is_rejected() {
+    let mut p = experiment(3);
+    let fork = p.concepts.iter().position(|c| c.name == "fork").unwrap();
+    p.concepts[fork].kind = ConceptKind::Fixed;
+    let v = exp3_moving_the_fork_too(&planned(&experiment(3)));
+    let msgs = assert_rejected(&p, &v, "fixed_moved");
+    assert!(msgs.iter().any(|m| m == "fork1 is fixed, but a91 place(fork1, table1) moves it"), "{msgs:?}");
+}
+
+#[test]
+fn a_goal_that_does_not_hold_at_the_end_is_rejected() {
+    let p = experiment(1);
+    let mut v = planned(&p);
+    let g = id(&v, "fluents", fluent(&v, "cup"));
+    let h = v["horizon"].as_i64().unwrap();
+    v["schedule"][&g]["end"] = json!(h - 1);
+    let msgs = assert_rejected(&p, &v, "goal_unmet");
+    assert!(msgs.iter().any(|m| m.contains("the goal `cup: on(cup1, table1)`")), "{msgs:?}");
+}
+
+#[test]
+fn a_broken_constraint_line_is_rejected() {
+    let p = experiment(1);
+    let v = planned(&p);
+    // The same plan against the problem with one more line: the cup before the knife.
+    let stricter = program(&["g5", "layout-right", "exp1"], "constraint cup before knife\n");
+    let msgs = assert_rejected(&stricter, &v, "constraint_broken");
+    assert!(msgs.iter().any(|m| m.starts_with("`constraint cup before knife`")), "{msgs:?}");
+    // And a line the plan keeps.
+    let kept = program(&["g5", "layout-right", "exp1"], "constraint knife before cup\n");
+    assert_valid(&kept, &v);
+}
+
+#[test]
+fn an_enumeration_past_its_budget_is_undecided_not_passed() {
+    let p = program(&["g5", "layout-right", "tidy"], "");
+    let v = planned(&p);
+    let options = spatula_validate::Options {
+        budget: 3,
+        ..Default::default()
+    };
+    let r = validate_with(&p, &v, &options).unwrap();
+    assert!(r.violations.is_empty(), "{r:#?}");
+    assert_eq!(r.undecided.len(), 1, "{r:#?}");
+    assert!(!r.is_valid());
+}
