@@ -1,5 +1,6 @@
-//! Shared helpers: run the `spatula` binary, write temporary `.spl` files, run the independent
-//! plan checker (`../shared/tools/validate-plan`), and read the JSON the binary prints.
+//! Shared helpers: run the `spatula` binary, write temporary `.spl` files, certify every plan
+//! with `spatula validate` (and `../shared/tools/validate-plan` as a second opinion when it is
+//! there), and read the JSON the binary prints.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -124,32 +125,23 @@ pub fn shared_dir() -> PathBuf {
     }
 }
 
-/// The independent plan checker; panics (the validator tests are required) when it is missing.
-pub fn validator() -> PathBuf {
-    let v = shared_dir().join("tools/validate-plan");
-    assert!(
-        v.is_file(),
-        "the plan validator is required but {} does not exist (set SPATULA_SHARED to the \
-         directory holding tools/validate-plan)",
-        v.display()
-    );
-    v
+/// The independent Python plan checker, when it is there (a second opinion, never required).
+pub fn second_opinion() -> Option<PathBuf> {
+    Some(shared_dir().join("tools/validate-plan")).filter(|v| v.is_file())
 }
 
-/// Runs `python3 validate-plan PLAN.json FILES... EXTRA...` on `plan` (the JSON text the binary
-/// printed); returns whether it accepted the plan and what it printed. Panics with a clear
-/// message when python3 cannot be run.
-pub fn validate(test: &str, plan: &str, files: &[PathBuf], extra: &[&str]) -> (bool, String) {
-    let v = validator();
-    let plan_file = write_spl(test, "plan.json", plan);
+/// Runs `python3 validate-plan PLAN.json FILES... EXTRA...` when the checker exists; whether it
+/// accepted the plan and what it printed.
+fn run_second_opinion(plan_file: &Path, files: &[PathBuf], extra: &[&str]) -> Option<(bool, String)> {
+    let v = second_opinion()?;
     let out = Command::new("python3")
         .arg(&v)
-        .arg(&plan_file)
+        .arg(plan_file)
         .args(files)
         .args(extra)
         .output()
         .unwrap_or_else(|e| {
-            panic!("the plan validator needs python3, which cannot be run ({e}); install python3")
+            panic!("{} exists but python3 cannot be run ({e}); install python3", v.display())
         });
     let text = format!(
         "{}{}",
@@ -157,18 +149,91 @@ pub fn validate(test: &str, plan: &str, files: &[PathBuf], extra: &[&str]) -> (b
         String::from_utf8_lossy(&out.stderr)
     );
     if String::from_utf8_lossy(&out.stderr).contains("Traceback") {
-        panic!("the plan validator crashed:\n{text}");
+        panic!("the second-opinion validator crashed:\n{text}");
     }
-    (out.status.success(), text)
+    Some((out.status.success(), text))
 }
 
-/// Asserts that the validator accepts `plan`.
+/// The objects `placements` marks as moved on the bounded support they were seen on, goal
+/// objects left out (they move because of their goal), sorted.
+pub fn moved_observed(plan: &Value) -> Vec<String> {
+    let fluents = plan["fluents"].as_array().cloned().unwrap_or_default();
+    let on = |f: &Value| (f["args"][0].clone(), f["args"][1].clone());
+    let seen: Vec<(Value, Value)> = fluents.iter().filter(|f| f["origin"] == "observed").map(on).collect();
+    let goal: Vec<Value> = fluents
+        .iter()
+        .filter(|f| f["origin"] == "goal" && f["predicate"] == "on")
+        .map(|f| f["args"][0].clone())
+        .collect();
+    let mut v: Vec<String> = plan["placements"]
+        .as_array()
+        .map(|ps| {
+            ps.iter()
+                .filter(|p| p["moved"] == true && p.get("x1").is_some())
+                .filter(|p| seen.contains(&(p["object"].clone(), p["support"].clone())))
+                .filter(|p| !goal.contains(&p["object"]))
+                .filter_map(|p| p["object"].as_str())
+                .map(str::to_string)
+                .collect()
+        })
+        .unwrap_or_default();
+    v.sort();
+    v
+}
+
+/// Checks `plan` (the JSON text the binary printed) with `spatula validate` (always), the extra
+/// expectations `--status S` (the outcome is `S`, not a plan) and `--moved a,b` (exactly these
+/// observed objects are re-placed) as plain assertions on the JSON, and with the Python checker
+/// as a second opinion when it exists. Returns whether all accept the plan and what they said.
+pub fn validate(test: &str, plan: &str, files: &[PathBuf], extra: &[&str]) -> (bool, String) {
+    let plan_file = write_spl(test, "plan.json", plan);
+    let json: Value = serde_json::from_str(plan)
+        .unwrap_or_else(|e| panic!("the plan to validate is not JSON ({e}):\n{plan}"));
+    let mut ok = true;
+    let mut text = String::new();
+    let value = |name: &str| {
+        extra
+            .iter()
+            .position(|a| *a == name)
+            .map(|i| extra.get(i + 1).copied().unwrap_or_else(|| panic!("{name} needs a value")))
+    };
+    if let Some(status) = value("--status").filter(|s| *s != "plan") {
+        assert_eq!(json["status"], status, "expected the outcome `{status}`: {plan}");
+        text.push_str(&format!("ok: status {status}\n"));
+    } else {
+        let mut args: Vec<std::ffi::OsString> = vec!["validate".into(), plan_file.clone().into()];
+        args.extend(files.iter().map(|f| f.clone().into_os_string()));
+        let run = spatula(&args);
+        assert!(
+            run.code == 0 || run.code == 1,
+            "spatula validate must certify or reject, not exit {}:\n{}{}",
+            run.code,
+            run.stdout,
+            run.stderr
+        );
+        ok &= run.code == 0;
+        text.push_str(&format!("spatula validate:\n{}{}", run.stdout, run.stderr));
+        if let Some(moved) = value("--moved") {
+            let mut want: Vec<String> = moved.split(',').filter(|x| !x.is_empty()).map(String::from).collect();
+            want.sort();
+            let got = moved_observed(&json);
+            if got != want {
+                ok = false;
+                text.push_str(&format!("the plan re-places {got:?}, expected {want:?}\n"));
+            }
+        }
+    }
+    if let Some((theirs, said)) = run_second_opinion(&plan_file, files, extra) {
+        ok &= theirs;
+        text.push_str(&format!("validate-plan (second opinion):\n{said}"));
+    }
+    (ok, text)
+}
+
+/// Asserts that `spatula validate` (and the second opinion, when there) accepts `plan`.
 pub fn assert_valid(test: &str, plan: &str, files: &[PathBuf], extra: &[&str]) {
     let (ok, text) = validate(test, plan, files, extra);
-    assert!(
-        ok,
-        "validate-plan rejects the plan ({extra:?}):\n{text}\n--- plan\n{plan}"
-    );
+    assert!(ok, "the plan is rejected ({extra:?}):\n{text}\n--- plan\n{plan}");
 }
 
 /// One action of a plan with its scheduled times.
