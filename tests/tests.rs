@@ -27,3 +27,5 @@ mod ipc_python;
 mod scaling;
 // Output into a pipe the reader closes early: no panic.
 mod pipes;
+// `spatula validate`: exit statuses, one line per violation, `--json`.
+mod validate_cli;
