@@ -8,7 +8,8 @@
 //! Pruning, a necessary condition of this module's own: an object that cannot stay even with
 //! every other movable object free must be in `C` (forced); two that cannot both stay (their
 //! sightings intersect, or pinning both is inconsistent) need one of them in `C`, so `C` covers
-//! these pairs, and a matching of them bounds `|C|` from below. Sizes from that bound up to
+//! these pairs, and disjoint cliques of such pairs bound `|C|` from below
+//! (all but one object of each clique moves). Sizes from that bound up to
 //! `|M| - 1` are enumerated, within a budget of layout solves; past it the support is
 //! [`Undecided`].
 
@@ -105,6 +106,29 @@ impl Scene<'_> {
         }
         Ok(false)
     }
+}
+
+/// A lower bound on how many of `open` a repair re-places: greedily, disjoint cliques of pairs
+/// that cannot both stay; all but one of each clique must move.
+fn clique_bound(open: &[usize], edges: &[(usize, usize)]) -> usize {
+    let adjacent = |a: usize, b: usize| edges.contains(&(a.min(b), a.max(b)));
+    let mut used = vec![false; open.len()];
+    let mut bound = 0;
+    for i in 0..open.len() {
+        if used[i] {
+            continue;
+        }
+        used[i] = true;
+        let mut clique = vec![open[i]];
+        for j in i + 1..open.len() {
+            if !used[j] && clique.iter().all(|&c| adjacent(c, open[j])) {
+                used[j] = true;
+                clique.push(open[j]);
+            }
+        }
+        bound += clique.len() - 1;
+    }
+    bound
 }
 
 /// Combinations of `from` of size `r`, in order, calling `f` on each until it returns `true`.
@@ -227,13 +251,7 @@ fn support(cx: &Ctx, f: &Final, budget: u64) -> Result<Option<crate::Violation>,
             }
         }
     }
-    let mut matched: Vec<usize> = Vec::new();
-    for &(a, b) in &edges {
-        if !matched.contains(&a) && !matched.contains(&b) {
-            matched.extend([a, b]);
-        }
-    }
-    let lower = forced.len() + matched.len() / 2;
+    let lower = forced.len() + clique_bound(&open, &edges);
     tracing::debug!(support = cx.name(f.support), forced = forced.len(), pairs = edges.len(), lower, moved = moved.len(), "fewest");
     for size in lower..moved.len() {
         let r = size - forced.len();

@@ -304,11 +304,24 @@ fn departures(cx: &mut Ctx, finals: &[Final]) {
                 detail: "it ends there, but its entry has no coordinates".into(),
             });
         }
-        let to_bounded = e
-            .support
-            .as_deref()
-            .and_then(|s| cx.program.object(s))
-            .is_some_and(|s| cx.program.is_bounded_support(s));
+        let to = e.support.as_deref().and_then(|s| cx.program.object(s));
+        let to_bounded = to.is_some_and(|s| cx.program.is_bounded_support(s));
+        let ends_there = |s| {
+            (0..cx.doc.fluents.len()).any(|i| {
+                cx.doc.fluents[i].at.1 == cx.doc.horizon
+                    && cx.atoms[i]
+                        .as_ref()
+                        .and_then(|a| cx.program.spatial_args(a))
+                        == Some((o, s))
+            })
+        };
+        if let Some(s) = to.filter(|&s| !to_bounded && !ends_there(s)) {
+            out.push(Violation::FinalPlacement {
+                object: e.object.clone(),
+                support: cx.name(s).into(),
+                detail: "no fluent of the plan holds it there at the end".into(),
+            });
+        }
         if to_bounded {
             out.push(Violation::FinalPlacement {
                 object: e.object.clone(),

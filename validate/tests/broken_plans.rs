@@ -427,3 +427,48 @@ fn an_enumeration_past_its_budget_is_undecided_not_passed() {
     assert_eq!(r.undecided.len(), 1, "{r:#?}");
     assert!(!r.is_valid());
 }
+
+/// `k` objects seen on a table in the reverse of the order the knowledge wants: every two clash,
+/// so all but one must move.
+fn reversed_row(k: usize) -> String {
+    let mut s = String::from(
+        "horizon 100000\nspace 1000\nresource arm = 1\nresource located(?obj) = 1\n\
+         concept table support\nconcept tray support unbounded\n\
+         object table1 : table at [0,200] x [0,100]\nobject tray1 : tray\n",
+    );
+    let g5 = std::fs::read_to_string(format!("{}/../examples/domains/g5.spl", env!("CARGO_MANIFEST_DIR")))
+        .expect("g5.spl");
+    let ops = &g5[g5.find("operator pick").expect("pick")..g5.find("object table1").expect("table1")];
+    s.push_str(ops);
+    for i in 0..k {
+        let x = 10 * (k - i);
+        s.push_str(&format!(
+            "concept c{i}\nsize c{i} [4,4] x [4,4]\nspatial c{i} <d[1,inf)[1,inf), d[1,inf)[1,inf)> table\n\
+             object o{i} : c{i}\nfluent s{i}: on(o{i}, table1) [[0,0],[1,inf)] at [{x},{}] x [10,14] uses located(o{i}) 1\n",
+            x + 4
+        ));
+    }
+    for i in 1..k {
+        s.push_str(&format!("spatial c{} <b[1,inf), eq> c{i}\n", i - 1));
+    }
+    s
+}
+
+#[test]
+fn a_row_in_reverse_order_is_certified_by_the_clique_bound() {
+    let p = read(&[Source::new("row.spl", reversed_row(10))]).unwrap();
+    let v = planned(&p);
+    let r = validate_with(&p, &v, &spatula_validate::Options { budget: 200, ..Default::default() }).unwrap();
+    assert!(r.is_valid(), "all but one move, and the bound proves it with no search: {r:#?}");
+}
+
+#[test]
+fn a_departure_to_where_the_object_is_not_is_rejected() {
+    let p = program(
+        &["g5", "layout-right", "exp3"],
+        "object tray2 : tray\ngoal away: on(knife1, tray2)\n",
+    );
+    let mut v = planned(&p);
+    entry(&mut v, "knife1")["support"] = json!("tray1");
+    assert_rejected(&p, &v, "final_placement");
+}
