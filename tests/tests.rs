@@ -29,3 +29,5 @@ mod scaling;
 mod pipes;
 // `spatula validate`: exit statuses, one line per violation, `--json`.
 mod validate_cli;
+// Planner properties over generated problems: certified plans, honest time-outs, determinism.
+mod properties;

@@ -1,0 +1,173 @@
+//! Planner properties over generated problems (a random table, knowledge, observations, one or
+//! two arms): every plan passes `spatula_validate::validate`; a time-out is never reported as
+//! infeasible; a constraint added to an infeasible problem never yields a plan; the same input
+//! gives the same plan.
+
+use std::time::Duration;
+
+use proptest::prelude::*;
+use serde_json::Value;
+use spatula_core::lang::{read, Source};
+use spatula_core::model::Program;
+use spatula_core::plan::{json::report, plan, Options};
+
+/// One object of a generated problem.
+#[derive(Clone, Debug)]
+struct Thing {
+    w: i64,
+    h: i64,
+    /// Where it is seen on the table (lower-left corner), or `None`: held, with a goal there.
+    seen: Option<(i64, i64)>,
+}
+
+/// A generated problem.
+#[derive(Clone, Debug)]
+struct Problem {
+    arms: u32,
+    things: Vec<Thing>,
+    /// `spatial c_a <rx, all> c_b`: (a, b, a left of b?, gap upper bound).
+    rules: Vec<(usize, usize, bool, i64)>,
+}
+
+const OPERATORS: &str = "operator pick(?obj, ?loc)
+  duration [5, inf)
+  uses arm 1
+  requires o: on(?obj, ?loc) uses located(?obj) 1
+  achieves h: holding(?obj) uses arm 1, located(?obj) 1
+  this {overlapped-by, finishes} o
+  h met-by this
+end
+operator place(?obj, ?loc)
+  duration [5, inf)
+  uses arm 1
+  requires h: holding(?obj) uses arm 1, located(?obj) 1
+  achieves o: on(?obj, ?loc) uses located(?obj) 1
+  this met-by h
+  this {starts, overlaps} o
+end
+";
+
+const ANY: &str = "{b, bi, m, mi, o, oi, d, di, s, si, f, fi, eq}";
+
+impl Problem {
+    fn text(&self) -> String {
+        let mut s = format!(
+            "horizon 100000\nspace 1000\nresource arm = {}\nresource located(?obj) = 1\n\
+             concept table support\nconcept tray support unbounded\n\
+             object table1 : table at [0,60] x [0,40]\nobject tray1 : tray\n{OPERATORS}",
+            self.arms
+        );
+        for (i, t) in self.things.iter().enumerate() {
+            s.push_str(&format!(
+                "concept c{i}\nsize c{i} [{w},{w}] x [{h},{h}]\n\
+                 spatial c{i} <d[1,inf)[1,inf), d[1,inf)[1,inf)> table\nobject o{i} : c{i}\n",
+                w = t.w,
+                h = t.h
+            ));
+        }
+        for &(a, b, left, gap) in &self.rules {
+            let rel = if left { "b" } else { "bi" };
+            s.push_str(&format!("spatial c{a} <{rel}[1,{gap}], {ANY}> c{b}\n"));
+        }
+        for (i, t) in self.things.iter().enumerate() {
+            match t.seen {
+                Some((x, y)) => s.push_str(&format!(
+                    "fluent s{i}: on(o{i}, table1) [[0,0],[1,inf)] at [{x},{}] x [{y},{}] uses located(o{i}) 1\n",
+                    x + t.w,
+                    y + t.h
+                )),
+                None => s.push_str(&format!(
+                    "fluent s{i}: holding(o{i}) [[0,0],[1,inf)] uses arm 1, located(o{i}) 1\n\
+                     goal g{i}: on(o{i}, table1)\n"
+                )),
+            }
+        }
+        s
+    }
+}
+
+fn problem() -> impl Strategy<Value = Problem> {
+    let thing = (3i64..=8, 3i64..=8, prop::option::weighted(0.8, (1i64..=45, 1i64..=25)))
+        .prop_map(|(w, h, seen)| Thing { w, h, seen });
+    (1u32..=2, prop::collection::vec(thing, 1..=4))
+        .prop_flat_map(|(arms, things)| {
+            let n = things.len();
+            let rule = (0..n, 0..n, any::<bool>(), 4i64..=20);
+            let rules = prop::collection::vec(rule, 0..=n)
+                .prop_map(|rs| rs.into_iter().filter(|(a, b, _, _)| a < b).collect());
+            (Just(arms), Just(things), rules)
+        })
+        .prop_map(|(arms, things, rules)| Problem {
+            arms,
+            things,
+            rules,
+        })
+}
+
+fn program(text: &str) -> Program {
+    read(&[Source::new("generated.spl", text)])
+        .unwrap_or_else(|e| panic!("the generated problem reads: {e}\n{text}"))
+}
+
+/// Plans with a generous limit (so a slow case is a time-out, never a hang).
+fn planned(p: &Program, limit: Duration) -> Value {
+    report(&plan(
+        p,
+        &Options {
+            timeout: Some(limit),
+        },
+    ))
+}
+
+fn without_micros(mut v: Value) -> Value {
+    if let Some(s) = v.get_mut("stats").and_then(Value::as_object_mut) {
+        s.remove("micros");
+    }
+    v
+}
+
+const LIMIT: Duration = Duration::from_secs(20);
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+
+    #[test]
+    fn every_plan_is_certified_and_the_same_input_gives_the_same_plan(pb in problem()) {
+        let text = pb.text();
+        let p = program(&text);
+        let first = planned(&p, LIMIT);
+        if first["status"] == "plan" {
+            let r = spatula_validate::validate(&p, &first).expect("the planner's JSON is a plan");
+            prop_assert!(r.is_valid(), "{r:#?}\n{text}\n{first}");
+        }
+        let again = planned(&p, LIMIT);
+        if first["status"] != "timeout" && again["status"] != "timeout" {
+            prop_assert_eq!(without_micros(first), without_micros(again), "{}", text);
+        }
+    }
+
+    #[test]
+    fn a_time_out_is_never_reported_as_infeasible(pb in problem()) {
+        let p = program(&pb.text());
+        let full = planned(&p, LIMIT);
+        let tiny = planned(&p, Duration::from_micros(50));
+        prop_assert!(
+            tiny["status"] == "timeout" || tiny["status"] == full["status"],
+            "with a tiny limit: {}, without: {}", tiny["status"], full["status"]
+        );
+    }
+
+    #[test]
+    fn a_constraint_added_to_an_infeasible_problem_never_yields_a_plan(
+        pb in problem(),
+        deadline in 0i64..=200,
+    ) {
+        let text = pb.text();
+        let p = program(&text);
+        if planned(&p, LIMIT)["status"] == "infeasible" {
+            let stricter = format!("{text}constraint deadline s0 [0,{deadline}]\n");
+            let out = planned(&program(&stricter), LIMIT);
+            prop_assert_ne!(&out["status"], "plan", "{}", stricter);
+        }
+    }
+}
