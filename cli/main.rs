@@ -32,7 +32,10 @@ fn main() -> ExitCode {
             return ExitCode::from(EXIT_BAD_INPUT);
         }
     };
-    if matches!(cmd, args::Command::Check(_) | args::Command::Plan(_) | args::Command::Validate(_)) {
+    if matches!(
+        cmd,
+        args::Command::Check(_) | args::Command::Plan(_) | args::Command::Validate(_)
+    ) {
         // Like any filter: when the reader of our output goes away (`| head`), stop quietly
         // instead of failing on the broken pipe.
         // SAFETY: setting a signal's disposition to its default before any thread starts.
@@ -56,7 +59,9 @@ fn main() -> ExitCode {
         args::Command::Serve(g) => serve_cmd::run(&g),
         args::Command::Sim(role, g) => sim_cmd::run(&role, &g),
         args::Command::Demo(g) => demo_cmd::run(&g),
-        args::Command::Validate(g) => validate_cmd::run(&g.files[0], &g.files[1..], g.flag("--json")),
+        args::Command::Validate(g) => {
+            validate_cmd::run(&g.files[0], &g.files[1..], g.flag("--json"))
+        }
     };
     ExitCode::from(code)
 }

@@ -21,9 +21,8 @@ pub fn run(plan_path: &str, files: &[String], json: bool) -> u8 {
     };
     let plan: Value = match std::fs::read(plan_path)
         .map_err(|e| format!("{plan_path}: cannot read the file: {e}"))
-        .and_then(|b| {
-            serde_json::from_slice(&b).map_err(|e| format!("{plan_path}: not JSON: {e}"))
-        }) {
+        .and_then(|b| serde_json::from_slice(&b).map_err(|e| format!("{plan_path}: not JSON: {e}")))
+    {
         Ok(v) => v,
         Err(msg) => {
             eprintln!("spatula: {msg}");

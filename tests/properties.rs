@@ -87,7 +87,11 @@ impl Problem {
 }
 
 fn problem() -> impl Strategy<Value = Problem> {
-    let thing = (3i64..=8, 3i64..=8, prop::option::weighted(0.8, (1i64..=45, 1i64..=25)))
+    let thing = (
+        3i64..=8,
+        3i64..=8,
+        prop::option::weighted(0.8, (1i64..=45, 1i64..=25)),
+    )
         .prop_map(|(w, h, seen)| Thing { w, h, seen });
     (1u32..=2, prop::collection::vec(thing, 1..=4))
         .prop_flat_map(|(arms, things)| {

@@ -132,7 +132,11 @@ pub fn second_opinion() -> Option<PathBuf> {
 
 /// Runs `python3 validate-plan PLAN.json FILES... EXTRA...` when the checker exists; whether it
 /// accepted the plan and what it printed.
-fn run_second_opinion(plan_file: &Path, files: &[PathBuf], extra: &[&str]) -> Option<(bool, String)> {
+fn run_second_opinion(
+    plan_file: &Path,
+    files: &[PathBuf],
+    extra: &[&str],
+) -> Option<(bool, String)> {
     let v = second_opinion()?;
     let out = Command::new("python3")
         .arg(&v)
@@ -141,7 +145,10 @@ fn run_second_opinion(plan_file: &Path, files: &[PathBuf], extra: &[&str]) -> Op
         .args(extra)
         .output()
         .unwrap_or_else(|e| {
-            panic!("{} exists but python3 cannot be run ({e}); install python3", v.display())
+            panic!(
+                "{} exists but python3 cannot be run ({e}); install python3",
+                v.display()
+            )
         });
     let text = format!(
         "{}{}",
@@ -159,7 +166,11 @@ fn run_second_opinion(plan_file: &Path, files: &[PathBuf], extra: &[&str]) -> Op
 pub fn moved_observed(plan: &Value) -> Vec<String> {
     let fluents = plan["fluents"].as_array().cloned().unwrap_or_default();
     let on = |f: &Value| (f["args"][0].clone(), f["args"][1].clone());
-    let seen: Vec<(Value, Value)> = fluents.iter().filter(|f| f["origin"] == "observed").map(on).collect();
+    let seen: Vec<(Value, Value)> = fluents
+        .iter()
+        .filter(|f| f["origin"] == "observed")
+        .map(on)
+        .collect();
     let goal: Vec<Value> = fluents
         .iter()
         .filter(|f| f["origin"] == "goal" && f["predicate"] == "on")
@@ -192,13 +203,18 @@ pub fn validate(test: &str, plan: &str, files: &[PathBuf], extra: &[&str]) -> (b
     let mut ok = true;
     let mut text = String::new();
     let value = |name: &str| {
-        extra
-            .iter()
-            .position(|a| *a == name)
-            .map(|i| extra.get(i + 1).copied().unwrap_or_else(|| panic!("{name} needs a value")))
+        extra.iter().position(|a| *a == name).map(|i| {
+            extra
+                .get(i + 1)
+                .copied()
+                .unwrap_or_else(|| panic!("{name} needs a value"))
+        })
     };
     if let Some(status) = value("--status").filter(|s| *s != "plan") {
-        assert_eq!(json["status"], status, "expected the outcome `{status}`: {plan}");
+        assert_eq!(
+            json["status"], status,
+            "expected the outcome `{status}`: {plan}"
+        );
         text.push_str(&format!("ok: status {status}\n"));
     } else {
         let mut args: Vec<std::ffi::OsString> = vec!["validate".into(), plan_file.clone().into()];
@@ -214,7 +230,11 @@ pub fn validate(test: &str, plan: &str, files: &[PathBuf], extra: &[&str]) -> (b
         ok &= run.code == 0;
         text.push_str(&format!("spatula validate:\n{}{}", run.stdout, run.stderr));
         if let Some(moved) = value("--moved") {
-            let mut want: Vec<String> = moved.split(',').filter(|x| !x.is_empty()).map(String::from).collect();
+            let mut want: Vec<String> = moved
+                .split(',')
+                .filter(|x| !x.is_empty())
+                .map(String::from)
+                .collect();
             want.sort();
             let got = moved_observed(&json);
             if got != want {
@@ -233,7 +253,10 @@ pub fn validate(test: &str, plan: &str, files: &[PathBuf], extra: &[&str]) -> (b
 /// Asserts that `spatula validate` (and the second opinion, when there) accepts `plan`.
 pub fn assert_valid(test: &str, plan: &str, files: &[PathBuf], extra: &[&str]) {
     let (ok, text) = validate(test, plan, files, extra);
-    assert!(ok, "the plan is rejected ({extra:?}):\n{text}\n--- plan\n{plan}");
+    assert!(
+        ok,
+        "the plan is rejected ({extra:?}):\n{text}\n--- plan\n{plan}"
+    );
 }
 
 /// One action of a plan with its scheduled times.

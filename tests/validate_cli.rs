@@ -32,7 +32,10 @@ fn a_broken_plan_exits_1_with_one_line_per_violation_naming_file_and_line() {
     let (_, mut plan) = util::plan_json(&util::experiment(1));
     // Drop the observed fork: the problem's line 8 of exp1.spl is missing from the plan.
     let fluents = plan["fluents"].as_array_mut().expect("fluents");
-    let k = fluents.iter().position(|f| f["label"] == "fork").expect("fork");
+    let k = fluents
+        .iter()
+        .position(|f| f["label"] == "fork")
+        .expect("fork");
     fluents.remove(k);
     let run = validate("vcli_broken", &plan, &[]);
     assert_eq!(run.code, 1, "{}{}", run.stdout, run.stderr);

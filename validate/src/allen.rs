@@ -224,9 +224,7 @@ mod tests {
 
     /// Every interval with ends in `0..=5`.
     fn intervals() -> Vec<(i64, i64)> {
-        (0..=5)
-            .flat_map(|s| (s..=5).map(move |e| (s, e)))
-            .collect()
+        (0..=5).flat_map(|s| (s..=5).map(move |e| (s, e))).collect()
     }
 
     #[test]
@@ -252,16 +250,23 @@ mod tests {
             let rel = Relation::Set(vec![r]);
             for a in intervals().into_iter().filter(|(s, e)| s < e) {
                 for b in intervals().into_iter().filter(|(s, e)| s < e) {
-                    assert_eq!(holds(&rel, Ends { a, b }), means(r, a, b), "{{{r}}} {a:?} {b:?}");
+                    assert_eq!(
+                        holds(&rel, Ends { a, b }),
+                        means(r, a, b),
+                        "{{{r}}} {a:?} {b:?}"
+                    );
                 }
             }
         }
     }
 
+    /// A relation with bounds, two intervals, and whether it holds between them.
+    type Case = (Allen, Vec<Range>, (i64, i64), (i64, i64), bool);
+
     #[test]
     fn metric_bounds_follow_the_table_line_by_line() {
         let r = |lo, hi| Range::new(lo, hi);
-        let cases: Vec<(Allen, Vec<Range>, (i64, i64), (i64, i64), bool)> = vec![
+        let cases: Vec<Case> = vec![
             // before [l,u]: b⁻ − a⁺ ∈ [l,u]
             (Allen::Before, vec![r(10, 15)], (0, 5), (15, 20), true),
             (Allen::Before, vec![r(10, 15)], (0, 5), (21, 30), false),
@@ -270,18 +275,72 @@ mod tests {
             (Allen::After, vec![r(10, 15)], (25, 30), (0, 15), true),
             (Allen::After, vec![r(10, 15)], (24, 30), (0, 15), false),
             // overlaps: b⁻ − a⁻; a⁺ − b⁻; b⁺ − a⁺
-            (Allen::Overlaps, vec![r(2, 2), r(3, 3), r(4, 4)], (0, 5), (2, 9), true),
-            (Allen::Overlaps, vec![r(2, 2), r(3, 3), r(4, 4)], (0, 5), (2, 10), false),
+            (
+                Allen::Overlaps,
+                vec![r(2, 2), r(3, 3), r(4, 4)],
+                (0, 5),
+                (2, 9),
+                true,
+            ),
+            (
+                Allen::Overlaps,
+                vec![r(2, 2), r(3, 3), r(4, 4)],
+                (0, 5),
+                (2, 10),
+                false,
+            ),
             // overlapped-by: a⁻ − b⁻; b⁺ − a⁻; a⁺ − b⁺
-            (Allen::OverlappedBy, vec![r(2, 2), r(3, 3), r(4, 4)], (2, 9), (0, 5), true),
-            (Allen::OverlappedBy, vec![r(2, 2), r(3, 3), r(4, 4)], (2, 9), (0, 6), false),
+            (
+                Allen::OverlappedBy,
+                vec![r(2, 2), r(3, 3), r(4, 4)],
+                (2, 9),
+                (0, 5),
+                true,
+            ),
+            (
+                Allen::OverlappedBy,
+                vec![r(2, 2), r(3, 3), r(4, 4)],
+                (2, 9),
+                (0, 6),
+                false,
+            ),
             // during: a⁻ − b⁻ ∈ [l1,u1]; b⁺ − a⁺ ∈ [l2,u2]
-            (Allen::During, vec![r(5, 5), r(5, 20)], (5, 10), (0, 30), true),
-            (Allen::During, vec![r(5, 5), r(5, 20)], (5, 10), (0, 31), false),
-            (Allen::During, vec![r(5, 5), r(5, 20)], (6, 10), (0, 30), false),
+            (
+                Allen::During,
+                vec![r(5, 5), r(5, 20)],
+                (5, 10),
+                (0, 30),
+                true,
+            ),
+            (
+                Allen::During,
+                vec![r(5, 5), r(5, 20)],
+                (5, 10),
+                (0, 31),
+                false,
+            ),
+            (
+                Allen::During,
+                vec![r(5, 5), r(5, 20)],
+                (6, 10),
+                (0, 30),
+                false,
+            ),
             // contains: b⁻ − a⁻; a⁺ − b⁺
-            (Allen::Contains, vec![r(1, 1), r(2, 2)], (0, 10), (1, 8), true),
-            (Allen::Contains, vec![r(1, 1), r(2, 2)], (0, 10), (1, 9), false),
+            (
+                Allen::Contains,
+                vec![r(1, 1), r(2, 2)],
+                (0, 10),
+                (1, 8),
+                true,
+            ),
+            (
+                Allen::Contains,
+                vec![r(1, 1), r(2, 2)],
+                (0, 10),
+                (1, 9),
+                false,
+            ),
             // starts: a⁻ = b⁻; b⁺ − a⁺ ∈ [l,u]
             (Allen::Starts, vec![r(3, 3)], (0, 5), (0, 8), true),
             (Allen::Starts, vec![r(3, 3)], (0, 5), (0, 9), false),
@@ -300,7 +359,11 @@ mod tests {
         ];
         for (rel, bounds, a, b, want) in cases {
             let r = Relation::Atomic(rel, bounds.clone());
-            assert_eq!(holds(&r, Ends { a, b }), want, "{rel}{bounds:?} {a:?} {b:?}");
+            assert_eq!(
+                holds(&r, Ends { a, b }),
+                want,
+                "{rel}{bounds:?} {a:?} {b:?}"
+            );
         }
     }
 
@@ -320,7 +383,10 @@ mod tests {
         assert!(!holds(&rel, ends((0, 5), (4, 9))));
         // {overlapped-by, finishes}: the pick's `this {oi, f} o`.
         let rel = Relation::Set(vec![Allen::OverlappedBy, Allen::Finishes]);
-        assert!(holds(&rel, ends((4, 9), (0, 5))), "the object leaves during the pick");
+        assert!(
+            holds(&rel, ends((4, 9), (0, 5))),
+            "the object leaves during the pick"
+        );
         assert!(holds(&rel, ends((4, 9), (0, 9))), "or as it ends");
         assert!(!holds(&rel, ends((4, 9), (0, 10))), "not after it");
         assert!(!holds(&rel, ends((4, 9), (0, 4))), "nor before it starts");

@@ -87,7 +87,8 @@ impl Search<'_> {
             if only_last && !(touches(*a) || touches(*b)) {
                 continue;
             }
-            let (Some(ia), Some(ib)) = (self.interval(*a, chosen), self.interval(*b, chosen)) else {
+            let (Some(ia), Some(ib)) = (self.interval(*a, chosen), self.interval(*b, chosen))
+            else {
                 continue;
             };
             if let Some(d) = allen::broken(rel, Ends { a: ia, b: ib }) {
@@ -104,7 +105,12 @@ impl Search<'_> {
             if !allen::unary_holds(*kind, iv, *range) {
                 let (lo, hi) = allen::ends(*range);
                 return Some((
-                    format!("{} {} {}", allen::unary_name(*kind), self.part(*p), allen::bounds_text(lo, hi)),
+                    format!(
+                        "{} {} {}",
+                        allen::unary_name(*kind),
+                        self.part(*p),
+                        allen::bounds_text(lo, hi)
+                    ),
                     format!("it is scheduled at [{}, {}]", iv.0, iv.1),
                 ));
             }
@@ -152,7 +158,11 @@ impl Search<'_> {
         let mut idx = vec![0usize; self.candidates.len()];
         let mut steps = 0u64;
         loop {
-            let chosen: Vec<usize> = idx.iter().zip(&self.candidates).map(|(&i, c)| c[i]).collect();
+            let chosen: Vec<usize> = idx
+                .iter()
+                .zip(&self.candidates)
+                .map(|(&i, c)| c[i])
+                .collect();
             let n = self.count_broken(&chosen);
             if let Some(b) = self.broken(&chosen, false) {
                 if best.as_ref().is_none_or(|(m, _)| n < *m) {
@@ -258,9 +268,12 @@ fn choices(cx: &mut Ctx, i: usize) -> Vec<Vec<usize>> {
     }
     s.run(&mut Vec::new());
     if s.found.is_empty() {
-        let (constraint, detail) = s
-            .explain()
-            .unwrap_or_else(|| ("its constraints".into(), "no choice of fluents meets them".into()));
+        let (constraint, detail) = s.explain().unwrap_or_else(|| {
+            (
+                "its constraints".into(),
+                "no choice of fluents meets them".into(),
+            )
+        });
         cx.out.push(Violation::OperatorConstraint {
             action: a.text(),
             constraint,
@@ -325,7 +338,15 @@ fn select(options: &[Vec<Assignment>], needed: &[bool], n_fluents: usize) -> Opt
     }
     let mut pick = Vec::new();
     let mut steps = 0;
-    go(0, options, &mut vec![false; n_fluents], &mut pick, needed, &mut steps).then_some(pick)
+    go(
+        0,
+        options,
+        &mut vec![false; n_fluents],
+        &mut pick,
+        needed,
+        &mut steps,
+    )
+    .then_some(pick)
 }
 
 /// Checks every action against its operator and that every fluent is supported.
@@ -339,7 +360,10 @@ pub fn check(cx: &mut Ctx) {
     let needed: Vec<bool> = cx.problem.iter().map(Option::is_none).collect();
     let pick = select(&options, &needed, cx.doc.fluents.len()).unwrap_or_else(|| {
         // No choice covers everything: the first choice of each action, for the messages.
-        options.iter().map(|o| if o.is_empty() { usize::MAX } else { 0 }).collect()
+        options
+            .iter()
+            .map(|o| if o.is_empty() { usize::MAX } else { 0 })
+            .collect()
     });
     let mut claims: Vec<Vec<usize>> = vec![Vec::new(); cx.doc.fluents.len()];
     for (i, &j) in pick.iter().enumerate() {

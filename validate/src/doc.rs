@@ -138,10 +138,12 @@ fn int(v: &Value, at: &str) -> Result<i64, BadPlan> {
 }
 
 fn text(v: &Value, at: &str) -> Result<String, BadPlan> {
-    v.as_str().map(str::to_string).ok_or_else(|| BadPlan::WrongType {
-        at: at.to_string(),
-        expected: "a string",
-    })
+    v.as_str()
+        .map(str::to_string)
+        .ok_or_else(|| BadPlan::WrongType {
+            at: at.to_string(),
+            expected: "a string",
+        })
 }
 
 fn array<'v>(v: &'v Value, at: &str) -> Result<&'v Vec<Value>, BadPlan> {
@@ -319,13 +321,22 @@ mod tests {
 
     #[test]
     fn shapes_that_are_not_a_plan_are_named() {
-        assert_eq!(read(&json!([1])).unwrap_err().to_string(), "`the plan` should be a JSON object");
-        assert_eq!(read(&json!({"status": "plan"})), Err(BadPlan::Missing("horizon".into())));
+        assert_eq!(
+            read(&json!([1])).unwrap_err().to_string(),
+            "`the plan` should be a JSON object"
+        );
+        assert_eq!(
+            read(&json!({"status": "plan"})),
+            Err(BadPlan::Missing("horizon".into()))
+        );
         let v = json!({"status": "plan", "horizon": 10, "schedule": {}, "placements": [], "fluents": [],
                        "actions": [{"id": "a1", "name": "p", "args": [], "start": [0], "end": [1, 2]}]});
         assert_eq!(
             read(&v),
-            Err(BadPlan::WrongType { at: "actions[0].start".into(), expected: "a pair [lower, upper]" })
+            Err(BadPlan::WrongType {
+                at: "actions[0].start".into(),
+                expected: "a pair [lower, upper]"
+            })
         );
         let v = json!({"status": "plan", "horizon": 10, "schedule": {}, "placements": [], "fluents": [],
                        "actions": [{"id": "a1", "name": "p", "args": [], "start": [0, 0], "end": [1, 2]}]});

@@ -81,7 +81,12 @@ impl Scene<'_> {
         self.apart(l, &places, &pairs)
     }
 
-    fn apart(&mut self, l: Layout, places: &[usize], pairs: &[(usize, usize)]) -> Result<bool, Spent> {
+    fn apart(
+        &mut self,
+        l: Layout,
+        places: &[usize],
+        pairs: &[(usize, usize)],
+    ) -> Result<bool, Spent> {
         let may_overlap = |a: usize, b: usize| {
             let (ra, rb) = (l.bounds(places[a]), l.bounds(places[b]));
             ra[0].0 < rb[1].1 && rb[0].0 < ra[1].1 && ra[2].0 < rb[3].1 && rb[2].0 < ra[3].1
@@ -100,7 +105,9 @@ impl Scene<'_> {
         for (first, second, axis) in ways {
             self.spend()?;
             let mut next = l.clone();
-            if next.separate(places[first], places[second], axis) && self.apart(next, places, &rest)? {
+            if next.separate(places[first], places[second], axis)
+                && self.apart(next, places, &rest)?
+            {
                 return Ok(true);
             }
         }
@@ -252,11 +259,21 @@ fn support(cx: &Ctx, f: &Final, budget: u64) -> Result<Option<crate::Violation>,
         }
     }
     let lower = forced.len() + clique_bound(&open, &edges);
-    tracing::debug!(support = cx.name(f.support), forced = forced.len(), pairs = edges.len(), lower, moved = moved.len(), "fewest");
+    tracing::debug!(
+        support = cx.name(f.support),
+        forced = forced.len(),
+        pairs = edges.len(),
+        lower,
+        moved = moved.len(),
+        "fewest"
+    );
     for size in lower..moved.len() {
         let r = size - forced.len();
         let pick = combinations(&open, r, &mut |free: &[usize]| {
-            if !edges.iter().all(|(a, b)| free.contains(a) || free.contains(b)) {
+            if !edges
+                .iter()
+                .all(|(a, b)| free.contains(a) || free.contains(b))
+            {
                 return Ok(false);
             }
             let stay: Vec<usize> = open.iter().copied().filter(|c| !free.contains(c)).collect();

@@ -89,6 +89,7 @@ pub fn check(cx: &mut Ctx) -> Vec<Final> {
         pairs(cx, f);
         adherence(cx, f);
     }
+    stray_entries(cx, &finals);
     departures(cx, &finals);
     lost(cx, &finals);
     fixed(cx);
@@ -113,7 +114,10 @@ fn entries(cx: &mut Ctx, f: &Final) {
             [] => out.push(Violation::FinalPlacement {
                 object: oname.into(),
                 support: sname.clone(),
-                detail: format!("{} holds at the end but `placements` has no entry", fl.text()),
+                detail: format!(
+                    "{} holds at the end but `placements` has no entry",
+                    fl.text()
+                ),
             }),
             [e] => {
                 if e.rect != Some(p) {
@@ -226,7 +230,10 @@ fn adherence(cx: &mut Ctx, f: &Final) {
     let rect_of = |c| {
         if c == program.objects[f.support.ix()].concept {
             program.objects[f.support.ix()].at.as_ref().and_then(|at| {
-                let v: Vec<i64> = at.iter().filter_map(|r| (r.lo == r.hi).then_some(r.lo)).collect();
+                let v: Vec<i64> = at
+                    .iter()
+                    .filter_map(|r| (r.lo == r.hi).then_some(r.lo))
+                    .collect();
                 <[i64; 4]>::try_from(v).ok()
             })
         } else {
@@ -276,6 +283,24 @@ fn adherence(cx: &mut Ctx, f: &Final) {
     }
     if out.is_empty() {
         out.push(Violation::FinalLayout { support: sname });
+    }
+    cx.out.extend(out);
+}
+
+/// Entries with coordinates on a support where nothing of the plan ends.
+fn stray_entries(cx: &mut Ctx, finals: &[Final]) {
+    let mut out = Vec::new();
+    for e in cx.doc.placements.iter().filter(|e| e.rect.is_some()) {
+        let known = finals
+            .iter()
+            .any(|f| e.support.as_deref() == Some(cx.name(f.support)));
+        if !known {
+            out.push(Violation::FinalPlacement {
+                object: e.object.clone(),
+                support: e.support.clone().unwrap_or_else(|| "no support".into()),
+                detail: "no fluent of the plan holds it there at the end".into(),
+            });
+        }
     }
     cx.out.extend(out);
 }

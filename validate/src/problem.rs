@@ -112,11 +112,11 @@ pub fn goal_fluents(cx: &Ctx) -> Vec<Option<usize>> {
                 let f = &cx.doc.fluents[*i];
                 cx.atoms[*i].as_ref() == Some(&g.atom) && f.at.1 == h && outside(g, f.at).is_none()
             };
-            let all = 0..cx.doc.fluents.len();
+            let mut all = 0..cx.doc.fluents.len();
             all.clone()
                 .filter(meets)
                 .find(|&i| cx.doc.fluents[i].label == g.label)
-                .or_else(|| all.filter(meets).next())
+                .or_else(|| all.find(meets))
         })
         .collect()
 }

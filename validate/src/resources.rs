@@ -58,7 +58,11 @@ pub fn check(cx: &mut Ctx) {
             }
             continue;
         };
-        let mut starts: Vec<i64> = uses.iter().filter(|u| u.at.0 < u.at.1).map(|u| u.at.0).collect();
+        let mut starts: Vec<i64> = uses
+            .iter()
+            .filter(|u| u.at.0 < u.at.1)
+            .map(|u| u.at.0)
+            .collect();
         starts.sort_unstable();
         starts.dedup();
         for t in starts {

@@ -26,7 +26,13 @@ pub fn check(cx: &mut Ctx) {
     cx.out.extend(out);
 }
 
-fn interval(item: &str, printed: (Bounds, Bounds), at: (i64, i64), h: i64, out: &mut Vec<Violation>) {
+fn interval(
+    item: &str,
+    printed: (Bounds, Bounds),
+    at: (i64, i64),
+    h: i64,
+    out: &mut Vec<Violation>,
+) {
     for (what, value, bounds) in [("start", at.0, printed.0), ("end", at.1, printed.1)] {
         if !(bounds.0..=bounds.1).contains(&value) {
             out.push(Violation::OutsideBounds {

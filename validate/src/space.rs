@@ -35,7 +35,10 @@ pub fn support_box(cx: &Ctx, s: ObjectId) -> [i64; 4] {
 
 /// Whether `(w, h)` is a size the object's concept allows; the allowed size as text if not.
 pub fn size_ok(cx: &Ctx, object: ObjectId, p: &[i64; 4]) -> Result<(), String> {
-    let (w, h) = (i128::from(p[1]) - i128::from(p[0]), i128::from(p[3]) - i128::from(p[2]));
+    let (w, h) = (
+        i128::from(p[1]) - i128::from(p[0]),
+        i128::from(p[3]) - i128::from(p[2]),
+    );
     match cx.program.concept_of(object).size {
         Some((rw, rh)) => {
             let (wl, wh) = allen::ends(rw);

@@ -11,7 +11,10 @@ use spatula_validate::{validate, validate_with, BadPlan, Report};
 mod scaling_family;
 
 fn domain(name: &str) -> Source {
-    let path = format!("{}/../examples/domains/{name}.spl", env!("CARGO_MANIFEST_DIR"));
+    let path = format!(
+        "{}/../examples/domains/{name}.spl",
+        env!("CARGO_MANIFEST_DIR")
+    );
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
     Source::new(format!("{name}.spl"), text)
 }
@@ -57,7 +60,10 @@ fn assert_rejected(p: &Program, v: &Value, kind: &str) -> Vec<String> {
         kinds(&r).contains(&kind),
         "expected `{kind}` among {:?}:\n{}",
         kinds(&r),
-        r.violations.iter().map(|v| format!("  {v}\n")).collect::<String>()
+        r.violations
+            .iter()
+            .map(|v| format!("  {v}\n"))
+            .collect::<String>()
     );
     r.violations.iter().map(|v| v.to_string()).collect()
 }
@@ -157,7 +163,10 @@ fn an_action_that_is_no_ground_operator_is_rejected() {
     let mut v = planned(&p);
     v["actions"][0]["uses"] = json!({});
     let msgs = assert_rejected(&p, &v, "wrong_uses");
-    assert!(msgs.iter().any(|m| m.starts_with("a1 place(cup1, tray1)")), "{msgs:?}");
+    assert!(
+        msgs.iter().any(|m| m.starts_with("a1 place(cup1, tray1)")),
+        "{msgs:?}"
+    );
 }
 
 #[test]
@@ -169,7 +178,11 @@ fn a_shifted_action_breaks_its_operators_constraints() {
     v["schedule"][&a]["start"] = json!(s + 2);
     v["schedule"][&a]["end"] = json!(s + 7);
     let msgs = assert_rejected(&p, &v, "operator_constraint");
-    assert!(msgs.iter().any(|m| m.contains("place(cup1, table1)") && m.contains("met-by")), "{msgs:?}");
+    assert!(
+        msgs.iter()
+            .any(|m| m.contains("place(cup1, table1)") && m.contains("met-by")),
+        "{msgs:?}"
+    );
 }
 
 #[test]
@@ -191,7 +204,10 @@ fn a_dropped_action_leaves_what_it_achieved_unsupported() {
     let k = action(&v, "place", &["cup1", "tray1"]);
     v["actions"].as_array_mut().unwrap().remove(k);
     let msgs = assert_rejected(&p, &v, "unsupported");
-    assert!(msgs.iter().any(|m| m.contains("on(cup1, tray1)")), "{msgs:?}");
+    assert!(
+        msgs.iter().any(|m| m.contains("on(cup1, tray1)")),
+        "{msgs:?}"
+    );
 }
 
 #[test]
@@ -202,7 +218,10 @@ fn a_precondition_whose_support_is_dropped_is_rejected() {
     let k = action(&v, "sense", &["table2"]);
     v["actions"].as_array_mut().unwrap().remove(k);
     let msgs = assert_rejected(&p, &v, "unsupported");
-    assert!(msgs.iter().any(|m| m.contains("sensed(table2)")), "{msgs:?}");
+    assert!(
+        msgs.iter().any(|m| m.contains("sensed(table2)")),
+        "{msgs:?}"
+    );
     // Dropping the fluent itself leaves the actions that need it without it.
     let mut v = planned(&p);
     let f = v["fluents"]
@@ -213,7 +232,11 @@ fn a_precondition_whose_support_is_dropped_is_rejected() {
         .unwrap();
     v["fluents"].as_array_mut().unwrap().remove(f);
     let msgs = assert_rejected(&p, &v, "missing_part");
-    assert!(msgs.iter().any(|m| m.contains("requires s: sensed(table2)")), "{msgs:?}");
+    assert!(
+        msgs.iter()
+            .any(|m| m.contains("requires s: sensed(table2)")),
+        "{msgs:?}"
+    );
 }
 
 #[test]
@@ -223,7 +246,11 @@ fn a_dropped_problem_fluent_is_named_by_its_line() {
     let f = fluent(&v, "fork");
     v["fluents"].as_array_mut().unwrap().remove(f);
     let msgs = assert_rejected(&p, &v, "problem_fluent_missing");
-    assert!(msgs.iter().any(|m| m.starts_with("input 3:8: the fluent `fork`")), "{msgs:?}");
+    assert!(
+        msgs.iter()
+            .any(|m| m.starts_with("input 3:8: the fluent `fork`")),
+        "{msgs:?}"
+    );
 }
 
 #[test]
@@ -234,7 +261,11 @@ fn an_over_used_resource_is_rejected() {
     let f = fluent(&v, "fork");
     v["fluents"][f]["uses"]["arm"] = json!(1);
     let msgs = assert_rejected(&p, &v, "over_capacity");
-    assert!(msgs.iter().any(|m| m.starts_with("arm is used 2 > 1 from time 0")), "{msgs:?}");
+    assert!(
+        msgs.iter()
+            .any(|m| m.starts_with("arm is used 2 > 1 from time 0")),
+        "{msgs:?}"
+    );
 }
 
 #[test]
@@ -271,7 +302,11 @@ fn two_objects_that_intersect_while_both_are_there_are_rejected() {
         entry(&mut v, "knife1")[k] = rect[k].clone();
     }
     let msgs = assert_rejected(&p, &v, "clash");
-    assert!(msgs.iter().any(|m| m.contains("on(knife1, table1)") && m.contains("on(fork1, table1)")), "{msgs:?}");
+    assert!(
+        msgs.iter()
+            .any(|m| m.contains("on(knife1, table1)") && m.contains("on(fork1, table1)")),
+        "{msgs:?}"
+    );
 }
 
 #[test]
@@ -305,7 +340,11 @@ fn a_final_layout_that_breaks_the_knowledge_is_rejected() {
         entry(&mut v, "fork1")[k] = json!(x);
     }
     let msgs = assert_rejected(&p, &v, "final_rule");
-    assert!(msgs.iter().any(|m| m.contains("fork <before[10,15], contains> cup")), "{msgs:?}");
+    assert!(
+        msgs.iter()
+            .any(|m| m.contains("fork <before[10,15], contains> cup")),
+        "{msgs:?}"
+    );
 }
 
 #[test]
@@ -328,7 +367,11 @@ fn exp3_moving_the_fork_too(v: &Value) -> Value {
         .as_array()
         .unwrap()
         .iter()
-        .map(|a| v["schedule"][a["id"].as_str().unwrap()]["end"].as_i64().unwrap())
+        .map(|a| {
+            v["schedule"][a["id"].as_str().unwrap()]["end"]
+                .as_i64()
+                .unwrap()
+        })
         .max()
         .unwrap();
     let (s, m, e) = (last, last + 5, last + 10);
@@ -345,13 +388,20 @@ fn exp3_moving_the_fork_too(v: &Value) -> Value {
     let rect = json!({"x1": [seen["x1"], seen["x1"]], "x2": [seen["x2"], seen["x2"]],
                       "y1": [seen["y1"], seen["y1"]], "y2": [seen["y2"], seen["y2"]]});
     let fl = v["fluents"].as_mut_array();
-    fl.push(json!({"id": "f90", "label": "h", "predicate": "holding", "args": ["fork1"],
+    fl.push(
+        json!({"id": "f90", "label": "h", "predicate": "holding", "args": ["fork1"],
                    "origin": "precondition", "start": [m, m], "end": [m, m],
-                   "uses": {"arm": 1, "located(fork1)": 1}}));
+                   "uses": {"arm": 1, "located(fork1)": 1}}),
+    );
     fl.push(json!({"id": "f91", "label": "fork_replaced", "predicate": "on", "args": ["fork1", "table1"],
                    "origin": "replacement", "start": [m, m], "end": [h, h],
                    "uses": {"located(fork1)": 1}, "rect": rect, "placement": seen}));
-    for (k, t) in [("a90", (s, m)), ("a91", (m, e)), ("f90", (m, m)), ("f91", (m, h))] {
+    for (k, t) in [
+        ("a90", (s, m)),
+        ("a91", (m, e)),
+        ("f90", (m, m)),
+        ("f91", (m, h)),
+    ] {
         v["schedule"][k] = json!({"start": t.0, "end": t.1});
     }
     entry(&mut v, "fork1")["moved"] = json!(true);
@@ -387,7 +437,11 @@ fn a_fixed_object_that_the_plan_moves_is_rejected() {
     p.concepts[fork].kind = ConceptKind::Fixed;
     let v = exp3_moving_the_fork_too(&planned(&experiment(3)));
     let msgs = assert_rejected(&p, &v, "fixed_moved");
-    assert!(msgs.iter().any(|m| m == "fork1 is fixed, but a91 place(fork1, table1) moves it"), "{msgs:?}");
+    assert!(
+        msgs.iter()
+            .any(|m| m == "fork1 is fixed, but a91 place(fork1, table1) moves it"),
+        "{msgs:?}"
+    );
 }
 
 #[test]
@@ -398,7 +452,11 @@ fn a_goal_that_does_not_hold_at_the_end_is_rejected() {
     let h = v["horizon"].as_i64().unwrap();
     v["schedule"][&g]["end"] = json!(h - 1);
     let msgs = assert_rejected(&p, &v, "goal_unmet");
-    assert!(msgs.iter().any(|m| m.contains("the goal `cup: on(cup1, table1)`")), "{msgs:?}");
+    assert!(
+        msgs.iter()
+            .any(|m| m.contains("the goal `cup: on(cup1, table1)`")),
+        "{msgs:?}"
+    );
 }
 
 #[test]
@@ -406,11 +464,21 @@ fn a_broken_constraint_line_is_rejected() {
     let p = experiment(1);
     let v = planned(&p);
     // The same plan against the problem with one more line: the cup before the knife.
-    let stricter = program(&["g5", "layout-right", "exp1"], "constraint cup before knife\n");
+    let stricter = program(
+        &["g5", "layout-right", "exp1"],
+        "constraint cup before knife\n",
+    );
     let msgs = assert_rejected(&stricter, &v, "constraint_broken");
-    assert!(msgs.iter().any(|m| m.starts_with("`constraint cup before knife`")), "{msgs:?}");
+    assert!(
+        msgs.iter()
+            .any(|m| m.starts_with("`constraint cup before knife`")),
+        "{msgs:?}"
+    );
     // And a line the plan keeps.
-    let kept = program(&["g5", "layout-right", "exp1"], "constraint knife before cup\n");
+    let kept = program(
+        &["g5", "layout-right", "exp1"],
+        "constraint knife before cup\n",
+    );
     assert_valid(&kept, &v);
 }
 
@@ -436,9 +504,13 @@ fn reversed_row(k: usize) -> String {
          concept table support\nconcept tray support unbounded\n\
          object table1 : table at [0,200] x [0,100]\nobject tray1 : tray\n",
     );
-    let g5 = std::fs::read_to_string(format!("{}/../examples/domains/g5.spl", env!("CARGO_MANIFEST_DIR")))
-        .expect("g5.spl");
-    let ops = &g5[g5.find("operator pick").expect("pick")..g5.find("object table1").expect("table1")];
+    let g5 = std::fs::read_to_string(format!(
+        "{}/../examples/domains/g5.spl",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .expect("g5.spl");
+    let ops =
+        &g5[g5.find("operator pick").expect("pick")..g5.find("object table1").expect("table1")];
     s.push_str(ops);
     for i in 0..k {
         let x = 10 * (k - i);
@@ -458,8 +530,19 @@ fn reversed_row(k: usize) -> String {
 fn a_row_in_reverse_order_is_certified_by_the_clique_bound() {
     let p = read(&[Source::new("row.spl", reversed_row(10))]).unwrap();
     let v = planned(&p);
-    let r = validate_with(&p, &v, &spatula_validate::Options { budget: 200, ..Default::default() }).unwrap();
-    assert!(r.is_valid(), "all but one move, and the bound proves it with no search: {r:#?}");
+    let r = validate_with(
+        &p,
+        &v,
+        &spatula_validate::Options {
+            budget: 200,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!(
+        r.is_valid(),
+        "all but one move, and the bound proves it with no search: {r:#?}"
+    );
 }
 
 #[test]
