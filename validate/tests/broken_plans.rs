@@ -555,3 +555,62 @@ fn a_departure_to_where_the_object_is_not_is_rejected() {
     entry(&mut v, "knife1")["support"] = json!("tray1");
     assert_rejected(&p, &v, "final_placement");
 }
+
+/// Every number of `v`, as a path of keys and indices.
+fn number_paths(v: &Value, path: &mut Vec<Value>, out: &mut Vec<Vec<Value>>) {
+    match v {
+        Value::Number(_) => out.push(path.clone()),
+        Value::Array(a) => {
+            for (i, x) in a.iter().enumerate() {
+                path.push(json!(i));
+                number_paths(x, path, out);
+                path.pop();
+            }
+        }
+        Value::Object(m) => {
+            for (k, x) in m {
+                path.push(json!(k));
+                number_paths(x, path, out);
+                path.pop();
+            }
+        }
+        _ => {}
+    }
+}
+
+fn at_path<'v>(v: &'v mut Value, path: &[Value]) -> &'v mut Value {
+    path.iter().fold(v, |v, k| match k {
+        Value::String(s) => &mut v[s.as_str()],
+        _ => &mut v[k.as_u64().unwrap_or(0) as usize],
+    })
+}
+
+#[test]
+fn extreme_numbers_anywhere_never_panic_and_are_judged() {
+    let p = experiment(4);
+    let v = planned(&p);
+    let mut paths = Vec::new();
+    number_paths(&v, &mut Vec::new(), &mut paths);
+    for path in paths.iter().filter(|p| p[0] != "stats") {
+        for x in [i64::MIN, -1, i64::MAX] {
+            let mut w = v.clone();
+            *at_path(&mut w, path) = json!(x);
+            // Bad input or a verdict, never a panic; and never a silent pass of a changed time,
+            // coordinate or amount that the plan relies on.
+            let relied_on = ["schedule", "placements", "horizon"]
+                .iter()
+                .any(|k| path[0] == *k)
+                || path.iter().any(|k| k == "placement")
+                || path.iter().any(|k| k == "uses") && {
+                    // A use over an interval of no length takes nothing at any instant.
+                    let item =
+                        &v[path[0].as_str().unwrap_or("")][path[1].as_u64().unwrap_or(0) as usize];
+                    let at = &v["schedule"][item["id"].as_str().unwrap_or("")];
+                    at["start"] != at["end"]
+                };
+            if let Ok(r) = validate(&p, &w) {
+                assert!(!relied_on || !r.is_valid(), "{path:?} = {x} passes");
+            }
+        }
+    }
+}
