@@ -58,11 +58,30 @@ pub fn spatula_on(cmd: &str, files: &[PathBuf], extra: &[&str]) -> Run {
     spatula(&args)
 }
 
-/// `spatula plan --json FILES...`, its exit status and JSON.
+/// `spatula plan --json FILES...`, its exit status and JSON; a plan is certified by
+/// `spatula validate` before it is returned.
 pub fn plan_json(files: &[PathBuf]) -> (Run, Value) {
     let run = spatula_on("plan", files, &["--json"]);
     let json = run.json();
+    if json["status"] == "plan" {
+        certify(&run.stdout, files);
+    }
     (run, json)
+}
+
+/// Asserts that `spatula validate` certifies `plan` (the JSON text) for `files`.
+pub fn certify(plan: &str, files: &[PathBuf]) {
+    static N: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = N.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let plan_file = write_spl("certify", &format!("plan{n}.json"), plan);
+    let mut args: Vec<std::ffi::OsString> = vec!["validate".into(), plan_file.into()];
+    args.extend(files.iter().map(|f| f.clone().into_os_string()));
+    let run = spatula(&args);
+    assert_eq!(
+        run.code, 0,
+        "spatula validate rejects the plan:\n{}{}\n--- plan\n{plan}",
+        run.stdout, run.stderr
+    );
 }
 
 /// `spatula check --json FILES...`, its exit status and JSON.
