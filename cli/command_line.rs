@@ -34,6 +34,14 @@ fn demo_exit_status() -> String {
     )
 }
 
+/// The exit statuses of `validate`.
+fn validate_exit_status() -> String {
+    format!(
+        "Exit status: {EXIT_OK} the plan is valid, {EXIT_NO} it is not, {EXIT_BAD_INPUT} bad input, \
+         {EXIT_TIMEOUT} the fewest-objects check ran out of its budget (undecided)"
+    )
+}
+
 /// Spatula: an on-robot task planner that reasons about space, time, resources and causality.
 #[derive(Debug, Parser)]
 #[command(
@@ -74,12 +82,19 @@ pub enum Command {
     /// table is set
     #[command(after_help = demo_exit_status())]
     Demo(DemoArgs),
+    /// Check a plan (the JSON of `plan --json`) against the program with plain arithmetic,
+    /// sharing no reasoning with the planner, and print every violation
+    #[command(after_help = validate_exit_status())]
+    Validate(ValidateArgs),
 }
 
 impl Command {
-    /// Whether the command is a filter whose output may go to a pipe (`plan`, `check`).
+    /// Whether the command is a filter whose output may go to a pipe (`plan`, `check`, `validate`).
     pub fn is_filter(&self) -> bool {
-        matches!(self, Command::Plan(_) | Command::Check(_))
+        matches!(
+            self,
+            Command::Plan(_) | Command::Check(_) | Command::Validate(_)
+        )
     }
 }
 
@@ -89,6 +104,19 @@ pub struct CheckArgs {
     #[command(flatten)]
     pub files: ProgramFiles,
     /// Print the report as JSON
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// What `validate` was asked.
+#[derive(Clone, Debug, PartialEq, Eq, clap::Args)]
+pub struct ValidateArgs {
+    /// The plan: the JSON `spatula plan --json` prints
+    #[arg(value_name = "PLAN.json")]
+    pub plan: String,
+    #[command(flatten)]
+    pub files: ProgramFiles,
+    /// Print the verdict as JSON
     #[arg(long)]
     pub json: bool,
 }

@@ -13,6 +13,7 @@ mod plan_cmd;
 mod serve_cmd;
 mod sim_cmd;
 mod svg;
+mod validate_cmd;
 
 use std::process::ExitCode;
 
@@ -45,6 +46,7 @@ fn main() -> ExitCode {
         Command::Serve(a) => serve_cmd::run(a),
         Command::Sim { role } => sim_cmd::run(role),
         Command::Demo(a) => demo_cmd::run(a),
+        Command::Validate(a) => validate_cmd::run(&a.plan, &a.files, a.json),
     };
     ExitCode::from(code)
 }

@@ -29,3 +29,7 @@ mod scaling;
 mod pipes;
 // The command line (clap): `--help` of every command, `--version`, wrong options exit 2, `--svg`.
 mod cli;
+// `spatula validate`: exit statuses, one line per violation, `--json`.
+mod validate_cli;
+// Planner properties over generated problems: certified plans, honest time-outs, determinism.
+mod properties;
