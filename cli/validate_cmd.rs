@@ -14,8 +14,8 @@ use crate::{EXIT_BAD_INPUT, EXIT_NO, EXIT_OK, EXIT_TIMEOUT};
 pub fn run(plan_path: &str, files: &[String], json: bool) -> u8 {
     let program = match read_program(files) {
         Ok(p) => p,
-        Err(msg) => {
-            eprintln!("spatula: {msg}");
+        Err(e) => {
+            e.report(json);
             return EXIT_BAD_INPUT;
         }
     };
