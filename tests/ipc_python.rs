@@ -3,7 +3,6 @@
 //! the plan of exp1, and a goal request of its own yields a plan that accounts for its
 //! observation.
 
-use std::process::Command;
 use std::time::Duration;
 
 use serde_json::Value;
@@ -11,33 +10,6 @@ use serde_json::Value;
 use crate::ipc_util::*;
 
 const SECS: fn(u64) -> Duration = Duration::from_secs;
-
-/// Fails (does not skip) unless `python3` can import `iceoryx2` 0.10.0.
-fn require_python_iceoryx2() {
-    let out = Command::new("python3")
-        .args([
-            "-c",
-            "import iceoryx2, importlib.metadata as m; print(m.version('iceoryx2'))",
-        ])
-        .output()
-        .unwrap_or_else(|e| {
-            panic!(
-                "cannot run python3 ({e}): install python3 and then \
-                 `python3 -m pip install iceoryx2==0.10.0`"
-            )
-        });
-    let version = String::from_utf8_lossy(&out.stdout).trim().to_string();
-    assert!(
-        out.status.success(),
-        "python3 cannot import iceoryx2: run `python3 -m pip install iceoryx2==0.10.0`\n{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert_eq!(
-        version, "0.10.0",
-        "python3 has iceoryx2 {version}, the Rust side 0.10.0 (services refuse other \
-         versions): run `python3 -m pip install iceoryx2==0.10.0`"
-    );
-}
 
 fn texts(plan: &Value) -> Vec<String> {
     plan["actions"]
@@ -58,7 +30,8 @@ fn texts(plan: &Value) -> Vec<String> {
 
 #[test]
 fn ipc_python_client_gets_the_plan_of_the_rust_planner() {
-    require_python_iceoryx2();
+    // Fails (does not skip) when no interpreter with the pinned iceoryx2 can be had.
+    let python = spatula_testkit::python().unwrap_or_else(|e| panic!("{e}"));
     let files = exp1();
     let fp = fingerprint_of(&files);
     let mut bus = Bus::new("python");
@@ -74,7 +47,7 @@ fn ipc_python_client_gets_the_plan_of_the_rust_planner() {
         bus.prefix.clone(),
         bus.robot.clone(),
     ];
-    let client = bus.spawn("client.py", "python3", &args);
+    let client = bus.spawn("client.py", &python, &args);
     let status = bus.proc(client).wait_exit(SECS(20));
     bus.proc(client).wait_output(SECS(5));
     let log = bus.proc(client).log();

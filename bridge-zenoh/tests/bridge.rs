@@ -3,7 +3,8 @@
 //! scouting off and a unique port per test.
 //!
 //! Needs the planner binary: `cargo build -p spatula` (`cargo test --workspace` builds it).
-//! The Python test needs `pip install eclipse-zenoh==1.10.2`.
+//! The Python test's interpreter (with the pinned `eclipse-zenoh`) comes from
+//! `spatula_testkit::python()`.
 
 mod common;
 
@@ -216,22 +217,14 @@ fn rust_subscriber_gets_plan_status_and_observations() {
 #[test]
 fn python_subscriber_gets_plan_and_status() {
     let _serial = serial();
-    let import = Command::new("python3")
-        .args(["-c", "import zenoh"])
-        .output()
-        .expect("python3 runs");
-    assert!(
-        import.status.success(),
-        "python3 cannot `import zenoh`: pip install eclipse-zenoh==1.10.2\n{}",
-        String::from_utf8_lossy(&import.stderr)
-    );
+    let python = spatula_testkit::python().unwrap_or_else(|e| panic!("{e}"));
     let p = port(2);
     let mut rig = Rig::new("bz_py", "rz_b");
     rig.planner();
     rig.perception(10);
     rig.bridge("bridge", p, &[]);
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/python/monitor.py");
-    let out = Command::new("python3")
+    let out = Command::new(&python)
         .args([
             script,
             "--connect",
@@ -244,7 +237,7 @@ fn python_subscriber_gets_plan_and_status() {
         ])
         .env("PYTHONDONTWRITEBYTECODE", "1")
         .output()
-        .expect("python3 runs");
+        .unwrap_or_else(|e| panic!("cannot run {}: {e}", python.display()));
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(
         out.status.success(),

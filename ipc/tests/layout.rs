@@ -415,11 +415,17 @@ fn write_layout_json() {
     std::fs::write(&path, text).unwrap();
     // The Python mirror must agree byte for byte (ipc/python/test_layout.py, ctypes only).
     let script = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("python/test_layout.py");
-    let out = std::process::Command::new("python3")
+    let python = spatula_testkit::python().unwrap_or_else(|e| panic!("{e}"));
+    let out = std::process::Command::new(&python)
         .arg(&script)
         .env("SPATULA_IPC_LAYOUT", &path)
         .output()
-        .unwrap_or_else(|e| panic!("python3 is needed for the Python layout check: {e}"));
+        .unwrap_or_else(|e| {
+            panic!(
+                "cannot run {} for the Python layout check: {e}",
+                python.display()
+            )
+        });
     assert!(
         out.status.success(),
         "the Python mirror disagrees with the Rust layouts:\n{}{}",

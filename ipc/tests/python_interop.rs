@@ -2,7 +2,8 @@
 //! (`ipc/python/interop_peer.py`, ctypes mirrors from `spatula_msgs.py`) receives it in a
 //! WaitSet, checks it, and answers with an [`ActionFeedback`].
 //!
-//! Skipped (with a note on stderr) when `python3` with `iceoryx2==0.10.0` is not installed.
+//! The interpreter (with the pinned `iceoryx2` wheel) comes from `spatula_testkit::python()`;
+//! the test fails, saying what to install, when it cannot be had.
 
 mod common;
 
@@ -15,23 +16,9 @@ use iceoryx2::prelude::*;
 use spatula_ipc::services::{config_with_prefix, node, remove_shm_files, unique_prefix};
 use spatula_ipc::*;
 
-fn python_has_iceoryx2() -> bool {
-    Command::new("python3")
-        .args([
-            "-c",
-            "import importlib.metadata as m, sys; sys.exit(m.version('iceoryx2') != '0.10.0')",
-        ])
-        .stderr(Stdio::null())
-        .status()
-        .is_ok_and(|s| s.success())
-}
-
 #[test]
 fn python_receives_an_observation_and_answers() {
-    if !python_has_iceoryx2() {
-        eprintln!("skipped: python3 with iceoryx2==0.10.0 is not installed");
-        return;
-    }
+    let python = spatula_testkit::python().unwrap_or_else(|e| panic!("{e}"));
     set_log_level(LogLevel::Error);
     let prefix = unique_prefix("py");
     let config = config_with_prefix(&prefix).unwrap();
@@ -44,7 +31,7 @@ fn python_receives_an_observation_and_answers() {
         let _guard = waitset.attach_notification(inbox.listener()).unwrap();
 
         let script = concat!(env!("CARGO_MANIFEST_DIR"), "/python/interop_peer.py");
-        let mut child = Command::new("python3")
+        let mut child = Command::new(&python)
             .args([script, &prefix, robot, &format!("{FP:#x}")])
             .env("PYTHONDONTWRITEBYTECODE", "1")
             .stdout(Stdio::piped())
