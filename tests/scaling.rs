@@ -2,7 +2,7 @@
 //! re-placed, the tray used exactly once to break the cycle, and the checker's approval.
 
 #[path = "../examples/support/scaling_family.rs"]
-mod scaling_family;
+pub mod scaling_family;
 
 use crate::util;
 

@@ -25,5 +25,7 @@ mod ipc_failure;
 mod ipc_python;
 // The scaling family: every object moves, the tray once, accepted by the checker.
 mod scaling;
-// Output into a pipe the reader closes early: no panic.
-mod pipes;
+// One test per bug fixed so far, named for the bug (and where the others are).
+mod regression;
+// The program docs/language.md builds, block by block: checked and planned as the page says.
+mod docs;
