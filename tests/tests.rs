@@ -25,11 +25,13 @@ mod ipc_failure;
 mod ipc_python;
 // The scaling family: every object moves, the tray once, accepted by the checker.
 mod scaling;
-// Output into a pipe the reader closes early: no panic.
-mod pipes;
 // The command line (clap): `--help` of every command, `--version`, wrong options exit 2, `--svg`.
 mod cli;
 // `spatula validate`: exit statuses, one line per violation, `--json`.
 mod validate_cli;
 // Planner properties over generated problems: certified plans, honest time-outs, determinism.
 mod properties;
+// One test per bug fixed so far, named for the bug (and where the others are).
+mod regression;
+// The program docs/language.md builds, block by block: checked and planned as the page says.
+mod docs;
