@@ -56,6 +56,11 @@ fn ipc_failure_of_an_action_triggers_a_replan_and_the_table_is_set() {
         action_texts(&after)
     );
     bus.assert_alive(serve);
+    // The planner is Done once the last feedback arrived; control's line saying so may still be
+    // on its way through the pipe.
+    let finished = bus
+        .proc(control)
+        .wait_log("done    place(cup1, table1)", SECS(10));
     let log = bus.proc(control).log();
     assert!(
         log.contains("FAILED pick(knife1, table1)"),
@@ -66,10 +71,7 @@ fn ipc_failure_of_an_action_triggers_a_replan_and_the_table_is_set() {
         1,
         "the action fails once:\n{log}"
     );
-    assert!(
-        log.contains("done    place(cup1, table1)"),
-        "control's output:\n{log}"
-    );
+    assert!(finished, "control's output:\n{log}");
 }
 
 /// Control's first feedback, sent as soon as the first plan is out, must reach the planner.
