@@ -8,7 +8,7 @@ target=$1
 secs=${2:-600}
 case $target in
   read | plan) args=(-max_len=4096 -dict=dict/spl.dict) ;;
-  plan_gen) args=(-max_len=4096) ;;
+  plan_gen) args=(-max_len=4096 -len_control=0) ;;
   ipc) args=(-max_len=8192 -dict=dict/ipc.dict) ;;
   *) echo "unknown target $target (read, plan, plan_gen, ipc)" >&2; exit 2 ;;
 esac

@@ -3,9 +3,10 @@
 //!
 //! [`Spl`] is built by `arbitrary` from the fuzzer's bytes and rendered as text with
 //! [`Spl::text`]. It may start from one of the example domains and adds declarations of every
-//! kind with names, labels and variables from small fixed lists (so they refer to one another)
-//! and small numbers (capacities and amounts below 256: large ones are another campaign's
-//! business, see README.md).
+//! kind, in the order domain, objects, fluents and goals, constraints, each name declared once;
+//! names, labels and variables come from small fixed lists and what is declared so far (so
+//! they refer to one another), numbers are small (capacities and amounts below 256: large ones
+//! are another campaign's business, see README.md).
 
 use std::fmt::Write;
 
@@ -48,18 +49,46 @@ const RELATIONS: [(&str, usize); 15] = [
 ];
 const UNARY: [&str; 3] = ["duration", "release", "deadline"];
 
-/// The example domains a program may start from.
-const BASES: [&[&str]; 4] = [
-    &[],
-    &[
-        include_str!("../../examples/domains/g5.spl"),
-        include_str!("../../examples/domains/layout-right.spl"),
-    ],
-    &[
-        include_str!("../../examples/domains/g5.spl"),
-        include_str!("../../examples/domains/layout-left.spl"),
-    ],
-    &[include_str!("../../examples/domains/pr2.spl")],
+/// An example domain a program may start from, and what it declares.
+struct Base {
+    texts: &'static [&'static str],
+    concepts: &'static [&'static str],
+    objects: &'static [&'static str],
+    /// Resources and whether each takes an argument.
+    resources: &'static [(&'static str, bool)],
+    operators: &'static [&'static str],
+}
+
+const G5: &str = include_str!("../../examples/domains/g5.spl");
+const BASES: [Base; 4] = [
+    Base {
+        texts: &[],
+        concepts: &[],
+        objects: &[],
+        resources: &[],
+        operators: &[],
+    },
+    Base {
+        texts: &[G5, include_str!("../../examples/domains/layout-right.spl")],
+        concepts: &["table", "tray", "fork", "knife", "cup"],
+        objects: &["table1", "tray1"],
+        resources: &[("arm", false), ("located", true)],
+        operators: &["pick", "place"],
+    },
+    Base {
+        texts: &[G5, include_str!("../../examples/domains/layout-left.spl")],
+        concepts: &["table", "tray", "fork", "knife", "cup"],
+        objects: &["table1", "tray1"],
+        resources: &[("arm", false), ("located", true)],
+        operators: &["pick", "place"],
+    },
+    Base {
+        texts: &[include_str!("../../examples/domains/pr2.spl")],
+        concepts: &["table", "fork", "knife", "cup"],
+        objects: &["table1", "table2"],
+        resources: &[("arm", false), ("located", true), ("base", false)],
+        operators: &["move", "sense", "pick", "place"],
+    },
 ];
 
 /// Most declarations of one program.
@@ -86,11 +115,10 @@ pub struct Bound {
 
 impl Bound {
     fn write(&self, out: &mut String) {
-        match self.width {
+        let _ = match self.width {
             Some(w) => write!(out, "[{},{}]", self.lo, u16::from(self.lo) + u16::from(w)),
             None => write!(out, "[{},inf)", self.lo),
-        }
-        .unwrap_or(());
+        };
     }
 }
 
@@ -146,38 +174,32 @@ pub struct Rect {
 impl Rect {
     fn write(&self, out: &mut String) {
         let (x, y) = (u16::from(self.x), u16::from(self.y));
-        write!(
-            out,
-            " at [{x},{}] x [{y},{}]",
-            x + u16::from(self.w),
-            y + u16::from(self.h)
-        )
-        .unwrap_or(());
+        let (x2, y2) = (x + u16::from(self.w), y + u16::from(self.h));
+        let _ = write!(out, " at [{x},{x2}] x [{y},{y2}]");
     }
 }
 
-/// A resource use `R n` or `R(arg) n`; `arg` is a variable in an operator, an object elsewhere.
+/// A resource use `R n` or `R(arg) n` (the argument when the resource takes one).
 #[derive(Arbitrary, Clone, Copy, Debug)]
 pub struct Use {
     resource: Ix,
-    arg: Option<Ix>,
+    arg: Ix,
     amount: u8,
 }
 
-impl Use {
-    fn write(&self, out: &mut String, args: &[&str]) {
-        out.push_str(self.resource.of(&RESOURCES));
-        if let Some(a) = self.arg {
-            write!(out, "({})", a.of(args)).unwrap_or(());
-        }
-        write!(out, " {}", self.amount).unwrap_or(());
+/// ` uses R n, ...` with resources of `ctx` and arguments from `args`.
+fn write_uses(out: &mut String, ctx: &Ctx, uses: &[Use], args: &[&str]) {
+    if ctx.resources.is_empty() || args.is_empty() {
+        return;
     }
-}
-
-fn write_uses(out: &mut String, uses: &[Use], args: &[&str]) {
     for (k, u) in uses.iter().take(3).enumerate() {
         out.push_str(if k == 0 { " uses " } else { ", " });
-        u.write(out, args);
+        let (name, param) = u.resource.of(&ctx.resources);
+        out.push_str(name);
+        if param {
+            let _ = write!(out, "({})", u.arg.of(args));
+        }
+        let _ = write!(out, " {}", u.amount);
     }
 }
 
@@ -226,42 +248,63 @@ pub struct Operator {
     lines: Vec<Line>,
 }
 
-fn this_or(label: Option<Ix>) -> &'static str {
-    label.map_or("this", |l| l.of(&LABELS))
+/// `this`, or one of `labels` when there are any.
+fn this_or(label: Option<Ix>, labels: &[&'static str]) -> &'static str {
+    match label {
+        Some(l) if !labels.is_empty() => l.of(labels),
+        _ => "this",
+    }
 }
 
 impl Operator {
-    fn write(&self, out: &mut String) {
-        let params: Vec<&str> = self.params.iter().take(3).map(|p| p.of(&VARIABLES)).collect();
-        let vars: &[&str] = if params.is_empty() { &VARIABLES } else { &params };
-        write!(out, "operator {}({})\n", self.name.of(&OPERATORS), params.join(", "))
-            .unwrap_or(());
+    fn write(&self, out: &mut String, ctx: &mut Ctx) {
+        if !fresh(&mut ctx.operators, self.name.of(&OPERATORS)) {
+            return;
+        }
+        let mut params: Vec<&'static str> = Vec::new();
+        for p in self.params.iter().take(3) {
+            fresh(&mut params, p.of(&VARIABLES));
+        }
+        if params.is_empty() {
+            params.push(VARIABLES[0]);
+        }
+        let _ = writeln!(
+            out,
+            "operator {}({})",
+            self.name.of(&OPERATORS),
+            params.join(", ")
+        );
+        let mut labels: Vec<&'static str> = Vec::new();
         for line in self.lines.iter().take(MAX_LINES) {
-            out.push_str("  ");
             match line {
                 Line::Unary(kind, label, b) => {
-                    out.push_str(kind.of(&UNARY));
-                    if let Some(l) = label {
-                        write!(out, " {}", l.of(&LABELS)).unwrap_or(());
+                    let _ = write!(out, "  {} ", kind.of(&UNARY));
+                    if label.is_some() && !labels.is_empty() {
+                        let _ = write!(out, "{} ", this_or(*label, &labels));
                     }
-                    out.push(' ');
                     b.write(out);
                 }
-                Line::Uses(uses) => write_uses(out, uses, vars),
+                Line::Uses(uses) => {
+                    out.push_str(" ");
+                    write_uses(out, ctx, uses, &params);
+                }
                 Line::Requires(l, atom, uses) | Line::Achieves(l, atom, uses) => {
+                    if !fresh(&mut labels, l.of(&LABELS)) {
+                        continue;
+                    }
                     let word = if matches!(line, Line::Requires(..)) {
                         "requires"
                     } else {
                         "achieves"
                     };
-                    write!(out, "{word} {}: ", l.of(&LABELS)).unwrap_or(());
-                    atom.write(out, vars);
-                    write_uses(out, uses, vars);
+                    let _ = write!(out, "  {word} {}: ", l.of(&LABELS));
+                    atom.write(out, &params);
+                    write_uses(out, ctx, uses, &params);
                 }
                 Line::Relation(a, rel, b) => {
-                    write!(out, "{} ", this_or(*a)).unwrap_or(());
+                    let _ = write!(out, "  {} ", this_or(*a, &labels));
                     rel.write(out);
-                    write!(out, " {}", this_or(*b)).unwrap_or(());
+                    let _ = write!(out, " {}", this_or(*b, &labels));
                 }
             }
             out.push('\n');
@@ -309,65 +352,176 @@ pub enum Decl {
 /// Labels of the problem: distinct from an operator's so that fluents and goals can be related.
 const PROBLEM_LABELS: [&str; 6] = ["held", "fork", "knife", "cup", "goal", "base"];
 
+/// What the program declared so far: the names later declarations refer to. Declarations that
+/// would repeat a name are left out, so that most programs read.
+#[derive(Default)]
+struct Ctx {
+    horizon: bool,
+    space: bool,
+    concepts: Vec<&'static str>,
+    sized: Vec<&'static str>,
+    objects: Vec<&'static str>,
+    resources: Vec<(&'static str, bool)>,
+    operators: Vec<&'static str>,
+    labels: Vec<&'static str>,
+}
+
+impl Ctx {
+    fn of(base: &Base) -> Ctx {
+        Ctx {
+            horizon: !base.texts.is_empty(),
+            space: !base.texts.is_empty(),
+            concepts: base.concepts.to_vec(),
+            sized: base
+                .concepts
+                .iter()
+                .copied()
+                .filter(|c| *c != "tray")
+                .collect(),
+            objects: base.objects.to_vec(),
+            resources: base.resources.to_vec(),
+            operators: base.operators.to_vec(),
+            labels: Vec::new(),
+        }
+    }
+
+    /// A declared concept (any, when none is).
+    fn concept(&self, ix: Ix) -> &'static str {
+        if self.concepts.is_empty() {
+            ix.of(&CONCEPTS)
+        } else {
+            ix.of(&self.concepts)
+        }
+    }
+
+    /// The declared objects (all, when none is).
+    fn objects(&self) -> Vec<&'static str> {
+        if self.objects.is_empty() {
+            OBJECTS.to_vec()
+        } else {
+            self.objects.clone()
+        }
+    }
+}
+
+/// Adds `name` to `list` unless it is there; whether it was new.
+fn fresh(list: &mut Vec<&'static str>, name: &'static str) -> bool {
+    let new = !list.contains(&name);
+    if new {
+        list.push(name);
+    }
+    new
+}
+
 impl Decl {
-    fn write(&self, out: &mut String) {
+    /// Where the declaration goes: the domain first, then objects, fluents, constraints.
+    fn rank(&self) -> u8 {
         match self {
-            Decl::Horizon(n) => write!(out, "horizon {n}").unwrap_or(()),
-            Decl::Space(n) => write!(out, "space {n}").unwrap_or(()),
+            Decl::Horizon(_) | Decl::Space(_) => 0,
+            Decl::Resource(..) => 1,
+            Decl::Concept(..) => 2,
+            Decl::Object(..) => 3,
+            Decl::Size(..) | Decl::Spatial(..) => 4,
+            Decl::Operator(_) => 5,
+            Decl::Fluent(..) | Decl::Goal(..) => 6,
+            Decl::Constraint(..) | Decl::ConstraintUnary(..) => 7,
+        }
+    }
+
+    fn write(&self, out: &mut String, ctx: &mut Ctx) {
+        match self {
+            Decl::Horizon(n) if !ctx.horizon => {
+                ctx.horizon = true;
+                let _ = write!(out, "horizon {n}");
+            }
+            Decl::Space(n) if !ctx.space => {
+                ctx.space = true;
+                let _ = write!(out, "space {n}");
+            }
             Decl::Resource(r, param, cap) => {
+                let name = r.of(&RESOURCES);
+                if ctx.resources.iter().any(|(n, _)| *n == name) {
+                    return;
+                }
+                ctx.resources.push((name, *param));
                 let p = if *param { "(?obj)" } else { "" };
-                write!(out, "resource {}{p} = {cap}", r.of(&RESOURCES)).unwrap_or(());
+                let _ = write!(out, "resource {name}{p} = {cap}");
             }
             Decl::Concept(c, flags) => {
-                write!(out, "concept {}", c.of(&CONCEPTS)).unwrap_or(());
+                let name = c.of(&CONCEPTS);
+                if !fresh(&mut ctx.concepts, name) {
+                    return;
+                }
+                let _ = write!(out, "concept {name}");
+                let mut seen = Vec::new();
                 for f in flags.iter().take(2) {
-                    write!(out, " {}", f.of(&FLAGS)).unwrap_or(());
+                    if fresh(&mut seen, f.of(&FLAGS)) {
+                        let _ = write!(out, " {}", f.of(&FLAGS));
+                    }
                 }
             }
             Decl::Object(o, c, at) => {
-                write!(out, "object {} : {}", o.of(&OBJECTS), c.of(&CONCEPTS)).unwrap_or(());
+                let name = o.of(&OBJECTS);
+                if !fresh(&mut ctx.objects, name) {
+                    return;
+                }
+                let _ = write!(out, "object {name} : {}", ctx.concept(*c));
                 if let Some(r) = at {
                     r.write(out);
                 }
             }
             Decl::Size(c, w, h) => {
-                write!(out, "size {} ", c.of(&CONCEPTS)).unwrap_or(());
+                let concept = ctx.concept(*c);
+                if !fresh(&mut ctx.sized, concept) {
+                    return;
+                }
+                let _ = write!(out, "size {concept} ");
                 w.write(out);
                 out.push_str(" x ");
                 h.write(out);
             }
             Decl::Spatial(a, rx, ry, b) => {
-                write!(out, "spatial {} <", a.of(&CONCEPTS)).unwrap_or(());
+                let _ = write!(out, "spatial {} <", ctx.concept(*a));
                 rx.write(out);
                 out.push_str(", ");
                 ry.write(out);
-                write!(out, "> {}", b.of(&CONCEPTS)).unwrap_or(());
+                let _ = write!(out, "> {}", ctx.concept(*b));
             }
-            Decl::Operator(op) => op.write(out),
+            Decl::Operator(op) => op.write(out, ctx),
             Decl::Fluent(l, atom, interval, at, uses) => {
-                write!(out, "fluent {}: ", l.of(&PROBLEM_LABELS)).unwrap_or(());
-                atom.write(out, &OBJECTS);
+                let label = l.of(&PROBLEM_LABELS);
+                if !fresh(&mut ctx.labels, label) {
+                    return;
+                }
+                let objects = ctx.objects();
+                let _ = write!(out, "fluent {label}: ");
+                atom.write(out, &objects);
                 write_interval(out, interval);
                 if let Some(r) = at {
                     r.write(out);
                 }
-                write_uses(out, uses, &OBJECTS);
+                write_uses(out, ctx, uses, &objects);
             }
             Decl::Goal(l, atom, interval) => {
-                write!(out, "goal {}: ", l.of(&PROBLEM_LABELS)).unwrap_or(());
-                atom.write(out, &OBJECTS);
+                let label = l.of(&PROBLEM_LABELS);
+                if !fresh(&mut ctx.labels, label) {
+                    return;
+                }
+                let _ = write!(out, "goal {label}: ");
+                atom.write(out, &ctx.objects());
                 write_interval(out, interval);
             }
-            Decl::Constraint(a, rel, b) => {
-                write!(out, "constraint {} ", a.of(&PROBLEM_LABELS)).unwrap_or(());
+            Decl::Constraint(a, rel, b) if !ctx.labels.is_empty() => {
+                let _ = write!(out, "constraint {} ", a.of(&ctx.labels));
                 rel.write(out);
-                write!(out, " {}", b.of(&PROBLEM_LABELS)).unwrap_or(());
+                let _ = write!(out, " {}", b.of(&ctx.labels));
             }
-            Decl::ConstraintUnary(kind, a, b) => {
-                let (k, l) = (kind.of(&UNARY), a.of(&PROBLEM_LABELS));
-                write!(out, "constraint {k} {l} ").unwrap_or(());
+            Decl::ConstraintUnary(kind, a, b) if !ctx.labels.is_empty() => {
+                let (k, l) = (kind.of(&UNARY), a.of(&ctx.labels));
+                let _ = write!(out, "constraint {k} {l} ");
                 b.write(out);
             }
+            _ => return,
         }
         out.push('\n');
     }
@@ -391,11 +545,16 @@ pub struct Spl {
 }
 
 impl Spl {
-    /// The program as one `.spl` text (the example domain first).
+    /// The program as one `.spl` text: the example domain, then the declarations in the order
+    /// of [`Decl::rank`], each name declared once.
     pub fn text(&self) -> String {
-        let mut out: String = self.base.of(&BASES).concat();
-        for d in self.decls.iter().take(MAX_DECLS) {
-            d.write(&mut out);
+        let base = &BASES[usize::from(self.base.0) % BASES.len()];
+        let mut out: String = base.texts.concat();
+        let mut ctx = Ctx::of(base);
+        let mut decls: Vec<&Decl> = self.decls.iter().take(MAX_DECLS).collect();
+        decls.sort_by_key(|d| d.rank());
+        for d in decls {
+            d.write(&mut out, &mut ctx);
         }
         out
     }

@@ -39,7 +39,10 @@ fn the_target_reaches_the_reader() {
     // a fingerprint the target may overwrite, or must keep
     obs.fingerprint = fp ^ 1;
     assert!(messages::message_input(&input(0, &obs)));
-    assert!(!messages::message_input(&input(messages::KEEP_FINGERPRINT, &obs)));
+    assert!(!messages::message_input(&input(
+        messages::KEEP_FINGERPRINT,
+        &obs
+    )));
     // the same bytes read as a goal: no op, refused
     assert!(!messages::message_input(&input(1, &obs)));
     let goal = spatula_ipc::GoalRequest::add(fp, 7, name("on"), &[name("cup1"), name("table1")]);
