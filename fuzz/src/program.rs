@@ -285,7 +285,7 @@ impl Operator {
                     b.write(out);
                 }
                 Line::Uses(uses) => {
-                    out.push_str(" ");
+                    out.push(' ');
                     write_uses(out, ctx, uses, &params);
                 }
                 Line::Requires(l, atom, uses) | Line::Achieves(l, atom, uses) => {
