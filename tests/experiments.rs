@@ -8,7 +8,7 @@ use serde_json::Value;
 
 use crate::util::{self, placement, Act};
 
-/// Plans experiment `n`, asserts exit 0 and that validate-plan accepts the plan (with `--moved`
+/// Plans experiment `n`, asserts exit 0 and that the certificate accepts the plan (with `--moved`
 /// when given), and returns the JSON and its actions.
 fn planned(n: u32, moved: &str) -> (Value, Vec<Act>) {
     let files = util::experiment(n);

@@ -18,7 +18,7 @@ fn plan_text(test: &str, name: &str, text: &str, extra: &[&str]) -> (util::Run, 
 }
 
 /// Asserts an infeasible outcome: exit 1, `{"status": "infeasible", "reason": ..., "stats"}`
-/// and nothing else, accepted by `validate-plan --status infeasible` (and rejected as a plan).
+/// and nothing else, accepted by the certificate as an infeasible outcome (and rejected as a plan).
 /// Returns the reason.
 fn assert_infeasible(test: &str, run: &util::Run, json: &Value, file: &str) -> String {
     assert_eq!(
@@ -39,7 +39,7 @@ fn assert_infeasible(test: &str, run: &util::Run, json: &Value, file: &str) -> S
     let (ok, text) = util::validate(test, &run.stdout, &files, &[]);
     assert!(
         !ok,
-        "validate-plan must not take `infeasible` for a plan: {text}"
+        "the certificate must not take `infeasible` for a plan: {text}"
     );
     json["reason"]
         .as_str()

@@ -1,7 +1,7 @@
 //! Spatula's integration tests: the `spatula` binary run as a user runs it. One module per
 //! concern; shared helpers in `util.rs`. Run with `cargo test --test integration`.
 
-// The paper's five experiments: plans accepted by validate-plan, their shape, `check`, determinism.
+// The paper's five experiments: plans certified by `spatula validate`, their shape, `check`, determinism.
 mod experiments;
 // Infeasible problems and the time limit: exit statuses and the JSON outcome.
 mod outcomes;
