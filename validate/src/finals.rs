@@ -124,11 +124,16 @@ fn entries(cx: &mut Ctx, f: &Final) {
                     out.push(Violation::FinalPlacement {
                         object: oname.into(),
                         support: sname.clone(),
-                        detail: format!(
-                            "its entry {:?} differs from the placement {p:?} of {}",
-                            e.rect,
-                            fl.text()
-                        ),
+                        detail: match e.rect {
+                            Some(r) => format!(
+                                "its entry {r:?} differs from the placement {p:?} of {}",
+                                fl.text()
+                            ),
+                            None => format!(
+                                "its entry has no coordinates, but {} places it at {p:?}",
+                                fl.text()
+                            ),
+                        },
                     });
                 }
                 let moved = cx.problem[i].is_none();
