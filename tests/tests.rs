@@ -17,6 +17,8 @@ mod ipc_util;
 mod ipc_stream;
 // Bad messages to the planner: refused, counted and named; good ones still plan.
 mod ipc_bad_messages;
+// A badly behaved peer: feedback for plans never issued, times from the future, goal floods.
+mod ipc_abuse;
 // Processes that die and come back: perception killed and restarted; serve over stale resources.
 mod ipc_restart;
 // The three robot processes: an action failure replans; `spatula demo` sets the table.

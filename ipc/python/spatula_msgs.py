@@ -50,7 +50,7 @@ _BASE_QOS = dict(
 )
 QOS = {
     "observation": dict(_BASE_QOS, history_size=1, subscriber_max_buffer_size=4),
-    "goal": dict(_BASE_QOS, subscriber_max_buffer_size=16, max_publishers=4, max_subscribers=2),
+    "goal": dict(_BASE_QOS, subscriber_max_buffer_size=64, max_publishers=4, max_subscribers=2),
     "plan": dict(_BASE_QOS, history_size=1),
     "feedback": dict(_BASE_QOS, subscriber_max_buffer_size=16),
     "status": dict(_BASE_QOS, history_size=1, max_subscribers=8),

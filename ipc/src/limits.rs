@@ -17,3 +17,16 @@ pub const MAX_ACTIONS: usize = 64;
 
 /// Bytes of the planner status' `last_reason` text (UTF-8, zero-padded, truncated on write).
 pub const REASON_LEN: usize = 160;
+
+// Bounds on what the planner takes in (not layout bounds: changing them changes no message).
+
+/// Goals the planner holds at once; a goal request adding one more is refused and counted.
+/// The goal topic's subscriber buffer holds twice as many, so a burst of that many requests
+/// reaches the planner whole and each one is either taken or refused, never dropped unseen.
+pub const MAX_GOALS: usize = 32;
+
+/// How far ahead of the planner's clock a time from outside (`capture_ns`, `stamp_ns`) may be,
+/// ns: 10 s, for clocks of other processes that are a little off. A time further ahead is
+/// refused; a time ahead within the window counts as the planner's own "now", so no time from
+/// outside ever orders later messages beyond the planner's clock.
+pub const MAX_FUTURE_NS: u64 = 10_000_000_000;

@@ -8,7 +8,7 @@
 //! | topic | service | direction | QoS |
 //! |---|---|---|---|
 //! | [`Topic::Observation`] | `spatula/<robot>/observation` | perception → planner | safe overflow, history 1, buffer 4 |
-//! | [`Topic::Goal`] | `spatula/<robot>/goal` | clients → planner | safe overflow, history 0, buffer 16 |
+//! | [`Topic::Goal`] | `spatula/<robot>/goal` | clients → planner | safe overflow, history 0, buffer 64 (2 × `MAX_GOALS`) |
 //! | [`Topic::Plan`] | `spatula/<robot>/plan` | planner → control | safe overflow, history 1 (latched), buffer 2 |
 //! | [`Topic::Feedback`] | `spatula/<robot>/feedback` | control → planner | safe overflow, history 0, buffer 16 |
 //! | [`Topic::Status`] | `spatula/<robot>/status` | planner → monitors | safe overflow, history 1 (latched), buffer 2 |
@@ -193,7 +193,7 @@ impl Topic {
                 ..base
             },
             Topic::Goal => Qos {
-                subscriber_max_buffer_size: 16,
+                subscriber_max_buffer_size: 2 * crate::limits::MAX_GOALS,
                 max_publishers: 4,
                 max_subscribers: 2,
                 ..base

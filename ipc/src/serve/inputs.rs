@@ -9,6 +9,7 @@ use spatula_core::world::Seen;
 
 use super::session::{Input, Sighting};
 use crate::geometry::footprint_on_support;
+use crate::limits::MAX_FUTURE_NS;
 use crate::{ActionFeedback, GoalOp, GoalRequest, MessageError, Observation};
 
 /// Converts messages for one domain.
@@ -25,14 +26,20 @@ pub struct Reader<'p> {
 impl Reader<'_> {
     /// An observation, or why it is refused.
     pub fn observation(&self, msg: &Observation, received: Instant) -> Input {
-        self.try_observation(msg, received)
+        self.try_observation(msg, received, crate::sim::now_ns())
             .unwrap_or_else(|reason| Input::Rejected {
                 reason: format!("observation #{}: {reason}", msg.seq),
             })
     }
 
-    fn try_observation(&self, msg: &Observation, received: Instant) -> Result<Input, String> {
+    fn try_observation(
+        &self,
+        msg: &Observation,
+        received: Instant,
+        now_ns: u64,
+    ) -> Result<Input, String> {
         msg.validate(self.fingerprint).map_err(|e| e.to_string())?;
+        let capture_ns = sane_time("capture_ns", msg.capture_ns, now_ns)?;
         let support_name = msg.support.as_str().map_err(|e| e.to_string())?;
         let support = self
             .program
@@ -71,7 +78,7 @@ impl Reader<'_> {
         }
         Ok(Input::Observation(Sighting {
             seq: msg.seq,
-            capture_ns: msg.capture_ns,
+            capture_ns,
             received,
             support,
             seen,
@@ -113,17 +120,32 @@ impl Reader<'_> {
 
     /// Action feedback, or why it is refused.
     pub fn feedback(&self, msg: &ActionFeedback) -> Input {
+        let now_ns = crate::sim::now_ns();
         let go = || -> Result<Input, String> {
             msg.validate(self.fingerprint).map_err(|e| e.to_string())?;
             Ok(Input::Feedback {
                 plan_id: msg.plan_id,
                 action: msg.action,
                 kind: msg.kind().map_err(|e| e.to_string())?,
-                stamp_ns: msg.stamp_ns,
+                stamp_ns: sane_time("stamp_ns", msg.stamp_ns, now_ns)?,
             })
         };
         go().unwrap_or_else(|reason| Input::Rejected {
             reason: format!("feedback for plan {}: {reason}", msg.plan_id),
         })
     }
+}
+
+/// A time from outside, checked against the planner's clock `now_ns`: refused when more than
+/// [`MAX_FUTURE_NS`] ahead; a time ahead within the window is taken as `now_ns`, so that no
+/// sender's clock orders later messages past the planner's own.
+fn sane_time(field: &str, t: u64, now_ns: u64) -> Result<u64, String> {
+    if t > now_ns.saturating_add(MAX_FUTURE_NS) {
+        return Err(format!(
+            "{field} {t} is {:.1} s in the future of the planner's clock (at most {} s allowed)",
+            (t - now_ns) as f64 / 1e9,
+            MAX_FUTURE_NS / 1_000_000_000
+        ));
+    }
+    Ok(t.min(now_ns))
 }

@@ -13,6 +13,7 @@ use spatula_core::plan::{plan, Options, Outcome, Plan};
 use spatula_core::world::{Seen, World};
 
 use crate::geometry::rect_centre_in_robot;
+use crate::limits::MAX_GOALS;
 use crate::{FeedbackKind, Name, PlanMessage, PlannedAction, PlannerState, PlannerStatus, Pose};
 
 /// What one support looked like, already checked and converted to the domain's units.
@@ -261,14 +262,7 @@ impl Session {
                     }
                 }
                 Input::Goal { id, atom, received } => {
-                    let effective = match atom {
-                        Some(a) => {
-                            self.world.add_goal(id, a);
-                            true
-                        }
-                        None => self.world.withdraw_goal(id),
-                    };
-                    if effective {
+                    if self.goal(id, atom) {
                         self.dirty.get_or_insert(received);
                     }
                 }
@@ -283,11 +277,7 @@ impl Session {
                     }
                     self.feedback(plan_id, action, kind);
                 }
-                Input::Rejected { reason } => {
-                    self.counters.rejected += 1;
-                    tracing::warn!("rejected: {reason}");
-                    self.reason = reason;
-                }
+                Input::Rejected { reason } => self.reject(reason),
             }
             // Replan at the first moment nothing runs, in the order things happened: the next
             // action's start may follow in the same batch.
@@ -298,6 +288,35 @@ impl Session {
         }
         self.replan_if_due(out);
         self.status(out);
+    }
+
+    /// Counts a refused message and reports it.
+    fn reject(&mut self, reason: String) {
+        self.counters.rejected += 1;
+        tracing::warn!("rejected: {reason}");
+        self.reason = reason;
+    }
+
+    /// Adds (`Some`) or withdraws (`None`) goal `id`; true if the goals changed. Re-adding a
+    /// goal as it is changes nothing; a new goal past [`MAX_GOALS`] is refused and counted.
+    fn goal(&mut self, id: u64, atom: Option<GroundAtom>) -> bool {
+        let Some(atom) = atom else {
+            return self.world.withdraw_goal(id);
+        };
+        let goals = self.world.goals();
+        if goals.iter().any(|(g, a)| *g == id && *a == atom) {
+            return false;
+        }
+        let replaces = goals.iter().any(|(g, _)| *g == id);
+        if !replaces && goals.len() >= MAX_GOALS {
+            self.reject(format!(
+                "goal {id}: {} goals held already, the maximum ({MAX_GOALS})",
+                goals.len()
+            ));
+            return false;
+        }
+        self.world.add_goal(id, atom);
+        true
     }
 
     fn replan_if_due(&mut self, out: &mut Vec<Output>) {
@@ -396,7 +415,30 @@ impl Session {
     }
 
     fn feedback(&mut self, plan_id: u64, action: u32, kind: FeedbackKind) {
+        // Feedback must name a plan this planner issued (the current one, or one replaced
+        // recently whose running action control may still report on) and one of its actions;
+        // anything else is refused and changes nothing.
         let is_current = self.current.as_ref().is_some_and(|c| c.id == plan_id);
+        let known = self
+            .current
+            .iter()
+            .chain(&self.earlier)
+            .find(|c| c.id == plan_id);
+        let fault = match known {
+            None => Some(format!(
+                "feedback for plan {plan_id}: not issued by this planner (current plan: {})",
+                self.current.as_ref().map_or(0, |c| c.id)
+            )),
+            Some(c) if action as usize >= c.plan.actions.len() => Some(format!(
+                "feedback for action {action} of plan {plan_id}, which has {} actions",
+                c.plan.actions.len()
+            )),
+            Some(_) => None,
+        };
+        if let Some(reason) = fault {
+            self.reject(reason);
+            return;
+        }
         let cur = if is_current {
             self.current.as_mut()
         } else {
@@ -410,11 +452,6 @@ impl Session {
         let Some(cur) = cur else { return };
         let i = action as usize;
         let Some(a) = cur.plan.actions.get(i) else {
-            self.counters.rejected += 1;
-            self.reason = format!(
-                "feedback for action {i} of plan {plan_id}, which has {} actions",
-                cur.plan.actions.len()
-            );
             return;
         };
         match kind {
