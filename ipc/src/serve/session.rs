@@ -898,4 +898,44 @@ mod tests {
             .unwrap()
             .contains("never ended"));
     }
+
+    #[test]
+    fn feedback_for_a_plan_never_issued_is_refused_and_changes_nothing() {
+        let (_, mut s, _) = started();
+        let mut out = Vec::new();
+        for plan_id in [0, 999] {
+            s.handle(
+                vec![Input::Feedback {
+                    plan_id,
+                    action: 0,
+                    kind: FeedbackKind::Failed,
+                    stamp_ns: 1,
+                }],
+                &mut out,
+            );
+        }
+        assert!(plans(&out).is_empty());
+        let st = last_status(&out);
+        assert_eq!((st.rejected, st.replans), (2, 0));
+        assert!(st.last_reason.as_str().unwrap().contains("plan 999"));
+    }
+
+    #[test]
+    fn an_identical_goal_is_a_no_op_and_goals_past_the_maximum_are_refused() {
+        let (p, mut s, _) = started();
+        let atom = spatula_core::world::atom(&p, "on", &["cup1", "table1"]).unwrap();
+        let goal = |id| Input::Goal {
+            id,
+            atom: Some(atom.clone()),
+            received: Instant::now(),
+        };
+        let mut out = Vec::new();
+        s.handle(vec![goal(0)], &mut out);
+        assert!(plans(&out).is_empty(), "the problem's goal again");
+        let held = s.world().goals().len() as u64;
+        let burst: Vec<Input> = (1..=MAX_GOALS as u64 + 3).map(goal).collect();
+        s.handle(burst, &mut out);
+        assert_eq!(s.world().goals().len(), MAX_GOALS);
+        assert_eq!(last_status(&out).rejected, held + 3);
+    }
 }
