@@ -182,26 +182,12 @@ fn carry_boxes(boxes: usize) -> String {
 resource located(?obj) = 1
 concept shelf support unbounded
 concept box
-operator pick(?obj, ?loc)
-  duration [5, inf)
-  uses arm 1
-  requires o: on(?obj, ?loc) uses located(?obj) 1
-  achieves h: holding(?obj) uses arm 1, located(?obj) 1
-  this {overlapped-by, finishes} o
-  h met-by this
-end
-operator place(?obj, ?loc)
-  duration [5, inf)
-  uses arm 1
-  requires h: holding(?obj) uses arm 1, located(?obj) 1
-  achieves o: on(?obj, ?loc) uses located(?obj) 1
-  this met-by h
-  this {starts, overlaps} o
-end
-object left : shelf
-object right : shelf
 ",
     );
+    s += util::PICK_PLACE;
+    s += "object left : shelf
+object right : shelf
+";
     for i in 0..boxes {
         s += &format!(
             "object box{i} : box\n\

@@ -29,23 +29,7 @@ struct Problem {
     rules: Vec<(usize, usize, bool, i64)>,
 }
 
-const OPERATORS: &str = "operator pick(?obj, ?loc)
-  duration [5, inf)
-  uses arm 1
-  requires o: on(?obj, ?loc) uses located(?obj) 1
-  achieves h: holding(?obj) uses arm 1, located(?obj) 1
-  this {overlapped-by, finishes} o
-  h met-by this
-end
-operator place(?obj, ?loc)
-  duration [5, inf)
-  uses arm 1
-  requires h: holding(?obj) uses arm 1, located(?obj) 1
-  achieves o: on(?obj, ?loc) uses located(?obj) 1
-  this met-by h
-  this {starts, overlaps} o
-end
-";
+use crate::util::PICK_PLACE as OPERATORS;
 
 const ANY: &str = "{b, bi, m, mi, o, oi, d, di, s, si, f, fi, eq}";
 

@@ -37,7 +37,8 @@ use crate::ipc_util::{self, Bus, Peer};
 use crate::scaling::scaling_family;
 use crate::util;
 
-/// A one-armed domain with a bounded table and an unbounded tray, for small problems.
+/// A one-armed domain with a bounded table and an unbounded tray, for small problems (its
+/// operators are `util::PICK_PLACE`).
 const ARM_DOMAIN: &str = "horizon 1000
 space 100
 resource arm = 1
@@ -49,31 +50,22 @@ concept cup
 size table [50,50] x [50,50]
 size cup [5,5] x [5,5]
 spatial cup <d, d> table
-operator pick(?obj, ?loc)
-  duration [5, inf)
-  uses arm 1
-  requires o: on(?obj, ?loc) uses located(?obj) 1
-  achieves h: holding(?obj) uses arm 1, located(?obj) 1
-  this {overlapped-by, finishes} o
-  h met-by this
-end
-operator place(?obj, ?loc)
-  duration [5, inf)
-  uses arm 1
-  requires h: holding(?obj) uses arm 1, located(?obj) 1
-  achieves o: on(?obj, ?loc) uses located(?obj) 1
-  this met-by h
-  this {starts, overlaps} o
-end
-object table1 : table at [0,50] x [0,50]
+";
+
+/// The objects of `ARM_DOMAIN`, after its operators.
+const ARM_OBJECTS: &str = "object table1 : table at [0,50] x [0,50]
 object tray1 : tray
 object box1 : box
 object cup1 : cup
 ";
 
-/// `ARM_DOMAIN` followed by `problem`, written for `test`.
+/// `ARM_DOMAIN`, the operators, `ARM_OBJECTS` and `problem`, written for `test`.
 fn arm_problem(test: &str, problem: &str) -> PathBuf {
-    util::write_spl(test, "problem.spl", &format!("{ARM_DOMAIN}{problem}"))
+    util::write_spl(
+        test,
+        "problem.spl",
+        &format!("{ARM_DOMAIN}{}{ARM_OBJECTS}{problem}", util::PICK_PLACE),
+    )
 }
 
 /// The plan messages among `out`.

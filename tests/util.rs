@@ -7,6 +7,26 @@ use std::process::{Command, Output};
 
 use serde_json::Value;
 
+/// `pick` and `place` of a one-armed robot (resources `arm` and `located(?obj)`), for the
+/// small programs the tests write.
+pub const PICK_PLACE: &str = "operator pick(?obj, ?loc)
+  duration [5, inf)
+  uses arm 1
+  requires o: on(?obj, ?loc) uses located(?obj) 1
+  achieves h: holding(?obj) uses arm 1, located(?obj) 1
+  this {overlapped-by, finishes} o
+  h met-by this
+end
+operator place(?obj, ?loc)
+  duration [5, inf)
+  uses arm 1
+  requires h: holding(?obj) uses arm 1, located(?obj) 1
+  achieves o: on(?obj, ?loc) uses located(?obj) 1
+  this met-by h
+  this {starts, overlaps} o
+end
+";
+
 /// The binary under test.
 pub const BIN: &str = env!("CARGO_BIN_EXE_spatula");
 
