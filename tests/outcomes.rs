@@ -101,29 +101,14 @@ size monitor [10,10] x [10,10]
 size cup [5,5] x [5,5]
 spatial monitor <d[5,inf)[5,inf), d[5,inf)[5,inf)> table
 spatial cup <d[5,inf)[5,inf), d[5,inf)[5,inf)> table
-operator pick(?obj, ?loc)
-  duration [5, inf)
-  uses arm 1
-  requires o: on(?obj, ?loc) uses located(?obj) 1
-  achieves h: holding(?obj) uses arm 1, located(?obj) 1
-  this {{overlapped-by, finishes}} o
-  h met-by this
-end
-operator place(?obj, ?loc)
-  duration [5, inf)
-  uses arm 1
-  requires h: holding(?obj) uses arm 1, located(?obj) 1
-  achieves o: on(?obj, ?loc) uses located(?obj) 1
-  this met-by h
-  this {{starts, overlaps}} o
-end
-object table1 : table at [0,50] x [0,50]
+{ops}object table1 : table at [0,50] x [0,50]
 object mon1 : monitor
 object cup1 : cup
 fluent held: holding(cup1) [[0,0],[1,inf)] uses arm 1, located(cup1) 1
 fluent m: on(mon1, table1) [[0,0],[1,inf)] at [0,10] x [0,10] uses located(mon1) 1
 goal g: on(cup1, table1)
-"
+",
+        ops = util::PICK_PLACE
     )
 }
 
