@@ -13,8 +13,12 @@ struct Cli {
     /// How many objects lie on the shelf, each one place off
     #[arg(value_name = "N", default_value_t = 8)]
     n: usize,
+    /// How many arms the robot has (the capacity of `arm`)
+    #[arg(value_name = "ARMS", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=8))]
+    arms: u32,
 }
 
 fn main() {
-    print!("{}", scaling_family::problem(Cli::parse().n));
+    let cli = Cli::parse();
+    print!("{}", scaling_family::problem(cli.n, cli.arms));
 }

@@ -297,7 +297,7 @@ fn an_action_with_the_wrong_arity_changes_nothing_in_the_world() {
 fn a_plan_longer_than_a_message_runs_in_slices() {
     // n objects that all move: 2n + 2 actions, more than the 64 a message carries. The goal
     // makes the session plan at start.
-    let text = format!("{}goal g: on(o1, shelf1)\n", scaling_family::problem(32));
+    let text = format!("{}goal g: on(o1, shelf1)\n", scaling_family::problem(32, 1));
     let file = util::write_spl("regr_slices", "family.spl", &text);
     let p = ipc_util::program(&[file]);
     let config = SessionConfig {

@@ -10,7 +10,7 @@ use crate::util;
 fn every_object_moves_and_the_tray_breaks_the_cycle_once() {
     for n in [2usize, 3, 5] {
         let test = format!("scaling_{n}");
-        let file = util::write_spl(&test, "family.spl", &scaling_family::problem(n));
+        let file = util::write_spl(&test, "family.spl", &scaling_family::problem(n, 1));
         let files = vec![file];
         let (run, plan) = util::plan_json(&files);
         assert_eq!(run.code, 0, "n = {n}: {}", run.stderr);

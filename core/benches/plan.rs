@@ -34,7 +34,7 @@ fn scaling(c: &mut Criterion) {
     let mut group = c.benchmark_group("plan/scaling");
     group.sample_size(10);
     for n in [2usize, 4, 8, 16, 32, 64] {
-        let p = program(&[&scaling_family::problem(n)]);
+        let p = program(&[&scaling_family::problem(n, 1)]);
         assert_plans(&p);
         group.bench_with_input(BenchmarkId::from_parameter(n), &p, |b, p| {
             b.iter(|| black_box(plan(p, &Options::default())))

@@ -2,13 +2,13 @@
 //! wants it (object `i` in the place of object `i + 1`, the last in the first), so that every
 //! one must move and a one-armed robot needs its tray to break the cycle.
 
-/// The whole program (domain and problem) for `n` objects.
-pub fn problem(n: usize) -> String {
+/// The whole program (domain and problem) for `n` objects and a robot with `arms` arms.
+pub fn problem(n: usize, arms: u32) -> String {
     let mut s = String::new();
     let width = 10 * n + 10;
     s.push_str(&format!(
         "# scaling family, n = {n}\nhorizon 100000\nspace 100000\n\
-         resource arm = 1\nresource located(?obj) = 1\n\
+         resource arm = {arms}\nresource located(?obj) = 1\n\
          concept shelf support\nconcept tray support unbounded\n\
          object shelf1 : shelf at [0,{width}] x [0,20]\nobject tray1 : tray\n"
     ));

@@ -115,7 +115,7 @@ fn the_planners_plans_for_the_five_experiments_and_the_tidy_up_are_certified() {
 #[test]
 fn the_scaling_family_is_certified_up_to_sixteen_objects() {
     for n in [2usize, 3, 5, 8, 16] {
-        let p = read(&[Source::new("family.spl", scaling_family::problem(n))]).unwrap();
+        let p = read(&[Source::new("family.spl", scaling_family::problem(n, 1))]).unwrap();
         assert_valid(&p, &planned(&p));
     }
 }
