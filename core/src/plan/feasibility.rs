@@ -10,26 +10,21 @@ use super::conflict::Resolver;
 use super::network::{Network, NodeId, SpatialFluent};
 use crate::spatial::layout::Side;
 
-/// Calls `f(support, a, b)` for every conflicting pair; stops when `f` returns `false`.
+/// Calls `f(support, a, b)` for every conflicting pair, in the order of the fluents on each
+/// support; stops when `f` returns `false`. The pairs are the open ones the network keeps
+/// ([`Network::refresh`] must have run); `order` is scratch space.
 pub fn for_each_conflict(
     net: &Network,
+    order: &mut Vec<(u32, u32)>,
     f: &mut dyn FnMut(usize, &SpatialFluent, &SpatialFluent) -> bool,
 ) {
     for (k, s) in net.supports.iter().enumerate() {
-        for (i, a) in s.fluents.iter().enumerate() {
-            if net.nodes[a.node as usize].alias.is_some() {
-                continue;
-            }
-            for b in &s.fluents[i + 1..] {
-                if a.object == b.object || net.nodes[b.node as usize].alias.is_some() {
-                    continue;
-                }
-                if net.may_overlap(a.node, b.node)
-                    && s.layout.may_intersect(a.rect, b.rect)
-                    && !f(k, a, b)
-                {
-                    return;
-                }
+        order.clear();
+        order.extend_from_slice(s.pairs.pairs());
+        order.sort_unstable();
+        for &(a, b) in order.iter() {
+            if !f(k, &s.fluents[a as usize], &s.fluents[b as usize]) {
+                return;
             }
         }
     }
@@ -99,7 +94,8 @@ mod tests {
         let mut p = Planner::new(&program).unwrap();
         adherence::apply(&mut p, 0, &[0, 1]).unwrap();
         let mut pairs = Vec::new();
-        for_each_conflict(&p.net, &mut |k, a, b| {
+        p.net.refresh();
+        for_each_conflict(&p.net, &mut Vec::new(), &mut |k, a, b| {
             pairs.push((k, a.node, b.node));
             true
         });
@@ -142,7 +138,8 @@ mod tests {
             |label: &str| p.net.nodes.iter().position(|n| n.label == label).unwrap() as NodeId;
         let (fork_goal, cup_goal) = (goal("fork_replaced"), goal("cup"));
         let mut found = false;
-        for_each_conflict(&p.net, &mut |_, a, b| {
+        p.net.refresh();
+        for_each_conflict(&p.net, &mut Vec::new(), &mut |_, a, b| {
             found |= [a.node, b.node].contains(&fork_goal) && [a.node, b.node].contains(&cup_goal);
             true
         });

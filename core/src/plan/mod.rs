@@ -40,6 +40,7 @@ pub mod feasibility;
 pub(crate) mod fixtures;
 pub mod json;
 pub mod network;
+pub mod overlaps;
 pub mod resource;
 pub mod search;
 
@@ -180,6 +181,7 @@ impl<'p> Planner<'p> {
                 support: scene.support,
                 layout,
                 fluents: Vec::new(),
+                pairs: Default::default(),
             });
             sightings_all.push((scene, sightings));
         }

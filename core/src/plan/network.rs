@@ -5,6 +5,7 @@
 //! Every mutation goes through this module and leaves an undo record, so a search node's
 //! checkpoint is a handful of integers and backtracking costs what the node changed.
 
+use super::overlaps::{PairSet, PairUndo};
 use crate::model::{GroundAtom, ObjectId, OperatorId, Program, ResourceId};
 use crate::spatial::layout::{Layout, LayoutCheckpoint, RectVars};
 use crate::temporal::allen::Range;
@@ -97,6 +98,8 @@ pub struct Instance {
     pub capacity: i64,
     /// Users and amounts.
     pub users: Vec<(NodeId, i64)>,
+    /// Pairs of users that may still overlap (local indices into `users`).
+    pub pairs: PairSet,
 }
 
 /// A spatial fluent on a bounded support: its node, object and rectangle in that layout.
@@ -119,6 +122,8 @@ pub struct SupportNet {
     pub layout: Layout,
     /// The spatial fluents on it.
     pub fluents: Vec<SpatialFluent>,
+    /// Pairs of fluents that may still meet in space and time (local indices into `fluents`).
+    pub pairs: PairSet,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -131,6 +136,7 @@ enum Undo {
     SpatialAdded(u32),
     Flag(u32),
     Implied,
+    Pair(PairUndo),
 }
 
 /// A checkpoint of the whole network.
@@ -224,6 +230,7 @@ impl Network {
                 }
                 Undo::Flag(k) => self.flags[k as usize] = false,
                 Undo::Implied => self.implied -= 1,
+                Undo::Pair(u) => self.undo_pair(u),
             }
         }
     }
@@ -274,9 +281,6 @@ impl Network {
         let (as_, ae, bs, be) = (a.start, a.end, b.start, b.end);
         self.stn.constrain(as_, bs, Range::exact(0))?;
         self.stn.constrain(ae, be, Range::exact(0))?;
-        // The alias's points now equal the target's and are never read again.
-        self.stn.freeze(as_);
-        self.stn.freeze(ae);
         self.nodes[n as usize].alias = Some(target);
         self.trail.push(Undo::Alias(n));
         self.set_supported(n);
@@ -302,6 +306,7 @@ impl Network {
             args: args.to_vec(),
             capacity: program.resources[resource.ix()].capacity,
             users: Vec::new(),
+            pairs: PairSet::default(),
         });
         self.trail.push(Undo::InstanceAdded);
         (self.instances.len() - 1) as InstanceId
@@ -317,6 +322,11 @@ impl Network {
     pub fn add_spatial(&mut self, k: usize, f: SpatialFluent) {
         self.supports[k].fluents.push(f);
         self.trail.push(Undo::SpatialAdded(k as u32));
+    }
+
+    /// Records a change to a pair set, for [`Network::restore`].
+    pub(super) fn push_pair_undo(&mut self, u: PairUndo) {
+        self.trail.push(Undo::Pair(u));
     }
 
     /// Counts one implied resolver applied (undone with the rest).
@@ -344,24 +354,24 @@ impl Network {
     /// Can the intervals of `a` and `b` overlap (each starts before the other ends)?
     pub fn may_overlap(&self, a: NodeId, b: NodeId) -> bool {
         let (a, b) = (&self.nodes[a as usize], &self.nodes[b as usize]);
-        self.stn.distance(a.start, b.end) > 0 && self.stn.distance(b.start, a.end) > 0
+        !self.stn.distance_at_most(a.start, b.end, 0) && !self.stn.distance_at_most(b.start, a.end, 0)
     }
 
     /// Can `a` and `b` be the same interval (same start, same end)?
     pub fn may_be_equal(&self, a: NodeId, b: NodeId) -> bool {
         let (a, b) = (&self.nodes[a as usize], &self.nodes[b as usize]);
-        let d = |x, y| self.stn.distance(x, y);
-        d(a.start, b.start) >= 0
-            && d(b.start, a.start) >= 0
-            && d(a.end, b.end) >= 0
-            && d(b.end, a.end) >= 0
+        let nonneg = |x, y| !self.stn.distance_at_most(x, y, -1);
+        nonneg(a.start, b.start)
+            && nonneg(b.start, a.start)
+            && nonneg(a.end, b.end)
+            && nonneg(b.end, a.end)
     }
 
-    /// The room `a` before `b` (a ends no later than b starts) would leave: the largest
-    /// `b.start − a.end` still possible. Negative: impossible.
+    /// The room `a` before `b` (a ends no later than b starts) would leave, as the bounds
+    /// estimate it ([`crate::temporal::stn::Stn::room`]). Negative: impossible.
     pub fn precedence_slack(&self, a: NodeId, b: NodeId) -> i64 {
         let (a, b) = (&self.nodes[a as usize], &self.nodes[b as usize]);
-        self.stn.distance(a.end, b.start)
+        self.stn.room(a.end, b.start).unwrap_or(-1)
     }
 
     /// Posts `a` before `b`: a ends no later than b starts (intervals that meet do not overlap).

@@ -10,29 +10,82 @@
 use super::conflict::Resolver;
 use super::network::{InstanceId, Network, NodeId};
 
+/// Scratch space of conflict detection, reused from node to node.
+#[derive(Debug, Default)]
+pub struct Scratch {
+    /// The set being grown.
+    set: Vec<NodeId>,
+    /// Its members' local indices.
+    local: Vec<u32>,
+    /// Forward adjacency of the open pairs (CSR: `start[a]..start[a + 1]` into `next`).
+    start: Vec<u32>,
+    next: Vec<u32>,
+    /// Where each user's list is being filled.
+    fill: Vec<u32>,
+}
+
+impl Scratch {
+    fn adjacent(&self, a: u32, b: u32) -> bool {
+        let (lo, hi) = (self.start[a as usize], self.start[a as usize + 1]);
+        self.next[lo as usize..hi as usize].binary_search(&b).is_ok()
+    }
+}
+
 /// Calls `f(instance, users)` for every minimal critical set; stops early when `f` returns
-/// `false`. `buf` is scratch space reused across calls.
+/// `false`. Sets are grown from the open pairs the network keeps ([`Network::refresh`] must
+/// have run): a set's members pairwise may overlap.
 pub fn for_each_conflict(
     net: &Network,
-    buf: &mut Vec<NodeId>,
+    scratch: &mut Scratch,
     f: &mut dyn FnMut(InstanceId, &[NodeId]) -> bool,
 ) {
     for (i, inst) in net.instances.iter().enumerate() {
         let users = &inst.users;
-        for (k, &(u, amount)) in users.iter().enumerate() {
-            if net.nodes[u as usize].alias.is_some() {
-                continue;
-            }
-            buf.clear();
-            buf.push(u);
-            if amount > inst.capacity {
-                if !f(i as InstanceId, buf) {
+        let cap = i128::from(inst.capacity);
+        for &(u, amount) in users {
+            if net.nodes[u as usize].alias.is_none() && i128::from(amount) > cap {
+                scratch.set.clear();
+                scratch.set.push(u);
+                if !f(i as InstanceId, &scratch.set) {
                     return;
                 }
+            }
+        }
+        let pairs = inst.pairs.pairs();
+        if pairs.is_empty() {
+            continue;
+        }
+        // Forward adjacency, sorted: sets come out in the order of the users' indices.
+        let n = users.len();
+        scratch.start.clear();
+        scratch.start.resize(n + 1, 0);
+        for &(a, _) in pairs {
+            scratch.start[a as usize + 1] += 1;
+        }
+        for k in 0..n {
+            scratch.start[k + 1] += scratch.start[k];
+        }
+        scratch.next.clear();
+        scratch.next.resize(pairs.len(), 0);
+        scratch.fill.clear();
+        scratch.fill.extend_from_slice(&scratch.start[..n]);
+        for &(a, b) in pairs {
+            scratch.next[scratch.fill[a as usize] as usize] = b;
+            scratch.fill[a as usize] += 1;
+        }
+        for k in 0..n {
+            let (lo, hi) = (scratch.start[k] as usize, scratch.start[k + 1] as usize);
+            scratch.next[lo..hi].sort_unstable();
+        }
+        for (k, &(u, amount)) in users.iter().enumerate() {
+            if i128::from(amount) > cap || scratch.start[k] == scratch.start[k + 1] {
                 continue;
             }
-            let (cap, sum) = (i128::from(inst.capacity), i128::from(amount));
-            if !extend(net, users, cap, k + 1, sum, buf, &mut |set| {
+            scratch.set.clear();
+            scratch.local.clear();
+            scratch.set.push(u);
+            scratch.local.push(k as u32);
+            if !extend(users, cap, i128::from(amount), scratch, &mut |set| {
                 f(i as InstanceId, set)
             }) {
                 return;
@@ -41,29 +94,39 @@ pub fn for_each_conflict(
     }
 }
 
-/// Grows the clique in `buf` (whose usage is `sum`) with users after `from`; reports each
-/// clique whose usage first exceeds `cap`. Returns `false` when told to stop.
+/// Grows the set in `scratch` (whose usage is `sum`) with later users adjacent to all of it;
+/// reports each set whose usage first exceeds `cap`. Returns `false` when told to stop.
 fn extend(
-    net: &Network,
     users: &[(NodeId, i64)],
     cap: i128,
-    from: usize,
     sum: i128,
-    buf: &mut Vec<NodeId>,
+    scratch: &mut Scratch,
     f: &mut dyn FnMut(&[NodeId]) -> bool,
 ) -> bool {
-    for (j, &(v, amount)) in users.iter().enumerate().skip(from) {
-        if net.nodes[v as usize].alias.is_some() || !buf.iter().all(|&u| net.may_overlap(u, v)) {
+    let Some(&last) = scratch.local.last() else {
+        return true;
+    };
+    let (lo, hi) = (
+        scratch.start[last as usize] as usize,
+        scratch.start[last as usize + 1] as usize,
+    );
+    for ix in lo..hi {
+        let v = scratch.next[ix];
+        let depth = scratch.local.len() - 1;
+        if !(0..depth).all(|d| scratch.adjacent(scratch.local[d], v)) {
             continue;
         }
-        buf.push(v);
+        let (node, amount) = users[v as usize];
+        scratch.set.push(node);
+        scratch.local.push(v);
         let sum = sum + i128::from(amount);
         let go_on = if sum > cap {
-            f(buf)
+            f(&scratch.set)
         } else {
-            extend(net, users, cap, j + 1, sum, buf, f)
+            extend(users, cap, sum, scratch, f)
         };
-        buf.pop();
+        scratch.set.pop();
+        scratch.local.pop();
         if !go_on {
             return false;
         }
@@ -126,9 +189,10 @@ mod tests {
         s
     }
 
-    fn conflicts(p: &Planner) -> Vec<Vec<NodeId>> {
+    fn conflicts(p: &mut Planner) -> Vec<Vec<NodeId>> {
+        p.net.refresh();
         let mut out = Vec::new();
-        let mut buf = Vec::new();
+        let mut buf = Scratch::default();
         for_each_conflict(&p.net, &mut buf, &mut |_, users| {
             out.push(users.to_vec());
             true
@@ -139,9 +203,9 @@ mod tests {
     #[test]
     fn with_one_arm_every_overlapping_pair_is_a_critical_set() {
         let prog = program(&[("p.spl", &holdings(1, [(0, 10), (0, 10), (150, 160)]))]);
-        let p = Planner::new(&prog).unwrap();
+        let mut p = Planner::new(&prog).unwrap();
         assert_eq!(
-            conflicts(&p),
+            conflicts(&mut p),
             vec![vec![0, 1]],
             "the third starts after the others end"
         );
@@ -150,8 +214,8 @@ mod tests {
     #[test]
     fn with_two_arms_only_three_at_once_over_use() {
         let prog = program(&[("p.spl", &holdings(2, [(0, 10), (0, 10), (0, 10)]))]);
-        let p = Planner::new(&prog).unwrap();
-        assert_eq!(conflicts(&p), vec![vec![0, 1, 2]]);
+        let mut p = Planner::new(&prog).unwrap();
+        assert_eq!(conflicts(&mut p), vec![vec![0, 1, 2]]);
     }
 
     #[test]
@@ -163,15 +227,15 @@ mod tests {
         for f in &mut prog.fluents {
             f.uses[0].amount = 1 << 62;
         }
-        let p = Planner::new(&prog).unwrap();
-        assert_eq!(conflicts(&p), vec![vec![0, 1]], "2^62 + 2^62 > 2^63 - 2");
+        let mut p = Planner::new(&prog).unwrap();
+        assert_eq!(conflicts(&mut p), vec![vec![0, 1]], "2^62 + 2^62 > 2^63 - 2");
         // And at i64::MAX each, three at once: the sum of two already exceeds any capacity.
         prog.resources[0].capacity = i64::MAX;
         for f in &mut prog.fluents {
             f.uses[0].amount = i64::MAX;
         }
-        let p = Planner::new(&prog).unwrap();
-        assert_eq!(conflicts(&p), vec![vec![0, 1]]);
+        let mut p = Planner::new(&prog).unwrap();
+        assert_eq!(conflicts(&mut p), vec![vec![0, 1]]);
     }
 
     #[test]

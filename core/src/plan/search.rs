@@ -18,6 +18,13 @@ use super::network::{Mark, NodeId, NodeKind};
 use super::{adherence, causal, extract, feasibility, resource};
 use super::{Options, Outcome, Planner, Report, Stats};
 
+/// Scratch space of conflict detection, reused from node to node.
+#[derive(Default)]
+struct Scratch {
+    resource: resource::Scratch,
+    order: Vec<(u32, u32)>,
+}
+
 struct Choice {
     mark: Mark,
     conflict: Conflict,
@@ -42,7 +49,7 @@ enum Selection {
 pub fn run(p: &mut Planner, options: &Options, started: Instant) -> Report {
     let mut stats = Stats::default();
     let mut stack: Vec<Choice> = Vec::new();
-    let mut buf: Vec<NodeId> = Vec::new();
+    let mut buf = Scratch::default();
     let mut spare: Vec<Vec<Resolver>> = Vec::new();
     // Every dead end met, by description: the most frequent one explains an infeasible answer.
     let mut dead_ends: Vec<(String, u32)> = Vec::new();
@@ -177,8 +184,9 @@ enum Next {
 /// Applies implied resolvers (conflicts with exactly one resolver) until a real choice, a
 /// dead end, or a plan: they are propagation, not choices, and the current node's mark undoes
 /// them.
-fn settle(p: &mut Planner, buf: &mut Vec<NodeId>) -> Next {
+fn settle(p: &mut Planner, buf: &mut Scratch) -> Next {
     loop {
+        p.net.refresh();
         match select(p, buf) {
             Selection::Forced(implied) => {
                 // Found in one scan; each is re-checked, as an earlier one may have settled it.
@@ -291,14 +299,14 @@ fn negate(p: &mut Planner, r: &Resolver) -> Result<(), crate::temporal::stn::Inc
 }
 
 /// Which conflict to branch on next.
-fn select(p: &Planner, buf: &mut Vec<NodeId>) -> Selection {
+fn select(p: &Planner, buf: &mut Scratch) -> Selection {
     if let Some(support) = adherence::undecided(p) {
         return Selection::Pick(Conflict::Adherence { support });
     }
     let mut dead: Option<Conflict> = None;
     let mut forced: Vec<Conflict> = Vec::new();
     let mut best_spatial: Option<((usize, i64), Conflict)> = None;
-    feasibility::for_each_conflict(&p.net, &mut |k, a, b| {
+    feasibility::for_each_conflict(&p.net, &mut buf.order, &mut |k, a, b| {
         let (count, slack) = feasibility::score(&p.net, k, a, b);
         let c = Conflict::Spatial {
             support: k,
@@ -324,7 +332,7 @@ fn select(p: &Planner, buf: &mut Vec<NodeId>) -> Selection {
         return Selection::DeadEnd(c);
     }
     let mut best_resource: Option<(i64, Conflict)> = None;
-    resource::for_each_conflict(&p.net, buf, &mut |instance, users| {
+    resource::for_each_conflict(&p.net, &mut buf.resource, &mut |instance, users| {
         let (count, slack) = resource::score(&p.net, users);
         if count <= 1 {
             let c = Conflict::Resource {

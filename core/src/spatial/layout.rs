@@ -204,10 +204,10 @@ impl Layout {
 
     /// Can `a` and `b` intersect (overlap on both axes; touching is not intersecting)?
     pub fn may_intersect(&self, a: RectVars, b: RectVars) -> bool {
-        self.x.distance(a.x1, b.x2) > 0
-            && self.x.distance(b.x1, a.x2) > 0
-            && self.y.distance(a.y1, b.y2) > 0
-            && self.y.distance(b.y1, a.y2) > 0
+        !self.x.distance_at_most(a.x1, b.x2, 0)
+            && !self.x.distance_at_most(b.x1, a.x2, 0)
+            && !self.y.distance_at_most(a.y1, b.y2, 0)
+            && !self.y.distance_at_most(b.y1, a.y2, 0)
     }
 
     /// The propagated bounds of a rectangle's corners.
