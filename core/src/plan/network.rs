@@ -354,7 +354,8 @@ impl Network {
     /// Can the intervals of `a` and `b` overlap (each starts before the other ends)?
     pub fn may_overlap(&self, a: NodeId, b: NodeId) -> bool {
         let (a, b) = (&self.nodes[a as usize], &self.nodes[b as usize]);
-        !self.stn.distance_at_most(a.start, b.end, 0) && !self.stn.distance_at_most(b.start, a.end, 0)
+        !self.stn.distance_at_most(a.start, b.end, 0)
+            && !self.stn.distance_at_most(b.start, a.end, 0)
     }
 
     /// Can `a` and `b` be the same interval (same start, same end)?

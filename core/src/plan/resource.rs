@@ -22,12 +22,21 @@ pub struct Scratch {
     next: Vec<u32>,
     /// Where each user's list is being filled.
     fill: Vec<u32>,
+    /// Open pairs with their scores: `(most room, a, b, admissible precedences)`.
+    scored: Vec<(i64, u32, u32, u32)>,
+    /// Adjacency bit rows of the pairs added so far, and of the pairs that must overlap.
+    adj: Vec<u64>,
+    must: Vec<u64>,
+    /// Forced triples, as local indices.
+    triples: Vec<[u32; 3]>,
 }
 
 impl Scratch {
     fn adjacent(&self, a: u32, b: u32) -> bool {
         let (lo, hi) = (self.start[a as usize], self.start[a as usize + 1]);
-        self.next[lo as usize..hi as usize].binary_search(&b).is_ok()
+        self.next[lo as usize..hi as usize]
+            .binary_search(&b)
+            .is_ok()
     }
 }
 
@@ -39,57 +48,73 @@ pub fn for_each_conflict(
     scratch: &mut Scratch,
     f: &mut dyn FnMut(InstanceId, &[NodeId]) -> bool,
 ) {
-    for (i, inst) in net.instances.iter().enumerate() {
-        let users = &inst.users;
-        let cap = i128::from(inst.capacity);
-        for &(u, amount) in users {
-            if net.nodes[u as usize].alias.is_none() && i128::from(amount) > cap {
-                scratch.set.clear();
-                scratch.set.push(u);
-                if !f(i as InstanceId, &scratch.set) {
-                    return;
-                }
-            }
+    for i in 0..net.instances.len() {
+        let mut go_on = true;
+        for_each_in(net, i, scratch, &mut |set| {
+            go_on = f(i as InstanceId, set);
+            go_on
+        });
+        if !go_on {
+            return;
         }
-        let pairs = inst.pairs.pairs();
-        if pairs.is_empty() {
-            continue;
-        }
-        // Forward adjacency, sorted: sets come out in the order of the users' indices.
-        let n = users.len();
-        scratch.start.clear();
-        scratch.start.resize(n + 1, 0);
-        for &(a, _) in pairs {
-            scratch.start[a as usize + 1] += 1;
-        }
-        for k in 0..n {
-            scratch.start[k + 1] += scratch.start[k];
-        }
-        scratch.next.clear();
-        scratch.next.resize(pairs.len(), 0);
-        scratch.fill.clear();
-        scratch.fill.extend_from_slice(&scratch.start[..n]);
-        for &(a, b) in pairs {
-            scratch.next[scratch.fill[a as usize] as usize] = b;
-            scratch.fill[a as usize] += 1;
-        }
-        for k in 0..n {
-            let (lo, hi) = (scratch.start[k] as usize, scratch.start[k + 1] as usize);
-            scratch.next[lo..hi].sort_unstable();
-        }
-        for (k, &(u, amount)) in users.iter().enumerate() {
-            if i128::from(amount) > cap || scratch.start[k] == scratch.start[k + 1] {
-                continue;
-            }
+    }
+}
+
+/// The critical sets of instance `i`, as [`for_each_conflict`].
+fn for_each_in(
+    net: &Network,
+    i: usize,
+    scratch: &mut Scratch,
+    f: &mut dyn FnMut(&[NodeId]) -> bool,
+) {
+    let inst = &net.instances[i];
+    let users = &inst.users;
+    let cap = i128::from(inst.capacity);
+    for &(u, amount) in users {
+        if net.nodes[u as usize].alias.is_none() && i128::from(amount) > cap {
             scratch.set.clear();
-            scratch.local.clear();
             scratch.set.push(u);
-            scratch.local.push(k as u32);
-            if !extend(users, cap, i128::from(amount), scratch, &mut |set| {
-                f(i as InstanceId, set)
-            }) {
+            if !f(&scratch.set) {
                 return;
             }
+        }
+    }
+    let pairs = inst.pairs.pairs();
+    if pairs.is_empty() {
+        return;
+    }
+    // Forward adjacency, sorted: sets come out in the order of the users' indices.
+    let n = users.len();
+    scratch.start.clear();
+    scratch.start.resize(n + 1, 0);
+    for &(a, _) in pairs {
+        scratch.start[a as usize + 1] += 1;
+    }
+    for k in 0..n {
+        scratch.start[k + 1] += scratch.start[k];
+    }
+    scratch.next.clear();
+    scratch.next.resize(pairs.len(), 0);
+    scratch.fill.clear();
+    scratch.fill.extend_from_slice(&scratch.start[..n]);
+    for &(a, b) in pairs {
+        scratch.next[scratch.fill[a as usize] as usize] = b;
+        scratch.fill[a as usize] += 1;
+    }
+    for k in 0..n {
+        let (lo, hi) = (scratch.start[k] as usize, scratch.start[k + 1] as usize);
+        scratch.next[lo..hi].sort_unstable();
+    }
+    for (k, &(u, amount)) in users.iter().enumerate() {
+        if i128::from(amount) > cap || scratch.start[k] == scratch.start[k + 1] {
+            continue;
+        }
+        scratch.set.clear();
+        scratch.local.clear();
+        scratch.set.push(u);
+        scratch.local.push(k as u32);
+        if !extend(users, cap, i128::from(amount), scratch, f) {
+            return;
         }
     }
 }
@@ -129,6 +154,181 @@ fn extend(
         scratch.local.pop();
         if !go_on {
             return false;
+        }
+    }
+    true
+}
+
+/// Calls `f(instance, users, count, slack)` with the critical sets that conflict selection can
+/// choose from, each with its [`score`]: every set of an instance in general; for an instance
+/// whose sets are all triples (equal amounts, room for two users but not three: a robot's
+/// two arms), only those selection can pick — a set no precedence resolves, the sets exactly
+/// one resolves, and the set whose best precedence leaves the least room — found from the
+/// scores of the open pairs without listing every triangle. Stops when `f` returns `false`.
+pub fn for_each_scored(
+    net: &Network,
+    scratch: &mut Scratch,
+    f: &mut dyn FnMut(InstanceId, &[NodeId], usize, i64) -> bool,
+) {
+    for (i, inst) in net.instances.iter().enumerate() {
+        if triple_sets(inst) {
+            if !triangles(net, i, scratch, f) {
+                return;
+            }
+            continue;
+        }
+        let mut go_on = true;
+        for_each_in(net, i, scratch, &mut |set| {
+            let (count, slack) = score(net, set);
+            go_on = f(i as InstanceId, set, count, slack);
+            go_on
+        });
+        if !go_on {
+            return;
+        }
+    }
+}
+
+/// Whether every user of `inst` uses the same amount `q` and its critical sets are exactly
+/// the triples (`2q ≤ capacity < 3q`).
+fn triple_sets(inst: &super::network::Instance) -> bool {
+    let Some(&(_, q)) = inst.users.first() else {
+        return false;
+    };
+    let (q, cap) = (i128::from(q), i128::from(inst.capacity));
+    q > 0 && 2 * q <= cap && cap < 3 * q && inst.users.iter().all(|u| i128::from(u.1) == q)
+}
+
+/// The triangle survey of [`for_each_scored`] for instance `i`. Returns `false` when told to
+/// stop.
+fn triangles(
+    net: &Network,
+    i: usize,
+    scratch: &mut Scratch,
+    f: &mut dyn FnMut(InstanceId, &[NodeId], usize, i64) -> bool,
+) -> bool {
+    let inst = &net.instances[i];
+    let users = &inst.users;
+    let n = users.len();
+    let words = n.div_ceil(64);
+    // Each open pair's admissible precedences and the most room one leaves.
+    scratch.scored.clear();
+    for &(a, b) in inst.pairs.pairs() {
+        let (u, v) = (users[a as usize].0, users[b as usize].0);
+        let rooms = [net.precedence_slack(u, v), net.precedence_slack(v, u)];
+        let count = rooms.iter().filter(|r| **r >= 0).count() as u32;
+        let best = if count == 0 {
+            i64::MIN
+        } else {
+            rooms[0].max(rooms[1])
+        };
+        scratch.scored.push((best, a, b, count));
+    }
+    scratch.scored.sort_unstable();
+    let (adj, must) = (&mut scratch.adj, &mut scratch.must);
+    adj.clear();
+    adj.resize(n * words, 0);
+    must.clear();
+    must.resize(n * words, 0);
+    let bit = |m: &mut Vec<u64>, a: u32, b: u32| {
+        m[a as usize * words + b as usize / 64] |= 1 << (b % 64);
+        m[b as usize * words + a as usize / 64] |= 1 << (a % 64);
+    };
+    let common = |m: &[u64], a: u32, b: u32| -> Option<u32> {
+        let (ra, rb) = (
+            &m[a as usize * words..][..words],
+            &m[b as usize * words..][..words],
+        );
+        ra.iter()
+            .zip(rb)
+            .enumerate()
+            .find(|(_, (x, y))| *x & *y != 0)
+            .map(|(w, (x, y))| (w * 64) as u32 + (x & y).trailing_zeros())
+    };
+    // The least c > floor adjacent to both a and b.
+    let common_above = |m: &[u64], a: u32, b: u32, floor: u32| -> Option<u32> {
+        let (ra, rb) = (
+            &m[a as usize * words..][..words],
+            &m[b as usize * words..][..words],
+        );
+        let first = (floor as usize + 1) / 64;
+        (first..words).find_map(|w| {
+            let mut x = ra[w] & rb[w];
+            if w == first {
+                let shift = (floor + 1) % 64;
+                x &= u64::MAX << shift;
+            }
+            (x != 0).then(|| (w * 64) as u32 + x.trailing_zeros())
+        })
+    };
+    let set_of = |a: u32, b: u32, c: u32, out: &mut Vec<NodeId>| {
+        let mut ix = [a, b, c];
+        ix.sort_unstable();
+        out.clear();
+        out.extend(ix.iter().map(|&k| users[k as usize].0));
+    };
+    // Pairs that must overlap (no order possible): a triangle of them is a dead end.
+    for &(_, a, b, count) in &scratch.scored {
+        if count == 0 {
+            bit(must, a, b);
+        }
+    }
+    // Forced: one order possible between a and b, and both must overlap some c. In the order
+    // of the users, as a listing of every set would give them.
+    scratch.triples.clear();
+    for &(_, a, b, count) in &scratch.scored {
+        if count == 1 {
+            if let Some(c) = common(must, a, b) {
+                let mut t = [a, b, c];
+                t.sort_unstable();
+                scratch.triples.push(t);
+            }
+        }
+    }
+    scratch.triples.sort_unstable();
+    for t in &scratch.triples {
+        set_of(t[0], t[1], t[2], &mut scratch.set);
+        let (_, slack) = score(net, &scratch.set);
+        if !f(i as InstanceId, &scratch.set, 1, slack) {
+            return false;
+        }
+    }
+    // The least-room triangle: add pairs by increasing room; the first to close a triangle
+    // gives the least largest room `v` (dead when even that is "none"). Every triangle of the
+    // pairs with room up to `v` has largest room `v`: of those, the first in the users' order.
+    let mut least = None;
+    for &(best, a, b, _) in &scratch.scored {
+        if least.is_some_and(|v| best > v) {
+            break;
+        }
+        if least.is_none() && common(adj, a, b).is_some() {
+            least = Some(best);
+        }
+        bit(adj, a, b);
+    }
+    let Some(v) = least else {
+        return true;
+    };
+    for a in 0..n as u32 {
+        let row = &adj[a as usize * words..][..words];
+        for (w, &bits) in row.iter().enumerate() {
+            let mut rest = bits;
+            while rest != 0 {
+                let b = (w * 64) as u32 + rest.trailing_zeros();
+                rest &= rest - 1;
+                if b <= a {
+                    continue;
+                }
+                if let Some(c) = common_above(adj, a, b, b) {
+                    set_of(a, b, c, &mut scratch.set);
+                    let (count, slack) = if v == i64::MIN {
+                        (0, i64::MIN)
+                    } else {
+                        score(net, &scratch.set)
+                    };
+                    return f(i as InstanceId, &scratch.set, count, slack);
+                }
+            }
         }
     }
     true
@@ -228,7 +428,11 @@ mod tests {
             f.uses[0].amount = 1 << 62;
         }
         let mut p = Planner::new(&prog).unwrap();
-        assert_eq!(conflicts(&mut p), vec![vec![0, 1]], "2^62 + 2^62 > 2^63 - 2");
+        assert_eq!(
+            conflicts(&mut p),
+            vec![vec![0, 1]],
+            "2^62 + 2^62 > 2^63 - 2"
+        );
         // And at i64::MAX each, three at once: the sum of two already exceeds any capacity.
         prog.resources[0].capacity = i64::MAX;
         for f in &mut prog.fluents {

@@ -332,30 +332,33 @@ fn select(p: &Planner, buf: &mut Scratch) -> Selection {
         return Selection::DeadEnd(c);
     }
     let mut best_resource: Option<(i64, Conflict)> = None;
-    resource::for_each_conflict(&p.net, &mut buf.resource, &mut |instance, users| {
-        let (count, slack) = resource::score(&p.net, users);
-        if count <= 1 {
-            let c = Conflict::Resource {
-                instance,
-                users: users.to_vec(),
-            };
-            if count == 0 {
-                dead = Some(c);
-                return false;
-            }
-            forced.push(c);
-        }
-        if best_resource.as_ref().is_none_or(|(s, _)| slack < *s) {
-            best_resource = Some((
-                slack,
-                Conflict::Resource {
+    resource::for_each_scored(
+        &p.net,
+        &mut buf.resource,
+        &mut |instance, users, count, slack| {
+            if count <= 1 {
+                let c = Conflict::Resource {
                     instance,
                     users: users.to_vec(),
-                },
-            ));
-        }
-        true
-    });
+                };
+                if count == 0 {
+                    dead = Some(c);
+                    return false;
+                }
+                forced.push(c);
+            }
+            if best_resource.as_ref().is_none_or(|(s, _)| slack < *s) {
+                best_resource = Some((
+                    slack,
+                    Conflict::Resource {
+                        instance,
+                        users: users.to_vec(),
+                    },
+                ));
+            }
+            true
+        },
+    );
     if let Some(c) = dead {
         return Selection::DeadEnd(c);
     }

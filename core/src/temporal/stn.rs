@@ -85,7 +85,10 @@ struct Search {
     dist: Vec<i64>,
     seen: Vec<u32>,
     generation: u32,
-    heap: BinaryHeap<Reverse<(i64, u32)>>,
+    /// `(reduced distance, newest first, point)`: among equal distances the newest push goes
+    /// first, so a search follows a chain of tight edges to its end before it widens.
+    heap: BinaryHeap<Reverse<(i64, Reverse<u32>, u32)>>,
+    pushes: u32,
 }
 
 impl Search {
@@ -101,6 +104,7 @@ impl Search {
             self.generation = 1;
         }
         self.heap.clear();
+        self.pushes = 0;
     }
 
     fn get(&self, p: u32) -> Option<i64> {
@@ -114,7 +118,8 @@ impl Search {
         }
         self.seen[p as usize] = self.generation;
         self.dist[p as usize] = key;
-        self.heap.push(Reverse((key, p)));
+        self.pushes = self.pushes.wrapping_add(1);
+        self.heap.push(Reverse((key, Reverse(self.pushes), p)));
         true
     }
 }
@@ -135,6 +140,55 @@ pub struct Stn {
     queue: VecDeque<u32>,
     queued: Vec<bool>,
     search: RefCell<Search>,
+    /// Answers of [`Stn::distance_at_most`] searches since the last change, by pair.
+    memo: RefCell<Memo>,
+    /// Bumped at every change, which invalidates the memo at once.
+    version: u32,
+}
+
+/// A direct-mapped cache of search answers: the search layer of a node asks about the same
+/// pairs many times (every critical set a pair belongs to, then its resolvers), and the
+/// network does not change in between.
+#[derive(Clone, Debug)]
+struct Memo {
+    slots: Vec<MemoSlot>,
+}
+
+#[derive(Clone, Copy, Debug, Default)]
+struct MemoSlot {
+    x: u32,
+    y: u32,
+    k: i64,
+    /// `version + 1` when filled (0: empty).
+    stamp: u32,
+    answer: bool,
+}
+
+const MEMO_BITS: u32 = 12;
+
+impl Memo {
+    fn slot(x: u32, y: u32, k: i64) -> usize {
+        let h = (u64::from(x) << 32 | u64::from(y)) ^ (k as u64).rotate_left(17);
+        (h.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> (64 - MEMO_BITS)) as usize
+    }
+
+    fn get(&self, version: u32, x: u32, y: u32, k: i64) -> Option<bool> {
+        let s = self.slots.get(Memo::slot(x, y, k))?;
+        (s.stamp == version.wrapping_add(1) && s.x == x && s.y == y && s.k == k).then_some(s.answer)
+    }
+
+    fn put(&mut self, version: u32, x: u32, y: u32, k: i64, answer: bool) {
+        if self.slots.is_empty() {
+            self.slots = vec![MemoSlot::default(); 1 << MEMO_BITS];
+        }
+        self.slots[Memo::slot(x, y, k)] = MemoSlot {
+            x,
+            y,
+            k,
+            stamp: version.wrapping_add(1),
+            answer,
+        };
+    }
 }
 
 impl Stn {
@@ -157,6 +211,8 @@ impl Stn {
             queue: VecDeque::new(),
             queued: Vec::with_capacity(points),
             search: RefCell::new(Search::default()),
+            memo: RefCell::new(Memo { slots: Vec::new() }),
+            version: 0,
         };
         stn.push_point(0);
         stn
@@ -212,6 +268,7 @@ impl Stn {
     /// A new point in `[0, horizon]`, unrelated to the others.
     pub fn add_point(&mut self) -> TimePoint {
         let p = self.push_point(self.horizon);
+        self.version = self.version.wrapping_add(1);
         self.trail.push(Entry::PointAdded);
         p
     }
@@ -223,6 +280,9 @@ impl Stn {
 
     /// Undoes every change since `cp`, points added included.
     pub fn restore(&mut self, cp: Checkpoint) {
+        if self.trail.len() > cp.0 {
+            self.version = self.version.wrapping_add(1);
+        }
         while self.trail.len() > cp.0 {
             let Some(e) = self.trail.pop() else { break };
             match e {
@@ -325,12 +385,13 @@ impl Stn {
             self.out_head[u.ix()] = e;
             self.in_head[v.ix()] = e;
             self.trail.push(Entry::EdgeAdded);
+            self.version = self.version.wrapping_add(1);
             self.ub[u.ix()]
                 .checked_add(w)
                 .is_some_and(|cand| cand >= self.ub[v.ix()] || self.tighten_upper(v.0, cand, u.0))
-                && self.lb[v.ix()]
-                    .checked_sub(w)
-                    .is_some_and(|cand| cand <= self.lb[u.ix()] || self.tighten_lower(u.0, cand, v.0))
+                && self.lb[v.ix()].checked_sub(w).is_some_and(|cand| {
+                    cand <= self.lb[u.ix()] || self.tighten_lower(u.0, cand, v.0)
+                })
         };
         if ok {
             Ok(())
@@ -341,11 +402,13 @@ impl Stn {
     }
 
     fn set_upper(&mut self, p: u32, value: i32) {
+        self.version = self.version.wrapping_add(1);
         self.trail.push(Entry::Upper(p, self.ub[p as usize]));
         self.ub[p as usize] = value;
     }
 
     fn set_lower(&mut self, p: u32, value: i32) {
+        self.version = self.version.wrapping_add(1);
         self.trail.push(Entry::Lower(p, self.lb[p as usize]));
         self.lb[p as usize] = value;
     }
@@ -373,7 +436,9 @@ impl Stn {
             let ux = self.ub[x as usize];
             let mut e = self.out_head[x as usize];
             while e != NONE {
-                let Edge { to, w, next_out, .. } = self.edges[e as usize];
+                let Edge {
+                    to, w, next_out, ..
+                } = self.edges[e as usize];
                 e = next_out;
                 let cand = ux + w;
                 if cand < self.ub[to as usize] {
@@ -414,7 +479,9 @@ impl Stn {
             let lx = self.lb[x as usize];
             let mut e = self.in_head[x as usize];
             while e != NONE {
-                let Edge { from, w, next_in, .. } = self.edges[e as usize];
+                let Edge {
+                    from, w, next_in, ..
+                } = self.edges[e as usize];
                 e = next_in;
                 let cand = lx - w;
                 if cand > self.lb[from as usize] {
@@ -466,8 +533,15 @@ impl Stn {
         if x == TimePoint::ORIGIN || y == TimePoint::ORIGIN {
             return false; // the bounds are exact there
         }
+        if let Some(answer) = self.memo.borrow().get(self.version, x.0, y.0, k) {
+            return answer;
+        }
         let limit = k + self.lower(x) - self.lower(y);
-        self.reduced_search(x, y, limit).is_some()
+        let answer = self.reduced_search(x, y, limit).is_some();
+        self.memo
+            .borrow_mut()
+            .put(self.version, x.0, y.0, k, answer);
+        answer
     }
 
     /// The room left for `t(y) − t(x)`, as the search ranks its choices by: `None` when
@@ -492,7 +566,7 @@ impl Stn {
         s.relax(x.0, 0);
         let lx = self.lower(x);
         let (ly, uy) = (self.lower(y), self.upper(y));
-        while let Some(Reverse((key, p))) = s.heap.pop() {
+        while let Some(Reverse((key, _, p))) = s.heap.pop() {
             if s.get(p).is_some_and(|d| d < key) {
                 continue; // stale
             }
@@ -502,7 +576,9 @@ impl Stn {
             let lp = i64::from(self.lb[p as usize]);
             let mut e = self.out_head[p as usize];
             while e != NONE {
-                let Edge { to, w, next_out, .. } = self.edges[e as usize];
+                let Edge {
+                    to, w, next_out, ..
+                } = self.edges[e as usize];
                 e = next_out;
                 let lt = i64::from(self.lb[to as usize]);
                 let next = key + i64::from(w) + lp - lt;
