@@ -10,7 +10,8 @@ use crate::scene::{build_layout, scenes};
 use crate::spatial::layout::CornerBounds;
 use crate::spatial::repair::{minimal_repairs, try_keep};
 use crate::temporal::allen::Range;
-use crate::temporal::stn::{Stn, TimePoint};
+use crate::temporal::sparse::SparseStn;
+use crate::temporal::stn::TimePoint;
 use crate::temporal::{post, post_unary};
 
 /// Bounds of one fluent or goal of the problem.
@@ -68,7 +69,8 @@ pub fn check(program: &Program) -> CheckReport {
                 .map(|(i, g)| (g, LabelRef::Goal(i))),
         )
         .collect();
-    let mut stn = Stn::with_capacity(program.horizon, 2 * all.len() + 1);
+    // Only bounds are read here: the sparse network's memory and work follow what is posted.
+    let mut stn = SparseStn::with_capacity(program.horizon, 2 * all.len() + 1);
     let points: Vec<(TimePoint, TimePoint)> = all
         .iter()
         .map(|_| (stn.add_point(), stn.add_point()))

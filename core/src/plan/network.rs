@@ -281,6 +281,9 @@ impl Network {
         let (as_, ae, bs, be) = (a.start, a.end, b.start, b.end);
         self.stn.constrain(as_, bs, Range::exact(0))?;
         self.stn.constrain(ae, be, Range::exact(0))?;
+        // The alias's points now equal the target's and are never read again.
+        self.stn.freeze(as_);
+        self.stn.freeze(ae);
         self.nodes[n as usize].alias = Some(target);
         self.trail.push(Undo::Alias(n));
         self.set_supported(n);
@@ -368,8 +371,9 @@ impl Network {
             && nonneg(b.end, a.end)
     }
 
-    /// The room `a` before `b` (a ends no later than b starts) would leave, as the bounds
-    /// estimate it ([`crate::temporal::stn::Stn::room`]). Negative: impossible.
+    /// The room `a` before `b` (a ends no later than b starts) would leave: the longest
+    /// `b.start - a.end` may be, exactly ([`crate::temporal::stn::Stn::room`]). Negative:
+    /// impossible.
     pub fn precedence_slack(&self, a: NodeId, b: NodeId) -> i64 {
         let (a, b) = (&self.nodes[a as usize], &self.nodes[b as usize]);
         self.stn.room(a.end, b.start).unwrap_or(-1)

@@ -159,6 +159,10 @@ fn extend(
     true
 }
 
+/// What [`for_each_scored`] calls with each critical set: `(instance, users, count, slack)`;
+/// returning `false` stops the survey.
+pub type ScoredVisitor<'a> = dyn FnMut(InstanceId, &[NodeId], usize, i64) -> bool + 'a;
+
 /// Calls `f(instance, users, count, slack)` with the critical sets that conflict selection can
 /// choose from, each with its [`score`]: every set of an instance in general; for an instance
 /// whose sets are all triples (equal amounts, room for two users but not three: a robot's
@@ -168,7 +172,7 @@ fn extend(
 pub fn for_each_scored(
     net: &Network,
     scratch: &mut Scratch,
-    f: &mut dyn FnMut(InstanceId, &[NodeId], usize, i64) -> bool,
+    f: &mut ScoredVisitor<'_>,
 ) {
     for (i, inst) in net.instances.iter().enumerate() {
         if triple_sets(inst) {
@@ -205,7 +209,7 @@ fn triangles(
     net: &Network,
     i: usize,
     scratch: &mut Scratch,
-    f: &mut dyn FnMut(InstanceId, &[NodeId], usize, i64) -> bool,
+    f: &mut ScoredVisitor<'_>,
 ) -> bool {
     let inst = &net.instances[i];
     let users = &inst.users;

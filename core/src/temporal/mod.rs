@@ -1,14 +1,54 @@
 //! Time: Allen's relations with metric bounds and the simple temporal network they reduce to.
 
 pub mod allen;
+pub mod sparse;
 pub mod stn;
 
 use allen::{Difference, End, Relation};
 use stn::{Inconsistent, Stn, TimePoint};
 
+/// A network that difference constraints can be posted to: the all-pairs [`Stn`] the search
+/// uses, or the [`sparse::SparseStn`] that only keeps bounds and edges.
+pub trait Differences {
+    /// Posts `t(y) − t(x) ∈ range`; refused, with the network unchanged, when inconsistent.
+    fn constrain(
+        &mut self,
+        x: TimePoint,
+        y: TimePoint,
+        range: allen::Range,
+    ) -> Result<(), Inconsistent>;
+
+    /// Posts `t(p) ∈ range`.
+    fn bound(&mut self, p: TimePoint, range: allen::Range) -> Result<(), Inconsistent> {
+        self.constrain(TimePoint::ORIGIN, p, range)
+    }
+}
+
+impl Differences for Stn {
+    fn constrain(
+        &mut self,
+        x: TimePoint,
+        y: TimePoint,
+        range: allen::Range,
+    ) -> Result<(), Inconsistent> {
+        Stn::constrain(self, x, y, range)
+    }
+}
+
+impl Differences for sparse::SparseStn {
+    fn constrain(
+        &mut self,
+        x: TimePoint,
+        y: TimePoint,
+        range: allen::Range,
+    ) -> Result<(), Inconsistent> {
+        sparse::SparseStn::constrain(self, x, y, range)
+    }
+}
+
 /// Posts one relation between two intervals `(a⁻, a⁺)` and `(b⁻, b⁺)` of one network.
 pub fn post(
-    stn: &mut Stn,
+    stn: &mut impl Differences,
     rel: &Relation,
     a: (TimePoint, TimePoint),
     b: (TimePoint, TimePoint),
@@ -39,7 +79,7 @@ pub enum UnaryKind {
 
 /// Posts a unary constraint on the interval `(s, e)`.
 pub fn post_unary(
-    stn: &mut Stn,
+    stn: &mut impl Differences,
     kind: UnaryKind,
     s: TimePoint,
     e: TimePoint,

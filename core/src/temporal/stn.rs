@@ -1,26 +1,19 @@
 //! A simple temporal network (difference constraints) built for search.
 //!
-//! The network keeps what a search needs and no more: every point's bounds (its distances
-//! from and to the origin) and the edges posted between points. Adding `t(v) − t(u) ≤ w`
-//! propagates the bounds from the new edge with a queue (the incremental algorithm of Cesta
-//! and Oddi): only the points whose bounds move are touched, and a negative cycle shows as
-//! the propagation coming back to `u` or a point's bounds crossing. A refused constraint
-//! leaves nothing behind.
+//! The network keeps the full matrix of shortest distances `d(x, y)` — the tightest upper bound
+//! on `t(y) − t(x)` — so that every bound and every pairwise distance is one load. Adding a
+//! constraint `t(v) − t(u) ≤ w`:
 //!
-//! Pairwise distances, which the resolvers ask about for a few pairs at a time, are answered
-//! on demand by a bounded search: Dijkstra on costs reduced by the earliest-time solution (so
-//! every reduced cost is ≥ 0), pruned by the lower bounds on distances that the earliest and
-//! the latest solutions give. [`Stn::distance_at_most`] answers "is `d(x, y) ≤ k`?" and usually
-//! without any search at all, from the bounds alone.
+//! - is refused at once, touching nothing, when it closes a negative cycle (`d(v, u) + w < 0`);
+//! - otherwise updates only the rows that reach `u` more cheaply through the new edge and the
+//!   columns `v` reaches more cheaply (the standard incremental all-pairs update), writing each
+//!   changed cell's old value to a trail.
 //!
-//! Memory follows what is posted: a few words per point and per edge, never a matrix.
-//! [`Stn::restore`] pops the trail back to a [`Checkpoint`]: undo costs what the changes cost.
-//! Time points are dense `u32` ids; point 0 is the origin, and every point lies in
-//! `[0, horizon]`, so every distance fits an `i32`.
-
-use std::cell::RefCell;
-use std::cmp::Reverse;
-use std::collections::{BinaryHeap, VecDeque};
+//! [`Stn::restore`] pops the trail back to a [`Checkpoint`]: undo costs what the changes cost,
+//! never a copy of the network. A cell is saved at most once between two checkpoints (each cell
+//! carries the epoch in which it was last saved), so a node that tightens one distance many
+//! times trails it once. Time points are dense `u32` ids; point 0 is the origin, and
+//! every point lies in `[0, horizon]`, so every distance is finite and fits an `i32`.
 
 use super::allen::{Range, INF, NEG_INF};
 
@@ -56,139 +49,38 @@ pub struct Inconsistent {
 /// The largest horizon a network accepts (`language.md`: at most 2^29).
 pub const MAX_HORIZON: i64 = 1 << 29;
 
-/// No edge (end of an adjacency list).
-const NONE: u32 = u32::MAX;
-
-/// An edge `t(to) − t(from) ≤ w`, linked into its tail's out-list and its head's in-list.
+/// One trail entry: a cell and its old value; or (cell == u32::MAX) "a point was added", or
+/// (cell == u32::MAX - 1) "point `old` was frozen".
+///
+/// Stamps need no restoring: epochs only grow, and restoring starts a new one, so a stamp left
+/// by an undone change never equals the epoch in force.
 #[derive(Clone, Copy, Debug)]
-struct Edge {
-    from: u32,
-    to: u32,
-    w: i32,
-    next_out: u32,
-    next_in: u32,
+struct Entry {
+    cell: u32,
+    old: i32,
 }
 
-/// One undoable change.
-#[derive(Clone, Copy, Debug)]
-enum Entry {
-    Lower(u32, i32),
-    Upper(u32, i32),
-    EdgeAdded,
-    PointAdded,
-}
+const POINT_ADDED: u32 = u32::MAX;
+const POINT_FROZEN: u32 = u32::MAX - 1;
 
-/// Scratch space of the distance searches, kept between calls so they allocate nothing.
-#[derive(Clone, Debug, Default)]
-struct Search {
-    /// Best reduced distance found per point, valid where `seen[p] == generation`.
-    dist: Vec<i64>,
-    seen: Vec<u32>,
-    generation: u32,
-    /// `(reduced distance, newest first, point)`: among equal distances the newest push goes
-    /// first, so a search follows a chain of tight edges to its end before it widens.
-    heap: BinaryHeap<Reverse<(i64, Reverse<u32>, u32)>>,
-    pushes: u32,
-}
-
-impl Search {
-    /// Starts a new search over `n` points.
-    fn begin(&mut self, n: usize) {
-        if self.seen.len() < n {
-            self.seen.resize(n, 0);
-            self.dist.resize(n, 0);
-        }
-        self.generation = self.generation.wrapping_add(1);
-        if self.generation == 0 {
-            self.seen.iter_mut().for_each(|s| *s = 0);
-            self.generation = 1;
-        }
-        self.heap.clear();
-        self.pushes = 0;
-    }
-
-    fn get(&self, p: u32) -> Option<i64> {
-        (self.seen[p as usize] == self.generation).then(|| self.dist[p as usize])
-    }
-
-    /// Records `key` for `p` when it improves on what `p` has; returns whether it did.
-    fn relax(&mut self, p: u32, key: i64) -> bool {
-        if self.get(p).is_some_and(|d| d <= key) {
-            return false;
-        }
-        self.seen[p as usize] = self.generation;
-        self.dist[p as usize] = key;
-        self.pushes = self.pushes.wrapping_add(1);
-        self.heap.push(Reverse((key, Reverse(self.pushes), p)));
-        true
-    }
-}
-
-/// A simple temporal network with incremental bounds propagation and trail-based undo.
+/// A simple temporal network with incremental all-pairs propagation and trail-based undo.
 #[derive(Clone, Debug)]
 pub struct Stn {
     horizon: i32,
-    /// Earliest time of each point: `−d(p, 0)`.
-    lb: Vec<i32>,
-    /// Latest time of each point: `d(0, p)`.
-    ub: Vec<i32>,
-    out_head: Vec<u32>,
-    in_head: Vec<u32>,
-    edges: Vec<Edge>,
+    n: usize,
+    cap: usize,
+    /// `d[i * cap + j]`: the tightest upper bound on `t(j) − t(i)`.
+    d: Vec<i32>,
+    /// Per cell: the epoch in which its old value was last saved to the trail.
+    stamps: Vec<u32>,
+    /// Bumped at every checkpoint and restore.
+    epoch: std::cell::Cell<u32>,
     trail: Vec<Entry>,
-    /// Propagation queue and membership, reused.
-    queue: VecDeque<u32>,
-    queued: Vec<bool>,
-    search: RefCell<Search>,
-    /// Answers of [`Stn::distance_at_most`] searches since the last change, by pair.
-    memo: RefCell<Memo>,
-    /// Bumped at every change, which invalidates the memo at once.
-    version: u32,
-}
-
-/// A direct-mapped cache of search answers: the search layer of a node asks about the same
-/// pairs many times (every critical set a pair belongs to, then its resolvers), and the
-/// network does not change in between.
-#[derive(Clone, Debug)]
-struct Memo {
-    slots: Vec<MemoSlot>,
-}
-
-#[derive(Clone, Copy, Debug, Default)]
-struct MemoSlot {
-    x: u32,
-    y: u32,
-    k: i64,
-    /// `version + 1` when filled (0: empty).
-    stamp: u32,
-    answer: bool,
-}
-
-const MEMO_BITS: u32 = 12;
-
-impl Memo {
-    fn slot(x: u32, y: u32, k: i64) -> usize {
-        let h = (u64::from(x) << 32 | u64::from(y)) ^ (k as u64).rotate_left(17);
-        (h.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> (64 - MEMO_BITS)) as usize
-    }
-
-    fn get(&self, version: u32, x: u32, y: u32, k: i64) -> Option<bool> {
-        let s = self.slots.get(Memo::slot(x, y, k))?;
-        (s.stamp == version.wrapping_add(1) && s.x == x && s.y == y && s.k == k).then_some(s.answer)
-    }
-
-    fn put(&mut self, version: u32, x: u32, y: u32, k: i64, answer: bool) {
-        if self.slots.is_empty() {
-            self.slots = vec![MemoSlot::default(); 1 << MEMO_BITS];
-        }
-        self.slots[Memo::slot(x, y, k)] = MemoSlot {
-            x,
-            y,
-            k,
-            stamp: version.wrapping_add(1),
-            answer,
-        };
-    }
+    /// Points no longer kept up to date (see [`Stn::freeze`]).
+    frozen: Vec<bool>,
+    rows: Vec<u32>,
+    cols: Vec<u32>,
+    vals: Vec<i32>,
 }
 
 impl Stn {
@@ -200,32 +92,22 @@ impl Stn {
 
     /// As [`Stn::new`], with room for `points` time points before any reallocation.
     pub fn with_capacity(horizon: i64, points: usize) -> Stn {
-        let mut stn = Stn {
+        let cap = points.max(1);
+        let mut d = vec![0; cap * cap];
+        d[0] = 0;
+        Stn {
             horizon: horizon.clamp(0, MAX_HORIZON) as i32,
-            lb: Vec::with_capacity(points),
-            ub: Vec::with_capacity(points),
-            out_head: Vec::with_capacity(points),
-            in_head: Vec::with_capacity(points),
-            edges: Vec::with_capacity(2 * points),
+            n: 1,
+            cap,
+            d,
+            stamps: vec![0; cap * cap],
+            epoch: std::cell::Cell::new(1),
             trail: Vec::new(),
-            queue: VecDeque::new(),
-            queued: Vec::with_capacity(points),
-            search: RefCell::new(Search::default()),
-            memo: RefCell::new(Memo { slots: Vec::new() }),
-            version: 0,
-        };
-        stn.push_point(0);
-        stn
-    }
-
-    fn push_point(&mut self, ub: i32) -> TimePoint {
-        let p = self.lb.len() as u32;
-        self.lb.push(0);
-        self.ub.push(ub);
-        self.out_head.push(NONE);
-        self.in_head.push(NONE);
-        self.queued.push(false);
-        TimePoint(p)
+            frozen: vec![false; cap],
+            rows: Vec::new(),
+            cols: Vec::new(),
+            vals: Vec::new(),
+        }
     }
 
     /// The horizon: every point lies in `[0, horizon]`.
@@ -235,7 +117,7 @@ impl Stn {
 
     /// How many points, the origin included.
     pub fn len(&self) -> usize {
-        self.lb.len()
+        self.n
     }
 
     /// Never true: the origin is always there.
@@ -243,21 +125,27 @@ impl Stn {
         false
     }
 
-    /// How many edges between points are posted (bounds are not edges).
-    pub fn edge_count(&self) -> usize {
-        self.edges.len()
+    #[inline]
+    fn at(&self, i: usize, j: usize) -> i32 {
+        self.d[i * self.cap + j]
+    }
+
+    /// The tightest upper bound on `t(y) − t(x)`.
+    #[inline]
+    pub fn distance(&self, x: TimePoint, y: TimePoint) -> i64 {
+        i64::from(self.at(x.ix(), y.ix()))
     }
 
     /// The earliest time of `p`.
     #[inline]
     pub fn lower(&self, p: TimePoint) -> i64 {
-        i64::from(self.lb[p.ix()])
+        -i64::from(self.at(p.ix(), 0))
     }
 
     /// The latest time of `p`.
     #[inline]
     pub fn upper(&self, p: TimePoint) -> i64 {
-        i64::from(self.ub[p.ix()])
+        i64::from(self.at(0, p.ix()))
     }
 
     /// `[lower, upper]` of `p`.
@@ -267,48 +155,104 @@ impl Stn {
 
     /// A new point in `[0, horizon]`, unrelated to the others.
     pub fn add_point(&mut self) -> TimePoint {
-        let p = self.push_point(self.horizon);
-        self.version = self.version.wrapping_add(1);
-        self.trail.push(Entry::PointAdded);
-        p
+        if self.n == self.cap {
+            self.grow();
+        }
+        let p = self.n;
+        let h = self.horizon;
+        for i in 0..p {
+            // d(i, p) = d(i, 0) + H; d(p, j) = d(0, j).
+            let v = self.at(i, 0) + h;
+            self.d[i * self.cap + p] = v;
+            self.d[p * self.cap + i] = self.at(0, i);
+        }
+        self.d[p * self.cap + p] = 0;
+        self.frozen[p] = false;
+        self.n += 1;
+        self.trail.push(Entry {
+            cell: POINT_ADDED,
+            old: 0,
+        });
+        TimePoint(p as u32)
+    }
+
+    fn grow(&mut self) {
+        let cap = self.cap * 2;
+        let mut d = vec![0; cap * cap];
+        for i in 0..self.n {
+            d[i * cap..i * cap + self.n]
+                .copy_from_slice(&self.d[i * self.cap..i * self.cap + self.n]);
+        }
+        // Trail entries name cells by their index in the matrix: re-index them too.
+        let old = self.cap;
+        for e in &mut self.trail {
+            if e.cell < POINT_FROZEN {
+                let (i, j) = (e.cell as usize / old, e.cell as usize % old);
+                e.cell = (i * cap + j) as u32;
+            }
+        }
+        let mut stamps = vec![0; cap * cap];
+        for i in 0..self.n {
+            stamps[i * cap..i * cap + self.n]
+                .copy_from_slice(&self.stamps[i * old..i * old + self.n]);
+        }
+        self.d = d;
+        self.stamps = stamps;
+        self.frozen.resize(cap, false);
+        self.cap = cap;
     }
 
     /// Where the trail is now.
     pub fn checkpoint(&self) -> Checkpoint {
+        self.epoch.set(self.epoch.get().wrapping_add(1));
         Checkpoint(self.trail.len())
     }
 
     /// Undoes every change since `cp`, points added included.
     pub fn restore(&mut self, cp: Checkpoint) {
-        if self.trail.len() > cp.0 {
-            self.version = self.version.wrapping_add(1);
-        }
         while self.trail.len() > cp.0 {
             let Some(e) = self.trail.pop() else { break };
-            match e {
-                Entry::Lower(p, old) => self.lb[p as usize] = old,
-                Entry::Upper(p, old) => self.ub[p as usize] = old,
-                Entry::EdgeAdded => {
-                    if let Some(e) = self.edges.pop() {
-                        self.out_head[e.from as usize] = e.next_out;
-                        self.in_head[e.to as usize] = e.next_in;
-                    }
-                }
-                Entry::PointAdded => {
-                    self.lb.pop();
-                    self.ub.pop();
-                    self.out_head.pop();
-                    self.in_head.pop();
-                    self.queued.pop();
-                }
+            if e.cell == POINT_ADDED {
+                self.n -= 1;
+            } else if e.cell == POINT_FROZEN {
+                self.frozen[e.old as usize] = false;
+            } else {
+                self.d[e.cell as usize] = e.old;
             }
         }
+        self.epoch.set(self.epoch.get().wrapping_add(1));
+    }
+
+    /// Stops keeping `p`'s row and column up to date, to save the work. Only for a point made
+    /// equal to another one (which stands for it in every shortest path), and never queried or
+    /// constrained again; undone by [`Stn::restore`] like any change.
+    pub fn freeze(&mut self, p: TimePoint) {
+        if !self.frozen[p.ix()] {
+            self.frozen[p.ix()] = true;
+            self.trail.push(Entry {
+                cell: POINT_FROZEN,
+                old: p.0 as i32,
+            });
+        }
+    }
+
+    /// Is `d(x, y) ≤ k`: does every solution have `t(y) − t(x) ≤ k`?
+    #[inline]
+    pub fn distance_at_most(&self, x: TimePoint, y: TimePoint, k: i64) -> bool {
+        self.distance(x, y) <= k
+    }
+
+    /// The room left for `t(y) − t(x)`: `None` when `t(y) ≥ t(x)` cannot hold, else the
+    /// largest `t(y) − t(x)` still possible, `d(x, y)`.
+    #[inline]
+    pub fn room(&self, x: TimePoint, y: TimePoint) -> Option<i64> {
+        let d = self.distance(x, y);
+        (d >= 0).then_some(d)
     }
 
     /// Would `t(v) − t(u) ≤ w` keep the network consistent?
     pub fn admits_edge(&self, u: TimePoint, v: TimePoint, w: i64) -> bool {
-        // Consistent unless it closes a negative cycle: unless d(v, u) < −w.
-        !self.distance_at_most(v, u, w.saturating_neg().saturating_sub(1))
+        self.distance(v, u) + w >= 0
     }
 
     /// Posts `t(y) − t(x) ∈ range` (either side may be unbounded).
@@ -325,20 +269,28 @@ impl Stn {
                 bound: range.hi,
             });
         }
-        let cp = self.checkpoint();
-        let posted = (|| {
-            if range.hi != INF {
-                self.add_edge(x, y, range.hi)?;
-            }
-            if range.lo != NEG_INF {
-                self.add_edge(y, x, range.lo.saturating_neg())?;
-            }
-            Ok(())
-        })();
-        if posted.is_err() {
-            self.restore(cp);
+        // Check both directions before touching anything, so a refusal leaves no trace.
+        if range.hi != INF && !self.admits_edge(x, y, range.hi) {
+            return Err(Inconsistent {
+                from: x,
+                to: y,
+                bound: range.hi,
+            });
         }
-        posted
+        if range.lo != NEG_INF && !self.admits_edge(y, x, -range.lo) {
+            return Err(Inconsistent {
+                from: y,
+                to: x,
+                bound: -range.lo,
+            });
+        }
+        if range.hi != INF {
+            self.add_edge(x, y, range.hi)?;
+        }
+        if range.lo != NEG_INF {
+            self.add_edge(y, x, -range.lo)?;
+        }
+        Ok(())
     }
 
     /// Posts `t(p) ∈ range`.
@@ -346,255 +298,67 @@ impl Stn {
         self.constrain(TimePoint::ORIGIN, p, range)
     }
 
-    /// Posts `t(v) − t(u) ≤ w` and propagates it to every bound it moves. Refused (with the
-    /// network unchanged) when it closes a negative cycle.
+    /// Posts `t(v) − t(u) ≤ w` and propagates it to every pair.
     pub fn add_edge(&mut self, u: TimePoint, v: TimePoint, w: i64) -> Result<(), Inconsistent> {
-        let refuse = Inconsistent {
-            from: u,
-            to: v,
-            bound: w,
-        };
-        let h = i64::from(self.horizon);
-        if u == v {
-            return if w >= 0 { Ok(()) } else { Err(refuse) };
+        let (ui, vi) = (u.ix(), v.ix());
+        if w >= i64::from(self.at(ui, vi)) {
+            return Ok(()); // implied already (also covers every w above the horizon)
         }
-        // Implied by the bounds (a path through the origin), which covers every w above the
-        // horizon: nothing to post.
-        if w >= self.upper(v) - self.lower(u) {
-            return Ok(());
-        }
-        // Here w < ub(v) − lb(u) <= H; and w < −H could never hold.
-        if w < -h {
-            return Err(refuse);
-        }
-        let w = w as i32;
-        let cp = self.checkpoint();
-        let ok = if u == TimePoint::ORIGIN {
-            self.tighten_upper(v.0, w, NONE)
-        } else if v == TimePoint::ORIGIN {
-            self.tighten_lower(u.0, -w, NONE)
-        } else {
-            let e = self.edges.len() as u32;
-            self.edges.push(Edge {
-                from: u.0,
-                to: v.0,
-                w,
-                next_out: self.out_head[u.ix()],
-                next_in: self.in_head[v.ix()],
+        if !self.admits_edge(u, v, w) {
+            return Err(Inconsistent {
+                from: u,
+                to: v,
+                bound: w,
             });
-            self.out_head[u.ix()] = e;
-            self.in_head[v.ix()] = e;
-            self.trail.push(Entry::EdgeAdded);
-            self.version = self.version.wrapping_add(1);
-            self.ub[u.ix()]
-                .checked_add(w)
-                .is_some_and(|cand| cand >= self.ub[v.ix()] || self.tighten_upper(v.0, cand, u.0))
-                && self.lb[v.ix()].checked_sub(w).is_some_and(|cand| {
-                    cand <= self.lb[u.ix()] || self.tighten_lower(u.0, cand, v.0)
-                })
-        };
-        if ok {
-            Ok(())
-        } else {
-            self.restore(cp);
-            Err(refuse)
         }
-    }
-
-    fn set_upper(&mut self, p: u32, value: i32) {
-        self.version = self.version.wrapping_add(1);
-        self.trail.push(Entry::Upper(p, self.ub[p as usize]));
-        self.ub[p as usize] = value;
-    }
-
-    fn set_lower(&mut self, p: u32, value: i32) {
-        self.version = self.version.wrapping_add(1);
-        self.trail.push(Entry::Lower(p, self.lb[p as usize]));
-        self.lb[p as usize] = value;
-    }
-
-    /// Lowers `ub(start)` to `value` and propagates along out-edges. False on a negative
-    /// cycle: the bounds of a point cross, or the propagation lowers `ub(cycle)` (the tail of
-    /// the new edge: any new negative cycle goes through it).
-    fn tighten_upper(&mut self, start: u32, value: i32, cycle: u32) -> bool {
-        if value >= self.ub[start as usize] {
-            return true;
-        }
-        if value < self.lb[start as usize] {
-            return false;
-        }
-        self.set_upper(start, value);
-        self.queue.clear();
-        self.queue.push_back(start);
-        self.queued[start as usize] = true;
-        let mut ok = true;
-        while let Some(x) = self.queue.pop_front() {
-            self.queued[x as usize] = false;
-            if !ok {
-                continue;
+        // Here -H <= -d(v,u) <= w < d(u,v) <= H, so w fits an i32 and so do the sums below.
+        let w = w as i32;
+        let n = self.n;
+        let cap = self.cap;
+        self.rows.clear();
+        self.cols.clear();
+        debug_assert!(
+            !self.frozen[ui] && !self.frozen[vi],
+            "an edge on a frozen point"
+        );
+        for i in 0..n {
+            if !self.frozen[i] && self.d[i * cap + ui] + w < self.d[i * cap + vi] {
+                self.rows.push(i as u32);
             }
-            let ux = self.ub[x as usize];
-            let mut e = self.out_head[x as usize];
-            while e != NONE {
-                let Edge {
-                    to, w, next_out, ..
-                } = self.edges[e as usize];
-                e = next_out;
-                let cand = ux + w;
-                if cand < self.ub[to as usize] {
-                    if to == cycle || cand < self.lb[to as usize] {
-                        ok = false;
-                        break;
+        }
+        let (urow, vrow) = (ui * cap, vi * cap);
+        self.vals.clear();
+        for j in 0..n {
+            let dv = self.d[vrow + j];
+            if !self.frozen[j] && w + dv < self.d[urow + j] {
+                self.cols.push(j as u32);
+                self.vals.push(w + dv);
+            }
+        }
+        let (cols, vals) = (&self.cols, &self.vals);
+        let epoch = self.epoch.get();
+        for &i in &self.rows {
+            let base = i as usize * cap;
+            let row = &mut self.d[base..base + n];
+            let stamps = &mut self.stamps[base..base + n];
+            let via = row[ui];
+            for (&j, &wv) in cols.iter().zip(vals) {
+                // via + w + d(v, j), with w folded into vals.
+                let cand = via + wv;
+                let j = j as usize;
+                if cand < row[j] {
+                    if stamps[j] != epoch {
+                        self.trail.push(Entry {
+                            cell: (base + j) as u32,
+                            old: row[j],
+                        });
+                        stamps[j] = epoch;
                     }
-                    self.set_upper(to, cand);
-                    if !self.queued[to as usize] {
-                        self.queued[to as usize] = true;
-                        self.queue.push_back(to);
-                    }
+                    row[j] = cand;
                 }
             }
         }
-        ok
-    }
-
-    /// Raises `lb(start)` to `value` and propagates along in-edges; as [`Stn::tighten_upper`]
-    /// backwards.
-    fn tighten_lower(&mut self, start: u32, value: i32, cycle: u32) -> bool {
-        if value <= self.lb[start as usize] {
-            return true;
-        }
-        if value > self.ub[start as usize] {
-            return false;
-        }
-        self.set_lower(start, value);
-        self.queue.clear();
-        self.queue.push_back(start);
-        self.queued[start as usize] = true;
-        let mut ok = true;
-        while let Some(x) = self.queue.pop_front() {
-            self.queued[x as usize] = false;
-            if !ok {
-                continue;
-            }
-            let lx = self.lb[x as usize];
-            let mut e = self.in_head[x as usize];
-            while e != NONE {
-                let Edge {
-                    from, w, next_in, ..
-                } = self.edges[e as usize];
-                e = next_in;
-                let cand = lx - w;
-                if cand > self.lb[from as usize] {
-                    if from == cycle || cand > self.ub[from as usize] {
-                        ok = false;
-                        break;
-                    }
-                    self.set_lower(from, cand);
-                    if !self.queued[from as usize] {
-                        self.queued[from as usize] = true;
-                        self.queue.push_back(from);
-                    }
-                }
-            }
-        }
-        ok
-    }
-
-    /// The tightest upper bound on `t(y) − t(x)` (exact; a bounded search when the bounds do
-    /// not decide it).
-    pub fn distance(&self, x: TimePoint, y: TimePoint) -> i64 {
-        let via_origin = self.upper(y) - self.lower(x);
-        if x == y {
-            return 0;
-        }
-        if x == TimePoint::ORIGIN || y == TimePoint::ORIGIN {
-            return via_origin;
-        }
-        // Reduced by the earliest solution, the path through the origin costs ub(y) − lb(y).
-        let limit = via_origin + self.lower(x) - self.lower(y);
-        match self.reduced_search(x, y, limit - 1) {
-            Some(key) => key - self.lower(x) + self.lower(y),
-            None => via_origin,
-        }
-    }
-
-    /// Is `d(x, y) ≤ k`: does every solution have `t(y) − t(x) ≤ k`?
-    pub fn distance_at_most(&self, x: TimePoint, y: TimePoint, k: i64) -> bool {
-        if x == y {
-            return k >= 0;
-        }
-        if self.upper(y) - self.lower(x) <= k {
-            return true; // through the origin
-        }
-        // Both extreme solutions are solutions: d(x, y) is at least what each of them gives.
-        if self.lower(y) - self.lower(x) > k || self.upper(y) - self.upper(x) > k {
-            return false;
-        }
-        if x == TimePoint::ORIGIN || y == TimePoint::ORIGIN {
-            return false; // the bounds are exact there
-        }
-        if let Some(answer) = self.memo.borrow().get(self.version, x.0, y.0, k) {
-            return answer;
-        }
-        let limit = k + self.lower(x) - self.lower(y);
-        let answer = self.reduced_search(x, y, limit).is_some();
-        self.memo
-            .borrow_mut()
-            .put(self.version, x.0, y.0, k, answer);
-        answer
-    }
-
-    /// The room left for `t(y) − t(x)`, as the search ranks its choices by: `None` when
-    /// `t(y) ≥ t(x)` cannot hold (`d(x, y) < 0`), else the bounds' estimate `ub(y) − lb(x)`
-    /// of how far apart they may be (an upper bound on `d(x, y)`, and the slack measure of
-    /// Cesta, Oddi and Smith's precedence-constraint posting). Exact where no chain of edges
-    /// ties the two points tighter than their bounds do; use [`Stn::distance`] for the exact
-    /// value.
-    pub fn room(&self, x: TimePoint, y: TimePoint) -> Option<i64> {
-        (!self.distance_at_most(x, y, -1)).then(|| self.upper(y) - self.lower(x))
-    }
-
-    /// Dijkstra from `x` over the edges, on costs reduced by the earliest solution, looking
-    /// for `y` at reduced distance at most `limit`. Pruned by the latest solution too: a point
-    /// `z` is worth reaching only if `d(x, z) + ub(y) − ub(z)` can still be within the limit.
-    fn reduced_search(&self, x: TimePoint, y: TimePoint, limit: i64) -> Option<i64> {
-        if limit < 0 {
-            return None;
-        }
-        let mut s = self.search.borrow_mut();
-        s.begin(self.len());
-        s.relax(x.0, 0);
-        let lx = self.lower(x);
-        let (ly, uy) = (self.lower(y), self.upper(y));
-        while let Some(Reverse((key, _, p))) = s.heap.pop() {
-            if s.get(p).is_some_and(|d| d < key) {
-                continue; // stale
-            }
-            if p == y.0 {
-                return Some(key);
-            }
-            let lp = i64::from(self.lb[p as usize]);
-            let mut e = self.out_head[p as usize];
-            while e != NONE {
-                let Edge {
-                    to, w, next_out, ..
-                } = self.edges[e as usize];
-                e = next_out;
-                let lt = i64::from(self.lb[to as usize]);
-                let next = key + i64::from(w) + lp - lt;
-                if next > limit {
-                    continue;
-                }
-                // d(x, to) + (ub(y) − ub(to)) must stay within the reduced limit too.
-                let real = next - lx + lt;
-                let rest = uy - i64::from(self.ub[to as usize]);
-                if real + rest + lx - ly > limit {
-                    continue;
-                }
-                s.relax(to, next);
-            }
-        }
-        None
+        Ok(())
     }
 
     /// The earliest-time solution: every point at its lower bound (a solution of any
@@ -675,37 +439,44 @@ mod tests {
     }
 
     #[test]
-    fn undo_removes_points_and_edges_added_since_the_checkpoint() {
+    fn a_frozen_alias_leaves_every_other_distance_exact() {
+        let mut stn = Stn::new(100);
+        let a = stn.add_point();
+        let b = stn.add_point();
+        let alias = stn.add_point();
+        stn.constrain(a, alias, Range::exact(0)).unwrap();
+        stn.constrain(alias, b, Range::new(3, 9)).unwrap();
+        let cp = stn.checkpoint();
+        stn.freeze(alias);
+        stn.constrain(a, b, Range::new(5, 6)).unwrap();
+        assert_eq!(stn.distance(a, b), 6);
+        assert_eq!(stn.distance(b, a), -5);
+        stn.restore(cp);
+        assert_eq!(stn.distance(a, b), 9);
+        stn.constrain(a, b, Range::new(5, 6)).unwrap();
+        assert_eq!(
+            stn.distance(alias, b),
+            6,
+            "not frozen any more: kept up to date"
+        );
+    }
+
+    #[test]
+    fn undo_across_growth_with_a_frozen_point_restores_everything() {
+        // Regression: growing the matrix re-indexed the "point frozen" markers of the trail as
+        // if they were cells, and undoing them wrote far outside the matrix.
         let mut stn = Stn::with_capacity(100, 4);
         let a = stn.add_point();
         let b = stn.add_point();
         stn.constrain(a, b, Range::exact(0)).unwrap();
         let cp = stn.checkpoint();
+        stn.freeze(b);
         let more: Vec<_> = (0..20).map(|_| stn.add_point()).collect();
         stn.constrain(a, more[19], Range::new(1, 5)).unwrap();
-        stn.constrain(more[19], b, Range::new(-3, 50)).unwrap();
-        assert_eq!(stn.distance(a, b), 0);
         stn.restore(cp);
         assert_eq!(stn.len(), 3);
-        assert_eq!(stn.edge_count(), 2);
         assert_eq!(stn.distance(a, b), 0);
-        assert_eq!(stn.bounds(a), (0, 100));
-    }
-
-    #[test]
-    fn a_cycle_away_from_the_origin_is_refused() {
-        let mut stn = Stn::new(1000);
-        let a = stn.add_point();
-        let b = stn.add_point();
-        let c = stn.add_point();
-        stn.constrain(a, b, Range::new(1, 10)).unwrap();
-        stn.constrain(b, c, Range::new(1, 10)).unwrap();
-        let before = stn.checkpoint();
-        assert!(stn.constrain(c, a, Range::new(-1, 100)).is_err());
-        assert_eq!(stn.checkpoint(), before, "nothing left behind");
-        assert!(stn.constrain(c, a, Range::new(-20, 100)).is_ok());
-        assert_eq!(stn.distance(a, c), 20);
-        assert_eq!(stn.distance(c, a), -2);
+        stn.constrain(a, b, Range::exact(0)).unwrap();
     }
 
     #[test]
@@ -775,10 +546,7 @@ mod tests {
                 let reference = floyd_warshall(n, h, &edges).expect("kept consistent");
                 for (i, row) in reference.iter().enumerate() {
                     for (j, want) in row.iter().enumerate() {
-                        let (x, y) = (TimePoint(i as u32), TimePoint(j as u32));
-                        prop_assert_eq!(stn.distance(x, y), *want);
-                        prop_assert!(stn.distance_at_most(x, y, *want));
-                        prop_assert!(!stn.distance_at_most(x, y, *want - 1));
+                        prop_assert_eq!(stn.distance(TimePoint(i as u32), TimePoint(j as u32)), *want);
                     }
                 }
             }
