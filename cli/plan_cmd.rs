@@ -45,6 +45,7 @@ pub fn run(args: &PlanArgs) -> u8 {
     };
     let options = Options {
         timeout: args.timeout_ms.map(Duration::from_millis),
+        ..Options::default()
     };
     let report = plan(&program, &options);
     if args.json {

@@ -103,6 +103,7 @@ fn planned(p: &Program, limit: Duration) -> Value {
         p,
         &Options {
             timeout: Some(limit),
+            ..Options::default()
         },
     ))
 }

@@ -19,6 +19,8 @@ mod ipc_stream;
 mod ipc_bad_messages;
 // A badly behaved peer: feedback for plans never issued, times from the future, goal floods.
 mod ipc_abuse;
+// Planning runs under pressure: bursts planned once; runs cancelled, published, timed out.
+mod ipc_planning;
 // Processes that die and come back: perception killed and restarted; serve over stale resources.
 mod ipc_restart;
 // The three robot processes: an action failure replans; `spatula demo` sets the table.

@@ -55,6 +55,7 @@ pub fn plan_program(program: &Program) {
     let _ = check(program);
     let options = Options {
         timeout: Some(PLAN_TIME_LIMIT),
+        ..Options::default()
     };
     let report = plan(program, &options);
     let _ = json::report(&report).to_string();

@@ -59,6 +59,10 @@ use network::{Network, NodeId, NodeKind, Origin, SpatialFluent, SupportNet};
 pub struct Options {
     /// Stop with [`Outcome::Timeout`] after this long.
     pub timeout: Option<Duration>,
+    /// Stop with [`Outcome::Timeout`] as soon as this flag is set (by another thread: a newer
+    /// input made the run moot, or the process is asked to end). It is checked wherever the
+    /// time limit is, between search nodes; `None` never cancels.
+    pub cancel: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
 }
 
 /// Search effort.

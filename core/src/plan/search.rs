@@ -56,8 +56,16 @@ pub fn run(p: &mut Planner, options: &Options, started: Instant) -> Report {
     let deadline = options.timeout.map(|t| started + t);
     p.deadline = deadline;
     let finish = |outcome, stats| Report { outcome, stats };
+    // Past the time limit, or cancelled from outside (both end the run as a time-out).
+    let stop = || {
+        deadline.is_some_and(|d| Instant::now() >= d)
+            || options
+                .cancel
+                .as_ref()
+                .is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed))
+    };
     loop {
-        if deadline.is_some_and(|d| Instant::now() >= d) {
+        if stop() {
             return finish(Outcome::Timeout, stats);
         }
         match settle(p, &mut buf) {
@@ -95,7 +103,7 @@ pub fn run(p: &mut Planner, options: &Options, started: Instant) -> Report {
         loop {
             // Before anything is declared exhausted: a list cut short by the time limit proves
             // nothing.
-            if deadline.is_some_and(|d| Instant::now() >= d) {
+            if stop() {
                 return finish(Outcome::Timeout, stats);
             }
             let Some(top) = stack.last_mut() else {

@@ -499,6 +499,7 @@ impl Session {
         let problem = self.world.problem();
         let options = Options {
             timeout: self.config.planning_timeout,
+            cancel: None,
         };
         let started = Instant::now();
         let report = plan(&problem, &options);
