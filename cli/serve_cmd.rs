@@ -88,11 +88,14 @@ pub fn run(args: &ServeArgs) -> u8 {
         Ok(summary) => {
             let c = summary.counters;
             tracing::info!(
-                "stopped: {} observations, {} replans, {} plans kept, {} rejected",
+                "stopped: {} observations, {} replans, {} plans kept, {} rejected, {} planning \
+                 time-outs, {} planning runs cancelled",
                 c.observations,
                 c.replans,
                 c.plans_kept,
-                c.rejected
+                c.rejected,
+                c.timeouts,
+                c.cancelled
             );
             EXIT_OK
         }

@@ -108,6 +108,7 @@ fn ipc_restart_serve_over_the_stale_resources_of_a_killed_serve() {
     let s = peer.status_where("the status of the new plan", SECS(5), |s| {
         s.plan_id == replanned.plan_id
     });
-    assert_eq!(s.replans, 2, "{}", peer.seen.summary());
+    // One replan for both goal requests, or two if they arrived apart.
+    assert!((1..=2).contains(&s.replans), "{}", peer.seen.summary());
     bus.assert_alive(new);
 }

@@ -2,6 +2,7 @@
 //! from the test process at about 50 Hz; the plan is kept while they agree with it and redone
 //! once a moved knife is confirmed by a second observation, or by the first with `--confirm 1`.
 
+use spatula_ipc::PlannerState;
 use std::time::Duration;
 
 use crate::ipc_util::*;
@@ -185,8 +186,9 @@ fn one_moved_observation_replans(tag: &str, extra: &[&str]) -> bool {
     // reaches it.
     let seq = peer.next_seq();
     peer.send_obs(&table1(fp, seq, 10));
+    // (A status in state Planning counts it too, before the plan made from it is out.)
     let counted = peer.status_where("the moved observation to be counted", SECS(10), |s| {
-        s.observations >= 1
+        s.observations >= 1 && !is(s, PlannerState::Planning)
     });
     assert_eq!(counted.observations, 1, "{}", peer.seen.summary());
     // A plan made from it goes out before the status that counts it: take in what is left.

@@ -5,27 +5,27 @@
 //! - the **I/O thread** waits in a WaitSet on the observation, goal and feedback services (no
 //!   busy polling; SIGINT/SIGTERM end the wait cleanly), checks and converts every message
 //!   ([`inputs`]) and hands the results to the planning thread over a crossbeam channel;
-//! - the **planning thread** takes everything pending at once (a burst of observations
-//!   coalesces into the latest), runs the [`session::Session`], and publishes plans and status.
+//! - the **planning thread** ([`planning`]) takes everything pending at once (a burst is applied
+//!   whole, then planned once), runs the [`session::Session`], and publishes plans and status;
+//!   the search runs on a third thread, cancelled as soon as a newer input makes it moot.
 //!
 //! Stale resources of dead processes are cleaned at start; a perception or control process that
 //! dies and comes back is picked up again by the same services.
 
 pub mod inputs;
+pub mod planning;
 pub mod session;
 
 use std::time::{Duration, Instant};
 
-use crossbeam_channel::{Receiver, RecvTimeoutError};
 use iceoryx2::prelude::*;
 use spatula_core::model::Program;
 
 use crate::fingerprint::fingerprint;
 use crate::services::{config_with_prefix, node, Transport};
-use crate::{
-    ActionFeedback, GoalRequest, Inbox, IpcError, Observation, Outbox, PlanMessage, PlannerStatus,
-};
-use session::{Input, Output, Session, SessionConfig};
+use crate::{ActionFeedback, GoalRequest, Inbox, IpcError, Observation};
+use planning::planning_thread;
+use session::{Input, SessionConfig};
 
 /// How to run the planner process.
 #[derive(Clone, Debug)]
@@ -182,62 +182,4 @@ fn io_thread(
         return Err(e);
     }
     result.map(|_| ()).map_err(IpcError::waitset)
-}
-
-fn planning_thread(
-    program: &Program,
-    fp: u64,
-    config: &ServeConfig,
-    iox: &iceoryx2::config::Config,
-    rx: Receiver<Input>,
-) -> Result<session::Counters, IpcError> {
-    let node = node("spatula_planner_out", iox)?;
-    let plans = Outbox::<PlanMessage>::open(&node, &config.robot)?;
-    let status = Outbox::<PlannerStatus>::open(&node, &config.robot)?;
-    let mut session = Session::new(program, fp, config.session.clone());
-    let mut out = Vec::new();
-    session.start(&mut out);
-    publish(&plans, &status, &mut out)?;
-    let mut connected = Instant::now();
-    loop {
-        // At least every 200 ms, hand the latched plan and status to late joiners (a process
-        // started or restarted after they were sent).
-        if connected.elapsed() >= Duration::from_millis(200) {
-            plans.update_connections()?;
-            status.update_connections()?;
-            connected = Instant::now();
-        }
-        let first = match rx.recv_timeout(Duration::from_millis(200)) {
-            Ok(input) => input,
-            Err(RecvTimeoutError::Timeout) => {
-                session.watchdog(&mut out);
-                publish(&plans, &status, &mut out)?;
-                continue;
-            }
-            Err(RecvTimeoutError::Disconnected) => break,
-        };
-        let mut batch = vec![first];
-        batch.extend(rx.try_iter());
-        session.handle(batch, &mut out);
-        publish(&plans, &status, &mut out)?;
-    }
-    Ok(session.counters.clone())
-}
-
-fn publish(
-    plans: &Outbox<PlanMessage>,
-    status: &Outbox<PlannerStatus>,
-    out: &mut Vec<Output>,
-) -> Result<(), IpcError> {
-    for o in out.drain(..) {
-        match o {
-            Output::Plan(p) => {
-                plans.send(&p)?;
-            }
-            Output::Status(s) => {
-                status.send(&s)?;
-            }
-        }
-    }
-    Ok(())
 }

@@ -9,7 +9,7 @@
 use std::time::Instant;
 
 use spatula_core::model::{GroundAtom, ObjectId, Program};
-use spatula_core::plan::{plan, Options, Outcome, Plan};
+use spatula_core::plan::{plan, Options, Outcome, Plan, Report};
 use spatula_core::world::{Seen, World};
 
 use crate::geometry::rect_centre_in_robot;
@@ -128,6 +128,30 @@ pub struct Counters {
     pub last_latency_us: u64,
     /// Planning time of the last plan, µs.
     pub last_planning_us: u64,
+    /// Planning runs that ran out of time.
+    pub timeouts: u64,
+    /// Planning runs cancelled (a newer input made them moot, or the process was ending).
+    pub cancelled: u64,
+}
+
+/// A planning run handed out by [`Session::take_run`]: the problem as the world is now, and
+/// what [`Session::finish`] needs to take its answer back.
+pub struct Run {
+    /// The problem to plan.
+    pub problem: Program,
+    /// The rest, for [`Session::finish`].
+    pub ticket: Ticket,
+}
+
+/// Which world a [`Run`] was made from, and when.
+#[derive(Clone, Copy, Debug)]
+pub struct Ticket {
+    /// When the first input that made the run due arrived (for the latency figure).
+    since: Instant,
+    /// The session's generation when the run started.
+    generation: u64,
+    /// When the run started.
+    pub started: Instant,
 }
 
 /// The planner's state between messages.
@@ -140,6 +164,9 @@ pub struct Session {
     earlier: Vec<Current>,
     next_plan_id: u64,
     dirty: Option<Instant>,
+    /// Counts every change of the world or the goals: a planning run made from an older
+    /// generation is moot.
+    generation: u64,
     plans_made: u64,
     last_obs_seq: u64,
     status_seq: u64,
@@ -171,6 +198,7 @@ impl Session {
             earlier: Vec::new(),
             next_plan_id: 1,
             dirty: has_goals.then(Instant::now),
+            generation: 0,
             plans_made: 0,
             last_obs_seq: 0,
             status_seq: 0,
@@ -199,8 +227,28 @@ impl Session {
     }
 
     /// Takes an action that ran past the action timeout as failed; call it now and then (the
-    /// planning thread does, at least every 200 ms).
+    /// planning thread does, at least every 200 ms while an action runs). Plans then if a plan
+    /// is due.
     pub fn watchdog(&mut self, out: &mut Vec<Output>) {
+        if self.expire() {
+            self.plan_now(out);
+            self.status(out);
+        }
+    }
+
+    /// When the running action will have run past the action timeout, if one runs.
+    pub fn watchdog_due(&self) -> Option<Instant> {
+        self.current
+            .iter()
+            .chain(&self.earlier)
+            .filter_map(|c| c.running_since)
+            .min()
+            .map(|t| t + self.config.action_timeout)
+    }
+
+    /// Takes an action that ran past the action timeout as failed; true if one did (a plan is
+    /// due then).
+    pub fn expire(&mut self) -> bool {
         let limit = self.config.action_timeout;
         let mut expired = None;
         for c in self.current.iter_mut().chain(self.earlier.iter_mut()) {
@@ -216,16 +264,14 @@ impl Session {
                 }
             }
         }
-        if let Some(a) = expired {
-            self.reason = format!(
-                "action {a} started {} s ago and never ended: taken as failed",
-                limit.as_secs()
-            );
-            tracing::warn!("{}; replanning", self.reason);
-            self.dirty.get_or_insert_with(Instant::now);
-            self.replan_if_due(out);
-            self.status(out);
-        }
+        let Some(a) = expired else { return false };
+        self.reason = format!(
+            "action {a} started {} s ago and never ended: taken as failed",
+            limit.as_secs()
+        );
+        tracing::warn!("{}; replanning", self.reason);
+        self.unfit(Instant::now());
+        true
     }
 
     /// Plans if a plan is due (at start: the problem's goals).
@@ -233,8 +279,38 @@ impl Session {
         self.handle(Vec::new(), out);
     }
 
-    /// Takes a batch of inputs and appends what to publish.
+    /// Takes a batch of inputs, plans once if a plan is due then (in this thread, to the end),
+    /// and appends what to publish. The planner process does the same in steps, so that a run
+    /// can be cancelled: [`apply`](Self::apply), [`take_run`](Self::take_run),
+    /// [`finish`](Self::finish).
     pub fn handle(&mut self, inputs: Vec<Input>, out: &mut Vec<Output>) {
+        self.apply(inputs);
+        self.plan_now(out);
+        self.status(out);
+    }
+
+    /// Plans while a plan is due, in this thread.
+    fn plan_now(&mut self, out: &mut Vec<Output>) {
+        while let Some(run) = self.take_run() {
+            let report = plan(&run.problem, &self.options(None));
+            self.finish(run.ticket, report, false, out);
+        }
+    }
+
+    /// The planner's options for one run, cancelled by `cancel` if given.
+    pub fn options(
+        &self,
+        cancel: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
+    ) -> Options {
+        Options {
+            timeout: self.config.planning_timeout,
+            cancel,
+        }
+    }
+
+    /// Takes a batch of inputs in, all of them, without planning: a burst is applied whole
+    /// before the next planning run.
+    pub fn apply(&mut self, inputs: Vec<Input>) {
         // A burst of observations of one support: only the latest counts.
         let latest: Vec<usize> = inputs
             .iter()
@@ -263,7 +339,7 @@ impl Session {
                 }
                 Input::Goal { id, atom, received } => {
                     if self.goal(id, atom) {
-                        self.dirty.get_or_insert(received);
+                        self.unfit(received);
                     }
                 }
                 Input::Feedback {
@@ -279,15 +355,21 @@ impl Session {
                 }
                 Input::Rejected { reason } => self.reject(reason),
             }
-            // Replan at the first moment nothing runs, in the order things happened: the next
-            // action's start may follow in the same batch.
-            self.replan_if_due(out);
         }
         if observed && !changed && self.dirty.is_none() {
             self.counters.plans_kept += 1;
         }
-        self.replan_if_due(out);
-        self.status(out);
+    }
+
+    /// Marks the plan unfit (a plan is due) since `since`, and the world as changed.
+    fn unfit(&mut self, since: Instant) {
+        self.dirty.get_or_insert(since);
+        self.generation += 1;
+    }
+
+    /// Whether a run taken from the session is moot: the world or the goals changed since.
+    pub fn moot(&self, ticket: &Ticket) -> bool {
+        self.generation != ticket.generation
     }
 
     /// Counts a refused message and reports it.
@@ -319,15 +401,33 @@ impl Session {
         true
     }
 
-    fn replan_if_due(&mut self, out: &mut Vec<Output>) {
+    /// The planning run due now, if one is: the plan is unfit and no action runs (a new plan
+    /// always starts from a settled world). The state is `Planning` until [`finish`](Self::finish).
+    pub fn take_run(&mut self) -> Option<Run> {
         let running = self
             .current
             .iter()
             .chain(&self.earlier)
             .any(|c| c.running.is_some());
-        if let (Some(since), false) = (self.dirty, running) {
-            self.replan(since, out);
-        }
+        let since = self.dirty.filter(|_| !running)?;
+        self.dirty = None;
+        self.state = PlannerState::Planning;
+        Some(Run {
+            problem: self.world.problem(),
+            ticket: Ticket {
+                since,
+                generation: self.generation,
+                started: Instant::now(),
+            },
+        })
+    }
+
+    /// A status while the run `ticket` is under way: state `Planning`, and how long it has
+    /// taken so far as the planning time.
+    pub fn planning_status(&mut self, ticket: &Ticket, out: &mut Vec<Output>) {
+        self.state = PlannerState::Planning;
+        self.counters.last_planning_us = ticket.started.elapsed().as_micros() as u64;
+        self.status(out);
     }
 
     /// Takes in one observation; true if it makes the plan unfit.
@@ -410,7 +510,7 @@ impl Session {
         {
             return false;
         }
-        self.dirty.get_or_insert(s.received);
+        self.unfit(s.received);
         true
     }
 
@@ -445,7 +545,7 @@ impl Session {
             // An action of a replaced plan, started just before its replacement came out: its
             // effects count, and the plan made without them is redone once it ends.
             if kind != FeedbackKind::Started {
-                self.dirty.get_or_insert_with(Instant::now);
+                self.unfit(Instant::now());
             }
             self.earlier.iter_mut().find(|c| c.id == plan_id)
         };
@@ -480,30 +580,50 @@ impl Session {
                     .collect();
                 let (op, objects) = (a.op, a.objects.clone());
                 tracing::info!("done: {}({})", a.name, a.args.join(", "));
+                let all_done = cur.done.iter().all(|d| *d);
                 self.world.action_succeeded(op, &objects, &placed);
-                if is_current && cur.done.iter().all(|d| *d) && !self.world.goals_hold() {
-                    self.dirty.get_or_insert_with(Instant::now);
+                self.generation += 1;
+                if is_current && all_done && !self.world.goals_hold() {
+                    self.unfit(Instant::now());
                 }
             }
             FeedbackKind::Failed => {
                 cur.running = None;
                 self.reason = format!("action {}({}) failed", a.name, a.args.join(", "));
                 tracing::warn!("{}: replanning", self.reason);
-                self.dirty.get_or_insert_with(Instant::now);
+                self.unfit(Instant::now());
             }
         }
     }
 
-    fn replan(&mut self, since: Instant, out: &mut Vec<Output>) {
-        self.dirty = None;
-        let problem = self.world.problem();
-        let options = Options {
-            timeout: self.config.planning_timeout,
-            cancel: None,
-        };
-        let started = Instant::now();
-        let report = plan(&problem, &options);
-        self.counters.last_planning_us = started.elapsed().as_micros() as u64;
+    /// Takes the answer of the run `ticket` back. A run that was `cancelled`, or whose world
+    /// changed while it ran, is dropped and due again; a plan is published; a time-out is
+    /// logged and counted.
+    pub fn finish(
+        &mut self,
+        ticket: Ticket,
+        report: Report,
+        cancelled: bool,
+        out: &mut Vec<Output>,
+    ) {
+        let took = ticket.started.elapsed();
+        self.counters.last_planning_us = took.as_micros() as u64;
+        if cancelled || self.moot(&ticket) {
+            self.counters.cancelled += 1;
+            tracing::info!(
+                "planning run cancelled after {} µs: {}",
+                took.as_micros(),
+                if self.moot(&ticket) {
+                    "newer inputs made it moot; planning again"
+                } else {
+                    "the process is ending"
+                }
+            );
+            let since = self.dirty.map_or(ticket.since, |d| d.min(ticket.since));
+            self.dirty = Some(since);
+            return;
+        }
+        let since = ticket.since;
         self.counters.last_latency_us = since.elapsed().as_micros() as u64;
         match report.outcome {
             Outcome::Plan(p) => {
@@ -575,8 +695,15 @@ impl Session {
                 self.current = None;
             }
             Outcome::Timeout => {
+                self.counters.timeouts += 1;
                 self.state = PlannerState::Infeasible;
-                self.reason = "planning ran out of time".into();
+                self.reason = format!(
+                    "planning ran out of time after {} ms ({} time-out{} so far)",
+                    took.as_millis(),
+                    self.counters.timeouts,
+                    if self.counters.timeouts == 1 { "" } else { "s" }
+                );
+                tracing::warn!("{}", self.reason);
                 self.current = None;
             }
         }
@@ -620,7 +747,8 @@ impl Session {
         msg
     }
 
-    fn status(&mut self, out: &mut Vec<Output>) {
+    /// Appends the status as it is now.
+    pub fn status(&mut self, out: &mut Vec<Output>) {
         if self.state == PlannerState::Executing {
             let finished = self
                 .current

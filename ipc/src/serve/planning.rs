@@ -1,0 +1,196 @@
+//! The planning thread of `spatula serve`: takes the checked inputs, runs the [`Session`],
+//! publishes plans and status.
+//!
+//! The search itself runs on a worker thread of its own, so that this thread keeps taking
+//! inputs in while it lasts: every input waiting when a run starts is applied first (a burst is
+//! planned once), a status in state `Planning` goes out when the run starts and every
+//! [`PLANNING_STATUS_PERIOD`] while it lasts, and the run is cancelled (through the planner's
+//! [`Options::cancel`](spatula_core::plan::Options::cancel) flag, checked between search nodes)
+//! as soon as an input changes the world or the goals it was made from, or the inputs end
+//! (SIGINT/SIGTERM).
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use crossbeam_channel::{select, Receiver, RecvTimeoutError};
+use spatula_core::model::Program;
+use spatula_core::plan::{plan, Options, Report};
+
+use super::session::{Input, Output, Run, Session};
+use super::ServeConfig;
+use crate::services::node;
+use crate::{IpcError, Outbox, PlanMessage, PlannerStatus};
+
+/// How often the status is published while a planning run lasts.
+pub const PLANNING_STATUS_PERIOD: Duration = Duration::from_millis(100);
+
+/// How often the latched plan and status are handed to late joiners (processes started or
+/// restarted after they were sent).
+const CONNECT_PERIOD: Duration = Duration::from_millis(200);
+
+/// The search, on a thread of its own: one problem in, one report out.
+struct Worker {
+    jobs: crossbeam_channel::Sender<(Program, Options)>,
+    reports: Receiver<Report>,
+    cancel: Arc<AtomicBool>,
+}
+
+impl Worker {
+    fn spawn() -> Result<Worker, IpcError> {
+        let (jobs, job_rx) = crossbeam_channel::bounded::<(Program, Options)>(1);
+        let (report_tx, reports) = crossbeam_channel::bounded(1);
+        std::thread::Builder::new()
+            .name("search".into())
+            .spawn(move || {
+                for (problem, options) in job_rx {
+                    if report_tx.send(plan(&problem, &options)).is_err() {
+                        break;
+                    }
+                }
+            })
+            .map_err(|e| IpcError::Thread(e.to_string()))?;
+        Ok(Worker {
+            jobs,
+            reports,
+            cancel: Arc::new(AtomicBool::new(false)),
+        })
+    }
+}
+
+/// The planning thread's ports.
+struct Ports {
+    plans: Outbox<PlanMessage>,
+    status: Outbox<PlannerStatus>,
+}
+
+impl Ports {
+    fn publish(&self, out: &mut Vec<Output>) -> Result<(), IpcError> {
+        for o in out.drain(..) {
+            match o {
+                Output::Plan(p) => {
+                    self.plans.send(&p)?;
+                }
+                Output::Status(s) => {
+                    self.status.send(&s)?;
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Takes what is waiting behind `first`, whole.
+fn batch(first: Input, rx: &Receiver<Input>) -> Vec<Input> {
+    let mut batch = vec![first];
+    batch.extend(rx.try_iter());
+    batch
+}
+
+/// Runs until the inputs end; returns the session's counters.
+pub(super) fn planning_thread(
+    program: &Program,
+    fp: u64,
+    config: &ServeConfig,
+    iox: &iceoryx2::config::Config,
+    rx: Receiver<Input>,
+) -> Result<super::session::Counters, IpcError> {
+    let node = node("spatula_planner_out", iox)?;
+    let ports = Ports {
+        plans: Outbox::open(&node, &config.robot)?,
+        status: Outbox::open(&node, &config.robot)?,
+    };
+    let worker = Worker::spawn()?;
+    let mut session = Session::new(program, fp, config.session.clone());
+    let mut out = Vec::new();
+    let mut connected = Instant::now();
+    let mut open = true;
+    while open {
+        while let Some(run) = session.take_run() {
+            open = plan_cancellable(&mut session, run, &worker, &rx, &ports, &mut out)?;
+            if !open {
+                break;
+            }
+        }
+        session.status(&mut out);
+        ports.publish(&mut out)?;
+        if !open {
+            break;
+        }
+        // Idle: wait for inputs, waking for the watchdog and the late joiners.
+        loop {
+            if connected.elapsed() >= CONNECT_PERIOD {
+                ports.plans.update_connections()?;
+                ports.status.update_connections()?;
+                connected = Instant::now();
+            }
+            match rx.recv_timeout(CONNECT_PERIOD) {
+                Ok(first) => {
+                    session.apply(batch(first, &rx));
+                    break;
+                }
+                Err(RecvTimeoutError::Timeout) => {
+                    if session.expire() {
+                        break;
+                    }
+                }
+                Err(RecvTimeoutError::Disconnected) => {
+                    open = false;
+                    break;
+                }
+            }
+        }
+    }
+    Ok(session.counters.clone())
+}
+
+/// Runs `run` on the worker while taking inputs in; cancels it when they make it moot or end.
+/// Returns whether the inputs are still open.
+fn plan_cancellable(
+    session: &mut Session,
+    run: Run,
+    worker: &Worker,
+    rx: &Receiver<Input>,
+    ports: &Ports,
+    out: &mut Vec<Output>,
+) -> Result<bool, IpcError> {
+    let Run { problem, ticket } = run;
+    session.planning_status(&ticket, out);
+    ports.publish(out)?;
+    worker.cancel.store(false, Ordering::SeqCst);
+    let options = session.options(Some(Arc::clone(&worker.cancel)));
+    worker
+        .jobs
+        .send((problem, options))
+        .map_err(|_| IpcError::Thread("the search thread ended".into()))?;
+    let mut open = true;
+    let mut inputs = rx.clone();
+    let report = loop {
+        select! {
+            recv(worker.reports) -> report => {
+                break report.map_err(|_| IpcError::Thread("the search thread ended".into()))?;
+            }
+            recv(inputs) -> input => match input {
+                Ok(first) => {
+                    session.apply(batch(first, rx));
+                    if session.moot(&ticket) {
+                        worker.cancel.store(true, Ordering::SeqCst);
+                    }
+                }
+                Err(_) => {
+                    open = false;
+                    inputs = crossbeam_channel::never();
+                    worker.cancel.store(true, Ordering::SeqCst);
+                }
+            },
+            default(PLANNING_STATUS_PERIOD) => {
+                session.planning_status(&ticket, out);
+                ports.publish(out)?;
+            }
+        }
+    };
+    let cancelled = worker.cancel.load(Ordering::SeqCst);
+    session.finish(ticket, report, cancelled, out);
+    ports.publish(out)?;
+    Ok(open)
+}
