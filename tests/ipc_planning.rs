@@ -142,3 +142,27 @@ fn ipc_planning_a_time_out_is_logged_and_counted() {
     );
     bus.assert_alive(serve);
 }
+
+#[test]
+fn ipc_planning_no_goals_but_a_broken_layout_is_repaired() {
+    // The scaling family has no goal; its shelf breaks the layout knowledge, and `spatula plan`
+    // repairs it: every object re-placed, one of them via the tray.
+    let n = 3;
+    let text = crate::scaling::scaling_family::problem(n, 1);
+    let files = vec![util::write_spl("ipc_planning_repair", "family.spl", &text)];
+    let (run, offline) = util::plan_json(&files);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let offline = util::actions(&offline);
+    assert_eq!(offline.len(), 2 * n + 2);
+    let fp = fingerprint_of(&files);
+    let mut bus = Bus::new("plre");
+    let mut peer = Peer::new(&bus, fp);
+    let serve = bus.serve(&files, &[]);
+    let p = peer.plan_after(0, SECS(10));
+    let texts = action_texts(&p);
+    let expected: Vec<String> = offline.iter().map(util::Act::text).collect();
+    assert_eq!(texts, expected, "serve plans what `plan` plans");
+    let s = peer.status_where("the repair under way", SECS(10), |s| s.plan_id == p.plan_id);
+    assert!(is(&s, PlannerState::Executing), "{}", peer.seen.summary());
+    bus.assert_alive(serve);
+}

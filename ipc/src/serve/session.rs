@@ -186,10 +186,9 @@ pub struct Session {
 
 impl Session {
     /// A session on the world `program` describes; it plans at the first batch (or at
-    /// [`Session::start`]) when the problem has goals.
+    /// [`Session::start`]), as `spatula plan` would on the same program.
     pub fn new(program: &Program, fingerprint: u64, config: SessionConfig) -> Session {
         let world = World::new(program);
-        let has_goals = !world.goals().is_empty();
         Session {
             world,
             fingerprint,
@@ -197,7 +196,10 @@ impl Session {
             current: None,
             earlier: Vec::new(),
             next_plan_id: 1,
-            dirty: has_goals.then(Instant::now),
+            // A plan is due at start, goals or not: adhering to the layout knowledge is a reason
+            // to act by itself (`spatula plan` repairs a table that breaks it), and a problem
+            // with nothing to do plans to the empty plan.
+            dirty: Some(Instant::now()),
             generation: 0,
             plans_made: 0,
             last_obs_seq: 0,
