@@ -21,6 +21,8 @@ mod ipc_bad_messages;
 mod ipc_abuse;
 // Planning runs under pressure: bursts planned once; runs cancelled, published, timed out.
 mod ipc_planning;
+// Processes with nothing to do sleep; late joiners still get the latched plan and status.
+mod ipc_idle;
 // Processes that die and come back: perception killed and restarted; serve over stale resources.
 mod ipc_restart;
 // The three robot processes: an action failure replans; `spatula demo` sets the table.

@@ -33,3 +33,24 @@ def open_topic(node, robot, topic, cls):
         .open_or_create()
     )
     return svc, ev
+
+
+# The event service a subscriber of the planner's latched topics (plan, status) notifies once
+# it exists, so that the planner hands it their history at once (see ipc/src/joined.rs).
+JOINED = {"max_notifiers": 16, "max_listeners": 2, "max_nodes": 32}
+
+
+def announce_joined(node, robot):
+    """Tells the planner of `robot` that this node subscribed to its plans or status."""
+    name = iox2.ServiceName.new(f"spatula/{robot}/joined")
+    ev = (
+        node.service_builder(name)
+        .event()
+        .max_notifiers(JOINED["max_notifiers"])
+        .max_listeners(JOINED["max_listeners"])
+        .max_nodes(JOINED["max_nodes"])
+        .open_or_create()
+    )
+    notifier = ev.notifier_builder().create()
+    notifier.notify()
+    notifier.delete()

@@ -27,6 +27,7 @@ pub mod error;
 pub mod fingerprint;
 pub mod fits;
 pub mod geometry;
+pub mod joined;
 pub mod limits;
 pub mod name;
 pub mod perception_to_planner;

@@ -175,6 +175,12 @@ impl Topic {
         }
     }
 
+    /// Whether the planner publishes the topic with history (plans, status): a new subscriber
+    /// announces itself ([`crate::joined`]) to be handed it.
+    pub fn latched_by_planner(self) -> bool {
+        matches!(self, Topic::Plan | Topic::Status)
+    }
+
     /// The topic's QoS (see the table in the [module docs](self)).
     pub fn qos(self) -> Qos {
         let base = Qos {
@@ -432,6 +438,18 @@ impl<T: Message> Outbox<T> {
     pub fn update_connections(&self) -> Result<(), IpcError> {
         Ok(self.publisher.update_connections()?)
     }
+
+    /// Hands the history to subscribers that appeared since the last send
+    /// ([`update_connections`](Self::update_connections)) and wakes the listeners, so that they
+    /// take it in now.
+    ///
+    /// # Errors
+    /// [`IpcError::Connection`], [`IpcError::Notify`].
+    pub fn hand_history(&self) -> Result<(), IpcError> {
+        self.update_connections()?;
+        self.notifier.notify()?;
+        Ok(())
+    }
 }
 
 /// The receiving end of a topic: a subscriber and a listener on the same service name.
@@ -451,6 +469,10 @@ impl<T: Message> Inbox<T> {
         let (pubsub, event) = open_services::<T>(node, robot)?;
         let subscriber = pubsub.subscriber_builder().create()?;
         let listener = event.listener_builder().create()?;
+        if T::TOPIC.latched_by_planner() {
+            // The planner hands us its latest plan or status as soon as it hears of us.
+            crate::joined::announce(node, robot)?;
+        }
         Ok(Inbox {
             subscriber,
             listener,

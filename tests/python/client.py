@@ -26,7 +26,7 @@ except ImportError as e:
     sys.exit(3)
 
 import spatula_msgs as m  # noqa: E402
-from spatula_iox import open_topic  # noqa: E402
+from spatula_iox import announce_joined, open_topic  # noqa: E402
 
 OBS_SEQ = 4242
 TIMEOUT_S = 10.0
@@ -81,6 +81,8 @@ class Client:
         self.plan_listener = plan_ev.listener_builder().create()
         self.status_sub = status_svc.subscriber_builder().create()
         self.status_listener = status_ev.listener_builder().create()
+        # The planner hands the latched plan and status to a subscriber that announces itself.
+        announce_joined(self.node, robot)
         self.obs_pub = obs_svc.publisher_builder().create()
         self.obs_notifier = obs_ev.notifier_builder().create()
         self.goal_pub = goal_svc.publisher_builder().create()

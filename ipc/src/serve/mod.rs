@@ -22,6 +22,7 @@ use iceoryx2::prelude::*;
 use spatula_core::model::Program;
 
 use crate::fingerprint::fingerprint;
+use crate::joined::Joined;
 use crate::services::{config_with_prefix, node, Transport};
 use crate::{ActionFeedback, GoalRequest, Inbox, IpcError, Observation};
 use planning::planning_thread;
@@ -94,18 +95,21 @@ pub fn serve(program: &Program, config: &ServeConfig) -> Result<ServeSummary, Ip
         observations: Inbox::<Observation>::open(&node, &config.robot)?,
         goals: Inbox::<GoalRequest>::open(&node, &config.robot)?,
         feedback: Inbox::<ActionFeedback>::open(&node, &config.robot)?,
+        joined: Joined::open(&node, &config.robot)?,
     };
     let (tx, rx) = crossbeam_channel::unbounded::<Input>();
+    // "Somebody subscribed to the plans or the status": at most one pending, that is enough.
+    let (joined_tx, joined_rx) = crossbeam_channel::bounded::<()>(1);
     let planning = {
         let program = program.clone();
         let config = config.clone();
         let iox = iox.clone();
         std::thread::Builder::new()
             .name("planning".into())
-            .spawn(move || planning_thread(&program, fp, &config, &iox, rx))
+            .spawn(move || planning_thread(&program, fp, &config, &iox, rx, joined_rx))
             .map_err(|e| IpcError::Thread(e.to_string()))?
     };
-    let io = io_thread(program, fp, config, &inboxes, tx);
+    let io = io_thread(program, fp, config, &inboxes, tx, joined_tx);
     let counters = planning
         .join()
         .unwrap_or_else(|_| Ok(session::Counters::default()))?;
@@ -118,6 +122,7 @@ struct Inboxes {
     observations: Inbox<Observation>,
     goals: Inbox<GoalRequest>,
     feedback: Inbox<ActionFeedback>,
+    joined: Joined,
 }
 
 fn io_thread(
@@ -126,11 +131,13 @@ fn io_thread(
     config: &ServeConfig,
     inboxes: &Inboxes,
     tx: crossbeam_channel::Sender<Input>,
+    joined_tx: crossbeam_channel::Sender<()>,
 ) -> Result<(), IpcError> {
     let Inboxes {
         observations,
         goals,
         feedback,
+        joined,
     } = inboxes;
     let reader = inputs::Reader {
         program,
@@ -144,6 +151,7 @@ fn io_thread(
     let obs_guard = attach(observations.listener())?;
     let goal_guard = attach(goals.listener())?;
     let fb_guard = attach(feedback.listener())?;
+    let joined_guard = attach(joined.listener())?;
     let deadline = config.run_for.map(|d| Instant::now() + d);
     let stop_guard = match config.run_for {
         Some(d) => Some(waitset.attach_interval(d).map_err(IpcError::waitset)?),
@@ -167,6 +175,14 @@ fn io_thread(
         if id.has_event_from(&fb_guard) {
             if let Err(e) = feedback.drain(|m| ok &= send(reader.feedback(m))) {
                 failure = Some(e);
+            }
+        }
+        if id.has_event_from(&joined_guard) {
+            match joined.take() {
+                // Full: the planning thread has one to take already.
+                Ok(true) => drop(joined_tx.try_send(())),
+                Ok(false) => {}
+                Err(e) => failure = Some(e),
             }
         }
         let timed_out = stop_guard.as_ref().is_some_and(|g| id.has_event_from(g))

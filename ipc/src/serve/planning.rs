@@ -11,9 +11,9 @@
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
-use crossbeam_channel::{select, Receiver, RecvTimeoutError};
+use crossbeam_channel::{select, Receiver};
 use spatula_core::model::Program;
 use spatula_core::plan::{plan, Options, Report};
 
@@ -24,10 +24,6 @@ use crate::{IpcError, Outbox, PlanMessage, PlannerStatus};
 
 /// How often the status is published while a planning run lasts.
 pub const PLANNING_STATUS_PERIOD: Duration = Duration::from_millis(100);
-
-/// How often the latched plan and status are handed to late joiners (processes started or
-/// restarted after they were sent).
-const CONNECT_PERIOD: Duration = Duration::from_millis(200);
 
 /// The search, on a thread of its own: one problem in, one report out.
 struct Worker {
@@ -65,6 +61,12 @@ struct Ports {
 }
 
 impl Ports {
+    /// Hands the latched plan and status to subscribers that joined since they were sent.
+    fn hand_history(&self) -> Result<(), IpcError> {
+        self.plans.hand_history()?;
+        self.status.hand_history()
+    }
+
     fn publish(&self, out: &mut Vec<Output>) -> Result<(), IpcError> {
         for o in out.drain(..) {
             match o {
@@ -94,6 +96,7 @@ pub(super) fn planning_thread(
     config: &ServeConfig,
     iox: &iceoryx2::config::Config,
     rx: Receiver<Input>,
+    joined: Receiver<()>,
 ) -> Result<super::session::Counters, IpcError> {
     let node = node("spatula_planner_out", iox)?;
     let ports = Ports {
@@ -103,11 +106,12 @@ pub(super) fn planning_thread(
     let worker = Worker::spawn()?;
     let mut session = Session::new(program, fp, config.session.clone());
     let mut out = Vec::new();
-    let mut connected = Instant::now();
     let mut open = true;
+    // Replaced by a channel that never fires once the I/O thread has dropped its end.
+    let mut joined = joined;
     while open {
         while let Some(run) = session.take_run() {
-            open = plan_cancellable(&mut session, run, &worker, &rx, &ports, &mut out)?;
+            open = plan_cancellable(&mut session, run, &worker, &rx, &joined, &ports, &mut out)?;
             if !open {
                 break;
             }
@@ -117,26 +121,28 @@ pub(super) fn planning_thread(
         if !open {
             break;
         }
-        // Idle: wait for inputs, waking for the watchdog and the late joiners.
+        // Idle: wait for inputs, for a subscriber that joined, or for the running action's
+        // watchdog; nothing else wakes the thread.
         loop {
-            if connected.elapsed() >= CONNECT_PERIOD {
-                ports.plans.update_connections()?;
-                ports.status.update_connections()?;
-                connected = Instant::now();
-            }
-            match rx.recv_timeout(CONNECT_PERIOD) {
-                Ok(first) => {
-                    session.apply(batch(first, &rx));
+            let watchdog = session
+                .watchdog_due()
+                .map_or_else(crossbeam_channel::never, crossbeam_channel::at);
+            select! {
+                recv(rx) -> input => {
+                    match input {
+                        Ok(first) => session.apply(batch(first, &rx)),
+                        Err(_) => open = false,
+                    }
                     break;
                 }
-                Err(RecvTimeoutError::Timeout) => {
+                recv(joined) -> j => match j {
+                    Ok(()) => ports.hand_history()?,
+                    Err(_) => joined = crossbeam_channel::never(),
+                },
+                recv(watchdog) -> _ => {
                     if session.expire() {
                         break;
                     }
-                }
-                Err(RecvTimeoutError::Disconnected) => {
-                    open = false;
-                    break;
                 }
             }
         }
@@ -151,6 +157,7 @@ fn plan_cancellable(
     run: Run,
     worker: &Worker,
     rx: &Receiver<Input>,
+    joined: &Receiver<()>,
     ports: &Ports,
     out: &mut Vec<Output>,
 ) -> Result<bool, IpcError> {
@@ -165,6 +172,7 @@ fn plan_cancellable(
         .map_err(|_| IpcError::Thread("the search thread ended".into()))?;
     let mut open = true;
     let mut inputs = rx.clone();
+    let mut joined = joined.clone();
     let report = loop {
         select! {
             recv(worker.reports) -> report => {
@@ -182,6 +190,10 @@ fn plan_cancellable(
                     inputs = crossbeam_channel::never();
                     worker.cancel.store(true, Ordering::SeqCst);
                 }
+            },
+            recv(joined) -> j => match j {
+                Ok(()) => ports.hand_history()?,
+                Err(_) => joined = crossbeam_channel::never(),
             },
             default(PLANNING_STATUS_PERIOD) => {
                 session.planning_status(&ticket, out);

@@ -5,6 +5,7 @@
 use std::time::{Duration, Instant};
 
 use iceoryx2::prelude::*;
+use iceoryx2::waitset::WaitSetRunResult;
 use spatula_core::model::Program;
 
 use super::{action_text, now_ns};
@@ -61,112 +62,142 @@ pub fn run_control(program: &Program, cfg: &ControlConfig) -> Result<u64, IpcErr
     let waitset = WaitSetBuilder::new()
         .create::<Transport>()
         .map_err(IpcError::waitset)?;
-    let step = (cfg.tick / 4).max(Duration::from_millis(1));
-    let _tick = waitset.attach_interval(step).map_err(IpcError::waitset)?;
     let _plan_guard = waitset
         .attach_notification(plans.listener())
         .map_err(IpcError::waitset)?;
     let started = Instant::now();
-    let mut plan: Option<PlanMessage> = None;
-    let mut next = 0usize;
-    let mut running: Option<Running> = None;
-    let mut failed_once = false;
-    let mut completed = 0u64;
-    let mut failure = None;
-    waitset
-        .wait_and_process(|_id| {
-            // Every wake, not only on a plan event: a plan latched before we joined arrives
-            // without one.
-            {
-                let r = plans.drain_checked(fp, |m| {
-                    if let Ok(m) = m {
-                        if plan.as_ref().is_none_or(|p| p.plan_id != m.plan_id) {
-                            if cfg.verbose {
-                                println!(
-                                    "[control] plan {} received: {} actions",
-                                    m.plan_id, m.n_actions
-                                );
-                            }
-                            plan = Some(*m);
-                            next = 0;
-                        }
-                    }
-                });
-                failure = r.err().or(failure.take());
-            }
-            {
-                let now = Instant::now();
-                if let Some(r) = running.as_ref().filter(|r| now >= r.ends) {
-                    let kind = if r.fails {
-                        FeedbackKind::Failed
-                    } else {
-                        FeedbackKind::Succeeded
-                    };
-                    let t = now.duration_since(started).as_millis() as i64;
-                    let fb = ActionFeedback::new(fp, r.plan_id, r.index as u32, kind, t, now_ns());
-                    if cfg.verbose {
-                        println!(
-                            "[control] {} {}",
-                            if r.fails { "FAILED" } else { "done   " },
-                            r.text
-                        );
-                    }
-                    if let Err(e) = out.send(&fb) {
-                        failure = Some(e);
-                    }
-                    if r.fails {
-                        // Wait for the plan that takes the failure into account.
-                        next = usize::MAX;
-                    } else {
-                        completed += 1;
-                    }
-                    running = None;
-                }
-                if running.is_none() {
-                    if let Some(p) = plan.as_ref() {
-                        if let Some(a) = p.actions().get(next) {
-                            let text = action_text(a);
-                            let fails =
-                                !failed_once && cfg.fail_once.as_deref() == Some(text.as_str());
-                            failed_once |= fails;
-                            let ticks = (a.scheduled[1] - a.scheduled[0]).max(1) as u32;
-                            let t = now.duration_since(started).as_millis() as i64;
-                            let fb = ActionFeedback::new(
-                                fp,
-                                p.plan_id,
-                                next as u32,
-                                FeedbackKind::Started,
-                                t,
-                                now_ns(),
-                            );
-                            if cfg.verbose {
-                                println!("[control] start   {text}");
-                            }
-                            if let Err(e) = out.send(&fb) {
-                                failure = Some(e);
-                            }
-                            running = Some(Running {
-                                plan_id: p.plan_id,
-                                index: next,
-                                ends: now + cfg.tick * ticks,
-                                fails,
-                                text,
-                            });
-                            next += 1;
-                        }
-                    }
-                }
-            }
-            let timed_out = cfg.run_for.is_some_and(|d| started.elapsed() >= d);
-            if failure.is_some() || timed_out {
-                CallbackProgression::Stop
-            } else {
-                CallbackProgression::Continue
-            }
-        })
+    let stop_at = cfg.run_for.map(|d| started + d);
+    let mut sim = Sim {
+        cfg,
+        fp,
+        out: &out,
+        started,
+        plan: None,
+        next: 0,
+        running: None,
+        failed_once: false,
+        completed: 0,
+    };
+    // Woken by a plan (the planner also wakes us with the latched one when we join), or when
+    // the running action ends; otherwise asleep. SIGINT/SIGTERM end the wait.
+    loop {
+        let wake = [sim.running.as_ref().map(|r| r.ends), stop_at]
+            .into_iter()
+            .flatten()
+            .min();
+        let result = match wake {
+            Some(t) => waitset.wait_and_process_once_with_timeout(
+                |_| CallbackProgression::Continue,
+                t.saturating_duration_since(Instant::now()),
+            ),
+            None => waitset.wait_and_process_once(|_| CallbackProgression::Continue),
+        }
         .map_err(IpcError::waitset)?;
-    match failure {
-        Some(e) => Err(e),
-        None => Ok(completed),
+        if matches!(
+            result,
+            WaitSetRunResult::TerminationRequest | WaitSetRunResult::Interrupt
+        ) {
+            break;
+        }
+        plans.drain_checked(fp, |m| {
+            if let Ok(m) = m {
+                sim.offer(m);
+            }
+        })?;
+        sim.step(Instant::now())?;
+        if stop_at.is_some_and(|t| Instant::now() >= t) {
+            break;
+        }
+    }
+    Ok(sim.completed)
+}
+
+/// The simulated robot's state between wake-ups.
+struct Sim<'a> {
+    cfg: &'a ControlConfig,
+    fp: u64,
+    out: &'a Outbox<ActionFeedback>,
+    started: Instant,
+    plan: Option<PlanMessage>,
+    next: usize,
+    running: Option<Running>,
+    failed_once: bool,
+    completed: u64,
+}
+
+impl Sim<'_> {
+    /// Takes a plan in, if it is a new one.
+    fn offer(&mut self, m: &PlanMessage) {
+        if self.plan.as_ref().is_none_or(|p| p.plan_id != m.plan_id) {
+            if self.cfg.verbose {
+                println!(
+                    "[control] plan {} received: {} actions",
+                    m.plan_id, m.n_actions
+                );
+            }
+            self.plan = Some(*m);
+            self.next = 0;
+        }
+    }
+
+    /// Ends the running action if its time has come, then starts the next one.
+    fn step(&mut self, now: Instant) -> Result<(), IpcError> {
+        let t = now.duration_since(self.started).as_millis() as i64;
+        if let Some(r) = self.running.take_if(|r| now >= r.ends) {
+            let kind = if r.fails {
+                FeedbackKind::Failed
+            } else {
+                FeedbackKind::Succeeded
+            };
+            let fb = ActionFeedback::new(self.fp, r.plan_id, r.index as u32, kind, t, now_ns());
+            if self.cfg.verbose {
+                println!(
+                    "[control] {} {}",
+                    if r.fails { "FAILED" } else { "done   " },
+                    r.text
+                );
+            }
+            self.out.send(&fb)?;
+            if r.fails {
+                // Wait for the plan that takes the failure into account.
+                self.next = usize::MAX;
+            } else {
+                self.completed += 1;
+            }
+        }
+        if self.running.is_some() {
+            return Ok(());
+        }
+        let Some(p) = self.plan.as_ref() else {
+            return Ok(());
+        };
+        let Some(a) = p.actions().get(self.next) else {
+            return Ok(());
+        };
+        let text = action_text(a);
+        let fails = !self.failed_once && self.cfg.fail_once.as_deref() == Some(text.as_str());
+        self.failed_once |= fails;
+        let ticks = (a.scheduled[1] - a.scheduled[0]).max(1) as u32;
+        let fb = ActionFeedback::new(
+            self.fp,
+            p.plan_id,
+            self.next as u32,
+            FeedbackKind::Started,
+            t,
+            now_ns(),
+        );
+        if self.cfg.verbose {
+            println!("[control] start   {text}");
+        }
+        self.out.send(&fb)?;
+        self.running = Some(Running {
+            plan_id: p.plan_id,
+            index: self.next,
+            ends: now + self.cfg.tick * ticks,
+            fails,
+            text,
+        });
+        self.next += 1;
+        Ok(())
     }
 }
