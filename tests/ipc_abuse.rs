@@ -195,3 +195,43 @@ fn ipc_abuse_goals_are_bounded_counted_and_idempotent() {
     assert_eq!(s.rejected, over, "{}", peer.seen.summary());
     bus.assert_alive(serve);
 }
+
+#[test]
+fn ipc_abuse_positions_outside_the_space_bound_are_refused_readably() {
+    let files = exp1();
+    let fp = fingerprint_of(&files);
+    let mut bus = Bus::new("absp");
+    let mut peer = Peer::new(&bus, fp);
+    let serve = bus.serve(&files, &[]);
+    let first = peer.plan_after(0, SECS(10));
+    peer.observe_until_counted();
+    // The knife 9e13 m away: a finite number of centimetres, far outside `space 1000`.
+    let far = |seq: u64, x: f64| {
+        let mut o = spatula_ipc::Observation::new(fp, seq, now_ns(), name("table1"));
+        o.support_in_robot = table_in_robot();
+        o.push(object_at("fork1", "fork", FORK_RECT)).unwrap();
+        let mut knife = object_at("knife1", "knife", KNIFE_RECT);
+        knife.pose.translation[0] = x;
+        o.push(knife).unwrap();
+        o
+    };
+    let o = far(peer.next_seq(), 9e13);
+    peer.send_obs(&o);
+    refused(
+        &mut peer,
+        1,
+        "a knife 9e13 m away",
+        &["knife1", "outside", "space", "1000"],
+    );
+    // Beyond what the domain's integers hold: the number is printed readably, not in 300 digits.
+    let o = far(peer.next_seq(), 1e300);
+    peer.send_obs(&o);
+    let s = refused(&mut peer, 2, "a knife 1e300 m away", &["does not fit", "e302"]);
+    let reason = s.last_reason.as_str().unwrap();
+    assert!(reason.len() < 120, "{reason:?}");
+    // The plan stands: nothing sane was seen to differ.
+    let s = peer.observe_until_counted();
+    assert_eq!(s.plan_id, first.plan_id, "{}", peer.seen.summary());
+    assert_eq!(s.replans, 0, "{}", peer.seen.summary());
+    bus.assert_alive(serve);
+}

@@ -23,6 +23,8 @@ mod ipc_abuse;
 mod ipc_planning;
 // Processes with nothing to do sleep; late joiners still get the latched plan and status.
 mod ipc_idle;
+// A flood of bad messages: each counted, logged at a bounded rate with a summary.
+mod ipc_flood;
 // Processes that die and come back: perception killed and restarted; serve over stale resources.
 mod ipc_restart;
 // The three robot processes: an action failure replans; `spatula demo` sets the table.
