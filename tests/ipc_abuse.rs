@@ -226,7 +226,12 @@ fn ipc_abuse_positions_outside_the_space_bound_are_refused_readably() {
     // Beyond what the domain's integers hold: the number is printed readably, not in 300 digits.
     let o = far(peer.next_seq(), 1e300);
     peer.send_obs(&o);
-    let s = refused(&mut peer, 2, "a knife 1e300 m away", &["does not fit", "e302"]);
+    let s = refused(
+        &mut peer,
+        2,
+        "a knife 1e300 m away",
+        &["does not fit", "e302"],
+    );
     let reason = s.last_reason.as_str().unwrap();
     assert!(reason.len() < 120, "{reason:?}");
     // The plan stands: nothing sane was seen to differ.

@@ -151,7 +151,7 @@ pub enum MessageError {
         hi: i64,
     },
     /// A coordinate does not fit the domain's integer units (beyond ±2^53).
-    #[error("{field}: {value} does not fit the domain's integer units")]
+    #[error("{field}: {value:.3e} does not fit the domain's integer units")]
     Unrepresentable {
         /// The quantity.
         field: &'static str,

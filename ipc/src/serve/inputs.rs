@@ -74,6 +74,14 @@ impl Reader<'_> {
             let rect =
                 footprint_on_support(o, msg.frame, &msg.support_in_robot, self.units_per_metre)
                     .map_err(|e| MessageError::at(e, "objects.pose", i).to_string())?;
+            let space = self.program.space;
+            if rect.iter().any(|&v| !(0..=space).contains(&v)) {
+                let [x1, x2, y1, y2] = rect;
+                return Err(format!(
+                    "objects[{i}] `{name}` at x [{x1}, {x2}] y [{y1}, {y2}] is outside the \
+                     space bound [0, {space}]"
+                ));
+            }
             seen.push(Seen { object, rect });
         }
         Ok(Input::Observation(Sighting {

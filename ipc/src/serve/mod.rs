@@ -13,6 +13,7 @@
 //! dies and comes back is picked up again by the same services.
 
 pub mod inputs;
+pub mod log_limit;
 pub mod planning;
 pub mod session;
 

@@ -147,6 +147,7 @@ pub(super) fn planning_thread(
             }
         }
     }
+    session.flush_log();
     Ok(session.counters.clone())
 }
 

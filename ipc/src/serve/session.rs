@@ -180,6 +180,8 @@ pub struct Session {
     /// when the next observation confirms it (a single glitch of perception is not a reason to
     /// replan).
     suspect: Vec<(ObjectId, u32)>,
+    /// Warnings about refused messages, rate-limited.
+    reject_log: super::log_limit::RejectLog,
     /// Counters and figures.
     pub counters: Counters,
 }
@@ -209,6 +211,7 @@ impl Session {
             support_poses: Vec::new(),
             settled_ns: 0,
             suspect: Vec::new(),
+            reject_log: super::log_limit::RejectLog::default(),
             counters: Counters::default(),
         }
     }
@@ -313,6 +316,7 @@ impl Session {
     /// Takes a batch of inputs in, all of them, without planning: a burst is applied whole
     /// before the next planning run.
     pub fn apply(&mut self, inputs: Vec<Input>) {
+        self.reject_log.flush(Instant::now());
         // A burst of observations of one support: only the latest counts.
         let latest: Vec<usize> = inputs
             .iter()
@@ -377,7 +381,7 @@ impl Session {
     /// Counts a refused message and reports it.
     fn reject(&mut self, reason: String) {
         self.counters.rejected += 1;
-        tracing::warn!("rejected: {reason}");
+        self.reject_log.reject(&reason, Instant::now());
         self.reason = reason;
     }
 
@@ -747,6 +751,11 @@ impl Session {
             let _ = msg.push(action);
         }
         msg
+    }
+
+    /// Logs what the rate limit of warnings still holds back (call it at the end).
+    pub fn flush_log(&mut self) {
+        self.reject_log.flush_all();
     }
 
     /// Appends the status as it is now.
