@@ -240,3 +240,38 @@ fn ipc_abuse_positions_outside_the_space_bound_are_refused_readably() {
     assert_eq!(s.replans, 0, "{}", peer.seen.summary());
     bus.assert_alive(serve);
 }
+
+#[test]
+fn ipc_abuse_feedback_for_an_action_done_already_is_refused() {
+    let files = exp1();
+    let fp = fingerprint_of(&files);
+    let mut bus = Bus::new("abdn");
+    let mut peer = Peer::new(&bus, fp);
+    let control = Control::new(&bus);
+    let serve = bus.serve(&files, &[]);
+    let first = peer.plan_after(0, SECS(10));
+    peer.observe_until_counted();
+    control.send(fp, first.plan_id, 0, FeedbackKind::Started, now_ns());
+    control.send(fp, first.plan_id, 0, FeedbackKind::Succeeded, now_ns());
+    let s = peer.status_where("action 0 done", SECS(10), |s| s.next_action == 1);
+    assert_eq!(s.rejected, 0, "{}", peer.seen.summary());
+    // Control reports it again, or starts it again: both refused.
+    control.send(fp, first.plan_id, 0, FeedbackKind::Succeeded, now_ns());
+    refused(
+        &mut peer,
+        1,
+        "a second end of action 0",
+        &["action 0", "done already"],
+    );
+    control.send(fp, first.plan_id, 0, FeedbackKind::Started, now_ns());
+    refused(
+        &mut peer,
+        2,
+        "a second start of action 0",
+        &["action 0", "done already"],
+    );
+    let s = peer.observe_until_counted();
+    assert_eq!(s.next_action, 1, "{}", peer.seen.summary());
+    assert_eq!(s.replans, 0, "{}", peer.seen.summary());
+    bus.assert_alive(serve);
+}

@@ -258,7 +258,7 @@ class PlannerStatus(ctypes.Structure):
         ("fingerprint", ctypes.c_uint64),
         ("seq", ctypes.c_uint64),
         ("state", ctypes.c_uint32),  # STATE_*
-        ("_pad", ctypes.c_uint32),
+        ("next_action", ctypes.c_uint32),  # first action of plan_id not done yet
         ("plan_id", ctypes.c_uint64),
         ("last_latency_us", ctypes.c_uint64),
         ("last_planning_us", ctypes.c_uint64),
@@ -271,7 +271,7 @@ class PlannerStatus(ctypes.Structure):
 
     @staticmethod
     def type_name() -> str:
-        return "spatula_PlannerStatus_v1"
+        return "spatula_PlannerStatus_v2"
 
 
 MESSAGES = (Observation, GoalRequest, PlanMessage, ActionFeedback, PlannerStatus)

@@ -49,7 +49,7 @@ impl PlannerState {
 /// The planner's status and counters.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, ZeroCopySend, bytemuck::Pod, bytemuck::Zeroable)]
-#[type_name("spatula_PlannerStatus_v1")]
+#[type_name("spatula_PlannerStatus_v2")]
 pub struct PlannerStatus {
     /// Domain fingerprint ([`crate::fingerprint::fingerprint`]).
     pub fingerprint: u64,
@@ -57,8 +57,9 @@ pub struct PlannerStatus {
     pub seq: u64,
     /// [`PlannerState`]: 1 idle, 2 planning, 3 executing, 4 done, 5 infeasible.
     pub state: u32,
-    /// Explicit padding, zero.
-    pub _pad: u32,
+    /// The index of the first action of plan `plan_id` not yet reported done (0 with no plan):
+    /// a control process that restarts resumes there. (In `_v1`, padding.)
+    pub next_action: u32,
     /// The current plan's id (0: none yet).
     pub plan_id: u64,
     /// Last observation-to-plan latency, microseconds.

@@ -208,7 +208,7 @@ fn planner_status_layout() {
         fingerprint: h("efcdab8967452301"),
         seq: h("0900000000000000"),
         state: h("03000000"),
-        _pad: h("00000000"),
+        next_action: h("00000000"),
         plan_id: h("0300000000000000"),
         last_latency_us: h("dc05000000000000"),
         last_planning_us: h("b004000000000000"),
@@ -262,7 +262,7 @@ fn type_names() {
     );
     assert_eq!(
         <PlannerStatus as Message>::type_name(),
-        "spatula_PlannerStatus_v1"
+        "spatula_PlannerStatus_v2"
     );
 }
 
@@ -352,7 +352,7 @@ fn write_layout_json() {
                 fingerprint,
                 seq,
                 state,
-                _pad,
+                next_action,
                 plan_id,
                 last_latency_us,
                 last_planning_us,

@@ -539,6 +539,9 @@ impl Session {
                 "feedback for action {action} of plan {plan_id}, which has {} actions",
                 c.plan.actions.len()
             )),
+            Some(c) if c.done[action as usize] => Some(format!(
+                "feedback {kind:?} for action {action} of plan {plan_id}, done already"
+            )),
             Some(_) => None,
         };
         if let Some(reason) = fault {
@@ -772,6 +775,9 @@ impl Session {
         self.status_seq += 1;
         let mut s = PlannerStatus::new(self.fingerprint, self.status_seq, self.state);
         s.plan_id = self.current.as_ref().map_or(0, |c| c.id);
+        s.next_action = self.current.as_ref().map_or(0, |c| {
+            c.done.iter().position(|d| !d).unwrap_or(c.done.len()) as u32
+        });
         s.last_latency_us = self.counters.last_latency_us;
         s.last_planning_us = self.counters.last_planning_us;
         s.observations = self.counters.observations;

@@ -11,7 +11,7 @@ use spatula_core::model::Program;
 use super::{action_text, now_ns};
 use crate::fingerprint::fingerprint;
 use crate::services::{config_with_prefix, node, Transport};
-use crate::{ActionFeedback, FeedbackKind, Inbox, IpcError, Outbox, PlanMessage};
+use crate::{ActionFeedback, FeedbackKind, Inbox, IpcError, Outbox, PlanMessage, PlannerStatus};
 
 /// How the simulated robot behaves.
 #[derive(Clone, Debug)]
@@ -57,6 +57,9 @@ pub fn run_control(program: &Program, cfg: &ControlConfig) -> Result<u64, IpcErr
     let iox = config_with_prefix(&cfg.prefix)?;
     let node = node("spatula_control", &iox)?;
     let plans = Inbox::<PlanMessage>::open(&node, &cfg.robot)?;
+    // The planner's status says which actions of its plan are done: a restarted control
+    // resumes at the first one that is not.
+    let statuses = Inbox::<PlannerStatus>::open(&node, &cfg.robot)?;
     let out = Outbox::<ActionFeedback>::open(&node, &cfg.robot)?;
     let fp = fingerprint(program);
     let waitset = WaitSetBuilder::new()
@@ -64,6 +67,9 @@ pub fn run_control(program: &Program, cfg: &ControlConfig) -> Result<u64, IpcErr
         .map_err(IpcError::waitset)?;
     let _plan_guard = waitset
         .attach_notification(plans.listener())
+        .map_err(IpcError::waitset)?;
+    let _status_guard = waitset
+        .attach_notification(statuses.listener())
         .map_err(IpcError::waitset)?;
     let started = Instant::now();
     let stop_at = cfg.run_for.map(|d| started + d);
@@ -77,6 +83,7 @@ pub fn run_control(program: &Program, cfg: &ControlConfig) -> Result<u64, IpcErr
         running: None,
         failed_once: false,
         completed: 0,
+        done_through: None,
     };
     // Woken by a plan (the planner also wakes us with the latched one when we join), or when
     // the running action ends; otherwise asleep. SIGINT/SIGTERM end the wait.
@@ -99,6 +106,11 @@ pub fn run_control(program: &Program, cfg: &ControlConfig) -> Result<u64, IpcErr
         ) {
             break;
         }
+        statuses.drain_checked(fp, |s| {
+            if let Ok(s) = s {
+                sim.status(s);
+            }
+        })?;
         plans.drain_checked(fp, |m| {
             if let Ok(m) = m {
                 sim.offer(m);
@@ -123,6 +135,8 @@ struct Sim<'a> {
     running: Option<Running>,
     failed_once: bool,
     completed: u64,
+    /// From the planner's latest status: its plan, and the first action not done yet.
+    done_through: Option<(u64, usize)>,
 }
 
 impl Sim<'_> {
@@ -137,6 +151,30 @@ impl Sim<'_> {
             }
             self.plan = Some(*m);
             self.next = 0;
+            self.resume();
+        }
+    }
+
+    /// Takes the planner's status in.
+    fn status(&mut self, s: &PlannerStatus) {
+        self.done_through = Some((s.plan_id, s.next_action as usize));
+        self.resume();
+    }
+
+    /// With nothing running, skips the actions of the plan the planner has seen done (after a
+    /// restart: the plan is latched, and so is what was done of it).
+    fn resume(&mut self) {
+        let (Some(p), Some((plan_id, next)), None) = (&self.plan, self.done_through, &self.running)
+        else {
+            return;
+        };
+        if p.plan_id == plan_id && next > self.next && self.next != usize::MAX {
+            if self.cfg.verbose {
+                println!(
+                    "[control] plan {plan_id}: actions before {next} done already, resuming there"
+                );
+            }
+            self.next = next;
         }
     }
 
