@@ -1,15 +1,17 @@
 //! The bridge itself: iceoryx2 in, Zenoh out (and goals the other way, when allowed).
 //!
 //! * The **forwarding loop** (the calling thread) waits in an iceoryx2 WaitSet on the
-//!   listeners of the plan, status, observation and feedback services, plus a timer (no busy
-//!   polling; SIGINT/SIGTERM end the wait cleanly). Whatever woke it, it drains every inbox:
-//!   each message is validated against the domain's fingerprint (refused ones are counted and
-//!   logged, not forwarded), turned into JSON ([`crate::json`]) and put on Zenoh with
-//!   `CongestionControl::Drop` (a slow link never blocks the loop). Observations go through a
-//!   [`Latest`] limiter. The timer also catches latched samples that iceoryx2 delivers without
-//!   an event (history handed over by the publisher's `update_connections`).
+//!   listeners of the plan, status, observation and feedback services (no busy polling, no
+//!   timer unless an observation is held back by the rate limit; SIGINT/SIGTERM end the wait
+//!   cleanly). Whatever woke it, it drains every inbox: each message is validated against the
+//!   domain's fingerprint (refused ones are counted and logged, not forwarded), turned into
+//!   JSON ([`crate::json`]) and put on Zenoh with `CongestionControl::Drop` (a slow link never
+//!   blocks the loop). Observations go through a [`Latest`] limiter. The latched plan and
+//!   status reach a bridge started late with an event too: its inboxes announce themselves to
+//!   the planner ([`spatula_ipc::joined`]).
 //! * Zenoh subscribers are not latched: when a plan or status publisher goes from "nobody
-//!   listens" to "somebody listens", the last plan and status are put again; and the
+//!   listens" to "somebody listens", the last plan and status are put again (from Zenoh's
+//!   matching callback); and the
 //!   queryable `spatula/<robot>/state` answers any late joiner with both.
 //! * The liveliness token `spatula/<robot>/alive` shows the bridge is up.
 //! * With [`BridgeConfig::allow_goals`], a **goal thread** takes JSON goals from a Zenoh
@@ -17,9 +19,8 @@
 //!   publishes [`GoalRequest`]s to the planner through its own iceoryx2 node. Without it, no
 //!   goal subscriber is declared at all.
 
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex, PoisonError};
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use iceoryx2::prelude::*;
 use iceoryx2::waitset::WaitSetRunResult;
@@ -193,14 +194,23 @@ fn run_session(
         observation: declare_publisher(session, &keys.observation)?,
         feedback: declare_publisher(session, &keys.feedback)?,
     };
-    // A subscriber that appears gets the last plan and status again (Zenoh does not latch).
-    let republish = Arc::new(AtomicBool::new(false));
+    // A subscriber that appears gets the last plan and status again (Zenoh does not latch),
+    // put from the matching callback itself: the forwarding loop need not wake for it.
     let matching = |p: &Publisher<'static>, what: &str| {
-        let flag = republish.clone();
+        let (session, shared) = (session.clone(), shared.clone());
+        let (plan_key, status_key) = (keys.plan.clone(), keys.status.clone());
         p.matching_listener()
             .callback(move |status| {
                 if status.matching() {
-                    flag.store(true, Ordering::Release);
+                    let (plan, status) = {
+                        let s = lock(&shared);
+                        (s.plan.clone(), s.status.clone())
+                    };
+                    for (key, v) in [(&plan_key, plan), (&status_key, status)] {
+                        if let Some(v) = v {
+                            put_on(&session, key, &v, &shared);
+                        }
+                    }
                 }
             })
             .wait()
@@ -245,7 +255,7 @@ fn run_session(
             "refused (read-only)".into()
         }
     );
-    let result = forward(config, domain, iox, &pubs, &shared, &republish);
+    let result = forward(config, domain, iox, &pubs, &shared);
     // Close the session before joining: that ends the goal subscriber's `recv`.
     drop(pubs);
     if let Err(e) = session.close().wait() {
@@ -276,6 +286,26 @@ fn accept<T: Message>(msg: &T, fingerprint: u64, what: &str, shared: &SharedStat
     }
 }
 
+/// Puts `value` on `key` through the session, as the publishers do (JSON, dropped rather than
+/// blocking); failures are counted as [`put`]'s are.
+fn put_on(session: &Session, key: &str, value: &Value, shared: &SharedState) {
+    let put = session
+        .put(key.to_string(), value.to_string())
+        .congestion_control(CongestionControl::Drop)
+        .encoding(Encoding::APPLICATION_JSON)
+        .wait();
+    if let Err(e) = put {
+        let n = {
+            let mut s = lock(shared);
+            s.counters.put_errors += 1;
+            s.counters.put_errors
+        };
+        if worth_logging(n) {
+            tracing::warn!("zenoh put on {key} failed: {e}");
+        }
+    }
+}
+
 fn put(publisher: &Publisher<'static>, value: &Value, shared: &SharedState) -> bool {
     match publisher.put(value.to_string()).wait() {
         Ok(()) => true,
@@ -300,7 +330,6 @@ fn forward(
     iox: &iceoryx2::config::Config,
     pubs: &Publishers,
     shared: &SharedState,
-    republish: &AtomicBool,
 ) -> Result<(), BridgeError> {
     let fp = domain.fingerprint;
     let node = node("spatula_bridge", iox)?;
@@ -309,13 +338,6 @@ fn forward(
     let observations = Inbox::<Observation>::open(&node, &config.robot)?;
     let feedback = Inbox::<ActionFeedback>::open(&node, &config.robot)?;
     let mut limiter = Latest::<Box<Observation>>::new(config.max_observation_hz);
-    let tick = if limiter.period().is_zero() {
-        Duration::from_millis(500)
-    } else {
-        limiter
-            .period()
-            .clamp(Duration::from_millis(20), Duration::from_millis(500))
-    };
     let waitset = WaitSetBuilder::new()
         .create::<Transport>()
         .map_err(waitset_err)?;
@@ -324,10 +346,25 @@ fn forward(
     let _status_guard = attach(statuses.listener())?;
     let _observation_guard = attach(observations.listener())?;
     let _feedback_guard = attach(feedback.listener())?;
-    let _tick_guard = waitset.attach_interval(tick).map_err(waitset_err)?;
-    let mut failure: Option<BridgeError> = None;
     let mut skipped_seen = 0;
-    let outcome = waitset.wait_and_process(|_id| {
+    // Woken by a message, or when the observation held back by the rate limit is due;
+    // otherwise asleep (the latched plan and status reach a late-joining bridge with an event:
+    // it announces itself, see `spatula_ipc::joined`).
+    let outcome = loop {
+        let result = match limiter.due() {
+            Some(t) => waitset.wait_and_process_once_with_timeout(
+                |_| CallbackProgression::Continue,
+                t.saturating_duration_since(Instant::now()),
+            ),
+            None => waitset.wait_and_process_once(|_| CallbackProgression::Continue),
+        }
+        .map_err(waitset_err)?;
+        if matches!(
+            result,
+            WaitSetRunResult::TerminationRequest | WaitSetRunResult::Interrupt
+        ) {
+            break result;
+        }
         // Plans before statuses: a status naming plan N follows plan N on the wire too.
         let mut step = || -> Result<(), BridgeError> {
             plans.drain(|m| {
@@ -367,32 +404,11 @@ fn forward(
                 skipped_seen = limiter.superseded();
                 lock(shared).counters.observations_skipped = skipped_seen;
             }
-            if republish.swap(false, Ordering::AcqRel) {
-                let (plan, status) = {
-                    let s = lock(shared);
-                    (s.plan.clone(), s.status.clone())
-                };
-                if let Some(p) = plan {
-                    put(&pubs.plan, &p, shared);
-                }
-                if let Some(st) = status {
-                    put(&pubs.status, &st, shared);
-                }
-            }
             Ok(())
         };
-        match step() {
-            Ok(()) => CallbackProgression::Continue,
-            Err(e) => {
-                failure = Some(e);
-                CallbackProgression::Stop
-            }
-        }
-    });
-    if let Some(e) = failure {
-        return Err(e);
-    }
-    match outcome.map_err(waitset_err)? {
+        step()?;
+    };
+    match outcome {
         WaitSetRunResult::TerminationRequest | WaitSetRunResult::Interrupt => {
             tracing::info!("stopping: SIGINT/SIGTERM");
         }

@@ -57,6 +57,15 @@ impl<T> Latest<T> {
         Some(item)
     }
 
+    /// When the waiting item's turn comes, if one is waiting (the caller sleeps until then).
+    pub fn due(&self) -> Option<Instant> {
+        self.pending.as_ref()?;
+        Some(
+            self.last_sent
+                .map_or_else(Instant::now, |t| t + self.period),
+        )
+    }
+
     /// Whether an item is waiting.
     pub fn is_pending(&self) -> bool {
         self.pending.is_some()

@@ -261,7 +261,11 @@ fn python_subscriber_gets_plan_and_status() {
         .find(|v| v.get("state").is_some())
         .unwrap_or_else(|| panic!("no status in {stdout}"));
     check_status_shape(status);
-    assert_eq!(status["state"], "executing", "{status}");
+    // The first status may be the one of the planning run (published while it lasts).
+    assert!(
+        status["state"] == "executing" || status["state"] == "planning",
+        "{status}"
+    );
     rig.assert_running();
 }
 
@@ -515,4 +519,133 @@ fn bridge_restart_resumes() {
     for w in before.windows(2) {
         assert!(w[1] == w[0] || w[1] == w[0] + 1, "lost before: {before:?}");
     }
+}
+
+/// The lines between the markers of `tests/python/subscriber.py`, and the `python` block of
+/// the README.
+fn readme_snippet_and_file() -> (String, String) {
+    let dir = env!("CARGO_MANIFEST_DIR");
+    let read = |f: &str| {
+        std::fs::read_to_string(format!("{dir}/{f}")).unwrap_or_else(|e| panic!("{f}: {e}"))
+    };
+    let file = read("tests/python/subscriber.py");
+    let between = |text: &str, start: &str, end: &str| -> String {
+        let from = text.find(start).map(|i| i + start.len());
+        let to = text.find(end);
+        match (from, to) {
+            (Some(a), Some(b)) if a <= b => text[a..b].trim_matches('\n').to_string(),
+            _ => panic!("no {start:?} ... {end:?} in {text}"),
+        }
+    };
+    let in_file = between(
+        &file,
+        "# --- README snippet begins ---",
+        "# --- README snippet ends ---",
+    );
+    let readme = read("README.md");
+    let in_readme = between(&readme, "```python", "```\n\nIf the robot");
+    (in_readme, in_file)
+}
+
+/// (13) The README's Python subscriber is the tested file.
+#[test]
+fn readme_python_subscriber_is_the_tested_file() {
+    let (in_readme, in_file) = readme_snippet_and_file();
+    assert_eq!(in_readme, in_file);
+}
+
+/// (13) The README's Python subscriber receives the plan and the status (its subscriber must
+/// stay declared while it iterates).
+#[test]
+fn readme_python_subscriber_receives() {
+    let _serial = serial();
+    let python = spatula_testkit::python().unwrap_or_else(|e| panic!("{e}"));
+    let p = port(7);
+    let mut rig = Rig::new("bz_rd", "rz_r");
+    rig.planner();
+    rig.bridge("bridge", p, &[]);
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/python/subscriber.py");
+    let mut child = Command::new(&python)
+        .arg(script)
+        .env("PYTHONDONTWRITEBYTECODE", "1")
+        .env("SPATULA_ZENOH", endpoint(p))
+        .env("SPATULA_ROBOT", "rz_r")
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap_or_else(|e| panic!("cannot run {}: {e}", python.display()));
+    let stdout = child.stdout.take().expect("piped");
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        use std::io::BufRead;
+        for line in std::io::BufReader::new(stdout)
+            .lines()
+            .map_while(Result::ok)
+        {
+            if tx.send(line).is_err() {
+                break;
+            }
+        }
+    });
+    // Observations arrive several times a second: the first line comes soon.
+    rig.perception(10);
+    let line = rx.recv_timeout(Duration::from_secs(30));
+    let _ = child.kill();
+    let out = child.wait_with_output().ok();
+    let line = line.unwrap_or_else(|_| {
+        panic!(
+            "the README's subscriber printed nothing in 30 s; stderr: {}\n{}",
+            out.map(|o| String::from_utf8_lossy(&o.stderr).into_owned())
+                .unwrap_or_default(),
+            rig.logs()
+        )
+    });
+    assert!(line.starts_with("spatula/rz_r/"), "{line}");
+    rig.assert_running();
+}
+
+/// Context switches of the main thread of `pid` so far (the forwarding loop's thread).
+fn main_thread_switches(pid: u32) -> u64 {
+    std::fs::read_to_string(format!("/proc/{pid}/task/{pid}/status"))
+        .unwrap_or_default()
+        .lines()
+        .filter(|l| l.contains("ctxt_switches"))
+        .filter_map(|l| l.split_whitespace().nth(1)?.parse::<u64>().ok())
+        .sum()
+}
+
+/// (12) With nothing arriving, the forwarding loop sleeps: no timer wakes it (it woke 5 times
+/// a second before), and it still forwards the latched plan it joined after.
+#[test]
+fn bridge_forwarding_loop_sleeps_when_nothing_arrives() {
+    let _serial = serial();
+    let p = port(8);
+    let mut rig = Rig::new("bz_id", "rz_i");
+    rig.planner();
+    std::thread::sleep(Duration::from_millis(500));
+    rig.bridge("bridge", p, &[]);
+    let session = session_connecting_to(p);
+    let until = Instant::now() + Duration::from_secs(20);
+    let mut state = None;
+    while state.is_none() && Instant::now() < until {
+        state = query_state(&session, "rz_i").filter(|v| !v["plan"].is_null());
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    assert!(
+        state.is_some(),
+        "the latched plan never reached the bridge\n{}",
+        rig.logs()
+    );
+    std::thread::sleep(Duration::from_millis(300));
+    let pid = rig.pid("bridge");
+    let before = main_thread_switches(pid);
+    std::thread::sleep(Duration::from_secs(1));
+    let n = main_thread_switches(pid) - before;
+    eprintln!("bridge forwarding loop: {n} context switches in a quiet second");
+    assert!(
+        n <= 2,
+        "the forwarding loop woke {n} times in a quiet second"
+    );
+    drop(session);
+    rig.assert_running();
 }

@@ -13,6 +13,10 @@
 //! | [`Topic::Feedback`] | `spatula/<robot>/feedback` | control → planner | safe overflow, history 0, buffer 16 |
 //! | [`Topic::Status`] | `spatula/<robot>/status` | planner → monitors | safe overflow, history 1 (latched), buffer 2 |
 //!
+//! Besides, the event service `spatula/<robot>/joined` (no payload, see [`crate::joined`]): a
+//! new subscriber of the plans or the status notifies it, and the planner hands it their
+//! history at once.
+//!
 //! Every peer must create or open a service with the same [`Qos`] (or weaker requirements):
 //! QoS given on open are minimum requirements, checked against the creator's.
 

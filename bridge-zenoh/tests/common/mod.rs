@@ -137,6 +137,15 @@ impl Rig {
         self.spawn(name, &bridge_bin(), &args);
     }
 
+    /// The pid of child `name`.
+    pub fn pid(&self, name: &str) -> u32 {
+        self.children
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, c)| c.id())
+            .unwrap_or_else(|| panic!("no child {name}"))
+    }
+
     /// Sends SIGTERM to `name` and waits (at most 10 s) for it to exit.
     pub fn stop(&mut self, name: &str) -> ExitStatus {
         let i = self
