@@ -51,3 +51,43 @@ fn ipc_resume_restarted_control_resumes_at_the_first_action_not_done() {
     assert_eq!(s.plan_id, plan.plan_id, "{}", peer.seen.summary());
     bus.assert_alive(serve);
 }
+
+#[test]
+fn ipc_resume_control_takes_the_plans_of_a_restarted_planner() {
+    let files = exp1();
+    let fp = fingerprint_of(&files);
+    let mut bus = Bus::new("rsnp");
+    let mut peer = Peer::new(&bus, fp);
+    let serve = bus.serve(&files, &[]);
+    let old = peer.plan_after(0, SECS(10));
+    let control = bus.sim("control", &files, &["--tick-ms", "200"]);
+    assert!(
+        bus.proc(control).wait_log("[control] start", SECS(10)),
+        "{}",
+        bus.logs()
+    );
+    // The planner crashes and comes back: its plan ids start again at 1.
+    bus.proc(serve).kill9();
+    // (A fresh peer: the new planner's status sequence starts again too.)
+    drop(peer);
+    let mut peer = Peer::new(&bus, fp);
+    let again = bus.serve(&files, &[]);
+    let new = peer.until("the new planner's plan", SECS(10), |s| {
+        s.plans
+            .iter()
+            .find(|p| p.incarnation != old.incarnation)
+            .copied()
+    });
+    assert_eq!(new.plan_id, old.plan_id, "both planners' first plan");
+    let received = format!("[control] plan {} received", new.plan_id);
+    let taken = peer.until_ticking(
+        "control to take the new planner's plan",
+        SECS(10),
+        Duration::from_millis(50),
+        |_| {},
+        |_| (bus.proc(control).log().matches(&received).count() >= 2).then_some(()),
+    );
+    let _ = taken;
+    bus.assert_alive(again);
+    bus.assert_alive(control);
+}

@@ -228,12 +228,13 @@ class PlanMessage(ctypes.Structure):
         ("observation_seq", ctypes.c_uint64),
         ("n_actions", ctypes.c_uint32),
         ("_pad", ctypes.c_uint32),
+        ("incarnation", ctypes.c_uint64),  # drawn at the planner's start
         ("actions", PlannedAction * MAX_ACTIONS),
     ]
 
     @staticmethod
     def type_name() -> str:
-        return "spatula_PlanMessage_v1"
+        return "spatula_PlanMessage_v2"
 
 
 # --- control -> planner -------------------------------------------------------------------

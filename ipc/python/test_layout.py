@@ -73,7 +73,7 @@ def filled_action():
 
 
 def filled_plan():
-    p = m.PlanMessage(fingerprint=FP, plan_id=3, observation_seq=7, n_actions=1)
+    p = m.PlanMessage(fingerprint=FP, plan_id=3, observation_seq=7, n_actions=1, incarnation=0x1122334455667788)
     p.actions[0] = filled_action()
     return p
 

@@ -156,7 +156,7 @@ impl PlannedAction {
 /// The planner's current plan for one robot.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, ZeroCopySend, bytemuck::Pod, bytemuck::Zeroable)]
-#[type_name("spatula_PlanMessage_v1")]
+#[type_name("spatula_PlanMessage_v2")]
 pub struct PlanMessage {
     /// Domain fingerprint ([`crate::fingerprint::fingerprint`]).
     pub fingerprint: u64,
@@ -168,11 +168,14 @@ pub struct PlanMessage {
     pub n_actions: u32,
     /// Explicit padding, zero.
     pub _pad: u32,
+    /// The planner's incarnation: a number drawn when the planner process starts. Plan ids
+    /// start at 1 again in a restarted planner; a peer tells its plans apart by this.
+    pub incarnation: u64,
     /// The actions, by earliest start; entries past `n_actions` are ignored.
     pub actions: [PlannedAction; MAX_ACTIONS],
 }
 
-const _: () = assert!(core::mem::size_of::<PlanMessage>() == 21536);
+const _: () = assert!(core::mem::size_of::<PlanMessage>() == 21544);
 const _: () = assert!(core::mem::align_of::<PlanMessage>() == 8);
 
 impl PlanMessage {

@@ -170,7 +170,7 @@ fn planned_action_layout() {
 fn plan_message_layout() {
     assert_eq!(
         (size_of::<PlanMessage>(), align_of::<PlanMessage>()),
-        (21536, 8)
+        (21544, 8)
     );
     golden!(PlanMessage, filled_plan(), {
         fingerprint: h("efcdab8967452301"),
@@ -178,6 +178,7 @@ fn plan_message_layout() {
         observation_seq: h("0700000000000000"),
         n_actions: h("01000000"),
         _pad: h("00000000"),
+        incarnation: h("8877665544332211"),
         actions: [action_golden(), zeros((MAX_ACTIONS - 1) * size_of::<PlannedAction>())].concat(),
     });
 }
@@ -254,7 +255,7 @@ fn type_names() {
     );
     assert_eq!(
         <PlanMessage as Message>::type_name(),
-        "spatula_PlanMessage_v1"
+        "spatula_PlanMessage_v2"
     );
     assert_eq!(
         <ActionFeedback as Message>::type_name(),
@@ -333,6 +334,7 @@ fn write_layout_json() {
                 observation_seq,
                 n_actions,
                 _pad,
+                incarnation,
                 actions
             ]
         ),

@@ -163,6 +163,9 @@ pub struct Session {
     /// Plans replaced recently: control may still report on the action it was running.
     earlier: Vec<Current>,
     next_plan_id: u64,
+    /// Drawn at start, carried by every plan: tells this planner's plans from those of an
+    /// earlier process whose ids were the same.
+    incarnation: u64,
     dirty: Option<Instant>,
     /// Counts every change of the world or the goals: a planning run made from an older
     /// generation is moot.
@@ -198,6 +201,7 @@ impl Session {
             current: None,
             earlier: Vec::new(),
             next_plan_id: 1,
+            incarnation: incarnation(),
             // A plan is due at start, goals or not: adhering to the layout knowledge is a reason
             // to act by itself (`spatula plan` repairs a table that breaks it), and a problem
             // with nothing to do plans to the empty plan.
@@ -720,6 +724,7 @@ impl Session {
 
     fn message(&mut self, id: u64, p: &Plan) -> PlanMessage {
         let mut msg = PlanMessage::new(self.fingerprint, id, self.last_obs_seq);
+        msg.incarnation = self.incarnation;
         if p.actions.len() > crate::limits::MAX_ACTIONS {
             self.reason = format!(
                 "plan {id} has {} actions; the message carries the first {}",
@@ -787,6 +792,18 @@ impl Session {
         s.set_reason(&self.reason);
         out.push(Output::Status(Box::new(s)));
     }
+}
+
+/// A planner incarnation: the clock, the process id and a counter hashed together (two
+/// sessions of one process differ too); never 0.
+fn incarnation() -> u64 {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static SESSIONS: AtomicU64 = AtomicU64::new(0);
+    let mut bytes = Vec::with_capacity(24);
+    bytes.extend_from_slice(&crate::sim::now_ns().to_le_bytes());
+    bytes.extend_from_slice(&u64::from(std::process::id()).to_le_bytes());
+    bytes.extend_from_slice(&SESSIONS.fetch_add(1, Ordering::Relaxed).to_le_bytes());
+    crate::fingerprint::fnv1a64(&bytes).max(1)
 }
 
 #[cfg(test)]

@@ -142,7 +142,12 @@ struct Sim<'a> {
 impl Sim<'_> {
     /// Takes a plan in, if it is a new one.
     fn offer(&mut self, m: &PlanMessage) {
-        if self.plan.as_ref().is_none_or(|p| p.plan_id != m.plan_id) {
+        let same = |p: &PlanMessage| p.plan_id == m.plan_id && p.incarnation == m.incarnation;
+        if !self.plan.as_ref().is_some_and(same) {
+            if self.plan.is_some_and(|p| p.incarnation != m.incarnation) {
+                // A new planner: what the old one said was done says nothing of its plans.
+                self.done_through = None;
+            }
             if self.cfg.verbose {
                 println!(
                     "[control] plan {} received: {} actions",

@@ -58,6 +58,7 @@ pub fn filled_action() -> PlannedAction {
 
 pub fn filled_plan() -> PlanMessage {
     let mut p = PlanMessage::new(FP, 3, 7);
+    p.incarnation = 0x1122_3344_5566_7788;
     p.push(filled_action()).unwrap();
     p
 }
