@@ -80,14 +80,13 @@ fn ipc_resume_control_takes_the_plans_of_a_restarted_planner() {
     });
     assert_eq!(new.plan_id, old.plan_id, "both planners' first plan");
     let received = format!("[control] plan {} received", new.plan_id);
-    let taken = peer.until_ticking(
+    peer.until_ticking(
         "control to take the new planner's plan",
         SECS(10),
         Duration::from_millis(50),
         |_| {},
         |_| (bus.proc(control).log().matches(&received).count() >= 2).then_some(()),
     );
-    let _ = taken;
     bus.assert_alive(again);
     bus.assert_alive(control);
 }
