@@ -267,6 +267,7 @@ class PlannerStatus(ctypes.Structure):
         ("replans", ctypes.c_uint64),
         ("plans_kept", ctypes.c_uint64),
         ("rejected", ctypes.c_uint64),
+        ("incarnation", ctypes.c_uint64),  # as the planner's plans carry it
         ("last_reason", ctypes.c_uint8 * REASON_LEN),
     ]
 

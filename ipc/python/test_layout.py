@@ -96,6 +96,7 @@ def filled_status():
         replans=4,
         plans_kept=96,
         rejected=1,
+        incarnation=0x1122334455667788,
     )
     s.last_reason = m.make_text("kept plan 3")
     return s

@@ -74,11 +74,14 @@ pub struct PlannerStatus {
     pub plans_kept: u64,
     /// Messages refused by validation.
     pub rejected: u64,
+    /// The planner's incarnation, as its plans carry it
+    /// ([`PlanMessage::incarnation`](crate::PlanMessage::incarnation)).
+    pub incarnation: u64,
     /// Why the last plan failed or was replaced (free text, may be empty).
     pub last_reason: Text<REASON_LEN>,
 }
 
-const _: () = assert!(core::mem::size_of::<PlannerStatus>() == 240);
+const _: () = assert!(core::mem::size_of::<PlannerStatus>() == 248);
 const _: () = assert!(core::mem::align_of::<PlannerStatus>() == 8);
 
 impl PlannerStatus {

@@ -203,7 +203,7 @@ fn action_feedback_layout() {
 fn planner_status_layout() {
     assert_eq!(
         (size_of::<PlannerStatus>(), align_of::<PlannerStatus>()),
-        (240, 8)
+        (248, 8)
     );
     golden!(PlannerStatus, filled_status(), {
         fingerprint: h("efcdab8967452301"),
@@ -217,6 +217,7 @@ fn planner_status_layout() {
         replans: h("0400000000000000"),
         plans_kept: h("6000000000000000"),
         rejected: h("0100000000000000"),
+        incarnation: h("8877665544332211"),
         last_reason: h(concat!(
             "6b65707420706c616e2033000000000000000000000000000000000000000000",
             "0000000000000000000000000000000000000000000000000000000000000000",
@@ -362,6 +363,7 @@ fn write_layout_json() {
                 replans,
                 plans_kept,
                 rejected,
+                incarnation,
                 last_reason
             ]
         ),

@@ -789,6 +789,7 @@ impl Session {
         s.replans = self.counters.replans;
         s.plans_kept = self.counters.plans_kept;
         s.rejected = self.counters.rejected;
+        s.incarnation = self.incarnation;
         s.set_reason(&self.reason);
         out.push(Output::Status(Box::new(s)));
     }

@@ -135,8 +135,9 @@ struct Sim<'a> {
     running: Option<Running>,
     failed_once: bool,
     completed: u64,
-    /// From the planner's latest status: its plan, and the first action not done yet.
-    done_through: Option<(u64, usize)>,
+    /// From the planner's latest status: its incarnation and plan, and the first action of
+    /// that plan not done yet.
+    done_through: Option<(u64, u64, usize)>,
 }
 
 impl Sim<'_> {
@@ -144,10 +145,6 @@ impl Sim<'_> {
     fn offer(&mut self, m: &PlanMessage) {
         let same = |p: &PlanMessage| p.plan_id == m.plan_id && p.incarnation == m.incarnation;
         if !self.plan.as_ref().is_some_and(same) {
-            if self.plan.is_some_and(|p| p.incarnation != m.incarnation) {
-                // A new planner: what the old one said was done says nothing of its plans.
-                self.done_through = None;
-            }
             if self.cfg.verbose {
                 println!(
                     "[control] plan {} received: {} actions",
@@ -162,18 +159,20 @@ impl Sim<'_> {
 
     /// Takes the planner's status in.
     fn status(&mut self, s: &PlannerStatus) {
-        self.done_through = Some((s.plan_id, s.next_action as usize));
+        self.done_through = Some((s.incarnation, s.plan_id, s.next_action as usize));
         self.resume();
     }
 
     /// With nothing running, skips the actions of the plan the planner has seen done (after a
     /// restart: the plan is latched, and so is what was done of it).
     fn resume(&mut self) {
-        let (Some(p), Some((plan_id, next)), None) = (&self.plan, self.done_through, &self.running)
+        let (Some(p), Some((incarnation, plan_id, next)), None) =
+            (&self.plan, self.done_through, &self.running)
         else {
             return;
         };
-        if p.plan_id == plan_id && next > self.next && self.next != usize::MAX {
+        let same = p.incarnation == incarnation && p.plan_id == plan_id;
+        if same && next > self.next && self.next != usize::MAX {
             if self.cfg.verbose {
                 println!(
                     "[control] plan {plan_id}: actions before {next} done already, resuming there"
@@ -214,6 +213,14 @@ impl Sim<'_> {
         let Some(p) = self.plan.as_ref() else {
             return Ok(());
         };
+        // Only once the planner's status names the plan: it says which actions are done (the
+        // plan may reach a restarted control a moment before the status does).
+        if !self
+            .done_through
+            .is_some_and(|(inc, id, _)| inc == p.incarnation && id == p.plan_id)
+        {
+            return Ok(());
+        }
         let Some(a) = p.actions().get(self.next) else {
             return Ok(());
         };

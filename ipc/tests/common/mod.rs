@@ -76,6 +76,7 @@ pub fn filled_status() -> PlannerStatus {
     s.replans = 4;
     s.plans_kept = 96;
     s.rejected = 1;
+    s.incarnation = 0x1122_3344_5566_7788;
     s.set_reason("kept plan 3");
     s
 }
