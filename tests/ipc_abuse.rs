@@ -15,6 +15,8 @@ const SECS: fn(u64) -> Duration = Duration::from_secs;
 /// A feedback port of the test's own (the [`Peer`] has none: it plays perception and client).
 struct Control {
     feedback: Outbox<ActionFeedback>,
+    /// The incarnation of the planner its feedback is for (see [`Control::follow`]).
+    incarnation: std::cell::Cell<u64>,
     _node: iceoryx2::node::Node<Transport>,
 }
 
@@ -23,12 +25,19 @@ impl Control {
         let n = node("test_control", &bus.config).expect("control node");
         Control {
             feedback: Outbox::open(&n, &bus.robot).expect("feedback outbox"),
+            incarnation: std::cell::Cell::new(0),
             _node: n,
         }
     }
 
+    /// Its feedback is for the planner that made `plan` from now on.
+    fn follow(&self, plan: &spatula_ipc::PlanMessage) {
+        self.incarnation.set(plan.incarnation);
+    }
+
     fn send(&self, fp: u64, plan_id: u64, action: u32, kind: FeedbackKind, stamp_ns: u64) {
-        let f = ActionFeedback::new(fp, plan_id, action, kind, 0, stamp_ns);
+        let inc = self.incarnation.get();
+        let f = ActionFeedback::new(fp, inc, plan_id, action, kind, 0, stamp_ns);
         self.feedback.send(&f).expect("send feedback");
     }
 }
@@ -59,6 +68,7 @@ fn ipc_abuse_feedback_about_plans_never_issued_is_refused() {
     let control = Control::new(&bus);
     let serve = bus.serve(&files, &[]);
     let first = peer.plan_after(0, SECS(10));
+    control.follow(&first);
     peer.observe_until_counted();
     let mut n = 0;
     for plan_id in [0, 999] {
@@ -93,6 +103,7 @@ fn ipc_abuse_a_time_from_the_future_is_refused_and_orders_nothing() {
     let control = Control::new(&bus);
     let serve = bus.serve(&files, &[]);
     let first = peer.plan_after(0, SECS(10));
+    control.follow(&first);
     let s0 = peer.observe_until_counted();
     // Action 0 starts, and "succeeds" at the end of time.
     control.send(fp, first.plan_id, 0, FeedbackKind::Started, now_ns());
@@ -250,6 +261,7 @@ fn ipc_abuse_feedback_for_an_action_done_already_is_refused() {
     let control = Control::new(&bus);
     let serve = bus.serve(&files, &[]);
     let first = peer.plan_after(0, SECS(10));
+    control.follow(&first);
     peer.observe_until_counted();
     control.send(fp, first.plan_id, 0, FeedbackKind::Started, now_ns());
     control.send(fp, first.plan_id, 0, FeedbackKind::Succeeded, now_ns());
@@ -273,5 +285,37 @@ fn ipc_abuse_feedback_for_an_action_done_already_is_refused() {
     let s = peer.observe_until_counted();
     assert_eq!(s.next_action, 1, "{}", peer.seen.summary());
     assert_eq!(s.replans, 0, "{}", peer.seen.summary());
+    bus.assert_alive(serve);
+}
+
+#[test]
+fn ipc_abuse_feedback_meant_for_another_planner_is_refused() {
+    let files = exp1();
+    let fp = fingerprint_of(&files);
+    let mut bus = Bus::new("abin");
+    let mut peer = Peer::new(&bus, fp);
+    let control = Control::new(&bus);
+    let serve = bus.serve(&files, &[]);
+    let first = peer.plan_after(0, SECS(10));
+    assert_ne!(first.incarnation, 0);
+    peer.observe_until_counted();
+    // Plan 1 of an earlier planner process: same id, another incarnation.
+    let mut old = first;
+    old.incarnation = first.incarnation ^ 1;
+    control.follow(&old);
+    control.send(fp, first.plan_id, 0, FeedbackKind::Failed, now_ns());
+    refused(
+        &mut peer,
+        1,
+        "feedback for another planner's plan 1",
+        &["another planner", "incarnation"],
+    );
+    let s = peer.observe_until_counted();
+    assert_eq!(s.replans, 0, "{}", peer.seen.summary());
+    // The same feedback for this planner's plan counts.
+    control.follow(&first);
+    control.send(fp, first.plan_id, 0, FeedbackKind::Failed, now_ns());
+    let replanned = peer.plan_after(first.plan_id, SECS(10));
+    assert_eq!(replanned.incarnation, first.incarnation);
     bus.assert_alive(serve);
 }

@@ -89,7 +89,8 @@ fn ipc_failure_feedback_sent_right_after_the_first_plan_is_not_lost() {
         let serve = bus.serve(&files, &[]);
         let first = peer.plan_after(0, SECS(10));
         for kind in [FeedbackKind::Started, FeedbackKind::Succeeded] {
-            let fb = ActionFeedback::new(fp, first.plan_id, 0, kind, 0, now_ns());
+            let fb =
+                ActionFeedback::new(fp, first.incarnation, first.plan_id, 0, kind, 0, now_ns());
             feedback.send(&fb).expect("send feedback");
         }
         assert!(

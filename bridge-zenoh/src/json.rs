@@ -346,7 +346,7 @@ mod tests {
             json!([0.6, -0.3, 0.7])
         );
 
-        let f = ActionFeedback::new(FP, 3, 1, FeedbackKind::Failed, 17, 5);
+        let f = ActionFeedback::new(FP, 9, 3, 1, FeedbackKind::Failed, 17, 5);
         assert_eq!(
             feedback_json(&f),
             json!({"plan_id": 3, "action": 1, "action_id": "a2", "kind": "failed",

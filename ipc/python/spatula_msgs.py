@@ -241,6 +241,7 @@ class PlanMessage(ctypes.Structure):
 class ActionFeedback(ctypes.Structure):
     _fields_ = [
         ("fingerprint", ctypes.c_uint64),
+        ("incarnation", ctypes.c_uint64),  # of the planner that made the plan
         ("plan_id", ctypes.c_uint64),
         ("action", ctypes.c_uint32),
         ("kind", ctypes.c_uint32),  # FEEDBACK_*
@@ -250,7 +251,7 @@ class ActionFeedback(ctypes.Structure):
 
     @staticmethod
     def type_name() -> str:
-        return "spatula_ActionFeedback_v1"
+        return "spatula_ActionFeedback_v2"
 
 
 # --- planner status -----------------------------------------------------------------------

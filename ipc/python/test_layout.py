@@ -80,7 +80,8 @@ def filled_plan():
 
 def filled_feedback():
     return m.ActionFeedback(
-        fingerprint=FP, plan_id=3, action=0, kind=m.FEEDBACK_SUCCEEDED, time=-5, stamp_ns=123_456_789
+        fingerprint=FP, incarnation=0x1122334455667788, plan_id=3, action=0, kind=m.FEEDBACK_SUCCEEDED, time=-5,
+        stamp_ns=123_456_789
     )
 
 

@@ -42,10 +42,14 @@ impl FeedbackKind {
 /// One event of one action of one plan.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, ZeroCopySend, bytemuck::Pod, bytemuck::Zeroable)]
-#[type_name("spatula_ActionFeedback_v1")]
+#[type_name("spatula_ActionFeedback_v2")]
 pub struct ActionFeedback {
     /// Domain fingerprint ([`crate::fingerprint::fingerprint`]).
     pub fingerprint: u64,
+    /// The incarnation of the planner that made the plan
+    /// ([`PlanMessage::incarnation`](crate::PlanMessage::incarnation)): feedback meant for
+    /// another planner process is refused.
+    pub incarnation: u64,
     /// The plan the action belongs to.
     pub plan_id: u64,
     /// The action's index in that plan's `actions`.
@@ -58,13 +62,14 @@ pub struct ActionFeedback {
     pub stamp_ns: u64,
 }
 
-const _: () = assert!(core::mem::size_of::<ActionFeedback>() == 40);
+const _: () = assert!(core::mem::size_of::<ActionFeedback>() == 48);
 const _: () = assert!(core::mem::align_of::<ActionFeedback>() == 8);
 
 impl ActionFeedback {
-    /// Feedback `kind` for action `action` of plan `plan_id`.
+    /// Feedback `kind` for action `action` of plan `plan_id` of the planner `incarnation`.
     pub fn new(
         fingerprint: u64,
+        incarnation: u64,
         plan_id: u64,
         action: u32,
         kind: FeedbackKind,
@@ -73,6 +78,7 @@ impl ActionFeedback {
     ) -> Self {
         ActionFeedback {
             fingerprint,
+            incarnation,
             plan_id,
             action,
             kind: kind as u32,

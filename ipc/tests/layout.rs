@@ -187,10 +187,11 @@ fn plan_message_layout() {
 fn action_feedback_layout() {
     assert_eq!(
         (size_of::<ActionFeedback>(), align_of::<ActionFeedback>()),
-        (40, 8)
+        (48, 8)
     );
     golden!(ActionFeedback, filled_feedback(), {
         fingerprint: h("efcdab8967452301"),
+        incarnation: h("8877665544332211"),
         plan_id: h("0300000000000000"),
         action: h("00000000"),
         kind: h("02000000"),
@@ -260,7 +261,7 @@ fn type_names() {
     );
     assert_eq!(
         <ActionFeedback as Message>::type_name(),
-        "spatula_ActionFeedback_v1"
+        "spatula_ActionFeedback_v2"
     );
     assert_eq!(
         <PlannerStatus as Message>::type_name(),
@@ -344,7 +345,15 @@ fn write_layout_json() {
         "ActionFeedback".into(),
         offsets!(
             ActionFeedback,
-            [fingerprint, plan_id, action, kind, time, stamp_ns]
+            [
+                fingerprint,
+                incarnation,
+                plan_id,
+                action,
+                kind,
+                time,
+                stamp_ns
+            ]
         ),
     );
     structs.insert(

@@ -21,6 +21,8 @@ pub struct Reader<'p> {
     pub fingerprint: u64,
     /// Domain units per metre.
     pub units_per_metre: f64,
+    /// This planner's incarnation: feedback about another one's plans is refused.
+    pub incarnation: u64,
 }
 
 impl Reader<'_> {
@@ -131,6 +133,12 @@ impl Reader<'_> {
         let now_ns = crate::sim::now_ns();
         let go = || -> Result<Input, String> {
             msg.validate(self.fingerprint).map_err(|e| e.to_string())?;
+            if msg.incarnation != self.incarnation {
+                return Err(format!(
+                    "made by another planner (incarnation {:#x}; this one is {:#x})",
+                    msg.incarnation, self.incarnation
+                ));
+            }
             Ok(Input::Feedback {
                 plan_id: msg.plan_id,
                 action: msg.action,

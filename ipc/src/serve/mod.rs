@@ -89,6 +89,7 @@ pub fn serve(program: &Program, config: &ServeConfig) -> Result<ServeSummary, Ip
         tracing::info!("cleaned {cleaned} dead node(s) left by earlier processes");
     }
     let fp = fingerprint(program);
+    let incarnation = session::new_incarnation();
     // The inputs are open before the first plan goes out, so that no early feedback or goal
     // (their services keep no history) is lost.
     let node = node("spatula_planner_io", &iox)?;
@@ -107,10 +108,10 @@ pub fn serve(program: &Program, config: &ServeConfig) -> Result<ServeSummary, Ip
         let iox = iox.clone();
         std::thread::Builder::new()
             .name("planning".into())
-            .spawn(move || planning_thread(&program, fp, &config, &iox, rx, joined_rx))
+            .spawn(move || planning_thread(&program, fp, incarnation, &config, &iox, rx, joined_rx))
             .map_err(|e| IpcError::Thread(e.to_string()))?
     };
-    let io = io_thread(program, fp, config, &inboxes, tx, joined_tx);
+    let io = io_thread(program, fp, incarnation, config, &inboxes, tx, joined_tx);
     let counters = planning
         .join()
         .unwrap_or_else(|_| Ok(session::Counters::default()))?;
@@ -129,6 +130,7 @@ struct Inboxes {
 fn io_thread(
     program: &Program,
     fp: u64,
+    incarnation: u64,
     config: &ServeConfig,
     inboxes: &Inboxes,
     tx: crossbeam_channel::Sender<Input>,
@@ -144,6 +146,7 @@ fn io_thread(
         program,
         fingerprint: fp,
         units_per_metre: config.session.units_per_metre,
+        incarnation,
     };
     let waitset = WaitSetBuilder::new()
         .create::<Transport>()

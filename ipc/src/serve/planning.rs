@@ -93,6 +93,7 @@ fn batch(first: Input, rx: &Receiver<Input>) -> Vec<Input> {
 pub(super) fn planning_thread(
     program: &Program,
     fp: u64,
+    incarnation: u64,
     config: &ServeConfig,
     iox: &iceoryx2::config::Config,
     rx: Receiver<Input>,
@@ -104,7 +105,7 @@ pub(super) fn planning_thread(
         status: Outbox::open(&node, &config.robot)?,
     };
     let worker = Worker::spawn()?;
-    let mut session = Session::new(program, fp, config.session.clone());
+    let mut session = Session::with_incarnation(program, fp, config.session.clone(), incarnation);
     let mut out = Vec::new();
     let mut open = true;
     // Replaced by a channel that never fires once the I/O thread has dropped its end.

@@ -193,6 +193,17 @@ impl Session {
     /// A session on the world `program` describes; it plans at the first batch (or at
     /// [`Session::start`]), as `spatula plan` would on the same program.
     pub fn new(program: &Program, fingerprint: u64, config: SessionConfig) -> Session {
+        Session::with_incarnation(program, fingerprint, config, new_incarnation())
+    }
+
+    /// As [`new`](Self::new), for the planner incarnation `incarnation` (see
+    /// [`new_incarnation`]).
+    pub fn with_incarnation(
+        program: &Program,
+        fingerprint: u64,
+        config: SessionConfig,
+        incarnation: u64,
+    ) -> Session {
         let world = World::new(program);
         Session {
             world,
@@ -201,7 +212,7 @@ impl Session {
             current: None,
             earlier: Vec::new(),
             next_plan_id: 1,
-            incarnation: incarnation(),
+            incarnation,
             // A plan is due at start, goals or not: adhering to the layout knowledge is a reason
             // to act by itself (`spatula plan` repairs a table that breaks it), and a problem
             // with nothing to do plans to the empty plan.
@@ -797,7 +808,7 @@ impl Session {
 
 /// A planner incarnation: the clock, the process id and a counter hashed together (two
 /// sessions of one process differ too); never 0.
-fn incarnation() -> u64 {
+pub fn new_incarnation() -> u64 {
     use std::sync::atomic::{AtomicU64, Ordering};
     static SESSIONS: AtomicU64 = AtomicU64::new(0);
     let mut bytes = Vec::with_capacity(24);

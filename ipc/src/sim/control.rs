@@ -45,6 +45,7 @@ impl ControlConfig {
 }
 
 struct Running {
+    incarnation: u64,
     plan_id: u64,
     index: usize,
     ends: Instant,
@@ -191,7 +192,15 @@ impl Sim<'_> {
             } else {
                 FeedbackKind::Succeeded
             };
-            let fb = ActionFeedback::new(self.fp, r.plan_id, r.index as u32, kind, t, now_ns());
+            let fb = ActionFeedback::new(
+                self.fp,
+                r.incarnation,
+                r.plan_id,
+                r.index as u32,
+                kind,
+                t,
+                now_ns(),
+            );
             if self.cfg.verbose {
                 println!(
                     "[control] {} {}",
@@ -230,6 +239,7 @@ impl Sim<'_> {
         let ticks = (a.scheduled[1] - a.scheduled[0]).max(1) as u32;
         let fb = ActionFeedback::new(
             self.fp,
+            p.incarnation,
             p.plan_id,
             self.next as u32,
             FeedbackKind::Started,
@@ -241,6 +251,7 @@ impl Sim<'_> {
         }
         self.out.send(&fb)?;
         self.running = Some(Running {
+            incarnation: p.incarnation,
             plan_id: p.plan_id,
             index: self.next,
             ends: now + self.cfg.tick * ticks,

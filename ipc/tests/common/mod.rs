@@ -64,7 +64,15 @@ pub fn filled_plan() -> PlanMessage {
 }
 
 pub fn filled_feedback() -> ActionFeedback {
-    ActionFeedback::new(FP, 3, 0, FeedbackKind::Succeeded, -5, 123_456_789)
+    ActionFeedback::new(
+        FP,
+        0x1122_3344_5566_7788,
+        3,
+        0,
+        FeedbackKind::Succeeded,
+        -5,
+        123_456_789,
+    )
 }
 
 pub fn filled_status() -> PlannerStatus {
