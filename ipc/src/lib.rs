@@ -7,7 +7,7 @@
 //!   [`client_to_planner`] ([`GoalRequest`]), [`planner_to_control`] ([`PlanMessage`]),
 //!   [`control_to_planner`] ([`ActionFeedback`]), [`planner_status`] ([`PlannerStatus`]).
 //!   Every message is `#[repr(C)]`, `bytemuck::Pod` (no implicit padding), has an explicit
-//!   versioned iceoryx2 type name (`spatula_<Msg>_v1`) and a `validate` method; bounds are in
+//!   versioned iceoryx2 type name (`spatula_<Msg>_v<N>`) and a `validate` method; bounds are in
 //!   [`limits`]; Python `ctypes` mirrors are in `ipc/python/spatula_msgs.py`.
 //! * [`fits`]: whether a domain fits the messages (names, arguments, objects per support),
 //!   checked at start by the planner and the bridge.
