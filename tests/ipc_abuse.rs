@@ -15,6 +15,8 @@ const SECS: fn(u64) -> Duration = Duration::from_secs;
 /// A feedback port of the test's own (the [`Peer`] has none: it plays perception and client).
 struct Control {
     feedback: Outbox<ActionFeedback>,
+    /// The incarnation of the planner its feedback is for (see [`Control::follow`]).
+    incarnation: std::cell::Cell<u64>,
     _node: iceoryx2::node::Node<Transport>,
 }
 
@@ -23,12 +25,19 @@ impl Control {
         let n = node("test_control", &bus.config).expect("control node");
         Control {
             feedback: Outbox::open(&n, &bus.robot).expect("feedback outbox"),
+            incarnation: std::cell::Cell::new(0),
             _node: n,
         }
     }
 
+    /// Its feedback is for the planner that made `plan` from now on.
+    fn follow(&self, plan: &spatula_ipc::PlanMessage) {
+        self.incarnation.set(plan.incarnation);
+    }
+
     fn send(&self, fp: u64, plan_id: u64, action: u32, kind: FeedbackKind, stamp_ns: u64) {
-        let f = ActionFeedback::new(fp, plan_id, action, kind, 0, stamp_ns);
+        let inc = self.incarnation.get();
+        let f = ActionFeedback::new(fp, inc, plan_id, action, kind, 0, stamp_ns);
         self.feedback.send(&f).expect("send feedback");
     }
 }
@@ -59,6 +68,7 @@ fn ipc_abuse_feedback_about_plans_never_issued_is_refused() {
     let control = Control::new(&bus);
     let serve = bus.serve(&files, &[]);
     let first = peer.plan_after(0, SECS(10));
+    control.follow(&first);
     peer.observe_until_counted();
     let mut n = 0;
     for plan_id in [0, 999] {
@@ -93,6 +103,7 @@ fn ipc_abuse_a_time_from_the_future_is_refused_and_orders_nothing() {
     let control = Control::new(&bus);
     let serve = bus.serve(&files, &[]);
     let first = peer.plan_after(0, SECS(10));
+    control.follow(&first);
     let s0 = peer.observe_until_counted();
     // Action 0 starts, and "succeeds" at the end of time.
     control.send(fp, first.plan_id, 0, FeedbackKind::Started, now_ns());
@@ -193,5 +204,118 @@ fn ipc_abuse_goals_are_bounded_counted_and_idempotent() {
     peer.pump(Duration::from_millis(500));
     let s = peer.observe_until_counted();
     assert_eq!(s.rejected, over, "{}", peer.seen.summary());
+    bus.assert_alive(serve);
+}
+
+#[test]
+fn ipc_abuse_positions_outside_the_space_bound_are_refused_readably() {
+    let files = exp1();
+    let fp = fingerprint_of(&files);
+    let mut bus = Bus::new("absp");
+    let mut peer = Peer::new(&bus, fp);
+    let serve = bus.serve(&files, &[]);
+    let first = peer.plan_after(0, SECS(10));
+    peer.observe_until_counted();
+    // The knife 9e13 m away: a finite number of centimetres, far outside `space 1000`.
+    let far = |seq: u64, x: f64| {
+        let mut o = spatula_ipc::Observation::new(fp, seq, now_ns(), name("table1"));
+        o.support_in_robot = table_in_robot();
+        o.push(object_at("fork1", "fork", FORK_RECT)).unwrap();
+        let mut knife = object_at("knife1", "knife", KNIFE_RECT);
+        knife.pose.translation[0] = x;
+        o.push(knife).unwrap();
+        o
+    };
+    let o = far(peer.next_seq(), 9e13);
+    peer.send_obs(&o);
+    refused(
+        &mut peer,
+        1,
+        "a knife 9e13 m away",
+        &["knife1", "outside", "space", "1000"],
+    );
+    // Beyond what the domain's integers hold: the number is printed readably, not in 300 digits.
+    let o = far(peer.next_seq(), 1e300);
+    peer.send_obs(&o);
+    let s = refused(
+        &mut peer,
+        2,
+        "a knife 1e300 m away",
+        &["does not fit", "e302"],
+    );
+    let reason = s.last_reason.as_str().unwrap();
+    assert!(reason.len() < 120, "{reason:?}");
+    // The plan stands: nothing sane was seen to differ.
+    let s = peer.observe_until_counted();
+    assert_eq!(s.plan_id, first.plan_id, "{}", peer.seen.summary());
+    assert_eq!(s.replans, 0, "{}", peer.seen.summary());
+    bus.assert_alive(serve);
+}
+
+#[test]
+fn ipc_abuse_feedback_for_an_action_done_already_is_refused() {
+    let files = exp1();
+    let fp = fingerprint_of(&files);
+    let mut bus = Bus::new("abdn");
+    let mut peer = Peer::new(&bus, fp);
+    let control = Control::new(&bus);
+    let serve = bus.serve(&files, &[]);
+    let first = peer.plan_after(0, SECS(10));
+    control.follow(&first);
+    peer.observe_until_counted();
+    control.send(fp, first.plan_id, 0, FeedbackKind::Started, now_ns());
+    control.send(fp, first.plan_id, 0, FeedbackKind::Succeeded, now_ns());
+    let s = peer.status_where("action 0 done", SECS(10), |s| s.next_action == 1);
+    assert_eq!(s.rejected, 0, "{}", peer.seen.summary());
+    // Control reports it again, or starts it again: both refused.
+    control.send(fp, first.plan_id, 0, FeedbackKind::Succeeded, now_ns());
+    refused(
+        &mut peer,
+        1,
+        "a second end of action 0",
+        &["action 0", "done already"],
+    );
+    control.send(fp, first.plan_id, 0, FeedbackKind::Started, now_ns());
+    refused(
+        &mut peer,
+        2,
+        "a second start of action 0",
+        &["action 0", "done already"],
+    );
+    let s = peer.observe_until_counted();
+    assert_eq!(s.next_action, 1, "{}", peer.seen.summary());
+    assert_eq!(s.replans, 0, "{}", peer.seen.summary());
+    bus.assert_alive(serve);
+}
+
+#[test]
+fn ipc_abuse_feedback_meant_for_another_planner_is_refused() {
+    let files = exp1();
+    let fp = fingerprint_of(&files);
+    let mut bus = Bus::new("abin");
+    let mut peer = Peer::new(&bus, fp);
+    let control = Control::new(&bus);
+    let serve = bus.serve(&files, &[]);
+    let first = peer.plan_after(0, SECS(10));
+    assert_ne!(first.incarnation, 0);
+    peer.observe_until_counted();
+    // Plan 1 of an earlier planner process: same id, another incarnation.
+    let mut old = first;
+    old.incarnation = first.incarnation ^ 1;
+    control.follow(&old);
+    control.send(fp, first.plan_id, 0, FeedbackKind::Failed, now_ns());
+    refused(
+        &mut peer,
+        1,
+        "feedback for another planner's plan 1",
+        &["another planner", "incarnation"],
+    );
+    let s = peer.observe_until_counted();
+    assert_eq!(s.replans, 0, "{}", peer.seen.summary());
+    // The same feedback for this planner's plan counts.
+    control.follow(&first);
+    control.send(fp, first.plan_id, 0, FeedbackKind::Failed, now_ns());
+    let replanned = peer.plan_after(first.plan_id, SECS(10));
+    assert_eq!(replanned.incarnation, first.incarnation);
     bus.assert_alive(serve);
 }

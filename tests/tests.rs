@@ -19,6 +19,14 @@ mod ipc_stream;
 mod ipc_bad_messages;
 // A badly behaved peer: feedback for plans never issued, times from the future, goal floods.
 mod ipc_abuse;
+// Planning runs under pressure: bursts planned once; runs cancelled, published, timed out.
+mod ipc_planning;
+// Processes with nothing to do sleep; late joiners still get the latched plan and status.
+mod ipc_idle;
+// A flood of bad messages: each counted, logged at a bounded rate with a summary.
+mod ipc_flood;
+// A restarted control resumes at the first action not done.
+mod ipc_resume;
 // Processes that die and come back: perception killed and restarted; serve over stale resources.
 mod ipc_restart;
 // The three robot processes: an action failure replans; `spatula demo` sets the table.

@@ -228,18 +228,20 @@ class PlanMessage(ctypes.Structure):
         ("observation_seq", ctypes.c_uint64),
         ("n_actions", ctypes.c_uint32),
         ("_pad", ctypes.c_uint32),
+        ("incarnation", ctypes.c_uint64),  # drawn at the planner's start
         ("actions", PlannedAction * MAX_ACTIONS),
     ]
 
     @staticmethod
     def type_name() -> str:
-        return "spatula_PlanMessage_v1"
+        return "spatula_PlanMessage_v2"
 
 
 # --- control -> planner -------------------------------------------------------------------
 class ActionFeedback(ctypes.Structure):
     _fields_ = [
         ("fingerprint", ctypes.c_uint64),
+        ("incarnation", ctypes.c_uint64),  # of the planner that made the plan
         ("plan_id", ctypes.c_uint64),
         ("action", ctypes.c_uint32),
         ("kind", ctypes.c_uint32),  # FEEDBACK_*
@@ -249,7 +251,7 @@ class ActionFeedback(ctypes.Structure):
 
     @staticmethod
     def type_name() -> str:
-        return "spatula_ActionFeedback_v1"
+        return "spatula_ActionFeedback_v2"
 
 
 # --- planner status -----------------------------------------------------------------------
@@ -258,7 +260,7 @@ class PlannerStatus(ctypes.Structure):
         ("fingerprint", ctypes.c_uint64),
         ("seq", ctypes.c_uint64),
         ("state", ctypes.c_uint32),  # STATE_*
-        ("_pad", ctypes.c_uint32),
+        ("next_action", ctypes.c_uint32),  # first action of plan_id not done yet
         ("plan_id", ctypes.c_uint64),
         ("last_latency_us", ctypes.c_uint64),
         ("last_planning_us", ctypes.c_uint64),
@@ -266,12 +268,13 @@ class PlannerStatus(ctypes.Structure):
         ("replans", ctypes.c_uint64),
         ("plans_kept", ctypes.c_uint64),
         ("rejected", ctypes.c_uint64),
+        ("incarnation", ctypes.c_uint64),  # as the planner's plans carry it
         ("last_reason", ctypes.c_uint8 * REASON_LEN),
     ]
 
     @staticmethod
     def type_name() -> str:
-        return "spatula_PlannerStatus_v1"
+        return "spatula_PlannerStatus_v2"
 
 
 MESSAGES = (Observation, GoalRequest, PlanMessage, ActionFeedback, PlannerStatus)

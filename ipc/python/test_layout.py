@@ -73,14 +73,15 @@ def filled_action():
 
 
 def filled_plan():
-    p = m.PlanMessage(fingerprint=FP, plan_id=3, observation_seq=7, n_actions=1)
+    p = m.PlanMessage(fingerprint=FP, plan_id=3, observation_seq=7, n_actions=1, incarnation=0x1122334455667788)
     p.actions[0] = filled_action()
     return p
 
 
 def filled_feedback():
     return m.ActionFeedback(
-        fingerprint=FP, plan_id=3, action=0, kind=m.FEEDBACK_SUCCEEDED, time=-5, stamp_ns=123_456_789
+        fingerprint=FP, incarnation=0x1122334455667788, plan_id=3, action=0, kind=m.FEEDBACK_SUCCEEDED, time=-5,
+        stamp_ns=123_456_789
     )
 
 
@@ -96,6 +97,7 @@ def filled_status():
         replans=4,
         plans_kept=96,
         rejected=1,
+        incarnation=0x1122334455667788,
     )
     s.last_reason = m.make_text("kept plan 3")
     return s

@@ -49,7 +49,7 @@ impl PlannerState {
 /// The planner's status and counters.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, ZeroCopySend, bytemuck::Pod, bytemuck::Zeroable)]
-#[type_name("spatula_PlannerStatus_v1")]
+#[type_name("spatula_PlannerStatus_v2")]
 pub struct PlannerStatus {
     /// Domain fingerprint ([`crate::fingerprint::fingerprint`]).
     pub fingerprint: u64,
@@ -57,8 +57,9 @@ pub struct PlannerStatus {
     pub seq: u64,
     /// [`PlannerState`]: 1 idle, 2 planning, 3 executing, 4 done, 5 infeasible.
     pub state: u32,
-    /// Explicit padding, zero.
-    pub _pad: u32,
+    /// The index of the first action of plan `plan_id` not yet reported done (0 with no plan):
+    /// a control process that restarts resumes there. (In `_v1`, padding.)
+    pub next_action: u32,
     /// The current plan's id (0: none yet).
     pub plan_id: u64,
     /// Last observation-to-plan latency, microseconds.
@@ -73,11 +74,14 @@ pub struct PlannerStatus {
     pub plans_kept: u64,
     /// Messages refused by validation.
     pub rejected: u64,
+    /// The planner's incarnation, as its plans carry it
+    /// ([`PlanMessage::incarnation`](crate::PlanMessage::incarnation)).
+    pub incarnation: u64,
     /// Why the last plan failed or was replaced (free text, may be empty).
     pub last_reason: Text<REASON_LEN>,
 }
 
-const _: () = assert!(core::mem::size_of::<PlannerStatus>() == 240);
+const _: () = assert!(core::mem::size_of::<PlannerStatus>() == 248);
 const _: () = assert!(core::mem::align_of::<PlannerStatus>() == 8);
 
 impl PlannerStatus {

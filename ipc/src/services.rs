@@ -13,6 +13,10 @@
 //! | [`Topic::Feedback`] | `spatula/<robot>/feedback` | control → planner | safe overflow, history 0, buffer 16 |
 //! | [`Topic::Status`] | `spatula/<robot>/status` | planner → monitors | safe overflow, history 1 (latched), buffer 2 |
 //!
+//! Besides, the event service `spatula/<robot>/joined` (no payload, see [`crate::joined`]): a
+//! new subscriber of the plans or the status notifies it, and the planner hands it their
+//! history at once.
+//!
 //! Every peer must create or open a service with the same [`Qos`] (or weaker requirements):
 //! QoS given on open are minimum requirements, checked against the creator's.
 
@@ -173,6 +177,12 @@ impl Topic {
             Topic::Feedback => "feedback",
             Topic::Status => "status",
         }
+    }
+
+    /// Whether the planner publishes the topic with history (plans, status): a new subscriber
+    /// announces itself ([`crate::joined`]) to be handed it.
+    pub fn latched_by_planner(self) -> bool {
+        matches!(self, Topic::Plan | Topic::Status)
     }
 
     /// The topic's QoS (see the table in the [module docs](self)).
@@ -432,6 +442,18 @@ impl<T: Message> Outbox<T> {
     pub fn update_connections(&self) -> Result<(), IpcError> {
         Ok(self.publisher.update_connections()?)
     }
+
+    /// Hands the history to subscribers that appeared since the last send
+    /// ([`update_connections`](Self::update_connections)) and wakes the listeners, so that they
+    /// take it in now.
+    ///
+    /// # Errors
+    /// [`IpcError::Connection`], [`IpcError::Notify`].
+    pub fn hand_history(&self) -> Result<(), IpcError> {
+        self.update_connections()?;
+        self.notifier.notify()?;
+        Ok(())
+    }
 }
 
 /// The receiving end of a topic: a subscriber and a listener on the same service name.
@@ -451,6 +473,10 @@ impl<T: Message> Inbox<T> {
         let (pubsub, event) = open_services::<T>(node, robot)?;
         let subscriber = pubsub.subscriber_builder().create()?;
         let listener = event.listener_builder().create()?;
+        if T::TOPIC.latched_by_planner() {
+            // The planner hands us its latest plan or status as soon as it hears of us.
+            crate::joined::announce(node, robot)?;
+        }
         Ok(Inbox {
             subscriber,
             listener,

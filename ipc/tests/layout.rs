@@ -170,7 +170,7 @@ fn planned_action_layout() {
 fn plan_message_layout() {
     assert_eq!(
         (size_of::<PlanMessage>(), align_of::<PlanMessage>()),
-        (21536, 8)
+        (21544, 8)
     );
     golden!(PlanMessage, filled_plan(), {
         fingerprint: h("efcdab8967452301"),
@@ -178,6 +178,7 @@ fn plan_message_layout() {
         observation_seq: h("0700000000000000"),
         n_actions: h("01000000"),
         _pad: h("00000000"),
+        incarnation: h("8877665544332211"),
         actions: [action_golden(), zeros((MAX_ACTIONS - 1) * size_of::<PlannedAction>())].concat(),
     });
 }
@@ -186,10 +187,11 @@ fn plan_message_layout() {
 fn action_feedback_layout() {
     assert_eq!(
         (size_of::<ActionFeedback>(), align_of::<ActionFeedback>()),
-        (40, 8)
+        (48, 8)
     );
     golden!(ActionFeedback, filled_feedback(), {
         fingerprint: h("efcdab8967452301"),
+        incarnation: h("8877665544332211"),
         plan_id: h("0300000000000000"),
         action: h("00000000"),
         kind: h("02000000"),
@@ -202,13 +204,13 @@ fn action_feedback_layout() {
 fn planner_status_layout() {
     assert_eq!(
         (size_of::<PlannerStatus>(), align_of::<PlannerStatus>()),
-        (240, 8)
+        (248, 8)
     );
     golden!(PlannerStatus, filled_status(), {
         fingerprint: h("efcdab8967452301"),
         seq: h("0900000000000000"),
         state: h("03000000"),
-        _pad: h("00000000"),
+        next_action: h("00000000"),
         plan_id: h("0300000000000000"),
         last_latency_us: h("dc05000000000000"),
         last_planning_us: h("b004000000000000"),
@@ -216,6 +218,7 @@ fn planner_status_layout() {
         replans: h("0400000000000000"),
         plans_kept: h("6000000000000000"),
         rejected: h("0100000000000000"),
+        incarnation: h("8877665544332211"),
         last_reason: h(concat!(
             "6b65707420706c616e2033000000000000000000000000000000000000000000",
             "0000000000000000000000000000000000000000000000000000000000000000",
@@ -254,15 +257,15 @@ fn type_names() {
     );
     assert_eq!(
         <PlanMessage as Message>::type_name(),
-        "spatula_PlanMessage_v1"
+        "spatula_PlanMessage_v2"
     );
     assert_eq!(
         <ActionFeedback as Message>::type_name(),
-        "spatula_ActionFeedback_v1"
+        "spatula_ActionFeedback_v2"
     );
     assert_eq!(
         <PlannerStatus as Message>::type_name(),
-        "spatula_PlannerStatus_v1"
+        "spatula_PlannerStatus_v2"
     );
 }
 
@@ -333,6 +336,7 @@ fn write_layout_json() {
                 observation_seq,
                 n_actions,
                 _pad,
+                incarnation,
                 actions
             ]
         ),
@@ -341,7 +345,15 @@ fn write_layout_json() {
         "ActionFeedback".into(),
         offsets!(
             ActionFeedback,
-            [fingerprint, plan_id, action, kind, time, stamp_ns]
+            [
+                fingerprint,
+                incarnation,
+                plan_id,
+                action,
+                kind,
+                time,
+                stamp_ns
+            ]
         ),
     );
     structs.insert(
@@ -352,7 +364,7 @@ fn write_layout_json() {
                 fingerprint,
                 seq,
                 state,
-                _pad,
+                next_action,
                 plan_id,
                 last_latency_us,
                 last_planning_us,
@@ -360,6 +372,7 @@ fn write_layout_json() {
                 replans,
                 plans_kept,
                 rejected,
+                incarnation,
                 last_reason
             ]
         ),

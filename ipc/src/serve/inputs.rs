@@ -21,6 +21,8 @@ pub struct Reader<'p> {
     pub fingerprint: u64,
     /// Domain units per metre.
     pub units_per_metre: f64,
+    /// This planner's incarnation: feedback about another one's plans is refused.
+    pub incarnation: u64,
 }
 
 impl Reader<'_> {
@@ -74,6 +76,14 @@ impl Reader<'_> {
             let rect =
                 footprint_on_support(o, msg.frame, &msg.support_in_robot, self.units_per_metre)
                     .map_err(|e| MessageError::at(e, "objects.pose", i).to_string())?;
+            let space = self.program.space;
+            if rect.iter().any(|&v| !(0..=space).contains(&v)) {
+                let [x1, x2, y1, y2] = rect;
+                return Err(format!(
+                    "objects[{i}] `{name}` at x [{x1}, {x2}] y [{y1}, {y2}] is outside the \
+                     space bound [0, {space}]"
+                ));
+            }
             seen.push(Seen { object, rect });
         }
         Ok(Input::Observation(Sighting {
@@ -123,6 +133,12 @@ impl Reader<'_> {
         let now_ns = crate::sim::now_ns();
         let go = || -> Result<Input, String> {
             msg.validate(self.fingerprint).map_err(|e| e.to_string())?;
+            if msg.incarnation != self.incarnation {
+                return Err(format!(
+                    "made by another planner (incarnation {:#x}; this one is {:#x})",
+                    msg.incarnation, self.incarnation
+                ));
+            }
             Ok(Input::Feedback {
                 plan_id: msg.plan_id,
                 action: msg.action,

@@ -5,27 +5,29 @@
 //! - the **I/O thread** waits in a WaitSet on the observation, goal and feedback services (no
 //!   busy polling; SIGINT/SIGTERM end the wait cleanly), checks and converts every message
 //!   ([`inputs`]) and hands the results to the planning thread over a crossbeam channel;
-//! - the **planning thread** takes everything pending at once (a burst of observations
-//!   coalesces into the latest), runs the [`session::Session`], and publishes plans and status.
+//! - the **planning thread** ([`planning`]) takes everything pending at once (a burst is applied
+//!   whole, then planned once), runs the [`session::Session`], and publishes plans and status;
+//!   the search runs on a third thread, cancelled as soon as a newer input makes it moot.
 //!
 //! Stale resources of dead processes are cleaned at start; a perception or control process that
 //! dies and comes back is picked up again by the same services.
 
 pub mod inputs;
+pub mod log_limit;
+pub mod planning;
 pub mod session;
 
 use std::time::{Duration, Instant};
 
-use crossbeam_channel::{Receiver, RecvTimeoutError};
 use iceoryx2::prelude::*;
 use spatula_core::model::Program;
 
 use crate::fingerprint::fingerprint;
+use crate::joined::Joined;
 use crate::services::{config_with_prefix, node, Transport};
-use crate::{
-    ActionFeedback, GoalRequest, Inbox, IpcError, Observation, Outbox, PlanMessage, PlannerStatus,
-};
-use session::{Input, Output, Session, SessionConfig};
+use crate::{ActionFeedback, GoalRequest, Inbox, IpcError, Observation};
+use planning::planning_thread;
+use session::{Input, SessionConfig};
 
 /// How to run the planner process.
 #[derive(Clone, Debug)]
@@ -87,6 +89,7 @@ pub fn serve(program: &Program, config: &ServeConfig) -> Result<ServeSummary, Ip
         tracing::info!("cleaned {cleaned} dead node(s) left by earlier processes");
     }
     let fp = fingerprint(program);
+    let incarnation = session::new_incarnation();
     // The inputs are open before the first plan goes out, so that no early feedback or goal
     // (their services keep no history) is lost.
     let node = node("spatula_planner_io", &iox)?;
@@ -94,18 +97,21 @@ pub fn serve(program: &Program, config: &ServeConfig) -> Result<ServeSummary, Ip
         observations: Inbox::<Observation>::open(&node, &config.robot)?,
         goals: Inbox::<GoalRequest>::open(&node, &config.robot)?,
         feedback: Inbox::<ActionFeedback>::open(&node, &config.robot)?,
+        joined: Joined::open(&node, &config.robot)?,
     };
     let (tx, rx) = crossbeam_channel::unbounded::<Input>();
+    // "Somebody subscribed to the plans or the status": at most one pending, that is enough.
+    let (joined_tx, joined_rx) = crossbeam_channel::bounded::<()>(1);
     let planning = {
         let program = program.clone();
         let config = config.clone();
         let iox = iox.clone();
         std::thread::Builder::new()
             .name("planning".into())
-            .spawn(move || planning_thread(&program, fp, &config, &iox, rx))
+            .spawn(move || planning_thread(&program, fp, incarnation, &config, &iox, rx, joined_rx))
             .map_err(|e| IpcError::Thread(e.to_string()))?
     };
-    let io = io_thread(program, fp, config, &inboxes, tx);
+    let io = io_thread(program, fp, incarnation, config, &inboxes, tx, joined_tx);
     let counters = planning
         .join()
         .unwrap_or_else(|_| Ok(session::Counters::default()))?;
@@ -118,24 +124,29 @@ struct Inboxes {
     observations: Inbox<Observation>,
     goals: Inbox<GoalRequest>,
     feedback: Inbox<ActionFeedback>,
+    joined: Joined,
 }
 
 fn io_thread(
     program: &Program,
     fp: u64,
+    incarnation: u64,
     config: &ServeConfig,
     inboxes: &Inboxes,
     tx: crossbeam_channel::Sender<Input>,
+    joined_tx: crossbeam_channel::Sender<()>,
 ) -> Result<(), IpcError> {
     let Inboxes {
         observations,
         goals,
         feedback,
+        joined,
     } = inboxes;
     let reader = inputs::Reader {
         program,
         fingerprint: fp,
         units_per_metre: config.session.units_per_metre,
+        incarnation,
     };
     let waitset = WaitSetBuilder::new()
         .create::<Transport>()
@@ -144,6 +155,7 @@ fn io_thread(
     let obs_guard = attach(observations.listener())?;
     let goal_guard = attach(goals.listener())?;
     let fb_guard = attach(feedback.listener())?;
+    let joined_guard = attach(joined.listener())?;
     let deadline = config.run_for.map(|d| Instant::now() + d);
     let stop_guard = match config.run_for {
         Some(d) => Some(waitset.attach_interval(d).map_err(IpcError::waitset)?),
@@ -169,6 +181,14 @@ fn io_thread(
                 failure = Some(e);
             }
         }
+        if id.has_event_from(&joined_guard) {
+            match joined.take() {
+                // Full: the planning thread has one to take already.
+                Ok(true) => drop(joined_tx.try_send(())),
+                Ok(false) => {}
+                Err(e) => failure = Some(e),
+            }
+        }
         let timed_out = stop_guard.as_ref().is_some_and(|g| id.has_event_from(g))
             && deadline.is_some_and(|d| now >= d);
         if !ok || failure.is_some() || timed_out {
@@ -182,62 +202,4 @@ fn io_thread(
         return Err(e);
     }
     result.map(|_| ()).map_err(IpcError::waitset)
-}
-
-fn planning_thread(
-    program: &Program,
-    fp: u64,
-    config: &ServeConfig,
-    iox: &iceoryx2::config::Config,
-    rx: Receiver<Input>,
-) -> Result<session::Counters, IpcError> {
-    let node = node("spatula_planner_out", iox)?;
-    let plans = Outbox::<PlanMessage>::open(&node, &config.robot)?;
-    let status = Outbox::<PlannerStatus>::open(&node, &config.robot)?;
-    let mut session = Session::new(program, fp, config.session.clone());
-    let mut out = Vec::new();
-    session.start(&mut out);
-    publish(&plans, &status, &mut out)?;
-    let mut connected = Instant::now();
-    loop {
-        // At least every 200 ms, hand the latched plan and status to late joiners (a process
-        // started or restarted after they were sent).
-        if connected.elapsed() >= Duration::from_millis(200) {
-            plans.update_connections()?;
-            status.update_connections()?;
-            connected = Instant::now();
-        }
-        let first = match rx.recv_timeout(Duration::from_millis(200)) {
-            Ok(input) => input,
-            Err(RecvTimeoutError::Timeout) => {
-                session.watchdog(&mut out);
-                publish(&plans, &status, &mut out)?;
-                continue;
-            }
-            Err(RecvTimeoutError::Disconnected) => break,
-        };
-        let mut batch = vec![first];
-        batch.extend(rx.try_iter());
-        session.handle(batch, &mut out);
-        publish(&plans, &status, &mut out)?;
-    }
-    Ok(session.counters.clone())
-}
-
-fn publish(
-    plans: &Outbox<PlanMessage>,
-    status: &Outbox<PlannerStatus>,
-    out: &mut Vec<Output>,
-) -> Result<(), IpcError> {
-    for o in out.drain(..) {
-        match o {
-            Output::Plan(p) => {
-                plans.send(&p)?;
-            }
-            Output::Status(s) => {
-                status.send(&s)?;
-            }
-        }
-    }
-    Ok(())
 }

@@ -58,12 +58,21 @@ pub fn filled_action() -> PlannedAction {
 
 pub fn filled_plan() -> PlanMessage {
     let mut p = PlanMessage::new(FP, 3, 7);
+    p.incarnation = 0x1122_3344_5566_7788;
     p.push(filled_action()).unwrap();
     p
 }
 
 pub fn filled_feedback() -> ActionFeedback {
-    ActionFeedback::new(FP, 3, 0, FeedbackKind::Succeeded, -5, 123_456_789)
+    ActionFeedback::new(
+        FP,
+        0x1122_3344_5566_7788,
+        3,
+        0,
+        FeedbackKind::Succeeded,
+        -5,
+        123_456_789,
+    )
 }
 
 pub fn filled_status() -> PlannerStatus {
@@ -75,6 +84,7 @@ pub fn filled_status() -> PlannerStatus {
     s.replans = 4;
     s.plans_kept = 96;
     s.rejected = 1;
+    s.incarnation = 0x1122_3344_5566_7788;
     s.set_reason("kept plan 3");
     s
 }
