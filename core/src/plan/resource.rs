@@ -169,11 +169,7 @@ pub type ScoredVisitor<'a> = dyn FnMut(InstanceId, &[NodeId], usize, i64) -> boo
 /// two arms), only those selection can pick — a set no precedence resolves, the sets exactly
 /// one resolves, and the set whose best precedence leaves the least room — found from the
 /// scores of the open pairs without listing every triangle. Stops when `f` returns `false`.
-pub fn for_each_scored(
-    net: &Network,
-    scratch: &mut Scratch,
-    f: &mut ScoredVisitor<'_>,
-) {
+pub fn for_each_scored(net: &Network, scratch: &mut Scratch, f: &mut ScoredVisitor<'_>) {
     for (i, inst) in net.instances.iter().enumerate() {
         if triple_sets(inst) {
             if !triangles(net, i, scratch, f) {
@@ -205,12 +201,7 @@ fn triple_sets(inst: &super::network::Instance) -> bool {
 
 /// The triangle survey of [`for_each_scored`] for instance `i`. Returns `false` when told to
 /// stop.
-fn triangles(
-    net: &Network,
-    i: usize,
-    scratch: &mut Scratch,
-    f: &mut ScoredVisitor<'_>,
-) -> bool {
+fn triangles(net: &Network, i: usize, scratch: &mut Scratch, f: &mut ScoredVisitor<'_>) -> bool {
     let inst = &net.instances[i];
     let users = &inst.users;
     let n = users.len();
