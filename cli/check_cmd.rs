@@ -1,21 +1,46 @@
 //! `spatula check`: print what the core's check found, as text or JSON.
 
+use std::time::{Duration, Instant};
+
 use serde_json::{json, Value};
+use spatula_core::budget::Budget;
 use spatula_core::check::{check, CheckReport};
 use spatula_core::spatial::layout::CornerBounds;
 
-use crate::{inputs, EXIT_BAD_INPUT, EXIT_NO, EXIT_OK};
+use crate::command_line::CheckArgs;
+use crate::{inputs, EXIT_BAD_INPUT, EXIT_NO, EXIT_OK, EXIT_TIMEOUT};
 
 /// Runs the command; returns the exit status.
-pub fn run(files: &[String], as_json: bool) -> u8 {
-    let program = match inputs::read_program(files) {
+pub fn run(args: &CheckArgs) -> u8 {
+    let as_json = args.json;
+    let started = Instant::now();
+    let program = match inputs::read_program(&args.files) {
         Ok(p) => p,
         Err(e) => {
             e.report(as_json);
             return EXIT_BAD_INPUT;
         }
     };
-    let report = check(&program);
+    let budget = Budget {
+        deadline: args
+            .timeout_ms
+            .map(|ms| started + Duration::from_millis(ms)),
+        cancel: None,
+    };
+    let report = match check(&program, &budget) {
+        Ok(r) => r,
+        Err(limit) => {
+            if as_json {
+                println!(
+                    "{}",
+                    json!({"consistent": null, "timeout": limit.to_string()})
+                );
+            } else {
+                println!("timeout: {limit} before the check was done");
+            }
+            return EXIT_TIMEOUT;
+        }
+    };
     if as_json {
         println!("{}", to_json(&report));
     } else {

@@ -106,6 +106,9 @@ pub struct CheckArgs {
     /// Print the report as JSON
     #[arg(long)]
     pub json: bool,
+    /// Time limit of the check, in milliseconds [default: none]
+    #[arg(long, value_name = "N")]
+    pub timeout_ms: Option<u64>,
 }
 
 /// What `validate` was asked.

@@ -41,7 +41,7 @@ fn main() -> ExitCode {
         }
     }
     let code = match &cli.command {
-        Command::Check(a) => check_cmd::run(&a.files, a.json),
+        Command::Check(a) => check_cmd::run(a),
         Command::Plan(a) => plan_cmd::run(a),
         Command::Serve(a) => serve_cmd::run(a),
         Command::Sim { role } => sim_cmd::run(role),

@@ -20,7 +20,7 @@ pub struct PlanArgs {
     /// Draw the table layout before and after, and the plan's timeline, to this SVG file
     #[arg(long, value_name = "OUT.svg")]
     pub svg: Option<PathBuf>,
-    /// Time limit of the search, in milliseconds [default: none]
+    /// Time limit of the whole run (set-up included), in milliseconds [default: none]
     #[arg(long, value_name = "N")]
     pub timeout_ms: Option<u64>,
 }
@@ -63,13 +63,13 @@ pub fn run(args: &PlanArgs) -> u8 {
                 }
             }
             Outcome::Infeasible { .. } => eprintln!("no plan: {path} not written"),
-            Outcome::Timeout => eprintln!("timeout: {path} not written"),
+            Outcome::Stopped(_) => eprintln!("timeout: {path} not written"),
         }
     }
     match &report.outcome {
         Outcome::Plan(_) => EXIT_OK,
         Outcome::Infeasible { .. } => EXIT_NO,
-        Outcome::Timeout => EXIT_TIMEOUT,
+        Outcome::Stopped(_) => EXIT_TIMEOUT,
     }
 }
 
@@ -84,10 +84,10 @@ fn to_text(r: &Report) -> String {
         Outcome::Infeasible { reason } => {
             let _ = writeln!(s, "infeasible: {reason}\n({stats})");
         }
-        Outcome::Timeout => {
+        Outcome::Stopped(limit) => {
             let _ = writeln!(
                 s,
-                "timeout: the time limit ran out before a plan was found or refuted\n({stats})"
+                "timeout: {limit} before a plan was found or refuted\n({stats})"
             );
         }
         Outcome::Plan(plan) => {

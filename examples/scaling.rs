@@ -1,5 +1,5 @@
 //! Prints one problem of the scaling family: `cargo run --example scaling -- 8 > s8.spl`,
-//! then `spatula plan s8.spl`.
+//! then `spatula plan s8.spl`; `-- 8 2` for two arms, `-- 8 --crowded` for the crowded family.
 
 #[path = "support/scaling_family.rs"]
 mod scaling_family;
@@ -16,9 +16,17 @@ struct Cli {
     /// How many arms the robot has (the capacity of `arm`)
     #[arg(value_name = "ARMS", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=8))]
     arms: u32,
+    /// The crowded family instead: a packed row, half of which shifts to make room for one more
+    #[arg(long)]
+    crowded: bool,
 }
 
 fn main() {
     let cli = Cli::parse();
-    print!("{}", scaling_family::problem(cli.n, cli.arms));
+    let text = if cli.crowded {
+        scaling_family::crowded(cli.n, cli.arms)
+    } else {
+        scaling_family::problem(cli.n, cli.arms)
+    };
+    print!("{text}");
 }

@@ -135,8 +135,7 @@ fn ipc_planning_a_time_out_is_logged_and_counted() {
     let reason = s.last_reason.as_str().unwrap().to_string();
     assert!(reason.contains("1 time-out"), "{reason}");
     assert!(
-        bus.proc(serve)
-            .wait_log("planning ran out of time", SECS(10)),
+        bus.proc(serve).wait_log("planning stopped after", SECS(10)),
         "{}",
         bus.logs()
     );

@@ -194,9 +194,10 @@ fn assert_timeout(run: &util::Run, json: &Value) {
     keys.sort();
     assert_eq!(
         keys,
-        ["stats", "status"],
-        "a timeout carries stats only: {json}"
+        ["reason", "stats", "status"],
+        "a timeout carries its reason and stats only: {json}"
     );
+    assert_eq!(json["reason"], "the time limit ran out", "{json}");
 }
 
 #[test]
@@ -229,4 +230,37 @@ fn timeout_and_infeasible_print_a_line_without_json() {
     let run = util::spatula_on("plan", &util::experiment(1), &["--timeout-ms", "0"]);
     assert_eq!(run.code, 3);
     assert!(run.stdout.starts_with("timeout"), "{}", run.stdout);
+}
+
+#[test]
+fn check_keeps_to_its_time_limit() {
+    // Experiment 1's table breaks the layout knowledge: the fewest-objects search runs, and a
+    // limit already out stops it (exit 3); with time enough it finishes (exit 1: inconsistent).
+    let run = util::spatula_on(
+        "check",
+        &util::experiment(1),
+        &["--json", "--timeout-ms", "0"],
+    );
+    assert_eq!(run.code, 3, "{}{}", run.stdout, run.stderr);
+    let json = run.json();
+    assert_eq!(json["timeout"], "the time limit ran out", "{json}");
+    assert!(json["consistent"].is_null(), "{json}");
+    let run = util::spatula_on("check", &util::experiment(1), &["--timeout-ms", "60000"]);
+    assert_eq!(run.code, 1, "{}{}", run.stdout, run.stderr);
+}
+
+#[test]
+fn a_problem_too_large_for_the_network_is_refused_with_its_size() {
+    let t = "too_large";
+    let mut text = String::from("horizon 1000\nspace 100\nconcept thing\n");
+    for i in 0..5000 {
+        text.push_str(&format!(
+            "object o{i} : thing\nfluent f{i}: p(o{i}) [[0,0],[1,inf)]\n"
+        ));
+    }
+    let (run, json, _) = plan_text(t, "many.spl", &text, &[]);
+    assert_eq!(run.code, 3, "{json}");
+    assert_eq!(json["status"], "timeout", "{json}");
+    let reason = json["reason"].as_str().unwrap_or_default();
+    assert!(reason.contains("time points"), "{reason}");
 }

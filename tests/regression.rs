@@ -26,6 +26,7 @@ use std::path::PathBuf;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
+use spatula_core::budget::Budget;
 use spatula_core::model::{OperatorId, Program};
 use spatula_core::scene::{build_layout, scenes};
 use spatula_core::spatial::repair::{forced, repairs_of_size};
@@ -88,13 +89,17 @@ fn repair_enumeration_stops_at_the_time_limit() {
         .find(|s| s.support == table2)
         .expect("a scene on table2");
     let (mut layout, sightings) = build_layout(&p, &scene).expect("a layout");
-    let forced = forced(&mut layout, &sightings);
+    let forced = forced(&mut layout, &sightings, &Budget::default()).expect("no limit");
     assert!(forced.is_empty(), "{forced:?}");
     // Without a limit: both ways of moving one object (the knife, or the fork).
-    let all = repairs_of_size(&mut layout, &sightings, &forced, 1, None);
+    let all = repairs_of_size(&mut layout, &sightings, &forced, 1, &Budget::default());
     assert_eq!(all.len(), 2, "{all:?}");
     // With a limit already past: it stops after the first set it tries.
-    let cut = repairs_of_size(&mut layout, &sightings, &forced, 1, Some(Instant::now()));
+    let past = Budget {
+        deadline: Some(Instant::now()),
+        cancel: None,
+    };
+    let cut = repairs_of_size(&mut layout, &sightings, &forced, 1, &past);
     assert!(cut.len() < all.len(), "the limit was ignored: {cut:?}");
 }
 

@@ -35,3 +35,45 @@ fn every_object_moves_and_the_tray_breaks_the_cycle_once() {
         util::assert_valid(&test, &plan.to_string(), &files, &[]);
     }
 }
+
+#[test]
+fn the_crowded_row_shifts_one_side_to_make_room() {
+    for (n, arms) in [(4usize, 1u32), (6, 1), (6, 2)] {
+        let test = format!("crowded_{n}_{arms}");
+        let file = util::write_spl(&test, "crowded.spl", &scaling_family::crowded(n, arms));
+        let files = vec![file];
+        let (run, plan) = util::plan_json(&files);
+        assert_eq!(run.code, 0, "n = {n}: {}", run.stderr);
+        let placements = plan["placements"].as_array().expect("placements");
+        let moved: Vec<usize> = placements
+            .iter()
+            .filter(|p| p["moved"] == true && p["object"] != "new1")
+            .filter_map(|p| p["object"].as_str()?.strip_prefix('o')?.parse().ok())
+            .collect();
+        // Exactly one side of the row moves: the objects left of the middle, or right of it.
+        let mid = n / 2;
+        let left: Vec<usize> = (1..=mid).collect();
+        let right: Vec<usize> = (mid + 1..=n).collect();
+        let mut sorted = moved.clone();
+        sorted.sort_unstable();
+        assert!(
+            sorted == left || sorted == right,
+            "n = {n}, {arms} arm(s): moved {sorted:?}"
+        );
+        // The new object stands between o{mid} and o{mid + 1}.
+        let x = |name: &str| {
+            placements
+                .iter()
+                .find(|p| p["object"] == name)
+                .and_then(|p| Some((p["x1"].as_i64()?, p["x2"].as_i64()?)))
+                .expect("placed")
+        };
+        let (a, m, b) = (
+            x(&format!("o{mid}")),
+            x("new1"),
+            x(&format!("o{}", mid + 1)),
+        );
+        assert!(a.1 < m.0 && m.1 < b.0, "n = {n}: {a:?} {m:?} {b:?}");
+        util::assert_valid(&test, &plan.to_string(), &files, &[]);
+    }
+}

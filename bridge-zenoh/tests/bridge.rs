@@ -341,9 +341,11 @@ fn goals_reach_the_planner_with_allow_goals() {
     rig.bridge("bridge", p, &["--allow-goals"]);
     let session = session_connecting_to(p);
     let statuses = subscribe(&session, "spatula/rz_d/status");
-    let first = wait_for(&mut rig, &statuses, WAIT, "first status", |_| true);
+    // The first status may be "planning" (plan 0) while the first plan is being made.
+    let first = wait_for(&mut rig, &statuses, WAIT, "first plan's status", |s| {
+        s["plan_id"].as_u64().is_some_and(|id| id >= 1) && s["state"] != "planning"
+    });
     let first_id = first["plan_id"].as_u64().expect("plan_id");
-    assert!(first_id >= 1, "{first}");
 
     let goal = session
         .declare_publisher("spatula/rz_d/goal")
@@ -398,7 +400,10 @@ fn goals_reach_nothing_without_allow_goals() {
     rig.bridge("bridge", p, &[]);
     let session = session_connecting_to(p);
     let statuses = subscribe(&session, "spatula/rz_e/status");
-    let first = wait_for(&mut rig, &statuses, WAIT, "first status", |_| true);
+    // Once the first plan is made (before it, the status says "planning").
+    let first = wait_for(&mut rig, &statuses, WAIT, "first plan's status", |s| {
+        s["plan_id"].as_u64().is_some_and(|id| id >= 1) && s["state"] != "planning"
+    });
 
     // A spy on the planner's goal service.
     let iox = config_with_prefix(&rig.prefix).expect("prefix");

@@ -1,5 +1,9 @@
-//! Planning time: the paper's five experiments, a larger tidy-up, and the scaling family
-//! (N objects each one place off, a one-armed robot and its tray) for N = 2 to 64.
+//! Planning time: the paper's five experiments, a larger tidy-up, the scaling family (N
+//! objects each one place off, a robot with one or two arms and its tray) for N = 2 to 128, its
+//! cost per search node, and the crowded family (a packed row, half of which shifts sideways to
+//! make room for one more object).
+
+use std::time::{Duration, Instant};
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
 use spatula_core::model::Program;
@@ -31,17 +35,58 @@ fn experiments(c: &mut Criterion) {
 }
 
 fn scaling(c: &mut Criterion) {
-    let mut group = c.benchmark_group("plan/scaling");
-    group.sample_size(10);
-    for n in [2usize, 4, 8, 16, 32, 64] {
-        let p = program(&[&scaling_family::problem(n, 1)]);
-        assert_plans(&p);
-        group.bench_with_input(BenchmarkId::from_parameter(n), &p, |b, p| {
-            b.iter(|| black_box(plan(p, &Options::default())))
-        });
+    for arms in [1, 2] {
+        let mut group = c.benchmark_group(format!("plan/scaling/{arms}-arm"));
+        group.sample_size(10);
+        for n in [2usize, 4, 8, 16, 32, 64, 128] {
+            let p = program(&[&scaling_family::problem(n, arms)]);
+            assert_plans(&p);
+            group.bench_with_input(BenchmarkId::from_parameter(n), &p, |b, p| {
+                b.iter(|| black_box(plan(p, &Options::default())))
+            });
+        }
+        group.finish();
     }
-    group.finish();
 }
 
-criterion_group!(benches, experiments, scaling);
+/// Wall time divided by search nodes: how the cost of one node grows with the network.
+fn per_node(c: &mut Criterion) {
+    for arms in [1, 2] {
+        let mut group = c.benchmark_group(format!("plan/per-node/{arms}-arm"));
+        group.sample_size(10);
+        for n in [8usize, 16, 32, 64] {
+            let p = program(&[&scaling_family::problem(n, arms)]);
+            assert_plans(&p);
+            group.bench_with_input(BenchmarkId::from_parameter(n), &p, |b, p| {
+                b.iter_custom(|iters| {
+                    let mut per_node = Duration::ZERO;
+                    for _ in 0..iters {
+                        let started = Instant::now();
+                        let report = black_box(plan(p, &Options::default()));
+                        per_node += started.elapsed() / report.stats.nodes.max(1) as u32;
+                    }
+                    per_node
+                })
+            });
+        }
+        group.finish();
+    }
+}
+
+fn crowded(c: &mut Criterion) {
+    for arms in [1, 2] {
+        let mut group = c.benchmark_group(format!("plan/crowded/{arms}-arm"));
+        group.sample_size(10);
+        for n in [4usize, 8, 16, 32] {
+            let p = program(&[&scaling_family::crowded(n, arms)]);
+            assert_plans(&p);
+            group.bench_with_input(BenchmarkId::from_parameter(n), &p, |b, p| {
+                b.iter(|| black_box(plan(p, &Options::default())))
+            });
+        }
+        group.finish();
+    }
+}
+
+criterion_group!(benches, experiments, scaling, per_node, crowded);
 criterion_main!(benches);

@@ -5,6 +5,7 @@
 //! general spatial knowledge; when the observations break it, the fewest objects whose
 //! re-placement restores it are reported (most flexible first).
 
+use crate::budget::{Budget, Limit};
 use crate::model::{LabelConstraint, LabelRef, Program};
 use crate::scene::{build_layout, scenes};
 use crate::spatial::layout::CornerBounds;
@@ -54,8 +55,9 @@ pub struct CheckReport {
     pub layouts: Vec<LayoutVerdict>,
 }
 
-/// Runs the check.
-pub fn check(program: &Program) -> CheckReport {
+/// Runs the check within `budget` (its time limit and cancellation: the size of the sparse
+/// network `check` uses follows what is posted); the limit if it was reached first.
+pub fn check(program: &Program, budget: &Budget) -> Result<CheckReport, Limit> {
     let all: Vec<(&crate::model::FluentDef, LabelRef)> = program
         .fluents
         .iter()
@@ -132,6 +134,9 @@ pub fn check(program: &Program) -> CheckReport {
 
     let mut layouts = Vec::new();
     for scene in scenes(program) {
+        if let Some(limit) = budget.out_of_time() {
+            return Err(limit);
+        }
         let support = program.objects[scene.support.ix()].name.clone();
         let Ok((mut layout, sightings)) = build_layout(program, &scene) else {
             layouts.push(LayoutVerdict {
@@ -146,7 +151,7 @@ pub fn check(program: &Program) -> CheckReport {
         let repairs = if consistent {
             Vec::new()
         } else {
-            minimal_repairs(&mut layout, &sightings).unwrap_or_default()
+            minimal_repairs(&mut layout, &sightings, budget)?.unwrap_or_default()
         };
         // Report the places of the layout as it is, or as the best repair leaves it.
         let moved: Vec<usize> = repairs.first().map(|r| r.moved.clone()).unwrap_or_default();
@@ -198,12 +203,12 @@ pub fn check(program: &Program) -> CheckReport {
                 .collect(),
         });
     }
-    CheckReport {
+    Ok(CheckReport {
         consistent: temporal_fault.is_none() && layouts.iter().all(|l| l.consistent),
         temporal_fault,
         fluents,
         layouts,
-    }
+    })
 }
 
 #[cfg(test)]
@@ -222,7 +227,12 @@ mod tests {
             Source::new("e.spl", include_str!("../../examples/domains/exp1.spl")),
         ])
         .unwrap();
-        let r = check(&p);
+        let past = Budget {
+            deadline: Some(std::time::Instant::now()),
+            cancel: None,
+        };
+        assert_eq!(check(&p, &past).err(), Some(Limit::Time));
+        let r = check(&p, &Budget::default()).unwrap();
         assert!(!r.consistent);
         assert!(r.temporal_fault.is_none());
         assert_eq!(r.layouts.len(), 1);
@@ -239,7 +249,7 @@ mod tests {
     fn an_impossible_constraint_is_a_temporal_fault_naming_its_labels() {
         let text = "concept c\nobject a : c\nfluent f: p(a) [[0,0],[5,5]]\nfluent g: p(a) [[0,0],[5,5]]\nconstraint f before g\n";
         let p = read(&[Source::new("t.spl", text)]).unwrap();
-        let r = check(&p);
+        let r = check(&p, &Budget::default()).unwrap();
         assert!(!r.consistent);
         let fault = r.temporal_fault.unwrap();
         assert!(fault.contains("`f`") && fault.contains("`g`"), "{fault}");

@@ -39,6 +39,7 @@
 
 #![warn(missing_docs)]
 
+pub mod budget;
 pub mod check;
 pub mod lang;
 pub mod model;

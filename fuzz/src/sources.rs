@@ -52,11 +52,11 @@ pub fn plan_input(data: &[u8]) {
 
 /// `spatula check` and `spatula plan --json` on a program, under [`PLAN_TIME_LIMIT`].
 pub fn plan_program(program: &Program) {
-    let _ = check(program);
     let options = Options {
         timeout: Some(PLAN_TIME_LIMIT),
         ..Options::default()
     };
+    let _ = check(program, &options.budget(std::time::Instant::now()));
     let report = plan(program, &options);
     let _ = json::report(&report).to_string();
 }

@@ -115,7 +115,19 @@ fn the_planners_plans_for_the_five_experiments_and_the_tidy_up_are_certified() {
 #[test]
 fn the_scaling_family_is_certified_up_to_sixteen_objects() {
     for n in [2usize, 3, 5, 8, 16] {
-        let p = read(&[Source::new("family.spl", scaling_family::problem(n, 1))]).unwrap();
+        for arms in [1, 2] {
+            let text = scaling_family::problem(n, arms);
+            let p = read(&[Source::new("family.spl", text)]).unwrap();
+            assert_valid(&p, &planned(&p));
+        }
+    }
+}
+
+#[test]
+fn the_crowded_family_is_certified() {
+    for (n, arms) in [(4usize, 1u32), (8, 1), (16, 1), (8, 2), (12, 2)] {
+        let text = scaling_family::crowded(n, arms);
+        let p = read(&[Source::new("crowded.spl", text)]).unwrap();
         assert_valid(&p, &planned(&p));
     }
 }

@@ -28,7 +28,7 @@ pub fn resolvers(p: &mut Planner, k: usize, size: usize, out: &mut Vec<Resolver>
         &info.sightings,
         &info.forced,
         size,
-        p.deadline,
+        &p.budget,
     );
     out.extend(repairs.into_iter().map(|r| Resolver::Repair {
         support: k,

@@ -44,7 +44,9 @@ pub fn report(r: &Report) -> Value {
         Outcome::Infeasible { reason } => {
             json!({"status": "infeasible", "reason": reason, "stats": stats})
         }
-        Outcome::Timeout => json!({"status": "timeout", "stats": stats}),
+        Outcome::Stopped(limit) => {
+            json!({"status": "timeout", "reason": limit.to_string(), "stats": stats})
+        }
     }
 }
 

@@ -44,8 +44,9 @@ pub mod overlaps;
 pub mod resource;
 pub mod search;
 
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
+use crate::budget::{Budget, Limit};
 use crate::model::{LabelConstraint, LabelRef, Program, Usage};
 use crate::scene::{build_layout, has_goal, satisfied, scenes};
 use crate::spatial::repair::{forced, Sighting};
@@ -58,12 +59,23 @@ use network::{Network, NodeId, NodeKind, Origin, SpatialFluent, SupportNet};
 /// How to plan.
 #[derive(Clone, Debug, Default)]
 pub struct Options {
-    /// Stop with [`Outcome::Timeout`] after this long.
+    /// Stop with [`Outcome::Stopped`] after this long, counted from the start of
+    /// [`plan`] (set-up and repair enumeration included).
     pub timeout: Option<Duration>,
-    /// Stop with [`Outcome::Timeout`] as soon as this flag is set (by another thread: a newer
+    /// Stop with [`Outcome::Stopped`] as soon as this flag is set (by another thread: a newer
     /// input made the run moot, or the process is asked to end). It is checked wherever the
-    /// time limit is, between search nodes; `None` never cancels.
+    /// time limit is, in set-up and between search nodes; `None` never cancels.
     pub cancel: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
+}
+
+impl Options {
+    /// The budget of a run that started at `started`.
+    pub fn budget(&self, started: Instant) -> Budget {
+        Budget {
+            deadline: self.timeout.map(|t| started + t),
+            cancel: self.cancel.clone(),
+        }
+    }
 }
 
 /// Search effort.
@@ -115,8 +127,9 @@ pub enum Outcome {
         /// One line naming the conflict that could not be resolved.
         reason: String,
     },
-    /// The time limit ran out first.
-    Timeout,
+    /// A limit (time, cancellation, size: [`Limit`]) was reached before a plan was found or
+    /// refuted.
+    Stopped(Limit),
 }
 
 /// The outcome and the effort it took.
@@ -148,19 +161,34 @@ pub struct Planner<'p> {
     pub net: Network,
     /// Per bounded support (same index as `net.supports`).
     pub supports: Vec<SupportInfo>,
-    /// When the search must stop (enumerations that may take long look at it too).
-    pub deadline: Option<std::time::Instant>,
+    /// When the run must stop (enumerations that may take long look at it too).
+    pub budget: Budget,
     /// Which preconditions each operator ends (read off its constraints).
     pub ends: crate::world::effects::Deletes,
 }
 
+/// Why the initial network could not be built.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum SetupError {
+    /// The problem is inconsistent before any search (the reason in one line).
+    #[error("{0}")]
+    Inconsistent(String),
+    /// A limit was reached while building it.
+    #[error("{0}")]
+    Stopped(Limit),
+}
+
 /// Plans `program`.
 pub fn plan(program: &Program, options: &Options) -> Report {
-    let started = std::time::Instant::now();
-    let mut report = match Planner::new(program) {
-        Ok(mut planner) => search::run(&mut planner, options, started),
-        Err(reason) => Report {
-            outcome: Outcome::Infeasible { reason },
+    let started = Instant::now();
+    let outcome = |e| match e {
+        SetupError::Inconsistent(reason) => Outcome::Infeasible { reason },
+        SetupError::Stopped(limit) => Outcome::Stopped(limit),
+    };
+    let mut report = match Planner::with_budget(program, options.budget(started)) {
+        Ok(mut planner) => search::run(&mut planner),
+        Err(e) => Report {
+            outcome: outcome(e),
             stats: Stats::default(),
         },
     };
@@ -171,15 +199,31 @@ pub fn plan(program: &Program, options: &Options) -> Report {
 impl<'p> Planner<'p> {
     /// The initial network: every fluent and goal of the problem, their constraints, and one
     /// layout per bounded support. Fails (with the reason) when that alone is inconsistent.
-    pub fn new(program: &'p Program) -> Result<Planner<'p>, String> {
+    pub fn new(program: &'p Program) -> Result<Planner<'p>, SetupError> {
+        Planner::with_budget(program, Budget::default())
+    }
+
+    /// As [`Planner::new`], within `budget` (which the search then keeps to).
+    pub fn with_budget(program: &'p Program, budget: Budget) -> Result<Planner<'p>, SetupError> {
+        use SetupError::Inconsistent;
+        // Two points per fluent and goal, the origin, and room for the search.
+        let points = 1 + 2 * (program.fluents.len() + program.goals.len());
+        if let Some(limit) = budget.exceeded(points) {
+            return Err(SetupError::Stopped(limit));
+        }
+        let stopped = |b: &Budget| {
+            b.out_of_time()
+                .map_or(Ok(()), |l| Err(SetupError::Stopped(l)))
+        };
         let mut nets = Vec::new();
         let mut sightings_all = Vec::new();
         for scene in scenes(program) {
+            stopped(&budget)?;
             let (layout, sightings) = build_layout(program, &scene).map_err(|_| {
-                format!(
+                Inconsistent(format!(
                     "the knowledge or the observations on `{}` are inconsistent in themselves",
                     program.objects[scene.support.ix()].name
-                )
+                ))
             })?;
             nets.push(SupportNet {
                 support: scene.support,
@@ -194,13 +238,16 @@ impl<'p> Planner<'p> {
             program,
             net: Network::new(program, nets, n_supports),
             supports: Vec::new(),
-            deadline: None,
+            budget,
             ends: crate::world::effects::Deletes::of(program),
         };
         let h = program.horizon;
-        let bad = |what: &str, label: &str| format!("the bounds of {what} `{label}` cannot hold");
+        let bad = |what: &str, label: &str| {
+            Inconsistent(format!("the bounds of {what} `{label}` cannot hold"))
+        };
         let mut label_nodes = Vec::new();
         for f in &program.fluents {
+            stopped(&planner.budget)?;
             let spatial = program.spatial_args(&f.atom);
             let observed =
                 f.at.is_some() && spatial.is_some_and(|(_, s)| program.is_bounded_support(s));
@@ -215,6 +262,7 @@ impl<'p> Planner<'p> {
             label_nodes.push(n);
         }
         for (gi, g) in program.goals.iter().enumerate() {
+            stopped(&planner.budget)?;
             let n = planner
                 .add_problem_fluent(g, Origin::Goal)
                 .map_err(|_| bad("goal", &g.label))?;
@@ -227,24 +275,22 @@ impl<'p> Planner<'p> {
                     })
                 });
                 if let Some(fi) = seen {
-                    planner
-                        .net
-                        .unify(n, label_nodes[fi])
-                        .map_err(|_| format!("goal `{}` cannot be its own observation", g.label))?;
+                    planner.net.unify(n, label_nodes[fi]).map_err(|_| {
+                        Inconsistent(format!("goal `{}` cannot be its own observation", g.label))
+                    })?;
                 }
                 label_nodes.push(n);
                 continue;
             }
             // A goal holds at the end of the plan.
             let end = planner.net.nodes[n as usize].end;
-            planner
-                .net
-                .stn
-                .bound(end, Range::exact(h))
-                .map_err(|_| format!("goal `{}` cannot hold until the horizon", g.label))?;
+            planner.net.stn.bound(end, Range::exact(h)).map_err(|_| {
+                Inconsistent(format!("goal `{}` cannot hold until the horizon", g.label))
+            })?;
             label_nodes.push(n);
         }
         for c in &program.constraints {
+            stopped(&planner.budget)?;
             let node = |r: &LabelRef| match r {
                 LabelRef::Fluent(i) => label_nodes[*i],
                 LabelRef::Goal(i) => label_nodes[program.fluents.len() + *i],
@@ -262,7 +308,9 @@ impl<'p> Planner<'p> {
                 }
             };
             if !ok {
-                return Err("the problem's `constraint` lines are inconsistent".into());
+                return Err(Inconsistent(
+                    "the problem's `constraint` lines are inconsistent".into(),
+                ));
             }
         }
         // Spatial fluents and adherence facts per support.
@@ -301,7 +349,12 @@ impl<'p> Planner<'p> {
                     );
                 }
             }
-            info.forced = forced(&mut planner.net.supports[k].layout, &info.sightings);
+            info.forced = forced(
+                &mut planner.net.supports[k].layout,
+                &info.sightings,
+                &planner.budget,
+            )
+            .map_err(SetupError::Stopped)?;
             planner.supports.push(info);
         }
         Ok(planner)
@@ -382,6 +435,53 @@ mod tests {
         assert!(
             acts.contains(&"place(cup1, table1)".to_string()),
             "{acts:?}"
+        );
+    }
+
+    fn plain_fluents(n: usize) -> Program {
+        let mut text = String::from("horizon 1000\nspace 100\nconcept thing\n");
+        for i in 0..n {
+            text.push_str(&format!(
+                "object o{i} : thing\nfluent f{i}: p(o{i}) [[0,0],[1,inf)]\n"
+            ));
+        }
+        program(&[("p.spl", &text)])
+    }
+
+    #[test]
+    fn the_time_limit_holds_from_the_first_instruction() {
+        // A limit that has run out before planning starts ends the run in set-up, before
+        // any search node.
+        let report = plan(
+            &plain_fluents(10),
+            &Options {
+                timeout: Some(Duration::ZERO),
+                ..Options::default()
+            },
+        );
+        assert!(
+            matches!(report.outcome, Outcome::Stopped(Limit::Time)),
+            "{:?}",
+            report.outcome
+        );
+        assert_eq!(report.stats.nodes, 0);
+    }
+
+    #[test]
+    fn a_network_too_large_is_refused_before_it_is_allocated() {
+        let report = plan(&plain_fluents(5000), &Options::default());
+        match report.outcome {
+            Outcome::Stopped(Limit::Size { points, limit }) => {
+                assert!(points > limit, "{points} ≤ {limit}");
+            }
+            other => panic!("expected a size limit: {other:?}"),
+        }
+        // Below the limit the same kind of problem plans (nothing to do).
+        let small = plan(&plain_fluents(100), &Options::default());
+        assert!(
+            matches!(small.outcome, Outcome::Plan(_)),
+            "{:?}",
+            small.outcome
         );
     }
 

@@ -170,10 +170,12 @@ impl Network {
     /// An empty network for `program`, with the given supports.
     pub fn new(program: &Program, supports: Vec<SupportNet>, flags: usize) -> Network {
         Network {
-            // Room for the problem's fluents and a few actions each before the matrix grows.
+            // Room for the problem's fluents (two points each) and some actions: the matrix
+            // grows by doubling when a search needs more.
             stn: Stn::with_capacity(
                 program.horizon,
-                1 + 16 * (program.fluents.len() + program.goals.len() + 2),
+                (1 + 4 * (program.fluents.len() + program.goals.len() + 8))
+                    .min(crate::temporal::stn::MAX_POINTS),
             ),
             nodes: Vec::new(),
             instances: Vec::new(),

@@ -159,6 +159,22 @@ fn extend(
     true
 }
 
+/// Sorts the next chunk of `v` after its first `done` elements (already sorted, and no greater
+/// than any after them): afterwards the first returned-many are sorted and no greater than the
+/// rest, exactly the prefix a full sort would give. Chunks double, so that sorting all of `v`
+/// this way costs a few selections more than one sort.
+fn sort_chunk<T: Ord>(v: &mut [T], done: usize) -> usize {
+    let chunk = done.max(64);
+    let rest = &mut v[done..];
+    if rest.len() <= chunk {
+        rest.sort_unstable();
+        return v.len();
+    }
+    let (head, _, _) = rest.select_nth_unstable(chunk);
+    head.sort_unstable();
+    done + chunk
+}
+
 /// What [`for_each_scored`] calls with each critical set: `(instance, users, count, slack)`;
 /// returning `false` stops the survey.
 pub type ScoredVisitor<'a> = dyn FnMut(InstanceId, &[NodeId], usize, i64) -> bool + 'a;
@@ -219,7 +235,6 @@ fn triangles(net: &Network, i: usize, scratch: &mut Scratch, f: &mut ScoredVisit
         };
         scratch.scored.push((best, a, b, count));
     }
-    scratch.scored.sort_unstable();
     let (adj, must) = (&mut scratch.adj, &mut scratch.must);
     adj.clear();
     adj.resize(n * words, 0);
@@ -291,8 +306,16 @@ fn triangles(net: &Network, i: usize, scratch: &mut Scratch, f: &mut ScoredVisit
     // The least-room triangle: add pairs by increasing room; the first to close a triangle
     // gives the least largest room `v` (dead when even that is "none"). Every triangle of the
     // pairs with room up to `v` has largest room `v`: of those, the first in the users' order.
+    // The pairs are taken in increasing order, sorted a chunk at a time: the first triangle
+    // usually closes long before the last pair, and sorting them all cost more than the rest
+    // of the survey.
     let mut least = None;
-    for &(best, a, b, _) in &scratch.scored {
+    let mut sorted = 0;
+    for k in 0..scratch.scored.len() {
+        if k == sorted {
+            sorted = sort_chunk(&mut scratch.scored, sorted);
+        }
+        let (best, a, b, _) = scratch.scored[k];
         if least.is_some_and(|v| best > v) {
             break;
         }
@@ -373,6 +396,23 @@ mod tests {
     use super::*;
     use crate::plan::fixtures::program;
     use crate::plan::Planner;
+    use proptest::prelude::*;
+
+    proptest! {
+        #[test]
+        fn chunks_sorted_in_turn_are_the_full_sort(mut v in proptest::collection::vec(any::<(i8, u16)>(), 0..400)) {
+            let mut full = v.clone();
+            full.sort_unstable();
+            let mut done = 0;
+            while done < v.len() {
+                let next = sort_chunk(&mut v, done);
+                prop_assert!(next > done);
+                prop_assert_eq!(&v[..next], &full[..next]);
+                done = next;
+            }
+            prop_assert_eq!(v, full);
+        }
+    }
 
     /// Three holdings of one resource: each `(start lo, start hi)`, ending 50 to 60 after it.
     fn holdings(cap: i64, starts: [(i64, i64); 3]) -> String {

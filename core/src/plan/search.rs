@@ -11,12 +11,10 @@
 //! Every resolver is applied to the one network and undone through its trail on backtrack.
 //! The search is deterministic: the same program gives the same plan.
 
-use std::time::Instant;
-
 use super::conflict::{Conflict, Resolver};
 use super::network::{Mark, NodeId, NodeKind};
 use super::{adherence, causal, extract, feasibility, resource};
-use super::{Options, Outcome, Planner, Report, Stats};
+use super::{Outcome, Planner, Report, Stats};
 
 /// Scratch space of conflict detection, reused from node to node.
 #[derive(Default)]
@@ -45,8 +43,8 @@ enum Selection {
     DeadEnd(Conflict),
 }
 
-/// Searches from the planner's initial network.
-pub fn run(p: &mut Planner, options: &Options, started: Instant) -> Report {
+/// Searches from the planner's initial network, within its budget.
+pub fn run(p: &mut Planner) -> Report {
     let mut stats = Stats::default();
     let mut stack: Vec<Choice> = Vec::new();
     let mut buf = Scratch::default();
@@ -60,20 +58,10 @@ pub fn run(p: &mut Planner, options: &Options, started: Instant) -> Report {
             None => dead_ends.push((d, 1)),
         }
     };
-    let deadline = options.timeout.map(|t| started + t);
-    p.deadline = deadline;
     let finish = |outcome, stats| Report { outcome, stats };
-    // Past the time limit, or cancelled from outside (both end the run as a time-out).
-    let stop = || {
-        deadline.is_some_and(|d| Instant::now() >= d)
-            || options
-                .cancel
-                .as_ref()
-                .is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed))
-    };
     loop {
-        if stop() {
-            return finish(Outcome::Timeout, stats);
+        if let Some(limit) = p.budget.exceeded(p.net.stn.len()) {
+            return finish(Outcome::Stopped(limit), stats);
         }
         match settle(p, &mut buf) {
             Next::Done => {
@@ -110,8 +98,8 @@ pub fn run(p: &mut Planner, options: &Options, started: Instant) -> Report {
         loop {
             // Before anything is declared exhausted: a list cut short by the time limit proves
             // nothing.
-            if stop() {
-                return finish(Outcome::Timeout, stats);
+            if let Some(limit) = p.budget.exceeded(p.net.stn.len()) {
+                return finish(Outcome::Stopped(limit), stats);
             }
             let Some(top) = stack.last_mut() else {
                 return finish(

@@ -1,6 +1,6 @@
 //! The layout of one bounded support under the general spatial knowledge (ARA+).
 //!
-//! A rectangle is two intervals, one per axis, and each axis is one [`Stn`]: `size` is a
+//! A rectangle is two intervals, one per axis, and each axis is one [`SparseStn`]: `size` is a
 //! duration, `at` absolute bounds, and `A <rx, ry> B` posts `rx` on the x network and `ry` on
 //! the y network. Every concept of the knowledge, the support's own and the concepts of the
 //! objects on the support each stand for one *place*; an object that stays where it was seen
@@ -10,7 +10,8 @@
 use crate::model::{ConceptId, ObjectId, Program, RectBounds};
 use crate::temporal::allen::{Range, Relation};
 use crate::temporal::post;
-use crate::temporal::stn::{Checkpoint, Inconsistent, Stn, TimePoint};
+use crate::temporal::sparse::{Checkpoint, SparseStn};
+use crate::temporal::stn::{Inconsistent, TimePoint};
 
 /// The four corner coordinates of a rectangle as points of the two axis networks.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -64,8 +65,8 @@ pub struct LayoutCheckpoint(Checkpoint, Checkpoint);
 pub struct Layout {
     /// The support.
     pub support: ObjectId,
-    x: Stn,
-    y: Stn,
+    x: SparseStn,
+    y: SparseStn,
     /// Place of each concept that has one, indexed by concept id.
     place_of: Vec<Option<RectVars>>,
     /// The concepts with a place, in creation order (the support's first).
@@ -84,8 +85,8 @@ impl Layout {
         let cap = 2 * (program.concepts.len() + 8) + 1;
         let mut l = Layout {
             support,
-            x: Stn::with_capacity(program.space, cap),
-            y: Stn::with_capacity(program.space, cap),
+            x: SparseStn::with_capacity(program.space, cap),
+            y: SparseStn::with_capacity(program.space, cap),
             place_of: vec![None; program.concepts.len()],
             places: Vec::new(),
         };
@@ -221,7 +222,7 @@ impl Layout {
     }
 
     /// The network of one axis.
-    pub fn axis(&self, axis: Axis) -> &Stn {
+    pub fn axis(&self, axis: Axis) -> &SparseStn {
         match axis {
             Axis::X => &self.x,
             Axis::Y => &self.y,
@@ -229,7 +230,7 @@ impl Layout {
     }
 
     /// The network of one axis, to post on.
-    pub fn axis_mut(&mut self, axis: Axis) -> &mut Stn {
+    pub fn axis_mut(&mut self, axis: Axis) -> &mut SparseStn {
         match axis {
             Axis::X => &mut self.x,
             Axis::Y => &mut self.y,

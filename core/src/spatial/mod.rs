@@ -1,6 +1,8 @@
 //! Space: bounded rectangles, ARA+ layouts of a support (one simple temporal network per axis),
-//! repairs of layouts that break the knowledge, and most-centred placements.
+//! repairs of layouts that break the knowledge (the candidate sets: covers of the clashes), and
+//! most-centred placements.
 
+pub mod covers;
 pub mod layout;
 pub mod placement;
 pub mod repair;

@@ -7,7 +7,8 @@
 
 use super::layout::{Axis, Layout, RectVars};
 use crate::temporal::allen::Range;
-use crate::temporal::stn::{Inconsistent, Stn, TimePoint};
+use crate::temporal::sparse::SparseStn;
+use crate::temporal::stn::{Inconsistent, TimePoint};
 
 /// At most 4 box corners plus 2 per clipping line.
 const MAX_VERTICES: usize = 8;
@@ -70,7 +71,7 @@ impl Polygon {
 }
 
 /// The most-centred integer placement `(s, e)` of an interval of a consistent network.
-pub fn most_centred(stn: &Stn, s: TimePoint, e: TimePoint) -> (i64, i64) {
+pub fn most_centred(stn: &SparseStn, s: TimePoint, e: TimePoint) -> (i64, i64) {
     let (ls, us) = stn.bounds(s);
     let (le, ue) = stn.bounds(e);
     let lmin = -stn.distance(e, s);
@@ -120,7 +121,7 @@ mod tests {
 
     #[test]
     fn a_free_interval_is_centred_in_its_window() {
-        let mut stn = Stn::new(100);
+        let mut stn = SparseStn::new(100);
         let s = stn.add_point();
         let e = stn.add_point();
         stn.bound(s, Range::new(10, 20)).unwrap();
@@ -131,7 +132,7 @@ mod tests {
     #[test]
     fn a_triangle_window_gives_its_centroid() {
         // s, e in [0, 30], e − s >= 0: the triangle (0,0), (30,30), (0,30); centroid (10, 20).
-        let mut stn = Stn::new(30);
+        let mut stn = SparseStn::new(30);
         let s = stn.add_point();
         let e = stn.add_point();
         stn.constrain(s, e, Range::at_least(0)).unwrap();

@@ -6,7 +6,9 @@
 //! rigidity). One piece serves `spatula check` (the best repairs) and the planner (every
 //! repair, in order, as the resolvers of an adherence conflict).
 
+use super::covers::for_each_cover;
 use super::layout::{Layout, RectVars};
+use crate::budget::{Budget, Limit};
 use crate::model::ObjectId;
 
 /// An object seen on the support: its observed rectangle and the place of its concept.
@@ -45,23 +47,41 @@ pub fn try_keep(layout: &mut Layout, sightings: &[Sighting], moved: &[usize]) ->
     rigidity
 }
 
-/// Sightings that cannot stay even alone: every repair contains them.
-pub fn forced(layout: &mut Layout, sightings: &[Sighting]) -> Vec<usize> {
-    (0..sightings.len())
-        .filter(|&i| {
-            let cp = layout.checkpoint();
-            let ok = layout.equal(sightings[i].rect, sightings[i].place).is_ok();
-            layout.restore(cp);
-            !ok
-        })
-        .collect()
+/// Sightings that cannot stay even alone: every repair contains them. Stops at the budget's
+/// limit.
+pub fn forced(
+    layout: &mut Layout,
+    sightings: &[Sighting],
+    budget: &Budget,
+) -> Result<Vec<usize>, Limit> {
+    let mut out = Vec::new();
+    for (i, s) in sightings.iter().enumerate() {
+        if let Some(limit) = budget.out_of_time() {
+            return Err(limit);
+        }
+        let cp = layout.checkpoint();
+        let ok = layout.equal(s.rect, s.place).is_ok();
+        layout.restore(cp);
+        if !ok {
+            out.push(i);
+        }
+    }
+    Ok(out)
 }
 
 /// Pairs of free sightings (positions in `free`) that cannot both stay: every repair moves one
-/// of each pair. Found by trying each pair alone.
-fn clashes(layout: &mut Layout, sightings: &[Sighting], free: &[usize]) -> Vec<(usize, usize)> {
+/// of each pair. Found by trying each pair alone; `None` past the budget's limit.
+fn clashes(
+    layout: &mut Layout,
+    sightings: &[Sighting],
+    free: &[usize],
+    budget: &Budget,
+) -> Option<Vec<(usize, usize)>> {
     let mut out = Vec::new();
     for a in 0..free.len() {
+        if budget.out_of_time().is_some() {
+            return None;
+        }
         for b in a + 1..free.len() {
             let cp = layout.checkpoint();
             let (sa, sb) = (&sightings[free[a]], &sightings[free[b]]);
@@ -73,7 +93,7 @@ fn clashes(layout: &mut Layout, sightings: &[Sighting], free: &[usize]) -> Vec<(
             }
         }
     }
-    out
+    Some(out)
 }
 
 /// A lower bound on how many free sightings any repair moves: a greedy matching of the clashes
@@ -104,13 +124,14 @@ fn by_rigidity(out: &mut [Repair]) {
 /// Every repair that moves exactly `k` objects, most flexible first (ties: lowest indices
 /// first). A repair must contain every `forced` index and only movable sightings. Sets that
 /// leave two clashing sightings in place are skipped without a trial; still, the number of sets
-/// grows as a binomial: past `deadline`, the ones found so far are returned.
+/// grows as a binomial: past the budget's limit, the ones found so far are returned (a list
+/// cut short proves nothing: the caller looks at the budget too).
 pub fn repairs_of_size(
     layout: &mut Layout,
     sightings: &[Sighting],
     forced: &[usize],
     k: usize,
-    deadline: Option<std::time::Instant>,
+    budget: &Budget,
 ) -> Vec<Repair> {
     let mut out = Vec::new();
     if forced.len() > k || forced.iter().any(|&i| !sightings[i].movable) {
@@ -123,60 +144,52 @@ pub fn repairs_of_size(
     if extra > free.len() {
         return out;
     }
-    let clashes = clashes(layout, sightings, &free);
+    let Some(clashes) = clashes(layout, sightings, &free, budget) else {
+        return out;
+    };
     if extra < at_least(&clashes, free.len()) {
         return out;
     }
-    // Lexicographic combinations of `extra` among `free`.
-    let mut pick: Vec<usize> = (0..extra).collect();
-    let mut chosen = vec![false; free.len()];
+    // The sets of `extra` among `free` that move one of every clashing pair, in
+    // lexicographic order.
     let mut moved: Vec<usize> = Vec::with_capacity(k);
-    loop {
-        chosen.iter_mut().for_each(|c| *c = false);
-        pick.iter().for_each(|&p| chosen[p] = true);
-        let covers = clashes.iter().all(|&(a, b)| chosen[a] || chosen[b]);
-        if covers {
-            moved.clear();
-            moved.extend_from_slice(forced);
-            moved.extend(pick.iter().map(|&p| free[p]));
-            moved.sort_unstable();
-            if let Some(rigidity) = try_keep(layout, sightings, &moved) {
-                out.push(Repair {
-                    moved: moved.clone(),
-                    rigidity,
-                });
-            }
-            if deadline.is_some_and(|d| std::time::Instant::now() >= d) {
-                by_rigidity(&mut out);
-                return out;
-            }
+    let stop = || budget.out_of_time().is_some();
+    for_each_cover(free.len(), &clashes, extra, &stop, &mut |chosen| {
+        moved.clear();
+        moved.extend_from_slice(forced);
+        moved.extend((0..free.len()).filter(|&p| chosen[p]).map(|p| free[p]));
+        moved.sort_unstable();
+        if let Some(rigidity) = try_keep(layout, sightings, &moved) {
+            out.push(Repair {
+                moved: moved.clone(),
+                rigidity,
+            });
         }
-        // Next combination.
-        let mut i = extra;
-        loop {
-            if i == 0 {
-                by_rigidity(&mut out);
-                return out;
-            }
-            i -= 1;
-            if pick[i] < free.len() - extra + i {
-                pick[i] += 1;
-                for j in i + 1..extra {
-                    pick[j] = pick[j - 1] + 1;
-                }
-                break;
-            }
-        }
-    }
+        budget.out_of_time().is_none()
+    });
+    by_rigidity(&mut out);
+    out
 }
 
-/// The repairs with the fewest objects, most flexible first; `None` when even re-placing every
-/// movable object cannot make the layout consistent.
-pub fn minimal_repairs(layout: &mut Layout, sightings: &[Sighting]) -> Option<Vec<Repair>> {
-    let forced = forced(layout, sightings);
-    (forced.len()..=sightings.len())
-        .map(|k| repairs_of_size(layout, sightings, &forced, k, None))
-        .find(|r| !r.is_empty())
+/// The repairs with the fewest objects, most flexible first; `Ok(None)` when even re-placing
+/// every movable object cannot make the layout consistent; the limit when the budget ran out
+/// first.
+pub fn minimal_repairs(
+    layout: &mut Layout,
+    sightings: &[Sighting],
+    budget: &Budget,
+) -> Result<Option<Vec<Repair>>, Limit> {
+    let forced = forced(layout, sightings, budget)?;
+    for k in forced.len()..=sightings.len() {
+        let found = repairs_of_size(layout, sightings, &forced, k, budget);
+        if let Some(limit) = budget.out_of_time() {
+            return Err(limit);
+        }
+        if !found.is_empty() {
+            return Ok(Some(found));
+        }
+    }
+    Ok(None)
 }
 
 #[cfg(test)]
@@ -209,8 +222,10 @@ mod tests {
         );
         let (mut layout, s) = build_layout(&p, &scenes(&p)[0]).unwrap();
         assert!(try_keep(&mut layout, &s, &[]).is_none());
-        assert_eq!(forced(&mut layout, &s), vec![0, 1]);
-        let best = minimal_repairs(&mut layout, &s).unwrap();
+        assert_eq!(forced(&mut layout, &s, &Budget::default()), Ok(vec![0, 1]));
+        let best = minimal_repairs(&mut layout, &s, &Budget::default())
+            .unwrap()
+            .unwrap();
         assert_eq!(best.len(), 1);
         assert_eq!(moved(&p, &s, &best[0]), ["fork1", "knife1"]);
     }
@@ -223,13 +238,15 @@ mod tests {
         );
         let (mut layout, s) = build_layout(&p, &scenes(&p)[0]).unwrap();
         let before = layout.rigidity();
-        let best = minimal_repairs(&mut layout, &s).unwrap();
+        let best = minimal_repairs(&mut layout, &s, &Budget::default())
+            .unwrap()
+            .unwrap();
         assert_eq!(
             best.iter().map(|r| moved(&p, &s, r)).collect::<Vec<_>>(),
             [vec!["knife1".to_string()]]
         );
         assert_eq!(layout.rigidity(), before, "trying repairs leaves no trace");
-        let both = repairs_of_size(&mut layout, &s, &[], 2, None);
+        let both = repairs_of_size(&mut layout, &s, &[], 2, &Budget::default());
         assert_eq!(both.len(), 1, "moving both also works, and comes later");
     }
 
@@ -252,8 +269,11 @@ mod tests {
         let p = read(&[Source::new("many.spl", text)]).unwrap();
         let (mut layout, s) = build_layout(&p, &scenes(&p)[0]).unwrap();
         let free: Vec<usize> = (0..s.len()).collect();
-        assert_eq!(clashes(&mut layout, &s, &free).len(), n * (n - 1) / 2);
-        let best = minimal_repairs(&mut layout, &s).unwrap();
+        let all = clashes(&mut layout, &s, &free, &Budget::default()).unwrap_or_default();
+        assert_eq!(all.len(), n * (n - 1) / 2);
+        let best = minimal_repairs(&mut layout, &s, &Budget::default())
+            .unwrap()
+            .unwrap();
         assert_eq!(best.len(), n);
         assert!(best.iter().all(|r| r.moved.len() == n - 1));
     }

@@ -49,6 +49,10 @@ pub struct Inconsistent {
 /// The largest horizon a network accepts (`language.md`: at most 2^29).
 pub const MAX_HORIZON: i64 = 1 << 29;
 
+/// The most points a planner's network is grown to: its matrices take 8 bytes per pair of
+/// points, 512 MiB at this size. Planning stops before it ([`crate::budget::Limit`]).
+pub const MAX_POINTS: usize = 8192;
+
 /// One trail entry: a cell and its old value; or (cell == u32::MAX) "a point was added", or
 /// (cell == u32::MAX - 1) "point `old` was frozen".
 ///
@@ -177,7 +181,12 @@ impl Stn {
     }
 
     fn grow(&mut self) {
-        let cap = self.cap * 2;
+        // Doubling, but not past the planner's limit while below it.
+        let cap = if self.cap < MAX_POINTS {
+            (self.cap * 2).min(MAX_POINTS)
+        } else {
+            self.cap * 2
+        };
         let mut d = vec![0; cap * cap];
         for i in 0..self.n {
             d[i * cap..i * cap + self.n]

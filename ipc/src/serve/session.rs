@@ -718,11 +718,11 @@ impl Session {
                 self.reason = reason;
                 self.current = None;
             }
-            Outcome::Timeout => {
+            Outcome::Stopped(limit) => {
                 self.counters.timeouts += 1;
                 self.state = PlannerState::Infeasible;
                 self.reason = format!(
-                    "planning ran out of time after {} ms ({} time-out{} so far)",
+                    "planning stopped after {} ms: {limit} ({} time-out{} so far)",
                     took.as_millis(),
                     self.counters.timeouts,
                     if self.counters.timeouts == 1 { "" } else { "s" }
