@@ -25,7 +25,7 @@ pub fn run(args: &CheckArgs) -> u8 {
         deadline: args
             .timeout_ms
             .map(|ms| started + Duration::from_millis(ms)),
-        cancel: None,
+        ..Budget::default()
     };
     let report = match check(&program, &budget) {
         Ok(r) => r,

@@ -23,6 +23,9 @@ pub struct PlanArgs {
     /// Time limit of the whole run (set-up included), in milliseconds [default: none]
     #[arg(long, value_name = "N")]
     pub timeout_ms: Option<u64>,
+    /// Memory limit of the temporal network and its undo trail, in MiB [default: 1024]
+    #[arg(long, value_name = "MIB", value_parser = clap::value_parser!(u64).range(1..=1 << 20))]
+    pub memory_mib: Option<u64>,
 }
 
 /// Runs the command; returns the exit status.
@@ -45,6 +48,7 @@ pub fn run(args: &PlanArgs) -> u8 {
     };
     let options = Options {
         timeout: args.timeout_ms.map(Duration::from_millis),
+        memory: args.memory_mib.map(|m| (m as usize) << 20),
         ..Options::default()
     };
     let report = plan(&program, &options);

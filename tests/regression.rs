@@ -97,7 +97,7 @@ fn repair_enumeration_stops_at_the_time_limit() {
     // With a limit already past: it stops after the first set it tries.
     let past = Budget {
         deadline: Some(Instant::now()),
-        cancel: None,
+        ..Budget::default()
     };
     let cut = repairs_of_size(&mut layout, &sightings, &forced, 1, &past);
     assert!(cut.len() < all.len(), "the limit was ignored: {cut:?}");

@@ -77,3 +77,20 @@ fn the_crowded_row_shifts_one_side_to_make_room() {
         util::assert_valid(&test, &plan.to_string(), &files, &[]);
     }
 }
+
+#[test]
+fn a_search_that_outgrows_its_memory_limit_stops_there() {
+    let test = "scaling_memory";
+    let file = util::write_spl(test, "family.spl", &scaling_family::problem(16, 1));
+    let files = vec![file];
+    // Set-up fits in 1 MiB, the search does not (about 7 MB): exit 3, the reason named.
+    let run = util::spatula_on("plan", &files, &["--json", "--memory-mib", "1"]);
+    assert_eq!(run.code, 3, "{}{}", run.stdout, run.stderr);
+    let json = run.json();
+    assert_eq!(json["status"], "timeout", "{json}");
+    let reason = json["reason"].as_str().unwrap_or_default();
+    assert!(reason.contains("MiB"), "{reason}");
+    // The default limit is far above it.
+    let (run, _) = util::plan_json(&files);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+}

@@ -1,5 +1,5 @@
 //! The limits a planning run stops at before it finds or refutes a plan: time, cancellation
-//! from outside, and the size of the temporal network. One [`Budget`] is looked at from the
+//! from outside, the size of the temporal network and the memory it holds. One [`Budget`] is looked at from the
 //! first instruction of a run to the last — set-up and repair enumeration included — so that a
 //! limit holds however the time is spent.
 
@@ -23,6 +23,13 @@ pub enum Limit {
         /// The most it holds ([`MAX_POINTS`]).
         limit: usize,
     },
+    /// The temporal network and its undo trail outgrew the memory limit.
+    Memory {
+        /// The bytes they held.
+        bytes: usize,
+        /// The limit ([`Budget::memory`]).
+        limit: usize,
+    },
 }
 
 impl std::fmt::Display for Limit {
@@ -34,6 +41,12 @@ impl std::fmt::Display for Limit {
                 f,
                 "the temporal network would need {points} time points; it holds at most {limit}"
             ),
+            Limit::Memory { bytes, limit } => write!(
+                f,
+                "the temporal network and its undo trail reached {} MiB; the limit is {} MiB",
+                bytes >> 20,
+                limit >> 20
+            ),
         }
     }
 }
@@ -42,22 +55,44 @@ impl std::fmt::Display for Limit {
 /// one operator's fluents (two points each), far fewer than this.
 pub const RESERVE: usize = 256;
 
+/// The memory limit unless told otherwise: 1 GiB.
+pub const DEFAULT_MEMORY: usize = 1 << 30;
+
 /// When a run must stop.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct Budget {
     /// The time limit's end.
     pub deadline: Option<Instant>,
     /// Set from outside to cancel.
     pub cancel: Option<Arc<AtomicBool>>,
+    /// The most bytes the temporal network and its trail may hold.
+    pub memory: usize,
+}
+
+impl Default for Budget {
+    fn default() -> Self {
+        Budget {
+            deadline: None,
+            cancel: None,
+            memory: DEFAULT_MEMORY,
+        }
+    }
 }
 
 impl Budget {
-    /// Which limit, if any, is reached now by a run whose network has `points` time points.
-    pub fn exceeded(&self, points: usize) -> Option<Limit> {
+    /// Which limit, if any, is reached now by a run whose network has `points` time points
+    /// and holds `bytes`.
+    pub fn exceeded(&self, points: usize, bytes: usize) -> Option<Limit> {
         if points + RESERVE > MAX_POINTS {
             return Some(Limit::Size {
                 points,
                 limit: MAX_POINTS,
+            });
+        }
+        if bytes > self.memory {
+            return Some(Limit::Memory {
+                bytes,
+                limit: self.memory,
             });
         }
         self.out_of_time()
@@ -87,20 +122,24 @@ mod tests {
     #[test]
     fn each_limit_is_named() {
         let none = Budget::default();
-        assert_eq!(none.exceeded(10), None);
+        assert_eq!(none.exceeded(10, 0), None);
         assert!(matches!(
-            none.exceeded(MAX_POINTS),
+            none.exceeded(MAX_POINTS, 0),
             Some(Limit::Size { .. })
         ));
+        assert!(matches!(
+            none.exceeded(10, DEFAULT_MEMORY + 1),
+            Some(Limit::Memory { .. })
+        ));
         let past = Budget {
-            deadline: Some(Instant::now() - Duration::from_millis(1)),
-            cancel: None,
+            deadline: Instant::now().checked_sub(Duration::from_millis(1)),
+            ..Budget::default()
         };
-        assert_eq!(past.exceeded(10), Some(Limit::Time));
+        assert_eq!(past.exceeded(10, 0), Some(Limit::Time));
         let flag = Arc::new(AtomicBool::new(true));
         let cancelled = Budget {
-            deadline: None,
             cancel: Some(flag),
+            ..Budget::default()
         };
         assert_eq!(cancelled.out_of_time(), Some(Limit::Cancelled));
     }

@@ -229,7 +229,7 @@ mod tests {
         .unwrap();
         let past = Budget {
             deadline: Some(std::time::Instant::now()),
-            cancel: None,
+            ..Budget::default()
         };
         assert_eq!(check(&p, &past).err(), Some(Limit::Time));
         let r = check(&p, &Budget::default()).unwrap();

@@ -66,6 +66,9 @@ pub struct Options {
     /// input made the run moot, or the process is asked to end). It is checked wherever the
     /// time limit is, in set-up and between search nodes; `None` never cancels.
     pub cancel: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
+    /// Stop with [`Outcome::Stopped`] when the temporal network and its undo trail hold more
+    /// bytes than this; `None`: [`crate::budget::DEFAULT_MEMORY`].
+    pub memory: Option<usize>,
 }
 
 impl Options {
@@ -74,6 +77,7 @@ impl Options {
         Budget {
             deadline: self.timeout.map(|t| started + t),
             cancel: self.cancel.clone(),
+            memory: self.memory.unwrap_or(crate::budget::DEFAULT_MEMORY),
         }
     }
 }
@@ -208,7 +212,8 @@ impl<'p> Planner<'p> {
         use SetupError::Inconsistent;
         // Two points per fluent and goal, the origin, and room for the search.
         let points = 1 + 2 * (program.fluents.len() + program.goals.len());
-        if let Some(limit) = budget.exceeded(points) {
+        // Its matrices take 8 bytes per pair of points.
+        if let Some(limit) = budget.exceeded(points, points.saturating_mul(points) * 8) {
             return Err(SetupError::Stopped(limit));
         }
         let stopped = |b: &Budget| {
@@ -482,6 +487,22 @@ mod tests {
             matches!(small.outcome, Outcome::Plan(_)),
             "{:?}",
             small.outcome
+        );
+    }
+
+    #[test]
+    fn the_memory_limit_holds_in_set_up() {
+        // 1000 fluents need a 2001-point matrix (32 MB): refused under 16 MiB before it is
+        // allocated.
+        let small = Options {
+            memory: Some(16 << 20),
+            ..Options::default()
+        };
+        let report = plan(&plain_fluents(1000), &small);
+        assert!(
+            matches!(report.outcome, Outcome::Stopped(Limit::Memory { .. })),
+            "{:?}",
+            report.outcome
         );
     }
 

@@ -60,7 +60,7 @@ pub fn run(p: &mut Planner) -> Report {
     };
     let finish = |outcome, stats| Report { outcome, stats };
     loop {
-        if let Some(limit) = p.budget.exceeded(p.net.stn.len()) {
+        if let Some(limit) = p.budget.exceeded(p.net.stn.len(), p.net.stn.bytes()) {
             return finish(Outcome::Stopped(limit), stats);
         }
         match settle(p, &mut buf) {
@@ -98,7 +98,7 @@ pub fn run(p: &mut Planner) -> Report {
         loop {
             // Before anything is declared exhausted: a list cut short by the time limit proves
             // nothing.
-            if let Some(limit) = p.budget.exceeded(p.net.stn.len()) {
+            if let Some(limit) = p.budget.exceeded(p.net.stn.len(), p.net.stn.bytes()) {
                 return finish(Outcome::Stopped(limit), stats);
             }
             let Some(top) = stack.last_mut() else {

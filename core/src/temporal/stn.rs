@@ -129,6 +129,15 @@ impl Stn {
         false
     }
 
+    /// The bytes its matrices and undo trail use (what planning memory mostly is): the
+    /// matrices as allocated, the trail as long as it is now.
+    pub fn bytes(&self) -> usize {
+        use std::mem::size_of;
+        self.d.len() * size_of::<i32>()
+            + self.stamps.len() * size_of::<u32>()
+            + self.trail.len() * size_of::<Entry>()
+    }
+
     #[inline]
     fn at(&self, i: usize, j: usize) -> i32 {
         self.d[i * self.cap + j]

@@ -325,6 +325,7 @@ impl Session {
         Options {
             timeout: self.config.planning_timeout,
             cancel,
+            ..Options::default()
         }
     }
 
