@@ -17,6 +17,8 @@ struct Control {
     feedback: Outbox<ActionFeedback>,
     /// The incarnation of the planner its feedback is for (see [`Control::follow`]).
     incarnation: std::cell::Cell<u64>,
+    /// The sequence number of the last feedback sent.
+    seq: std::cell::Cell<u64>,
     _node: iceoryx2::node::Node<Transport>,
 }
 
@@ -26,6 +28,7 @@ impl Control {
         Control {
             feedback: Outbox::open(&n, &bus.robot).expect("feedback outbox"),
             incarnation: std::cell::Cell::new(0),
+            seq: std::cell::Cell::new(0),
             _node: n,
         }
     }
@@ -37,7 +40,9 @@ impl Control {
 
     fn send(&self, fp: u64, plan_id: u64, action: u32, kind: FeedbackKind, stamp_ns: u64) {
         let inc = self.incarnation.get();
-        let f = ActionFeedback::new(fp, inc, plan_id, action, kind, 0, stamp_ns);
+        self.seq.set(self.seq.get() + 1);
+        let f = ActionFeedback::new(fp, inc, plan_id, action, kind, 0, stamp_ns)
+            .with_seq(self.seq.get());
         self.feedback.send(&f).expect("send feedback");
     }
 }

@@ -88,9 +88,10 @@ fn ipc_failure_feedback_sent_right_after_the_first_plan_is_not_lost() {
         let feedback = Outbox::<ActionFeedback>::open(&n, &bus.robot).expect("feedback outbox");
         let serve = bus.serve(&files, &[]);
         let first = peer.plan_after(0, SECS(10));
-        for kind in [FeedbackKind::Started, FeedbackKind::Succeeded] {
+        for (seq, kind) in [(1, FeedbackKind::Started), (2, FeedbackKind::Succeeded)] {
             let fb =
-                ActionFeedback::new(fp, first.incarnation, first.plan_id, 0, kind, 0, now_ns());
+                ActionFeedback::new(fp, first.incarnation, first.plan_id, 0, kind, 0, now_ns())
+                    .with_seq(seq);
             feedback.send(&fb).expect("send feedback");
         }
         assert!(

@@ -487,6 +487,7 @@ pub struct Peer {
     /// What arrived.
     pub seen: Seen,
     seq: u64,
+    goal_seq: u64,
     _node: Node<Transport>,
 }
 
@@ -505,6 +506,7 @@ impl Peer {
             ports,
             seen: Seen::default(),
             seq: 0,
+            goal_seq: 0,
             _node: n,
         }
     }
@@ -520,9 +522,16 @@ impl Peer {
         self.ports.observations.send(o).expect("send observation");
     }
 
-    /// Publishes a goal request.
-    pub fn send_goal(&self, g: &GoalRequest) {
-        self.ports.goals.send(g).expect("send goal");
+    /// The next goal request sequence number.
+    pub fn next_goal_seq(&mut self) -> u64 {
+        self.goal_seq += 1;
+        self.goal_seq
+    }
+
+    /// Publishes a goal request, numbered with [`next_goal_seq`](Self::next_goal_seq).
+    pub fn send_goal(&mut self, g: &GoalRequest) {
+        let g = g.with_seq(self.next_goal_seq());
+        self.ports.goals.send(&g).expect("send goal");
     }
 
     /// Takes in what is pending (plans and status, each checked against the fingerprint).

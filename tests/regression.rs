@@ -142,6 +142,7 @@ fn serve_listens_to_goals_and_observations_when_its_first_plan_arrives() {
     let on = |a: &str, b: &str| [ipc_util::name(a), ipc_util::name(b)];
     let goal = GoalRequest::add(fp, 100, ipc_util::name("on"), &on("cup1", "table1"))
         .expect("a goal request");
+    let goal = goal.with_seq(peer.next_goal_seq());
     let delivered = peer.ports.goals.send(&goal).expect("send goal");
     assert_eq!(delivered, 1, "the planner did not listen to goals yet");
     let seq = peer.next_seq();

@@ -447,9 +447,11 @@ impl GoalThread {
                         return;
                     }
                 };
-                // Ends when the session closes.
+                // Ends when the session closes. Requests are numbered as this publisher sends
+                // them (the planner counts the gaps as lost).
+                let mut seq = 0u64;
                 while let Ok(sample) = subscriber.recv() {
-                    hand_goal(&sample, &domain, &outbox, &shared);
+                    hand_goal(&sample, &domain, &outbox, &shared, &mut seq);
                 }
             })
             .map_err(|e| BridgeError::Thread {
@@ -478,7 +480,13 @@ impl GoalThread {
 }
 
 /// Checks one goal from Zenoh and publishes it to the planner.
-fn hand_goal(sample: &Sample, domain: &Domain, outbox: &Outbox<GoalRequest>, shared: &SharedState) {
+fn hand_goal(
+    sample: &Sample,
+    domain: &Domain,
+    outbox: &Outbox<GoalRequest>,
+    shared: &SharedState,
+    seq: &mut u64,
+) {
     let payload = sample.payload().to_bytes();
     let goal = match json::parse_goal(&payload, &domain.program, domain.fingerprint) {
         Ok(g) => g,
@@ -488,6 +496,8 @@ fn hand_goal(sample: &Sample, domain: &Domain, outbox: &Outbox<GoalRequest>, sha
             return;
         }
     };
+    *seq = seq.wrapping_add(1);
+    let goal = goal.with_seq(*seq);
     match outbox.send(&goal) {
         Ok(delivered) => {
             lock(shared).counters.goals += 1;

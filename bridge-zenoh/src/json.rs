@@ -89,7 +89,8 @@ pub fn state_name(s: PlannerState) -> &'static str {
 }
 
 /// A status: `seq`, `state` (by name), `plan_id`, the counters (`observations`, `replans`,
-/// `plans_kept`, `rejected`), `last_latency_us`, `last_planning_us`, `last_reason`.
+/// `plans_kept`, `rejected`, `dropped`, `out_of_order`), `last_latency_us`, `last_planning_us`,
+/// `last_reason`.
 pub fn status_json(s: &PlannerStatus) -> Value {
     let state = s.state().map_or("unknown", state_name);
     let reason = match s.last_reason.as_str() {
@@ -106,6 +107,8 @@ pub fn status_json(s: &PlannerStatus) -> Value {
         "replans": s.replans,
         "plans_kept": s.plans_kept,
         "rejected": s.rejected,
+        "dropped": s.dropped,
+        "out_of_order": s.out_of_order,
         "last_latency_us": s.last_latency_us,
         "last_planning_us": s.last_planning_us,
         "last_reason": reason,
@@ -295,13 +298,16 @@ mod tests {
         s.replans = 4;
         s.plans_kept = 96;
         s.rejected = 1;
+        s.dropped = 70;
+        s.out_of_order = 2;
         s.last_latency_us = 1500;
         s.last_planning_us = 1200;
         s.set_reason("kept plan 3");
         assert_eq!(
             status_json(&s),
             json!({"seq": 9, "state": "executing", "plan_id": 3, "observations": 100,
-                   "replans": 4, "plans_kept": 96, "rejected": 1, "last_latency_us": 1500,
+                   "replans": 4, "plans_kept": 96, "rejected": 1, "dropped": 70,
+                   "out_of_order": 2, "last_latency_us": 1500,
                    "last_planning_us": 1200, "last_reason": "kept plan 3"})
         );
         for (st, n) in [

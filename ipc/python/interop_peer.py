@@ -57,7 +57,7 @@ def run(prefix, robot, fingerprint):
 
     sample = pub.loan_uninit()
     sample = sample.write_payload(
-        m.ActionFeedback(fingerprint=fp, plan_id=seq, action=0, kind=m.FEEDBACK_STARTED,
+        m.ActionFeedback(fingerprint=fp, plan_id=seq, seq=1, action=0, kind=m.FEEDBACK_STARTED,
                          time=n, stamp_ns=time.monotonic_ns())
     )
     sample.send()

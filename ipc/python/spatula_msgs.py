@@ -179,6 +179,7 @@ class GoalRequest(ctypes.Structure):
     _fields_ = [
         ("fingerprint", ctypes.c_uint64),
         ("id", ctypes.c_uint64),
+        ("seq", ctypes.c_uint64),  # one more per request this publisher sends
         ("op", ctypes.c_uint32),  # GOAL_ADD or GOAL_WITHDRAW
         ("n_args", ctypes.c_uint32),
         ("predicate", NameBytes),
@@ -187,14 +188,14 @@ class GoalRequest(ctypes.Structure):
 
     @staticmethod
     def type_name() -> str:
-        return "spatula_GoalRequest_v1"
+        return "spatula_GoalRequest_v2"
 
 
-def make_goal(fingerprint: int, id: int, predicate: str, args) -> GoalRequest:
-    """A request to add predicate(args...)."""
+def make_goal(fingerprint: int, id: int, predicate: str, args, seq: int = 0) -> GoalRequest:
+    """A request to add predicate(args...); `seq` is the sender's sequence number."""
     if len(args) > MAX_ARGS:
         raise ValueError(f"more than {MAX_ARGS} args")
-    g = GoalRequest(fingerprint=fingerprint, id=id, op=GOAL_ADD, n_args=len(args))
+    g = GoalRequest(fingerprint=fingerprint, id=id, seq=seq, op=GOAL_ADD, n_args=len(args))
     g.predicate = make_name(predicate)
     for i, a in enumerate(args):
         g.args[i] = make_name(a)
@@ -243,6 +244,7 @@ class ActionFeedback(ctypes.Structure):
         ("fingerprint", ctypes.c_uint64),
         ("incarnation", ctypes.c_uint64),  # of the planner that made the plan
         ("plan_id", ctypes.c_uint64),
+        ("seq", ctypes.c_uint64),  # one more per feedback this publisher sends
         ("action", ctypes.c_uint32),
         ("kind", ctypes.c_uint32),  # FEEDBACK_*
         ("time", ctypes.c_int64),
@@ -251,7 +253,7 @@ class ActionFeedback(ctypes.Structure):
 
     @staticmethod
     def type_name() -> str:
-        return "spatula_ActionFeedback_v2"
+        return "spatula_ActionFeedback_v3"
 
 
 # --- planner status -----------------------------------------------------------------------
@@ -269,12 +271,14 @@ class PlannerStatus(ctypes.Structure):
         ("plans_kept", ctypes.c_uint64),
         ("rejected", ctypes.c_uint64),
         ("incarnation", ctypes.c_uint64),  # as the planner's plans carry it
+        ("dropped", ctypes.c_uint64),  # messages lost in transport (sequence gaps)
+        ("out_of_order", ctypes.c_uint64),  # sequence numbers that went back or repeated
         ("last_reason", ctypes.c_uint8 * REASON_LEN),
     ]
 
     @staticmethod
     def type_name() -> str:
-        return "spatula_PlannerStatus_v2"
+        return "spatula_PlannerStatus_v3"
 
 
 MESSAGES = (Observation, GoalRequest, PlanMessage, ActionFeedback, PlannerStatus)

@@ -55,7 +55,7 @@ def filled_observation():
 
 
 def filled_goal():
-    return m.make_goal(FP, 42, "on", ["cup1", "table1"])
+    return m.make_goal(FP, 42, "on", ["cup1", "table1"], seq=5)
 
 
 def filled_action():
@@ -80,7 +80,7 @@ def filled_plan():
 
 def filled_feedback():
     return m.ActionFeedback(
-        fingerprint=FP, incarnation=0x1122334455667788, plan_id=3, action=0, kind=m.FEEDBACK_SUCCEEDED, time=-5,
+        fingerprint=FP, incarnation=0x1122334455667788, plan_id=3, seq=6, action=0, kind=m.FEEDBACK_SUCCEEDED, time=-5,
         stamp_ns=123_456_789
     )
 
@@ -98,6 +98,8 @@ def filled_status():
         plans_kept=96,
         rejected=1,
         incarnation=0x1122334455667788,
+        dropped=70,
+        out_of_order=2,
     )
     s.last_reason = m.make_text("kept plan 3")
     return s

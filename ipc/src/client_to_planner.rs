@@ -40,12 +40,15 @@ impl GoalOp {
 /// Adds or withdraws a goal `predicate(args...)`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, ZeroCopySend, bytemuck::Pod, bytemuck::Zeroable)]
-#[type_name("spatula_GoalRequest_v1")]
+#[type_name("spatula_GoalRequest_v2")]
 pub struct GoalRequest {
     /// Domain fingerprint ([`crate::fingerprint::fingerprint`]).
     pub fingerprint: u64,
     /// The client's id for this goal (a withdraw names the add it cancels).
     pub id: u64,
+    /// Sequence number of the sending publisher: one more for every request it sends (any
+    /// start; wraps). The planner counts the gaps as requests lost in transport. (New in `_v2`.)
+    pub seq: u64,
     /// [`GoalOp`]: 1 add, 2 withdraw.
     pub op: u32,
     /// How many entries of `args` are used.
@@ -56,7 +59,7 @@ pub struct GoalRequest {
     pub args: [Name; MAX_ARGS],
 }
 
-const _: () = assert!(core::mem::size_of::<GoalRequest>() == 184);
+const _: () = assert!(core::mem::size_of::<GoalRequest>() == 192);
 const _: () = assert!(core::mem::align_of::<GoalRequest>() == 8);
 
 impl GoalRequest {
@@ -95,6 +98,13 @@ impl GoalRequest {
         g.id = id;
         g.op = GoalOp::Withdraw as u32;
         g
+    }
+
+    /// The same request with sequence number `seq` (see [`seq`](Self::seq)).
+    #[must_use]
+    pub fn with_seq(mut self, seq: u64) -> GoalRequest {
+        self.seq = seq;
+        self
     }
 
     /// The operation.

@@ -42,7 +42,7 @@ impl FeedbackKind {
 /// One event of one action of one plan.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, ZeroCopySend, bytemuck::Pod, bytemuck::Zeroable)]
-#[type_name("spatula_ActionFeedback_v2")]
+#[type_name("spatula_ActionFeedback_v3")]
 pub struct ActionFeedback {
     /// Domain fingerprint ([`crate::fingerprint::fingerprint`]).
     pub fingerprint: u64,
@@ -52,6 +52,9 @@ pub struct ActionFeedback {
     pub incarnation: u64,
     /// The plan the action belongs to.
     pub plan_id: u64,
+    /// Sequence number of the sending publisher: one more for every feedback it sends (any
+    /// start; wraps). The planner counts the gaps as feedback lost in transport. (New in `_v3`.)
+    pub seq: u64,
     /// The action's index in that plan's `actions`.
     pub action: u32,
     /// [`FeedbackKind`]: 1 started, 2 succeeded, 3 failed.
@@ -62,11 +65,12 @@ pub struct ActionFeedback {
     pub stamp_ns: u64,
 }
 
-const _: () = assert!(core::mem::size_of::<ActionFeedback>() == 48);
+const _: () = assert!(core::mem::size_of::<ActionFeedback>() == 56);
 const _: () = assert!(core::mem::align_of::<ActionFeedback>() == 8);
 
 impl ActionFeedback {
-    /// Feedback `kind` for action `action` of plan `plan_id` of the planner `incarnation`.
+    /// Feedback `kind` for action `action` of plan `plan_id` of the planner `incarnation`, with
+    /// sequence number 0 (set it with [`with_seq`](Self::with_seq)).
     pub fn new(
         fingerprint: u64,
         incarnation: u64,
@@ -80,11 +84,19 @@ impl ActionFeedback {
             fingerprint,
             incarnation,
             plan_id,
+            seq: 0,
             action,
             kind: kind as u32,
             time,
             stamp_ns,
         }
+    }
+
+    /// The same feedback with sequence number `seq` (see [`seq`](Self::seq)).
+    #[must_use]
+    pub fn with_seq(mut self, seq: u64) -> ActionFeedback {
+        self.seq = seq;
+        self
     }
 
     /// The kind.

@@ -49,7 +49,7 @@ impl PlannerState {
 /// The planner's status and counters.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, ZeroCopySend, bytemuck::Pod, bytemuck::Zeroable)]
-#[type_name("spatula_PlannerStatus_v2")]
+#[type_name("spatula_PlannerStatus_v3")]
 pub struct PlannerStatus {
     /// Domain fingerprint ([`crate::fingerprint::fingerprint`]).
     pub fingerprint: u64,
@@ -77,11 +77,19 @@ pub struct PlannerStatus {
     /// The planner's incarnation, as its plans carry it
     /// ([`PlanMessage::incarnation`](crate::PlanMessage::incarnation)).
     pub incarnation: u64,
+    /// Messages (observations, goals, feedback) lost in transport before the planner could
+    /// read them: the gaps in each publisher's sequence numbers (a subscriber buffer that
+    /// overflowed drops the oldest). (New in `_v3`.)
+    pub dropped: u64,
+    /// Sequence numbers that went back (or repeated) from the same publisher: a publisher that
+    /// started its numbers again, or messages out of order. Never counted as drops. (New in
+    /// `_v3`.)
+    pub out_of_order: u64,
     /// Why the last plan failed or was replaced (free text, may be empty).
     pub last_reason: Text<REASON_LEN>,
 }
 
-const _: () = assert!(core::mem::size_of::<PlannerStatus>() == 248);
+const _: () = assert!(core::mem::size_of::<PlannerStatus>() == 264);
 const _: () = assert!(core::mem::align_of::<PlannerStatus>() == 8);
 
 impl PlannerStatus {

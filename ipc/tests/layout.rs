@@ -135,11 +135,12 @@ fn observation_layout() {
 fn goal_request_layout() {
     assert_eq!(
         (size_of::<GoalRequest>(), align_of::<GoalRequest>()),
-        (184, 8)
+        (192, 8)
     );
     golden!(GoalRequest, filled_goal(), {
         fingerprint: h("efcdab8967452301"),
         id: h("2a00000000000000"),
+        seq: h("0500000000000000"),
         op: h("01000000"),
         n_args: h("02000000"),
         predicate: h("6f6e000000000000000000000000000000000000000000000000000000000000"),
@@ -187,12 +188,13 @@ fn plan_message_layout() {
 fn action_feedback_layout() {
     assert_eq!(
         (size_of::<ActionFeedback>(), align_of::<ActionFeedback>()),
-        (48, 8)
+        (56, 8)
     );
     golden!(ActionFeedback, filled_feedback(), {
         fingerprint: h("efcdab8967452301"),
         incarnation: h("8877665544332211"),
         plan_id: h("0300000000000000"),
+        seq: h("0600000000000000"),
         action: h("00000000"),
         kind: h("02000000"),
         time: h("fbffffffffffffff"),
@@ -204,7 +206,7 @@ fn action_feedback_layout() {
 fn planner_status_layout() {
     assert_eq!(
         (size_of::<PlannerStatus>(), align_of::<PlannerStatus>()),
-        (248, 8)
+        (264, 8)
     );
     golden!(PlannerStatus, filled_status(), {
         fingerprint: h("efcdab8967452301"),
@@ -219,6 +221,8 @@ fn planner_status_layout() {
         plans_kept: h("6000000000000000"),
         rejected: h("0100000000000000"),
         incarnation: h("8877665544332211"),
+        dropped: h("4600000000000000"),
+        out_of_order: h("0200000000000000"),
         last_reason: h(concat!(
             "6b65707420706c616e2033000000000000000000000000000000000000000000",
             "0000000000000000000000000000000000000000000000000000000000000000",
@@ -253,7 +257,7 @@ fn type_names() {
     );
     assert_eq!(
         <GoalRequest as Message>::type_name(),
-        "spatula_GoalRequest_v1"
+        "spatula_GoalRequest_v2"
     );
     assert_eq!(
         <PlanMessage as Message>::type_name(),
@@ -261,11 +265,11 @@ fn type_names() {
     );
     assert_eq!(
         <ActionFeedback as Message>::type_name(),
-        "spatula_ActionFeedback_v2"
+        "spatula_ActionFeedback_v3"
     );
     assert_eq!(
         <PlannerStatus as Message>::type_name(),
-        "spatula_PlannerStatus_v2"
+        "spatula_PlannerStatus_v3"
     );
 }
 
@@ -306,7 +310,10 @@ fn write_layout_json() {
     );
     structs.insert(
         "GoalRequest".into(),
-        offsets!(GoalRequest, [fingerprint, id, op, n_args, predicate, args]),
+        offsets!(
+            GoalRequest,
+            [fingerprint, id, seq, op, n_args, predicate, args]
+        ),
     );
     structs.insert(
         "PlannedAction".into(),
@@ -349,6 +356,7 @@ fn write_layout_json() {
                 fingerprint,
                 incarnation,
                 plan_id,
+                seq,
                 action,
                 kind,
                 time,
@@ -373,6 +381,8 @@ fn write_layout_json() {
                 plans_kept,
                 rejected,
                 incarnation,
+                dropped,
+                out_of_order,
                 last_reason
             ]
         ),

@@ -180,9 +180,10 @@ def run(prefix, robot):
             lambda: next((p for p in c.plans if p["plan_id"] == counted["plan_id"]), None),
         )
 
-        c.send(c.goal_pub, c.goal_notifier, m.GoalRequest(fingerprint=fp, id=0,
+        # Goal requests are numbered per publisher (the planner counts the gaps as lost).
+        c.send(c.goal_pub, c.goal_notifier, m.GoalRequest(fingerprint=fp, id=0, seq=1,
                                                           op=m.GOAL_WITHDRAW))
-        c.send(c.goal_pub, c.goal_notifier, m.make_goal(fp, 100, "on", ["cup1", "table1"]))
+        c.send(c.goal_pub, c.goal_notifier, m.make_goal(fp, 100, "on", ["cup1", "table1"], seq=2))
         replanned = c.until(
             "plan for goal 100",
             lambda: next(

@@ -132,6 +132,10 @@ pub struct Counters {
     pub timeouts: u64,
     /// Planning runs cancelled (a newer input made them moot, or the process was ending).
     pub cancelled: u64,
+    /// Messages lost in transport: the gaps in the publishers' sequence numbers.
+    pub dropped: u64,
+    /// Sequence numbers that went back or repeated (a publisher restarted, or a reorder).
+    pub out_of_order: u64,
 }
 
 /// A planning run handed out by [`Session::take_run`]: the problem as the world is now, and
@@ -801,6 +805,8 @@ impl Session {
         s.plans_kept = self.counters.plans_kept;
         s.rejected = self.counters.rejected;
         s.incarnation = self.incarnation;
+        s.dropped = self.counters.dropped;
+        s.out_of_order = self.counters.out_of_order;
         s.set_reason(&self.reason);
         out.push(Output::Status(Box::new(s)));
     }

@@ -85,6 +85,7 @@ pub fn run_control(program: &Program, cfg: &ControlConfig) -> Result<u64, IpcErr
         failed_once: false,
         completed: 0,
         done_through: None,
+        seq: 0,
     };
     // Woken by a plan (the planner also wakes us with the latched one when we join), or when
     // the running action ends; otherwise asleep. SIGINT/SIGTERM end the wait.
@@ -139,9 +140,17 @@ struct Sim<'a> {
     /// From the planner's latest status: its incarnation and plan, and the first action of
     /// that plan not done yet.
     done_through: Option<(u64, u64, usize)>,
+    /// The sequence number of the last feedback sent.
+    seq: u64,
 }
 
 impl Sim<'_> {
+    /// The next feedback sequence number.
+    fn next_seq(&mut self) -> u64 {
+        self.seq = self.seq.wrapping_add(1);
+        self.seq
+    }
+
     /// Takes a plan in, if it is a new one.
     fn offer(&mut self, m: &PlanMessage) {
         let same = |p: &PlanMessage| p.plan_id == m.plan_id && p.incarnation == m.incarnation;
@@ -200,7 +209,8 @@ impl Sim<'_> {
                 kind,
                 t,
                 now_ns(),
-            );
+            )
+            .with_seq(self.next_seq());
             if self.cfg.verbose {
                 println!(
                     "[control] {} {}",
@@ -245,7 +255,9 @@ impl Sim<'_> {
             FeedbackKind::Started,
             t,
             now_ns(),
-        );
+        )
+        .with_seq(self.seq.wrapping_add(1));
+        self.seq = fb.seq;
         if self.cfg.verbose {
             println!("[control] start   {text}");
         }

@@ -34,7 +34,9 @@ pub fn filled_observation() -> Observation {
 }
 
 pub fn filled_goal() -> GoalRequest {
-    GoalRequest::add(FP, 42, name("on"), &[name("cup1"), name("table1")]).unwrap()
+    GoalRequest::add(FP, 42, name("on"), &[name("cup1"), name("table1")])
+        .unwrap()
+        .with_seq(5)
 }
 
 pub fn filled_action() -> PlannedAction {
@@ -73,6 +75,7 @@ pub fn filled_feedback() -> ActionFeedback {
         -5,
         123_456_789,
     )
+    .with_seq(6)
 }
 
 pub fn filled_status() -> PlannerStatus {
@@ -85,6 +88,8 @@ pub fn filled_status() -> PlannerStatus {
     s.plans_kept = 96;
     s.rejected = 1;
     s.incarnation = 0x1122_3344_5566_7788;
+    s.dropped = 70;
+    s.out_of_order = 2;
     s.set_reason("kept plan 3");
     s
 }
