@@ -522,6 +522,12 @@ impl Peer {
         self.ports.observations.send(o).expect("send observation");
     }
 
+    /// How many observations were numbered so far ([`next_seq`](Self::next_seq) starts at 1,
+    /// and every test sends each number once).
+    pub fn observations_sent(&self) -> u64 {
+        self.seq
+    }
+
     /// The next goal request sequence number.
     pub fn next_goal_seq(&mut self) -> u64 {
         self.goal_seq += 1;

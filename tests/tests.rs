@@ -25,6 +25,8 @@ mod ipc_planning;
 mod ipc_idle;
 // A flood of bad messages: each counted, logged at a bounded rate with a summary.
 mod ipc_flood;
+// Messages lost in transport (a flood faster than the buffer): counted from sequence gaps.
+mod ipc_drops;
 // A restarted control resumes at the first action not done.
 mod ipc_resume;
 // Processes that die and come back: perception killed and restarted; serve over stale resources.

@@ -425,13 +425,32 @@ impl<T: Message> Outbox<T> {
     /// # Errors
     /// [`IpcError::Loan`], [`IpcError::Send`], [`IpcError::Notify`].
     pub fn send(&self, msg: &T) -> Result<usize, IpcError> {
+        let delivered = self.publish(msg)?;
+        self.notify()?;
+        Ok(delivered)
+    }
+
+    /// Publishes a copy of `msg` without waking the listeners (see [`notify`](Self::notify)):
+    /// for a sender that publishes a burst and wakes the subscribers once. Returns how many
+    /// subscribers got it.
+    ///
+    /// # Errors
+    /// [`IpcError::Loan`], [`IpcError::Send`].
+    pub fn publish(&self, msg: &T) -> Result<usize, IpcError> {
         let sample = self.publisher.loan_uninit()?;
         // write_payload copies every byte of `T`, padding included (there is none: Pod), so a
         // reused chunk keeps nothing of the previous message.
         let sample = sample.write_payload(*msg);
-        let delivered = sample.send()?;
+        Ok(sample.send()?)
+    }
+
+    /// Wakes the listeners: the subscribers then take in what was published.
+    ///
+    /// # Errors
+    /// [`IpcError::Notify`].
+    pub fn notify(&self) -> Result<(), IpcError> {
         self.notifier.notify()?;
-        Ok(delivered)
+        Ok(())
     }
 
     /// Connects to subscribers that appeared since the last send, delivering the history to
