@@ -88,12 +88,14 @@ pub fn run(args: &ServeArgs) -> u8 {
         Ok(summary) => {
             let c = summary.counters;
             tracing::info!(
-                "stopped: {} observations, {} replans, {} plans kept, {} rejected, {} planning \
-                 time-outs, {} planning runs cancelled",
+                "stopped: {} observations, {} replans, {} plans kept, {} rejected, {} lost in \
+                 transport, {} out of order, {} planning time-outs, {} planning runs cancelled",
                 c.observations,
                 c.replans,
                 c.plans_kept,
                 c.rejected,
+                c.dropped,
+                c.out_of_order,
                 c.timeouts,
                 c.cancelled
             );

@@ -520,10 +520,20 @@ impl<T: Message> Inbox<T> {
     /// # Errors
     /// [`IpcError::Wait`], [`IpcError::Receive`].
     pub fn drain(&self, mut f: impl FnMut(&T)) -> Result<usize, IpcError> {
+        self.drain_from(|_, m| f(m))
+    }
+
+    /// As [`drain`](Self::drain), but hands `f` the sender of each sample too: iceoryx2's id of
+    /// the publisher port, from the sample's header (unique per port; a restarted process has
+    /// a new one).
+    ///
+    /// # Errors
+    /// As [`drain`](Self::drain).
+    pub fn drain_from(&self, mut f: impl FnMut(u128, &T)) -> Result<usize, IpcError> {
         self.listener.try_wait(|_| {})?;
         let mut n = 0;
         while let Some(sample) = self.subscriber.receive()? {
-            f(sample.payload());
+            f(sample.header().publisher_id().value(), sample.payload());
             n += 1;
         }
         Ok(n)

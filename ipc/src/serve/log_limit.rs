@@ -3,7 +3,8 @@
 //! `feedback`), the first [`PER_WINDOW`] refusals of each one-second window are logged in full;
 //! the rest are counted and summed up in one line when the window is over ("1 234 similar
 //! rejected in the last second"), at the next refusal or [`flush`](RejectLog::flush). Every
-//! refusal is still counted in the status.
+//! refusal is still counted in the status. The same limiter, with its own words
+//! ([`RejectLog::new`]), bounds the warnings about messages lost in transport.
 
 use std::time::{Duration, Instant};
 
@@ -23,12 +24,33 @@ struct Kind {
 }
 
 /// The rate limiter (see the [module docs](self)).
-#[derive(Debug, Default)]
+#[derive(Debug)]
 pub struct RejectLog {
     kinds: Vec<Kind>,
+    /// What a line in full starts with (`rejected`).
+    label: &'static str,
+    /// What the summary line counts (`N similar rejected in the last second`).
+    noun: &'static str,
+}
+
+impl Default for RejectLog {
+    fn default() -> Self {
+        RejectLog::new("rejected", "rejected")
+    }
 }
 
 impl RejectLog {
+    /// A limiter whose lines in full read `<label>: <reason>` and whose summaries read
+    /// `N similar <noun> in the last second (...)`. The [`Default`] is for refusals
+    /// (`rejected`, `rejected`).
+    pub fn new(label: &'static str, noun: &'static str) -> RejectLog {
+        RejectLog {
+            kinds: Vec::new(),
+            label,
+            noun,
+        }
+    }
+
     /// Logs (or counts) the refusal `reason` at `now`.
     pub fn reject(&mut self, reason: &str, now: Instant) {
         self.flush(now);
@@ -49,7 +71,7 @@ impl RejectLog {
         let k = &mut self.kinds[i];
         if k.logged < PER_WINDOW {
             k.logged += 1;
-            tracing::warn!("rejected: {reason}");
+            tracing::warn!("{}: {reason}", self.label);
         } else {
             k.suppressed += 1;
             k.last = reason.to_string();
@@ -58,13 +80,14 @@ impl RejectLog {
 
     /// Ends the windows over at `now`, logging the summary of each that suppressed lines.
     pub fn flush(&mut self, now: Instant) {
+        let noun = self.noun;
         self.kinds.retain(|k| {
             if now.duration_since(k.since) < WINDOW {
                 return true;
             }
             if k.suppressed > 0 {
                 tracing::warn!(
-                    "{} similar rejected in the last second ({} messages; the last: {})",
+                    "{} similar {noun} in the last second ({} messages; the last: {})",
                     grouped(k.suppressed),
                     k.name,
                     k.last

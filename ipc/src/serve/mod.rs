@@ -15,6 +15,7 @@
 pub mod inputs;
 pub mod log_limit;
 pub mod planning;
+pub mod sequence;
 pub mod session;
 
 use std::time::{Duration, Instant};
@@ -25,7 +26,7 @@ use spatula_core::model::Program;
 use crate::fingerprint::fingerprint;
 use crate::joined::Joined;
 use crate::services::{config_with_prefix, node, Transport};
-use crate::{ActionFeedback, GoalRequest, Inbox, IpcError, Observation};
+use crate::{ActionFeedback, GoalRequest, Inbox, IpcError, Observation, Topic};
 use planning::planning_thread;
 use session::{Input, SessionConfig};
 
@@ -162,22 +163,48 @@ fn io_thread(
         None => None,
     };
     let mut failure: Option<IpcError> = None;
+    // Every sample's sequence number is checked before the sample is: what the buffers lost
+    // is counted whatever the messages' faults (`sequence`).
+    let mut seqs = sequence::SeqTracker::new();
     let result = waitset.wait_and_process(|id| {
         let now = Instant::now();
         let send = |input: Input| tx.send(input).is_ok();
         let mut ok = true;
+        let mut follow = |topic: Topic, publisher: u128, seq: u64| -> bool {
+            match seqs.step(topic, publisher, seq) {
+                sequence::Step::First | sequence::Step::Next => true,
+                step => send(Input::Sequence {
+                    topic,
+                    publisher,
+                    seq,
+                    step,
+                }),
+            }
+        };
         if id.has_event_from(&obs_guard) {
-            if let Err(e) = observations.drain(|m| ok &= send(reader.observation(m, now))) {
+            let r = observations.drain_from(|from, m| {
+                ok &= follow(Topic::Observation, from, m.seq);
+                ok &= send(reader.observation(m, now));
+            });
+            if let Err(e) = r {
                 failure = Some(e);
             }
         }
         if id.has_event_from(&goal_guard) {
-            if let Err(e) = goals.drain(|m| ok &= send(reader.goal(m, now))) {
+            let r = goals.drain_from(|from, m| {
+                ok &= follow(Topic::Goal, from, m.seq);
+                ok &= send(reader.goal(m, now));
+            });
+            if let Err(e) = r {
                 failure = Some(e);
             }
         }
         if id.has_event_from(&fb_guard) {
-            if let Err(e) = feedback.drain(|m| ok &= send(reader.feedback(m))) {
+            let r = feedback.drain_from(|from, m| {
+                ok &= follow(Topic::Feedback, from, m.seq);
+                ok &= send(reader.feedback(m));
+            });
+            if let Err(e) = r {
                 failure = Some(e);
             }
         }

@@ -63,6 +63,19 @@ pub enum Input {
         /// One line: which message, what was wrong.
         reason: String,
     },
+    /// What a message's sequence number says of the messages its publisher sent before it
+    /// (see [`super::sequence`]): some were lost in transport, or the numbers went back.
+    Sequence {
+        /// The topic.
+        topic: crate::Topic,
+        /// The publisher (iceoryx2's port id).
+        publisher: u128,
+        /// The message's number.
+        seq: u64,
+        /// What it shows: [`Step::Gap`](super::sequence::Step::Gap) or
+        /// [`Step::Back`](super::sequence::Step::Back) (the others are not sent).
+        step: super::sequence::Step,
+    },
 }
 
 /// What the session publishes.
@@ -189,6 +202,8 @@ pub struct Session {
     suspect: Vec<(ObjectId, u32)>,
     /// Warnings about refused messages, rate-limited.
     reject_log: super::log_limit::RejectLog,
+    /// Warnings about messages lost in transport or out of order, rate-limited.
+    loss_log: super::log_limit::RejectLog,
     /// Counters and figures.
     pub counters: Counters,
 }
@@ -231,6 +246,7 @@ impl Session {
             settled_ns: 0,
             suspect: Vec::new(),
             reject_log: super::log_limit::RejectLog::default(),
+            loss_log: super::log_limit::RejectLog::new("lost in transport", "reports of losses"),
             counters: Counters::default(),
         }
     }
@@ -336,6 +352,7 @@ impl Session {
     /// before the next planning run.
     pub fn apply(&mut self, inputs: Vec<Input>) {
         self.reject_log.flush(Instant::now());
+        self.loss_log.flush(Instant::now());
         // A burst of observations of one support: only the latest counts.
         let latest: Vec<usize> = inputs
             .iter()
@@ -379,6 +396,12 @@ impl Session {
                     self.feedback(plan_id, action, kind);
                 }
                 Input::Rejected { reason } => self.reject(reason),
+                Input::Sequence {
+                    topic,
+                    publisher,
+                    seq,
+                    step,
+                } => self.sequence(topic, publisher, seq, step),
             }
         }
         if observed && !changed && self.dirty.is_none() {
@@ -402,6 +425,38 @@ impl Session {
         self.counters.rejected += 1;
         self.reject_log.reject(&reason, Instant::now());
         self.reason = reason;
+    }
+
+    /// Counts what a sequence number showed, and reports it (rate-limited).
+    fn sequence(
+        &mut self,
+        topic: crate::Topic,
+        publisher: u128,
+        seq: u64,
+        step: super::sequence::Step,
+    ) {
+        use super::sequence::Step;
+        let what = match step {
+            Step::Gap { after, lost } => {
+                self.counters.dropped = self.counters.dropped.saturating_add(lost);
+                format!(
+                    "{} messages of publisher {publisher:#x}: #{seq} came after #{after} ({} \
+                     lost so far, all publishers)",
+                    super::log_limit::grouped(lost),
+                    super::log_limit::grouped(self.counters.dropped)
+                )
+            }
+            Step::Back { after } => {
+                self.counters.out_of_order += 1;
+                format!(
+                    "none, but publisher {publisher:#x} went back from #{after} to #{seq} \
+                     (restarted its numbering, or out of order)"
+                )
+            }
+            Step::First | Step::Next => return,
+        };
+        let reason = format!("{}: {what}", topic.suffix());
+        self.loss_log.reject(&reason, Instant::now());
     }
 
     /// Adds (`Some`) or withdraws (`None`) goal `id`; true if the goals changed. Re-adding a
@@ -779,6 +834,7 @@ impl Session {
     /// Logs what the rate limit of warnings still holds back (call it at the end).
     pub fn flush_log(&mut self) {
         self.reject_log.flush_all();
+        self.loss_log.flush_all();
     }
 
     /// Appends the status as it is now.
@@ -1019,6 +1075,31 @@ mod tests {
         let st = last_status(&out);
         assert_eq!(st.rejected, 1);
         assert!(st.last_reason.as_str().unwrap().contains("not finite"));
+    }
+
+    #[test]
+    fn losses_and_numbers_that_go_back_are_counted_in_the_status() {
+        use crate::serve::sequence::Step;
+        let (_, mut s, _) = started();
+        let mut out = Vec::new();
+        let seqd = |step| Input::Sequence {
+            topic: crate::Topic::Goal,
+            publisher: 3,
+            seq: 10,
+            step,
+        };
+        s.handle(
+            vec![
+                seqd(Step::Gap { after: 2, lost: 7 }),
+                seqd(Step::Back { after: 12 }),
+                seqd(Step::Gap { after: 10, lost: 5 }),
+            ],
+            &mut out,
+        );
+        let st = last_status(&out);
+        assert_eq!((st.dropped, st.out_of_order), (12, 1));
+        assert_eq!((st.rejected, st.replans), (0, 0), "nothing else changes");
+        assert!(plans(&out).is_empty());
     }
 
     #[test]
