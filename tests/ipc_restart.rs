@@ -1,5 +1,6 @@
 //! Processes that die and come back: a perception process SIGKILLed and restarted while the
-//! planner runs on; a planner started over the stale resources of a SIGKILLed one.
+//! planner runs on; a planner started over the stale resources of a SIGKILLed one; a restarted
+//! planner that resumes from the world as perception last saw it (issue 10, item 8).
 
 use std::time::Duration;
 
@@ -110,5 +111,61 @@ fn ipc_restart_serve_over_the_stale_resources_of_a_killed_serve() {
     });
     // One replan for both goal requests, or two if they arrived apart.
     assert!((1..=2).contains(&s.replans), "{}", peer.seen.summary());
+    bus.assert_alive(new);
+}
+
+#[test]
+fn ipc_restart_serve_resumes_from_the_latest_observation_without_perception_sending_again() {
+    let files = exp1();
+    let fp = fingerprint_of(&files);
+    let mut bus = Bus::new("resumeobs");
+    // The peer plays perception: it publishes, and hands its history to whoever joins.
+    let mut peer = Peer::new(&bus, fp);
+    let old = bus.serve(&files, &[]);
+    let first = peer.plan_after(0, SECS(10));
+    // The knife was moved 10 cm: seen twice (apart: a burst counts once), the planner believes
+    // it and replans.
+    for n in 1..=2 {
+        let seq = peer.next_seq();
+        peer.send_obs(&table1(fp, seq, 10));
+        peer.status_where("the moved knife to be counted", SECS(5), |s| {
+            s.observations >= n
+        });
+    }
+    let moved = peer.plan_after(first.plan_id, SECS(10));
+    let last = peer.observations_sent();
+    assert_eq!(moved.observation_seq, last, "{}", peer.seen.summary());
+    assert_ne!(
+        action_texts(&moved),
+        action_texts(&first),
+        "the moved knife should change the plan"
+    );
+
+    bus.proc(old).kill9();
+    peer.seen = Seen::default();
+    let new = bus.serve(&files, &[]);
+    let plan = peer.plan_after(0, SECS(10));
+    assert_eq!(
+        peer.observations_sent(),
+        last,
+        "perception published nothing since"
+    );
+    assert_eq!(
+        plan.observation_seq,
+        last,
+        "the new planner's first plan should be made from perception's latest observation; \
+         it was made from #{} ({:?})",
+        plan.observation_seq,
+        action_texts(&plan)
+    );
+    assert_eq!(
+        action_texts(&plan),
+        action_texts(&moved),
+        "the same world, the same plan"
+    );
+    let s = peer.status_where("the status of the first plan", SECS(5), |s| {
+        s.plan_id == plan.plan_id
+    });
+    assert_eq!((s.replans, s.rejected), (0, 0), "{}", peer.seen.summary());
     bus.assert_alive(new);
 }
