@@ -45,6 +45,15 @@ pub struct ServeArgs {
     /// Stop after this many milliseconds [default: until SIGINT/SIGTERM]
     #[arg(long, value_name = "MS")]
     pub run_ms: Option<u64>,
+    /// When perception runs at start: how long the first plan waits, at most, for the
+    /// observations it published before (handed over at once by a perception that listens for
+    /// joiners)
+    #[arg(long, value_name = "MS", default_value_t = history_wait_ms_default())]
+    pub history_wait_ms: u64,
+}
+
+fn history_wait_ms_default() -> u64 {
+    u64::try_from(spatula_ipc::serve::DEFAULT_HISTORY_WAIT.as_millis()).unwrap_or(u64::MAX)
 }
 
 impl ServeArgs {
@@ -56,6 +65,7 @@ impl ServeArgs {
         c.session.confirmations = self.confirm;
         c.session.planning_timeout = Some(Duration::from_millis(self.timeout_ms));
         c.run_for = self.run_ms.map(Duration::from_millis);
+        c.history_wait = Duration::from_millis(self.history_wait_ms);
         c
     }
 }

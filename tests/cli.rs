@@ -23,6 +23,7 @@ const COMMANDS: &[(&[&str], &[&str])] = &[
             "--confirm <N>",
             "--timeout-ms <MS>",
             "--run-ms <MS>",
+            "--history-wait-ms <MS>",
         ],
     ),
     (&["sim"], &["perception", "control"]),
@@ -103,6 +104,12 @@ fn the_defaults_shown_are_the_ones_used() {
             defaults
                 .planning_timeout
                 .map_or(0, |d| d.as_millis())
+                .to_string(),
+        ),
+        (
+            "--history-wait-ms",
+            spatula_ipc::serve::DEFAULT_HISTORY_WAIT
+                .as_millis()
                 .to_string(),
         ),
     ] {

@@ -167,5 +167,11 @@ fn ipc_restart_serve_resumes_from_the_latest_observation_without_perception_send
         s.plan_id == plan.plan_id
     });
     assert_eq!((s.replans, s.rejected), (0, 0), "{}", peer.seen.summary());
+    assert_eq!(s.observations, 2, "both observations of the history");
+    let log = bus.proc(new).log();
+    assert!(
+        log.contains("resuming from 2 observation(s)"),
+        "the new planner should say what it resumed from:\n{log}"
+    );
     bus.assert_alive(new);
 }

@@ -16,6 +16,7 @@ use std::time::{Duration, Instant};
 use iceoryx2::prelude::*;
 use spatula_core::lang::{self, Source};
 use spatula_core::model::Program;
+use spatula_ipc::joined::Joined;
 use spatula_ipc::services::{config_with_prefix, node, remove_shm_files, unique_prefix, Transport};
 use spatula_ipc::{
     GoalRequest, Inbox, Name, Observation, ObservedObject, Outbox, PlanMessage, PlannerState,
@@ -478,12 +479,15 @@ impl Seen {
     }
 }
 
-/// The test process as a peer on the bus: a node, its ports, and what it has received.
+/// The test process as a peer on the bus: a node, its ports, and what it has received. It plays
+/// perception too: while it waits, it hands its observations' history to a planner that joins.
 pub struct Peer {
     /// The fingerprint everything is checked against.
     pub fp: u64,
     /// The ports.
     pub ports: Ports,
+    /// Woken when a subscriber of a topic with history joins.
+    joined: Joined,
     /// What arrived.
     pub seen: Seen,
     seq: u64,
@@ -501,9 +505,11 @@ impl Peer {
             plans: Inbox::open(&n, &bus.robot).expect("plan inbox"),
             status: Inbox::open(&n, &bus.robot).expect("status inbox"),
         };
+        let joined = Joined::open(&n, &bus.robot).expect("joined listener");
         Peer {
             fp,
             ports,
+            joined,
             seen: Seen::default(),
             seq: 0,
             goal_seq: 0,
@@ -598,6 +604,9 @@ impl Peer {
                 let _s = waitset
                     .attach_notification(self.ports.status.listener())
                     .expect("attach");
+                let _j = waitset
+                    .attach_notification(self.joined.listener())
+                    .expect("attach");
                 let now = Instant::now();
                 let wait = next_tick
                     .min(until)
@@ -606,6 +615,12 @@ impl Peer {
                 waitset
                     .wait_and_process_once_with_timeout(|_| CallbackProgression::Stop, wait)
                     .expect("wait");
+            }
+            if self.joined.take().expect("joined events") {
+                self.ports
+                    .observations
+                    .hand_history()
+                    .expect("hand the observations' history");
             }
             Self::drain(&self.ports, &mut self.seen, self.fp);
             if let Some(v) = check(&self.seen) {

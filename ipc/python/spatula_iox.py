@@ -35,13 +35,13 @@ def open_topic(node, robot, topic, cls):
     return svc, ev
 
 
-# The event service a subscriber of the planner's latched topics (plan, status) notifies once
-# it exists, so that the planner hands it their history at once (see ipc/src/joined.rs).
-JOINED = {"max_notifiers": 16, "max_listeners": 2, "max_nodes": 32}
+# The event service a subscriber of a topic with history (observation, plan, status) notifies
+# once it exists, so that the publishers hand it their history at once (see ipc/src/joined.rs).
+JOINED = {"max_notifiers": 16, "max_listeners": 8, "max_nodes": 32}
 
 
 def announce_joined(node, robot):
-    """Tells the planner of `robot` that this node subscribed to its plans or status."""
+    """Tells the publishers of `robot` that this node subscribed to a topic with history."""
     name = iox2.ServiceName.new(f"spatula/{robot}/joined")
     ev = (
         node.service_builder(name)

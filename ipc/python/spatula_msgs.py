@@ -49,7 +49,7 @@ _BASE_QOS = dict(
     max_nodes=16,
 )
 QOS = {
-    "observation": dict(_BASE_QOS, history_size=1, subscriber_max_buffer_size=4),
+    "observation": dict(_BASE_QOS, history_size=4, subscriber_max_buffer_size=4),
     "goal": dict(_BASE_QOS, subscriber_max_buffer_size=64, max_publishers=4, max_subscribers=2),
     "plan": dict(_BASE_QOS, history_size=1),
     "feedback": dict(_BASE_QOS, subscriber_max_buffer_size=16),

@@ -1,14 +1,17 @@
-//! "A subscriber joined": how the planner learns that a process subscribed to its latched
-//! topics (plans, status), so that it hands them their history at once instead of polling for
-//! late joiners.
+//! "A subscriber joined": how a publisher learns that a process subscribed to a topic with
+//! history (the planner's plans and status, perception's observations), so that it hands the
+//! history at once instead of polling for late joiners.
 //!
-//! iceoryx2 hands a new subscriber the history only when the publisher updates its connections
-//! (or sends again), and nothing tells the publisher a subscriber appeared. So every [`Inbox`]
-//! of a latched topic, once its subscriber exists, notifies the event service
-//! `spatula/<robot>/joined` (no payload); the planner listens to it in its WaitSet and, woken,
-//! updates the connections of its outboxes and notifies their listeners. The planner thus
-//! sleeps for as long as nothing arrives. A peer in another language does the same
-//! (`announce_joined` in `ipc/python/spatula_iox.py`).
+//! iceoryx2 0.10 hands a new subscriber the history only when the publisher updates its
+//! connections (`update_connections`, also part of every send), and nothing tells the
+//! publisher a subscriber appeared. So every [`Inbox`] of a topic with history, once its
+//! subscriber exists, notifies the event service `spatula/<robot>/joined` (no payload); the
+//! planner and perception listen to it in their WaitSets and, woken, update the connections of
+//! their outboxes and notify their listeners (`Outbox::hand_history`). They thus sleep for as
+//! long as nothing arrives, and a restarted planner gets perception's last observations without
+//! perception publishing again. A peer in another language does the same (`announce_joined` in
+//! `ipc/python/spatula_iox.py`); a publisher that does not listen hands its history with its
+//! next send only.
 //!
 //! [`Inbox`]: crate::Inbox
 
@@ -24,9 +27,9 @@ pub const SUFFIX: &str = "joined";
 /// announces itself).
 const MAX_NOTIFIERS: usize = 16;
 
-/// Listeners the service allows (the planner; a second one while a restarted planner replaces
-/// a dead one).
-const MAX_LISTENERS: usize = 2;
+/// Listeners the service allows: the planner (and a second one while a restarted planner
+/// replaces a dead one), perception processes, test peers.
+const MAX_LISTENERS: usize = 8;
 
 /// Nodes the service allows.
 const MAX_NODES: usize = 32;
@@ -55,7 +58,7 @@ fn open(node: &Node<Transport>, robot: &str) -> Result<Event, IpcError> {
         })
 }
 
-/// Tells the planner of `robot` that a subscriber of its latched topics joined.
+/// Tells the publishers of `robot` that a subscriber of a topic with history joined.
 ///
 /// # Errors
 /// [`IpcError`] from the service, the notifier or the notification.
@@ -66,7 +69,7 @@ pub fn announce(node: &Node<Transport>, robot: &str) -> Result<(), IpcError> {
     Ok(())
 }
 
-/// The planner's end: a listener woken when a subscriber joined.
+/// A publisher's end (the planner's, perception's): a listener woken when a subscriber joined.
 pub struct Joined {
     listener: Listener<Transport>,
     _event: Event,

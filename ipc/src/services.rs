@@ -7,15 +7,16 @@
 //!
 //! | topic | service | direction | QoS |
 //! |---|---|---|---|
-//! | [`Topic::Observation`] | `spatula/<robot>/observation` | perception → planner | safe overflow, history 1, buffer 4 |
+//! | [`Topic::Observation`] | `spatula/<robot>/observation` | perception → planner | safe overflow, history 4, buffer 4 |
 //! | [`Topic::Goal`] | `spatula/<robot>/goal` | clients → planner | safe overflow, history 0, buffer 64 (2 × `MAX_GOALS`) |
 //! | [`Topic::Plan`] | `spatula/<robot>/plan` | planner → control | safe overflow, history 1 (latched), buffer 2 |
 //! | [`Topic::Feedback`] | `spatula/<robot>/feedback` | control → planner | safe overflow, history 0, buffer 16 |
 //! | [`Topic::Status`] | `spatula/<robot>/status` | planner → monitors | safe overflow, history 1 (latched), buffer 2 |
 //!
 //! Besides, the event service `spatula/<robot>/joined` (no payload, see [`crate::joined`]): a
-//! new subscriber of the plans or the status notifies it, and the planner hands it their
-//! history at once.
+//! new subscriber of a topic with history (observations, plans, status) notifies it, and the
+//! publishers (perception, the planner) hand it their history at once. A restarted planner thus
+//! gets perception's last observations without perception publishing again.
 //!
 //! Every peer must create or open a service with the same [`Qos`] (or weaker requirements):
 //! QoS given on open are minimum requirements, checked against the creator's.
@@ -179,10 +180,15 @@ impl Topic {
         }
     }
 
-    /// Whether the planner publishes the topic with history (plans, status): a new subscriber
-    /// announces itself ([`crate::joined`]) to be handed it.
+    /// Whether the planner publishes the topic with history (plans, status).
     pub fn latched_by_planner(self) -> bool {
         matches!(self, Topic::Plan | Topic::Status)
+    }
+
+    /// Whether the topic's publishers keep a history (observations, plans, status): a new
+    /// subscriber announces itself ([`crate::joined`]) to be handed it.
+    pub fn has_history(self) -> bool {
+        self.qos().history_size > 0
     }
 
     /// The topic's QoS (see the table in the [module docs](self)).
@@ -197,8 +203,11 @@ impl Topic {
             max_nodes: 16,
         };
         match self {
+            // History as deep as the buffer: a planner that starts (or restarts) while perception
+            // runs gets its last 4 observations, the latest of each support as long as
+            // perception observes at most 4 supports per round.
             Topic::Observation => Qos {
-                history_size: 1,
+                history_size: 4,
                 subscriber_max_buffer_size: 4,
                 ..base
             },
@@ -492,8 +501,9 @@ impl<T: Message> Inbox<T> {
         let (pubsub, event) = open_services::<T>(node, robot)?;
         let subscriber = pubsub.subscriber_builder().create()?;
         let listener = event.listener_builder().create()?;
-        if T::TOPIC.latched_by_planner() {
-            // The planner hands us its latest plan or status as soon as it hears of us.
+        if T::TOPIC.has_history() {
+            // The publishers (the planner, perception) hand us their history as soon as they
+            // hear of us.
             crate::joined::announce(node, robot)?;
         }
         Ok(Inbox {
@@ -502,6 +512,11 @@ impl<T: Message> Inbox<T> {
             _event: event,
             _pubsub: pubsub,
         })
+    }
+
+    /// How many publishers the topic has now (of every process on the bus).
+    pub fn publishers(&self) -> usize {
+        self._pubsub.dynamic_config().number_of_publishers()
     }
 
     /// The listener, to attach to a [`WaitSet`]

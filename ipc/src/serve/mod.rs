@@ -41,7 +41,16 @@ pub struct ServeConfig {
     pub session: SessionConfig,
     /// Stop after this long (tests and demos); `None` runs until SIGINT/SIGTERM.
     pub run_for: Option<Duration>,
+    /// How long the first plan waits, when perception is running at start, for the
+    /// observations it published before (its history, see [`DEFAULT_HISTORY_WAIT`]).
+    pub history_wait: Duration,
 }
+
+/// How long a starting planner waits for perception's history before its first plan, when the
+/// observation topic has publishers: they hand it over as soon as they hear the planner joined
+/// (`spatula/<robot>/joined`), in well under a millisecond; the wait only lasts this long when
+/// a publisher does not listen for joiners (it then hands its history with its next send).
+pub const DEFAULT_HISTORY_WAIT: Duration = Duration::from_millis(500);
 
 impl ServeConfig {
     /// Defaults for `robot` under `prefix`.
@@ -51,6 +60,7 @@ impl ServeConfig {
             prefix: prefix.into(),
             session: SessionConfig::default(),
             run_for: None,
+            history_wait: DEFAULT_HISTORY_WAIT,
         }
     }
 }
@@ -100,6 +110,10 @@ pub fn serve(program: &Program, config: &ServeConfig) -> Result<ServeSummary, Ip
         feedback: Inbox::<ActionFeedback>::open(&node, &config.robot)?,
         joined: Joined::open(&node, &config.robot)?,
     };
+    // Perception running already: its last observations (the topic's history) come as soon as
+    // it hears that we joined; the first plan waits for them, so that a restarted planner
+    // resumes from the world as perception last saw it.
+    let resume = (inboxes.observations.publishers() > 0).then_some(config.history_wait);
     let (tx, rx) = crossbeam_channel::unbounded::<Input>();
     // "Somebody subscribed to the plans or the status": at most one pending, that is enough.
     let (joined_tx, joined_rx) = crossbeam_channel::bounded::<()>(1);
@@ -109,10 +123,26 @@ pub fn serve(program: &Program, config: &ServeConfig) -> Result<ServeSummary, Ip
         let iox = iox.clone();
         std::thread::Builder::new()
             .name("planning".into())
-            .spawn(move || planning_thread(&program, fp, incarnation, &config, &iox, rx, joined_rx))
+            .spawn(move || {
+                let start = planning::Start {
+                    fingerprint: fp,
+                    incarnation,
+                    resume,
+                };
+                planning_thread(&program, &start, &config, &iox, rx, joined_rx)
+            })
             .map_err(|e| IpcError::Thread(e.to_string()))?
     };
-    let io = io_thread(program, fp, incarnation, config, &inboxes, tx, joined_tx);
+    let io = io_thread(
+        program,
+        fp,
+        incarnation,
+        config,
+        &inboxes,
+        tx,
+        joined_tx,
+        resume.is_some(),
+    );
     let counters = planning
         .join()
         .unwrap_or_else(|_| Ok(session::Counters::default()))?;
@@ -128,6 +158,7 @@ struct Inboxes {
     joined: Joined,
 }
 
+#[allow(clippy::too_many_arguments)]
 fn io_thread(
     program: &Program,
     fp: u64,
@@ -136,6 +167,7 @@ fn io_thread(
     inboxes: &Inboxes,
     tx: crossbeam_channel::Sender<Input>,
     joined_tx: crossbeam_channel::Sender<()>,
+    awaiting_history: bool,
 ) -> Result<(), IpcError> {
     let Inboxes {
         observations,
@@ -166,6 +198,9 @@ fn io_thread(
     // Every sample's sequence number is checked before the sample is: what the buffers lost
     // is counted whatever the messages' faults (`sequence`).
     let mut seqs = sequence::SeqTracker::new();
+    // The first drain of the observations after start takes what the publishers handed over
+    // (their history, maybe nothing): then the first plan need wait no longer.
+    let mut awaiting_history = awaiting_history;
     let result = waitset.wait_and_process(|id| {
         let now = Instant::now();
         let send = |input: Input| tx.send(input).is_ok();
@@ -188,6 +223,10 @@ fn io_thread(
             });
             if let Err(e) = r {
                 failure = Some(e);
+            }
+            if awaiting_history {
+                awaiting_history = false;
+                ok &= send(Input::HistoryDone);
             }
         }
         if id.has_event_from(&goal_guard) {

@@ -89,11 +89,54 @@ fn batch(first: Input, rx: &Receiver<Input>) -> Vec<Input> {
     batch
 }
 
+/// How the planning thread starts.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Start {
+    /// The domain's fingerprint.
+    pub fingerprint: u64,
+    /// This planner's incarnation.
+    pub incarnation: u64,
+    /// When perception was running at start: how long to wait for its history before the
+    /// first plan.
+    pub resume: Option<Duration>,
+}
+
+/// Takes in the history the I/O thread hands over (up to [`Input::HistoryDone`], or `wait`),
+/// believed at once ([`Session::resume`]); returns whether the inputs are still open.
+fn resume(session: &mut Session, rx: &Receiver<Input>, wait: Duration) -> bool {
+    let until = std::time::Instant::now() + wait;
+    let mut history = Vec::new();
+    let open = loop {
+        match rx.recv_deadline(until) {
+            Ok(Input::HistoryDone) => break true,
+            Ok(input) => history.push(input),
+            Err(crossbeam_channel::RecvTimeoutError::Timeout) => {
+                tracing::info!(
+                    "perception handed over no observations within {} ms: planning without",
+                    wait.as_millis()
+                );
+                break true;
+            }
+            Err(crossbeam_channel::RecvTimeoutError::Disconnected) => break false,
+        }
+    };
+    let seen = history
+        .iter()
+        .filter(|i| matches!(i, Input::Observation(_)))
+        .count();
+    if seen > 0 {
+        tracing::info!(
+            "resuming from {seen} observation(s) perception published before this planner started"
+        );
+    }
+    session.resume(history);
+    open
+}
+
 /// Runs until the inputs end; returns the session's counters.
 pub(super) fn planning_thread(
     program: &Program,
-    fp: u64,
-    incarnation: u64,
+    start: &Start,
     config: &ServeConfig,
     iox: &iceoryx2::config::Config,
     rx: Receiver<Input>,
@@ -105,9 +148,17 @@ pub(super) fn planning_thread(
         status: Outbox::open(&node, &config.robot)?,
     };
     let worker = Worker::spawn()?;
-    let mut session = Session::with_incarnation(program, fp, config.session.clone(), incarnation);
+    let mut session = Session::with_incarnation(
+        program,
+        start.fingerprint,
+        config.session.clone(),
+        start.incarnation,
+    );
     let mut out = Vec::new();
-    let mut open = true;
+    let mut open = match start.resume {
+        Some(wait) => resume(&mut session, &rx, wait),
+        None => true,
+    };
     // Replaced by a channel that never fires once the I/O thread has dropped its end.
     let mut joined = joined;
     while open {

@@ -63,6 +63,9 @@ pub enum Input {
         /// One line: which message, what was wrong.
         reason: String,
     },
+    /// The observations perception published before this planner started (handed over as the
+    /// topic's history) are all in: the first plan need wait no longer.
+    HistoryDone,
     /// What a message's sequence number says of the messages its publisher sent before it
     /// (see [`super::sequence`]): some were lost in transport, or the numbers went back.
     Sequence {
@@ -202,6 +205,9 @@ pub struct Session {
     suspect: Vec<(ObjectId, u32)>,
     /// Warnings about refused messages, rate-limited.
     reject_log: super::log_limit::RejectLog,
+    /// Set while [`resume`](Self::resume) takes the history in: observations are believed at
+    /// once.
+    resuming: bool,
     /// Warnings about messages lost in transport or out of order, rate-limited.
     loss_log: super::log_limit::RejectLog,
     /// Counters and figures.
@@ -246,6 +252,7 @@ impl Session {
             settled_ns: 0,
             suspect: Vec::new(),
             reject_log: super::log_limit::RejectLog::default(),
+            resuming: false,
             loss_log: super::log_limit::RejectLog::new("lost in transport", "reports of losses"),
             counters: Counters::default(),
         }
@@ -402,11 +409,23 @@ impl Session {
                     seq,
                     step,
                 } => self.sequence(topic, publisher, seq, step),
+                Input::HistoryDone => {}
             }
         }
         if observed && !changed && self.dirty.is_none() {
             self.counters.plans_kept += 1;
         }
+    }
+
+    /// Takes in, before the first plan, what perception published before this planner started
+    /// (the observation topic's history): as [`apply`](Self::apply), except that every
+    /// observation is believed at once, without waiting for another to confirm it. No plan
+    /// is out yet to be kept from a glitch, and these are the latest world there is: a restarted
+    /// planner resumes from it.
+    pub fn resume(&mut self, inputs: Vec<Input>) {
+        self.resuming = true;
+        self.apply(inputs);
+        self.resuming = false;
     }
 
     /// Marks the plan unfit (a plan is due) since `since`, and the world as changed.
@@ -559,7 +578,12 @@ impl Session {
                 1
             }
         };
-        if seen < self.config.confirmations {
+        let needed = if self.resuming {
+            1
+        } else {
+            self.config.confirmations
+        };
+        if seen < needed {
             return false; // wait for the next observations to confirm it
         }
         self.suspect.retain(|(k, _)| *k != s.support);
@@ -1100,6 +1124,36 @@ mod tests {
         assert_eq!((st.dropped, st.out_of_order), (12, 1));
         assert_eq!((st.rejected, st.replans), (0, 0), "nothing else changes");
         assert!(plans(&out).is_empty());
+    }
+
+    #[test]
+    fn the_history_taken_in_at_start_is_believed_at_once() {
+        let p = exp1();
+        let (fork, table1) = (p.object("fork1").unwrap(), p.object("table1").unwrap());
+        let fork_at = |s: &Session| {
+            s.world()
+                .on_support(table1)
+                .iter()
+                .find(|x| x.object == fork)
+                .map(|x| x.rect)
+        };
+        let mut s = Session::new(&p, 42, SessionConfig::default());
+        s.resume(vec![table(&p, 14)]);
+        assert_eq!(
+            fork_at(&s),
+            Some([14, 18, 10, 26]),
+            "one observation is enough"
+        );
+        let mut out = Vec::new();
+        s.start(&mut out);
+        let ps = plans(&out);
+        assert_eq!(ps.len(), 1);
+        assert_eq!(ps[0].observation_seq, 1, "the first plan is made from it");
+        // Afterwards, a change needs confirming again.
+        out.clear();
+        s.handle(vec![table(&p, 2)], &mut out);
+        assert!(plans(&out).is_empty());
+        assert_eq!(fork_at(&s), Some([14, 18, 10, 26]));
     }
 
     #[test]

@@ -11,6 +11,7 @@ use spatula_core::world::World;
 
 use super::{ground_action, now_ns};
 use crate::fingerprint::fingerprint;
+use crate::joined::Joined;
 use crate::services::{config_with_prefix, node, Transport};
 use crate::{
     ActionFeedback, FeedbackKind, Inbox, IpcError, Name, Observation, ObservedObject, Outbox,
@@ -130,6 +131,9 @@ pub fn run_perception(program: &Program, cfg: &PerceptionConfig) -> Result<u64, 
     let out = Outbox::<Observation>::open(&node, &cfg.robot)?;
     let plans = Inbox::<PlanMessage>::open(&node, &cfg.robot)?;
     let feedback = Inbox::<ActionFeedback>::open(&node, &cfg.robot)?;
+    // A planner that starts (or restarts) announces itself: it is handed our last observations
+    // (the topic's history) at once, without waiting for our next round.
+    let joined = Joined::open(&node, &cfg.robot)?;
     let fp = fingerprint(program);
     let supports: Vec<ObjectId> = scenes(program).iter().map(|s| s.support).collect();
     let mut world = World::new(program);
@@ -147,10 +151,19 @@ pub fn run_perception(program: &Program, cfg: &PerceptionConfig) -> Result<u64, 
     let _fb_guard = waitset
         .attach_notification(feedback.listener())
         .map_err(IpcError::waitset)?;
+    let joined_guard = waitset
+        .attach_notification(joined.listener())
+        .map_err(IpcError::waitset)?;
     let mut seq = 0u64;
     let mut failure = None;
     waitset
         .wait_and_process(|id| {
+            if id.has_event_from(&joined_guard) {
+                let handed = joined
+                    .take()
+                    .and_then(|any| if any { out.hand_history() } else { Ok(()) });
+                failure = handed.err().or(failure.take());
+            }
             // Plans and feedback first, whatever woke us: what is published must show every
             // action that has ended.
             {
