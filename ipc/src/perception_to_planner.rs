@@ -182,7 +182,8 @@ impl ObservedObject {
 pub struct Observation {
     /// Domain fingerprint ([`crate::fingerprint::fingerprint`]).
     pub fingerprint: u64,
-    /// Sequence number, increasing per sender.
+    /// Sequence number of the sending publisher: one more for every observation it sends (any
+    /// start; wraps). The planner counts the gaps as observations lost in transport.
     pub seq: u64,
     /// Capture time, nanoseconds (sender's monotonic or wall clock, as the deployment agrees).
     pub capture_ns: u64,
