@@ -6,7 +6,7 @@
 
 use std::time::Duration;
 
-use spatula_ipc::{PlannerStatus, Topic};
+use spatula_ipc::{GoalRequest, PlannerStatus, Topic};
 
 use crate::ipc_util::*;
 
@@ -90,6 +90,51 @@ fn ipc_drops_a_flood_faster_than_the_buffer_is_counted_and_adds_up_to_what_was_s
     assert!(
         (1..=10).contains(&lines),
         "{lines} lines about losses in the log:\n{log}"
+    );
+    bus.assert_alive(serve);
+}
+
+#[test]
+fn ipc_drops_goal_requests_lost_in_transport_are_counted_too() {
+    let files = exp1();
+    let fp = fingerprint_of(&files);
+    let mut bus = Bus::new("dropsgoal");
+    let mut peer = Peer::new(&bus, fp);
+    let serve = bus.serve(&files, &[]);
+    peer.plan_after(0, SECS(10));
+    // One request the planner reads: from then on it follows this publisher's numbers.
+    let statuses = peer.seen.statuses;
+    peer.send_goal(&GoalRequest::withdraw(fp, 999));
+    peer.until("a status after the first request", SECS(10), |s| {
+        (s.statuses > statuses).then_some(())
+    });
+    // A burst of requests (withdrawing goals nobody added: each a no-op) three times the
+    // buffer, the planner woken at its end.
+    let buffer = Topic::Goal.qos().subscriber_max_buffer_size as u64;
+    let burst = 3 * buffer;
+    for id in 0..burst {
+        let g = GoalRequest::withdraw(fp, 1000 + id).with_seq(peer.next_goal_seq());
+        peer.ports.goals.publish(&g).expect("publish goal");
+    }
+    peer.ports.goals.notify().expect("notify");
+    let s = peer.status_where("the lost requests counted", SECS(10), |s| s.dropped > 0);
+    assert!(
+        (burst - 2 * buffer..=burst - buffer).contains(&s.dropped),
+        "{burst} requests into a buffer of {buffer}: {} counted as lost; {}",
+        s.dropped,
+        peer.seen.summary()
+    );
+    assert_eq!(
+        (s.out_of_order, s.rejected),
+        (0, 0),
+        "{}",
+        peer.seen.summary()
+    );
+    assert!(
+        bus.proc(serve)
+            .wait_log("lost in transport: goal: ", SECS(5)),
+        "{}",
+        bus.logs()
     );
     bus.assert_alive(serve);
 }
