@@ -115,6 +115,39 @@ fn ipc_restart_serve_over_the_stale_resources_of_a_killed_serve() {
 }
 
 #[test]
+fn ipc_restart_serve_resumes_from_what_sim_perception_published_before() {
+    let files = exp1();
+    let fp = fingerprint_of(&files);
+    let mut bus = Bus::new("resumesim");
+    let mut peer = Peer::new(&bus, fp);
+    let old = bus.serve(&files, &[]);
+    peer.plan_after(0, SECS(10));
+    // One round at once, the next one 10 s later: the planner's restart falls in between.
+    let perception = bus.sim("perception", &files, &["--rate", "0.1"]);
+    peer.status_where("perception's first round", SECS(10), |s| {
+        s.observations >= 1
+    });
+    bus.proc(old).kill9();
+    peer.seen = Seen::default();
+    let new = bus.serve(&files, &[]);
+    let plan = peer.plan_after(0, SECS(10));
+    assert!(
+        plan.observation_seq >= 1,
+        "the new planner's first plan should be made from perception's last round:\n{}",
+        bus.logs()
+    );
+    assert!(
+        bus.proc(new)
+            .log()
+            .contains("observation(s) perception published before this planner started"),
+        "{}",
+        bus.logs()
+    );
+    bus.assert_alive(new);
+    bus.assert_alive(perception);
+}
+
+#[test]
 fn ipc_restart_serve_resumes_from_the_latest_observation_without_perception_sending_again() {
     let files = exp1();
     let fp = fingerprint_of(&files);

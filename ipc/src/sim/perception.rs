@@ -155,6 +155,24 @@ pub fn run_perception(program: &Program, cfg: &PerceptionConfig) -> Result<u64, 
         .attach_notification(joined.listener())
         .map_err(IpcError::waitset)?;
     let mut seq = 0u64;
+    // One round: every support, numbered on.
+    let round = |world: &World, seq: &mut u64, rng: &mut Noise| -> Result<(), IpcError> {
+        for &s in &supports {
+            *seq += 1;
+            let msg = observe(program, world, s, *seq, cfg, &mut || rng.next());
+            out.send(&msg)?;
+        }
+        Ok(())
+    };
+    let done = |seq: u64| cfg.rounds.is_some_and(|r| seq >= r * supports.len() as u64);
+    // The first round at once (a camera shows the table as soon as it is on), then one per
+    // period.
+    if !done(seq) {
+        round(&world, &mut seq, &mut rng)?;
+    }
+    if done(seq) {
+        return Ok(seq);
+    }
     let mut failure = None;
     waitset
         .wait_and_process(|id| {
@@ -200,16 +218,11 @@ pub fn run_perception(program: &Program, cfg: &PerceptionConfig) -> Result<u64, 
             }
             // While feedback waits for its plan, what we would show is out of date.
             if id.has_event_from(&tick) && pending.is_empty() {
-                for &s in &supports {
-                    seq += 1;
-                    let msg = observe(program, &world, s, seq, cfg, &mut || rng.next());
-                    if let Err(e) = out.send(&msg) {
-                        failure = Some(e);
-                    }
+                if let Err(e) = round(&world, &mut seq, &mut rng) {
+                    failure = Some(e);
                 }
             }
-            let done = cfg.rounds.is_some_and(|r| seq >= r * supports.len() as u64);
-            if failure.is_some() || done {
+            if failure.is_some() || done(seq) {
                 CallbackProgression::Stop
             } else {
                 CallbackProgression::Continue
