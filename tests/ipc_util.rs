@@ -16,6 +16,7 @@ use std::time::{Duration, Instant};
 use iceoryx2::prelude::*;
 use spatula_core::lang::{self, Source};
 use spatula_core::model::Program;
+use spatula_ipc::joined::Joined;
 use spatula_ipc::services::{config_with_prefix, node, remove_shm_files, unique_prefix, Transport};
 use spatula_ipc::{
     GoalRequest, Inbox, Name, Observation, ObservedObject, Outbox, PlanMessage, PlannerState,
@@ -478,15 +479,19 @@ impl Seen {
     }
 }
 
-/// The test process as a peer on the bus: a node, its ports, and what it has received.
+/// The test process as a peer on the bus: a node, its ports, and what it has received. It plays
+/// perception too: while it waits, it hands its observations' history to a planner that joins.
 pub struct Peer {
     /// The fingerprint everything is checked against.
     pub fp: u64,
     /// The ports.
     pub ports: Ports,
+    /// Woken when a subscriber of a topic with history joins.
+    joined: Joined,
     /// What arrived.
     pub seen: Seen,
     seq: u64,
+    goal_seq: u64,
     _node: Node<Transport>,
 }
 
@@ -500,11 +505,14 @@ impl Peer {
             plans: Inbox::open(&n, &bus.robot).expect("plan inbox"),
             status: Inbox::open(&n, &bus.robot).expect("status inbox"),
         };
+        let joined = Joined::open(&n, &bus.robot).expect("joined listener");
         Peer {
             fp,
             ports,
+            joined,
             seen: Seen::default(),
             seq: 0,
+            goal_seq: 0,
             _node: n,
         }
     }
@@ -520,9 +528,22 @@ impl Peer {
         self.ports.observations.send(o).expect("send observation");
     }
 
-    /// Publishes a goal request.
-    pub fn send_goal(&self, g: &GoalRequest) {
-        self.ports.goals.send(g).expect("send goal");
+    /// How many observations were numbered so far ([`next_seq`](Self::next_seq) starts at 1,
+    /// and every test sends each number once).
+    pub fn observations_sent(&self) -> u64 {
+        self.seq
+    }
+
+    /// The next goal request sequence number.
+    pub fn next_goal_seq(&mut self) -> u64 {
+        self.goal_seq += 1;
+        self.goal_seq
+    }
+
+    /// Publishes a goal request, numbered with [`next_goal_seq`](Self::next_goal_seq).
+    pub fn send_goal(&mut self, g: &GoalRequest) {
+        let g = g.with_seq(self.next_goal_seq());
+        self.ports.goals.send(&g).expect("send goal");
     }
 
     /// Takes in what is pending (plans and status, each checked against the fingerprint).
@@ -583,6 +604,9 @@ impl Peer {
                 let _s = waitset
                     .attach_notification(self.ports.status.listener())
                     .expect("attach");
+                let _j = waitset
+                    .attach_notification(self.joined.listener())
+                    .expect("attach");
                 let now = Instant::now();
                 let wait = next_tick
                     .min(until)
@@ -591,6 +615,12 @@ impl Peer {
                 waitset
                     .wait_and_process_once_with_timeout(|_| CallbackProgression::Stop, wait)
                     .expect("wait");
+            }
+            if self.joined.take().expect("joined events") {
+                self.ports
+                    .observations
+                    .hand_history()
+                    .expect("hand the observations' history");
             }
             Self::drain(&self.ports, &mut self.seen, self.fp);
             if let Some(v) = check(&self.seen) {

@@ -63,6 +63,22 @@ pub enum Input {
         /// One line: which message, what was wrong.
         reason: String,
     },
+    /// The observations perception published before this planner started (handed over as the
+    /// topic's history) are all in: the first plan need wait no longer.
+    HistoryDone,
+    /// What a message's sequence number says of the messages its publisher sent before it
+    /// (see [`super::sequence`]): some were lost in transport, or the numbers went back.
+    Sequence {
+        /// The topic.
+        topic: crate::Topic,
+        /// The publisher (iceoryx2's port id).
+        publisher: u128,
+        /// The message's number.
+        seq: u64,
+        /// What it shows: [`Step::Gap`](super::sequence::Step::Gap) or
+        /// [`Step::Back`](super::sequence::Step::Back) (the others are not sent).
+        step: super::sequence::Step,
+    },
 }
 
 /// What the session publishes.
@@ -132,6 +148,10 @@ pub struct Counters {
     pub timeouts: u64,
     /// Planning runs cancelled (a newer input made them moot, or the process was ending).
     pub cancelled: u64,
+    /// Messages lost in transport: the gaps in the publishers' sequence numbers.
+    pub dropped: u64,
+    /// Sequence numbers that went back or repeated (a publisher restarted, or a reorder).
+    pub out_of_order: u64,
 }
 
 /// A planning run handed out by [`Session::take_run`]: the problem as the world is now, and
@@ -185,6 +205,11 @@ pub struct Session {
     suspect: Vec<(ObjectId, u32)>,
     /// Warnings about refused messages, rate-limited.
     reject_log: super::log_limit::RejectLog,
+    /// Set while [`resume`](Self::resume) takes the history in: observations are believed at
+    /// once.
+    resuming: bool,
+    /// Warnings about messages lost in transport or out of order, rate-limited.
+    loss_log: super::log_limit::RejectLog,
     /// Counters and figures.
     pub counters: Counters,
 }
@@ -227,6 +252,8 @@ impl Session {
             settled_ns: 0,
             suspect: Vec::new(),
             reject_log: super::log_limit::RejectLog::default(),
+            resuming: false,
+            loss_log: super::log_limit::RejectLog::new("lost in transport", "reports of losses"),
             counters: Counters::default(),
         }
     }
@@ -333,6 +360,7 @@ impl Session {
     /// before the next planning run.
     pub fn apply(&mut self, inputs: Vec<Input>) {
         self.reject_log.flush(Instant::now());
+        self.loss_log.flush(Instant::now());
         // A burst of observations of one support: only the latest counts.
         let latest: Vec<usize> = inputs
             .iter()
@@ -376,11 +404,29 @@ impl Session {
                     self.feedback(plan_id, action, kind);
                 }
                 Input::Rejected { reason } => self.reject(reason),
+                Input::Sequence {
+                    topic,
+                    publisher,
+                    seq,
+                    step,
+                } => self.sequence(topic, publisher, seq, step),
+                Input::HistoryDone => {}
             }
         }
         if observed && !changed && self.dirty.is_none() {
             self.counters.plans_kept += 1;
         }
+    }
+
+    /// Takes in, before the first plan, what perception published before this planner started
+    /// (the observation topic's history): as [`apply`](Self::apply), except that every
+    /// observation is believed at once, without waiting for another to confirm it. No plan
+    /// is out yet to be kept from a glitch, and these are the latest world there is: a restarted
+    /// planner resumes from it.
+    pub fn resume(&mut self, inputs: Vec<Input>) {
+        self.resuming = true;
+        self.apply(inputs);
+        self.resuming = false;
     }
 
     /// Marks the plan unfit (a plan is due) since `since`, and the world as changed.
@@ -399,6 +445,38 @@ impl Session {
         self.counters.rejected += 1;
         self.reject_log.reject(&reason, Instant::now());
         self.reason = reason;
+    }
+
+    /// Counts what a sequence number showed, and reports it (rate-limited).
+    fn sequence(
+        &mut self,
+        topic: crate::Topic,
+        publisher: u128,
+        seq: u64,
+        step: super::sequence::Step,
+    ) {
+        use super::sequence::Step;
+        let what = match step {
+            Step::Gap { after, lost } => {
+                self.counters.dropped = self.counters.dropped.saturating_add(lost);
+                format!(
+                    "{} messages of publisher {publisher:#x}: #{seq} came after #{after} ({} \
+                     lost so far, all publishers)",
+                    super::log_limit::grouped(lost),
+                    super::log_limit::grouped(self.counters.dropped)
+                )
+            }
+            Step::Back { after } => {
+                self.counters.out_of_order += 1;
+                format!(
+                    "none, but publisher {publisher:#x} went back from #{after} to #{seq} \
+                     (restarted its numbering, or out of order)"
+                )
+            }
+            Step::First | Step::Next => return,
+        };
+        let reason = format!("{}: {what}", topic.suffix());
+        self.loss_log.reject(&reason, Instant::now());
     }
 
     /// Adds (`Some`) or withdraws (`None`) goal `id`; true if the goals changed. Re-adding a
@@ -501,7 +579,12 @@ impl Session {
                 1
             }
         };
-        if seen < self.config.confirmations {
+        let needed = if self.resuming {
+            1
+        } else {
+            self.config.confirmations
+        };
+        if seen < needed {
             return false; // wait for the next observations to confirm it
         }
         self.suspect.retain(|(k, _)| *k != s.support);
@@ -776,6 +859,7 @@ impl Session {
     /// Logs what the rate limit of warnings still holds back (call it at the end).
     pub fn flush_log(&mut self) {
         self.reject_log.flush_all();
+        self.loss_log.flush_all();
     }
 
     /// Appends the status as it is now.
@@ -802,6 +886,8 @@ impl Session {
         s.plans_kept = self.counters.plans_kept;
         s.rejected = self.counters.rejected;
         s.incarnation = self.incarnation;
+        s.dropped = self.counters.dropped;
+        s.out_of_order = self.counters.out_of_order;
         s.set_reason(&self.reason);
         out.push(Output::Status(Box::new(s)));
     }
@@ -1014,6 +1100,61 @@ mod tests {
         let st = last_status(&out);
         assert_eq!(st.rejected, 1);
         assert!(st.last_reason.as_str().unwrap().contains("not finite"));
+    }
+
+    #[test]
+    fn losses_and_numbers_that_go_back_are_counted_in_the_status() {
+        use crate::serve::sequence::Step;
+        let (_, mut s, _) = started();
+        let mut out = Vec::new();
+        let seqd = |step| Input::Sequence {
+            topic: crate::Topic::Goal,
+            publisher: 3,
+            seq: 10,
+            step,
+        };
+        s.handle(
+            vec![
+                seqd(Step::Gap { after: 2, lost: 7 }),
+                seqd(Step::Back { after: 12 }),
+                seqd(Step::Gap { after: 10, lost: 5 }),
+            ],
+            &mut out,
+        );
+        let st = last_status(&out);
+        assert_eq!((st.dropped, st.out_of_order), (12, 1));
+        assert_eq!((st.rejected, st.replans), (0, 0), "nothing else changes");
+        assert!(plans(&out).is_empty());
+    }
+
+    #[test]
+    fn the_history_taken_in_at_start_is_believed_at_once() {
+        let p = exp1();
+        let (fork, table1) = (p.object("fork1").unwrap(), p.object("table1").unwrap());
+        let fork_at = |s: &Session| {
+            s.world()
+                .on_support(table1)
+                .iter()
+                .find(|x| x.object == fork)
+                .map(|x| x.rect)
+        };
+        let mut s = Session::new(&p, 42, SessionConfig::default());
+        s.resume(vec![table(&p, 14)]);
+        assert_eq!(
+            fork_at(&s),
+            Some([14, 18, 10, 26]),
+            "one observation is enough"
+        );
+        let mut out = Vec::new();
+        s.start(&mut out);
+        let ps = plans(&out);
+        assert_eq!(ps.len(), 1);
+        assert_eq!(ps[0].observation_seq, 1, "the first plan is made from it");
+        // Afterwards, a change needs confirming again.
+        out.clear();
+        s.handle(vec![table(&p, 2)], &mut out);
+        assert!(plans(&out).is_empty());
+        assert_eq!(fork_at(&s), Some([14, 18, 10, 26]));
     }
 
     #[test]

@@ -11,6 +11,7 @@ use spatula_core::world::World;
 
 use super::{ground_action, now_ns};
 use crate::fingerprint::fingerprint;
+use crate::joined::Joined;
 use crate::services::{config_with_prefix, node, Transport};
 use crate::{
     ActionFeedback, FeedbackKind, Inbox, IpcError, Name, Observation, ObservedObject, Outbox,
@@ -130,6 +131,9 @@ pub fn run_perception(program: &Program, cfg: &PerceptionConfig) -> Result<u64, 
     let out = Outbox::<Observation>::open(&node, &cfg.robot)?;
     let plans = Inbox::<PlanMessage>::open(&node, &cfg.robot)?;
     let feedback = Inbox::<ActionFeedback>::open(&node, &cfg.robot)?;
+    // A planner that starts (or restarts) announces itself: it is handed our last observations
+    // (the topic's history) at once, without waiting for our next round.
+    let joined = Joined::open(&node, &cfg.robot)?;
     let fp = fingerprint(program);
     let supports: Vec<ObjectId> = scenes(program).iter().map(|s| s.support).collect();
     let mut world = World::new(program);
@@ -147,10 +151,37 @@ pub fn run_perception(program: &Program, cfg: &PerceptionConfig) -> Result<u64, 
     let _fb_guard = waitset
         .attach_notification(feedback.listener())
         .map_err(IpcError::waitset)?;
+    let joined_guard = waitset
+        .attach_notification(joined.listener())
+        .map_err(IpcError::waitset)?;
     let mut seq = 0u64;
+    // One round: every support, numbered on.
+    let round = |world: &World, seq: &mut u64, rng: &mut Noise| -> Result<(), IpcError> {
+        for &s in &supports {
+            *seq += 1;
+            let msg = observe(program, world, s, *seq, cfg, &mut || rng.next());
+            out.send(&msg)?;
+        }
+        Ok(())
+    };
+    let done = |seq: u64| cfg.rounds.is_some_and(|r| seq >= r * supports.len() as u64);
+    // The first round at once (a camera shows the table as soon as it is on), then one per
+    // period.
+    if !done(seq) {
+        round(&world, &mut seq, &mut rng)?;
+    }
+    if done(seq) {
+        return Ok(seq);
+    }
     let mut failure = None;
     waitset
         .wait_and_process(|id| {
+            if id.has_event_from(&joined_guard) {
+                let handed = joined
+                    .take()
+                    .and_then(|any| if any { out.hand_history() } else { Ok(()) });
+                failure = handed.err().or(failure.take());
+            }
             // Plans and feedback first, whatever woke us: what is published must show every
             // action that has ended.
             {
@@ -187,16 +218,11 @@ pub fn run_perception(program: &Program, cfg: &PerceptionConfig) -> Result<u64, 
             }
             // While feedback waits for its plan, what we would show is out of date.
             if id.has_event_from(&tick) && pending.is_empty() {
-                for &s in &supports {
-                    seq += 1;
-                    let msg = observe(program, &world, s, seq, cfg, &mut || rng.next());
-                    if let Err(e) = out.send(&msg) {
-                        failure = Some(e);
-                    }
+                if let Err(e) = round(&world, &mut seq, &mut rng) {
+                    failure = Some(e);
                 }
             }
-            let done = cfg.rounds.is_some_and(|r| seq >= r * supports.len() as u64);
-            if failure.is_some() || done {
+            if failure.is_some() || done(seq) {
                 CallbackProgression::Stop
             } else {
                 CallbackProgression::Continue
