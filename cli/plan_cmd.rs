@@ -67,13 +67,13 @@ pub fn run(args: &PlanArgs) -> u8 {
                 }
             }
             Outcome::Infeasible { .. } => eprintln!("no plan: {path} not written"),
-            Outcome::Stopped(_) => eprintln!("timeout: {path} not written"),
+            Outcome::Stopped(..) => eprintln!("timeout: {path} not written"),
         }
     }
     match &report.outcome {
         Outcome::Plan(_) => EXIT_OK,
         Outcome::Infeasible { .. } => EXIT_NO,
-        Outcome::Stopped(_) => EXIT_TIMEOUT,
+        Outcome::Stopped(..) => EXIT_TIMEOUT,
     }
 }
 
@@ -88,10 +88,10 @@ fn to_text(r: &Report) -> String {
         Outcome::Infeasible { reason } => {
             let _ = writeln!(s, "infeasible: {reason}\n({stats})");
         }
-        Outcome::Stopped(limit) => {
+        Outcome::Stopped(limit, progress) => {
             let _ = writeln!(
                 s,
-                "timeout: {limit} before a plan was found or refuted\n({stats})"
+                "timeout: {limit} before a plan was found or refuted, {progress}\n({stats})"
             );
         }
         Outcome::Plan(plan) => {

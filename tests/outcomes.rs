@@ -194,9 +194,10 @@ fn assert_timeout(run: &util::Run, json: &Value) {
     keys.sort();
     assert_eq!(
         keys,
-        ["reason", "stats", "status"],
-        "a timeout carries its reason and stats only: {json}"
+        ["progress", "reason", "stats", "status"],
+        "a timeout carries its reason, how far it got and stats only: {json}"
     );
+    assert!(json["progress"]["depth"].is_u64(), "{json}");
     assert_eq!(json["reason"], "the time limit ran out", "{json}");
 }
 

@@ -94,3 +94,18 @@ fn a_search_that_outgrows_its_memory_limit_stops_there() {
     let (run, _) = util::plan_json(&files);
     assert_eq!(run.code, 0, "{}", run.stderr);
 }
+
+#[test]
+fn a_time_out_says_how_far_the_search_got() {
+    // Two arms and a crowded row of 32: the chronological search thrashes among the orders of
+    // the arm's users (issue 11) and does not end in 2 s; the time-out names the depth reached
+    // and the conflict it was deciding.
+    let test = "crowded_timeout";
+    let file = util::write_spl(test, "crowded.spl", &scaling_family::crowded(32, 2));
+    let run = util::spatula_on("plan", &[file], &["--json", "--timeout-ms", "2000"]);
+    assert_eq!(run.code, 3, "{}{}", run.stdout, run.stderr);
+    let json = run.json();
+    assert_eq!(json["reason"], "the time limit ran out", "{json}");
+    assert!(json["progress"]["depth"].as_u64() > Some(0), "{json}");
+    assert!(json["progress"]["open"].is_string(), "{json}");
+}

@@ -44,9 +44,10 @@ pub fn report(r: &Report) -> Value {
         Outcome::Infeasible { reason } => {
             json!({"status": "infeasible", "reason": reason, "stats": stats})
         }
-        Outcome::Stopped(limit) => {
-            json!({"status": "timeout", "reason": limit.to_string(), "stats": stats})
-        }
+        Outcome::Stopped(limit, progress) => json!({
+            "status": "timeout", "reason": limit.to_string(), "stats": stats,
+            "progress": {"depth": progress.depth, "open": progress.open},
+        }),
     }
 }
 

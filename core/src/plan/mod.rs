@@ -132,8 +132,27 @@ pub enum Outcome {
         reason: String,
     },
     /// A limit (time, cancellation, size: [`Limit`]) was reached before a plan was found or
-    /// refuted.
-    Stopped(Limit),
+    /// refuted, and how far the search had got.
+    Stopped(Limit, Progress),
+}
+
+/// How far a run that stopped had got.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Progress {
+    /// Choices on the search's stack (0: in set-up, or at the first conflict).
+    pub depth: usize,
+    /// The conflict of the deepest choice, in a few words (`None`: none yet).
+    pub open: Option<String>,
+}
+
+impl std::fmt::Display for Progress {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match &self.open {
+            None if self.depth == 0 => write!(f, "before the first choice"),
+            None => write!(f, "at depth {}", self.depth),
+            Some(open) => write!(f, "at depth {}, deciding {open}", self.depth),
+        }
+    }
 }
 
 /// The outcome and the effort it took.
@@ -187,7 +206,7 @@ pub fn plan(program: &Program, options: &Options) -> Report {
     let started = Instant::now();
     let outcome = |e| match e {
         SetupError::Inconsistent(reason) => Outcome::Infeasible { reason },
-        SetupError::Stopped(limit) => Outcome::Stopped(limit),
+        SetupError::Stopped(limit) => Outcome::Stopped(limit, Progress::default()),
     };
     let mut report = match Planner::with_budget(program, options.budget(started)) {
         Ok(mut planner) => search::run(&mut planner),
@@ -465,7 +484,7 @@ mod tests {
             },
         );
         assert!(
-            matches!(report.outcome, Outcome::Stopped(Limit::Time)),
+            matches!(report.outcome, Outcome::Stopped(Limit::Time, _)),
             "{:?}",
             report.outcome
         );
@@ -476,7 +495,7 @@ mod tests {
     fn a_network_too_large_is_refused_before_it_is_allocated() {
         let report = plan(&plain_fluents(5000), &Options::default());
         match report.outcome {
-            Outcome::Stopped(Limit::Size { points, limit }) => {
+            Outcome::Stopped(Limit::Size { points, limit }, _) => {
                 assert!(points > limit, "{points} ≤ {limit}");
             }
             other => panic!("expected a size limit: {other:?}"),
@@ -500,7 +519,7 @@ mod tests {
         };
         let report = plan(&plain_fluents(1000), &small);
         assert!(
-            matches!(report.outcome, Outcome::Stopped(Limit::Memory { .. })),
+            matches!(report.outcome, Outcome::Stopped(Limit::Memory { .. }, _)),
             "{:?}",
             report.outcome
         );

@@ -14,7 +14,7 @@
 use super::conflict::{Conflict, Resolver};
 use super::network::{Mark, NodeId, NodeKind};
 use super::{adherence, causal, extract, feasibility, resource};
-use super::{Outcome, Planner, Report, Stats};
+use super::{Outcome, Planner, Progress, Report, Stats};
 
 /// Scratch space of conflict detection, reused from node to node.
 #[derive(Default)]
@@ -59,9 +59,14 @@ pub fn run(p: &mut Planner) -> Report {
         }
     };
     let finish = |outcome, stats| Report { outcome, stats };
+    // How far the search got, for a run that stops: the depth and the choice at the top.
+    let progress = |p: &Planner, stack: &[Choice]| Progress {
+        depth: stack.len(),
+        open: stack.last().map(|c| name(p, &c.conflict)),
+    };
     loop {
         if let Some(limit) = p.budget.exceeded(p.net.stn.len(), p.net.stn.bytes()) {
-            return finish(Outcome::Stopped(limit), stats);
+            return finish(Outcome::Stopped(limit, progress(p, &stack)), stats);
         }
         match settle(p, &mut buf) {
             Next::Done => {
@@ -99,7 +104,7 @@ pub fn run(p: &mut Planner) -> Report {
             // Before anything is declared exhausted: a list cut short by the time limit proves
             // nothing.
             if let Some(limit) = p.budget.exceeded(p.net.stn.len(), p.net.stn.bytes()) {
-                return finish(Outcome::Stopped(limit), stats);
+                return finish(Outcome::Stopped(limit, progress(p, &stack)), stats);
             }
             let Some(top) = stack.last_mut() else {
                 return finish(
@@ -459,24 +464,41 @@ pub fn node_text(p: &Planner, n: NodeId) -> String {
 
 /// One line naming the conflict that could not be resolved.
 fn describe(p: &Planner, c: &Conflict) -> String {
-    let program = p.program;
+    let what = name(p, c);
     match c {
         Conflict::Adherence { support } => {
-            let s = &program.objects[p.net.supports[*support].support.ix()].name;
-            format!("adherence on {s}: no re-placement of the movable objects seen on {s} gives a layout that a plan can reach")
+            let s = &p.program.objects[p.net.supports[*support].support.ix()].name;
+            format!("{what}: no re-placement of the movable objects seen on {s} gives a layout that a plan can reach")
         }
-        Conflict::Spatial { support, a, b } => {
-            let s = &program.objects[p.net.supports[*support].support.ix()].name;
-            format!(
-                "spatial feasibility on {s}: {} and {} can be neither apart in space nor one after the other",
-                node_text(p, *a),
-                node_text(p, *b)
-            )
+        Conflict::Spatial { .. } => {
+            format!("{what} can be neither apart in space nor one after the other")
         }
         Conflict::Causal { goal } => format!(
             "causal: nothing in the domain can achieve {}",
             node_text(p, *goal)
         ),
+        Conflict::Resource { .. } => format!("{what}, and no ordering of them is possible"),
+    }
+}
+
+/// What a conflict is about, in a few words: "adherence on table1", "resource arm (capacity 1)
+/// is over-used by a and b".
+fn name(p: &Planner, c: &Conflict) -> String {
+    let program = p.program;
+    match c {
+        Conflict::Adherence { support } => {
+            let s = &program.objects[p.net.supports[*support].support.ix()].name;
+            format!("adherence on {s}")
+        }
+        Conflict::Spatial { support, a, b } => {
+            let s = &program.objects[p.net.supports[*support].support.ix()].name;
+            format!(
+                "spatial feasibility on {s}: {} and {}",
+                node_text(p, *a),
+                node_text(p, *b)
+            )
+        }
+        Conflict::Causal { goal } => format!("causal: {}", node_text(p, *goal)),
         Conflict::Resource { instance, users } => {
             let inst = &p.net.instances[*instance as usize];
             let key = program.usage_key(&crate::model::Usage {
@@ -486,7 +508,7 @@ fn describe(p: &Planner, c: &Conflict) -> String {
             });
             let who: Vec<String> = users.iter().map(|u| node_text(p, *u)).collect();
             format!(
-                "resource {key} (capacity {}) is over-used by {}, and no ordering of them is possible",
+                "resource {key} (capacity {}) is over-used by {}",
                 inst.capacity,
                 who.join(" and ")
             )

@@ -802,7 +802,7 @@ impl Session {
                 self.reason = reason;
                 self.current = None;
             }
-            Outcome::Stopped(limit) => {
+            Outcome::Stopped(limit, progress) => {
                 self.counters.timeouts += 1;
                 self.state = PlannerState::Infeasible;
                 self.reason = format!(
@@ -811,7 +811,7 @@ impl Session {
                     self.counters.timeouts,
                     if self.counters.timeouts == 1 { "" } else { "s" }
                 );
-                tracing::warn!("{}", self.reason);
+                tracing::warn!("{}; the search was {progress}", self.reason);
                 self.current = None;
             }
         }
