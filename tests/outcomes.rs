@@ -265,3 +265,55 @@ fn a_problem_too_large_for_the_network_is_refused_with_its_size() {
     let reason = json["reason"].as_str().unwrap_or_default();
     assert!(reason.contains("time points"), "{reason}");
 }
+
+/// Two concepts whose places must intersect (`b` inside `a`), both objects seen on the table,
+/// and `bystanders` objects that adhere where they lie: no final layout exists, whatever is
+/// re-placed. The bystanders play no part in the failure.
+fn intersecting_places(bystanders: usize) -> String {
+    let mut s = String::from(
+        "horizon 100000\nspace 1000\nresource arm = 1\nresource located(?obj) = 1\n\
+         concept table support\nconcept tray support unbounded\n\
+         size table [100,100] x [100,100]\nconcept a\nconcept b\n\
+         size a [20,20] x [20,20]\nsize b [6,6] x [6,6]\n\
+         spatial a <d[1,inf)[1,inf), d[1,inf)[1,inf)> table\nspatial b <d, d> a\n\
+         operator pick(?obj, ?loc)\n  duration [5, inf)\n  uses arm 1\n\
+         \x20 requires o: on(?obj, ?loc) uses located(?obj) 1\n\
+         \x20 achieves h: holding(?obj) uses arm 1, located(?obj) 1\n\
+         \x20 this {overlapped-by, finishes} o\n  h met-by this\nend\n\
+         operator place(?obj, ?loc)\n  duration [5, inf)\n  uses arm 1\n\
+         \x20 requires h: holding(?obj) uses arm 1, located(?obj) 1\n\
+         \x20 achieves o: on(?obj, ?loc) uses located(?obj) 1\n\
+         \x20 this met-by h\n  this {starts, overlaps} o\nend\n\
+         object table1 : table at [0,100] x [0,100]\nobject tray1 : tray\n\
+         object a1 : a\nobject b1 : b\n\
+         fluent sa: on(a1, table1) [[0,0],[1,inf)] at [10,30] x [10,30] uses located(a1) 1\n\
+         fluent sb: on(b1, table1) [[0,0],[1,inf)] at [15,21] x [15,21] uses located(b1) 1\n",
+    );
+    for i in 0..bystanders {
+        let (x, y) = (40 + (i % 8) * 7, 40 + (i / 8) * 7);
+        s.push_str(&format!(
+            "concept c{i}\nsize c{i} [5,5] x [5,5]\n\
+             spatial c{i} <d[1,inf)[1,inf), d[1,inf)[1,inf)> table\nobject o{i} : c{i}\n\
+             fluent s{i}: on(o{i}, table1) [[0,0],[1,inf)] at [{x},{}] x [{y},{}] uses located(o{i}) 1\n",
+            x + 5,
+            y + 5
+        ));
+    }
+    s
+}
+
+#[test]
+fn places_that_must_intersect_are_refuted_before_any_search() {
+    // Before: 2^k search nodes (every re-placement of the bystanders was tried). Now the final
+    // places are found not to fit apart before the search begins, whatever k.
+    for k in [0usize, 2, 4, 8, 16] {
+        let t = format!("intersect_{k}");
+        let (run, json, path) = plan_text(&t, "intersect.spl", &intersecting_places(k), &[]);
+        let reason = assert_infeasible(&t, &run, &json, &path);
+        assert!(
+            has_word(&reason, "a1") && has_word(&reason, "b1") && has_word(&reason, "table1"),
+            "k = {k}: {reason}"
+        );
+        assert_eq!(json["stats"]["search_nodes"], 0, "k = {k}: {json}");
+    }
+}

@@ -11,6 +11,7 @@ use super::conflict::Resolver;
 use super::network::{NodeKind, Origin, SpatialFluent};
 use super::Planner;
 use crate::model::GroundAtom;
+use crate::spatial::apart::can_be_apart;
 use crate::spatial::repair::repairs_of_size;
 use crate::temporal::allen::Range;
 use crate::temporal::stn::Inconsistent;
@@ -20,20 +21,33 @@ pub fn undecided(p: &Planner) -> Option<usize> {
     (0..p.supports.len()).find(|&k| !p.net.flags[k])
 }
 
-/// The repairs of support `k` that re-place exactly `size` objects, in heuristic order.
+/// The repairs of support `k` that re-place exactly `size` objects, in heuristic order;
+/// those whose final layout cannot keep everything apart are left out (no plan could follow
+/// them: everything on the support at the end is there at once).
 pub fn resolvers(p: &mut Planner, k: usize, size: usize, out: &mut Vec<Resolver>) {
     let info = &p.supports[k];
-    let repairs = repairs_of_size(
-        &mut p.net.supports[k].layout,
-        &info.sightings,
-        &info.forced,
-        size,
-        &p.budget,
-    );
-    out.extend(repairs.into_iter().map(|r| Resolver::Repair {
-        support: k,
-        moved: r.moved,
-    }));
+    let layout = &mut p.net.supports[k].layout;
+    let repairs = repairs_of_size(layout, &info.sightings, &info.forced, size, &p.budget);
+    for r in repairs {
+        let cp = layout.checkpoint();
+        let kept = info
+            .sightings
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| !r.moved.contains(i))
+            .all(|(_, s)| layout.equal(s.rect, s.place).is_ok());
+        // Past the limit the answer is "keep it": a list cut short proves nothing either way.
+        // Without an `on` predicate re-placed objects get no goal: nothing to check.
+        let apart = p.program.on.is_none()
+            || kept && can_be_apart(layout, &info.finals, &p.budget).unwrap_or(true);
+        layout.restore(cp);
+        if apart {
+            out.push(Resolver::Repair {
+                support: k,
+                moved: r.moved,
+            });
+        }
+    }
 }
 
 /// The largest repair support `k` can need.

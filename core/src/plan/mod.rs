@@ -47,8 +47,11 @@ pub mod search;
 use std::time::{Duration, Instant};
 
 use crate::budget::{Budget, Limit};
+use crate::model::ObjectId;
 use crate::model::{LabelConstraint, LabelRef, Program, Usage};
 use crate::scene::{build_layout, has_goal, satisfied, scenes};
+use crate::spatial::apart::{can_be_apart, stuck_pair};
+use crate::spatial::layout::RectVars;
 use crate::spatial::repair::{forced, Sighting};
 use crate::temporal::allen::Range;
 use crate::temporal::stn::Inconsistent;
@@ -174,6 +177,11 @@ pub struct SupportInfo {
     pub nodes: Vec<NodeId>,
     /// Sightings that no layout can keep: every repair re-places them.
     pub forced: Vec<usize>,
+    /// The places of everything on the support at the end of any plan (every sighting's
+    /// object, kept or re-placed, and the goals placed there): all pairwise apart in a plan.
+    pub finals: Vec<RectVars>,
+    /// The object of each of `finals`.
+    pub final_objects: Vec<ObjectId>,
 }
 
 /// A planning problem being searched: the program, the common network, and per-support facts.
@@ -343,6 +351,8 @@ impl<'p> Planner<'p> {
                 sightings: Vec::new(),
                 nodes: Vec::new(),
                 forced: Vec::new(),
+                finals: Vec::new(),
+                final_objects: Vec::new(),
             };
             for (&(fi, obj), s) in scene.observed.iter().zip(&sightings) {
                 let node = label_nodes[fi];
@@ -379,6 +389,19 @@ impl<'p> Planner<'p> {
                 &planner.budget,
             )
             .map_err(SetupError::Stopped)?;
+            info.finals = info.sightings.iter().map(|s| s.place).collect();
+            info.final_objects = info.sightings.iter().map(|s| s.object).collect();
+            for &(_, obj) in &scene.goals {
+                let concept = program.objects[obj.ix()].concept;
+                let layout = &planner.net.supports[k].layout;
+                if let Some(place) = layout.place(concept) {
+                    if !info.finals.contains(&place) {
+                        info.finals.push(place);
+                        info.final_objects.push(obj);
+                    }
+                }
+            }
+            planner.final_layout_exists(k, &info)?;
             planner.supports.push(info);
         }
         Ok(planner)
@@ -405,6 +428,46 @@ impl<'p> Planner<'p> {
         self.net.stn.bound(e, f.end)?;
         self.add_uses(n, &f.uses);
         Ok(n)
+    }
+
+    /// Refutes, before any search, a support whose final places cannot all be kept apart
+    /// even with every movable object re-placed (keeping an object only adds constraints).
+    fn final_layout_exists(&mut self, k: usize, info: &SupportInfo) -> Result<(), SetupError> {
+        if self.program.on.is_none() {
+            return Ok(());
+        }
+        let name = &self.program.objects[self.net.supports[k].support.ix()].name;
+        let layout = &mut self.net.supports[k].layout;
+        let cp = layout.checkpoint();
+        // The objects that cannot be re-placed stay where they were seen.
+        let pinned = info
+            .sightings
+            .iter()
+            .filter(|s| !s.movable)
+            .all(|s| layout.equal(s.rect, s.place).is_ok());
+        let apart = if pinned {
+            can_be_apart(layout, &info.finals, &self.budget)
+        } else {
+            Ok(true) // an unmovable object that breaks the knowledge is reported by adherence
+        };
+        let stuck = stuck_pair(layout, &info.finals);
+        layout.restore(cp);
+        if apart.map_err(SetupError::Stopped)? {
+            return Ok(());
+        }
+        let object = |i: usize| &self.program.objects[info.final_objects[i].ix()].name;
+        Err(SetupError::Inconsistent(match stuck {
+            Some((i, j)) => format!(
+                "spatial feasibility on {name}: {} and {} both end on {name}, and the knowledge \
+                 makes their places intersect",
+                object(i),
+                object(j)
+            ),
+            None => format!(
+                "spatial feasibility on {name}: the places the knowledge gives the objects that \
+                 end on {name} cannot all be kept apart, whichever objects are re-placed"
+            ),
+        }))
     }
 
     /// Registers ground usages of node `n`.

@@ -2,6 +2,7 @@
 //! repairs of layouts that break the knowledge (the candidate sets: covers of the clashes), and
 //! most-centred placements.
 
+pub mod apart;
 pub mod covers;
 pub mod layout;
 pub mod placement;

@@ -1,0 +1,135 @@
+//! Whether rectangles of a layout can all be kept apart: for every pair that may intersect, one
+//! of the four sides (left, right, below, above) such that the layout stays consistent.
+//!
+//! Everything on a support at the end of a plan is there at the same time, so spatial
+//! feasibility needs exactly this of the final places. Asked before any search, it refutes at
+//! once a problem whose knowledge forces two places to intersect, however many other objects
+//! there are (the search would otherwise try every repair of them); asked per candidate repair,
+//! it drops repairs whose final layout cannot hold before any branching on time or actions.
+
+use super::layout::{Layout, RectVars, Side};
+use crate::budget::{Budget, Limit};
+
+/// Whether a choice of sides keeps every two of `rects` apart in `layout`, which is left as
+/// it was. A backtracking search over the pairs that may still intersect, the one with the
+/// fewest sides left first; stops at the budget's limit.
+pub fn can_be_apart(
+    layout: &mut Layout,
+    rects: &[RectVars],
+    budget: &Budget,
+) -> Result<bool, Limit> {
+    let cp = layout.checkpoint();
+    let found = search(layout, rects, budget);
+    layout.restore(cp);
+    found
+}
+
+/// The first pair of `rects` (by index) that no side can keep apart even alone.
+pub fn stuck_pair(layout: &Layout, rects: &[RectVars]) -> Option<(usize, usize)> {
+    (0..rects.len())
+        .flat_map(|i| (i + 1..rects.len()).map(move |j| (i, j)))
+        .find(|&(i, j)| {
+            let (a, b) = (rects[i], rects[j]);
+            layout.may_intersect(a, b)
+                && Side::ALL
+                    .iter()
+                    .all(|&s| layout.separation_slack(a, s, b) < 0)
+        })
+}
+
+fn search(layout: &mut Layout, rects: &[RectVars], budget: &Budget) -> Result<bool, Limit> {
+    if let Some(limit) = budget.out_of_time() {
+        return Err(limit);
+    }
+    // The pair that may intersect with the fewest admissible sides.
+    let mut best: Option<(usize, usize, usize)> = None;
+    for i in 0..rects.len() {
+        for j in i + 1..rects.len() {
+            let (a, b) = (rects[i], rects[j]);
+            if !layout.may_intersect(a, b) {
+                continue;
+            }
+            let sides = Side::ALL
+                .iter()
+                .filter(|&&s| layout.separation_slack(a, s, b) >= 0)
+                .count();
+            if sides == 0 {
+                return Ok(false);
+            }
+            if best.is_none_or(|(n, _, _)| sides < n) {
+                best = Some((sides, i, j));
+            }
+        }
+    }
+    let Some((_, i, j)) = best else {
+        return Ok(true);
+    };
+    let (a, b) = (rects[i], rects[j]);
+    for side in Side::ALL {
+        if layout.separation_slack(a, side, b) < 0 {
+            continue;
+        }
+        let cp = layout.checkpoint();
+        let found = match layout.separate(a, side, b) {
+            Ok(()) => search(layout, rects, budget),
+            Err(_) => Ok(false),
+        };
+        layout.restore(cp);
+        if found? {
+            return Ok(true);
+        }
+    }
+    Ok(false)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lang::{read, Source};
+    use crate::scene::scenes;
+
+    fn layout(knowledge: &str) -> (Layout, Vec<RectVars>) {
+        let text = format!(
+            "space 100\nconcept table support\nconcept a\nconcept b\nconcept c\n\
+             size table [30,30] x [30,30]\nsize b [10,10] x [10,10]\n\
+             size c [10,10] x [10,10]\n{knowledge}\
+             object table1 : table at [0,30] x [0,30]\nobject a1 : a\nobject b1 : b\nobject c1 : c\n\
+             goal ga: on(a1, table1)\ngoal gb: on(b1, table1)\ngoal gc: on(c1, table1)\n"
+        );
+        let p = read(&[Source::new("t.spl", &text)]).unwrap();
+        let scene = &scenes(&p)[0];
+        let l = Layout::new(&p, scene.support, &scene.concepts(&p)).unwrap();
+        let rects = ["a1", "b1", "c1"]
+            .iter()
+            .filter_map(|o| l.place(p.objects[p.object(o)?.ix()].concept))
+            .collect();
+        (l, rects)
+    }
+
+    #[test]
+    fn three_squares_fit_a_table_three_wide() {
+        let (mut l, rects) = layout("size a [10,10] x [10,10]\n");
+        assert_eq!(rects.len(), 3);
+        assert_eq!(can_be_apart(&mut l, &rects, &Budget::default()), Ok(true));
+        assert_eq!(stuck_pair(&l, &rects), None);
+    }
+
+    #[test]
+    fn a_place_inside_another_cannot_be_kept_apart() {
+        let (mut l, rects) = layout("spatial b <d, d> a\nsize a [20,20] x [20,20]\n");
+        let before = l.bounds(rects[0]);
+        assert_eq!(can_be_apart(&mut l, &rects, &Budget::default()), Ok(false));
+        assert_eq!(stuck_pair(&l, &rects), Some((0, 1)));
+        assert_eq!(l.bounds(rects[0]), before, "the layout is left as it was");
+    }
+
+    #[test]
+    fn the_limit_stops_it() {
+        let (mut l, rects) = layout("size a [10,10] x [10,10]\n");
+        let past = Budget {
+            deadline: Some(std::time::Instant::now()),
+            ..Budget::default()
+        };
+        assert_eq!(can_be_apart(&mut l, &rects, &past), Err(Limit::Time));
+    }
+}
