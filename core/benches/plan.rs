@@ -74,10 +74,12 @@ fn per_node(c: &mut Criterion) {
 }
 
 fn crowded(c: &mut Criterion) {
-    for arms in [1, 2] {
+    // With two arms the chronological search thrashes from N = 16 on (52 707 nodes; N = 32
+    // does not end in a minute): those sizes wait for learning from failure.
+    for (arms, sizes) in [(1, &[4usize, 8, 16, 32, 64][..]), (2, &[4, 8, 12][..])] {
         let mut group = c.benchmark_group(format!("plan/crowded/{arms}-arm"));
         group.sample_size(10);
-        for n in [4usize, 8, 16, 32] {
+        for &n in sizes {
             let p = program(&[&scaling_family::crowded(n, arms)]);
             assert_plans(&p);
             group.bench_with_input(BenchmarkId::from_parameter(n), &p, |b, p| {
