@@ -376,8 +376,14 @@ impl Network {
     /// The room `a` before `b` (a ends no later than b starts) would leave: the longest
     /// `b.start - a.end` may be, exactly ([`crate::temporal::stn::Stn::room`]). Negative:
     /// impossible.
+    ///
+    /// Nothing comes after a fluent that must last to the horizon: `b` would be an instant at
+    /// the horizon, holding for no time at all, so that order is no way out of a conflict.
     pub fn precedence_slack(&self, a: NodeId, b: NodeId) -> i64 {
         let (a, b) = (&self.nodes[a as usize], &self.nodes[b as usize]);
+        if self.stn.lower(a.end) >= self.horizon() {
+            return -1;
+        }
         self.stn.room(a.end, b.start).unwrap_or(-1)
     }
 
@@ -391,5 +397,42 @@ impl Network {
     pub fn interval_bounds(&self, n: NodeId) -> ((i64, i64), (i64, i64)) {
         let node = &self.nodes[n as usize];
         (self.stn.bounds(node.start), self.stn.bounds(node.end))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::plan::fixtures::g5_right;
+    use crate::plan::Planner;
+
+    #[test]
+    fn nothing_is_ordered_after_a_fluent_that_lasts_to_the_horizon() {
+        let text = format!(
+            "{}goal away: on(fork1, tray1)\n",
+            include_str!("../../../examples/domains/exp1.spl")
+        );
+        let program = g5_right(&text);
+        let p = Planner::new(&program).unwrap();
+        let node = |label: &str| {
+            p.net
+                .nodes
+                .iter()
+                .position(|n| n.label == label)
+                .map(|i| i as super::NodeId)
+                .unwrap()
+        };
+        let (cup, away, knife) = (node("cup"), node("away"), node("knife"));
+        // Both goals hold until the horizon: either after the other would be an instant at
+        // the horizon, so neither order is a way out; the knife's observation can still come
+        // before either.
+        assert!(p.net.precedence_slack(cup, away) < 0);
+        assert!(p.net.precedence_slack(away, cup) < 0);
+        assert!(p.net.precedence_slack(knife, cup) >= 0);
+        // Without the rule the network itself would allow it (room 0).
+        let (ce, as_) = (
+            p.net.nodes[cup as usize].end,
+            p.net.nodes[away as usize].start,
+        );
+        assert_eq!(p.net.stn.room(ce, as_), Some(0));
     }
 }
