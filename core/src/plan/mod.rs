@@ -50,7 +50,7 @@ use crate::budget::{Budget, Limit};
 use crate::model::ObjectId;
 use crate::model::{LabelConstraint, LabelRef, Program, Usage};
 use crate::scene::{build_layout, has_goal, satisfied, scenes};
-use crate::spatial::apart::{can_be_apart, stuck_pair};
+use crate::spatial::apart::stuck_pair;
 use crate::spatial::layout::RectVars;
 use crate::spatial::repair::{forced, Sighting};
 use crate::temporal::allen::Range;
@@ -430,8 +430,9 @@ impl<'p> Planner<'p> {
         Ok(n)
     }
 
-    /// Refutes, before any search, a support whose final places cannot all be kept apart
-    /// even with every movable object re-placed (keeping an object only adds constraints).
+    /// Refutes, before any search, a support where two of the final places cannot be kept
+    /// apart even with every movable object re-placed (keeping an object only adds
+    /// constraints). A pair at a time: cheap for any number of objects.
     fn final_layout_exists(&mut self, k: usize, info: &SupportInfo) -> Result<(), SetupError> {
         if self.program.on.is_none() {
             return Ok(());
@@ -445,29 +446,23 @@ impl<'p> Planner<'p> {
             .iter()
             .filter(|s| !s.movable)
             .all(|s| layout.equal(s.rect, s.place).is_ok());
-        let apart = if pinned {
-            can_be_apart(layout, &info.finals, &self.budget)
+        // An unmovable object that breaks the knowledge is reported by adherence.
+        let stuck = if pinned {
+            stuck_pair(layout, &info.finals)
         } else {
-            Ok(true) // an unmovable object that breaks the knowledge is reported by adherence
+            None
         };
-        let stuck = stuck_pair(layout, &info.finals);
         layout.restore(cp);
-        if apart.map_err(SetupError::Stopped)? {
+        let Some((i, j)) = stuck else {
             return Ok(());
-        }
+        };
         let object = |i: usize| &self.program.objects[info.final_objects[i].ix()].name;
-        Err(SetupError::Inconsistent(match stuck {
-            Some((i, j)) => format!(
-                "spatial feasibility on {name}: {} and {} both end on {name}, and the knowledge \
-                 makes their places intersect",
-                object(i),
-                object(j)
-            ),
-            None => format!(
-                "spatial feasibility on {name}: the places the knowledge gives the objects that \
-                 end on {name} cannot all be kept apart, whichever objects are re-placed"
-            ),
-        }))
+        Err(SetupError::Inconsistent(format!(
+            "spatial feasibility on {name}: {} and {} both end on {name}, and the knowledge \
+             makes their places intersect",
+            object(i),
+            object(j)
+        )))
     }
 
     /// Registers ground usages of node `n`.

@@ -2,26 +2,44 @@
 //! of the four sides (left, right, below, above) such that the layout stays consistent.
 //!
 //! Everything on a support at the end of a plan is there at the same time, so spatial
-//! feasibility needs exactly this of the final places. Asked before any search, it refutes at
-//! once a problem whose knowledge forces two places to intersect, however many other objects
-//! there are (the search would otherwise try every repair of them); asked per candidate repair,
-//! it drops repairs whose final layout cannot hold before any branching on time or actions.
+//! feasibility needs exactly this of the final places. [`stuck_pair`] (a pair that no side can
+//! keep apart even alone) is cheap and refutes at once a problem whose knowledge forces two
+//! places to intersect, however many other objects there are (the search would otherwise try
+//! every repair of them); [`can_be_apart`], a small search, drops candidate repairs whose final
+//! layout cannot hold before any branching on time or actions. Both answer "no" only when it
+//! is proved: a search too large for its bounds answers "yes" (it proves nothing), so that
+//! pruning never loses a plan.
 
 use super::layout::{Layout, RectVars, Side};
 use crate::budget::{Budget, Limit};
 
-/// Whether a choice of sides keeps every two of `rects` apart in `layout`, which is left as
-/// it was. A backtracking search over the pairs that may still intersect, the one with the
-/// fewest sides left first; stops at the budget's limit.
+/// The most pairs that may intersect for which [`can_be_apart`] searches (beyond: "yes").
+pub const MAX_OPEN_PAIRS: usize = 256;
+
+/// The most steps [`can_be_apart`] takes (beyond: "yes").
+pub const MAX_STEPS: u32 = 4096;
+
+/// Whether a choice of sides may keep every two of `rects` apart in `layout`, which is left as
+/// it was: `false` only when no choice can. A backtracking search over the pairs that may
+/// still intersect, the one with the fewest sides left first; stops at the budget's limit.
 pub fn can_be_apart(
     layout: &mut Layout,
     rects: &[RectVars],
     budget: &Budget,
 ) -> Result<bool, Limit> {
+    let open = (0..rects.len())
+        .flat_map(|i| (i + 1..rects.len()).map(move |j| (i, j)))
+        .filter(|&(i, j)| layout.may_intersect(rects[i], rects[j]))
+        .take(MAX_OPEN_PAIRS + 1)
+        .count();
+    if open > MAX_OPEN_PAIRS {
+        return Ok(true);
+    }
     let cp = layout.checkpoint();
-    let found = search(layout, rects, budget);
+    let mut steps = 0;
+    let found = search(layout, rects, budget, &mut steps);
     layout.restore(cp);
-    found
+    found.map(|f| f.unwrap_or(true))
 }
 
 /// The first pair of `rects` (by index) that no side can keep apart even alone.
@@ -30,16 +48,23 @@ pub fn stuck_pair(layout: &Layout, rects: &[RectVars]) -> Option<(usize, usize)>
         .flat_map(|i| (i + 1..rects.len()).map(move |j| (i, j)))
         .find(|&(i, j)| {
             let (a, b) = (rects[i], rects[j]);
-            layout.may_intersect(a, b)
-                && Side::ALL
-                    .iter()
-                    .all(|&s| layout.separation_slack(a, s, b) < 0)
+            layout.may_intersect(a, b) && Side::ALL.iter().all(|&s| !layout.side_possible(a, s, b))
         })
 }
 
-fn search(layout: &mut Layout, rects: &[RectVars], budget: &Budget) -> Result<bool, Limit> {
+/// `Some(found)`, or `None` when the steps ran out.
+fn search(
+    layout: &mut Layout,
+    rects: &[RectVars],
+    budget: &Budget,
+    steps: &mut u32,
+) -> Result<Option<bool>, Limit> {
     if let Some(limit) = budget.out_of_time() {
         return Err(limit);
+    }
+    *steps += 1;
+    if *steps > MAX_STEPS {
+        return Ok(None);
     }
     // The pair that may intersect with the fewest admissible sides.
     let mut best: Option<(usize, usize, usize)> = None;
@@ -51,10 +76,10 @@ fn search(layout: &mut Layout, rects: &[RectVars], budget: &Budget) -> Result<bo
             }
             let sides = Side::ALL
                 .iter()
-                .filter(|&&s| layout.separation_slack(a, s, b) >= 0)
+                .filter(|&&s| layout.side_possible(a, s, b))
                 .count();
             if sides == 0 {
-                return Ok(false);
+                return Ok(Some(false));
             }
             if best.is_none_or(|(n, _, _)| sides < n) {
                 best = Some((sides, i, j));
@@ -62,24 +87,25 @@ fn search(layout: &mut Layout, rects: &[RectVars], budget: &Budget) -> Result<bo
         }
     }
     let Some((_, i, j)) = best else {
-        return Ok(true);
+        return Ok(Some(true));
     };
     let (a, b) = (rects[i], rects[j]);
     for side in Side::ALL {
-        if layout.separation_slack(a, side, b) < 0 {
+        if !layout.side_possible(a, side, b) {
             continue;
         }
         let cp = layout.checkpoint();
         let found = match layout.separate(a, side, b) {
-            Ok(()) => search(layout, rects, budget),
-            Err(_) => Ok(false),
+            Ok(()) => search(layout, rects, budget, steps),
+            Err(_) => Ok(Some(false)),
         };
         layout.restore(cp);
-        if found? {
-            return Ok(true);
+        match found? {
+            Some(false) => {}
+            other => return Ok(other),
         }
     }
-    Ok(false)
+    Ok(Some(false))
 }
 
 #[cfg(test)]

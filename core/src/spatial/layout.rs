@@ -203,6 +203,17 @@ impl Layout {
         }
     }
 
+    /// Can `a` be kept on `side` of `b`? (As `separation_slack(..) >= 0`, but decided by the
+    /// bounds alone whenever they suffice.)
+    pub fn side_possible(&self, a: RectVars, side: Side, b: RectVars) -> bool {
+        match side {
+            Side::Left => !self.x.distance_at_most(a.x2, b.x1, -1),
+            Side::Right => !self.x.distance_at_most(b.x2, a.x1, -1),
+            Side::Below => !self.y.distance_at_most(a.y2, b.y1, -1),
+            Side::Above => !self.y.distance_at_most(b.y2, a.y1, -1),
+        }
+    }
+
     /// Can `a` and `b` intersect (overlap on both axes; touching is not intersecting)?
     pub fn may_intersect(&self, a: RectVars, b: RectVars) -> bool {
         !self.x.distance_at_most(a.x1, b.x2, 0)
