@@ -149,6 +149,69 @@ mod tests {
         assert_eq!(l.bounds(rects[0]), before, "the layout is left as it was");
     }
 
+    /// Every assignment of sides to every pair, tried in turn: the plain reference.
+    fn brute(layout: &mut Layout, rects: &[RectVars]) -> bool {
+        let pairs: Vec<(usize, usize)> = (0..rects.len())
+            .flat_map(|i| (i + 1..rects.len()).map(move |j| (i, j)))
+            .collect();
+        (0..4usize.pow(pairs.len() as u32)).any(|code| {
+            let cp = layout.checkpoint();
+            let mut c = code;
+            let ok = pairs.iter().all(|&(i, j)| {
+                let side = Side::ALL[c % 4];
+                c /= 4;
+                layout.separate(rects[i], side, rects[j]).is_ok()
+            });
+            layout.restore(cp);
+            ok
+        })
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn the_search_agrees_with_trying_every_assignment(
+            sizes in proptest::collection::vec((2i64..14, 2i64..14), 2..5),
+            rules in proptest::collection::vec((0usize..4, 0usize..4, 0usize..6, 0usize..6), 0..4),
+            table in 12i64..30,
+        ) {
+            const RELATIONS: [&str; 6] = ["b", "d", "o", "m", "s", "f"];
+            let mut text = format!(
+                "space 100\nconcept table support\nsize table [{table},{table}] x [{table},{table}]\n\
+                 object table1 : table at [0,{table}] x [0,{table}]\n"
+            );
+            for (i, (w, h)) in sizes.iter().enumerate() {
+                text.push_str(&format!(
+                    "concept c{i}\nsize c{i} [{w},{w}] x [{h},{h}]\n\
+                     spatial c{i} <d[0,inf)[0,inf), d[0,inf)[0,inf)> table\n\
+                     object o{i} : c{i}\ngoal g{i}: on(o{i}, table1)\n"
+                ));
+            }
+            for &(a, b, rx, ry) in &rules {
+                if a < sizes.len() && b < sizes.len() && a != b {
+                    text.push_str(&format!(
+                        "spatial c{a} <{}, {}> c{b}\n",
+                        RELATIONS[rx], RELATIONS[ry]
+                    ));
+                }
+            }
+            let Ok(p) = read(&[Source::new("t.spl", &text)]) else {
+                return Ok(()); // e.g. a relation the reader refuses: not this property's case
+            };
+            let scene = &scenes(&p)[0];
+            let Ok(mut l) = Layout::new(&p, scene.support, &scene.concepts(&p)) else {
+                return Ok(()); // inconsistent knowledge: nothing to keep apart
+            };
+            let rects: Vec<RectVars> = (0..sizes.len())
+                .filter_map(|i| l.place(p.objects[p.object(&format!("o{i}"))?.ix()].concept))
+                .collect();
+            let expected = brute(&mut l, &rects);
+            proptest::prop_assert_eq!(can_be_apart(&mut l, &rects, &Budget::default()), Ok(expected));
+            if stuck_pair(&l, &rects).is_some() {
+                proptest::prop_assert!(!expected, "a stuck pair, yet apart");
+            }
+        }
+    }
+
     #[test]
     fn the_limit_stops_it() {
         let (mut l, rects) = layout("size a [10,10] x [10,10]\n");
