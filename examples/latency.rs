@@ -4,7 +4,14 @@
 //! observations of the table at several rates (a share of them moving the fork, which forces a
 //! new plan) and listens as control would. For each plan it measures *observation published →
 //! plan received*, and prints p50, p99, p99.9 and max per rate beside the planner's own planning
-//! time (from its status), so the cost of the transport is visible.
+//! time (from its status), so the cost of the transport is visible. Then, per rate, where the
+//! time goes, stage by stage (p50 and p99, µs): from this process's send to the planner's
+//! wake-up (`receive`), the planner's own stages (its `stages of plan ...` log line, see
+//! `spatula_ipc::serve::stages`), and from the plan's publication to its reception here
+//! (`deliver`); and everything but the search itself.
+//!
+//! Every receiver blocks on its event: the planner's threads, and this process, which waits in
+//! a WaitSet on the plan and status events until the next observation is due.
 //!
 //! ```sh
 //! cargo build --release && cargo run --release --example latency
@@ -13,16 +20,19 @@
 
 use std::collections::HashMap;
 use std::path::PathBuf;
-use std::process::{Child, Command};
+use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
 use clap::Parser;
+use iceoryx2::prelude::*;
 use spatula_core::lang::{read, Source};
 use spatula_ipc::fingerprint::fingerprint;
+use spatula_ipc::serve::stages::{mono_ns, StageLine};
 use spatula_ipc::services::{config_with_prefix, node, remove_shm_files, unique_prefix};
 use spatula_ipc::sim::now_ns;
 use spatula_ipc::{
-    Inbox, Name, Observation, ObservedObject, Outbox, PlanMessage, PlannerStatus, Pose,
+    Inbox, IpcError, Name, Observation, ObservedObject, Outbox, PlanMessage, PlannerStatus, Pose,
+    Transport,
 };
 
 const FILES: [&str; 3] = [
@@ -37,6 +47,15 @@ struct Cleanup(String);
 impl Drop for Cleanup {
     fn drop(&mut self) {
         let _ = remove_shm_files(&self.0);
+    }
+}
+
+/// Removes a file however the run ends.
+struct RemoveFile(PathBuf);
+
+impl Drop for RemoveFile {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.0);
     }
 }
 
@@ -107,6 +126,35 @@ struct Cli {
     spatula: PathBuf,
 }
 
+/// The stages of one plan, µs, in the order printed.
+const STAGES: [&str; 12] = [
+    "receive",
+    "validate",
+    "to planner",
+    "world",
+    "problem",
+    "to search",
+    "search",
+    "from search",
+    "message",
+    "publish",
+    "deliver",
+    "all but the search",
+];
+
+/// One plan's way, stage by stage (µs, in the order of [`STAGES`]), from the planner's line and
+/// this process's clocks; `None` when a time is missing.
+fn breakdown(line: &StageLine, sent_ns: u64, received_ns: u64) -> Option<Vec<u64>> {
+    let us = |from: u64, to: u64| to.checked_sub(from).map(|d| d / 1000);
+    let mut v = vec![us(sent_ns, line.received_ns)?];
+    v.extend(line.stages.iter().map(|(_, t)| *t));
+    v.push(us(line.published_ns, received_ns)?);
+    let total = us(sent_ns, received_ns)?;
+    let search = line.stages.iter().find(|(n, _)| n == "search")?.1;
+    v.push(total.saturating_sub(search));
+    (v.len() == STAGES.len()).then_some(v)
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let Cli {
         seconds,
@@ -124,12 +172,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let prefix = unique_prefix("latency");
     let _cleanup = Cleanup(prefix.clone());
     let robot = "bench";
+    // The planner's log goes to a file, read between the rates: a reader woken by every line
+    // would compete for the CPUs with what is measured.
+    let log_path = std::env::temp_dir().join(format!("{prefix}.log"));
+    let _log_cleanup = RemoveFile(log_path.clone());
+    let log = std::fs::File::create(&log_path)?;
     let _planner = Planner(
         Command::new(&exe)
             .arg("serve")
             .args(FILES)
             .args(["--robot", robot, "--prefix", &prefix, "--confirm", "1"])
-            .stdout(std::process::Stdio::null())
+            .stdout(Stdio::from(log))
             .spawn()
             .map_err(|e| {
                 format!(
@@ -140,19 +193,40 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     let iox = config_with_prefix(&prefix)?;
     let node = node("latency_bench", &iox)?;
-    let observations = Outbox::<Observation>::open(&node, robot)?;
     let plans = Inbox::<PlanMessage>::open(&node, robot)?;
     let status = Inbox::<PlannerStatus>::open(&node, robot)?;
+    let waitset = WaitSetBuilder::new()
+        .create::<Transport>()
+        .map_err(IpcError::waitset)?;
+    let _plan_guard = waitset
+        .attach_notification(plans.listener())
+        .map_err(IpcError::waitset)?;
+    let _status_guard = waitset
+        .attach_notification(status.listener())
+        .map_err(IpcError::waitset)?;
+    // Blocks until a plan or status event comes or `until`, whichever is first.
+    let wait_until = |until: Instant| -> Result<(), IpcError> {
+        let left = until.saturating_duration_since(Instant::now());
+        if !left.is_zero() {
+            waitset
+                .wait_and_process_once_with_timeout(|_| CallbackProgression::Stop, left)
+                .map_err(IpcError::waitset)?;
+        }
+        Ok(())
+    };
     // Wait for the first plan: the planner is up.
-    let up = Instant::now();
+    let up = Instant::now() + Duration::from_secs(10);
     let mut first = false;
-    while !first && up.elapsed() < Duration::from_secs(10) {
+    while !first && Instant::now() < up {
+        wait_until(up)?;
         plans.drain(|_| first = true)?;
-        std::thread::sleep(Duration::from_millis(10));
     }
     if !first {
         return Err("the planner did not publish a plan within 10 s".into());
     }
+    // Opened once the planner runs: a planner that finds an observation publisher at start
+    // waits for its history (this process keeps none).
+    let observations = Outbox::<Observation>::open(&node, robot)?;
 
     println!(
         "machine: {} logical CPUs; planner `spatula serve` on exp1 in its own process",
@@ -165,15 +239,40 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut seq = 0u64;
     let mut fork_x = 24.0;
     let mut last_plan = 0u64;
+    let mut breakdowns: Vec<(f64, Vec<Vec<u64>>)> = Vec::new();
     for rate in rates {
         let period = Duration::from_secs_f64(1.0 / rate);
         let mut sent_at: HashMap<u64, u64> = HashMap::new();
+        let mut sent_mono: HashMap<u64, u64> = HashMap::new();
+        // Plan id → when it was received here (mono_ns).
+        let mut got_mono: HashMap<u64, u64> = HashMap::new();
         let mut latencies: Vec<u64> = Vec::new();
         let mut planning: Vec<u64> = Vec::new();
         let start = Instant::now();
         let mut next = start;
         let mut sent = 0u64;
         let mut accumulated = 0.0;
+        let mut receive = |plans: &Inbox<PlanMessage>,
+                           status: &Inbox<PlannerStatus>,
+                           latencies: &mut Vec<u64>,
+                           got_mono: &mut HashMap<u64, u64>,
+                           sent_at: &HashMap<u64, u64>|
+         -> Result<(), IpcError> {
+            plans.drain(|p| {
+                let (now, mono) = (now_ns(), mono_ns());
+                got_mono.insert(p.plan_id, mono);
+                if let Some(t) = sent_at.get(&p.observation_seq) {
+                    latencies.push(now.saturating_sub(*t) / 1000);
+                }
+            })?;
+            status.drain(|s| {
+                if s.plan_id != last_plan {
+                    last_plan = s.plan_id;
+                    planning.push(s.last_planning_us);
+                }
+            })?;
+            Ok(())
+        };
         while start.elapsed() < Duration::from_secs_f64(seconds) {
             seq += 1;
             accumulated += share;
@@ -183,36 +282,32 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
             let msg = observation(fp, seq, fork_x);
             sent_at.insert(seq, msg.capture_ns);
+            sent_mono.insert(seq, mono_ns());
             observations.send(&msg)?;
             sent += 1;
             next += period;
-            // Receive while waiting for the next send.
-            loop {
-                plans.drain(|p| {
-                    let now = now_ns();
-                    if let Some(t) = sent_at.get(&p.observation_seq) {
-                        latencies.push(now.saturating_sub(*t) / 1000);
-                    }
-                })?;
-                status.drain(|s| {
-                    if s.plan_id != last_plan {
-                        last_plan = s.plan_id;
-                        planning.push(s.last_planning_us);
-                    }
-                })?;
-                let now = Instant::now();
-                if now >= next {
-                    break;
-                }
-                std::thread::sleep((next - now).min(Duration::from_micros(200)));
+            // Receive while waiting for the next send, blocked on the events.
+            while Instant::now() < next {
+                wait_until(next)?;
+                receive(&plans, &status, &mut latencies, &mut got_mono, &sent_at)?;
             }
         }
-        std::thread::sleep(Duration::from_millis(200));
-        plans.drain(|p| {
-            if let Some(t) = sent_at.get(&p.observation_seq) {
-                latencies.push(now_ns().saturating_sub(*t) / 1000);
+        let end = Instant::now() + Duration::from_millis(200);
+        while Instant::now() < end {
+            wait_until(end)?;
+            receive(&plans, &status, &mut latencies, &mut got_mono, &sent_at)?;
+        }
+        let mut stages: Vec<Vec<u64>> = Vec::new();
+        let text = std::fs::read_to_string(&log_path)?;
+        for line in text.lines().filter_map(StageLine::parse) {
+            let (Some(&sent), Some(&got)) = (sent_mono.get(&line.seq), got_mono.get(&line.plan_id))
+            else {
+                continue;
+            };
+            if let Some(b) = breakdown(&line, sent, got) {
+                stages.push(b);
             }
-        })?;
+        }
         latencies.sort_unstable();
         planning.sort_unstable();
         println!(
@@ -226,6 +321,26 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             latencies.last().copied().unwrap_or(0),
             percentile(&planning, 0.5)
         );
+        breakdowns.push((rate, stages));
+    }
+    println!();
+    println!("stages, µs (p50 / p99 of each stage on its own, over the plans an observation caused):");
+    print!("{:>20}", "stage");
+    for (rate, stages) in &breakdowns {
+        print!(" {:>16}", format!("{rate} Hz ({})", stages.len()));
+    }
+    println!();
+    for (k, name) in STAGES.iter().enumerate() {
+        print!("{name:>20}");
+        for (_, stages) in &breakdowns {
+            let mut v: Vec<u64> = stages.iter().map(|b| b[k]).collect();
+            v.sort_unstable();
+            print!(
+                " {:>16}",
+                format!("{} / {}", percentile(&v, 0.5), percentile(&v, 0.99))
+            );
+        }
+        println!();
     }
     Ok(())
 }

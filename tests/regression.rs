@@ -200,6 +200,7 @@ fn an_unknown_support_pose_keeps_the_last_known() {
                 },
             ],
             support_in_robot: pose,
+            trace: Default::default(),
         })
     };
     let unknown = Pose {

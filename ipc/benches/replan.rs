@@ -33,6 +33,7 @@ fn sighting(p: &Program, session: &Session, dx: i64) -> Input {
         support,
         seen,
         support_in_robot: Pose::IDENTITY,
+        trace: Default::default(),
     })
 }
 

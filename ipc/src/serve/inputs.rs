@@ -93,6 +93,7 @@ impl Reader<'_> {
             support,
             seen,
             support_in_robot: msg.support_in_robot,
+            trace: Default::default(),
         }))
     }
 

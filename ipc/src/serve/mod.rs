@@ -17,6 +17,7 @@ pub mod log_limit;
 pub mod planning;
 pub mod sequence;
 pub mod session;
+pub mod stages;
 
 use std::time::{Duration, Instant};
 
@@ -203,6 +204,7 @@ fn io_thread(
     let mut awaiting_history = awaiting_history;
     let result = waitset.wait_and_process(|id| {
         let now = Instant::now();
+        let now_ns = stages::mono_ns();
         let send = |input: Input| tx.send(input).is_ok();
         let mut ok = true;
         let mut follow = |topic: Topic, publisher: u128, seq: u64| -> bool {
@@ -219,7 +221,13 @@ fn io_thread(
         if id.has_event_from(&obs_guard) {
             let r = observations.drain_from(|from, m| {
                 ok &= follow(Topic::Observation, from, m.seq);
-                ok &= send(reader.observation(m, now));
+                let mut input = reader.observation(m, now);
+                if let Input::Observation(s) = &mut input {
+                    s.trace.seq = s.seq;
+                    s.trace.received_ns = now_ns;
+                    s.trace.validated_ns = stages::mono_ns();
+                }
+                ok &= send(input);
             });
             if let Err(e) = r {
                 failure = Some(e);

@@ -3,11 +3,14 @@
 //!
 //! The search itself runs on a worker thread of its own, so that this thread keeps taking
 //! inputs in while it lasts: every input waiting when a run starts is applied first (a burst is
-//! planned once), a status in state `Planning` goes out when the run starts and every
-//! [`PLANNING_STATUS_PERIOD`] while it lasts, and the run is cancelled (through the planner's
+//! planned once), a status in state `Planning` goes out once the run has lasted
+//! [`PLANNING_STATUS_DELAY`] and then every [`PLANNING_STATUS_PERIOD`], and the run is cancelled (through the planner's
 //! [`Options::cancel`](spatula_core::plan::Options::cancel) flag, checked between search nodes)
 //! as soon as an input changes the world or the goals it was made from, or the inputs end
 //! (SIGINT/SIGTERM).
+//!
+//! Each plan an observation caused is logged with the times of its stages once it is out
+//! ([`super::stages`]); the other log lines of a plan wait for its publication too.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -18,6 +21,7 @@ use spatula_core::model::Program;
 use spatula_core::plan::{plan, Options, Report};
 
 use super::session::{Input, Output, Run, Session};
+use super::stages::mono_ns;
 use super::ServeConfig;
 use crate::services::node;
 use crate::{IpcError, Outbox, PlanMessage, PlannerStatus};
@@ -25,10 +29,23 @@ use crate::{IpcError, Outbox, PlanMessage, PlannerStatus};
 /// How often the status is published while a planning run lasts.
 pub const PLANNING_STATUS_PERIOD: Duration = Duration::from_millis(100);
 
+/// How long a planning run lasts before its first `Planning` status goes out: a shorter run is
+/// never announced (its plan comes first), so that the status subscribers (control, monitors)
+/// are not woken, and do not take a CPU from the search, for every quick replan.
+pub const PLANNING_STATUS_DELAY: Duration = Duration::from_millis(5);
+
+/// What the search thread hands back: the report, and when the search began and ended
+/// ([`mono_ns`]).
+struct Searched {
+    report: Report,
+    start_ns: u64,
+    end_ns: u64,
+}
+
 /// The search, on a thread of its own: one problem in, one report out.
 struct Worker {
     jobs: crossbeam_channel::Sender<(Program, Options)>,
-    reports: Receiver<Report>,
+    reports: Receiver<Searched>,
     cancel: Arc<AtomicBool>,
 }
 
@@ -40,7 +57,14 @@ impl Worker {
             .name("search".into())
             .spawn(move || {
                 for (problem, options) in job_rx {
-                    if report_tx.send(plan(&problem, &options)).is_err() {
+                    let start_ns = mono_ns();
+                    let report = plan(&problem, &options);
+                    let searched = Searched {
+                        report,
+                        start_ns,
+                        end_ns: mono_ns(),
+                    };
+                    if report_tx.send(searched).is_err() {
                         break;
                     }
                 }
@@ -67,26 +91,45 @@ impl Ports {
         self.status.hand_history()
     }
 
-    fn publish(&self, out: &mut Vec<Output>) -> Result<(), IpcError> {
+    /// Publishes `out`; returns when the last plan was in its subscribers' buffers
+    /// ([`mono_ns`], before they are woken), if there was a plan.
+    fn publish(&self, out: &mut Vec<Output>) -> Result<Option<u64>, IpcError> {
+        let mut published = None;
         for o in out.drain(..) {
             match o {
                 Output::Plan(p) => {
-                    self.plans.send(&p)?;
+                    self.plans.publish(&p)?;
+                    published = Some(mono_ns());
+                    self.plans.notify()?;
                 }
                 Output::Status(s) => {
                     self.status.send(&s)?;
                 }
             }
         }
-        Ok(())
+        Ok(published)
     }
 }
 
-/// Takes what is waiting behind `first`, whole.
+/// Takes what is waiting behind `first`, whole; the observations are stamped as taken.
 fn batch(first: Input, rx: &Receiver<Input>) -> Vec<Input> {
+    let taken_ns = mono_ns();
     let mut batch = vec![first];
     batch.extend(rx.try_iter());
+    for input in &mut batch {
+        if let Input::Observation(s) = input {
+            s.trace.taken_ns = taken_ns;
+        }
+    }
     batch
+}
+
+/// Logs the stages of the plan just published at `published_ns`, if an observation made it due.
+fn log_stages(session: &mut Session, published_ns: Option<u64>) {
+    if let Some((id, mut trace)) = session.take_trace() {
+        trace.published_ns = published_ns.unwrap_or(0);
+        tracing::info!("{}", trace.line(id));
+    }
 }
 
 /// How the planning thread starts.
@@ -170,6 +213,7 @@ pub(super) fn planning_thread(
         }
         session.status(&mut out);
         ports.publish(&mut out)?;
+        session.flush_plan_log();
         if !open {
             break;
         }
@@ -214,22 +258,35 @@ fn plan_cancellable(
     ports: &Ports,
     out: &mut Vec<Output>,
 ) -> Result<bool, IpcError> {
-    let Run { problem, ticket } = run;
-    session.planning_status(&ticket, out);
-    ports.publish(out)?;
+    let Run {
+        problem,
+        mut ticket,
+    } = run;
     worker.cancel.store(false, Ordering::SeqCst);
     let options = session.options(Some(Arc::clone(&worker.cancel)));
+    if let Some(t) = ticket.trace.as_mut() {
+        t.to_search_ns = mono_ns();
+    }
     worker
         .jobs
         .send((problem, options))
         .map_err(|_| IpcError::Thread("the search thread ended".into()))?;
+    // The status saying that the search is under way goes out if it lasts.
+    let mut next_status = ticket.started + PLANNING_STATUS_DELAY;
     let mut open = true;
     let mut inputs = rx.clone();
     let mut joined = joined.clone();
     let report = loop {
         select! {
-            recv(worker.reports) -> report => {
-                break report.map_err(|_| IpcError::Thread("the search thread ended".into()))?;
+            recv(worker.reports) -> searched => {
+                let searched =
+                    searched.map_err(|_| IpcError::Thread("the search thread ended".into()))?;
+                if let Some(t) = ticket.trace.as_mut() {
+                    t.search_start_ns = searched.start_ns;
+                    t.search_end_ns = searched.end_ns;
+                    t.from_search_ns = mono_ns();
+                }
+                break searched.report;
             }
             recv(inputs) -> input => match input {
                 Ok(first) => {
@@ -248,14 +305,17 @@ fn plan_cancellable(
                 Ok(()) => ports.hand_history()?,
                 Err(_) => joined = crossbeam_channel::never(),
             },
-            default(PLANNING_STATUS_PERIOD) => {
+            recv(crossbeam_channel::at(next_status)) -> _ => {
                 session.planning_status(&ticket, out);
                 ports.publish(out)?;
+                next_status += PLANNING_STATUS_PERIOD;
             }
         }
     };
     let cancelled = worker.cancel.load(Ordering::SeqCst);
     session.finish(ticket, report, cancelled, out);
-    ports.publish(out)?;
+    let published = ports.publish(out)?;
+    log_stages(session, published);
+    session.flush_plan_log();
     Ok(open)
 }

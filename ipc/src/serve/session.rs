@@ -31,6 +31,9 @@ pub struct Sighting {
     pub seen: Vec<Seen>,
     /// Where the support is in the robot frame.
     pub support_in_robot: Pose,
+    /// When it was received, checked and taken by the planning thread
+    /// ([`Trace`](super::stages::Trace); zero where not taken, as in tests).
+    pub trace: super::stages::Trace,
 }
 
 /// One input of the planner, checked.
@@ -129,6 +132,20 @@ struct Current {
     running_since: Option<Instant>,
 }
 
+/// Something to log once the plans are out.
+enum PlanLog {
+    /// A line as it is.
+    Line(String),
+    /// Plan `id` (found among the current and earlier plans when logged): how many actions it
+    /// had, how long it took, the search's effort.
+    Plan {
+        id: u64,
+        actions: usize,
+        planning_us: u64,
+        stats: spatula_core::plan::Stats,
+    },
+}
+
 /// Counters and figures, as the status message reports them.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Counters {
@@ -172,6 +189,9 @@ pub struct Ticket {
     generation: u64,
     /// When the run started.
     pub started: Instant,
+    /// The way of the observation that made the run due, so far (none when a goal, feedback
+    /// or the start did); the planning thread adds the search's times.
+    pub trace: Option<super::stages::Trace>,
 }
 
 /// The planner's state between messages.
@@ -210,6 +230,12 @@ pub struct Session {
     resuming: bool,
     /// Warnings about messages lost in transport or out of order, rate-limited.
     loss_log: super::log_limit::RejectLog,
+    /// The way of the first observation that made the plan unfit, while a plan is due.
+    trace: Option<super::stages::Trace>,
+    /// The way of the observation behind the last plan made, with the plan's id.
+    last_trace: Option<(u64, super::stages::Trace)>,
+    /// What to log about the plans made, once they are out ([`flush_plan_log`](Self::flush_plan_log)).
+    plan_log: Vec<PlanLog>,
     /// Counters and figures.
     pub counters: Counters,
 }
@@ -254,6 +280,9 @@ impl Session {
             reject_log: super::log_limit::RejectLog::default(),
             resuming: false,
             loss_log: super::log_limit::RejectLog::new("lost in transport", "reports of losses"),
+            trace: None,
+            last_trace: None,
+            plan_log: Vec::new(),
             counters: Counters::default(),
         }
     }
@@ -342,6 +371,8 @@ impl Session {
             let report = plan(&run.problem, &self.options(None));
             self.finish(run.ticket, report, false, out);
         }
+        self.flush_plan_log();
+        self.last_trace = None;
     }
 
     /// The planner's options for one run, cancelled by `cancel` if given.
@@ -415,6 +446,9 @@ impl Session {
         }
         if observed && !changed && self.dirty.is_none() {
             self.counters.plans_kept += 1;
+        }
+        if let Some(t) = self.trace.as_mut().filter(|t| t.applied_ns == 0) {
+            t.applied_ns = super::stages::mono_ns();
         }
     }
 
@@ -518,6 +552,7 @@ impl Session {
                 since,
                 generation: self.generation,
                 started: Instant::now(),
+                trace: self.trace.take(),
             },
         })
     }
@@ -601,12 +636,13 @@ impl Session {
             }
         };
         let what: Vec<String> = differs.iter().map(|&o| describe(o)).collect();
-        tracing::info!(
+        // Logged once the plan it causes is out (flush_plan_log).
+        self.plan_log.push(PlanLog::Line(format!(
             "observation #{} of {}: {}",
             s.seq,
             program.objects[s.support.ix()].name,
             what.join("; ")
-        );
+        )));
         let support = s.support;
         if self
             .world
@@ -614,6 +650,9 @@ impl Session {
             .is_err()
         {
             return false;
+        }
+        if self.trace.is_none() && self.dirty.is_none() {
+            self.trace = Some(s.trace);
         }
         self.unfit(s.received);
         true
@@ -729,6 +768,7 @@ impl Session {
             );
             let since = self.dirty.map_or(ticket.since, |d| d.min(ticket.since));
             self.dirty = Some(since);
+            self.trace = ticket.trace.or(self.trace);
             return;
         }
         let since = ticket.since;
@@ -741,43 +781,24 @@ impl Session {
                     self.counters.replans += 1;
                 }
                 self.plans_made += 1;
-                let moved: Vec<&str> = p
-                    .fluents
-                    .iter()
-                    .filter(|f| f.origin == spatula_core::plan::network::Origin::Replacement)
-                    .filter_map(|f| f.args.first().map(String::as_str))
-                    .collect();
-                tracing::info!(
-                    "plan {id}: {} actions in {} µs ({} search nodes; {}){}",
-                    p.actions.len(),
-                    self.counters.last_planning_us,
-                    report.stats.nodes,
-                    report.stats.settled,
-                    if moved.is_empty() {
-                        String::new()
-                    } else {
-                        format!(
-                            "; re-places {} to adhere to the layout knowledge",
-                            moved.join(", ")
-                        )
-                    }
-                );
-                for (k, a) in p.actions.iter().enumerate() {
-                    tracing::info!(
-                        "  a{:<2} [{:>3}, {:>3}] {}({})",
-                        k + 1,
-                        a.at.0,
-                        a.at.1,
-                        a.name,
-                        a.args.join(", ")
-                    );
-                }
                 self.state = if p.actions.is_empty() {
                     PlannerState::Done
                 } else {
                     PlannerState::Executing
                 };
                 out.push(Output::Plan(Box::new(self.message(id, &p))));
+                if let Some(mut t) = ticket.trace {
+                    t.message_ns = super::stages::mono_ns();
+                    self.last_trace = Some((id, t));
+                }
+                // Logged once the plan is out (flush_plan_log): the robot waits for the plan,
+                // not for the log, nor for the making of its lines.
+                self.plan_log.push(PlanLog::Plan {
+                    id,
+                    actions: p.actions.len(),
+                    planning_us: self.counters.last_planning_us,
+                    stats: report.stats,
+                });
                 if let Some(old) = self.current.take() {
                     self.earlier.push(old);
                     if self.earlier.len() > 4 {
@@ -854,6 +875,70 @@ impl Session {
             let _ = msg.push(action);
         }
         msg
+    }
+
+    /// The way of the observation behind the last plan made, with the plan's id, once: the
+    /// planning thread adds the time of publication and logs it ([`Trace::line`]).
+    ///
+    /// [`Trace::line`]: super::stages::Trace::line
+    pub fn take_trace(&mut self) -> Option<(u64, super::stages::Trace)> {
+        self.last_trace.take()
+    }
+
+    /// Logs what the plans made since the last call came from (the observations that showed a
+    /// change), and the plans (each and its actions): the planning thread calls it once they
+    /// are published, so that logging never delays a plan.
+    pub fn flush_plan_log(&mut self) {
+        for entry in std::mem::take(&mut self.plan_log) {
+            match entry {
+                PlanLog::Line(line) => tracing::info!("{line}"),
+                PlanLog::Plan {
+                    id,
+                    actions,
+                    planning_us,
+                    stats,
+                } => {
+                    let Some(c) = self
+                        .current
+                        .iter()
+                        .chain(&self.earlier)
+                        .find(|c| c.id == id)
+                    else {
+                        continue;
+                    };
+                    let moved: Vec<&str> = c
+                        .plan
+                        .fluents
+                        .iter()
+                        .filter(|f| f.origin == spatula_core::plan::network::Origin::Replacement)
+                        .filter_map(|f| f.args.first().map(String::as_str))
+                        .collect();
+                    tracing::info!(
+                        "plan {id}: {actions} actions in {planning_us} µs ({} search nodes; {}){}",
+                        stats.nodes,
+                        stats.settled,
+                        if moved.is_empty() {
+                            String::new()
+                        } else {
+                            format!(
+                                "; re-places {} to adhere to the layout knowledge",
+                                moved.join(", ")
+                            )
+                        }
+                    );
+                    for (k, a) in c.plan.actions.iter().enumerate() {
+                        tracing::info!(
+                            "  a{:<2} [{:>3}, {:>3}] {}({})",
+                            k + 1,
+                            a.at.0,
+                            a.at.1,
+                            a.name,
+                            a.args.join(", ")
+                        );
+                    }
+                }
+            }
+        }
     }
 
     /// Logs what the rate limit of warnings still holds back (call it at the end).
@@ -967,6 +1052,7 @@ mod tests {
                 },
             ],
             support_in_robot: Pose::IDENTITY,
+            trace: Default::default(),
         })
     }
 
