@@ -98,9 +98,12 @@ pub fn run(args: &ServeArgs) -> u8 {
         Ok(summary) => {
             let c = summary.counters;
             tracing::info!(
-                "stopped: {} observations, {} replans, {} plans kept, {} rejected, {} lost in \
-                 transport, {} out of order, {} planning time-outs, {} planning runs cancelled",
+                "stopped: {} observations, {} goals, {} feedback, {} replans, {} plans kept, {} \
+                 rejected, {} lost in transport, {} out of order, {} planning time-outs, {} \
+                 planning runs cancelled",
                 c.observations,
+                c.goals,
+                c.feedback,
                 c.replans,
                 c.plans_kept,
                 c.rejected,

@@ -151,6 +151,10 @@ enum PlanLog {
 pub struct Counters {
     /// Observations taken in (coalesced ones included).
     pub observations: u64,
+    /// Goal requests taken in (not refused).
+    pub goals: u64,
+    /// Feedback messages taken in (not refused).
+    pub feedback: u64,
     /// Plans made after the first.
     pub replans: u64,
     /// Observations after which the plan was kept.
@@ -419,8 +423,12 @@ impl Session {
                     }
                 }
                 Input::Goal { id, atom, received } => {
+                    let refused = self.counters.rejected;
                     if self.goal(id, atom) {
                         self.unfit(received);
+                    }
+                    if self.counters.rejected == refused {
+                        self.counters.goals += 1;
                     }
                 }
                 Input::Feedback {
@@ -432,7 +440,11 @@ impl Session {
                     if kind != FeedbackKind::Started {
                         self.settled_ns = self.settled_ns.max(stamp_ns);
                     }
+                    let refused = self.counters.rejected;
                     self.feedback(plan_id, action, kind);
+                    if self.counters.rejected == refused {
+                        self.counters.feedback += 1;
+                    }
                 }
                 Input::Rejected { reason } => self.reject(reason),
                 Input::Sequence {
