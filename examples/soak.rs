@@ -362,6 +362,8 @@ fn counter(line: &str, what: &str) -> Option<u64> {
 
 fn main() -> Result<(), Error> {
     let cli = Cli::parse();
+    // A peer killed leaves a dead node, cleaned by the next one with a warning: expected here.
+    set_log_level(LogLevel::Error);
     match (cli.role.as_deref(), cli.counts.as_deref()) {
         (Some("perception"), Some(c)) => return perception(&cli, c),
         (Some("control"), Some(c)) => return control(&cli, c),

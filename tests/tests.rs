@@ -47,3 +47,5 @@ mod properties;
 mod regression;
 // The program docs/language.md builds, block by block: checked and planned as the page says.
 mod docs;
+// Every shell snippet of the READMEs and docs/: run (plan, check, validate), or held to `--help`.
+mod snippets;
