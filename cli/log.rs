@@ -6,12 +6,17 @@ use std::io::Write;
 struct Prefixed(&'static str);
 
 impl Write for Prefixed {
+    /// Every line of `buf` prefixed, in one write: an event of several lines (a plan and its
+    /// actions) costs one system call, not one per line.
     fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
-        let mut out = std::io::stdout().lock();
-        out.write_all(b"[")?;
-        out.write_all(self.0.as_bytes())?;
-        out.write_all(b"] ")?;
-        out.write_all(buf)?;
+        let mut text = Vec::with_capacity(buf.len() + 16);
+        for line in buf.split_inclusive(|b| *b == b'\n') {
+            text.extend_from_slice(b"[");
+            text.extend_from_slice(self.0.as_bytes());
+            text.extend_from_slice(b"] ");
+            text.extend_from_slice(line);
+        }
+        std::io::stdout().lock().write_all(&text)?;
         Ok(buf.len())
     }
 

@@ -124,11 +124,13 @@ fn batch(first: Input, rx: &Receiver<Input>) -> Vec<Input> {
     batch
 }
 
-/// Logs the stages of the plan just published at `published_ns`, if an observation made it due.
+/// Logs (with the plan's other lines) the stages of the plan just published at `published_ns`,
+/// if an observation made it due.
 fn log_stages(session: &mut Session, published_ns: Option<u64>) {
     if let Some((id, mut trace)) = session.take_trace() {
         trace.published_ns = published_ns.unwrap_or(0);
-        tracing::info!("{}", trace.line(id));
+        let line = trace.line(id);
+        session.log_later(line);
     }
 }
 

@@ -901,9 +901,13 @@ impl Session {
     /// change), and the plans (each and its actions): the planning thread calls it once they
     /// are published, so that logging never delays a plan.
     pub fn flush_plan_log(&mut self) {
+        if self.plan_log.is_empty() {
+            return;
+        }
+        let mut lines: Vec<String> = Vec::new();
         for entry in std::mem::take(&mut self.plan_log) {
             match entry {
-                PlanLog::Line(line) => tracing::info!("{line}"),
+                PlanLog::Line(line) => lines.push(line),
                 PlanLog::Plan {
                     id,
                     actions,
@@ -925,7 +929,7 @@ impl Session {
                         .filter(|f| f.origin == spatula_core::plan::network::Origin::Replacement)
                         .filter_map(|f| f.args.first().map(String::as_str))
                         .collect();
-                    tracing::info!(
+                    lines.push(format!(
                         "plan {id}: {actions} actions in {planning_us} µs ({} search nodes; {}){}",
                         stats.nodes,
                         stats.settled,
@@ -937,20 +941,29 @@ impl Session {
                                 moved.join(", ")
                             )
                         }
-                    );
+                    ));
                     for (k, a) in c.plan.actions.iter().enumerate() {
-                        tracing::info!(
+                        lines.push(format!(
                             "  a{:<2} [{:>3}, {:>3}] {}({})",
                             k + 1,
                             a.at.0,
                             a.at.1,
                             a.name,
                             a.args.join(", ")
-                        );
+                        ));
                     }
                 }
             }
         }
+        // One event: one write for the lot.
+        if !lines.is_empty() {
+            tracing::info!("{}", lines.join("\n"));
+        }
+    }
+
+    /// Adds a line to what [`flush_plan_log`](Self::flush_plan_log) logs next.
+    pub fn log_later(&mut self, line: String) {
+        self.plan_log.push(PlanLog::Line(line));
     }
 
     /// Logs what the rate limit of warnings still holds back (call it at the end).
