@@ -324,7 +324,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         breakdowns.push((rate, stages));
     }
     println!();
-    println!("stages, µs (p50 / p99 of each stage on its own, over the plans an observation caused):");
+    println!(
+        "stages, µs (p50 / p99 of each stage on its own, over the plans an observation caused):"
+    );
     print!("{:>20}", "stage");
     for (rate, stages) in &breakdowns {
         print!(" {:>16}", format!("{rate} Hz ({})", stages.len()));

@@ -185,14 +185,14 @@ fn perception(cli: &Cli, counts: &Path) -> Result<(), Error> {
         let mut o = Observation::new(fp, seq, now_ns(), name("table1"));
         o.support_in_robot = Pose::IDENTITY;
         let noise = 0.003;
-        let malformed = seq % 100 == 0;
+        let malformed = seq.is_multiple_of(100);
         let x = |rng: &mut Rng, x: f64| x + noise * rng.unit();
-        let fork_pose = if malformed && seq % 200 == 0 {
+        let fork_pose = if malformed && seq.is_multiple_of(200) {
             Pose::from_xyz_yaw(f64::NAN, 0.18, 0.0, 0.0)
         } else {
             Pose::from_xyz_yaw(x(&mut rng, fork_x + 0.02), 0.18, 0.0, 0.0)
         };
-        let fork_name = if malformed && seq % 200 != 0 {
+        let fork_name = if malformed && !seq.is_multiple_of(200) {
             "spoon9"
         } else {
             "fork1"
@@ -244,9 +244,8 @@ fn control(cli: &Cli, counts: &Path) -> Result<(), Error> {
     // (incarnation, plan, action, when it ends)
     let mut running: Option<(u64, u64, u32, Instant)> = None;
     let mut send = |counts: &mut Counts, inc: u64, plan: u64, action: u32, kind: FeedbackKind| {
-        let mut fb =
-            ActionFeedback::new(fp, inc, plan, action, kind, 0, now_ns()).with_seq(seq);
-        let malformed = seq % 100 == 0;
+        let mut fb = ActionFeedback::new(fp, inc, plan, action, kind, 0, now_ns()).with_seq(seq);
+        let malformed = seq.is_multiple_of(100);
         if malformed {
             fb.kind = 99;
         }
@@ -266,7 +265,7 @@ fn control(cli: &Cli, counts: &Path) -> Result<(), Error> {
         status.drain(|s| last = Some(*s))?;
         if let Some((inc, plan, action, end)) = running {
             if Instant::now() >= end {
-                let kind = if rng.next() % 10 == 0 {
+                let kind = if rng.next().is_multiple_of(10) {
                     FeedbackKind::Failed
                 } else {
                     FeedbackKind::Succeeded
@@ -482,7 +481,7 @@ fn main() -> Result<(), Error> {
         }
         let now = Instant::now();
         if now >= next_goal {
-            let malformed = goal_seq % 100 == 0;
+            let malformed = goal_seq.is_multiple_of(100);
             let g = match goal_added.take() {
                 Some(id) => GoalRequest::withdraw(fp, id),
                 None => {
@@ -534,10 +533,10 @@ fn main() -> Result<(), Error> {
         .rev()
         .find(|l| l.contains("stopped: "))
         .ok_or("the planner did not say what it counted")?;
-    let get = |what: &str| {
-        counter(stopped, what).ok_or_else(|| format!("no `{what}` in: {stopped}"))
-    };
-    let (taken_obs, taken_goals, taken_fb) = (get("observations")?, get("goals")?, get("feedback")?);
+    let get =
+        |what: &str| counter(stopped, what).ok_or_else(|| format!("no `{what}` in: {stopped}"));
+    let (taken_obs, taken_goals, taken_fb) =
+        (get("observations")?, get("goals")?, get("feedback")?);
     let (rejected, dropped, out_of_order) = (
         get("rejected")?,
         get("lost in transport")?,

@@ -157,7 +157,11 @@ fn parses(args: &[&str]) -> Result<(), String> {
     help_args.push("--help");
     let help = util::spatula(&help_args);
     if help.code != 0 {
-        return Err(format!("`spatula {}` fails: {}", help_args.join(" "), help.stderr));
+        return Err(format!(
+            "`spatula {}` fails: {}",
+            help_args.join(" "),
+            help.stderr
+        ));
     }
     let unknown: Vec<String> = options(args)
         .into_iter()
@@ -239,8 +243,7 @@ fn cargo(words: &[&str]) -> Result<(), String> {
 /// A `target/release/examples/NAME` line: the example exists and declares every option.
 fn example(name: &str, words: &[&str]) -> Result<(), String> {
     let file = util::root().join("examples").join(format!("{name}.rs"));
-    let source =
-        std::fs::read_to_string(&file).map_err(|e| format!("{}: {e}", file.display()))?;
+    let source = std::fs::read_to_string(&file).map_err(|e| format!("{}: {e}", file.display()))?;
     let missing: Vec<String> = options(words)
         .into_iter()
         .filter(|o| {
@@ -251,7 +254,11 @@ fn example(name: &str, words: &[&str]) -> Result<(), String> {
     if missing.is_empty() {
         Ok(())
     } else {
-        Err(format!("{} declares no {}", file.display(), missing.join(", ")))
+        Err(format!(
+            "{} declares no {}",
+            file.display(),
+            missing.join(", ")
+        ))
     }
 }
 
