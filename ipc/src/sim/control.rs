@@ -211,6 +211,9 @@ impl Sim<'_> {
                 now_ns(),
             )
             .with_seq(self.next_seq());
+            // Logged once sent: a line in the log means the planner has the feedback coming
+            // (a test that kills control on seeing it relies on that).
+            self.out.send(&fb)?;
             if self.cfg.verbose {
                 println!(
                     "[control] {} {}",
@@ -218,7 +221,6 @@ impl Sim<'_> {
                     r.text
                 );
             }
-            self.out.send(&fb)?;
             if r.fails {
                 // Wait for the plan that takes the failure into account.
                 self.next = usize::MAX;
@@ -258,10 +260,10 @@ impl Sim<'_> {
         )
         .with_seq(self.seq.wrapping_add(1));
         self.seq = fb.seq;
+        self.out.send(&fb)?;
         if self.cfg.verbose {
             println!("[control] start   {text}");
         }
-        self.out.send(&fb)?;
         self.running = Some(Running {
             incarnation: p.incarnation,
             plan_id: p.plan_id,
