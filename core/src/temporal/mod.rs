@@ -1,6 +1,8 @@
 //! Time: Allen's relations with metric bounds and the simple temporal network they reduce to.
 
 pub mod allen;
+#[cfg(test)]
+mod conformance;
 pub mod sparse;
 pub mod stn;
 

@@ -581,36 +581,6 @@ impl SparseStn {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use proptest::prelude::*;
-
-    /// The reference: Floyd–Warshall from scratch over every constraint posted so far.
-    fn floyd_warshall(n: usize, h: i64, edges: &[(usize, usize, i64)]) -> Option<Vec<Vec<i64>>> {
-        const BIG: i64 = i64::MAX / 4;
-        let mut d = vec![vec![BIG; n]; n];
-        for (i, row) in d.iter_mut().enumerate() {
-            row[i] = 0;
-        }
-        for row in d.iter_mut().skip(1) {
-            row[0] = row[0].min(0);
-        }
-        for cell in d[0].iter_mut().skip(1) {
-            *cell = (*cell).min(h);
-        }
-        for &(u, v, w) in edges {
-            d[u][v] = d[u][v].min(w);
-        }
-        for k in 0..n {
-            for i in 0..n {
-                for j in 0..n {
-                    let c = d[i][k] + d[k][j];
-                    if c < d[i][j] {
-                        d[i][j] = c;
-                    }
-                }
-            }
-        }
-        (0..n).all(|i| d[i][i] >= 0).then_some(d)
-    }
 
     #[test]
     fn bounds_follow_constraints_and_undo_restores_them() {
@@ -680,82 +650,5 @@ mod tests {
         assert!(stn.constrain(c, a, Range::new(-20, 100)).is_ok());
         assert_eq!(stn.distance(a, c), 20);
         assert_eq!(stn.distance(c, a), -2);
-    }
-
-    #[test]
-    fn growing_keeps_every_distance() {
-        let mut stn = SparseStn::with_capacity(1000, 2);
-        let pts: Vec<_> = (0..40).map(|_| stn.add_point()).collect();
-        for w in pts.windows(2) {
-            stn.constrain(w[0], w[1], Range::new(1, 3)).unwrap();
-        }
-        assert_eq!(stn.lower(pts[39]), 39);
-        assert_eq!(stn.distance(pts[0], pts[39]), 117);
-    }
-
-    #[derive(Clone, Debug)]
-    enum Op {
-        Edge(usize, usize, i64),
-        AddPoint,
-        Checkpoint,
-        Restore,
-    }
-
-    fn ops(n: usize) -> impl Strategy<Value = Vec<Op>> {
-        let op = prop_oneof![
-            6 => (0..n, 0..n, -5i64..40).prop_map(|(u, v, w)| Op::Edge(u, v, w)),
-            1 => Just(Op::Checkpoint),
-            1 => Just(Op::AddPoint),
-            1 => Just(Op::Restore),
-        ];
-        proptest::collection::vec(op, 0..200)
-    }
-
-    proptest! {
-        #![proptest_config(ProptestConfig::with_cases(300))]
-        /// Against Floyd–Warshall on random networks with checkpoints and undo: the same
-        /// verdict for every edge, the same distances after every step.
-        #[test]
-        fn matches_floyd_warshall_with_undo(n0 in 2usize..12, script in ops(40)) {
-            let h = 50;
-            let mut stn = SparseStn::with_capacity(h, 3);
-            for _ in 1..n0 { stn.add_point(); }
-            let mut n = n0;
-            let mut edges: Vec<(usize, usize, i64)> = Vec::new();
-            let mut saved: Vec<(Checkpoint, usize, usize)> = Vec::new();
-            for op in script {
-                match op {
-                    Op::AddPoint => {
-                        prop_assert_eq!(stn.add_point(), TimePoint(n as u32));
-                        n += 1;
-                    }
-                    Op::Edge(u, v, w) => {
-                        let (u, v) = (u % n, v % n);
-                        let mut with = edges.clone();
-                        with.push((u, v, w));
-                        let reference = floyd_warshall(n, h, &with);
-                        let got = stn.add_edge(TimePoint(u as u32), TimePoint(v as u32), w);
-                        prop_assert_eq!(got.is_ok(), reference.is_some());
-                        if got.is_ok() { edges = with; }
-                    }
-                    Op::Checkpoint => saved.push((stn.checkpoint(), edges.len(), n)),
-                    Op::Restore => if let Some((cp, len, points)) = saved.pop() {
-                        stn.restore(cp);
-                        edges.truncate(len);
-                        n = points;
-                    },
-                }
-                prop_assert_eq!(stn.len(), n);
-                let reference = floyd_warshall(n, h, &edges).expect("kept consistent");
-                for (i, row) in reference.iter().enumerate() {
-                    for (j, want) in row.iter().enumerate() {
-                        let (x, y) = (TimePoint(i as u32), TimePoint(j as u32));
-                        prop_assert_eq!(stn.distance(x, y), *want);
-                        prop_assert!(stn.distance_at_most(x, y, *want));
-                        prop_assert!(!stn.distance_at_most(x, y, *want - 1));
-                    }
-                }
-            }
-        }
     }
 }

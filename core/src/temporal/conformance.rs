@@ -1,0 +1,221 @@
+//! The tests every simple temporal network of this crate must pass, against a plain reference:
+//! Floyd–Warshall from scratch over the constraints posted so far. One harness serves the
+//! all-pairs [`Stn`] and the [`SparseStn`].
+
+use proptest::prelude::*;
+use proptest::test_runner::TestCaseError;
+
+use super::allen::Range;
+use super::sparse::{self, SparseStn};
+use super::stn::{self, Inconsistent, Stn, TimePoint};
+
+/// What the harness asks of a network.
+pub trait UnderTest {
+    /// A position to come back to.
+    type Mark;
+    /// An empty network for `[0, horizon]` with room for `points`.
+    fn with_capacity(horizon: i64, points: usize) -> Self;
+    /// A new point.
+    fn add_point(&mut self) -> TimePoint;
+    /// Posts `t(v) − t(u) ≤ w`.
+    fn add_edge(&mut self, u: TimePoint, v: TimePoint, w: i64) -> Result<(), Inconsistent>;
+    /// Posts `t(y) − t(x) ∈ range`.
+    fn constrain(&mut self, x: TimePoint, y: TimePoint, range: Range) -> Result<(), Inconsistent>;
+    /// Where it is now.
+    fn mark(&self) -> Self::Mark;
+    /// Back to `mark`.
+    fn undo(&mut self, mark: Self::Mark);
+    /// How many points.
+    fn len(&self) -> usize;
+    /// The tightest upper bound on `t(y) − t(x)`.
+    fn distance(&self, x: TimePoint, y: TimePoint) -> i64;
+    /// Is `d(x, y) ≤ k`?
+    fn distance_at_most(&self, x: TimePoint, y: TimePoint, k: i64) -> bool;
+    /// The earliest time of `p`.
+    fn lower(&self, p: TimePoint) -> i64;
+}
+
+macro_rules! under_test {
+    ($net:ty, $mark:ty) => {
+        impl UnderTest for $net {
+            type Mark = $mark;
+            fn with_capacity(horizon: i64, points: usize) -> Self {
+                <$net>::with_capacity(horizon, points)
+            }
+            fn add_point(&mut self) -> TimePoint {
+                <$net>::add_point(self)
+            }
+            fn add_edge(&mut self, u: TimePoint, v: TimePoint, w: i64) -> Result<(), Inconsistent> {
+                <$net>::add_edge(self, u, v, w)
+            }
+            fn constrain(
+                &mut self,
+                x: TimePoint,
+                y: TimePoint,
+                range: Range,
+            ) -> Result<(), Inconsistent> {
+                <$net>::constrain(self, x, y, range)
+            }
+            fn mark(&self) -> Self::Mark {
+                <$net>::checkpoint(self)
+            }
+            fn undo(&mut self, mark: Self::Mark) {
+                <$net>::restore(self, mark)
+            }
+            fn len(&self) -> usize {
+                <$net>::len(self)
+            }
+            fn distance(&self, x: TimePoint, y: TimePoint) -> i64 {
+                <$net>::distance(self, x, y)
+            }
+            fn distance_at_most(&self, x: TimePoint, y: TimePoint, k: i64) -> bool {
+                <$net>::distance_at_most(self, x, y, k)
+            }
+            fn lower(&self, p: TimePoint) -> i64 {
+                <$net>::lower(self, p)
+            }
+        }
+    };
+}
+
+under_test!(Stn, stn::Checkpoint);
+under_test!(SparseStn, sparse::Checkpoint);
+
+/// The reference: Floyd–Warshall from scratch over every constraint posted so far (point 0
+/// the origin, every point in `[0, h]`); `None` when they are inconsistent.
+pub fn floyd_warshall(n: usize, h: i64, edges: &[(usize, usize, i64)]) -> Option<Vec<Vec<i64>>> {
+    const BIG: i64 = i64::MAX / 4;
+    let mut d = vec![vec![BIG; n]; n];
+    for (i, row) in d.iter_mut().enumerate() {
+        row[i] = 0;
+    }
+    for row in d.iter_mut().skip(1) {
+        row[0] = row[0].min(0);
+    }
+    for cell in d[0].iter_mut().skip(1) {
+        *cell = (*cell).min(h);
+    }
+    for &(u, v, w) in edges {
+        d[u][v] = d[u][v].min(w);
+    }
+    for k in 0..n {
+        for i in 0..n {
+            for j in 0..n {
+                let c = d[i][k] + d[k][j];
+                if c < d[i][j] {
+                    d[i][j] = c;
+                }
+            }
+        }
+    }
+    (0..n).all(|i| d[i][i] >= 0).then_some(d)
+}
+
+/// One step of a random script.
+#[derive(Clone, Debug)]
+pub enum Op {
+    /// `t(v) − t(u) ≤ w` (indices taken modulo the points there are).
+    Edge(usize, usize, i64),
+    /// A new point.
+    AddPoint,
+    /// A mark.
+    Checkpoint,
+    /// Back to the last mark.
+    Restore,
+}
+
+/// Random scripts over up to `n` point indices.
+pub fn ops(n: usize) -> impl Strategy<Value = Vec<Op>> {
+    let op = prop_oneof![
+        6 => (0..n, 0..n, -5i64..40).prop_map(|(u, v, w)| Op::Edge(u, v, w)),
+        1 => Just(Op::Checkpoint),
+        1 => Just(Op::AddPoint),
+        1 => Just(Op::Restore),
+    ];
+    proptest::collection::vec(op, 0..200)
+}
+
+/// Runs `script` on a network of `N` with `n0` points and on the reference: the same verdict
+/// for every edge, the same distances (and bounded queries) after every step.
+pub fn matches_floyd_warshall<N: UnderTest>(n0: usize, script: &[Op]) -> Result<(), TestCaseError> {
+    let h = 50;
+    let mut stn = N::with_capacity(h, 3);
+    for _ in 1..n0 {
+        stn.add_point();
+    }
+    let mut n = n0;
+    let mut edges: Vec<(usize, usize, i64)> = Vec::new();
+    let mut saved: Vec<(N::Mark, usize, usize)> = Vec::new();
+    for op in script {
+        match *op {
+            Op::AddPoint => {
+                prop_assert_eq!(stn.add_point(), TimePoint(n as u32));
+                n += 1;
+            }
+            Op::Edge(u, v, w) => {
+                let (u, v) = (u % n, v % n);
+                let mut with = edges.clone();
+                with.push((u, v, w));
+                let reference = floyd_warshall(n, h, &with);
+                let got = stn.add_edge(TimePoint(u as u32), TimePoint(v as u32), w);
+                prop_assert_eq!(got.is_ok(), reference.is_some());
+                if got.is_ok() {
+                    edges = with;
+                }
+            }
+            Op::Checkpoint => saved.push((stn.mark(), edges.len(), n)),
+            Op::Restore => {
+                if let Some((cp, len, points)) = saved.pop() {
+                    stn.undo(cp);
+                    edges.truncate(len);
+                    n = points;
+                }
+            }
+        }
+        prop_assert_eq!(stn.len(), n);
+        let Some(reference) = floyd_warshall(n, h, &edges) else {
+            return Err(TestCaseError::fail(
+                "the reference found the kept edges inconsistent",
+            ));
+        };
+        for (i, row) in reference.iter().enumerate() {
+            for (j, want) in row.iter().enumerate() {
+                let (x, y) = (TimePoint(i as u32), TimePoint(j as u32));
+                prop_assert_eq!(stn.distance(x, y), *want);
+                prop_assert!(stn.distance_at_most(x, y, *want));
+                prop_assert!(!stn.distance_at_most(x, y, *want - 1));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A chain of 40 points from a network made for 2: every distance kept through its growth.
+pub fn growing_keeps_every_distance<N: UnderTest>() {
+    let mut stn = N::with_capacity(1000, 2);
+    let pts: Vec<_> = (0..40).map(|_| stn.add_point()).collect();
+    for w in pts.windows(2) {
+        assert!(stn.constrain(w[0], w[1], Range::new(1, 3)).is_ok());
+    }
+    assert_eq!(stn.lower(pts[39]), 39);
+    assert_eq!(stn.distance(pts[0], pts[39]), 117);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+    #[test]
+    fn the_all_pairs_network_matches_floyd_warshall_with_undo(n0 in 2usize..12, script in ops(40)) {
+        matches_floyd_warshall::<Stn>(n0, &script)?;
+    }
+
+    #[test]
+    fn the_sparse_network_matches_floyd_warshall_with_undo(n0 in 2usize..12, script in ops(40)) {
+        matches_floyd_warshall::<SparseStn>(n0, &script)?;
+    }
+}
+
+#[test]
+fn both_networks_keep_every_distance_through_growth() {
+    growing_keeps_every_distance::<Stn>();
+    growing_keeps_every_distance::<SparseStn>();
+}
