@@ -18,6 +18,9 @@
 //! cargo run --release --example latency -- --seconds 3 --share 0.2 --rates 10,100,1000
 //! ```
 
+#[path = "support/wake.rs"]
+mod wake;
+
 use std::collections::HashMap;
 use std::path::PathBuf;
 use std::process::{Child, Command, Stdio};
@@ -205,25 +208,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .attach_notification(status.listener())
         .map_err(IpcError::waitset)?;
     // Blocks until a plan or status event comes or `until`, whichever is first.
-    let wait_until = |until: Instant| -> Result<(), IpcError> {
-        let left = until.saturating_duration_since(Instant::now());
-        if !left.is_zero() {
-            waitset
-                .wait_and_process_once_with_timeout(|_| CallbackProgression::Stop, left)
-                .map_err(IpcError::waitset)?;
-        }
-        Ok(())
-    };
+    let wait_until = |until: Instant| wake::wait_until(&waitset, until);
     // Wait for the first plan: the planner is up.
-    let up = Instant::now() + Duration::from_secs(10);
-    let mut first = false;
-    while !first && Instant::now() < up {
-        wait_until(up)?;
-        plans.drain(|_| first = true)?;
-    }
-    if !first {
-        return Err("the planner did not publish a plan within 10 s".into());
-    }
+    wake::first_plan(&waitset, &plans, Duration::from_secs(10))?;
     // Opened once the planner runs: a planner that finds an observation publisher at start
     // waits for its history (this process keeps none).
     let observations = Outbox::<Observation>::open(&node, robot)?;

@@ -17,6 +17,9 @@
 //! cargo build --release && target/release/examples/soak --minutes 2
 //! ```
 
+#[path = "support/wake.rs"]
+mod wake;
+
 use std::collections::HashMap;
 use std::fs::File;
 use std::os::unix::fs::FileExt;
@@ -403,24 +406,10 @@ fn main() -> Result<(), Error> {
     let _g2 = waitset
         .attach_notification(observations.listener())
         .map_err(IpcError::waitset)?;
-    let wait_until = |until: Instant| -> Result<(), IpcError> {
-        let left = until.saturating_duration_since(Instant::now());
-        if !left.is_zero() {
-            waitset
-                .wait_and_process_once_with_timeout(|_| CallbackProgression::Stop, left)
-                .map_err(IpcError::waitset)?;
-        }
-        Ok(())
-    };
-    let up = Instant::now() + Duration::from_secs(10);
-    let mut first = false;
-    while !first && Instant::now() < up {
-        wait_until(up)?;
-        plans.drain(|_| first = true)?;
-    }
-    if !first {
-        return Err("the planner did not publish a plan within 10 s".into());
-    }
+    // Blocks until a plan or observation event comes or `until`, whichever is first.
+    let wait_until = |until: Instant| wake::wait_until(&waitset, until);
+    // Wait for the first plan: the planner is up.
+    wake::first_plan(&waitset, &plans, Duration::from_secs(10))?;
     let rss_start = rss_kib(planner.0.id());
     let exe = std::env::current_exe()?;
     let mut restarts = 0u64;
