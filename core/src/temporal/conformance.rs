@@ -12,7 +12,7 @@ use super::stn::{self, Inconsistent, Stn, TimePoint};
 /// What the harness asks of a network.
 pub trait UnderTest {
     /// A position to come back to.
-    type Mark;
+    type Mark: PartialEq + std::fmt::Debug;
     /// An empty network for `[0, horizon]` with room for `points`.
     fn with_capacity(horizon: i64, points: usize) -> Self;
     /// A new point.
@@ -33,6 +33,12 @@ pub trait UnderTest {
     fn distance_at_most(&self, x: TimePoint, y: TimePoint, k: i64) -> bool;
     /// The earliest time of `p`.
     fn lower(&self, p: TimePoint) -> i64;
+    /// `[lower, upper]` of `p`.
+    fn bounds(&self, p: TimePoint) -> (i64, i64);
+    /// Posts `t(p) ∈ range`.
+    fn bound(&mut self, p: TimePoint, range: Range) -> Result<(), Inconsistent> {
+        self.constrain(TimePoint::ORIGIN, p, range)
+    }
 }
 
 macro_rules! under_test {
@@ -73,6 +79,9 @@ macro_rules! under_test {
             }
             fn lower(&self, p: TimePoint) -> i64 {
                 <$net>::lower(self, p)
+            }
+            fn bounds(&self, p: TimePoint) -> (i64, i64) {
+                <$net>::bounds(self, p)
             }
         }
     };
@@ -199,6 +208,52 @@ pub fn growing_keeps_every_distance<N: UnderTest>() {
     }
     assert_eq!(stn.lower(pts[39]), 39);
     assert_eq!(stn.distance(pts[0], pts[39]), 117);
+}
+
+/// Bounds follow the constraints, and undo restores them.
+pub fn bounds_follow_constraints_and_undo_restores_them<N: UnderTest>() {
+    let mut stn = N::with_capacity(100, 4);
+    let a = stn.add_point();
+    let b = stn.add_point();
+    assert!(stn.bound(a, Range::new(10, 20)).is_ok());
+    let cp = stn.mark();
+    assert!(stn.constrain(a, b, Range::new(5, 5)).is_ok());
+    assert_eq!(stn.bounds(b), (15, 25));
+    assert_eq!(stn.distance(a, b), 5);
+    stn.undo(cp);
+    assert_eq!(stn.bounds(b), (0, 100));
+    assert_eq!(stn.bounds(a), (10, 20));
+}
+
+/// A negative cycle is refused, naming where it closed, and leaves nothing behind.
+pub fn a_negative_cycle_is_refused_and_leaves_the_network_untouched<N: UnderTest>() {
+    let mut stn = N::with_capacity(100, 4);
+    let a = stn.add_point();
+    let b = stn.add_point();
+    assert!(stn.constrain(a, b, Range::at_least(10)).is_ok());
+    let before = stn.mark();
+    let err = stn.constrain(b, a, Range::at_least(1)).err();
+    assert_eq!(err.map(|e| e.from), Some(a));
+    assert_eq!(stn.mark(), before);
+    assert_eq!(stn.distance(b, a), -10);
+}
+
+/// Every point lies in `[0, horizon]`.
+pub fn points_past_the_horizon_are_inconsistent<N: UnderTest>() {
+    let mut stn = N::with_capacity(10, 2);
+    let a = stn.add_point();
+    assert!(stn.bound(a, Range::exact(11)).is_err());
+    assert!(stn.bound(a, Range::exact(10)).is_ok());
+}
+
+#[test]
+fn both_networks_follow_constraints_refuse_cycles_and_keep_to_the_horizon() {
+    bounds_follow_constraints_and_undo_restores_them::<Stn>();
+    bounds_follow_constraints_and_undo_restores_them::<SparseStn>();
+    a_negative_cycle_is_refused_and_leaves_the_network_untouched::<Stn>();
+    a_negative_cycle_is_refused_and_leaves_the_network_untouched::<SparseStn>();
+    points_past_the_horizon_are_inconsistent::<Stn>();
+    points_past_the_horizon_are_inconsistent::<SparseStn>();
 }
 
 proptest! {

@@ -391,42 +391,6 @@ mod tests {
     use super::*;
 
     #[test]
-    fn bounds_follow_constraints_and_undo_restores_them() {
-        let mut stn = Stn::new(100);
-        let a = stn.add_point();
-        let b = stn.add_point();
-        stn.bound(a, Range::new(10, 20)).unwrap();
-        let cp = stn.checkpoint();
-        stn.constrain(a, b, Range::new(5, 5)).unwrap();
-        assert_eq!(stn.bounds(b), (15, 25));
-        assert_eq!(stn.distance(a, b), 5);
-        stn.restore(cp);
-        assert_eq!(stn.bounds(b), (0, 100));
-        assert_eq!(stn.bounds(a), (10, 20));
-    }
-
-    #[test]
-    fn a_negative_cycle_is_refused_and_leaves_the_network_untouched() {
-        let mut stn = Stn::new(100);
-        let a = stn.add_point();
-        let b = stn.add_point();
-        stn.constrain(a, b, Range::at_least(10)).unwrap();
-        let before = stn.checkpoint();
-        let err = stn.constrain(b, a, Range::at_least(1)).unwrap_err();
-        assert_eq!(err.from, a);
-        assert_eq!(stn.checkpoint(), before);
-        assert_eq!(stn.distance(b, a), -10);
-    }
-
-    #[test]
-    fn points_past_the_horizon_are_inconsistent() {
-        let mut stn = Stn::new(10);
-        let a = stn.add_point();
-        assert!(stn.bound(a, Range::exact(11)).is_err());
-        assert!(stn.bound(a, Range::exact(10)).is_ok());
-    }
-
-    #[test]
     fn a_frozen_alias_leaves_every_other_distance_exact() {
         let mut stn = Stn::new(100);
         let a = stn.add_point();
