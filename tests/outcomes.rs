@@ -276,19 +276,12 @@ fn intersecting_places(bystanders: usize) -> String {
          size table [100,100] x [100,100]\nconcept a\nconcept b\n\
          size a [20,20] x [20,20]\nsize b [6,6] x [6,6]\n\
          spatial a <d[1,inf)[1,inf), d[1,inf)[1,inf)> table\nspatial b <d, d> a\n\
-         operator pick(?obj, ?loc)\n  duration [5, inf)\n  uses arm 1\n\
-         \x20 requires o: on(?obj, ?loc) uses located(?obj) 1\n\
-         \x20 achieves h: holding(?obj) uses arm 1, located(?obj) 1\n\
-         \x20 this {overlapped-by, finishes} o\n  h met-by this\nend\n\
-         operator place(?obj, ?loc)\n  duration [5, inf)\n  uses arm 1\n\
-         \x20 requires h: holding(?obj) uses arm 1, located(?obj) 1\n\
-         \x20 achieves o: on(?obj, ?loc) uses located(?obj) 1\n\
-         \x20 this met-by h\n  this {starts, overlaps} o\nend\n\
          object table1 : table at [0,100] x [0,100]\nobject tray1 : tray\n\
          object a1 : a\nobject b1 : b\n\
          fluent sa: on(a1, table1) [[0,0],[1,inf)] at [10,30] x [10,30] uses located(a1) 1\n\
          fluent sb: on(b1, table1) [[0,0],[1,inf)] at [15,21] x [15,21] uses located(b1) 1\n",
     );
+    s.push_str(crate::scaling::scaling_family::PICK_AND_PLACE);
     for i in 0..bystanders {
         let (x, y) = (40 + (i % 8) * 7, 40 + (i / 8) * 7);
         s.push_str(&format!(

@@ -75,15 +75,16 @@ fn header(family: &str, n: usize, arms: u32, width: usize) -> String {
          concept shelf support\nconcept tray support unbounded\n\
          object shelf1 : shelf at [0,{width}] x [0,20]\nobject tray1 : tray\n"
     );
-    s.push_str(
-        "operator pick(?obj, ?loc)\n  duration [5, inf)\n  uses arm 1\n\
-         \x20 requires o: on(?obj, ?loc) uses located(?obj) 1\n\
-         \x20 achieves h: holding(?obj) uses arm 1, located(?obj) 1\n\
-         \x20 this {overlapped-by, finishes} o\n  h met-by this\nend\n\
-         operator place(?obj, ?loc)\n  duration [5, inf)\n  uses arm 1\n\
-         \x20 requires h: holding(?obj) uses arm 1, located(?obj) 1\n\
-         \x20 achieves o: on(?obj, ?loc) uses located(?obj) 1\n\
-         \x20 this met-by h\n  this {starts, overlaps} o\nend\n",
-    );
+    s.push_str(PICK_AND_PLACE);
     s
 }
+
+/// The operators both families use (as the paper's G5 domain has them).
+pub const PICK_AND_PLACE: &str = "operator pick(?obj, ?loc)\n  duration [5, inf)\n  uses arm 1\n\
+     \x20 requires o: on(?obj, ?loc) uses located(?obj) 1\n\
+     \x20 achieves h: holding(?obj) uses arm 1, located(?obj) 1\n\
+     \x20 this {overlapped-by, finishes} o\n  h met-by this\nend\n\
+     operator place(?obj, ?loc)\n  duration [5, inf)\n  uses arm 1\n\
+     \x20 requires h: holding(?obj) uses arm 1, located(?obj) 1\n\
+     \x20 achieves o: on(?obj, ?loc) uses located(?obj) 1\n\
+     \x20 this met-by h\n  this {starts, overlaps} o\nend\n";
