@@ -44,6 +44,14 @@ struct Edge {
     next_in: u32,
 }
 
+/// Which bounds a propagation tightens: upper bounds along out-edges, or lower bounds along
+/// in-edges.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Dir {
+    Up,
+    Down,
+}
+
 /// One undoable change.
 #[derive(Clone, Copy, Debug)]
 enum Entry {
@@ -391,13 +399,66 @@ impl SparseStn {
     /// cycle: the bounds of a point cross, or the propagation lowers `ub(cycle)` (the tail of
     /// the new edge: any new negative cycle goes through it).
     fn tighten_upper(&mut self, start: u32, value: i32, cycle: u32) -> bool {
-        if value >= self.ub[start as usize] {
+        self.tighten(Dir::Up, start, value, cycle)
+    }
+
+    /// Raises `lb(start)` to `value` and propagates along in-edges; as
+    /// [`SparseStn::tighten_upper`] backwards.
+    fn tighten_lower(&mut self, start: u32, value: i32, cycle: u32) -> bool {
+        self.tighten(Dir::Down, start, -value, cycle)
+    }
+
+    /// The bound `dir` tightens, as an upper bound: `ub`, or `−lb` (a lower bound is an upper
+    /// bound of the reversed network).
+    fn near(&self, dir: Dir, p: u32) -> i32 {
+        match dir {
+            Dir::Up => self.ub[p as usize],
+            Dir::Down => -self.lb[p as usize],
+        }
+    }
+
+    /// The opposite bound in the same orientation: `near` may not go below it.
+    fn far(&self, dir: Dir, p: u32) -> i32 {
+        match dir {
+            Dir::Up => self.lb[p as usize],
+            Dir::Down => -self.ub[p as usize],
+        }
+    }
+
+    fn set_near(&mut self, dir: Dir, p: u32, value: i32) {
+        match dir {
+            Dir::Up => self.set_upper(p, value),
+            Dir::Down => self.set_lower(p, -value),
+        }
+    }
+
+    /// The first edge leaving `p` in direction `dir` (out-edges up, in-edges down).
+    fn first(&self, dir: Dir, p: u32) -> u32 {
+        match dir {
+            Dir::Up => self.out_head[p as usize],
+            Dir::Down => self.in_head[p as usize],
+        }
+    }
+
+    /// Edge `e` followed in direction `dir`: the point it reaches, its weight, the next edge.
+    fn follow(&self, dir: Dir, e: u32) -> (u32, i32, u32) {
+        let edge = &self.edges[e as usize];
+        match dir {
+            Dir::Up => (edge.to, edge.w, edge.next_out),
+            Dir::Down => (edge.from, edge.w, edge.next_in),
+        }
+    }
+
+    /// Lowers `near(start)` to `value` and propagates it (one queue, Bellman–Ford order);
+    /// false on a negative cycle (see [`SparseStn::tighten_upper`]).
+    fn tighten(&mut self, dir: Dir, start: u32, value: i32, cycle: u32) -> bool {
+        if value >= self.near(dir, start) {
             return true;
         }
-        if value < self.lb[start as usize] {
+        if value < self.far(dir, start) {
             return false;
         }
-        self.set_upper(start, value);
+        self.set_near(dir, start, value);
         self.queue.clear();
         self.queue.push_back(start);
         self.queued[start as usize] = true;
@@ -407,66 +468,21 @@ impl SparseStn {
             if !ok {
                 continue;
             }
-            let ux = self.ub[x as usize];
-            let mut e = self.out_head[x as usize];
+            let bx = self.near(dir, x);
+            let mut e = self.first(dir, x);
             while e != NONE {
-                let Edge {
-                    to, w, next_out, ..
-                } = self.edges[e as usize];
-                e = next_out;
-                let cand = ux + w;
-                if cand < self.ub[to as usize] {
-                    if to == cycle || cand < self.lb[to as usize] {
+                let (to, w, next) = self.follow(dir, e);
+                e = next;
+                let cand = bx + w;
+                if cand < self.near(dir, to) {
+                    if to == cycle || cand < self.far(dir, to) {
                         ok = false;
                         break;
                     }
-                    self.set_upper(to, cand);
+                    self.set_near(dir, to, cand);
                     if !self.queued[to as usize] {
                         self.queued[to as usize] = true;
                         self.queue.push_back(to);
-                    }
-                }
-            }
-        }
-        ok
-    }
-
-    /// Raises `lb(start)` to `value` and propagates along in-edges; as [`SparseStn::tighten_upper`]
-    /// backwards.
-    fn tighten_lower(&mut self, start: u32, value: i32, cycle: u32) -> bool {
-        if value <= self.lb[start as usize] {
-            return true;
-        }
-        if value > self.ub[start as usize] {
-            return false;
-        }
-        self.set_lower(start, value);
-        self.queue.clear();
-        self.queue.push_back(start);
-        self.queued[start as usize] = true;
-        let mut ok = true;
-        while let Some(x) = self.queue.pop_front() {
-            self.queued[x as usize] = false;
-            if !ok {
-                continue;
-            }
-            let lx = self.lb[x as usize];
-            let mut e = self.in_head[x as usize];
-            while e != NONE {
-                let Edge {
-                    from, w, next_in, ..
-                } = self.edges[e as usize];
-                e = next_in;
-                let cand = lx - w;
-                if cand > self.lb[from as usize] {
-                    if from == cycle || cand > self.ub[from as usize] {
-                        ok = false;
-                        break;
-                    }
-                    self.set_lower(from, cand);
-                    if !self.queued[from as usize] {
-                        self.queued[from as usize] = true;
-                        self.queue.push_back(from);
                     }
                 }
             }
