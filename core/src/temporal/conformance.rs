@@ -110,14 +110,19 @@ pub fn floyd_warshall(n: usize, h: i64, edges: &[(usize, usize, i64)]) -> Option
     for k in 0..n {
         for i in 0..n {
             for j in 0..n {
-                let c = d[i][k] + d[k][j];
+                let c = d[i][k].saturating_add(d[k][j]);
                 if c < d[i][j] {
                     d[i][j] = c;
                 }
             }
         }
+        // A negative cycle through the first k points: stop here, before further rounds
+        // compound the negative values (they grow geometrically) past `i64`.
+        if (0..n).any(|i| d[i][i] < 0) {
+            return None;
+        }
     }
-    (0..n).all(|i| d[i][i] >= 0).then_some(d)
+    Some(d)
 }
 
 /// One step of a random script.
@@ -267,6 +272,17 @@ proptest! {
     fn the_sparse_network_matches_floyd_warshall_with_undo(n0 in 2usize..12, script in ops(40)) {
         matches_floyd_warshall::<SparseStn>(n0, &script)?;
     }
+}
+
+#[test]
+fn the_reference_refuses_dense_negative_cycles_without_overflow() {
+    // Every pair of 39 points at least 1 apart both ways: without stopping at the first
+    // negative cycle, the rounds compound the distances to about -2.5e29, far past `i64`.
+    let n = 40;
+    let edges: Vec<_> = (1..n)
+        .flat_map(|i| (1..n).filter(move |&j| j != i).map(move |j| (i, j, -1)))
+        .collect();
+    assert!(floyd_warshall(n, 50, &edges).is_none());
 }
 
 #[test]
