@@ -5,6 +5,7 @@ use std::time::{Duration, Instant};
 use serde_json::{json, Value};
 use spatula_core::budget::Budget;
 use spatula_core::check::{check, CheckReport};
+use spatula_core::explain;
 use spatula_core::spatial::layout::CornerBounds;
 
 use crate::command_line::CheckArgs;
@@ -14,20 +15,19 @@ use crate::{inputs, EXIT_BAD_INPUT, EXIT_NO, EXIT_OK, EXIT_TIMEOUT};
 pub fn run(args: &CheckArgs) -> u8 {
     let as_json = args.json;
     let started = Instant::now();
-    let program = match inputs::read_program(&args.files) {
-        Ok(p) => p,
+    let input = match inputs::read_input(&args.files) {
+        Ok(i) => i,
         Err(e) => {
             e.report(as_json);
             return EXIT_BAD_INPUT;
         }
     };
+    let limit = args.timeout_ms.map(Duration::from_millis);
     let budget = Budget {
-        deadline: args
-            .timeout_ms
-            .map(|ms| started + Duration::from_millis(ms)),
+        deadline: limit.map(|t| started + t),
         ..Budget::default()
     };
-    let report = match check(&program, &budget) {
+    let report = match check(&input.program, &budget) {
         Ok(r) => r,
         Err(limit) => {
             if as_json {
@@ -41,10 +41,27 @@ pub fn run(args: &CheckArgs) -> u8 {
             return EXIT_TIMEOUT;
         }
     };
+    let explanation = explain::unrepairable(&report).and_then(|failure| {
+        let deadline = args.explain.deadline(started, limit)?;
+        Some(explain::no_repair(
+            &input.sources,
+            &input.decls,
+            &failure,
+            deadline,
+        ))
+    });
     if as_json {
-        println!("{}", to_json(&report));
+        let mut v = to_json(&report);
+        if let Some(e) = &explanation {
+            v["explanation"] = crate::explanation::json(e);
+            v["explanation_proven"] = e.proven.into();
+        }
+        println!("{v}");
     } else {
         print!("{}", to_text(&report));
+        if let Some(e) = &explanation {
+            print!("\n{}", crate::explanation::text(e));
+        }
     }
     if report.consistent {
         EXIT_OK

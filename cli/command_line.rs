@@ -4,7 +4,7 @@
 
 use clap::{Parser, Subcommand};
 
-use crate::common_args::ProgramFiles;
+use crate::common_args::{ExplainArgs, ProgramFiles};
 use crate::demo_cmd::DemoArgs;
 use crate::plan_cmd::PlanArgs;
 use crate::serve_cmd::ServeArgs;
@@ -109,6 +109,8 @@ pub struct CheckArgs {
     /// Time limit of the check, in milliseconds [default: none]
     #[arg(long, value_name = "N")]
     pub timeout_ms: Option<u64>,
+    #[command(flatten)]
+    pub explain: ExplainArgs,
 }
 
 /// What `validate` was asked.

@@ -4,7 +4,7 @@
 //! `--help` is the library's own.
 
 use std::ops::Deref;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use spatula_ipc::services::{DEFAULT_PREFIX, DEFAULT_ROBOT};
 use spatula_ipc::sim::control::ControlConfig;
@@ -23,6 +23,30 @@ impl Deref for ProgramFiles {
 
     fn deref(&self) -> &[String] {
         &self.files
+    }
+}
+
+/// How long to look for the lines that explain a failure.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::Args)]
+pub struct ExplainArgs {
+    /// Time to find the lines that explain a failure, in milliseconds (within `--timeout-ms`
+    /// when given); 0: no explanation
+    #[arg(long, value_name = "N", default_value_t = 5000)]
+    pub explain_ms: u64,
+}
+
+impl ExplainArgs {
+    /// When the explanation must be done: `--explain-ms` from now, and no later than the
+    /// run's own limit (`limit` after `started`); `None` for no explanation.
+    pub fn deadline(&self, started: Instant, limit: Option<Duration>) -> Option<Instant> {
+        if self.explain_ms == 0 {
+            return None;
+        }
+        let mut deadline = Instant::now() + Duration::from_millis(self.explain_ms);
+        if let Some(t) = limit {
+            deadline = deadline.min(started + t);
+        }
+        Some(deadline)
     }
 }
 

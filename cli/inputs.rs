@@ -1,12 +1,28 @@
 //! Reading the input files into a checked program, with errors as the user should see them.
 
+use spatula_core::lang::ast::Decl;
 use spatula_core::lang::{self, LangError, Source};
 use spatula_core::model::Program;
 
 use crate::diagnostic::ReadError;
 
+/// A program with what it was read from.
+pub struct Input {
+    /// The files' text.
+    pub sources: Vec<Source>,
+    /// The declarations as written.
+    pub decls: Vec<Decl>,
+    /// The checked program.
+    pub program: Program,
+}
+
 /// Reads and checks `files`; on failure, the fault with the source line it points into.
 pub fn read_program(files: &[String]) -> Result<Program, ReadError> {
+    read_input(files).map(|i| i.program)
+}
+
+/// Reads and checks `files`, keeping the text and the declarations.
+pub fn read_input(files: &[String]) -> Result<Input, ReadError> {
     let mut sources = Vec::with_capacity(files.len());
     for f in files {
         let bytes = std::fs::read(f).map_err(|e| ReadError::Io {
@@ -24,13 +40,20 @@ pub fn read_program(files: &[String]) -> Result<Program, ReadError> {
             }
         }
     }
-    lang::read(&sources).map_err(|error| {
-        let text = sources
-            .iter()
-            .find(|s| s.name == error.file)
-            .map_or("", |s| s.text.as_str());
-        with_line(error, text)
-    })
+    match lang::read_with_decls(&sources) {
+        Ok((decls, program)) => Ok(Input {
+            sources,
+            decls,
+            program,
+        }),
+        Err(error) => {
+            let text = sources
+                .iter()
+                .find(|s| s.name == error.file)
+                .map_or("", |s| s.text.as_str());
+            Err(with_line(error, text))
+        }
+    }
 }
 
 /// The error with line `error.line` of `text`, if there is one.

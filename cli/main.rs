@@ -6,6 +6,7 @@ mod command_line;
 mod common_args;
 mod demo_cmd;
 mod diagnostic;
+mod explanation;
 mod inputs;
 mod log;
 mod out_file;

@@ -1,11 +1,12 @@
 //! `spatula plan`: plan, then print the plan as a table or JSON, and draw it if asked.
 
 use std::path::PathBuf;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
+use spatula_core::explain::{self, Explanation};
 use spatula_core::plan::{json, plan, Options, Outcome, Plan, Report};
 
-use crate::common_args::ProgramFiles;
+use crate::common_args::{ExplainArgs, ProgramFiles};
 use crate::out_file::OutFile;
 use crate::{inputs, EXIT_BAD_INPUT, EXIT_NO, EXIT_OK, EXIT_TIMEOUT};
 
@@ -26,10 +27,13 @@ pub struct PlanArgs {
     /// Memory limit of the temporal network and its undo trail, in MiB [default: 1024]
     #[arg(long, value_name = "MIB", value_parser = clap::value_parser!(u64).range(1..=1 << 20))]
     pub memory_mib: Option<u64>,
+    #[command(flatten)]
+    pub explain: ExplainArgs,
 }
 
 /// Runs the command; returns the exit status.
 pub fn run(args: &PlanArgs) -> u8 {
+    let started = Instant::now();
     // The drawing's file is opened first: a path that cannot be written fails before any plan
     // is made or printed.
     let svg = match args.svg.as_deref().map(OutFile::claim).transpose() {
@@ -39,29 +43,52 @@ pub fn run(args: &PlanArgs) -> u8 {
             return EXIT_BAD_INPUT;
         }
     };
-    let program = match inputs::read_program(&args.files) {
-        Ok(p) => p,
+    let input = match inputs::read_input(&args.files) {
+        Ok(i) => i,
         Err(e) => {
             e.report(args.json);
             return EXIT_BAD_INPUT;
         }
     };
+    let program = &input.program;
     let options = Options {
         timeout: args.timeout_ms.map(Duration::from_millis),
         memory: args.memory_mib.map(|m| (m as usize) << 20),
         ..Options::default()
     };
-    let report = plan(&program, &options);
+    let report = plan(program, &options);
+    let explanation = match &report.outcome {
+        Outcome::Infeasible { reason } => {
+            args.explain
+                .deadline(started, options.timeout)
+                .map(|deadline| {
+                    explain::no_plan(
+                        &input.sources,
+                        &input.decls,
+                        reason,
+                        Duration::from_micros(report.stats.micros),
+                        &options,
+                        deadline,
+                    )
+                })
+        }
+        _ => None,
+    };
     if args.json {
-        println!("{}", json::report(&report));
+        let mut v = json::report(&report);
+        if let Some(e) = &explanation {
+            v["explanation"] = crate::explanation::json(e);
+            v["explanation_proven"] = e.proven.into();
+        }
+        println!("{v}");
     } else {
-        print!("{}", to_text(&report));
+        print!("{}", to_text(&report, explanation.as_ref()));
     }
     if let Some(out) = svg {
         let path = out.path().display().to_string();
         match &report.outcome {
             Outcome::Plan(p) => {
-                if let Err(msg) = out.write(&crate::svg::render(&program, p)) {
+                if let Err(msg) = out.write(&crate::svg::render(program, p)) {
                     eprintln!("error: {msg}");
                     return EXIT_BAD_INPUT;
                 }
@@ -77,7 +104,7 @@ pub fn run(args: &PlanArgs) -> u8 {
     }
 }
 
-fn to_text(r: &Report) -> String {
+fn to_text(r: &Report, explanation: Option<&Explanation>) -> String {
     use std::fmt::Write;
     let mut s = String::new();
     let stats = format!(
@@ -86,7 +113,10 @@ fn to_text(r: &Report) -> String {
     );
     match &r.outcome {
         Outcome::Infeasible { reason } => {
-            let _ = writeln!(s, "infeasible: {reason}\n({stats})");
+            let because = explanation
+                .map(crate::explanation::text)
+                .unwrap_or_default();
+            let _ = writeln!(s, "infeasible: {reason}\n{because}({stats})");
         }
         Outcome::Stopped(limit, progress) => {
             let _ = writeln!(

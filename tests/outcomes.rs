@@ -17,10 +17,17 @@ fn plan_text(test: &str, name: &str, text: &str, extra: &[&str]) -> (util::Run, 
     (run, json, path)
 }
 
-/// Asserts an infeasible outcome: exit 1, `{"status": "infeasible", "reason": ..., "stats"}`
-/// and nothing else, accepted by the certificate as an infeasible outcome (and rejected as a plan).
-/// Returns the reason.
-fn assert_infeasible(test: &str, run: &util::Run, json: &Value, file: &str) -> String {
+/// Asserts an infeasible outcome: exit 1, `{"status": "infeasible", "reason", "explanation",
+/// "explanation_proven", "stats"}` and nothing else, accepted by the certificate as an
+/// infeasible outcome (and rejected as a plan); an explanation whose every line is the file's
+/// line, with a part to play, and needed: the file without it plans, or fails for another
+/// reason. Returns the reason and the explanation's texts.
+fn assert_infeasible(
+    test: &str,
+    run: &util::Run,
+    json: &Value,
+    file: &str,
+) -> (String, Vec<String>) {
     assert_eq!(
         run.code, 1,
         "no plan exists: exit 1\n{}{}",
@@ -31,8 +38,14 @@ fn assert_infeasible(test: &str, run: &util::Run, json: &Value, file: &str) -> S
     keys.sort();
     assert_eq!(
         keys,
-        ["reason", "stats", "status"],
-        "an infeasible outcome carries its reason and stats only: {json}"
+        [
+            "explanation",
+            "explanation_proven",
+            "reason",
+            "stats",
+            "status"
+        ],
+        "an infeasible outcome carries its reason, explanation and stats only: {json}"
     );
     let files = [std::path::PathBuf::from(file)];
     util::assert_valid(test, &run.stdout, &files, &["--status", "infeasible"]);
@@ -41,11 +54,79 @@ fn assert_infeasible(test: &str, run: &util::Run, json: &Value, file: &str) -> S
         !ok,
         "the certificate must not take `infeasible` for a plan: {text}"
     );
-    json["reason"]
+    let reason = json["reason"]
         .as_str()
         .filter(|r| !r.trim().is_empty())
         .unwrap_or_else(|| panic!("a non-empty reason: {json}"))
-        .to_string()
+        .to_string();
+    assert_eq!(json["explanation_proven"], true, "{json}");
+    let source = std::fs::read_to_string(file).expect("the test's file");
+    let lines: Vec<&str> = source.lines().collect();
+    let explained = json["explanation"].as_array().expect("an explanation");
+    assert!(!explained.is_empty(), "{json}");
+    let mut numbers = Vec::new();
+    for e in explained {
+        assert_eq!(e["file"], file, "{e}");
+        let n = e["line"].as_u64().expect("a line number") as usize;
+        assert_eq!(e["text"], lines[n - 1].trim(), "line {n} as written: {e}");
+        assert!(e["role"].as_str().is_some_and(|r| !r.is_empty()), "{e}");
+        numbers.push(n);
+    }
+    // The program that is left: every line that may be a reason (`docs/cli.md`) and is not in
+    // the explanation goes. It fails for the same reason; without any one of the explanation's
+    // lines it plans, or fails for another reason.
+    let left = |without: Option<usize>| -> String {
+        let mut out = String::new();
+        for (i, line) in lines.iter().enumerate() {
+            let kept = numbers.contains(&(i + 1)) && without != Some(i + 1);
+            if let Some(l) = if kept {
+                Some(line.to_string())
+            } else {
+                dropped(line)
+            } {
+                out.push_str(&l);
+                out.push('\n');
+            }
+        }
+        out
+    };
+    let (r, j, _) = plan_text(test, "left.spl", &left(None), &["--explain-ms", "0"]);
+    assert_eq!(
+        (r.code, &j["reason"]),
+        (1, &json["reason"]),
+        "what is left fails alike: {j}"
+    );
+    for &n in &numbers {
+        let name = format!("left-without-{n}.spl");
+        let (r, j, _) = plan_text(test, &name, &left(Some(n)), &["--explain-ms", "0"]);
+        assert!(
+            r.code == 0 || (r.code == 1 && j["reason"] != reason.as_str()),
+            "line {n} ({}) is needed: without it what is left plans or fails otherwise, not {j}",
+            lines[n - 1]
+        );
+    }
+    let texts = numbers
+        .iter()
+        .map(|&n| lines[n - 1].trim().to_string())
+        .collect();
+    (reason, texts)
+}
+
+/// What is left of a line of a program when an explanation drops it: nothing for a line that
+/// may be a reason, a lifted capacity for a resource, a movable concept for a fixed one; the
+/// line itself for the program's vocabulary.
+fn dropped(line: &str) -> Option<String> {
+    let t = line.trim();
+    let word = t.split_whitespace().next().unwrap_or_default();
+    match word {
+        "resource" => Some(format!(
+            "{}= 1000000",
+            t.split('=').next().unwrap_or_default()
+        )),
+        "concept" => Some(t.replace(" fixed", "")),
+        "horizon" | "size" | "spatial" | "fluent" | "goal" | "constraint" => None,
+        _ => Some(line.to_string()),
+    }
 }
 
 /// Does `text` contain `word` as a whole word?
@@ -74,10 +155,19 @@ goal g: ready()
 fn resource_conflict_that_no_ordering_resolves_is_infeasible() {
     let t = "resource_conflict";
     let (run, json, file) = plan_text(t, "arm1.spl", &two_holdings(1), &[]);
-    let reason = assert_infeasible(t, &run, &json, &file);
+    let (reason, lines) = assert_infeasible(t, &run, &json, &file);
     assert!(
         has_word(&reason, "arm"),
         "the reason names the resource `arm`: {reason}"
+    );
+    // The capacity and the two holdings; not the goal, which holds from the start.
+    assert_eq!(
+        lines,
+        [
+            "resource arm = 1",
+            "fluent ha: holding(a) [[0,0],[10,10]] uses arm 1",
+            "fluent hb: holding(b) [[0,0],[10,10]] uses arm 1"
+        ]
     );
     // With two arms both can be held: the same problem plans.
     let (run, json, _) = plan_text(t, "arm2.spl", &two_holdings(2), &[]);
@@ -116,7 +206,16 @@ goal g: on(cup1, table1)
 fn layout_that_no_re_placement_fixes_is_infeasible() {
     let t = "fixed_layout";
     let (run, json, file) = plan_text(t, "fixed.spl", &monitor_in_the_corner("fixed"), &[]);
-    let reason = assert_infeasible(t, &run, &json, &file);
+    let (reason, lines) = assert_infeasible(t, &run, &json, &file);
+    // The monitor's fixedness, the margin the knowledge asks, and where it is seen.
+    assert_eq!(
+        lines,
+        [
+            "concept monitor fixed",
+            "spatial monitor <d[5,inf)[5,inf), d[5,inf)[5,inf)> table",
+            "fluent m: on(mon1, table1) [[0,0],[1,inf)] at [0,10] x [0,10] uses located(mon1) 1"
+        ]
+    );
     assert!(
         reason.contains("adherence") && has_word(&reason, "table1"),
         "the reason names adherence on table1: {reason}"
@@ -128,6 +227,13 @@ fn layout_that_no_re_placement_fixes_is_infeasible() {
     assert_eq!(l["support"], "table1", "{report}");
     assert_eq!(l["consistent"], false, "{report}");
     assert_eq!(l["repairs"], serde_json::json!([]), "{report}");
+    // And the same lines explain it.
+    let checked: Vec<&str> = report["explanation"]
+        .as_array()
+        .map(|a| a.iter().filter_map(|e| e["text"].as_str()).collect())
+        .unwrap_or_default();
+    assert_eq!(checked, lines, "{report}");
+    assert_eq!(report["explanation_proven"], true, "{report}");
     // A movable monitor is simply re-placed.
     let (run, json, file) = plan_text(t, "movable.spl", &monitor_in_the_corner(""), &[]);
     assert_eq!(run.code, 0, "{json}");
@@ -149,7 +255,8 @@ end
 goal g: happy(a)
 ";
     let (run, json, file) = plan_text(t, "happy.spl", text, &[]);
-    let reason = assert_infeasible(t, &run, &json, &file);
+    let (reason, lines) = assert_infeasible(t, &run, &json, &file);
+    assert_eq!(lines, ["goal g: happy(a)"]);
     assert!(
         reason.contains("happy(a)"),
         "the reason names the goal nothing achieves: {reason}"
@@ -302,7 +409,13 @@ fn places_that_must_intersect_are_refuted_before_any_search() {
     for k in [0usize, 2, 4, 8, 16] {
         let t = format!("intersect_{k}");
         let (run, json, path) = plan_text(&t, "intersect.spl", &intersecting_places(k), &[]);
-        let reason = assert_infeasible(&t, &run, &json, &path);
+        let (reason, lines) = assert_infeasible(&t, &run, &json, &path);
+        // The knowledge that makes the places intersect and the two objects seen: never a
+        // bystander.
+        assert_eq!(lines.len(), 3, "k = {k}: {lines:?}");
+        assert_eq!(lines[0], "spatial b <d, d> a", "k = {k}: {lines:?}");
+        assert!(lines[1].starts_with("fluent sa:"), "k = {k}: {lines:?}");
+        assert!(lines[2].starts_with("fluent sb:"), "k = {k}: {lines:?}");
         assert!(
             has_word(&reason, "a1") && has_word(&reason, "b1") && has_word(&reason, "table1"),
             "k = {k}: {reason}"

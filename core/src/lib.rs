@@ -41,6 +41,7 @@
 
 pub mod budget;
 pub mod check;
+pub mod explain;
 pub mod lang;
 pub mod model;
 pub mod plan;

@@ -14,6 +14,15 @@ pub use source::Source;
 
 /// Parses and checks `sources`, read in order as one program.
 pub fn read(sources: &[Source]) -> Result<crate::model::Program, LangError> {
+    read_with_decls(sources).map(|(_, program)| program)
+}
+
+/// Parses and checks `sources`, keeping the declarations as written (what
+/// [`crate::explain`] drops lines from).
+pub fn read_with_decls(
+    sources: &[Source],
+) -> Result<(Vec<ast::Decl>, crate::model::Program), LangError> {
     let decls = parser::parse(sources)?;
-    resolve::resolve(sources, &decls)
+    let program = resolve::resolve(sources, &decls)?;
+    Ok((decls, program))
 }
