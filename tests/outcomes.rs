@@ -377,13 +377,22 @@ fn a_problem_too_large_for_the_network_is_refused_with_its_size() {
 /// and `bystanders` objects that adhere where they lie: no final layout exists, whatever is
 /// re-placed. The bystanders play no part in the failure.
 fn intersecting_places(bystanders: usize) -> String {
+    seen_with_bystanders(bystanders, "spatial b <d, d> a\n")
+}
+
+/// `a1` and `b1` seen on the table where they overlap, `knowledge` about them, and
+/// `bystanders` objects that adhere where they lie.
+fn seen_with_bystanders(bystanders: usize, knowledge: &str) -> String {
     let mut s = String::from(
         "horizon 100000\nspace 1000\nresource arm = 1\nresource located(?obj) = 1\n\
          concept table support\nconcept tray support unbounded\n\
          size table [100,100] x [100,100]\nconcept a\nconcept b\n\
          size a [20,20] x [20,20]\nsize b [6,6] x [6,6]\n\
-         spatial a <d[1,inf)[1,inf), d[1,inf)[1,inf)> table\nspatial b <d, d> a\n\
-         object table1 : table at [0,100] x [0,100]\nobject tray1 : tray\n\
+         spatial a <d[1,inf)[1,inf), d[1,inf)[1,inf)> table\n",
+    );
+    s.push_str(knowledge);
+    s.push_str(
+        "object table1 : table at [0,100] x [0,100]\nobject tray1 : tray\n\
          object a1 : a\nobject b1 : b\n\
          fluent sa: on(a1, table1) [[0,0],[1,inf)] at [10,30] x [10,30] uses located(a1) 1\n\
          fluent sb: on(b1, table1) [[0,0],[1,inf)] at [15,21] x [15,21] uses located(b1) 1\n",
@@ -421,5 +430,29 @@ fn places_that_must_intersect_are_refuted_before_any_search() {
             "k = {k}: {reason}"
         );
         assert_eq!(json["stats"]["search_nodes"], 0, "k = {k}: {json}");
+    }
+}
+
+#[test]
+fn objects_seen_overlapping_are_refuted_before_any_repair() {
+    // a1 and b1 are seen where they overlap, both from time 0: no re-placement undoes what is
+    // seen. Before: the search tried every repair of the bystanders (768 nodes with 8, over
+    // 20 s with 16). Now the conflict that nothing resolves fails before any repair is chosen.
+    for k in [0usize, 2, 4, 8, 16] {
+        let t = format!("overlap_{k}");
+        let text = seen_with_bystanders(k, "");
+        let (run, json, path) = plan_text(&t, "overlap.spl", &text, &[]);
+        let (reason, lines) = assert_infeasible(&t, &run, &json, &path);
+        assert!(
+            has_word(&reason, "a1") && has_word(&reason, "b1"),
+            "k = {k}: {reason}"
+        );
+        assert_eq!(json["stats"]["search_nodes"], 0, "k = {k}: {json}");
+        assert_eq!(
+            lines.len(),
+            2,
+            "the two sightings, never a bystander: {lines:?}"
+        );
+        assert!(lines[0].starts_with("fluent sa:") && lines[1].starts_with("fluent sb:"));
     }
 }

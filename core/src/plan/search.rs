@@ -1,6 +1,7 @@
 //! The backtracking search (Algorithm *Backtrack* of the paper), iterative and complete.
 //!
-//! Conflict choice (h_conf): first every support's adherence decision (it creates the
+//! Conflict choice (h_conf): first any spatial or resource conflict that nothing resolves (a
+//! dead end whatever else is decided); then every support's adherence decision (it creates the
 //! placement goals everything else depends on); then any spatial or resource conflict with no
 //! resolver left (a dead end: backtrack now) or exactly one (apply it: it is implied); then
 //! spatial feasibility, most constrained first; then open goals, fewest resolvers first and the
@@ -302,6 +303,11 @@ fn negate(p: &mut Planner, r: &Resolver) -> Result<(), crate::temporal::stn::Inc
 /// Which conflict to branch on next.
 fn select(p: &Planner, buf: &mut Scratch) -> Selection {
     if let Some(support) = adherence::undecided(p) {
+        // A conflict that nothing resolves now stays so whatever is decided (every resolver
+        // only adds constraints): fail here, not once under every repair of every support.
+        if let Some(c) = dead_end(p, buf) {
+            return Selection::DeadEnd(c);
+        }
         return Selection::Pick(Conflict::Adherence { support });
     }
     let mut dead: Option<Conflict> = None;
@@ -410,6 +416,39 @@ fn select(p: &Planner, buf: &mut Scratch) -> Selection {
         return Selection::Pick(c);
     }
     Selection::Done
+}
+
+/// A spatial or resource conflict with no resolver, if there is one.
+fn dead_end(p: &Planner, buf: &mut Scratch) -> Option<Conflict> {
+    let mut dead = None;
+    feasibility::for_each_conflict(&p.net, &mut buf.order, &mut |k, a, b| {
+        if feasibility::score(&p.net, k, a, b).0 > 0 {
+            return true;
+        }
+        dead = Some(Conflict::Spatial {
+            support: k,
+            a: a.node,
+            b: b.node,
+        });
+        false
+    });
+    if dead.is_none() {
+        resource::for_each_scored(
+            &p.net,
+            &mut buf.resource,
+            &mut |instance, users, count, _| {
+                if count > 0 {
+                    return true;
+                }
+                dead = Some(Conflict::Resource {
+                    instance,
+                    users: users.to_vec(),
+                });
+                false
+            },
+        );
+    }
+    dead
 }
 
 /// The room a resolver leaves (its slack), for ordering implied resolvers.
