@@ -1,5 +1,6 @@
 //! Prints one problem of the scaling family: `cargo run --example scaling -- 8 > s8.spl`,
-//! then `spatula plan s8.spl`; `-- 8 2` for two arms, `-- 8 --crowded` for the crowded family.
+//! then `spatula plan s8.spl`; `-- 8 2` for two arms, `-- 8 --crowded` for the crowded family,
+//! `-- 8 --held` for the held family.
 
 #[path = "support/scaling_family.rs"]
 mod scaling_family;
@@ -17,14 +18,19 @@ struct Cli {
     #[arg(value_name = "ARMS", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=8))]
     arms: u32,
     /// The crowded family instead: a packed row, half of which shifts to make room for one more
-    #[arg(long)]
+    #[arg(long, conflicts_with = "held")]
     crowded: bool,
+    /// The held family instead: the place of the object in hand is taken by one that adheres
+    #[arg(long)]
+    held: bool,
 }
 
 fn main() {
     let cli = Cli::parse();
     let text = if cli.crowded {
         scaling_family::crowded(cli.n, cli.arms)
+    } else if cli.held {
+        scaling_family::held(cli.n, cli.arms)
     } else {
         scaling_family::problem(cli.n, cli.arms)
     };

@@ -109,3 +109,33 @@ fn a_time_out_says_how_far_the_search_got() {
     assert!(json["progress"]["depth"].as_u64() > Some(0), "{json}");
     assert!(json["progress"]["open"].is_string(), "{json}");
 }
+
+#[test]
+fn the_object_in_hand_moves_the_plate_that_lies_in_its_place() {
+    // Adherence asks for the three strays to move; the cup's place is under the plate, which
+    // adheres where it lies: every plan moves the plate too, never a bystander. Found without
+    // trying every set of four (the final layout of a repair that keeps the plate cannot hold).
+    for (n, arms) in [(6usize, 1u32), (9, 1), (12, 1), (12, 2)] {
+        let test = format!("held_{n}_{arms}");
+        let file = util::write_spl(&test, "held.spl", &scaling_family::held(n, arms));
+        let files = vec![file];
+        let (run, plan) = util::plan_json(&files);
+        assert_eq!(run.code, 0, "n = {n}: {}", run.stderr);
+        let mut moved: Vec<&str> = plan["placements"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|p| p["moved"] == true)
+            .filter_map(|p| p["object"].as_str())
+            .collect();
+        moved.sort_unstable();
+        assert_eq!(
+            moved,
+            ["cup1", "plate1", "stray01", "stray11", "stray21"],
+            "n = {n}, {arms} arm(s)"
+        );
+        let nodes = plan["stats"]["search_nodes"].as_u64().unwrap_or(u64::MAX);
+        assert!(nodes < 1000, "n = {n}, {arms} arm(s): {nodes} nodes");
+        util::assert_valid(&test, &plan.to_string(), &files, &[]);
+    }
+}

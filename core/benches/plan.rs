@@ -90,5 +90,22 @@ fn crowded(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, experiments, scaling, per_node, crowded);
+fn held(c: &mut Criterion) {
+    // The place of the object in hand is under an object that adheres: the fewest moves that
+    // adherence asks for are never enough, and every set of them is refuted.
+    for arms in [1, 2] {
+        let mut group = c.benchmark_group(format!("plan/held/{arms}-arm"));
+        group.sample_size(10);
+        for n in [6usize, 12, 24] {
+            let p = program(&[&scaling_family::held(n, arms)]);
+            assert_plans(&p);
+            group.bench_with_input(BenchmarkId::from_parameter(n), &p, |b, p| {
+                b.iter(|| black_box(plan(p, &Options::default())))
+            });
+        }
+        group.finish();
+    }
+}
+
+criterion_group!(benches, experiments, scaling, per_node, crowded, held);
 criterion_main!(benches);

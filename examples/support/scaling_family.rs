@@ -1,12 +1,14 @@
-//! Two families of growing problems on a shelf. The scaling family ([`problem`]): `n` objects,
+//! Families of growing problems. The scaling family ([`problem`]): `n` objects on a shelf,
 //! each lying one place off where the knowledge wants it (object `i` in the place of object
 //! `i + 1`, the last in the first), so that every one must move and a one-armed robot needs its
 //! tray to break the cycle. The crowded family ([`crowded`]): a packed row that half must shift
-//! sideways to make room for one more object.
+//! sideways to make room for one more object. The held family ([`held`]): the object in hand
+//! can only go where an object lies that adheres where it is, so the fewest moves that
+//! adherence asks for are never enough.
 
 /// The whole program (domain and problem) for `n` objects and a robot with `arms` arms.
 pub fn problem(n: usize, arms: u32) -> String {
-    let mut s = header("scaling", n, arms, 10 * n + 10);
+    let mut s = header("scaling", n, arms, 10 * n + 10, 20);
     for i in 1..=n {
         s.push_str(&format!(
             "concept c{i}\nsize c{i} [4,4] x [4,4]\n\
@@ -32,7 +34,7 @@ pub fn problem(n: usize, arms: u32) -> String {
 /// well as by the arm.
 pub fn crowded(n: usize, arms: u32) -> String {
     let n = n.max(2);
-    let mut s = header("crowded", n, arms, 5 * n + 20);
+    let mut s = header("crowded", n, arms, 5 * n + 20, 20);
     let mid = n / 2;
     for i in 1..=n {
         s.push_str(&format!(
@@ -67,13 +69,76 @@ pub fn crowded(n: usize, arms: u32) -> String {
     s
 }
 
-/// The domain both families share: a shelf `width` long, a tray, pick and place.
-fn header(family: &str, n: usize, arms: u32, width: usize) -> String {
+/// The held family: `n` objects on a 100 × 100 shelf and a cup in hand, whose place (10 wide,
+/// between two walls) is taken by a plate that adheres where it lies. Three objects lie where
+/// the knowledge does not want them: adherence asks for those three to move, but every plan
+/// moves the plate too (the cup has nowhere else to go); the other `n - 6` objects adhere and
+/// play no part (up to 30 objects fit).
+pub fn held(n: usize, arms: u32) -> String {
+    let n = n.max(6);
+    let mut s = header("held", n, arms, 100, 100);
+    let mut object = |name: &str, size: (i64, i64), knowledge: &str, seen: (i64, i64)| {
+        s.push_str(&format!(
+            "concept {name}\nsize {name} [{w},{w}] x [{h},{h}]\n\
+             spatial {name} <{knowledge}> shelf\nobject {name}1 : {name}\n\
+             fluent s_{name}: on({name}1, shelf1) [[0,0],[1,inf)] at [{x},{}] x [{y},{}] uses located({name}1) 1\n",
+            seen.0 + size.0,
+            seen.1 + size.1,
+            w = size.0,
+            h = size.1,
+            x = seen.0,
+            y = seen.1,
+        ));
+    };
+    // The plate may lie anywhere 10 from the edges; it is seen over the cup's place.
+    object(
+        "plate",
+        (20, 20),
+        "d[10,inf)[10,inf), d[10,inf)[10,inf)",
+        (40, 40),
+    );
+    // The walls: the cup's place is between them.
+    object(
+        "wall_l",
+        (18, 16),
+        "d[20,20][1,inf), d[42,42][1,inf)",
+        (20, 42),
+    );
+    object(
+        "wall_r",
+        (18, 16),
+        "d[62,62][1,inf), d[42,42][1,inf)",
+        (62, 42),
+    );
+    // Three objects whose places are along the top, seen lower down.
+    for i in 0..3 {
+        let x = 10 + 12 * i;
+        let k = format!("d[{x},{x}][1,inf), d[85,85][1,inf)");
+        object(&format!("stray{i}"), (6, 6), &k, (x, 15));
+    }
+    // The others adhere, along the bottom.
+    for j in 0..n - 6 {
+        let x = 2 + 8 * j as i64 % 96;
+        let y = 2 + 22 * (8 * j as i64 / 96);
+        let k = format!("d[{x},{x}][1,inf), d[{y},{y}][1,inf)");
+        object(&format!("still{j}"), (6, 6), &k, (x, y));
+    }
+    s.push_str(
+        "concept cup\nsize cup [10,10] x [10,10]\n\
+         spatial cup <d[30,inf)[30,inf), d[45,45][1,inf)> shelf\nobject cup1 : cup\n\
+         fluent held: holding(cup1) [[0,0],[1,inf)] uses arm 1, located(cup1) 1\n\
+         goal g: on(cup1, shelf1)\n",
+    );
+    s
+}
+
+/// The domain the families share: a shelf `width` × `height`, a tray, pick and place.
+fn header(family: &str, n: usize, arms: u32, width: usize, height: usize) -> String {
     let mut s = format!(
         "# {family} family, n = {n}\nhorizon 100000\nspace 100000\n\
          resource arm = {arms}\nresource located(?obj) = 1\n\
          concept shelf support\nconcept tray support unbounded\n\
-         object shelf1 : shelf at [0,{width}] x [0,20]\nobject tray1 : tray\n"
+         object shelf1 : shelf at [0,{width}] x [0,{height}]\nobject tray1 : tray\n"
     );
     s.push_str(PICK_AND_PLACE);
     s
