@@ -133,6 +133,15 @@ fn the_crowded_family_is_certified() {
 }
 
 #[test]
+fn the_held_family_is_certified() {
+    for (n, arms) in [(6usize, 1u32), (12, 1), (24, 1), (12, 2), (24, 2)] {
+        let text = scaling_family::held(n, arms);
+        let p = read(&[Source::new("held.spl", text)]).unwrap();
+        assert_valid(&p, &planned(&p));
+    }
+}
+
+#[test]
 fn an_object_taken_to_the_tray_by_its_goal_is_no_re_placement() {
     // The README's known limit of the Python checker: the knife leaves the table for its goal.
     let p = program(
