@@ -114,31 +114,35 @@ fn the_planners_plans_for_the_five_experiments_and_the_tidy_up_are_certified() {
 
 #[test]
 fn the_scaling_family_is_certified_up_to_sixteen_objects() {
-    for n in [2usize, 3, 5, 8, 16] {
-        for arms in [1, 2] {
-            let text = scaling_family::problem(n, arms);
-            let p = read(&[Source::new("family.spl", text)]).unwrap();
-            assert_valid(&p, &planned(&p));
-        }
+    let cases: Vec<(usize, u32)> = [2usize, 3, 5, 8, 16]
+        .into_iter()
+        .flat_map(|n| [(n, 1), (n, 2)])
+        .collect();
+    certify(scaling_family::problem, &cases);
+}
+
+/// Plans and certifies a family's problem for each `(n, arms)`.
+fn certify(family: fn(usize, u32) -> String, cases: &[(usize, u32)]) {
+    for &(n, arms) in cases {
+        let p = read(&[Source::new("family.spl", family(n, arms))]).unwrap();
+        assert_valid(&p, &planned(&p));
     }
 }
 
 #[test]
 fn the_crowded_family_is_certified() {
-    for (n, arms) in [(4usize, 1u32), (8, 1), (16, 1), (8, 2), (12, 2)] {
-        let text = scaling_family::crowded(n, arms);
-        let p = read(&[Source::new("crowded.spl", text)]).unwrap();
-        assert_valid(&p, &planned(&p));
-    }
+    certify(
+        scaling_family::crowded,
+        &[(4, 1), (8, 1), (16, 1), (8, 2), (12, 2)],
+    );
 }
 
 #[test]
 fn the_held_family_is_certified() {
-    for (n, arms) in [(6usize, 1u32), (12, 1), (24, 1), (12, 2), (24, 2)] {
-        let text = scaling_family::held(n, arms);
-        let p = read(&[Source::new("held.spl", text)]).unwrap();
-        assert_valid(&p, &planned(&p));
-    }
+    certify(
+        scaling_family::held,
+        &[(6, 1), (12, 1), (24, 1), (12, 2), (24, 2)],
+    );
 }
 
 #[test]
