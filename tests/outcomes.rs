@@ -75,14 +75,27 @@ fn assert_infeasible(
     // The program that is left: every line that may be a reason (`docs/cli.md`) and is not in
     // the explanation goes. It fails for the same reason; without any one of the explanation's
     // lines it plans, or fails for another reason.
+    // A fact that the explanation's other lines name stays as a bare atom.
+    let named: Vec<&str> = numbers.iter().map(|&n| lines[n - 1]).collect();
     let left = |without: Option<usize>| -> String {
         let mut out = String::new();
         for (i, line) in lines.iter().enumerate() {
             let kept = numbers.contains(&(i + 1)) && without != Some(i + 1);
+            let label = line
+                .trim()
+                .strip_prefix("fluent ")
+                .and_then(|l| l.split(':').next());
+            let bare = label
+                .filter(|l| {
+                    named
+                        .iter()
+                        .any(|n| !n.starts_with("fluent") && has_word(n, l))
+                })
+                .and_then(|_| line.find(')').map(|end| line[..=end].to_string()));
             if let Some(l) = if kept {
                 Some(line.to_string())
             } else {
-                dropped(line)
+                bare.or_else(|| dropped(line))
             } {
                 out.push_str(&l);
                 out.push('\n');
@@ -455,4 +468,39 @@ fn objects_seen_overlapping_are_refuted_before_any_repair() {
         );
         assert!(lines[0].starts_with("fluent sa:") && lines[1].starts_with("fluent sb:"));
     }
+}
+
+#[test]
+fn constraints_in_a_cycle_are_the_explanation() {
+    let t = "cycle";
+    let text = "horizon 100\nconcept thing\nobject a : thing\nobject b : thing\nobject c : thing\n\
+                fluent fa: ready(a) [[0,inf),[1,inf)]\nfluent fb: ready(b)\nfluent fc: ready(c)\n\
+                constraint fa before fb\nconstraint fb before fc\nconstraint duration fc [50,60]\n\
+                constraint duration fa [50,60]\nconstraint fc before fa\n";
+    let (run, json, file) = plan_text(t, "cycle.spl", text, &[]);
+    let (_, lines) = assert_infeasible(t, &run, &json, &file);
+    // The three orders that make a cycle; the facts they name are not reasons of their own,
+    // and the durations that cannot fit the horizon are a second reason, not this one.
+    assert_eq!(
+        lines,
+        [
+            "constraint fa before fb",
+            "constraint fb before fc",
+            "constraint fc before fa"
+        ]
+    );
+    // `check` finds a temporal fault and one set of lines that cannot hold together.
+    let (crun, report) = util::check_json(&[std::path::PathBuf::from(&file)]);
+    assert_eq!(crun.code, 1, "{report}");
+    let checked: Vec<&str> = report["explanation"]
+        .as_array()
+        .map(|a| a.iter().filter_map(|e| e["text"].as_str()).collect())
+        .unwrap_or_default();
+    assert!(!checked.is_empty() && checked.len() <= 4, "{report}");
+    assert!(
+        checked
+            .iter()
+            .all(|l| l.starts_with("constraint") || l.starts_with("horizon")),
+        "{report}"
+    );
 }

@@ -57,12 +57,12 @@ pub fn explain(
     let kept = filter::filter(candidates.len(), |dropped| {
         trials += 1;
         let started = Instant::now();
-        let verdict = match resolve::resolve(sources, &relax::without(decls, &candidates, dropped))
-        {
-            Ok(program) => same(&program),
-            // Another line names it: it cannot go alone.
-            Err(_) => Trial::Differs,
-        };
+        let verdict =
+            match resolve::resolve(sources, &relax::without(decls, &candidates, dropped, None)) {
+                Ok(program) => same(&program),
+                // Another line names it: it cannot go alone.
+                Err(_) => Trial::Differs,
+            };
         tracing::debug!(
             trial = trials,
             dropped = dropped.iter().filter(|d| **d).count(),
@@ -72,9 +72,38 @@ pub fn explain(
         );
         verdict
     });
+    // A fact kept only because other kept lines name it (without it they do not read), whose
+    // bare form fails alike, is named, not a reason: it is not listed.
+    let mut dropped: Vec<bool> = (0..candidates.len())
+        .map(|i| !kept.lines.contains(&i))
+        .collect();
+    let named_only: Vec<usize> = kept
+        .lines
+        .iter()
+        .copied()
+        .filter(|&i| {
+            relax::bare(&decls[candidates[i].decl]).is_some() && {
+                dropped[i] = true;
+                let unread =
+                    resolve::resolve(sources, &relax::without(decls, &candidates, &dropped, None))
+                        .is_err();
+                dropped[i] = false;
+                unread
+                    && resolve::resolve(
+                        sources,
+                        &relax::without(decls, &candidates, &dropped, Some(i)),
+                    )
+                    .is_ok_and(|program| {
+                        trials += 1;
+                        same(&program) == Trial::Same
+                    })
+            }
+        })
+        .collect();
     let lines = kept
         .lines
         .iter()
+        .filter(|i| !named_only.contains(i))
         .map(|&i| {
             let c = candidates[i];
             let source = sources.get(c.span.file as usize);
@@ -129,11 +158,13 @@ pub fn no_plan(
     })
 }
 
-/// What `check` found that no re-placement mends, in a line: the temporal fault, or the
+/// What `check` found that no re-placement mends, in a line: a temporal fault, or the
 /// supports whose layout breaks the knowledge with no repair; `None` when there is none.
 pub fn unrepairable(r: &CheckReport) -> Option<String> {
-    if let Some(fault) = &r.temporal_fault {
-        return Some(format!("time: {fault}"));
+    if r.temporal_fault.is_some() {
+        // Any temporal fault: which constraint is met first as failing depends on the order
+        // of the lines, not on which lines cannot hold together.
+        return Some("time: the problem's constraints cannot all hold".to_string());
     }
     let stuck: Vec<&str> = r
         .layouts

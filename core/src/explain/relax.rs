@@ -47,17 +47,52 @@ fn span(d: &Decl) -> Option<Span> {
     }
 }
 
-/// `decls` with the candidates marked in `dropped` dropped (or relaxed).
-pub fn without(decls: &[Decl], candidates: &[Candidate], dropped: &[bool]) -> Vec<Decl> {
+/// `decls` with the candidates marked in `dropped` dropped (or relaxed), and candidate `bare`
+/// (if any) kept [`bare`].
+pub fn without(
+    decls: &[Decl],
+    candidates: &[Candidate],
+    dropped: &[bool],
+    bare: Option<usize>,
+) -> Vec<Decl> {
     let mut gone = vec![false; decls.len()];
     for (c, _) in candidates.iter().zip(dropped).filter(|(_, d)| **d) {
         gone[c.decl] = true;
     }
+    let bare = bare.map(|i| candidates[i].decl);
     decls
         .iter()
+        .enumerate()
         .zip(gone)
-        .filter_map(|(d, gone)| if gone { relaxed(d) } else { Some(d.clone()) })
+        .filter_map(|((i, d), gone)| {
+            if gone {
+                relaxed(d)
+            } else if bare == Some(i) {
+                self::bare(d).or_else(|| Some(d.clone()))
+            } else {
+                Some(d.clone())
+            }
+        })
         .collect()
+}
+
+/// A fluent or goal with its atom and label only: no interval, place or resource use. What
+/// is left of a fact that other lines name (a `constraint` on its label): whether it plays a
+/// part of its own, or is only named, is whether the failure outlives this form.
+pub fn bare(d: &Decl) -> Option<Decl> {
+    let strip = |f: &crate::lang::ast::FluentDecl| {
+        Box::new(crate::lang::ast::FluentDecl {
+            interval: None,
+            at: None,
+            uses: Vec::new(),
+            ..f.clone()
+        })
+    };
+    match d {
+        Decl::Fluent(f) => Some(Decl::Fluent(strip(f))),
+        Decl::Goal(f) => Some(Decl::Goal(strip(f))),
+        _ => None,
+    }
 }
 
 /// What is left of a dropped declaration: nothing, or its relaxed form.
