@@ -200,3 +200,74 @@ pub fn no_repair(
         }
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// Holdings pinned to `[s, e]`, all using one arm of capacity `cap`.
+    fn holdings(cap: u32, spans: &[(i64, i64)]) -> String {
+        let mut s = format!(
+            "resource arm = {cap}\nconcept thing\nfluent ready: ready() [[0,0],[1,inf)]\ngoal g: ready()\n"
+        );
+        for (i, (a, b)) in spans.iter().enumerate() {
+            s.push_str(&format!(
+                "object o{i} : thing\nfluent h{i}: holding(o{i}) [[{a},{a}],[{b},{b}]] uses arm 1\n"
+            ));
+        }
+        s
+    }
+
+    /// Two pinned holdings that no order separates.
+    fn clash(x: (i64, i64), y: (i64, i64)) -> bool {
+        x.0 < y.1 && y.0 < x.1
+    }
+
+    /// Brute force: some `cap + 1` holdings clash pairwise.
+    fn over_used(cap: usize, spans: &[(i64, i64)]) -> bool {
+        (0u32..1 << spans.len()).any(|set| {
+            let members: Vec<usize> = (0..spans.len()).filter(|i| set & (1 << i) != 0).collect();
+            members.len() == cap + 1
+                && members
+                    .iter()
+                    .all(|&i| members.iter().all(|&j| i == j || clash(spans[i], spans[j])))
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(48))]
+        #[test]
+        fn an_over_used_arm_is_explained_by_its_capacity_and_one_clashing_set(
+            cap in 1u32..3,
+            spans in proptest::collection::vec((0i64..8, 1i64..6), 2..6),
+        ) {
+            let spans: Vec<(i64, i64)> = spans.into_iter().map(|(s, d)| (s, s + d)).collect();
+            let source = Source::new("h.spl", holdings(cap, &spans));
+            let sources = [source];
+            let (decls, program) = crate::lang::read_with_decls(&sources).expect("reads");
+            let report = plan(&program, &Options::default());
+            let infeasible = over_used(cap as usize, &spans);
+            let Outcome::Infeasible { reason } = report.outcome else {
+                prop_assert!(!infeasible, "a plan, though some {} holdings clash", cap + 1);
+                return Ok(());
+            };
+            prop_assert!(infeasible, "no plan, though no {} holdings clash: {}", cap + 1, reason);
+            let deadline = Instant::now() + Duration::from_secs(20);
+            let e = no_plan(&sources, &decls, &reason, Duration::ZERO, &Options::default(), deadline);
+            prop_assert!(e.proven);
+            prop_assert_eq!(e.lines[0].text.as_str(), format!("resource arm = {cap}"));
+            let held: Vec<usize> = e.lines[1..]
+                .iter()
+                .map(|l| l.text.strip_prefix("fluent h").and_then(|t| t.split(':').next()).and_then(|i| i.parse().ok()))
+                .collect::<Option<_>>()
+                .unwrap_or_default();
+            prop_assert_eq!(held.len(), cap as usize + 1, "{:?}", e.lines);
+            for &i in &held {
+                for &j in &held {
+                    prop_assert!(i == j || clash(spans[i], spans[j]), "{:?} clash pairwise", held);
+                }
+            }
+        }
+    }
+}
