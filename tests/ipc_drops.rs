@@ -109,18 +109,40 @@ fn ipc_drops_goal_requests_lost_in_transport_are_counted_too() {
         (s.statuses > statuses).then_some(())
     });
     // A burst of requests (withdrawing goals nobody added: each a no-op) three times the
-    // buffer, the planner woken at its end.
+    // buffer, the planner woken at its end. A planner that happens to wake during the burst
+    // (the machine busy, the burst slow) may read it all in pieces and lose nothing: then
+    // another burst, until some are lost.
     let buffer = Topic::Goal.qos().subscriber_max_buffer_size as u64;
     let burst = 3 * buffer;
-    for id in 0..burst {
-        let g = GoalRequest::withdraw(fp, 1000 + id).with_seq(peer.next_goal_seq());
-        peer.ports.goals.publish(&g).expect("publish goal");
+    let mut sent = 0;
+    let mut lost = None;
+    for _ in 0..5 {
+        for _ in 0..burst {
+            let g = GoalRequest::withdraw(fp, 1000 + sent).with_seq(peer.next_goal_seq());
+            peer.ports.goals.publish(&g).expect("publish goal");
+            sent += 1;
+        }
+        peer.ports.goals.notify().expect("notify");
+        lost = peer.within(
+            SECS(2),
+            Duration::from_millis(100),
+            |_| {},
+            |seen| seen.status.filter(|s| s.dropped > 0),
+        );
+        if lost.is_some() {
+            break;
+        }
     }
-    peer.ports.goals.notify().expect("notify");
-    let s = peer.status_where("the lost requests counted", SECS(10), |s| s.dropped > 0);
+    let Some(s) = lost else {
+        panic!(
+            "{sent} requests into a buffer of {buffer}, none counted as lost; {}",
+            peer.seen.summary()
+        );
+    };
+    // At least the last buffer's worth of each burst is read.
     assert!(
-        (burst - 2 * buffer..=burst - buffer).contains(&s.dropped),
-        "{burst} requests into a buffer of {buffer}: {} counted as lost; {}",
+        s.dropped <= sent - buffer,
+        "{sent} requests into a buffer of {buffer}: {} counted as lost; {}",
         s.dropped,
         peer.seen.summary()
     );

@@ -583,9 +583,27 @@ impl Peer {
         what: &str,
         timeout: Duration,
         period: Duration,
+        tick: impl FnMut(&mut Peer),
+        check: impl FnMut(&Seen) -> Option<T>,
+    ) -> T {
+        match self.within(timeout, period, tick, check) {
+            Some(v) => v,
+            None => panic!(
+                "timed out after {:?} waiting for {what}; seen: {}",
+                timeout,
+                self.seen.summary()
+            ),
+        }
+    }
+
+    /// [`until_ticking`](Self::until_ticking), but `None` after `timeout`.
+    pub fn within<T>(
+        &mut self,
+        timeout: Duration,
+        period: Duration,
         mut tick: impl FnMut(&mut Peer),
         mut check: impl FnMut(&Seen) -> Option<T>,
-    ) -> T {
+    ) -> Option<T> {
         let start = Instant::now();
         let until = start + timeout;
         let mut next_tick = start;
@@ -624,14 +642,10 @@ impl Peer {
             }
             Self::drain(&self.ports, &mut self.seen, self.fp);
             if let Some(v) = check(&self.seen) {
-                return v;
+                return Some(v);
             }
             if Instant::now() >= until {
-                panic!(
-                    "timed out after {:?} waiting for {what}; seen: {}",
-                    timeout,
-                    self.seen.summary()
-                );
+                return None;
             }
         }
     }
