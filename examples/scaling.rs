@@ -1,6 +1,7 @@
 //! Prints one problem of the scaling family: `cargo run --example scaling -- 8 > s8.spl`,
 //! then `spatula plan s8.spl`; `-- 8 2` for two arms, `-- 8 --crowded` for the crowded family,
-//! `-- 8 --held` for the held family.
+//! `-- 8 --held` for the held family, `-- 12 --random 16` for random crowded table 16 with 12
+//! objects (`--width`, `--max-size`).
 
 #[path = "support/scaling_family.rs"]
 mod scaling_family;
@@ -18,16 +19,36 @@ struct Cli {
     #[arg(value_name = "ARMS", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=8))]
     arms: u32,
     /// The crowded family instead: a packed row, half of which shifts to make room for one more
-    #[arg(long, conflicts_with = "held")]
+    #[arg(long, conflicts_with_all = ["held", "random"])]
     crowded: bool,
     /// The held family instead: the place of the object in hand is taken by one that adheres
-    #[arg(long)]
+    #[arg(long, conflicts_with = "random")]
     held: bool,
+    /// A random crowded table instead, from this seed (N objects, one in hand)
+    #[arg(long, value_name = "SEED")]
+    random: Option<u64>,
+    /// The random table's side
+    #[arg(long, value_name = "W", default_value_t = 34, value_parser = clap::value_parser!(i64).range(20..=1000))]
+    width: i64,
+    /// The random objects' largest side (the smallest is 5)
+    #[arg(long, value_name = "S", default_value_t = 10, value_parser = clap::value_parser!(i64).range(5..=100))]
+    max_size: i64,
 }
 
 fn main() {
     let cli = Cli::parse();
-    let text = if cli.crowded {
+    let text = if let Some(seed) = cli.random {
+        match scaling_family::random_table(seed, cli.n, cli.arms, cli.width, cli.max_size) {
+            Some(t) => t,
+            None => {
+                eprintln!(
+                    "seed {seed}: {} objects do not fit apart on a table {} wide",
+                    cli.n, cli.width
+                );
+                std::process::exit(2);
+            }
+        }
+    } else if cli.crowded {
         scaling_family::crowded(cli.n, cli.arms)
     } else if cli.held {
         scaling_family::held(cli.n, cli.arms)

@@ -139,3 +139,42 @@ fn the_object_in_hand_moves_the_plate_that_lies_in_its_place() {
         util::assert_valid(&test, &plan.to_string(), &files, &[]);
     }
 }
+
+#[test]
+fn random_crowded_tables_of_eight_objects_plan_and_no_plan_breaks_a_rule() {
+    // Every outcome is a plan or no plan (never the time limit), and the certificate finds no
+    // rule broken. Where a plan moves (nearly) everything, whether fewer moves would do is
+    // beyond the certificate's budget: such a plan is "undecided", not certified (seed 4).
+    let (mut certified, mut undecided) = (0, 0);
+    for seed in 1..=12 {
+        let Some(text) = scaling_family::random_table(seed, 8, 1, 34, 10) else {
+            continue;
+        };
+        let test = format!("random_{seed}");
+        let table = util::write_spl(&test, "table.spl", &text);
+        let run = util::spatula_on(
+            "plan",
+            std::slice::from_ref(&table),
+            &["--json", "--timeout-ms", "60000"],
+        );
+        let plan = run.json();
+        match plan["status"].as_str() {
+            Some("plan") => {
+                let file = util::write_spl(&test, "plan.json", &plan.to_string());
+                let v = util::spatula_on("validate", &[file, table], &["--json"]).json();
+                assert_eq!(v["violations"], serde_json::json!([]), "seed {seed}: {v}");
+                if v["valid"] == true {
+                    certified += 1;
+                } else {
+                    undecided += 1;
+                }
+            }
+            Some("infeasible") => {}
+            _ => panic!("seed {seed}: {plan}\n{}", run.stderr),
+        }
+    }
+    assert!(
+        certified >= 4 && undecided <= 2,
+        "{certified} certified, {undecided} undecided"
+    );
+}

@@ -107,5 +107,34 @@ fn held(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, experiments, scaling, per_node, crowded, held);
+fn random_tables(c: &mut Criterion) {
+    // Random crowded tables (`scaling N --random SEED`, 34 wide) on which the chronological
+    // search thrashes (thousands of nodes where a few dozen do): the benchmark of learning
+    // from failure. Seeds 29, 30 and 50 with 12 objects do not end in 20 s and are left out.
+    let mut group = c.benchmark_group("plan/random-table");
+    group.sample_size(10);
+    for (n, seed) in [(10usize, 9u64), (12, 41), (12, 53)] {
+        let Some(text) = scaling_family::random_table(seed, n, 1, 34, 10) else {
+            continue;
+        };
+        let p = program(&[&text]);
+        assert_plans(&p);
+        group.bench_with_input(
+            BenchmarkId::from_parameter(format!("{n}-{seed}")),
+            &p,
+            |b, p| b.iter(|| black_box(plan(p, &Options::default()))),
+        );
+    }
+    group.finish();
+}
+
+criterion_group!(
+    benches,
+    experiments,
+    scaling,
+    per_node,
+    crowded,
+    held,
+    random_tables
+);
 criterion_main!(benches);

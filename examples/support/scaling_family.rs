@@ -4,7 +4,9 @@
 //! tray to break the cycle. The crowded family ([`crowded`]): a packed row that half must shift
 //! sideways to make room for one more object. The held family ([`held`]): the object in hand
 //! can only go where an object lies that adheres where it is, so the fewest moves that
-//! adherence asks for are never enough.
+//! adherence asks for are never enough. Random crowded tables ([`random_table`]): objects of
+//! random sizes seen at random on a small table, each with a random region the knowledge allows
+//! it, and one more in hand to put down.
 
 /// The whole program (domain and problem) for `n` objects and a robot with `arms` arms.
 pub fn problem(n: usize, arms: u32) -> String {
@@ -130,6 +132,58 @@ pub fn held(n: usize, arms: u32) -> String {
          goal g: on(cup1, shelf1)\n",
     );
     s
+}
+
+/// A random crowded table, the same for the same `seed`, for a robot with `arms` arms: `n` objects (`n - 1` seen where they
+/// do not overlap, one in hand with a goal on the table), each `5..=max` on a side, on a table
+/// `width` square, each concept's place anywhere at least a random margin (up to a third of
+/// the table) from every edge. `None` when the objects could not be laid out without overlap.
+pub fn random_table(seed: u64, n: usize, arms: u32, width: i64, max: i64) -> Option<String> {
+    // xorshift64*: no dependency, the same numbers everywhere.
+    let mut state = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+    let mut draw = |lo: i64, hi: i64| -> i64 {
+        state ^= state >> 12;
+        state ^= state << 25;
+        state ^= state >> 27;
+        let r = state.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11;
+        lo + (r % (hi - lo + 1) as u64) as i64
+    };
+    let mut s = header("random table", n, arms, width as usize, width as usize);
+    let mut seen: Vec<(i64, i64, i64, i64)> = Vec::new();
+    for i in 0..n {
+        let (w, h) = (draw(5, max), draw(5, max));
+        let mut m: Vec<i64> = (0..4).map(|_| draw(1, width / 3)).collect();
+        // Room for the object between its margins.
+        m[1] = m[1].min((width - m[0] - w).max(1));
+        m[3] = m[3].min((width - m[2] - h).max(1));
+        s.push_str(&format!(
+            "concept c{i}\nsize c{i} [{w},{w}] x [{h},{h}]\n\
+             spatial c{i} <d[{},inf)[{},inf), d[{},inf)[{},inf)> shelf\nobject o{i} : c{i}\n",
+            m[0], m[1], m[2], m[3]
+        ));
+        if i + 1 == n {
+            s.push_str(&format!(
+                "fluent hand: holding(o{i}) [[0,0],[1,inf)] uses arm 1, located(o{i}) 1\n\
+                 goal g: on(o{i}, shelf1)\n"
+            ));
+            break;
+        }
+        let free = |x: i64, y: i64, seen: &[(i64, i64, i64, i64)]| {
+            seen.iter()
+                .all(|&(a, b, c, d)| x + w <= a || c <= x || y + h <= b || d <= y)
+        };
+        let spot = (0..500)
+            .map(|_| (draw(0, width - w), draw(0, width - h)))
+            .find(|&(x, y)| free(x, y, &seen))?;
+        let (x, y) = spot;
+        seen.push((x, y, x + w, y + h));
+        s.push_str(&format!(
+            "fluent s{i}: on(o{i}, shelf1) [[0,0],[1,inf)] at [{x},{}] x [{y},{}] uses located(o{i}) 1\n",
+            x + w,
+            y + h
+        ));
+    }
+    Some(s)
 }
 
 /// The domain the families share: a shelf `width` × `height`, a tray, pick and place.

@@ -7,7 +7,11 @@ use spatula_core::model::{ConceptKind, Program};
 use spatula_core::plan::{json::report, plan, Options};
 use spatula_validate::{validate, validate_with, BadPlan, Report};
 
+// Shared with the examples and benches; the random tables are beyond the certificate's
+// budget for fewest moves when a plan moves everything, so they are tested through the binary
+// (`tests/scaling.rs`) where "undecided" is told apart from a broken rule.
 #[path = "../../examples/support/scaling_family.rs"]
+#[allow(dead_code)]
 mod scaling_family;
 
 fn domain(name: &str) -> Source {
