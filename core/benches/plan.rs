@@ -1,7 +1,7 @@
 //! Planning time: the paper's five experiments, a larger tidy-up, the scaling family (N
 //! objects each one place off, a robot with one or two arms and its tray) for N = 2 to 128, its
-//! cost per search node, and the crowded family (a packed row, half of which shifts sideways to
-//! make room for one more object).
+//! cost per search node, the crowded family (a packed row, half of which shifts sideways to
+//! make room for one more object), the held family and random crowded tables.
 
 use std::time::{Duration, Instant};
 
@@ -34,18 +34,25 @@ fn experiments(c: &mut Criterion) {
     group.finish();
 }
 
+/// Benches `plan` on each `(label, program text)` in group `name` (each checked to plan).
+fn family(c: &mut Criterion, name: &str, cases: impl IntoIterator<Item = (String, String)>) {
+    let mut group = c.benchmark_group(name);
+    group.sample_size(10);
+    for (label, text) in cases {
+        let p = program(&[&text]);
+        assert_plans(&p);
+        group.bench_with_input(BenchmarkId::from_parameter(label), &p, |b, p| {
+            b.iter(|| black_box(plan(p, &Options::default())))
+        });
+    }
+    group.finish();
+}
+
 fn scaling(c: &mut Criterion) {
     for arms in [1, 2] {
-        let mut group = c.benchmark_group(format!("plan/scaling/{arms}-arm"));
-        group.sample_size(10);
-        for n in [2usize, 4, 8, 16, 32, 64, 128] {
-            let p = program(&[&scaling_family::problem(n, arms)]);
-            assert_plans(&p);
-            group.bench_with_input(BenchmarkId::from_parameter(n), &p, |b, p| {
-                b.iter(|| black_box(plan(p, &Options::default())))
-            });
-        }
-        group.finish();
+        let sizes = [2usize, 4, 8, 16, 32, 64, 128];
+        let cases = sizes.map(|n| (n.to_string(), scaling_family::problem(n, arms)));
+        family(c, &format!("plan/scaling/{arms}-arm"), cases);
     }
 }
 
@@ -77,16 +84,10 @@ fn crowded(c: &mut Criterion) {
     // With two arms the chronological search thrashes from N = 16 on (52 707 nodes; N = 32
     // does not end in a minute): those sizes wait for learning from failure.
     for (arms, sizes) in [(1, &[4usize, 8, 16, 32, 64][..]), (2, &[4, 8, 12][..])] {
-        let mut group = c.benchmark_group(format!("plan/crowded/{arms}-arm"));
-        group.sample_size(10);
-        for &n in sizes {
-            let p = program(&[&scaling_family::crowded(n, arms)]);
-            assert_plans(&p);
-            group.bench_with_input(BenchmarkId::from_parameter(n), &p, |b, p| {
-                b.iter(|| black_box(plan(p, &Options::default())))
-            });
-        }
-        group.finish();
+        let cases = sizes
+            .iter()
+            .map(|&n| (n.to_string(), scaling_family::crowded(n, arms)));
+        family(c, &format!("plan/crowded/{arms}-arm"), cases);
     }
 }
 
@@ -94,16 +95,8 @@ fn held(c: &mut Criterion) {
     // The place of the object in hand is under an object that adheres: the fewest moves that
     // adherence asks for are never enough, and every set of them is refuted.
     for arms in [1, 2] {
-        let mut group = c.benchmark_group(format!("plan/held/{arms}-arm"));
-        group.sample_size(10);
-        for n in [6usize, 12, 24] {
-            let p = program(&[&scaling_family::held(n, arms)]);
-            assert_plans(&p);
-            group.bench_with_input(BenchmarkId::from_parameter(n), &p, |b, p| {
-                b.iter(|| black_box(plan(p, &Options::default())))
-            });
-        }
-        group.finish();
+        let cases = [6usize, 12, 24].map(|n| (n.to_string(), scaling_family::held(n, arms)));
+        family(c, &format!("plan/held/{arms}-arm"), cases);
     }
 }
 
@@ -111,21 +104,12 @@ fn random_tables(c: &mut Criterion) {
     // Random crowded tables (`scaling N --random SEED`, 34 wide) on which the chronological
     // search thrashes (thousands of nodes where a few dozen do): the benchmark of learning
     // from failure. Seeds 29, 30 and 50 with 12 objects do not end in 20 s and are left out.
-    let mut group = c.benchmark_group("plan/random-table");
-    group.sample_size(10);
-    for (n, seed) in [(10usize, 9u64), (12, 41), (12, 53)] {
-        let Some(text) = scaling_family::random_table(seed, n, 1, 34, 10) else {
-            continue;
-        };
-        let p = program(&[&text]);
-        assert_plans(&p);
-        group.bench_with_input(
-            BenchmarkId::from_parameter(format!("{n}-{seed}")),
-            &p,
-            |b, p| b.iter(|| black_box(plan(p, &Options::default()))),
-        );
-    }
-    group.finish();
+    let cases = [(10usize, 9u64), (12, 41), (12, 53)]
+        .into_iter()
+        .filter_map(|(n, seed)| {
+            scaling_family::random_table(seed, n, 1, 34, 10).map(|t| (format!("{n}-{seed}"), t))
+        });
+    family(c, "plan/random-table", cases);
 }
 
 criterion_group!(
