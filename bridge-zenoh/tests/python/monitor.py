@@ -31,6 +31,8 @@ def config(connect):
     conf.insert_json5("listen/endpoints", json.dumps([]))
     conf.insert_json5("scouting/multicast/enabled", "false")
     conf.insert_json5("scouting/gossip/enabled", "false")
+    # No shared memory: it leaves a segment in /dev/shm behind.
+    conf.insert_json5("transport/shared_memory/enabled", "false")
     return conf
 
 

@@ -18,6 +18,7 @@ conf.insert_json5("connect/endpoints", json.dumps([ENDPOINT]))
 conf.insert_json5("listen/endpoints", json.dumps([]))
 conf.insert_json5("scouting/multicast/enabled", "false")
 conf.insert_json5("scouting/gossip/enabled", "false")
+conf.insert_json5("transport/shared_memory/enabled", "false")  # leaves nothing in /dev/shm
 with zenoh.open(conf) as session:
     # Keep the subscriber in a variable: once dropped, it is undeclared and receives nothing.
     subscriber = session.declare_subscriber(f"spatula/{ROBOT}/**")
