@@ -9,15 +9,25 @@
 //! layout cannot hold before any branching on time or actions. Both answer "no" only when it
 //! is proved: a search too large for its bounds answers "yes" (it proves nothing), so that
 //! pruning never loses a plan.
+//!
+//! The search branches on the pair with the fewest sides left and tries its sides in turn,
+//! each with the sides tried before it excluded ([`Layout::exclude`]): the branches partition
+//! the layouts, so no layout is searched twice. At every step it first asks the energetic
+//! bound ([`super::energy`]) whether some region must hold more area than it has. On 31 random
+//! crowded tables of 12 objects (`scaling 12 --random SEED`) this took the hardest refutation
+//! from more than 8 M steps (not decided in 30 s) to 168 k steps (1.5 s), and the other
+//! candidates from up to 79 k steps to a few hundred.
 
+use super::energy::Energy;
 use super::layout::{Layout, RectVars, Side};
 use crate::budget::{Budget, Limit};
 
 /// The most pairs that may intersect for which [`can_be_apart`] searches (beyond: "yes").
 pub const MAX_OPEN_PAIRS: usize = 256;
 
-/// The most steps [`can_be_apart`] takes (beyond: "yes").
-pub const MAX_STEPS: u32 = 4096;
+/// The most steps [`can_be_apart`] takes (beyond: "yes"). A step costs 5–10 µs on 12
+/// rectangles; the planner's time limit bounds the search too.
+pub const MAX_STEPS: u32 = 2_000_000;
 
 /// Whether a choice of sides may keep every two of `rects` apart in `layout`, which is left as
 /// it was: `false` only when no choice can. A backtracking search over the pairs that may
@@ -37,7 +47,8 @@ pub fn can_be_apart(
     }
     let cp = layout.checkpoint();
     let mut steps = 0;
-    let found = search(layout, rects, budget, &mut steps);
+    let mut energy = Energy::new(layout, rects);
+    let found = search(layout, rects, &mut energy, budget, &mut steps);
     layout.restore(cp);
     found.map(|f| f.unwrap_or(true))
 }
@@ -56,6 +67,7 @@ pub fn stuck_pair(layout: &Layout, rects: &[RectVars]) -> Option<(usize, usize)>
 fn search(
     layout: &mut Layout,
     rects: &[RectVars],
+    energy: &mut Energy,
     budget: &Budget,
     steps: &mut u32,
 ) -> Result<Option<bool>, Limit> {
@@ -89,23 +101,41 @@ fn search(
     let Some((_, i, j)) = best else {
         return Ok(Some(true));
     };
+    // A region the rectangles must cover more than the whole of: no choice of sides helps.
+    if energy.overloaded(layout, rects).is_some() {
+        return Ok(Some(false));
+    }
     let (a, b) = (rects[i], rects[j]);
+    // Each side in turn, the sides tried before it excluded: the branches partition the
+    // layouts, so none is searched twice.
+    let outer = layout.checkpoint();
+    let mut result = Ok(Some(false));
     for side in Side::ALL {
         if !layout.side_possible(a, side, b) {
+            if layout.exclude(a, side, b).is_err() {
+                break;
+            }
             continue;
         }
         let cp = layout.checkpoint();
         let found = match layout.separate(a, side, b) {
-            Ok(()) => search(layout, rects, budget, steps),
+            Ok(()) => search(layout, rects, energy, budget, steps),
             Err(_) => Ok(Some(false)),
         };
         layout.restore(cp);
-        match found? {
-            Some(false) => {}
-            other => return Ok(other),
+        match found {
+            Ok(Some(false)) => {}
+            other => {
+                result = other;
+                break;
+            }
+        }
+        if layout.exclude(a, side, b).is_err() {
+            break;
         }
     }
-    Ok(Some(false))
+    layout.restore(outer);
+    result
 }
 
 #[cfg(test)]
@@ -147,6 +177,26 @@ mod tests {
         assert_eq!(can_be_apart(&mut l, &rects, &Budget::default()), Ok(false));
         assert_eq!(stuck_pair(&l, &rects), Some((0, 1)));
         assert_eq!(l.bounds(rects[0]), before, "the layout is left as it was");
+    }
+
+    #[test]
+    fn more_area_than_the_table_is_refuted_before_any_side_is_chosen() {
+        const INSIDE: &str = "spatial a <d[0,inf)[0,inf), d[0,inf)[0,inf)> table\n\
+            spatial b <d[0,inf)[0,inf), d[0,inf)[0,inf)> table\n\
+            spatial c <d[0,inf)[0,inf), d[0,inf)[0,inf)> table\n";
+        // 30 × 25 and two 10 × 10 squares: 950 of a table of 900.
+        let (mut l, rects) = layout(&format!("{INSIDE}size a [30,30] x [25,25]\n"));
+        let window = Energy::new(&l, &rects).overloaded(&l, &rects);
+        assert_eq!(
+            window.map(|w| (w.x.1 - w.x.0) * (w.y.1 - w.y.0)),
+            Some(900),
+            "the whole table"
+        );
+        assert_eq!(can_be_apart(&mut l, &rects, &Budget::default()), Ok(false));
+        // One unit less each way and it fits: 29 × 20 leaves a strip of 30 × 10 for both.
+        let (mut l, rects) = layout(&format!("{INSIDE}size a [29,29] x [20,20]\n"));
+        assert_eq!(Energy::new(&l, &rects).overloaded(&l, &rects), None);
+        assert_eq!(can_be_apart(&mut l, &rects, &Budget::default()), Ok(true));
     }
 
     /// Every assignment of sides to every pair, tried in turn: the plain reference.
@@ -205,6 +255,10 @@ mod tests {
                 .filter_map(|i| l.place(p.objects[p.object(&format!("o{i}"))?.ix()].concept))
                 .collect();
             let expected = brute(&mut l, &rects);
+            if expected {
+                let overload = Energy::new(&l, &rects).overloaded(&l, &rects);
+                proptest::prop_assert_eq!(overload, None, "overloaded, yet apart");
+            }
             proptest::prop_assert_eq!(can_be_apart(&mut l, &rects, &Budget::default()), Ok(expected));
             if stuck_pair(&l, &rects).is_some() {
                 proptest::prop_assert!(!expected, "a stuck pair, yet apart");

@@ -8,7 +8,7 @@
 //! so that a plan can leave an observation out of the layout when it re-places the object.
 
 use crate::model::{ConceptId, ObjectId, Program, RectBounds};
-use crate::temporal::allen::{Range, Relation};
+use crate::temporal::allen::{Range, Relation, NEG_INF};
 use crate::temporal::post;
 use crate::temporal::sparse::{Checkpoint, SparseStn};
 use crate::temporal::stn::{Inconsistent, TimePoint};
@@ -189,6 +189,18 @@ impl Layout {
             Side::Right => self.x.constrain(b.x2, a.x1, ge0),
             Side::Below => self.y.constrain(a.y2, b.y1, ge0),
             Side::Above => self.y.constrain(b.y2, a.y1, ge0),
+        }
+    }
+
+    /// Keeps `a` off `side` of `b`: the negation of [`Layout::separate`] (`a` reaches past
+    /// `b`'s near edge on that side by at least 1).
+    pub fn exclude(&mut self, a: RectVars, side: Side, b: RectVars) -> Result<(), Inconsistent> {
+        let past = Range::new(NEG_INF, -1);
+        match side {
+            Side::Left => self.x.constrain(a.x2, b.x1, past),
+            Side::Right => self.x.constrain(b.x2, a.x1, past),
+            Side::Below => self.y.constrain(a.y2, b.y1, past),
+            Side::Above => self.y.constrain(b.y2, a.y1, past),
         }
     }
 

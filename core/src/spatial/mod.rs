@@ -4,6 +4,7 @@
 
 pub mod apart;
 pub mod covers;
+pub mod energy;
 pub mod layout;
 pub mod placement;
 pub mod repair;
