@@ -11,7 +11,8 @@ use super::conflict::Resolver;
 use super::network::{NodeKind, Origin, SpatialFluent};
 use super::Planner;
 use crate::model::GroundAtom;
-use crate::spatial::apart::can_be_apart;
+use crate::spatial::apart::{keep_apart, Apart};
+use crate::spatial::layout::{RectVars, Side};
 use crate::spatial::repair::repairs_of_size;
 use crate::temporal::allen::Range;
 use crate::temporal::stn::Inconsistent;
@@ -36,17 +37,29 @@ pub fn resolvers(p: &mut Planner, k: usize, size: usize, out: &mut Vec<Resolver>
             .enumerate()
             .filter(|(i, _)| !r.moved.contains(i))
             .all(|(_, s)| layout.equal(s.rect, s.place).is_ok());
-        // Past the limit the answer is "keep it": a list cut short proves nothing either way.
+        // Past the limit the answer is "keep it": a list cut short proves nothing.
         // Without an `on` predicate re-placed objects get no goal: nothing to check.
-        let apart = p.program.on.is_none()
-            || kept && can_be_apart(layout, &info.finals, &p.budget).unwrap_or(true);
+        let apart = if p.program.on.is_none() {
+            Apart::Unknown
+        } else if kept {
+            keep_apart(layout, &info.finals, &p.budget).unwrap_or(Apart::Unknown)
+        } else {
+            Apart::Impossible
+        };
         layout.restore(cp);
-        if apart {
-            out.push(Resolver::Repair {
-                support: k,
-                moved: r.moved,
-            });
-        }
+        let sides = match apart {
+            Apart::Impossible => continue,
+            Apart::Unknown => Vec::new(),
+            Apart::Found(path) => path
+                .into_iter()
+                .map(|(i, side, j)| (info.finals[i], side, info.finals[j]))
+                .collect(),
+        };
+        out.push(Resolver::Repair {
+            support: k,
+            moved: r.moved,
+            sides,
+        });
     }
 }
 
@@ -61,7 +74,12 @@ pub fn min_size(p: &Planner, k: usize) -> usize {
 }
 
 /// Applies a repair of support `k`.
-pub fn apply(p: &mut Planner, k: usize, moved: &[usize]) -> Result<(), Inconsistent> {
+pub fn apply(
+    p: &mut Planner,
+    k: usize,
+    moved: &[usize],
+    sides: &[(RectVars, Side, RectVars)],
+) -> Result<(), Inconsistent> {
     let h = p.net.horizon();
     let support = p.net.supports[k].support;
     let on = p.program.on;
@@ -104,6 +122,7 @@ pub fn apply(p: &mut Planner, k: usize, moved: &[usize]) -> Result<(), Inconsist
         );
     }
     p.net.set_flag(k);
+    p.net.set_hints(k, sides);
     Ok(())
 }
 
@@ -179,7 +198,7 @@ mod tests {
             .iter()
             .position(|s| program.objects[s.object.ix()].name == "knife1")
             .unwrap();
-        apply(&mut p, k, &[knife]).unwrap();
+        apply(&mut p, k, &[knife], &[]).unwrap();
         assert_eq!(p.net.nodes.len(), before + 1);
         let goal = p.net.nodes.last().unwrap();
         assert_eq!(goal.origin, crate::plan::network::Origin::Replacement);

@@ -45,6 +45,9 @@ pub enum Resolver {
         support: usize,
         /// Sightings to re-place.
         moved: Vec<usize>,
+        /// Sides that keep the final places apart, found when the repair was checked
+        /// (`a` on `side` of `b`): spatial feasibility tries them first.
+        sides: Vec<(RectVars, Side, RectVars)>,
     },
     /// `before` ends no later than `after` starts.
     Precede {

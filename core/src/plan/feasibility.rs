@@ -45,7 +45,8 @@ pub fn score(net: &Network, k: usize, a: &SpatialFluent, b: &SpatialFluent) -> (
     (count, times[0].max(times[1]))
 }
 
-/// The resolvers of a conflicting pair: time orders, then sides, each most slack first.
+/// The resolvers of a conflicting pair: time orders, then sides, each most slack first (the
+/// side the repair's packing chose before the others).
 pub fn resolvers(net: &Network, k: usize, a: NodeId, b: NodeId, out: &mut Vec<Resolver>) {
     let find = |n: NodeId| {
         net.supports[k]
@@ -68,13 +69,16 @@ pub fn resolvers(net: &Network, k: usize, a: NodeId, b: NodeId, out: &mut Vec<Re
             .into_iter()
             .map(|(_, before, after)| Resolver::Precede { before, after }),
     );
-    let layout = &net.supports[k].layout;
+    let support = &net.supports[k];
     let mut sides: Vec<(i64, Side)> = Side::ALL
         .iter()
-        .map(|&s| (layout.separation_slack(fa.rect, s, fb.rect), s))
+        .map(|&s| (support.layout.separation_slack(fa.rect, s, fb.rect), s))
         .filter(|t| t.0 >= 0)
         .collect();
-    sides.sort_by_key(|t| std::cmp::Reverse(t.0));
+    // The side of the packing found for the repair first (it keeps every final place apart
+    // at once), then the others by room.
+    let hint = support.hint(fa.rect, fb.rect);
+    sides.sort_by_key(|t| (Some(t.1) != hint, std::cmp::Reverse(t.0)));
     out.extend(sides.into_iter().map(|(_, side)| Resolver::Separate {
         support: k,
         a: fa.rect,
@@ -92,7 +96,7 @@ mod tests {
     fn the_cup_and_the_utensils_it_must_wait_for_conflict_and_time_comes_first() {
         let program = exp1();
         let mut p = Planner::new(&program).unwrap();
-        adherence::apply(&mut p, 0, &[0, 1]).unwrap();
+        adherence::apply(&mut p, 0, &[0, 1], &[]).unwrap();
         let mut pairs = Vec::new();
         p.net.refresh();
         for_each_conflict(&p.net, &mut Vec::new(), &mut |k, a, b| {
@@ -133,7 +137,7 @@ mod tests {
     fn two_objects_kept_apart_by_the_knowledge_do_not_conflict() {
         let program = exp1();
         let mut p = Planner::new(&program).unwrap();
-        adherence::apply(&mut p, 0, &[0, 1]).unwrap();
+        adherence::apply(&mut p, 0, &[0, 1], &[]).unwrap();
         let goal =
             |label: &str| p.net.nodes.iter().position(|n| n.label == label).unwrap() as NodeId;
         let (fork_goal, cup_goal) = (goal("fork_replaced"), goal("cup"));

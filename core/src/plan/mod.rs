@@ -262,6 +262,7 @@ impl<'p> Planner<'p> {
                 layout,
                 fluents: Vec::new(),
                 pairs: Default::default(),
+                hints: Vec::new(),
             });
             sightings_all.push((scene, sightings));
         }

@@ -7,7 +7,7 @@
 
 use super::overlaps::{PairSet, PairUndo};
 use crate::model::{GroundAtom, ObjectId, OperatorId, Program, ResourceId};
-use crate::spatial::layout::{Layout, LayoutCheckpoint, RectVars};
+use crate::spatial::layout::{Layout, LayoutCheckpoint, RectVars, Side};
 use crate::temporal::allen::Range;
 use crate::temporal::stn::{Checkpoint, Inconsistent, Stn, TimePoint};
 
@@ -124,6 +124,24 @@ pub struct SupportNet {
     pub fluents: Vec<SpatialFluent>,
     /// Pairs of fluents that may still meet in space and time (local indices into `fluents`).
     pub pairs: PairSet,
+    /// Sides that keep the final places apart, from the repair chosen (`a` on `side` of `b`):
+    /// the side spatial feasibility tries first for such a pair.
+    pub hints: Vec<(RectVars, Side, RectVars)>,
+}
+
+impl SupportNet {
+    /// The hinted side for keeping `a` apart from `b`, if any: `a` on that side of `b`.
+    pub fn hint(&self, a: RectVars, b: RectVars) -> Option<Side> {
+        self.hints.iter().find_map(|&(x, side, y)| {
+            if (x, y) == (a, b) {
+                Some(side)
+            } else if (x, y) == (b, a) {
+                Some(side.mirror())
+            } else {
+                None
+            }
+        })
+    }
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -137,6 +155,7 @@ enum Undo {
     Flag(u32),
     Implied,
     Pair(PairUndo),
+    Hints(u32),
 }
 
 /// A checkpoint of the whole network.
@@ -233,6 +252,7 @@ impl Network {
                 Undo::Flag(k) => self.flags[k as usize] = false,
                 Undo::Implied => self.implied -= 1,
                 Undo::Pair(u) => self.undo_pair(u),
+                Undo::Hints(k) => self.supports[k as usize].hints.clear(),
             }
         }
     }
@@ -332,6 +352,17 @@ impl Network {
     /// Records a change to a pair set, for [`Network::restore`].
     pub(super) fn push_pair_undo(&mut self, u: PairUndo) {
         self.trail.push(Undo::Pair(u));
+    }
+
+    /// Sets the side hints of support `k` (which has none: a support's adherence is decided
+    /// once on a branch).
+    pub fn set_hints(&mut self, k: usize, sides: &[(RectVars, Side, RectVars)]) {
+        if sides.is_empty() {
+            return;
+        }
+        self.supports[k].hints.clear();
+        self.supports[k].hints.extend_from_slice(sides);
+        self.trail.push(Undo::Hints(k as u32));
     }
 
     /// Counts one implied resolver applied (undone with the rest).

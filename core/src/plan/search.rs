@@ -247,7 +247,11 @@ fn generate(
 
 fn apply(p: &mut Planner, r: &Resolver) -> Result<(), crate::temporal::stn::Inconsistent> {
     match r {
-        Resolver::Repair { support, moved } => adherence::apply(p, *support, moved),
+        Resolver::Repair {
+            support,
+            moved,
+            sides,
+        } => adherence::apply(p, *support, moved, sides),
         Resolver::Precede { before, after } => p.net.precede(*before, *after),
         Resolver::Separate {
             support,
@@ -268,7 +272,6 @@ fn apply(p: &mut Planner, r: &Resolver) -> Result<(), crate::temporal::stn::Inco
 /// Posts the negation of a resolver that is a single constraint (a precedence, a side); the
 /// others (repairs, unifications, expansions) have none and post nothing.
 fn negate(p: &mut Planner, r: &Resolver) -> Result<(), crate::temporal::stn::Inconsistent> {
-    use crate::spatial::layout::{Axis, Side};
     use crate::temporal::allen::Range;
     let after_strictly = Range::at_least(1);
     match r {
@@ -285,17 +288,7 @@ fn negate(p: &mut Planner, r: &Resolver) -> Result<(), crate::temporal::stn::Inc
             a,
             side,
             b,
-        } => {
-            let layout = &mut p.net.supports[*support].layout;
-            let (axis, lo, hi) = match side {
-                Side::Left => (Axis::X, b.x1, a.x2),
-                Side::Right => (Axis::X, a.x1, b.x2),
-                Side::Below => (Axis::Y, b.y1, a.y2),
-                Side::Above => (Axis::Y, a.y1, b.y2),
-            };
-            // not (hi <= lo): hi − lo >= 1
-            layout.axis_mut(axis).constrain(lo, hi, after_strictly)
-        }
+        } => p.net.supports[*support].layout.exclude(*a, *side, *b),
         _ => Ok(()),
     }
 }

@@ -29,28 +29,61 @@ pub const MAX_OPEN_PAIRS: usize = 256;
 /// rectangles; the planner's time limit bounds the search too.
 pub const MAX_STEPS: u32 = 2_000_000;
 
-/// Whether a choice of sides may keep every two of `rects` apart in `layout`, which is left as
-/// it was: `false` only when no choice can. A backtracking search over the pairs that may
-/// still intersect, the one with the fewest sides left first; stops at the budget's limit.
-pub fn can_be_apart(
+/// What [`keep_apart`] found.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Apart {
+    /// A choice of sides that keeps every two apart: `(i, side, j)`, rectangle `i` on `side`
+    /// of rectangle `j`, for the pairs that needed a choice (the others cannot intersect).
+    Found(Vec<(usize, Side, usize)>),
+    /// No choice of sides can.
+    Impossible,
+    /// The search was too large for its bounds: nothing is proved.
+    Unknown,
+}
+
+/// Searches for a choice of sides that keeps every two of `rects` apart in `layout`, which
+/// is left as it was. A backtracking search over the pairs that may still intersect, the one
+/// with the fewest sides left first; stops at the budget's limit.
+pub fn keep_apart(
     layout: &mut Layout,
     rects: &[RectVars],
     budget: &Budget,
-) -> Result<bool, Limit> {
+) -> Result<Apart, Limit> {
     let open = (0..rects.len())
         .flat_map(|i| (i + 1..rects.len()).map(move |j| (i, j)))
         .filter(|&(i, j)| layout.may_intersect(rects[i], rects[j]))
         .take(MAX_OPEN_PAIRS + 1)
         .count();
     if open > MAX_OPEN_PAIRS {
-        return Ok(true);
+        return Ok(Apart::Unknown);
     }
     let cp = layout.checkpoint();
-    let mut steps = 0;
-    let mut energy = Energy::new(layout, rects);
-    let found = search(layout, rects, &mut energy, budget, &mut steps);
+    let mut search = Search {
+        energy: Energy::new(layout, rects),
+        layout,
+        rects,
+        budget,
+        steps: 0,
+        path: Vec::new(),
+    };
+    let found = search.step();
+    let path = std::mem::take(&mut search.path);
     layout.restore(cp);
-    found.map(|f| f.unwrap_or(true))
+    Ok(match found? {
+        Some(true) => Apart::Found(path),
+        Some(false) => Apart::Impossible,
+        None => Apart::Unknown,
+    })
+}
+
+/// Whether a choice of sides may keep every two of `rects` apart in `layout` ([`keep_apart`]):
+/// `false` only when no choice can.
+pub fn can_be_apart(
+    layout: &mut Layout,
+    rects: &[RectVars],
+    budget: &Budget,
+) -> Result<bool, Limit> {
+    keep_apart(layout, rects, budget).map(|a| a != Apart::Impossible)
 }
 
 /// The first pair of `rects` (by index) that no side can keep apart even alone.
@@ -63,79 +96,82 @@ pub fn stuck_pair(layout: &Layout, rects: &[RectVars]) -> Option<(usize, usize)>
         })
 }
 
-/// `Some(found)`, or `None` when the steps ran out.
-fn search(
-    layout: &mut Layout,
-    rects: &[RectVars],
-    energy: &mut Energy,
-    budget: &Budget,
-    steps: &mut u32,
-) -> Result<Option<bool>, Limit> {
-    if let Some(limit) = budget.out_of_time() {
-        return Err(limit);
-    }
-    *steps += 1;
-    if *steps > MAX_STEPS {
-        return Ok(None);
-    }
-    // The pair that may intersect with the fewest admissible sides.
-    let mut best: Option<(usize, usize, usize)> = None;
-    for i in 0..rects.len() {
-        for j in i + 1..rects.len() {
-            let (a, b) = (rects[i], rects[j]);
-            if !layout.may_intersect(a, b) {
-                continue;
-            }
-            let sides = Side::ALL
-                .iter()
-                .filter(|&&s| layout.side_possible(a, s, b))
-                .count();
-            if sides == 0 {
-                return Ok(Some(false));
-            }
-            if best.is_none_or(|(n, _, _)| sides < n) {
-                best = Some((sides, i, j));
+/// The search's state.
+struct Search<'a> {
+    layout: &'a mut Layout,
+    rects: &'a [RectVars],
+    energy: Energy,
+    budget: &'a Budget,
+    steps: u32,
+    /// The sides chosen on the way to this step.
+    path: Vec<(usize, Side, usize)>,
+}
+
+impl Search<'_> {
+    /// `Some(found)`, or `None` when the steps ran out. When found, `path` is the choice.
+    fn step(&mut self) -> Result<Option<bool>, Limit> {
+        if let Some(limit) = self.budget.out_of_time() {
+            return Err(limit);
+        }
+        self.steps += 1;
+        if self.steps > MAX_STEPS {
+            return Ok(None);
+        }
+        let (layout, rects) = (&*self.layout, self.rects);
+        // The pair that may intersect with the fewest admissible sides.
+        let mut best: Option<(usize, usize, usize)> = None;
+        for i in 0..rects.len() {
+            for j in i + 1..rects.len() {
+                let (a, b) = (rects[i], rects[j]);
+                if !layout.may_intersect(a, b) {
+                    continue;
+                }
+                let sides = Side::ALL
+                    .iter()
+                    .filter(|&&s| layout.side_possible(a, s, b))
+                    .count();
+                if sides == 0 {
+                    return Ok(Some(false));
+                }
+                if best.is_none_or(|(n, _, _)| sides < n) {
+                    best = Some((sides, i, j));
+                }
             }
         }
-    }
-    let Some((_, i, j)) = best else {
-        return Ok(Some(true));
-    };
-    // A region the rectangles must cover more than the whole of: no choice of sides helps.
-    if energy.overloaded(layout, rects).is_some() {
-        return Ok(Some(false));
-    }
-    let (a, b) = (rects[i], rects[j]);
-    // Each side in turn, the sides tried before it excluded: the branches partition the
-    // layouts, so none is searched twice.
-    let outer = layout.checkpoint();
-    let mut result = Ok(Some(false));
-    for side in Side::ALL {
-        if !layout.side_possible(a, side, b) {
-            if layout.exclude(a, side, b).is_err() {
-                break;
-            }
-            continue;
-        }
-        let cp = layout.checkpoint();
-        let found = match layout.separate(a, side, b) {
-            Ok(()) => search(layout, rects, energy, budget, steps),
-            Err(_) => Ok(Some(false)),
+        let Some((_, i, j)) = best else {
+            return Ok(Some(true));
         };
-        layout.restore(cp);
-        match found {
-            Ok(Some(false)) => {}
-            other => {
-                result = other;
+        // A region the rectangles must cover more than the whole of: no choice of sides helps.
+        if self.energy.overloaded(layout, rects).is_some() {
+            return Ok(Some(false));
+        }
+        let (a, b) = (rects[i], rects[j]);
+        // Each side in turn, the sides tried before it excluded: the branches partition the
+        // layouts, so none is searched twice.
+        let outer = self.layout.checkpoint();
+        let mut result = Ok(Some(false));
+        for side in Side::ALL {
+            if self.layout.side_possible(a, side, b) {
+                let cp = self.layout.checkpoint();
+                self.path.push((i, side, j));
+                let found = match self.layout.separate(a, side, b) {
+                    Ok(()) => self.step(),
+                    Err(_) => Ok(Some(false)),
+                };
+                self.layout.restore(cp);
+                if !matches!(found, Ok(Some(false))) {
+                    result = found;
+                    break;
+                }
+                self.path.pop();
+            }
+            if self.layout.exclude(a, side, b).is_err() {
                 break;
             }
         }
-        if layout.exclude(a, side, b).is_err() {
-            break;
-        }
+        self.layout.restore(outer);
+        result
     }
-    layout.restore(outer);
-    result
 }
 
 #[cfg(test)]
@@ -260,6 +296,19 @@ mod tests {
                 proptest::prop_assert_eq!(overload, None, "overloaded, yet apart");
             }
             proptest::prop_assert_eq!(can_be_apart(&mut l, &rects, &Budget::default()), Ok(expected));
+            if let Ok(Apart::Found(path)) = keep_apart(&mut l, &rects, &Budget::default()) {
+                // The choice found is a certificate: with its sides no two intersect.
+                let cp = l.checkpoint();
+                for &(i, side, j) in &path {
+                    proptest::prop_assert!(l.separate(rects[i], side, rects[j]).is_ok());
+                }
+                for i in 0..rects.len() {
+                    for j in i + 1..rects.len() {
+                        proptest::prop_assert!(!l.may_intersect(rects[i], rects[j]));
+                    }
+                }
+                l.restore(cp);
+            }
             if stuck_pair(&l, &rects).is_some() {
                 proptest::prop_assert!(!expected, "a stuck pair, yet apart");
             }

@@ -54,6 +54,16 @@ pub enum Side {
 impl Side {
     /// All four, in the order resolvers try them.
     pub const ALL: [Side; 4] = [Side::Left, Side::Right, Side::Below, Side::Above];
+
+    /// The same separation seen from the other rectangle: `a` left of `b` is `b` right of `a`.
+    pub fn mirror(self) -> Side {
+        match self {
+            Side::Left => Side::Right,
+            Side::Right => Side::Left,
+            Side::Below => Side::Above,
+            Side::Above => Side::Below,
+        }
+    }
 }
 
 /// A checkpoint of both axis networks.
