@@ -178,3 +178,35 @@ fn random_crowded_tables_of_eight_objects_plan_and_no_plan_breaks_a_rule() {
         "{certified} certified, {undecided} undecided"
     );
 }
+
+#[test]
+fn crowded_tables_are_decided_by_packing_the_final_places_first() {
+    // 10 objects, seed 24: no repair's final layout can be packed. The packing search proves
+    // it for every candidate before any branching (chronological search took 88 742 nodes).
+    let text = scaling_family::random_table(24, 10, 1, 34, 10).expect("seed 24 fits");
+    let table = util::write_spl("packing_24", "table.spl", &text);
+    let run = util::spatula_on(
+        "plan",
+        std::slice::from_ref(&table),
+        &["--json", "--explain-ms", "0"],
+    );
+    let out = run.json();
+    assert_eq!(out["status"], "infeasible", "{out}");
+    assert_eq!(out["stats"]["search_nodes"], 0, "{out}");
+    // 12 objects, seed 41: the packing found when the repair is checked orders the sides of
+    // the final places (chronological search took 59 225 nodes).
+    let text = scaling_family::random_table(41, 12, 1, 34, 10).expect("seed 41 fits");
+    let table = util::write_spl("packing_41", "table.spl", &text);
+    let run = util::spatula_on(
+        "plan",
+        std::slice::from_ref(&table),
+        &["--json", "--timeout-ms", "60000"],
+    );
+    let plan = run.json();
+    assert_eq!(plan["status"], "plan", "{plan}\n{}", run.stderr);
+    let nodes = plan["stats"]["search_nodes"].as_u64().unwrap_or(u64::MAX);
+    assert!(nodes < 1000, "{nodes} nodes");
+    let file = util::write_spl("packing_41", "plan.json", &plan.to_string());
+    let v = util::spatula_on("validate", &[file, table], &["--json"]).json();
+    assert_eq!(v["violations"], serde_json::json!([]), "{v}");
+}
