@@ -97,12 +97,12 @@ fn a_search_that_outgrows_its_memory_limit_stops_there() {
 
 #[test]
 fn a_time_out_says_how_far_the_search_got() {
-    // Two arms and a crowded row of 32: the chronological search thrashes among the orders of
-    // the arm's users (issue 11) and does not end in 2 s; the time-out names the depth reached
-    // and the conflict it was deciding.
-    let test = "crowded_timeout";
-    let file = util::write_spl(test, "crowded.spl", &scaling_family::crowded(32, 2));
-    let run = util::spatula_on("plan", &[file], &["--json", "--timeout-ms", "2000"]);
+    // Sixty-four objects to shift with two arms take about 0.4 s in a release build, far more
+    // than 200 ms in this test's build: the time-out names the depth reached and the conflict
+    // it was deciding.
+    let test = "shift_timeout";
+    let file = util::write_spl(test, "shift.spl", &scaling_family::problem(64, 2));
+    let run = util::spatula_on("plan", &[file], &["--json", "--timeout-ms", "200"]);
     assert_eq!(run.code, 3, "{}{}", run.stdout, run.stderr);
     let json = run.json();
     assert_eq!(json["reason"], "the time limit ran out", "{json}");
@@ -209,4 +209,31 @@ fn crowded_tables_are_decided_by_packing_the_final_places_first() {
     let file = util::write_spl("packing_41", "plan.json", &plan.to_string());
     let v = util::spatula_on("validate", &[file, table], &["--json"]).json();
     assert_eq!(v["violations"], serde_json::json!([]), "{v}");
+}
+
+#[test]
+fn two_arms_order_whole_jobs_and_do_not_thrash() {
+    // Pick, holding and place of one object are one use of an arm; ordering their parts one
+    // pair at a time made the search thrash (725 888 nodes on this table, 52 707 on the row).
+    for (test, text) in [
+        (
+            "two_arms_random_4",
+            scaling_family::random_table(4, 8, 2, 34, 10).expect("seed 4 fits"),
+        ),
+        ("two_arms_crowded_16", scaling_family::crowded(16, 2)),
+    ] {
+        let file = util::write_spl(test, "problem.spl", &text);
+        let run = util::spatula_on(
+            "plan",
+            std::slice::from_ref(&file),
+            &["--json", "--timeout-ms", "60000"],
+        );
+        let plan = run.json();
+        assert_eq!(plan["status"], "plan", "{test}: {plan}\n{}", run.stderr);
+        let nodes = plan["stats"]["search_nodes"].as_u64().unwrap_or(u64::MAX);
+        assert!(nodes < 1000, "{test}: {nodes} nodes");
+        let out = util::write_spl(test, "plan.json", &plan.to_string());
+        let v = util::spatula_on("validate", &[out, file], &["--json"]).json();
+        assert_eq!(v["violations"], serde_json::json!([]), "{test}: {v}");
+    }
 }

@@ -18,6 +18,7 @@ use super::conflict::Resolver;
 use super::network::{NodeId, NodeKind, Origin};
 use super::Planner;
 use crate::model::{Arg, GroundAtom, ObjectId, OperatorId, Part, Usage, UsageTemplate};
+use crate::temporal::allen::{End, Range};
 use crate::temporal::stn::Inconsistent;
 use crate::temporal::{post, post_unary};
 
@@ -292,20 +293,29 @@ pub fn expand(
         };
         achieves.push(n);
     }
-    let interval = |p: &Planner, part: Part| {
-        let n = match part {
-            Part::This => action,
-            Part::Requires(k) => requires[k],
-            Part::Achieves(k) => achieves[k],
-        };
-        (p.net.nodes[n as usize].start, p.net.nodes[n as usize].end)
+    let node = |part: Part| match part {
+        Part::This => action,
+        Part::Requires(k) => requires[k],
+        Part::Achieves(k) => achieves[k],
     };
+    let interval =
+        |p: &Planner, n: NodeId| (p.net.nodes[n as usize].start, p.net.nodes[n as usize].end);
     for (a, rel, b) in &def.relations {
-        let (ia, ib) = (interval(p, *a), interval(p, *b));
+        let (na, nb) = (node(*a), node(*b));
+        let (ia, ib) = (interval(p, na), interval(p, nb));
         post(&mut p.net.stn, rel, ia, ib)?;
+        for d in rel.differences() {
+            if d.range == Range::exact(0) {
+                match (d.x, d.y) {
+                    (End::AEnd, End::BStart) | (End::BStart, End::AEnd) => p.net.note_meets(na, nb),
+                    (End::BEnd, End::AStart) | (End::AStart, End::BEnd) => p.net.note_meets(nb, na),
+                    _ => {}
+                }
+            }
+        }
     }
     for (kind, part, range) in &def.unary {
-        let (s, e) = interval(p, *part);
+        let (s, e) = interval(p, node(*part));
         post_unary(&mut p.net.stn, *kind, s, e, *range)?;
     }
     Ok(())

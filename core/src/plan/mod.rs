@@ -33,6 +33,7 @@
 
 pub mod adherence;
 pub mod causal;
+pub mod chains;
 pub mod conflict;
 pub mod extract;
 pub mod feasibility;

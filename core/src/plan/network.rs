@@ -156,6 +156,7 @@ enum Undo {
     Implied,
     Pair(PairUndo),
     Hints(u32),
+    Meets,
 }
 
 /// A checkpoint of the whole network.
@@ -183,6 +184,8 @@ pub struct Network {
     pub implied: u32,
     trail: Vec<Undo>,
     layout_marks: Vec<LayoutCheckpoint>,
+    /// `(a, b)`: node `a` ends exactly when node `b` starts, as an operator said (`meets`).
+    meets: Vec<(NodeId, NodeId)>,
 }
 
 impl Network {
@@ -203,6 +206,7 @@ impl Network {
             implied: 0,
             trail: Vec::new(),
             layout_marks: Vec::new(),
+            meets: Vec::new(),
         }
     }
 
@@ -253,6 +257,9 @@ impl Network {
                 Undo::Implied => self.implied -= 1,
                 Undo::Pair(u) => self.undo_pair(u),
                 Undo::Hints(k) => self.supports[k as usize].hints.clear(),
+                Undo::Meets => {
+                    self.meets.pop();
+                }
             }
         }
     }
@@ -363,6 +370,18 @@ impl Network {
         self.supports[k].hints.clear();
         self.supports[k].hints.extend_from_slice(sides);
         self.trail.push(Undo::Hints(k as u32));
+    }
+
+    /// Records that node `a` ends exactly when node `b` starts (an operator's `meets`), for
+    /// [`super::chains::Chains`].
+    pub fn note_meets(&mut self, a: NodeId, b: NodeId) {
+        self.meets.push((a, b));
+        self.trail.push(Undo::Meets);
+    }
+
+    /// Every `meets` recorded on the way to this state.
+    pub fn meets(&self) -> &[(NodeId, NodeId)] {
+        &self.meets
     }
 
     /// Counts one implied resolver applied (undone with the rest).

@@ -7,8 +7,9 @@
 //! nothing. Usage is summed in `i128`, so no set of `i64` amounts can wrap past the capacity
 //! (the language bounds both to 2^29, but a program may be built by other means).
 
+use super::chains::Chains;
 use super::conflict::Resolver;
-use super::network::{InstanceId, Network, NodeId};
+use super::network::{Instance, InstanceId, Network, NodeId};
 
 /// Scratch space of conflict detection, reused from node to node.
 #[derive(Debug, Default)]
@@ -29,6 +30,8 @@ pub struct Scratch {
     must: Vec<u64>,
     /// Forced triples, as local indices.
     triples: Vec<[u32; 3]>,
+    /// The jobs of the instance being surveyed.
+    chains: Chains,
 }
 
 impl Scratch {
@@ -50,7 +53,7 @@ pub fn for_each_conflict(
 ) {
     for i in 0..net.instances.len() {
         let mut go_on = true;
-        for_each_in(net, i, scratch, &mut |set| {
+        for_each_in(net, i, scratch, &mut |set, _| {
             go_on = f(i as InstanceId, set);
             go_on
         });
@@ -65,7 +68,7 @@ fn for_each_in(
     net: &Network,
     i: usize,
     scratch: &mut Scratch,
-    f: &mut dyn FnMut(&[NodeId]) -> bool,
+    f: &mut dyn FnMut(&[NodeId], &[u32]) -> bool,
 ) {
     let inst = &net.instances[i];
     let users = &inst.users;
@@ -74,7 +77,7 @@ fn for_each_in(
         if net.nodes[u as usize].alias.is_none() && i128::from(amount) > cap {
             scratch.set.clear();
             scratch.set.push(u);
-            if !f(&scratch.set) {
+            if !f(&scratch.set, &[]) {
                 return;
             }
         }
@@ -126,7 +129,7 @@ fn extend(
     cap: i128,
     sum: i128,
     scratch: &mut Scratch,
-    f: &mut dyn FnMut(&[NodeId]) -> bool,
+    f: &mut dyn FnMut(&[NodeId], &[u32]) -> bool,
 ) -> bool {
     let Some(&last) = scratch.local.last() else {
         return true;
@@ -146,7 +149,7 @@ fn extend(
         scratch.local.push(v);
         let sum = sum + i128::from(amount);
         let go_on = if sum > cap {
-            f(&scratch.set)
+            f(&scratch.set, &scratch.local)
         } else {
             extend(users, cap, sum, scratch, f)
         };
@@ -187,6 +190,10 @@ pub type ScoredVisitor<'a> = dyn FnMut(InstanceId, &[NodeId], usize, i64) -> boo
 /// scores of the open pairs without listing every triangle. Stops when `f` returns `false`.
 pub fn for_each_scored(net: &Network, scratch: &mut Scratch, f: &mut ScoredVisitor<'_>) {
     for (i, inst) in net.instances.iter().enumerate() {
+        if !inst.pairs.pairs().is_empty() {
+            // Only sets of two or more need their jobs ordered.
+            scratch.chains.build(net, inst);
+        }
         if triple_sets(inst) {
             if !triangles(net, i, scratch, f) {
                 return;
@@ -194,11 +201,13 @@ pub fn for_each_scored(net: &Network, scratch: &mut Scratch, f: &mut ScoredVisit
             continue;
         }
         let mut go_on = true;
-        for_each_in(net, i, scratch, &mut |set| {
-            let (count, slack) = score(net, set);
+        let chains = std::mem::take(&mut scratch.chains);
+        for_each_in(net, i, scratch, &mut |set, local| {
+            let (count, slack) = score(net, &chains, local);
             go_on = f(i as InstanceId, set, count, slack);
             go_on
         });
+        scratch.chains = chains;
         if !go_on {
             return;
         }
@@ -225,8 +234,14 @@ fn triangles(net: &Network, i: usize, scratch: &mut Scratch, f: &mut ScoredVisit
     // Each open pair's admissible precedences and the most room one leaves.
     scratch.scored.clear();
     for &(a, b) in inst.pairs.pairs() {
-        let (u, v) = (users[a as usize].0, users[b as usize].0);
-        let rooms = [net.precedence_slack(u, v), net.precedence_slack(v, u)];
+        let (a_then_b, b_then_a) = (
+            scratch.chains.order(a as usize, b as usize),
+            scratch.chains.order(b as usize, a as usize),
+        );
+        let rooms = [
+            net.precedence_slack(a_then_b.0, a_then_b.1),
+            net.precedence_slack(b_then_a.0, b_then_a.1),
+        ];
         let count = rooms.iter().filter(|r| **r >= 0).count() as u32;
         let best = if count == 0 {
             i64::MIN
@@ -276,6 +291,7 @@ fn triangles(net: &Network, i: usize, scratch: &mut Scratch, f: &mut ScoredVisit
         ix.sort_unstable();
         out.clear();
         out.extend(ix.iter().map(|&k| users[k as usize].0));
+        ix
     };
     // Pairs that must overlap (no order possible): a triangle of them is a dead end.
     for &(_, a, b, count) in &scratch.scored {
@@ -297,8 +313,8 @@ fn triangles(net: &Network, i: usize, scratch: &mut Scratch, f: &mut ScoredVisit
     }
     scratch.triples.sort_unstable();
     for t in &scratch.triples {
-        set_of(t[0], t[1], t[2], &mut scratch.set);
-        let (_, slack) = score(net, &scratch.set);
+        let ix = set_of(t[0], t[1], t[2], &mut scratch.set);
+        let (_, slack) = score(net, &scratch.chains, &ix);
         if !f(i as InstanceId, &scratch.set, 1, slack) {
             return false;
         }
@@ -338,11 +354,11 @@ fn triangles(net: &Network, i: usize, scratch: &mut Scratch, f: &mut ScoredVisit
                     continue;
                 }
                 if let Some(c) = common_above(adj, a, b, b) {
-                    set_of(a, b, c, &mut scratch.set);
+                    let ix = set_of(a, b, c, &mut scratch.set);
                     let (count, slack) = if v == i64::MIN {
                         (0, i64::MIN)
                     } else {
-                        score(net, &scratch.set)
+                        score(net, &scratch.chains, &ix)
                     };
                     return f(i as InstanceId, &scratch.set, count, slack);
                 }
@@ -352,37 +368,50 @@ fn triangles(net: &Network, i: usize, scratch: &mut Scratch, f: &mut ScoredVisit
     true
 }
 
-/// How many precedences could resolve the set, and the most room one of them leaves.
-pub fn score(net: &Network, users: &[NodeId]) -> (usize, i64) {
+/// How many precedences could resolve the set (its users by local index), and the most room
+/// one of them leaves. The precedences order the users' jobs ([`Chains`]).
+pub fn score(net: &Network, chains: &Chains, local: &[u32]) -> (usize, i64) {
     let mut count = 0;
     let mut best = i64::MIN;
-    for &a in users {
-        for &b in users {
-            if a != b {
-                let slack = net.precedence_slack(a, b);
-                if slack >= 0 {
-                    count += 1;
-                    best = best.max(slack);
-                }
-            }
+    for_each_order(chains, local, |before, after| {
+        let slack = net.precedence_slack(before, after);
+        if slack >= 0 {
+            count += 1;
+            best = best.max(slack);
         }
-    }
+    });
     (count, best)
 }
 
-/// The resolvers of a critical set: every admissible precedence, most slack first.
-pub fn resolvers(net: &Network, users: &[NodeId], out: &mut Vec<Resolver>) {
-    let mut scored: Vec<(i64, NodeId, NodeId)> = Vec::new();
-    for &a in users {
-        for &b in users {
+/// Calls `f(before, after)` with the job precedence of every ordered pair of the set.
+fn for_each_order(chains: &Chains, local: &[u32], mut f: impl FnMut(NodeId, NodeId)) {
+    for &a in local {
+        for &b in local {
             if a != b {
-                let slack = net.precedence_slack(a, b);
-                if slack >= 0 {
-                    scored.push((slack, a, b));
-                }
+                let (before, after) = chains.order(a as usize, b as usize);
+                f(before, after);
             }
         }
     }
+}
+
+/// The resolvers of a critical set of instance `inst`: every admissible precedence between
+/// the jobs of its users, most slack first.
+pub fn resolvers(net: &Network, inst: &Instance, users: &[NodeId], out: &mut Vec<Resolver>) {
+    let mut chains = Chains::default();
+    chains.build(net, inst);
+    let local: Vec<u32> = users
+        .iter()
+        .filter_map(|&u| inst.users.iter().position(|&(v, _)| v == u))
+        .map(|k| k as u32)
+        .collect();
+    let mut scored: Vec<(i64, NodeId, NodeId)> = Vec::new();
+    for_each_order(&chains, &local, |before, after| {
+        let slack = net.precedence_slack(before, after);
+        if slack >= 0 {
+            scored.push((slack, before, after));
+        }
+    });
     scored.sort_by(|x, y| y.0.cmp(&x.0).then((x.1, x.2).cmp(&(y.1, y.2))));
     out.extend(
         scored
@@ -486,7 +515,7 @@ mod tests {
         let prog = program(&[("p.spl", text)]);
         let p = Planner::new(&prog).unwrap();
         let mut out = Vec::new();
-        resolvers(&p.net, &[0, 1], &mut out);
+        resolvers(&p.net, &p.net.instances[0], &[0, 1], &mut out);
         assert_eq!(
             out.first(),
             Some(&Resolver::Precede {
@@ -494,6 +523,8 @@ mod tests {
                 after: 0
             })
         );
-        assert_eq!(score(&p.net, &[0, 1]).0, out.len());
+        let mut chains = Chains::default();
+        chains.build(&p.net, &p.net.instances[0]);
+        assert_eq!(score(&p.net, &chains, &[0, 1]).0, out.len());
     }
 }

@@ -238,8 +238,8 @@ fn generate(
             causal::resolvers(p, *goal, out);
             None
         }
-        Conflict::Resource { users, .. } => {
-            resource::resolvers(&p.net, users, out);
+        Conflict::Resource { instance, users } => {
+            resource::resolvers(&p.net, &p.net.instances[*instance as usize], users, out);
             None
         }
     }
@@ -370,7 +370,12 @@ fn select(p: &Planner, buf: &mut Scratch) -> Selection {
                 Conflict::Spatial { support, a, b } => {
                     feasibility::resolvers(&p.net, *support, *a, *b, &mut one)
                 }
-                Conflict::Resource { users, .. } => resource::resolvers(&p.net, users, &mut one),
+                Conflict::Resource { instance, users } => resource::resolvers(
+                    &p.net,
+                    &p.net.instances[*instance as usize],
+                    users,
+                    &mut one,
+                ),
                 _ => {}
             }
             match one.pop() {

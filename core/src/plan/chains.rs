@@ -1,0 +1,180 @@
+//! Chains of resource users that meet: one job on the resource.
+//!
+//! A robot's arm is used by the pick, then by the holding it achieves, then by the place that
+//! ends it, each meeting the next: one continuous use, one *job*. A conflict between parts of
+//! jobs (the place of one object, the holding of another, the pick of a third) is a conflict
+//! between the jobs, and ordering two parts (one place before another place) does not take
+//! their jobs apart: the search would resolve the same clash once per pair of parts. So the
+//! resource resolvers order jobs: the last part of one before the first part of the other.
+//!
+//! This loses no plan. A job uses the same amount throughout its span, so the resource's usage
+//! is that of the jobs; a critical set of jobs pairwise overlaps in the network, and in any
+//! plan some two of them do not overlap (intervals that pairwise overlap share a point, where
+//! together they would over-use the resource), so one of them ends before the other starts:
+//! one of the job precedences holds in every plan.
+//!
+//! Users `u` and `v` of one instance are linked when they use the same amount, an operator
+//! says that `u` meets `v` (the network records every `meets` it posts, [`Network::meets`]),
+//! `v` is the only user `u` meets and `u` the only one that meets `v`. Unified fluents stand
+//! for the fluent they were unified with. `O(n + links)` per instance.
+
+use super::network::{Instance, Network, NodeId};
+
+/// The chains of one instance's users: for each user (by local index) the first and last
+/// user of its chain. Keeps its buffers from call to call.
+#[derive(Clone, Debug, Default)]
+pub struct Chains {
+    /// Per network node: its local index among the users being linked, or `NONE`.
+    local: Vec<u32>,
+    /// The user that follows each (local index), or `NONE`.
+    next: Vec<u32>,
+    /// How many users each follows.
+    preds: Vec<u32>,
+    /// Whether a user meets two others.
+    forked: Vec<bool>,
+    /// Per local index: first and last user of its chain.
+    ends: Vec<(NodeId, NodeId)>,
+}
+
+const NONE: u32 = u32::MAX;
+
+impl Chains {
+    /// Links the users of `inst` into chains, as the network is now.
+    pub fn build(&mut self, net: &Network, inst: &Instance) {
+        let users = &inst.users;
+        let n = users.len();
+        if self.local.len() < net.nodes.len() {
+            self.local.resize(net.nodes.len(), NONE);
+        }
+        for (k, &(u, _)) in users.iter().enumerate() {
+            if net.nodes[u as usize].alias.is_none() {
+                self.local[u as usize] = k as u32;
+            }
+        }
+        self.next.clear();
+        self.next.resize(n, NONE);
+        self.forked.clear();
+        self.forked.resize(n, false);
+        for &(a, b) in net.meets() {
+            let (a, b) = (net.root(a), net.root(b));
+            let (ka, kb) = (self.local[a as usize], self.local[b as usize]);
+            if ka == NONE || kb == NONE || ka == kb || users[ka as usize].1 != users[kb as usize].1
+            {
+                continue;
+            }
+            match self.next[ka as usize] {
+                NONE => self.next[ka as usize] = kb,
+                j if j == kb => {}
+                _ => self.forked[ka as usize] = true,
+            }
+        }
+        for &(u, _) in users {
+            self.local[u as usize] = NONE;
+        }
+        // A user that meets two others ends its chain; one that two others meet starts one.
+        for k in 0..n {
+            if self.forked[k] {
+                self.next[k] = NONE;
+            }
+        }
+        self.count_preds();
+        for k in 0..n {
+            let j = self.next[k];
+            if j != NONE && self.preds[j as usize] > 1 {
+                self.next[k] = NONE;
+            }
+        }
+        self.count_preds();
+        // Walk each chain from its head; a user on no chain (or on a cycle of instants that
+        // all meet) is a job of its own.
+        self.ends.clear();
+        self.ends.extend(users.iter().map(|&(u, _)| (u, u)));
+        for head in (0..n).filter(|&k| self.preds[k] == 0 && self.next[k] != NONE) {
+            let mut last = head;
+            while self.next[last] != NONE {
+                last = self.next[last] as usize;
+            }
+            let ends = (users[head].0, users[last].0);
+            let mut at = head;
+            loop {
+                self.ends[at] = ends;
+                if at == last {
+                    break;
+                }
+                at = self.next[at] as usize;
+            }
+        }
+    }
+
+    fn count_preds(&mut self) {
+        self.preds.clear();
+        self.preds.resize(self.next.len(), 0);
+        for &j in &self.next {
+            if j != NONE {
+                self.preds[j as usize] += 1;
+            }
+        }
+    }
+
+    /// The first and last user of the chain of the user at local index `k`.
+    pub fn ends(&self, k: usize) -> (NodeId, NodeId) {
+        self.ends[k]
+    }
+
+    /// The job precedence for "the job of local user `a` before the job of local user `b`":
+    /// `(before, after)` for [`Network::precede`].
+    pub fn order(&self, a: usize, b: usize) -> (NodeId, NodeId) {
+        (self.ends[a].1, self.ends[b].0)
+    }
+}
+
+/// t
+pub static CALLS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+/// t
+pub static SCANS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plan::fixtures::exp1;
+    use crate::plan::network::NodeKind;
+    use crate::plan::{search, Planner};
+
+    #[test]
+    fn a_pick_its_holding_and_its_place_are_one_job_of_the_arm() {
+        let program = exp1();
+        let mut p = Planner::new(&program).unwrap();
+        let report = search::run(&mut p);
+        assert!(matches!(report.outcome, crate::plan::Outcome::Plan(_)));
+        let arm = p
+            .net
+            .instances
+            .iter()
+            .find(|i| program.resources[i.resource.ix()].name == "arm")
+            .unwrap();
+        let mut chains = Chains::default();
+        chains.build(&p.net, arm);
+        let op = |n: NodeId| match &p.net.nodes[n as usize].kind {
+            NodeKind::Action { op, args } => {
+                Some((program.operators[op.ix()].name.clone(), args[0]))
+            }
+            NodeKind::Fluent(_) => None,
+        };
+        let mut jobs = 0;
+        for (k, &(u, _)) in arm.users.iter().enumerate() {
+            if p.net.nodes[u as usize].alias.is_some() {
+                continue;
+            }
+            let (first, last) = chains.ends(k);
+            // Every pick heads the job of its object, which the place of that object ends.
+            if let Some((name, obj)) = op(u) {
+                if name == "pick" {
+                    jobs += 1;
+                    assert_eq!(first, u);
+                    assert_eq!(op(last), Some(("place".to_string(), obj)));
+                }
+            }
+        }
+        assert!(jobs >= 2, "exp1 moves the fork and the knife: {jobs} picks");
+    }
+}
