@@ -196,19 +196,26 @@ fn crowded_tables_are_decided_by_packing_the_final_places_first() {
     // 12 objects, seed 41: the packing found when the repair is checked orders the sides of
     // the final places (chronological search took 59 225 nodes).
     let text = scaling_family::random_table(41, 12, 1, 34, 10).expect("seed 41 fits");
-    let table = util::write_spl("packing_41", "table.spl", &text);
+    plans_within_breaking_no_rule("packing_41", &text, 1000);
+}
+
+/// Plans `text` (as test `test`) and asserts a plan in fewer than `nodes` search nodes in
+/// which the certificate finds no rule broken. (Whether fewer moves would do is beyond the
+/// certificate's budget on these tables: "undecided", as for the random tables above.)
+fn plans_within_breaking_no_rule(test: &str, text: &str, nodes: u64) {
+    let file = util::write_spl(test, "problem.spl", text);
     let run = util::spatula_on(
         "plan",
-        std::slice::from_ref(&table),
+        std::slice::from_ref(&file),
         &["--json", "--timeout-ms", "60000"],
     );
     let plan = run.json();
-    assert_eq!(plan["status"], "plan", "{plan}\n{}", run.stderr);
-    let nodes = plan["stats"]["search_nodes"].as_u64().unwrap_or(u64::MAX);
-    assert!(nodes < 1000, "{nodes} nodes");
-    let file = util::write_spl("packing_41", "plan.json", &plan.to_string());
-    let v = util::spatula_on("validate", &[file, table], &["--json"]).json();
-    assert_eq!(v["violations"], serde_json::json!([]), "{v}");
+    assert_eq!(plan["status"], "plan", "{test}: {plan}\n{}", run.stderr);
+    let used = plan["stats"]["search_nodes"].as_u64().unwrap_or(u64::MAX);
+    assert!(used < nodes, "{test}: {used} nodes");
+    let out = util::write_spl(test, "plan.json", &plan.to_string());
+    let v = util::spatula_on("validate", &[out, file], &["--json"]).json();
+    assert_eq!(v["violations"], serde_json::json!([]), "{test}: {v}");
 }
 
 #[test]
@@ -222,18 +229,6 @@ fn two_arms_order_whole_jobs_and_do_not_thrash() {
         ),
         ("two_arms_crowded_16", scaling_family::crowded(16, 2)),
     ] {
-        let file = util::write_spl(test, "problem.spl", &text);
-        let run = util::spatula_on(
-            "plan",
-            std::slice::from_ref(&file),
-            &["--json", "--timeout-ms", "60000"],
-        );
-        let plan = run.json();
-        assert_eq!(plan["status"], "plan", "{test}: {plan}\n{}", run.stderr);
-        let nodes = plan["stats"]["search_nodes"].as_u64().unwrap_or(u64::MAX);
-        assert!(nodes < 1000, "{test}: {nodes} nodes");
-        let out = util::write_spl(test, "plan.json", &plan.to_string());
-        let v = util::spatula_on("validate", &[out, file], &["--json"]).json();
-        assert_eq!(v["violations"], serde_json::json!([]), "{test}: {v}");
+        plans_within_breaking_no_rule(test, &text, 1000);
     }
 }

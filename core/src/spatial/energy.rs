@@ -120,29 +120,19 @@ impl Energy {
 mod tests {
     use super::*;
 
+    fn span(lo: i64, hi: i64, len: i64) -> Span {
+        Span { lo, hi, len }
+    }
+
     #[test]
     fn the_least_overlap_is_at_an_end_of_the_range() {
-        let free = Span {
-            lo: 0,
-            hi: 10,
-            len: 4,
-        };
         // At 0 it covers 1 of [3, 8), at 10 nothing.
-        assert_eq!(free.least_overlap(3, 8), 0);
-        let pinned = Span {
-            lo: 4,
-            hi: 4,
-            len: 4,
-        };
+        assert_eq!(span(0, 10, 4).least_overlap(3, 8), 0);
+        let pinned = span(4, 4, 4);
         assert_eq!(pinned.least_overlap(3, 8), 4);
         assert_eq!(pinned.least_overlap(6, 20), 2);
         assert_eq!(pinned.least_overlap(8, 20), 0);
-        let narrow = Span {
-            lo: 2,
-            hi: 3,
-            len: 4,
-        };
         // [2, 6) and [3, 7) both cover [3, 6) whole.
-        assert_eq!(narrow.least_overlap(3, 6), 3);
+        assert_eq!(span(2, 3, 4).least_overlap(3, 6), 3);
     }
 }
