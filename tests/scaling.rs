@@ -232,3 +232,51 @@ fn two_arms_order_whole_jobs_and_do_not_thrash() {
         plans_within_breaking_no_rule(test, &text, 1000);
     }
 }
+
+#[test]
+fn a_second_arm_never_loses_a_plan_or_adds_a_move() {
+    // Every plan for one arm is a plan for two, so with two arms (whose resource conflicts are
+    // resolved by ordering whole jobs) a table must plan whenever it plans with one, moving no
+    // more objects (repairs are tried fewest first either way).
+    let moved = |plan: &serde_json::Value| {
+        plan["placements"]
+            .as_array()
+            .map_or(0, |p| p.iter().filter(|p| p["moved"] == true).count())
+    };
+    let mut planned = 0;
+    for seed in 1..=24 {
+        let mut outcomes = Vec::new();
+        for arms in [1, 2] {
+            let Some(text) = scaling_family::random_table(seed, 8, arms, 34, 10) else {
+                continue;
+            };
+            let test = format!("arms_{seed}_{arms}");
+            let file = util::write_spl(&test, "table.spl", &text);
+            let run = util::spatula_on(
+                "plan",
+                std::slice::from_ref(&file),
+                &["--json", "--timeout-ms", "60000", "--explain-ms", "0"],
+            );
+            let plan = run.json();
+            let status = plan["status"].as_str().unwrap_or_default().to_string();
+            assert!(
+                status == "plan" || status == "infeasible",
+                "seed {seed}, {arms} arm(s): {plan}\n{}",
+                run.stderr
+            );
+            outcomes.push((status, moved(&plan)));
+        }
+        let [(one, moved_one), (two, moved_two)] = &outcomes[..] else {
+            continue;
+        };
+        if one == "plan" {
+            planned += 1;
+            assert_eq!(two, "plan", "seed {seed}: one arm plans, two do not");
+            assert!(
+                moved_two <= moved_one,
+                "seed {seed}: {moved_two} > {moved_one} moved"
+            );
+        }
+    }
+    assert!(planned >= 16, "only {planned} tables planned with one arm");
+}
