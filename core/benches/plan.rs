@@ -81,12 +81,11 @@ fn per_node(c: &mut Criterion) {
 }
 
 fn crowded(c: &mut Criterion) {
-    // With two arms the chronological search thrashes from N = 16 on (52 707 nodes; N = 32
-    // does not end in a minute): those sizes wait for learning from failure.
-    for (arms, sizes) in [(1, &[4usize, 8, 16, 32, 64][..]), (2, &[4, 8, 12][..])] {
-        let cases = sizes
-            .iter()
-            .map(|&n| (n.to_string(), scaling_family::crowded(n, arms)));
+    // With two arms the search thrashed from N = 16 on (52 707 nodes; N = 32 did not end in a
+    // minute) until resource resolvers ordered whole jobs of the arm.
+    for arms in [1, 2] {
+        let cases =
+            [4usize, 8, 16, 32, 64].map(|n| (n.to_string(), scaling_family::crowded(n, arms)));
         family(c, &format!("plan/crowded/{arms}-arm"), cases);
     }
 }
@@ -101,15 +100,24 @@ fn held(c: &mut Criterion) {
 }
 
 fn random_tables(c: &mut Criterion) {
-    // Random crowded tables (`scaling N --random SEED`, 34 wide) on which the chronological
-    // search thrashes (thousands of nodes where a few dozen do): the benchmark of learning
-    // from failure. Seeds 29, 30 and 50 with 12 objects do not end in 20 s and are left out.
-    let cases = [(10usize, 9u64), (12, 41), (12, 53)]
-        .into_iter()
-        .filter_map(|(n, seed)| {
-            scaling_family::random_table(seed, n, 1, 34, 10).map(|t| (format!("{n}-{seed}"), t))
+    // Random crowded tables (`scaling N [ARMS] --random SEED`, 34 wide) on which chronological
+    // search thrashed (thousands of nodes where a few dozen do, or no end in 20 s: 12-30; with
+    // two arms 8-4 took 725 888 nodes and 8-11 did not end): the benchmark of learning from
+    // failure. Only tables that plan (the bench checks it); 12-29 and 12-50 have no plan.
+    for (arms, cases) in [
+        (1u32, &[(10usize, 9u64), (12, 30), (12, 41), (12, 53)][..]),
+        (2, &[(8, 4), (8, 11), (10, 11)][..]),
+    ] {
+        let cases = cases.iter().filter_map(|&(n, seed)| {
+            scaling_family::random_table(seed, n, arms, 34, 10).map(|t| (format!("{n}-{seed}"), t))
         });
-    family(c, "plan/random-table", cases);
+        let name = if arms == 1 {
+            "plan/random-table".to_string()
+        } else {
+            format!("plan/random-table/{arms}-arm")
+        };
+        family(c, &name, cases);
+    }
 }
 
 criterion_group!(
