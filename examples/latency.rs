@@ -27,15 +27,15 @@ use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
 use clap::Parser;
-use iceoryx2::prelude::*;
 use spatula_core::lang::{read, Source};
 use spatula_ipc::fingerprint::fingerprint;
 use spatula_ipc::serve::stages::{mono_ns, StageLine};
-use spatula_ipc::services::{config_with_prefix, node, remove_shm_files, unique_prefix};
+use spatula_ipc::services::{
+    config_with_prefix, node, remove_shm_files, unique_prefix, with_waitset,
+};
 use spatula_ipc::sim::now_ns;
 use spatula_ipc::{
     Inbox, IpcError, Name, Observation, ObservedObject, Outbox, PlanMessage, PlannerStatus, Pose,
-    Transport,
 };
 
 const FILES: [&str; 3] = [
@@ -198,138 +198,132 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let node = node("latency_bench", &iox)?;
     let plans = Inbox::<PlanMessage>::open(&node, robot)?;
     let status = Inbox::<PlannerStatus>::open(&node, robot)?;
-    let waitset = WaitSetBuilder::new()
-        .create::<Transport>()
-        .map_err(IpcError::waitset)?;
-    let _plan_guard = waitset
-        .attach_notification(plans.listener())
-        .map_err(IpcError::waitset)?;
-    let _status_guard = waitset
-        .attach_notification(status.listener())
-        .map_err(IpcError::waitset)?;
-    // Blocks until a plan or status event comes or `until`, whichever is first.
-    let wait_until = |until: Instant| wake::wait_until(&waitset, until);
-    // Wait for the first plan: the planner is up.
-    wake::first_plan(&waitset, &plans, Duration::from_secs(10))?;
-    // Opened once the planner runs: a planner that finds an observation publisher at start
-    // waits for its history (this process keeps none).
-    let observations = Outbox::<Observation>::open(&node, robot)?;
+    with_waitset(&[plans.listener(), status.listener()], |waitset| {
+        // Blocks until a plan or status event comes or `until`, whichever is first.
+        let wait_until = |until: Instant| wake::wait_until(waitset, until);
+        // Wait for the first plan: the planner is up.
+        wake::first_plan(waitset, &plans, Duration::from_secs(10))?;
+        // Opened once the planner runs: a planner that finds an observation publisher at start
+        // waits for its history (this process keeps none).
+        let observations = Outbox::<Observation>::open(&node, robot)?;
 
-    println!(
-        "machine: {} logical CPUs; planner `spatula serve` on exp1 in its own process",
-        std::thread::available_parallelism().map_or(0, |n| n.get())
-    );
-    println!(
-        "{:>8} {:>8} {:>8} {:>10} {:>10} {:>10} {:>10} {:>12}",
-        "rate Hz", "sent", "plans", "p50 µs", "p99 µs", "p99.9 µs", "max µs", "planning µs"
-    );
-    let mut seq = 0u64;
-    let mut fork_x = 24.0;
-    let mut last_plan = 0u64;
-    let mut breakdowns: Vec<(f64, Vec<Vec<u64>>)> = Vec::new();
-    for rate in rates {
-        let period = Duration::from_secs_f64(1.0 / rate);
-        let mut sent_at: HashMap<u64, u64> = HashMap::new();
-        let mut sent_mono: HashMap<u64, u64> = HashMap::new();
-        // Plan id → when it was received here (mono_ns).
-        let mut got_mono: HashMap<u64, u64> = HashMap::new();
-        let mut latencies: Vec<u64> = Vec::new();
-        let mut planning: Vec<u64> = Vec::new();
-        let start = Instant::now();
-        let mut next = start;
-        let mut sent = 0u64;
-        let mut accumulated = 0.0;
-        let mut receive = |plans: &Inbox<PlanMessage>,
-                           status: &Inbox<PlannerStatus>,
-                           latencies: &mut Vec<u64>,
-                           got_mono: &mut HashMap<u64, u64>,
-                           sent_at: &HashMap<u64, u64>|
-         -> Result<(), IpcError> {
-            plans.drain(|p| {
-                let (now, mono) = (now_ns(), mono_ns());
-                got_mono.insert(p.plan_id, mono);
-                if let Some(t) = sent_at.get(&p.observation_seq) {
-                    latencies.push(now.saturating_sub(*t) / 1000);
-                }
-            })?;
-            status.drain(|s| {
-                if s.plan_id != last_plan {
-                    last_plan = s.plan_id;
-                    planning.push(s.last_planning_us);
-                }
-            })?;
-            Ok(())
-        };
-        while start.elapsed() < Duration::from_secs_f64(seconds) {
-            seq += 1;
-            accumulated += share;
-            if accumulated >= 1.0 {
-                accumulated -= 1.0;
-                fork_x = if fork_x == 24.0 { 20.0 } else { 24.0 };
-            }
-            let msg = observation(fp, seq, fork_x);
-            sent_at.insert(seq, msg.capture_ns);
-            sent_mono.insert(seq, mono_ns());
-            observations.send(&msg)?;
-            sent += 1;
-            next += period;
-            // Receive while waiting for the next send, blocked on the events.
-            while Instant::now() < next {
-                wait_until(next)?;
-                receive(&plans, &status, &mut latencies, &mut got_mono, &sent_at)?;
-            }
-        }
-        let end = Instant::now() + Duration::from_millis(200);
-        while Instant::now() < end {
-            wait_until(end)?;
-            receive(&plans, &status, &mut latencies, &mut got_mono, &sent_at)?;
-        }
-        let mut stages: Vec<Vec<u64>> = Vec::new();
-        let text = std::fs::read_to_string(&log_path)?;
-        for line in text.lines().filter_map(StageLine::parse) {
-            let (Some(&sent), Some(&got)) = (sent_mono.get(&line.seq), got_mono.get(&line.plan_id))
-            else {
-                continue;
-            };
-            if let Some(b) = breakdown(&line, sent, got) {
-                stages.push(b);
-            }
-        }
-        latencies.sort_unstable();
-        planning.sort_unstable();
+        println!(
+            "machine: {} logical CPUs; planner `spatula serve` on exp1 in its own process",
+            std::thread::available_parallelism().map_or(0, |n| n.get())
+        );
         println!(
             "{:>8} {:>8} {:>8} {:>10} {:>10} {:>10} {:>10} {:>12}",
-            rate,
-            sent,
-            latencies.len(),
-            percentile(&latencies, 0.5),
-            percentile(&latencies, 0.99),
-            percentile(&latencies, 0.999),
-            latencies.last().copied().unwrap_or(0),
-            percentile(&planning, 0.5)
+            "rate Hz", "sent", "plans", "p50 µs", "p99 µs", "p99.9 µs", "max µs", "planning µs"
         );
-        breakdowns.push((rate, stages));
-    }
-    println!();
-    println!(
-        "stages, µs (p50 / p99 of each stage on its own, over the plans an observation caused):"
-    );
-    print!("{:>20}", "stage");
-    for (rate, stages) in &breakdowns {
-        print!(" {:>16}", format!("{rate} Hz ({})", stages.len()));
-    }
-    println!();
-    for (k, name) in STAGES.iter().enumerate() {
-        print!("{name:>20}");
-        for (_, stages) in &breakdowns {
-            let mut v: Vec<u64> = stages.iter().map(|b| b[k]).collect();
-            v.sort_unstable();
-            print!(
-                " {:>16}",
-                format!("{} / {}", percentile(&v, 0.5), percentile(&v, 0.99))
+        let mut seq = 0u64;
+        let mut fork_x = 24.0;
+        let mut last_plan = 0u64;
+        let mut breakdowns: Vec<(f64, Vec<Vec<u64>>)> = Vec::new();
+        for rate in rates {
+            let period = Duration::from_secs_f64(1.0 / rate);
+            let mut sent_at: HashMap<u64, u64> = HashMap::new();
+            let mut sent_mono: HashMap<u64, u64> = HashMap::new();
+            // Plan id → when it was received here (mono_ns).
+            let mut got_mono: HashMap<u64, u64> = HashMap::new();
+            let mut latencies: Vec<u64> = Vec::new();
+            let mut planning: Vec<u64> = Vec::new();
+            let start = Instant::now();
+            let mut next = start;
+            let mut sent = 0u64;
+            let mut accumulated = 0.0;
+            let mut receive = |plans: &Inbox<PlanMessage>,
+                               status: &Inbox<PlannerStatus>,
+                               latencies: &mut Vec<u64>,
+                               got_mono: &mut HashMap<u64, u64>,
+                               sent_at: &HashMap<u64, u64>|
+             -> Result<(), IpcError> {
+                plans.drain(|p| {
+                    let (now, mono) = (now_ns(), mono_ns());
+                    got_mono.insert(p.plan_id, mono);
+                    if let Some(t) = sent_at.get(&p.observation_seq) {
+                        latencies.push(now.saturating_sub(*t) / 1000);
+                    }
+                })?;
+                status.drain(|s| {
+                    if s.plan_id != last_plan {
+                        last_plan = s.plan_id;
+                        planning.push(s.last_planning_us);
+                    }
+                })?;
+                Ok(())
+            };
+            while start.elapsed() < Duration::from_secs_f64(seconds) {
+                seq += 1;
+                accumulated += share;
+                if accumulated >= 1.0 {
+                    accumulated -= 1.0;
+                    fork_x = if fork_x == 24.0 { 20.0 } else { 24.0 };
+                }
+                let msg = observation(fp, seq, fork_x);
+                sent_at.insert(seq, msg.capture_ns);
+                sent_mono.insert(seq, mono_ns());
+                observations.send(&msg)?;
+                sent += 1;
+                next += period;
+                // Receive while waiting for the next send, blocked on the events.
+                while Instant::now() < next {
+                    wait_until(next)?;
+                    receive(&plans, &status, &mut latencies, &mut got_mono, &sent_at)?;
+                }
+            }
+            let end = Instant::now() + Duration::from_millis(200);
+            while Instant::now() < end {
+                wait_until(end)?;
+                receive(&plans, &status, &mut latencies, &mut got_mono, &sent_at)?;
+            }
+            let mut stages: Vec<Vec<u64>> = Vec::new();
+            let text = std::fs::read_to_string(&log_path)?;
+            for line in text.lines().filter_map(StageLine::parse) {
+                let (Some(&sent), Some(&got)) =
+                    (sent_mono.get(&line.seq), got_mono.get(&line.plan_id))
+                else {
+                    continue;
+                };
+                if let Some(b) = breakdown(&line, sent, got) {
+                    stages.push(b);
+                }
+            }
+            latencies.sort_unstable();
+            planning.sort_unstable();
+            println!(
+                "{:>8} {:>8} {:>8} {:>10} {:>10} {:>10} {:>10} {:>12}",
+                rate,
+                sent,
+                latencies.len(),
+                percentile(&latencies, 0.5),
+                percentile(&latencies, 0.99),
+                percentile(&latencies, 0.999),
+                latencies.last().copied().unwrap_or(0),
+                percentile(&planning, 0.5)
             );
+            breakdowns.push((rate, stages));
         }
         println!();
-    }
-    Ok(())
+        println!(
+        "stages, µs (p50 / p99 of each stage on its own, over the plans an observation caused):"
+    );
+        print!("{:>20}", "stage");
+        for (rate, stages) in &breakdowns {
+            print!(" {:>16}", format!("{rate} Hz ({})", stages.len()));
+        }
+        println!();
+        for (k, name) in STAGES.iter().enumerate() {
+            print!("{name:>20}");
+            for (_, stages) in &breakdowns {
+                let mut v: Vec<u64> = stages.iter().map(|b| b[k]).collect();
+                v.sort_unstable();
+                print!(
+                    " {:>16}",
+                    format!("{} / {}", percentile(&v, 0.5), percentile(&v, 0.99))
+                );
+            }
+            println!();
+        }
+        Ok(())
+    })
 }

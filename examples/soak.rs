@@ -31,7 +31,9 @@ use clap::Parser;
 use iceoryx2::prelude::*;
 use spatula_core::lang::{read, Source};
 use spatula_ipc::fingerprint::fingerprint;
-use spatula_ipc::services::{config_with_prefix, node, remove_shm_files, unique_prefix};
+use spatula_ipc::services::{
+    config_with_prefix, node, remove_shm_files, unique_prefix, with_waitset,
+};
 use spatula_ipc::sim::now_ns;
 use spatula_ipc::{
     ActionFeedback, FeedbackKind, GoalRequest, Inbox, IpcError, Name, Observation, ObservedObject,
@@ -236,68 +238,66 @@ fn control(cli: &Cli, counts: &Path) -> Result<(), Error> {
     let out = Outbox::<ActionFeedback>::open(&node, ROBOT)?;
     let mut counts = Counts::create(counts)?;
     let mut rng = Rng(cli.base.wrapping_mul(0xbf58_476d_1ce4_e5b9) | 1);
-    let waitset = WaitSetBuilder::new()
-        .create::<Transport>()
-        .map_err(IpcError::waitset)?;
-    let _guard = waitset
-        .attach_notification(status.listener())
-        .map_err(IpcError::waitset)?;
-    let mut seq = cli.base;
-    let mut last: Option<PlannerStatus> = None;
-    // (incarnation, plan, action, when it ends)
-    let mut running: Option<(u64, u64, u32, Instant)> = None;
-    let mut send = |counts: &mut Counts, inc: u64, plan: u64, action: u32, kind: FeedbackKind| {
-        let mut fb = ActionFeedback::new(fp, inc, plan, action, kind, 0, now_ns()).with_seq(seq);
-        let malformed = seq.is_multiple_of(100);
-        if malformed {
-            fb.kind = 99;
-        }
-        seq += 1;
-        counts.around(FEEDBACK, malformed, || out.send(&fb))
-    };
-    loop {
-        let timeout = running.map_or(Duration::from_secs(3600), |(_, _, _, end)| {
-            end.saturating_duration_since(Instant::now())
-        });
-        let r = waitset
-            .wait_and_process_once_with_timeout(|_| CallbackProgression::Stop, timeout)
-            .map_err(IpcError::waitset)?;
-        if matches!(r, iceoryx2::waitset::WaitSetRunResult::TerminationRequest) {
-            return Ok(());
-        }
-        status.drain(|s| last = Some(*s))?;
-        if let Some((inc, plan, action, end)) = running {
-            if Instant::now() >= end {
-                let kind = if rng.next().is_multiple_of(10) {
-                    FeedbackKind::Failed
-                } else {
-                    FeedbackKind::Succeeded
-                };
-                send(&mut counts, inc, plan, action, kind)?;
-                running = None;
+    with_waitset(&[status.listener()], |waitset| {
+        let mut seq = cli.base;
+        let mut last: Option<PlannerStatus> = None;
+        // (incarnation, plan, action, when it ends)
+        let mut running: Option<(u64, u64, u32, Instant)> = None;
+        let mut send =
+            |counts: &mut Counts, inc: u64, plan: u64, action: u32, kind: FeedbackKind| {
+                let mut fb =
+                    ActionFeedback::new(fp, inc, plan, action, kind, 0, now_ns()).with_seq(seq);
+                let malformed = seq.is_multiple_of(100);
+                if malformed {
+                    fb.kind = 99;
+                }
+                seq += 1;
+                counts.around(FEEDBACK, malformed, || out.send(&fb))
+            };
+        loop {
+            let timeout = running.map_or(Duration::from_secs(3600), |(_, _, _, end)| {
+                end.saturating_duration_since(Instant::now())
+            });
+            let r = waitset
+                .wait_and_process_once_with_timeout(|_| CallbackProgression::Stop, timeout)
+                .map_err(IpcError::waitset)?;
+            if matches!(r, iceoryx2::waitset::WaitSetRunResult::TerminationRequest) {
+                return Ok(());
+            }
+            status.drain(|s| last = Some(*s))?;
+            if let Some((inc, plan, action, end)) = running {
+                if Instant::now() >= end {
+                    let kind = if rng.next().is_multiple_of(10) {
+                        FeedbackKind::Failed
+                    } else {
+                        FeedbackKind::Succeeded
+                    };
+                    send(&mut counts, inc, plan, action, kind)?;
+                    running = None;
+                }
+            }
+            if running.is_none() {
+                if let Some(s) = last.filter(|s| {
+                    s.plan_id != 0 && s.state().is_ok_and(|st| st == PlannerState::Executing)
+                }) {
+                    send(
+                        &mut counts,
+                        s.incarnation,
+                        s.plan_id,
+                        s.next_action,
+                        FeedbackKind::Started,
+                    )?;
+                    running = Some((
+                        s.incarnation,
+                        s.plan_id,
+                        s.next_action,
+                        Instant::now() + Duration::from_millis(20),
+                    ));
+                    last = None; // wait for the status that follows
+                }
             }
         }
-        if running.is_none() {
-            if let Some(s) = last.filter(|s| {
-                s.plan_id != 0 && s.state().is_ok_and(|st| st == PlannerState::Executing)
-            }) {
-                send(
-                    &mut counts,
-                    s.incarnation,
-                    s.plan_id,
-                    s.next_action,
-                    FeedbackKind::Started,
-                )?;
-                running = Some((
-                    s.incarnation,
-                    s.plan_id,
-                    s.next_action,
-                    Instant::now() + Duration::from_millis(20),
-                ));
-                last = None; // wait for the status that follows
-            }
-        }
-    }
+    })
 }
 
 /// A child process, killed (SIGKILL) when dropped.
@@ -397,41 +397,33 @@ fn main() -> Result<(), Error> {
     let status = Inbox::<PlannerStatus>::open(&node, ROBOT)?;
     let observations = Inbox::<Observation>::open(&node, ROBOT)?;
     let goals = Outbox::<GoalRequest>::open(&node, ROBOT)?;
-    let waitset = WaitSetBuilder::new()
-        .create::<Transport>()
-        .map_err(IpcError::waitset)?;
-    let _g1 = waitset
-        .attach_notification(plans.listener())
-        .map_err(IpcError::waitset)?;
-    let _g2 = waitset
-        .attach_notification(observations.listener())
-        .map_err(IpcError::waitset)?;
-    // Blocks until a plan or observation event comes or `until`, whichever is first.
-    let wait_until = |until: Instant| wake::wait_until(&waitset, until);
-    // Wait for the first plan: the planner is up.
-    wake::first_plan(&waitset, &plans, Duration::from_secs(10))?;
-    let rss_start = rss_kib(planner.0.id());
-    let exe = std::env::current_exe()?;
-    let mut restarts = 0u64;
-    let spawn = |role: &str, restarts: u64, cleanup: &mut Cleanup| -> Result<Peer, Error> {
-        let counts = tmp.join(format!("{prefix}.{role}.{restarts}"));
-        cleanup.1.push(counts.clone());
-        let base = (restarts + 1) * 1_000_000_000;
-        Ok(Peer(
-            Command::new(&exe)
-                .args(["--role", role, "--prefix", &prefix, "--rate"])
-                .arg(cli.rate.to_string())
-                .arg("--counts")
-                .arg(&counts)
-                .args(["--base", &base.to_string()])
-                .spawn()?,
-        ))
-    };
-    let mut peers = vec![
-        spawn("perception", restarts, &mut cleanup)?,
-        spawn("control", restarts, &mut cleanup)?,
-    ];
-    println!(
+    with_waitset(&[plans.listener(), observations.listener()], |waitset| {
+        // Blocks until a plan or observation event comes or `until`, whichever is first.
+        let wait_until = |until: Instant| wake::wait_until(waitset, until);
+        // Wait for the first plan: the planner is up.
+        wake::first_plan(waitset, &plans, Duration::from_secs(10))?;
+        let rss_start = rss_kib(planner.0.id());
+        let exe = std::env::current_exe()?;
+        let mut restarts = 0u64;
+        let spawn = |role: &str, restarts: u64, cleanup: &mut Cleanup| -> Result<Peer, Error> {
+            let counts = tmp.join(format!("{prefix}.{role}.{restarts}"));
+            cleanup.1.push(counts.clone());
+            let base = (restarts + 1) * 1_000_000_000;
+            Ok(Peer(
+                Command::new(&exe)
+                    .args(["--role", role, "--prefix", &prefix, "--rate"])
+                    .arg(cli.rate.to_string())
+                    .arg("--counts")
+                    .arg(&counts)
+                    .args(["--base", &base.to_string()])
+                    .spawn()?,
+            ))
+        };
+        let mut peers = vec![
+            spawn("perception", restarts, &mut cleanup)?,
+            spawn("control", restarts, &mut cleanup)?,
+        ];
+        println!(
         "soak: {} min, observations at {} Hz, perception and control killed and restarted every \
          {} s, planner `spatula serve` on exp1 (pid {})",
         cli.minutes,
@@ -439,154 +431,155 @@ fn main() -> Result<(), Error> {
         cli.restart_s,
         planner.0.id()
     );
-    let start = Instant::now();
-    let end = start + Duration::from_secs_f64(cli.minutes * 60.0);
-    let restart_every = Duration::from_secs_f64(cli.restart_s);
-    let mut next_restart = start + restart_every;
-    let mut next_goal = start + Duration::from_secs(2);
-    let mut goal_added: Option<u64> = None;
-    let (mut goal_seq, mut goals_sent, mut goals_malformed) = (1u64, 0u64, 0u64);
-    let mut capture: HashMap<u64, u64> = HashMap::new();
-    let mut latencies: Vec<u64> = Vec::new();
-    let mut plan_ids: std::collections::HashSet<u64> = Default::default();
-    let mut next_report = start + Duration::from_secs(30);
-    while Instant::now() < end {
-        let until = [end, next_restart, next_goal, next_report]
-            .into_iter()
-            .min()
-            .unwrap_or(end);
-        wait_until(until)?;
-        observations.drain(|o| {
-            capture.insert(o.seq, o.capture_ns);
-        })?;
-        plans.drain(|p| {
-            plan_ids.insert(p.plan_id);
-            if let Some(t) = capture.get(&p.observation_seq) {
-                latencies.push(now_ns().saturating_sub(*t) / 1000);
-            }
-        })?;
-        if capture.len() > 100_000 {
-            capture.clear();
-        }
-        let now = Instant::now();
-        if now >= next_goal {
-            let malformed = goal_seq.is_multiple_of(100);
-            let g = match goal_added.take() {
-                Some(id) => GoalRequest::withdraw(fp, id),
-                None => {
-                    let id = 100 + goal_seq;
-                    goal_added = Some(id);
-                    let pred = if malformed { "levitating" } else { "on" };
-                    GoalRequest::add(fp, id, name(pred), &[name("knife1"), name("table1")])?
+        let start = Instant::now();
+        let end = start + Duration::from_secs_f64(cli.minutes * 60.0);
+        let restart_every = Duration::from_secs_f64(cli.restart_s);
+        let mut next_restart = start + restart_every;
+        let mut next_goal = start + Duration::from_secs(2);
+        let mut goal_added: Option<u64> = None;
+        let (mut goal_seq, mut goals_sent, mut goals_malformed) = (1u64, 0u64, 0u64);
+        let mut capture: HashMap<u64, u64> = HashMap::new();
+        let mut latencies: Vec<u64> = Vec::new();
+        let mut plan_ids: std::collections::HashSet<u64> = Default::default();
+        let mut next_report = start + Duration::from_secs(30);
+        while Instant::now() < end {
+            let until = [end, next_restart, next_goal, next_report]
+                .into_iter()
+                .min()
+                .unwrap_or(end);
+            wait_until(until)?;
+            observations.drain(|o| {
+                capture.insert(o.seq, o.capture_ns);
+            })?;
+            plans.drain(|p| {
+                plan_ids.insert(p.plan_id);
+                if let Some(t) = capture.get(&p.observation_seq) {
+                    latencies.push(now_ns().saturating_sub(*t) / 1000);
                 }
-            };
-            goals.send(&g.with_seq(goal_seq))?;
-            goal_seq += 1;
-            goals_sent += 1;
-            goals_malformed += u64::from(malformed);
-            next_goal = now + Duration::from_secs(1);
-        }
-        if now >= next_restart {
-            restarts += 1;
-            for p in &mut peers {
-                p.kill(libc::SIGKILL);
+            })?;
+            if capture.len() > 100_000 {
+                capture.clear();
             }
-            peers = vec![
-                spawn("perception", restarts, &mut cleanup)?,
-                spawn("control", restarts, &mut cleanup)?,
-            ];
-            next_restart = now + restart_every;
+            let now = Instant::now();
+            if now >= next_goal {
+                let malformed = goal_seq.is_multiple_of(100);
+                let g = match goal_added.take() {
+                    Some(id) => GoalRequest::withdraw(fp, id),
+                    None => {
+                        let id = 100 + goal_seq;
+                        goal_added = Some(id);
+                        let pred = if malformed { "levitating" } else { "on" };
+                        GoalRequest::add(fp, id, name(pred), &[name("knife1"), name("table1")])?
+                    }
+                };
+                goals.send(&g.with_seq(goal_seq))?;
+                goal_seq += 1;
+                goals_sent += 1;
+                goals_malformed += u64::from(malformed);
+                next_goal = now + Duration::from_secs(1);
+            }
+            if now >= next_restart {
+                restarts += 1;
+                for p in &mut peers {
+                    p.kill(libc::SIGKILL);
+                }
+                peers = vec![
+                    spawn("perception", restarts, &mut cleanup)?,
+                    spawn("control", restarts, &mut cleanup)?,
+                ];
+                next_restart = now + restart_every;
+            }
+            if now >= next_report {
+                println!(
+                    "  {:>4.0} s: {} plans, serve RSS {} KiB",
+                    start.elapsed().as_secs_f64(),
+                    plan_ids.len(),
+                    rss_kib(planner.0.id())
+                );
+                next_report = now + Duration::from_secs(30);
+            }
         }
-        if now >= next_report {
-            println!(
-                "  {:>4.0} s: {} plans, serve RSS {} KiB",
-                start.elapsed().as_secs_f64(),
-                plan_ids.len(),
-                rss_kib(planner.0.id())
-            );
-            next_report = now + Duration::from_secs(30);
+        let mut status_last: Option<PlannerStatus> = None;
+        status.drain(|s| status_last = Some(*s))?;
+        let rss_end = rss_kib(planner.0.id());
+        for p in &mut peers {
+            p.kill(libc::SIGKILL);
         }
-    }
-    let mut status_last: Option<PlannerStatus> = None;
-    status.drain(|s| status_last = Some(*s))?;
-    let rss_end = rss_kib(planner.0.id());
-    for p in &mut peers {
-        p.kill(libc::SIGKILL);
-    }
-    // What is on its way is taken in; then the planner stops and says what it counted.
-    std::thread::sleep(Duration::from_millis(500));
-    planner.kill(libc::SIGTERM);
-    let log = std::fs::read_to_string(&log_path)?;
-    let stopped = log
-        .lines()
-        .rev()
-        .find(|l| l.contains("stopped: "))
-        .ok_or("the planner did not say what it counted")?;
-    let get =
-        |what: &str| counter(stopped, what).ok_or_else(|| format!("no `{what}` in: {stopped}"));
-    let (taken_obs, taken_goals, taken_fb) =
-        (get("observations")?, get("goals")?, get("feedback")?);
-    let (rejected, dropped, out_of_order) = (
-        get("rejected")?,
-        get("lost in transport")?,
-        get("out of order")?,
-    );
-    let replans = get("replans")?;
-    let mut sent = [0u64; 6];
-    for f in cleanup.1.iter().skip(1) {
-        let c = Counts::read(f)?;
-        for k in 0..6 {
-            sent[k] += c[k];
+        // What is on its way is taken in; then the planner stops and says what it counted.
+        std::thread::sleep(Duration::from_millis(500));
+        planner.kill(libc::SIGTERM);
+        let log = std::fs::read_to_string(&log_path)?;
+        let stopped = log
+            .lines()
+            .rev()
+            .find(|l| l.contains("stopped: "))
+            .ok_or("the planner did not say what it counted")?;
+        let get =
+            |what: &str| counter(stopped, what).ok_or_else(|| format!("no `{what}` in: {stopped}"));
+        let (taken_obs, taken_goals, taken_fb) =
+            (get("observations")?, get("goals")?, get("feedback")?);
+        let (rejected, dropped, out_of_order) = (
+            get("rejected")?,
+            get("lost in transport")?,
+            get("out of order")?,
+        );
+        let replans = get("replans")?;
+        let mut sent = [0u64; 6];
+        for f in cleanup.1.iter().skip(1) {
+            let c = Counts::read(f)?;
+            for k in 0..6 {
+                sent[k] += c[k];
+            }
         }
-    }
-    let (sent_obs, sent_fb, malformed) = (sent[OBS], sent[FEEDBACK], sent[MALFORMED]);
-    let ambiguous = sent[OBS + 1] + sent[FEEDBACK + 1];
-    let total_sent = sent_obs + sent_fb + goals_sent;
-    let accounted = taken_obs + taken_goals + taken_fb + rejected + dropped;
-    latencies.sort_unstable();
-    println!("plans made: {} ({} replans)", replans + 1, replans);
-    println!(
-        "observation → plan: p50 {} µs, p99 {} µs, p99.9 {} µs ({} plans timed)",
-        percentile(&latencies, 0.5),
-        percentile(&latencies, 0.99),
-        percentile(&latencies, 0.999),
-        latencies.len()
-    );
-    println!(
-        "serve RSS: {} KiB at start, {} KiB at the end",
-        rss_start, rss_end
-    );
-    println!(
+        let (sent_obs, sent_fb, malformed) = (sent[OBS], sent[FEEDBACK], sent[MALFORMED]);
+        let ambiguous = sent[OBS + 1] + sent[FEEDBACK + 1];
+        let total_sent = sent_obs + sent_fb + goals_sent;
+        let accounted = taken_obs + taken_goals + taken_fb + rejected + dropped;
+        latencies.sort_unstable();
+        println!("plans made: {} ({} replans)", replans + 1, replans);
+        println!(
+            "observation → plan: p50 {} µs, p99 {} µs, p99.9 {} µs ({} plans timed)",
+            percentile(&latencies, 0.5),
+            percentile(&latencies, 0.99),
+            percentile(&latencies, 0.999),
+            latencies.len()
+        );
+        println!(
+            "serve RSS: {} KiB at start, {} KiB at the end",
+            rss_start, rss_end
+        );
+        println!(
         "sent: {sent_obs} observations, {sent_fb} feedback, {goals_sent} goals ({} malformed), \
          {restarts} restarts of perception and control",
         malformed + goals_malformed
     );
-    println!(
+        println!(
         "planner: {taken_obs} observations, {taken_goals} goals, {taken_fb} feedback taken in, \
          {rejected} rejected, {dropped} lost in transport, {out_of_order} out of order"
     );
-    if let Some(s) = status_last {
-        println!(
-            "last status: plan {}, {} observations, {} rejected, {} dropped",
-            s.plan_id, s.observations, s.rejected, s.dropped
-        );
-    }
-    let diff = total_sent.abs_diff(accounted);
-    if diff <= ambiguous {
-        println!(
-            "accounting: sent {total_sent} = taken in + rejected + lost {accounted}{}: ok",
-            if ambiguous > 0 {
-                format!(" (within {ambiguous} message(s) a kill left uncounted)")
-            } else {
-                String::new()
-            }
-        );
-        Ok(())
-    } else {
-        println!(
+        if let Some(s) = status_last {
+            println!(
+                "last status: plan {}, {} observations, {} rejected, {} dropped",
+                s.plan_id, s.observations, s.rejected, s.dropped
+            );
+        }
+        let diff = total_sent.abs_diff(accounted);
+        if diff <= ambiguous {
+            println!(
+                "accounting: sent {total_sent} = taken in + rejected + lost {accounted}{}: ok",
+                if ambiguous > 0 {
+                    format!(" (within {ambiguous} message(s) a kill left uncounted)")
+                } else {
+                    String::new()
+                }
+            );
+            Ok(())
+        } else {
+            println!(
             "accounting: sent {total_sent} != taken in + rejected + lost {accounted} (ambiguous \
              {ambiguous}): MISMATCH"
         );
-        std::process::exit(1);
-    }
+            std::process::exit(1);
+        }
+    })
 }

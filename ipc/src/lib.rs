@@ -44,7 +44,7 @@ pub use name::{Name, Text};
 pub use perception_to_planner::{Frame, Observation, ObservedObject, Pose};
 pub use planner_status::{PlannerState, PlannerStatus};
 pub use planner_to_control::{PlanMessage, PlannedAction};
-pub use services::{Inbox, IpcError, Outbox, Qos, Topic, Transport};
+pub use services::{with_waitset, Inbox, IpcError, Outbox, Qos, Topic, Transport};
 
 /// A top-level message: its topic and its validation. Implemented by the five messages.
 pub trait Message:

@@ -266,6 +266,26 @@ impl IpcError {
     }
 }
 
+/// Runs `f` with a [`WaitSet`] that each of `listeners` wakes: created and attached here,
+/// detached when `f` returns (a WaitSet's attachments borrow it, so they live in this frame).
+pub fn with_waitset<R, E: From<IpcError>>(
+    listeners: &[&Listener<Transport>],
+    f: impl FnOnce(&WaitSet<Transport>) -> Result<R, E>,
+) -> Result<R, E> {
+    let waitset = WaitSetBuilder::new()
+        .create::<Transport>()
+        .map_err(IpcError::waitset)?;
+    let mut guards = Vec::with_capacity(listeners.len());
+    for listener in listeners {
+        guards.push(
+            waitset
+                .attach_notification(*listener)
+                .map_err(IpcError::waitset)?,
+        );
+    }
+    f(&waitset)
+}
+
 /// Whether `robot` may name a robot: 1–64 of `[A-Za-z0-9_-]` (valid in iceoryx2 service names
 /// and as one chunk of a Zenoh key expression).
 pub fn is_robot_name(robot: &str) -> bool {

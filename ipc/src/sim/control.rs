@@ -10,7 +10,7 @@ use spatula_core::model::Program;
 
 use super::{action_text, now_ns};
 use crate::fingerprint::fingerprint;
-use crate::services::{config_with_prefix, node, Transport};
+use crate::services::{config_with_prefix, node, with_waitset, Transport};
 use crate::{ActionFeedback, FeedbackKind, Inbox, IpcError, Outbox, PlanMessage, PlannerStatus};
 
 /// How the simulated robot behaves.
@@ -63,21 +63,26 @@ pub fn run_control(program: &Program, cfg: &ControlConfig) -> Result<u64, IpcErr
     let statuses = Inbox::<PlannerStatus>::open(&node, &cfg.robot)?;
     let out = Outbox::<ActionFeedback>::open(&node, &cfg.robot)?;
     let fp = fingerprint(program);
-    let waitset = WaitSetBuilder::new()
-        .create::<Transport>()
-        .map_err(IpcError::waitset)?;
-    let _plan_guard = waitset
-        .attach_notification(plans.listener())
-        .map_err(IpcError::waitset)?;
-    let _status_guard = waitset
-        .attach_notification(statuses.listener())
-        .map_err(IpcError::waitset)?;
+    with_waitset(&[plans.listener(), statuses.listener()], |waitset| {
+        drive(cfg, fp, &out, &plans, &statuses, waitset)
+    })
+}
+
+/// The simulator's loop, woken through `waitset` by plans and statuses.
+fn drive(
+    cfg: &ControlConfig,
+    fp: u64,
+    out: &Outbox<ActionFeedback>,
+    plans: &Inbox<PlanMessage>,
+    statuses: &Inbox<PlannerStatus>,
+    waitset: &WaitSet<Transport>,
+) -> Result<u64, IpcError> {
     let started = Instant::now();
     let stop_at = cfg.run_for.map(|d| started + d);
     let mut sim = Sim {
         cfg,
         fp,
-        out: &out,
+        out,
         started,
         plan: None,
         next: 0,
