@@ -29,7 +29,7 @@ use std::time::{Duration, Instant};
 use clap::Parser;
 use spatula_core::lang::{read, Source};
 use spatula_ipc::fingerprint::fingerprint;
-use spatula_ipc::serve::stages::{mono_ns, StageLine};
+use spatula_ipc::serve::stages::{mono_ns, StageLine, STAGE_NAMES};
 use spatula_ipc::services::{
     config_with_prefix, node, remove_shm_files, unique_prefix, with_waitset,
 };
@@ -130,22 +130,16 @@ struct Cli {
 }
 
 /// The stages of one plan, µs, in the order printed.
-const STAGES: [&str; 12] = [
-    "receive",
-    "validate",
-    "to planner",
-    "world",
-    "problem",
-    "to search",
-    "search",
-    "from search",
-    "message",
-    "publish",
-    "deliver",
-    "all but the search",
-];
+/// The columns of the stage breakdown: this process's send to the planner's reception, the
+/// planner's own stages, its publication to this process's reception, and all but the search.
+fn stages() -> Vec<&'static str> {
+    let mut names = vec!["receive"];
+    names.extend(STAGE_NAMES);
+    names.extend(["deliver", "all but the search"]);
+    names
+}
 
-/// One plan's way, stage by stage (µs, in the order of [`STAGES`]), from the planner's line and
+/// One plan's way, stage by stage (µs, in the order of [`stages`]), from the planner's line and
 /// this process's clocks; `None` when a time is missing.
 fn breakdown(line: &StageLine, sent_ns: u64, received_ns: u64) -> Option<Vec<u64>> {
     let us = |from: u64, to: u64| to.checked_sub(from).map(|d| d / 1000);
@@ -155,7 +149,7 @@ fn breakdown(line: &StageLine, sent_ns: u64, received_ns: u64) -> Option<Vec<u64
     let total = us(sent_ns, received_ns)?;
     let search = line.stages.iter().find(|(n, _)| n == "search")?.1;
     v.push(total.saturating_sub(search));
-    (v.len() == STAGES.len()).then_some(v)
+    (v.len() == stages().len()).then_some(v)
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -312,7 +306,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             print!(" {:>16}", format!("{rate} Hz ({})", stages.len()));
         }
         println!();
-        for (k, name) in STAGES.iter().enumerate() {
+        for (k, name) in stages().iter().enumerate() {
             print!("{name:>20}");
             for (_, stages) in &breakdowns {
                 let mut v: Vec<u64> = stages.iter().map(|b| b[k]).collect();

@@ -63,6 +63,19 @@ pub struct Trace {
     pub published_ns: u64,
 }
 
+/// The names of the stages a planner's log line gives, in order ([`Trace::stages`]).
+pub const STAGE_NAMES: [&str; 9] = [
+    "validate",
+    "to planner",
+    "world",
+    "problem",
+    "to search",
+    "search",
+    "from search",
+    "message",
+    "publish",
+];
+
 fn us(from: u64, to: u64) -> u64 {
     if from == 0 || to == 0 {
         0
@@ -72,19 +85,21 @@ fn us(from: u64, to: u64) -> u64 {
 }
 
 impl Trace {
-    /// The stages, in µs: `(name, duration)` in order, from reception to publication.
+    /// The stages, in µs: `(name, duration)` in order, from reception to publication (the
+    /// names are [`STAGE_NAMES`]).
     pub fn stages(&self) -> [(&'static str, u64); 9] {
-        [
-            ("validate", us(self.received_ns, self.validated_ns)),
-            ("to planner", us(self.validated_ns, self.taken_ns)),
-            ("world", us(self.taken_ns, self.applied_ns)),
-            ("problem", us(self.applied_ns, self.to_search_ns)),
-            ("to search", us(self.to_search_ns, self.search_start_ns)),
-            ("search", us(self.search_start_ns, self.search_end_ns)),
-            ("from search", us(self.search_end_ns, self.from_search_ns)),
-            ("message", us(self.from_search_ns, self.message_ns)),
-            ("publish", us(self.message_ns, self.published_ns)),
-        ]
+        let times = [
+            us(self.received_ns, self.validated_ns),
+            us(self.validated_ns, self.taken_ns),
+            us(self.taken_ns, self.applied_ns),
+            us(self.applied_ns, self.to_search_ns),
+            us(self.to_search_ns, self.search_start_ns),
+            us(self.search_start_ns, self.search_end_ns),
+            us(self.search_end_ns, self.from_search_ns),
+            us(self.from_search_ns, self.message_ns),
+            us(self.message_ns, self.published_ns),
+        ];
+        std::array::from_fn(|k| (STAGE_NAMES[k], times[k]))
     }
 
     /// The log line of plan `plan_id` (see the module's documentation).
@@ -173,20 +188,7 @@ mod tests {
         assert_eq!(back.received_ns, 1_000_000);
         assert_eq!(back.published_ns, 1_304_000);
         let names: Vec<&str> = back.stages.iter().map(|(n, _)| n.as_str()).collect();
-        assert_eq!(
-            names,
-            [
-                "validate",
-                "to planner",
-                "world",
-                "problem",
-                "to search",
-                "search",
-                "from search",
-                "message",
-                "publish"
-            ]
-        );
+        assert_eq!(names, STAGE_NAMES);
         assert_eq!(back.stages[5].1, 240);
         assert_eq!(StageLine::parse("plan 7: 3 actions"), None);
     }
