@@ -47,12 +47,18 @@ pub fn resolvers(p: &mut Planner, k: usize, size: usize, out: &mut Vec<Resolver>
             Apart::Impossible
         };
         layout.restore(cp);
+        // The search meets a final place as the fluent that holds it: a kept object's
+        // observation (its rectangle made equal to the place), or a placement goal.
+        let fluent_rect = |f: usize| match info.sightings.get(f) {
+            Some(s) if !r.moved.contains(&f) => s.rect,
+            _ => info.finals[f],
+        };
         let sides = match apart {
             Apart::Impossible => continue,
             Apart::Unknown => Vec::new(),
             Apart::Found(path) => path
                 .into_iter()
-                .map(|(i, side, j)| (info.finals[i], side, info.finals[j]))
+                .map(|(i, side, j)| (fluent_rect(i), side, fluent_rect(j)))
                 .collect(),
         };
         out.push(Resolver::Repair {

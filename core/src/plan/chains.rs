@@ -128,11 +128,6 @@ impl Chains {
     }
 }
 
-/// t
-pub static CALLS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
-/// t
-pub static SCANS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -26,14 +26,15 @@ use crate::budget::{Budget, Limit};
 pub const MAX_OPEN_PAIRS: usize = 256;
 
 /// The most steps [`can_be_apart`] takes (beyond: "yes"). A step costs 5–10 µs on 12
-/// rectangles; the planner's time limit bounds the search too.
-pub const MAX_STEPS: u32 = 2_000_000;
+/// rectangles, so a check takes at most a few seconds (within the planner's time limit, when
+/// it has one); the hardest refutation seen on random tables of 12 objects took 168 k steps.
+pub const MAX_STEPS: u32 = 400_000;
 
 /// What [`keep_apart`] found.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Apart {
     /// A choice of sides that keeps every two apart: `(i, side, j)`, rectangle `i` on `side`
-    /// of rectangle `j`, for the pairs that needed a choice (the others cannot intersect).
+    /// of rectangle `j`, for every pair.
     Found(Vec<(usize, Side, usize)>),
     /// No choice of sides can.
     Impossible,
@@ -103,7 +104,7 @@ struct Search<'a> {
     energy: Energy,
     budget: &'a Budget,
     steps: u32,
-    /// The sides chosen on the way to this step.
+    /// The sides chosen on the way to this step; once found, the side of every pair.
     path: Vec<(usize, Side, usize)>,
 }
 
@@ -139,6 +140,16 @@ impl Search<'_> {
             }
         }
         let Some((_, i, j)) = best else {
+            // Apart: record the side every pair now lies on (the sides chosen and those the
+            // exclusions imply), so that posting them alone keeps everything apart.
+            self.path.clear();
+            for i in 0..rects.len() {
+                for j in i + 1..rects.len() {
+                    if let Some(side) = layout.side_kept(rects[i], rects[j]) {
+                        self.path.push((i, side, j));
+                    }
+                }
+            }
             return Ok(Some(true));
         };
         // A region the rectangles must cover more than the whole of: no choice of sides helps.

@@ -236,12 +236,21 @@ impl Layout {
         }
     }
 
+    /// A side on which `a` lies of `b` in every solution of the layout as it stands, if any
+    /// (`None`: they may still intersect).
+    pub fn side_kept(&self, a: RectVars, b: RectVars) -> Option<Side> {
+        let apart = [
+            (Side::Left, self.x.distance_at_most(b.x1, a.x2, 0)),
+            (Side::Right, self.x.distance_at_most(a.x1, b.x2, 0)),
+            (Side::Below, self.y.distance_at_most(b.y1, a.y2, 0)),
+            (Side::Above, self.y.distance_at_most(a.y1, b.y2, 0)),
+        ];
+        apart.iter().find(|(_, kept)| *kept).map(|(side, _)| *side)
+    }
+
     /// Can `a` and `b` intersect (overlap on both axes; touching is not intersecting)?
     pub fn may_intersect(&self, a: RectVars, b: RectVars) -> bool {
-        !self.x.distance_at_most(a.x1, b.x2, 0)
-            && !self.x.distance_at_most(b.x1, a.x2, 0)
-            && !self.y.distance_at_most(a.y1, b.y2, 0)
-            && !self.y.distance_at_most(b.y1, a.y2, 0)
+        self.side_kept(a, b).is_none()
     }
 
     /// The propagated bounds of a rectangle's corners.
