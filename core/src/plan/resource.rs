@@ -1,10 +1,11 @@
 //! Resource feasibility by precedence constraint posting (Section III-A of the paper).
 //!
 //! A conflict is a minimal critical set: users of one resource instance that may all overlap
-//! in time and together use more than its capacity. Its resolvers are precedences `a before b`
-//! between two of its members, tried in the order of the temporal room they leave (Cesta,
-//! Oddi & Smith: most slack first). Detection reads the network's distances only; it builds
-//! nothing. Usage is summed in `i128`, so no set of `i64` amounts can wrap past the capacity
+//! in time and together use more than its capacity. Its resolvers are precedences between the
+//! jobs of two of its members (the whole chain of uses each belongs to, [`super::chains`]: the
+//! last part of one before the first part of the other), tried in the order of the temporal
+//! room they leave (Cesta, Oddi & Smith: most slack first). Detection reads the network's
+//! distances only; it builds nothing. Usage is summed in `i128`, so no set of `i64` amounts can wrap past the capacity
 //! (the language bounds both to 2^29, but a program may be built by other means).
 
 use super::chains::Chains;
