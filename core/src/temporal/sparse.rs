@@ -27,7 +27,7 @@ use std::collections::{BinaryHeap, VecDeque};
 use super::allen::{Range, INF, NEG_INF};
 use super::stn::{Inconsistent, TimePoint, MAX_HORIZON};
 
-/// A position in the trail to come back to with [`SparseSparseStn::restore`].
+/// A position in the trail to come back to with [`SparseStn::restore`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub struct Checkpoint(usize);
 
