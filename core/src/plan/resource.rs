@@ -444,6 +444,75 @@ mod tests {
         }
     }
 
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+        #[test]
+        fn the_triangle_survey_finds_what_listing_every_set_would(
+            windows in proptest::collection::vec((0i64..60, 0i64..40, 5i64..40, 0i64..20), 3..9),
+        ) {
+            // Holdings of a two-arm resource, each starting in [lo, lo + slack] and lasting
+            // [len, len + spread]: the survey (two arms: the critical sets are the triples)
+            // against every set listed and scored one by one.
+            let mut text = "resource arm = 2\nconcept thing\n".to_string();
+            for (i, (lo, slack, len, spread)) in windows.iter().enumerate() {
+                let (hi, elo, ehi) = (lo + slack, lo + len, lo + slack + len + spread);
+                text += &format!(
+                    "object t{i} : thing\nfluent h{i}: holding(t{i}) [[{lo},{hi}],[{elo},{ehi}]] uses arm 1\n"
+                );
+            }
+            let prog = program(&[("p.spl", &text)]);
+            let Ok(mut p) = Planner::new(&prog) else {
+                return Ok(());
+            };
+            p.net.refresh();
+            let mut buf = Scratch::default();
+            let mut listed: Vec<(Vec<NodeId>, usize, i64)> = Vec::new();
+            let mut chains = Chains::default();
+            chains.build(&p.net, &p.net.instances[0]);
+            for_each_conflict(&p.net, &mut buf, &mut |_, users| {
+                let local: Vec<u32> = users
+                    .iter()
+                    .filter_map(|&u| p.net.instances[0].users.iter().position(|&(v, _)| v == u))
+                    .map(|k| k as u32)
+                    .collect();
+                let (count, slack) = score(&p.net, &chains, &local);
+                listed.push((users.to_vec(), count, slack));
+                true
+            });
+            let mut surveyed: Vec<(Vec<NodeId>, usize, i64)> = Vec::new();
+            for_each_scored(&p.net, &mut buf, &mut |_, users, count, slack| {
+                surveyed.push((users.to_vec(), count, slack));
+                true
+            });
+            // Every set the survey reports is a critical set, scored as listing scores it.
+            for s in &surveyed {
+                let found = listed.iter().find(|l| l.0 == s.0);
+                prop_assert!(found.is_some(), "{:?} is not a critical set", s.0);
+                if let Some(l) = found {
+                    if s.1 != 0 || l.1 != 0 {
+                        prop_assert_eq!((l.1, l.2), (s.1, s.2), "{:?}", s.0);
+                    }
+                }
+            }
+            // A set no order resolves is found whenever one exists.
+            let dead = listed.iter().any(|l| l.1 == 0);
+            prop_assert_eq!(dead, surveyed.iter().any(|s| s.1 == 0));
+            if !dead {
+                // Exactly the sets one order resolves, and the least room of all.
+                let forced = |v: &[(Vec<NodeId>, usize, i64)]| {
+                    let mut f: Vec<Vec<NodeId>> =
+                        v.iter().filter(|x| x.1 == 1).map(|x| x.0.clone()).collect();
+                    f.sort();
+                    f.dedup();
+                    f
+                };
+                prop_assert_eq!(forced(&listed), forced(&surveyed));
+                let least = |v: &[(Vec<NodeId>, usize, i64)]| v.iter().map(|x| x.2).min();
+                prop_assert_eq!(least(&listed), least(&surveyed));
+            }
+        }
+    }
+
     /// Three holdings of one resource: each `(start lo, start hi)`, ending 50 to 60 after it.
     fn holdings(cap: i64, starts: [(i64, i64); 3]) -> String {
         let mut s = format!("resource arm = {cap}\nconcept thing\n");
