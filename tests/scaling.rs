@@ -4,6 +4,8 @@
 #[path = "../examples/support/scaling_family.rs"]
 pub mod scaling_family;
 
+use std::path::PathBuf;
+
 use crate::util;
 
 #[test]
@@ -151,13 +153,7 @@ fn random_crowded_tables_of_eight_objects_plan_and_no_plan_breaks_a_rule() {
             continue;
         };
         let test = format!("random_{seed}");
-        let table = util::write_spl(&test, "table.spl", &text);
-        let run = util::spatula_on(
-            "plan",
-            std::slice::from_ref(&table),
-            &["--json", "--timeout-ms", "60000"],
-        );
-        let plan = run.json();
+        let (table, run, plan) = plan_text(&test, &text, &[]);
         match plan["status"].as_str() {
             Some("plan") => {
                 let file = util::write_spl(&test, "plan.json", &plan.to_string());
@@ -199,17 +195,22 @@ fn crowded_tables_are_decided_by_packing_the_final_places_first() {
     plans_within_breaking_no_rule("packing_41", &text, 1000);
 }
 
+/// Writes `text` as test `test`'s problem and runs `spatula plan --json --timeout-ms 60000`
+/// (and `extra`) on it: the file, the run and its JSON.
+fn plan_text(test: &str, text: &str, extra: &[&str]) -> (PathBuf, util::Run, serde_json::Value) {
+    let file = util::write_spl(test, "problem.spl", text);
+    let mut args = vec!["--json", "--timeout-ms", "60000"];
+    args.extend_from_slice(extra);
+    let run = util::spatula_on("plan", std::slice::from_ref(&file), &args);
+    let plan = run.json();
+    (file, run, plan)
+}
+
 /// Plans `text` (as test `test`) and asserts a plan in fewer than `nodes` search nodes in
 /// which the certificate finds no rule broken. (Whether fewer moves would do is beyond the
 /// certificate's budget on these tables: "undecided", as for the random tables above.)
 fn plans_within_breaking_no_rule(test: &str, text: &str, nodes: u64) {
-    let file = util::write_spl(test, "problem.spl", text);
-    let run = util::spatula_on(
-        "plan",
-        std::slice::from_ref(&file),
-        &["--json", "--timeout-ms", "60000"],
-    );
-    let plan = run.json();
+    let (file, run, plan) = plan_text(test, text, &[]);
     assert_eq!(plan["status"], "plan", "{test}: {plan}\n{}", run.stderr);
     let used = plan["stats"]["search_nodes"].as_u64().unwrap_or(u64::MAX);
     assert!(used < nodes, "{test}: {used} nodes");
@@ -251,13 +252,7 @@ fn a_second_arm_never_loses_a_plan_or_adds_a_move() {
                 continue;
             };
             let test = format!("arms_{seed}_{arms}");
-            let file = util::write_spl(&test, "table.spl", &text);
-            let run = util::spatula_on(
-                "plan",
-                std::slice::from_ref(&file),
-                &["--json", "--timeout-ms", "60000", "--explain-ms", "0"],
-            );
-            let plan = run.json();
+            let (_, run, plan) = plan_text(&test, &text, &["--explain-ms", "0"]);
             let status = plan["status"].as_str().unwrap_or_default().to_string();
             assert!(
                 status == "plan" || status == "infeasible",

@@ -396,16 +396,21 @@ fn for_each_order(chains: &Chains, local: &[u32], mut f: impl FnMut(NodeId, Node
     }
 }
 
+/// The local indices (into `inst.users`) of `users`.
+fn local_indices(inst: &Instance, users: &[NodeId]) -> Vec<u32> {
+    users
+        .iter()
+        .filter_map(|&u| inst.users.iter().position(|&(v, _)| v == u))
+        .map(|k| k as u32)
+        .collect()
+}
+
 /// The resolvers of a critical set of instance `inst`: every admissible precedence between
 /// the jobs of its users, most slack first.
 pub fn resolvers(net: &Network, inst: &Instance, users: &[NodeId], out: &mut Vec<Resolver>) {
     let mut chains = Chains::default();
     chains.build(net, inst);
-    let local: Vec<u32> = users
-        .iter()
-        .filter_map(|&u| inst.users.iter().position(|&(v, _)| v == u))
-        .map(|k| k as u32)
-        .collect();
+    let local = local_indices(inst, users);
     let mut scored: Vec<(i64, NodeId, NodeId)> = Vec::new();
     for_each_order(&chains, &local, |before, after| {
         let slack = net.precedence_slack(before, after);
@@ -470,11 +475,7 @@ mod tests {
             let mut chains = Chains::default();
             chains.build(&p.net, &p.net.instances[0]);
             for_each_conflict(&p.net, &mut buf, &mut |_, users| {
-                let local: Vec<u32> = users
-                    .iter()
-                    .filter_map(|&u| p.net.instances[0].users.iter().position(|&(v, _)| v == u))
-                    .map(|k| k as u32)
-                    .collect();
+                let local = local_indices(&p.net.instances[0], users);
                 let (count, slack) = score(&p.net, &chains, &local);
                 listed.push((users.to_vec(), count, slack));
                 true
