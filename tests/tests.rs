@@ -35,6 +35,8 @@ mod ipc_restart;
 mod ipc_failure;
 // The Python client (tests/python/client.py) against the Rust planner.
 mod ipc_python;
+// Transit placements: objects put down on a table to be picked up again, certified.
+mod transit;
 // The scaling family: every object moves, the tray once, accepted by the checker.
 mod scaling;
 // The command line (clap): `--help` of every command, `--version`, wrong options exit 2, `--svg`.

@@ -62,6 +62,24 @@ pub fn scenes(program: &Program) -> Vec<SupportScene> {
     out
 }
 
+/// As [`scenes`], with an empty scene for every other bounded support (where an object may be
+/// put down in transit), in object order.
+pub fn every_scene(program: &Program) -> Vec<SupportScene> {
+    let mut out = scenes(program);
+    for o in 0..program.objects.len() {
+        let support = ObjectId(o as u32);
+        if program.is_bounded_support(support) && !out.iter().any(|s| s.support == support) {
+            out.push(SupportScene {
+                support,
+                observed: Vec::new(),
+                goals: Vec::new(),
+            });
+        }
+    }
+    out.sort_by_key(|s| s.support);
+    out
+}
+
 /// Whether goal `i` is a placement `on(x, s)` on a bounded support where `x` is already seen:
 /// it holds as things are, and the object takes part in the layout like any other observation
 /// (re-placed on `s` if it breaks the knowledge).

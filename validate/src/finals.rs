@@ -53,14 +53,20 @@ pub fn goal_elsewhere(cx: &Ctx, o: ObjectId, s: ObjectId) -> bool {
 }
 
 /// The bounded supports the plan must answer for: those with an observation, a goal or a final
-/// object, in object order.
+/// object, in object order. A support that only transit placements used (an object put down
+/// and picked up again) ends as it was found: the plan does not answer for its layout.
 fn supports(cx: &Ctx) -> Vec<ObjectId> {
+    let h = cx.doc.horizon;
     let mut out: Vec<ObjectId> = observations(cx).iter().map(|x| x.2).collect();
     out.extend(cx.program.goals.iter().filter_map(|g| {
         let (_, s) = cx.program.spatial_args(&g.atom)?;
         cx.program.is_bounded_support(s).then_some(s)
     }));
-    out.extend((0..cx.doc.fluents.len()).filter_map(|i| cx.on_bounded(i).map(|x| x.1)));
+    out.extend(
+        (0..cx.doc.fluents.len())
+            .filter(|&i| cx.doc.fluents[i].at.1 == h)
+            .filter_map(|i| cx.on_bounded(i).map(|x| x.1)),
+    );
     out.sort();
     out.dedup();
     out

@@ -10,13 +10,14 @@
 //! Guard against infinite regress: an expansion may not repeat a ground action that is already
 //! on its own chain of regression (the action it serves, the action that one serves, ...). The
 //! same operator may still be used again for other arguments, and the same ground action again
-//! on another chain. Intermediate placements on a bounded support are not invented: a
-//! precondition `on(x, s)` with `s` bounded is settled only by unification, with an observation
-//! or a goal the layout already accounts for.
+//! on another chain. Intermediate placements on a bounded support are invented only when the
+//! planner allows transit placements ([`transit`]): otherwise a precondition `on(x, s)` with `s`
+//! bounded is settled only by unification, with an observation or a goal the layout already
+//! accounts for.
 
 use super::conflict::Resolver;
 use super::network::{NodeId, NodeKind, Origin};
-use super::Planner;
+use super::{transit, Planner};
 use crate::model::{Arg, GroundAtom, ObjectId, OperatorId, Part, Usage, UsageTemplate};
 use crate::temporal::allen::{End, Range};
 use crate::temporal::stn::Inconsistent;
@@ -58,7 +59,7 @@ pub fn resolvers(p: &Planner, goal: NodeId, out: &mut Vec<Resolver>) {
         .program
         .spatial_args(atom)
         .is_some_and(|(_, s)| p.program.is_bounded_support(s));
-    if bounded_place && node.origin == Origin::Precondition {
+    if bounded_place && node.origin == Origin::Precondition && transit::target(p, goal).is_none() {
         return;
     }
     for (oi, op) in p.program.operators.iter().enumerate() {
@@ -186,12 +187,17 @@ fn moves_fixed(p: &Planner, op: OperatorId, args: &[ObjectId]) -> bool {
 }
 
 /// Is the ground action `op(args)` already on the regression chain above `goal`?
+///
+/// For a transit placement, only the actions that brought transit placements count: the same
+/// `place(cup1, table1)` may put the cup down in transit and, later, in its place.
 fn on_regression_chain(p: &Planner, goal: NodeId, op: OperatorId, args: &[ObjectId]) -> bool {
+    let in_transit = transit::target(p, goal).is_some();
     let mut cur = p.net.nodes[goal as usize].parent;
     while let Some(action) = cur {
         let node = &p.net.nodes[action as usize];
         if let NodeKind::Action { op: o, args: a } = &node.kind {
-            if *o == op && a == args {
+            let served = node.parent.map(|f| p.net.nodes[f as usize].origin);
+            if *o == op && a == args && (!in_transit || served == Some(Origin::Transit)) {
                 return true;
             }
         }
@@ -293,6 +299,8 @@ pub fn expand(
         };
         achieves.push(n);
     }
+    // A precondition on a bounded support that this action brings: a transit placement.
+    transit::place(p, goal)?;
     let node = |part: Part| match part {
         Part::This => action,
         Part::Requires(k) => requires[k],

@@ -226,7 +226,7 @@ pub fn extract(p: &mut Planner) -> Plan {
             }),
             NodeKind::Fluent(atom) => {
                 let label = match (node.origin, node.parent) {
-                    (Origin::Precondition | Origin::Effect, Some(a)) => {
+                    (Origin::Precondition | Origin::Transit | Origin::Effect, Some(a)) => {
                         format!("{}#{}.{}", p.net.nodes[a as usize].label, a, node.label)
                     }
                     _ => node.label.clone(),

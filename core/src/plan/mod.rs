@@ -44,15 +44,16 @@ pub mod network;
 pub mod overlaps;
 pub mod resource;
 pub mod search;
+pub mod transit;
 
 use std::time::{Duration, Instant};
 
 use crate::budget::{Budget, Limit};
 use crate::model::ObjectId;
 use crate::model::{LabelConstraint, LabelRef, Program, Usage};
-use crate::scene::{build_layout, has_goal, satisfied, scenes};
+use crate::scene::{build_layout, every_scene, has_goal, satisfied, scenes};
 use crate::spatial::apart::stuck_pair;
-use crate::spatial::layout::RectVars;
+use crate::spatial::layout::{Layout, RectVars};
 use crate::spatial::repair::{forced, Sighting};
 use crate::temporal::allen::Range;
 use crate::temporal::stn::Inconsistent;
@@ -197,6 +198,9 @@ pub struct Planner<'p> {
     pub budget: Budget,
     /// Which preconditions each operator ends (read off its constraints).
     pub ends: crate::world::effects::Deletes,
+    /// Whether an action may put an object down on a bounded support to pick it up again
+    /// ([`transit`]); every bounded support then has its layout, the empty ones too.
+    pub transit: bool,
 }
 
 /// Why the initial network could not be built.
@@ -217,15 +221,37 @@ pub fn plan(program: &Program, options: &Options) -> Report {
         SetupError::Inconsistent(reason) => Outcome::Infeasible { reason },
         SetupError::Stopped(limit) => Outcome::Stopped(limit, Progress::default()),
     };
-    let mut report = match Planner::with_budget(program, options.budget(started)) {
+    let run = |transit: bool| match Planner::build(program, options.budget(started), transit) {
         Ok(mut planner) => search::run(&mut planner),
         Err(e) => Report {
             outcome: outcome(e),
             stats: Stats::default(),
         },
     };
+    // Without transit placements first: where a plan exists with the unbounded supports only,
+    // it is the plan (the paper's experiments keep theirs). Only a proof that there is none
+    // lets objects be put down in transit on a bounded support.
+    let mut report = run(false);
+    if matches!(report.outcome, Outcome::Infeasible { .. }) && allows_transit(program) {
+        let first = report.stats;
+        report = run(true);
+        report.stats.nodes += first.nodes;
+        report.stats.backtracks += first.backtracks;
+    }
     report.stats.micros = started.elapsed().as_micros() as u64;
     report
+}
+
+/// Whether a transit placement could serve a plan of `program`: some operator achieves `on` and
+/// some support is bounded.
+fn allows_transit(program: &Program) -> bool {
+    let on = program.on;
+    let achieves_on = program
+        .operators
+        .iter()
+        .any(|op| op.achieves.iter().any(|e| Some(e.predicate) == on));
+    achieves_on
+        && (0..program.objects.len()).any(|o| program.is_bounded_support(ObjectId(o as u32)))
 }
 
 impl<'p> Planner<'p> {
@@ -237,6 +263,15 @@ impl<'p> Planner<'p> {
 
     /// As [`Planner::new`], within `budget` (which the search then keeps to).
     pub fn with_budget(program: &'p Program, budget: Budget) -> Result<Planner<'p>, SetupError> {
+        Planner::build(program, budget, false)
+    }
+
+    /// As [`Planner::with_budget`], allowing transit placements when `transit` is set.
+    pub fn build(
+        program: &'p Program,
+        budget: Budget,
+        transit: bool,
+    ) -> Result<Planner<'p>, SetupError> {
         use SetupError::Inconsistent;
         // Two points per fluent and goal, the origin, and room for the search.
         let points = 1 + 2 * (program.fluents.len() + program.goals.len());
@@ -250,14 +285,30 @@ impl<'p> Planner<'p> {
         };
         let mut nets = Vec::new();
         let mut sightings_all = Vec::new();
-        for scene in scenes(program) {
+        let all = if transit {
+            every_scene(program)
+        } else {
+            scenes(program)
+        };
+        for scene in all {
             stopped(&budget)?;
-            let (layout, sightings) = build_layout(program, &scene).map_err(|_| {
-                Inconsistent(format!(
-                    "the knowledge or the observations on `{}` are inconsistent in themselves",
-                    program.objects[scene.support.ix()].name
-                ))
-            })?;
+            let empty = scene.observed.is_empty() && scene.goals.is_empty();
+            // An empty support is there for transit placements only, which no knowledge binds.
+            let built = if empty {
+                Layout::bare(program, scene.support).map(|l| (l, Vec::new()))
+            } else {
+                build_layout(program, &scene)
+            };
+            let (layout, sightings) = match built {
+                Ok(built) => built,
+                Err(_) if empty => continue,
+                Err(_) => {
+                    return Err(Inconsistent(format!(
+                        "the knowledge or the observations on `{}` are inconsistent in themselves",
+                        program.objects[scene.support.ix()].name
+                    )))
+                }
+            };
             nets.push(SupportNet {
                 support: scene.support,
                 layout,
@@ -274,6 +325,7 @@ impl<'p> Planner<'p> {
             supports: Vec::new(),
             budget,
             ends: crate::world::effects::Deletes::of(program),
+            transit,
         };
         let h = program.horizon;
         let bad = |what: &str, label: &str| {

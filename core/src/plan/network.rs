@@ -29,6 +29,10 @@ pub enum Origin {
     Effect,
     /// A new placement goal made by adherence to the spatial knowledge.
     Replacement,
+    /// A transit placement: a precondition `on(x, s)` on a bounded support that an action
+    /// brings (the object is put down there to be picked up again). It lies inside `s` and
+    /// apart from what is there meanwhile, but takes no place of the layout.
+    Transit,
     /// An action.
     Action,
 }
@@ -43,6 +47,7 @@ impl Origin {
             Origin::Precondition => "precondition",
             Origin::Effect => "effect",
             Origin::Replacement => "replacement",
+            Origin::Transit => "transit",
             Origin::Action => "action",
         }
     }
@@ -148,6 +153,7 @@ impl SupportNet {
 enum Undo {
     NodeAdded,
     Supported(NodeId),
+    Origin(NodeId, Origin),
     Alias(NodeId),
     UserAdded(InstanceId),
     InstanceAdded,
@@ -243,6 +249,7 @@ impl Network {
                     self.nodes.pop();
                 }
                 Undo::Supported(n) => self.nodes[n as usize].supported = false,
+                Undo::Origin(n, o) => self.nodes[n as usize].origin = o,
                 Undo::Alias(n) => self.nodes[n as usize].alias = None,
                 Undo::UserAdded(i) => {
                     self.instances[i as usize].users.pop();
@@ -301,6 +308,14 @@ impl Network {
         if !self.nodes[n as usize].supported {
             self.nodes[n as usize].supported = true;
             self.trail.push(Undo::Supported(n));
+        }
+    }
+
+    /// Changes what node `n` is said to come from (a precondition becomes a transit placement).
+    pub fn set_origin(&mut self, n: NodeId, origin: Origin) {
+        let old = std::mem::replace(&mut self.nodes[n as usize].origin, origin);
+        if old != origin {
+            self.trail.push(Undo::Origin(n, old));
         }
     }
 

@@ -92,24 +92,7 @@ impl Layout {
         support: ObjectId,
         extra: &[ConceptId],
     ) -> Result<Layout, Inconsistent> {
-        let cap = 2 * (program.concepts.len() + 8) + 1;
-        let mut l = Layout {
-            support,
-            x: SparseStn::with_capacity(program.space, cap),
-            y: SparseStn::with_capacity(program.space, cap),
-            place_of: vec![None; program.concepts.len()],
-            places: Vec::new(),
-        };
-        let own = program.objects[support.ix()].concept;
-        l.ensure_place(program, own)?;
-        if let Some(at) = &program.objects[support.ix()].at {
-            let r = l.place(own).ok_or(Inconsistent {
-                from: TimePoint::ORIGIN,
-                to: TimePoint::ORIGIN,
-                bound: 0,
-            })?;
-            l.pin(r, at)?;
-        }
+        let mut l = Layout::bare(program, support)?;
         for rule in &program.knowledge {
             l.ensure_place(program, rule.a)?;
             l.ensure_place(program, rule.b)?;
@@ -121,6 +104,26 @@ impl Layout {
             if let (Some(a), Some(b)) = (l.place(rule.a), l.place(rule.b)) {
                 l.relate(a, &rule.rx, &rule.ry, b)?;
             }
+        }
+        Ok(l)
+    }
+
+    /// The layout of `support` with no knowledge: the support's own place only (its size and
+    /// `at`), for a support that only transit placements may use. Fails when the support's
+    /// size and `at` cannot hold together.
+    pub fn bare(program: &Program, support: ObjectId) -> Result<Layout, Inconsistent> {
+        let cap = 2 * (program.concepts.len() + 8) + 1;
+        let mut l = Layout {
+            support,
+            x: SparseStn::with_capacity(program.space, cap),
+            y: SparseStn::with_capacity(program.space, cap),
+            place_of: vec![None; program.concepts.len()],
+            places: Vec::new(),
+        };
+        let own = program.objects[support.ix()].concept;
+        let r = l.ensure_place(program, own)?;
+        if let Some(at) = &program.objects[support.ix()].at {
+            l.pin(r, at)?;
         }
         Ok(l)
     }
@@ -160,6 +163,25 @@ impl Layout {
         let _ = self.x.constrain(x1, x2, Range::at_least(0));
         let _ = self.y.constrain(y1, y2, Range::at_least(0));
         RectVars { x1, x2, y1, y2 }
+    }
+
+    /// A new rectangle inside the support's own, of `size` (width, height) when given: a
+    /// placement that takes no place of the layout and that no knowledge binds (a transit
+    /// placement).
+    pub fn add_inside(&mut self, size: Option<(Range, Range)>) -> Result<RectVars, Inconsistent> {
+        let r = self.add_rect();
+        let ge0 = Range::at_least(0);
+        if let Some(s) = self.places.first().and_then(|&c| self.place(c)) {
+            self.x.constrain(s.x1, r.x1, ge0)?;
+            self.x.constrain(r.x2, s.x2, ge0)?;
+            self.y.constrain(s.y1, r.y1, ge0)?;
+            self.y.constrain(r.y2, s.y2, ge0)?;
+        }
+        if let Some((w, h)) = size {
+            self.x.constrain(r.x1, r.x2, w)?;
+            self.y.constrain(r.y1, r.y2, h)?;
+        }
+        Ok(r)
     }
 
     /// Posts `at`: absolute bounds on the four corners.

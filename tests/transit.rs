@@ -1,0 +1,156 @@
+//! Transit placements (`language.md`, Extension 2): an object put down on a bounded support to
+//! be picked up again. Every plan is certified by `spatula validate`; the certificate is shown
+//! to refuse a transit placement that breaks the rules.
+
+use std::path::PathBuf;
+
+use serde_json::Value;
+
+use crate::util;
+
+/// Experiment 1 without the tray and with a cup too large for any room left between the fork
+/// and the knife (the no-tray case): the files and the problem's text.
+fn no_tray() -> Vec<PathBuf> {
+    let g5 = std::fs::read_to_string(util::domain("g5")).expect("g5.spl");
+    let domain: String = g5
+        .lines()
+        .filter(|l| !l.contains("tray"))
+        .map(|l| {
+            if l.starts_with("size cup") {
+                "size cup [7,8] x [7,8]".to_string()
+            } else {
+                l.to_string()
+            }
+        })
+        .map(|l| l + "\n")
+        .collect();
+    assert!(
+        domain.contains("size cup [7,8]"),
+        "g5.spl declares the cup's size"
+    );
+    vec![
+        util::write_spl("transit_no_tray", "g5-no-tray.spl", &domain),
+        util::domain("layout-right"),
+        util::domain("exp1"),
+    ]
+}
+
+/// The fluents of `plan` with origin `transit`.
+fn transits(plan: &Value) -> Vec<Value> {
+    plan["fluents"]
+        .as_array()
+        .map(|fs| {
+            fs.iter()
+                .filter(|f| f["origin"] == "transit")
+                .cloned()
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+/// The scheduled `[start, end]` of the fluent or action `id`.
+fn scheduled(plan: &Value, id: &Value) -> (i64, i64) {
+    let s = &plan["schedule"][id.as_str().unwrap_or_default()];
+    (
+        s["start"].as_i64().unwrap_or(-1),
+        s["end"].as_i64().unwrap_or(-1),
+    )
+}
+
+#[test]
+fn without_a_tray_the_cup_waits_on_the_table_while_fork_and_knife_move() {
+    let files = no_tray();
+    // The paper's model has no plan here: nowhere to put the cup down.
+    let (run, plan) = util::plan_json(&files);
+    assert_eq!(run.code, 0, "{}{}", run.stdout, run.stderr);
+    assert_eq!(plan["status"], "plan", "{plan}");
+    let t = transits(&plan);
+    assert_eq!(t.len(), 1, "one transit placement: {t:?}");
+    assert_eq!(t[0]["args"], serde_json::json!(["cup1", "table1"]));
+    let (start, end) = scheduled(&plan, &t[0]["id"]);
+    let horizon = plan["horizon"].as_i64().unwrap_or(0);
+    assert!(0 < start && start < end && end < horizon, "{start}..{end}");
+    // The final placements are the final ones only: the cup's is its place, not the transit.
+    let cup: Vec<&Value> = plan["placements"]
+        .as_array()
+        .map(|ps| ps.iter().filter(|p| p["object"] == "cup1").collect())
+        .unwrap_or_default();
+    assert_eq!(cup.len(), 1, "{}", plan["placements"]);
+    assert_ne!(
+        [&cup[0]["x1"], &cup[0]["y1"]],
+        [&t[0]["placement"]["x1"], &t[0]["placement"]["y1"]],
+        "the cup is set in its place, not left where it waited"
+    );
+    assert_eq!(
+        util::moved_observed(&plan),
+        vec!["fork1".to_string(), "knife1".to_string()]
+    );
+}
+
+#[test]
+fn with_a_tray_no_experiment_puts_anything_down_in_transit() {
+    for n in 1..=5 {
+        let (run, plan) = util::plan_json(&util::experiment(n));
+        assert_eq!(plan["status"], "plan", "experiment {n}: {}", run.stderr);
+        assert_eq!(transits(&plan), Vec::<Value>::new(), "experiment {n}");
+    }
+}
+
+#[test]
+fn two_blocks_in_each_others_places_swap_through_the_empty_side_table() {
+    let files = vec![util::domain("side-table")];
+    let (run, plan) = util::plan_json(&files);
+    assert_eq!(plan["status"], "plan", "{}", run.stderr);
+    let t = transits(&plan);
+    assert_eq!(t.len(), 1, "{t:?}");
+    assert_eq!(t[0]["args"][1], "table2", "no room on table1: {t:?}");
+    let acts = util::actions(&plan);
+    assert_eq!(acts.len(), 6, "{acts:?}");
+    // Without the side table there is no plan, with transit placements or without.
+    let text = std::fs::read_to_string(&files[0]).expect("side-table.spl");
+    let alone: String = text
+        .lines()
+        .filter(|l| !l.contains("table2"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let file = util::write_spl("transit_alone", "one-table.spl", &alone);
+    let (run, plan) = util::plan_json(&[file]);
+    assert_eq!(plan["status"], "infeasible", "{plan}");
+    assert_ne!(run.code, 0);
+}
+
+#[test]
+fn the_certificate_refuses_a_transit_placement_on_the_fork() {
+    let files = no_tray();
+    let (_, mut plan) = util::plan_json(&files);
+    let fork = plan["fluents"]
+        .as_array()
+        .and_then(|fs| fs.iter().find(|f| f["label"] == "fork"))
+        .map(|f| f["placement"].clone())
+        .expect("the fork's observation");
+    let Some(fs) = plan["fluents"].as_array_mut() else {
+        panic!("fluents")
+    };
+    let Some(t) = fs.iter_mut().find(|f| f["origin"] == "transit") else {
+        panic!("a transit placement")
+    };
+    // The cup put down where the fork lies, from the start: both are there at once.
+    let (w, h) = (
+        t["placement"]["x2"].as_i64().unwrap_or(0) - t["placement"]["x1"].as_i64().unwrap_or(0),
+        t["placement"]["y2"].as_i64().unwrap_or(0) - t["placement"]["y1"].as_i64().unwrap_or(0),
+    );
+    let (x1, y1) = (
+        fork["x1"].as_i64().unwrap_or(0),
+        fork["y1"].as_i64().unwrap_or(0),
+    );
+    t["placement"] = serde_json::json!({"x1": x1, "x2": x1 + w, "y1": y1, "y2": y1 + h});
+    let out = util::write_spl("transit_refused", "plan.json", &plan.to_string());
+    let mut args = vec![out];
+    args.extend(files);
+    let v = util::spatula_on("validate", &args, &["--json"]).json();
+    let kinds: Vec<&str> = v["violations"]
+        .as_array()
+        .map(|vs| vs.iter().filter_map(|x| x["kind"].as_str()).collect())
+        .unwrap_or_default();
+    assert!(kinds.contains(&"clash"), "{v}");
+}
