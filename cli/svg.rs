@@ -191,6 +191,9 @@ struct Table {
     leaves_to: Vec<(String, Option<String>)>,
     /// For moved objects that arrive from elsewhere: where they were seen, if anywhere.
     comes_from: Vec<(String, Option<String>)>,
+    /// Transit placements on it (objects put down to be picked up again), with their
+    /// scheduled time span.
+    transits: Vec<(Item, (i64, i64))>,
 }
 
 impl Table {
@@ -239,7 +242,19 @@ fn tables(program: &Program, plan: &Plan) -> Vec<Table> {
                 (item, p.moved)
             })
             .collect();
-        if before.is_empty() && after.is_empty() {
+        let transits: Vec<(Item, (i64, i64))> = plan
+            .fluents
+            .iter()
+            .filter(|f| f.origin == Origin::Transit && is_on(program, f, here))
+            .filter_map(|f| {
+                let item = Item {
+                    object: f.args[0].clone(),
+                    rect: f.placement?,
+                };
+                Some((item, f.at))
+            })
+            .collect();
+        if before.is_empty() && after.is_empty() && transits.is_empty() {
             continue;
         }
         let regions = plan
@@ -261,7 +276,10 @@ fn tables(program: &Program, plan: &Plan) -> Vec<Table> {
             }
             _ => {
                 // No geometry given: the extent of what stands on it, with a margin.
-                let rects = before.iter().chain(after.iter().map(|(it, _)| it));
+                let rects = before
+                    .iter()
+                    .chain(after.iter().map(|(it, _)| it))
+                    .chain(transits.iter().map(|(it, _)| it));
                 let mut b = [i64::MAX, i64::MIN, i64::MAX, i64::MIN];
                 for it in rects {
                     b[0] = b[0].min(it.rect[0]);
@@ -305,6 +323,7 @@ fn tables(program: &Program, plan: &Plan) -> Vec<Table> {
             regions,
             leaves_to,
             comes_from,
+            transits,
         });
     }
     out
@@ -433,6 +452,9 @@ fn draw_table(out: &mut String, t: &Table, scale: f64, colours: &Colours, y: f64
             draw_ghost(out, &after, old, colours, Some(&note));
         }
     }
+    for (it, span) in &t.transits {
+        draw_transit(out, &after, it, *span, colours);
+    }
     // Arrows under the objects: their heads stop at the new rectangle's edge.
     for (from, to) in arrows {
         draw_move_arrow(out, &after, from, to);
@@ -542,6 +564,25 @@ fn draw_ghost(out: &mut String, f: &Frame, old: &Item, colours: &Colours, note: 
             "normal",
         );
     }
+    let _ = writeln!(out, "</g>");
+}
+
+/// Where an object waited during the plan (a transit placement): a dotted outline with its
+/// time span.
+fn draw_transit(out: &mut String, f: &Frame, it: &Item, span: (i64, i64), colours: &Colours) {
+    let c = colours.or_neutral(&it.object);
+    let (x, y, w, h) = f.rect(it.rect);
+    let _ = writeln!(
+        out,
+        r#"<g class="transit" data-object="{}"><title>{}: put down here in transit, from {} to {}</title><rect x="{x:.1}" y="{y:.1}" width="{w:.1}" height="{h:.1}" fill="{c}" fill-opacity="0.06" stroke="{}" stroke-width="1.3" stroke-dasharray="1,2"/>"#,
+        esc(&it.object),
+        esc(&it.object),
+        span.0,
+        span.1,
+        darker(c, 0.7)
+    );
+    let note = format!("{} t {}–{}", it.object, span.0, span.1);
+    draw_label(out, &note, (x, y, w, h), "#555", "normal");
     let _ = writeln!(out, "</g>");
 }
 
@@ -675,6 +716,10 @@ fn draw_table_legend(out: &mut String, t: &Table, colours: &Colours, y: f64) -> 
         );
     }
     flow.newline();
+    let dotted = (
+        r##"fill="#888" fill-opacity="0.06" stroke="#666" stroke-width="1.3" stroke-dasharray="1,2""##,
+        "dotted: put down in transit (when)",
+    );
     let keys: [(&str, &str); 3] = [
         (
             r##"fill="#ddd" stroke="#1a1a1a" stroke-width="2""##,
@@ -689,7 +734,8 @@ fn draw_table_legend(out: &mut String, t: &Table, colours: &Colours, y: f64) -> 
             "tint: where the knowledge lets its goal's rectangle lie",
         ),
     ];
-    for (style, label) in keys {
+    let transit = (!t.transits.is_empty()).then_some(dotted);
+    for (style, label) in keys.into_iter().chain(transit) {
         let (x, ly) = flow.place(18.0 + text_w(label, FONT) + 18.0);
         let _ = writeln!(
             out,

@@ -85,6 +85,15 @@ fn without_a_tray_the_cup_waits_on_the_table_while_fork_and_knife_move() {
         util::moved_observed(&plan),
         vec!["fork1".to_string(), "knife1".to_string()]
     );
+    // The drawing shows where the cup waited, as a ghost of its own.
+    let svg = util::dir("transit_no_tray").join("plan.svg");
+    let run = util::spatula_on("plan", &files, &["--svg", svg.to_str().unwrap_or_default()]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let drawing = std::fs::read_to_string(&svg).unwrap_or_default();
+    assert!(
+        drawing.contains(r#"class="transit" data-object="cup1""#),
+        "{drawing}"
+    );
 }
 
 #[test]

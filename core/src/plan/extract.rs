@@ -28,6 +28,20 @@ pub struct PlanAction {
     pub uses: Vec<(String, i64)>,
     /// Its scheduled start and end (the earliest-time solution).
     pub at: (i64, i64),
+    /// Where it puts an object down on a bounded support, if it does: the placement of the
+    /// spatial fluent it was added for (a final place, or a transit placement).
+    pub puts: Option<Put>,
+}
+
+/// Where an action puts an object down on a bounded support.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Put {
+    /// The object.
+    pub object: String,
+    /// The bounded support.
+    pub support: String,
+    /// `[x1, x2, y1, y2]`.
+    pub rect: [i64; 4],
 }
 
 /// A fluent of the plan's network.
@@ -223,6 +237,18 @@ pub fn extract(p: &mut Planner) -> Plan {
                 end,
                 uses: uses_of(n),
                 at,
+                puts: node.parent.and_then(|g| {
+                    let rect = placements[g as usize]?;
+                    let NodeKind::Fluent(atom) = &p.net.nodes[g as usize].kind else {
+                        return None;
+                    };
+                    let (object, support) = program.spatial_args(atom)?;
+                    Some(Put {
+                        object: name(&object),
+                        support: name(&support),
+                        rect,
+                    })
+                }),
             }),
             NodeKind::Fluent(atom) => {
                 let label = match (node.origin, node.parent) {

@@ -234,6 +234,10 @@ pub fn plan(program: &Program, options: &Options) -> Report {
     let mut report = run(false);
     if matches!(report.outcome, Outcome::Infeasible { .. }) && allows_transit(program) {
         let first = report.stats;
+        tracing::debug!(
+            nodes = first.nodes,
+            "no plan without transit placements; searching with them"
+        );
         report = run(true);
         report.stats.nodes += first.nodes;
         report.stats.backtracks += first.backtracks;

@@ -59,3 +59,81 @@ pub fn place(p: &mut Planner, goal: NodeId) -> Result<(), Inconsistent> {
     p.net.set_origin(goal, Origin::Transit);
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plan::fixtures::program;
+    use crate::plan::{search, Outcome};
+
+    /// The side-table example: two blocks in each other's places, no room to spare on their
+    /// table, an empty side table.
+    fn side_table() -> crate::model::Program {
+        program(&[(
+            "side-table.spl",
+            include_str!("../../../examples/domains/side-table.spl"),
+        )])
+    }
+
+    #[test]
+    fn the_swap_needs_a_transit_placement_and_gets_one_on_the_side_table() {
+        let program = side_table();
+        let mut without = Planner::new(&program).unwrap();
+        assert!(without.net.supports.iter().all(|s| s.fluents.len() == 2));
+        let report = search::run(&mut without);
+        assert!(
+            matches!(report.outcome, Outcome::Infeasible { .. }),
+            "no plan in the paper's model: {:?}",
+            report.outcome
+        );
+        let mut with = Planner::build(&program, Default::default(), true).unwrap();
+        assert_eq!(
+            with.net.supports.len(),
+            2,
+            "the empty side table has a layout"
+        );
+        let report = search::run(&mut with);
+        let Outcome::Plan(plan) = report.outcome else {
+            panic!("a plan with a transit placement: {:?}", report.outcome)
+        };
+        let transit: Vec<_> = plan
+            .fluents
+            .iter()
+            .filter(|f| f.origin == Origin::Transit)
+            .collect();
+        assert_eq!(transit.len(), 1, "{transit:?}");
+        assert_eq!(transit[0].args[1], "table2");
+        let put = plan
+            .actions
+            .iter()
+            .find(|a| a.name == "place" && a.args[1] == "table2")
+            .and_then(|a| a.puts.clone())
+            .expect("the place on the side table says where");
+        assert_eq!(Some(put.rect), transit[0].placement);
+        // Inside the side table (at [60,80] x [0,20]), of the block's size.
+        let [x1, x2, y1, y2] = put.rect;
+        assert!(
+            60 <= x1 && x2 <= 80 && 0 <= y1 && y2 <= 20,
+            "{:?}",
+            put.rect
+        );
+        assert_eq!((x2 - x1, y2 - y1), (20, 20));
+    }
+
+    #[test]
+    fn no_goal_is_a_transit_target_unless_the_planner_allows_them() {
+        // Experiment 1's plan picks the fork and the knife from the table: preconditions
+        // `on(_, table1)`, settled by unification with what was seen.
+        let program = crate::plan::fixtures::exp1();
+        let mut p = Planner::new(&program).unwrap();
+        assert!(matches!(search::run(&mut p).outcome, Outcome::Plan(_)));
+        let count = |p: &Planner| {
+            (0..p.net.nodes.len() as NodeId)
+                .filter(|&n| target(p, n).is_some())
+                .count()
+        };
+        assert_eq!(count(&p), 0);
+        p.transit = true;
+        assert!(count(&p) >= 2, "the picks of the fork and the knife");
+    }
+}

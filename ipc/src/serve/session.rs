@@ -722,13 +722,9 @@ impl Session {
                 cur.running = None;
                 cur.done[i] = true;
                 let program = self.world.program();
-                let placed: Vec<(ObjectId, ObjectId, [i64; 4])> = cur
-                    .plan
-                    .placements
+                let placed: Vec<(ObjectId, ObjectId, [i64; 4])> = a
+                    .puts
                     .iter()
-                    .filter(|p| {
-                        a.args.first() == Some(&p.object) && a.args.get(1) == Some(&p.support)
-                    })
                     .filter_map(|p| {
                         Some((
                             program.object(&p.object)?,
@@ -873,10 +869,7 @@ impl Session {
             ) else {
                 continue;
             };
-            let placement = p.placements.iter().find(|pl| {
-                a.args.first() == Some(&pl.object) && a.args.get(1) == Some(&pl.support)
-            });
-            if let Some(pl) = placement {
+            if let Some(pl) = &a.puts {
                 let support = program.object(&pl.support);
                 let pose = support
                     .and_then(|s| self.support_poses.iter().find(|(k, _)| *k == s))
@@ -1104,6 +1097,18 @@ mod tests {
             .find(|a| a.has_placement == 1)
             .expect("a place on the table");
         assert_eq!(place.support.as_str().unwrap(), "table1");
+        // Only an action that puts something down on a bounded support says where: the picks
+        // (from the table too) and the place on the tray do not.
+        for a in ps[0].actions() {
+            let name = a.name.as_str().unwrap_or_default();
+            let on_table = a.args().get(1).and_then(|s| s.as_str().ok()) == Some("table1");
+            assert_eq!(
+                a.has_placement == 1,
+                name == "place" && on_table,
+                "{name}: has_placement {}",
+                a.has_placement
+            );
+        }
     }
 
     #[test]
