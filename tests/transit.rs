@@ -163,3 +163,56 @@ fn the_certificate_refuses_a_transit_placement_on_the_fork() {
         .unwrap_or_default();
     assert!(kinds.contains(&"clash"), "{v}");
 }
+
+/// A table of four slots holding two pairs, each pair in the wrong order; one arm, no tray,
+/// a side table with room for one block at a time.
+fn two_swaps() -> String {
+    let mut text = String::from(
+        "horizon 10000\nspace 200\nresource arm = 1\nresource located(?obj) = 1\n\
+         concept table support\n",
+    );
+    for c in ["a", "b", "c", "d"] {
+        text += &format!(
+            "concept {c}\nsize {c} [20,20] x [20,20]\n\
+             spatial {c} <d[0,inf)[0,inf), d[0,inf)[0,inf)> table\nobject {c}1 : {c}\n"
+        );
+    }
+    text += "spatial a <m, eq> b\nspatial c <m, eq> d\n";
+    text += util::PICK_PLACE;
+    text +=
+        "object table1 : table at [0,80] x [0,20]\nobject table2 : table at [100,120] x [0,20]\n";
+    for (c, x) in [("b", 0), ("a", 20), ("d", 40), ("c", 60)] {
+        text += &format!(
+            "fluent f{c}: on({c}1, table1) [[0,0],[1,inf)] at [{x},{}] x [0,20] uses located({c}1) 1\n",
+            x + 20
+        );
+    }
+    text
+}
+
+#[test]
+fn a_full_table_parks_two_objects_on_the_side_table_one_after_the_other() {
+    let file = util::write_spl("transit_two_swaps", "two-swaps.spl", &two_swaps());
+    let (run, plan) = util::plan_json(std::slice::from_ref(&file));
+    assert_eq!(plan["status"], "plan", "{}", run.stderr);
+    let t = transits(&plan);
+    assert_eq!(t.len(), 2, "{t:?}");
+    assert!(t.iter().all(|f| f["args"][1] == "table2"), "{t:?}");
+    // The side table holds one block: the two waits do not overlap in time.
+    let (a, b) = (scheduled(&plan, &t[0]["id"]), scheduled(&plan, &t[1]["id"]));
+    assert!(a.1 <= b.0 || b.1 <= a.0, "{a:?} {b:?}");
+    assert_eq!(
+        util::moved_observed(&plan),
+        ["a1", "b1", "c1", "d1"].map(String::from).to_vec()
+    );
+    // A side table that lies outside `space` is an error in the input, named.
+    let outside = two_swaps().replace("space 200", "space 100");
+    let file = util::write_spl("transit_two_swaps", "outside.spl", &outside);
+    let (_, plan) = util::plan_json(&[file]);
+    assert_eq!(plan["status"], "infeasible", "{plan}");
+    let reason = plan["reason"].as_str().unwrap_or_default();
+    assert!(
+        reason.contains("`table2`") && reason.contains("space"),
+        "{reason}"
+    );
+}

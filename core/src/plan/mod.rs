@@ -303,16 +303,16 @@ impl<'p> Planner<'p> {
             } else {
                 build_layout(program, &scene)
             };
-            let (layout, sightings) = match built {
-                Ok(built) => built,
-                Err(_) if empty => continue,
-                Err(_) => {
-                    return Err(Inconsistent(format!(
-                        "the knowledge or the observations on `{}` are inconsistent in themselves",
-                        program.objects[scene.support.ix()].name
-                    )))
-                }
-            };
+            let name = &program.objects[scene.support.ix()].name;
+            let (layout, sightings) = built.map_err(|_| {
+                Inconsistent(if empty {
+                    format!("`{name}` cannot lie within `space` at its size and its `at`")
+                } else {
+                    format!(
+                        "the knowledge or the observations on `{name}` are inconsistent in themselves"
+                    )
+                })
+            })?;
             nets.push(SupportNet {
                 support: scene.support,
                 layout,
