@@ -326,8 +326,8 @@ impl Network {
         self.stn.constrain(as_, bs, Range::exact(0))?;
         self.stn.constrain(ae, be, Range::exact(0))?;
         // The alias's points now equal the target's and are never read again.
-        self.stn.freeze(as_);
-        self.stn.freeze(ae);
+        self.stn.freeze(as_, bs);
+        self.stn.freeze(ae, be);
         self.nodes[n as usize].alias = Some(target);
         self.trail.push(Undo::Alias(n));
         self.set_supported(n);

@@ -30,6 +30,28 @@ impl TimePoint {
     }
 }
 
+/// What posted an edge: an id the network's owner gives meaning to (the planner: the
+/// decisions a constraint rests on). [`Cause::ROOT`] is the problem itself.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Cause(pub u32);
+
+impl Cause {
+    /// The problem itself: what holds whatever is decided.
+    pub const ROOT: Cause = Cause(0);
+}
+
+/// An edge as posted: `t(to) − t(from) ≤ w`, what posted it, and the next edge out of `from`.
+#[derive(Clone, Copy, Debug)]
+struct Posted {
+    to: u32,
+    w: i32,
+    cause: Cause,
+    next_out: u32,
+}
+
+/// No edge (end of an out-list).
+const NO_EDGE: u32 = u32::MAX;
+
 /// A position in the trail to come back to with [`Stn::restore`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub struct Checkpoint(usize);
@@ -53,8 +75,9 @@ pub const MAX_HORIZON: i64 = 1 << 29;
 /// points, 512 MiB at this size. Planning stops before it ([`crate::budget::Limit`]).
 pub const MAX_POINTS: usize = 8192;
 
-/// One trail entry: a cell and its old value; or (cell == u32::MAX) "a point was added", or
-/// (cell == u32::MAX - 1) "point `old` was frozen".
+/// One trail entry: a cell and its old value; or (cell == u32::MAX) "a point was added",
+/// (cell == u32::MAX - 1) "point `old` was frozen", or (cell == u32::MAX - 2) "an edge out of
+/// point `old` was posted".
 ///
 /// Stamps need no restoring: epochs only grow, and restoring starts a new one, so a stamp left
 /// by an undone change never equals the epoch in force.
@@ -66,6 +89,7 @@ struct Entry {
 
 const POINT_ADDED: u32 = u32::MAX;
 const POINT_FROZEN: u32 = u32::MAX - 1;
+const EDGE_POSTED: u32 = u32::MAX - 2;
 
 /// A simple temporal network with incremental all-pairs propagation and trail-based undo.
 #[derive(Clone, Debug)]
@@ -85,6 +109,27 @@ pub struct Stn {
     rows: Vec<u32>,
     cols: Vec<u32>,
     vals: Vec<i32>,
+    /// Every edge that tightened a distance when posted, for [`Stn::explain`].
+    posted: Vec<Posted>,
+    /// Per point: its last posted out-edge (an index into `posted`), or [`NO_EDGE`].
+    out_head: Vec<u32>,
+    /// Per frozen point: the point it was made equal to.
+    same_as: Vec<u32>,
+    /// What the edges posted now are caused by.
+    cause: Cause,
+    /// Scratch of [`Stn::explain`]: the edge by which each point was reached, and a stamp.
+    search: std::cell::RefCell<ExplainScratch>,
+}
+
+/// Reused space of the search [`Stn::explain`] makes.
+#[derive(Clone, Debug, Default)]
+struct ExplainScratch {
+    /// Per point: the stamp of the search that reached it.
+    seen: Vec<u32>,
+    /// Per point: the point and edge it was reached by.
+    via: Vec<(u32, u32)>,
+    queue: Vec<u32>,
+    stamp: u32,
 }
 
 impl Stn {
@@ -111,7 +156,22 @@ impl Stn {
             rows: Vec::new(),
             cols: Vec::new(),
             vals: Vec::new(),
+            posted: Vec::new(),
+            out_head: vec![NO_EDGE; cap],
+            same_as: vec![0; cap],
+            cause: Cause::ROOT,
+            search: Default::default(),
         }
+    }
+
+    /// The cause recorded with every edge posted from now on.
+    pub fn set_cause(&mut self, c: Cause) {
+        self.cause = c;
+    }
+
+    /// The cause recorded with the edges posted now.
+    pub fn cause(&self) -> Cause {
+        self.cause
     }
 
     /// The horizon: every point lies in `[0, horizon]`.
@@ -136,6 +196,7 @@ impl Stn {
         self.d.len() * size_of::<i32>()
             + self.stamps.len() * size_of::<u32>()
             + self.trail.len() * size_of::<Entry>()
+            + self.posted.len() * size_of::<Posted>()
     }
 
     #[inline]
@@ -181,12 +242,34 @@ impl Stn {
         }
         self.d[p * self.cap + p] = 0;
         self.frozen[p] = false;
+        self.out_head[p] = NO_EDGE;
         self.n += 1;
         self.trail.push(Entry {
             cell: POINT_ADDED,
             old: 0,
         });
+        // Every point lies in [0, horizon]: two edges of the problem's own.
+        if p > 0 {
+            self.record(0, p as u32, h, Cause::ROOT);
+            self.record(p as u32, 0, 0, Cause::ROOT);
+        }
         TimePoint(p as u32)
+    }
+
+    /// Records a posted edge `t(to) − t(from) ≤ w` for [`Stn::explain`].
+    fn record(&mut self, from: u32, to: u32, w: i32, cause: Cause) {
+        let i = self.posted.len() as u32;
+        self.posted.push(Posted {
+            to,
+            w,
+            cause,
+            next_out: self.out_head[from as usize],
+        });
+        self.out_head[from as usize] = i;
+        self.trail.push(Entry {
+            cell: EDGE_POSTED,
+            old: from as i32,
+        });
     }
 
     fn grow(&mut self) {
@@ -204,7 +287,7 @@ impl Stn {
         // Trail entries name cells by their index in the matrix: re-index them too.
         let old = self.cap;
         for e in &mut self.trail {
-            if e.cell < POINT_FROZEN {
+            if e.cell < EDGE_POSTED {
                 let (i, j) = (e.cell as usize / old, e.cell as usize % old);
                 e.cell = (i * cap + j) as u32;
             }
@@ -217,6 +300,8 @@ impl Stn {
         self.d = d;
         self.stamps = stamps;
         self.frozen.resize(cap, false);
+        self.out_head.resize(cap, NO_EDGE);
+        self.same_as.resize(cap, 0);
         self.cap = cap;
     }
 
@@ -234,6 +319,10 @@ impl Stn {
                 self.n -= 1;
             } else if e.cell == POINT_FROZEN {
                 self.frozen[e.old as usize] = false;
+            } else if e.cell == EDGE_POSTED {
+                if let Some(edge) = self.posted.pop() {
+                    self.out_head[e.old as usize] = edge.next_out;
+                }
             } else {
                 self.d[e.cell as usize] = e.old;
             }
@@ -242,11 +331,12 @@ impl Stn {
     }
 
     /// Stops keeping `p`'s row and column up to date, to save the work. Only for a point made
-    /// equal to another one (which stands for it in every shortest path), and never queried or
+    /// equal to `same_as` (which stands for it in every shortest path), and never queried or
     /// constrained again; undone by [`Stn::restore`] like any change.
-    pub fn freeze(&mut self, p: TimePoint) {
+    pub fn freeze(&mut self, p: TimePoint, same_as: TimePoint) {
         if !self.frozen[p.ix()] {
             self.frozen[p.ix()] = true;
+            self.same_as[p.ix()] = same_as.0;
             self.trail.push(Entry {
                 cell: POINT_FROZEN,
                 old: p.0 as i32,
@@ -331,6 +421,7 @@ impl Stn {
         }
         // Here -H <= -d(v,u) <= w < d(u,v) <= H, so w fits an i32 and so do the sums below.
         let w = w as i32;
+        self.record(u.0, v.0, w, self.cause);
         let n = self.n;
         let cap = self.cap;
         self.rows.clear();
@@ -379,6 +470,73 @@ impl Stn {
         Ok(())
     }
 
+    /// The point standing for `p` in the matrix: `p`, or what a frozen `p` was made equal to.
+    fn live(&self, mut p: u32) -> usize {
+        while self.frozen[p as usize] {
+            p = self.same_as[p as usize];
+        }
+        p as usize
+    }
+
+    /// Why `t(y) − t(x) ≤ d(x, y)`: calls `f` with the cause of every edge on a shortest path
+    /// of posted edges from `x` to `y` (the points' bounds are edges of [`Cause::ROOT`]).
+    /// A refused constraint ([`Inconsistent`] `from → to`, `bound`) is explained by the path
+    /// from `to` to `from`, which with it closes a negative cycle. Returns `false` if no such
+    /// path is found (a network changed outside this type's methods): the caller must then
+    /// assume every cause.
+    pub fn explain(&self, x: TimePoint, y: TimePoint, f: &mut dyn FnMut(Cause)) -> bool {
+        let (x, y) = (x.0, y.0);
+        let target = self.live(y);
+        let dist = |p: u32| self.at(self.live(p), target);
+        let mut s = self.search.borrow_mut();
+        let s = &mut *s;
+        s.seen.resize(self.n, 0);
+        s.via.resize(self.n, (0, 0));
+        s.stamp = s.stamp.wrapping_add(1);
+        if s.stamp == 0 {
+            s.seen.iter_mut().for_each(|v| *v = 0);
+            s.stamp = 1;
+        }
+        let stamp = s.stamp;
+        s.queue.clear();
+        s.queue.push(x);
+        s.seen[x as usize] = stamp;
+        // Breadth first over the tight edges (w + d(to, y) = d(from, y)): every path of them
+        // from x to y is a shortest one.
+        let mut head = 0;
+        let mut found = x == y;
+        while head < s.queue.len() && !found {
+            let a = s.queue[head];
+            head += 1;
+            let da = dist(a);
+            let mut e = self.out_head[a as usize];
+            while e != NO_EDGE {
+                let edge = self.posted[e as usize];
+                let b = edge.to;
+                if s.seen[b as usize] != stamp && edge.w + dist(b) == da {
+                    s.seen[b as usize] = stamp;
+                    s.via[b as usize] = (a, e);
+                    if b == y {
+                        found = true;
+                        break;
+                    }
+                    s.queue.push(b);
+                }
+                e = edge.next_out;
+            }
+        }
+        if !found {
+            return false;
+        }
+        let mut p = y;
+        while p != x {
+            let (a, e) = s.via[p as usize];
+            f(self.posted[e as usize].cause);
+            p = a;
+        }
+        true
+    }
+
     /// The earliest-time solution: every point at its lower bound (a solution of any
     /// consistent network).
     pub fn earliest(&self, p: TimePoint) -> i64 {
@@ -389,6 +547,101 @@ impl Stn {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::temporal::conformance::floyd_warshall;
+    use proptest::prelude::*;
+
+    /// The edges among `posted` whose causes `stn.explain(x, y)` names (edge `i` posted with
+    /// cause `i + 1`; the points' bounds, cause 0, the reference adds by itself).
+    fn explaining(
+        stn: &Stn,
+        posted: &[(usize, usize, i64)],
+        x: usize,
+        y: usize,
+    ) -> Vec<(usize, usize, i64)> {
+        let mut causes = Vec::new();
+        let found = stn.explain(TimePoint(x as u32), TimePoint(y as u32), &mut |c| {
+            causes.push(c.0)
+        });
+        assert!(found, "a path from {x} to {y}");
+        causes
+            .into_iter()
+            .filter(|&c| c > 0)
+            .map(|c| posted[c as usize - 1])
+            .collect()
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(256))]
+        #[test]
+        fn explanations_are_paths_that_alone_give_the_distance_or_the_refusal(
+            n in 2usize..8,
+            script in proptest::collection::vec((0usize..8, 0usize..8, -30i64..30, any::<bool>()), 1..30),
+        ) {
+            let h = 50;
+            let mut stn = Stn::new(h);
+            for _ in 1..n {
+                stn.add_point();
+            }
+            // Every edge as posted (refused ones too, to keep indices = causes - 1).
+            let mut posted: Vec<(usize, usize, i64)> = Vec::new();
+            let mut frozen = vec![false; n];
+            let half = script.len() / 2;
+            let mut mark = None;
+            for (k, (u, v, w, freeze)) in script.into_iter().enumerate() {
+                if k == half {
+                    mark = Some((stn.checkpoint(), posted.len(), frozen.clone()));
+                }
+                let (u, v) = (u % n, v % n);
+                if u == v || frozen[u] || frozen[v] {
+                    continue;
+                }
+                let i = posted.len();
+                posted.push((u, v, w));
+                stn.set_cause(Cause(i as u32 + 1));
+                match stn.add_edge(TimePoint(u as u32), TimePoint(v as u32), w) {
+                    Err(e) => {
+                        // The path from the refused edge's head back to its tail, with it, is
+                        // already inconsistent on its own.
+                        let mut sub = explaining(&stn, &posted, e.to.0 as usize, e.from.0 as usize);
+                        sub.push((u, v, w));
+                        prop_assert!(floyd_warshall(n, h, &sub).is_none(), "{sub:?}");
+                    }
+                    Ok(()) if freeze && u != 0 => {
+                        // Make u equal to v, freeze u: later paths may pass through it.
+                        let i = posted.len();
+                        posted.push((v, u, -w));
+                        stn.set_cause(Cause(i as u32 + 1));
+                        if stn.add_edge(TimePoint(v as u32), TimePoint(u as u32), -w).is_ok() && w == 0 {
+                            stn.freeze(TimePoint(u as u32), TimePoint(v as u32));
+                            frozen[u] = true;
+                        }
+                    }
+                    Ok(()) => {}
+                }
+            }
+            let check = |stn: &Stn, frozen: &[bool], upto: usize| -> Result<(), TestCaseError> {
+                for x in 0..n {
+                    for y in 0..n {
+                        if frozen[x] || frozen[y] {
+                            continue;
+                        }
+                        let sub = explaining(stn, &posted[..upto], x, y);
+                        let reference = floyd_warshall(n, h, &sub);
+                        prop_assert!(reference.is_some());
+                        let d = reference.map_or(i64::MAX, |d| d[x][y]);
+                        prop_assert_eq!(d, stn.distance(TimePoint(x as u32), TimePoint(y as u32)), "{:?}", sub);
+                    }
+                }
+                Ok(())
+            };
+            check(&stn, &frozen, posted.len())?;
+            // Undone: the explanations name only what is left.
+            if let Some((cp, upto, was_frozen)) = mark {
+                stn.restore(cp);
+                check(&stn, &was_frozen, upto)?;
+            }
+        }
+    }
 
     #[test]
     fn a_frozen_alias_leaves_every_other_distance_exact() {
@@ -399,7 +652,7 @@ mod tests {
         stn.constrain(a, alias, Range::exact(0)).unwrap();
         stn.constrain(alias, b, Range::new(3, 9)).unwrap();
         let cp = stn.checkpoint();
-        stn.freeze(alias);
+        stn.freeze(alias, a);
         stn.constrain(a, b, Range::new(5, 6)).unwrap();
         assert_eq!(stn.distance(a, b), 6);
         assert_eq!(stn.distance(b, a), -5);
@@ -422,7 +675,7 @@ mod tests {
         let b = stn.add_point();
         stn.constrain(a, b, Range::exact(0)).unwrap();
         let cp = stn.checkpoint();
-        stn.freeze(b);
+        stn.freeze(b, a);
         let more: Vec<_> = (0..20).map(|_| stn.add_point()).collect();
         stn.constrain(a, more[19], Range::new(1, 5)).unwrap();
         stn.restore(cp);
