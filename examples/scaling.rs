@@ -1,7 +1,8 @@
 //! Prints one problem of the scaling family: `cargo run --example scaling -- 8 > s8.spl`,
 //! then `spatula plan s8.spl`; `-- 8 2` for two arms, `-- 8 --crowded` for the crowded family,
 //! `-- 8 --held` for the held family, `-- 12 --random 16` for random crowded table 16 with 12
-//! objects (`--width`, `--max-size`).
+//! objects (`--width`, `--max-size`), `-- 16 --behind` for a resource no order fixes behind 16
+//! independent choices.
 
 #[path = "support/scaling_family.rs"]
 mod scaling_family;
@@ -24,6 +25,9 @@ struct Cli {
     /// The held family instead: the place of the object in hand is taken by one that adheres
     #[arg(long, conflicts_with = "random")]
     held: bool,
+    /// The resource family instead: a lift that no order fits behind N independent choices
+    #[arg(long, conflicts_with_all = ["crowded", "held", "random"])]
+    behind: bool,
     /// A random crowded table instead, from this seed (N objects, one in hand)
     #[arg(long, value_name = "SEED")]
     random: Option<u64>,
@@ -48,6 +52,8 @@ fn main() {
                 std::process::exit(2);
             }
         }
+    } else if cli.behind {
+        scaling_family::behind_choices(cli.n)
     } else if cli.crowded {
         scaling_family::crowded(cli.n, cli.arms)
     } else if cli.held {

@@ -136,6 +136,33 @@ proptest! {
     }
 
     #[test]
+    fn backjumping_finds_the_same_plan_in_no_more_nodes(pb in problem()) {
+        // It only skips choices that played no part in a failure: what it leaves out holds no
+        // plan, so the first plan found is the same, and so is the answer.
+        let text = pb.text();
+        let p = program(&text);
+        let options = |chronological| Options {
+            timeout: Some(LIMIT),
+            chronological,
+            ..Options::default()
+        };
+        let jumping = report(&plan(&p, &options(false)));
+        let chronological = report(&plan(&p, &options(true)));
+        if jumping["status"] != "timeout" && chronological["status"] != "timeout" {
+            prop_assert_eq!(&jumping["status"], &chronological["status"], "{}", text);
+            let nodes = |v: &Value| v["stats"]["search_nodes"].as_u64().unwrap_or(u64::MAX);
+            prop_assert!(nodes(&jumping) <= nodes(&chronological), "{} > {}\n{}", nodes(&jumping), nodes(&chronological), text);
+            if jumping["status"] == "plan" {
+                let strip = |mut v: Value| {
+                    v.as_object_mut().map(|o| o.remove("stats"));
+                    v
+                };
+                prop_assert_eq!(strip(jumping), strip(chronological), "{}", text);
+            }
+        }
+    }
+
+    #[test]
     fn a_time_out_is_never_reported_as_infeasible(pb in problem()) {
         let p = program(&pb.text());
         let full = planned(&p, LIMIT);

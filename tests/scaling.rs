@@ -275,3 +275,73 @@ fn a_second_arm_never_loses_a_plan_or_adds_a_move() {
     }
     assert!(planned >= 16, "only {planned} tables planned with one arm");
 }
+
+/// `plan` on `text` through the library, with or without backjumping (20-s limit).
+fn plan_lib(text: &str, chronological: bool) -> serde_json::Value {
+    let program = spatula_core::lang::read(&[spatula_core::lang::Source::new("t.spl", text)])
+        .unwrap_or_else(|e| panic!("{e}"));
+    let options = spatula_core::plan::Options {
+        timeout: Some(std::time::Duration::from_secs(20)),
+        chronological,
+        ..Default::default()
+    };
+    spatula_core::plan::json::report(&spatula_core::plan::plan(&program, &options))
+}
+
+fn nodes(v: &serde_json::Value) -> u64 {
+    v["stats"]["search_nodes"].as_u64().unwrap_or(u64::MAX)
+}
+
+#[test]
+fn a_resource_no_order_fixes_is_refuted_past_the_choices_it_does_not_rest_on() {
+    // k independent choices, then a lift the busy arm cannot fit: the failure rests on none
+    // of the k choices, so the search does not try their 2^k combinations.
+    for k in [0usize, 2, 4, 8, 16] {
+        let text = scaling_family::behind_choices(k);
+        let (_, run, plan) = plan_text(&format!("behind_{k}"), &text, &["--explain-ms", "0"]);
+        assert_eq!(
+            plan["status"], "infeasible",
+            "k = {k}: {plan}\n{}",
+            run.stderr
+        );
+        assert!(
+            nodes(&plan) <= k as u64 + 4,
+            "k = {k}: {} nodes",
+            nodes(&plan)
+        );
+        let reason = plan["reason"].as_str().unwrap_or_default();
+        assert!(reason.starts_with("resource arm"), "k = {k}: {reason}");
+    }
+    // Chronologically, every combination is tried under each lift.
+    let slow = plan_lib(&scaling_family::behind_choices(8), true);
+    assert_eq!(slow["status"], "infeasible");
+    assert!(nodes(&slow) >= 3 << 8, "{} nodes", nodes(&slow));
+}
+
+#[test]
+fn backjumping_changes_no_plan_on_random_crowded_tables() {
+    // What it skips holds no plan: the first plan found is the same one, in no more nodes.
+    let mut compared = 0;
+    for seed in 1..=12 {
+        for arms in [1, 2] {
+            let Some(text) = scaling_family::random_table(seed, 8, arms, 34, 10) else {
+                continue;
+            };
+            let (jump, chrono) = (plan_lib(&text, false), plan_lib(&text, true));
+            assert_eq!(
+                jump["status"], chrono["status"],
+                "seed {seed}, {arms} arm(s)"
+            );
+            assert!(nodes(&jump) <= nodes(&chrono), "seed {seed}, {arms} arm(s)");
+            if jump["status"] == "plan" {
+                let strip = |mut v: serde_json::Value| {
+                    v.as_object_mut().map(|o| o.remove("stats"));
+                    v
+                };
+                assert_eq!(strip(jump), strip(chrono), "seed {seed}, {arms} arm(s)");
+                compared += 1;
+            }
+        }
+    }
+    assert!(compared >= 12, "only {compared} plans compared");
+}

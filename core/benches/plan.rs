@@ -1,7 +1,8 @@
 //! Planning time: the paper's five experiments, a larger tidy-up, the scaling family (N
 //! objects each one place off, a robot with one or two arms and its tray) for N = 2 to 128, its
 //! cost per search node, the crowded family (a packed row, half of which shifts sideways to
-//! make room for one more object), the held family and random crowded tables.
+//! make room for one more object), the held family, random crowded tables, and a resource no
+//! order fixes behind independent choices.
 
 use std::time::{Duration, Instant};
 
@@ -36,11 +37,21 @@ fn experiments(c: &mut Criterion) {
 
 /// Benches `plan` on each `(label, program text)` in group `name` (each checked to plan).
 fn family(c: &mut Criterion, name: &str, cases: impl IntoIterator<Item = (String, String)>) {
+    family_with(c, name, cases, assert_plans);
+}
+
+/// As [`family`], each case checked by `check` first (to plan, or to have no plan).
+fn family_with(
+    c: &mut Criterion,
+    name: &str,
+    cases: impl IntoIterator<Item = (String, String)>,
+    check: impl Fn(&Program),
+) {
     let mut group = c.benchmark_group(name);
     group.sample_size(10);
     for (label, text) in cases {
         let p = program(&[&text]);
-        assert_plans(&p);
+        check(&p);
         group.bench_with_input(BenchmarkId::from_parameter(label), &p, |b, p| {
             b.iter(|| black_box(plan(p, &Options::default())))
         });
@@ -120,8 +131,24 @@ fn random_tables(c: &mut Criterion) {
     }
 }
 
+fn behind_choices(c: &mut Criterion) {
+    // A resource no order fixes behind k independent choices (no plan): chronological search
+    // takes about 5 * 2^k nodes (327 678 at k = 16), backjumping k + 3.
+    let cases = [4usize, 8, 16, 32].map(|k| (k.to_string(), scaling_family::behind_choices(k)));
+    family_with(c, "plan/behind-choices", cases, |p| {
+        assert!(
+            matches!(
+                plan(p, &Options::default()).outcome,
+                Outcome::Infeasible { .. }
+            ),
+            "the family has no plan"
+        )
+    });
+}
+
 criterion_group!(
     benches,
+    behind_choices,
     experiments,
     scaling,
     per_node,

@@ -6,7 +6,8 @@
 //! can only go where an object lies that adheres where it is, so the fewest moves that
 //! adherence asks for are never enough. Random crowded tables ([`random_table`]): objects of
 //! random sizes seen at random on a small table, each with a random region the knowledge allows
-//! it, and one more in hand to put down.
+//! it, and one more in hand to put down. A resource no order fixes, behind independent
+//! choices ([`behind_choices`]).
 
 /// The whole program (domain and problem) for `n` objects and a robot with `arms` arms.
 pub fn problem(n: usize, arms: u32) -> String {
@@ -131,6 +132,36 @@ pub fn held(n: usize, arms: u32) -> String {
          fluent held: holding(cup1) [[0,0],[1,inf)] uses arm 1, located(cup1) 1\n\
          goal g: on(cup1, shelf1)\n",
     );
+    s
+}
+
+/// The family made to defeat chronological backtracking on a resource: `k` people to greet,
+/// each in one of two ways (`wave`, `nod`: independent choices, taken first since they have
+/// the fewest resolvers), and a box to lift in one of three ways, each with the arm, which a
+/// holding keeps busy to the horizon: no order fixes it. There is no plan; the failure rests
+/// on none of the `k` choices, and a chronological search tries all `2^k` combinations of
+/// them under each of the three lifts.
+pub fn behind_choices(k: usize) -> String {
+    let mut s = String::from("horizon 1000\nresource arm = 1\n");
+    for op in ["wave", "nod"] {
+        s.push_str(&format!(
+            "operator {op}(?who)\n  duration [2, inf)\n  achieves g: greeted(?who)\n  this meets g\nend\n"
+        ));
+    }
+    for op in ["lift", "heave", "hoist"] {
+        s.push_str(&format!(
+            "operator {op}(?x)\n  duration [5, 5]\n  uses arm 1\n  achieves l: lifted(?x)\n  this meets l\nend\n"
+        ));
+    }
+    s.push_str(
+        "concept person\nconcept box\nobject box1 : box\n\
+         fluent busy: holding(box1) [[0,0],[1000,1000]] uses arm 1\ngoal up: lifted(box1)\n",
+    );
+    for i in 0..k {
+        s.push_str(&format!(
+            "object p{i} : person\ngoal hello{i}: greeted(p{i})\n"
+        ));
+    }
     s
 }
 

@@ -17,6 +17,7 @@
 
 use super::conflict::Resolver;
 use super::network::{NodeId, NodeKind, Origin};
+use super::reason::Levels;
 use super::{transit, Planner};
 use crate::model::{Arg, GroundAtom, ObjectId, OperatorId, Part, Usage, UsageTemplate};
 use crate::temporal::allen::{End, Range};
@@ -121,6 +122,31 @@ pub fn resolvers(p: &Planner, goal: NodeId, out: &mut Vec<Resolver>) {
             }
         }
     }
+}
+
+/// Adds to `why` the levels on which it rests that open goal `goal` is there and has no
+/// unification but those [`resolvers`] lists: what made the goal, and for every other fluent of
+/// its atom, the unification that made it an alias or why it cannot be the goal's interval.
+/// (Its expansions depend on the goal alone and on which fluents there are: a state with
+/// fewer decisions has no more of them.) `false` when a reason is not found.
+pub fn explain(p: &Planner, goal: NodeId, why: &mut Levels) -> bool {
+    let Some(atom) = atom_of(p, goal) else {
+        return false;
+    };
+    p.net.add_cause(p.net.nodes[goal as usize].cause, why);
+    let mut found = true;
+    for (i, n) in p.net.nodes.iter().enumerate() {
+        let i = i as NodeId;
+        if i == goal || !matches!(&n.kind, NodeKind::Fluent(a) if a == atom) {
+            continue;
+        }
+        if n.alias.is_some() {
+            p.net.add_cause(n.alias_cause, why);
+        } else if !p.net.may_be_equal(goal, i) {
+            found &= p.net.explain_not_equal(goal, i, why);
+        }
+    }
+    found
 }
 
 /// Objects that can fill parameter `k` of operator `op`: those found at the same argument

@@ -19,6 +19,7 @@
 //! for the fluent they were unified with. `O(n + links)` per instance.
 
 use super::network::{Instance, Network, NodeId};
+use super::reason::Levels;
 
 /// The chains of one instance's users: for each user (by local index) the first and last
 /// user of its chain. Keeps its buffers from call to call.
@@ -55,7 +56,7 @@ impl Chains {
         self.next.resize(n, NONE);
         self.forked.clear();
         self.forked.resize(n, false);
-        for &(a, b) in net.meets() {
+        for &(a, b, _) in net.meets() {
             let (a, b) = (net.root(a), net.root(b));
             let (ka, kb) = (self.local[a as usize], self.local[b as usize]);
             if ka == NONE || kb == NONE || ka == kb || users[ka as usize].1 != users[kb as usize].1
@@ -119,6 +120,41 @@ impl Chains {
     /// The first and last user of the chain of the user at local index `k`.
     pub fn ends(&self, k: usize) -> (NodeId, NodeId) {
         self.ends[k]
+    }
+
+    /// Adds to `why` the levels on which the job of local user `k` rests: what made each of
+    /// its users, each `meets` that links two of them, each unification that maps a linked
+    /// node to one of them. (Its users as one continuous use of the resource: what the
+    /// resource resolvers' completeness argument needs.)
+    pub fn explain_job(&self, net: &Network, inst: &Instance, k: usize, why: &mut Levels) {
+        let (head, last) = self.ends[k];
+        let Some(mut at) = inst.users.iter().position(|&(u, _)| u == head) else {
+            return;
+        };
+        let mut members: Vec<NodeId> = Vec::new();
+        loop {
+            let u = inst.users[at].0;
+            members.push(u);
+            net.add_cause(net.nodes[u as usize].cause, why);
+            if let Some(&c) = inst.user_causes.get(at) {
+                net.add_cause(c, why);
+            }
+            if u == last || self.next[at] == NONE {
+                break;
+            }
+            at = self.next[at] as usize;
+        }
+        if members.len() < 2 {
+            return;
+        }
+        for &(a, b, cause) in net.meets() {
+            let (ra, rb) = (net.root(a), net.root(b));
+            if members.contains(&ra) && members.contains(&rb) {
+                net.add_cause(cause, why);
+                net.explain_root(a, why);
+                net.explain_root(b, why);
+            }
+        }
     }
 
     /// The job precedence for "the job of local user `a` before the job of local user `b`":

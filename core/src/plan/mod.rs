@@ -42,6 +42,7 @@ pub(crate) mod fixtures;
 pub mod json;
 pub mod network;
 pub mod overlaps;
+pub mod reason;
 pub mod resource;
 pub mod search;
 pub mod transit;
@@ -74,6 +75,10 @@ pub struct Options {
     /// Stop with [`Outcome::Stopped`] when the temporal network and its undo trail hold more
     /// bytes than this; `None`: [`crate::budget::DEFAULT_MEMORY`].
     pub memory: Option<usize>,
+    /// Backtrack chronologically instead of jumping back past choices that played no part in
+    /// a failure ([`Planner::backjump`]): the same plan, found in as many nodes or more. For
+    /// comparisons and tests.
+    pub chronological: bool,
 }
 
 impl Options {
@@ -201,6 +206,9 @@ pub struct Planner<'p> {
     /// Whether an action may put an object down on a bounded support to pick it up again
     /// ([`transit`]); every bounded support then has its layout, the empty ones too.
     pub transit: bool,
+    /// Whether the search jumps back past choices that played no part in a failure
+    /// ([`search::run`]); off, it backtracks chronologically. On by default.
+    pub backjump: bool,
 }
 
 /// Why the initial network could not be built.
@@ -222,7 +230,10 @@ pub fn plan(program: &Program, options: &Options) -> Report {
         SetupError::Stopped(limit) => Outcome::Stopped(limit, Progress::default()),
     };
     let run = |transit: bool| match Planner::build(program, options.budget(started), transit) {
-        Ok(mut planner) => search::run(&mut planner),
+        Ok(mut planner) => {
+            planner.backjump = !options.chronological;
+            search::run(&mut planner)
+        }
         Err(e) => Report {
             outcome: outcome(e),
             stats: Stats::default(),
@@ -330,6 +341,7 @@ impl<'p> Planner<'p> {
             budget,
             ends: crate::world::effects::Deletes::of(program),
             transit,
+            backjump: true,
         };
         let h = program.horizon;
         let bad = |what: &str, label: &str| {

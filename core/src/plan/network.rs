@@ -6,10 +6,11 @@
 //! checkpoint is a handful of integers and backtracking costs what the node changed.
 
 use super::overlaps::{PairSet, PairUndo};
+use super::reason::{Levels, Reasons};
 use crate::model::{GroundAtom, ObjectId, OperatorId, Program, ResourceId};
 use crate::spatial::layout::{Layout, LayoutCheckpoint, RectVars, Side};
 use crate::temporal::allen::Range;
-use crate::temporal::stn::{Checkpoint, Inconsistent, Stn, TimePoint};
+use crate::temporal::stn::{Cause, Checkpoint, Inconsistent, Stn, TimePoint};
 
 /// A node of the network: a fluent or an action, by index.
 pub type NodeId = u32;
@@ -87,6 +88,10 @@ pub struct Node {
     pub supported: bool,
     /// When unified with another fluent: that fluent (this node then only aliases it).
     pub alias: Option<NodeId>,
+    /// What brought it into the network (the decision that made it, or the problem).
+    pub cause: Cause,
+    /// When unified: what unified it.
+    pub alias_cause: Cause,
 }
 
 /// A dense id for a ground resource instance (`arm`, `located(cup1)`).
@@ -103,6 +108,8 @@ pub struct Instance {
     pub capacity: i64,
     /// Users and amounts.
     pub users: Vec<(NodeId, i64)>,
+    /// What made each of `users` a user (the decision that posted the use, or the problem).
+    pub user_causes: Vec<Cause>,
     /// Pairs of users that may still overlap (local indices into `users`).
     pub pairs: PairSet,
 }
@@ -163,6 +170,7 @@ enum Undo {
     Pair(PairUndo),
     Hints(u32),
     Meets,
+    Reason,
 }
 
 /// A checkpoint of the whole network.
@@ -190,8 +198,11 @@ pub struct Network {
     pub implied: u32,
     trail: Vec<Undo>,
     layout_marks: Vec<LayoutCheckpoint>,
-    /// `(a, b)`: node `a` ends exactly when node `b` starts, as an operator said (`meets`).
-    meets: Vec<(NodeId, NodeId)>,
+    /// `(a, b, cause)`: node `a` ends exactly when node `b` starts, as an operator said
+    /// (`meets`), and what posted it.
+    meets: Vec<(NodeId, NodeId, Cause)>,
+    /// The derived causes (sets of decision levels) of what was posted.
+    reasons: Reasons,
 }
 
 impl Network {
@@ -213,6 +224,7 @@ impl Network {
             trail: Vec::new(),
             layout_marks: Vec::new(),
             meets: Vec::new(),
+            reasons: Reasons::default(),
         }
     }
 
@@ -253,6 +265,7 @@ impl Network {
                 Undo::Alias(n) => self.nodes[n as usize].alias = None,
                 Undo::UserAdded(i) => {
                     self.instances[i as usize].users.pop();
+                    self.instances[i as usize].user_causes.pop();
                 }
                 Undo::InstanceAdded => {
                     self.instances.pop();
@@ -267,6 +280,7 @@ impl Network {
                 Undo::Meets => {
                     self.meets.pop();
                 }
+                Undo::Reason => self.reasons.pop(),
             }
         }
     }
@@ -298,6 +312,8 @@ impl Network {
             parent,
             supported,
             alias: None,
+            cause: self.stn.cause(),
+            alias_cause: Cause::ROOT,
         });
         self.trail.push(Undo::NodeAdded);
         (self.nodes.len() - 1) as NodeId
@@ -329,6 +345,7 @@ impl Network {
         self.stn.freeze(as_, bs);
         self.stn.freeze(ae, be);
         self.nodes[n as usize].alias = Some(target);
+        self.nodes[n as usize].alias_cause = self.stn.cause();
         self.trail.push(Undo::Alias(n));
         self.set_supported(n);
         Ok(())
@@ -353,6 +370,7 @@ impl Network {
             args: args.to_vec(),
             capacity: program.resources[resource.ix()].capacity,
             users: Vec::new(),
+            user_causes: Vec::new(),
             pairs: PairSet::default(),
         });
         self.trail.push(Undo::InstanceAdded);
@@ -362,6 +380,8 @@ impl Network {
     /// Records that `n` uses `amount` of instance `i`.
     pub fn add_user(&mut self, i: InstanceId, n: NodeId, amount: i64) {
         self.instances[i as usize].users.push((n, amount));
+        let cause = self.stn.cause();
+        self.instances[i as usize].user_causes.push(cause);
         self.trail.push(Undo::UserAdded(i));
     }
 
@@ -390,12 +410,12 @@ impl Network {
     /// Records that node `a` ends exactly when node `b` starts (an operator's `meets`), for
     /// [`super::chains::Chains`].
     pub fn note_meets(&mut self, a: NodeId, b: NodeId) {
-        self.meets.push((a, b));
+        self.meets.push((a, b, self.stn.cause()));
         self.trail.push(Undo::Meets);
     }
 
-    /// Every `meets` recorded on the way to this state.
-    pub fn meets(&self) -> &[(NodeId, NodeId)] {
+    /// Every `meets` recorded on the way to this state, with what posted it.
+    pub fn meets(&self) -> &[(NodeId, NodeId, Cause)] {
         &self.meets
     }
 
@@ -410,6 +430,15 @@ impl Network {
         if !self.flags[k] {
             self.flags[k] = true;
             self.trail.push(Undo::Flag(k as u32));
+        }
+    }
+
+    /// Adds to `out` the levels that make `n` stand for [`Network::root`]`(n)`: the
+    /// unifications on the way.
+    pub fn explain_root(&self, mut n: NodeId, out: &mut Levels) {
+        while let Some(a) = self.nodes[n as usize].alias {
+            self.reasons.add_to(self.nodes[n as usize].alias_cause, out);
+            n = a;
         }
     }
 
@@ -438,6 +467,21 @@ impl Network {
             && nonneg(b.end, a.end)
     }
 
+    /// Adds to `out` the levels why `a` and `b` cannot be the same interval (when
+    /// [`Network::may_be_equal`] says so); `false` if they are not found.
+    pub fn explain_not_equal(&self, a: NodeId, b: NodeId, out: &mut Levels) -> bool {
+        let (a, b) = (&self.nodes[a as usize], &self.nodes[b as usize]);
+        [
+            (a.start, b.start),
+            (b.start, a.start),
+            (a.end, b.end),
+            (b.end, a.end),
+        ]
+        .into_iter()
+        .find(|&(x, y)| self.stn.distance_at_most(x, y, -1))
+        .is_some_and(|(x, y)| self.explain_distance(x, y, out))
+    }
+
     /// The room `a` before `b` (a ends no later than b starts) would leave: the longest
     /// `b.start - a.end` may be, exactly ([`crate::temporal::stn::Stn::room`]). Negative:
     /// impossible.
@@ -456,6 +500,48 @@ impl Network {
     pub fn precede(&mut self, a: NodeId, b: NodeId) -> Result<(), Inconsistent> {
         let (ae, bs) = (self.nodes[a as usize].end, self.nodes[b as usize].start);
         self.stn.constrain(ae, bs, Range::at_least(0))
+    }
+
+    /// Posts what follows as caused by `c` (nodes made and temporal edges posted).
+    pub fn set_cause(&mut self, c: Cause) {
+        self.stn.set_cause(c);
+    }
+
+    /// A cause standing for `levels` (undone with the rest on restore).
+    pub fn derive(&mut self, levels: &Levels) -> Cause {
+        let (c, made) = self.reasons.derive(levels);
+        if made {
+            self.trail.push(Undo::Reason);
+        }
+        c
+    }
+
+    /// Adds the levels of cause `c` to `out`.
+    pub fn add_cause(&self, c: Cause, out: &mut Levels) {
+        self.reasons.add_to(c, out);
+    }
+
+    /// Adds to `out` the levels why `t(y) − t(x) ≤ d(x, y)` (the causes on a shortest path);
+    /// `false` if no path was found (the caller must then assume every level).
+    pub fn explain_distance(&self, x: TimePoint, y: TimePoint, out: &mut Levels) -> bool {
+        self.stn.explain(x, y, &mut |c| self.reasons.add_to(c, out))
+    }
+
+    /// Adds to `out` the levels why `a` cannot precede `b` (its [`Network::precedence_slack`]
+    /// is negative); `false` if they are not found.
+    pub fn explain_no_precedence(&self, a: NodeId, b: NodeId, out: &mut Levels) -> bool {
+        let (a, b) = (&self.nodes[a as usize], &self.nodes[b as usize]);
+        if self.stn.lower(a.end) >= self.horizon() {
+            // a lasts to the horizon: d(a.end, origin) = -lower(a.end).
+            return self.explain_distance(a.end, TimePoint::ORIGIN, out);
+        }
+        self.explain_distance(a.end, b.start, out)
+    }
+
+    /// Adds to `out` the levels why the refused constraint `e` could not hold: the path that
+    /// closes a negative cycle with it (its own cause is the caller's to add).
+    pub fn explain_refusal(&self, e: &Inconsistent, out: &mut Levels) -> bool {
+        self.explain_distance(e.to, e.from, out)
     }
 
     /// Bounds of a node's start and end.

@@ -11,6 +11,7 @@
 use super::chains::Chains;
 use super::conflict::Resolver;
 use super::network::{Instance, InstanceId, Network, NodeId};
+use super::reason::Levels;
 
 /// Scratch space of conflict detection, reused from node to node.
 #[derive(Debug, Default)]
@@ -403,6 +404,26 @@ fn local_indices(inst: &Instance, users: &[NodeId]) -> Vec<u32> {
         .filter_map(|&u| inst.users.iter().position(|&(v, _)| v == u))
         .map(|k| k as u32)
         .collect()
+}
+
+/// Adds to `why` the levels on which it rests that the critical set `users` of `inst` has no
+/// resolver but the admissible ones: its jobs (what made them one use each) and, for every
+/// job precedence that cannot hold, why not. `false` when a reason is not found (the caller
+/// must then assume every level).
+pub fn explain(net: &Network, inst: &Instance, users: &[NodeId], why: &mut Levels) -> bool {
+    let mut chains = Chains::default();
+    chains.build(net, inst);
+    let local = local_indices(inst, users);
+    for &k in &local {
+        chains.explain_job(net, inst, k as usize, why);
+    }
+    let mut found = true;
+    for_each_order(&chains, &local, |before, after| {
+        if net.precedence_slack(before, after) < 0 {
+            found &= net.explain_no_precedence(before, after, why);
+        }
+    });
+    found
 }
 
 /// The resolvers of a critical set of instance `inst`: every admissible precedence between

@@ -14,6 +14,7 @@
 
 use super::conflict::{Conflict, Resolver};
 use super::network::{Mark, NodeId, NodeKind};
+use super::reason::{Levels, Reasons};
 use super::{adherence, causal, extract, feasibility, resource};
 use super::{Outcome, Planner, Progress, Report, Stats};
 
@@ -22,6 +23,10 @@ use super::{Outcome, Planner, Progress, Report, Stats};
 struct Scratch {
     resource: resource::Scratch,
     order: Vec<(u32, u32)>,
+    /// The levels the failure at hand rests on.
+    why: Levels,
+    /// Another set of levels, for the reason of one implied resolver or negation.
+    tmp: Levels,
 }
 
 struct Choice {
@@ -31,6 +36,18 @@ struct Choice {
     next: usize,
     /// For an adherence decision: the repair size to offer once these run out.
     next_size: Option<usize>,
+    /// The levels the failures of its branches so far rest on, its own left out.
+    failed: Levels,
+    /// The levels on which it rests that the conflict is there with no other resolvers.
+    base: Levels,
+}
+
+/// What a choice's vectors are made of, kept for the next choice.
+#[derive(Default)]
+struct Spare {
+    resolvers: Vec<Resolver>,
+    failed: Levels,
+    base: Levels,
 }
 
 enum Selection {
@@ -45,11 +62,20 @@ enum Selection {
 }
 
 /// Searches from the planner's initial network, within its budget.
+///
+/// A failure (a conflict with no resolver, a resolver that cannot be posted, a choice whose
+/// resolvers all failed) comes with the set of decision levels it rests on ([`Levels`]: from
+/// the causes of the temporal edges that make the resolvers impossible, and of the nodes and
+/// uses that make the conflict; every level so far where no finer reason is known). The
+/// search goes back to the deepest of them, past choices that played no part (their other
+/// resolvers would fail the same way), and a choice whose resolvers all failed fails for the
+/// union of its branches' reasons: conflict-directed backjumping. With
+/// [`Planner::backjump`] off every failure rests on every level: chronological backtracking.
 pub fn run(p: &mut Planner) -> Report {
     let mut stats = Stats::default();
     let mut stack: Vec<Choice> = Vec::new();
     let mut buf = Scratch::default();
-    let mut spare: Vec<Vec<Resolver>> = Vec::new();
+    let mut spare: Vec<Spare> = Vec::new();
     // Every dead end met, by description: the most frequent one explains an infeasible answer.
     let mut dead_ends: Vec<(String, u32)> = Vec::new();
     let mut note = |p: &Planner, c: &Conflict| {
@@ -69,7 +95,11 @@ pub fn run(p: &mut Planner) -> Report {
         if let Some(limit) = p.budget.exceeded(p.net.stn.len(), p.net.stn.bytes()) {
             return finish(Outcome::Stopped(limit, progress(p, &stack)), stats);
         }
-        match settle(p, &mut buf) {
+        let depth = stack.len() as u32;
+        p.net.set_cause(Reasons::decision(depth));
+        // Whether the node fails, the reason then in `buf.why`.
+        let mut failing = false;
+        match settle(p, &mut buf, depth) {
             Next::Done => {
                 stats.settled = settled(p, &stack);
                 return finish(Outcome::Plan(extract::extract(p)), stats);
@@ -82,31 +112,67 @@ pub fn run(p: &mut Planner) -> Report {
                     stats,
                 );
             }
-            Next::DeadEnd(c) => note(p, &c),
+            Next::DeadEnd(c) => {
+                note(p, &c);
+                failing = true;
+            }
             Next::Pick(conflict) => {
                 let mark = p.net.mark();
-                let mut resolvers = spare.pop().unwrap_or_default();
-                resolvers.clear();
-                let next_size = generate(p, &conflict, &mut resolvers, None);
-                if resolvers.is_empty() {
+                let mut parts = spare.pop().unwrap_or_default();
+                parts.resolvers.clear();
+                parts.failed.clear();
+                parts.base.clear();
+                let next_size = generate(p, &conflict, &mut parts.resolvers, None);
+                if parts.resolvers.is_empty() {
                     note(p, &conflict);
                 }
+                explain_conflict(p, &conflict, depth, &mut parts.base);
                 stack.push(Choice {
                     mark,
                     conflict,
-                    resolvers,
+                    resolvers: parts.resolvers,
                     next: 0,
                     next_size,
+                    failed: parts.failed,
+                    base: parts.base,
                 });
             }
         }
-        // Try the next resolver of the deepest choice; backtrack while none applies.
+        // Try the next resolver of the deepest choice the failure (if any) leaves; go back
+        // while none applies.
         loop {
             // Before anything is declared exhausted: a list cut short by the time limit proves
             // nothing.
             if let Some(limit) = p.budget.exceeded(p.net.stn.len(), p.net.stn.bytes()) {
                 return finish(Outcome::Stopped(limit, progress(p, &stack)), stats);
             }
+            if failing {
+                failing = false;
+                let Some(h) = buf.why.max() else {
+                    // It rests on no decision: no plan at all (every choice is abandoned).
+                    stats.backtracks += stack.len() as u64;
+                    let reason = dead_ends.iter().max_by_key(|(_, n)| *n).map_or_else(
+                        || "no plan: every resolver of every conflict was tried".into(),
+                        |(d, _)| d.clone(),
+                    );
+                    return finish(Outcome::Infeasible { reason }, stats);
+                };
+                while stack.len() > h as usize {
+                    let Some(done) = stack.pop() else { break };
+                    p.net.forget(done.mark);
+                    stats.backtracks += 1;
+                    spare.push(Spare {
+                        resolvers: done.resolvers,
+                        failed: done.failed,
+                        base: done.base,
+                    });
+                }
+                buf.why.remove(h);
+                if let Some(top) = stack.last_mut() {
+                    top.failed.union_with(&buf.why);
+                }
+            }
+            let level = stack.len() as u32;
             let Some(top) = stack.last_mut() else {
                 return finish(
                     Outcome::Infeasible {
@@ -130,32 +196,67 @@ pub fn run(p: &mut Planner) -> Report {
                 continue;
             }
             if top.next == top.resolvers.len() {
-                let Some(done) = stack.pop() else { continue };
-                p.net.forget(done.mark);
-                stats.backtracks += 1;
-                if stack.is_empty() {
-                    // The conflict that failed most often says more than the first decision.
-                    let reason = dead_ends
-                        .iter()
-                        .max_by_key(|(_, n)| *n)
-                        .map_or_else(|| describe(p, &done.conflict), |(d, _)| d.clone());
-                    return finish(Outcome::Infeasible { reason }, stats);
-                }
-                spare.push(done.resolvers);
+                // Every branch failed: the choice fails for what they rested on and for what
+                // made its conflict, all of it above this level.
+                buf.why.clear();
+                buf.why.union_with(&top.failed);
+                buf.why.union_with(&top.base);
+                buf.why.remove(level);
+                failing = true;
                 continue;
             }
             let r = top.resolvers[top.next].clone();
             // The resolvers tried before this one failed: when they are constraints, their
-            // negations hold in every plan left to find (the branches become disjoint).
+            // negations hold in every plan left to find (the branches become disjoint), for
+            // the reasons those branches failed.
+            buf.tmp.clear();
+            buf.tmp.union_with(&top.failed);
+            buf.tmp.insert(level);
+            let refuted_cause = p.net.derive(&buf.tmp);
+            p.net.set_cause(refuted_cause);
             let refuted: Result<(), _> = top.resolvers[..top.next]
                 .iter()
                 .try_for_each(|q| negate(p, q));
             top.next += 1;
             stats.nodes += 1;
-            if refuted.is_ok() && apply(p, &r).is_ok() {
-                break;
+            p.net.set_cause(Reasons::decision(level));
+            match refuted.map(|()| apply(p, &r)) {
+                Ok(Ok(())) => break,
+                Ok(Err(e)) => {
+                    // The resolver cannot be posted: for the reason of the refused edge where
+                    // it is a temporal constraint alone, else for everything so far.
+                    buf.why.clear();
+                    buf.why.insert(level);
+                    let temporal = matches!(r, Resolver::Precede { .. } | Resolver::Unify { .. });
+                    if !(p.backjump && temporal && p.net.explain_refusal(&e, &mut buf.why)) {
+                        buf.why.insert_up_to(level);
+                    }
+                }
+                Err(_) => {
+                    buf.why.clear();
+                    buf.why.insert_up_to(level);
+                }
             }
+            failing = true;
         }
+    }
+}
+
+/// Adds to `why` the levels on which it rests that conflict `c` is there and has no
+/// resolvers but those it lists now: every level so far (`depth`), unless it is known more
+/// precisely (a resource conflict: [`resource::explain`]; an open goal: [`causal::explain`])
+/// and the planner backjumps.
+fn explain_conflict(p: &Planner, c: &Conflict, depth: u32, why: &mut Levels) {
+    let known = p.backjump
+        && match c {
+            Conflict::Resource { instance, users } => {
+                resource::explain(&p.net, &p.net.instances[*instance as usize], users, why)
+            }
+            Conflict::Causal { goal } => causal::explain(p, *goal, why),
+            _ => false,
+        };
+    if !known {
+        why.insert_up_to(depth);
     }
 }
 
@@ -180,13 +281,15 @@ fn settled(p: &Planner, stack: &[Choice]) -> super::Settled {
 enum Next {
     Done,
     Pick(Conflict),
+    /// A dead end, for the levels in the scratch's `why`.
     DeadEnd(Conflict),
 }
 
 /// Applies implied resolvers (conflicts with exactly one resolver) until a real choice, a
 /// dead end, or a plan: they are propagation, not choices, and the current node's mark undoes
-/// them.
-fn settle(p: &mut Planner, buf: &mut Scratch) -> Next {
+/// them. Each is posted for the reasons its alternatives were impossible (`depth`: the levels
+/// so far).
+fn settle(p: &mut Planner, buf: &mut Scratch, depth: u32) -> Next {
     loop {
         p.net.refresh();
         match select(p, buf) {
@@ -194,7 +297,20 @@ fn settle(p: &mut Planner, buf: &mut Scratch) -> Next {
                 // Found in one scan; each is re-checked, as an earlier one may have settled it.
                 for (c, r) in implied {
                     if still_conflicts(&p.net, &c) {
-                        if apply(p, &r).is_err() {
+                        buf.tmp.clear();
+                        explain_conflict(p, &c, depth, &mut buf.tmp);
+                        let cause = p.net.derive(&buf.tmp);
+                        p.net.set_cause(cause);
+                        let posted = apply(p, &r);
+                        p.net.set_cause(Reasons::decision(depth));
+                        if let Err(e) = posted {
+                            buf.why.clear();
+                            buf.why.union_with(&buf.tmp);
+                            let temporal = matches!(r, Resolver::Precede { .. });
+                            if !(p.backjump && temporal && p.net.explain_refusal(&e, &mut buf.why))
+                            {
+                                buf.why.insert_up_to(depth);
+                            }
                             return Next::DeadEnd(c);
                         }
                         p.net.note_implied();
@@ -203,7 +319,11 @@ fn settle(p: &mut Planner, buf: &mut Scratch) -> Next {
             }
             Selection::Done => return Next::Done,
             Selection::Pick(c) => return Next::Pick(c),
-            Selection::DeadEnd(c) => return Next::DeadEnd(c),
+            Selection::DeadEnd(c) => {
+                buf.why.clear();
+                explain_conflict(p, &c, depth, &mut buf.why);
+                return Next::DeadEnd(c);
+            }
         }
     }
 }
