@@ -8,6 +8,7 @@
 
 use super::conflict::Resolver;
 use super::network::{Network, NodeId, SpatialFluent};
+use super::reason::Levels;
 use crate::spatial::layout::Side;
 
 /// Calls `f(support, a, b)` for every conflicting pair, in the order of the fluents on each
@@ -43,6 +44,40 @@ pub fn score(net: &Network, k: usize, a: &SpatialFluent, b: &SpatialFluent) -> (
             .filter(|side| layout.separation_slack(a.rect, **side, b.rect) >= 0)
             .count();
     (count, times[0].max(times[1]))
+}
+
+/// Adds to `why` the levels on which it rests that the pair `a`, `b` on support `k` conflicts
+/// with no resolvers but the admissible ones: what made and registered the two fluents, and
+/// for every time order and side that cannot hold, why not. (In any plan two objects on one
+/// support that are there at once are kept apart on some side.) `false` when a reason is not
+/// found.
+pub fn explain(net: &Network, k: usize, a: NodeId, b: NodeId, why: &mut Levels) -> bool {
+    let support = &net.supports[k];
+    let find = |n: NodeId| support.fluents.iter().position(|f| f.node == n);
+    let (Some(ia), Some(ib)) = (find(a), find(b)) else {
+        return false;
+    };
+    for (i, n) in [(ia, a), (ib, b)] {
+        net.add_cause(net.nodes[n as usize].cause, why);
+        if let Some(&c) = support.fluent_causes.get(i) {
+            net.add_cause(c, why);
+        }
+    }
+    let mut found = true;
+    for (x, y) in [(a, b), (b, a)] {
+        if net.precedence_slack(x, y) < 0 {
+            found &= net.explain_no_precedence(x, y, why);
+        }
+    }
+    let (ra, rb) = (support.fluents[ia].rect, support.fluents[ib].rect);
+    for side in Side::ALL {
+        if support.layout.separation_slack(ra, side, rb) < 0 {
+            found &= support
+                .layout
+                .explain_side(ra, side, rb, &mut |c| net.add_cause(c, why));
+        }
+    }
+    found
 }
 
 /// The resolvers of a conflicting pair: time orders, then sides, each most slack first (the

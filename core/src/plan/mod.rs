@@ -328,6 +328,7 @@ impl<'p> Planner<'p> {
                 support: scene.support,
                 layout,
                 fluents: Vec::new(),
+                fluent_causes: Vec::new(),
                 pairs: Default::default(),
                 hints: Vec::new(),
             });

@@ -139,6 +139,8 @@ pub struct SupportNet {
     /// Sides that keep the final places apart, from the repair chosen (`a` on `side` of `b`):
     /// the side spatial feasibility tries first for such a pair.
     pub hints: Vec<(RectVars, Side, RectVars)>,
+    /// What registered each of `fluents` (the decision, or the problem).
+    pub fluent_causes: Vec<Cause>,
 }
 
 impl SupportNet {
@@ -272,6 +274,7 @@ impl Network {
                 }
                 Undo::SpatialAdded(k) => {
                     self.supports[k as usize].fluents.pop();
+                    self.supports[k as usize].fluent_causes.pop();
                 }
                 Undo::Flag(k) => self.flags[k as usize] = false,
                 Undo::Implied => self.implied -= 1,
@@ -388,6 +391,8 @@ impl Network {
     /// Registers a spatial fluent on bounded support `k`.
     pub fn add_spatial(&mut self, k: usize, f: SpatialFluent) {
         self.supports[k].fluents.push(f);
+        let cause = self.stn.cause();
+        self.supports[k].fluent_causes.push(cause);
         self.trail.push(Undo::SpatialAdded(k as u32));
     }
 
@@ -505,6 +510,9 @@ impl Network {
     /// Posts what follows as caused by `c` (nodes made and temporal edges posted).
     pub fn set_cause(&mut self, c: Cause) {
         self.stn.set_cause(c);
+        for s in &mut self.supports {
+            s.layout.set_cause(c);
+        }
     }
 
     /// A cause standing for `levels` (undone with the rest on restore).

@@ -38,8 +38,6 @@ struct Choice {
     next_size: Option<usize>,
     /// The levels the failures of its branches so far rest on, its own left out.
     failed: Levels,
-    /// The levels on which it rests that the conflict is there with no other resolvers.
-    base: Levels,
 }
 
 /// What a choice's vectors are made of, kept for the next choice.
@@ -47,7 +45,6 @@ struct Choice {
 struct Spare {
     resolvers: Vec<Resolver>,
     failed: Levels,
-    base: Levels,
 }
 
 enum Selection {
@@ -121,12 +118,10 @@ pub fn run(p: &mut Planner) -> Report {
                 let mut parts = spare.pop().unwrap_or_default();
                 parts.resolvers.clear();
                 parts.failed.clear();
-                parts.base.clear();
                 let next_size = generate(p, &conflict, &mut parts.resolvers, None);
                 if parts.resolvers.is_empty() {
                     note(p, &conflict);
                 }
-                explain_conflict(p, &conflict, depth, &mut parts.base);
                 stack.push(Choice {
                     mark,
                     conflict,
@@ -134,7 +129,6 @@ pub fn run(p: &mut Planner) -> Report {
                     next: 0,
                     next_size,
                     failed: parts.failed,
-                    base: parts.base,
                 });
             }
         }
@@ -164,7 +158,6 @@ pub fn run(p: &mut Planner) -> Report {
                     spare.push(Spare {
                         resolvers: done.resolvers,
                         failed: done.failed,
-                        base: done.base,
                     });
                 }
                 buf.why.remove(h);
@@ -197,10 +190,11 @@ pub fn run(p: &mut Planner) -> Report {
             }
             if top.next == top.resolvers.len() {
                 // Every branch failed: the choice fails for what they rested on and for what
-                // made its conflict, all of it above this level.
+                // made its conflict with these resolvers only (the network is as it was when
+                // they were listed), all of it above this level.
                 buf.why.clear();
                 buf.why.union_with(&top.failed);
-                buf.why.union_with(&top.base);
+                explain_conflict(p, &top.conflict, level - 1, &mut buf.why);
                 buf.why.remove(level);
                 failing = true;
                 continue;
@@ -244,8 +238,8 @@ pub fn run(p: &mut Planner) -> Report {
 
 /// Adds to `why` the levels on which it rests that conflict `c` is there and has no
 /// resolvers but those it lists now: every level so far (`depth`), unless it is known more
-/// precisely (a resource conflict: [`resource::explain`]; an open goal: [`causal::explain`])
-/// and the planner backjumps.
+/// precisely (a resource conflict: [`resource::explain`]; an open goal: [`causal::explain`];
+/// two objects that may meet: [`feasibility::explain`]) and the planner backjumps.
 fn explain_conflict(p: &Planner, c: &Conflict, depth: u32, why: &mut Levels) {
     let known = p.backjump
         && match c {
@@ -253,7 +247,10 @@ fn explain_conflict(p: &Planner, c: &Conflict, depth: u32, why: &mut Levels) {
                 resource::explain(&p.net, &p.net.instances[*instance as usize], users, why)
             }
             Conflict::Causal { goal } => causal::explain(p, *goal, why),
-            _ => false,
+            Conflict::Spatial { support, a, b } => {
+                feasibility::explain(&p.net, *support, *a, *b, why)
+            }
+            Conflict::Adherence { .. } => false,
         };
     if !known {
         why.insert_up_to(depth);

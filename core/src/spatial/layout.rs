@@ -11,7 +11,7 @@ use crate::model::{ConceptId, ObjectId, Program, RectBounds};
 use crate::temporal::allen::{Range, Relation, NEG_INF};
 use crate::temporal::post;
 use crate::temporal::sparse::{Checkpoint, SparseStn};
-use crate::temporal::stn::{Inconsistent, TimePoint};
+use crate::temporal::stn::{Cause, Inconsistent, TimePoint};
 
 /// The four corner coordinates of a rectangle as points of the two axis networks.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -244,6 +244,30 @@ impl Layout {
             Side::Right => self.x.distance(b.x2, a.x1),
             Side::Below => self.y.distance(a.y2, b.y1),
             Side::Above => self.y.distance(b.y2, a.y1),
+        }
+    }
+
+    /// Posts what follows as caused by `c`, on both axes.
+    pub fn set_cause(&mut self, c: Cause) {
+        self.x.set_cause(c);
+        self.y.set_cause(c);
+    }
+
+    /// Why `a` cannot be kept on `side` of `b` (when [`Layout::separation_slack`] is
+    /// negative): calls `f` with the causes of the constraints on the path that forbids it.
+    /// `false` if none is found.
+    pub fn explain_side(
+        &self,
+        a: RectVars,
+        side: Side,
+        b: RectVars,
+        f: &mut dyn FnMut(Cause),
+    ) -> bool {
+        match side {
+            Side::Left => self.x.explain(a.x2, b.x1, f),
+            Side::Right => self.x.explain(b.x2, a.x1, f),
+            Side::Below => self.y.explain(a.y2, b.y1, f),
+            Side::Above => self.y.explain(b.y2, a.y1, f),
         }
     }
 

@@ -7,7 +7,7 @@ use proptest::test_runner::TestCaseError;
 
 use super::allen::Range;
 use super::sparse::{self, SparseStn};
-use super::stn::{self, Inconsistent, Stn, TimePoint};
+use super::stn::{self, Cause, Inconsistent, Stn, TimePoint};
 
 /// What the harness asks of a network.
 pub trait UnderTest {
@@ -39,12 +39,26 @@ pub trait UnderTest {
     fn bound(&mut self, p: TimePoint, range: Range) -> Result<(), Inconsistent> {
         self.constrain(TimePoint::ORIGIN, p, range)
     }
+    /// The cause of what is posted next.
+    fn set_cause(&mut self, c: Cause);
+    /// The causes on a shortest path from `x` to `y`.
+    fn explain(&self, x: TimePoint, y: TimePoint, f: &mut dyn FnMut(Cause)) -> bool;
+    /// Makes `p` (equal to `q` already) frozen, if the network can: whether it did.
+    fn freeze(&mut self, _p: TimePoint, _q: TimePoint) -> bool {
+        false
+    }
 }
 
 macro_rules! under_test {
-    ($net:ty, $mark:ty) => {
+    ($net:ty, $mark:ty $(, $freeze:ident)?) => {
         impl UnderTest for $net {
             type Mark = $mark;
+            $(
+                fn freeze(&mut self, p: TimePoint, q: TimePoint) -> bool {
+                    <$net>::$freeze(self, p, q);
+                    true
+                }
+            )?
             fn with_capacity(horizon: i64, points: usize) -> Self {
                 <$net>::with_capacity(horizon, points)
             }
@@ -80,6 +94,12 @@ macro_rules! under_test {
             fn lower(&self, p: TimePoint) -> i64 {
                 <$net>::lower(self, p)
             }
+            fn set_cause(&mut self, c: Cause) {
+                <$net>::set_cause(self, c)
+            }
+            fn explain(&self, x: TimePoint, y: TimePoint, f: &mut dyn FnMut(Cause)) -> bool {
+                <$net>::explain(self, x, y, f)
+            }
             fn bounds(&self, p: TimePoint) -> (i64, i64) {
                 <$net>::bounds(self, p)
             }
@@ -87,7 +107,7 @@ macro_rules! under_test {
     };
 }
 
-under_test!(Stn, stn::Checkpoint);
+under_test!(Stn, stn::Checkpoint, freeze);
 under_test!(SparseStn, sparse::Checkpoint);
 
 /// The reference: Floyd–Warshall from scratch over every constraint posted so far (point 0
@@ -289,4 +309,107 @@ fn the_reference_refuses_dense_negative_cycles_without_overflow() {
 fn both_networks_keep_every_distance_through_growth() {
     growing_keeps_every_distance::<Stn>();
     growing_keeps_every_distance::<SparseStn>();
+}
+
+/// The edges among `posted` whose causes `net.explain(x, y)` names (edge `i` posted with
+/// cause `i + 1`; the points' bounds, cause 0, the reference adds by itself).
+fn explaining<N: UnderTest>(
+    net: &N,
+    posted: &[(usize, usize, i64)],
+    x: usize,
+    y: usize,
+) -> Result<Vec<(usize, usize, i64)>, TestCaseError> {
+    let mut causes = Vec::new();
+    let found = net.explain(TimePoint(x as u32), TimePoint(y as u32), &mut |c| {
+        causes.push(c.0)
+    });
+    prop_assert!(found, "a path from {} to {}", x, y);
+    let mut out = Vec::new();
+    for c in causes.into_iter().filter(|&c| c > 0) {
+        prop_assert!(
+            (c as usize) <= posted.len(),
+            "cause {} of an undone edge",
+            c
+        );
+        out.push(posted[c as usize - 1]);
+    }
+    Ok(out)
+}
+
+/// Explanations are paths of posted edges: those edges alone give the distance asked about,
+/// or with a refused edge close a negative cycle; after an undo they name only what is left.
+/// `script`: `(u, v, w, freeze)`, indices modulo `n` points (`freeze`: make `u` equal to `v`
+/// and freeze it, where the network can).
+pub fn explanations_are_paths<N: UnderTest>(
+    n: usize,
+    script: &[(usize, usize, i64, bool)],
+) -> Result<(), TestCaseError> {
+    let h = 50;
+    let mut net = N::with_capacity(h, 4);
+    for _ in 1..n {
+        net.add_point();
+    }
+    // Every edge as posted (refused ones too, to keep indices = causes - 1).
+    let mut posted: Vec<(usize, usize, i64)> = Vec::new();
+    let mut frozen = vec![false; n];
+    let half = script.len() / 2;
+    let mut mark = None;
+    for (k, &(u, v, w, freeze)) in script.iter().enumerate() {
+        if k == half {
+            mark = Some((net.mark(), posted.len(), frozen.clone()));
+        }
+        let (u, v) = (u % n, v % n);
+        if u == v || frozen[u] || frozen[v] {
+            continue;
+        }
+        posted.push((u, v, w));
+        net.set_cause(Cause(posted.len() as u32));
+        match net.add_edge(TimePoint(u as u32), TimePoint(v as u32), w) {
+            Err(e) => {
+                // The path from the refused edge's head back to its tail, with it, is
+                // already inconsistent on its own.
+                let mut sub = explaining(&net, &posted, e.to.0 as usize, e.from.0 as usize)?;
+                sub.push((u, v, w));
+                prop_assert!(floyd_warshall(n, h, &sub).is_none(), "{:?}", sub);
+            }
+            Ok(()) if freeze && u != 0 => {
+                // Make u equal to v and freeze it: later paths may pass through it.
+                posted.push((v, u, -w));
+                net.set_cause(Cause(posted.len() as u32));
+                let equal = net
+                    .add_edge(TimePoint(v as u32), TimePoint(u as u32), -w)
+                    .is_ok();
+                if equal && w == 0 && net.freeze(TimePoint(u as u32), TimePoint(v as u32)) {
+                    frozen[u] = true;
+                }
+            }
+            Ok(()) => {}
+        }
+    }
+    let check = |net: &N, frozen: &[bool], upto: usize| -> Result<(), TestCaseError> {
+        for x in 0..n {
+            for y in 0..n {
+                if frozen[x] || frozen[y] {
+                    continue;
+                }
+                let sub = explaining(net, &posted[..upto], x, y)?;
+                let reference = floyd_warshall(n, h, &sub);
+                prop_assert!(reference.is_some());
+                let d = reference.map_or(i64::MAX, |d| d[x][y]);
+                prop_assert_eq!(
+                    d,
+                    net.distance(TimePoint(x as u32), TimePoint(y as u32)),
+                    "{:?}",
+                    sub
+                );
+            }
+        }
+        Ok(())
+    };
+    check(&net, &frozen, posted.len())?;
+    if let Some((cp, upto, was_frozen)) = mark {
+        net.undo(cp);
+        check(&net, &was_frozen, upto)?;
+    }
+    Ok(())
 }

@@ -25,7 +25,7 @@ use std::cmp::Reverse;
 use std::collections::{BinaryHeap, VecDeque};
 
 use super::allen::{Range, INF, NEG_INF};
-use super::stn::{Inconsistent, TimePoint, MAX_HORIZON};
+use super::stn::{Cause, Inconsistent, TimePoint, MAX_HORIZON};
 
 /// A position in the trail to come back to with [`SparseStn::restore`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -59,6 +59,8 @@ enum Entry {
     Upper(u32, i32),
     EdgeAdded,
     PointAdded,
+    /// A constraint recorded for [`SparseStn::explain`].
+    Posted,
 }
 
 /// Scratch space of the distance searches, kept between calls so they allocate nothing.
@@ -127,6 +129,11 @@ pub struct SparseStn {
     memo: RefCell<Memo>,
     /// Bumped at every change, which invalidates the memo at once.
     version: u32,
+    /// Every edge posted that changed something (bounds included: from or to the origin),
+    /// with its cause, for [`SparseStn::explain`].
+    posted: Vec<(u32, u32, i32, Cause)>,
+    /// What the edges posted now are caused by.
+    cause: Cause,
 }
 
 /// A direct-mapped cache of search answers: the search layer of a node asks about the same
@@ -196,6 +203,8 @@ impl SparseStn {
             search: RefCell::new(Search::default()),
             memo: RefCell::new(Memo { slots: Vec::new() }),
             version: 0,
+            posted: Vec::new(),
+            cause: Cause::ROOT,
         };
         stn.push_point(0);
         stn
@@ -277,6 +286,9 @@ impl SparseStn {
                         self.in_head[e.to as usize] = e.next_in;
                     }
                 }
+                Entry::Posted => {
+                    self.posted.pop();
+                }
                 Entry::PointAdded => {
                     self.lb.pop();
                     self.ub.pop();
@@ -286,6 +298,83 @@ impl SparseStn {
                 }
             }
         }
+    }
+
+    /// The cause recorded with every constraint posted from now on.
+    pub fn set_cause(&mut self, c: Cause) {
+        self.cause = c;
+    }
+
+    /// Why `t(y) − t(x) ≤ d(x, y)`: calls `f` with the cause of every constraint on a
+    /// shortest path from `x` to `y` (found by a label-correcting search over what was
+    /// posted; the points' `[0, horizon]` bounds are the problem's own). Returns `false` when
+    /// `y` cannot be reached.
+    pub fn explain(&self, x: TimePoint, y: TimePoint, f: &mut dyn FnMut(Cause)) -> bool {
+        let n = self.lb.len();
+        let h = self.horizon;
+        // Out-lists of what was posted: `first[p]..first[p + 1]` into `order`.
+        let mut first = vec![0usize; n + 1];
+        for &(u, _, _, _) in &self.posted {
+            first[u as usize + 1] += 1;
+        }
+        for p in 0..n {
+            first[p + 1] += first[p];
+        }
+        let mut fill = first.clone();
+        let mut order = vec![0usize; self.posted.len()];
+        for (i, &(u, _, _, _)) in self.posted.iter().enumerate() {
+            order[fill[u as usize]] = i;
+            fill[u as usize] += 1;
+        }
+        const FAR: i64 = i64::MAX / 4;
+        let mut dist = vec![FAR; n];
+        // Per point: the posted constraint it was reached by (`usize::MAX`: a bound of the
+        // problem's own), and from where.
+        let mut via = vec![(usize::MAX, 0u32); n];
+        let mut queued = vec![false; n];
+        let mut queue = VecDeque::new();
+        dist[x.0 as usize] = 0;
+        queue.push_back(x.0);
+        queued[x.0 as usize] = true;
+        while let Some(a) = queue.pop_front() {
+            queued[a as usize] = false;
+            let da = dist[a as usize];
+            let mut relax = |b: u32, w: i64, by: usize, dist: &mut Vec<i64>| {
+                if da + w < dist[b as usize] {
+                    dist[b as usize] = da + w;
+                    via[b as usize] = (by, a);
+                    if !queued[b as usize] {
+                        queued[b as usize] = true;
+                        queue.push_back(b);
+                    }
+                }
+            };
+            for &i in &order[first[a as usize]..first[a as usize + 1]] {
+                let (_, b, w, _) = self.posted[i];
+                relax(b, i64::from(w), i, &mut dist);
+            }
+            if a == 0 {
+                for b in 1..n as u32 {
+                    relax(b, i64::from(h), usize::MAX, &mut dist);
+                }
+            } else {
+                relax(0, 0, usize::MAX, &mut dist);
+            }
+        }
+        if dist[y.0 as usize] >= FAR {
+            return false;
+        }
+        let mut p = y.0;
+        let mut steps = 0;
+        while p != x.0 && steps <= n {
+            let (by, from) = via[p as usize];
+            if by != usize::MAX {
+                f(self.posted[by].3);
+            }
+            p = from;
+            steps += 1;
+        }
+        p == x.0
     }
 
     /// Would `t(v) − t(u) ≤ w` keep the network consistent?
@@ -352,6 +441,8 @@ impl SparseStn {
         }
         let w = w as i32;
         let cp = self.checkpoint();
+        self.posted.push((u.0, v.0, w, self.cause));
+        self.trail.push(Entry::Posted);
         let ok = if u == TimePoint::ORIGIN {
             self.tighten_upper(v.0, w, NONE)
         } else if v == TimePoint::ORIGIN {
@@ -597,6 +688,19 @@ impl SparseStn {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::temporal::conformance::explanations_are_paths;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(256))]
+        #[test]
+        fn explanations_are_paths_that_alone_give_the_distance_or_the_refusal(
+            n in 2usize..8,
+            script in proptest::collection::vec((0usize..8, 0usize..8, -30i64..30, any::<bool>()), 1..30),
+        ) {
+            explanations_are_paths::<SparseStn>(n, &script)?;
+        }
+    }
 
     #[test]
     fn undo_removes_points_and_edges_added_since_the_checkpoint() {

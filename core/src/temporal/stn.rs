@@ -547,28 +547,8 @@ impl Stn {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::temporal::conformance::floyd_warshall;
+    use crate::temporal::conformance::explanations_are_paths;
     use proptest::prelude::*;
-
-    /// The edges among `posted` whose causes `stn.explain(x, y)` names (edge `i` posted with
-    /// cause `i + 1`; the points' bounds, cause 0, the reference adds by itself).
-    fn explaining(
-        stn: &Stn,
-        posted: &[(usize, usize, i64)],
-        x: usize,
-        y: usize,
-    ) -> Vec<(usize, usize, i64)> {
-        let mut causes = Vec::new();
-        let found = stn.explain(TimePoint(x as u32), TimePoint(y as u32), &mut |c| {
-            causes.push(c.0)
-        });
-        assert!(found, "a path from {x} to {y}");
-        causes
-            .into_iter()
-            .filter(|&c| c > 0)
-            .map(|c| posted[c as usize - 1])
-            .collect()
-    }
 
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(256))]
@@ -577,69 +557,7 @@ mod tests {
             n in 2usize..8,
             script in proptest::collection::vec((0usize..8, 0usize..8, -30i64..30, any::<bool>()), 1..30),
         ) {
-            let h = 50;
-            let mut stn = Stn::new(h);
-            for _ in 1..n {
-                stn.add_point();
-            }
-            // Every edge as posted (refused ones too, to keep indices = causes - 1).
-            let mut posted: Vec<(usize, usize, i64)> = Vec::new();
-            let mut frozen = vec![false; n];
-            let half = script.len() / 2;
-            let mut mark = None;
-            for (k, (u, v, w, freeze)) in script.into_iter().enumerate() {
-                if k == half {
-                    mark = Some((stn.checkpoint(), posted.len(), frozen.clone()));
-                }
-                let (u, v) = (u % n, v % n);
-                if u == v || frozen[u] || frozen[v] {
-                    continue;
-                }
-                let i = posted.len();
-                posted.push((u, v, w));
-                stn.set_cause(Cause(i as u32 + 1));
-                match stn.add_edge(TimePoint(u as u32), TimePoint(v as u32), w) {
-                    Err(e) => {
-                        // The path from the refused edge's head back to its tail, with it, is
-                        // already inconsistent on its own.
-                        let mut sub = explaining(&stn, &posted, e.to.0 as usize, e.from.0 as usize);
-                        sub.push((u, v, w));
-                        prop_assert!(floyd_warshall(n, h, &sub).is_none(), "{sub:?}");
-                    }
-                    Ok(()) if freeze && u != 0 => {
-                        // Make u equal to v, freeze u: later paths may pass through it.
-                        let i = posted.len();
-                        posted.push((v, u, -w));
-                        stn.set_cause(Cause(i as u32 + 1));
-                        if stn.add_edge(TimePoint(v as u32), TimePoint(u as u32), -w).is_ok() && w == 0 {
-                            stn.freeze(TimePoint(u as u32), TimePoint(v as u32));
-                            frozen[u] = true;
-                        }
-                    }
-                    Ok(()) => {}
-                }
-            }
-            let check = |stn: &Stn, frozen: &[bool], upto: usize| -> Result<(), TestCaseError> {
-                for x in 0..n {
-                    for y in 0..n {
-                        if frozen[x] || frozen[y] {
-                            continue;
-                        }
-                        let sub = explaining(stn, &posted[..upto], x, y);
-                        let reference = floyd_warshall(n, h, &sub);
-                        prop_assert!(reference.is_some());
-                        let d = reference.map_or(i64::MAX, |d| d[x][y]);
-                        prop_assert_eq!(d, stn.distance(TimePoint(x as u32), TimePoint(y as u32)), "{:?}", sub);
-                    }
-                }
-                Ok(())
-            };
-            check(&stn, &frozen, posted.len())?;
-            // Undone: the explanations name only what is left.
-            if let Some((cp, upto, was_frozen)) = mark {
-                stn.restore(cp);
-                check(&stn, &was_frozen, upto)?;
-            }
+            explanations_are_paths::<Stn>(n, &script)?;
         }
     }
 
