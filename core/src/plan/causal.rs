@@ -61,6 +61,7 @@ pub fn resolvers(p: &Planner, goal: NodeId, out: &mut Vec<Resolver>) {
         .spatial_args(atom)
         .is_some_and(|(_, s)| p.program.is_bounded_support(s));
     if bounded_place && node.origin == Origin::Precondition && transit::target(p, goal).is_none() {
+        p.transit_denied.set(true);
         return;
     }
     for (oi, op) in p.program.operators.iter().enumerate() {

@@ -209,6 +209,9 @@ pub struct Planner<'p> {
     /// Whether the search jumps back past choices that played no part in a failure
     /// ([`search::run`]); off, it backtracks chronologically. On by default.
     pub backjump: bool,
+    /// Set when, transit placements not allowed, an open goal was denied the expansions a
+    /// transit placement would have given it: only then can allowing them change the answer.
+    pub transit_denied: std::cell::Cell<bool>,
 }
 
 /// Why the initial network could not be built.
@@ -229,27 +232,33 @@ pub fn plan(program: &Program, options: &Options) -> Report {
         SetupError::Inconsistent(reason) => Outcome::Infeasible { reason },
         SetupError::Stopped(limit) => Outcome::Stopped(limit, Progress::default()),
     };
+    // The report, and whether transit placements were denied somewhere.
     let run = |transit: bool| match Planner::build(program, options.budget(started), transit) {
         Ok(mut planner) => {
             planner.backjump = !options.chronological;
-            search::run(&mut planner)
+            let report = search::run(&mut planner);
+            (report, planner.transit_denied.get())
         }
-        Err(e) => Report {
-            outcome: outcome(e),
-            stats: Stats::default(),
-        },
+        Err(e) => {
+            let report = Report {
+                outcome: outcome(e),
+                stats: Stats::default(),
+            };
+            (report, false)
+        }
     };
     // Without transit placements first: where a plan exists with the unbounded supports only,
     // it is the plan (the paper's experiments keep theirs). Only a proof that there is none
-    // lets objects be put down in transit on a bounded support.
-    let mut report = run(false);
-    if matches!(report.outcome, Outcome::Infeasible { .. }) && allows_transit(program) {
+    // lets objects be put down in transit on a bounded support, and only if the proof denied
+    // some goal an expansion for want of them (else the search with them is the same search).
+    let (mut report, denied) = run(false);
+    if matches!(report.outcome, Outcome::Infeasible { .. }) && denied && allows_transit(program) {
         let first = report.stats;
         tracing::debug!(
             nodes = first.nodes,
             "no plan without transit placements; searching with them"
         );
-        report = run(true);
+        report = run(true).0;
         report.stats.nodes += first.nodes;
         report.stats.backtracks += first.backtracks;
     }
@@ -343,6 +352,7 @@ impl<'p> Planner<'p> {
             ends: crate::world::effects::Deletes::of(program),
             transit,
             backjump: true,
+            transit_denied: std::cell::Cell::new(false),
         };
         let h = program.horizon;
         let bad = |what: &str, label: &str| {

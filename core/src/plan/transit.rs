@@ -86,6 +86,10 @@ mod tests {
             "no plan in the paper's model: {:?}",
             report.outcome
         );
+        assert!(
+            without.transit_denied.get(),
+            "for want of transit placements"
+        );
         let mut with = Planner::build(&program, Default::default(), true).unwrap();
         assert_eq!(
             with.net.supports.len(),
@@ -118,6 +122,27 @@ mod tests {
             put.rect
         );
         assert_eq!((x2 - x1, y2 - y1), (20, 20));
+    }
+
+    #[test]
+    fn a_failure_that_no_transit_placement_can_mend_is_not_searched_again() {
+        // A box to lift in one of two ways, each with the arm, which a holding keeps busy to
+        // the horizon; a table and a way to put things on it, which no goal asks for.
+        let text = "horizon 1000\nresource arm = 1\n\
+            operator lift(?x)\n duration [5, 5]\n uses arm 1\n achieves l: lifted(?x)\n this meets l\nend\n\
+            operator heave(?x)\n duration [5, 5]\n uses arm 1\n achieves l: lifted(?x)\n this meets l\nend\n\
+            operator put(?x, ?s)\n duration [5, 5]\n uses arm 1\n achieves o: on(?x, ?s)\n this meets o\nend\n\
+            concept box\nconcept table support\nobject box1 : box\nobject table1 : table at [0,50] x [0,50]\n\
+            fluent busy: holding(box1) [[0,0],[1000,1000]] uses arm 1\ngoal up: lifted(box1)\n";
+        let program = program(&[("busy.spl", text)]);
+        let mut p = Planner::new(&program).unwrap();
+        let report = search::run(&mut p);
+        assert!(matches!(report.outcome, Outcome::Infeasible { .. }));
+        assert!(!p.transit_denied.get(), "no goal was denied anything");
+        let whole = crate::plan::plan(&program, &Default::default());
+        assert!(matches!(whole.outcome, Outcome::Infeasible { .. }));
+        assert!(report.stats.nodes > 0);
+        assert_eq!(whole.stats.nodes, report.stats.nodes, "searched once");
     }
 
     #[test]
