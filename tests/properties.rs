@@ -187,3 +187,107 @@ proptest! {
         }
     }
 }
+
+/// An atom of a generated operator: predicate index and argument index (`a`, `b`, `c`, `?x`,
+/// `?y`).
+type AtomIx = (usize, usize);
+
+/// A generated operator: what it achieves, what it requires, whether it uses the arm, its
+/// least duration.
+type Op = (Vec<AtomIx>, Vec<AtomIx>, bool, i64);
+
+/// A random causal domain: predicates `p0..p3` of one argument over objects `a`, `b`, `c`;
+/// operators of two parameters that achieve one or two of them and require up to two, some
+/// with the arm; a few initial fluents and goals with time windows. Made to exercise goal regression and the arm,
+/// where backjumping must not skip a choice that matters.
+#[derive(Clone, Debug)]
+struct Causal {
+    ops: Vec<Op>,
+    facts: Vec<(usize, usize, i64)>,
+    goals: Vec<(usize, usize, i64)>,
+}
+
+impl Causal {
+    fn text(&self) -> String {
+        let arg = |k: usize| ["a", "b", "c", "?x", "?y"][k];
+        let mut s = String::from("horizon 200\nresource arm = 1\nconcept thing\n");
+        for o in ["a", "b", "c"] {
+            s += &format!("object {o} : thing\n");
+        }
+        for (i, (achieves, requires, arm, dur)) in self.ops.iter().enumerate() {
+            s += &format!("operator op{i}(?x, ?y)\n  duration [{dur}, inf)\n");
+            if *arm {
+                s += "  uses arm 1\n";
+            }
+            for (k, (p, a)) in requires.iter().enumerate() {
+                s += &format!("  requires r{k}: p{p}({})\n", arg(*a));
+            }
+            for (k, (p, a)) in achieves.iter().enumerate() {
+                s += &format!("  achieves e{k}: p{p}({})\n  this meets e{k}\n", arg(*a));
+            }
+            for k in 0..requires.len() {
+                s += &format!("  r{k} overlaps this\n");
+            }
+            s += "end\n";
+        }
+        for (i, (p, a, end)) in self.facts.iter().enumerate() {
+            s += &format!("fluent f{i}: p{p}({}) [[0,0],[{end},{end}]]\n", arg(*a % 3));
+        }
+        for (i, (p, a, from)) in self.goals.iter().enumerate() {
+            s += &format!(
+                "goal g{i}: p{p}({}) [[{from},200],[{},200]]\n",
+                arg(*a % 3),
+                from + 1
+            );
+        }
+        s
+    }
+}
+
+fn causal() -> impl Strategy<Value = Causal> {
+    // Effects name `a`, `b`, `c` or `?x`; preconditions also `?y`, which only they bind: its
+    // objects are drawn from the fluents in the network.
+    let op = (
+        prop::collection::vec((0usize..4, 0usize..4), 1..=2),
+        prop::collection::vec((0usize..4, 0usize..5), 0..=2),
+        any::<bool>(),
+        1i64..=20,
+    );
+    (
+        prop::collection::vec(op, 1..=5),
+        prop::collection::vec((0usize..4, 0usize..3, 1i64..=60), 0..=3),
+        prop::collection::vec((0usize..4, 0usize..3, 0i64..=120), 1..=3),
+    )
+        .prop_map(|(ops, facts, goals)| Causal { ops, facts, goals })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+    #[test]
+    fn backjumping_changes_no_answer_on_random_causal_domains(c in causal()) {
+        let text = c.text();
+        let Ok(p) = read(&[Source::new("causal.spl", &text)]) else {
+            return Ok(()); // a generated name clash or the like: not a problem of the search
+        };
+        let options = |chronological| Options {
+            timeout: Some(Duration::from_secs(2)),
+            chronological,
+            ..Options::default()
+        };
+        let jumping = report(&plan(&p, &options(false)));
+        let chronological = report(&plan(&p, &options(true)));
+        if jumping["status"] != "timeout" && chronological["status"] != "timeout" {
+            prop_assert_eq!(&jumping["status"], &chronological["status"], "{}", text);
+            let nodes = |v: &Value| v["stats"]["search_nodes"].as_u64().unwrap_or(u64::MAX);
+            prop_assert!(nodes(&jumping) <= nodes(&chronological), "{}", text);
+            if jumping["status"] == "plan" {
+                let strip = |mut v: Value| {
+                    v.as_object_mut().map(|o| o.remove("stats"));
+                    v
+                };
+                prop_assert_eq!(strip(jumping), strip(chronological), "{}", text);
+            }
+        }
+    }
+}

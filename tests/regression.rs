@@ -365,3 +365,53 @@ fn serve_refuses_names_longer_than_a_message_carries() {
     );
     assert!(stderr.contains(long), "names the name: {stderr}");
 }
+
+// Backjumping (this session's review): a failure of an open goal was explained by the goal
+// and its own unifications only, so the search jumped past a choice whose other resolver
+// would have brought the fluent the goal needed (`switch_b` also puts something in `r2`,
+// where `serve` can then happen): "infeasible" where a plan exists. The choices above that
+// may bring such a fluent are now part of the reason (`causal::Reach`).
+#[test]
+fn backjumping_keeps_a_choice_whose_other_resolver_brings_what_a_goal_needs() {
+    let text = "horizon 1000
+operator serve(?x, ?r)
+  duration [2, inf)
+  requires a: at(?r)
+  achieves s: served(?x)
+  a contains this
+  this meets s
+end
+operator switch_a(?l)
+  duration [2, inf)
+  achieves o: lit(?l)
+  this meets o
+end
+operator switch_b(?l)
+  duration [2, inf)
+  achieves o: lit(?l)
+  achieves h: at(r2)
+  this meets o
+  this meets h
+end
+concept thing
+concept room
+object cup : thing
+object lamp : thing
+object r1 : room
+object r2 : room
+object r3 : room
+fluent f1: at(r1) [[0,0],[10,10]]
+fluent f3: at(r3) [[0,0],[10,10]]
+goal g1: served(cup) [[50,60],[51,inf)]
+goal g2: lit(lamp)
+";
+    let file = util::write_spl("regr_backjump_reach", "problem.spl", text);
+    let (run, plan) = util::plan_json(&[file]);
+    assert_eq!(plan["status"], "plan", "{plan}\n{}", run.stderr);
+    let acts: Vec<String> = util::actions(&plan).iter().map(|a| a.text()).collect();
+    assert!(
+        acts.contains(&"switch_b(lamp)".to_string())
+            && acts.contains(&"serve(cup, r2)".to_string()),
+        "{acts:?}"
+    );
+}

@@ -125,16 +125,109 @@ pub fn resolvers(p: &Planner, goal: NodeId, out: &mut Vec<Resolver>) {
     }
 }
 
+/// Which predicates the regression of a goal may bring into the network: for each predicate
+/// `q`, every predicate of an effect or a precondition of an operator that achieves `q`, and
+/// so on through the preconditions (which become goals in turn). Static, per program.
+#[derive(Clone, Debug, Default)]
+pub struct Reach {
+    /// `brings[q][r]`: regressing a goal of predicate `q` may add fluents of predicate `r`.
+    brings: Vec<Vec<bool>>,
+    /// `feeds[q][r]`: a goal of predicate `q` may be settled by a fluent of predicate `r`
+    /// (`r == q`: unification) or have its expansions' arguments drawn from one (a
+    /// precondition of an operator achieving `q`).
+    feeds: Vec<Vec<bool>>,
+}
+
+impl Reach {
+    /// The relation for `program`.
+    pub fn of(program: &crate::model::Program) -> Reach {
+        let n = program.predicates.len();
+        let mut direct = vec![vec![false; n]; n];
+        let mut pre = vec![vec![false; n]; n];
+        let mut feeds = vec![vec![false; n]; n];
+        for (q, row) in feeds.iter_mut().enumerate() {
+            row[q] = true;
+        }
+        for op in &program.operators {
+            for e in &op.achieves {
+                let q = e.predicate.ix();
+                for t in op.achieves.iter().chain(&op.requires) {
+                    direct[q][t.predicate.ix()] = true;
+                }
+                for t in &op.requires {
+                    pre[q][t.predicate.ix()] = true;
+                    feeds[q][t.predicate.ix()] = true;
+                }
+            }
+        }
+        // brings(q) = direct(q) ∪ brings(r) for each precondition r of q: to a fixpoint.
+        let mut brings = direct;
+        let mut changed = true;
+        while changed {
+            changed = false;
+            for q in 0..n {
+                for r in 0..n {
+                    if !pre[q][r] || q == r {
+                        continue;
+                    }
+                    let from = brings[r].clone();
+                    for (t, b) in from.into_iter().enumerate() {
+                        if b && !brings[q][t] {
+                            brings[q][t] = true;
+                            changed = true;
+                        }
+                    }
+                }
+            }
+        }
+        Reach { brings, feeds }
+    }
+
+    /// Whether regressing a goal of predicate `from` (or placing one, for `on`) may bring a
+    /// fluent that could settle a goal of predicate `goal` or feed its expansions.
+    pub fn may_matter(&self, from: usize, goal: usize) -> bool {
+        let (Some(brings), Some(feeds)) = (self.brings.get(from), self.feeds.get(goal)) else {
+            return true;
+        };
+        (0..feeds.len()).any(|r| feeds[r] && (brings[r] || r == from))
+    }
+}
+
 /// Adds to `why` the levels on which it rests that open goal `goal` is there and has no
-/// unification but those [`resolvers`] lists: what made the goal, and for every other fluent of
-/// its atom, the unification that made it an alias or why it cannot be the goal's interval.
-/// (Its expansions depend on the goal alone and on which fluents there are: a state with
-/// fewer decisions has no more of them.) `false` when a reason is not found.
-pub fn explain(p: &Planner, goal: NodeId, why: &mut Levels) -> bool {
+/// resolvers but those [`resolvers`] lists: what made the goal, for every other fluent of its
+/// atom the unification that made it an alias or why it cannot be the goal's interval, and
+/// every choice in `above` (the choices above, by level) that, decided otherwise, might have
+/// brought a fluent to unify with or to draw arguments from ([`Reach`]). `false` when a
+/// reason is not found.
+pub fn explain(
+    p: &Planner,
+    goal: NodeId,
+    above: &mut dyn Iterator<Item = (u32, &super::conflict::Conflict)>,
+    why: &mut Levels,
+) -> bool {
+    use super::conflict::Conflict;
     let Some(atom) = atom_of(p, goal) else {
         return false;
     };
     p.net.add_cause(p.net.nodes[goal as usize].cause, why);
+    let predicate = atom.predicate.ix();
+    for (level, c) in above {
+        let matters = match c {
+            Conflict::Causal { goal: g } => {
+                atom_of(p, *g).is_none_or(|a| p.reach.may_matter(a.predicate.ix(), predicate))
+            }
+            // A repair makes placement goals `on(x, s)`.
+            Conflict::Adherence { .. } => p
+                .program
+                .on
+                .is_none_or(|on| p.reach.may_matter(on.ix(), predicate)),
+            // Orders and sides make no fluent.
+            Conflict::Spatial { .. } | Conflict::Resource { .. } => false,
+        };
+        if matters {
+            why.insert(level);
+        }
+    }
     let mut found = true;
     for (i, n) in p.net.nodes.iter().enumerate() {
         let i = i as NodeId;

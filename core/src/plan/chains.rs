@@ -135,7 +135,7 @@ impl Chains {
         loop {
             let u = inst.users[at].0;
             members.push(u);
-            net.add_cause(net.nodes[u as usize].cause, why);
+            net.explain_node(u, why);
             if let Some(&c) = inst.user_causes.get(at) {
                 net.add_cause(c, why);
             }

@@ -58,7 +58,7 @@ pub fn explain(net: &Network, k: usize, a: NodeId, b: NodeId, why: &mut Levels) 
         return false;
     };
     for (i, n) in [(ia, a), (ib, b)] {
-        net.add_cause(net.nodes[n as usize].cause, why);
+        net.explain_node(n, why);
         if let Some(&c) = support.fluent_causes.get(i) {
             net.add_cause(c, why);
         }

@@ -209,6 +209,8 @@ pub struct Planner<'p> {
     /// Whether the search jumps back past choices that played no part in a failure
     /// ([`search::run`]); off, it backtracks chronologically. On by default.
     pub backjump: bool,
+    /// Which predicates the regression of a goal may bring ([`causal::Reach`]).
+    pub reach: causal::Reach,
     /// Set when, transit placements not allowed, an open goal was denied the expansions a
     /// transit placement would have given it: only then can allowing them change the answer.
     pub transit_denied: std::cell::Cell<bool>,
@@ -352,6 +354,7 @@ impl<'p> Planner<'p> {
             ends: crate::world::effects::Deletes::of(program),
             transit,
             backjump: true,
+            reach: causal::Reach::of(program),
             transit_denied: std::cell::Cell::new(false),
         };
         let h = program.horizon;

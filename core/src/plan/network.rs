@@ -92,6 +92,10 @@ pub struct Node {
     pub cause: Cause,
     /// When unified: what unified it.
     pub alias_cause: Cause,
+    /// For a goal or precondition once supported: what settled it (the expansion or
+    /// unification chosen; a goal left open or unified would count otherwise as a user or a
+    /// spatial fluent).
+    pub supported_cause: Cause,
 }
 
 /// A dense id for a ground resource instance (`arm`, `located(cup1)`).
@@ -317,6 +321,7 @@ impl Network {
             alias: None,
             cause: self.stn.cause(),
             alias_cause: Cause::ROOT,
+            supported_cause: Cause::ROOT,
         });
         self.trail.push(Undo::NodeAdded);
         (self.nodes.len() - 1) as NodeId
@@ -326,6 +331,7 @@ impl Network {
     pub fn set_supported(&mut self, n: NodeId) {
         if !self.nodes[n as usize].supported {
             self.nodes[n as usize].supported = true;
+            self.nodes[n as usize].supported_cause = self.stn.cause();
             self.trail.push(Undo::Supported(n));
         }
     }
@@ -435,6 +441,17 @@ impl Network {
         if !self.flags[k] {
             self.flags[k] = true;
             self.trail.push(Undo::Flag(k as u32));
+        }
+    }
+
+    /// Adds to `out` the levels on which node `n` counts as itself: what made it, and, for a
+    /// goal or precondition settled by the search, what settled it (another resolver would
+    /// have made it an alias).
+    pub fn explain_node(&self, n: NodeId, out: &mut Levels) {
+        let node = &self.nodes[n as usize];
+        self.reasons.add_to(node.cause, out);
+        if node.supported {
+            self.reasons.add_to(node.supported_cause, out);
         }
     }
 

@@ -96,7 +96,7 @@ pub fn run(p: &mut Planner) -> Report {
         p.net.set_cause(Reasons::decision(depth));
         // Whether the node fails, the reason then in `buf.why`.
         let mut failing = false;
-        match settle(p, &mut buf, depth) {
+        match settle(p, &mut buf, &stack) {
             Next::Done => {
                 stats.settled = settled(p, &stack);
                 return finish(Outcome::Plan(extract::extract(p)), stats);
@@ -194,7 +194,12 @@ pub fn run(p: &mut Planner) -> Report {
                 // they were listed), all of it above this level.
                 buf.why.clear();
                 buf.why.union_with(&top.failed);
-                explain_conflict(p, &top.conflict, level - 1, &mut buf.why);
+                let (choice, above) = stack
+                    .split_last()
+                    .map_or((None, &[][..]), |(c, a)| (Some(c), a));
+                if let Some(choice) = choice {
+                    explain_conflict(p, &choice.conflict, above, &mut buf.why);
+                }
                 buf.why.remove(level);
                 failing = true;
                 continue;
@@ -237,16 +242,24 @@ pub fn run(p: &mut Planner) -> Report {
 }
 
 /// Adds to `why` the levels on which it rests that conflict `c` is there and has no
-/// resolvers but those it lists now: every level so far (`depth`), unless it is known more
+/// resolvers but those it lists now: every level of `above` (the choices so far), unless it is
+/// known more
 /// precisely (a resource conflict: [`resource::explain`]; an open goal: [`causal::explain`];
 /// two objects that may meet: [`feasibility::explain`]) and the planner backjumps.
-fn explain_conflict(p: &Planner, c: &Conflict, depth: u32, why: &mut Levels) {
+fn explain_conflict(p: &Planner, c: &Conflict, above: &[Choice], why: &mut Levels) {
+    let depth = above.len() as u32;
     let known = p.backjump
         && match c {
             Conflict::Resource { instance, users } => {
                 resource::explain(&p.net, &p.net.instances[*instance as usize], users, why)
             }
-            Conflict::Causal { goal } => causal::explain(p, *goal, why),
+            Conflict::Causal { goal } => {
+                let mut levels = above
+                    .iter()
+                    .enumerate()
+                    .map(|(i, choice)| (i as u32 + 1, &choice.conflict));
+                causal::explain(p, *goal, &mut levels, why)
+            }
             Conflict::Spatial { support, a, b } => {
                 feasibility::explain(&p.net, *support, *a, *b, why)
             }
@@ -286,7 +299,8 @@ enum Next {
 /// dead end, or a plan: they are propagation, not choices, and the current node's mark undoes
 /// them. Each is posted for the reasons its alternatives were impossible (`depth`: the levels
 /// so far).
-fn settle(p: &mut Planner, buf: &mut Scratch, depth: u32) -> Next {
+fn settle(p: &mut Planner, buf: &mut Scratch, stack: &[Choice]) -> Next {
+    let depth = stack.len() as u32;
     loop {
         p.net.refresh();
         match select(p, buf) {
@@ -295,7 +309,7 @@ fn settle(p: &mut Planner, buf: &mut Scratch, depth: u32) -> Next {
                 for (c, r) in implied {
                     if still_conflicts(&p.net, &c) {
                         buf.tmp.clear();
-                        explain_conflict(p, &c, depth, &mut buf.tmp);
+                        explain_conflict(p, &c, stack, &mut buf.tmp);
                         let cause = p.net.derive(&buf.tmp);
                         p.net.set_cause(cause);
                         let posted = apply(p, &r);
@@ -318,7 +332,7 @@ fn settle(p: &mut Planner, buf: &mut Scratch, depth: u32) -> Next {
             Selection::Pick(c) => return Next::Pick(c),
             Selection::DeadEnd(c) => {
                 buf.why.clear();
-                explain_conflict(p, &c, depth, &mut buf.why);
+                explain_conflict(p, &c, stack, &mut buf.why);
                 return Next::DeadEnd(c);
             }
         }
