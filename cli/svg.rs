@@ -544,21 +544,37 @@ fn draw_object(out: &mut String, f: &Frame, it: &Item, colours: &Colours, moved:
     let _ = writeln!(out, "</g>");
 }
 
-/// Where an object stood before the plan moved it: a dashed outline, with a note if it left.
-fn draw_ghost(out: &mut String, f: &Frame, old: &Item, colours: &Colours, note: Option<&str>) {
-    let c = colours.or_neutral(&old.object);
-    let (x, y, w, h) = f.rect(old.rect);
+/// How an outline of an object that is not there at the end is drawn.
+struct Outline<'a> {
+    /// The SVG class: `ghost` or `transit`.
+    class: &'a str,
+    /// What the tooltip says after the object's name.
+    title: String,
+    fill_opacity: f64,
+    dash: &'a str,
+    /// A label inside it, after the object's name.
+    note: Option<String>,
+}
+
+/// An object's rectangle as an outline, with its tooltip and note.
+fn draw_outline(out: &mut String, f: &Frame, it: &Item, colours: &Colours, o: &Outline) {
+    let c = colours.or_neutral(&it.object);
+    let (x, y, w, h) = f.rect(it.rect);
     let _ = writeln!(
         out,
-        r#"<g class="ghost" data-object="{}"><title>{}: where it was before the plan</title><rect x="{x:.1}" y="{y:.1}" width="{w:.1}" height="{h:.1}" fill="{c}" fill-opacity="0.10" stroke="{}" stroke-width="1.3" stroke-dasharray="4,3"/>"#,
-        esc(&old.object),
-        esc(&old.object),
-        darker(c, 0.7)
+        r#"<g class="{}" data-object="{}"><title>{}: {}</title><rect x="{x:.1}" y="{y:.1}" width="{w:.1}" height="{h:.1}" fill="{c}" fill-opacity="{}" stroke="{}" stroke-width="1.3" stroke-dasharray="{}"/>"#,
+        o.class,
+        esc(&it.object),
+        esc(&it.object),
+        esc(&o.title),
+        o.fill_opacity,
+        darker(c, 0.7),
+        o.dash
     );
-    if let Some(note) = note {
+    if let Some(note) = &o.note {
         draw_label(
             out,
-            &format!("{} {note}", old.object),
+            &format!("{} {note}", it.object),
             (x, y, w, h),
             "#555",
             "normal",
@@ -567,23 +583,29 @@ fn draw_ghost(out: &mut String, f: &Frame, old: &Item, colours: &Colours, note: 
     let _ = writeln!(out, "</g>");
 }
 
+/// Where an object stood before the plan moved it: a dashed outline, with a note if it left.
+fn draw_ghost(out: &mut String, f: &Frame, old: &Item, colours: &Colours, note: Option<&str>) {
+    let outline = Outline {
+        class: "ghost",
+        title: "where it was before the plan".into(),
+        fill_opacity: 0.10,
+        dash: "4,3",
+        note: note.map(str::to_string),
+    };
+    draw_outline(out, f, old, colours, &outline);
+}
+
 /// Where an object waited during the plan (a transit placement): a dotted outline with its
 /// time span.
 fn draw_transit(out: &mut String, f: &Frame, it: &Item, span: (i64, i64), colours: &Colours) {
-    let c = colours.or_neutral(&it.object);
-    let (x, y, w, h) = f.rect(it.rect);
-    let _ = writeln!(
-        out,
-        r#"<g class="transit" data-object="{}"><title>{}: put down here in transit, from {} to {}</title><rect x="{x:.1}" y="{y:.1}" width="{w:.1}" height="{h:.1}" fill="{c}" fill-opacity="0.06" stroke="{}" stroke-width="1.3" stroke-dasharray="1,2"/>"#,
-        esc(&it.object),
-        esc(&it.object),
-        span.0,
-        span.1,
-        darker(c, 0.7)
-    );
-    let note = format!("{} t {}–{}", it.object, span.0, span.1);
-    draw_label(out, &note, (x, y, w, h), "#555", "normal");
-    let _ = writeln!(out, "</g>");
+    let outline = Outline {
+        class: "transit",
+        title: format!("put down here in transit, from {} to {}", span.0, span.1),
+        fill_opacity: 0.06,
+        dash: "1,2",
+        note: Some(format!("t {}–{}", span.0, span.1)),
+    };
+    draw_outline(out, f, it, colours, &outline);
 }
 
 /// An arrow from the old rectangle's edge to the new one's.

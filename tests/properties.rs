@@ -6,6 +6,7 @@
 use std::time::Duration;
 
 use proptest::prelude::*;
+use proptest::test_runner::TestCaseError;
 use serde_json::Value;
 use spatula_core::lang::{read, Source};
 use spatula_core::model::Program;
@@ -117,6 +118,43 @@ fn without_micros(mut v: Value) -> Value {
 
 const LIMIT: Duration = Duration::from_secs(20);
 
+/// Backjumping only skips choices that played no part in a failure: what it leaves out holds
+/// no plan, so the answer is the same as chronological search's, and so is the first plan,
+/// found in no more nodes (each run within `limit`; a time-out proves nothing).
+fn same_answer_with_and_without_backjumping(
+    p: &Program,
+    text: &str,
+    limit: Duration,
+) -> Result<(), TestCaseError> {
+    let options = |chronological| Options {
+        timeout: Some(limit),
+        chronological,
+        ..Options::default()
+    };
+    let jumping = report(&plan(p, &options(false)));
+    let chronological = report(&plan(p, &options(true)));
+    if jumping["status"] == "timeout" || chronological["status"] == "timeout" {
+        return Ok(());
+    }
+    prop_assert_eq!(&jumping["status"], &chronological["status"], "{}", text);
+    let nodes = |v: &Value| v["stats"]["search_nodes"].as_u64().unwrap_or(u64::MAX);
+    prop_assert!(
+        nodes(&jumping) <= nodes(&chronological),
+        "{} > {}\n{}",
+        nodes(&jumping),
+        nodes(&chronological),
+        text
+    );
+    if jumping["status"] == "plan" {
+        let strip = |mut v: Value| {
+            v.as_object_mut().map(|o| o.remove("stats"));
+            v
+        };
+        prop_assert_eq!(strip(jumping), strip(chronological), "{}", text);
+    }
+    Ok(())
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
 
@@ -140,26 +178,7 @@ proptest! {
         // It only skips choices that played no part in a failure: what it leaves out holds no
         // plan, so the first plan found is the same, and so is the answer.
         let text = pb.text();
-        let p = program(&text);
-        let options = |chronological| Options {
-            timeout: Some(LIMIT),
-            chronological,
-            ..Options::default()
-        };
-        let jumping = report(&plan(&p, &options(false)));
-        let chronological = report(&plan(&p, &options(true)));
-        if jumping["status"] != "timeout" && chronological["status"] != "timeout" {
-            prop_assert_eq!(&jumping["status"], &chronological["status"], "{}", text);
-            let nodes = |v: &Value| v["stats"]["search_nodes"].as_u64().unwrap_or(u64::MAX);
-            prop_assert!(nodes(&jumping) <= nodes(&chronological), "{} > {}\n{}", nodes(&jumping), nodes(&chronological), text);
-            if jumping["status"] == "plan" {
-                let strip = |mut v: Value| {
-                    v.as_object_mut().map(|o| o.remove("stats"));
-                    v
-                };
-                prop_assert_eq!(strip(jumping), strip(chronological), "{}", text);
-            }
-        }
+        same_answer_with_and_without_backjumping(&program(&text), &text, LIMIT)?;
     }
 
     #[test]
@@ -270,24 +289,6 @@ proptest! {
         let Ok(p) = read(&[Source::new("causal.spl", &text)]) else {
             return Ok(()); // a generated name clash or the like: not a problem of the search
         };
-        let options = |chronological| Options {
-            timeout: Some(Duration::from_secs(2)),
-            chronological,
-            ..Options::default()
-        };
-        let jumping = report(&plan(&p, &options(false)));
-        let chronological = report(&plan(&p, &options(true)));
-        if jumping["status"] != "timeout" && chronological["status"] != "timeout" {
-            prop_assert_eq!(&jumping["status"], &chronological["status"], "{}", text);
-            let nodes = |v: &Value| v["stats"]["search_nodes"].as_u64().unwrap_or(u64::MAX);
-            prop_assert!(nodes(&jumping) <= nodes(&chronological), "{}", text);
-            if jumping["status"] == "plan" {
-                let strip = |mut v: Value| {
-                    v.as_object_mut().map(|o| o.remove("stats"));
-                    v
-                };
-                prop_assert_eq!(strip(jumping), strip(chronological), "{}", text);
-            }
-        }
+        same_answer_with_and_without_backjumping(&p, &text, Duration::from_secs(2))?;
     }
 }

@@ -292,6 +292,15 @@ proptest! {
     fn the_sparse_network_matches_floyd_warshall_with_undo(n0 in 2usize..12, script in ops(40)) {
         matches_floyd_warshall::<SparseStn>(n0, &script)?;
     }
+
+    #[test]
+    fn both_networks_explain_by_paths_that_alone_give_the_distance_or_the_refusal(
+        n in 2usize..8,
+        script in proptest::collection::vec((0usize..8, 0usize..8, -30i64..30, any::<bool>()), 1..30),
+    ) {
+        explanations_are_paths::<Stn>(n, &script)?;
+        explanations_are_paths::<SparseStn>(n, &script)?;
+    }
 }
 
 #[test]

@@ -547,20 +547,6 @@ impl Stn {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::temporal::conformance::explanations_are_paths;
-    use proptest::prelude::*;
-
-    proptest! {
-        #![proptest_config(ProptestConfig::with_cases(256))]
-        #[test]
-        fn explanations_are_paths_that_alone_give_the_distance_or_the_refusal(
-            n in 2usize..8,
-            script in proptest::collection::vec((0usize..8, 0usize..8, -30i64..30, any::<bool>()), 1..30),
-        ) {
-            explanations_are_paths::<Stn>(n, &script)?;
-        }
-    }
-
     #[test]
     fn a_frozen_alias_leaves_every_other_distance_exact() {
         let mut stn = Stn::new(100);
