@@ -222,12 +222,11 @@ pub fn run(p: &mut Planner) -> Report {
             match refuted.map(|()| apply(p, &r)) {
                 Ok(Ok(())) => break,
                 Ok(Err(e)) => {
-                    // The resolver cannot be posted: for the reason of the refused edge where
-                    // it is a temporal constraint alone, else for everything so far.
+                    // The resolver cannot be posted: for the reason of the refused constraint
+                    // where its network can say, else for everything so far.
                     buf.why.clear();
                     buf.why.insert(level);
-                    let temporal = matches!(r, Resolver::Precede { .. } | Resolver::Unify { .. });
-                    if !(p.backjump && temporal && p.net.explain_refusal(&e, &mut buf.why)) {
+                    if !(p.backjump && explain_refusal(p, &r, &e, &mut buf.why)) {
                         buf.why.insert_up_to(level);
                     }
                 }
@@ -267,6 +266,33 @@ fn explain_conflict(p: &Planner, c: &Conflict, above: &[Choice], why: &mut Level
         };
     if !known {
         why.insert_up_to(depth);
+    }
+}
+
+/// Adds to `why` the levels why resolver `r` could not be posted (`e`: the constraint
+/// refused), where it is a single constraint whose network can say: a precedence or a
+/// unification (the temporal path its refused edge would close), a side (the layout's path).
+/// `false` for the others (expansions and repairs post several kinds of constraints).
+fn explain_refusal(
+    p: &Planner,
+    r: &Resolver,
+    e: &crate::temporal::stn::Inconsistent,
+    why: &mut Levels,
+) -> bool {
+    match r {
+        Resolver::Precede { .. } | Resolver::Unify { .. } => p.net.explain_refusal(e, why),
+        Resolver::Separate {
+            support,
+            a,
+            side,
+            b,
+        } => {
+            let net = &p.net;
+            net.supports[*support]
+                .layout
+                .explain_side(*a, *side, *b, &mut |c| net.add_cause(c, why))
+        }
+        _ => false,
     }
 }
 
@@ -317,9 +343,7 @@ fn settle(p: &mut Planner, buf: &mut Scratch, stack: &[Choice]) -> Next {
                         if let Err(e) = posted {
                             buf.why.clear();
                             buf.why.union_with(&buf.tmp);
-                            let temporal = matches!(r, Resolver::Precede { .. });
-                            if !(p.backjump && temporal && p.net.explain_refusal(&e, &mut buf.why))
-                            {
+                            if !(p.backjump && explain_refusal(p, &r, &e, &mut buf.why)) {
                                 buf.why.insert_up_to(depth);
                             }
                             return Next::DeadEnd(c);

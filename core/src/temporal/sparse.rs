@@ -109,6 +109,21 @@ impl Search {
     }
 }
 
+/// Reused space of [`SparseStn::explain`]'s search.
+#[derive(Clone, Debug, Default)]
+struct ExplainScratch {
+    /// Out-lists of what was posted: `first[p]..first[p + 1]` into `order`.
+    first: Vec<usize>,
+    fill: Vec<usize>,
+    order: Vec<usize>,
+    dist: Vec<i64>,
+    /// Per point: the posted constraint it was reached by (`usize::MAX`: a bound of the
+    /// problem's own), and from where.
+    via: Vec<(usize, u32)>,
+    queued: Vec<bool>,
+    queue: VecDeque<u32>,
+}
+
 /// A simple temporal network with incremental bounds propagation and trail-based undo.
 #[derive(Clone, Debug)]
 pub struct SparseStn {
@@ -125,6 +140,8 @@ pub struct SparseStn {
     queue: VecDeque<u32>,
     queued: Vec<bool>,
     search: RefCell<Search>,
+    /// Scratch of [`SparseStn::explain`], kept between calls so it allocates nothing.
+    explaining: RefCell<ExplainScratch>,
     /// Answers of [`SparseStn::distance_at_most`] searches since the last change, by pair.
     memo: RefCell<Memo>,
     /// Bumped at every change, which invalidates the memo at once.
@@ -201,6 +218,7 @@ impl SparseStn {
             queue: VecDeque::new(),
             queued: Vec::with_capacity(points),
             search: RefCell::new(Search::default()),
+            explaining: RefCell::new(ExplainScratch::default()),
             memo: RefCell::new(Memo { slots: Vec::new() }),
             version: 0,
             posted: Vec::new(),
@@ -311,35 +329,48 @@ impl SparseStn {
     /// `y` cannot be reached.
     pub fn explain(&self, x: TimePoint, y: TimePoint, f: &mut dyn FnMut(Cause)) -> bool {
         let n = self.lb.len();
-        let h = self.horizon;
-        // Out-lists of what was posted: `first[p]..first[p + 1]` into `order`.
-        let mut first = vec![0usize; n + 1];
+        let h = i64::from(self.horizon);
+        let mut scratch = self.explaining.borrow_mut();
+        let ExplainScratch {
+            first,
+            fill,
+            order,
+            dist,
+            via,
+            queued,
+            queue,
+        } = &mut *scratch;
+        first.clear();
+        first.resize(n + 1, 0);
         for &(u, _, _, _) in &self.posted {
             first[u as usize + 1] += 1;
         }
         for p in 0..n {
             first[p + 1] += first[p];
         }
-        let mut fill = first.clone();
-        let mut order = vec![0usize; self.posted.len()];
+        fill.clear();
+        fill.extend_from_slice(first);
+        order.clear();
+        order.resize(self.posted.len(), 0);
         for (i, &(u, _, _, _)) in self.posted.iter().enumerate() {
             order[fill[u as usize]] = i;
             fill[u as usize] += 1;
         }
         const FAR: i64 = i64::MAX / 4;
-        let mut dist = vec![FAR; n];
-        // Per point: the posted constraint it was reached by (`usize::MAX`: a bound of the
-        // problem's own), and from where.
-        let mut via = vec![(usize::MAX, 0u32); n];
-        let mut queued = vec![false; n];
-        let mut queue = VecDeque::new();
+        dist.clear();
+        dist.resize(n, FAR);
+        via.clear();
+        via.resize(n, (usize::MAX, 0));
+        queued.clear();
+        queued.resize(n, false);
+        queue.clear();
         dist[x.0 as usize] = 0;
         queue.push_back(x.0);
         queued[x.0 as usize] = true;
         while let Some(a) = queue.pop_front() {
             queued[a as usize] = false;
             let da = dist[a as usize];
-            let mut relax = |b: u32, w: i64, by: usize, dist: &mut Vec<i64>| {
+            let mut relax = |b: u32, w: i64, by: usize| {
                 if da + w < dist[b as usize] {
                     dist[b as usize] = da + w;
                     via[b as usize] = (by, a);
@@ -351,14 +382,15 @@ impl SparseStn {
             };
             for &i in &order[first[a as usize]..first[a as usize + 1]] {
                 let (_, b, w, _) = self.posted[i];
-                relax(b, i64::from(w), i, &mut dist);
+                relax(b, i64::from(w), i);
             }
+            // The problem's own bounds: every point in [0, horizon].
             if a == 0 {
                 for b in 1..n as u32 {
-                    relax(b, i64::from(h), usize::MAX, &mut dist);
+                    relax(b, h, usize::MAX);
                 }
             } else {
-                relax(0, 0, usize::MAX, &mut dist);
+                relax(0, 0, usize::MAX);
             }
         }
         if dist[y.0 as usize] >= FAR {
