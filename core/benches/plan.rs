@@ -115,9 +115,10 @@ fn random_tables(c: &mut Criterion) {
     // search thrashed (thousands of nodes where a few dozen do, or no end in 20 s: 12-30; with
     // two arms 8-4 took 725 888 nodes and 8-11 did not end): the benchmark of learning from
     // failure. Only tables that plan (the bench checks it); 12-29 and 12-50 have no plan.
+    // With two arms 12-41 and 12-57 did not end in 20 s until the search backjumped.
     for (arms, cases) in [
         (1u32, &[(10usize, 9u64), (12, 30), (12, 41), (12, 53)][..]),
-        (2, &[(8, 4), (8, 11), (10, 11)][..]),
+        (2, &[(8, 4), (8, 11), (10, 11), (12, 41), (12, 57)][..]),
     ] {
         let cases = cases.iter().filter_map(|&(n, seed)| {
             scaling_family::random_table(seed, n, arms, 34, 10).map(|t| (format!("{n}-{seed}"), t))
