@@ -4,7 +4,7 @@
 use super::network::{NodeId, NodeKind, Origin};
 use super::Planner;
 use crate::model::Usage;
-use crate::spatial::layout::CornerBounds;
+use crate::spatial::layout::{CornerBounds, Layout, RectVars, Side};
 use crate::spatial::placement::place_most_centred;
 
 /// An action of the plan.
@@ -110,6 +110,22 @@ pub struct Plan {
     pub departures: Vec<Departure>,
 }
 
+/// Keeps the transit placement `r` off each of the final places `finals` (already fixed) where
+/// the layout lets it, on the side with the most room: an object put down in passing is best
+/// left where no later step needs to put anything. Where no side is possible it stays as the
+/// search left it (it is gone before that place is taken).
+fn keep_off(layout: &mut Layout, r: RectVars, finals: &[RectVars]) {
+    for &f in finals {
+        let mut sides = Side::ALL.map(|s| (layout.separation_slack(r, s, f), s));
+        sides.sort_by_key(|&(slack, _)| std::cmp::Reverse(slack));
+        for (slack, side) in sides {
+            if slack >= 0 && layout.separate(r, side, f).is_ok() {
+                break;
+            }
+        }
+    }
+}
+
 /// Extracts the plan; fixes placements in the layouts (the planner is done with them).
 pub fn extract(p: &mut Planner) -> Plan {
     let program = p.program;
@@ -151,9 +167,17 @@ pub fn extract(p: &mut Planner) -> Plan {
             })
             .collect();
         order.sort();
+        let mut placed_finals: Vec<RectVars> = Vec::new();
         for (not_final, i) in order {
             let f = fluents[i];
+            let transit = p.net.nodes[f.node as usize].origin == Origin::Transit;
             let layout = &mut p.net.supports[k].layout;
+            if transit {
+                keep_off(layout, f.rect, &placed_finals);
+            }
+            if !not_final {
+                placed_finals.push(f.rect);
+            }
             let rect = place_most_centred(layout, f.rect).unwrap_or_else(|_| {
                 let b = layout.bounds(f.rect);
                 [b[0].0, b[1].0, b[2].0, b[3].0]
@@ -280,5 +304,42 @@ pub fn extract(p: &mut Planner) -> Plan {
         fluents,
         placements: finals,
         departures,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plan::fixtures::program;
+    use crate::spatial::layout::exact_rect;
+    use crate::temporal::allen::Range;
+
+    /// Whether two rectangles `[x1, x2, y1, y2]` share interior.
+    fn intersect(a: &[i64; 4], b: &[i64; 4]) -> bool {
+        a[0] < b[1] && b[0] < a[1] && a[2] < b[3] && b[2] < a[3]
+    }
+
+    #[test]
+    fn a_transit_placement_is_kept_off_the_final_places_where_there_is_room() {
+        // A table 40 × 20 with a final place fixed in its middle: the most-centred spot for a
+        // 10 × 10 object in passing would be on that place; kept off it, it lies beside it.
+        let text = include_str!("../../../examples/domains/side-table.spl");
+        let program = program(&[("side-table.spl", text)]);
+        let table = program.object("table1").expect("table1");
+        let mut layout = Layout::bare(&program, table).unwrap();
+        let size = Some((Range::exact(10), Range::exact(10)));
+        let place = layout
+            .add_inside(Some((Range::exact(16), Range::exact(20))))
+            .unwrap();
+        layout.pin(place, &exact_rect(12, 28, 0, 20)).unwrap();
+        let mut plain = layout.clone();
+        let r = layout.add_inside(size).unwrap();
+        let rp = plain.add_inside(size).unwrap();
+        let centred = place_most_centred(&mut plain, rp).unwrap();
+        assert!(intersect(&centred, &[12, 28, 0, 20]), "{centred:?}");
+        keep_off(&mut layout, r, &[place]);
+        let kept = place_most_centred(&mut layout, r).unwrap();
+        assert!(!intersect(&kept, &[12, 28, 0, 20]), "{kept:?}");
+        assert!(kept[0] >= 0 && kept[1] <= 40, "inside the table: {kept:?}");
     }
 }
