@@ -35,6 +35,8 @@ pub struct Chains {
     forked: Vec<bool>,
     /// Per local index: first and last user of its chain.
     ends: Vec<(NodeId, NodeId)>,
+    /// The users of one job, for [`Chains::explain_job`].
+    members: Vec<NodeId>,
 }
 
 const NONE: u32 = u32::MAX;
@@ -126,12 +128,13 @@ impl Chains {
     /// its users, each `meets` that links two of them, each unification that maps a linked
     /// node to one of them. (Its users as one continuous use of the resource: what the
     /// resource resolvers' completeness argument needs.)
-    pub fn explain_job(&self, net: &Network, inst: &Instance, k: usize, why: &mut Levels) {
+    pub fn explain_job(&mut self, net: &Network, inst: &Instance, k: usize, why: &mut Levels) {
         let (head, last) = self.ends[k];
         let Some(mut at) = inst.users.iter().position(|&(u, _)| u == head) else {
             return;
         };
-        let mut members: Vec<NodeId> = Vec::new();
+        let members = &mut self.members;
+        members.clear();
         loop {
             let u = inst.users[at].0;
             members.push(u);

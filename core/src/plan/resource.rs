@@ -410,15 +410,21 @@ fn local_indices(inst: &Instance, users: &[NodeId]) -> Vec<u32> {
 /// resolver but the admissible ones: its jobs (what made them one use each) and, for every
 /// job precedence that cannot hold, why not. `false` when a reason is not found (the caller
 /// must then assume every level).
-pub fn explain(net: &Network, inst: &Instance, users: &[NodeId], why: &mut Levels) -> bool {
-    let mut chains = Chains::default();
+pub fn explain(
+    net: &Network,
+    inst: &Instance,
+    users: &[NodeId],
+    scratch: &mut Scratch,
+    why: &mut Levels,
+) -> bool {
+    let chains = &mut scratch.chains;
     chains.build(net, inst);
     let local = local_indices(inst, users);
     for &k in &local {
         chains.explain_job(net, inst, k as usize, why);
     }
     let mut found = true;
-    for_each_order(&chains, &local, |before, after| {
+    for_each_order(chains, &local, |before, after| {
         if net.precedence_slack(before, after) < 0 {
             found &= net.explain_no_precedence(before, after, why);
         }

@@ -18,6 +18,9 @@ use super::reason::{Levels, Reasons};
 use super::{adherence, causal, extract, feasibility, resource};
 use super::{Outcome, Planner, Progress, Report, Stats};
 
+/// The reason of an infeasible answer when no dead end was met.
+const EXHAUSTED: &str = "no plan: every resolver of every conflict was tried";
+
 /// Scratch space of conflict detection, reused from node to node.
 #[derive(Default)]
 struct Scratch {
@@ -145,10 +148,10 @@ pub fn run(p: &mut Planner) -> Report {
                 let Some(h) = buf.why.max() else {
                     // It rests on no decision: no plan at all (every choice is abandoned).
                     stats.backtracks += stack.len() as u64;
-                    let reason = dead_ends.iter().max_by_key(|(_, n)| *n).map_or_else(
-                        || "no plan: every resolver of every conflict was tried".into(),
-                        |(d, _)| d.clone(),
-                    );
+                    let reason = dead_ends
+                        .iter()
+                        .max_by_key(|(_, n)| *n)
+                        .map_or_else(|| EXHAUSTED.into(), |(d, _)| d.clone());
                     return finish(Outcome::Infeasible { reason }, stats);
                 };
                 while stack.len() > h as usize {
@@ -169,7 +172,7 @@ pub fn run(p: &mut Planner) -> Report {
             let Some(top) = stack.last_mut() else {
                 return finish(
                     Outcome::Infeasible {
-                        reason: "no plan: every resolver of every conflict was tried".into(),
+                        reason: EXHAUSTED.into(),
                     },
                     stats,
                 );
@@ -198,7 +201,7 @@ pub fn run(p: &mut Planner) -> Report {
                     .split_last()
                     .map_or((None, &[][..]), |(c, a)| (Some(c), a));
                 if let Some(choice) = choice {
-                    explain_conflict(p, &choice.conflict, above, &mut buf.why);
+                    explain_conflict(p, &choice.conflict, above, &mut buf.resource, &mut buf.why);
                 }
                 buf.why.remove(level);
                 failing = true;
@@ -245,12 +248,19 @@ pub fn run(p: &mut Planner) -> Report {
 /// known more
 /// precisely (a resource conflict: [`resource::explain`]; an open goal: [`causal::explain`];
 /// two objects that may meet: [`feasibility::explain`]) and the planner backjumps.
-fn explain_conflict(p: &Planner, c: &Conflict, above: &[Choice], why: &mut Levels) {
+fn explain_conflict(
+    p: &Planner,
+    c: &Conflict,
+    above: &[Choice],
+    scratch: &mut resource::Scratch,
+    why: &mut Levels,
+) {
     let depth = above.len() as u32;
     let known = p.backjump
         && match c {
             Conflict::Resource { instance, users } => {
-                resource::explain(&p.net, &p.net.instances[*instance as usize], users, why)
+                let inst = &p.net.instances[*instance as usize];
+                resource::explain(&p.net, inst, users, scratch, why)
             }
             Conflict::Causal { goal } => {
                 let mut levels = above
@@ -335,7 +345,7 @@ fn settle(p: &mut Planner, buf: &mut Scratch, stack: &[Choice]) -> Next {
                 for (c, r) in implied {
                     if still_conflicts(&p.net, &c) {
                         buf.tmp.clear();
-                        explain_conflict(p, &c, stack, &mut buf.tmp);
+                        explain_conflict(p, &c, stack, &mut buf.resource, &mut buf.tmp);
                         let cause = p.net.derive(&buf.tmp);
                         p.net.set_cause(cause);
                         let posted = apply(p, &r);
@@ -356,7 +366,7 @@ fn settle(p: &mut Planner, buf: &mut Scratch, stack: &[Choice]) -> Next {
             Selection::Pick(c) => return Next::Pick(c),
             Selection::DeadEnd(c) => {
                 buf.why.clear();
-                explain_conflict(p, &c, stack, &mut buf.why);
+                explain_conflict(p, &c, stack, &mut buf.resource, &mut buf.why);
                 return Next::DeadEnd(c);
             }
         }
