@@ -12,7 +12,9 @@
 //! [`Stn::restore`] pops the trail back to a [`Checkpoint`]: undo costs what the changes cost,
 //! never a copy of the network. A cell is saved at most once between two checkpoints (each cell
 //! carries the epoch in which it was last saved), so a node that tightens one distance many
-//! times trails it once. Time points are dense `u32` ids; point 0 is the origin, and
+//! times trails it once. Points that an edge makes equal (an operator's `meets`) are merged:
+//! the newer stops being updated and the older stands for it ([`Stn::freeze`]). Time points
+//! are dense `u32` ids; point 0 is the origin, and
 //! every point lies in `[0, horizon]`, so every distance is finite and fits an `i32`.
 
 use super::allen::{Range, INF, NEG_INF};
@@ -207,19 +209,19 @@ impl Stn {
     /// The tightest upper bound on `t(y) − t(x)`.
     #[inline]
     pub fn distance(&self, x: TimePoint, y: TimePoint) -> i64 {
-        i64::from(self.at(x.ix(), y.ix()))
+        i64::from(self.at(self.live(x.0), self.live(y.0)))
     }
 
     /// The earliest time of `p`.
     #[inline]
     pub fn lower(&self, p: TimePoint) -> i64 {
-        -i64::from(self.at(p.ix(), 0))
+        -i64::from(self.at(self.live(p.0), 0))
     }
 
     /// The latest time of `p`.
     #[inline]
     pub fn upper(&self, p: TimePoint) -> i64 {
-        i64::from(self.at(0, p.ix()))
+        i64::from(self.at(0, self.live(p.0)))
     }
 
     /// `[lower, upper]` of `p`.
@@ -330,18 +332,22 @@ impl Stn {
         self.epoch.set(self.epoch.get().wrapping_add(1));
     }
 
-    /// Stops keeping `p`'s row and column up to date, to save the work. Only for a point made
-    /// equal to `same_as` (which stands for it in every shortest path), and never queried or
-    /// constrained again; undone by [`Stn::restore`] like any change.
+    /// Stops keeping `p`'s row and column up to date, to save the work: `same_as` stands for
+    /// it from now on, in queries, in constraints and in every shortest path. Only for a point
+    /// made equal to `same_as`; undone by [`Stn::restore`] like any change. Points that an edge
+    /// makes equal are merged so by [`Stn::add_edge`] itself: calling this for them again does
+    /// nothing.
     pub fn freeze(&mut self, p: TimePoint, same_as: TimePoint) {
-        if !self.frozen[p.ix()] {
-            self.frozen[p.ix()] = true;
-            self.same_as[p.ix()] = same_as.0;
-            self.trail.push(Entry {
-                cell: POINT_FROZEN,
-                old: p.0 as i32,
-            });
+        let (p, same_as) = (self.live(p.0), self.live(same_as.0));
+        if p == same_as || p == 0 {
+            return;
         }
+        self.frozen[p] = true;
+        self.same_as[p] = same_as as u32;
+        self.trail.push(Entry {
+            cell: POINT_FROZEN,
+            old: p as i32,
+        });
     }
 
     /// Is `d(x, y) ≤ k`: does every solution have `t(y) − t(x) ≤ k`?
@@ -407,7 +413,40 @@ impl Stn {
     }
 
     /// Posts `t(v) − t(u) ≤ w` and propagates it to every pair.
+    ///
+    /// When the edge makes its two ends equal, the newer one is frozen into the older
+    /// ([`Stn::freeze`]): an operator's `meets` and `finishes` make a third of a plan's points
+    /// equal to another, and each one merged is a row and a column no later edge updates.
     pub fn add_edge(&mut self, u: TimePoint, v: TimePoint, w: i64) -> Result<(), Inconsistent> {
+        let refused = Inconsistent {
+            from: u,
+            to: v,
+            bound: w,
+        };
+        let (lu, lv) = (
+            TimePoint(self.live(u.0) as u32),
+            TimePoint(self.live(v.0) as u32),
+        );
+        // Recorded as posted, between the points named: an explanation's path goes through
+        // the edges that made points equal.
+        self.propagate((u, v), lu, lv, w).map_err(|_| refused)?;
+        let (u, v) = (lu, lv);
+        if w == 0 && u != v && self.at(v.ix(), u.ix()) == 0 {
+            let (old, new) = (u.min(v), u.max(v));
+            self.freeze(new, old);
+        }
+        Ok(())
+    }
+
+    /// [`Stn::add_edge`] between live points `u` and `v` (recorded as `named`), without
+    /// merging.
+    fn propagate(
+        &mut self,
+        named: (TimePoint, TimePoint),
+        u: TimePoint,
+        v: TimePoint,
+        w: i64,
+    ) -> Result<(), Inconsistent> {
         let (ui, vi) = (u.ix(), v.ix());
         if w >= i64::from(self.at(ui, vi)) {
             return Ok(()); // implied already (also covers every w above the horizon)
@@ -421,15 +460,11 @@ impl Stn {
         }
         // Here -H <= -d(v,u) <= w < d(u,v) <= H, so w fits an i32 and so do the sums below.
         let w = w as i32;
-        self.record(u.0, v.0, w, self.cause);
+        self.record(named.0 .0, named.1 .0, w, self.cause);
         let n = self.n;
         let cap = self.cap;
         self.rows.clear();
         self.cols.clear();
-        debug_assert!(
-            !self.frozen[ui] && !self.frozen[vi],
-            "an edge on a frozen point"
-        );
         for i in 0..n {
             if !self.frozen[i] && self.d[i * cap + ui] + w < self.d[i * cap + vi] {
                 self.rows.push(i as u32);
@@ -568,6 +603,38 @@ mod tests {
             6,
             "not frozen any more: kept up to date"
         );
+    }
+
+    #[test]
+    fn points_made_equal_are_merged_and_undo_separates_them() {
+        let mut stn = Stn::new(100);
+        let a = stn.add_point();
+        let b = stn.add_point();
+        let c = stn.add_point();
+        let cp = stn.checkpoint();
+        stn.constrain(a, b, Range::exact(0)).unwrap();
+        assert_eq!(
+            stn.live(b.0),
+            a.ix(),
+            "the newer point is merged into the older"
+        );
+        // An edge on the merged point moves both.
+        stn.constrain(b, c, Range::new(4, 6)).unwrap();
+        stn.bound(a, Range::new(10, 20)).unwrap();
+        assert_eq!(stn.distance(a, c), 6);
+        assert_eq!(stn.distance(c, b), -4);
+        assert_eq!(stn.bounds(b), (10, 20));
+        assert_eq!(stn.bounds(c), (14, 26));
+        // Asked to freeze what is merged already: nothing happens.
+        stn.freeze(b, a);
+        stn.freeze(a, b);
+        assert_eq!(stn.live(a.0), a.ix());
+        // An edge between the two is a constraint on one point.
+        assert!(stn.constrain(a, b, Range::new(1, 2)).is_err());
+        stn.restore(cp);
+        assert_eq!(stn.live(b.0), b.ix());
+        assert_eq!(stn.distance(a, b), 100);
+        assert_eq!(stn.bounds(c), (0, 100));
     }
 
     #[test]
