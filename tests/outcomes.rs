@@ -4,6 +4,7 @@
 
 use serde_json::Value;
 
+use crate::minimal::{self, has_word};
 use crate::util;
 
 /// `plan --json` on one file with `text`.
@@ -64,88 +65,19 @@ fn assert_infeasible(
     let lines: Vec<&str> = source.lines().collect();
     let explained = json["explanation"].as_array().expect("an explanation");
     assert!(!explained.is_empty(), "{json}");
-    let mut numbers = Vec::new();
     for e in explained {
         assert_eq!(e["file"], file, "{e}");
         let n = e["line"].as_u64().expect("a line number") as usize;
         assert_eq!(e["text"], lines[n - 1].trim(), "line {n} as written: {e}");
         assert!(e["role"].as_str().is_some_and(|r| !r.is_empty()), "{e}");
-        numbers.push(n);
     }
-    // The program that is left: every line that may be a reason (`docs/cli.md`) and is not in
-    // the explanation goes. It fails for the same reason; without any one of the explanation's
-    // lines it plans, or fails for another reason.
-    // A fact that the explanation's other lines name stays as a bare atom.
-    let named: Vec<&str> = numbers.iter().map(|&n| lines[n - 1]).collect();
-    let left = |without: Option<usize>| -> String {
-        let mut out = String::new();
-        for (i, line) in lines.iter().enumerate() {
-            let kept = numbers.contains(&(i + 1)) && without != Some(i + 1);
-            let label = line
-                .trim()
-                .strip_prefix("fluent ")
-                .and_then(|l| l.split(':').next());
-            let bare = label
-                .filter(|l| {
-                    named
-                        .iter()
-                        .any(|n| !n.starts_with("fluent") && has_word(n, l))
-                })
-                .and_then(|_| line.find(')').map(|end| line[..=end].to_string()));
-            if let Some(l) = if kept {
-                Some(line.to_string())
-            } else {
-                bare.or_else(|| dropped(line))
-            } {
-                out.push_str(&l);
-                out.push('\n');
-            }
-        }
-        out
-    };
-    let (r, j, _) = plan_text(test, "left.spl", &left(None), &["--explain-ms", "0"]);
-    assert_eq!(
-        (r.code, &j["reason"]),
-        (1, &json["reason"]),
-        "what is left fails alike: {j}"
-    );
-    for &n in &numbers {
-        let name = format!("left-without-{n}.spl");
-        let (r, j, _) = plan_text(test, &name, &left(Some(n)), &["--explain-ms", "0"]);
-        assert!(
-            r.code == 0 || (r.code == 1 && j["reason"] != reason.as_str()),
-            "line {n} ({}) is needed: without it what is left plans or fails otherwise, not {j}",
-            lines[n - 1]
-        );
-    }
+    // Needed, every one: the program that is left fails alike, and without any of them not.
+    let numbers = minimal::assert_minimal(test, &source, json);
     let texts = numbers
         .iter()
         .map(|&n| lines[n - 1].trim().to_string())
         .collect();
     (reason, texts)
-}
-
-/// What is left of a line of a program when an explanation drops it: nothing for a line that
-/// may be a reason, a lifted capacity for a resource, a movable concept for a fixed one; the
-/// line itself for the program's vocabulary.
-fn dropped(line: &str) -> Option<String> {
-    let t = line.trim();
-    let word = t.split_whitespace().next().unwrap_or_default();
-    match word {
-        "resource" => Some(format!(
-            "{}= 1000000",
-            t.split('=').next().unwrap_or_default()
-        )),
-        "concept" => Some(t.replace(" fixed", "")),
-        "horizon" | "size" | "spatial" | "fluent" | "goal" | "constraint" => None,
-        _ => Some(line.to_string()),
-    }
-}
-
-/// Does `text` contain `word` as a whole word?
-fn has_word(text: &str, word: &str) -> bool {
-    text.split(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
-        .any(|w| w == word)
 }
 
 /// Two objects held from 0 to 10 with one arm: no ordering can separate two intervals that

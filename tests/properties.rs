@@ -1,7 +1,7 @@
 //! Planner properties over generated problems (a random table, knowledge, observations, one or
 //! two arms): every plan passes `spatula_validate::validate`; a time-out is never reported as
 //! infeasible; a constraint added to an infeasible problem never yields a plan; the same input
-//! gives the same plan.
+//! gives the same plan; backjumping changes no answer; every line of an explanation is needed.
 
 use std::time::Duration;
 
@@ -290,5 +290,38 @@ proptest! {
             return Ok(()); // a generated name clash or the like: not a problem of the search
         };
         same_answer_with_and_without_backjumping(&p, &text, Duration::from_secs(2))?;
+    }
+}
+
+/// `spatula plan --json` on a generated problem; `Some(json)` when it says "infeasible" with
+/// an explanation it proved minimal.
+fn explained_by_the_binary(test: &str, text: &str) -> Option<Value> {
+    let file = crate::util::write_spl(test, "generated.spl", text);
+    let json = crate::util::spatula_on("plan", std::slice::from_ref(&file), &["--json"]).json();
+    (json["status"] == "infeasible" && json["explanation_proven"] == true).then_some(json)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 16, ..ProptestConfig::default() })]
+
+    #[test]
+    fn every_line_of_an_explanation_is_needed_on_random_causal_domains(c in causal()) {
+        let text = c.text();
+        if read(&[Source::new("causal.spl", &text)]).is_err() {
+            return Ok(());
+        }
+        let test = "explanation_minimal_causal";
+        if let Some(json) = explained_by_the_binary(test, &text) {
+            crate::minimal::assert_minimal(test, &text, &json);
+        }
+    }
+
+    #[test]
+    fn every_line_of_an_explanation_is_needed_on_random_tables(pb in problem()) {
+        let text = pb.text();
+        let test = "explanation_minimal_table";
+        if let Some(json) = explained_by_the_binary(test, &text) {
+            crate::minimal::assert_minimal(test, &text, &json);
+        }
     }
 }

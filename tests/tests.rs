@@ -11,6 +11,8 @@ mod bad_input;
 mod paper;
 // Helpers: run the binary, temporary files, the independent plan validator.
 mod util;
+// An explanation is minimal: each of its lines is needed (shared by outcomes and properties).
+mod minimal;
 // Cross-process helpers: child processes, a bus guard per test, the test process as a peer.
 mod ipc_util;
 // An observation stream to a plan: kept while observations agree, redone on a confirmed move.
