@@ -118,39 +118,57 @@ fn without_micros(mut v: Value) -> Value {
 
 const LIMIT: Duration = Duration::from_secs(20);
 
-/// Backjumping only skips choices that played no part in a failure: what it leaves out holds
-/// no plan, so the answer is the same as chronological search's, and so is the first plan,
-/// found in no more nodes (each run within `limit`; a time-out proves nothing).
-fn same_answer_with_and_without_backjumping(
+/// Search without backjumping (nor nogoods).
+fn chronological(o: &mut Options) {
+    o.chronological = true;
+}
+
+/// Backjumping without nogoods.
+fn forgetful(o: &mut Options) {
+    o.forget = true;
+}
+
+/// Backjumping only skips choices that played no part in a failure, and a nogood only cuts
+/// a branch that makes again decisions no plan makes together: what they leave out holds no
+/// plan, so the answer is the same as with the weaker search (`weaker`: chronological, or
+/// backjumping without nogoods), and so is the first plan, found in no more nodes (each run
+/// within `limit`; a time-out proves nothing).
+fn same_answer_as_a_weaker_search(
     p: &Program,
     text: &str,
     limit: Duration,
+    weaker: fn(&mut Options),
 ) -> Result<(), TestCaseError> {
-    let options = |chronological| Options {
-        timeout: Some(limit),
-        chronological,
-        ..Options::default()
+    let options = |weak: bool| {
+        let mut o = Options {
+            timeout: Some(limit),
+            ..Options::default()
+        };
+        if weak {
+            weaker(&mut o);
+        }
+        o
     };
-    let jumping = report(&plan(p, &options(false)));
-    let chronological = report(&plan(p, &options(true)));
-    if jumping["status"] == "timeout" || chronological["status"] == "timeout" {
+    let strong = report(&plan(p, &options(false)));
+    let weak = report(&plan(p, &options(true)));
+    if strong["status"] == "timeout" || weak["status"] == "timeout" {
         return Ok(());
     }
-    prop_assert_eq!(&jumping["status"], &chronological["status"], "{}", text);
+    prop_assert_eq!(&strong["status"], &weak["status"], "{}", text);
     let nodes = |v: &Value| v["stats"]["search_nodes"].as_u64().unwrap_or(u64::MAX);
     prop_assert!(
-        nodes(&jumping) <= nodes(&chronological),
+        nodes(&strong) <= nodes(&weak),
         "{} > {}\n{}",
-        nodes(&jumping),
-        nodes(&chronological),
+        nodes(&strong),
+        nodes(&weak),
         text
     );
-    if jumping["status"] == "plan" {
+    if strong["status"] == "plan" {
         let strip = |mut v: Value| {
             v.as_object_mut().map(|o| o.remove("stats"));
             v
         };
-        prop_assert_eq!(strip(jumping), strip(chronological), "{}", text);
+        prop_assert_eq!(strip(strong), strip(weak), "{}", text);
     }
     Ok(())
 }
@@ -178,7 +196,13 @@ proptest! {
         // It only skips choices that played no part in a failure: what it leaves out holds no
         // plan, so the first plan found is the same, and so is the answer.
         let text = pb.text();
-        same_answer_with_and_without_backjumping(&program(&text), &text, LIMIT)?;
+        same_answer_as_a_weaker_search(&program(&text), &text, LIMIT, chronological)?;
+    }
+
+    #[test]
+    fn nogoods_find_the_same_plan_in_no_more_nodes(pb in problem()) {
+        let text = pb.text();
+        same_answer_as_a_weaker_search(&program(&text), &text, LIMIT, forgetful)?;
     }
 
     #[test]
@@ -289,7 +313,16 @@ proptest! {
         let Ok(p) = read(&[Source::new("causal.spl", &text)]) else {
             return Ok(()); // a generated name clash or the like: not a problem of the search
         };
-        same_answer_with_and_without_backjumping(&p, &text, Duration::from_secs(2))?;
+        same_answer_as_a_weaker_search(&p, &text, Duration::from_secs(2), chronological)?;
+    }
+
+    #[test]
+    fn nogoods_change_no_answer_on_random_causal_domains(c in causal()) {
+        let text = c.text();
+        let Ok(p) = read(&[Source::new("causal.spl", &text)]) else {
+            return Ok(());
+        };
+        same_answer_as_a_weaker_search(&p, &text, Duration::from_secs(2), forgetful)?;
     }
 }
 

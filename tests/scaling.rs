@@ -276,16 +276,22 @@ fn a_second_arm_never_loses_a_plan_or_adds_a_move() {
     assert!(planned >= 16, "only {planned} tables planned with one arm");
 }
 
-/// `plan` on `text` through the library, with or without backjumping (20-s limit).
-fn plan_lib(text: &str, chronological: bool) -> serde_json::Value {
+/// `plan` on `text` through the library (20-s limit), with the options `tweak` makes.
+fn plan_lib(text: &str, tweak: fn(&mut spatula_core::plan::Options)) -> serde_json::Value {
     let program = spatula_core::lang::read(&[spatula_core::lang::Source::new("t.spl", text)])
         .unwrap_or_else(|e| panic!("{e}"));
-    let options = spatula_core::plan::Options {
+    let mut options = spatula_core::plan::Options {
         timeout: Some(std::time::Duration::from_secs(20)),
-        chronological,
         ..Default::default()
     };
+    tweak(&mut options);
     spatula_core::plan::json::report(&spatula_core::plan::plan(&program, &options))
+}
+
+/// A report without its statistics: the answer and the plan.
+fn without_stats(mut v: serde_json::Value) -> serde_json::Value {
+    v.as_object_mut().map(|o| o.remove("stats"));
+    v
 }
 
 fn nodes(v: &serde_json::Value) -> u64 {
@@ -313,7 +319,9 @@ fn a_resource_no_order_fixes_is_refuted_past_the_choices_it_does_not_rest_on() {
         assert!(reason.starts_with("resource arm"), "k = {k}: {reason}");
     }
     // Chronologically, every combination is tried under each lift.
-    let slow = plan_lib(&scaling_family::behind_choices(8), true);
+    let slow = plan_lib(&scaling_family::behind_choices(8), |o| {
+        o.chronological = true
+    });
     assert_eq!(slow["status"], "infeasible");
     assert!(nodes(&slow) >= 3 << 8, "{} nodes", nodes(&slow));
 }
@@ -327,21 +335,48 @@ fn backjumping_changes_no_plan_on_random_crowded_tables() {
             let Some(text) = scaling_family::random_table(seed, 8, arms, 34, 10) else {
                 continue;
             };
-            let (jump, chrono) = (plan_lib(&text, false), plan_lib(&text, true));
+            let (jump, chrono) = (
+                plan_lib(&text, |_| {}),
+                plan_lib(&text, |o| o.chronological = true),
+            );
             assert_eq!(
                 jump["status"], chrono["status"],
                 "seed {seed}, {arms} arm(s)"
             );
             assert!(nodes(&jump) <= nodes(&chrono), "seed {seed}, {arms} arm(s)");
             if jump["status"] == "plan" {
-                let strip = |mut v: serde_json::Value| {
-                    v.as_object_mut().map(|o| o.remove("stats"));
-                    v
-                };
-                assert_eq!(strip(jump), strip(chrono), "seed {seed}, {arms} arm(s)");
+                assert_eq!(
+                    without_stats(jump),
+                    without_stats(chrono),
+                    "seed {seed}, {arms} arm(s)"
+                );
                 compared += 1;
             }
         }
     }
     assert!(compared >= 12, "only {compared} plans compared");
+}
+
+#[test]
+fn nogoods_cut_branches_that_remake_a_failure_and_change_no_plan() {
+    // Two-arm tables of 12 objects where a choice exhausted for reasons that rest on
+    // constraints alone is met again in a later branch: the nogood cuts it there.
+    let mut cut = 0;
+    for seed in [28, 51, 57] {
+        let text = scaling_family::random_table(seed, 12, 2, 34, 10).expect("the table fits");
+        let (learning, forgetful) = (
+            plan_lib(&text, |_| {}),
+            plan_lib(&text, |o| o.forget = true),
+        );
+        assert_eq!(learning["status"], "plan", "seed {seed}");
+        assert!(nodes(&learning) < nodes(&forgetful), "seed {seed}");
+        cut += learning["stats"]["nogoods"]["cut"].as_u64().unwrap_or(0);
+        assert_eq!(forgetful["stats"]["nogoods"]["learnt"], 0, "seed {seed}");
+        assert_eq!(
+            without_stats(learning),
+            without_stats(forgetful),
+            "seed {seed}"
+        );
+    }
+    assert!(cut >= 3, "{cut} branches cut");
 }

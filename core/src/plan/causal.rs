@@ -209,6 +209,8 @@ pub fn explain(
     let Some(atom) = atom_of(p, goal) else {
         return false;
     };
+    // Other decisions may bring the goal a fluent: true along this path only.
+    why.taint();
     p.net.add_cause(p.net.nodes[goal as usize].cause, why);
     let predicate = atom.predicate.ix();
     for (level, c) in above {

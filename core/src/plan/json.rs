@@ -38,7 +38,8 @@ pub fn report(r: &Report) -> Value {
     let d = &r.stats.settled;
     let stats = json!({"search_nodes": r.stats.nodes, "backtracks": r.stats.backtracks, "micros": r.stats.micros,
                        "settled": {"adherence": d.adherence, "spatial": d.spatial, "causal": d.causal,
-                                   "resource": d.resource, "implied": d.implied}});
+                                   "resource": d.resource, "implied": d.implied},
+                       "nogoods": {"learnt": r.stats.nogoods, "cut": r.stats.cut}});
     match &r.outcome {
         Outcome::Plan(plan) => plan_json(plan, stats),
         Outcome::Infeasible { reason } => {

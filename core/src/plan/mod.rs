@@ -41,6 +41,7 @@ pub mod feasibility;
 pub(crate) mod fixtures;
 pub mod json;
 pub mod network;
+pub mod nogood;
 pub mod overlaps;
 pub mod reason;
 pub mod resource;
@@ -79,6 +80,9 @@ pub struct Options {
     /// a failure ([`Planner::backjump`]): the same plan, found in as many nodes or more. For
     /// comparisons and tests.
     pub chronological: bool,
+    /// Jump back, but keep no nogoods ([`Planner::learn`]): later branches may repeat what a
+    /// failure proved. For comparisons and tests.
+    pub forget: bool,
 }
 
 impl Options {
@@ -103,6 +107,10 @@ pub struct Stats {
     pub micros: u64,
     /// The conflicts settled on the way to the plan (the final path of the search).
     pub settled: Settled,
+    /// Nogoods learnt ([`nogood`]).
+    pub nogoods: u64,
+    /// Branches a nogood cut.
+    pub cut: u64,
 }
 
 /// How many conflicts of each kind the plan's path settled by a choice, and how many more were
@@ -209,6 +217,10 @@ pub struct Planner<'p> {
     /// Whether the search jumps back past choices that played no part in a failure
     /// ([`search::run`]); off, it backtracks chronologically. On by default.
     pub backjump: bool,
+    /// Whether the search keeps what an exhausted choice proved as a nogood that cuts later
+    /// branches making the same decisions ([`nogood`]; only when it backjumps). On by
+    /// default.
+    pub learn: bool,
     /// Which predicates the regression of a goal may bring ([`causal::Reach`]).
     pub reach: causal::Reach,
     /// Set when, transit placements not allowed, an open goal was denied the expansions a
@@ -238,6 +250,7 @@ pub fn plan(program: &Program, options: &Options) -> Report {
     let run = |transit: bool| match Planner::build(program, options.budget(started), transit) {
         Ok(mut planner) => {
             planner.backjump = !options.chronological;
+            planner.learn = !options.forget;
             let report = search::run(&mut planner);
             (report, planner.transit_denied.get())
         }
@@ -263,6 +276,8 @@ pub fn plan(program: &Program, options: &Options) -> Report {
         report = run(true).0;
         report.stats.nodes += first.nodes;
         report.stats.backtracks += first.backtracks;
+        report.stats.nogoods += first.nogoods;
+        report.stats.cut += first.cut;
     }
     report.stats.micros = started.elapsed().as_micros() as u64;
     report
@@ -354,6 +369,7 @@ impl<'p> Planner<'p> {
             ends: crate::world::effects::Deletes::of(program),
             transit,
             backjump: true,
+            learn: true,
             reach: causal::Reach::of(program),
             transit_denied: std::cell::Cell::new(false),
         };

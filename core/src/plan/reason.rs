@@ -7,6 +7,13 @@
 //! for reasons of their own; a negated resolver: refuted by a branch that failed). A failure is
 //! explained as the union of the causes of what it rests on ([`Levels`]), and the search jumps
 //! back to the deepest level in it (conflict-directed backjumping, `search.rs`).
+//!
+//! A set of levels may also be *tainted*: it rests on something that more decisions could
+//! undo — an open goal that nothing could support (another branch may bring a fluent for it),
+//! an adherence or packing refutation, or a reason not known precisely (every level so far).
+//! Such a reason is good for jumping back along this path, but not for a nogood: only an
+//! untainted failure holds wherever its decisions are made again (`nogood.rs`). Taint goes
+//! with a set through unions and through the arena.
 
 use crate::temporal::stn::Cause;
 
@@ -18,12 +25,38 @@ const DERIVED: u32 = 1 << 31;
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Levels {
     words: Vec<u64>,
+    tainted: bool,
 }
 
 impl Levels {
-    /// Empties the set (keeping its memory).
+    /// Empties the set (keeping its memory), untainted.
     pub fn clear(&mut self) {
         self.words.clear();
+        self.tainted = false;
+    }
+
+    /// Marks the reason as one that more decisions could undo (see the module's docs).
+    pub fn taint(&mut self) {
+        self.tainted = true;
+    }
+
+    /// Does the reason rest on something more decisions could undo?
+    pub fn is_tainted(&self) -> bool {
+        self.tainted
+    }
+
+    /// The levels, lowest first.
+    pub fn iter(&self) -> impl Iterator<Item = u32> + '_ {
+        self.words.iter().enumerate().flat_map(|(i, &w)| {
+            let mut rest = w;
+            std::iter::from_fn(move || {
+                (rest != 0).then(|| {
+                    let b = rest.trailing_zeros();
+                    rest &= rest - 1;
+                    i as u32 * 64 + b
+                })
+            })
+        })
     }
 
     /// Adds level `l` (0 is ignored).
@@ -55,6 +88,8 @@ impl Levels {
             (1 << (b + 1)) - 1
         };
         self.words[0] &= !1; // level 0 is not a decision
+                             // "Every level so far" is what is said when the reason is not known precisely.
+        self.tainted = true;
     }
 
     /// Removes level `l`.
@@ -67,6 +102,7 @@ impl Levels {
     /// Adds every level of `other`.
     pub fn union_with(&mut self, other: &Levels) {
         self.union_words(&other.words);
+        self.tainted |= other.tainted;
     }
 
     fn union_words(&mut self, other: &[u64]) {
@@ -115,7 +151,8 @@ impl Levels {
 #[derive(Clone, Debug, Default)]
 pub struct Reasons {
     /// Per set: where its words start in `words`, and how many.
-    sets: Vec<(u32, u32)>,
+    /// Per set: where its words start, how many, and whether it is tainted.
+    sets: Vec<(u32, u32, bool)>,
     words: Vec<u64>,
 }
 
@@ -126,24 +163,27 @@ impl Reasons {
     }
 
     /// A cause standing for `levels`: the root for none, the decision for one, a new set of
-    /// the arena otherwise (undone with [`Reasons::pop`]; returns whether one was made).
+    /// the arena otherwise or when tainted (undone with [`Reasons::pop`]; returns whether one
+    /// was made).
     pub fn derive(&mut self, levels: &Levels) -> (Cause, bool) {
-        if levels.is_empty() {
-            return (Cause::ROOT, false);
-        }
-        if let Some(l) = levels.single() {
-            return (Reasons::decision(l), false);
+        if !levels.tainted {
+            if levels.is_empty() {
+                return (Cause::ROOT, false);
+            }
+            if let Some(l) = levels.single() {
+                return (Reasons::decision(l), false);
+            }
         }
         let start = self.words.len() as u32;
         let used = levels.words.len() - levels.words.iter().rev().take_while(|w| **w == 0).count();
         self.words.extend_from_slice(&levels.words[..used]);
-        self.sets.push((start, used as u32));
+        self.sets.push((start, used as u32, levels.tainted));
         (Cause(DERIVED | (self.sets.len() as u32 - 1)), true)
     }
 
     /// Drops the newest set (the network's undo).
     pub fn pop(&mut self) {
-        if let Some((start, _)) = self.sets.pop() {
+        if let Some((start, _, _)) = self.sets.pop() {
             self.words.truncate(start as usize);
         }
     }
@@ -154,8 +194,9 @@ impl Reasons {
             out.insert(c.0);
             return;
         }
-        if let Some(&(start, len)) = self.sets.get((c.0 & !DERIVED) as usize) {
+        if let Some(&(start, len, tainted)) = self.sets.get((c.0 & !DERIVED) as usize) {
             out.union_words(&self.words[start as usize..(start + len) as usize]);
+            out.tainted |= tainted;
         }
     }
 }

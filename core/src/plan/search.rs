@@ -14,6 +14,7 @@
 
 use super::conflict::{Conflict, Resolver};
 use super::network::{Mark, NodeId, NodeKind};
+use super::nogood::{Decision, Literal, Nogoods};
 use super::reason::{Levels, Reasons};
 use super::{adherence, causal, extract, feasibility, resource};
 use super::{Outcome, Planner, Progress, Report, Stats};
@@ -41,6 +42,8 @@ struct Choice {
     next_size: Option<usize>,
     /// The levels the failures of its branches so far rest on, its own left out.
     failed: Levels,
+    /// How many nodes the network had when the choice was made (they outlive its branches).
+    nodes: usize,
 }
 
 /// What a choice's vectors are made of, kept for the next choice.
@@ -69,13 +72,16 @@ enum Selection {
 /// uses that make the conflict; every level so far where no finer reason is known). The
 /// search goes back to the deepest of them, past choices that played no part (their other
 /// resolvers would fail the same way), and a choice whose resolvers all failed fails for the
-/// union of its branches' reasons: conflict-directed backjumping. With
-/// [`Planner::backjump`] off every failure rests on every level: chronological backtracking.
+/// union of its branches' reasons: conflict-directed backjumping. An exhausted choice whose
+/// reason rests on constraints alone is kept as a nogood ([`super::nogood`]) that cuts any
+/// later branch making the same decisions ([`Planner::learn`]). With [`Planner::backjump`]
+/// off every failure rests on every level: chronological backtracking.
 pub fn run(p: &mut Planner) -> Report {
     let mut stats = Stats::default();
     let mut stack: Vec<Choice> = Vec::new();
     let mut buf = Scratch::default();
     let mut spare: Vec<Spare> = Vec::new();
+    let mut nogoods = Nogoods::default();
     // Every dead end met, by description: the most frequent one explains an infeasible answer.
     let mut dead_ends: Vec<(String, u32)> = Vec::new();
     let mut note = |p: &Planner, c: &Conflict| {
@@ -85,7 +91,11 @@ pub fn run(p: &mut Planner) -> Report {
             None => dead_ends.push((d, 1)),
         }
     };
-    let finish = |outcome, stats| Report { outcome, stats };
+    let finish = |outcome, mut stats: Stats, nogoods: &Nogoods| {
+        stats.nogoods = nogoods.learnt;
+        stats.cut = nogoods.pruned;
+        Report { outcome, stats }
+    };
     // How far the search got, for a run that stops: the depth and the choice at the top.
     let progress = |p: &Planner, stack: &[Choice]| Progress {
         depth: stack.len(),
@@ -93,7 +103,11 @@ pub fn run(p: &mut Planner) -> Report {
     };
     loop {
         if let Some(limit) = p.budget.exceeded(p.net.stn.len(), p.net.stn.bytes()) {
-            return finish(Outcome::Stopped(limit, progress(p, &stack)), stats);
+            return finish(
+                Outcome::Stopped(limit, progress(p, &stack)),
+                stats,
+                &nogoods,
+            );
         }
         let depth = stack.len() as u32;
         p.net.set_cause(Reasons::decision(depth));
@@ -102,7 +116,7 @@ pub fn run(p: &mut Planner) -> Report {
         match settle(p, &mut buf, &stack) {
             Next::Done => {
                 stats.settled = settled(p, &stack);
-                return finish(Outcome::Plan(extract::extract(p)), stats);
+                return finish(Outcome::Plan(extract::extract(p)), stats, &nogoods);
             }
             Next::DeadEnd(c) if stack.is_empty() => {
                 return finish(
@@ -110,6 +124,7 @@ pub fn run(p: &mut Planner) -> Report {
                         reason: describe(p, &c),
                     },
                     stats,
+                    &nogoods,
                 );
             }
             Next::DeadEnd(c) => {
@@ -117,6 +132,7 @@ pub fn run(p: &mut Planner) -> Report {
                 failing = true;
             }
             Next::Pick(conflict) => {
+                let nodes = p.net.nodes.len();
                 let mark = p.net.mark();
                 let mut parts = spare.pop().unwrap_or_default();
                 parts.resolvers.clear();
@@ -132,6 +148,7 @@ pub fn run(p: &mut Planner) -> Report {
                     next: 0,
                     next_size,
                     failed: parts.failed,
+                    nodes,
                 });
             }
         }
@@ -141,7 +158,11 @@ pub fn run(p: &mut Planner) -> Report {
             // Before anything is declared exhausted: a list cut short by the time limit proves
             // nothing.
             if let Some(limit) = p.budget.exceeded(p.net.stn.len(), p.net.stn.bytes()) {
-                return finish(Outcome::Stopped(limit, progress(p, &stack)), stats);
+                return finish(
+                    Outcome::Stopped(limit, progress(p, &stack)),
+                    stats,
+                    &nogoods,
+                );
             }
             if failing {
                 failing = false;
@@ -152,7 +173,7 @@ pub fn run(p: &mut Planner) -> Report {
                         .iter()
                         .max_by_key(|(_, n)| *n)
                         .map_or_else(|| EXHAUSTED.into(), |(d, _)| d.clone());
-                    return finish(Outcome::Infeasible { reason }, stats);
+                    return finish(Outcome::Infeasible { reason }, stats, &nogoods);
                 };
                 while stack.len() > h as usize {
                     let Some(done) = stack.pop() else { break };
@@ -163,6 +184,7 @@ pub fn run(p: &mut Planner) -> Report {
                         failed: done.failed,
                     });
                 }
+                nogoods.forget_from(stack.len());
                 buf.why.remove(h);
                 if let Some(top) = stack.last_mut() {
                     top.failed.union_with(&buf.why);
@@ -175,6 +197,7 @@ pub fn run(p: &mut Planner) -> Report {
                         reason: EXHAUSTED.into(),
                     },
                     stats,
+                    &nogoods,
                 );
             };
             p.net.restore(top.mark);
@@ -204,6 +227,9 @@ pub fn run(p: &mut Planner) -> Report {
                     explain_conflict(p, &choice.conflict, above, &mut buf.resource, &mut buf.why);
                 }
                 buf.why.remove(level);
+                if p.backjump && p.learn && !buf.why.is_tainted() {
+                    learn(&mut nogoods, &stack, &buf.why);
+                }
                 failing = true;
                 continue;
             }
@@ -223,7 +249,17 @@ pub fn run(p: &mut Planner) -> Report {
             stats.nodes += 1;
             p.net.set_cause(Reasons::decision(level));
             match refuted.map(|()| apply(p, &r)) {
-                Ok(Ok(())) => break,
+                Ok(Ok(())) => {
+                    buf.why.clear();
+                    if !nogoods.violated(stack.len(), |i| decision(&stack[i]), &mut buf.why) {
+                        break;
+                    }
+                    // The decisions of a nogood, made again: fails for where they were made
+                    // and for what refuted the resolvers their choices tried before.
+                    for l in buf.why.iter().collect::<Vec<_>>() {
+                        buf.why.union_with(&stack[l as usize - 1].failed);
+                    }
+                }
                 Ok(Err(e)) => {
                     // The resolver cannot be posted: for the reason of the refused constraint
                     // where its network can say, else for everything so far.
@@ -240,6 +276,54 @@ pub fn run(p: &mut Planner) -> Report {
             }
             failing = true;
         }
+    }
+}
+
+/// The decision the choice has made: the resolver applied and those tried before it.
+fn decision(c: &Choice) -> Decision<'_> {
+    let made = c.next.saturating_sub(1);
+    Decision {
+        resolver: &c.resolvers[made],
+        tried: &c.resolvers[..made],
+    }
+}
+
+/// Keeps as a nogood the decisions at the levels `why` (an untainted reason: no plan makes
+/// them all), valid while every node they name means what it means now.
+fn learn(nogoods: &mut Nogoods, stack: &[Choice], why: &Levels) {
+    let mut anchor = 0;
+    let mut literals = Vec::new();
+    for l in why.iter() {
+        let Some(i) = (l as usize).checked_sub(1).filter(|&i| i < stack.len()) else {
+            return;
+        };
+        let d = decision(&stack[i]);
+        for r in std::iter::once(d.resolver).chain(d.tried) {
+            anchor = anchor.max(anchor_of(r, i, stack));
+        }
+        literals.push(Literal {
+            resolver: d.resolver.clone(),
+            negated: d.tried.to_vec(),
+        });
+    }
+    nogoods.learn(literals, anchor);
+}
+
+/// The first choice before which everything resolver `r` of the choice at index `at` names
+/// existed: nodes by the network's count at each choice; rectangles conservatively `at`.
+fn anchor_of(r: &Resolver, at: usize, stack: &[Choice]) -> usize {
+    let since = |n: NodeId| {
+        stack[..=at]
+            .iter()
+            .position(|c| c.nodes > n as usize)
+            .unwrap_or(at)
+    };
+    match r {
+        Resolver::Precede { before, after } => since(*before).max(since(*after)),
+        Resolver::Unify { goal, with } => since(*goal).max(since(*with)),
+        Resolver::Expand { goal, .. } => since(*goal),
+        Resolver::Separate { .. } => at,
+        Resolver::Repair { .. } => 0,
     }
 }
 
