@@ -1,7 +1,7 @@
 //! A bench binary: random crowded tables (`scaling N ARMS --random SEED`) planned one after the
 //! other, each plan certified by `spatula-validate`; prints one line per table and the totals.
 //! `cargo run --release --example sweep -- 12 2` (seeds 1–60, 20-s limit each);
-//! `--chronological` plans without backjumping, for comparison.
+//! `--chronological` plans without backjumping, `--forget` without nogoods, for comparison.
 
 // Only the random tables of the families.
 #[allow(dead_code)]
@@ -33,6 +33,9 @@ struct Cli {
     /// Backtrack chronologically (no backjumping)
     #[arg(long)]
     chronological: bool,
+    /// Backjump but keep no nogoods
+    #[arg(long)]
+    forget: bool,
 }
 
 fn main() {
@@ -40,6 +43,7 @@ fn main() {
     let options = Options {
         timeout: Some(Duration::from_millis(cli.timeout_ms)),
         chronological: cli.chronological,
+        forget: cli.forget,
         ..Options::default()
     };
     let (mut tables, mut plans, mut refuted, mut stopped, mut broken) = (0, 0, 0, 0, 0);

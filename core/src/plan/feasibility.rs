@@ -132,13 +132,16 @@ mod tests {
         let program = exp1();
         let mut p = Planner::new(&program).unwrap();
         adherence::apply(&mut p, 0, &[0, 1], &[]).unwrap();
+        // Once an action achieves the cup's placement goal (an open goal does not count yet:
+        // it may be unified away).
+        let cup_goal = p.net.nodes.iter().position(|n| n.label == "cup").unwrap() as NodeId;
+        p.net.set_supported(cup_goal);
         let mut pairs = Vec::new();
         p.net.refresh();
         for_each_conflict(&p.net, &mut Vec::new(), &mut |k, a, b| {
             pairs.push((k, a.node, b.node));
             true
         });
-        let cup_goal = p.net.nodes.iter().position(|n| n.label == "cup").unwrap() as NodeId;
         let fork_obs = p.net.nodes.iter().position(|n| n.label == "fork").unwrap() as NodeId;
         assert!(
             pairs

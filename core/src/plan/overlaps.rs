@@ -7,6 +7,11 @@
 //! the pairs that no longer overlap and pairs each new member with the older ones. A node's
 //! cost is then the pairs still open plus its new members, not every pair of the network.
 //! Every change goes to the network's trail, so backtracking restores the sets with the rest.
+//!
+//! A goal or precondition still open does not count yet: it may be unified with a fluent
+//! that does not use what it declares (its uses then go), so a conflict it is in may vanish by
+//! itself, and an order posted for it would outlive it. It waits, and is paired with the
+//! others once an action achieves it (or leaves the set's concern as an alias).
 
 use super::network::{Network, NodeId};
 
@@ -16,6 +21,8 @@ use super::network::{Network, NodeId};
 pub struct PairSet {
     pairs: Vec<(u32, u32)>,
     scanned: u32,
+    /// Members scanned while open (unsupported goals), not paired yet.
+    waiting: Vec<u32>,
 }
 
 impl PairSet {
@@ -49,6 +56,10 @@ pub enum PairUndo {
     Removed(SetRef, u32, (u32, u32)),
     /// `scanned` was `old`.
     Scanned(SetRef, u32),
+    /// A member was pushed on the waiting list.
+    Waits(SetRef),
+    /// The waiting member at `index` was swap-removed.
+    Paired(SetRef, u32, u32),
 }
 
 impl Network {
@@ -94,9 +105,25 @@ impl Network {
         }
     }
 
-    /// A node that is not an alias of another.
+    /// A node that stands for itself and is settled: not an alias of another, not an open
+    /// goal.
     fn counts(&self, n: NodeId) -> bool {
-        self.nodes[n as usize].alias.is_none()
+        let node = &self.nodes[n as usize];
+        node.alias.is_none() && node.supported
+    }
+
+    /// A member that does not count yet but may: an open goal.
+    fn waits(&self, r: SetRef, m: u32) -> bool {
+        let n = self.member_node(r, m);
+        let node = &self.nodes[n as usize];
+        node.alias.is_none() && !node.supported
+    }
+
+    fn member_node(&self, r: SetRef, m: u32) -> NodeId {
+        match r {
+            SetRef::Resource(i) => self.instances[i as usize].users[m as usize].0,
+            SetRef::Spatial(k) => self.supports[k as usize].fluents[m as usize].node,
+        }
     }
 
     /// Brings every pair set up to date with the network as it is now.
@@ -120,11 +147,34 @@ impl Network {
             self.set_mut(r).pairs.swap_remove(i);
             self.push_pair_undo(PairUndo::Removed(r, i as u32, (a, b)));
         }
+        // Members that waited and count now: paired with every member scanned so far
+        // (another one that counts only now, once).
+        let mut w = 0;
+        while w < self.set(r).waiting.len() {
+            let m = self.set(r).waiting[w];
+            if self.waits(r, m) {
+                w += 1;
+                continue;
+            }
+            self.set_mut(r).waiting.swap_remove(w);
+            self.push_pair_undo(PairUndo::Paired(r, w as u32, m));
+            for a in 0..self.set(r).scanned {
+                if a != m && !self.set(r).waiting[w..].contains(&a) && self.pair_open(r, a, m) {
+                    self.set_mut(r).pairs.push((a.min(m), a.max(m)));
+                    self.push_pair_undo(PairUndo::Added(r));
+                }
+            }
+        }
         let (from, to) = (self.set(r).scanned, self.members(r) as u32);
         if from == to {
             return;
         }
         for b in from..to {
+            if self.waits(r, b) {
+                self.set_mut(r).waiting.push(b);
+                self.push_pair_undo(PairUndo::Waits(r));
+                continue;
+            }
             for a in 0..b {
                 if self.pair_open(r, a, b) {
                     self.set_mut(r).pairs.push((a, b));
@@ -154,6 +204,20 @@ impl Network {
                 }
             }
             PairUndo::Scanned(r, old) => self.set_mut(r).scanned = old,
+            PairUndo::Waits(r) => {
+                self.set_mut(r).waiting.pop();
+            }
+            PairUndo::Paired(r, index, m) => {
+                let waiting = &mut self.set_mut(r).waiting;
+                let index = index as usize;
+                if index == waiting.len() {
+                    waiting.push(m);
+                } else {
+                    let moved = waiting[index];
+                    waiting[index] = m;
+                    waiting.push(moved);
+                }
+            }
         }
     }
 }
