@@ -420,14 +420,17 @@ goal g2: lit(lamp)
 /// not: it counted as a user while open, so an order was posted for a conflict that vanished
 /// with the unification, and outlived it; a nogood learnt from that order cut the branch with
 /// the plan (found by a review of the nogoods, in the first of the two problems: there `opkb`
-/// also achieves `ph(b)`). Plain backjumping lost the plan too (without it). An open goal now counts as a
-/// user, or as a spatial fluent, once an action achieves it (`plan/overlaps.rs`).
+/// also achieves `ph(b)`). Plain backjumping lost the plan too (without it). An open goal now
+/// counts as a user, or as a spatial fluent, once an action achieves it (`plan/overlaps.rs`).
 #[test]
 fn an_open_goal_unified_away_leaves_no_order_behind() {
-    for (name, text) in [
-        ("with_side_effect", OPEN_GOAL),
-        ("without", OPEN_GOAL_PLAIN),
-    ] {
+    // The second problem: `opkb` without its side effect.
+    let plain = OPEN_GOAL.replace(
+        "  achieves e1: ph(b)\n  this meets e0\n  this meets e1\n",
+        "  this meets e0\n",
+    );
+    assert_ne!(plain, OPEN_GOAL);
+    for (name, text) in [("with_side_effect", OPEN_GOAL), ("without", plain.as_str())] {
         let file = util::write_spl("regr_open_goal_order", &format!("{name}.spl"), text);
         let (run, plan) = util::plan_json(std::slice::from_ref(&file));
         assert_eq!(plan["status"], "plan", "{name}: {plan}\n{}", run.stderr);
@@ -455,54 +458,6 @@ operator opkb(?x)
   achieves e1: ph(b)
   this meets e0
   this meets e1
-end
-operator opha(?x)
-  duration [10, 10]
-  uses arm 1, r2 1
-  achieves e0: ph(?x)
-  this meets e0
-end
-operator ophb(?x)
-  duration [10, 10]
-  uses arm 1, r2 1
-  achieves e0: ph(?x)
-  this meets e0
-end
-operator ophc(?x)
-  duration [10, 10]
-  uses arm 1, r2 1
-  achieves e0: ph(?x)
-  this meets e0
-end
-fluent w: q(a) [[0,0],[1,inf)]
-fluent w2: q(a) [[0,0],[1,inf)]
-fluent fb: busy(b) [[0,25],[0,25]] uses arm 1
-fluent fc: busy(c) [[0,25],[0,25]] uses arm 1
-constraint duration fb [10,10]
-constraint duration fc [10,10]
-goal h: ph(a)
-goal g2: q(a) [[0,25],[1,200]] uses r2 1
-goal k: pk(a)
-";
-
-const OPEN_GOAL_PLAIN: &str = "horizon 200
-resource arm = 1
-resource r2 = 1
-concept thing
-object a : thing
-object b : thing
-object c : thing
-operator opka(?x)
-  duration [1, inf)
-  achieves e0: pk(?x)
-  achieves e1: q(?x)
-  this meets e0
-  this meets e1
-end
-operator opkb(?x)
-  duration [1, inf)
-  achieves e0: pk(?x)
-  this meets e0
 end
 operator opha(?x)
   duration [10, 10]

@@ -143,48 +143,18 @@ mod tests {
         );
         let (a, b, c) = (precede(1, 2), precede(3, 4), precede(5, 6));
         let tried = [precede(4, 3)];
+        let at = |resolver, tried| Decision { resolver, tried };
         let mut why = Levels::default();
         // Made in full, the newest decision among them: cut, for the levels that made it.
-        let path = [
-            Decision {
-                resolver: &a,
-                tried: &[],
-            },
-            Decision {
-                resolver: &c,
-                tried: &[],
-            },
-            Decision {
-                resolver: &b,
-                tried: &tried,
-            },
-        ];
+        let path = [at(&a, &[][..]), at(&c, &[]), at(&b, &tried)];
         assert!(g.violated(path.len(), |i| on(&path, i), &mut why));
         assert_eq!(why.iter().collect::<Vec<_>>(), vec![1, 3]);
         // Without the negation it was learnt with, the decision is another one.
-        let path = [
-            Decision {
-                resolver: &a,
-                tried: &[],
-            },
-            Decision {
-                resolver: &b,
-                tried: &[],
-            },
-        ];
+        let path = [at(&a, &[]), at(&b, &[])];
         assert!(!g.violated(path.len(), |i| on(&path, i), &mut Levels::default()));
         // Back above its anchor, it is gone.
         g.forget_from(1);
-        let path = [
-            Decision {
-                resolver: &a,
-                tried: &[],
-            },
-            Decision {
-                resolver: &b,
-                tried: &tried,
-            },
-        ];
+        let path = [at(&a, &[]), at(&b, &tried)];
         assert!(!g.violated(path.len(), |i| on(&path, i), &mut Levels::default()));
         assert_eq!((g.learnt, g.pruned), (1, 1));
     }

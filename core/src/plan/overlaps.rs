@@ -193,32 +193,27 @@ impl Network {
                 self.set_mut(r).pairs.pop();
             }
             PairUndo::Removed(r, index, pair) => {
-                let pairs = &mut self.set_mut(r).pairs;
-                let index = index as usize;
-                if index == pairs.len() {
-                    pairs.push(pair);
-                } else {
-                    let moved = pairs[index];
-                    pairs[index] = pair;
-                    pairs.push(moved);
-                }
+                unswap(&mut self.set_mut(r).pairs, index as usize, pair);
             }
             PairUndo::Scanned(r, old) => self.set_mut(r).scanned = old,
             PairUndo::Waits(r) => {
                 self.set_mut(r).waiting.pop();
             }
             PairUndo::Paired(r, index, m) => {
-                let waiting = &mut self.set_mut(r).waiting;
-                let index = index as usize;
-                if index == waiting.len() {
-                    waiting.push(m);
-                } else {
-                    let moved = waiting[index];
-                    waiting[index] = m;
-                    waiting.push(moved);
-                }
+                unswap(&mut self.set_mut(r).waiting, index as usize, m);
             }
         }
+    }
+}
+
+/// Undoes `v.swap_remove(index)`, which took `item` out.
+fn unswap<T: Copy>(v: &mut Vec<T>, index: usize, item: T) {
+    if index == v.len() {
+        v.push(item);
+    } else {
+        let moved = v[index];
+        v[index] = item;
+        v.push(moved);
     }
 }
 
