@@ -164,19 +164,19 @@ fn extend(
     true
 }
 
-/// Sorts the next chunk of `v` after its first `done` elements (already sorted, and no greater
-/// than any after them): afterwards the first returned-many are sorted and no greater than the
-/// rest, exactly the prefix a full sort would give. Chunks double, so that sorting all of `v`
-/// this way costs a few selections more than one sort.
-fn sort_chunk<T: Ord>(v: &mut [T], done: usize) -> usize {
+/// Sorts the next chunk of `v` by `key` after its first `done` elements (already sorted, and
+/// no greater than any after them): afterwards the first returned-many are sorted and no
+/// greater than the rest, the keys a full sort would give there. Chunks double, so that
+/// sorting all of `v` this way costs a few selections more than one sort.
+fn sort_chunk<T, K: Ord>(v: &mut [T], done: usize, key: impl Fn(&T) -> K + Copy) -> usize {
     let chunk = done.max(64);
     let rest = &mut v[done..];
     if rest.len() <= chunk {
-        rest.sort_unstable();
+        rest.sort_unstable_by_key(key);
         return v.len();
     }
-    let (head, _, _) = rest.select_nth_unstable(chunk);
-    head.sort_unstable();
+    let (head, _, _) = rest.select_nth_unstable_by_key(chunk, key);
+    head.sort_unstable_by_key(key);
     done + chunk
 }
 
@@ -331,7 +331,9 @@ fn triangles(net: &Network, i: usize, scratch: &mut Scratch, f: &mut ScoredVisit
     let mut sorted = 0;
     for k in 0..scratch.scored.len() {
         if k == sorted {
-            sorted = sort_chunk(&mut scratch.scored, sorted);
+            // By room alone: which pairs of equal room come first changes neither the room
+            // that closes the first triangle nor the pairs taken up to it.
+            sorted = sort_chunk(&mut scratch.scored, sorted, |e| e.0);
         }
         let (best, a, b, _) = scratch.scored[k];
         if least.is_some_and(|v| best > v) {
@@ -463,16 +465,19 @@ mod tests {
     proptest! {
         #[test]
         fn chunks_sorted_in_turn_are_the_full_sort(mut v in proptest::collection::vec(any::<(i8, u16)>(), 0..400)) {
+            let key = |e: &(i8, u16)| e.0;
+            let keys = |v: &[(i8, u16)]| v.iter().map(key).collect::<Vec<_>>();
             let mut full = v.clone();
             full.sort_unstable();
             let mut done = 0;
             while done < v.len() {
-                let next = sort_chunk(&mut v, done);
+                let next = sort_chunk(&mut v, done, key);
                 prop_assert!(next > done);
-                prop_assert_eq!(&v[..next], &full[..next]);
+                prop_assert_eq!(keys(&v[..next]), keys(&full[..next]));
                 done = next;
             }
-            prop_assert_eq!(v, full);
+            v.sort_unstable();
+            prop_assert_eq!(v, full, "the same elements");
         }
     }
 
