@@ -58,28 +58,47 @@ pub const RESERVE: usize = 256;
 /// The memory limit unless told otherwise: 1 GiB.
 pub const DEFAULT_MEMORY: usize = 1 << 30;
 
+/// Asked by a run wherever it looks at its time limit (in set-up and between search nodes), on
+/// the run's own thread: `true` cancels the run. A caller that plans on the thread that takes
+/// its inputs in takes them in here, and answers whether they made the run moot.
+pub type Interrupt<'a> = &'a dyn Fn() -> bool;
+
 /// When a run must stop.
-#[derive(Clone, Debug)]
-pub struct Budget {
+#[derive(Clone)]
+pub struct Budget<'a> {
     /// The time limit's end.
     pub deadline: Option<Instant>,
     /// Set from outside to cancel.
     pub cancel: Option<Arc<AtomicBool>>,
+    /// Asked on the run's thread: `true` cancels ([`Interrupt`]).
+    pub interrupt: Option<Interrupt<'a>>,
     /// The most bytes the temporal network and its trail may hold.
     pub memory: usize,
 }
 
-impl Default for Budget {
+impl std::fmt::Debug for Budget<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Budget")
+            .field("deadline", &self.deadline)
+            .field("cancel", &self.cancel)
+            .field("interrupt", &self.interrupt.is_some())
+            .field("memory", &self.memory)
+            .finish()
+    }
+}
+
+impl Default for Budget<'_> {
     fn default() -> Self {
         Budget {
             deadline: None,
             cancel: None,
+            interrupt: None,
             memory: DEFAULT_MEMORY,
         }
     }
 }
 
-impl Budget {
+impl Budget<'_> {
     /// Which limit, if any, is reached now by a run whose network has `points` time points
     /// and holds `bytes`.
     pub fn exceeded(&self, points: usize, bytes: usize) -> Option<Limit> {
@@ -104,6 +123,7 @@ impl Budget {
             .cancel
             .as_ref()
             .is_some_and(|c| c.load(Ordering::Relaxed))
+            || self.interrupt.is_some_and(|ask| ask())
         {
             return Some(Limit::Cancelled);
         }
@@ -142,5 +162,16 @@ mod tests {
             ..Budget::default()
         };
         assert_eq!(cancelled.out_of_time(), Some(Limit::Cancelled));
+        let asked = std::cell::Cell::new(0);
+        let ask = || {
+            asked.set(asked.get() + 1);
+            asked.get() >= 2
+        };
+        let interrupted = Budget {
+            interrupt: Some(&ask),
+            ..Budget::default()
+        };
+        assert_eq!(interrupted.out_of_time(), None);
+        assert_eq!(interrupted.out_of_time(), Some(Limit::Cancelled));
     }
 }

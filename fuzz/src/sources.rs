@@ -56,7 +56,7 @@ pub fn plan_program(program: &Program) {
         timeout: Some(PLAN_TIME_LIMIT),
         ..Options::default()
     };
-    let _ = check(program, &options.budget(std::time::Instant::now()));
+    let _ = check(program, &options.budget(std::time::Instant::now(), None));
     let report = plan(program, &options);
     let _ = json::report(&report).to_string();
 }

@@ -50,7 +50,7 @@ pub mod transit;
 
 use std::time::{Duration, Instant};
 
-use crate::budget::{Budget, Limit};
+use crate::budget::{Budget, Interrupt, Limit};
 use crate::model::ObjectId;
 use crate::model::{LabelConstraint, LabelRef, Program, Usage};
 use crate::scene::{build_layout, every_scene, has_goal, satisfied, scenes};
@@ -86,11 +86,12 @@ pub struct Options {
 }
 
 impl Options {
-    /// The budget of a run that started at `started`.
-    pub fn budget(&self, started: Instant) -> Budget {
+    /// The budget of a run that started at `started`, asking `interrupt` too if given.
+    pub fn budget<'a>(&self, started: Instant, interrupt: Option<Interrupt<'a>>) -> Budget<'a> {
         Budget {
             deadline: self.timeout.map(|t| started + t),
             cancel: self.cancel.clone(),
+            interrupt,
             memory: self.memory.unwrap_or(crate::budget::DEFAULT_MEMORY),
         }
     }
@@ -208,7 +209,7 @@ pub struct Planner<'p> {
     /// Per bounded support (same index as `net.supports`).
     pub supports: Vec<SupportInfo>,
     /// When the run must stop (enumerations that may take long look at it too).
-    pub budget: Budget,
+    pub budget: Budget<'p>,
     /// Which preconditions each operator ends (read off its constraints).
     pub ends: crate::world::effects::Deletes,
     /// Whether an action may put an object down on a bounded support to pick it up again
@@ -241,13 +242,28 @@ pub enum SetupError {
 
 /// Plans `program`.
 pub fn plan(program: &Program, options: &Options) -> Report {
+    plan_interruptible(program, options, None)
+}
+
+/// As [`plan`], asking `interrupt` wherever the time limit is looked at: a run on the thread
+/// that takes a robot's inputs in takes them in meanwhile, and is cancelled
+/// ([`Outcome::Stopped`] with [`Limit::Cancelled`]) when they make it moot.
+pub fn plan_interruptible(
+    program: &Program,
+    options: &Options,
+    interrupt: Option<Interrupt<'_>>,
+) -> Report {
     let started = Instant::now();
     let outcome = |e| match e {
         SetupError::Inconsistent(reason) => Outcome::Infeasible { reason },
         SetupError::Stopped(limit) => Outcome::Stopped(limit, Progress::default()),
     };
     // The report, and whether transit placements were denied somewhere.
-    let run = |transit: bool| match Planner::build(program, options.budget(started), transit) {
+    let run = |transit: bool| match Planner::build(
+        program,
+        options.budget(started, interrupt),
+        transit,
+    ) {
         Ok(mut planner) => {
             planner.backjump = !options.chronological;
             planner.learn = !options.forget;
@@ -303,14 +319,17 @@ impl<'p> Planner<'p> {
     }
 
     /// As [`Planner::new`], within `budget` (which the search then keeps to).
-    pub fn with_budget(program: &'p Program, budget: Budget) -> Result<Planner<'p>, SetupError> {
+    pub fn with_budget(
+        program: &'p Program,
+        budget: Budget<'p>,
+    ) -> Result<Planner<'p>, SetupError> {
         Planner::build(program, budget, false)
     }
 
     /// As [`Planner::with_budget`], allowing transit placements when `transit` is set.
     pub fn build(
         program: &'p Program,
-        budget: Budget,
+        budget: Budget<'p>,
         transit: bool,
     ) -> Result<Planner<'p>, SetupError> {
         use SetupError::Inconsistent;

@@ -102,7 +102,7 @@ struct Search<'a> {
     layout: &'a mut Layout,
     rects: &'a [RectVars],
     energy: Energy,
-    budget: &'a Budget,
+    budget: &'a Budget<'a>,
     steps: u32,
     /// The sides chosen on the way to this step; once found, the side of every pair.
     path: Vec<(usize, Side, usize)>,

@@ -7,7 +7,8 @@
 //!   ([`inputs`]) and hands the results to the planning thread over a crossbeam channel;
 //! - the **planning thread** ([`planning`]) takes everything pending at once (a burst is applied
 //!   whole, then planned once), runs the [`session::Session`], and publishes plans and status;
-//!   the search runs on a third thread, cancelled as soon as a newer input makes it moot.
+//!   the search runs on this thread too, taking inputs in between its steps, and is cancelled
+//!   as soon as a newer input makes it moot.
 //!
 //! Stale resources of dead processes are cleaned at start; a perception or control process that
 //! dies and comes back is picked up again by the same services.

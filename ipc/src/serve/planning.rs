@@ -1,26 +1,27 @@
 //! The planning thread of `spatula serve`: takes the checked inputs, runs the [`Session`],
 //! publishes plans and status.
 //!
-//! The search itself runs on a worker thread of its own, so that this thread keeps taking
-//! inputs in while it lasts: every input waiting when a run starts is applied first (a burst is
-//! planned once), a status in state `Planning` goes out once the run has lasted
-//! [`PLANNING_STATUS_DELAY`] and then every [`PLANNING_STATUS_PERIOD`], and the run is cancelled (through the planner's
-//! [`Options::cancel`](spatula_core::plan::Options::cancel) flag, checked between search nodes)
-//! as soon as an input changes the world or the goals it was made from, or the inputs end
-//! (SIGINT/SIGTERM).
+//! The search runs on this thread too (no hand-off to wake another thread for, either way), and
+//! keeps taking inputs in while it lasts: the planner asks this thread, wherever it looks at its
+//! time limit ([`plan_interruptible`]: in set-up and between search nodes), whether to go on.
+//! Asked, this thread applies what the I/O thread has sent meanwhile, publishes a status in
+//! state `Planning` once the run has lasted [`PLANNING_STATUS_DELAY`] and then every
+//! [`PLANNING_STATUS_PERIOD`], hands the latched plan to subscribers that joined, and cancels the
+//! run as soon as an input changes the world or the goals it was made from, or the inputs end
+//! (SIGINT/SIGTERM). Every input waiting when a run starts is applied first (a burst is planned
+//! once). Asking costs two empty-channel checks and a clock read when nothing came.
 //!
 //! Each plan an observation caused is logged with the times of its stages once it is out
 //! ([`super::stages`]); the other log lines of a plan wait for its publication too.
 
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
-use std::time::Duration;
+use std::cell::RefCell;
+use std::time::{Duration, Instant};
 
-use crossbeam_channel::{select, Receiver};
+use crossbeam_channel::{select, Receiver, TryRecvError};
 use spatula_core::model::Program;
-use spatula_core::plan::{plan, Options, Report};
+use spatula_core::plan::plan_interruptible;
 
-use super::session::{Input, Output, Run, Session};
+use super::session::{Input, Output, Run, Session, Ticket};
 use super::stages::mono_ns;
 use super::ServeConfig;
 use crate::services::node;
@@ -33,50 +34,6 @@ pub const PLANNING_STATUS_PERIOD: Duration = Duration::from_millis(100);
 /// never announced (its plan comes first), so that the status subscribers (control, monitors)
 /// are not woken, and do not take a CPU from the search, for every quick replan.
 pub const PLANNING_STATUS_DELAY: Duration = Duration::from_millis(5);
-
-/// What the search thread hands back: the report, and when the search began and ended
-/// ([`mono_ns`]).
-struct Searched {
-    report: Report,
-    start_ns: u64,
-    end_ns: u64,
-}
-
-/// The search, on a thread of its own: one problem in, one report out.
-struct Worker {
-    jobs: crossbeam_channel::Sender<(Program, Options)>,
-    reports: Receiver<Searched>,
-    cancel: Arc<AtomicBool>,
-}
-
-impl Worker {
-    fn spawn() -> Result<Worker, IpcError> {
-        let (jobs, job_rx) = crossbeam_channel::bounded::<(Program, Options)>(1);
-        let (report_tx, reports) = crossbeam_channel::bounded(1);
-        std::thread::Builder::new()
-            .name("search".into())
-            .spawn(move || {
-                for (problem, options) in job_rx {
-                    let start_ns = mono_ns();
-                    let report = plan(&problem, &options);
-                    let searched = Searched {
-                        report,
-                        start_ns,
-                        end_ns: mono_ns(),
-                    };
-                    if report_tx.send(searched).is_err() {
-                        break;
-                    }
-                }
-            })
-            .map_err(|e| IpcError::Thread(e.to_string()))?;
-        Ok(Worker {
-            jobs,
-            reports,
-            cancel: Arc::new(AtomicBool::new(false)),
-        })
-    }
-}
 
 /// The planning thread's ports.
 struct Ports {
@@ -192,7 +149,6 @@ pub(super) fn planning_thread(
         plans: Outbox::open(&node, &config.robot)?,
         status: Outbox::open(&node, &config.robot)?,
     };
-    let worker = Worker::spawn()?;
     let mut session = Session::with_incarnation(
         program,
         start.fingerprint,
@@ -208,7 +164,7 @@ pub(super) fn planning_thread(
     let mut joined = joined;
     while open {
         while let Some(run) = session.take_run() {
-            open = plan_cancellable(&mut session, run, &worker, &rx, &joined, &ports, &mut out)?;
+            open = plan_watching(&mut session, run, &rx, &joined, &ports, &mut out)?;
             if !open {
                 break;
             }
@@ -249,12 +205,70 @@ pub(super) fn planning_thread(
     Ok(session.counters.clone())
 }
 
-/// Runs `run` on the worker while taking inputs in; cancels it when they make it moot or end.
+/// What a run asks between its steps ([`Watch::go_on`]): the inputs, the ports, and what was
+/// seen meanwhile.
+struct Watch<'a> {
+    session: &'a mut Session,
+    ticket: &'a Ticket,
+    rx: &'a Receiver<Input>,
+    joined: Option<&'a Receiver<()>>,
+    ports: &'a Ports,
+    out: &'a mut Vec<Output>,
+    /// When the next `Planning` status is due.
+    next_status: Instant,
+    /// Whether the inputs are still open.
+    open: bool,
+    /// Whether the run was cancelled (an input made it moot, or the inputs ended).
+    cancelled: bool,
+    /// A port that failed meanwhile: returned once the run is over.
+    failure: Option<IpcError>,
+}
+
+impl Watch<'_> {
+    /// Takes in what came since the last call; `false` once the run is moot.
+    fn go_on(&mut self) -> bool {
+        if self.cancelled {
+            return false;
+        }
+        match self.rx.try_recv() {
+            Ok(first) => {
+                self.session.apply(batch(first, self.rx));
+                self.cancelled = self.session.moot(self.ticket);
+            }
+            Err(TryRecvError::Disconnected) => {
+                self.open = false;
+                self.cancelled = true;
+            }
+            Err(TryRecvError::Empty) => {}
+        }
+        if let Some(joined) = self.joined {
+            match joined.try_recv() {
+                Ok(()) => keep(&mut self.failure, self.ports.hand_history()),
+                Err(TryRecvError::Disconnected) => self.joined = None,
+                Err(TryRecvError::Empty) => {}
+            }
+        }
+        if !self.cancelled && Instant::now() >= self.next_status {
+            self.session.planning_status(self.ticket, self.out);
+            keep(&mut self.failure, self.ports.publish(self.out).map(drop));
+            self.next_status += PLANNING_STATUS_PERIOD;
+        }
+        !self.cancelled
+    }
+}
+
+/// Keeps the first failure of a port for after the run.
+fn keep(failure: &mut Option<IpcError>, r: Result<(), IpcError>) {
+    if let Err(e) = r {
+        failure.get_or_insert(e);
+    }
+}
+
+/// Runs `run` here, taking inputs in while it lasts; cancels it when they make it moot or end.
 /// Returns whether the inputs are still open.
-fn plan_cancellable(
+fn plan_watching(
     session: &mut Session,
     run: Run,
-    worker: &Worker,
     rx: &Receiver<Input>,
     joined: &Receiver<()>,
     ports: &Ports,
@@ -264,57 +278,36 @@ fn plan_cancellable(
         problem,
         mut ticket,
     } = run;
-    worker.cancel.store(false, Ordering::SeqCst);
-    let options = session.options(Some(Arc::clone(&worker.cancel)));
-    if let Some(t) = ticket.trace.as_mut() {
-        t.to_search_ns = mono_ns();
-    }
-    worker
-        .jobs
-        .send((problem, options))
-        .map_err(|_| IpcError::Thread("the search thread ended".into()))?;
+    let options = session.options();
     // The status saying that the search is under way goes out if it lasts.
-    let mut next_status = ticket.started + PLANNING_STATUS_DELAY;
-    let mut open = true;
-    let mut inputs = rx.clone();
-    let mut joined = joined.clone();
-    let report = loop {
-        select! {
-            recv(worker.reports) -> searched => {
-                let searched =
-                    searched.map_err(|_| IpcError::Thread("the search thread ended".into()))?;
-                if let Some(t) = ticket.trace.as_mut() {
-                    t.search_start_ns = searched.start_ns;
-                    t.search_end_ns = searched.end_ns;
-                    t.from_search_ns = mono_ns();
-                }
-                break searched.report;
-            }
-            recv(inputs) -> input => match input {
-                Ok(first) => {
-                    session.apply(batch(first, rx));
-                    if session.moot(&ticket) {
-                        worker.cancel.store(true, Ordering::SeqCst);
-                    }
-                }
-                Err(_) => {
-                    open = false;
-                    inputs = crossbeam_channel::never();
-                    worker.cancel.store(true, Ordering::SeqCst);
-                }
-            },
-            recv(joined) -> j => match j {
-                Ok(()) => ports.hand_history()?,
-                Err(_) => joined = crossbeam_channel::never(),
-            },
-            recv(crossbeam_channel::at(next_status)) -> _ => {
-                session.planning_status(&ticket, out);
-                ports.publish(out)?;
-                next_status += PLANNING_STATUS_PERIOD;
-            }
-        }
+    let next_status = ticket.started + PLANNING_STATUS_DELAY;
+    let start_ns = mono_ns();
+    let (report, open, cancelled, failure) = {
+        let watch = RefCell::new(Watch {
+            session: &mut *session,
+            ticket: &ticket,
+            rx,
+            joined: Some(joined),
+            ports,
+            out: &mut *out,
+            next_status,
+            open: true,
+            cancelled: false,
+            failure: None,
+        });
+        // Asked on this thread only, never re-entered: the borrow always succeeds.
+        let interrupt = || watch.try_borrow_mut().is_ok_and(|mut w| !w.go_on());
+        let report = plan_interruptible(&problem, &options, Some(&interrupt));
+        let w = watch.into_inner();
+        (report, w.open, w.cancelled, w.failure)
     };
-    let cancelled = worker.cancel.load(Ordering::SeqCst);
+    if let Some(t) = ticket.trace.as_mut() {
+        t.search_start_ns = start_ns;
+        t.search_end_ns = mono_ns();
+    }
+    if let Some(e) = failure {
+        return Err(e);
+    }
     session.finish(ticket, report, cancelled, out);
     let published = ports.publish(out)?;
     log_stages(session, published);

@@ -372,21 +372,17 @@ impl Session {
     /// Plans while a plan is due, in this thread.
     fn plan_now(&mut self, out: &mut Vec<Output>) {
         while let Some(run) = self.take_run() {
-            let report = plan(&run.problem, &self.options(None));
+            let report = plan(&run.problem, &self.options());
             self.finish(run.ticket, report, false, out);
         }
         self.flush_plan_log();
         self.last_trace = None;
     }
 
-    /// The planner's options for one run, cancelled by `cancel` if given.
-    pub fn options(
-        &self,
-        cancel: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
-    ) -> Options {
+    /// The planner's options for one run.
+    pub fn options(&self) -> Options {
         Options {
             timeout: self.config.planning_timeout,
-            cancel,
             ..Options::default()
         }
     }

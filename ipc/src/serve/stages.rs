@@ -7,9 +7,8 @@
 //! The line is
 //!
 //! ```text
-//! stages of plan 7 (observation #1234), µs: receive 21, validate 3, to planner 18, world 6,
-//! problem 2, to search 12, search 240, from search 11, message 4, publish 9; received at 5123456789 ns,
-//! published at 5123798765 ns
+//! stages of plan 7 (observation #1234), µs: validate 3, to planner 18, world 6, problem 2,
+//! search 240, message 4, publish 9; received at 5123456789 ns, published at 5123798765 ns
 //! ```
 //!
 //! (one line), where each figure is the time since the end of the stage before, from the I/O
@@ -49,14 +48,10 @@ pub struct Trace {
     pub taken_ns: u64,
     /// The batch it came in was applied to the world (the plan found unfit).
     pub applied_ns: u64,
-    /// The problem was handed to the search thread.
-    pub to_search_ns: u64,
-    /// The search began.
+    /// The search began (on the planning thread).
     pub search_start_ns: u64,
     /// The search ended.
     pub search_end_ns: u64,
-    /// The planning thread had the report back.
-    pub from_search_ns: u64,
     /// The plan message was made.
     pub message_ns: u64,
     /// The plan was published: in its subscribers' buffers, just before they are woken.
@@ -64,14 +59,12 @@ pub struct Trace {
 }
 
 /// The names of the stages a planner's log line gives, in order ([`Trace::stages`]).
-pub const STAGE_NAMES: [&str; 9] = [
+pub const STAGE_NAMES: [&str; 7] = [
     "validate",
     "to planner",
     "world",
     "problem",
-    "to search",
     "search",
-    "from search",
     "message",
     "publish",
 ];
@@ -87,16 +80,14 @@ fn us(from: u64, to: u64) -> u64 {
 impl Trace {
     /// The stages, in µs: `(name, duration)` in order, from reception to publication (the
     /// names are [`STAGE_NAMES`]).
-    pub fn stages(&self) -> [(&'static str, u64); 9] {
+    pub fn stages(&self) -> [(&'static str, u64); STAGE_NAMES.len()] {
         let times = [
             us(self.received_ns, self.validated_ns),
             us(self.validated_ns, self.taken_ns),
             us(self.taken_ns, self.applied_ns),
-            us(self.applied_ns, self.to_search_ns),
-            us(self.to_search_ns, self.search_start_ns),
+            us(self.applied_ns, self.search_start_ns),
             us(self.search_start_ns, self.search_end_ns),
-            us(self.search_end_ns, self.from_search_ns),
-            us(self.from_search_ns, self.message_ns),
+            us(self.search_end_ns, self.message_ns),
             us(self.message_ns, self.published_ns),
         ];
         std::array::from_fn(|k| (STAGE_NAMES[k], times[k]))
@@ -174,10 +165,8 @@ mod tests {
             validated_ns: 1_003_000,
             taken_ns: 1_020_000,
             applied_ns: 1_026_000,
-            to_search_ns: 1_027_000,
             search_start_ns: 1_040_000,
             search_end_ns: 1_280_000,
-            from_search_ns: 1_291_000,
             message_ns: 1_295_000,
             published_ns: 1_304_000,
         };
@@ -189,7 +178,7 @@ mod tests {
         assert_eq!(back.published_ns, 1_304_000);
         let names: Vec<&str> = back.stages.iter().map(|(n, _)| n.as_str()).collect();
         assert_eq!(names, STAGE_NAMES);
-        assert_eq!(back.stages[5].1, 240);
+        assert_eq!(back.stages[4].1, 240);
         assert_eq!(StageLine::parse("plan 7: 3 actions"), None);
     }
 
