@@ -83,8 +83,8 @@ fn ipc_restart_serve_over_the_stale_resources_of_a_killed_serve() {
     peer.seen = Seen::default();
     let new = bus.serve(&files, &[]);
     assert!(
-        bus.proc(new).wait_log("cleaned 2 dead node(s)", SECS(10)),
-        "the new planner should clean the two nodes of the killed one at start:\n{}",
+        bus.proc(new).wait_log("cleaned 1 dead node(s)", SECS(10)),
+        "the new planner should clean the node of the killed one at start:\n{}",
         bus.logs()
     );
     let plan = peer.plan_after(0, SECS(10));

@@ -545,6 +545,14 @@ impl<T: Message> Inbox<T> {
         &self.listener
     }
 
+    /// Whether a sample is waiting: a look at shared memory, no system call.
+    ///
+    /// # Errors
+    /// [`IpcError::Connection`].
+    pub fn has_samples(&self) -> Result<bool, IpcError> {
+        Ok(self.subscriber.has_samples()?)
+    }
+
     /// Consumes the pending events, then hands every pending sample to `f`, oldest first, and
     /// returns how many there were. Samples are not validated (see [`drain_checked`](Self::drain_checked)).
     ///

@@ -1,15 +1,18 @@
-//! The planning thread of `spatula serve`: takes the checked inputs, runs the [`Session`],
+//! The planner's one thread in `spatula serve`: takes the inputs, runs the [`Session`],
 //! publishes plans and status.
 //!
-//! The search runs on this thread too (no hand-off to wake another thread for, either way), and
-//! keeps taking inputs in while it lasts: the planner asks this thread, wherever it looks at its
-//! time limit ([`plan_interruptible`]: in set-up and between search nodes), whether to go on.
-//! Asked, this thread applies what the I/O thread has sent meanwhile, publishes a status in
-//! state `Planning` once the run has lasted [`PLANNING_STATUS_DELAY`] and then every
-//! [`PLANNING_STATUS_PERIOD`], hands the latched plan to subscribers that joined, and cancels the
-//! run as soon as an input changes the world or the goals it was made from, or the inputs end
-//! (SIGINT/SIGTERM). Every input waiting when a run starts is applied first (a burst is planned
-//! once). Asking costs two empty-channel checks and a clock read when nothing came.
+//! It waits in one WaitSet on the observation, goal and feedback services, the joiners' event,
+//! the running action's watchdog and the end of `run_for` (no busy polling; SIGINT/SIGTERM end
+//! the wait cleanly), takes every sample waiting ([`Intake`]: sequence numbers followed,
+//! checked, converted) and applies them whole (a burst is planned once). The search runs here
+//! too, so that no hand-off to another thread is waited for either way, and takes inputs in
+//! while it lasts: the planner asks, wherever it looks at its time limit
+//! ([`plan_interruptible`]: in set-up and between search nodes), whether to go on. Asked, at
+//! most every [`POLL_PERIOD`], this thread takes the samples waiting (a look at shared memory
+//! first: no system call when none is), publishes a status in state `Planning` once the run has
+//! lasted [`PLANNING_STATUS_DELAY`] and then every [`PLANNING_STATUS_PERIOD`], hands the
+//! latched plan to subscribers that joined, and cancels the run as soon as an input changes the
+//! world or the goals it was made from, or SIGINT/SIGTERM came.
 //!
 //! Each plan an observation caused is logged with the times of its stages once it is out
 //! ([`super::stages`]); the other log lines of a plan wait for its publication too.
@@ -17,14 +20,18 @@
 use std::cell::RefCell;
 use std::time::{Duration, Instant};
 
-use crossbeam_channel::{select, Receiver, TryRecvError};
+use iceoryx2::prelude::*;
+use iceoryx2::waitset::{WaitSetGuard, WaitSetRunResult};
+use iceoryx2_bb_posix::signal::SignalHandler;
 use spatula_core::model::Program;
 use spatula_core::plan::plan_interruptible;
 
-use super::session::{Input, Output, Run, Session, Ticket};
+use super::inputs::Reader;
+use super::intake::{Inboxes, Intake, Which};
+use super::session::{Counters, Input, Output, Run, Session, Ticket};
 use super::stages::mono_ns;
 use super::ServeConfig;
-use crate::services::node;
+use crate::services::Transport;
 use crate::{IpcError, Outbox, PlanMessage, PlannerStatus};
 
 /// How often the status is published while a planning run lasts.
@@ -35,10 +42,16 @@ pub const PLANNING_STATUS_PERIOD: Duration = Duration::from_millis(100);
 /// are not woken, and do not take a CPU from the search, for every quick replan.
 pub const PLANNING_STATUS_DELAY: Duration = Duration::from_millis(5);
 
-/// The planning thread's ports.
-struct Ports {
-    plans: Outbox<PlanMessage>,
-    status: Outbox<PlannerStatus>,
+/// How often, at most, a planning run looks at the inputs: a run shorter than this never
+/// does (its plan comes first), and a newer input waits at most this long past a search step.
+pub const POLL_PERIOD: Duration = Duration::from_micros(500);
+
+/// The planner's outputs.
+pub(super) struct Ports {
+    /// The plans.
+    pub plans: Outbox<PlanMessage>,
+    /// The status.
+    pub status: Outbox<PlannerStatus>,
 }
 
 impl Ports {
@@ -68,19 +81,6 @@ impl Ports {
     }
 }
 
-/// Takes what is waiting behind `first`, whole; the observations are stamped as taken.
-fn batch(first: Input, rx: &Receiver<Input>) -> Vec<Input> {
-    let taken_ns = mono_ns();
-    let mut batch = vec![first];
-    batch.extend(rx.try_iter());
-    for input in &mut batch {
-        if let Input::Observation(s) = input {
-            s.trace.taken_ns = taken_ns;
-        }
-    }
-    batch
-}
-
 /// Logs (with the plan's other lines) the stages of the plan just published at `published_ns`,
 /// if an observation made it due.
 fn log_stages(session: &mut Session, published_ns: Option<u64>) {
@@ -91,7 +91,7 @@ fn log_stages(session: &mut Session, published_ns: Option<u64>) {
     }
 }
 
-/// How the planning thread starts.
+/// How the planner starts.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Start {
     /// The domain's fingerprint.
@@ -103,23 +103,113 @@ pub(super) struct Start {
     pub resume: Option<Duration>,
 }
 
-/// Takes in the history the I/O thread hands over (up to [`Input::HistoryDone`], or `wait`),
-/// believed at once ([`Session::resume`]); returns whether the inputs are still open.
-fn resume(session: &mut Session, rx: &Receiver<Input>, wait: Duration) -> bool {
-    let until = std::time::Instant::now() + wait;
+/// Stamps the observations of a batch as taken in (applied next).
+fn stamp_taken(batch: &mut [Input]) {
+    let taken_ns = mono_ns();
+    for input in batch {
+        if let Input::Observation(s) = input {
+            s.trace.taken_ns = taken_ns;
+        }
+    }
+}
+
+/// The WaitSet and what is attached to it.
+struct Waiting<'w> {
+    waitset: &'w WaitSet<Transport>,
+    observations: WaitSetGuard<'w, 'w, Transport>,
+    goals: WaitSetGuard<'w, 'w, Transport>,
+    feedback: WaitSetGuard<'w, 'w, Transport>,
+    joined: WaitSetGuard<'w, 'w, Transport>,
+}
+
+/// What one wait brought.
+#[derive(Default)]
+struct Woken {
+    /// Inputs taken.
+    batch: Vec<Input>,
+    /// A subscriber to the plans or status joined.
+    joined: bool,
+    /// SIGINT or SIGTERM.
+    ended: bool,
+}
+
+impl<'w> Waiting<'w> {
+    /// Waits for inputs (at most `timeout`), takes every sample waiting.
+    fn wait(
+        &self,
+        inboxes: &Inboxes,
+        intake: &mut Intake<'_>,
+        timeout: Duration,
+    ) -> Result<Woken, IpcError> {
+        let mut woken = Woken::default();
+        let mut failure = None;
+        let result = self.waitset.wait_and_process_once_with_timeout(
+            |id| {
+                let which = Which {
+                    observations: id.has_event_from(&self.observations),
+                    goals: id.has_event_from(&self.goals),
+                    feedback: id.has_event_from(&self.feedback),
+                };
+                if which != Which::default() {
+                    if let Err(e) = intake.take(inboxes, which, &mut woken.batch) {
+                        failure.get_or_insert(e);
+                    }
+                }
+                if id.has_event_from(&self.joined) {
+                    match inboxes.joined.take() {
+                        Ok(any) => woken.joined |= any,
+                        Err(e) => drop(failure.get_or_insert(e)),
+                    }
+                }
+                CallbackProgression::Continue
+            },
+            timeout,
+        );
+        if let Some(e) = failure {
+            return Err(e);
+        }
+        match result.map_err(IpcError::waitset)? {
+            WaitSetRunResult::TerminationRequest | WaitSetRunResult::Interrupt => {
+                woken.ended = true;
+            }
+            WaitSetRunResult::StopRequest | WaitSetRunResult::AllEventsHandled => {}
+        }
+        Ok(woken)
+    }
+}
+
+/// Takes in the history perception hands over (up to [`Input::HistoryDone`], or `wait`),
+/// believed at once ([`Session::resume`]); returns whether to go on (no SIGINT/SIGTERM).
+fn resume(
+    session: &mut Session,
+    waiting: &Waiting<'_>,
+    inboxes: &Inboxes,
+    intake: &mut Intake<'_>,
+    ports: &Ports,
+    wait: Duration,
+) -> Result<bool, IpcError> {
+    let until = Instant::now() + wait;
     let mut history = Vec::new();
     let open = loop {
-        match rx.recv_deadline(until) {
-            Ok(Input::HistoryDone) => break true,
-            Ok(input) => history.push(input),
-            Err(crossbeam_channel::RecvTimeoutError::Timeout) => {
-                tracing::info!(
-                    "perception handed over no observations within {} ms: planning without",
-                    wait.as_millis()
-                );
-                break true;
-            }
-            Err(crossbeam_channel::RecvTimeoutError::Disconnected) => break false,
+        let left = until.saturating_duration_since(Instant::now());
+        if left.is_zero() {
+            tracing::info!(
+                "perception handed over no observations within {} ms: planning without",
+                wait.as_millis()
+            );
+            break true;
+        }
+        let woken = waiting.wait(inboxes, intake, left)?;
+        if woken.joined {
+            ports.hand_history()?;
+        }
+        let done = woken.batch.iter().any(|i| matches!(i, Input::HistoryDone));
+        history.extend(woken.batch);
+        if woken.ended {
+            break false;
+        }
+        if done {
+            break true;
         }
     };
     let seen = history
@@ -131,24 +221,38 @@ fn resume(session: &mut Session, rx: &Receiver<Input>, wait: Duration) -> bool {
             "resuming from {seen} observation(s) perception published before this planner started"
         );
     }
+    stamp_taken(&mut history);
     session.resume(history);
-    open
+    Ok(open)
 }
 
-/// Runs until the inputs end; returns the session's counters.
-pub(super) fn planning_thread(
+/// Runs until SIGINT/SIGTERM (or `config.run_for`); returns the session's counters.
+pub(super) fn run(
     program: &Program,
     start: &Start,
     config: &ServeConfig,
-    iox: &iceoryx2::config::Config,
-    rx: Receiver<Input>,
-    joined: Receiver<()>,
-) -> Result<super::session::Counters, IpcError> {
-    let node = node("spatula_planner_out", iox)?;
-    let ports = Ports {
-        plans: Outbox::open(&node, &config.robot)?,
-        status: Outbox::open(&node, &config.robot)?,
+    inboxes: &Inboxes,
+    ports: &Ports,
+) -> Result<Counters, IpcError> {
+    let reader = Reader {
+        program,
+        fingerprint: start.fingerprint,
+        units_per_metre: config.session.units_per_metre,
+        incarnation: start.incarnation,
     };
+    let mut intake = Intake::new(reader, start.resume.is_some());
+    let waitset = WaitSetBuilder::new()
+        .create::<Transport>()
+        .map_err(IpcError::waitset)?;
+    let attach = |l| waitset.attach_notification(l).map_err(IpcError::waitset);
+    let waiting = Waiting {
+        waitset: &waitset,
+        observations: attach(inboxes.observations.listener())?,
+        goals: attach(inboxes.goals.listener())?,
+        feedback: attach(inboxes.feedback.listener())?,
+        joined: attach(inboxes.joined.listener())?,
+    };
+    let deadline = config.run_for.map(|d| Instant::now() + d);
     let mut session = Session::with_incarnation(
         program,
         start.fingerprint,
@@ -157,14 +261,17 @@ pub(super) fn planning_thread(
     );
     let mut out = Vec::new();
     let mut open = match start.resume {
-        Some(wait) => resume(&mut session, &rx, wait),
+        Some(wait) => resume(&mut session, &waiting, inboxes, &mut intake, ports, wait)?,
         None => true,
     };
-    // Replaced by a channel that never fires once the I/O thread has dropped its end.
-    let mut joined = joined;
     while open {
         while let Some(run) = session.take_run() {
-            open = plan_watching(&mut session, run, &rx, &joined, &ports, &mut out)?;
+            let inputs = Inputs {
+                inboxes,
+                intake: &mut intake,
+                deadline,
+            };
+            open = plan_watching(&mut session, run, inputs, ports, &mut out)?;
             if !open {
                 break;
             }
@@ -175,29 +282,35 @@ pub(super) fn planning_thread(
         if !open {
             break;
         }
-        // Idle: wait for inputs, for a subscriber that joined, or for the running action's
-        // watchdog; nothing else wakes the thread.
+        // Idle: wait for inputs, for a subscriber that joined, for the running action's
+        // watchdog or for the end; nothing else wakes the thread.
         loop {
-            let watchdog = session
-                .watchdog_due()
-                .map_or_else(crossbeam_channel::never, crossbeam_channel::at);
-            select! {
-                recv(rx) -> input => {
-                    match input {
-                        Ok(first) => session.apply(batch(first, &rx)),
-                        Err(_) => open = false,
-                    }
-                    break;
-                }
-                recv(joined) -> j => match j {
-                    Ok(()) => ports.hand_history()?,
-                    Err(_) => joined = crossbeam_channel::never(),
-                },
-                recv(watchdog) -> _ => {
-                    if session.expire() {
-                        break;
-                    }
-                }
+            let now = Instant::now();
+            if deadline.is_some_and(|d| now >= d) {
+                open = false;
+                break;
+            }
+            let until = [session.watchdog_due(), deadline]
+                .into_iter()
+                .flatten()
+                .min();
+            let timeout = until.map_or(Duration::MAX, |t| t.saturating_duration_since(now));
+            let mut woken = waiting.wait(inboxes, &mut intake, timeout)?;
+            if woken.joined {
+                ports.hand_history()?;
+            }
+            if woken.ended {
+                open = false;
+            }
+            if !woken.batch.is_empty() {
+                stamp_taken(&mut woken.batch);
+                session.apply(woken.batch);
+                break;
+            }
+            if !open
+                || (session.watchdog_due().is_some_and(|t| Instant::now() >= t) && session.expire())
+            {
+                break;
             }
         }
     }
@@ -205,50 +318,74 @@ pub(super) fn planning_thread(
     Ok(session.counters.clone())
 }
 
+/// Where a planning run takes inputs from meanwhile.
+struct Inputs<'a, 'p> {
+    inboxes: &'a Inboxes,
+    intake: &'a mut Intake<'p>,
+    /// The end of `run_for`.
+    deadline: Option<Instant>,
+}
+
 /// What a run asks between its steps ([`Watch::go_on`]): the inputs, the ports, and what was
 /// seen meanwhile.
-struct Watch<'a> {
+struct Watch<'a, 'p> {
     session: &'a mut Session,
     ticket: &'a Ticket,
-    rx: &'a Receiver<Input>,
-    joined: Option<&'a Receiver<()>>,
+    inputs: Inputs<'a, 'p>,
     ports: &'a Ports,
     out: &'a mut Vec<Output>,
+    /// When the inputs were last looked at.
+    polled: Instant,
     /// When the next `Planning` status is due.
     next_status: Instant,
-    /// Whether the inputs are still open.
+    /// Whether to go on after the run (no SIGINT/SIGTERM, `run_for` not over).
     open: bool,
-    /// Whether the run was cancelled (an input made it moot, or the inputs ended).
+    /// Whether the run was cancelled (an input made it moot, or the end came).
     cancelled: bool,
     /// A port that failed meanwhile: returned once the run is over.
     failure: Option<IpcError>,
 }
 
-impl Watch<'_> {
-    /// Takes in what came since the last call; `false` once the run is moot.
+impl Watch<'_, '_> {
+    /// Takes in what came since the last look, at most every [`POLL_PERIOD`]; `false` once
+    /// the run is moot.
     fn go_on(&mut self) -> bool {
         if self.cancelled {
             return false;
         }
-        match self.rx.try_recv() {
-            Ok(first) => {
-                self.session.apply(batch(first, self.rx));
+        let now = Instant::now();
+        if now < self.polled + POLL_PERIOD {
+            return true;
+        }
+        self.polled = now;
+        if SignalHandler::termination_requested() || self.inputs.deadline.is_some_and(|d| now >= d)
+        {
+            self.open = false;
+            self.cancelled = true;
+            return false;
+        }
+        let taken = Intake::waiting(self.inputs.inboxes).and_then(|which| {
+            let mut batch = Vec::new();
+            if which != Which::default() {
+                self.inputs
+                    .intake
+                    .take(self.inputs.inboxes, which, &mut batch)?;
+            }
+            Ok(batch)
+        });
+        match taken {
+            Ok(mut batch) if !batch.is_empty() => {
+                stamp_taken(&mut batch);
+                self.session.apply(batch);
                 self.cancelled = self.session.moot(self.ticket);
             }
-            Err(TryRecvError::Disconnected) => {
-                self.open = false;
+            Ok(_) => {}
+            Err(e) => {
+                self.failure.get_or_insert(e);
                 self.cancelled = true;
             }
-            Err(TryRecvError::Empty) => {}
         }
-        if let Some(joined) = self.joined {
-            match joined.try_recv() {
-                Ok(()) => keep(&mut self.failure, self.ports.hand_history()),
-                Err(TryRecvError::Disconnected) => self.joined = None,
-                Err(TryRecvError::Empty) => {}
-            }
-        }
-        if !self.cancelled && Instant::now() >= self.next_status {
+        if !self.cancelled && now >= self.next_status {
             self.session.planning_status(self.ticket, self.out);
             keep(&mut self.failure, self.ports.publish(self.out).map(drop));
             self.next_status += PLANNING_STATUS_PERIOD;
@@ -264,13 +401,12 @@ fn keep(failure: &mut Option<IpcError>, r: Result<(), IpcError>) {
     }
 }
 
-/// Runs `run` here, taking inputs in while it lasts; cancels it when they make it moot or end.
-/// Returns whether the inputs are still open.
+/// Runs `run` here, taking inputs in while it lasts; cancels it when they make it moot or the
+/// end comes. Returns whether to go on.
 fn plan_watching(
     session: &mut Session,
     run: Run,
-    rx: &Receiver<Input>,
-    joined: &Receiver<()>,
+    inputs: Inputs<'_, '_>,
     ports: &Ports,
     out: &mut Vec<Output>,
 ) -> Result<bool, IpcError> {
@@ -286,10 +422,10 @@ fn plan_watching(
         let watch = RefCell::new(Watch {
             session: &mut *session,
             ticket: &ticket,
-            rx,
-            joined: Some(joined),
+            inputs,
             ports,
             out: &mut *out,
+            polled: Instant::now(),
             next_status,
             open: true,
             cancelled: false,

@@ -31,7 +31,7 @@ pub struct Sighting {
     pub seen: Vec<Seen>,
     /// Where the support is in the robot frame.
     pub support_in_robot: Pose,
-    /// When it was received, checked and taken by the planning thread
+    /// When it was received, checked and taken in by the planner
     /// ([`Trace`](super::stages::Trace); zero where not taken, as in tests).
     pub trace: super::stages::Trace,
 }
@@ -194,7 +194,7 @@ pub struct Ticket {
     /// When the run started.
     pub started: Instant,
     /// The way of the observation that made the run due, so far (none when a goal, feedback
-    /// or the start did); the planning thread adds the search's times.
+    /// or the start did); the planner adds the search's times.
     pub trace: Option<super::stages::Trace>,
 }
 
@@ -307,7 +307,7 @@ impl Session {
     }
 
     /// Takes an action that ran past the action timeout as failed; call it now and then (the
-    /// planning thread does, at least every 200 ms while an action runs). Plans then if a plan
+    /// planner does, when the running action's time is up). Plans then if a plan
     /// is due.
     pub fn watchdog(&mut self, out: &mut Vec<Output>) {
         if self.expire() {
@@ -879,7 +879,7 @@ impl Session {
     }
 
     /// The way of the observation behind the last plan made, with the plan's id, once: the
-    /// planning thread adds the time of publication and logs it ([`Trace::line`]).
+    /// planner adds the time of publication and logs it ([`Trace::line`]).
     ///
     /// [`Trace::line`]: super::stages::Trace::line
     pub fn take_trace(&mut self) -> Option<(u64, super::stages::Trace)> {
@@ -887,7 +887,7 @@ impl Session {
     }
 
     /// Logs what the plans made since the last call came from (the observations that showed a
-    /// change), and the plans (each and its actions): the planning thread calls it once they
+    /// change), and the plans (each and its actions): the planner calls it once they
     /// are published, so that logging never delays a plan.
     pub fn flush_plan_log(&mut self) {
         if self.plan_log.is_empty() {

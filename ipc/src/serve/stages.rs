@@ -7,13 +7,15 @@
 //! The line is
 //!
 //! ```text
-//! stages of plan 7 (observation #1234), µs: validate 3, to planner 18, world 6, problem 2,
+//! stages of plan 7 (observation #1234), µs: validate 3, queued 0, world 6, problem 2,
 //! search 240, message 4, publish 9; received at 5123456789 ns, published at 5123798765 ns
 //! ```
 //!
-//! (one line), where each figure is the time since the end of the stage before, from the I/O
-//! thread's wake-up for the observation to the plan's publication (`problem` is the making of
-//! the problem to search, and any wait for a running action or an earlier search to end). The time from sending to
+//! (one line), where each figure is the time since the end of the stage before, from the
+//! planner's wake-up for the observation to the plan's publication (`queued` is the wait for
+//! the rest of its burst, or for the running search's next look at its inputs; `problem` is
+//! the making of the problem to search, and any wait for a running action or an earlier search
+//! to end). The time from sending to
 //! reception, and from publication to delivery, are the peer's to measure: it subtracts its own
 //! [`mono_ns`] of sending from `received at`, and `published at` from its own of receiving.
 //! [`StageLine::parse`] reads a line back.
@@ -40,15 +42,16 @@ pub fn mono_ns() -> u64 {
 pub struct Trace {
     /// The observation's sequence number.
     pub seq: u64,
-    /// The I/O thread woke up for it.
+    /// The planner woke up for it.
     pub received_ns: u64,
     /// It was checked and converted.
     pub validated_ns: u64,
-    /// The planning thread took it from the channel.
+    /// It was taken in with its batch: at once, or, while a search runs, at the search's next
+    /// look at its inputs.
     pub taken_ns: u64,
     /// The batch it came in was applied to the world (the plan found unfit).
     pub applied_ns: u64,
-    /// The search began (on the planning thread).
+    /// The search began.
     pub search_start_ns: u64,
     /// The search ended.
     pub search_end_ns: u64,
@@ -60,13 +63,7 @@ pub struct Trace {
 
 /// The names of the stages a planner's log line gives, in order ([`Trace::stages`]).
 pub const STAGE_NAMES: [&str; 7] = [
-    "validate",
-    "to planner",
-    "world",
-    "problem",
-    "search",
-    "message",
-    "publish",
+    "validate", "queued", "world", "problem", "search", "message", "publish",
 ];
 
 fn us(from: u64, to: u64) -> u64 {
@@ -120,7 +117,7 @@ pub struct StageLine {
     pub seq: u64,
     /// The stages in µs, in order.
     pub stages: Vec<(String, u64)>,
-    /// When the planner's I/O thread woke for the observation ([`mono_ns`]).
+    /// When the planner woke for the observation ([`mono_ns`]).
     pub received_ns: u64,
     /// When the plan was published ([`mono_ns`]).
     pub published_ns: u64,
