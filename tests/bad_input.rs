@@ -11,7 +11,7 @@ use crate::util;
 /// Writes `text` to `TEST.spl`, runs `check` and `plan` on it and asserts, for both: exit 2,
 /// nothing on stdout, the error at `file:line:col:`, and every phrase in stderr. Returns the
 /// stderr of `check`.
-fn bad(test: &str, text: &str, line: u32, col: u32, phrases: &[&str]) -> String {
+pub(crate) fn bad(test: &str, text: &str, line: u32, col: u32, phrases: &[&str]) -> String {
     let file = util::write_spl(test, &format!("{test}.spl"), text);
     bad_file(&file, std::slice::from_ref(&file), line, col, phrases)
 }

@@ -52,4 +52,6 @@ mod regression;
 // The program docs/language.md builds, block by block: checked and planned as the page says.
 mod docs;
 // Every shell snippet of the READMEs and docs/: run (plan, check, validate), or held to `--help`.
+/// Groups (several place settings per support): what the reader refuses, with file:line.
+mod groups;
 mod snippets;

@@ -51,6 +51,10 @@ pub enum ConceptKind {
     Fixed,
     /// May be re-placed by a plan.
     Movable,
+    /// A group (Extension 1 of the language): no objects; a support that holds it carries
+    /// instances of it, each a rectangle the planner lays out with one place per concept of
+    /// the group.
+    Group,
 }
 
 /// A concept.
@@ -62,9 +66,23 @@ pub struct Concept {
     pub kind: ConceptKind,
     /// `size` knowledge: (width, height), if given.
     pub size: Option<(Range, Range)>,
+    /// The group it belongs to (a `spatial` line relates the two), if any.
+    pub group: Option<ConceptId>,
     /// Where it was declared (for messages).
     pub span: crate::lang::ast::Span,
 }
+
+/// `holds K G`: a support carries `count` instances of group `group`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Holds {
+    /// The group.
+    pub group: ConceptId,
+    /// How many instances (at least 1, at most [`MAX_INSTANCES`]).
+    pub count: u32,
+}
+
+/// The most instances of one group a support holds.
+pub const MAX_INSTANCES: u32 = 64;
 
 /// Bounds on the corners of a rectangle: `[x1, x2, y1, y2]`.
 pub type RectBounds = [Range; 4];
@@ -81,6 +99,8 @@ pub struct Object {
     pub concept: ConceptId,
     /// Its rectangle, for supports declared with `at`.
     pub at: Option<RectBounds>,
+    /// The groups it holds instances of, for bounded supports (`holds K G`).
+    pub holds: Vec<Holds>,
     /// Where it was declared (for messages).
     pub span: crate::lang::ast::Span,
 }
@@ -333,6 +353,16 @@ impl Program {
                 .collect();
             format!("{name}({})", args.join(","))
         }
+    }
+
+    /// How many instances of `group` `support` holds (0 when it holds none).
+    pub fn instances(&self, support: ObjectId, group: ConceptId) -> u32 {
+        self.objects[support.ix()]
+            .holds
+            .iter()
+            .filter(|h| h.group == group)
+            .map(|h| h.count)
+            .sum()
     }
 
     /// The object named `name`.

@@ -57,6 +57,7 @@ pub fn canonical_text(program: &Program) -> String {
                     ConceptKind::Support { bounded: false } => "support",
                     ConceptKind::Fixed => "fixed",
                     ConceptKind::Movable => "movable",
+                    ConceptKind::Group => "group",
                 };
                 format!("concept {} {kind}", c.name)
             })
@@ -72,7 +73,16 @@ pub fn canonical_text(program: &Program) -> String {
                     .concepts
                     .get(o.concept.ix())
                     .map_or("?", |c| c.name.as_str());
-                format!("object {} {concept}", o.name)
+                // `holds` only where written: the fingerprints of domains without groups stay.
+                let holds: String = o
+                    .holds
+                    .iter()
+                    .map(|h| {
+                        let g = program.concepts.get(h.group.ix()).map_or("?", |c| &c.name);
+                        format!(" holds {} {g}", h.count)
+                    })
+                    .collect();
+                format!("object {} {concept}{holds}", o.name)
             })
             .collect(),
     );
@@ -125,12 +135,14 @@ mod tests {
                     name: "Table".into(),
                     kind: ConceptKind::Support { bounded: true },
                     size: None,
+                    group: None,
                     span: Span::default(),
                 },
                 Concept {
                     name: "Fork".into(),
                     kind: ConceptKind::Movable,
                     size: None,
+                    group: None,
                     span: Span::default(),
                 },
             ],
@@ -139,12 +151,14 @@ mod tests {
                     name: "table1".into(),
                     concept: ConceptId(0),
                     at: None,
+                    holds: Vec::new(),
                     span: Span::default(),
                 },
                 Object {
                     name: "fork1".into(),
                     concept: ConceptId(1),
                     at: None,
+                    holds: Vec::new(),
                     span: Span::default(),
                 },
             ],

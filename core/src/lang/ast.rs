@@ -154,6 +154,20 @@ pub enum ConceptFlag {
     Fixed,
     /// `movable`: the default, may be written.
     Movable,
+    /// `group`: a rectangle laid out by the planner on a support that holds it, with one
+    /// place per concept related to it (Extension 1 of the language).
+    Group,
+}
+
+/// `holds K G` in an object declaration: the support carries `K` instances of group `G`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct HoldsDecl {
+    /// How many instances (`K`).
+    pub count: i64,
+    /// Where `K` is written.
+    pub count_span: Span,
+    /// The group.
+    pub group: Ident,
 }
 
 pub use crate::temporal::UnaryKind;
@@ -259,6 +273,8 @@ pub enum Decl {
         /// Its fixed rectangle, for supports (boxed, as the fluents are, to keep every
         /// declaration small: a large file holds millions).
         at: Option<Box<RectBounds>>,
+        /// `holds K G` clauses, in the order written.
+        holds: Vec<HoldsDecl>,
     },
     /// `size concept [lw,uw] x [lh,uh]`.
     Size {

@@ -7,8 +7,8 @@
 //! arities, bound counts and convexity are left to the resolver.
 
 use super::ast::{
-    Atom, Bound, ConceptFlag, Decl, FluentDecl, Ident, IntervalBounds, LabeledAtom, Operator,
-    OperatorItem, RectBounds, RelationExpr, ResourceUse, Span, Term, UnaryKind,
+    Atom, Bound, ConceptFlag, Decl, FluentDecl, HoldsDecl, Ident, IntervalBounds, LabeledAtom,
+    Operator, OperatorItem, RectBounds, RelationExpr, ResourceUse, Span, Term, UnaryKind,
 };
 use super::error::LangError;
 use super::lexer::{Token, TokenKind, Tokens};
@@ -98,6 +98,7 @@ fn concept_flag(name: &str) -> Option<ConceptFlag> {
         "unbounded" => Some(ConceptFlag::Unbounded),
         "fixed" => Some(ConceptFlag::Fixed),
         "movable" => Some(ConceptFlag::Movable),
+        "group" => Some(ConceptFlag::Group),
         _ => None,
     }
 }
@@ -360,13 +361,13 @@ impl Parser<'_> {
             flags.push((flag, self.bump()));
         }
         self.end_of_decl(
-            "a concept flag (`support`, `unbounded`, `fixed` or `movable`)",
-            &["support", "unbounded", "fixed", "movable"],
+            "a concept flag (`support`, `unbounded`, `fixed`, `movable` or `group`)",
+            &["support", "unbounded", "fixed", "movable", "group"],
         )?;
         Ok(Decl::Concept { name, flags })
     }
 
-    /// `object name : concept [at ...]`, after the keyword.
+    /// `object name : concept [at ...] [holds K G]...`, after the keyword.
     fn object(&mut self) -> Result<Decl, LangError> {
         let name = self.ident("an object name after `object`")?;
         self.expect_punct(TokenKind::Colon, "after the object name")?;
@@ -375,10 +376,27 @@ impl Parser<'_> {
             Some(span) => Some(Box::new(self.rect(span)?)),
             None => None,
         };
-        if at.is_none() {
-            self.end_of_decl("`at`", &["at"])?;
+        let mut holds = Vec::new();
+        while self.eat_keyword("holds").is_some() {
+            let (count, count_span) = self.int("the number of instances `K` of `holds K GROUP`")?;
+            let group = self.ident("a group concept after `holds K`")?;
+            holds.push(HoldsDecl {
+                count,
+                count_span,
+                group,
+            });
         }
-        Ok(Decl::Object { name, concept, at })
+        if at.is_none() && holds.is_empty() {
+            self.end_of_decl("`at` or `holds`", &["at", "holds"])?;
+        } else {
+            self.end_of_decl("`holds`", &["holds"])?;
+        }
+        Ok(Decl::Object {
+            name,
+            concept,
+            at,
+            holds,
+        })
     }
 
     /// `size concept [lw,uw] x [lh,uh]`, after the keyword.
@@ -1030,7 +1048,9 @@ mod tests {
         let table = decls
             .iter()
             .find_map(|d| match d {
-                Decl::Object { name, concept, at } if name.name == "table1" => Some((concept, at)),
+                Decl::Object {
+                    name, concept, at, ..
+                } if name.name == "table1" => Some((concept, at)),
                 _ => None,
             })
             .unwrap();

@@ -96,8 +96,14 @@ impl<'s> Resolver<'s> {
             }
         }
         for d in decls {
-            if let Decl::Object { name, concept, at } = d {
-                self.object(name, concept, at.as_deref())?;
+            if let Decl::Object {
+                name,
+                concept,
+                at,
+                holds,
+            } = d
+            {
+                self.object(name, concept, at.as_deref(), holds)?;
             }
         }
         for d in decls {
@@ -117,6 +123,7 @@ impl<'s> Resolver<'s> {
                         ry: self.relation(ry)?,
                         b: self.concept_id(b)?,
                     };
+                    self.belong(rule.a, rule.b, b.span)?;
                     self.p.knowledge.push(rule);
                 }
                 Decl::Operator(op) => self.operator(op)?,
@@ -143,8 +150,105 @@ impl<'s> Resolver<'s> {
                 _ => {}
             }
         }
+        self.grouped_objects_seen_where_their_group_is()?;
         self.one_object_per_concept_and_support()?;
+        self.no_group_yet()?;
         Ok(self.p)
+    }
+
+    /// Groups are read and checked, rule by rule, but the planner does not lay out their
+    /// instances yet: a program with one is refused here, at the group, rather than planned as
+    /// if each support had a single place per concept.
+    fn no_group_yet(&self) -> Result<(), LangError> {
+        match self
+            .p
+            .concepts
+            .iter()
+            .find(|c| c.kind == ConceptKind::Group)
+        {
+            Some(c) => Err(self.err(
+                c.span,
+                format!(
+                    "`{}` is a group: groups (several place settings per support, Extension 1 of \
+                     the language) are read and checked, but not yet laid out or planned",
+                    c.name
+                ),
+            )),
+            None => Ok(()),
+        }
+    }
+
+    /// A `spatial` line between `a` and `b` (the line's second concept at `span`): a concept
+    /// related to a group belongs to it; it may belong to one group only, and a group to none.
+    fn belong(&mut self, a: ConceptId, b: ConceptId, span: Span) -> Result<(), LangError> {
+        let is_group = |c: ConceptId| self.p.concepts[c.ix()].kind == ConceptKind::Group;
+        let (group, member) = match (is_group(a), is_group(b)) {
+            (false, false) => return Ok(()),
+            (true, true) => {
+                return Err(self.err(
+                    span,
+                    format!(
+                        "`spatial` between two groups, `{}` and `{}`: a group belongs to no group",
+                        self.p.concepts[a.ix()].name,
+                        self.p.concepts[b.ix()].name
+                    ),
+                ))
+            }
+            (true, false) => (a, b),
+            (false, true) => (b, a),
+        };
+        if matches!(
+            self.p.concepts[member.ix()].kind,
+            ConceptKind::Support { .. }
+        ) {
+            return Ok(()); // the support's relation holds for every instance on it
+        }
+        match self.p.concepts[member.ix()].group {
+            Some(other) if other != group => Err(self.err(
+                span,
+                format!(
+                    "concept `{}` is related to two groups, `{}` and `{}`: a concept belongs to one group at most",
+                    self.p.concepts[member.ix()].name,
+                    self.p.concepts[other.ix()].name,
+                    self.p.concepts[group.ix()].name
+                ),
+            )),
+            _ => {
+                self.p.concepts[member.ix()].group = Some(group);
+                Ok(())
+            }
+        }
+    }
+
+    /// An object of a grouped concept seen on a bounded support has a place there only if the
+    /// support holds its group.
+    fn grouped_objects_seen_where_their_group_is(&self) -> Result<(), LangError> {
+        for f in &self.p.fluents {
+            let Some((obj, support)) = self.p.spatial_args(&f.atom) else {
+                continue;
+            };
+            let concept = &self.p.concepts[self.p.objects[obj.ix()].concept.ix()];
+            let Some(group) = concept.group else { continue };
+            if f.at.is_some()
+                && self.p.is_bounded_support(support)
+                && self.p.instances(support, group) == 0
+            {
+                return Err(self.err(
+                    f.span,
+                    format!(
+                        "`{}` (a `{}`, of group `{}`) is seen on `{}`, which holds no `{}`: declare it \
+                         with `holds K {}`",
+                        self.p.objects[obj.ix()].name,
+                        concept.name,
+                        self.p.concepts[group.ix()].name,
+                        self.p.objects[support.ix()].name,
+                        self.p.concepts[group.ix()].name,
+                        self.p.concepts[group.ix()].name
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 
     /// A duration is never negative, nor a release or deadline before time 0.
@@ -179,7 +283,18 @@ impl<'s> Resolver<'s> {
         }
         use ast::ConceptFlag as F;
         let has = |f: F| flags.iter().any(|(g, _)| *g == f);
-        let kind = if has(F::Support) {
+        let kind = if has(F::Group) {
+            if let Some((_, span)) = flags.iter().find(|(f, _)| *f != F::Group) {
+                return Err(self.err(
+                    *span,
+                    format!(
+                        "concept `{}` is a group: a group is neither a support nor `fixed` or `movable`",
+                        name.name
+                    ),
+                ));
+            }
+            ConceptKind::Group
+        } else if has(F::Support) {
             if has(F::Fixed) || has(F::Movable) {
                 return Err(self.err(
                     name.span,
@@ -210,6 +325,7 @@ impl<'s> Resolver<'s> {
             name: name.name.clone(),
             kind,
             size: None,
+            group: None,
             span: name.span,
         });
         self.concepts.insert(name.name.clone(), id);
@@ -238,6 +354,7 @@ impl<'s> Resolver<'s> {
         name: &Ident,
         concept: &Ident,
         at: Option<&ast::RectBounds>,
+        holds: &[ast::HoldsDecl],
     ) -> Result<(), LangError> {
         if self.objects.contains_key(&name.name) {
             return Err(self.err(
@@ -246,11 +363,69 @@ impl<'s> Resolver<'s> {
             ));
         }
         let c = self.concept_id(concept)?;
+        let kind = self.p.concepts[c.ix()].kind;
+        if kind == ConceptKind::Group {
+            return Err(self.err(
+                concept.span,
+                format!(
+                    "`{}` is a group: groups have no objects (a support holds instances of one: `holds K {}`)",
+                    concept.name, concept.name
+                ),
+            ));
+        }
+        let mut held = Vec::with_capacity(holds.len());
+        for h in holds {
+            if kind != (ConceptKind::Support { bounded: true }) {
+                return Err(self.err(
+                    h.count_span,
+                    format!(
+                        "`holds` is for a bounded support: `{}` is a `{}`{}",
+                        name.name,
+                        concept.name,
+                        if matches!(kind, ConceptKind::Support { .. }) {
+                            ", an unbounded support (no geometry to lay instances out on)"
+                        } else {
+                            ", not a support"
+                        }
+                    ),
+                ));
+            }
+            if !(1..=i64::from(MAX_INSTANCES)).contains(&h.count) {
+                return Err(self.err(
+                    h.count_span,
+                    format!(
+                        "`holds {}`: a support holds 1 to {MAX_INSTANCES} instances of a group",
+                        h.count
+                    ),
+                ));
+            }
+            let g = self.concept_id(&h.group)?;
+            if self.p.concepts[g.ix()].kind != ConceptKind::Group {
+                return Err(self.err(
+                    h.group.span,
+                    format!(
+                        "`holds {} {}`: `{}` is not a group (declare it with `concept {} group`)",
+                        h.count, h.group.name, h.group.name, h.group.name
+                    ),
+                ));
+            }
+            if held.iter().any(|x: &Holds| x.group == g) {
+                return Err(self.err(
+                    h.group.span,
+                    format!("`{}` holds `{}` twice", name.name, h.group.name),
+                ));
+            }
+            held.push(Holds {
+                group: g,
+                count: h.count as u32,
+            });
+        }
         let id = ObjectId(self.p.objects.len() as u32);
         self.p.objects.push(Object {
             name: name.name.clone(),
             concept: c,
             at: at.map(rect_bounds),
+            holds: held,
             span: name.span,
         });
         self.objects.insert(name.name.clone(), id);
@@ -660,6 +835,12 @@ impl<'s> Resolver<'s> {
                 continue;
             }
             let concept = self.p.objects[obj.ix()].concept;
+            if self.p.concepts[concept.ix()]
+                .group
+                .is_some_and(|g| self.p.instances(support, g) > 0)
+            {
+                continue; // one per instance: the planner assigns them
+            }
             match seen.get(&(support, concept)) {
                 Some(other) if *other != obj => {
                     return Err(self.err(
