@@ -91,13 +91,24 @@ fn to_json(r: &CheckReport) -> Value {
         .layouts
         .iter()
         .map(|l| {
-            json!({
+            let mut v = json!({
                 "support": l.support,
                 "consistent": l.consistent,
                 "breaking": l.breaking,
                 "replace": l.repairs.first().map(|(names, _)| names.clone()).unwrap_or_default(),
                 "repairs": l.repairs.iter().map(|(names, rig)| json!({"objects": names, "rigidity": rig})).collect::<Vec<_>>(),
-            })
+            });
+            // Only where the support holds a group: the output without is as it was.
+            if !l.instances.is_empty() {
+                v["instances"] = l
+                    .instances
+                    .iter()
+                    .map(|(group, k, rect)| {
+                        json!({"group": group, "instance": k, "rect": rect_json(rect)})
+                    })
+                    .collect();
+            }
+            v
         })
         .collect();
     let mut out = json!({"consistent": r.consistent, "fluents": fluents, "layouts": layouts});

@@ -194,6 +194,8 @@ struct Table {
     /// Transit placements on it (objects put down to be picked up again), with their
     /// scheduled time span.
     transits: Vec<(Item, (i64, i64))>,
+    /// Instances of groups on it at the end: `(group #k, rectangle)`.
+    instances: Vec<(String, [i64; 4])>,
 }
 
 impl Table {
@@ -315,6 +317,12 @@ fn tables(program: &Program, plan: &Plan) -> Vec<Table> {
                 (a.object.clone(), from)
             })
             .collect();
+        let instances = plan
+            .instances
+            .iter()
+            .filter(|i| i.support == o.name)
+            .map(|i| (format!("{} #{}", i.group, i.instance), i.rect))
+            .collect();
         out.push(Table {
             name: o.name.clone(),
             bounds,
@@ -324,6 +332,7 @@ fn tables(program: &Program, plan: &Plan) -> Vec<Table> {
             leaves_to,
             comes_from,
             transits,
+            instances,
         });
     }
     out
@@ -417,9 +426,17 @@ fn draw_table(out: &mut String, t: &Table, scale: f64, colours: &Colours, y: f64
         ax + len / 2.0,
         ay - 14.0
     );
-    // After: regions, ghosts, objects, arrows.
+    // After: instances, regions, ghosts, objects, arrows.
     let _ = writeln!(out, r#"<g class="panel after">"#);
     draw_support(out, &after);
+    for (name, rect) in &t.instances {
+        let (x, y, w, h) = after.rect(*rect);
+        let _ = writeln!(
+            out,
+            r##"<rect class="instance" x="{x:.1}" y="{y:.1}" width="{w:.1}" height="{h:.1}" fill="none" stroke="#555" stroke-width="1.2" stroke-dasharray="6,3"><title>{}: an instance of a group, as laid out</title></rect>"##,
+            esc(name)
+        );
+    }
     for r in &t.regions {
         let c = colours.or_neutral(&r.object);
         let (x, y, w, h) = after.rect(r.rect);

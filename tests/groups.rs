@@ -1,9 +1,10 @@
 //! Groups (Extension 1 of the language: several place settings per support): every rule the
-//! reader enforces is an error at the offending token, for `check` and `plan` alike. Until the
-//! planner lays instances out, a program with a group is refused at the group, never planned as
-//! if each support had one place per concept.
+//! reader enforces is an error at the offending token, for `check` and `plan` alike; one
+//! instance per support is planned and certified; several are refused at their `holds K`, never
+//! planned as if each support had one place per concept.
 
 use crate::bad_input::bad;
+use crate::util;
 
 /// A table for two, as in the language's specification.
 const TABLE_FOR_TWO: &str = "\
@@ -34,14 +35,69 @@ fn with(more: &str, line: u32, needle: &str) -> (String, u32, u32) {
 }
 
 #[test]
-fn a_valid_table_for_two_is_refused_at_the_group_until_instances_are_laid_out() {
-    let (text, line, col) = with("", 4, "setting");
+fn a_table_for_two_is_refused_at_its_count_until_instances_are_laid_out() {
+    let (text, line, col) = with("", 11, "2 setting");
     bad(
-        "group_valid",
+        "group_two_instances",
         &text,
         line,
         col,
-        &["group", "not yet laid out"],
+        &["several instances", "not yet laid out"],
+    );
+}
+
+#[test]
+fn one_setting_is_laid_out_and_planned_and_its_plan_certified() {
+    let files = [util::domain("one-setting")];
+    let (run, plan) = util::plan_json(&files);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    util::certify(&run.stdout, &files);
+    // The knife is seen left of the fork, the knowledge wants it right: one of them moves, and
+    // the cup (held) is set.
+    let moved = util::moved_among(&plan, &["cup1", "fork1", "knife1"]);
+    assert!(moved.contains(&"cup1".to_string()), "{moved:?}");
+    assert_eq!(moved.len(), 2, "{moved:?}");
+    for object in ["cup1", "fork1", "knife1"] {
+        let p = util::placement(&plan, object);
+        assert_eq!(
+            (&p["group"], &p["instance"]),
+            (&"setting".into(), &1.into()),
+            "{p}"
+        );
+    }
+    // The setting is on the table, 2 from its edges, and holds its three places.
+    let instances = plan["instances"].as_array().expect("instances");
+    assert_eq!(instances.len(), 1, "{plan}");
+    let i = &instances[0];
+    let at = |v: &serde_json::Value, k: &str| v[k].as_i64().unwrap_or(i64::MIN);
+    assert!(
+        at(i, "x1") >= 2 && at(i, "x2") <= 98 && at(i, "y1") >= 2 && at(i, "y2") <= 38,
+        "{i}"
+    );
+    for object in ["cup1", "fork1", "knife1"] {
+        let p = util::placement(&plan, object);
+        let inside = at(p, "x1") >= at(i, "x1")
+            && at(p, "x2") <= at(i, "x2")
+            && at(p, "y1") >= at(i, "y1")
+            && at(p, "y2") <= at(i, "y2");
+        assert!(inside, "{object} {p} lies within the setting {i}");
+    }
+}
+
+#[test]
+fn a_goal_on_a_support_that_holds_no_instance_has_no_place() {
+    let text = std::fs::read_to_string(util::domain("one-setting"))
+        .expect("the example")
+        .replace("goal cup: on(cup1, table1)", "goal cup: on(cup1, side1)")
+        + "object side1 : table at [0,100] x [0,40]\n";
+    let file = util::write_spl("group_no_place", "no-place.spl", &text);
+    let run = util::spatula_on("plan", &[file], &[]);
+    assert_eq!(run.code, 1, "infeasible: {}{}", run.stdout, run.stderr);
+    assert!(
+        run.stdout
+            .contains("`cup1` (a `cup`, of group `setting`) has no place on `side1`"),
+        "{}",
+        run.stdout
     );
 }
 
@@ -120,4 +176,41 @@ fn a_grouped_object_is_seen_only_where_its_group_is_held() {
         col,
         &["holds no `setting`", "holds K setting"],
     );
+}
+
+#[test]
+fn check_reports_the_instance_and_the_picture_draws_it() {
+    let files = [util::domain("one-setting")];
+    let (run, check) = util::check_json(&files);
+    assert_eq!(
+        run.code, 1,
+        "the knife breaks the knowledge: {}",
+        run.stderr
+    );
+    let layout = &check["layouts"][0];
+    assert_eq!(layout["support"], "table1", "{check}");
+    let instance = &layout["instances"][0];
+    assert_eq!(
+        (&instance["group"], &instance["instance"]),
+        (&"setting".into(), &1.into()),
+        "{layout}"
+    );
+    // As the best repair leaves it: within the table, 2 from its edges, around the fork.
+    let lo = |k: &str| instance["rect"][k][0].as_i64().unwrap_or(i64::MIN);
+    let hi = |k: &str| instance["rect"][k][1].as_i64().unwrap_or(i64::MAX);
+    assert!(
+        lo("x1") >= 2 && hi("x2") <= 98 && hi("x1") <= 38,
+        "{instance}"
+    );
+    let svg = util::dir("group_svg").join("plan.svg");
+    let svg_arg = svg.to_string_lossy().into_owned();
+    let run = util::spatula_on("plan", &files, &["--svg", &svg_arg]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let text = std::fs::read_to_string(&svg).expect("the picture");
+    assert_eq!(
+        text.matches(r#"class="instance""#).count(),
+        1,
+        "one dashed frame"
+    );
+    assert!(text.contains("setting #1"), "its title names the instance");
 }

@@ -192,6 +192,51 @@ proptest! {
     }
 
     #[test]
+    fn one_instance_of_a_group_plans_as_the_same_region_written_as_a_concept(pb in problem()) {
+        // A table holding one `zone` that every object's place lies in, against the same
+        // knowledge with `zone` an ordinary concept (a place that no object takes): the same
+        // answer and the same plan; the group's placements name its instance, and its plan
+        // is certified.
+        let plain = pb.text();
+        let mut zone = String::from(
+            "size zone [20,60] x [20,40]\n\
+             spatial zone <d[0,inf)[0,inf), d[0,inf)[0,inf)> table\n",
+        );
+        for i in 0..pb.things.len() {
+            zone.push_str(&format!("spatial c{i} <d[0,inf)[0,inf), d[0,inf)[0,inf)> zone\n"));
+        }
+        let table = "object table1 : table at [0,60] x [0,40]";
+        let ordinary = format!("{plain}concept zone\n{zone}");
+        let grouped = format!(
+            "{}concept zone group\n{zone}",
+            plain.replace(table, &format!("{table} holds 1 zone"))
+        );
+        let (p, q) = (program(&ordinary), program(&grouped));
+        let (a, mut b) = (planned(&p, LIMIT), planned(&q, LIMIT));
+        if a["status"] == "timeout" || b["status"] == "timeout" {
+            return Ok(());
+        }
+        if b["status"] == "plan" {
+            let r = spatula_validate::validate(&q, &b).expect("the planner's JSON is a plan");
+            prop_assert!(r.is_valid(), "{r:#?}\n{grouped}\n{b}");
+            let placements = b["placements"].as_array().cloned().unwrap_or_default();
+            for pl in placements.iter().filter(|pl| pl["support"] == "table1") {
+                prop_assert!(pl["group"] == "zone" && pl["instance"] == 1, "{pl}");
+            }
+            prop_assert_eq!(b["instances"].as_array().map(Vec::len), Some(1), "{}", b);
+            // What the group adds, taken off for the comparison.
+            b.as_object_mut().map(|o| o.remove("instances"));
+            for pl in b["placements"].as_array_mut().into_iter().flatten() {
+                pl.as_object_mut().map(|o| {
+                    o.remove("group");
+                    o.remove("instance")
+                });
+            }
+        }
+        prop_assert_eq!(without_micros(a), without_micros(b), "{}", grouped);
+    }
+
+    #[test]
     fn backjumping_finds_the_same_plan_in_no_more_nodes(pb in problem()) {
         // It only skips choices that played no part in a failure: what it leaves out holds no
         // plan, so the first plan found is the same, and so is the answer.

@@ -40,6 +40,9 @@ pub struct LayoutVerdict {
     pub repairs: Vec<(Vec<String>, f64)>,
     /// The labels of the observations that break it: those some fewest re-placement moves.
     pub breaking: Vec<String>,
+    /// The instances of groups the support holds: (group, instance from 1, corner bounds), as
+    /// the layout is or as the best repair leaves it.
+    pub instances: Vec<(String, u32, CornerBounds)>,
 }
 
 /// What `spatula check` found.
@@ -144,6 +147,7 @@ pub fn check(program: &Program, budget: &Budget) -> Result<CheckReport, Limit> {
                 consistent: false,
                 repairs: Vec::new(),
                 breaking: Vec::new(),
+                instances: Vec::new(),
             });
             continue;
         };
@@ -161,7 +165,14 @@ pub fn check(program: &Program, budget: &Budget) -> Result<CheckReport, Limit> {
             .enumerate()
             .filter(|(i, _)| !moved.contains(i))
             .all(|(_, s)| layout.equal(s.rect, s.place).is_ok());
+        let mut instances = Vec::new();
         if kept {
+            for h in &program.objects[scene.support.ix()].holds {
+                if let Some(place) = layout.place(h.group) {
+                    let group = program.concepts[h.group.ix()].name.clone();
+                    instances.push((group, 1, layout.bounds(place)));
+                }
+            }
             for (k, &(fi, _)) in scene.observed.iter().enumerate() {
                 let r = if moved.contains(&k) {
                     sightings[k].rect
@@ -186,6 +197,7 @@ pub fn check(program: &Program, budget: &Budget) -> Result<CheckReport, Limit> {
         layouts.push(LayoutVerdict {
             support,
             consistent,
+            instances,
             breaking: breaking
                 .iter()
                 .map(|&k| program.fluents[scene.observed[k].0].label.clone())

@@ -365,6 +365,17 @@ impl Program {
             .sum()
     }
 
+    /// Whether concept `c` has a place on bounded support `support`: a group, or a concept of
+    /// one, only where the support holds that group; every other concept everywhere.
+    pub fn has_place(&self, c: ConceptId, support: ObjectId) -> bool {
+        let concept = &self.concepts[c.ix()];
+        match (concept.kind, concept.group) {
+            (ConceptKind::Group, _) => self.instances(support, c) > 0,
+            (_, Some(g)) => self.instances(support, g) > 0,
+            _ => true,
+        }
+    }
+
     /// The object named `name`.
     pub fn object(&self, name: &str) -> Option<ObjectId> {
         self.objects

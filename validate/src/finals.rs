@@ -226,11 +226,14 @@ fn adherence(cx: &mut Ctx, f: &Final) {
     let objs: Vec<ObjectId> = f.objects.iter().map(|x| x.0).collect();
     let mut layout = Layout::new(program, f.support, &objs);
     for &(o, _, p) in &f.objects {
-        if let Some(place) = layout.place(program.objects[o.ix()].concept) {
-            layout.pin(place, &p);
-            if let Some(at) = &program.objects[o.ix()].at {
-                layout.pin_bounds(place, at);
-            }
+        let Some(place) = layout.place(program.objects[o.ix()].concept) else {
+            let (object, support) = (cx.name(o).to_string(), cx.name(f.support).to_string());
+            cx.out.push(Violation::NoPlace { object, support });
+            return;
+        };
+        layout.pin(place, &p);
+        if let Some(at) = &program.objects[o.ix()].at {
+            layout.pin_bounds(place, at);
         }
     }
     if layout.solve() {

@@ -1,7 +1,8 @@
 //! The layout of one bounded support as two simple temporal problems, one per axis, built from
 //! the program's knowledge as data: one place per concept (the support's own, every concept of
-//! the knowledge, every object's), each place's size, the support's `at`, every `spatial` rule
-//! reduced by [`crate::allen`], and pins for the objects.
+//! the knowledge, every object's; a group, the rectangle of its one instance, and its concepts
+//! only where the support holds it), each place's size, the support's `at`, every `spatial`
+//! rule reduced by [`crate::allen`], and pins for the objects.
 
 use spatula_core::model::{ConceptId, ObjectId, Program, RectBounds};
 
@@ -40,7 +41,8 @@ impl Layout {
         let known = program.knowledge.iter().flat_map(|r| [r.a, r.b]);
         let mine = objects.iter().map(|o| program.objects[o.ix()].concept);
         for c in known.chain(mine) {
-            if !concepts.contains(&c) {
+            // A group (its one instance) and its concepts only where the support holds it.
+            if !concepts.contains(&c) && program.has_place(c, support) {
                 concepts.push(c);
             }
         }

@@ -283,6 +283,14 @@ pub enum Violation {
         /// The objects.
         objects: (String, String),
     },
+    /// An object that ends on a support where its concept has no place: it belongs to a group
+    /// the support holds no instance of.
+    NoPlace {
+        /// The object.
+        object: String,
+        /// The support.
+        support: String,
+    },
     /// A rule of the spatial knowledge that the final layout breaks.
     FinalRule {
         /// The support.
@@ -359,6 +367,7 @@ impl Violation {
             MovedFlag { .. } => "moved_flag",
             FixedMoved { .. } => "fixed_moved",
             TwoOfAConcept { .. } => "two_of_a_concept",
+            NoPlace { .. } => "no_place",
             FinalRule { .. } => "final_rule",
             FinalAt { .. } => "final_at",
             FinalLayout { .. } => "final_layout",
@@ -478,6 +487,10 @@ impl fmt::Display for Violation {
                 f,
                 "{} and {} are of one concept and both end on {support}",
                 objects.0, objects.1
+            ),
+            NoPlace { object, support } => write!(
+                f,
+                "{object} ends on {support}, where its concept has no place (its group is not held there)"
             ),
             FinalRule { support, rule, detail } => write!(
                 f,

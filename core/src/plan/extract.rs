@@ -82,6 +82,21 @@ pub struct Placement {
     pub rect: [i64; 4],
     /// Whether the plan put it there.
     pub moved: bool,
+    /// For an object of a group's concept: the group and the instance (1-based) it is in.
+    pub group: Option<(String, u32)>,
+}
+
+/// The rectangle of one instance of a group at the end of the plan.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Instance {
+    /// The bounded support that holds it.
+    pub support: String,
+    /// The group.
+    pub group: String,
+    /// Which instance (1-based).
+    pub instance: u32,
+    /// `[x1, x2, y1, y2]`, most-centred once the final placements are fixed.
+    pub rect: [i64; 4],
 }
 
 /// An object seen on a bounded support that the plan takes off it for good.
@@ -108,6 +123,8 @@ pub struct Plan {
     pub placements: Vec<Placement>,
     /// Objects seen on a bounded support that end elsewhere (held, or on an unbounded support).
     pub departures: Vec<Departure>,
+    /// The instances of groups on bounded supports, by support then group.
+    pub instances: Vec<Instance>,
 }
 
 /// Keeps the transit placement `r` off each of the final places `finals` (already fixed) where
@@ -135,6 +152,7 @@ pub fn extract(p: &mut Planner) -> Plan {
     let mut rects: Vec<Option<CornerBounds>> = vec![None; p.net.nodes.len()];
     let mut placements: Vec<Option<[i64; 4]>> = vec![None; p.net.nodes.len()];
     let mut finals = Vec::new();
+    let mut instances = Vec::new();
     for k in 0..p.net.supports.len() {
         let support = p.net.supports[k].support;
         let fluents = p.net.supports[k].fluents.clone();
@@ -185,13 +203,32 @@ pub fn extract(p: &mut Planner) -> Plan {
             placements[f.node as usize] = Some(rect);
             if !not_final {
                 let origin = p.net.nodes[f.node as usize].origin;
+                let group = program.concept_of(f.object).group;
                 finals.push(Placement {
                     object: name(&f.object),
                     support: name(&support),
                     rect,
                     moved: origin != Origin::Observed,
+                    group: group.map(|g| (program.concepts[g.ix()].name.clone(), 1)),
                 });
             }
+        }
+        // Each instance around what ended in it (one per group and support so far).
+        for h in &program.objects[support.ix()].holds {
+            let layout = &mut p.net.supports[k].layout;
+            let Some(place) = layout.place(h.group) else {
+                continue;
+            };
+            let rect = place_most_centred(layout, place).unwrap_or_else(|_| {
+                let b = layout.bounds(place);
+                [b[0].0, b[1].0, b[2].0, b[3].0]
+            });
+            instances.push(Instance {
+                support: name(&support),
+                group: program.concepts[h.group.ix()].name.clone(),
+                instance: 1,
+                rect,
+            });
         }
     }
     finals.sort_by(|a, b| (&a.support, &a.object).cmp(&(&b.support, &b.object)));
@@ -304,6 +341,7 @@ pub fn extract(p: &mut Planner) -> Plan {
         fluents,
         placements: finals,
         departures,
+        instances,
     }
 }
 

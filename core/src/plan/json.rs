@@ -87,8 +87,14 @@ fn plan_json(plan: &Plan, stats: Value) -> Value {
         .placements
         .iter()
         .map(|p| {
-            json!({"object": p.object, "support": p.support, "x1": p.rect[0], "x2": p.rect[1],
-                   "y1": p.rect[2], "y2": p.rect[3], "moved": p.moved})
+            let mut v = json!({"object": p.object, "support": p.support, "x1": p.rect[0],
+                               "x2": p.rect[1], "y1": p.rect[2], "y2": p.rect[3],
+                               "moved": p.moved});
+            if let Some((group, instance)) = &p.group {
+                v["group"] = json!(group);
+                v["instance"] = json!(instance);
+            }
+            v
         })
         // An object taken off its table for good: moved, and on no bounded support.
         .chain(
@@ -97,6 +103,20 @@ fn plan_json(plan: &Plan, stats: Value) -> Value {
                 .map(|d| json!({"object": d.object, "support": d.to, "moved": true})),
         )
         .collect();
-    json!({"status": "plan", "horizon": plan.horizon, "actions": actions, "fluents": fluents,
-           "schedule": schedule, "placements": placements, "stats": stats})
+    let mut out = json!({"status": "plan", "horizon": plan.horizon, "actions": actions,
+                         "fluents": fluents, "schedule": schedule, "placements": placements,
+                         "stats": stats});
+    // Only where a support holds a group: the output of programs without is as it was.
+    if !plan.instances.is_empty() {
+        let instances: Vec<Value> = plan
+            .instances
+            .iter()
+            .map(|i| {
+                json!({"support": i.support, "group": i.group, "instance": i.instance,
+                       "x1": i.rect[0], "x2": i.rect[1], "y1": i.rect[2], "y2": i.rect[3]})
+            })
+            .collect();
+        out["instances"] = json!(instances);
+    }
+    out
 }

@@ -240,6 +240,21 @@ pub enum SetupError {
     Stopped(Limit),
 }
 
+/// Why goal `on(obj, support)` cannot be met: `obj`'s concept belongs to a group that
+/// `support` holds no instance of, so it has no place there.
+fn no_place(program: &Program, obj: ObjectId, support: ObjectId) -> String {
+    let concept = program.concept_of(obj);
+    let group = concept
+        .group
+        .map_or("?", |g| program.concepts[g.ix()].name.as_str());
+    format!(
+        "`{}` (a `{}`, of group `{group}`) has no place on `{}`, which holds no `{group}`",
+        program.objects[obj.ix()].name,
+        concept.name,
+        program.objects[support.ix()].name
+    )
+}
+
 /// Plans `program`.
 pub fn plan(program: &Program, options: &Options) -> Report {
     plan_interruptible(program, options, None)
@@ -491,16 +506,18 @@ impl<'p> Planner<'p> {
             for &(gi, obj) in &scene.goals {
                 let node = label_nodes[program.fluents.len() + gi];
                 let concept = program.objects[obj.ix()].concept;
-                if let Some(place) = planner.net.supports[k].layout.place(concept) {
-                    planner.net.add_spatial(
-                        k,
-                        SpatialFluent {
-                            node,
-                            object: obj,
-                            rect: place,
-                        },
-                    );
-                }
+                let Some(place) = planner.net.supports[k].layout.place(concept) else {
+                    // Only a concept of a group the support does not hold has no place.
+                    return Err(Inconsistent(no_place(program, obj, scene.support)));
+                };
+                planner.net.add_spatial(
+                    k,
+                    SpatialFluent {
+                        node,
+                        object: obj,
+                        rect: place,
+                    },
+                );
             }
             info.forced = forced(
                 &mut planner.net.supports[k].layout,

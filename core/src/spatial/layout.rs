@@ -6,6 +6,9 @@
 //! objects on the support each stand for one *place*; an object that stays where it was seen
 //! takes its concept's place (equal rectangles). Observed rectangles are rectangles of their own,
 //! so that a plan can leave an observation out of the layout when it re-places the object.
+//! A group that the support holds (`holds 1 G`) is one more place, the rectangle of its
+//! instance, and the concepts of the group have theirs within it by the knowledge; on a
+//! support that does not hold it, neither the group nor its concepts have a place.
 
 use crate::model::{ConceptId, ObjectId, Program, RectBounds};
 use crate::temporal::allen::{Range, Relation, NEG_INF};
@@ -93,12 +96,13 @@ impl Layout {
         extra: &[ConceptId],
     ) -> Result<Layout, Inconsistent> {
         let mut l = Layout::bare(program, support)?;
-        for rule in &program.knowledge {
-            l.ensure_place(program, rule.a)?;
-            l.ensure_place(program, rule.b)?;
-        }
-        for c in extra {
-            l.ensure_place(program, *c)?;
+        // A group is one more place, where the support holds it (its one instance), and its
+        // concepts' places are within it by the knowledge; neither exists elsewhere.
+        let concepts = program.knowledge.iter().flat_map(|r| [r.a, r.b]);
+        for c in concepts.chain(extra.iter().copied()) {
+            if program.has_place(c, support) {
+                l.ensure_place(program, c)?;
+            }
         }
         for rule in &program.knowledge {
             if let (Some(a), Some(b)) = (l.place(rule.a), l.place(rule.b)) {
