@@ -551,6 +551,8 @@ const PIECES: &[&str] = &[
     "\u{0}",
     "<",
     ">",
+    " holds 2 setting",
+    " group",
 ];
 
 fn edit() -> impl Strategy<Value = Edit> {
@@ -602,15 +604,19 @@ proptest! {
         ..ProptestConfig::default()
     })]
 
-    /// Mutated experiment files never make `check` or `plan` panic: exit 0, 1 or 2 (3 too for a
-    /// time-limited `plan`), and a bad-input error names a file, line and column.
+    /// Mutated experiment files (and the one-setting example, for the group syntax) never make
+    /// `check` or `plan` panic: exit 0, 1 or 2 (3 too for a time-limited `plan`), and a
+    /// bad-input error names a file, line and column.
     #[test]
     fn mutated_experiments_never_panic(
-        exp in 1u32..=5,
+        exp in 1u32..=6,
         which in any::<prop::sample::Index>(),
         edits in prop::collection::vec(edit(), 1..5),
     ) {
-        let mut files = util::experiment(exp);
+        let mut files = match exp {
+            6 => vec![util::domain("one-setting")],
+            n => util::experiment(n),
+        };
         let k = which.index(files.len());
         let text = std::fs::read_to_string(&files[k]).expect("experiment file");
         let name = files[k].file_name().expect("file name").to_string_lossy().into_owned();
