@@ -1,7 +1,8 @@
 //! Groups (Extension 1 of the language: several place settings per support): every rule the
-//! reader enforces is an error at the offending token, for `check` and `plan` alike; one
-//! instance per support is planned and certified; several are refused at their `holds K`, never
-//! planned as if each support had one place per concept.
+//! reader enforces is an error at the offending token, for `check` and `plan` alike; tables for
+//! one, two and four are planned, each object in an instance of its own concept's group, and
+//! certified; the certificate catches instances that intersect, are missing or hold two of a
+//! concept.
 
 use crate::bad_input::bad;
 use crate::util;
@@ -35,23 +36,10 @@ fn with(more: &str, line: u32, needle: &str) -> (String, u32, u32) {
 }
 
 #[test]
-fn a_table_for_two_is_refused_at_its_count_until_instances_are_laid_out() {
-    let (text, line, col) = with("", 11, "2 setting");
-    bad(
-        "group_two_instances",
-        &text,
-        line,
-        col,
-        &["several instances", "not yet laid out"],
-    );
-}
-
-#[test]
 fn one_setting_is_laid_out_and_planned_and_its_plan_certified() {
     let files = [util::domain("one-setting")];
     let (run, plan) = util::plan_json(&files);
     assert_eq!(run.code, 0, "{}", run.stderr);
-    util::certify(&run.stdout, &files);
     // The knife is seen left of the fork, the knowledge wants it right: one of them moves, and
     // the cup (held) is set.
     let moved = util::moved_among(&plan, &["cup1", "fork1", "knife1"]);
@@ -213,4 +201,139 @@ fn check_reports_the_instance_and_the_picture_draws_it() {
         "one dashed frame"
     );
     assert!(text.contains("setting #1"), "its title names the instance");
+}
+
+/// The placements of `plan` on `table1`: `(object, instance)`.
+fn instances_of(plan: &serde_json::Value) -> Vec<(String, u64)> {
+    let mut out: Vec<(String, u64)> = plan["placements"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .filter(|p| p["support"] == "table1")
+        .map(|p| {
+            let object = p["object"].as_str().unwrap_or_default().to_string();
+            (object, p["instance"].as_u64().unwrap_or(0))
+        })
+        .collect();
+    out.sort();
+    out
+}
+
+#[test]
+fn a_table_for_two_with_one_setting_wrong_re_places_one_utensil_of_it() {
+    let files = [util::domain("two-settings")];
+    let (run, plan) = util::plan_json(&files);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    // The second setting's knife (or fork) moves, and the second cup is set; the first
+    // setting is kept as it is.
+    let moved = util::moved_among(
+        &plan,
+        &["cup1", "fork1", "knife1", "cup2", "fork2", "knife2"],
+    );
+    assert_eq!(moved.len(), 2, "{moved:?}");
+    assert!(moved.contains(&"cup2".to_string()), "{moved:?}");
+    assert!(
+        moved.iter().any(|m| m == "fork2" || m == "knife2"),
+        "{moved:?}"
+    );
+    // Each setting holds one of each, the first the first three objects.
+    let inst = instances_of(&plan);
+    let of = |o: &str| inst.iter().find(|(x, _)| x == o).map(|x| x.1);
+    for (a, b) in [
+        ("cup1", "fork1"),
+        ("fork1", "knife1"),
+        ("cup2", "fork2"),
+        ("fork2", "knife2"),
+    ] {
+        assert_eq!(of(a), of(b), "{a} and {b} share a setting: {inst:?}");
+    }
+    assert_ne!(of("cup1"), of("cup2"), "{inst:?}");
+    assert_eq!(
+        plan["instances"].as_array().map(Vec::len),
+        Some(2),
+        "{plan}"
+    );
+}
+
+#[test]
+fn a_table_for_four_with_every_setting_disturbed_plans_and_is_certified() {
+    let files = [util::domain("four-settings")];
+    let (run, plan) = util::plan_json(&files);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    // One utensil per setting: four moves, and four distinct instances, one cup in each.
+    let objects: Vec<String> = (1..=4)
+        .flat_map(|i| [format!("cup{i}"), format!("fork{i}"), format!("knife{i}")])
+        .collect();
+    let names: Vec<&str> = objects.iter().map(String::as_str).collect();
+    assert_eq!(util::moved_among(&plan, &names).len(), 4, "{plan}");
+    let inst = instances_of(&plan);
+    let mut cups: Vec<u64> = inst
+        .iter()
+        .filter(|(o, _)| o.starts_with("cup"))
+        .map(|x| x.1)
+        .collect();
+    cups.sort_unstable();
+    assert_eq!(cups, [1, 2, 3, 4], "{inst:?}");
+}
+
+#[test]
+fn a_third_cup_for_two_full_settings_has_no_plan() {
+    let text = std::fs::read_to_string(util::domain("two-settings"))
+        .expect("the example")
+        .replace(
+            "fluent f2: on(fork2, table1)  [[0,0],[1,inf)] at [70,74] x [10,26]",
+            "fluent f2: on(fork2, table1)  [[0,0],[1,inf)] at [60,64] x [10,26]",
+        )
+        .replace(
+            "fluent k2: on(knife2, table1) [[0,0],[1,inf)] at [60,64] x [10,26]",
+            "fluent k2: on(knife2, table1) [[0,0],[1,inf)] at [70,74] x [10,26]",
+        )
+        + "object cup3 : cup\nfluent c3: on(cup3, tray1) [[0,0],[1,inf)] uses located(cup3) 1\n\
+           goal g3: on(cup3, table1)\n";
+    let file = util::write_spl("group_third_cup", "third.spl", &text);
+    let run = util::spatula_on("plan", &[file], &["--json"]);
+    assert_eq!(run.code, 1, "{}{}", run.stdout, run.stderr);
+    assert_eq!(run.json()["status"], "infeasible", "{}", run.stdout);
+}
+
+#[test]
+fn the_certificate_catches_instances_that_intersect_are_missing_or_hold_two_of_a_concept() {
+    let files = [util::domain("two-settings")];
+    let (run, plan) = util::plan_json(&files);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    // `spatula validate` alone: the second opinion need not know groups.
+    let tampered = |edit: &dyn Fn(&mut serde_json::Value)| {
+        let mut p = plan.clone();
+        edit(&mut p);
+        let file = util::write_spl("group_tampered", "plan.json", &p.to_string());
+        let mut args: Vec<std::ffi::OsString> = vec!["validate".into(), file.into()];
+        args.extend(files.iter().map(|f| f.clone().into_os_string()));
+        let run = util::spatula(&args);
+        (run.code == 0, format!("{}{}", run.stdout, run.stderr))
+    };
+    let (ok, out) = tampered(&|p| {
+        let x1 = p["instances"][0]["x1"].as_i64().unwrap_or(0);
+        p["instances"][1]["x1"] = (x1 + 1).into();
+    });
+    assert!(!ok && out.contains("intersect"), "{out}");
+    let (ok, out) = tampered(&|p| {
+        if let Some(list) = p["instances"].as_array_mut() {
+            list.pop();
+        }
+    });
+    assert!(
+        !ok && out.contains("does not say where instance 2"),
+        "{out}"
+    );
+    let (ok, out) = tampered(&|p| {
+        for pl in p["placements"].as_array_mut().into_iter().flatten() {
+            if pl["object"] == "knife2" {
+                pl["instance"] = 1.into();
+            }
+        }
+    });
+    assert!(
+        !ok && out.contains("knife1 and knife2 are of one concept"),
+        "{out}"
+    );
 }

@@ -8,6 +8,7 @@
 use crate::budget::{Budget, Limit};
 use crate::model::{LabelConstraint, LabelRef, Program};
 use crate::scene::{build_layout, scenes};
+use crate::spatial::assign::keep;
 use crate::spatial::layout::CornerBounds;
 use crate::spatial::repair::{minimal_repairs, try_keep};
 use crate::temporal::allen::Range;
@@ -151,7 +152,7 @@ pub fn check(program: &Program, budget: &Budget) -> Result<CheckReport, Limit> {
             });
             continue;
         };
-        let consistent = try_keep(&mut layout, &sightings, &[]).is_some();
+        let consistent = try_keep(&mut layout, &sightings, &[], budget).is_some();
         let repairs = if consistent {
             Vec::new()
         } else {
@@ -160,30 +161,29 @@ pub fn check(program: &Program, budget: &Budget) -> Result<CheckReport, Limit> {
         // Report the places of the layout as it is, or as the best repair leaves it.
         let moved: Vec<usize> = repairs.first().map(|r| r.moved.clone()).unwrap_or_default();
         let cp = layout.checkpoint();
-        let kept = sightings
-            .iter()
-            .enumerate()
-            .filter(|(i, _)| !moved.contains(i))
-            .all(|(_, s)| layout.equal(s.rect, s.place).is_ok());
+        let kept: Vec<usize> = (0..sightings.len())
+            .filter(|i| !moved.contains(i))
+            .collect();
         let mut instances = Vec::new();
-        if kept {
+        if let Some(places) = keep(&mut layout, &sightings, &kept, budget) {
             for h in &program.objects[scene.support.ix()].holds {
-                if let Some(place) = layout.place(h.group) {
-                    let group = program.concepts[h.group.ix()].name.clone();
-                    instances.push((group, 1, layout.bounds(place)));
+                let group = &program.concepts[h.group.ix()].name;
+                for (k, &place) in layout.places_of(h.group).iter().enumerate() {
+                    instances.push((group.clone(), k as u32 + 1, layout.bounds(place)));
                 }
             }
             for (k, &(fi, _)) in scene.observed.iter().enumerate() {
                 let r = if moved.contains(&k) {
                     sightings[k].rect
                 } else {
-                    sightings[k].place
+                    places[k]
                 };
                 fluents[fi].rect = Some(layout.bounds(r));
             }
+            // A goal's place where its concept has one; an instance's is chosen by the plan.
             for &(gi, obj) in &scene.goals {
-                if let Some(place) = layout.place(program.objects[obj.ix()].concept) {
-                    fluents[program.fluents.len() + gi].rect = Some(layout.bounds(place));
+                if let [place] = layout.places_of(program.objects[obj.ix()].concept) {
+                    fluents[program.fluents.len() + gi].rect = Some(layout.bounds(*place));
                 }
             }
         }

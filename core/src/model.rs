@@ -365,15 +365,29 @@ impl Program {
             .sum()
     }
 
-    /// Whether concept `c` has a place on bounded support `support`: a group, or a concept of
-    /// one, only where the support holds that group; every other concept everywhere.
-    pub fn has_place(&self, c: ConceptId, support: ObjectId) -> bool {
+    /// The group whose instances concept `c`'s places lie in: the group itself, the group `c`
+    /// belongs to, or none.
+    pub fn group_of(&self, c: ConceptId) -> Option<ConceptId> {
         let concept = &self.concepts[c.ix()];
-        match (concept.kind, concept.group) {
-            (ConceptKind::Group, _) => self.instances(support, c) > 0,
-            (_, Some(g)) => self.instances(support, g) > 0,
-            _ => true,
+        match concept.kind {
+            ConceptKind::Group => Some(c),
+            _ => concept.group,
         }
+    }
+
+    /// How many places concept `c` has on bounded support `support`: one per instance for a
+    /// group, or a concept of one, where the support holds it (none elsewhere); one for every
+    /// other concept.
+    pub fn places_on(&self, c: ConceptId, support: ObjectId) -> u32 {
+        match self.group_of(c) {
+            Some(g) => self.instances(support, g),
+            None => 1,
+        }
+    }
+
+    /// Whether concept `c` has a place on bounded support `support` ([`Program::places_on`]).
+    pub fn has_place(&self, c: ConceptId, support: ObjectId) -> bool {
+        self.places_on(c, support) > 0
     }
 
     /// The object named `name`.

@@ -125,6 +125,8 @@ pub fn build_layout(
         };
         sightings.push(Sighting {
             object: obj,
+            concept,
+            group: program.group_of(concept),
             rect,
             place,
             movable: program.is_movable(obj) && !has_goal(program, obj),

@@ -87,6 +87,21 @@ pub struct PlacementDoc {
     pub rect: Option<[i64; 4]>,
     /// Whether the plan moved it.
     pub moved: bool,
+    /// The instance (1-based) of its concept's group it is in, if given.
+    pub instance: Option<u32>,
+}
+
+/// An `instances` entry: the rectangle of one instance of a group at the end.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct InstanceDoc {
+    /// The support.
+    pub support: String,
+    /// The group.
+    pub group: String,
+    /// Which instance (1-based).
+    pub instance: u32,
+    /// `[x1, x2, y1, y2]`.
+    pub rect: [i64; 4],
 }
 
 /// A plan as the JSON gives it.
@@ -102,6 +117,8 @@ pub struct PlanDoc {
     pub fluents: Vec<FluentDoc>,
     /// Final placements.
     pub placements: Vec<PlacementDoc>,
+    /// The instances of groups (absent: none).
+    pub instances: Vec<InstanceDoc>,
 }
 
 impl ActionDoc {
@@ -297,6 +314,24 @@ pub fn read(v: &Value) -> Result<PlanDoc, BadPlan> {
                     at: path(&at, "moved"),
                     expected: "true or false",
                 })?,
+            instance: match p.get("instance") {
+                None => None,
+                Some(k) => Some(instance_number(k, &path(&at, "instance"))?),
+            },
+        });
+    }
+    let mut instances = Vec::new();
+    let listed = match v.get("instances") {
+        None => &[][..],
+        Some(list) => array(list, "instances")?,
+    };
+    for (i, e) in listed.iter().enumerate() {
+        let at = format!("instances[{i}]");
+        instances.push(InstanceDoc {
+            support: text(get(e, "support", &at)?, &path(&at, "support"))?,
+            group: text(get(e, "group", &at)?, &path(&at, "group"))?,
+            instance: instance_number(get(e, "instance", &at)?, &path(&at, "instance"))?,
+            rect: corners(e, &at, int)?,
         });
     }
     Ok(PlanDoc {
@@ -305,7 +340,19 @@ pub fn read(v: &Value) -> Result<PlanDoc, BadPlan> {
         actions,
         fluents,
         placements,
+        instances,
     })
+}
+
+/// An instance number: an integer from 1.
+fn instance_number(v: &Value, at: &str) -> Result<u32, BadPlan> {
+    v.as_u64()
+        .filter(|&k| k >= 1)
+        .and_then(|k| u32::try_from(k).ok())
+        .ok_or_else(|| BadPlan::WrongType {
+            at: at.to_string(),
+            expected: "an instance number from 1",
+        })
 }
 
 #[cfg(test)]

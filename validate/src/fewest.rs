@@ -35,6 +35,9 @@ struct Scene<'a> {
 /// Out of budget.
 struct Spent;
 
+/// What [`Scene::assign`] asks of each complete assignment: `(scene, pinned, instances)`.
+type Leaf = fn(&mut Scene, &[usize], &[u32]) -> Result<bool, Spent>;
+
 impl Scene<'_> {
     fn spend(&mut self) -> Result<(), Spent> {
         if self.budget == 0 {
@@ -44,24 +47,83 @@ impl Scene<'_> {
         Ok(())
     }
 
-    /// The layout with the objects at `pinned` (indices into `objects`) where they were seen.
-    fn layout(&mut self, pinned: &[usize]) -> Result<Option<(Layout, Vec<usize>)>, Spent> {
+    /// Tries every way to put the objects of groups' concepts in instances (1-based, per
+    /// object; 1 for any other) until `leaf` accepts one: an instance holds one object of a
+    /// concept, of the instances still empty only the lowest is tried (they are alike), and a
+    /// way is dropped as soon as the objects of `pinned` assigned so far cannot stay.
+    fn assign(&mut self, pinned: &[usize], cur: &mut Vec<u32>, leaf: Leaf) -> Result<bool, Spent> {
+        let at = cur.len();
+        if at == self.objects.len() {
+            return leaf(self, pinned, cur);
+        }
+        let program = self.cx.program;
+        let concepts: Vec<_> = self
+            .objects
+            .iter()
+            .map(|o| program.objects[o.ix()].concept)
+            .collect();
+        let concept = |i: usize| concepts[i];
+        let count = program.places_on(concept(at), self.support);
+        if count <= 1 {
+            cur.push(1);
+            let found = self.assign(pinned, cur, leaf)?;
+            cur.pop();
+            return Ok(found);
+        }
+        let group = program.group_of(concept(at));
+        let used = |cur: &[u32], k: u32| {
+            (0..cur.len()).any(|i| program.group_of(concept(i)) == group && cur[i] == k)
+        };
+        for k in 1..=count {
+            if (0..at).any(|i| cur[i] == k && concept(i) == concept(at)) {
+                continue;
+            }
+            if !used(cur, k) && (1..k).any(|j| !used(cur, j)) {
+                break;
+            }
+            cur.push(k);
+            let prefix_ok = !pinned.contains(&at) || self.layout_with(pinned, cur)?.is_some();
+            let found = prefix_ok && self.assign(pinned, cur, leaf)?;
+            cur.pop();
+            if found {
+                return Ok(true);
+            }
+        }
+        Ok(false)
+    }
+
+    /// Whether a consistent layout exists with the objects at `pinned` (indices into
+    /// `objects`) where they were seen, under some assignment to instances.
+    fn layout(&mut self, pinned: &[usize]) -> Result<bool, Spent> {
+        self.assign(pinned, &mut Vec::new(), |sc, pinned, inst| {
+            Ok(sc.layout_with(pinned, inst)?.is_some())
+        })
+    }
+
+    /// The layout with the objects at `pinned` where they were seen, each of the first
+    /// `inst.len()` objects in the instance `inst` gives it (the others not placed yet), and
+    /// the place of each placed object.
+    fn layout_with(
+        &mut self,
+        pinned: &[usize],
+        inst: &[u32],
+    ) -> Result<Option<(Layout, Vec<usize>)>, Spent> {
         self.spend()?;
         let program = self.cx.program;
         let mut l = Layout::new(program, self.support, &self.objects);
-        let mut places = Vec::with_capacity(self.objects.len());
-        for &o in &self.objects {
-            match l.place(program.objects[o.ix()].concept) {
+        let mut places = Vec::with_capacity(inst.len());
+        for (i, &o) in self.objects.iter().enumerate().take(inst.len()) {
+            match l.place_in(program.objects[o.ix()].concept, inst[i]) {
                 Some(p) => places.push(p),
                 None => return Ok(None),
             }
         }
-        for (k, &o) in self.objects.iter().enumerate() {
+        for (k, &o) in self.objects.iter().enumerate().take(inst.len()) {
             if let Some(at) = &program.objects[o.ix()].at {
                 l.pin_bounds(places[k], at);
             }
         }
-        for &k in pinned {
+        for &k in pinned.iter().filter(|&&k| k < inst.len()) {
             if let Some(at) = &self.seen[k] {
                 l.pin_bounds(places[k], at);
             }
@@ -69,16 +131,25 @@ impl Scene<'_> {
         Ok(l.solve().then_some((l, places)))
     }
 
-    /// Whether a final layout exists with `pinned` kept and no two objects intersecting.
+    /// Whether a final layout exists with `pinned` kept, no two objects intersecting and no two
+    /// instances of a group either, under some assignment to instances.
     fn feasible(&mut self, pinned: &[usize]) -> Result<bool, Spent> {
-        let Some((l, places)) = self.layout(pinned)? else {
-            return Ok(false);
-        };
-        let n = self.objects.len();
-        let pairs: Vec<(usize, usize)> = (0..n)
-            .flat_map(|a| (a + 1..n).map(move |b| (a, b)))
-            .collect();
-        self.apart(l, &places, &pairs)
+        self.assign(pinned, &mut Vec::new(), |sc, pinned, inst| {
+            let Some((l, mut places)) = sc.layout_with(pinned, inst)? else {
+                return Ok(false);
+            };
+            let n = sc.objects.len();
+            let mut pairs: Vec<(usize, usize)> = (0..n)
+                .flat_map(|a| (a + 1..n).map(move |b| (a, b)))
+                .collect();
+            for h in &sc.cx.program.objects[sc.support.ix()].holds {
+                let first = places.len();
+                places.extend((1..=h.count).filter_map(|k| l.place_in(h.group, k)));
+                let last = places.len();
+                pairs.extend((first..last).flat_map(|a| (a + 1..last).map(move |b| (a, b))));
+            }
+            sc.apart(l, &places, &pairs)
+        })
     }
 
     fn apart(
@@ -240,7 +311,7 @@ fn support(cx: &Ctx, f: &Final, budget: u64) -> Result<Option<crate::Violation>,
     let mut forced = Vec::new();
     let mut open = Vec::new();
     for &c in &candidates {
-        if sc.layout(&with(&[c]))?.is_none() {
+        if !sc.layout(&with(&[c]))? {
             forced.push(c);
         } else {
             open.push(c);
@@ -253,7 +324,7 @@ fn support(cx: &Ctx, f: &Final, budget: u64) -> Result<Option<crate::Violation>,
                 (Some(ra), Some(rb)) => intersects(ra, rb),
                 _ => false,
             };
-            if clash || sc.layout(&with(&[a, b]))?.is_none() {
+            if clash || !sc.layout(&with(&[a, b]))? {
                 edges.push((a, b));
             }
         }

@@ -199,7 +199,8 @@ fn pairs(cx: &mut Ctx, f: &Final) {
                 cx.program.objects[a.0.ix()].concept,
                 cx.program.objects[b.0.ix()].concept,
             );
-            if ca == cb {
+            // One object of each concept per instance of its group: per support, outside groups.
+            if ca == cb && instance_of(cx, a.0) == instance_of(cx, b.0) {
                 out.push(Violation::TwoOfAConcept {
                     support: cx.name(f.support).into(),
                     objects: (cx.name(a.0).into(), cx.name(b.0).into()),
@@ -220,13 +221,75 @@ fn pairs(cx: &mut Ctx, f: &Final) {
     cx.out.extend(out);
 }
 
+/// The instance (1-based) the plan puts `o` in: its placement's, or 1.
+fn instance_of(cx: &Ctx, o: ObjectId) -> u32 {
+    let name = cx.name(o);
+    cx.doc
+        .placements
+        .iter()
+        .find(|p| p.object == name)
+        .and_then(|p| p.instance)
+        .unwrap_or(1)
+}
+
+/// Pins each instance of a group on the support where the plan says it is, and checks that
+/// every one is given (where the support holds two or more) and that no two intersect; false
+/// (the violations reported) when not.
+fn instances(cx: &mut Ctx, f: &Final, layout: &mut Layout) -> bool {
+    let program = cx.program;
+    let support = cx.name(f.support);
+    let mut out = Vec::new();
+    for h in &program.objects[f.support.ix()].holds {
+        let group = &program.concepts[h.group.ix()].name;
+        let mut rects: Vec<(u32, [i64; 4])> = Vec::new();
+        for k in 1..=h.count {
+            let given = cx
+                .doc
+                .instances
+                .iter()
+                .find(|i| i.support == support && &i.group == group && i.instance == k);
+            match (given, layout.place_in(h.group, k)) {
+                (Some(i), Some(place)) => {
+                    layout.pin(place, &i.rect);
+                    rects.push((k, i.rect));
+                }
+                // One instance: where the plan leaves it, the layout's solution says.
+                (None, _) if h.count == 1 => {}
+                _ => out.push(Violation::NoInstance {
+                    support: support.into(),
+                    group: group.clone(),
+                    instance: k,
+                }),
+            }
+        }
+        for (a, (ka, ra)) in rects.iter().enumerate() {
+            for (kb, rb) in &rects[a + 1..] {
+                if intersect(ra, rb) {
+                    out.push(Violation::InstancesIntersect {
+                        support: support.into(),
+                        group: group.clone(),
+                        instances: (*ka, *kb),
+                    });
+                }
+            }
+        }
+    }
+    let ok = out.is_empty();
+    cx.out.extend(out);
+    ok
+}
+
 /// The final layout satisfies the knowledge: an STP per axis with every final object pinned.
 fn adherence(cx: &mut Ctx, f: &Final) {
     let program = cx.program;
     let objs: Vec<ObjectId> = f.objects.iter().map(|x| x.0).collect();
     let mut layout = Layout::new(program, f.support, &objs);
+    if !instances(cx, f, &mut layout) {
+        return;
+    }
     for &(o, _, p) in &f.objects {
-        let Some(place) = layout.place(program.objects[o.ix()].concept) else {
+        let concept = program.objects[o.ix()].concept;
+        let Some(place) = layout.place_in(concept, instance_of(cx, o)) else {
             let (object, support) = (cx.name(o).to_string(), cx.name(f.support).to_string());
             cx.out.push(Violation::NoPlace { object, support });
             return;

@@ -21,7 +21,8 @@ pub enum Axis {
 /// The two axes of one support's layout.
 #[derive(Clone, Debug)]
 pub struct Layout {
-    concepts: Vec<ConceptId>,
+    /// Each place: its concept and instance (0 for a concept outside groups).
+    concepts: Vec<(ConceptId, u32)>,
     x: Stp,
     y: Stp,
 }
@@ -37,13 +38,15 @@ fn end(place: usize) -> usize {
 impl Layout {
     /// The layout of `support` with places for the concepts of `objects` too; not yet solved.
     pub fn new(program: &Program, support: ObjectId, objects: &[ObjectId]) -> Layout {
-        let mut concepts = vec![program.objects[support.ix()].concept];
+        let own = program.objects[support.ix()].concept;
+        let mut concepts = vec![(own, 0)];
         let known = program.knowledge.iter().flat_map(|r| [r.a, r.b]);
         let mine = objects.iter().map(|o| program.objects[o.ix()].concept);
         for c in known.chain(mine) {
-            // A group (its one instance) and its concepts only where the support holds it.
-            if !concepts.contains(&c) && program.has_place(c, support) {
-                concepts.push(c);
+            // A group and its concepts: a place per instance the support holds (none where it
+            // holds none); any other concept one.
+            if c != own && !concepts.iter().any(|&(k, _)| k == c) {
+                concepts.extend((0..program.places_on(c, support)).map(|i| (c, i)));
             }
         }
         let n = 2 * concepts.len() + 1;
@@ -53,7 +56,7 @@ impl Layout {
             y: Stp::new(n),
         };
         let space = program.space;
-        for (k, c) in l.concepts.clone().iter().enumerate() {
+        for (k, (c, _)) in l.concepts.clone().iter().enumerate() {
             for stp in [&mut l.x, &mut l.y] {
                 stp.post(start(k), 0, Some(0), Some(space));
                 stp.post(end(k), 0, Some(0), Some(space));
@@ -70,27 +73,56 @@ impl Layout {
             l.pin_bounds(0, at);
         }
         for rule in &program.knowledge {
-            let (Some(a), Some(b)) = (l.place(rule.a), l.place(rule.b)) else {
-                continue;
-            };
-            for (stp, rel) in [(&mut l.x, &rule.rx), (&mut l.y, &rule.ry)] {
-                for d in allen::diffs(rel) {
-                    let pt = |p: allen::Pt| match p {
-                        allen::Pt::As => start(a),
-                        allen::Pt::Ae => end(a),
-                        allen::Pt::Bs => start(b),
-                        allen::Pt::Be => end(b),
-                    };
-                    stp.post(pt(d.x), pt(d.y), d.lo, d.hi);
+            // Between two concepts of one group, instance by instance; otherwise between every
+            // place of each side.
+            let same_group = program.group_of(rule.a).is_some()
+                && program.group_of(rule.a) == program.group_of(rule.b);
+            let sides: Vec<(usize, usize)> = l
+                .places(rule.a)
+                .flat_map(|(a, ia)| l.places(rule.b).map(move |(b, ib)| (a, ia, b, ib)))
+                .filter(|&(_, ia, _, ib)| !same_group || ia == ib)
+                .map(|(a, _, b, _)| (a, b))
+                .collect();
+            for (a, b) in sides {
+                for (stp, rel) in [(&mut l.x, &rule.rx), (&mut l.y, &rule.ry)] {
+                    for d in allen::diffs(rel) {
+                        let pt = |p: allen::Pt| match p {
+                            allen::Pt::As => start(a),
+                            allen::Pt::Ae => end(a),
+                            allen::Pt::Bs => start(b),
+                            allen::Pt::Be => end(b),
+                        };
+                        stp.post(pt(d.x), pt(d.y), d.lo, d.hi);
+                    }
                 }
             }
         }
         l
     }
 
-    /// The place of a concept.
+    /// The places of a concept, with their instance (0-based), in order.
+    fn places(&self, c: ConceptId) -> impl Iterator<Item = (usize, u32)> + '_ {
+        self.concepts
+            .iter()
+            .enumerate()
+            .filter(move |(_, &(k, _))| k == c)
+            .map(|(p, &(_, i))| (p, i))
+    }
+
+    /// The place of a concept (its first instance's, for a group's concept).
     pub fn place(&self, c: ConceptId) -> Option<usize> {
-        self.concepts.iter().position(|&k| k == c)
+        self.places(c).next().map(|(p, _)| p)
+    }
+
+    /// The place of concept `c` in instance `k` (1-based) of its group; for a concept outside
+    /// groups, its one place whatever `k`.
+    pub fn place_in(&self, c: ConceptId, k: u32) -> Option<usize> {
+        let mut all = self.places(c).peekable();
+        let first = *all.peek()?;
+        if self.places(c).count() == 1 {
+            return Some(first.0);
+        }
+        all.find(|&(_, i)| i + 1 == k).map(|(p, _)| p)
     }
 
     /// Bounds each corner of a place (before solving: no propagation).

@@ -291,6 +291,25 @@ pub enum Violation {
         /// The support.
         support: String,
     },
+    /// An instance of a group on a support with two or more that the plan does not place
+    /// (no `instances` entry for it).
+    NoInstance {
+        /// The support.
+        support: String,
+        /// The group.
+        group: String,
+        /// The instance (1-based).
+        instance: u32,
+    },
+    /// Two instances of one group that intersect at the end.
+    InstancesIntersect {
+        /// The support.
+        support: String,
+        /// The group.
+        group: String,
+        /// The two instances (1-based).
+        instances: (u32, u32),
+    },
     /// A rule of the spatial knowledge that the final layout breaks.
     FinalRule {
         /// The support.
@@ -368,6 +387,8 @@ impl Violation {
             FixedMoved { .. } => "fixed_moved",
             TwoOfAConcept { .. } => "two_of_a_concept",
             NoPlace { .. } => "no_place",
+            NoInstance { .. } => "no_instance",
+            InstancesIntersect { .. } => "instances_intersect",
             FinalRule { .. } => "final_rule",
             FinalAt { .. } => "final_at",
             FinalLayout { .. } => "final_layout",
@@ -491,6 +512,23 @@ impl fmt::Display for Violation {
             NoPlace { object, support } => write!(
                 f,
                 "{object} ends on {support}, where its concept has no place (its group is not held there)"
+            ),
+            NoInstance {
+                support,
+                group,
+                instance,
+            } => write!(
+                f,
+                "the plan does not say where instance {instance} of {group} lies on {support}"
+            ),
+            InstancesIntersect {
+                support,
+                group,
+                instances,
+            } => write!(
+                f,
+                "instances {} and {} of {group} intersect on {support}",
+                instances.0, instances.1
             ),
             FinalRule { support, rule, detail } => write!(
                 f,

@@ -152,32 +152,7 @@ impl<'s> Resolver<'s> {
         }
         self.grouped_objects_seen_where_their_group_is()?;
         self.one_object_per_concept_and_support()?;
-        self.one_instance_at_most(decls)?;
         Ok(self.p)
-    }
-
-    /// One instance of a group per support is laid out and planned (it is one more place of
-    /// the support's layout, its members' places within it); several are read and checked, but
-    /// not laid out yet: a program that asks for them is refused at its first `holds K` with
-    /// K > 1, rather than planned as if the support had one place per concept.
-    fn one_instance_at_most(&self, decls: &[Decl]) -> Result<(), LangError> {
-        for d in decls {
-            let Decl::Object { holds, .. } = d else {
-                continue;
-            };
-            if let Some(h) = holds.iter().find(|h| h.count > 1) {
-                return Err(self.err(
-                    h.count_span,
-                    format!(
-                        "`holds {} {}`: several instances of a group per support (Extension 1 of \
-                         the language) are read and checked, but not yet laid out or planned; \
-                         `holds 1 {}` is",
-                        h.count, h.group.name, h.group.name
-                    ),
-                ));
-            }
-        }
-        Ok(())
     }
 
     /// A `spatial` line between `a` and `b` (the line's second concept at `span`): a concept

@@ -5,14 +5,19 @@
 //! objects first, then the most flexible layout first, all of them eventually, so the search
 //! stays complete. A repair keeps every other object where it was seen (its observation takes
 //! its concept's place and lasts to the horizon) and gives each re-placed object a new
-//! placement goal after its observation, in its concept's place.
+//! placement goal after its observation, in its concept's place. Where the support holds two
+//! instances of a group or more, the repair also says which instance's place each object of
+//! the group's concepts takes (the kept ones: the first assignment that keeps them, in
+//! [`crate::spatial::assign::keep`]'s order; the others and the goals: the lowest free one) and
+//! how the instances are kept apart (the first sides found).
 
 use super::conflict::Resolver;
 use super::network::{NodeKind, Origin, SpatialFluent};
-use super::Planner;
+use super::{Planner, SupportInfo};
 use crate::model::GroundAtom;
 use crate::spatial::apart::{keep_apart, Apart};
-use crate::spatial::layout::{RectVars, Side};
+use crate::spatial::assign::{free_place, keep};
+use crate::spatial::layout::{Layout, RectVars, Side};
 use crate::spatial::repair::repairs_of_size;
 use crate::temporal::allen::Range;
 use crate::temporal::stn::Inconsistent;
@@ -29,31 +34,37 @@ pub fn resolvers(p: &mut Planner, k: usize, size: usize, out: &mut Vec<Resolver>
     let info = &p.supports[k];
     let layout = &mut p.net.supports[k].layout;
     let repairs = repairs_of_size(layout, &info.sightings, &info.forced, size, &p.budget);
+    let n = info.sightings.len();
     for r in repairs {
         let cp = layout.checkpoint();
-        let kept = info
-            .sightings
-            .iter()
-            .enumerate()
-            .filter(|(i, _)| !r.moved.contains(i))
-            .all(|(_, s)| layout.equal(s.rect, s.place).is_ok());
+        let kept: Vec<usize> = (0..n).filter(|i| !r.moved.contains(i)).collect();
+        // The places the kept objects take, then those the others go to, the instances of
+        // each group apart: `None` when no way is left.
+        let chosen = keep(layout, &info.sightings, &kept, &p.budget).and_then(|assigned| {
+            let places = final_places(p.program, info, layout, &r.moved, &assigned)?;
+            let apart = instances_apart(layout, &p.budget)?;
+            Some((places, apart))
+        });
         // Past the limit the answer is "keep it": a list cut short proves nothing.
         // Without an `on` predicate re-placed objects get no goal: nothing to check.
-        let apart = if p.program.on.is_none() {
-            Apart::Unknown
-        } else if kept {
-            keep_apart(layout, &info.finals, &p.budget).unwrap_or(Apart::Unknown)
-        } else {
-            Apart::Impossible
+        let packed = match &chosen {
+            None => Apart::Impossible,
+            Some(_) if p.program.on.is_none() => Apart::Unknown,
+            Some((places, _)) => keep_apart(layout, places, &p.budget).unwrap_or(Apart::Unknown),
         };
         layout.restore(cp);
+        let Some((places, apart)) = chosen else {
+            continue;
+        };
         // The search meets a final place as the fluent that holds it: a kept object's
-        // observation (its rectangle made equal to the place), or a placement goal.
+        // observation (its rectangle made equal to the place), a re-placement goal (made with
+        // the place), or a goal's fluent.
         let fluent_rect = |f: usize| match info.sightings.get(f) {
             Some(s) if !r.moved.contains(&f) => s.rect,
-            _ => info.finals[f],
+            Some(_) => places[f],
+            None => info.finals[f],
         };
-        let sides = match apart {
+        let sides = match packed {
             Apart::Impossible => continue,
             Apart::Unknown => Vec::new(),
             Apart::Found(path) => path
@@ -65,8 +76,60 @@ pub fn resolvers(p: &mut Planner, k: usize, size: usize, out: &mut Vec<Resolver>
             support: k,
             moved: r.moved,
             sides,
+            places,
+            apart,
         });
     }
+}
+
+/// The place of every final of support `k` (`SupportInfo::finals` order) once the sightings
+/// not `moved` have taken `assigned`: where the concept of an object that the plan puts on the
+/// support has several places (a group's instances), the lowest free one; `None` when one has
+/// none free (more objects of a concept than instances).
+fn final_places(
+    program: &crate::model::Program,
+    info: &SupportInfo,
+    layout: &Layout,
+    moved: &[usize],
+    assigned: &[RectVars],
+) -> Option<Vec<RectVars>> {
+    let n = info.sightings.len();
+    let mut places: Vec<RectVars> = (0..info.finals.len())
+        .map(|f| if f < n { assigned[f] } else { info.finals[f] })
+        .collect();
+    let mut taken: Vec<RectVars> = (0..n)
+        .filter(|i| !moved.contains(i))
+        .map(|i| places[i])
+        .collect();
+    for (f, object) in info.final_objects.iter().enumerate() {
+        let concept = program.objects[object.ix()].concept;
+        let placed_by_plan = f >= n || moved.contains(&f);
+        if placed_by_plan && layout.places_of(concept).len() > 1 {
+            places[f] = free_place(layout, concept, &taken)?;
+            taken.push(places[f]);
+        }
+    }
+    Some(places)
+}
+
+/// Keeps the instances of every group of the layout apart, posting the sides found; `None`
+/// when they cannot be (or the search for sides ran out of its bounds).
+fn instances_apart(
+    layout: &mut Layout,
+    budget: &crate::budget::Budget,
+) -> Option<Vec<(RectVars, Side, RectVars)>> {
+    let mut sides = Vec::new();
+    for g in layout.groups().to_vec() {
+        let rects = layout.places_of(g).to_vec();
+        let Ok(Apart::Found(path)) = keep_apart(layout, &rects, budget) else {
+            return None;
+        };
+        for (i, side, j) in path {
+            layout.separate(rects[i], side, rects[j]).ok()?;
+            sides.push((rects[i], side, rects[j]));
+        }
+    }
+    Some(sides)
 }
 
 /// The largest repair support `k` can need.
@@ -85,15 +148,29 @@ pub fn apply(
     k: usize,
     moved: &[usize],
     sides: &[(RectVars, Side, RectVars)],
+    places: &[RectVars],
+    apart: &[(RectVars, Side, RectVars)],
 ) -> Result<(), Inconsistent> {
     let h = p.net.horizon();
     let support = p.net.supports[k].support;
     let on = p.program.on;
-    for i in 0..p.supports[k].sightings.len() {
+    for &(a, side, b) in apart {
+        p.net.supports[k].layout.separate(a, side, b)?;
+    }
+    // A goal whose place is an instance's takes the one chosen.
+    let n = p.supports[k].sightings.len();
+    for (f, &place) in places.iter().enumerate().skip(n) {
+        let rect = p.supports[k].finals[f];
+        if rect != place {
+            p.net.supports[k].layout.equal(rect, place)?;
+        }
+    }
+    for i in 0..n {
         let s = p.supports[k].sightings[i];
         let obs = p.supports[k].nodes[i];
+        let place = places.get(i).copied().unwrap_or(s.place);
         if !moved.contains(&i) {
-            p.net.supports[k].layout.equal(s.rect, s.place)?;
+            p.net.supports[k].layout.equal(s.rect, place)?;
             let end = p.net.nodes[obs as usize].end;
             p.net.stn.bound(end, Range::exact(h))?;
             continue;
@@ -123,7 +200,7 @@ pub fn apply(
             SpatialFluent {
                 node: goal,
                 object: s.object,
-                rect: s.place,
+                rect: place,
             },
         );
     }
@@ -204,7 +281,7 @@ mod tests {
             .iter()
             .position(|s| program.objects[s.object.ix()].name == "knife1")
             .unwrap();
-        apply(&mut p, k, &[knife], &[]).unwrap();
+        apply(&mut p, k, &[knife], &[], &[], &[]).unwrap();
         assert_eq!(p.net.nodes.len(), before + 1);
         let goal = p.net.nodes.last().unwrap();
         assert_eq!(goal.origin, crate::plan::network::Origin::Replacement);

@@ -530,7 +530,7 @@ mod tests {
     fn an_observed_placement_is_only_unified_never_invented() {
         let program = exp1();
         let mut p = Planner::new(&program).unwrap();
-        adherence::apply(&mut p, 0, &[0, 1], &[]).unwrap();
+        adherence::apply(&mut p, 0, &[0, 1], &[], &[], &[]).unwrap();
         // The fork's new place is reached by a place, which needs a pick of the fork…
         let fork_goal = node(&p, "fork_replaced");
         expand_first(&mut p, fork_goal);

@@ -48,6 +48,11 @@ pub enum Resolver {
         /// Sides that keep the final places apart, found when the repair was checked
         /// (`a` on `side` of `b`): spatial feasibility tries them first.
         sides: Vec<(RectVars, Side, RectVars)>,
+        /// The place each of the support's finals takes (`SupportInfo::finals` order): an
+        /// object of a group's concept takes an instance's, chosen with the repair.
+        places: Vec<RectVars>,
+        /// Sides that keep the instances of the support's groups apart, posted with it.
+        apart: Vec<(RectVars, Side, RectVars)>,
     },
     /// `before` ends no later than `after` starts.
     Precede {

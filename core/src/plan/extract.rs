@@ -203,32 +203,41 @@ pub fn extract(p: &mut Planner) -> Plan {
             placements[f.node as usize] = Some(rect);
             if !not_final {
                 let origin = p.net.nodes[f.node as usize].origin;
-                let group = program.concept_of(f.object).group;
+                let concept = program.objects[f.object.ix()].concept;
+                let group = program.concept_of(f.object).group.map(|g| {
+                    // The instance whose place it is: the one fixed where it now is.
+                    let at = layout.bounds(f.rect);
+                    let k = layout
+                        .places_of(concept)
+                        .iter()
+                        .position(|&pl| layout.bounds(pl) == at)
+                        .unwrap_or(0);
+                    (program.concepts[g.ix()].name.clone(), k as u32 + 1)
+                });
                 finals.push(Placement {
                     object: name(&f.object),
                     support: name(&support),
                     rect,
                     moved: origin != Origin::Observed,
-                    group: group.map(|g| (program.concepts[g.ix()].name.clone(), 1)),
+                    group,
                 });
             }
         }
-        // Each instance around what ended in it (one per group and support so far).
+        // Each instance around what ended in it.
         for h in &program.objects[support.ix()].holds {
             let layout = &mut p.net.supports[k].layout;
-            let Some(place) = layout.place(h.group) else {
-                continue;
-            };
-            let rect = place_most_centred(layout, place).unwrap_or_else(|_| {
-                let b = layout.bounds(place);
-                [b[0].0, b[1].0, b[2].0, b[3].0]
-            });
-            instances.push(Instance {
-                support: name(&support),
-                group: program.concepts[h.group.ix()].name.clone(),
-                instance: 1,
-                rect,
-            });
+            for (i, place) in layout.places_of(h.group).to_vec().into_iter().enumerate() {
+                let rect = place_most_centred(layout, place).unwrap_or_else(|_| {
+                    let b = layout.bounds(place);
+                    [b[0].0, b[1].0, b[2].0, b[3].0]
+                });
+                instances.push(Instance {
+                    support: name(&support),
+                    group: program.concepts[h.group.ix()].name.clone(),
+                    instance: i as u32 + 1,
+                    rect,
+                });
+            }
         }
     }
     finals.sort_by(|a, b| (&a.support, &a.object).cmp(&(&b.support, &b.object)));

@@ -131,7 +131,7 @@ mod tests {
     fn the_cup_and_the_utensils_it_must_wait_for_conflict_and_time_comes_first() {
         let program = exp1();
         let mut p = Planner::new(&program).unwrap();
-        adherence::apply(&mut p, 0, &[0, 1], &[]).unwrap();
+        adherence::apply(&mut p, 0, &[0, 1], &[], &[], &[]).unwrap();
         // Once an action achieves the cup's placement goal (an open goal does not count yet:
         // it may be unified away).
         let cup_goal = p.net.nodes.iter().position(|n| n.label == "cup").unwrap() as NodeId;
@@ -175,7 +175,7 @@ mod tests {
     fn two_objects_kept_apart_by_the_knowledge_do_not_conflict() {
         let program = exp1();
         let mut p = Planner::new(&program).unwrap();
-        adherence::apply(&mut p, 0, &[0, 1], &[]).unwrap();
+        adherence::apply(&mut p, 0, &[0, 1], &[], &[], &[]).unwrap();
         let goal =
             |label: &str| p.net.nodes.iter().position(|n| n.label == label).unwrap() as NodeId;
         let (fork_goal, cup_goal) = (goal("fork_replaced"), goal("cup"));

@@ -55,6 +55,7 @@ use crate::model::ObjectId;
 use crate::model::{LabelConstraint, LabelRef, Program, Usage};
 use crate::scene::{build_layout, every_scene, has_goal, satisfied, scenes};
 use crate::spatial::apart::stuck_pair;
+use crate::spatial::assign::keep;
 use crate::spatial::layout::{Layout, RectVars};
 use crate::spatial::repair::{forced, Sighting};
 use crate::temporal::allen::Range;
@@ -195,6 +196,9 @@ pub struct SupportInfo {
     pub forced: Vec<usize>,
     /// The places of everything on the support at the end of any plan (every sighting's
     /// object, kept or re-placed, and the goals placed there): all pairwise apart in a plan.
+    /// Where the support holds two instances of a group or more, a sighting of its concept
+    /// has its first instance's place here and a goal the rectangle of its fluent: which
+    /// places they take is chosen with the repair ([`Resolver::Repair`]'s `places`).
     pub finals: Vec<RectVars>,
     /// The object of each of `finals`.
     pub final_objects: Vec<ObjectId>,
@@ -503,21 +507,31 @@ impl<'p> Planner<'p> {
                     info.nodes.push(node);
                 }
             }
+            info.finals = info.sightings.iter().map(|s| s.place).collect();
+            info.final_objects = info.sightings.iter().map(|s| s.object).collect();
             for &(gi, obj) in &scene.goals {
                 let node = label_nodes[program.fluents.len() + gi];
                 let concept = program.objects[obj.ix()].concept;
-                let Some(place) = planner.net.supports[k].layout.place(concept) else {
+                let layout = &mut planner.net.supports[k].layout;
+                let rect = match layout.places_of(concept) {
                     // Only a concept of a group the support does not hold has no place.
-                    return Err(Inconsistent(no_place(program, obj, scene.support)));
+                    [] => return Err(Inconsistent(no_place(program, obj, scene.support))),
+                    [place] => *place,
+                    // Which instance's place it takes is chosen with the support's adherence.
+                    _ => layout.add_rect(),
                 };
                 planner.net.add_spatial(
                     k,
                     SpatialFluent {
                         node,
                         object: obj,
-                        rect: place,
+                        rect,
                     },
                 );
+                if !info.finals.contains(&rect) {
+                    info.finals.push(rect);
+                    info.final_objects.push(obj);
+                }
             }
             info.forced = forced(
                 &mut planner.net.supports[k].layout,
@@ -525,18 +539,6 @@ impl<'p> Planner<'p> {
                 &planner.budget,
             )
             .map_err(SetupError::Stopped)?;
-            info.finals = info.sightings.iter().map(|s| s.place).collect();
-            info.final_objects = info.sightings.iter().map(|s| s.object).collect();
-            for &(_, obj) in &scene.goals {
-                let concept = program.objects[obj.ix()].concept;
-                let layout = &planner.net.supports[k].layout;
-                if let Some(place) = layout.place(concept) {
-                    if !info.finals.contains(&place) {
-                        info.finals.push(place);
-                        info.final_objects.push(obj);
-                    }
-                }
-            }
             planner.final_layout_exists(k, &info)?;
             planner.supports.push(info);
         }
@@ -577,14 +579,21 @@ impl<'p> Planner<'p> {
         let layout = &mut self.net.supports[k].layout;
         let cp = layout.checkpoint();
         // The objects that cannot be re-placed stay where they were seen.
-        let pinned = info
-            .sightings
-            .iter()
-            .filter(|s| !s.movable)
-            .all(|s| layout.equal(s.rect, s.place).is_ok());
+        let unmovable: Vec<usize> = (0..info.sightings.len())
+            .filter(|&i| !info.sightings[i].movable)
+            .collect();
+        let pinned = keep(layout, &info.sightings, &unmovable, &self.budget).is_some();
+        // Places an object is sure to take: its concept has one (an instance's is chosen).
+        let sure: Vec<usize> = (0..info.finals.len())
+            .filter(|&i| {
+                let concept = self.program.objects[info.final_objects[i].ix()].concept;
+                layout.places_of(concept).len() == 1
+            })
+            .collect();
+        let rects: Vec<RectVars> = sure.iter().map(|&i| info.finals[i]).collect();
         // An unmovable object that breaks the knowledge is reported by adherence.
         let stuck = if pinned {
-            stuck_pair(layout, &info.finals)
+            stuck_pair(layout, &rects).map(|(a, b)| (sure[a], sure[b]))
         } else {
             None
         };

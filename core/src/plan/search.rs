@@ -500,7 +500,9 @@ fn apply(p: &mut Planner, r: &Resolver) -> Result<(), crate::temporal::stn::Inco
             support,
             moved,
             sides,
-        } => adherence::apply(p, *support, moved, sides),
+            places,
+            apart,
+        } => adherence::apply(p, *support, moved, sides, places, apart),
         Resolver::Precede { before, after } => p.net.precede(*before, *after),
         Resolver::Separate {
             support,

@@ -6,9 +6,11 @@
 //! objects on the support each stand for one *place*; an object that stays where it was seen
 //! takes its concept's place (equal rectangles). Observed rectangles are rectangles of their own,
 //! so that a plan can leave an observation out of the layout when it re-places the object.
-//! A group that the support holds (`holds 1 G`) is one more place, the rectangle of its
-//! instance, and the concepts of the group have theirs within it by the knowledge; on a
-//! support that does not hold it, neither the group nor its concepts have a place.
+//! A group that the support holds (`holds K G`) has a place per instance, the instance's
+//! rectangle, and so has each concept of the group, within that instance by the knowledge
+//! (a rule between two concepts of the group holds instance by instance; any other rule holds
+//! between every place of each side); on a support that does not hold it, neither the group
+//! nor its concepts have a place. Keeping the instances apart is the caller's.
 
 use crate::model::{ConceptId, ObjectId, Program, RectBounds};
 use crate::temporal::allen::{Range, Relation, NEG_INF};
@@ -80,10 +82,14 @@ pub struct Layout {
     pub support: ObjectId,
     x: SparseStn,
     y: SparseStn,
-    /// Place of each concept that has one, indexed by concept id.
-    place_of: Vec<Option<RectVars>>,
+    /// The places of each concept, indexed by concept id: none, one, or one per instance of
+    /// the group the concept's places lie in.
+    place_of: Vec<Vec<RectVars>>,
     /// The concepts with a place, in creation order (the support's first).
     places: Vec<ConceptId>,
+    /// The groups with two instances or more on this support: their places must be kept
+    /// apart ([`Layout::groups`]).
+    groups: Vec<ConceptId>,
 }
 
 impl Layout {
@@ -96,17 +102,29 @@ impl Layout {
         extra: &[ConceptId],
     ) -> Result<Layout, Inconsistent> {
         let mut l = Layout::bare(program, support)?;
-        // A group is one more place, where the support holds it (its one instance), and its
-        // concepts' places are within it by the knowledge; neither exists elsewhere.
+        // A group has one place per instance the support holds (none elsewhere), and so has
+        // each concept of it, within that instance by the knowledge.
         let concepts = program.knowledge.iter().flat_map(|r| [r.a, r.b]);
         for c in concepts.chain(extra.iter().copied()) {
-            if program.has_place(c, support) {
-                l.ensure_place(program, c)?;
+            let count = program.places_on(c, support);
+            if count > 1 && program.group_of(c) == Some(c) && !l.groups.contains(&c) {
+                l.groups.push(c);
             }
+            l.ensure_places(program, c, count)?;
         }
         for rule in &program.knowledge {
-            if let (Some(a), Some(b)) = (l.place(rule.a), l.place(rule.b)) {
-                l.relate(a, &rule.rx, &rule.ry, b)?;
+            let (a, b) = (l.places_of(rule.a).to_vec(), l.places_of(rule.b).to_vec());
+            // Within one group, instance by instance; otherwise between every place of each.
+            let paired = a.len() > 1
+                && a.len() == b.len()
+                && program.group_of(rule.a).is_some()
+                && program.group_of(rule.a) == program.group_of(rule.b);
+            for (i, &pa) in a.iter().enumerate() {
+                for (j, &pb) in b.iter().enumerate() {
+                    if !paired || i == j {
+                        l.relate(pa, &rule.rx, &rule.ry, pb)?;
+                    }
+                }
             }
         }
         Ok(l)
@@ -121,35 +139,56 @@ impl Layout {
             support,
             x: SparseStn::with_capacity(program.space, cap),
             y: SparseStn::with_capacity(program.space, cap),
-            place_of: vec![None; program.concepts.len()],
+            place_of: vec![Vec::new(); program.concepts.len()],
             places: Vec::new(),
+            groups: Vec::new(),
         };
         let own = program.objects[support.ix()].concept;
-        let r = l.ensure_place(program, own)?;
-        if let Some(at) = &program.objects[support.ix()].at {
+        l.ensure_places(program, own, 1)?;
+        if let (Some(r), Some(at)) = (l.place(own), &program.objects[support.ix()].at) {
             l.pin(r, at)?;
         }
         Ok(l)
     }
 
-    /// The place of a concept, creating it (with its `size`) if it has none yet.
-    fn ensure_place(&mut self, program: &Program, c: ConceptId) -> Result<RectVars, Inconsistent> {
-        if let Some(r) = self.place(c) {
-            return Ok(r);
+    /// Gives concept `c` `count` places (each of its `size`) if it has none yet.
+    fn ensure_places(
+        &mut self,
+        program: &Program,
+        c: ConceptId,
+        count: u32,
+    ) -> Result<(), Inconsistent> {
+        if count == 0 || !self.place_of[c.ix()].is_empty() {
+            return Ok(());
         }
-        let r = self.add_rect();
-        if let Some((w, h)) = program.concepts[c.ix()].size {
-            self.x.constrain(r.x1, r.x2, w)?;
-            self.y.constrain(r.y1, r.y2, h)?;
+        for _ in 0..count {
+            let r = self.add_rect();
+            if let Some((w, h)) = program.concepts[c.ix()].size {
+                self.x.constrain(r.x1, r.x2, w)?;
+                self.y.constrain(r.y1, r.y2, h)?;
+            }
+            self.place_of[c.ix()].push(r);
         }
-        self.place_of[c.ix()] = Some(r);
         self.places.push(c);
-        Ok(r)
+        Ok(())
     }
 
-    /// The place of concept `c`, if the layout has one.
+    /// The place of concept `c` (the first instance's, for a group's concept), if the layout
+    /// has one.
     pub fn place(&self, c: ConceptId) -> Option<RectVars> {
-        self.place_of.get(c.ix()).copied().flatten()
+        self.places_of(c).first().copied()
+    }
+
+    /// The groups with two instances or more here, whose places (the instances' rectangles)
+    /// must not intersect: the layout does not keep them apart by itself.
+    pub fn groups(&self) -> &[ConceptId] {
+        &self.groups
+    }
+
+    /// Every place of concept `c`: one per instance for a group's concept (instance `k` is
+    /// index `k - 1`), one for any other, none where it has no place.
+    pub fn places_of(&self, c: ConceptId) -> &[RectVars] {
+        self.place_of.get(c.ix()).map_or(&[], Vec::as_slice)
     }
 
     /// The concepts with a place, the support's first.
@@ -345,9 +384,8 @@ impl Layout {
     pub fn rigidity(&self) -> f64 {
         let mut sum = 0.0;
         let mut count = 0usize;
-        for c in &self.places {
-            let Some(r) = self.place(*c) else { continue };
-            for (lo, hi) in self.bounds(r) {
+        for r in self.places.iter().flat_map(|&c| self.places_of(c)) {
+            for (lo, hi) in self.bounds(*r) {
                 let v = 1.0 / (1.0 + (hi - lo) as f64);
                 sum += v * v;
                 count += 1;

@@ -6,19 +6,25 @@
 //! rigidity). One piece serves `spatula check` (the best repairs) and the planner (every
 //! repair, in order, as the resolvers of an adherence conflict).
 
+use super::assign::keep;
 use super::covers::for_each_cover;
 use super::layout::{Layout, RectVars};
 use crate::budget::{Budget, Limit};
-use crate::model::ObjectId;
+use crate::model::{ConceptId, ObjectId};
 
 /// An object seen on the support: its observed rectangle and the place of its concept.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Sighting {
     /// The object.
     pub object: ObjectId,
+    /// Its concept.
+    pub concept: ConceptId,
+    /// The group whose instances its concept's places lie in, if any.
+    pub group: Option<ConceptId>,
     /// Its observed rectangle.
     pub rect: RectVars,
-    /// The place of its concept.
+    /// The place of its concept (the first instance's, where the support holds several:
+    /// which one it takes is chosen with what is kept, [`super::assign::keep`]).
     pub place: RectVars,
     /// Whether a plan may re-place it.
     pub movable: bool,
@@ -33,18 +39,35 @@ pub struct Repair {
     pub rigidity: f64,
 }
 
-/// Keeps every sighting not in `moved` (its observation takes its place) and reports the
-/// rigidity if the layout is consistent. The layout is left as it was.
-pub fn try_keep(layout: &mut Layout, sightings: &[Sighting], moved: &[usize]) -> Option<f64> {
+/// Keeps every sighting not in `moved` (its observation takes a place of its concept,
+/// [`keep`]) and reports the rigidity if the layout is consistent. The layout is left as it
+/// was.
+pub fn try_keep(
+    layout: &mut Layout,
+    sightings: &[Sighting],
+    moved: &[usize],
+    budget: &Budget,
+) -> Option<f64> {
     let cp = layout.checkpoint();
-    let ok = sightings
-        .iter()
-        .enumerate()
-        .filter(|(i, _)| !moved.contains(i))
-        .all(|(_, s)| layout.equal(s.rect, s.place).is_ok());
-    let rigidity = ok.then(|| layout.rigidity());
+    let kept: Vec<usize> = (0..sightings.len())
+        .filter(|i| !moved.contains(i))
+        .collect();
+    let rigidity = keep(layout, sightings, &kept, budget).map(|_| layout.rigidity());
     layout.restore(cp);
     rigidity
+}
+
+/// Keeps only the sightings `kept` ([`keep`]); as [`try_keep`] otherwise.
+fn try_keep_only(
+    layout: &mut Layout,
+    sightings: &[Sighting],
+    kept: &[usize],
+    budget: &Budget,
+) -> Option<()> {
+    let cp = layout.checkpoint();
+    let ok = keep(layout, sightings, kept, budget).map(drop);
+    layout.restore(cp);
+    ok
 }
 
 /// Sightings that cannot stay even alone: every repair contains them. Stops at the budget's
@@ -55,14 +78,11 @@ pub fn forced(
     budget: &Budget,
 ) -> Result<Vec<usize>, Limit> {
     let mut out = Vec::new();
-    for (i, s) in sightings.iter().enumerate() {
+    for i in 0..sightings.len() {
         if let Some(limit) = budget.out_of_time() {
             return Err(limit);
         }
-        let cp = layout.checkpoint();
-        let ok = layout.equal(s.rect, s.place).is_ok();
-        layout.restore(cp);
-        if !ok {
+        if try_keep_only(layout, sightings, &[i], budget).is_none() {
             out.push(i);
         }
     }
@@ -83,12 +103,7 @@ fn clashes(
             return None;
         }
         for b in a + 1..free.len() {
-            let cp = layout.checkpoint();
-            let (sa, sb) = (&sightings[free[a]], &sightings[free[b]]);
-            let ok =
-                layout.equal(sa.rect, sa.place).is_ok() && layout.equal(sb.rect, sb.place).is_ok();
-            layout.restore(cp);
-            if !ok {
+            if try_keep_only(layout, sightings, &[free[a], free[b]], budget).is_none() {
                 out.push((a, b));
             }
         }
@@ -159,7 +174,7 @@ pub fn repairs_of_size(
         moved.extend_from_slice(forced);
         moved.extend((0..free.len()).filter(|&p| chosen[p]).map(|p| free[p]));
         moved.sort_unstable();
-        if let Some(rigidity) = try_keep(layout, sightings, &moved) {
+        if let Some(rigidity) = try_keep(layout, sightings, &moved, budget) {
             out.push(Repair {
                 moved: moved.clone(),
                 rigidity,
@@ -221,7 +236,7 @@ mod tests {
             include_str!("../../../examples/domains/exp1.spl"),
         );
         let (mut layout, s) = build_layout(&p, &scenes(&p)[0]).unwrap();
-        assert!(try_keep(&mut layout, &s, &[]).is_none());
+        assert!(try_keep(&mut layout, &s, &[], &Budget::default()).is_none());
         assert_eq!(forced(&mut layout, &s, &Budget::default()), Ok(vec![0, 1]));
         let best = minimal_repairs(&mut layout, &s, &Budget::default())
             .unwrap()
