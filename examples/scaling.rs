@@ -2,7 +2,8 @@
 //! then `spatula plan s8.spl`; `-- 8 2` for two arms, `-- 8 --crowded` for the crowded family,
 //! `-- 8 --held` for the held family, `-- 12 --random 16` for random crowded table 16 with 12
 //! objects (`--width`, `--max-size`), `-- 16 --behind` for a resource no order fixes behind 16
-//! independent choices.
+//! independent choices, `-- 4 --settings` for four place settings on one table that holds
+//! four instances of a group (`--separate`: each on a table of its own, no group).
 
 #[path = "support/scaling_family.rs"]
 mod scaling_family;
@@ -34,6 +35,13 @@ struct Cli {
     /// The random table's side
     #[arg(long, value_name = "W", default_value_t = 34, value_parser = clap::value_parser!(i64).range(20..=1000))]
     width: i64,
+    /// Place settings instead: N settings, each knife seen left of its fork, on one table that
+    /// holds N instances of a group
+    #[arg(long, conflicts_with_all = ["crowded", "held", "random", "behind"])]
+    settings: bool,
+    /// With `--settings`: each setting on a table of its own, with no group
+    #[arg(long, requires = "settings")]
+    separate: bool,
     /// The random objects' largest side (the smallest is 5)
     #[arg(long, value_name = "S", default_value_t = 10, value_parser = clap::value_parser!(i64).range(5..=100))]
     max_size: i64,
@@ -52,6 +60,8 @@ fn main() {
                 std::process::exit(2);
             }
         }
+    } else if cli.settings {
+        scaling_family::settings(cli.n, cli.arms, cli.separate)
     } else if cli.behind {
         scaling_family::behind_choices(cli.n)
     } else if cli.crowded {

@@ -337,3 +337,37 @@ fn the_certificate_catches_instances_that_intersect_are_missing_or_hold_two_of_a
         "{out}"
     );
 }
+
+#[test]
+fn settings_on_one_table_need_the_moves_of_the_same_settings_on_tables_of_their_own() {
+    // `scaling K ARMS --settings [--separate]`: every knife left of its fork, so every setting
+    // re-places one of them (here its knife, parked on the tray meanwhile), whether it is an
+    // instance on a shared table or a table of its own; both plans are certified.
+    use crate::scaling::scaling_family::settings;
+    for (k, arms) in [(2, 1), (3, 2)] {
+        let grouped = util::write_spl(
+            "settings_family",
+            &format!("g{k}.spl"),
+            &settings(k, arms, false),
+        );
+        let separate = util::write_spl(
+            "settings_family",
+            &format!("s{k}.spl"),
+            &settings(k, arms, true),
+        );
+        let (run, plan) = util::plan_json(&[grouped]);
+        assert_eq!(run.code, 0, "{}", run.stderr);
+        let (run, apart) = util::plan_json(&[separate]);
+        assert_eq!(run.code, 0, "{}", run.stderr);
+        let moves = |p: &serde_json::Value| {
+            p["placements"]
+                .as_array()
+                .into_iter()
+                .flatten()
+                .filter(|x| x["moved"] == true)
+                .count()
+        };
+        assert_eq!(moves(&plan), k, "{plan}");
+        assert_eq!(moves(&plan), moves(&apart), "{plan}\n{apart}");
+    }
+}

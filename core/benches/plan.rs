@@ -110,6 +110,20 @@ fn held(c: &mut Criterion) {
     }
 }
 
+fn settings(c: &mut Criterion) {
+    // K place settings on one table that holds K instances of a group, every knife left of its
+    // fork, against the same scene written out as K tables (no group). (Eight settings on
+    // one table take seconds: the candidate repairs are not pruned; left out.)
+    for arms in [1, 2] {
+        for separate in [false, true] {
+            let cases = [1usize, 2, 4]
+                .map(|k| (k.to_string(), scaling_family::settings(k, arms, separate)));
+            let name = if separate { "tables" } else { "groups" };
+            family(c, &format!("plan/settings-{name}/{arms}-arm"), cases);
+        }
+    }
+}
+
 fn random_tables(c: &mut Criterion) {
     // Random crowded tables (`scaling N [ARMS] --random SEED`, 34 wide) on which chronological
     // search thrashed (thousands of nodes where a few dozen do, or no end in 20 s: 12-30; with
@@ -155,6 +169,7 @@ criterion_group!(
     per_node,
     crowded,
     held,
+    settings,
     random_tables
 );
 criterion_main!(benches);

@@ -7,7 +7,9 @@
 //! adherence asks for are never enough. Random crowded tables ([`random_table`]): objects of
 //! random sizes seen at random on a small table, each with a random region the knowledge allows
 //! it, and one more in hand to put down. A resource no order fixes, behind independent
-//! choices ([`behind_choices`]).
+//! choices ([`behind_choices`]). Place settings ([`settings`]): `k` settings of a cup, a fork
+//! and a knife on one table that holds `k` instances of a group, each knife seen left of its
+//! fork; or the same scene written out as `k` tables of one setting each, with no group.
 
 /// The whole program (domain and problem) for `n` objects and a robot with `arms` arms.
 pub fn problem(n: usize, arms: u32) -> String {
@@ -215,6 +217,64 @@ pub fn random_table(seed: u64, n: usize, arms: u32, width: i64, max: i64) -> Opt
         ));
     }
     Some(s)
+}
+
+/// `k` place settings (a cup, a fork and a knife, the knife seen left of the fork where the
+/// knowledge wants it right) side by side, 50 apart: on one table 50·k × 40 that holds `k`
+/// instances of a group `setting` (each 40–48 × 28–34, 2 from the table's edges), or with
+/// `separate`, each on a table 50 × 40 of its own with the concepts placed in the table as
+/// they are in a setting (no group).
+pub fn settings(k: usize, arms: u32, separate: bool) -> String {
+    let mut s = format!(
+        "# settings family, k = {k}{}\nhorizon 1000\nspace 1000\n\
+         resource arm = {arms}\nresource located(?obj) = 1\n\
+         concept table support\nconcept tray support unbounded\n\
+         concept cup\nconcept fork\nconcept knife\n\
+         size cup [5,7] x [5,7]\nsize fork [4,5] x [15,18]\nsize knife [4,5] x [15,18]\n\
+         spatial fork <b[3,15], d[0,inf)[0,inf)> knife\nobject tray1 : tray\n",
+        if separate { ", one table each" } else { "" }
+    );
+    let within = if separate { "table" } else { "setting" };
+    for (c, rx, ry) in [
+        ("cup", "d[12,inf)[12,inf)", "d[3,inf)[3,inf)"),
+        ("fork", "d[2,inf)[2,inf)", "d[2,inf)[2,inf)"),
+        ("knife", "d[2,inf)[2,inf)", "d[2,inf)[2,inf)"),
+    ] {
+        s.push_str(&format!("spatial {c} <{rx}, {ry}> {within}\n"));
+    }
+    if separate {
+        s.push_str("size table [50,50] x [40,40]\n");
+    } else {
+        s.push_str(&format!(
+            "concept setting group\nsize table [{w},{w}] x [40,40]\n\
+             size setting [40,48] x [28,34]\n\
+             spatial setting <d[2,inf)[2,inf), d[2,inf)[2,inf)> table\n\
+             object table1 : table at [0,{w}] x [0,40] holds {k} setting\n",
+            w = 50 * k
+        ));
+    }
+    s.push_str(PICK_AND_PLACE);
+    for i in 1..=k {
+        let (table, x) = if separate {
+            s.push_str(&format!("object table{i} : table at [0,50] x [0,40]\n"));
+            (format!("table{i}"), 0)
+        } else {
+            ("table1".to_string(), 50 * (i - 1))
+        };
+        let seen = |s: &mut String, what: &str, label: &str, x1: usize, y: (usize, usize)| {
+            s.push_str(&format!(
+                "object {what}{i} : {what}\nfluent {label}{i}: on({what}{i}, {table}) [[0,0],[1,inf)] \
+                 at [{x1},{}] x [{},{}] uses located({what}{i}) 1\n",
+                x1 + if what == "cup" { 5 } else { 4 },
+                y.0,
+                y.1
+            ));
+        };
+        seen(&mut s, "cup", "c", x + 22, (18, 23));
+        seen(&mut s, "fork", "f", x + 16, (10, 26));
+        seen(&mut s, "knife", "k", x + 8, (10, 26));
+    }
+    s
 }
 
 /// The domain the families share: a shelf `width` × `height`, a tray, pick and place.
