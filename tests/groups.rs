@@ -371,3 +371,25 @@ fn settings_on_one_table_need_the_moves_of_the_same_settings_on_tables_of_their_
         assert_eq!(moves(&plan), moves(&apart), "{plan}\n{apart}");
     }
 }
+
+#[test]
+fn serve_plans_a_table_for_two_as_plan_does() {
+    // The robot process takes a domain with groups (every name fits the messages), and from
+    // the file's own sightings plans what `spatula plan` plans: the objects assigned to the
+    // settings alike.
+    use crate::ipc_util::{action_texts, fingerprint_of, Bus, Peer};
+    let files = vec![util::domain("two-settings")];
+    let (run, offline) = util::plan_json(&files);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let expected: Vec<String> = util::actions(&offline)
+        .iter()
+        .map(util::Act::text)
+        .collect();
+    let fp = fingerprint_of(&files);
+    let mut bus = Bus::new("grsv");
+    let mut peer = Peer::new(&bus, fp);
+    let serve = bus.serve(&files, &[]);
+    let p = peer.plan_after(0, std::time::Duration::from_secs(10));
+    assert_eq!(action_texts(&p), expected, "serve plans what `plan` plans");
+    bus.assert_alive(serve);
+}
