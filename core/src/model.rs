@@ -385,11 +385,6 @@ impl Program {
         }
     }
 
-    /// Whether concept `c` has a place on bounded support `support` ([`Program::places_on`]).
-    pub fn has_place(&self, c: ConceptId, support: ObjectId) -> bool {
-        self.places_on(c, support) > 0
-    }
-
     /// The object named `name`.
     pub fn object(&self, name: &str) -> Option<ObjectId> {
         self.objects
