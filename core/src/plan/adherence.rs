@@ -8,15 +8,16 @@
 //! placement goal after its observation, in its concept's place. Where the support holds two
 //! instances of a group or more, the repair also says which instance's place each object of
 //! the group's concepts takes (the kept ones: the first assignment that keeps them, in
-//! [`crate::spatial::assign::keep`]'s order; the others and the goals: the lowest free one) and
-//! how the instances are kept apart (the first sides found).
+//! [`crate::spatial::assign::keep`]'s order; the others and the goals: each set of free places,
+//! one resolver each, lowest first) and how the instances are kept apart (the first sides
+//! found).
 
 use super::conflict::Resolver;
 use super::network::{NodeKind, Origin, SpatialFluent};
 use super::{Planner, SupportInfo};
 use crate::model::GroundAtom;
 use crate::spatial::apart::{keep_apart, Apart};
-use crate::spatial::assign::{free_place, keep};
+use crate::spatial::assign::keep;
 use crate::spatial::layout::{Layout, RectVars, Side};
 use crate::spatial::repair::repairs_of_size;
 use crate::temporal::allen::Range;
@@ -38,78 +39,127 @@ pub fn resolvers(p: &mut Planner, k: usize, size: usize, out: &mut Vec<Resolver>
     for r in repairs {
         let cp = layout.checkpoint();
         let kept: Vec<usize> = (0..n).filter(|i| !r.moved.contains(i)).collect();
-        // The places the kept objects take, then those the others go to, the instances of
-        // each group apart: `None` when no way is left.
-        let chosen = keep(layout, &info.sightings, &kept, &p.budget).and_then(|assigned| {
-            let places = final_places(p.program, info, layout, &r.moved, &assigned)?;
-            let apart = instances_apart(layout, &p.budget)?;
-            Some((places, apart))
-        });
-        // Past the limit the answer is "keep it": a list cut short proves nothing.
-        // Without an `on` predicate re-placed objects get no goal: nothing to check.
-        let packed = match &chosen {
-            None => Apart::Impossible,
-            Some(_) if p.program.on.is_none() => Apart::Unknown,
-            Some((places, _)) => keep_apart(layout, places, &p.budget).unwrap_or(Apart::Unknown),
-        };
-        layout.restore(cp);
-        let Some((places, apart)) = chosen else {
+        // The places the kept objects take and the instances of each group apart, then each
+        // way to give the others free places: a resolver each.
+        let Some(assigned) = keep(layout, &info.sightings, &kept, &p.budget) else {
+            layout.restore(cp);
             continue;
         };
-        // The search meets a final place as the fluent that holds it: a kept object's
-        // observation (its rectangle made equal to the place), a re-placement goal (made with
-        // the place), or a goal's fluent.
-        let fluent_rect = |f: usize| match info.sightings.get(f) {
-            Some(s) if !r.moved.contains(&f) => s.rect,
-            Some(_) => places[f],
-            None => info.finals[f],
+        let Some(apart) = instances_apart(layout, &p.budget) else {
+            layout.restore(cp);
+            continue;
         };
-        let sides = match packed {
-            Apart::Impossible => continue,
-            Apart::Unknown => Vec::new(),
-            Apart::Found(path) => path
-                .into_iter()
-                .map(|(i, side, j)| (fluent_rect(i), side, fluent_rect(j)))
-                .collect(),
-        };
-        out.push(Resolver::Repair {
-            support: k,
-            moved: r.moved,
-            sides,
-            places,
-            apart,
-        });
+        for places in final_places(p.program, info, layout, &r.moved, &assigned) {
+            // Past the limit the answer is "keep it": a list cut short proves nothing.
+            // Without an `on` predicate re-placed objects get no goal: nothing to check.
+            let packed = if p.program.on.is_none() {
+                Apart::Unknown
+            } else {
+                keep_apart(layout, &places, &p.budget).unwrap_or(Apart::Unknown)
+            };
+            // The search meets a final place as the fluent that holds it: a kept object's
+            // observation (its rectangle made equal to the place), a re-placement goal (made
+            // with the place), or a goal's fluent.
+            let fluent_rect = |f: usize| match info.sightings.get(f) {
+                Some(s) if !r.moved.contains(&f) => s.rect,
+                Some(_) => places[f],
+                None => info.finals[f],
+            };
+            let sides = match packed {
+                Apart::Impossible => continue,
+                Apart::Unknown => Vec::new(),
+                Apart::Found(path) => path
+                    .into_iter()
+                    .map(|(i, side, j)| (fluent_rect(i), side, fluent_rect(j)))
+                    .collect(),
+            };
+            out.push(Resolver::Repair {
+                support: k,
+                moved: r.moved.clone(),
+                sides,
+                places,
+                apart: apart.clone(),
+            });
+        }
+        layout.restore(cp);
     }
 }
 
-/// The place of every final of support `k` (`SupportInfo::finals` order) once the sightings
-/// not `moved` have taken `assigned`: where the concept of an object that the plan puts on the
-/// support has several places (a group's instances), the lowest free one; `None` when one has
-/// none free (more objects of a concept than instances).
+/// Every way to place the finals of support `k` (`SupportInfo::finals` order) once the
+/// sightings not `moved` have taken `assigned`: where the concept of an object that the plan
+/// puts on the support has several places (a group's instances), each set of free ones, lowest
+/// first, the objects taking them in order; none when a concept has too few free (more
+/// objects of it than instances).
 fn final_places(
     program: &crate::model::Program,
     info: &SupportInfo,
     layout: &Layout,
     moved: &[usize],
     assigned: &[RectVars],
-) -> Option<Vec<RectVars>> {
+) -> Vec<Vec<RectVars>> {
     let n = info.sightings.len();
-    let mut places: Vec<RectVars> = (0..info.finals.len())
+    let base: Vec<RectVars> = (0..info.finals.len())
         .map(|f| if f < n { assigned[f] } else { info.finals[f] })
         .collect();
-    let mut taken: Vec<RectVars> = (0..n)
+    let taken: Vec<RectVars> = (0..n)
         .filter(|i| !moved.contains(i))
-        .map(|i| places[i])
+        .map(|i| base[i])
         .collect();
+    // The finals the plan places, by concept (with several places), in order.
+    let mut placed: Vec<(crate::model::ConceptId, Vec<usize>)> = Vec::new();
     for (f, object) in info.final_objects.iter().enumerate() {
         let concept = program.objects[object.ix()].concept;
-        let placed_by_plan = f >= n || moved.contains(&f);
-        if placed_by_plan && layout.places_of(concept).len() > 1 {
-            places[f] = free_place(layout, concept, &taken)?;
-            taken.push(places[f]);
+        if (f >= n || moved.contains(&f)) && layout.places_of(concept).len() > 1 {
+            match placed.iter_mut().find(|(c, _)| *c == concept) {
+                Some((_, fs)) => fs.push(f),
+                None => placed.push((concept, vec![f])),
+            }
         }
     }
-    Some(places)
+    let mut out = vec![base];
+    for (concept, finals) in placed {
+        let free: Vec<RectVars> = layout
+            .places_of(concept)
+            .iter()
+            .filter(|pl| !taken.contains(pl))
+            .copied()
+            .collect();
+        let mut ways = Vec::new();
+        choose(&free, finals.len(), 0, &mut Vec::new(), &mut ways);
+        let (ways, finals) = (&ways, &finals);
+        out = out
+            .into_iter()
+            .flat_map(|places| {
+                ways.iter().map(move |way| {
+                    let mut next = places.clone();
+                    for (&f, &place) in finals.iter().zip(way) {
+                        next[f] = place;
+                    }
+                    next
+                })
+            })
+            .collect();
+    }
+    out
+}
+
+/// Every `m` of `from` (in order, lowest first) appended to `out`.
+fn choose(
+    from: &[RectVars],
+    m: usize,
+    start: usize,
+    cur: &mut Vec<RectVars>,
+    out: &mut Vec<Vec<RectVars>>,
+) {
+    if cur.len() == m {
+        out.push(cur.clone());
+        return;
+    }
+    for i in start..from.len() {
+        cur.push(from[i]);
+        choose(from, m, i + 1, cur, out);
+        cur.pop();
+    }
 }
 
 /// Keeps the instances of every group of the layout apart, posting the sides found; `None`

@@ -52,16 +52,6 @@ pub fn keep(
     }
 }
 
-/// The lowest place of `concept` that none of `taken` is: where an object of it that the plan
-/// puts on the support goes, or `None` when every one is taken.
-pub fn free_place(layout: &Layout, concept: ConceptId, taken: &[RectVars]) -> Option<RectVars> {
-    layout
-        .places_of(concept)
-        .iter()
-        .find(|p| !taken.contains(p))
-        .copied()
-}
-
 /// The assignment's search state.
 struct Search<'a> {
     layout: &'a mut Layout,
