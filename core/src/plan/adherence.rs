@@ -7,9 +7,9 @@
 //! its concept's place and lasts to the horizon) and gives each re-placed object a new
 //! placement goal after its observation, in its concept's place. Where the support holds two
 //! instances of a group or more, the repair also says which instance's place each object of
-//! the group's concepts takes (the kept ones: the first assignment that keeps them, in
-//! [`crate::spatial::assign::keep`]'s order; the others and the goals: each set of free places,
-//! one resolver each, lowest first) and how the instances are kept apart (the first sides
+//! the group's concepts takes (the kept ones: each assignment that keeps them, in
+//! [`crate::spatial::assign::each_keep`]'s order; the others and the goals: each set of free
+//! places, lowest first; a resolver each) and how the instances are kept apart (the first sides
 //! found).
 
 use super::conflict::Resolver;
@@ -17,7 +17,7 @@ use super::network::{NodeKind, Origin, SpatialFluent};
 use super::{Planner, SupportInfo};
 use crate::model::GroundAtom;
 use crate::spatial::apart::{keep_apart, Apart};
-use crate::spatial::assign::keep;
+use crate::spatial::assign::each_keep;
 use crate::spatial::layout::{Layout, RectVars, Side};
 use crate::spatial::repair::repairs_of_size;
 use crate::temporal::allen::Range;
@@ -32,56 +32,75 @@ pub fn undecided(p: &Planner) -> Option<usize> {
 /// those whose final layout cannot keep everything apart are left out (no plan could follow
 /// them: everything on the support at the end is there at once).
 pub fn resolvers(p: &mut Planner, k: usize, size: usize, out: &mut Vec<Resolver>) {
+    let (program, budget) = (p.program, &p.budget);
     let info = &p.supports[k];
     let layout = &mut p.net.supports[k].layout;
-    let repairs = repairs_of_size(layout, &info.sightings, &info.forced, size, &p.budget);
+    let repairs = repairs_of_size(layout, &info.sightings, &info.forced, size, budget);
     let n = info.sightings.len();
     for r in repairs {
-        let cp = layout.checkpoint();
         let kept: Vec<usize> = (0..n).filter(|i| !r.moved.contains(i)).collect();
-        // The places the kept objects take and the instances of each group apart, then each
-        // way to give the others free places: a resolver each.
-        let Some(assigned) = keep(layout, &info.sightings, &kept, &p.budget) else {
-            layout.restore(cp);
-            continue;
-        };
-        let Some(apart) = instances_apart(layout, &p.budget) else {
-            layout.restore(cp);
-            continue;
-        };
-        for places in final_places(p.program, info, layout, &r.moved, &assigned) {
-            // Past the limit the answer is "keep it": a list cut short proves nothing.
-            // Without an `on` predicate re-placed objects get no goal: nothing to check.
-            let packed = if p.program.on.is_none() {
-                Apart::Unknown
-            } else {
-                keep_apart(layout, &places, &p.budget).unwrap_or(Apart::Unknown)
-            };
-            // The search meets a final place as the fluent that holds it: a kept object's
-            // observation (its rectangle made equal to the place), a re-placement goal (made
-            // with the place), or a goal's fluent.
-            let fluent_rect = |f: usize| match info.sightings.get(f) {
-                Some(s) if !r.moved.contains(&f) => s.rect,
-                Some(_) => places[f],
-                None => info.finals[f],
-            };
-            let sides = match packed {
-                Apart::Impossible => continue,
-                Apart::Unknown => Vec::new(),
-                Apart::Found(path) => path
-                    .into_iter()
-                    .map(|(i, side, j)| (fluent_rect(i), side, fluent_rect(j)))
-                    .collect(),
-            };
-            out.push(Resolver::Repair {
-                support: k,
-                moved: r.moved.clone(),
-                sides,
-                places,
-                apart: apart.clone(),
-            });
-        }
-        layout.restore(cp);
+        // Each assignment that keeps the kept objects, the instances of each group apart, then
+        // each way to give the others free places: a resolver each.
+        each_keep(
+            layout,
+            &info.sightings,
+            &kept,
+            budget,
+            &mut |layout, assigned| {
+                let cp = layout.checkpoint();
+                if let Some(apart) = instances_apart(layout, budget) {
+                    for places in final_places(program, info, layout, &r.moved, assigned) {
+                        if let Some(sides) =
+                            packed(program, budget, info, layout, &r.moved, &places)
+                        {
+                            out.push(Resolver::Repair {
+                                support: k,
+                                moved: r.moved.clone(),
+                                sides,
+                                places,
+                                apart: apart.clone(),
+                            });
+                        }
+                    }
+                }
+                layout.restore(cp);
+                budget.out_of_time().is_some()
+            },
+        );
+    }
+}
+
+/// The sides that keep the final `places` apart, as the fluents that hold them (`None`: no
+/// sides can; empty: not known within the search's bounds, or no `on` to check).
+fn packed(
+    program: &crate::model::Program,
+    budget: &crate::budget::Budget,
+    info: &SupportInfo,
+    layout: &mut Layout,
+    moved: &[usize],
+    places: &[RectVars],
+) -> Option<Vec<(RectVars, Side, RectVars)>> {
+    // Past the limit the answer is "keep it": a list cut short proves nothing.
+    // Without an `on` predicate re-placed objects get no goal: nothing to check.
+    if program.on.is_none() {
+        return Some(Vec::new());
+    }
+    // The search meets a final place as the fluent that holds it: a kept object's observation
+    // (its rectangle made equal to the place), a re-placement goal (made with the place), or
+    // a goal's fluent.
+    let fluent_rect = |f: usize| match info.sightings.get(f) {
+        Some(s) if !moved.contains(&f) => s.rect,
+        Some(_) => places[f],
+        None => info.finals[f],
+    };
+    match keep_apart(layout, places, budget).unwrap_or(Apart::Unknown) {
+        Apart::Impossible => None,
+        Apart::Unknown => Some(Vec::new()),
+        Apart::Found(path) => Some(
+            path.into_iter()
+                .map(|(i, side, j)| (fluent_rect(i), side, fluent_rect(j)))
+                .collect(),
+        ),
     }
 }
 

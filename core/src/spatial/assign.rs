@@ -24,7 +24,42 @@ pub fn keep(
     kept: &[usize],
     budget: &Budget,
 ) -> Option<Vec<RectVars>> {
+    let mut found = None;
     let cp = layout.checkpoint();
+    search(layout, sightings, kept, budget, &mut |_, places| {
+        found = Some(places.to_vec());
+        true
+    });
+    if found.is_none() {
+        layout.restore(cp);
+    }
+    found
+}
+
+/// As [`keep`], calling `visit` with the layout (the assignment posted) and the places of
+/// every assignment that keeps the sightings of `kept`, in the same order, until it returns
+/// true. Leaves the layout as it was.
+pub fn each_keep(
+    layout: &mut Layout,
+    sightings: &[Sighting],
+    kept: &[usize],
+    budget: &Budget,
+    visit: &mut dyn FnMut(&mut Layout, &[RectVars]) -> bool,
+) {
+    let cp = layout.checkpoint();
+    search(layout, sightings, kept, budget, visit);
+    layout.restore(cp);
+}
+
+/// The search of [`keep`] and [`each_keep`]: `leaf` is called at each assignment that holds
+/// (constraints posted); true stops the search there, leaving them posted.
+fn search(
+    layout: &mut Layout,
+    sightings: &[Sighting],
+    kept: &[usize],
+    budget: &Budget,
+    leaf: &mut dyn FnMut(&mut Layout, &[RectVars]) -> bool,
+) {
     let mut places: Vec<RectVars> = sightings.iter().map(|s| s.place).collect();
     let mut grouped = Vec::new();
     for &i in kept {
@@ -32,8 +67,7 @@ pub fn keep(
         if layout.places_of(s.concept).len() > 1 {
             grouped.push(i);
         } else if layout.equal(s.rect, s.place).is_err() {
-            layout.restore(cp);
-            return None;
+            return;
         }
     }
     let mut search = Search {
@@ -43,13 +77,9 @@ pub fn keep(
         taken: Vec::new(),
         places: &mut places,
         budget,
+        leaf,
     };
-    if search.assign(0) {
-        Some(places)
-    } else {
-        layout.restore(cp);
-        None
-    }
+    search.assign(0);
 }
 
 /// The assignment's search state.
@@ -62,13 +92,15 @@ struct Search<'a> {
     taken: Vec<(Option<ConceptId>, ConceptId, usize)>,
     places: &'a mut Vec<RectVars>,
     budget: &'a Budget<'a>,
+    /// Called at each assignment that holds: true stops there.
+    leaf: &'a mut dyn FnMut(&mut Layout, &[RectVars]) -> bool,
 }
 
 impl Search<'_> {
     /// Assigns `order[at..]`; true (the constraints left posted) when it can.
     fn assign(&mut self, at: usize) -> bool {
         let Some(&i) = self.order.get(at) else {
-            return self.instances_apart();
+            return self.instances_apart() && (self.leaf)(self.layout, self.places);
         };
         if self.budget.out_of_time().is_some() {
             return false;
