@@ -16,7 +16,7 @@ use super::conflict::Resolver;
 use super::network::{NodeKind, Origin, SpatialFluent};
 use super::{Planner, SupportInfo};
 use crate::model::GroundAtom;
-use crate::spatial::apart::{keep_apart, Apart};
+use crate::spatial::apart::{each_apart, keep_apart, Apart};
 use crate::spatial::assign::each_keep;
 use crate::spatial::layout::{Layout, RectVars, Side};
 use crate::spatial::repair::repairs_of_size;
@@ -47,8 +47,8 @@ pub fn resolvers(p: &mut Planner, k: usize, size: usize, out: &mut Vec<Resolver>
             &kept,
             budget,
             &mut |layout, assigned| {
-                let cp = layout.checkpoint();
-                if let Some(apart) = instances_apart(layout, budget) {
+                let groups = layout.groups().to_vec();
+                let mut push = |layout: &mut Layout, apart: &[(RectVars, Side, RectVars)]| {
                     for places in final_places(program, info, layout, &r.moved, assigned) {
                         if let Some(sides) =
                             packed(program, budget, info, layout, &r.moved, &places)
@@ -58,12 +58,16 @@ pub fn resolvers(p: &mut Planner, k: usize, size: usize, out: &mut Vec<Resolver>
                                 moved: r.moved.clone(),
                                 sides,
                                 places,
-                                apart: apart.clone(),
+                                apart: apart.to_vec(),
                             });
                         }
                     }
-                }
-                layout.restore(cp);
+                    budget.out_of_time().is_some()
+                };
+                let mut sides = Vec::new();
+                each_arrangement(
+                    layout, info, assigned, &groups, budget, &mut sides, &mut push,
+                );
                 budget.out_of_time().is_some()
             },
         );
@@ -181,24 +185,54 @@ fn choose(
     }
 }
 
-/// Keeps the instances of every group of the layout apart, posting the sides found; `None`
-/// when they cannot be (or the search for sides ran out of its bounds).
-fn instances_apart(
+/// What [`each_arrangement`] asks at each arrangement: true stops there.
+type ArrangementVisit<'v> = dyn FnMut(&mut Layout, &[(RectVars, Side, RectVars)]) -> bool + 'v;
+
+/// Calls `visit` with the layout (the sides posted) and the sides, for each way of keeping
+/// apart the instances of each of `groups`, until it returns true; returns whether it did.
+/// Instances that hold none of the kept objects (`assigned`) are alike: they are taken in the
+/// order of their left edges, so that one arrangement of them stands for its permutations.
+fn each_arrangement(
     layout: &mut Layout,
+    info: &SupportInfo,
+    assigned: &[RectVars],
+    groups: &[crate::model::ConceptId],
     budget: &crate::budget::Budget,
-) -> Option<Vec<(RectVars, Side, RectVars)>> {
-    let mut sides = Vec::new();
-    for g in layout.groups().to_vec() {
-        let rects = layout.places_of(g).to_vec();
-        let Ok(Apart::Found(path)) = keep_apart(layout, &rects, budget) else {
-            return None;
-        };
-        for (i, side, j) in path {
-            layout.separate(rects[i], side, rects[j]).ok()?;
-            sides.push((rects[i], side, rects[j]));
-        }
+    sides: &mut Vec<(RectVars, Side, RectVars)>,
+    visit: &mut ArrangementVisit<'_>,
+) -> bool {
+    let Some((&g, rest)) = groups.split_first() else {
+        return visit(layout, sides);
+    };
+    let rects = layout.places_of(g).to_vec();
+    let cp = layout.checkpoint();
+    // Instance k holds a kept object when some kept sighting's place is its place for the
+    // sighting's concept.
+    let holds = |layout: &Layout, k: usize| {
+        info.sightings.iter().enumerate().any(|(i, s)| {
+            s.group == Some(g) && layout.places_of(s.concept).get(k) == Some(&assigned[i])
+        })
+    };
+    let empty: Vec<usize> = (0..rects.len()).filter(|&k| !holds(layout, k)).collect();
+    let ordered = empty.windows(2).all(|w| {
+        let (a, b) = (rects[w[0]], rects[w[1]]);
+        layout
+            .axis_mut(crate::spatial::layout::Axis::X)
+            .constrain(a.x1, b.x1, Range::at_least(0))
+            .is_ok()
+    });
+    let mut stopped = false;
+    if ordered {
+        let _ = each_apart(layout, &rects, budget, &mut |layout, path| {
+            let mark = sides.len();
+            sides.extend(path.iter().map(|&(i, side, j)| (rects[i], side, rects[j])));
+            stopped = each_arrangement(layout, info, assigned, rest, budget, sides, visit);
+            sides.truncate(mark);
+            stopped
+        });
     }
-    Some(sides)
+    layout.restore(cp);
+    stopped
 }
 
 /// The largest repair support `k` can need.

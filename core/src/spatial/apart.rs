@@ -30,6 +30,12 @@ pub const MAX_OPEN_PAIRS: usize = 256;
 /// it has one); the hardest refutation seen on random tables of 12 objects took 168 k steps.
 pub const MAX_STEPS: u32 = 400_000;
 
+/// A side for each pair: `(i, side, j)`, rectangle `i` on `side` of rectangle `j`.
+pub type Sides = [(usize, Side, usize)];
+
+/// What [`each_apart`] asks at each way it finds: true stops there.
+pub type ApartVisit<'v> = dyn FnMut(&mut Layout, &Sides) -> bool + 'v;
+
 /// What [`keep_apart`] found.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Apart {
@@ -66,6 +72,7 @@ pub fn keep_apart(
         budget,
         steps: 0,
         path: Vec::new(),
+        visit: None,
     };
     let found = search.step();
     let path = std::mem::take(&mut search.path);
@@ -75,6 +82,40 @@ pub fn keep_apart(
         Some(false) => Apart::Impossible,
         None => Apart::Unknown,
     })
+}
+
+/// Calls `visit` with the layout (the sides posted) and the side of every pair, for each way
+/// of keeping every two of `rects` apart, until it returns true: the ways [`keep_apart`]'s
+/// search finds one after the other (its branches partition the layouts, so no way is given
+/// twice). Gives none where the search is beyond its bounds ([`MAX_OPEN_PAIRS`],
+/// [`MAX_STEPS`]). The layout is left as it was.
+pub fn each_apart(
+    layout: &mut Layout,
+    rects: &[RectVars],
+    budget: &Budget,
+    visit: &mut ApartVisit<'_>,
+) -> Result<(), Limit> {
+    let open = (0..rects.len())
+        .flat_map(|i| (i + 1..rects.len()).map(move |j| (i, j)))
+        .filter(|&(i, j)| layout.may_intersect(rects[i], rects[j]))
+        .take(MAX_OPEN_PAIRS + 1)
+        .count();
+    if open > MAX_OPEN_PAIRS {
+        return Ok(());
+    }
+    let cp = layout.checkpoint();
+    let mut search = Search {
+        energy: Energy::new(layout, rects),
+        layout,
+        rects,
+        budget,
+        steps: 0,
+        path: Vec::new(),
+        visit: Some(visit),
+    };
+    let found = search.step();
+    layout.restore(cp);
+    found.map(drop)
 }
 
 /// Whether a choice of sides may keep every two of `rects` apart in `layout` ([`keep_apart`]):
@@ -106,6 +147,8 @@ struct Search<'a> {
     steps: u32,
     /// The sides chosen on the way to this step; once found, the side of every pair.
     path: Vec<(usize, Side, usize)>,
+    /// Called at each way found ([`each_apart`]): true stops there; without, the first stops.
+    visit: Option<&'a mut ApartVisit<'a>>,
 }
 
 impl Search<'_> {
@@ -142,15 +185,21 @@ impl Search<'_> {
         let Some((_, i, j)) = best else {
             // Apart: record the side every pair now lies on (the sides chosen and those the
             // exclusions imply), so that posting them alone keeps everything apart.
-            self.path.clear();
+            let mut all = Vec::new();
             for i in 0..rects.len() {
                 for j in i + 1..rects.len() {
                     if let Some(side) = layout.side_kept(rects[i], rects[j]) {
-                        self.path.push((i, side, j));
+                        all.push((i, side, j));
                     }
                 }
             }
-            return Ok(Some(true));
+            return Ok(Some(match self.visit.as_mut() {
+                None => {
+                    self.path = all;
+                    true
+                }
+                Some(visit) => visit(self.layout, &all),
+            }));
         };
         // A region the rectangles must cover more than the whole of: no choice of sides helps.
         if self.energy.overloaded(layout, rects).is_some() {
