@@ -56,31 +56,10 @@ pub fn keep_apart(
     rects: &[RectVars],
     budget: &Budget,
 ) -> Result<Apart, Limit> {
-    let open = (0..rects.len())
-        .flat_map(|i| (i + 1..rects.len()).map(move |j| (i, j)))
-        .filter(|&(i, j)| layout.may_intersect(rects[i], rects[j]))
-        .take(MAX_OPEN_PAIRS + 1)
-        .count();
-    if open > MAX_OPEN_PAIRS {
-        return Ok(Apart::Unknown);
-    }
-    let cp = layout.checkpoint();
-    let mut search = Search {
-        energy: Energy::new(layout, rects),
-        layout,
-        rects,
-        budget,
-        steps: 0,
-        path: Vec::new(),
-        visit: None,
-    };
-    let found = search.step();
-    let path = std::mem::take(&mut search.path);
-    layout.restore(cp);
-    Ok(match found? {
-        Some(true) => Apart::Found(path),
-        Some(false) => Apart::Impossible,
-        None => Apart::Unknown,
+    Ok(match search(layout, rects, budget, None)? {
+        Some((Some(true), path)) => Apart::Found(path),
+        Some((Some(false), _)) => Apart::Impossible,
+        _ => Apart::Unknown,
     })
 }
 
@@ -95,13 +74,27 @@ pub fn each_apart(
     budget: &Budget,
     visit: &mut ApartVisit<'_>,
 ) -> Result<(), Limit> {
+    search(layout, rects, budget, Some(visit)).map(drop)
+}
+
+/// What the search found (`None`: its steps ran out) and, when found, the side of every pair.
+type Searched = (Option<bool>, Vec<(usize, Side, usize)>);
+
+/// The search of [`keep_apart`] and [`each_apart`]: `None` beyond [`MAX_OPEN_PAIRS`], else
+/// what it found (`None`: the steps ran out) and, when found, the side of every pair.
+fn search<'a>(
+    layout: &'a mut Layout,
+    rects: &'a [RectVars],
+    budget: &'a Budget<'a>,
+    visit: Option<&'a mut ApartVisit<'a>>,
+) -> Result<Option<Searched>, Limit> {
     let open = (0..rects.len())
         .flat_map(|i| (i + 1..rects.len()).map(move |j| (i, j)))
         .filter(|&(i, j)| layout.may_intersect(rects[i], rects[j]))
         .take(MAX_OPEN_PAIRS + 1)
         .count();
     if open > MAX_OPEN_PAIRS {
-        return Ok(());
+        return Ok(None);
     }
     let cp = layout.checkpoint();
     let mut search = Search {
@@ -111,11 +104,12 @@ pub fn each_apart(
         budget,
         steps: 0,
         path: Vec::new(),
-        visit: Some(visit),
+        visit,
     };
     let found = search.step();
-    layout.restore(cp);
-    found.map(drop)
+    let path = std::mem::take(&mut search.path);
+    search.layout.restore(cp);
+    Ok(Some((found?, path)))
 }
 
 /// Whether a choice of sides may keep every two of `rects` apart in `layout` ([`keep_apart`]):
