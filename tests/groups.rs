@@ -89,14 +89,19 @@ fn a_goal_on_a_support_that_holds_no_instance_has_no_place() {
     );
 }
 
+/// [`bad`] on `TABLE_FOR_TWO` and `more`, the error at `needle` in line `line`.
+fn bad_with(test: &str, more: &str, line: u32, needle: &str, phrases: &[&str]) {
+    let (text, line, col) = with(more, line, needle);
+    bad(test, &text, line, col, phrases);
+}
+
 #[test]
 fn a_group_has_no_objects() {
-    let (text, line, col) = with("object s1 : setting\n", 12, "setting");
-    bad(
+    bad_with(
         "group_object",
-        &text,
-        line,
-        col,
+        "object s1 : setting\n",
+        12,
+        "setting",
         &["groups have no objects"],
     );
 }
@@ -110,12 +115,11 @@ fn a_group_has_no_other_flag() {
 #[test]
 fn a_concept_belongs_to_one_group_at_most() {
     let more = "concept bin group\nspatial cup <d, d> bin\n";
-    let (text, line, col) = with(more, 13, "bin");
-    bad(
+    bad_with(
         "group_two",
-        &text,
-        line,
-        col,
+        more,
+        13,
+        "bin",
         &["two groups", "`setting`", "`bin`"],
     );
 }
@@ -123,23 +127,32 @@ fn a_concept_belongs_to_one_group_at_most() {
 #[test]
 fn a_group_belongs_to_no_group() {
     let more = "concept bin group\nspatial bin <d, d> setting\n";
-    let (text, line, col) = with(more, 13, "setting");
-    bad("group_in_group", &text, line, col, &["between two groups"]);
+    bad_with(
+        "group_in_group",
+        more,
+        13,
+        "setting",
+        &["between two groups"],
+    );
 }
 
 #[test]
 fn holds_needs_a_bounded_support() {
     let more = "concept tray support unbounded\nobject tray1 : tray holds 1 setting\n";
-    let (text, line, col) = with(more, 13, "1 setting");
-    bad(
+    bad_with(
         "holds_unbounded",
-        &text,
-        line,
-        col,
+        more,
+        13,
+        "1 setting",
         &["bounded support", "unbounded"],
     );
-    let (text, line, col) = with("object cup1 : cup holds 1 setting\n", 12, "1 setting");
-    bad("holds_not_support", &text, line, col, &["not a support"]);
+    bad_with(
+        "holds_not_support",
+        "object cup1 : cup holds 1 setting\n",
+        12,
+        "1 setting",
+        &["not a support"],
+    );
 }
 
 #[test]
@@ -156,12 +169,11 @@ fn holds_needs_at_least_one_instance_and_a_group() {
 fn a_grouped_object_is_seen_only_where_its_group_is_held() {
     let more = "object side1 : table at [0,50] x [0,50]\nobject cup1 : cup\n\
                 fluent c: on(cup1, side1) [[0,0],[1,inf)] at [1,6] x [1,6]\n";
-    let (text, line, col) = with(more, 14, "fluent");
-    bad(
+    bad_with(
         "group_seen_elsewhere",
-        &text,
-        line,
-        col,
+        more,
+        14,
+        "fluent",
         &["holds no `setting`", "holds K setting"],
     );
 }
