@@ -7,8 +7,6 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
 
-use crate::temporal::stn::MAX_POINTS;
-
 /// Which limit ended a run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Limit {
@@ -50,6 +48,10 @@ impl std::fmt::Display for Limit {
         }
     }
 }
+
+/// The most time points a planning run's network holds (about 4 000 fluents): a problem that
+/// needs more is refused before anything is built.
+pub const MAX_POINTS: usize = 8192;
 
 /// How many points the search keeps in reserve below [`MAX_POINTS`]: one step adds at most
 /// one operator's fluents (two points each), far fewer than this.

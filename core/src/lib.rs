@@ -8,9 +8,13 @@
 //! - [`lang::read`] turns `.spl` sources into a checked [`model::Program`] (errors carry file,
 //!   line, column and the span's length, and a "did you mean" hint for a misspelt name:
 //!   [`lang::LangError`]);
-//! - [`temporal::stn::Stn`], the simple temporal network every reasoner shares: incremental
-//!   all-pairs propagation, O(1) bounds and distances, trail undo to any [`temporal::stn::Checkpoint`];
-//!   [`temporal::allen`] reduces Allen's relations (with bounds, and convex sets) to it;
+//! - [`temporal::sparse::SparseStn`], the simple temporal network every reasoner shares:
+//!   bounds propagated from each new edge, memory linear in what is posted, pairwise
+//!   distances answered from the bounds, witness solutions, remembered answers or a bounded
+//!   search, and trail undo to any [`temporal::sparse::Checkpoint`] ([`temporal::stn::Stn`],
+//!   all pairs kept, serves the world model's small networks and as a second reference in
+//!   tests); [`temporal::allen`] reduces Allen's relations (with bounds, and convex sets) to
+//!   them;
 //! - [`spatial::layout::Layout`], the ARA+ network of one bounded support (one STN per axis, a
 //!   place per concept), with [`spatial::repair`] (which objects to re-place) and
 //!   [`spatial::placement`] (the most-centred placement);

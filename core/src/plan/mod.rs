@@ -354,8 +354,8 @@ impl<'p> Planner<'p> {
         use SetupError::Inconsistent;
         // Two points per fluent and goal, the origin, and room for the search.
         let points = 1 + 2 * (program.fluents.len() + program.goals.len());
-        // Its matrices take 8 bytes per pair of points.
-        if let Some(limit) = budget.exceeded(points, points.saturating_mul(points) * 8) {
+        // The network takes some hundred bytes per point, its edges and trail aside.
+        if let Some(limit) = budget.exceeded(points, points.saturating_mul(128)) {
             return Err(SetupError::Stopped(limit));
         }
         let stopped = |b: &Budget| {
@@ -714,10 +714,10 @@ mod tests {
 
     #[test]
     fn the_memory_limit_holds_in_set_up() {
-        // 1000 fluents need a 2001-point matrix (32 MB): refused under 16 MiB before it is
-        // allocated.
+        // 1000 fluents need a 2001-point network (some 250 KB): refused under 64 KiB before
+        // it is built.
         let small = Options {
-            memory: Some(16 << 20),
+            memory: Some(64 << 10),
             ..Options::default()
         };
         let report = plan(&plain_fluents(1000), &small);

@@ -10,7 +10,8 @@ use super::reason::{Levels, Reasons};
 use crate::model::{GroundAtom, ObjectId, OperatorId, Program, ResourceId};
 use crate::spatial::layout::{Layout, LayoutCheckpoint, RectVars, Side};
 use crate::temporal::allen::Range;
-use crate::temporal::stn::{Cause, Checkpoint, Inconsistent, Stn, TimePoint};
+use crate::temporal::sparse::{Checkpoint, SparseStn};
+use crate::temporal::stn::{Cause, Inconsistent, TimePoint};
 
 /// A node of the network: a fluent or an action, by index.
 pub type NodeId = u32;
@@ -191,7 +192,7 @@ pub struct Mark {
 #[derive(Clone, Debug)]
 pub struct Network {
     /// Time.
-    pub stn: Stn,
+    pub stn: SparseStn,
     /// Fluents and actions.
     pub nodes: Vec<Node>,
     /// Resource instances.
@@ -215,12 +216,11 @@ impl Network {
     /// An empty network for `program`, with the given supports.
     pub fn new(program: &Program, supports: Vec<SupportNet>, flags: usize) -> Network {
         Network {
-            // Room for the problem's fluents (two points each) and some actions: the matrix
-            // grows by doubling when a search needs more.
-            stn: Stn::with_capacity(
+            // Room for the problem's fluents (two points each) and some actions.
+            stn: SparseStn::with_capacity(
                 program.horizon,
                 (1 + 4 * (program.fluents.len() + program.goals.len() + 8))
-                    .min(crate::temporal::stn::MAX_POINTS),
+                    .min(crate::budget::MAX_POINTS),
             ),
             nodes: Vec::new(),
             instances: Vec::new(),
@@ -350,9 +350,6 @@ impl Network {
         let (as_, ae, bs, be) = (a.start, a.end, b.start, b.end);
         self.stn.constrain(as_, bs, Range::exact(0))?;
         self.stn.constrain(ae, be, Range::exact(0))?;
-        // The alias's points now equal the target's and are never read again.
-        self.stn.freeze(as_, bs);
-        self.stn.freeze(ae, be);
         self.nodes[n as usize].alias = Some(target);
         self.nodes[n as usize].alias_cause = self.stn.cause();
         self.trail.push(Undo::Alias(n));
@@ -505,8 +502,8 @@ impl Network {
     }
 
     /// The room `a` before `b` (a ends no later than b starts) would leave: the longest
-    /// `b.start - a.end` may be, exactly ([`crate::temporal::stn::Stn::room`]). Negative:
-    /// impossible.
+    /// `b.start - a.end` may be as the bounds tell it ([`SparseStn::room`]:
+    /// `ub(b.start) − lb(a.end)`, the slack of Cesta, Oddi and Smith). Negative: impossible.
     ///
     /// Nothing comes after a fluent that must last to the horizon: `b` would be an instant at
     /// the horizon, holding for no time at all, so that order is no way out of a conflict.

@@ -43,6 +43,10 @@ pub trait UnderTest {
     fn set_cause(&mut self, c: Cause);
     /// The causes on a shortest path from `x` to `y`.
     fn explain(&self, x: TimePoint, y: TimePoint, f: &mut dyn FnMut(Cause)) -> bool;
+    /// Whether the network's own invariants hold (the sparse network's witnesses).
+    fn invariants_hold(&self) -> bool {
+        true
+    }
     /// Makes `p` (equal to `q` already) frozen, if the network can: whether it did.
     fn freeze(&mut self, _p: TimePoint, _q: TimePoint) -> bool {
         false
@@ -50,9 +54,14 @@ pub trait UnderTest {
 }
 
 macro_rules! under_test {
-    ($net:ty, $mark:ty $(, $freeze:ident)?) => {
+    ($net:ty, $mark:ty $(, freeze = $freeze:ident)? $(, check = $check:ident)?) => {
         impl UnderTest for $net {
             type Mark = $mark;
+            $(
+                fn invariants_hold(&self) -> bool {
+                    <$net>::$check(self)
+                }
+            )?
             $(
                 fn freeze(&mut self, p: TimePoint, q: TimePoint) -> bool {
                     <$net>::$freeze(self, p, q);
@@ -107,8 +116,8 @@ macro_rules! under_test {
     };
 }
 
-under_test!(Stn, stn::Checkpoint, freeze);
-under_test!(SparseStn, sparse::Checkpoint);
+under_test!(Stn, stn::Checkpoint, freeze = freeze);
+under_test!(SparseStn, sparse::Checkpoint, check = witnesses_hold);
 
 /// The reference: Floyd–Warshall from scratch over every constraint posted so far (point 0
 /// the origin, every point in `[0, h]`); `None` when they are inconsistent.
@@ -207,6 +216,7 @@ pub fn matches_floyd_warshall<N: UnderTest>(n0: usize, script: &[Op]) -> Result<
             }
         }
         prop_assert_eq!(stn.len(), n);
+        prop_assert!(stn.invariants_hold());
         let Some(reference) = floyd_warshall(n, h, &edges) else {
             return Err(TestCaseError::fail(
                 "the reference found the kept edges inconsistent",

@@ -9,16 +9,21 @@
 //! the propagation coming back to `u` or a point's bounds crossing. A refused constraint
 //! leaves nothing behind.
 //!
-//! Pairwise distances, which the resolvers ask about for a few pairs at a time, are answered
-//! on demand by a bounded search: Dijkstra on costs reduced by the earliest-time solution (so
-//! every reduced cost is ≥ 0), pruned by the lower bounds on distances that the earliest and
-//! the latest solutions give. [`SparseStn::distance_at_most`] answers "is `d(x, y) ≤ k`?" and usually
-//! without any search at all, from the bounds alone.
+//! Pairwise questions ("is `d(x, y) ≤ k`?", which the search asks about every pair that may
+//! conflict at every node) are answered, cheapest first, by:
+//! - the bounds: the path through the origin gives `d(x, y) ≤ ub(y) − lb(x)`, and every
+//!   solution gives a lower bound on `d(x, y)`, the earliest and the latest among them;
+//! - a few more solutions kept as witnesses ([`WITNESSES`]): each new constraint moves their
+//!   points only as far as it must, so points that nothing relates stay apart in them;
+//! - the answer found before, while the edges it saw are all still there and no edge posted
+//!   since can open a path short enough ([`Memo`]);
+//! - and last a bounded search: Dijkstra on costs reduced by the earliest-time solution (so
+//!   every reduced cost is ≥ 0), pruned by the lower bounds the latest solution gives.
 //!
 //! Memory follows what is posted: a few words per point and per edge, never a matrix.
-//! [`SparseStn::restore`] pops the trail back to a [`Checkpoint`]: undo costs what the changes cost.
-//! Time points are dense `u32` ids; point 0 is the origin, and every point lies in
-//! `[0, horizon]`, so every distance fits an `i32`.
+//! [`SparseStn::restore`] pops the trail back to a [`Checkpoint`]: undo costs what the changes
+//! cost, and undoes the witnesses with the rest. Time points are dense `u32` ids; point 0 is
+//! the origin, and every point lies in `[0, horizon]`, so every distance fits an `i32`.
 
 use std::cell::RefCell;
 use std::cmp::Reverse;
@@ -42,6 +47,8 @@ struct Edge {
     w: i32,
     next_out: u32,
     next_in: u32,
+    /// Unique over the network's life (see [`Memo`]).
+    serial: u64,
 }
 
 /// Which bounds a propagation tightens: upper bounds along out-edges, or lower bounds along
@@ -59,8 +66,27 @@ enum Entry {
     Upper(u32, i32),
     EdgeAdded,
     PointAdded,
-    /// A constraint recorded for [`SparseStn::explain`].
-    Posted,
+    /// A constraint recorded for [`SparseStn::explain`], out of this point.
+    Posted(u32),
+    /// A point's place in the witness solutions was this.
+    Witness(u32, [i32; WITNESSES]),
+}
+
+/// How many solutions the network keeps besides its two extreme ones (earliest and latest).
+/// Each is a schedule of every point that satisfies every constraint, so the difference it
+/// gives between two points is a lower bound on their distance: a witness where `y` is more
+/// than `k` after `x` answers "is `d(x, y) ≤ k`?" with no at once. Points start at
+/// scattered places in their range, so points nothing relates tend to lie apart.
+const WITNESSES: usize = 4;
+
+/// Where a new point `p` with room `[0, hi]` starts in witness `i`: a hash of both, spread
+/// over the room.
+fn scattered(p: u32, i: usize, hi: i32) -> i32 {
+    let mut z = (u64::from(p) << 8 | i as u64).wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^= z >> 31;
+    (z % (hi.max(0) as u64 + 1)) as i32
 }
 
 /// Scratch space of the distance searches, kept between calls so they allocate nothing.
@@ -112,16 +138,21 @@ impl Search {
 /// Reused space of [`SparseStn::explain`]'s search.
 #[derive(Clone, Debug, Default)]
 struct ExplainScratch {
-    /// Out-lists of what was posted: `first[p]..first[p + 1]` into `order`.
-    first: Vec<usize>,
-    fill: Vec<usize>,
-    order: Vec<usize>,
-    dist: Vec<i64>,
-    /// Per point: the posted constraint it was reached by (`usize::MAX`: a bound of the
+    search: Search,
+    /// Per point reached: the posted constraint it was reached by ([`NONE`]: a bound of the
     /// problem's own), and from where.
-    via: Vec<(usize, u32)>,
-    queued: Vec<bool>,
-    queue: VecDeque<u32>,
+    via: Vec<(u32, u32)>,
+}
+
+/// A constraint recorded for [`SparseStn::explain`]: `t(to) − t(from) ≤ w`, linked into
+/// its tail's list.
+#[derive(Clone, Copy, Debug)]
+struct Posted {
+    to: u32,
+    w: i32,
+    cause: Cause,
+    /// The tail's previous constraint, or [`NONE`].
+    next: u32,
 }
 
 /// A simple temporal network with incremental bounds propagation and trail-based undo.
@@ -142,20 +173,29 @@ pub struct SparseStn {
     search: RefCell<Search>,
     /// Scratch of [`SparseStn::explain`], kept between calls so it allocates nothing.
     explaining: RefCell<ExplainScratch>,
-    /// Answers of [`SparseStn::distance_at_most`] searches since the last change, by pair.
+    /// Per point: its time in each witness solution (see [`WITNESSES`]).
+    witness: Vec<[i32; WITNESSES]>,
+    /// Answers of [`SparseStn::distance_at_most`] searches, by pair.
     memo: RefCell<Memo>,
-    /// Bumped at every change, which invalidates the memo at once.
-    version: u32,
+    /// The serial the next edge gets.
+    next_serial: u64,
     /// Every edge posted that changed something (bounds included: from or to the origin),
     /// with its cause, for [`SparseStn::explain`].
-    posted: Vec<(u32, u32, i32, Cause)>,
+    posted: Vec<Posted>,
+    /// Per point: its last constraint in `posted`, or [`NONE`].
+    posted_head: Vec<u32>,
     /// What the edges posted now are caused by.
     cause: Cause,
 }
 
-/// A direct-mapped cache of search answers: the search layer of a node asks about the same
-/// pairs many times (every critical set a pair belongs to, then its resolvers), and the
-/// network does not change in between.
+/// A direct-mapped cache of search answers, kept across changes.
+///
+/// An answer is a property of the edges alone (the bounds only prune the search), and the
+/// edges are a stack: each is given a serial number never used again, so the serial of the
+/// last edge an answer saw tells whether every edge it saw is still there. A path found
+/// stays a path while they are. "No path" is checked again against each edge posted since:
+/// a new path through `u → v` would be at least `d(x, u) + w + d(v, y)`, which the bounds
+/// bound from below; when that exceeds `k` for every new edge, the answer stands.
 #[derive(Clone, Debug)]
 struct Memo {
     slots: Vec<MemoSlot>,
@@ -166,35 +206,43 @@ struct MemoSlot {
     x: u32,
     y: u32,
     k: i64,
-    /// `version + 1` when filled (0: empty).
-    stamp: u32,
+    /// How many edges there were when the answer was found or last confirmed (0: none).
+    edges: u32,
+    /// The serial of the last of them (0 with no edges; serials start at 1).
+    serial: u64,
+    /// How many points there were: a point made since has no edge the answer saw.
+    points: u32,
+    /// Filled at all.
+    filled: bool,
     answer: bool,
 }
 
-const MEMO_BITS: u32 = 12;
+/// The memo's size: `2^bits` slots, from 256 up to 65 536 as the network grows (16 slots
+/// per point).
+const MEMO_BITS: std::ops::RangeInclusive<u32> = 8..=16;
+
+/// How many edges posted since an answer are checked before searching again instead.
+const RECHECK: usize = 48;
 
 impl Memo {
-    fn slot(x: u32, y: u32, k: i64) -> usize {
-        let h = (u64::from(x) << 32 | u64::from(y)) ^ (k as u64).rotate_left(17);
-        (h.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> (64 - MEMO_BITS)) as usize
-    }
-
-    fn get(&self, version: u32, x: u32, y: u32, k: i64) -> Option<bool> {
-        let s = self.slots.get(Memo::slot(x, y, k))?;
-        (s.stamp == version.wrapping_add(1) && s.x == x && s.y == y && s.k == k).then_some(s.answer)
-    }
-
-    fn put(&mut self, version: u32, x: u32, y: u32, k: i64, answer: bool) {
+    /// The slot of a question, if the memo has any.
+    fn slot(&mut self, x: u32, y: u32, k: i64) -> Option<&mut MemoSlot> {
+        let bits = self.slots.len().trailing_zeros();
         if self.slots.is_empty() {
-            self.slots = vec![MemoSlot::default(); 1 << MEMO_BITS];
+            return None;
         }
-        self.slots[Memo::slot(x, y, k)] = MemoSlot {
-            x,
-            y,
-            k,
-            stamp: version.wrapping_add(1),
-            answer,
-        };
+        let h = (u64::from(x) << 32 | u64::from(y)) ^ (k as u64).rotate_left(17);
+        let i = (h.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> (64 - bits)) as usize;
+        self.slots.get_mut(i)
+    }
+
+    /// Makes room for a network of `points` points (forgetting every answer when it grows).
+    fn fit(&mut self, points: usize) {
+        let want = (usize::BITS - (16 * points).leading_zeros())
+            .clamp(*MEMO_BITS.start(), *MEMO_BITS.end());
+        if self.slots.len() < 1 << want {
+            self.slots = vec![MemoSlot::default(); 1 << want];
+        }
     }
 }
 
@@ -220,8 +268,10 @@ impl SparseStn {
             search: RefCell::new(Search::default()),
             explaining: RefCell::new(ExplainScratch::default()),
             memo: RefCell::new(Memo { slots: Vec::new() }),
-            version: 0,
+            next_serial: 1,
             posted: Vec::new(),
+            posted_head: Vec::with_capacity(points),
+            witness: Vec::with_capacity(points),
             cause: Cause::ROOT,
         };
         stn.push_point(0);
@@ -234,6 +284,9 @@ impl SparseStn {
         self.ub.push(ub);
         self.out_head.push(NONE);
         self.in_head.push(NONE);
+        self.posted_head.push(NONE);
+        self.witness
+            .push(std::array::from_fn(|i| scattered(p, i, ub)));
         self.queued.push(false);
         TimePoint(p)
     }
@@ -278,7 +331,6 @@ impl SparseStn {
     /// A new point in `[0, horizon]`, unrelated to the others.
     pub fn add_point(&mut self) -> TimePoint {
         let p = self.push_point(self.horizon);
-        self.version = self.version.wrapping_add(1);
         self.trail.push(Entry::PointAdded);
         p
     }
@@ -290,28 +342,30 @@ impl SparseStn {
 
     /// Undoes every change since `cp`, points added included.
     pub fn restore(&mut self, cp: Checkpoint) {
-        if self.trail.len() > cp.0 {
-            self.version = self.version.wrapping_add(1);
-        }
         while self.trail.len() > cp.0 {
             let Some(e) = self.trail.pop() else { break };
             match e {
                 Entry::Lower(p, old) => self.lb[p as usize] = old,
                 Entry::Upper(p, old) => self.ub[p as usize] = old,
+                Entry::Witness(p, old) => self.witness[p as usize] = old,
                 Entry::EdgeAdded => {
                     if let Some(e) = self.edges.pop() {
                         self.out_head[e.from as usize] = e.next_out;
                         self.in_head[e.to as usize] = e.next_in;
                     }
                 }
-                Entry::Posted => {
-                    self.posted.pop();
+                Entry::Posted(from) => {
+                    if let Some(c) = self.posted.pop() {
+                        self.posted_head[from as usize] = c.next;
+                    }
                 }
                 Entry::PointAdded => {
                     self.lb.pop();
                     self.ub.pop();
                     self.out_head.pop();
                     self.in_head.pop();
+                    self.posted_head.pop();
+                    self.witness.pop();
                     self.queued.pop();
                 }
             }
@@ -323,85 +377,66 @@ impl SparseStn {
         self.cause = c;
     }
 
+    /// The cause recorded with constraints posted now.
+    pub fn cause(&self) -> Cause {
+        self.cause
+    }
+
     /// Why `t(y) − t(x) ≤ d(x, y)`: calls `f` with the cause of every constraint on a
-    /// shortest path from `x` to `y` (found by a label-correcting search over what was
-    /// posted; the points' `[0, horizon]` bounds are the problem's own). Returns `false` when
-    /// `y` cannot be reached.
+    /// shortest path from `x` to `y` (found by Dijkstra over what was posted, on costs
+    /// reduced by the earliest solution, which every posted constraint satisfies; the points'
+    /// `[0, horizon]` bounds are the problem's own). Returns `false` when `y` cannot be
+    /// reached.
     pub fn explain(&self, x: TimePoint, y: TimePoint, f: &mut dyn FnMut(Cause)) -> bool {
         let n = self.lb.len();
         let h = i64::from(self.horizon);
         let mut scratch = self.explaining.borrow_mut();
-        let ExplainScratch {
-            first,
-            fill,
-            order,
-            dist,
-            via,
-            queued,
-            queue,
-        } = &mut *scratch;
-        first.clear();
-        first.resize(n + 1, 0);
-        for &(u, _, _, _) in &self.posted {
-            first[u as usize + 1] += 1;
+        let ExplainScratch { search, via } = &mut *scratch;
+        search.begin(n);
+        if via.len() < n {
+            via.resize(n, (NONE, NONE));
         }
-        for p in 0..n {
-            first[p + 1] += first[p];
-        }
-        fill.clear();
-        fill.extend_from_slice(first);
-        order.clear();
-        order.resize(self.posted.len(), 0);
-        for (i, &(u, _, _, _)) in self.posted.iter().enumerate() {
-            order[fill[u as usize]] = i;
-            fill[u as usize] += 1;
-        }
-        const FAR: i64 = i64::MAX / 4;
-        dist.clear();
-        dist.resize(n, FAR);
-        via.clear();
-        via.resize(n, (usize::MAX, 0));
-        queued.clear();
-        queued.resize(n, false);
-        queue.clear();
-        dist[x.0 as usize] = 0;
-        queue.push_back(x.0);
-        queued[x.0 as usize] = true;
-        while let Some(a) = queue.pop_front() {
-            queued[a as usize] = false;
-            let da = dist[a as usize];
-            let mut relax = |b: u32, w: i64, by: usize| {
-                if da + w < dist[b as usize] {
-                    dist[b as usize] = da + w;
+        let lb = |p: u32| i64::from(self.lb[p as usize]);
+        search.relax(x.0, 0);
+        via[x.0 as usize] = (NONE, NONE);
+        let mut found = false;
+        while let Some(Reverse((key, _, a))) = search.heap.pop() {
+            if search.get(a).is_some_and(|d| d < key) {
+                continue; // stale
+            }
+            if a == y.0 {
+                found = true;
+                break;
+            }
+            let mut relax = |b: u32, w: i64, by: u32| {
+                if search.relax(b, key + w + lb(a) - lb(b)) {
                     via[b as usize] = (by, a);
-                    if !queued[b as usize] {
-                        queued[b as usize] = true;
-                        queue.push_back(b);
-                    }
                 }
             };
-            for &i in &order[first[a as usize]..first[a as usize + 1]] {
-                let (_, b, w, _) = self.posted[i];
-                relax(b, i64::from(w), i);
+            let mut c = self.posted_head[a as usize];
+            while c != NONE {
+                let Posted { to, w, next, .. } = self.posted[c as usize];
+                relax(to, i64::from(w), c);
+                c = next;
             }
             // The problem's own bounds: every point in [0, horizon].
             if a == 0 {
                 for b in 1..n as u32 {
-                    relax(b, h, usize::MAX);
+                    relax(b, h, NONE);
                 }
             } else {
-                relax(0, 0, usize::MAX);
+                relax(0, 0, NONE);
             }
         }
-        if dist[y.0 as usize] >= FAR {
+        if !found {
             return false;
         }
         let mut p = y.0;
         let mut steps = 0;
         while p != x.0 && steps <= n {
             let (by, from) = via[p as usize];
-            if by != usize::MAX {
-                f(self.posted[by].3);
+            if by != NONE {
+                f(self.posted[by as usize].cause);
             }
             p = from;
             steps += 1;
@@ -450,7 +485,7 @@ impl SparseStn {
         self.constrain(TimePoint::ORIGIN, p, range)
     }
 
-    /// Posts `t(v) − t(u) ≤ w` and propagates it to every bound it moves. Refused (with the
+    /// Posts `t(v) − t(u) ≤ w` and propagates it to every bound it moves (and the witnesses). Refused (with the
     /// network unchanged) when it closes a negative cycle.
     pub fn add_edge(&mut self, u: TimePoint, v: TimePoint, w: i64) -> Result<(), Inconsistent> {
         let refuse = Inconsistent {
@@ -473,8 +508,14 @@ impl SparseStn {
         }
         let w = w as i32;
         let cp = self.checkpoint();
-        self.posted.push((u.0, v.0, w, self.cause));
-        self.trail.push(Entry::Posted);
+        self.posted.push(Posted {
+            to: v.0,
+            w,
+            cause: self.cause,
+            next: self.posted_head[u.0 as usize],
+        });
+        self.posted_head[u.0 as usize] = (self.posted.len() - 1) as u32;
+        self.trail.push(Entry::Posted(u.0));
         let ok = if u == TimePoint::ORIGIN {
             self.tighten_upper(v.0, w, NONE)
         } else if v == TimePoint::ORIGIN {
@@ -487,11 +528,12 @@ impl SparseStn {
                 w,
                 next_out: self.out_head[u.0 as usize],
                 next_in: self.in_head[v.0 as usize],
+                serial: self.next_serial,
             });
+            self.next_serial += 1;
             self.out_head[u.0 as usize] = e;
             self.in_head[v.0 as usize] = e;
             self.trail.push(Entry::EdgeAdded);
-            self.version = self.version.wrapping_add(1);
             self.ub[u.0 as usize].checked_add(w).is_some_and(|cand| {
                 cand >= self.ub[v.0 as usize] || self.tighten_upper(v.0, cand, u.0)
             }) && self.lb[v.0 as usize].checked_sub(w).is_some_and(|cand| {
@@ -499,6 +541,7 @@ impl SparseStn {
             })
         };
         if ok {
+            self.repair_witnesses(cp.0, v.0);
             Ok(())
         } else {
             self.restore(cp);
@@ -506,14 +549,89 @@ impl SparseStn {
         }
     }
 
+    /// Brings the witness solutions back to solutions after a constraint was posted: every
+    /// point whose bounds moved (the trail since `from`) is put back in its bounds, and then
+    /// points are moved earlier, never later, until every edge holds again (into `head`, the
+    /// new edge's head, and out of every point moved earlier). Moving earlier never passes a
+    /// point's earliest time, which is itself a solution, so this always ends with a solution.
+    fn repair_witnesses(&mut self, from: usize, head: u32) {
+        let end = self.trail.len();
+        self.queue.clear();
+        for t in from..end {
+            let p = match self.trail[t] {
+                Entry::Lower(p, _) | Entry::Upper(p, _) => p,
+                _ => continue,
+            };
+            let (lo, hi) = (self.lb[p as usize], self.ub[p as usize]);
+            let old = self.witness[p as usize];
+            let new = old.map(|t| t.clamp(lo, hi));
+            if new != old {
+                self.trail.push(Entry::Witness(p, old));
+                self.witness[p as usize] = new;
+            }
+            if !self.queued[p as usize] {
+                self.queued[p as usize] = true;
+                self.queue.push_back(p);
+            }
+        }
+        if head != 0 && !self.queued[head as usize] {
+            self.queued[head as usize] = true;
+            self.queue.push_back(head);
+        }
+        // First every queued point against its in-edges, then whatever moves along out-edges.
+        let mut pending = self.queue.len();
+        while let Some(p) = self.queue.pop_front() {
+            self.queued[p as usize] = false;
+            if pending > 0 {
+                pending -= 1;
+                let mut best = self.witness[p as usize];
+                let mut e = self.in_head[p as usize];
+                while e != NONE {
+                    let Edge {
+                        from, w, next_in, ..
+                    } = self.edges[e as usize];
+                    let tail = self.witness[from as usize];
+                    for i in 0..WITNESSES {
+                        best[i] = best[i].min(tail[i].saturating_add(w));
+                    }
+                    e = next_in;
+                }
+                let old = self.witness[p as usize];
+                if best != old {
+                    self.trail.push(Entry::Witness(p, old));
+                    self.witness[p as usize] = best;
+                }
+            }
+            let at = self.witness[p as usize];
+            let mut e = self.out_head[p as usize];
+            while e != NONE {
+                let Edge {
+                    to, w, next_out, ..
+                } = self.edges[e as usize];
+                e = next_out;
+                let old = self.witness[to as usize];
+                let mut new = old;
+                for i in 0..WITNESSES {
+                    new[i] = new[i].min(at[i].saturating_add(w));
+                }
+                if new != old {
+                    self.trail.push(Entry::Witness(to, old));
+                    self.witness[to as usize] = new;
+                    if !self.queued[to as usize] {
+                        self.queued[to as usize] = true;
+                        self.queue.push_back(to);
+                    }
+                }
+            }
+        }
+    }
+
     fn set_upper(&mut self, p: u32, value: i32) {
-        self.version = self.version.wrapping_add(1);
         self.trail.push(Entry::Upper(p, self.ub[p as usize]));
         self.ub[p as usize] = value;
     }
 
     fn set_lower(&mut self, p: u32, value: i32) {
-        self.version = self.version.wrapping_add(1);
         self.trail.push(Entry::Lower(p, self.lb[p as usize]));
         self.lb[p as usize] = value;
     }
@@ -646,15 +764,100 @@ impl SparseStn {
         if x == TimePoint::ORIGIN || y == TimePoint::ORIGIN {
             return false; // the bounds are exact there
         }
-        if let Some(answer) = self.memo.borrow().get(self.version, x.0, y.0, k) {
+        let (wx, wy) = (&self.witness[x.0 as usize], &self.witness[y.0 as usize]);
+        if (0..WITNESSES).any(|i| i64::from(wy[i] - wx[i]) > k) {
+            return false;
+        }
+        if let Some(answer) = self.remembered(x.0, y.0, k) {
             return answer;
         }
         let limit = k + self.lower(x) - self.lower(y);
         let answer = self.reduced_search(x, y, limit).is_some();
-        self.memo
-            .borrow_mut()
-            .put(self.version, x.0, y.0, k, answer);
+        self.remember(x.0, y.0, k, answer);
         answer
+    }
+
+    /// How many edges there are and the serial of the last (0 with none).
+    fn edge_top(&self) -> (u32, u64) {
+        let n = self.edges.len();
+        (n as u32, self.edges.last().map_or(0, |e| e.serial))
+    }
+
+    /// A lower bound on `d(p, q)` from the two extreme solutions.
+    #[inline]
+    fn at_least(&self, p: u32, q: u32) -> i64 {
+        if p == q {
+            return 0;
+        }
+        let (p, q) = (p as usize, q as usize);
+        let (wp, wq) = (&self.witness[p], &self.witness[q]);
+        let mut best = (self.lb[q] - self.lb[p]).max(self.ub[q] - self.ub[p]);
+        for i in 0..WITNESSES {
+            best = best.max(wq[i] - wp[i]);
+        }
+        i64::from(best)
+    }
+
+    /// The cached answer to "is `d(x, y) ≤ k`?", if it still holds (see [`Memo`]).
+    fn remembered(&self, x: u32, y: u32, k: i64) -> Option<bool> {
+        let mut memo = self.memo.borrow_mut();
+        let slot = memo.slot(x, y, k)?;
+        if !slot.filled || slot.x != x || slot.y != y || slot.k != k {
+            return None;
+        }
+        let seen = slot.edges as usize;
+        let intact =
+            seen <= self.edges.len() && (seen == 0 || self.edges[seen - 1].serial == slot.serial);
+        if !intact {
+            return None;
+        }
+        if slot.answer {
+            return Some(true);
+        }
+        // A new path from x leaves the edges seen by a new one out of a point that was there
+        // (no edge seen touches a newer point); if that new edge goes to a new point, the
+        // path comes back to the old ones (y among them) by a new edge too.
+        let new = &self.edges[seen..];
+        let old = slot.points;
+        let opens = |e: &Edge| {
+            if e.from >= old {
+                return false;
+            }
+            let to_e = self.at_least(x, e.from) + i64::from(e.w);
+            if e.to < old {
+                return to_e + self.at_least(e.to, y) <= k;
+            }
+            new.iter().any(|c| {
+                c.from >= old
+                    && c.to < old
+                    && to_e + self.at_least(e.to, c.from) + i64::from(c.w) + self.at_least(c.to, y)
+                        <= k
+            })
+        };
+        if new.len() > RECHECK || new.iter().any(opens) {
+            return None;
+        }
+        (slot.edges, slot.serial) = self.edge_top();
+        slot.points = self.lb.len() as u32;
+        Some(false)
+    }
+
+    fn remember(&self, x: u32, y: u32, k: i64, answer: bool) {
+        let (edges, serial) = self.edge_top();
+        let mut memo = self.memo.borrow_mut();
+        memo.fit(self.lb.len());
+        if let Some(slot) = memo.slot(x, y, k) {
+            *slot = MemoSlot {
+                x,
+                y,
+                k,
+                edges,
+                serial,
+                points: self.lb.len() as u32,
+                filled: true,
+                answer,
+            };
+        }
     }
 
     /// The room left for `t(y) − t(x)`, as the search ranks its choices by: `None` when
@@ -708,6 +911,32 @@ impl SparseStn {
             }
         }
         None
+    }
+
+    /// The bytes its points, edges and undo trail use.
+    pub fn bytes(&self) -> usize {
+        use std::mem::size_of;
+        self.lb.len() * (5 * size_of::<u32>() + 1 + size_of::<[i32; WITNESSES]>())
+            + self.edges.len() * size_of::<Edge>()
+            + self.trail.len() * size_of::<Entry>()
+            + self.posted.len() * size_of::<Posted>()
+            + self.memo.borrow().slots.len() * size_of::<MemoSlot>()
+    }
+
+    /// Whether every witness is a solution: within every point's bounds and along every
+    /// edge (for tests).
+    #[cfg(test)]
+    pub(crate) fn witnesses_hold(&self) -> bool {
+        let within = (0..self.lb.len()).all(|p| {
+            self.witness[p]
+                .iter()
+                .all(|&t| (self.lb[p]..=self.ub[p]).contains(&t))
+        });
+        let along = self.edges.iter().all(|e| {
+            let (a, b) = (self.witness[e.from as usize], self.witness[e.to as usize]);
+            (0..WITNESSES).all(|i| b[i] - a[i] <= e.w)
+        });
+        within && along && self.witness[0] == [0; WITNESSES]
     }
 
     /// The earliest-time solution: every point at its lower bound (a solution of any
