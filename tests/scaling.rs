@@ -83,7 +83,7 @@ fn the_crowded_row_shifts_one_side_to_make_room() {
 #[test]
 fn a_search_that_outgrows_its_memory_limit_stops_there() {
     let test = "scaling_memory";
-    let file = util::write_spl(test, "family.spl", &scaling_family::problem(32, 1));
+    let file = util::write_spl(test, "family.spl", &scaling_family::problem(64, 1));
     let files = vec![file];
     // Set-up fits in 1 MiB, the search does not: exit 3, the reason named.
     let run = util::spatula_on("plan", &files, &["--json", "--memory-mib", "1"]);

@@ -14,15 +14,17 @@
 //! - the bounds: the path through the origin gives `d(x, y) ≤ ub(y) − lb(x)`, and every
 //!   solution gives a lower bound on `d(x, y)`, the earliest and the latest among them;
 //! - a few more solutions kept as witnesses ([`WITNESSES`]): each new constraint moves their
-//!   points only as far as it must, so points that nothing relates stay apart in them;
+//!   points only as far as it must, and one at a time they are scattered afresh, so points
+//!   that nothing relates lie apart in them;
 //! - the answer found before, while the edges it saw are all still there and no edge posted
 //!   since can open a path short enough ([`Memo`]);
 //! - and last a bounded search: Dijkstra on costs reduced by the earliest-time solution (so
-//!   every reduced cost is ≥ 0), pruned by the lower bounds the latest solution gives.
+//!   every reduced cost is ≥ 0), pruned by the lower bounds every kept solution gives.
 //!
 //! Memory follows what is posted: a few words per point and per edge, never a matrix.
 //! [`SparseStn::restore`] pops the trail back to a [`Checkpoint`]: undo costs what the changes
-//! cost, and undoes the witnesses with the rest. Time points are dense `u32` ids; point 0 is
+//! cost. The witnesses are not on the trail: taking constraints away leaves every solution
+//! one. Time points are dense `u32` ids; point 0 is
 //! the origin, and every point lies in `[0, horizon]`, so every distance fits an `i32`.
 
 use std::cell::RefCell;
@@ -68,8 +70,6 @@ enum Entry {
     PointAdded,
     /// A constraint recorded for [`SparseStn::explain`], out of this point.
     Posted(u32),
-    /// A point's place in the witness solutions was this.
-    Witness(u32, [i32; WITNESSES]),
 }
 
 /// How many solutions the network keeps besides its two extreme ones (earliest and latest).
@@ -77,12 +77,15 @@ enum Entry {
 /// gives between two points is a lower bound on their distance: a witness where `y` is more
 /// than `k` after `x` answers "is `d(x, y) ≤ k`?" with no at once. Points start at
 /// scattered places in their range, so points nothing relates tend to lie apart.
-const WITNESSES: usize = 4;
+const WITNESSES: usize = 8;
 
-/// Where a new point `p` with room `[0, hi]` starts in witness `i`: a hash of both, spread
-/// over the room.
-fn scattered(p: u32, i: usize, hi: i32) -> i32 {
-    let mut z = (u64::from(p) << 8 | i as u64).wrapping_add(0x9E37_79B9_7F4A_7C15);
+/// After how many edges posted one witness is scattered afresh ([`SparseStn::rescatter`]).
+const RESCATTER: u32 = 64;
+
+/// Where point `p` goes in a witness scattered with `seed`, within room `[0, hi]`: a hash of
+/// both (SplitMix64), spread over the room.
+fn scattered(p: u32, seed: u64, hi: i32) -> i32 {
+    let mut z = (u64::from(p) ^ seed.rotate_left(32)).wrapping_add(0x9E37_79B9_7F4A_7C15);
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     z ^= z >> 31;
@@ -173,8 +176,12 @@ pub struct SparseStn {
     search: RefCell<Search>,
     /// Scratch of [`SparseStn::explain`], kept between calls so it allocates nothing.
     explaining: RefCell<ExplainScratch>,
-    /// Per point: its time in each witness solution (see [`WITNESSES`]).
+    /// Per point: its time in each witness solution (see [`WITNESSES`]). Not on the trail:
+    /// a solution stays one when constraints are taken away.
     witness: Vec<[i32; WITNESSES]>,
+    /// Edges to post before the next [`SparseStn::rescatter`], and how many were done.
+    scatter_in: u32,
+    scatters: u64,
     /// Answers of [`SparseStn::distance_at_most`] searches, by pair.
     memo: RefCell<Memo>,
     /// The serial the next edge gets.
@@ -272,6 +279,8 @@ impl SparseStn {
             posted: Vec::new(),
             posted_head: Vec::with_capacity(points),
             witness: Vec::with_capacity(points),
+            scatter_in: RESCATTER,
+            scatters: 0,
             cause: Cause::ROOT,
         };
         stn.push_point(0);
@@ -286,7 +295,7 @@ impl SparseStn {
         self.in_head.push(NONE);
         self.posted_head.push(NONE);
         self.witness
-            .push(std::array::from_fn(|i| scattered(p, i, ub)));
+            .push(std::array::from_fn(|i| scattered(p, i as u64, ub)));
         self.queued.push(false);
         TimePoint(p)
     }
@@ -347,7 +356,6 @@ impl SparseStn {
             match e {
                 Entry::Lower(p, old) => self.lb[p as usize] = old,
                 Entry::Upper(p, old) => self.ub[p as usize] = old,
-                Entry::Witness(p, old) => self.witness[p as usize] = old,
                 Entry::EdgeAdded => {
                     if let Some(e) = self.edges.pop() {
                         self.out_head[e.from as usize] = e.next_out;
@@ -542,6 +550,11 @@ impl SparseStn {
         };
         if ok {
             self.repair_witnesses(cp.0, v.0);
+            self.scatter_in -= 1;
+            if self.scatter_in == 0 {
+                self.scatter_in = RESCATTER;
+                self.rescatter();
+            }
             Ok(())
         } else {
             self.restore(cp);
@@ -565,11 +578,8 @@ impl SparseStn {
             let (lo, hi) = (self.lb[p as usize], self.ub[p as usize]);
             let old = self.witness[p as usize];
             let new = old.map(|t| t.clamp(lo, hi));
-            if new != old {
-                self.trail.push(Entry::Witness(p, old));
-                self.witness[p as usize] = new;
-            }
-            if !self.queued[p as usize] {
+            self.witness[p as usize] = new;
+            if new != old && !self.queued[p as usize] {
                 self.queued[p as usize] = true;
                 self.queue.push_back(p);
             }
@@ -596,11 +606,7 @@ impl SparseStn {
                     }
                     e = next_in;
                 }
-                let old = self.witness[p as usize];
-                if best != old {
-                    self.trail.push(Entry::Witness(p, old));
-                    self.witness[p as usize] = best;
-                }
+                self.witness[p as usize] = best;
             }
             let at = self.witness[p as usize];
             let mut e = self.out_head[p as usize];
@@ -615,8 +621,43 @@ impl SparseStn {
                     new[i] = new[i].min(at[i].saturating_add(w));
                 }
                 if new != old {
-                    self.trail.push(Entry::Witness(to, old));
                     self.witness[to as usize] = new;
+                    if !self.queued[to as usize] {
+                        self.queued[to as usize] = true;
+                        self.queue.push_back(to);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Scatters one witness afresh (each in turn): every point at a scattered place within
+    /// its bounds, then moved earlier until every edge holds. Repairs only ever move points
+    /// earlier, so the points many constraints touch drift together; a fresh scatter keeps
+    /// the points nothing orders apart again. Deterministic: the seeds follow a count.
+    fn rescatter(&mut self) {
+        self.scatters += 1;
+        let i = (self.scatters % WITNESSES as u64) as usize;
+        let seed = self.scatters << 8 | i as u64;
+        self.queue.clear();
+        for p in 1..self.lb.len() {
+            let (lo, hi) = (self.lb[p], self.ub[p]);
+            self.witness[p][i] = lo + scattered(p as u32, seed, hi - lo);
+            self.queued[p] = true;
+            self.queue.push_back(p as u32);
+        }
+        while let Some(p) = self.queue.pop_front() {
+            self.queued[p as usize] = false;
+            let at = self.witness[p as usize][i];
+            let mut e = self.out_head[p as usize];
+            while e != NONE {
+                let Edge {
+                    to, w, next_out, ..
+                } = self.edges[e as usize];
+                e = next_out;
+                let bound = at.saturating_add(w);
+                if bound < self.witness[to as usize][i] {
+                    self.witness[to as usize][i] = bound;
                     if !self.queued[to as usize] {
                         self.queued[to as usize] = true;
                         self.queue.push_back(to);
@@ -871,8 +912,9 @@ impl SparseStn {
     }
 
     /// Dijkstra from `x` over the edges, on costs reduced by the earliest solution, looking
-    /// for `y` at reduced distance at most `limit`. Pruned by the latest solution too: a point
-    /// `z` is worth reaching only if `d(x, z) + ub(y) − ub(z)` can still be within the limit.
+    /// for `y` at reduced distance at most `limit`. Pruned by every solution kept: a point `z`
+    /// is worth reaching only if `d(x, z)` plus the least `d(z, y)` they allow
+    /// ([`SparseStn::at_least`]) can still be within the limit.
     fn reduced_search(&self, x: TimePoint, y: TimePoint, limit: i64) -> Option<i64> {
         if limit < 0 {
             return None;
@@ -881,7 +923,8 @@ impl SparseStn {
         s.begin(self.len());
         s.relax(x.0, 0);
         let lx = self.lower(x);
-        let (ly, uy) = (self.lower(y), self.upper(y));
+        // The limit on the real distance.
+        let k = limit - lx + self.lower(y);
         while let Some(Reverse((key, _, p))) = s.heap.pop() {
             if s.get(p).is_some_and(|d| d < key) {
                 continue; // stale
@@ -901,10 +944,7 @@ impl SparseStn {
                 if next > limit {
                     continue;
                 }
-                // d(x, to) + (ub(y) − ub(to)) must stay within the reduced limit too.
-                let real = next - lx + lt;
-                let rest = uy - i64::from(self.ub[to as usize]);
-                if real + rest + lx - ly > limit {
+                if next - lx + lt + self.at_least(to, y.0) > k {
                     continue;
                 }
                 s.relax(to, next);
