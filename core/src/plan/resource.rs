@@ -190,14 +190,23 @@ pub type ScoredVisitor<'a> = dyn FnMut(InstanceId, &[NodeId], usize, i64) -> boo
 /// two arms), only those selection can pick — a set no precedence resolves, the sets exactly
 /// one resolves, and the set whose best precedence leaves the least room — found from the
 /// scores of the open pairs without listing every triangle. Stops when `f` returns `false`.
-pub fn for_each_scored(net: &Network, scratch: &mut Scratch, f: &mut ScoredVisitor<'_>) {
+///
+/// Unless `best` is set, a caller that only needs the sets no precedence or one precedence
+/// resolves gets no more of such an instance: the least-room survey (a sort of its open
+/// pairs) is skipped, a set no precedence resolves still found.
+pub fn for_each_scored(
+    net: &Network,
+    scratch: &mut Scratch,
+    best: bool,
+    f: &mut ScoredVisitor<'_>,
+) {
     for (i, inst) in net.instances.iter().enumerate() {
         if !inst.pairs.pairs().is_empty() {
             // Only sets of two or more need their jobs ordered.
             scratch.chains.build(net, inst);
         }
         if triple_sets(inst) {
-            if !triangles(net, i, scratch, f) {
+            if !triangles(net, i, scratch, best, f) {
                 return;
             }
             continue;
@@ -228,7 +237,13 @@ fn triple_sets(inst: &super::network::Instance) -> bool {
 
 /// The triangle survey of [`for_each_scored`] for instance `i`. Returns `false` when told to
 /// stop.
-fn triangles(net: &Network, i: usize, scratch: &mut Scratch, f: &mut ScoredVisitor<'_>) -> bool {
+fn triangles(
+    net: &Network,
+    i: usize,
+    scratch: &mut Scratch,
+    best: bool,
+    f: &mut ScoredVisitor<'_>,
+) -> bool {
     let inst = &net.instances[i];
     let users = &inst.users;
     let n = users.len();
@@ -328,19 +343,26 @@ fn triangles(net: &Network, i: usize, scratch: &mut Scratch, f: &mut ScoredVisit
     // usually closes long before the last pair, and sorting them all cost more than the rest
     // of the survey.
     let mut least = None;
-    let mut sorted = 0;
-    for k in 0..scratch.scored.len() {
+    if !best {
+        // Only a set no order resolves matters: a triangle of pairs that must overlap, the
+        // first in the users' order as below.
+        adj.copy_from_slice(must);
+        least = Some(i64::MIN);
+    }
+    let first = if best { 0 } else { scratch.scored.len() };
+    let mut sorted = first;
+    for k in first..scratch.scored.len() {
         if k == sorted {
             // By room alone: which pairs of equal room come first changes neither the room
             // that closes the first triangle nor the pairs taken up to it.
             sorted = sort_chunk(&mut scratch.scored, sorted, |e| e.0);
         }
-        let (best, a, b, _) = scratch.scored[k];
-        if least.is_some_and(|v| best > v) {
+        let (room, a, b, _) = scratch.scored[k];
+        if least.is_some_and(|v| room > v) {
             break;
         }
         if least.is_none() && common(adj, a, b).is_some() {
-            least = Some(best);
+            least = Some(room);
         }
         bit(adj, a, b);
     }
@@ -513,7 +535,7 @@ mod tests {
                 true
             });
             let mut surveyed: Vec<(Vec<NodeId>, usize, i64)> = Vec::new();
-            for_each_scored(&p.net, &mut buf, &mut |_, users, count, slack| {
+            for_each_scored(&p.net, &mut buf, true, &mut |_, users, count, slack| {
                 surveyed.push((users.to_vec(), count, slack));
                 true
             });

@@ -583,9 +583,12 @@ fn select(p: &Planner, buf: &mut Scratch) -> Selection {
         return Selection::DeadEnd(c);
     }
     let mut best_resource: Option<(i64, Conflict)> = None;
+    // The resource conflict with the least room is chosen only when nothing else is left.
+    let best = best_spatial.is_none() && causal::open_goals(p).next().is_none();
     resource::for_each_scored(
         &p.net,
         &mut buf.resource,
+        best,
         &mut |instance, users, count, slack| {
             if count <= 1 {
                 let c = Conflict::Resource {
@@ -685,6 +688,7 @@ fn dead_end(p: &Planner, buf: &mut Scratch) -> Option<Conflict> {
         resource::for_each_scored(
             &p.net,
             &mut buf.resource,
+            false,
             &mut |instance, users, count, _| {
                 if count > 0 {
                     return true;
