@@ -217,7 +217,7 @@ impl Network {
     pub fn new(program: &Program, supports: Vec<SupportNet>, flags: usize) -> Network {
         Network {
             // Room for the problem's fluents (two points each) and some actions.
-            stn: SparseStn::with_capacity(
+            stn: SparseStn::witnessed(
                 program.horizon,
                 (1 + 4 * (program.fluents.len() + program.goals.len() + 8))
                     .min(crate::budget::MAX_POINTS),

@@ -1,6 +1,6 @@
 //! The tests every simple temporal network of this crate must pass, against a plain reference:
 //! Floyd–Warshall from scratch over the constraints posted so far. One harness serves the
-//! all-pairs [`Stn`] and the [`SparseStn`].
+//! all-pairs [`Stn`] and the [`SparseStn`], with witness solutions and without.
 
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
@@ -9,12 +9,20 @@ use super::allen::Range;
 use super::sparse::{self, SparseStn};
 use super::stn::{self, Cause, Inconsistent, Stn, TimePoint};
 
+/// How the harness makes an empty network: for `[0, horizon]`, with room for `points`.
+pub type Make<N> = fn(i64, usize) -> N;
+
+/// The all-pairs network.
+const ALL_PAIRS: Make<Stn> = Stn::with_capacity;
+/// The sparse network as the layouts make it: bounds, edges and a memo.
+const SPARSE: Make<SparseStn> = SparseStn::with_capacity;
+/// The sparse network as the planner makes it: with witness solutions.
+const WITNESSED: Make<SparseStn> = SparseStn::witnessed;
+
 /// What the harness asks of a network.
 pub trait UnderTest {
     /// A position to come back to.
     type Mark: PartialEq + std::fmt::Debug;
-    /// An empty network for `[0, horizon]` with room for `points`.
-    fn with_capacity(horizon: i64, points: usize) -> Self;
     /// A new point.
     fn add_point(&mut self) -> TimePoint;
     /// Posts `t(v) − t(u) ≤ w`.
@@ -68,9 +76,6 @@ macro_rules! under_test {
                     true
                 }
             )?
-            fn with_capacity(horizon: i64, points: usize) -> Self {
-                <$net>::with_capacity(horizon, points)
-            }
             fn add_point(&mut self) -> TimePoint {
                 <$net>::add_point(self)
             }
@@ -180,9 +185,13 @@ pub fn ops(n: usize) -> impl Strategy<Value = Vec<Op>> {
 
 /// Runs `script` on a network of `N` with `n0` points and on the reference: the same verdict
 /// for every edge, the same distances (and bounded queries) after every step.
-pub fn matches_floyd_warshall<N: UnderTest>(n0: usize, script: &[Op]) -> Result<(), TestCaseError> {
+pub fn matches_floyd_warshall<N: UnderTest>(
+    make: Make<N>,
+    n0: usize,
+    script: &[Op],
+) -> Result<(), TestCaseError> {
     let h = 50;
-    let mut stn = N::with_capacity(h, 3);
+    let mut stn = make(h, 3);
     for _ in 1..n0 {
         stn.add_point();
     }
@@ -235,8 +244,8 @@ pub fn matches_floyd_warshall<N: UnderTest>(n0: usize, script: &[Op]) -> Result<
 }
 
 /// A chain of 40 points from a network made for 2: every distance kept through its growth.
-pub fn growing_keeps_every_distance<N: UnderTest>() {
-    let mut stn = N::with_capacity(1000, 2);
+pub fn growing_keeps_every_distance<N: UnderTest>(make: Make<N>) {
+    let mut stn = make(1000, 2);
     let pts: Vec<_> = (0..40).map(|_| stn.add_point()).collect();
     for w in pts.windows(2) {
         assert!(stn.constrain(w[0], w[1], Range::new(1, 3)).is_ok());
@@ -246,8 +255,8 @@ pub fn growing_keeps_every_distance<N: UnderTest>() {
 }
 
 /// Bounds follow the constraints, and undo restores them.
-pub fn bounds_follow_constraints_and_undo_restores_them<N: UnderTest>() {
-    let mut stn = N::with_capacity(100, 4);
+pub fn bounds_follow_constraints_and_undo_restores_them<N: UnderTest>(make: Make<N>) {
+    let mut stn = make(100, 4);
     let a = stn.add_point();
     let b = stn.add_point();
     assert!(stn.bound(a, Range::new(10, 20)).is_ok());
@@ -261,8 +270,8 @@ pub fn bounds_follow_constraints_and_undo_restores_them<N: UnderTest>() {
 }
 
 /// A negative cycle is refused, naming where it closed, and leaves nothing behind.
-pub fn a_negative_cycle_is_refused_and_leaves_the_network_untouched<N: UnderTest>() {
-    let mut stn = N::with_capacity(100, 4);
+pub fn a_negative_cycle_is_refused_and_leaves_the_network_untouched<N: UnderTest>(make: Make<N>) {
+    let mut stn = make(100, 4);
     let a = stn.add_point();
     let b = stn.add_point();
     assert!(stn.constrain(a, b, Range::at_least(10)).is_ok());
@@ -274,8 +283,8 @@ pub fn a_negative_cycle_is_refused_and_leaves_the_network_untouched<N: UnderTest
 }
 
 /// Every point lies in `[0, horizon]`.
-pub fn points_past_the_horizon_are_inconsistent<N: UnderTest>() {
-    let mut stn = N::with_capacity(10, 2);
+pub fn points_past_the_horizon_are_inconsistent<N: UnderTest>(make: Make<N>) {
+    let mut stn = make(10, 2);
     let a = stn.add_point();
     assert!(stn.bound(a, Range::exact(11)).is_err());
     assert!(stn.bound(a, Range::exact(10)).is_ok());
@@ -283,24 +292,28 @@ pub fn points_past_the_horizon_are_inconsistent<N: UnderTest>() {
 
 #[test]
 fn both_networks_follow_constraints_refuse_cycles_and_keep_to_the_horizon() {
-    bounds_follow_constraints_and_undo_restores_them::<Stn>();
-    bounds_follow_constraints_and_undo_restores_them::<SparseStn>();
-    a_negative_cycle_is_refused_and_leaves_the_network_untouched::<Stn>();
-    a_negative_cycle_is_refused_and_leaves_the_network_untouched::<SparseStn>();
-    points_past_the_horizon_are_inconsistent::<Stn>();
-    points_past_the_horizon_are_inconsistent::<SparseStn>();
+    bounds_follow_constraints_and_undo_restores_them(ALL_PAIRS);
+    bounds_follow_constraints_and_undo_restores_them(SPARSE);
+    bounds_follow_constraints_and_undo_restores_them(WITNESSED);
+    a_negative_cycle_is_refused_and_leaves_the_network_untouched(ALL_PAIRS);
+    a_negative_cycle_is_refused_and_leaves_the_network_untouched(SPARSE);
+    a_negative_cycle_is_refused_and_leaves_the_network_untouched(WITNESSED);
+    points_past_the_horizon_are_inconsistent(ALL_PAIRS);
+    points_past_the_horizon_are_inconsistent(SPARSE);
+    points_past_the_horizon_are_inconsistent(WITNESSED);
 }
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(300))]
     #[test]
     fn the_all_pairs_network_matches_floyd_warshall_with_undo(n0 in 2usize..12, script in ops(40)) {
-        matches_floyd_warshall::<Stn>(n0, &script)?;
+        matches_floyd_warshall(ALL_PAIRS, n0, &script)?;
     }
 
     #[test]
     fn the_sparse_network_matches_floyd_warshall_with_undo(n0 in 2usize..12, script in ops(40)) {
-        matches_floyd_warshall::<SparseStn>(n0, &script)?;
+        matches_floyd_warshall(SPARSE, n0, &script)?;
+        matches_floyd_warshall(WITNESSED, n0, &script)?;
     }
 
     #[test]
@@ -308,8 +321,9 @@ proptest! {
         n in 2usize..8,
         script in proptest::collection::vec((0usize..8, 0usize..8, -30i64..30, any::<bool>()), 1..30),
     ) {
-        explanations_are_paths::<Stn>(n, &script)?;
-        explanations_are_paths::<SparseStn>(n, &script)?;
+        explanations_are_paths(ALL_PAIRS, n, &script)?;
+        explanations_are_paths(SPARSE, n, &script)?;
+        explanations_are_paths(WITNESSED, n, &script)?;
     }
 }
 
@@ -326,8 +340,9 @@ fn the_reference_refuses_dense_negative_cycles_without_overflow() {
 
 #[test]
 fn both_networks_keep_every_distance_through_growth() {
-    growing_keeps_every_distance::<Stn>();
-    growing_keeps_every_distance::<SparseStn>();
+    growing_keeps_every_distance(ALL_PAIRS);
+    growing_keeps_every_distance(SPARSE);
+    growing_keeps_every_distance(WITNESSED);
 }
 
 /// The edges among `posted` whose causes `net.explain(x, y)` names (edge `i` posted with
@@ -360,11 +375,12 @@ fn explaining<N: UnderTest>(
 /// `script`: `(u, v, w, freeze)`, indices modulo `n` points (`freeze`: make `u` equal to `v`
 /// and freeze it, where the network can).
 pub fn explanations_are_paths<N: UnderTest>(
+    make: Make<N>,
     n: usize,
     script: &[(usize, usize, i64, bool)],
 ) -> Result<(), TestCaseError> {
     let h = 50;
-    let mut net = N::with_capacity(h, 4);
+    let mut net = make(h, 4);
     for _ in 1..n {
         net.add_point();
     }

@@ -176,9 +176,11 @@ pub struct SparseStn {
     search: RefCell<Search>,
     /// Scratch of [`SparseStn::explain`], kept between calls so it allocates nothing.
     explaining: RefCell<ExplainScratch>,
-    /// Per point: its time in each witness solution (see [`WITNESSES`]). Not on the trail:
-    /// a solution stays one when constraints are taken away.
+    /// Per point: its time in each witness solution (see [`WITNESSES`]), when the network
+    /// keeps them ([`SparseStn::witnessed`]; else empty). Not on the trail: a solution stays
+    /// one when constraints are taken away.
     witness: Vec<[i32; WITNESSES]>,
+    witnessed: bool,
     /// Edges to post before the next [`SparseStn::rescatter`], and how many were done.
     scatter_in: u32,
     scatters: u64,
@@ -278,7 +280,8 @@ impl SparseStn {
             next_serial: 1,
             posted: Vec::new(),
             posted_head: Vec::with_capacity(points),
-            witness: Vec::with_capacity(points),
+            witness: Vec::new(),
+            witnessed: false,
             scatter_in: RESCATTER,
             scatters: 0,
             cause: Cause::ROOT,
@@ -294,10 +297,23 @@ impl SparseStn {
         self.out_head.push(NONE);
         self.in_head.push(NONE);
         self.posted_head.push(NONE);
-        self.witness
-            .push(std::array::from_fn(|i| scattered(p, i as u64, ub)));
+        if self.witnessed {
+            self.witness
+                .push(std::array::from_fn(|i| scattered(p, i as u64, ub)));
+        }
         self.queued.push(false);
         TimePoint(p)
+    }
+
+    /// As [`SparseStn::with_capacity`], keeping witness solutions ([`WITNESSES`]): each
+    /// constraint posted costs a little more, and most pairwise questions are answered from
+    /// them at once. For a network asked about many pairs (the planner's).
+    pub fn witnessed(horizon: i64, points: usize) -> SparseStn {
+        let mut stn = SparseStn::with_capacity(horizon, points);
+        stn.witnessed = true;
+        stn.witness.reserve(points);
+        stn.witness.push([0; WITNESSES]);
+        stn
     }
 
     /// The horizon: every point lies in `[0, horizon]`.
@@ -373,7 +389,9 @@ impl SparseStn {
                     self.out_head.pop();
                     self.in_head.pop();
                     self.posted_head.pop();
-                    self.witness.pop();
+                    if self.witnessed {
+                        self.witness.pop();
+                    }
                     self.queued.pop();
                 }
             }
@@ -549,11 +567,13 @@ impl SparseStn {
             })
         };
         if ok {
-            self.repair_witnesses(cp.0, v.0);
-            self.scatter_in -= 1;
-            if self.scatter_in == 0 {
-                self.scatter_in = RESCATTER;
-                self.rescatter();
+            if self.witnessed {
+                self.repair_witnesses(cp.0, v.0);
+                self.scatter_in -= 1;
+                if self.scatter_in == 0 {
+                    self.scatter_in = RESCATTER;
+                    self.rescatter();
+                }
             }
             Ok(())
         } else {
@@ -805,8 +825,7 @@ impl SparseStn {
         if x == TimePoint::ORIGIN || y == TimePoint::ORIGIN {
             return false; // the bounds are exact there
         }
-        let (wx, wy) = (&self.witness[x.0 as usize], &self.witness[y.0 as usize]);
-        if (0..WITNESSES).any(|i| i64::from(wy[i] - wx[i]) > k) {
+        if self.witnessed && self.witnessed_apart(x.0, y.0) > k {
             return false;
         }
         if let Some(answer) = self.remembered(x.0, y.0, k) {
@@ -824,19 +843,34 @@ impl SparseStn {
         (n as u32, self.edges.last().map_or(0, |e| e.serial))
     }
 
-    /// A lower bound on `d(p, q)` from the two extreme solutions.
+    /// The most `t(q) − t(p)` in a witness (a lower bound on `d(p, q)`; the network keeps
+    /// witnesses). Every time lies in `[0, horizon]`, so no difference overflows; the
+    /// differences are taken whole, which the compiler makes one vector operation.
+    #[inline]
+    fn witnessed_apart(&self, p: u32, q: u32) -> i64 {
+        let (wp, wq) = (&self.witness[p as usize], &self.witness[q as usize]);
+        let mut most = i32::MIN;
+        for i in 0..WITNESSES {
+            most = most.max(wq[i] - wp[i]);
+        }
+        i64::from(most)
+    }
+
+    /// A lower bound on `d(p, q)` from the two extreme solutions and the witnesses.
     #[inline]
     fn at_least(&self, p: u32, q: u32) -> i64 {
         if p == q {
             return 0;
         }
-        let (p, q) = (p as usize, q as usize);
-        let (wp, wq) = (&self.witness[p], &self.witness[q]);
-        let mut best = (self.lb[q] - self.lb[p]).max(self.ub[q] - self.ub[p]);
-        for i in 0..WITNESSES {
-            best = best.max(wq[i] - wp[i]);
+        let by_bounds = {
+            let (p, q) = (p as usize, q as usize);
+            (self.lb[q] - self.lb[p]).max(self.ub[q] - self.ub[p])
+        };
+        if self.witnessed {
+            i64::from(by_bounds).max(self.witnessed_apart(p, q))
+        } else {
+            i64::from(by_bounds)
         }
-        i64::from(best)
     }
 
     /// The cached answer to "is `d(x, y) ≤ k`?", if it still holds (see [`Memo`]).
@@ -956,7 +990,8 @@ impl SparseStn {
     /// The bytes its points, edges and undo trail use.
     pub fn bytes(&self) -> usize {
         use std::mem::size_of;
-        self.lb.len() * (5 * size_of::<u32>() + 1 + size_of::<[i32; WITNESSES]>())
+        self.lb.len() * (5 * size_of::<u32>() + 1)
+            + self.witness.len() * size_of::<[i32; WITNESSES]>()
             + self.edges.len() * size_of::<Edge>()
             + self.trail.len() * size_of::<Entry>()
             + self.posted.len() * size_of::<Posted>()
@@ -967,6 +1002,9 @@ impl SparseStn {
     /// edge (for tests).
     #[cfg(test)]
     pub(crate) fn witnesses_hold(&self) -> bool {
+        if !self.witnessed {
+            return self.witness.is_empty();
+        }
         let within = (0..self.lb.len()).all(|p| {
             self.witness[p]
                 .iter()
