@@ -46,6 +46,7 @@ pub mod overlaps;
 pub mod reason;
 pub mod resource;
 pub mod search;
+pub mod slacks;
 pub mod transit;
 
 use std::time::{Duration, Instant};

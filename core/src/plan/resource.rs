@@ -12,6 +12,7 @@ use super::chains::Chains;
 use super::conflict::Resolver;
 use super::network::{Instance, InstanceId, Network, NodeId};
 use super::reason::Levels;
+use super::slacks::Slacks;
 
 /// Scratch space of conflict detection, reused from node to node.
 #[derive(Debug, Default)]
@@ -34,6 +35,8 @@ pub struct Scratch {
     triples: Vec<[u32; 3]>,
     /// The jobs of the instance being surveyed.
     chains: Chains,
+    /// The room of each job precedence asked about in this survey.
+    slacks: Slacks,
 }
 
 impl Scratch {
@@ -200,6 +203,7 @@ pub fn for_each_scored(
     best: bool,
     f: &mut ScoredVisitor<'_>,
 ) {
+    scratch.slacks.begin();
     for (i, inst) in net.instances.iter().enumerate() {
         if !inst.pairs.pairs().is_empty() {
             // Only sets of two or more need their jobs ordered.
@@ -213,12 +217,14 @@ pub fn for_each_scored(
         }
         let mut go_on = true;
         let chains = std::mem::take(&mut scratch.chains);
+        let mut slacks = std::mem::take(&mut scratch.slacks);
         for_each_in(net, i, scratch, &mut |set, local| {
-            let (count, slack) = score(net, &chains, local);
+            let (count, slack) = score(&chains, local, &mut |b, a| slacks.get(net, b, a));
             go_on = f(i as InstanceId, set, count, slack);
             go_on
         });
         scratch.chains = chains;
+        scratch.slacks = slacks;
         if !go_on {
             return;
         }
@@ -256,8 +262,8 @@ fn triangles(
             scratch.chains.order(b as usize, a as usize),
         );
         let rooms = [
-            net.precedence_slack(a_then_b.0, a_then_b.1),
-            net.precedence_slack(b_then_a.0, b_then_a.1),
+            scratch.slacks.get(net, a_then_b.0, a_then_b.1),
+            scratch.slacks.get(net, b_then_a.0, b_then_a.1),
         ];
         let count = rooms.iter().filter(|r| **r >= 0).count() as u32;
         let best = if count == 0 {
@@ -331,7 +337,9 @@ fn triangles(
     scratch.triples.sort_unstable();
     for t in &scratch.triples {
         let ix = set_of(t[0], t[1], t[2], &mut scratch.set);
-        let (_, slack) = score(net, &scratch.chains, &ix);
+        let (_, slack) = score(&scratch.chains, &ix, &mut |b, a| {
+            scratch.slacks.get(net, b, a)
+        });
         if !f(i as InstanceId, &scratch.set, 1, slack) {
             return false;
         }
@@ -384,7 +392,9 @@ fn triangles(
                     let (count, slack) = if v == i64::MIN {
                         (0, i64::MIN)
                     } else {
-                        score(net, &scratch.chains, &ix)
+                        score(&scratch.chains, &ix, &mut |b, a| {
+                            scratch.slacks.get(net, b, a)
+                        })
                     };
                     return f(i as InstanceId, &scratch.set, count, slack);
                 }
@@ -395,12 +405,17 @@ fn triangles(
 }
 
 /// How many precedences could resolve the set (its users by local index), and the most room
-/// one of them leaves. The precedences order the users' jobs ([`Chains`]).
-pub fn score(net: &Network, chains: &Chains, local: &[u32]) -> (usize, i64) {
+/// one of them leaves, by `slack` ([`Network::precedence_slack`], or a memo of it). The
+/// precedences order the users' jobs ([`Chains`]).
+pub fn score(
+    chains: &Chains,
+    local: &[u32],
+    slack: &mut dyn FnMut(NodeId, NodeId) -> i64,
+) -> (usize, i64) {
     let mut count = 0;
     let mut best = i64::MIN;
     for_each_order(chains, local, |before, after| {
-        let slack = net.precedence_slack(before, after);
+        let slack = slack(before, after);
         if slack >= 0 {
             count += 1;
             best = best.max(slack);
@@ -530,7 +545,8 @@ mod tests {
             chains.build(&p.net, &p.net.instances[0]);
             for_each_conflict(&p.net, &mut buf, &mut |_, users| {
                 let local = local_indices(&p.net.instances[0], users);
-                let (count, slack) = score(&p.net, &chains, &local);
+                let (count, slack) =
+                    score(&chains, &local, &mut |b, a| p.net.precedence_slack(b, a));
                 listed.push((users.to_vec(), count, slack));
                 true
             });
@@ -650,6 +666,7 @@ mod tests {
         );
         let mut chains = Chains::default();
         chains.build(&p.net, &p.net.instances[0]);
-        assert_eq!(score(&p.net, &chains, &[0, 1]).0, out.len());
+        let slack = &mut |b, a| p.net.precedence_slack(b, a);
+        assert_eq!(score(&chains, &[0, 1], slack).0, out.len());
     }
 }

@@ -1,0 +1,51 @@
+//! The room each job precedence leaves, remembered through one survey of the resource
+//! conflicts.
+//!
+//! The resource resolvers order jobs, not users ([`super::chains`]): the nine pairs of users
+//! of two three-part jobs (pick, holding, place) ask about the same two precedences, and the
+//! network does not change while a survey runs. A small direct-mapped table, stamped per
+//! survey, answers the repeats without asking the temporal network again.
+
+use super::network::{Network, NodeId};
+
+/// Slots of the table (a power of two).
+const SLOTS: usize = 4096;
+
+/// One remembered answer: `(before, after, stamp, slack)`.
+type Slot = (NodeId, NodeId, u32, i64);
+
+/// The table; [`Slacks::begin`] forgets it all at once.
+#[derive(Clone, Debug, Default)]
+pub struct Slacks {
+    slots: Vec<Slot>,
+    stamp: u32,
+}
+
+impl Slacks {
+    /// Starts a survey: nothing remembered from before is valid any more.
+    pub fn begin(&mut self) {
+        if self.slots.is_empty() {
+            self.slots = vec![(0, 0, 0, 0); SLOTS];
+        }
+        self.stamp = self.stamp.wrapping_add(1);
+        if self.stamp == 0 {
+            self.slots.iter_mut().for_each(|s| s.2 = 0);
+            self.stamp = 1;
+        }
+    }
+
+    /// [`Network::precedence_slack`]`(before, after)`, remembered since [`Slacks::begin`].
+    pub fn get(&mut self, net: &Network, before: NodeId, after: NodeId) -> i64 {
+        let h = (u64::from(before) << 32 | u64::from(after)).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+        let i = (h >> (64 - SLOTS.trailing_zeros())) as usize;
+        let Some(slot) = self.slots.get_mut(i) else {
+            return net.precedence_slack(before, after);
+        };
+        if slot.2 == self.stamp && slot.0 == before && slot.1 == after {
+            return slot.3;
+        }
+        let slack = net.precedence_slack(before, after);
+        *slot = (before, after, self.stamp, slack);
+        slack
+    }
+}
