@@ -18,8 +18,8 @@
 //!   that nothing relates lie apart in them;
 //! - the answer found before, while the edges it saw are all still there and no edge posted
 //!   since can open a path short enough ([`Memo`]);
-//! - and last a bounded search: Dijkstra on costs reduced by the earliest-time solution (so
-//!   every reduced cost is ≥ 0), pruned by the lower bounds every kept solution gives.
+//! - and last a bounded search: A* over the edges from `x`, guided and pruned by the least
+//!   distance to `y` that the kept solutions allow.
 //!
 //! Memory follows what is posted: a few words per point and per edge, never a matrix.
 //! [`SparseStn::restore`] pops the trail back to a [`Checkpoint`]: undo costs what the changes
@@ -95,12 +95,14 @@ fn scattered(p: u32, seed: u64, hi: i32) -> i32 {
 /// Scratch space of the distance searches, kept between calls so they allocate nothing.
 #[derive(Clone, Debug, Default)]
 struct Search {
-    /// Best reduced distance found per point, valid where `seen[p] == generation`.
+    /// Best distance found per point, valid where `seen[p] == generation`, and the key it
+    /// was queued with.
     dist: Vec<i64>,
+    keys: Vec<i64>,
     seen: Vec<u32>,
     generation: u32,
-    /// `(reduced distance, newest first, point)`: among equal distances the newest push goes
-    /// first, so a search follows a chain of tight edges to its end before it widens.
+    /// `(key, newest first, point)`: among equal keys the newest push goes first, so a search
+    /// follows a chain of tight edges to its end before it widens.
     heap: BinaryHeap<Reverse<(i64, Reverse<u32>, u32)>>,
     pushes: u32,
 }
@@ -111,6 +113,7 @@ impl Search {
         if self.seen.len() < n {
             self.seen.resize(n, 0);
             self.dist.resize(n, 0);
+            self.keys.resize(n, 0);
         }
         self.generation = self.generation.wrapping_add(1);
         if self.generation == 0 {
@@ -125,13 +128,21 @@ impl Search {
         (self.seen[p as usize] == self.generation).then(|| self.dist[p as usize])
     }
 
-    /// Records `key` for `p` when it improves on what `p` has; returns whether it did.
-    fn relax(&mut self, p: u32, key: i64) -> bool {
-        if self.get(p).is_some_and(|d| d <= key) {
+    /// The distance of `p` if `key`, just popped, is the key it is queued with now (else the
+    /// entry is stale).
+    fn current(&self, p: u32, key: i64) -> Option<i64> {
+        self.get(p).filter(|_| self.keys[p as usize] == key)
+    }
+
+    /// Records distance `d` for `p`, queued by `key`, when it improves on what `p` has;
+    /// returns whether it did.
+    fn relax(&mut self, p: u32, d: i64, key: i64) -> bool {
+        if self.get(p).is_some_and(|old| old <= d) {
             return false;
         }
         self.seen[p as usize] = self.generation;
-        self.dist[p as usize] = key;
+        self.dist[p as usize] = d;
+        self.keys[p as usize] = key;
         self.pushes = self.pushes.wrapping_add(1);
         self.heap.push(Reverse((key, Reverse(self.pushes), p)));
         true
@@ -423,11 +434,11 @@ impl SparseStn {
             via.resize(n, (NONE, NONE));
         }
         let lb = |p: u32| i64::from(self.lb[p as usize]);
-        search.relax(x.0, 0);
+        search.relax(x.0, 0, 0);
         via[x.0 as usize] = (NONE, NONE);
         let mut found = false;
         while let Some(Reverse((key, _, a))) = search.heap.pop() {
-            if search.get(a).is_some_and(|d| d < key) {
+            if search.current(a, key).is_none() {
                 continue; // stale
             }
             if a == y.0 {
@@ -435,7 +446,8 @@ impl SparseStn {
                 break;
             }
             let mut relax = |b: u32, w: i64, by: u32| {
-                if search.relax(b, key + w + lb(a) - lb(b)) {
+                let reduced = key + w + lb(a) - lb(b);
+                if search.relax(b, reduced, reduced) {
                     via[b as usize] = (by, a);
                 }
             };
@@ -802,12 +814,7 @@ impl SparseStn {
         if x == TimePoint::ORIGIN || y == TimePoint::ORIGIN {
             return via_origin;
         }
-        // Reduced by the earliest solution, the path through the origin costs ub(y) − lb(y).
-        let limit = via_origin + self.lower(x) - self.lower(y);
-        match self.reduced_search(x, y, limit - 1) {
-            Some(key) => key - self.lower(x) + self.lower(y),
-            None => via_origin,
-        }
+        self.path_search(x, y, via_origin - 1).unwrap_or(via_origin)
     }
 
     /// Is `d(x, y) ≤ k`: does every solution have `t(y) − t(x) ≤ k`?
@@ -831,8 +838,7 @@ impl SparseStn {
         if let Some(answer) = self.remembered(x.0, y.0, k) {
             return answer;
         }
-        let limit = k + self.lower(x) - self.lower(y);
-        let answer = self.reduced_search(x, y, limit).is_some();
+        let answer = self.path_search(x, y, k).is_some();
         self.remember(x.0, y.0, k, answer);
         answer
     }
@@ -945,43 +951,36 @@ impl SparseStn {
         (!self.distance_at_most(x, y, -1)).then(|| self.upper(y) - self.lower(x))
     }
 
-    /// Dijkstra from `x` over the edges, on costs reduced by the earliest solution, looking
-    /// for `y` at reduced distance at most `limit`. Pruned by every solution kept: a point `z`
-    /// is worth reaching only if `d(x, z)` plus the least `d(z, y)` they allow
-    /// ([`SparseStn::at_least`]) can still be within the limit.
-    fn reduced_search(&self, x: TimePoint, y: TimePoint, limit: i64) -> Option<i64> {
-        if limit < 0 {
+    /// The length of a shortest path of edges from `x` to `y` if one is at most `k` long:
+    /// A* over the edges, guided by the least distance to `y` every solution kept allows
+    /// ([`SparseStn::at_least`]: consistent, since each solution satisfies every edge), which
+    /// also prunes every point from which `y` cannot be reached within `k`.
+    fn path_search(&self, x: TimePoint, y: TimePoint, k: i64) -> Option<i64> {
+        let h = |p: u32| self.at_least(p, y.0);
+        if h(x.0) > k {
             return None;
         }
         let mut s = self.search.borrow_mut();
         s.begin(self.len());
-        s.relax(x.0, 0);
-        let lx = self.lower(x);
-        // The limit on the real distance.
-        let k = limit - lx + self.lower(y);
+        s.relax(x.0, 0, h(x.0));
         while let Some(Reverse((key, _, p))) = s.heap.pop() {
-            if s.get(p).is_some_and(|d| d < key) {
+            let Some(g) = s.current(p, key) else {
                 continue; // stale
-            }
+            };
             if p == y.0 {
-                return Some(key);
+                return Some(g);
             }
-            let lp = i64::from(self.lb[p as usize]);
             let mut e = self.out_head[p as usize];
             while e != NONE {
                 let Edge {
                     to, w, next_out, ..
                 } = self.edges[e as usize];
                 e = next_out;
-                let lt = i64::from(self.lb[to as usize]);
-                let next = key + i64::from(w) + lp - lt;
-                if next > limit {
-                    continue;
+                let next = g + i64::from(w);
+                let key = next + h(to);
+                if key <= k {
+                    s.relax(to, next, key);
                 }
-                if next - lx + lt + self.at_least(to, y.0) > k {
-                    continue;
-                }
-                s.relax(to, next);
             }
         }
         None
