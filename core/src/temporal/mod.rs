@@ -9,8 +9,8 @@ pub mod stn;
 use allen::{Difference, End, Relation};
 use stn::{Inconsistent, Stn, TimePoint};
 
-/// A network that difference constraints can be posted to: the all-pairs [`Stn`] the search
-/// uses, or the [`sparse::SparseStn`] that only keeps bounds and edges.
+/// A network that difference constraints can be posted to: the [`sparse::SparseStn`] that
+/// keeps bounds and edges (the search's and the layouts'), or the all-pairs [`Stn`].
 pub trait Differences {
     /// Posts `t(y) − t(x) ∈ range`; refused, with the network unchanged, when inconsistent.
     fn constrain(
