@@ -3,6 +3,7 @@
 pub mod allen;
 #[cfg(test)]
 mod conformance;
+mod landmarks;
 pub mod sparse;
 pub mod stn;
 

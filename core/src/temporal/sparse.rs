@@ -32,6 +32,7 @@ use std::cmp::Reverse;
 use std::collections::{BinaryHeap, VecDeque};
 
 use super::allen::{Range, INF, NEG_INF};
+use super::landmarks::{Landmarks, Side, FAR};
 use super::stn::{Cause, Inconsistent, TimePoint, MAX_HORIZON};
 
 /// A position in the trail to come back to with [`SparseStn::restore`].
@@ -70,6 +71,8 @@ enum Entry {
     PointAdded,
     /// A constraint recorded for [`SparseStn::explain`], out of this point.
     Posted(u32),
+    /// Landmark `.0`'s distance on side `.1` for point `.2` was `.3`.
+    Reach(u32, Side, u32, i32),
 }
 
 /// How many solutions the network keeps besides its two extreme ones (earliest and latest).
@@ -192,6 +195,8 @@ pub struct SparseStn {
     /// one when constraints are taken away.
     witness: Vec<[i32; WITNESSES]>,
     witnessed: bool,
+    /// Distances to and from a few points, when witnessed (see [`Landmarks`]).
+    landmarks: Landmarks,
     /// Edges to post before the next [`SparseStn::rescatter`], and how many were done.
     scatter_in: u32,
     scatters: u64,
@@ -293,6 +298,7 @@ impl SparseStn {
             posted_head: Vec::with_capacity(points),
             witness: Vec::new(),
             witnessed: false,
+            landmarks: Landmarks::default(),
             scatter_in: RESCATTER,
             scatters: 0,
             cause: Cause::ROOT,
@@ -311,6 +317,7 @@ impl SparseStn {
         if self.witnessed {
             self.witness
                 .push(std::array::from_fn(|i| scattered(p, i as u64, ub)));
+            self.landmarks.add_point(p);
         }
         self.queued.push(false);
         TimePoint(p)
@@ -383,6 +390,9 @@ impl SparseStn {
             match e {
                 Entry::Lower(p, old) => self.lb[p as usize] = old,
                 Entry::Upper(p, old) => self.ub[p as usize] = old,
+                Entry::Reach(l, side, p, old) => {
+                    self.landmarks.set(l as usize, side, p, old);
+                }
                 Entry::EdgeAdded => {
                     if let Some(e) = self.edges.pop() {
                         self.out_head[e.from as usize] = e.next_out;
@@ -402,6 +412,7 @@ impl SparseStn {
                     self.posted_head.pop();
                     if self.witnessed {
                         self.witness.pop();
+                        self.landmarks.pop_point(self.lb.len() as u32);
                     }
                     self.queued.pop();
                 }
@@ -580,6 +591,9 @@ impl SparseStn {
         };
         if ok {
             if self.witnessed {
+                if u != TimePoint::ORIGIN && v != TimePoint::ORIGIN {
+                    self.reach_landmarks(u.0, v.0, w);
+                }
                 self.repair_witnesses(cp.0, v.0);
                 self.scatter_in -= 1;
                 if self.scatter_in == 0 {
@@ -657,6 +671,55 @@ impl SparseStn {
                     if !self.queued[to as usize] {
                         self.queued[to as usize] = true;
                         self.queue.push_back(to);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Carries the new edge `u → v` (weight `w`) into every landmark's distances: from a
+    /// landmark along out-edges past `v`, to a landmark along in-edges before `u`.
+    fn reach_landmarks(&mut self, u: u32, v: u32, w: i32) {
+        for l in 0..self.landmarks.len() {
+            for (side, dir, (at, next)) in
+                [(Side::From, Dir::Up, (u, v)), (Side::To, Dir::Down, (v, u))]
+            {
+                let here = self.landmarks.get(l, side, at);
+                if here == FAR {
+                    continue;
+                }
+                let cand = here.saturating_add(w);
+                if cand >= self.landmarks.get(l, side, next) {
+                    continue;
+                }
+                self.reach(l, side, dir, next, cand);
+            }
+        }
+    }
+
+    /// Lowers landmark `l`'s distance on `side` at `start` to `value` and carries it on along
+    /// the edges `dir` follows (a queue, Bellman–Ford order; the network has no negative
+    /// cycle, so it ends).
+    fn reach(&mut self, l: usize, side: Side, dir: Dir, start: u32, value: i32) {
+        let old = self.landmarks.set(l, side, start, value);
+        self.trail.push(Entry::Reach(l as u32, side, start, old));
+        self.queue.clear();
+        self.queue.push_back(start);
+        self.queued[start as usize] = true;
+        while let Some(p) = self.queue.pop_front() {
+            self.queued[p as usize] = false;
+            let here = self.landmarks.get(l, side, p);
+            let mut e = self.first(dir, p);
+            while e != NONE {
+                let (q, w, next) = self.follow(dir, e);
+                e = next;
+                let cand = here.saturating_add(w);
+                if cand < self.landmarks.get(l, side, q) {
+                    let old = self.landmarks.set(l, side, q, cand);
+                    self.trail.push(Entry::Reach(l as u32, side, q, old));
+                    if !self.queued[q as usize] {
+                        self.queued[q as usize] = true;
+                        self.queue.push_back(q);
                     }
                 }
             }
@@ -838,7 +901,8 @@ impl SparseStn {
         if let Some(answer) = self.remembered(x.0, y.0, k) {
             return answer;
         }
-        let answer = self.path_search(x, y, k).is_some();
+        let answer = (self.witnessed && self.landmarks.within(x.0, y.0, k))
+            || self.path_search(x, y, k).is_some();
         self.remember(x.0, y.0, k, answer);
         answer
     }
