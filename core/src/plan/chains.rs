@@ -37,13 +37,26 @@ pub struct Chains {
     ends: Vec<(NodeId, NodeId)>,
     /// The users of one job, for [`Chains::explain_job`].
     members: Vec<NodeId>,
+    /// The instance and [`Network::shape`] they were built for by [`Chains::build_for`].
+    built: Option<(usize, u64)>,
 }
 
 const NONE: u32 = u32::MAX;
 
 impl Chains {
+    /// Links the users of instance `i` into chains, as the network is now, unless they are
+    /// linked for it already (the network's jobs unchanged since).
+    pub fn build_for(&mut self, net: &Network, i: usize) {
+        let now = Some((i, net.shape()));
+        if self.built != now {
+            self.build(net, &net.instances[i]);
+            self.built = now;
+        }
+    }
+
     /// Links the users of `inst` into chains, as the network is now.
     pub fn build(&mut self, net: &Network, inst: &Instance) {
+        self.built = None;
         let users = &inst.users;
         let n = users.len();
         if self.local.len() < net.nodes.len() {

@@ -210,6 +210,9 @@ pub struct Network {
     meets: Vec<(NodeId, NodeId, Cause)>,
     /// The derived causes (sets of decision levels) of what was posted.
     reasons: Reasons,
+    /// Bumped at every change to what jobs are made of (users, `meets`, aliases) and at every
+    /// restore; never goes back, so equal values mean the same jobs ([`Network::shape`]).
+    shape: u64,
 }
 
 impl Network {
@@ -231,6 +234,7 @@ impl Network {
             layout_marks: Vec::new(),
             meets: Vec::new(),
             reasons: Reasons::default(),
+            shape: 0,
         }
     }
 
@@ -254,6 +258,7 @@ impl Network {
 
     /// Undoes everything since `m` (which stays valid for another restore).
     pub fn restore(&mut self, m: Mark) {
+        self.shape += 1;
         self.stn.restore(m.stn);
         for (k, s) in self.supports.iter_mut().enumerate() {
             if let Some(cp) = self.layout_marks.get(m.layouts + k) {
@@ -353,6 +358,7 @@ impl Network {
         self.nodes[n as usize].alias = Some(target);
         self.nodes[n as usize].alias_cause = self.stn.cause();
         self.trail.push(Undo::Alias(n));
+        self.shape += 1;
         self.set_supported(n);
         Ok(())
     }
@@ -389,6 +395,7 @@ impl Network {
         let cause = self.stn.cause();
         self.instances[i as usize].user_causes.push(cause);
         self.trail.push(Undo::UserAdded(i));
+        self.shape += 1;
     }
 
     /// Registers a spatial fluent on bounded support `k`.
@@ -420,6 +427,13 @@ impl Network {
     pub fn note_meets(&mut self, a: NodeId, b: NodeId) {
         self.meets.push((a, b, self.stn.cause()));
         self.trail.push(Undo::Meets);
+        self.shape += 1;
+    }
+
+    /// A stamp of what the resource jobs are made of: the same stamp, the same jobs
+    /// ([`super::chains::Chains::build_for`] builds them again only when it moved).
+    pub fn shape(&self) -> u64 {
+        self.shape
     }
 
     /// Every `meets` recorded on the way to this state, with what posted it.

@@ -207,7 +207,7 @@ pub fn for_each_scored(
     for (i, inst) in net.instances.iter().enumerate() {
         if !inst.pairs.pairs().is_empty() {
             // Only sets of two or more need their jobs ordered.
-            scratch.chains.build(net, inst);
+            scratch.chains.build_for(net, i);
         }
         if triple_sets(inst) {
             if !triangles(net, i, scratch, best, f) {
@@ -451,13 +451,14 @@ fn local_indices(inst: &Instance, users: &[NodeId]) -> Vec<u32> {
 /// must then assume every level).
 pub fn explain(
     net: &Network,
-    inst: &Instance,
+    i: InstanceId,
     users: &[NodeId],
     scratch: &mut Scratch,
     why: &mut Levels,
 ) -> bool {
+    let inst = &net.instances[i as usize];
     let chains = &mut scratch.chains;
-    chains.build(net, inst);
+    chains.build_for(net, i as usize);
     let local = local_indices(inst, users);
     for &k in &local {
         chains.explain_job(net, inst, k as usize, why);
@@ -471,14 +472,19 @@ pub fn explain(
     found
 }
 
-/// The resolvers of a critical set of instance `inst`: every admissible precedence between
+/// The resolvers of a critical set of instance `i`: every admissible precedence between
 /// the jobs of its users, most slack first.
-pub fn resolvers(net: &Network, inst: &Instance, users: &[NodeId], out: &mut Vec<Resolver>) {
-    let mut chains = Chains::default();
-    chains.build(net, inst);
-    let local = local_indices(inst, users);
+pub fn resolvers(
+    net: &Network,
+    i: InstanceId,
+    users: &[NodeId],
+    scratch: &mut Scratch,
+    out: &mut Vec<Resolver>,
+) {
+    scratch.chains.build_for(net, i as usize);
+    let local = local_indices(&net.instances[i as usize], users);
     let mut scored: Vec<(i64, NodeId, NodeId)> = Vec::new();
-    for_each_order(&chains, &local, |before, after| {
+    for_each_order(&scratch.chains, &local, |before, after| {
         let slack = net.precedence_slack(before, after);
         if slack >= 0 {
             scored.push((slack, before, after));
@@ -656,7 +662,7 @@ mod tests {
         let prog = program(&[("p.spl", text)]);
         let p = Planner::new(&prog).unwrap();
         let mut out = Vec::new();
-        resolvers(&p.net, &p.net.instances[0], &[0, 1], &mut out);
+        resolvers(&p.net, 0, &[0, 1], &mut Scratch::default(), &mut out);
         assert_eq!(
             out.first(),
             Some(&Resolver::Precede {

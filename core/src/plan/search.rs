@@ -343,8 +343,7 @@ fn explain_conflict(
     let known = p.backjump
         && match c {
             Conflict::Resource { instance, users } => {
-                let inst = &p.net.instances[*instance as usize];
-                resource::explain(&p.net, inst, users, scratch, why)
+                resource::explain(&p.net, *instance, users, scratch, why)
             }
             Conflict::Causal { goal } => {
                 let mut levels = above
@@ -488,7 +487,8 @@ fn generate(
             None
         }
         Conflict::Resource { instance, users } => {
-            resource::resolvers(&p.net, &p.net.instances[*instance as usize], users, out);
+            let mut scratch = resource::Scratch::default();
+            resource::resolvers(&p.net, *instance, users, &mut scratch, out);
             None
         }
     }
@@ -624,12 +624,9 @@ fn select(p: &Planner, buf: &mut Scratch) -> Selection {
                 Conflict::Spatial { support, a, b } => {
                     feasibility::resolvers(&p.net, *support, *a, *b, &mut one)
                 }
-                Conflict::Resource { instance, users } => resource::resolvers(
-                    &p.net,
-                    &p.net.instances[*instance as usize],
-                    users,
-                    &mut one,
-                ),
+                Conflict::Resource { instance, users } => {
+                    resource::resolvers(&p.net, *instance, users, &mut buf.resource, &mut one)
+                }
                 _ => {}
             }
             match one.pop() {
