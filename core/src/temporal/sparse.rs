@@ -635,35 +635,38 @@ impl SparseStn {
             self.queue.push_back(head);
         }
         // First every queued point against its in-edges, then whatever moves along out-edges.
-        let mut pending = self.queue.len();
+        let pending = self.queue.len();
+        self.lower_witnesses(0..WITNESSES, pending);
+    }
+
+    /// Moves witness points earlier until every edge holds again in the witnesses `which`,
+    /// from the points queued: the first `pending` popped are first checked against their
+    /// in-edges; every point that moves is checked along its out-edges.
+    fn lower_witnesses(&mut self, which: std::ops::Range<usize>, mut pending: usize) {
         while let Some(p) = self.queue.pop_front() {
             self.queued[p as usize] = false;
             if pending > 0 {
                 pending -= 1;
                 let mut best = self.witness[p as usize];
-                let mut e = self.in_head[p as usize];
+                let mut e = self.first(Dir::Down, p);
                 while e != NONE {
-                    let Edge {
-                        from, w, next_in, ..
-                    } = self.edges[e as usize];
+                    let (from, w, next) = self.follow(Dir::Down, e);
+                    e = next;
                     let tail = self.witness[from as usize];
-                    for i in 0..WITNESSES {
+                    for i in which.clone() {
                         best[i] = best[i].min(tail[i].saturating_add(w));
                     }
-                    e = next_in;
                 }
                 self.witness[p as usize] = best;
             }
             let at = self.witness[p as usize];
-            let mut e = self.out_head[p as usize];
+            let mut e = self.first(Dir::Up, p);
             while e != NONE {
-                let Edge {
-                    to, w, next_out, ..
-                } = self.edges[e as usize];
-                e = next_out;
+                let (to, w, next) = self.follow(Dir::Up, e);
+                e = next;
                 let old = self.witness[to as usize];
                 let mut new = old;
-                for i in 0..WITNESSES {
+                for i in which.clone() {
                     new[i] = new[i].min(at[i].saturating_add(w));
                 }
                 if new != old {
@@ -741,25 +744,8 @@ impl SparseStn {
             self.queued[p] = true;
             self.queue.push_back(p as u32);
         }
-        while let Some(p) = self.queue.pop_front() {
-            self.queued[p as usize] = false;
-            let at = self.witness[p as usize][i];
-            let mut e = self.out_head[p as usize];
-            while e != NONE {
-                let Edge {
-                    to, w, next_out, ..
-                } = self.edges[e as usize];
-                e = next_out;
-                let bound = at.saturating_add(w);
-                if bound < self.witness[to as usize][i] {
-                    self.witness[to as usize][i] = bound;
-                    if !self.queued[to as usize] {
-                        self.queued[to as usize] = true;
-                        self.queue.push_back(to);
-                    }
-                }
-            }
-        }
+        // Every point queued: every edge is looked at from its tail.
+        self.lower_witnesses(i..i + 1, 0);
     }
 
     fn set_upper(&mut self, p: u32, value: i32) {
@@ -1034,12 +1020,10 @@ impl SparseStn {
             if p == y.0 {
                 return Some(g);
             }
-            let mut e = self.out_head[p as usize];
+            let mut e = self.first(Dir::Up, p);
             while e != NONE {
-                let Edge {
-                    to, w, next_out, ..
-                } = self.edges[e as usize];
-                e = next_out;
+                let (to, w, next_e) = self.follow(Dir::Up, e);
+                e = next_e;
                 let next = g + i64::from(w);
                 let key = next + h(to);
                 if key <= k {
