@@ -92,9 +92,11 @@ fn a_search_that_outgrows_its_memory_limit_stops_there() {
     assert_eq!(json["status"], "timeout", "{json}");
     let reason = json["reason"].as_str().unwrap_or_default();
     assert!(reason.contains("MiB"), "{reason}");
-    // The default limit is far above it.
-    let (run, _) = util::plan_json(&files);
-    assert_eq!(run.code, 0, "{}", run.stderr);
+    // The network and its trail stay under 16 MiB all the way to the plan (issue 9's target
+    // for this size): the search is not stopped there.
+    let run = util::spatula_on("plan", &files, &["--json", "--memory-mib", "16"]);
+    assert_eq!(run.code, 0, "{}{}", run.stdout, run.stderr);
+    assert_eq!(run.json()["status"], "plan");
 }
 
 #[test]
