@@ -55,6 +55,15 @@ pub(super) struct Landmarks {
 }
 
 impl Landmarks {
+    /// The bytes their distances take.
+    pub(super) fn bytes(&self) -> usize {
+        self.from
+            .iter()
+            .chain(&self.to)
+            .map(|row| row.len() * 4)
+            .sum()
+    }
+
     /// How many landmarks there are.
     pub(super) fn len(&self) -> usize {
         self.points.len()

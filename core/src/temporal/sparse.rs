@@ -21,7 +21,8 @@
 //! - and last a bounded search: A* over the edges from `x`, guided and pruned by the least
 //!   distance to `y` that the kept solutions allow.
 //!
-//! Memory follows what is posted: a few words per point and per edge, never a matrix.
+//! Memory follows what is posted: a few words per point and per edge (and a row per landmark,
+//! of which there are a few dozen at most), never a matrix.
 //! [`SparseStn::restore`] pops the trail back to a [`Checkpoint`]: undo costs what the changes
 //! cost. The witnesses are not on the trail: taking constraints away leaves every solution
 //! one. Time points are dense `u32` ids; point 0 is
@@ -1043,6 +1044,7 @@ impl SparseStn {
             + self.trail.len() * size_of::<Entry>()
             + self.posted.len() * size_of::<Posted>()
             + self.memo.borrow().slots.len() * size_of::<MemoSlot>()
+            + self.landmarks.bytes()
     }
 
     /// Whether every witness is a solution: within every point's bounds and along every
