@@ -61,7 +61,7 @@ fn family_with(
 
 fn scaling(c: &mut Criterion) {
     for arms in [1, 2] {
-        let sizes = [2usize, 4, 8, 16, 32, 64, 128];
+        let sizes = [2usize, 4, 8, 16, 32, 64, 128, 256];
         let cases = sizes.map(|n| (n.to_string(), scaling_family::problem(n, arms)));
         family(c, &format!("plan/scaling/{arms}-arm"), cases);
     }
