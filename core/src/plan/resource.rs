@@ -37,6 +37,8 @@ pub struct Scratch {
     chains: Chains,
     /// The room of each job precedence asked about in this survey.
     slacks: Slacks,
+    /// The admissible precedences of one set with their room ([`resolvers`]).
+    precedences: Vec<(i64, NodeId, NodeId)>,
 }
 
 impl Scratch {
@@ -436,13 +438,15 @@ fn for_each_order(chains: &Chains, local: &[u32], mut f: impl FnMut(NodeId, Node
     }
 }
 
-/// The local indices (into `inst.users`) of `users`.
-fn local_indices(inst: &Instance, users: &[NodeId]) -> Vec<u32> {
-    users
-        .iter()
-        .filter_map(|&u| inst.users.iter().position(|&(v, _)| v == u))
-        .map(|k| k as u32)
-        .collect()
+/// The local indices (into `inst.users`) of `users`, into `out`.
+fn local_indices(inst: &Instance, users: &[NodeId], out: &mut Vec<u32>) {
+    out.clear();
+    out.extend(
+        users
+            .iter()
+            .filter_map(|&u| inst.users.iter().position(|&(v, _)| v == u))
+            .map(|k| k as u32),
+    );
 }
 
 /// Adds to `why` the levels on which it rests that the critical set `users` of `inst` has no
@@ -459,12 +463,13 @@ pub fn explain(
     let inst = &net.instances[i as usize];
     let chains = &mut scratch.chains;
     chains.build_for(net, i as usize);
-    let local = local_indices(inst, users);
-    for &k in &local {
+    let local = &mut scratch.local;
+    local_indices(inst, users, local);
+    for &k in local.iter() {
         chains.explain_job(net, inst, k as usize, why);
     }
     let mut found = true;
-    for_each_order(chains, &local, |before, after| {
+    for_each_order(chains, local, |before, after| {
         if net.precedence_slack(before, after) < 0 {
             found &= net.explain_no_precedence(before, after, why);
         }
@@ -482,9 +487,10 @@ pub fn resolvers(
     out: &mut Vec<Resolver>,
 ) {
     scratch.chains.build_for(net, i as usize);
-    let local = local_indices(&net.instances[i as usize], users);
-    let mut scored: Vec<(i64, NodeId, NodeId)> = Vec::new();
-    for_each_order(&scratch.chains, &local, |before, after| {
+    local_indices(&net.instances[i as usize], users, &mut scratch.local);
+    let scored = &mut scratch.precedences;
+    scored.clear();
+    for_each_order(&scratch.chains, &scratch.local, |before, after| {
         let slack = net.precedence_slack(before, after);
         if slack >= 0 {
             scored.push((slack, before, after));
@@ -493,8 +499,8 @@ pub fn resolvers(
     scored.sort_by(|x, y| y.0.cmp(&x.0).then((x.1, x.2).cmp(&(y.1, y.2))));
     out.extend(
         scored
-            .into_iter()
-            .map(|(_, before, after)| Resolver::Precede { before, after }),
+            .iter()
+            .map(|&(_, before, after)| Resolver::Precede { before, after }),
     );
 }
 
@@ -550,7 +556,8 @@ mod tests {
             let mut chains = Chains::default();
             chains.build(&p.net, &p.net.instances[0]);
             for_each_conflict(&p.net, &mut buf, &mut |_, users| {
-                let local = local_indices(&p.net.instances[0], users);
+                let mut local = Vec::new();
+                local_indices(&p.net.instances[0], users, &mut local);
                 let (count, slack) =
                     score(&chains, &local, &mut |b, a| p.net.precedence_slack(b, a));
                 listed.push((users.to_vec(), count, slack));

@@ -137,7 +137,8 @@ pub fn run(p: &mut Planner) -> Report {
                 let mut parts = spare.pop().unwrap_or_default();
                 parts.resolvers.clear();
                 parts.failed.clear();
-                let next_size = generate(p, &conflict, &mut parts.resolvers, None);
+                let next_size =
+                    generate(p, &conflict, &mut parts.resolvers, None, &mut buf.resource);
                 if parts.resolvers.is_empty() {
                     note(p, &conflict);
                 }
@@ -206,7 +207,7 @@ pub fn run(p: &mut Planner) -> Report {
                 let conflict = top.conflict.clone();
                 let mut fresh = std::mem::take(&mut top.resolvers);
                 fresh.clear();
-                let next_size = generate(p, &conflict, &mut fresh, Some(size));
+                let next_size = generate(p, &conflict, &mut fresh, Some(size), &mut buf.resource);
                 if let Some(t) = stack.last_mut() {
                     t.resolvers = fresh;
                     t.next = 0;
@@ -463,6 +464,7 @@ fn generate(
     c: &Conflict,
     out: &mut Vec<Resolver>,
     size: Option<usize>,
+    scratch: &mut resource::Scratch,
 ) -> Option<usize> {
     match c {
         Conflict::Adherence { support } => {
@@ -487,8 +489,7 @@ fn generate(
             None
         }
         Conflict::Resource { instance, users } => {
-            let mut scratch = resource::Scratch::default();
-            resource::resolvers(&p.net, *instance, users, &mut scratch, out);
+            resource::resolvers(&p.net, *instance, users, scratch, out);
             None
         }
     }

@@ -324,9 +324,10 @@ impl SparseStn {
         TimePoint(p)
     }
 
-    /// As [`SparseStn::with_capacity`], keeping witness solutions ([`WITNESSES`]): each
-    /// constraint posted costs a little more, and most pairwise questions are answered from
-    /// them at once. For a network asked about many pairs (the planner's).
+    /// As [`SparseStn::with_capacity`], keeping witness solutions ([`WITNESSES`]) and
+    /// landmarks ([`Landmarks`]): each constraint posted costs a little more, and most
+    /// pairwise questions are answered from them at once. For a network asked about many
+    /// pairs (the planner's).
     pub fn witnessed(horizon: i64, points: usize) -> SparseStn {
         let mut stn = SparseStn::with_capacity(horizon, points);
         stn.witnessed = true;
