@@ -10,6 +10,7 @@ use super::reason::{Levels, Reasons};
 use crate::model::{GroundAtom, ObjectId, OperatorId, Program, ResourceId};
 use crate::spatial::layout::{Layout, LayoutCheckpoint, RectVars, Side};
 use crate::temporal::allen::Range;
+use crate::temporal::moves::{Apart, Tick};
 use crate::temporal::sparse::{Checkpoint, SparseStn};
 use crate::temporal::stn::{Cause, Inconsistent, TimePoint};
 
@@ -213,6 +214,12 @@ pub struct Network {
     /// Bumped at every change to what jobs are made of (users, `meets`, aliases) and at every
     /// restore; never goes back, so equal values mean the same jobs ([`Network::shape`]).
     shape: u64,
+    /// When the pair sets were last brought up to date ([`Network::refresh`]). A restore
+    /// leaves it: what it moves back is stamped as moving, and the pairs it puts back are
+    /// asked about again.
+    pub(super) refreshed: Tick,
+    /// Per member of the set being refreshed: when it last moved (reused buffer).
+    pub(super) member_moves: Vec<Tick>,
 }
 
 impl Network {
@@ -235,6 +242,8 @@ impl Network {
             meets: Vec::new(),
             reasons: Reasons::default(),
             shape: 0,
+            refreshed: Tick::NEVER,
+            member_moves: Vec::new(),
         }
     }
 
@@ -485,9 +494,15 @@ impl Network {
 
     /// Can the intervals of `a` and `b` overlap (each starts before the other ends)?
     pub fn may_overlap(&self, a: NodeId, b: NodeId) -> bool {
+        self.overlap_shown(a, b).is_some()
+    }
+
+    /// As [`Network::may_overlap`], with what shows each side of it: `a` may start before `b`
+    /// ends, and `b` before `a` ends. `None` when they cannot overlap.
+    pub fn overlap_shown(&self, a: NodeId, b: NodeId) -> Option<[Apart; 2]> {
         let (a, b) = (&self.nodes[a as usize], &self.nodes[b as usize]);
-        !self.stn.distance_at_most(a.start, b.end, 0)
-            && !self.stn.distance_at_most(b.start, a.end, 0)
+        let first = self.stn.apart(a.start, b.end, 0)?;
+        Some([first, self.stn.apart(b.start, a.end, 0)?])
     }
 
     /// Can `a` and `b` be the same interval (same start, same end)?

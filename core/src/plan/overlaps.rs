@@ -8,18 +8,27 @@
 //! cost is then the pairs still open plus its new members, not every pair of the network.
 //! Every change goes to the network's trail, so backtracking restores the sets with the rest.
 //!
+//! Most open pairs do not even need asking again: a resource pair was found open by two
+//! answers of the temporal network, each shown by a solution it keeps ([`Apart::In`]), and
+//! such an answer stands while neither member has moved in that solution. A refresh asks
+//! again only about pairs with a member that moved since the last one (or whose evidence
+//! was a search), and about every pair after a restore.
+//!
 //! A goal or precondition still open does not count yet: it may be unified with a fluent
 //! that does not use what it declares (its uses then go), so a conflict it is in may vanish by
 //! itself, and an order posted for it would outlive it. It waits, and is paired with the
 //! others once an action achieves it (or leaves the set's concern as an alias).
 
 use super::network::{Network, NodeId};
+use crate::temporal::moves::{Apart, Lane, Tick};
 
 /// The open pairs of one set of members (local indices, `a < b`) and how many members have
 /// been paired so far.
 #[derive(Clone, Debug, Default)]
 pub struct PairSet {
     pairs: Vec<(u32, u32)>,
+    /// Per pair: what showed it open when it was last looked at.
+    evidence: Vec<Evidence>,
     scanned: u32,
     /// Members scanned while open (unsupported goals), not paired yet.
     waiting: Vec<u32>,
@@ -35,6 +44,26 @@ impl PairSet {
     pub fn contains(&self, a: u32, b: u32) -> bool {
         let key = (a.min(b), a.max(b));
         self.pairs.contains(&key)
+    }
+}
+
+/// What kept a pair open when it was last looked at.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Evidence {
+    /// Both sides of the overlap shown in solutions the temporal network keeps: it stands
+    /// while neither member moves in them.
+    Lanes(Lane, Lane),
+    /// Nothing to trust later (a search's answer, a layout's, or a pair put back by a
+    /// restore): asked again at every refresh.
+    Ask,
+}
+
+impl Evidence {
+    fn of(shown: [Apart; 2]) -> Evidence {
+        match shown {
+            [Apart::In(a), Apart::In(b)] => Evidence::Lanes(a, b),
+            _ => Evidence::Ask,
+        }
     }
 }
 
@@ -84,25 +113,64 @@ impl Network {
         }
     }
 
-    /// May members `a` and `b` of set `r` still conflict?
-    fn pair_open(&self, r: SetRef, a: u32, b: u32) -> bool {
+    /// May members `a` and `b` of set `r` still conflict? If so, what shows it.
+    fn pair_open(&self, r: SetRef, a: u32, b: u32) -> Option<Evidence> {
         match r {
             SetRef::Resource(i) => {
                 let users = &self.instances[i as usize].users;
                 let (u, v) = (users[a as usize].0, users[b as usize].0);
-                self.counts(u) && self.counts(v) && self.may_overlap(u, v)
+                if !(self.counts(u) && self.counts(v)) {
+                    return None;
+                }
+                self.overlap_shown(u, v).map(Evidence::of)
             }
             SetRef::Spatial(k) => {
                 let s = &self.supports[k as usize];
                 let (fa, fb) = (s.fluents[a as usize], s.fluents[b as usize]);
-                fa.object != fb.object
+                (fa.object != fb.object
                     && self.counts(fa.node)
                     && self.counts(fb.node)
                     // Space first: most places are pinned, and their bounds decide at once.
                     && s.layout.may_intersect(fa.rect, fb.rect)
-                    && self.may_overlap(fa.node, fb.node)
+                    && self.may_overlap(fa.node, fb.node))
+                .then_some(Evidence::Ask)
             }
         }
+    }
+
+    /// Does what showed pair `(a, b)` of set `r` open still stand, with nothing moved since
+    /// `since` ([`Network::note_member_moves`] done for `r`)?
+    fn still_open(&self, r: SetRef, a: u32, b: u32, evidence: Evidence, since: Tick) -> bool {
+        let Evidence::Lanes(first, second) = evidence else {
+            return false;
+        };
+        let moves = self.stn.moves();
+        matches!(r, SetRef::Resource(_))
+            && self.member_moves[a as usize] <= since
+            && self.member_moves[b as usize] <= since
+            && moves.kept(first, since)
+            && moves.kept(second, since)
+    }
+
+    /// Fills `member_moves` for set `r`: when each member's interval last moved in a kept
+    /// solution (an alias counts as always moving: its pairs go).
+    fn note_member_moves(&mut self, r: SetRef) {
+        let mut ticks = std::mem::take(&mut self.member_moves);
+        ticks.clear();
+        if let SetRef::Resource(i) = r {
+            let moves = self.stn.moves();
+            ticks.extend(self.instances[i as usize].users.iter().map(|&(n, _)| {
+                let node = &self.nodes[n as usize];
+                if node.alias.is_some() {
+                    Tick::ALWAYS
+                } else {
+                    moves
+                        .last_move(node.start.0)
+                        .max(moves.last_move(node.end.0))
+                }
+            }));
+        }
+        self.member_moves = ticks;
     }
 
     /// A node that stands for itself and is settled: not an alias of another, not an open
@@ -128,23 +196,34 @@ impl Network {
 
     /// Brings every pair set up to date with the network as it is now.
     pub fn refresh(&mut self) {
+        // Nothing moves while the sets are refreshed: only questions are asked.
+        let since = std::mem::replace(&mut self.refreshed, self.stn.now());
         for i in 0..self.instances.len() {
-            self.refresh_set(SetRef::Resource(i as u32));
+            self.refresh_set(SetRef::Resource(i as u32), since);
         }
         for k in 0..self.supports.len() {
-            self.refresh_set(SetRef::Spatial(k as u32));
+            self.refresh_set(SetRef::Spatial(k as u32), since);
         }
     }
 
-    fn refresh_set(&mut self, r: SetRef) {
+    fn refresh_set(&mut self, r: SetRef, since: Tick) {
+        self.note_member_moves(r);
         let mut i = 0;
         while i < self.set(r).pairs.len() {
             let (a, b) = self.set(r).pairs[i];
-            if self.pair_open(r, a, b) {
+            let evidence = self.set(r).evidence[i];
+            if self.still_open(r, a, b, evidence, since) {
                 i += 1;
                 continue;
             }
-            self.set_mut(r).pairs.swap_remove(i);
+            if let Some(now) = self.pair_open(r, a, b) {
+                self.set_mut(r).evidence[i] = now;
+                i += 1;
+                continue;
+            }
+            let set = self.set_mut(r);
+            set.pairs.swap_remove(i);
+            set.evidence.swap_remove(i);
             self.push_pair_undo(PairUndo::Removed(r, i as u32, (a, b)));
         }
         // Members that waited and count now: paired with every member scanned so far
@@ -159,9 +238,11 @@ impl Network {
             self.set_mut(r).waiting.swap_remove(w);
             self.push_pair_undo(PairUndo::Paired(r, w as u32, m));
             for a in 0..self.set(r).scanned {
-                if a != m && !self.set(r).waiting[w..].contains(&a) && self.pair_open(r, a, m) {
-                    self.set_mut(r).pairs.push((a.min(m), a.max(m)));
-                    self.push_pair_undo(PairUndo::Added(r));
+                if a == m || self.set(r).waiting[w..].contains(&a) {
+                    continue;
+                }
+                if let Some(evidence) = self.pair_open(r, a, m) {
+                    self.add_pair(r, (a.min(m), a.max(m)), evidence);
                 }
             }
         }
@@ -176,9 +257,8 @@ impl Network {
                 continue;
             }
             for a in 0..b {
-                if self.pair_open(r, a, b) {
-                    self.set_mut(r).pairs.push((a, b));
-                    self.push_pair_undo(PairUndo::Added(r));
+                if let Some(evidence) = self.pair_open(r, a, b) {
+                    self.add_pair(r, (a, b), evidence);
                 }
             }
         }
@@ -186,14 +266,26 @@ impl Network {
         self.push_pair_undo(PairUndo::Scanned(r, from));
     }
 
+    fn add_pair(&mut self, r: SetRef, pair: (u32, u32), evidence: Evidence) {
+        let set = self.set_mut(r);
+        set.pairs.push(pair);
+        set.evidence.push(evidence);
+        self.push_pair_undo(PairUndo::Added(r));
+    }
+
     /// Undoes one pair-set change (called by [`Network::restore`]).
     pub(super) fn undo_pair(&mut self, u: PairUndo) {
         match u {
             PairUndo::Added(r) => {
-                self.set_mut(r).pairs.pop();
+                let set = self.set_mut(r);
+                set.pairs.pop();
+                set.evidence.pop();
             }
             PairUndo::Removed(r, index, pair) => {
-                unswap(&mut self.set_mut(r).pairs, index as usize, pair);
+                let set = self.set_mut(r);
+                unswap(&mut set.pairs, index as usize, pair);
+                // Asked again at the next refresh (every pair is, after a restore).
+                unswap(&mut set.evidence, index as usize, Evidence::Ask);
             }
             PairUndo::Scanned(r, old) => self.set_mut(r).scanned = old,
             PairUndo::Waits(r) => {
@@ -219,8 +311,11 @@ fn unswap<T: Copy>(v: &mut Vec<T>, index: usize, item: T) {
 
 #[cfg(test)]
 mod tests {
+    use proptest::prelude::*;
+
     use crate::plan::fixtures::program;
     use crate::plan::Planner;
+    use crate::temporal::allen::Range;
 
     /// Three holdings of one arm, each `(start lo, start hi)`, ending 50 to 60 after it.
     const TEXT: &str = "resource arm = 1\nconcept thing\n\
@@ -253,5 +348,90 @@ mod tests {
         // A refresh after the undo finds the same as a fresh scan.
         p.net.refresh();
         assert_eq!(pairs(&p), vec![(0, 1), (0, 2), (1, 2)]);
+    }
+
+    /// Every pair of users that count and may overlap, found afresh.
+    fn scanned(p: &Planner) -> Vec<(u32, u32)> {
+        let inst = &p.net.instances[0];
+        let n = inst.users.len() as u32;
+        let mut v = Vec::new();
+        for b in 0..n {
+            for a in 0..b {
+                let (u, w) = (inst.users[a as usize].0, inst.users[b as usize].0);
+                let counts = |x: u32| {
+                    let node = &p.net.nodes[x as usize];
+                    node.alias.is_none() && node.supported
+                };
+                if counts(u) && counts(w) && p.net.may_overlap(u, w) {
+                    v.push((a, b));
+                }
+            }
+        }
+        v.sort_unstable();
+        v
+    }
+
+    /// A step of [`kept_pairs_are_the_pairs_a_fresh_scan_finds`].
+    #[derive(Clone, Debug)]
+    enum Step {
+        Precede(usize, usize),
+        Window(usize, i64, i64),
+        Mark,
+        Restore,
+    }
+
+    fn step() -> impl Strategy<Value = Step> {
+        prop_oneof![
+            4 => (0usize..9, 0usize..9).prop_map(|(a, b)| Step::Precede(a, b)),
+            4 => (0usize..9, 0i64..300, 0i64..300).prop_map(|(a, lo, w)| Step::Window(a, lo, w)),
+            1 => Just(Step::Mark),
+            1 => Just(Step::Restore),
+        ]
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(96))]
+        /// Refreshing keeps exactly the pairs a scan of every pair would find, whatever was
+        /// posted and undone in between: an open pair kept without being asked again (its
+        /// members did not move in the solution that showed it open) is still open.
+        #[test]
+        fn kept_pairs_are_the_pairs_a_fresh_scan_finds(
+            steps in proptest::collection::vec(step(), 1..120),
+        ) {
+            let mut text = "resource arm = 1\nconcept thing\n".to_string();
+            for i in 0..9 {
+                text += &format!(
+                    "object t{i} : thing\nfluent h{i}: holding(t{i}) [[0,400],[0,500]] uses arm 1\n"
+                );
+            }
+            let prog = program(&[("p.spl", &text)]);
+            let mut p = Planner::new(&prog).unwrap();
+            let users: Vec<u32> = p.net.instances[0].users.iter().map(|u| u.0).collect();
+            let mut marks = Vec::new();
+            p.net.refresh();
+            for s in steps {
+                match s {
+                    Step::Precede(a, b) if a != b => {
+                        let _ = p.net.precede(users[a], users[b]);
+                    }
+                    Step::Precede(..) => {}
+                    Step::Window(a, lo, w) => {
+                        let start = p.net.nodes[users[a] as usize].start;
+                        let _ = p.net.stn.bound(start, Range::new(lo, lo + w));
+                    }
+                    Step::Mark => marks.push(p.net.mark()),
+                    Step::Restore => {
+                        if let Some(m) = marks.pop() {
+                            p.net.restore(m);
+                            p.net.forget(m);
+                        }
+                    }
+                }
+                p.net.refresh();
+                let mut kept = pairs(&p);
+                kept.dedup();
+                prop_assert_eq!(kept, scanned(&p));
+            }
+        }
     }
 }

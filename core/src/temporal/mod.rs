@@ -4,6 +4,7 @@ pub mod allen;
 #[cfg(test)]
 mod conformance;
 mod landmarks;
+pub mod moves;
 pub mod sparse;
 pub mod stn;
 

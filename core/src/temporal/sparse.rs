@@ -34,6 +34,7 @@ use std::collections::{BinaryHeap, VecDeque};
 
 use super::allen::{Range, INF, NEG_INF};
 use super::landmarks::{Landmarks, Side, FAR};
+use super::moves::{Apart, Lane, Moves, Tick};
 use super::stn::{Cause, Inconsistent, TimePoint, MAX_HORIZON};
 
 /// A position in the trail to come back to with [`SparseStn::restore`].
@@ -81,7 +82,7 @@ enum Entry {
 /// gives between two points is a lower bound on their distance: a witness where `y` is more
 /// than `k` after `x` answers "is `d(x, y) ≤ k`?" with no at once. Points start at
 /// scattered places in their range, so points nothing relates tend to lie apart.
-const WITNESSES: usize = 8;
+pub const WITNESSES: usize = 8;
 
 /// After how many edges posted one witness is scattered afresh ([`SparseStn::rescatter`]).
 const RESCATTER: u32 = 64;
@@ -212,6 +213,8 @@ pub struct SparseStn {
     posted_head: Vec<u32>,
     /// What the edges posted now are caused by.
     cause: Cause,
+    /// When each point last moved in a kept solution (see [`Moves`]).
+    moves: Moves,
 }
 
 /// A direct-mapped cache of search answers, kept across changes.
@@ -303,6 +306,7 @@ impl SparseStn {
             scatter_in: RESCATTER,
             scatters: 0,
             cause: Cause::ROOT,
+            moves: Moves::default(),
         };
         stn.push_point(0);
         stn
@@ -310,6 +314,8 @@ impl SparseStn {
 
     fn push_point(&mut self, ub: i32) -> TimePoint {
         let p = self.lb.len() as u32;
+        self.moves.advance();
+        self.moves.push_point();
         self.lb.push(0);
         self.ub.push(ub);
         self.out_head.push(NONE);
@@ -387,11 +393,18 @@ impl SparseStn {
 
     /// Undoes every change since `cp`, points added included.
     pub fn restore(&mut self, cp: Checkpoint) {
+        self.moves.advance();
         while self.trail.len() > cp.0 {
             let Some(e) = self.trail.pop() else { break };
             match e {
-                Entry::Lower(p, old) => self.lb[p as usize] = old,
-                Entry::Upper(p, old) => self.ub[p as usize] = old,
+                Entry::Lower(p, old) => {
+                    self.lb[p as usize] = old;
+                    self.moves.moved(p);
+                }
+                Entry::Upper(p, old) => {
+                    self.ub[p as usize] = old;
+                    self.moves.moved(p);
+                }
                 Entry::Reach(l, side, p, old) => {
                     self.landmarks.set(l as usize, side, p, old);
                 }
@@ -412,6 +425,7 @@ impl SparseStn {
                     self.out_head.pop();
                     self.in_head.pop();
                     self.posted_head.pop();
+                    self.moves.pop_point();
                     if self.witnessed {
                         self.witness.pop();
                         self.landmarks.pop_point(self.lb.len() as u32);
@@ -559,6 +573,7 @@ impl SparseStn {
         }
         let w = w as i32;
         let cp = self.checkpoint();
+        self.moves.advance();
         self.posted.push(Posted {
             to: v.0,
             w,
@@ -627,6 +642,9 @@ impl SparseStn {
             let old = self.witness[p as usize];
             let new = old.map(|t| t.clamp(lo, hi));
             self.witness[p as usize] = new;
+            if new != old {
+                self.moves.moved(p);
+            }
             if new != old && !self.queued[p as usize] {
                 self.queued[p as usize] = true;
                 self.queue.push_back(p);
@@ -659,7 +677,10 @@ impl SparseStn {
                         best[i] = best[i].min(tail[i].saturating_add(w));
                     }
                 }
-                self.witness[p as usize] = best;
+                if best != self.witness[p as usize] {
+                    self.witness[p as usize] = best;
+                    self.moves.moved(p);
+                }
             }
             let at = self.witness[p as usize];
             let mut e = self.first(Dir::Up, p);
@@ -673,6 +694,7 @@ impl SparseStn {
                 }
                 if new != old {
                     self.witness[to as usize] = new;
+                    self.moves.moved(to);
                     if !self.queued[to as usize] {
                         self.queued[to as usize] = true;
                         self.queue.push_back(to);
@@ -739,6 +761,7 @@ impl SparseStn {
         self.scatters += 1;
         let i = (self.scatters % WITNESSES as u64) as usize;
         let seed = self.scatters << 8 | i as u64;
+        self.moves.scattered(i);
         self.queue.clear();
         for p in 1..self.lb.len() {
             let (lo, hi) = (self.lb[p], self.ub[p]);
@@ -753,11 +776,13 @@ impl SparseStn {
     fn set_upper(&mut self, p: u32, value: i32) {
         self.trail.push(Entry::Upper(p, self.ub[p as usize]));
         self.ub[p as usize] = value;
+        self.moves.moved(p);
     }
 
     fn set_lower(&mut self, p: u32, value: i32) {
         self.trail.push(Entry::Lower(p, self.lb[p as usize]));
         self.lb[p as usize] = value;
+        self.moves.moved(p);
     }
 
     /// Lowers `ub(start)` to `value` and propagates along out-edges. False on a negative
@@ -870,29 +895,68 @@ impl SparseStn {
 
     /// Is `d(x, y) ≤ k`: does every solution have `t(y) − t(x) ≤ k`?
     pub fn distance_at_most(&self, x: TimePoint, y: TimePoint, k: i64) -> bool {
+        self.apart(x, y, k).is_none()
+    }
+
+    /// As [`SparseStn::distance_at_most`], the other way round and with the evidence:
+    /// `None` when every solution has `t(y) − t(x) ≤ k`, else what showed one that does not
+    /// (a kept solution, which stands while `x` and `y` do not move in it: [`SparseStn::unmoved`]).
+    pub fn apart(&self, x: TimePoint, y: TimePoint, k: i64) -> Option<Apart> {
         if x == y {
-            return k >= 0;
+            return (k < 0).then_some(Apart::In(Lane::Earliest));
         }
         if self.upper(y) - self.lower(x) <= k {
-            return true; // through the origin
+            return None; // through the origin
         }
         // Both extreme solutions are solutions: d(x, y) is at least what each of them gives.
-        if self.lower(y) - self.lower(x) > k || self.upper(y) - self.upper(x) > k {
-            return false;
+        if self.lower(y) - self.lower(x) > k {
+            return Some(Apart::In(Lane::Earliest));
+        }
+        if self.upper(y) - self.upper(x) > k {
+            return Some(Apart::In(Lane::Latest));
         }
         if x == TimePoint::ORIGIN || y == TimePoint::ORIGIN {
-            return false; // the bounds are exact there
+            // The bounds are exact there (and shown above: the origin is at 0 in both).
+            let lane = if y == TimePoint::ORIGIN {
+                Lane::Earliest
+            } else {
+                Lane::Latest
+            };
+            return Some(Apart::In(lane));
         }
         if self.witnessed && self.witnessed_apart(x.0, y.0) > k {
-            return false;
+            let (wx, wy) = (&self.witness[x.0 as usize], &self.witness[y.0 as usize]);
+            let i = (0..WITNESSES).find(|&i| i64::from(wy[i] - wx[i]) > k);
+            return Some(Apart::In(Lane::Witness(i.unwrap_or(0) as u8)));
         }
-        if let Some(answer) = self.remembered(x.0, y.0, k) {
-            return answer;
-        }
-        let answer = (self.witnessed && self.landmarks.within(x.0, y.0, k))
-            || self.path_search(x, y, k).is_some();
-        self.remember(x.0, y.0, k, answer);
-        answer
+        let holds = match self.remembered(x.0, y.0, k) {
+            Some(answer) => answer,
+            None => {
+                let answer = (self.witnessed && self.landmarks.within(x.0, y.0, k))
+                    || self.path_search(x, y, k).is_some();
+                self.remember(x.0, y.0, k, answer);
+                answer
+            }
+        };
+        (!holds).then_some(Apart::Searched)
+    }
+
+    /// The tick now: a point [`SparseStn::unmoved`] since it has not moved in any kept
+    /// solution since this moment.
+    pub fn now(&self) -> Tick {
+        self.moves.now()
+    }
+
+    /// Has `p` stayed where it was in `lane` since `since` (so that what `lane` showed about
+    /// it then still holds)?
+    #[inline]
+    pub fn unmoved(&self, p: TimePoint, lane: Lane, since: Tick) -> bool {
+        self.moves.unmoved(p.0, lane, since)
+    }
+
+    /// When each point last moved (see [`Moves`]).
+    pub fn moves(&self) -> &Moves {
+        &self.moves
     }
 
     /// How many edges there are and the serial of the last (0 with none).
