@@ -342,17 +342,20 @@ impl Program {
 
     /// `resource(args)` of a usage, as the JSON plan names it (`located(fork1)`).
     pub fn usage_key(&self, u: &Usage) -> String {
-        let name = &self.resources[u.resource.ix()].name;
-        if u.args.is_empty() {
-            name.clone()
-        } else {
-            let args: Vec<&str> = u
-                .args
-                .iter()
-                .map(|o| self.objects[o.ix()].name.as_str())
-                .collect();
-            format!("{name}({})", args.join(","))
+        self.instance_key(u.resource, &u.args)
+    }
+
+    /// `resource(args)`, as the JSON plan names a resource instance (`located(fork1)`).
+    pub fn instance_key(&self, resource: ResourceId, args: &[ObjectId]) -> String {
+        let mut key = self.resources[resource.ix()].name.clone();
+        for (i, o) in args.iter().enumerate() {
+            key.push(if i == 0 { '(' } else { ',' });
+            key.push_str(&self.objects[o.ix()].name);
         }
+        if !args.is_empty() {
+            key.push(')');
+        }
+        key
     }
 
     /// How many instances of `group` `support` holds (0 when it holds none).

@@ -3,7 +3,6 @@
 
 use super::network::{NodeId, NodeKind, Origin};
 use super::Planner;
-use crate::model::Usage;
 use crate::spatial::layout::{CornerBounds, Layout, RectVars, Side};
 use crate::spatial::placement::place_most_centred;
 
@@ -268,22 +267,23 @@ pub fn extract(p: &mut Planner) -> Plan {
         }
     }
 
+    // Each instance's name made once, not once per use.
+    let keys: Vec<String> = p
+        .net
+        .instances
+        .iter()
+        .map(|inst| program.instance_key(inst.resource, &inst.args))
+        .collect();
     let uses_of = |n: NodeId| -> Vec<(String, i64)> {
         p.net
             .instances
             .iter()
-            .flat_map(|inst| {
+            .zip(&keys)
+            .flat_map(|(inst, key)| {
                 inst.users
                     .iter()
                     .filter(move |(u, _)| *u == n)
-                    .map(move |(_, amount)| {
-                        let key = program.usage_key(&Usage {
-                            resource: inst.resource,
-                            args: inst.args.clone(),
-                            amount: *amount,
-                        });
-                        (key, *amount)
-                    })
+                    .map(move |(_, amount)| (key.clone(), *amount))
             })
             .collect()
     };

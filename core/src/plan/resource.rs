@@ -205,7 +205,8 @@ pub fn for_each_scored(
     best: bool,
     f: &mut ScoredVisitor<'_>,
 ) {
-    scratch.slacks.begin();
+    let pairs = net.instances.iter().map(|i| i.pairs.pairs().len()).sum();
+    scratch.slacks.begin(pairs);
     for (i, inst) in net.instances.iter().enumerate() {
         if !inst.pairs.pairs().is_empty() {
             // Only sets of two or more need their jobs ordered.

@@ -13,7 +13,7 @@
 //! The search is deterministic: the same program gives the same plan.
 
 use super::conflict::{Conflict, Resolver};
-use super::network::{Mark, NodeId, NodeKind};
+use super::network::{InstanceId, Mark, NodeId, NodeKind};
 use super::nogood::{Decision, Literal, Nogoods};
 use super::reason::{Levels, Reasons};
 use super::{adherence, causal, extract, feasibility, resource};
@@ -31,6 +31,13 @@ struct Scratch {
     why: Levels,
     /// Another set of levels, for the reason of one implied resolver or negation.
     tmp: Levels,
+    /// Conflict selection's: the conflicts with one resolver found, ...
+    forced: Vec<Conflict>,
+    /// ... the users of the resource conflict with the least room so far, ...
+    best_users: Vec<NodeId>,
+    /// ... the open goals, and one conflict's resolvers.
+    open: Vec<NodeId>,
+    resolvers: Vec<Resolver>,
 }
 
 struct Choice {
@@ -556,7 +563,8 @@ fn select(p: &Planner, buf: &mut Scratch) -> Selection {
         return Selection::Pick(Conflict::Adherence { support });
     }
     let mut dead: Option<Conflict> = None;
-    let mut forced: Vec<Conflict> = Vec::new();
+    let mut forced = std::mem::take(&mut buf.forced);
+    forced.clear();
     let mut best_spatial: Option<((usize, i64), Conflict)> = None;
     feasibility::for_each_conflict(&p.net, &mut buf.order, &mut |k, a, b| {
         let (count, slack) = feasibility::score(&p.net, k, a, b);
@@ -583,8 +591,10 @@ fn select(p: &Planner, buf: &mut Scratch) -> Selection {
     if let Some(c) = dead {
         return Selection::DeadEnd(c);
     }
-    let mut best_resource: Option<(i64, Conflict)> = None;
-    // The resource conflict with the least room is chosen only when nothing else is left.
+    // The resource conflict with the least room (its users in `best_users`) is chosen only
+    // when nothing else is left.
+    let mut best_resource: Option<(i64, InstanceId)> = None;
+    let best_users = &mut buf.best_users;
     let best = best_spatial.is_none() && causal::open_goals(p).next().is_none();
     resource::for_each_scored(
         &p.net,
@@ -602,38 +612,45 @@ fn select(p: &Planner, buf: &mut Scratch) -> Selection {
                 }
                 forced.push(c);
             }
-            if best_resource.as_ref().is_none_or(|(s, _)| slack < *s) {
-                best_resource = Some((
-                    slack,
-                    Conflict::Resource {
-                        instance,
-                        users: users.to_vec(),
-                    },
-                ));
+            if best_resource.is_none_or(|(s, _)| slack < s) {
+                best_resource = Some((slack, instance));
+                best_users.clear();
+                best_users.extend_from_slice(users);
             }
             true
         },
     );
     if let Some(c) = dead {
+        buf.forced = forced;
         return Selection::DeadEnd(c);
     }
     if !forced.is_empty() {
         let mut implied = Vec::with_capacity(forced.len());
-        for c in forced {
-            let mut one = Vec::with_capacity(1);
+        let one = &mut buf.resolvers;
+        let mut none = None;
+        for c in forced.drain(..) {
+            one.clear();
             match &c {
                 Conflict::Spatial { support, a, b } => {
-                    feasibility::resolvers(&p.net, *support, *a, *b, &mut one)
+                    feasibility::resolvers(&p.net, *support, *a, *b, one)
                 }
                 Conflict::Resource { instance, users } => {
-                    resource::resolvers(&p.net, *instance, users, &mut buf.resource, &mut one)
+                    resource::resolvers(&p.net, *instance, users, &mut buf.resource, one)
                 }
                 _ => {}
             }
             match one.pop() {
                 Some(r) => implied.push((c, r)),
-                None => return Selection::DeadEnd(c),
+                None => {
+                    none = Some(c);
+                    break;
+                }
             }
+        }
+        forced.clear();
+        buf.forced = forced;
+        if let Some(c) = none {
+            return Selection::DeadEnd(c);
         }
         // Tightest first: a precedence with little room often implies the looser ones after it
         // (a new action after the last of a chain is after all of it), which then need no edge.
@@ -647,23 +664,27 @@ fn select(p: &Planner, buf: &mut Scratch) -> Selection {
     // (it completes the chain of regression at hand). One with a single resolver cannot be
     // beaten: stop looking.
     let mut best_goal: Option<(usize, NodeId)> = None;
-    let mut scratch = Vec::new();
-    let open: Vec<NodeId> = causal::open_goals(p).collect();
-    for &goal in open.iter().rev() {
-        scratch.clear();
-        causal::resolvers(p, goal, &mut scratch);
-        if best_goal.is_none_or(|(n, _)| scratch.len() < n) {
-            best_goal = Some((scratch.len(), goal));
+    buf.open.clear();
+    buf.open.extend(causal::open_goals(p));
+    for &goal in buf.open.iter().rev() {
+        buf.resolvers.clear();
+        causal::resolvers(p, goal, &mut buf.resolvers);
+        let n = buf.resolvers.len();
+        if best_goal.is_none_or(|(m, _)| n < m) {
+            best_goal = Some((n, goal));
         }
-        if scratch.len() <= 1 {
+        if n <= 1 {
             break;
         }
     }
     if let Some((_, goal)) = best_goal {
         return Selection::Pick(Conflict::Causal { goal });
     }
-    if let Some((_, c)) = best_resource {
-        return Selection::Pick(c);
+    if let Some((_, instance)) = best_resource {
+        return Selection::Pick(Conflict::Resource {
+            instance,
+            users: buf.best_users.clone(),
+        });
     }
     Selection::Done
 }
@@ -791,11 +812,7 @@ fn name(p: &Planner, c: &Conflict) -> String {
         Conflict::Causal { goal } => format!("causal: {}", node_text(p, *goal)),
         Conflict::Resource { instance, users } => {
             let inst = &p.net.instances[*instance as usize];
-            let key = program.usage_key(&crate::model::Usage {
-                resource: inst.resource,
-                args: inst.args.clone(),
-                amount: 0,
-            });
+            let key = program.instance_key(inst.resource, &inst.args);
             let who: Vec<String> = users.iter().map(|u| node_text(p, *u)).collect();
             format!(
                 "resource {key} (capacity {}) is over-used by {}",

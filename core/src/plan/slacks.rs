@@ -8,7 +8,8 @@
 
 use super::network::{Network, NodeId};
 
-/// Slots of the table (a power of two).
+/// The most slots of the table (a power of two); a survey of fewer pairs gets fewer, so
+/// that a small problem does not clear a large table.
 const SLOTS: usize = 4096;
 
 /// One remembered answer: `(before, after, stamp, slack)`.
@@ -22,10 +23,13 @@ pub struct Slacks {
 }
 
 impl Slacks {
-    /// Starts a survey: nothing remembered from before is valid any more.
-    pub fn begin(&mut self) {
-        if self.slots.is_empty() {
-            self.slots = vec![(0, 0, 0, 0); SLOTS];
+    /// Starts a survey of `pairs` open pairs: nothing remembered from before is valid any
+    /// more. The table grows (to four slots a pair, at most [`SLOTS`]) and never shrinks.
+    pub fn begin(&mut self, pairs: usize) {
+        let want = (4 * pairs).next_power_of_two().clamp(64, SLOTS);
+        if self.slots.len() < want {
+            self.slots.clear();
+            self.slots.resize(want, (0, 0, 0, 0));
         }
         self.stamp = self.stamp.wrapping_add(1);
         if self.stamp == 0 {
@@ -37,7 +41,7 @@ impl Slacks {
     /// [`Network::precedence_slack`]`(before, after)`, remembered since [`Slacks::begin`].
     pub fn get(&mut self, net: &Network, before: NodeId, after: NodeId) -> i64 {
         let h = (u64::from(before) << 32 | u64::from(after)).wrapping_mul(0x9E37_79B9_7F4A_7C15);
-        let i = (h >> (64 - SLOTS.trailing_zeros())) as usize;
+        let i = (h >> (64 - self.slots.len().trailing_zeros())) as usize;
         let Some(slot) = self.slots.get_mut(i) else {
             return net.precedence_slack(before, after);
         };

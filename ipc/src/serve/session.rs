@@ -6,6 +6,7 @@
 //! failed, or what is seen differs from what is expected by more than the tolerance. While an
 //! action runs, replanning waits for its end, so a new plan always starts from a settled world.
 
+use std::fmt::Write as _;
 use std::time::Instant;
 
 use spatula_core::model::{GroundAtom, ObjectId, Program};
@@ -855,10 +856,13 @@ impl Session {
         let program = self.world.program();
         for a in p.actions.iter().take(crate::limits::MAX_ACTIONS) {
             let name = |s: &str| Name::new(s).unwrap_or(Name::EMPTY);
-            let args: Vec<Name> = a.args.iter().map(|s| name(s)).collect();
+            let mut args = [Name::EMPTY; crate::limits::MAX_ARGS];
+            for (slot, s) in args.iter_mut().zip(&a.args) {
+                *slot = name(s);
+            }
             let Ok(mut action) = PlannedAction::new(
                 name(&a.name),
-                &args[..args.len().min(crate::limits::MAX_ARGS)],
+                &args[..a.args.len().min(crate::limits::MAX_ARGS)],
                 [a.start.0, a.start.1],
                 [a.end.0, a.end.1],
                 [a.at.0, a.at.1],
@@ -893,10 +897,21 @@ impl Session {
         if self.plan_log.is_empty() {
             return;
         }
-        let mut lines: Vec<String> = Vec::new();
+        if !tracing::enabled!(tracing::Level::INFO) {
+            self.plan_log.clear(); // nobody reads it: make none of it
+            return;
+        }
+        // One event, one string: one write for the lot.
+        let mut text = String::new();
+        fn line(text: &mut String, args: std::fmt::Arguments<'_>) {
+            if !text.is_empty() {
+                text.push('\n');
+            }
+            let _ = text.write_fmt(args);
+        }
         for entry in std::mem::take(&mut self.plan_log) {
             match entry {
-                PlanLog::Line(line) => lines.push(line),
+                PlanLog::Line(l) => line(&mut text, format_args!("{l}")),
                 PlanLog::Plan {
                     id,
                     actions,
@@ -918,35 +933,38 @@ impl Session {
                         .filter(|f| f.origin == spatula_core::plan::network::Origin::Replacement)
                         .filter_map(|f| f.args.first().map(String::as_str))
                         .collect();
-                    lines.push(format!(
-                        "plan {id}: {actions} actions in {planning_us} µs ({} search nodes; {}){}",
-                        stats.nodes,
-                        stats.settled,
-                        if moved.is_empty() {
-                            String::new()
-                        } else {
-                            format!(
-                                "; re-places {} to adhere to the layout knowledge",
-                                moved.join(", ")
-                            )
-                        }
-                    ));
+                    line(
+                        &mut text,
+                        format_args!(
+                            "plan {id}: {actions} actions in {planning_us} µs ({} search nodes; {})",
+                            stats.nodes, stats.settled
+                        ),
+                    );
+                    if !moved.is_empty() {
+                        let _ = write!(
+                            text,
+                            "; re-places {} to adhere to the layout knowledge",
+                            moved.join(", ")
+                        );
+                    }
                     for (k, a) in c.plan.actions.iter().enumerate() {
-                        lines.push(format!(
-                            "  a{:<2} [{:>3}, {:>3}] {}({})",
-                            k + 1,
-                            a.at.0,
-                            a.at.1,
-                            a.name,
-                            a.args.join(", ")
-                        ));
+                        line(
+                            &mut text,
+                            format_args!(
+                                "  a{:<2} [{:>3}, {:>3}] {}({})",
+                                k + 1,
+                                a.at.0,
+                                a.at.1,
+                                a.name,
+                                a.args.join(", ")
+                            ),
+                        );
                     }
                 }
             }
         }
-        // One event: one write for the lot.
-        if !lines.is_empty() {
-            tracing::info!("{}", lines.join("\n"));
+        if !text.is_empty() {
+            tracing::info!("{text}");
         }
     }
 
