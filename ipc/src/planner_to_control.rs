@@ -182,10 +182,21 @@ impl PlanMessage {
     /// An empty plan.
     pub fn new(fingerprint: u64, plan_id: u64, observation_seq: u64) -> Self {
         let mut p: PlanMessage = bytemuck::Zeroable::zeroed();
-        p.fingerprint = fingerprint;
-        p.plan_id = plan_id;
-        p.observation_seq = observation_seq;
+        p.head(fingerprint, plan_id, observation_seq);
         p
+    }
+
+    /// [`PlanMessage::new`] made on the heap, zeroed there (no 21 KB copy from the stack).
+    pub fn boxed(fingerprint: u64, plan_id: u64, observation_seq: u64) -> Box<Self> {
+        let mut p: Box<PlanMessage> = bytemuck::zeroed_box();
+        p.head(fingerprint, plan_id, observation_seq);
+        p
+    }
+
+    fn head(&mut self, fingerprint: u64, plan_id: u64, observation_seq: u64) {
+        self.fingerprint = fingerprint;
+        self.plan_id = plan_id;
+        self.observation_seq = observation_seq;
     }
 
     /// The used actions (at most [`MAX_ACTIONS`] even if `n_actions` says more).

@@ -41,9 +41,66 @@ fn atom_of<'a>(p: &'a Planner<'_>, n: NodeId) -> Option<&'a GroundAtom> {
     }
 }
 
+/// A resolver of an open goal as [`each_resolver`] finds it, its arguments borrowed.
+#[derive(Clone, Copy, Debug)]
+pub enum Found<'a> {
+    /// Unify the goal with fluent `with`.
+    Unify {
+        /// The fluent.
+        with: NodeId,
+    },
+    /// Add `op(args)` for its effect `effect`.
+    Expand {
+        /// The operator.
+        op: OperatorId,
+        /// Which of its effects is the goal.
+        effect: usize,
+        /// Its arguments.
+        args: &'a [ObjectId],
+    },
+}
+
+impl Found<'_> {
+    /// The resolver of `goal` it stands for.
+    pub fn resolver(self, goal: NodeId) -> Resolver {
+        match self {
+            Found::Unify { with } => Resolver::Unify { goal, with },
+            Found::Expand { op, effect, args } => Resolver::Expand {
+                goal,
+                op,
+                effect,
+                args: args.to_vec(),
+            },
+        }
+    }
+}
+
+/// What [`each_resolver`] works in, kept from call to call so that it allocates nothing.
+#[derive(Clone, Debug, Default)]
+pub struct Grounding {
+    binding: Vec<Option<ObjectId>>,
+    domains: Vec<Vec<ObjectId>>,
+    pick: Vec<usize>,
+    args: Vec<ObjectId>,
+}
+
 /// Every resolver of open goal `goal`, unifications first (oldest fluent first), then
 /// expansions (operators in declaration order, arguments in object order).
 pub fn resolvers(p: &Planner, goal: NodeId, out: &mut Vec<Resolver>) {
+    each_resolver(p, goal, &mut Grounding::default(), &mut |r| {
+        out.push(r.resolver(goal));
+    });
+}
+
+/// How many resolvers open goal `goal` has (what [`resolvers`] would list).
+pub fn count_resolvers(p: &Planner, goal: NodeId, g: &mut Grounding) -> usize {
+    let mut n = 0;
+    each_resolver(p, goal, g, &mut |_| n += 1);
+    n
+}
+
+/// Calls `f` with every resolver of open goal `goal`, in the order of [`resolvers`].
+pub fn each_resolver(p: &Planner, goal: NodeId, g: &mut Grounding, f: &mut dyn FnMut(Found<'_>)) {
     let Some(atom) = atom_of(p, goal) else { return };
     for (i, n) in p.net.nodes.iter().enumerate() {
         let i = i as NodeId;
@@ -52,7 +109,7 @@ pub fn resolvers(p: &Planner, goal: NodeId, out: &mut Vec<Resolver>) {
             && matches!(&n.kind, NodeKind::Fluent(a) if a == atom)
             && p.net.may_be_equal(goal, i)
         {
-            out.push(Resolver::Unify { goal, with: i });
+            f(Found::Unify { with: i });
         }
     }
     let node = &p.net.nodes[goal as usize];
@@ -69,7 +126,9 @@ pub fn resolvers(p: &Planner, goal: NodeId, out: &mut Vec<Resolver>) {
             if eff.predicate != atom.predicate || eff.args.len() != atom.args.len() {
                 continue;
             }
-            let mut binding: Vec<Option<ObjectId>> = vec![None; op.params.len()];
+            let binding = &mut g.binding;
+            binding.clear();
+            binding.resize(op.params.len(), None);
             let matches = eff.args.iter().zip(&atom.args).all(|(a, v)| match a {
                 Arg::Const(c) => c == v,
                 Arg::Param(k) => match binding[*k] {
@@ -84,31 +143,41 @@ pub fn resolvers(p: &Planner, goal: NodeId, out: &mut Vec<Resolver>) {
                 continue;
             }
             let op_id = OperatorId(oi as u32);
-            let domains: Vec<Vec<ObjectId>> = (0..op.params.len())
-                .map(|k| match binding[k] {
-                    Some(v) => vec![v],
-                    None => candidates(p, op_id, k),
-                })
-                .collect();
+            let params = op.params.len();
+            if g.domains.len() < params {
+                g.domains.resize_with(params, Vec::new);
+            }
+            let domains = &mut g.domains[..params];
+            for (k, d) in domains.iter_mut().enumerate() {
+                d.clear();
+                match g.binding[k] {
+                    Some(v) => d.push(v),
+                    None => candidates(p, op_id, k, d),
+                }
+            }
             if domains.iter().any(|d| d.is_empty()) {
                 continue;
             }
             // Every combination of the domains, first parameter slowest (an odometer).
-            let mut pick = vec![0usize; domains.len()];
+            let pick = &mut g.pick;
+            pick.clear();
+            pick.resize(params, 0);
             'combos: loop {
-                let args: Vec<ObjectId> = pick.iter().zip(&domains).map(|(&i, d)| d[i]).collect();
-                if !on_regression_chain(p, goal, op_id, &args)
-                    && !idle(p, op_id, &args)
-                    && !moves_fixed(p, op_id, &args)
+                g.args.clear();
+                g.args
+                    .extend(pick.iter().zip(domains.iter()).map(|(&i, d)| d[i]));
+                let args = &g.args[..];
+                if !on_regression_chain(p, goal, op_id, args)
+                    && !idle(p, op_id, args)
+                    && !moves_fixed(p, op_id, args)
                 {
-                    out.push(Resolver::Expand {
-                        goal,
+                    f(Found::Expand {
                         op: op_id,
                         effect: ei,
                         args,
                     });
                 }
-                let mut k = domains.len();
+                let mut k = params;
                 loop {
                     if k == 0 {
                         break 'combos;
@@ -247,10 +316,10 @@ pub fn explain(
 
 /// Objects that can fill parameter `k` of operator `op`: those found at the same argument
 /// position of the network's fluents with the predicate of a precondition using `k`, plus
-/// every support where `k` is the support of `on`; every object if nothing says.
-fn candidates(p: &Planner, op: OperatorId, k: usize) -> Vec<ObjectId> {
+/// every support where `k` is the support of `on`; every object if nothing says (into `out`,
+/// sorted, without repeats).
+fn candidates(p: &Planner, op: OperatorId, k: usize, out: &mut Vec<ObjectId>) {
     let def = &p.program.operators[op.ix()];
-    let mut out: Vec<ObjectId> = Vec::new();
     let mut constrained = false;
     for t in &def.requires {
         for (pos, a) in t.args.iter().enumerate() {
@@ -281,7 +350,6 @@ fn candidates(p: &Planner, op: OperatorId, k: usize) -> Vec<ObjectId> {
     }
     out.sort();
     out.dedup();
-    out
 }
 
 /// Does `op(args)` achieve nothing new: one of its effects is one of its own preconditions

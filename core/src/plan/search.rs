@@ -35,9 +35,10 @@ struct Scratch {
     forced: Vec<Conflict>,
     /// ... the users of the resource conflict with the least room so far, ...
     best_users: Vec<NodeId>,
-    /// ... the open goals, and one conflict's resolvers.
+    /// ... the open goals, one conflict's resolvers, and the grounding of expansions.
     open: Vec<NodeId>,
     resolvers: Vec<Resolver>,
+    grounding: causal::Grounding,
 }
 
 struct Choice {
@@ -667,9 +668,7 @@ fn select(p: &Planner, buf: &mut Scratch) -> Selection {
     buf.open.clear();
     buf.open.extend(causal::open_goals(p));
     for &goal in buf.open.iter().rev() {
-        buf.resolvers.clear();
-        causal::resolvers(p, goal, &mut buf.resolvers);
-        let n = buf.resolvers.len();
+        let n = causal::count_resolvers(p, goal, &mut buf.grounding);
         if best_goal.is_none_or(|(m, _)| n < m) {
             best_goal = Some((n, goal));
         }

@@ -21,6 +21,10 @@
 //! - and last a bounded search: A* over the edges from `x`, guided and pruned by the least
 //!   distance to `y` that the kept solutions allow.
 //!
+//! [`SparseStn::apart`] tells which kept solution showed a "no", and the network stamps each
+//! point when it moves in any of them ([`super::moves`]): a caller that keeps the answer knows
+//! when it must ask again.
+//!
 //! Memory follows what is posted: a few words per point and per edge (and a row per landmark,
 //! of which there are a few dozen at most), never a matrix.
 //! [`SparseStn::restore`] pops the trail back to a [`Checkpoint`]: undo costs what the changes

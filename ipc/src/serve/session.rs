@@ -791,7 +791,7 @@ impl Session {
                 } else {
                     PlannerState::Executing
                 };
-                out.push(Output::Plan(Box::new(self.message(id, &p))));
+                out.push(Output::Plan(self.message(id, &p)));
                 if let Some(mut t) = ticket.trace {
                     t.message_ns = super::stages::mono_ns();
                     self.last_trace = Some((id, t));
@@ -843,8 +843,8 @@ impl Session {
         }
     }
 
-    fn message(&mut self, id: u64, p: &Plan) -> PlanMessage {
-        let mut msg = PlanMessage::new(self.fingerprint, id, self.last_obs_seq);
+    fn message(&mut self, id: u64, p: &Plan) -> Box<PlanMessage> {
+        let mut msg = PlanMessage::boxed(self.fingerprint, id, self.last_obs_seq);
         msg.incarnation = self.incarnation;
         if p.actions.len() > crate::limits::MAX_ACTIONS {
             self.reason = format!(
