@@ -66,5 +66,26 @@ fn replan(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, replan);
+/// The problem to search, made from the world afresh or written over the last one (as the
+/// planner does): a stage of every replan.
+fn problem(c: &mut Criterion) {
+    let cases = experiments::cases();
+    let mut group = c.benchmark_group("problem");
+    for (name, p) in &cases {
+        let world = spatula_core::world::World::new(p);
+        group.bench_function(format!("{name}/made"), |b| {
+            b.iter(|| black_box(world.problem()))
+        });
+        let mut kept = world.problem();
+        group.bench_function(format!("{name}/refilled"), |b| {
+            b.iter(|| {
+                world.refill_problem(&mut kept);
+                black_box(&kept);
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, replan, problem);
 criterion_main!(benches);

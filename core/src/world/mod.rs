@@ -357,6 +357,20 @@ impl World {
     /// what is seen on each support (as observations), and the goals.
     pub fn problem(&self) -> Program {
         let mut p = self.base.clone();
+        self.refill_problem(&mut p);
+        p
+    }
+
+    /// Writes the problem to plan from now over `p`, a problem this world made before
+    /// ([`World::problem`]): its domain stays as it is (nothing in the world changes it), and
+    /// what holds now, what is seen and the goals are made again. A planner that replans at
+    /// every observation keeps one problem and does not copy the domain each time.
+    pub fn refill_problem(&self, p: &mut Program) {
+        debug_assert!(
+            p.objects.len() == self.base.objects.len()
+                && p.operators.len() == self.base.operators.len(),
+            "a problem of another domain"
+        );
         p.fluents.clear();
         p.goals.clear();
         p.constraints.clear();
@@ -375,7 +389,7 @@ impl World {
             p.fluents
                 .push(now(f.clone(), None, format!("now{i}"), uses));
         }
-        let Some(on) = self.base.on else { return p };
+        let Some(on) = self.base.on else { return };
         for (s, objects) in &self.seen {
             for o in objects {
                 let atom = GroundAtom {
@@ -409,7 +423,6 @@ impl World {
                 span: Default::default(),
             });
         }
-        p
     }
 
     /// Whether every goal holds in the world as it is (a placement goal holds when its object
@@ -518,6 +531,20 @@ mod tests {
             "a finished world needs no action: {:?}",
             rest.actions
         );
+    }
+
+    #[test]
+    fn a_problem_written_over_is_the_problem_made_afresh() {
+        let p = exp1();
+        let mut world = World::new(&p);
+        let mut kept = world.problem();
+        let first = plan_of(&kept);
+        let mut head = first.clone();
+        head.actions.truncate(3);
+        execute(&mut world, &head);
+        assert_ne!(kept, world.problem(), "the world moved on");
+        world.refill_problem(&mut kept);
+        assert_eq!(kept, world.problem());
     }
 
     #[test]

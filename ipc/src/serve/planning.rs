@@ -445,6 +445,7 @@ fn plan_watching(
         return Err(e);
     }
     session.finish(ticket, report, cancelled, out);
+    session.give_back(problem);
     let published = ports.publish(out)?;
     log_stages(session, published);
     session.flush_plan_log();

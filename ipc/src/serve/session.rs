@@ -202,6 +202,8 @@ pub struct Ticket {
 /// The planner's state between messages.
 pub struct Session {
     world: World,
+    /// The problem of the last run, written over for the next ([`Session::give_back`]).
+    spare_problem: Option<Program>,
     fingerprint: u64,
     config: SessionConfig,
     current: Option<Current>,
@@ -289,6 +291,7 @@ impl Session {
             last_trace: None,
             plan_log: Vec::new(),
             counters: Counters::default(),
+            spare_problem: None,
         }
     }
 
@@ -375,6 +378,7 @@ impl Session {
         while let Some(run) = self.take_run() {
             let report = plan(&run.problem, &self.options());
             self.finish(run.ticket, report, false, out);
+            self.give_back(run.problem);
         }
         self.flush_plan_log();
         self.last_trace = None;
@@ -555,8 +559,15 @@ impl Session {
         let since = self.dirty.filter(|_| !running)?;
         self.dirty = None;
         self.state = PlannerState::Planning;
+        let problem = match self.spare_problem.take() {
+            Some(mut p) => {
+                self.world.refill_problem(&mut p);
+                p
+            }
+            None => self.world.problem(),
+        };
         Some(Run {
-            problem: self.world.problem(),
+            problem,
             ticket: Ticket {
                 since,
                 generation: self.generation,
@@ -564,6 +575,12 @@ impl Session {
                 trace: self.trace.take(),
             },
         })
+    }
+
+    /// Takes back the problem of a run that is over, to be written over for the next
+    /// ([`World::refill_problem`]) instead of made afresh.
+    pub fn give_back(&mut self, problem: Program) {
+        self.spare_problem = Some(problem);
     }
 
     /// A status while the run `ticket` is under way: state `Planning`, and how long it has
