@@ -1135,6 +1135,17 @@ impl SparseStn {
         within && along && self.witness[0] == [0; WITNESSES]
     }
 
+    /// Where `p` lies in the kept solution `lane` (for tests).
+    #[cfg(test)]
+    pub(crate) fn in_lane(&self, p: TimePoint, lane: Lane) -> i64 {
+        let p = p.0 as usize;
+        i64::from(match lane {
+            Lane::Earliest => self.lb[p],
+            Lane::Latest => self.ub[p],
+            Lane::Witness(i) => self.witness[p][usize::from(i)],
+        })
+    }
+
     /// The earliest-time solution: every point at its lower bound (a solution of any
     /// consistent network).
     pub fn earliest(&self, p: TimePoint) -> i64 {
@@ -1145,6 +1156,90 @@ impl SparseStn {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::temporal::conformance::{floyd_warshall, ops, Op};
+    use proptest::prelude::*;
+
+    /// Every kept solution of `stn`, by point: what [`Apart::In`] may point at.
+    fn lanes(stn: &SparseStn) -> Vec<Lane> {
+        let mut v = vec![Lane::Earliest, Lane::Latest];
+        if stn.witnessed {
+            v.extend((0..WITNESSES as u8).map(Lane::Witness));
+        }
+        v
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(200))]
+        /// `apart` says "no" exactly when the reference distance exceeds `k`, and the kept
+        /// solution it names shows it; a point whose place in a kept solution changed is
+        /// never reported unmoved.
+        #[test]
+        fn evidence_shows_the_answer_and_every_move_is_stamped(
+            n0 in 2usize..10,
+            script in ops(30),
+            witnessed: bool,
+        ) {
+            let h = 50;
+            let mut stn = if witnessed {
+                SparseStn::witnessed(h, 3)
+            } else {
+                SparseStn::with_capacity(h, 3)
+            };
+            for _ in 1..n0 {
+                stn.add_point();
+            }
+            let mut edges: Vec<(usize, usize, i64)> = Vec::new();
+            let mut saved: Vec<(Checkpoint, usize)> = Vec::new();
+            for op in &script {
+                let tick = stn.now();
+                let before: Vec<Vec<i64>> = (0..stn.len())
+                    .map(|p| lanes(&stn).iter().map(|&l| stn.in_lane(TimePoint(p as u32), l)).collect())
+                    .collect();
+                let n = stn.len();
+                match *op {
+                    Op::AddPoint => {
+                        stn.add_point();
+                    }
+                    Op::Edge(u, v, w) => {
+                        let (u, v) = (u % n, v % n);
+                        if stn.add_edge(TimePoint(u as u32), TimePoint(v as u32), w).is_ok() {
+                            edges.push((u, v, w));
+                        }
+                    }
+                    Op::Checkpoint => saved.push((stn.checkpoint(), edges.len())),
+                    Op::Restore => {
+                        if let Some((cp, len)) = saved.pop() {
+                            stn.restore(cp);
+                            edges.truncate(len);
+                        }
+                    }
+                }
+                for (p, was) in before.iter().enumerate().take(stn.len()) {
+                    let p = TimePoint(p as u32);
+                    for (&lane, &old) in lanes(&stn).iter().zip(was) {
+                        if stn.in_lane(p, lane) != old {
+                            prop_assert!(!stn.unmoved(p, lane, tick), "{:?} moved in {:?}", p, lane);
+                        }
+                    }
+                }
+                let Some(d) = floyd_warshall(stn.len(), h, &edges) else {
+                    return Err(TestCaseError::fail("the kept edges are inconsistent"));
+                };
+                for (i, row) in d.iter().enumerate() {
+                    for (j, &dij) in row.iter().enumerate() {
+                        let (x, y) = (TimePoint(i as u32), TimePoint(j as u32));
+                        for k in [dij - 1, dij] {
+                            let got = stn.apart(x, y, k);
+                            prop_assert_eq!(got.is_some(), dij > k);
+                            if let Some(Apart::In(lane)) = got {
+                                prop_assert!(stn.in_lane(y, lane) - stn.in_lane(x, lane) > k);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
     #[test]
     fn undo_removes_points_and_edges_added_since_the_checkpoint() {
         let mut stn = SparseStn::with_capacity(100, 4);
