@@ -33,6 +33,8 @@ pub struct Scratch {
     must: Vec<u64>,
     /// Forced triples, as local indices.
     triples: Vec<[u32; 3]>,
+    /// Forced pairs, as local indices, with their room.
+    forced: Vec<(u32, u32, i64)>,
     /// The jobs of the instance being surveyed.
     chains: Chains,
     /// The room of each job precedence asked about in this survey.
@@ -218,6 +220,12 @@ pub fn for_each_scored(
             }
             continue;
         }
+        if pair_sets(inst) {
+            if !pair_survey(net, i, scratch, best, f) {
+                return;
+            }
+            continue;
+        }
         let mut go_on = true;
         let chains = std::mem::take(&mut scratch.chains);
         let mut slacks = std::mem::take(&mut scratch.slacks);
@@ -244,22 +252,31 @@ fn triple_sets(inst: &super::network::Instance) -> bool {
     q > 0 && 2 * q <= cap && cap < 3 * q && inst.users.iter().all(|u| i128::from(u.1) == q)
 }
 
-/// The triangle survey of [`for_each_scored`] for instance `i`. Returns `false` when told to
-/// stop.
-fn triangles(
-    net: &Network,
-    i: usize,
-    scratch: &mut Scratch,
-    best: bool,
-    f: &mut ScoredVisitor<'_>,
-) -> bool {
-    let inst = &net.instances[i];
-    let users = &inst.users;
-    let n = users.len();
-    let words = n.div_ceil(64);
-    // Each open pair's admissible precedences and the most room one leaves.
+/// Whether the critical sets of `inst` are exactly its open pairs: no user over-uses it
+/// alone, any two do (a one-armed robot's arm).
+fn pair_sets(inst: &super::network::Instance) -> bool {
+    let cap = i128::from(inst.capacity);
+    let (mut least, mut next) = (i128::MAX, i128::MAX);
+    for &(_, q) in &inst.users {
+        let q = i128::from(q);
+        if q > cap {
+            return false;
+        }
+        if q < least {
+            next = least;
+            least = q;
+        } else if q < next {
+            next = q;
+        }
+    }
+    next != i128::MAX && least + next > cap
+}
+
+/// Scores every open pair of instance `i` into `scratch.scored`: `(most room, a, b, how many
+/// orders are admissible)`, the most room `i64::MIN` when none is.
+fn score_pairs(net: &Network, i: usize, scratch: &mut Scratch) {
     scratch.scored.clear();
-    for &(a, b) in inst.pairs.pairs() {
+    for &(a, b) in net.instances[i].pairs.pairs() {
         let (a_then_b, b_then_a) = (
             scratch.chains.order(a as usize, b as usize),
             scratch.chains.order(b as usize, a as usize),
@@ -276,6 +293,75 @@ fn triangles(
         };
         scratch.scored.push((best, a, b, count));
     }
+}
+
+/// The pair survey of [`for_each_scored`] for instance `i` (whose critical sets are its open
+/// pairs): the first pair no order resolves, else the pairs one order resolves, and with
+/// `best` the pair with the least room — each as a listing of the sets in the users' order
+/// would give it first, without listing them. Returns `false` when told to stop.
+fn pair_survey(
+    net: &Network,
+    i: usize,
+    scratch: &mut Scratch,
+    best: bool,
+    f: &mut ScoredVisitor<'_>,
+) -> bool {
+    score_pairs(net, i, scratch);
+    let users = &net.instances[i].users;
+    let set_of = |a: u32, b: u32, out: &mut Vec<NodeId>| {
+        out.clear();
+        out.extend([users[a as usize].0, users[b as usize].0]);
+    };
+    let dead = scratch
+        .scored
+        .iter()
+        .filter(|e| e.3 == 0)
+        .min_by_key(|e| (e.1, e.2));
+    if let Some(&(_, a, b, _)) = dead {
+        set_of(a, b, &mut scratch.set);
+        return f(i as InstanceId, &scratch.set, 0, i64::MIN);
+    }
+    scratch.forced.clear();
+    scratch.forced.extend(
+        scratch
+            .scored
+            .iter()
+            .filter(|e| e.3 == 1)
+            .map(|&(slack, a, b, _)| (a, b, slack)),
+    );
+    scratch.forced.sort_unstable();
+    for &(a, b, slack) in &scratch.forced {
+        set_of(a, b, &mut scratch.set);
+        if !f(i as InstanceId, &scratch.set, 1, slack) {
+            return false;
+        }
+    }
+    if best {
+        // (A least-room pair one order resolves was reported with them.)
+        let least = scratch.scored.iter().min_by_key(|e| (e.0, e.1, e.2));
+        if let Some(&(slack, a, b, count)) = least.filter(|e| e.3 != 1) {
+            set_of(a, b, &mut scratch.set);
+            return f(i as InstanceId, &scratch.set, count as usize, slack);
+        }
+    }
+    true
+}
+
+/// The triangle survey of [`for_each_scored`] for instance `i`. Returns `false` when told to
+/// stop.
+fn triangles(
+    net: &Network,
+    i: usize,
+    scratch: &mut Scratch,
+    best: bool,
+    f: &mut ScoredVisitor<'_>,
+) -> bool {
+    let inst = &net.instances[i];
+    let users = &inst.users;
+    let n = users.len();
+    let words = n.div_ceil(64);
+    // Each open pair's admissible precedences and the most room one leaves.
+    score_pairs(net, i, scratch);
     let (adj, must) = (&mut scratch.adj, &mut scratch.must);
     adj.clear();
     adj.resize(n * words, 0);
@@ -534,13 +620,15 @@ mod tests {
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(64))]
         #[test]
-        fn the_triangle_survey_finds_what_listing_every_set_would(
+        fn the_pair_and_triangle_surveys_find_what_listing_every_set_would(
             windows in proptest::collection::vec((0i64..60, 0i64..40, 5i64..40, 0i64..20), 3..9),
+            arms in 1i64..=2,
         ) {
-            // Holdings of a two-arm resource, each starting in [lo, lo + slack] and lasting
-            // [len, len + spread]: the survey (two arms: the critical sets are the triples)
-            // against every set listed and scored one by one.
-            let mut text = "resource arm = 2\nconcept thing\n".to_string();
+            // Holdings of a one- or two-arm resource, each starting in [lo, lo + slack] and
+            // lasting [len, len + spread]: the survey (one arm: the critical sets are the
+            // open pairs; two arms: the triples) against every set listed and scored one by
+            // one.
+            let mut text = format!("resource arm = {arms}\nconcept thing\n");
             for (i, (lo, slack, len, spread)) in windows.iter().enumerate() {
                 let (hi, elo, ehi) = (lo + slack, lo + len, lo + slack + len + spread);
                 text += &format!(
