@@ -11,8 +11,8 @@
 //! Most open pairs do not even need asking again: a resource pair was found open by two
 //! answers of the temporal network, each shown by a solution it keeps ([`Apart::In`]), and
 //! such an answer stands while neither member has moved in that solution. A refresh asks
-//! again only about pairs with a member that moved since the last one (or whose evidence
-//! was a search), and about every pair after a restore.
+//! again only about pairs with a member that moved since the last one (an undo stamps what it
+//! moves back), whose evidence was a search, or that an undo put back.
 //!
 //! A goal or precondition still open does not count yet: it may be unified with a fluent
 //! that does not use what it declares (its uses then go), so a conflict it is in may vanish by
@@ -164,9 +164,7 @@ impl Network {
                 if node.alias.is_some() {
                     Tick::ALWAYS
                 } else {
-                    moves
-                        .last_move(node.start.0)
-                        .max(moves.last_move(node.end.0))
+                    moves.last_move(node.start).max(moves.last_move(node.end))
                 }
             }));
         }

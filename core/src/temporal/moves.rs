@@ -11,6 +11,7 @@
 //! that did not move.
 
 use super::sparse::WITNESSES;
+use super::stn::TimePoint;
 
 /// A moment in a network's history: every change after it is stamped later.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord)]
@@ -69,41 +70,41 @@ impl Moves {
     }
 
     /// Starts a change: what it moves is stamped after every tick read before.
-    pub fn advance(&mut self) {
+    pub(super) fn advance(&mut self) {
         self.now += 1;
     }
 
     /// A new point (moved now: it was not there before).
-    pub fn push_point(&mut self) {
+    pub(super) fn push_point(&mut self) {
         self.at.push(self.now);
     }
 
     /// The last point goes.
-    pub fn pop_point(&mut self) {
+    pub(super) fn pop_point(&mut self) {
         self.at.pop();
     }
 
     /// Point `p` moved in some kept solution.
     #[inline]
-    pub fn moved(&mut self, p: u32) {
+    pub(super) fn moved(&mut self, p: u32) {
         self.at[p as usize] = self.now;
     }
 
     /// Witness `i` was scattered afresh: every point moved in it.
-    pub fn scattered(&mut self, i: usize) {
+    pub(super) fn scattered(&mut self, i: usize) {
         self.scattered[i] = self.now;
     }
 
     /// Has `p` stayed where it was in `lane` since `since`?
     #[inline]
-    pub fn unmoved(&self, p: u32, lane: Lane, since: Tick) -> bool {
+    pub fn unmoved(&self, p: TimePoint, lane: Lane, since: Tick) -> bool {
         self.last_move(p) <= since && self.kept(lane, since)
     }
 
     /// When `p` last moved in a kept solution (other than by a witness scattered afresh).
     #[inline]
-    pub fn last_move(&self, p: u32) -> Tick {
-        Tick(self.at[p as usize])
+    pub fn last_move(&self, p: TimePoint) -> Tick {
+        Tick(self.at[p.0 as usize])
     }
 
     /// Has `lane` not been scattered afresh since `since`?
@@ -126,15 +127,15 @@ mod tests {
         m.push_point();
         m.push_point();
         let t = m.now();
-        assert!(!m.unmoved(0, Lane::Earliest, Tick::NEVER));
-        assert!(m.unmoved(0, Lane::Earliest, t));
+        assert!(!m.unmoved(TimePoint(0), Lane::Earliest, Tick::NEVER));
+        assert!(m.unmoved(TimePoint(0), Lane::Earliest, t));
         m.advance();
         m.moved(1);
-        assert!(m.unmoved(0, Lane::Witness(3), t));
-        assert!(!m.unmoved(1, Lane::Latest, t));
+        assert!(m.unmoved(TimePoint(0), Lane::Witness(3), t));
+        assert!(!m.unmoved(TimePoint(1), Lane::Latest, t));
         m.scattered(3);
-        assert!(!m.unmoved(0, Lane::Witness(3), t));
-        assert!(m.unmoved(0, Lane::Witness(2), t));
-        assert!(m.unmoved(1, Lane::Witness(2), m.now()));
+        assert!(!m.unmoved(TimePoint(0), Lane::Witness(3), t));
+        assert!(m.unmoved(TimePoint(0), Lane::Witness(2), t));
+        assert!(m.unmoved(TimePoint(1), Lane::Witness(2), m.now()));
     }
 }

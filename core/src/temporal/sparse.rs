@@ -955,7 +955,7 @@ impl SparseStn {
     /// it then still holds)?
     #[inline]
     pub fn unmoved(&self, p: TimePoint, lane: Lane, since: Tick) -> bool {
-        self.moves.unmoved(p.0, lane, since)
+        self.moves.unmoved(p, lane, since)
     }
 
     /// When each point last moved (see [`Moves`]).
