@@ -8,6 +8,9 @@
 //! distances only; it builds nothing. Usage is summed in `i128`, so no set of `i64` amounts can wrap past the capacity
 //! (the language bounds both to 2^29, but a program may be built by other means).
 
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
 use super::chains::Chains;
 use super::conflict::Resolver;
 use super::network::{Instance, InstanceId, Network, NodeId};
@@ -35,6 +38,8 @@ pub struct Scratch {
     triples: Vec<[u32; 3]>,
     /// Forced pairs, as local indices, with their room.
     forced: Vec<(u32, u32, i64)>,
+    /// The open pairs by increasing room, for the least-room triangle.
+    by_room: BinaryHeap<Reverse<(i64, u32, u32)>>,
     /// The jobs of the instance being surveyed.
     chains: Chains,
     /// The room of each job precedence asked about in this survey.
@@ -171,22 +176,6 @@ fn extend(
     true
 }
 
-/// Sorts the next chunk of `v` by `key` after its first `done` elements (already sorted, and
-/// no greater than any after them): afterwards the first returned-many are sorted and no
-/// greater than the rest, the keys a full sort would give there. Chunks double, so that
-/// sorting all of `v` this way costs a few selections more than one sort.
-fn sort_chunk<T, K: Ord>(v: &mut [T], done: usize, key: impl Fn(&T) -> K + Copy) -> usize {
-    let chunk = done.max(64);
-    let rest = &mut v[done..];
-    if rest.len() <= chunk {
-        rest.sort_unstable_by_key(key);
-        return v.len();
-    }
-    let (head, _, _) = rest.select_nth_unstable_by_key(chunk, key);
-    head.sort_unstable_by_key(key);
-    done + chunk
-}
-
 /// What [`for_each_scored`] calls with each critical set: `(instance, users, count, slack)`;
 /// returning `false` stops the survey.
 pub type ScoredVisitor<'a> = dyn FnMut(InstanceId, &[NodeId], usize, i64) -> bool + 'a;
@@ -199,7 +188,7 @@ pub type ScoredVisitor<'a> = dyn FnMut(InstanceId, &[NodeId], usize, i64) -> boo
 /// scores of the open pairs without listing every triangle. Stops when `f` returns `false`.
 ///
 /// Unless `best` is set, a caller that only needs the sets no precedence or one precedence
-/// resolves gets no more of such an instance: the least-room survey (a sort of its open
+/// resolves gets no more of such an instance: the least-room survey (a heap of its open
 /// pairs) is skipped, a set no precedence resolves still found.
 pub fn for_each_scored(
     net: &Network,
@@ -436,9 +425,8 @@ fn triangles(
     // The least-room triangle: add pairs by increasing room; the first to close a triangle
     // gives the least largest room `v` (dead when even that is "none"). Every triangle of the
     // pairs with room up to `v` has largest room `v`: of those, the first in the users' order.
-    // The pairs are taken in increasing order, sorted a chunk at a time: the first triangle
-    // usually closes long before the last pair, and sorting them all cost more than the rest
-    // of the survey.
+    // The pairs are taken in increasing order from a heap: the first triangle usually closes
+    // long before the last pair, and sorting them all cost more than the rest of the survey.
     let mut least = None;
     if !best {
         // Only a set no order resolves matters: a triangle of pairs that must overlap, the
@@ -446,15 +434,20 @@ fn triangles(
         adj.copy_from_slice(must);
         least = Some(i64::MIN);
     }
-    let first = if best { 0 } else { scratch.scored.len() };
-    let mut sorted = first;
-    for k in first..scratch.scored.len() {
-        if k == sorted {
-            // By room alone: which pairs of equal room come first changes neither the room
-            // that closes the first triangle nor the pairs taken up to it.
-            sorted = sort_chunk(&mut scratch.scored, sorted, |e| e.0);
-        }
-        let (room, a, b, _) = scratch.scored[k];
+    // By room alone: which pairs of equal room come first changes neither the room that
+    // closes the first triangle nor the pairs taken up to it. A heap (made in one pass) gives
+    // them in that order for as long as they are needed.
+    let heap = &mut scratch.by_room;
+    heap.clear();
+    if best {
+        heap.extend(
+            scratch
+                .scored
+                .iter()
+                .map(|&(room, a, b, _)| Reverse((room, a, b))),
+        );
+    }
+    while let Some(Reverse((room, a, b))) = heap.pop() {
         if least.is_some_and(|v| room > v) {
             break;
         }
@@ -599,25 +592,6 @@ mod tests {
     use proptest::prelude::*;
 
     proptest! {
-        #[test]
-        fn chunks_sorted_in_turn_are_the_full_sort(mut v in proptest::collection::vec(any::<(i8, u16)>(), 0..400)) {
-            let key = |e: &(i8, u16)| e.0;
-            let keys = |v: &[(i8, u16)]| v.iter().map(key).collect::<Vec<_>>();
-            let mut full = v.clone();
-            full.sort_unstable();
-            let mut done = 0;
-            while done < v.len() {
-                let next = sort_chunk(&mut v, done, key);
-                prop_assert!(next > done);
-                prop_assert_eq!(keys(&v[..next]), keys(&full[..next]));
-                done = next;
-            }
-            v.sort_unstable();
-            prop_assert_eq!(v, full, "the same elements");
-        }
-    }
-
-    proptest! {
         #![proptest_config(ProptestConfig::with_cases(64))]
         #[test]
         fn the_pair_and_triangle_surveys_find_what_listing_every_set_would(
@@ -682,6 +656,15 @@ mod tests {
                 prop_assert_eq!(forced(&listed), forced(&surveyed));
                 let least = |v: &[(Vec<NodeId>, usize, i64)]| v.iter().map(|x| x.2).min();
                 prop_assert_eq!(least(&listed), least(&surveyed));
+                // With nothing forced, the least-room set chosen is the first of the least
+                // room in the users' order, as listing them would meet it.
+                if forced(&listed).is_empty() {
+                    let first = |v: &[(Vec<NodeId>, usize, i64)]| {
+                        let m = least(v);
+                        v.iter().find(|x| Some(x.2) == m).map(|x| x.0.clone())
+                    };
+                    prop_assert_eq!(first(&listed), first(&surveyed));
+                }
             }
         }
     }
