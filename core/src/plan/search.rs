@@ -564,7 +564,7 @@ fn select(p: &Planner, buf: &mut Scratch) -> Selection {
         return Selection::Pick(Conflict::Adherence { support });
     }
     let mut dead: Option<Conflict> = None;
-    let mut forced = std::mem::take(&mut buf.forced);
+    let forced = &mut buf.forced;
     forced.clear();
     let mut best_spatial: Option<((usize, i64), Conflict)> = None;
     feasibility::for_each_conflict(&p.net, &mut buf.order, &mut |k, a, b| {
@@ -622,14 +622,12 @@ fn select(p: &Planner, buf: &mut Scratch) -> Selection {
         },
     );
     if let Some(c) = dead {
-        buf.forced = forced;
         return Selection::DeadEnd(c);
     }
-    if !forced.is_empty() {
-        let mut implied = Vec::with_capacity(forced.len());
+    if !buf.forced.is_empty() {
+        let mut implied = Vec::with_capacity(buf.forced.len());
         let one = &mut buf.resolvers;
-        let mut none = None;
-        for c in forced.drain(..) {
+        for c in buf.forced.drain(..) {
             one.clear();
             match &c {
                 Conflict::Spatial { support, a, b } => {
@@ -642,16 +640,9 @@ fn select(p: &Planner, buf: &mut Scratch) -> Selection {
             }
             match one.pop() {
                 Some(r) => implied.push((c, r)),
-                None => {
-                    none = Some(c);
-                    break;
-                }
+                // (The drain drops the rest: the buffer is empty for the next node.)
+                None => return Selection::DeadEnd(c),
             }
-        }
-        forced.clear();
-        buf.forced = forced;
-        if let Some(c) = none {
-            return Selection::DeadEnd(c);
         }
         // Tightest first: a precedence with little room often implies the looser ones after it
         // (a new action after the last of a chain is after all of it), which then need no edge.
