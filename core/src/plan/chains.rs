@@ -35,6 +35,10 @@ pub struct Chains {
     forked: Vec<bool>,
     /// Per local index: first and last user of its chain.
     ends: Vec<(NodeId, NodeId)>,
+    /// Per local index: its job's number, dense from 0 ([`Chains::job`]).
+    job: Vec<u32>,
+    /// How many jobs there are.
+    jobs: u32,
     /// The users of one job, for [`Chains::explain_job`].
     members: Vec<NodeId>,
     /// The instance and [`Network::shape`] they were built for by [`Chains::build_for`].
@@ -105,6 +109,9 @@ impl Chains {
         // all meet) is a job of its own.
         self.ends.clear();
         self.ends.extend(users.iter().map(|&(u, _)| (u, u)));
+        self.job.clear();
+        self.job.resize(n, NONE);
+        self.jobs = 0;
         for head in (0..n).filter(|&k| self.preds[k] == 0 && self.next[k] != NONE) {
             let mut last = head;
             while self.next[last] != NONE {
@@ -114,11 +121,17 @@ impl Chains {
             let mut at = head;
             loop {
                 self.ends[at] = ends;
+                self.job[at] = self.jobs;
                 if at == last {
                     break;
                 }
                 at = self.next[at] as usize;
             }
+            self.jobs += 1;
+        }
+        for job in self.job.iter_mut().filter(|j| **j == NONE) {
+            *job = self.jobs;
+            self.jobs += 1;
         }
     }
 
@@ -135,6 +148,17 @@ impl Chains {
     /// The first and last user of the chain of the user at local index `k`.
     pub fn ends(&self, k: usize) -> (NodeId, NodeId) {
         self.ends[k]
+    }
+
+    /// The number of the job of the user at local index `k`: the users of one job share it,
+    /// and the numbers run from 0 to [`Chains::jobs`] (excluded).
+    pub fn job(&self, k: usize) -> u32 {
+        self.job[k]
+    }
+
+    /// How many jobs the users make.
+    pub fn jobs(&self) -> u32 {
+        self.jobs
     }
 
     /// Adds to `why` the levels on which the job of local user `k` rests: what made each of
@@ -209,6 +233,14 @@ mod tests {
         };
         let mut jobs = 0;
         for (k, &(u, _)) in arm.users.iter().enumerate() {
+            // Users share a job number exactly when they share a job.
+            for j in 0..arm.users.len() {
+                assert_eq!(
+                    chains.job(k) == chains.job(j),
+                    chains.ends(k) == chains.ends(j)
+                );
+            }
+            assert!(chains.job(k) < chains.jobs());
             if p.net.nodes[u as usize].alias.is_some() {
                 continue;
             }

@@ -39,6 +39,7 @@ pub mod extract;
 pub mod feasibility;
 #[cfg(test)]
 pub(crate) mod fixtures;
+pub mod job_pairs;
 pub mod json;
 pub mod network;
 pub mod nogood;

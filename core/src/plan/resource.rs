@@ -13,6 +13,7 @@ use std::collections::BinaryHeap;
 
 use super::chains::Chains;
 use super::conflict::Resolver;
+use super::job_pairs::JobPairs;
 use super::network::{Instance, InstanceId, Network, NodeId};
 use super::reason::Levels;
 use super::slacks::Slacks;
@@ -29,8 +30,8 @@ pub struct Scratch {
     next: Vec<u32>,
     /// Where each user's list is being filled.
     fill: Vec<u32>,
-    /// Open pairs with their scores: `(most room, a, b, admissible precedences)`.
-    scored: Vec<(i64, u32, u32, u32)>,
+    /// The open pairs by pair of jobs, scored.
+    jobs: JobPairs,
     /// Adjacency bit rows of the pairs added so far, and of the pairs that must overlap.
     adj: Vec<u64>,
     must: Vec<u64>,
@@ -38,8 +39,8 @@ pub struct Scratch {
     triples: Vec<[u32; 3]>,
     /// Forced pairs, as local indices, with their room.
     forced: Vec<(u32, u32, i64)>,
-    /// The open pairs by increasing room, for the least-room triangle.
-    by_room: BinaryHeap<Reverse<(i64, u32, u32)>>,
+    /// The groups of open pairs by increasing room, for the least-room triangle.
+    by_room: BinaryHeap<Reverse<(i64, u32)>>,
     /// The jobs of the instance being surveyed.
     chains: Chains,
     /// The room of each job precedence asked about in this survey.
@@ -261,29 +262,6 @@ fn pair_sets(inst: &super::network::Instance) -> bool {
     next != i128::MAX && least + next > cap
 }
 
-/// Scores every open pair of instance `i` into `scratch.scored`: `(most room, a, b, how many
-/// orders are admissible)`, the most room `i64::MIN` when none is.
-fn score_pairs(net: &Network, i: usize, scratch: &mut Scratch) {
-    scratch.scored.clear();
-    for &(a, b) in net.instances[i].pairs.pairs() {
-        let (a_then_b, b_then_a) = (
-            scratch.chains.order(a as usize, b as usize),
-            scratch.chains.order(b as usize, a as usize),
-        );
-        let rooms = [
-            scratch.slacks.get(net, a_then_b.0, a_then_b.1),
-            scratch.slacks.get(net, b_then_a.0, b_then_a.1),
-        ];
-        let count = rooms.iter().filter(|r| **r >= 0).count() as u32;
-        let best = if count == 0 {
-            i64::MIN
-        } else {
-            rooms[0].max(rooms[1])
-        };
-        scratch.scored.push((best, a, b, count));
-    }
-}
-
 /// The pair survey of [`for_each_scored`] for instance `i` (whose critical sets are its open
 /// pairs): the first pair no order resolves, else the pairs one order resolves, and with
 /// `best` the pair with the least room — each as a listing of the sets in the users' order
@@ -295,29 +273,28 @@ fn pair_survey(
     best: bool,
     f: &mut ScoredVisitor<'_>,
 ) -> bool {
-    score_pairs(net, i, scratch);
+    let pairs = net.instances[i].pairs.pairs();
+    scratch.jobs.survey(net, &scratch.chains, pairs);
     let users = &net.instances[i].users;
     let set_of = |a: u32, b: u32, out: &mut Vec<NodeId>| {
         out.clear();
         out.extend([users[a as usize].0, users[b as usize].0]);
     };
-    let dead = scratch
-        .scored
+    let groups = scratch.jobs.groups();
+    let dead = groups
         .iter()
-        .filter(|e| e.3 == 0)
-        .min_by_key(|e| (e.1, e.2));
-    if let Some(&(_, a, b, _)) = dead {
+        .filter(|g| g.count == 0)
+        .map(|g| g.first)
+        .min();
+    if let Some((a, b)) = dead {
         set_of(a, b, &mut scratch.set);
         return f(i as InstanceId, &scratch.set, 0, i64::MIN);
     }
     scratch.forced.clear();
-    scratch.forced.extend(
-        scratch
-            .scored
-            .iter()
-            .filter(|e| e.3 == 1)
-            .map(|&(slack, a, b, _)| (a, b, slack)),
-    );
+    for g in groups.iter().filter(|g| g.count == 1) {
+        let pairs = scratch.jobs.members(g, pairs);
+        scratch.forced.extend(pairs.map(|(a, b)| (a, b, g.room)));
+    }
     scratch.forced.sort_unstable();
     for &(a, b, slack) in &scratch.forced {
         set_of(a, b, &mut scratch.set);
@@ -327,10 +304,10 @@ fn pair_survey(
     }
     if best {
         // (A least-room pair one order resolves was reported with them.)
-        let least = scratch.scored.iter().min_by_key(|e| (e.0, e.1, e.2));
-        if let Some(&(slack, a, b, count)) = least.filter(|e| e.3 != 1) {
-            set_of(a, b, &mut scratch.set);
-            return f(i as InstanceId, &scratch.set, count as usize, slack);
+        let least = groups.iter().min_by_key(|g| (g.room, g.first));
+        if let Some(g) = least.filter(|g| g.count != 1) {
+            set_of(g.first.0, g.first.1, &mut scratch.set);
+            return f(i as InstanceId, &scratch.set, g.count as usize, g.room);
         }
     }
     true
@@ -349,8 +326,11 @@ fn triangles(
     let users = &inst.users;
     let n = users.len();
     let words = n.div_ceil(64);
-    // Each open pair's admissible precedences and the most room one leaves.
-    score_pairs(net, i, scratch);
+    // Each pair of jobs' admissible precedences and the most room one leaves.
+    let pairs = inst.pairs.pairs();
+    scratch.jobs.survey(net, &scratch.chains, pairs);
+    let job_pairs = &scratch.jobs;
+    let groups = job_pairs.groups();
     let (adj, must) = (&mut scratch.adj, &mut scratch.must);
     adj.clear();
     adj.resize(n * words, 0);
@@ -395,20 +375,22 @@ fn triangles(
         ix
     };
     // Pairs that must overlap (no order possible): a triangle of them is a dead end.
-    for &(_, a, b, count) in &scratch.scored {
-        if count == 0 {
+    for g in groups.iter().filter(|g| g.count == 0) {
+        for (a, b) in job_pairs.members(g, pairs) {
             bit(must, a, b);
         }
     }
-    // Forced: one order possible between a and b, and both must overlap some c. In the order
+    // Forced: one order possible between a and b, and each c both must overlap. In the order
     // of the users, as a listing of every set would give them.
     scratch.triples.clear();
-    for &(_, a, b, count) in &scratch.scored {
-        if count == 1 {
-            if let Some(c) = common(must, a, b) {
+    for g in groups.iter().filter(|g| g.count == 1) {
+        for (a, b) in job_pairs.members(g, pairs) {
+            let mut next = common(must, a, b);
+            while let Some(c) = next {
                 let mut t = [a, b, c];
                 t.sort_unstable();
                 scratch.triples.push(t);
+                next = common_above(must, a, b, c);
             }
         }
     }
@@ -435,26 +417,29 @@ fn triangles(
         least = Some(i64::MIN);
     }
     // By room alone: which pairs of equal room come first changes neither the room that
-    // closes the first triangle nor the pairs taken up to it. A heap (made in one pass) gives
-    // them in that order for as long as they are needed.
+    // closes the first triangle nor the pairs taken up to it. A heap of the pairs of jobs
+    // (made in one pass) gives them in that order for as long as they are needed, each with
+    // all its pairs of users.
     let heap = &mut scratch.by_room;
     heap.clear();
     if best {
         heap.extend(
-            scratch
-                .scored
+            groups
                 .iter()
-                .map(|&(room, a, b, _)| Reverse((room, a, b))),
+                .enumerate()
+                .map(|(k, g)| Reverse((g.room, k as u32))),
         );
     }
-    while let Some(Reverse((room, a, b))) = heap.pop() {
+    while let Some(Reverse((room, k))) = heap.pop() {
         if least.is_some_and(|v| room > v) {
             break;
         }
-        if least.is_none() && common(adj, a, b).is_some() {
-            least = Some(room);
+        for (a, b) in job_pairs.members(&groups[k as usize], pairs) {
+            if least.is_none() && common(adj, a, b).is_some() {
+                least = Some(room);
+            }
+            bit(adj, a, b);
         }
-        bit(adj, a, b);
     }
     let Some(v) = least else {
         return true;
@@ -589,6 +574,7 @@ mod tests {
     use super::*;
     use crate::plan::fixtures::program;
     use crate::plan::Planner;
+    use crate::temporal::allen::Range;
     use proptest::prelude::*;
 
     proptest! {
@@ -597,11 +583,13 @@ mod tests {
         fn the_pair_and_triangle_surveys_find_what_listing_every_set_would(
             windows in proptest::collection::vec((0i64..60, 0i64..40, 5i64..40, 0i64..20), 3..9),
             arms in 1i64..=2,
+            links in proptest::collection::vec(proptest::bool::weighted(0.4), 8),
         ) {
             // Holdings of a one- or two-arm resource, each starting in [lo, lo + slack] and
-            // lasting [len, len + spread]: the survey (one arm: the critical sets are the
-            // open pairs; two arms: the triples) against every set listed and scored one by
-            // one.
+            // lasting [len, len + spread], some meeting the next (one job, as a pick, its
+            // holding and its place are): the survey (one arm: the critical sets are the
+            // open pairs; two arms: the triples; both score each pair of jobs once) against
+            // every set listed and scored one by one.
             let mut text = format!("resource arm = {arms}\nconcept thing\n");
             for (i, (lo, slack, len, spread)) in windows.iter().enumerate() {
                 let (hi, elo, ehi) = (lo + slack, lo + len, lo + slack + len + spread);
@@ -613,6 +601,16 @@ mod tests {
             let Ok(mut p) = Planner::new(&prog) else {
                 return Ok(());
             };
+            let users: Vec<NodeId> = p.net.instances[0].users.iter().map(|u| u.0).collect();
+            for (k, pair) in users.windows(2).enumerate() {
+                if links[k] {
+                    let (a, b) = (p.net.nodes[pair[0] as usize].end, p.net.nodes[pair[1] as usize].start);
+                    if p.net.stn.constrain(a, b, Range::exact(0)).is_err() {
+                        return Ok(());
+                    }
+                    p.net.note_meets(pair[0], pair[1]);
+                }
+            }
             p.net.refresh();
             let mut buf = Scratch::default();
             let mut listed: Vec<(Vec<NodeId>, usize, i64)> = Vec::new();
