@@ -67,7 +67,8 @@ fn replan(c: &mut Criterion) {
 }
 
 /// The problem to search, made from the world afresh or written over the last one (as the
-/// planner does): a stage of every replan.
+/// planner does): a stage of every replan; and the reading of the domain's operators, which
+/// the session does once.
 fn problem(c: &mut Criterion) {
     let cases = experiments::cases();
     let mut group = c.benchmark_group("problem");
@@ -82,6 +83,10 @@ fn problem(c: &mut Criterion) {
                 world.refill_problem(&mut kept);
                 black_box(&kept);
             })
+        });
+        // What the session reads once instead of at every run.
+        group.bench_function(format!("{name}/domain"), |b| {
+            b.iter(|| black_box(spatula_core::plan::domain::Domain::of(p)))
         });
     }
     group.finish();

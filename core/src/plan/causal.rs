@@ -284,14 +284,13 @@ pub fn explain(
     let predicate = atom.predicate.ix();
     for (level, c) in above {
         let matters = match c {
-            Conflict::Causal { goal: g } => {
-                atom_of(p, *g).is_none_or(|a| p.reach.may_matter(a.predicate.ix(), predicate))
-            }
+            Conflict::Causal { goal: g } => atom_of(p, *g)
+                .is_none_or(|a| p.domain.reach.may_matter(a.predicate.ix(), predicate)),
             // A repair makes placement goals `on(x, s)`.
             Conflict::Adherence { .. } => p
                 .program
                 .on
-                .is_none_or(|on| p.reach.may_matter(on.ix(), predicate)),
+                .is_none_or(|on| p.domain.reach.may_matter(on.ix(), predicate)),
             // Orders and sides make no fluent.
             Conflict::Spatial { .. } | Conflict::Resource { .. } => false,
         };
@@ -369,7 +368,7 @@ fn moves_fixed(p: &Planner, op: OperatorId, args: &[ObjectId]) -> bool {
     let def = &p.program.operators[op.ix()];
     def.requires.iter().enumerate().any(|(k, r)| {
         Some(r.predicate) == p.program.on
-            && p.ends.ends[op.ix()].get(k).copied().unwrap_or(false)
+            && p.domain.ends.ends[op.ix()].get(k).copied().unwrap_or(false)
             && ground(&r.args, args)
                 .first()
                 .is_some_and(|&o| p.program.concept_of(o).kind == crate::model::ConceptKind::Fixed)

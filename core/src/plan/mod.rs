@@ -35,6 +35,7 @@ pub mod adherence;
 pub mod causal;
 pub mod chains;
 pub mod conflict;
+pub mod domain;
 pub mod extract;
 pub mod feasibility;
 #[cfg(test)]
@@ -216,8 +217,9 @@ pub struct Planner<'p> {
     pub supports: Vec<SupportInfo>,
     /// When the run must stop (enumerations that may take long look at it too).
     pub budget: Budget<'p>,
-    /// Which preconditions each operator ends (read off its constraints).
-    pub ends: crate::world::effects::Deletes,
+    /// What the operators tell: which preconditions each ends, which predicates a goal's
+    /// regression may bring (read for this run, or once for the domain).
+    pub domain: std::borrow::Cow<'p, domain::Domain>,
     /// Whether an action may put an object down on a bounded support to pick it up again
     /// ([`transit`]); every bounded support then has its layout, the empty ones too.
     pub transit: bool,
@@ -228,8 +230,6 @@ pub struct Planner<'p> {
     /// branches making the same decisions ([`nogood`]; only when it backjumps). On by
     /// default.
     pub learn: bool,
-    /// Which predicates the regression of a goal may bring ([`causal::Reach`]).
-    pub reach: causal::Reach,
     /// Set when, transit placements not allowed, an open goal was denied the expansions a
     /// transit placement would have given it: only then can allowing them change the answer.
     pub transit_denied: std::cell::Cell<bool>,
@@ -274,14 +274,35 @@ pub fn plan_interruptible(
     options: &Options,
     interrupt: Option<Interrupt<'_>>,
 ) -> Report {
+    plan_in(program, None, options, interrupt)
+}
+
+/// As [`plan_interruptible`], with what `program`'s operators tell already read
+/// ([`domain::Domain::of`], once for every problem of the domain); read again if `domain`
+/// is `None` or does not [fit](domain::Domain::fits) the program.
+pub fn plan_in(
+    program: &Program,
+    domain: Option<&domain::Domain>,
+    options: &Options,
+    interrupt: Option<Interrupt<'_>>,
+) -> Report {
     let started = Instant::now();
+    let read;
+    let domain = match domain.filter(|d| d.fits(program)) {
+        Some(d) => d,
+        None => {
+            read = domain::Domain::of(program);
+            &read
+        }
+    };
     let outcome = |e| match e {
         SetupError::Inconsistent(reason) => Outcome::Infeasible { reason },
         SetupError::Stopped(limit) => Outcome::Stopped(limit, Progress::default()),
     };
     // The report, and whether transit placements were denied somewhere.
-    let run = |transit: bool| match Planner::build(
+    let run = |transit: bool| match Planner::build_in(
         program,
+        std::borrow::Cow::Borrowed(domain),
         options.budget(started, interrupt),
         transit,
     ) {
@@ -353,6 +374,18 @@ impl<'p> Planner<'p> {
         budget: Budget<'p>,
         transit: bool,
     ) -> Result<Planner<'p>, SetupError> {
+        let domain = std::borrow::Cow::Owned(domain::Domain::of(program));
+        Planner::build_in(program, domain, budget, transit)
+    }
+
+    /// As [`Planner::build`], with what the operators tell already read: `domain` must be
+    /// [`domain::Domain::of`] a program of the same domain.
+    pub fn build_in(
+        program: &'p Program,
+        domain: std::borrow::Cow<'p, domain::Domain>,
+        budget: Budget<'p>,
+        transit: bool,
+    ) -> Result<Planner<'p>, SetupError> {
         use SetupError::Inconsistent;
         // Two points per fluent and goal, the origin, and room for the search.
         let points = 1 + 2 * (program.fluents.len() + program.goals.len());
@@ -406,11 +439,10 @@ impl<'p> Planner<'p> {
             net: Network::new(program, nets, n_supports),
             supports: Vec::new(),
             budget,
-            ends: crate::world::effects::Deletes::of(program),
+            domain,
             transit,
             backjump: true,
             learn: true,
-            reach: causal::Reach::of(program),
             transit_denied: std::cell::Cell::new(false),
         };
         let h = program.horizon;

@@ -7,7 +7,7 @@
 //! checked, converted) and applies them whole (a burst is planned once). The search runs here
 //! too, so that no hand-off to another thread is waited for either way, and takes inputs in
 //! while it lasts: the planner asks, wherever it looks at its time limit
-//! ([`plan_interruptible`]: in set-up and between search nodes), whether to go on. Asked, at
+//! ([`plan_in`]: in set-up and between search nodes), whether to go on. Asked, at
 //! most every [`POLL_PERIOD`], this thread takes the samples waiting (a look at shared memory
 //! first: no system call when none is), publishes a status in state `Planning` once the run has
 //! lasted [`PLANNING_STATUS_DELAY`] and then every [`PLANNING_STATUS_PERIOD`], hands the
@@ -24,7 +24,7 @@ use iceoryx2::prelude::*;
 use iceoryx2::waitset::{WaitSetGuard, WaitSetRunResult};
 use iceoryx2_bb_posix::signal::SignalHandler;
 use spatula_core::model::Program;
-use spatula_core::plan::plan_interruptible;
+use spatula_core::plan::plan_in;
 
 use super::inputs::Reader;
 use super::intake::{Inboxes, Intake, Which};
@@ -412,6 +412,7 @@ fn plan_watching(
 ) -> Result<bool, IpcError> {
     let Run {
         problem,
+        domain,
         mut ticket,
     } = run;
     let options = session.options();
@@ -433,7 +434,7 @@ fn plan_watching(
         });
         // Asked on this thread only, never re-entered: the borrow always succeeds.
         let interrupt = || watch.try_borrow_mut().is_ok_and(|mut w| !w.go_on());
-        let report = plan_interruptible(&problem, &options, Some(&interrupt));
+        let report = plan_in(&problem, Some(&domain), &options, Some(&interrupt));
         let w = watch.into_inner();
         (report, w.open, w.cancelled, w.failure)
     };

@@ -10,7 +10,8 @@ use std::fmt::Write as _;
 use std::time::Instant;
 
 use spatula_core::model::{GroundAtom, ObjectId, Program};
-use spatula_core::plan::{plan, Options, Outcome, Plan, Report};
+use spatula_core::plan::domain::Domain;
+use spatula_core::plan::{plan_in, Options, Outcome, Plan, Report};
 use spatula_core::world::{Seen, World};
 
 use crate::geometry::rect_centre_in_robot;
@@ -181,6 +182,8 @@ pub struct Counters {
 pub struct Run {
     /// The problem to plan.
     pub problem: Program,
+    /// What its domain's operators tell, read once for the session ([`plan_in`]).
+    pub domain: std::sync::Arc<Domain>,
     /// The rest, for [`Session::finish`].
     pub ticket: Ticket,
 }
@@ -202,6 +205,8 @@ pub struct Ticket {
 /// The planner's state between messages.
 pub struct Session {
     world: World,
+    /// What the domain's operators tell the planner, read once for every run.
+    domain: std::sync::Arc<Domain>,
     /// The problem of the last run, written over for the next ([`Session::give_back`]).
     spare_problem: Option<Program>,
     fingerprint: u64,
@@ -264,6 +269,7 @@ impl Session {
     ) -> Session {
         let world = World::new(program);
         Session {
+            domain: std::sync::Arc::new(Domain::of(program)),
             world,
             fingerprint,
             config,
@@ -376,7 +382,7 @@ impl Session {
     /// Plans while a plan is due, in this thread.
     fn plan_now(&mut self, out: &mut Vec<Output>) {
         while let Some(run) = self.take_run() {
-            let report = plan(&run.problem, &self.options());
+            let report = plan_in(&run.problem, Some(&run.domain), &self.options(), None);
             self.finish(run.ticket, report, false, out);
             self.give_back(run.problem);
         }
@@ -567,6 +573,7 @@ impl Session {
             None => self.world.problem(),
         };
         Some(Run {
+            domain: self.domain.clone(),
             problem,
             ticket: Ticket {
                 since,
