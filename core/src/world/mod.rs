@@ -209,11 +209,9 @@ impl World {
                 predicate: on,
                 args: vec![obj, support],
             });
-            let facts = std::mem::take(&mut self.facts);
-            self.facts = facts
-                .into_iter()
-                .filter(|f| !self.competes(f, &here))
-                .collect();
+            let mut facts = std::mem::take(&mut self.facts);
+            facts.retain(|f| !self.competes(f, &here));
+            self.facts = facts;
         }
         *self.support_mut(support) = seen;
         Ok(change)

@@ -12,7 +12,7 @@ use std::time::Instant;
 use spatula_core::model::{GroundAtom, ObjectId, Program};
 use spatula_core::plan::domain::Domain;
 use spatula_core::plan::{plan_in, Options, Outcome, Plan, Report};
-use spatula_core::world::{Seen, World};
+use spatula_core::world::{Rect, Seen, World};
 
 use crate::geometry::rect_centre_in_robot;
 use crate::limits::MAX_GOALS;
@@ -138,6 +138,13 @@ struct Current {
 enum PlanLog {
     /// A line as it is.
     Line(String),
+    /// Observation `seq` of `support` differed from what was expected: each object that
+    /// differs, where it was expected and where it was seen.
+    Observed {
+        seq: u64,
+        support: ObjectId,
+        differs: Vec<(ObjectId, Option<Rect>, Option<Rect>)>,
+    },
     /// Plan `id` (found among the current and earlier plans when logged): how many actions it
     /// had, how long it took, the search's effort.
     Plan {
@@ -656,26 +663,17 @@ impl Session {
             return false; // wait for the next observations to confirm it
         }
         self.suspect.retain(|(k, _)| *k != s.support);
-        let program = self.world.program();
+        // Logged once the plan it causes is out (flush_plan_log), and worded only then.
         let expected = self.world.on_support(s.support);
-        let describe = |o: ObjectId| {
-            let was = expected.iter().find(|x| x.object == o).map(|x| x.rect);
-            let now = s.seen.iter().find(|x| x.object == o).map(|x| x.rect);
-            let name = &program.objects[o.ix()].name;
-            match (was, now) {
-                (Some(w), Some(n)) => format!("{name} expected at {w:?}, seen at {n:?}"),
-                (None, Some(n)) => format!("{name} seen at {n:?}, not expected"),
-                _ => format!("{name} expected, not seen"),
-            }
-        };
-        let what: Vec<String> = differs.iter().map(|&o| describe(o)).collect();
-        // Logged once the plan it causes is out (flush_plan_log).
-        self.plan_log.push(PlanLog::Line(format!(
-            "observation #{} of {}: {}",
-            s.seq,
-            program.objects[s.support.ix()].name,
-            what.join("; ")
-        )));
+        let rect_in = |v: &[Seen], o: ObjectId| v.iter().find(|x| x.object == o).map(|x| x.rect);
+        self.plan_log.push(PlanLog::Observed {
+            seq: s.seq,
+            support: s.support,
+            differs: differs
+                .iter()
+                .map(|&o| (o, rect_in(expected, o), rect_in(&s.seen, o)))
+                .collect(),
+        });
         let support = s.support;
         if self
             .world
@@ -926,6 +924,14 @@ impl Session {
             return;
         }
         // One event, one string: one write for the lot.
+        let text = self.plan_log_text();
+        if !text.is_empty() {
+            tracing::info!("{text}");
+        }
+    }
+
+    /// The lines [`flush_plan_log`](Self::flush_plan_log) logs, made now (the log emptied).
+    fn plan_log_text(&mut self) -> String {
         let mut text = String::new();
         fn line(text: &mut String, args: std::fmt::Arguments<'_>) {
             if !text.is_empty() {
@@ -936,6 +942,30 @@ impl Session {
         for entry in std::mem::take(&mut self.plan_log) {
             match entry {
                 PlanLog::Line(l) => line(&mut text, format_args!("{l}")),
+                PlanLog::Observed {
+                    seq,
+                    support,
+                    differs,
+                } => {
+                    let objects = &self.world.program().objects;
+                    line(
+                        &mut text,
+                        format_args!("observation #{seq} of {}: ", objects[support.ix()].name),
+                    );
+                    for (k, (o, was, now)) in differs.into_iter().enumerate() {
+                        let name = &objects[o.ix()].name;
+                        let sep = if k == 0 { "" } else { "; " };
+                        let _ = match (was, now) {
+                            (Some(w), Some(n)) => {
+                                write!(text, "{sep}{name} expected at {w:?}, seen at {n:?}")
+                            }
+                            (None, Some(n)) => {
+                                write!(text, "{sep}{name} seen at {n:?}, not expected")
+                            }
+                            _ => write!(text, "{sep}{name} expected, not seen"),
+                        };
+                    }
+                }
                 PlanLog::Plan {
                     id,
                     actions,
@@ -987,9 +1017,7 @@ impl Session {
                 }
             }
         }
-        if !text.is_empty() {
-            tracing::info!("{text}");
-        }
+        text
     }
 
     /// Adds a line to what [`flush_plan_log`](Self::flush_plan_log) logs next.
@@ -1211,6 +1239,22 @@ mod tests {
             .as_str()
             .unwrap()
             .contains("failed"));
+    }
+
+    #[test]
+    fn the_log_says_what_an_observation_showed_once_the_plan_is_out() {
+        let (p, mut s, _) = started();
+        let _ = s.plan_log_text();
+        // Seen twice (confirmed): the fork 8 units left of where it was put.
+        s.apply(vec![table(&p, 2)]);
+        s.apply(vec![table(&p, 2)]);
+        let text = s.plan_log_text();
+        assert!(
+            text.starts_with("observation #1 of table1: fork1 expected at ["),
+            "{text}"
+        );
+        assert!(text.contains(", seen at [2, 6, 10, 26]"), "{text}");
+        assert!(s.plan_log_text().is_empty(), "said once");
     }
 
     #[test]
