@@ -91,6 +91,10 @@ pub const WITNESSES: usize = 8;
 /// After how many edges posted one witness is scattered afresh ([`SparseStn::rescatter`]).
 const RESCATTER: u32 = 64;
 
+/// A witness scattered afresh puts the points of each run of `2^SCATTER_BLOCK` consecutive
+/// ones at the same fraction of their ranges ([`SparseStn::rescatter`]).
+const SCATTER_BLOCK: u32 = 4;
+
 /// Where point `p` goes in a witness scattered with `seed`, within room `[0, hi]`: a hash of
 /// both (SplitMix64), spread over the room.
 fn scattered(p: u32, seed: u64, hi: i32) -> i32 {
@@ -761,6 +765,13 @@ impl SparseStn {
     /// its bounds, then moved earlier until every edge holds. Repairs only ever move points
     /// earlier, so the points many constraints touch drift together; a fresh scatter keeps
     /// the points nothing orders apart again. Deterministic: the seeds follow a count.
+    ///
+    /// Points made together (an action's, its conditions' and effects': consecutive) are
+    /// scattered together, each run of [`SCATTER_BLOCK`] at one fraction of its range: scattered
+    /// one by one, the start of what they make is dragged early by the repair and its end left
+    /// late, so that everything long overlaps everything else in every witness; together, what
+    /// they make stays short and apart from what other runs make. (Shift N = 128, two arms:
+    /// the job orders no witness showed, each a search, 3.3 M -> 1.8 M.)
     fn rescatter(&mut self) {
         self.scatters += 1;
         let i = (self.scatters % WITNESSES as u64) as usize;
@@ -769,7 +780,9 @@ impl SparseStn {
         self.queue.clear();
         for p in 1..self.lb.len() {
             let (lo, hi) = (self.lb[p], self.ub[p]);
-            self.witness[p][i] = lo + scattered(p as u32, seed, hi - lo);
+            let f = i64::from(scattered(p as u32 >> SCATTER_BLOCK, seed, 1 << 20));
+            let room = i64::from(hi) - i64::from(lo);
+            self.witness[p][i] = (i64::from(lo) + ((room * f) >> 20)) as i32;
             self.queued[p] = true;
             self.queue.push_back(p as u32);
         }
