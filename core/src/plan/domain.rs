@@ -38,13 +38,17 @@ impl Domain {
     }
 
     fn shape(program: &Program) -> (u64, i64) {
-        // FNV-1a over the names, each ended by a zero byte.
+        // FNV-1a over how many operators there are, then the names, each ended by a zero
+        // byte (so that no name moves from one list to the other unseen).
         let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-        let names = program.operators.iter().map(|o| o.name.as_str());
-        for name in names.chain(program.predicates.iter().map(|p| p.name.as_str())) {
-            for b in name.bytes().chain([0]) {
-                h = (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
-            }
+        let count = (program.operators.len() as u64).to_le_bytes();
+        let names = program.operators.iter().map(|o| o.name.as_bytes());
+        let names = names.chain(program.predicates.iter().map(|p| p.name.as_bytes()));
+        for b in count
+            .into_iter()
+            .chain(names.flat_map(|n| n.iter().copied().chain([0])))
+        {
+            h = (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
         }
         (h, program.horizon)
     }

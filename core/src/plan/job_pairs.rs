@@ -111,7 +111,8 @@ impl JobPairs {
         }
     }
 
-    /// The groups of the last survey, in the order their first pairs came.
+    /// The groups of the last survey, in the order in which a pair of each first came in the
+    /// pairs surveyed (each group's [`Group::first`] is its least pair, which may come later).
     pub fn groups(&self) -> &[Group] {
         &self.groups
     }

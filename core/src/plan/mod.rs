@@ -386,6 +386,7 @@ impl<'p> Planner<'p> {
         budget: Budget<'p>,
         transit: bool,
     ) -> Result<Planner<'p>, SetupError> {
+        debug_assert!(domain.fits(program), "a domain read from another program");
         use SetupError::Inconsistent;
         // Two points per fluent and goal, the origin, and room for the search.
         let points = 1 + 2 * (program.fluents.len() + program.goals.len());

@@ -186,11 +186,13 @@ pub type ScoredVisitor<'a> = dyn FnMut(InstanceId, &[NodeId], usize, i64) -> boo
 /// whose sets are all triples (equal amounts, room for two users but not three: a robot's
 /// two arms), only those selection can pick — a set no precedence resolves, the sets exactly
 /// one resolves, and the set whose best precedence leaves the least room — found from the
-/// scores of the open pairs without listing every triangle. Stops when `f` returns `false`.
+/// scores of the pairs of jobs the open pairs join ([`JobPairs`]) without listing every
+/// triangle; likewise for an instance whose sets are its open pairs (one arm). Stops when `f`
+/// returns `false`.
 ///
 /// Unless `best` is set, a caller that only needs the sets no precedence or one precedence
-/// resolves gets no more of such an instance: the least-room survey (a heap of its open
-/// pairs) is skipped, a set no precedence resolves still found.
+/// resolves gets no more of such an instance: the least-room survey (a heap of its pairs of
+/// jobs) is skipped, a set no precedence resolves still found.
 pub fn for_each_scored(
     net: &Network,
     scratch: &mut Scratch,

@@ -1,10 +1,12 @@
 //! The room each job precedence leaves, remembered through one survey of the resource
 //! conflicts.
 //!
-//! The resource resolvers order jobs, not users ([`super::chains`]): the nine pairs of users
-//! of two three-part jobs (pick, holding, place) ask about the same two precedences, and the
-//! network does not change while a survey runs. A small direct-mapped table, stamped per
-//! survey, answers the repeats without asking the temporal network again.
+//! The resource resolvers order jobs, not users ([`super::chains`]): the sets of users that
+//! the general survey lists, and the triples the two-arm survey scores, ask about the same job
+//! precedences again and again, and the network does not change while a survey runs. A small
+//! direct-mapped table, stamped per survey, answers the repeats without asking the temporal
+//! network again. (The pairs of the one- and two-arm surveys are scored by pair of jobs,
+//! [`super::job_pairs`].)
 
 use super::network::{Network, NodeId};
 

@@ -767,7 +767,7 @@ impl SparseStn {
     /// the points nothing orders apart again. Deterministic: the seeds follow a count.
     ///
     /// Points made together (an action's, its conditions' and effects': consecutive) are
-    /// scattered together, each run of [`SCATTER_BLOCK`] at one fraction of its range: scattered
+    /// scattered together, each run of 2^[`SCATTER_BLOCK`] at one fraction of its range: scattered
     /// one by one, the start of what they make is dragged early by the repair and its end left
     /// late, so that everything long overlaps everything else in every witness; together, what
     /// they make stays short and apart from what other runs make. (Shift N = 128, two arms:
