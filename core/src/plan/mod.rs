@@ -201,7 +201,7 @@ pub struct SupportInfo {
     /// object, kept or re-placed, and the goals placed there): all pairwise apart in a plan.
     /// Where the support holds two instances of a group or more, a sighting of its concept
     /// has its first instance's place here and a goal the rectangle of its fluent: which
-    /// places they take is chosen with the repair ([`Resolver::Repair`]'s `places`).
+    /// places they take is chosen with the repair ([`conflict::Resolver::Repair`]'s `places`).
     pub finals: Vec<RectVars>,
     /// The object of each of `finals`.
     pub final_objects: Vec<ObjectId>,

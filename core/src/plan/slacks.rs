@@ -26,7 +26,7 @@ pub struct Slacks {
 
 impl Slacks {
     /// Starts a survey of `pairs` open pairs: nothing remembered from before is valid any
-    /// more. The table grows (to four slots a pair, at most [`SLOTS`]) and never shrinks.
+    /// more. The table grows (to four slots a pair, at most 4 096) and never shrinks.
     pub fn begin(&mut self, pairs: usize) {
         let want = (4 * pairs).next_power_of_two().clamp(64, SLOTS);
         if self.slots.len() < want {

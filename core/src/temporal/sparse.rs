@@ -17,7 +17,7 @@
 //!   points only as far as it must, and one at a time they are scattered afresh, so points
 //!   that nothing relates lie apart in them;
 //! - the answer found before, while the edges it saw are all still there and no edge posted
-//!   since can open a path short enough ([`Memo`]);
+//!   since can open a path short enough (the memo);
 //! - and last a bounded search: A* over the edges from `x`, guided and pruned by the least
 //!   distance to `y` that the kept solutions allow.
 //!
@@ -339,7 +339,7 @@ impl SparseStn {
     }
 
     /// As [`SparseStn::with_capacity`], keeping witness solutions ([`WITNESSES`]) and
-    /// landmarks ([`Landmarks`]): each constraint posted costs a little more, and most
+    /// landmarks (distances to and from a few points): each constraint posted costs a little more, and most
     /// pairwise questions are answered from them at once. For a network asked about many
     /// pairs (the planner's).
     pub fn witnessed(horizon: i64, points: usize) -> SparseStn {
