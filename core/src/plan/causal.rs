@@ -102,13 +102,18 @@ pub fn count_resolvers(p: &Planner, goal: NodeId, g: &mut Grounding) -> usize {
 /// Calls `f` with every resolver of open goal `goal`, in the order of [`resolvers`].
 pub fn each_resolver(p: &Planner, goal: NodeId, g: &mut Grounding, f: &mut dyn FnMut(Found<'_>)) {
     let Some(atom) = atom_of(p, goal) else { return };
-    for (i, n) in p.net.nodes.iter().enumerate() {
-        let i = i as NodeId;
-        if i != goal
-            && n.alias.is_none()
-            && matches!(&n.kind, NodeKind::Fluent(a) if a == atom)
-            && p.net.may_be_equal(goal, i)
-        {
+    debug_assert!(
+        p.net.fluents_of(atom).eq(p
+            .net
+            .nodes
+            .iter()
+            .enumerate()
+            .filter(|(_, n)| matches!(&n.kind, NodeKind::Fluent(a) if a == atom))
+            .map(|(i, _)| i as NodeId)),
+        "the index of fluents by atom is a scan of the nodes"
+    );
+    for i in p.net.fluents_of(atom) {
+        if i != goal && p.net.nodes[i as usize].alias.is_none() && p.net.may_be_equal(goal, i) {
             f(Found::Unify { with: i });
         }
     }

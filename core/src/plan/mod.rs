@@ -40,6 +40,7 @@ pub mod extract;
 pub mod feasibility;
 #[cfg(test)]
 pub(crate) mod fixtures;
+pub mod fluent_index;
 pub mod job_pairs;
 pub mod json;
 pub mod network;

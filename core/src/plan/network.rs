@@ -5,6 +5,7 @@
 //! Every mutation goes through this module and leaves an undo record, so a search node's
 //! checkpoint is a handful of integers and backtracking costs what the node changed.
 
+use super::fluent_index::FluentIndex;
 use super::overlaps::{PairSet, PairUndo};
 use super::reason::{Levels, Reasons};
 use crate::model::{GroundAtom, ObjectId, OperatorId, Program, ResourceId};
@@ -220,6 +221,8 @@ pub struct Network {
     pub(super) refreshed: Tick,
     /// Per member of the set being refreshed: when it last moved (reused buffer).
     pub(super) member_moves: Vec<Tick>,
+    /// The fluent nodes by atom ([`Network::fluents_of`]).
+    fluents: FluentIndex,
 }
 
 impl Network {
@@ -244,6 +247,7 @@ impl Network {
             shape: 0,
             refreshed: Tick::NEVER,
             member_moves: Vec::new(),
+            fluents: FluentIndex::default(),
         }
     }
 
@@ -278,7 +282,14 @@ impl Network {
             let Some(u) = self.trail.pop() else { break };
             match u {
                 Undo::NodeAdded => {
-                    self.nodes.pop();
+                    let id = self.nodes.len().saturating_sub(1) as NodeId;
+                    if let Some(Node {
+                        kind: NodeKind::Fluent(atom),
+                        ..
+                    }) = self.nodes.pop()
+                    {
+                        self.fluents.remove_newest(&atom, id);
+                    }
                 }
                 Undo::Supported(n) => self.nodes[n as usize].supported = false,
                 Undo::Origin(n, o) => self.nodes[n as usize].origin = o,
@@ -324,6 +335,10 @@ impl Network {
         let end = self.stn.add_point();
         // Two fresh points: `end − start >= 0` cannot fail.
         let _ = self.stn.constrain(start, end, Range::at_least(0));
+        let id = self.nodes.len() as NodeId;
+        if let NodeKind::Fluent(atom) = &kind {
+            self.fluents.add(atom, id);
+        }
         self.nodes.push(Node {
             kind,
             label,
@@ -338,7 +353,14 @@ impl Network {
             supported_cause: Cause::ROOT,
         });
         self.trail.push(Undo::NodeAdded);
-        (self.nodes.len() - 1) as NodeId
+        id
+    }
+
+    /// The fluent nodes of `atom`, oldest first (aliases included: they keep their atom).
+    pub fn fluents_of<'a>(&'a self, atom: &'a GroundAtom) -> impl Iterator<Item = NodeId> + 'a {
+        self.fluents.candidates(atom).iter().copied().filter(
+            move |&i| matches!(&self.nodes[i as usize].kind, NodeKind::Fluent(a) if a == atom),
+        )
     }
 
     /// Marks a goal or precondition as supported.
