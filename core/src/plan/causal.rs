@@ -304,11 +304,8 @@ pub fn explain(
         }
     }
     let mut found = true;
-    for (i, n) in p.net.nodes.iter().enumerate() {
-        let i = i as NodeId;
-        if i == goal || !matches!(&n.kind, NodeKind::Fluent(a) if a == atom) {
-            continue;
-        }
+    for i in p.net.fluents_of(atom).filter(|&i| i != goal) {
+        let n = &p.net.nodes[i as usize];
         if n.alias.is_some() {
             p.net.add_cause(n.alias_cause, why);
         } else if !p.net.may_be_equal(goal, i) {
