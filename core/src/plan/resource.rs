@@ -185,7 +185,9 @@ pub type ScoredVisitor<'a> = dyn FnMut(InstanceId, &[NodeId], usize, i64) -> boo
 /// choose from, each with its [`score`]: every set of an instance in general; for an instance
 /// whose sets are all triples (equal amounts, room for two users but not three: a robot's
 /// two arms), only those selection can pick — a set no precedence resolves, the sets exactly
-/// one resolves, and the set whose best precedence leaves the least room — found from the
+/// one resolves (one per set of jobs, the first in the users' order: the others share its
+/// precedence, which takes them all apart), and the set whose best precedence leaves the
+/// least room — found from the
 /// scores of the pairs of jobs the open pairs join ([`JobPairs`]) without listing every
 /// triangle; likewise for an instance whose sets are its open pairs (one arm). Stops when `f`
 /// returns `false`.
@@ -292,11 +294,15 @@ fn pair_survey(
         set_of(a, b, &mut scratch.set);
         return f(i as InstanceId, &scratch.set, 0, i64::MIN);
     }
+    // A pair of jobs one order resolves, once: its pairs of users share that order, which
+    // takes them all apart.
     scratch.forced.clear();
-    for g in groups.iter().filter(|g| g.count == 1) {
-        let pairs = scratch.jobs.members(g, pairs);
-        scratch.forced.extend(pairs.map(|(a, b)| (a, b, g.room)));
-    }
+    scratch.forced.extend(
+        groups
+            .iter()
+            .filter(|g| g.count == 1)
+            .map(|g| (g.first.0, g.first.1, g.room)),
+    );
     scratch.forced.sort_unstable();
     for &(a, b, slack) in &scratch.forced {
         set_of(a, b, &mut scratch.set);
@@ -396,6 +402,15 @@ fn triangles(
             }
         }
     }
+    // One per three jobs, the first in the users' order (they share their one precedence).
+    let chains = &scratch.chains;
+    let jobs_of = |t: &[u32; 3]| {
+        let mut j = t.map(|k| chains.job(k as usize));
+        j.sort_unstable();
+        j
+    };
+    scratch.triples.sort_unstable_by_key(|t| (jobs_of(t), *t));
+    scratch.triples.dedup_by_key(|t| jobs_of(t));
     scratch.triples.sort_unstable();
     for t in &scratch.triples {
         let ix = set_of(t[0], t[1], t[2], &mut scratch.set);
@@ -646,14 +661,32 @@ mod tests {
             prop_assert_eq!(dead, surveyed.iter().any(|s| s.1 == 0));
             if !dead {
                 // Exactly the sets one order resolves, and the least room of all.
+                // Each set of jobs one order resolves, by its first set in the users' order.
                 let forced = |v: &[(Vec<NodeId>, usize, i64)]| {
-                    let mut f: Vec<Vec<NodeId>> =
-                        v.iter().filter(|x| x.1 == 1).map(|x| x.0.clone()).collect();
+                    let mut f: Vec<(Vec<u32>, Vec<u32>)> = v
+                        .iter()
+                        .filter(|x| x.1 == 1)
+                        .map(|x| {
+                            let mut local = Vec::new();
+                            local_indices(&p.net.instances[0], &x.0, &mut local);
+                            let mut jobs: Vec<u32> =
+                                local.iter().map(|&k| chains.job(k as usize)).collect();
+                            jobs.sort_unstable();
+                            (jobs, local)
+                        })
+                        .collect();
                     f.sort();
-                    f.dedup();
+                    f.dedup_by(|x, y| x.0 == y.0);
                     f
                 };
-                prop_assert_eq!(forced(&listed), forced(&surveyed));
+                let expected = forced(&listed);
+                prop_assert_eq!(&expected, &forced(&surveyed));
+                // Each set reported is the first of its jobs (a set of jobs may come twice:
+                // forced, and as the least room).
+                for s in surveyed.iter().filter(|x| x.1 == 1) {
+                    let one = forced(std::slice::from_ref(s));
+                    prop_assert!(expected.contains(&one[0]), "{:?} is not the first", s.0);
+                }
                 let least = |v: &[(Vec<NodeId>, usize, i64)]| v.iter().map(|x| x.2).min();
                 prop_assert_eq!(least(&listed), least(&surveyed));
                 // With nothing forced, the least-room set chosen is the first of the least
