@@ -58,6 +58,12 @@ impl Chains {
         }
     }
 
+    /// Whether these are the jobs of instance `i` as the network is now (built by
+    /// [`Chains::build_for`] since they last changed).
+    pub fn is_built_for(&self, net: &Network, i: usize) -> bool {
+        self.built == Some((i, net.shape()))
+    }
+
     /// Links the users of `inst` into chains, as the network is now.
     pub fn build(&mut self, net: &Network, inst: &Instance) {
         self.built = None;

@@ -9,14 +9,9 @@
 //! reports is then found from the groups, the pairs of a group listed only where they are
 //! needed one by one. A group's score is that of every pair in it.
 
-use std::collections::HashMap;
-
 use super::chains::Chains;
 use super::network::Network;
-
-/// The most slots of the table indexed by pair of jobs (8 MB): up to 1 024 jobs. Beyond,
-/// a hash map finds the groups.
-const DENSE: usize = 1 << 20;
+use super::pair_table::PairTable;
 
 const NONE: u32 = u32::MAX;
 
@@ -36,11 +31,8 @@ pub struct Group {
 /// The groups of one survey, with their tables kept from survey to survey.
 #[derive(Clone, Debug, Default)]
 pub struct JobPairs {
-    /// Per unordered pair of jobs `lo * jobs + hi`, while few enough: `(stamp, group)`.
-    dense: Vec<(u32, u32)>,
-    /// The group of each pair of jobs `lo * jobs + hi` beyond.
-    sparse: HashMap<u64, u32>,
-    stamp: u32,
+    /// The group of each pair of jobs.
+    table: PairTable<u32>,
     groups: Vec<Group>,
     /// Per open pair: the next pair of its group, or `NONE`.
     link: Vec<u32>,
@@ -50,38 +42,18 @@ impl JobPairs {
     /// Groups `pairs` (the open pairs of an instance, local indices) by the jobs of `chains`
     /// and scores each group by [`Network::precedence_slack`] of its two job precedences.
     pub fn survey(&mut self, net: &Network, chains: &Chains, pairs: &[(u32, u32)]) {
-        self.survey_within(net, chains, pairs, DENSE);
+        self.table.begin(chains.jobs());
+        self.group(net, chains, pairs);
     }
 
-    /// [`JobPairs::survey`] with a table of at most `most` slots.
-    fn survey_within(&mut self, net: &Network, chains: &Chains, pairs: &[(u32, u32)], most: usize) {
-        let jobs = u64::from(chains.jobs());
-        let dense = jobs * jobs <= most as u64;
-        if dense && (self.dense.len() as u64) < jobs * jobs {
-            self.dense.resize((jobs * jobs) as usize, (0, 0));
-        }
-        self.sparse.clear();
-        self.stamp = self.stamp.wrapping_add(1);
-        if self.stamp == 0 {
-            self.dense.iter_mut().for_each(|s| s.0 = 0);
-            self.stamp = 1;
-        }
+    fn group(&mut self, net: &Network, chains: &Chains, pairs: &[(u32, u32)]) {
         self.groups.clear();
         self.link.clear();
         self.link.resize(pairs.len(), NONE);
         for (ix, &(a, b)) in pairs.iter().enumerate() {
             let (ja, jb) = (chains.job(a as usize), chains.job(b as usize));
-            let key = u64::from(ja.min(jb)) * jobs + u64::from(ja.max(jb));
             let next = self.groups.len() as u32;
-            let g = if dense {
-                let slot = &mut self.dense[key as usize];
-                if slot.0 != self.stamp {
-                    *slot = (self.stamp, next);
-                }
-                slot.1
-            } else {
-                *self.sparse.entry(key).or_insert(next)
-            };
+            let g = self.table.get_or_put(ja, jb, || next);
             if g == next {
                 self.groups.push(Group {
                     first: (a, b),
@@ -168,9 +140,10 @@ mod tests {
         let pairs = p.net.instances[0].pairs.pairs().to_vec();
         assert!(!pairs.is_empty());
         let mut seen = Vec::new();
-        for most in [DENSE, 0] {
+        for most in [1 << 20, 0] {
             let mut jp = JobPairs::default();
-            jp.survey_within(&p.net, &chains, &pairs, most);
+            jp.table.begin_within(chains.jobs(), most);
+            jp.group(&p.net, &chains, &pairs);
             let mut listed = Vec::new();
             for g in jp.groups() {
                 let members: Vec<_> = jp.members(g, &pairs).collect();

@@ -46,6 +46,7 @@ pub mod json;
 pub mod network;
 pub mod nogood;
 pub mod overlaps;
+pub mod pair_table;
 pub mod reason;
 pub mod resource;
 pub mod search;

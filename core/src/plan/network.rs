@@ -6,7 +6,7 @@
 //! checkpoint is a handful of integers and backtracking costs what the node changed.
 
 use super::fluent_index::FluentIndex;
-use super::overlaps::{PairSet, PairUndo};
+use super::overlaps::{InstanceJobs, PairSet, PairUndo};
 use super::reason::{Levels, Reasons};
 use crate::model::{GroundAtom, ObjectId, OperatorId, Program, ResourceId};
 use crate::spatial::layout::{Layout, LayoutCheckpoint, RectVars, Side};
@@ -221,6 +221,9 @@ pub struct Network {
     pub(super) refreshed: Tick,
     /// Per member of the set being refreshed: when it last moved (reused buffer).
     pub(super) member_moves: Vec<Tick>,
+    /// The jobs of each resource instance as the pair sets were last refreshed with
+    /// ([`super::overlaps`]).
+    pub(super) jobs: InstanceJobs,
     /// The fluent nodes by atom ([`Network::fluents_of`]).
     fluents: FluentIndex,
 }
@@ -247,6 +250,7 @@ impl Network {
             shape: 0,
             refreshed: Tick::NEVER,
             member_moves: Vec::new(),
+            jobs: InstanceJobs::default(),
             fluents: FluentIndex::default(),
         }
     }
@@ -523,8 +527,18 @@ impl Network {
     /// ends, and `b` before `a` ends. `None` when they cannot overlap.
     pub fn overlap_shown(&self, a: NodeId, b: NodeId) -> Option<[Apart; 2]> {
         let (a, b) = (&self.nodes[a as usize], &self.nodes[b as usize]);
-        let first = self.stn.apart(a.start, b.end, 0)?;
-        Some([first, self.stn.apart(b.start, a.end, 0)?])
+        self.spans_overlap_shown((a.start, a.end), (b.start, b.end))
+    }
+
+    /// As [`Network::overlap_shown`], for the spans from `a.0` to `a.1` and from `b.0` to
+    /// `b.1`.
+    pub fn spans_overlap_shown(
+        &self,
+        a: (TimePoint, TimePoint),
+        b: (TimePoint, TimePoint),
+    ) -> Option<[Apart; 2]> {
+        let first = self.stn.apart(a.0, b.1, 0)?;
+        Some([first, self.stn.apart(b.0, a.1, 0)?])
     }
 
     /// Can `a` and `b` be the same interval (same start, same end)?

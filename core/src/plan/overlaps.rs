@@ -14,13 +14,33 @@
 //! again only about pairs with a member that moved since the last one (an undo stamps what it
 //! moves back), whose evidence was a search, or that an undo put back.
 //!
+//! A resource set's members are users, but what may overlap is decided for their jobs
+//! ([`super::chains`]: a pick, the holding it achieves and the place that ends it, each
+//! meeting the next, are one use of the arm): two users of different jobs are an open pair
+//! when their jobs' spans may overlap. The resolvers order jobs, and a pair of jobs is a
+//! conflict as soon as any two of their users may overlap (then so may the jobs); asked of
+//! the jobs, it is one question where there are nine pairs of users, answered once per
+//! refresh for all of them.
+//!
 //! A goal or precondition still open does not count yet: it may be unified with a fluent
 //! that does not use what it declares (its uses then go), so a conflict it is in may vanish by
 //! itself, and an order posted for it would outlive it. It waits, and is paired with the
 //! others once an action achieves it (or leaves the set's concern as an alias).
 
-use super::network::{Network, NodeId};
+use super::chains::Chains;
+use super::network::{InstanceId, Network, NodeId};
+use super::pair_table::PairTable;
 use crate::temporal::moves::{Apart, Lane, Tick};
+
+/// The jobs of the resource instances, kept with the network for its pair sets.
+#[derive(Clone, Debug, Default)]
+pub struct InstanceJobs {
+    /// Per instance: its users' jobs, and each user's job's first and last user as they were
+    /// at the last refresh (what the evidence of its pairs is about).
+    of: Vec<(Chains, Vec<(NodeId, NodeId)>)>,
+    /// Within one refresh: whether each pair of jobs asked about may overlap.
+    asked: PairTable<Option<[Apart; 2]>>,
+}
 
 /// The open pairs of one set of members (local indices, `a < b`) and how many members have
 /// been paired so far.
@@ -113,8 +133,15 @@ impl Network {
         }
     }
 
-    /// May members `a` and `b` of set `r` still conflict? If so, what shows it.
-    fn pair_open(&self, r: SetRef, a: u32, b: u32) -> Option<Evidence> {
+    /// May members `a` and `b` of set `r` still conflict? If so, what shows it. The jobs of
+    /// a resource set's users are asked about once per refresh (`asked`).
+    fn pair_open(
+        &self,
+        r: SetRef,
+        a: u32,
+        b: u32,
+        asked: &mut PairTable<Option<[Apart; 2]>>,
+    ) -> Option<Evidence> {
         match r {
             SetRef::Resource(i) => {
                 let users = &self.instances[i as usize].users;
@@ -122,7 +149,14 @@ impl Network {
                 if !(self.counts(u) && self.counts(v)) {
                     return None;
                 }
-                self.overlap_shown(u, v).map(Evidence::of)
+                let jobs = &self.jobs.of[i as usize].0;
+                let (ja, jb) = (jobs.job(a as usize), jobs.job(b as usize));
+                if ja == jb {
+                    return None; // one use, its parts meeting
+                }
+                asked
+                    .get_or_put(ja, jb, || self.jobs_overlap_shown(jobs, a, b))
+                    .map(Evidence::of)
             }
             SetRef::Spatial(k) => {
                 let s = &self.supports[k as usize];
@@ -152,23 +186,88 @@ impl Network {
             && moves.kept(second, since)
     }
 
-    /// Fills `member_moves` for set `r`: when each member's interval last moved in a kept
-    /// solution (an alias counts as always moving: its pairs go).
+    /// What shows that the jobs of local users `a` and `b` of an instance may overlap (the
+    /// span from the first user's start to the last one's end), if they may.
+    fn jobs_overlap_shown(&self, jobs: &Chains, a: u32, b: u32) -> Option<[Apart; 2]> {
+        let span = |k: u32| {
+            let (first, last) = jobs.ends(k as usize);
+            (
+                self.nodes[first as usize].start,
+                self.nodes[last as usize].end,
+            )
+        };
+        self.spans_overlap_shown(span(a), span(b))
+    }
+
+    /// May the users `users` of instance `i` (all at once, pairwise) still conflict: are
+    /// they users that count and may each pair of their jobs overlap, as a refresh asks? The
+    /// jobs are those of the last refresh (nothing that changes jobs may come between).
+    pub fn users_may_conflict(&self, i: InstanceId, users: &[NodeId]) -> bool {
+        let inst = &self.instances[i as usize];
+        let Some((jobs, _)) = self.jobs.of.get(i as usize) else {
+            return false;
+        };
+        debug_assert!(
+            jobs.is_built_for(self, i as usize),
+            "jobs of the last refresh"
+        );
+        let local = |u: NodeId| inst.users.iter().position(|&(v, _)| v == u);
+        users.iter().enumerate().all(|(k, &u)| {
+            users[k + 1..].iter().all(|&v| {
+                let (Some(a), Some(b)) = (local(u), local(v)) else {
+                    return false;
+                };
+                self.counts(u)
+                    && self.counts(v)
+                    && jobs.job(a) != jobs.job(b)
+                    && self.jobs_overlap_shown(jobs, a as u32, b as u32).is_some()
+            })
+        })
+    }
+
+    /// Fills `member_moves` for set `r`: when each member's job last moved in a kept
+    /// solution (at its first user's start or its last user's end). A member whose job has
+    /// other ends than at the last refresh, or that is an alias, counts as always moving: its
+    /// pairs are asked again (or go).
     fn note_member_moves(&mut self, r: SetRef) {
         let mut ticks = std::mem::take(&mut self.member_moves);
         ticks.clear();
         if let SetRef::Resource(i) = r {
             let moves = self.stn.moves();
-            ticks.extend(self.instances[i as usize].users.iter().map(|&(n, _)| {
-                let node = &self.nodes[n as usize];
-                if node.alias.is_some() {
-                    Tick::ALWAYS
-                } else {
-                    moves.last_move(node.start).max(moves.last_move(node.end))
+            let (jobs, seen) = &self.jobs.of[i as usize];
+            let users = &self.instances[i as usize].users;
+            ticks.extend(users.iter().enumerate().map(|(k, &(n, _))| {
+                let (first, last) = jobs.ends(k);
+                if self.nodes[n as usize].alias.is_some() || seen.get(k) != Some(&(first, last)) {
+                    return Tick::ALWAYS;
                 }
+                let (start, end) = (
+                    self.nodes[first as usize].start,
+                    self.nodes[last as usize].end,
+                );
+                moves.last_move(start).max(moves.last_move(end))
             }));
         }
         self.member_moves = ticks;
+    }
+
+    /// Brings the jobs of instance `i` up to date with the network, keeping the ends its
+    /// users' jobs had at the last refresh (what [`Network::note_member_moves`] compares).
+    fn refresh_jobs(&mut self, i: usize) {
+        if self.jobs.of.len() <= i {
+            self.jobs.of.resize_with(i + 1, Default::default);
+        }
+        let mut jobs = std::mem::take(&mut self.jobs.of[i].0);
+        jobs.build_for(self, i);
+        self.jobs.of[i].0 = jobs;
+    }
+
+    /// Notes the ends of instance `i`'s users' jobs as the evidence of its pairs is now about.
+    fn note_job_ends(&mut self, i: usize) {
+        let n = self.instances[i].users.len();
+        let (jobs, seen) = &mut self.jobs.of[i];
+        seen.clear();
+        seen.extend((0..n).map(|k| jobs.ends(k)));
     }
 
     /// A node that stands for itself and is settled: not an alias of another, not an open
@@ -205,6 +304,19 @@ impl Network {
     }
 
     fn refresh_set(&mut self, r: SetRef, since: Tick) {
+        let mut asked = std::mem::take(&mut self.jobs.asked);
+        if let SetRef::Resource(i) = r {
+            self.refresh_jobs(i as usize);
+            asked.begin(self.jobs.of[i as usize].0.jobs());
+        }
+        self.refresh_pairs(r, since, &mut asked);
+        self.jobs.asked = asked;
+        if let SetRef::Resource(i) = r {
+            self.note_job_ends(i as usize);
+        }
+    }
+
+    fn refresh_pairs(&mut self, r: SetRef, since: Tick, asked: &mut PairTable<Option<[Apart; 2]>>) {
         self.note_member_moves(r);
         let mut i = 0;
         while i < self.set(r).pairs.len() {
@@ -214,7 +326,7 @@ impl Network {
                 i += 1;
                 continue;
             }
-            if let Some(now) = self.pair_open(r, a, b) {
+            if let Some(now) = self.pair_open(r, a, b, asked) {
                 self.set_mut(r).evidence[i] = now;
                 i += 1;
                 continue;
@@ -239,7 +351,7 @@ impl Network {
                 if a == m || self.set(r).waiting[w..].contains(&a) {
                     continue;
                 }
-                if let Some(evidence) = self.pair_open(r, a, m) {
+                if let Some(evidence) = self.pair_open(r, a, m, asked) {
                     self.add_pair(r, (a.min(m), a.max(m)), evidence);
                 }
             }
@@ -255,7 +367,7 @@ impl Network {
                 continue;
             }
             for a in 0..b {
-                if let Some(evidence) = self.pair_open(r, a, b) {
+                if let Some(evidence) = self.pair_open(r, a, b, asked) {
                     self.add_pair(r, (a, b), evidence);
                 }
             }
@@ -311,9 +423,11 @@ fn unswap<T: Copy>(v: &mut Vec<T>, index: usize, item: T) {
 mod tests {
     use proptest::prelude::*;
 
+    use crate::plan::chains::Chains;
     use crate::plan::fixtures::program;
     use crate::plan::Planner;
     use crate::temporal::allen::Range;
+    use crate::temporal::stn::TimePoint;
 
     /// Three holdings of one arm, each `(start lo, start hi)`, ending 50 to 60 after it.
     const TEXT: &str = "resource arm = 1\nconcept thing\n\
@@ -348,19 +462,37 @@ mod tests {
         assert_eq!(pairs(&p), vec![(0, 1), (0, 2), (1, 2)]);
     }
 
-    /// Every pair of users that count and may overlap, found afresh.
+    /// Every pair of users that count, of different jobs that may overlap, found afresh:
+    /// the jobs built anew and each pair's two spans asked of the temporal network.
     fn scanned(p: &Planner) -> Vec<(u32, u32)> {
         let inst = &p.net.instances[0];
+        let mut jobs = Chains::default();
+        jobs.build(&p.net, inst);
         let n = inst.users.len() as u32;
+        let span = |k: u32| {
+            let (first, last) = jobs.ends(k as usize);
+            (
+                p.net.nodes[first as usize].start,
+                p.net.nodes[last as usize].end,
+            )
+        };
+        let counts = |k: u32| {
+            let node = &p.net.nodes[inst.users[k as usize].0 as usize];
+            node.alias.is_none() && node.supported
+        };
         let mut v = Vec::new();
         for b in 0..n {
             for a in 0..b {
-                let (u, w) = (inst.users[a as usize].0, inst.users[b as usize].0);
-                let counts = |x: u32| {
-                    let node = &p.net.nodes[x as usize];
-                    node.alias.is_none() && node.supported
+                let (sa, sb) = (span(a), span(b));
+                let may = |x: (TimePoint, TimePoint), y: (TimePoint, TimePoint)| {
+                    !p.net.stn.distance_at_most(x.0, y.1, 0)
                 };
-                if counts(u) && counts(w) && p.net.may_overlap(u, w) {
+                if counts(a)
+                    && counts(b)
+                    && jobs.job(a as usize) != jobs.job(b as usize)
+                    && may(sa, sb)
+                    && may(sb, sa)
+                {
                     v.push((a, b));
                 }
             }
@@ -395,6 +527,7 @@ mod tests {
         #[test]
         fn kept_pairs_are_the_pairs_a_fresh_scan_finds(
             steps in proptest::collection::vec(step(), 1..120),
+            links in proptest::collection::vec(proptest::bool::weighted(0.3), 8),
         ) {
             let mut text = "resource arm = 1\nconcept thing\n".to_string();
             for i in 0..9 {
@@ -405,6 +538,18 @@ mod tests {
             let prog = program(&[("p.spl", &text)]);
             let mut p = Planner::new(&prog).unwrap();
             let users: Vec<u32> = p.net.instances[0].users.iter().map(|u| u.0).collect();
+            // Some holdings meet the next: jobs of several users, as a pick, its holding and
+            // its place are.
+            for (k, pair) in users.windows(2).enumerate() {
+                if links[k] {
+                    let (end, start) =
+                        (p.net.nodes[pair[0] as usize].end, p.net.nodes[pair[1] as usize].start);
+                    if p.net.stn.constrain(end, start, Range::exact(0)).is_err() {
+                        return Ok(());
+                    }
+                    p.net.note_meets(pair[0], pair[1]);
+                }
+            }
             let mut marks = Vec::new();
             p.net.refresh();
             for s in steps {

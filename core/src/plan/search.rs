@@ -740,10 +740,7 @@ fn still_conflicts(net: &super::network::Network, c: &Conflict) -> bool {
                 _ => false,
             }
         }
-        Conflict::Resource { users, .. } => users
-            .iter()
-            .enumerate()
-            .all(|(i, &u)| users[i + 1..].iter().all(|&v| net.may_overlap(u, v))),
+        Conflict::Resource { instance, users } => net.users_may_conflict(*instance, users),
         _ => true,
     }
 }
