@@ -1,106 +1,60 @@
-//! The open pairs of one resource instance grouped by the two jobs they belong to, each pair
-//! of jobs scored once.
+//! The open pairs of one resource instance, scored.
 //!
-//! The resolvers of a clash between parts of two jobs are the two job precedences
-//! ([`super::chains`]): the nine open pairs of users of two three-part jobs (pick, holding,
-//! place) have the same ones, with the same room. So a survey groups the open pairs by pair of
-//! jobs (one pass, each pair linked to the others of its group) and asks the temporal network
-//! about each group's two precedences once, instead of once per pair of users; what the survey
-//! reports is then found from the groups, the pairs of a group listed only where they are
-//! needed one by one. A group's score is that of every pair in it.
+//! Each open pair stands for a pair of jobs ([`super::overlaps`] keeps one pair of users per
+//! pair of jobs that may overlap), and its resolvers are the two job precedences
+//! ([`super::chains`]). A survey asks the temporal network about them once per pair and per
+//! survey; what it reports is then found from these scores.
 
 use super::chains::Chains;
 use super::network::Network;
-use super::pair_table::PairTable;
 
-const NONE: u32 = u32::MAX;
-
-/// The open pairs of two jobs.
+/// An open pair and what its two job precedences leave.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Group {
-    /// Its first open pair in the users' order (local indices, `a < b`).
-    pub first: (u32, u32),
+pub struct PairScore {
+    /// The pair (local indices, `a < b`): the users that stand for its two jobs.
+    pub pair: (u32, u32),
     /// How many of the two job precedences are admissible.
     pub count: u32,
     /// The most room an admissible one leaves; `i64::MIN` if none is.
     pub room: i64,
-    /// Its latest pair (index into the instance's pairs); the others follow by link.
-    head: u32,
 }
 
-/// The groups of one survey, with their tables kept from survey to survey.
+/// The scores of one survey, the buffer kept from survey to survey.
 #[derive(Clone, Debug, Default)]
 pub struct JobPairs {
-    /// The group of each pair of jobs.
-    table: PairTable<u32>,
-    groups: Vec<Group>,
-    /// Per open pair: the next pair of its group, or `NONE`.
-    link: Vec<u32>,
+    scores: Vec<PairScore>,
 }
 
 impl JobPairs {
-    /// Groups `pairs` (the open pairs of an instance, local indices) by the jobs of `chains`
-    /// and scores each group by [`Network::precedence_slack`] of its two job precedences.
+    /// Scores each of `pairs` (the open pairs of an instance, local indices) by
+    /// [`Network::precedence_slack`] of the two precedences between its jobs (`chains`).
     pub fn survey(&mut self, net: &Network, chains: &Chains, pairs: &[(u32, u32)]) {
-        self.table.begin(chains.jobs());
-        self.group(net, chains, pairs);
-    }
-
-    fn group(&mut self, net: &Network, chains: &Chains, pairs: &[(u32, u32)]) {
-        self.groups.clear();
-        self.link.clear();
-        self.link.resize(pairs.len(), NONE);
-        for (ix, &(a, b)) in pairs.iter().enumerate() {
-            let (ja, jb) = (chains.job(a as usize), chains.job(b as usize));
-            let next = self.groups.len() as u32;
-            let g = self.table.get_or_put(ja, jb, || next);
-            if g == next {
-                self.groups.push(Group {
-                    first: (a, b),
-                    count: 0,
-                    room: i64::MIN,
-                    head: NONE,
-                });
-            }
-            let group = &mut self.groups[g as usize];
-            self.link[ix] = group.head;
-            group.head = ix as u32;
-            group.first = group.first.min((a, b));
-        }
-        for group in &mut self.groups {
-            let (a, b) = (group.first.0 as usize, group.first.1 as usize);
-            let (a_then_b, b_then_a) = (chains.order(a, b), chains.order(b, a));
+        self.scores.clear();
+        self.scores.extend(pairs.iter().map(|&(a, b)| {
+            let (a_then_b, b_then_a) = (
+                chains.order(a as usize, b as usize),
+                chains.order(b as usize, a as usize),
+            );
             let rooms = [
                 net.precedence_slack(a_then_b.0, a_then_b.1),
                 net.precedence_slack(b_then_a.0, b_then_a.1),
             ];
-            group.count = rooms.iter().filter(|r| **r >= 0).count() as u32;
-            group.room = if group.count == 0 {
-                i64::MIN
-            } else {
-                rooms[0].max(rooms[1])
-            };
-        }
+            let count = rooms.iter().filter(|r| **r >= 0).count() as u32;
+            PairScore {
+                pair: (a, b),
+                count,
+                room: if count == 0 {
+                    i64::MIN
+                } else {
+                    rooms[0].max(rooms[1])
+                },
+            }
+        }));
     }
 
-    /// The groups of the last survey, in the order in which a pair of each first came in the
-    /// pairs surveyed (each group's [`Group::first`] is its least pair, which may come later).
-    pub fn groups(&self) -> &[Group] {
-        &self.groups
-    }
-
-    /// The open pairs of `group` (from the `pairs` surveyed), latest first.
-    pub fn members<'a>(
-        &'a self,
-        group: &Group,
-        pairs: &'a [(u32, u32)],
-    ) -> impl Iterator<Item = (u32, u32)> + 'a {
-        let mut at = group.head;
-        std::iter::from_fn(move || {
-            let pair = *pairs.get(at as usize)?;
-            at = self.link[at as usize];
-            Some(pair)
-        })
+    /// The scores of the last survey, in the order of the pairs surveyed.
+    pub fn scores(&self) -> &[PairScore] {
+        &self.scores
     }
 }
 
@@ -112,8 +66,8 @@ mod tests {
     use crate::temporal::allen::Range;
 
     #[test]
-    fn groups_partition_the_open_pairs_by_jobs_with_or_without_the_table() {
-        // Six overlapping holdings; h0 meets h1 and h3 meets h4: four jobs.
+    fn one_pair_per_pair_of_jobs_scored_by_its_two_precedences() {
+        // Six overlapping holdings; h0 meets h1 and h3 meets h4: four jobs, all overlapping.
         let mut text = String::from("resource arm = 1\nconcept thing\n");
         for i in 0..6 {
             text += &format!(
@@ -138,43 +92,26 @@ mod tests {
         chains.build(&p.net, &p.net.instances[0]);
         assert_eq!(chains.jobs(), 4);
         let pairs = p.net.instances[0].pairs.pairs().to_vec();
-        assert!(!pairs.is_empty());
-        let mut seen = Vec::new();
-        for most in [1 << 20, 0] {
-            let mut jp = JobPairs::default();
-            jp.table.begin_within(chains.jobs(), most);
-            jp.group(&p.net, &chains, &pairs);
-            let mut listed = Vec::new();
-            for g in jp.groups() {
-                let members: Vec<_> = jp.members(g, &pairs).collect();
-                let job = |k: u32| chains.job(k as usize);
-                let jobs = (
-                    job(g.first.0).min(job(g.first.1)),
-                    job(g.first.0).max(job(g.first.1)),
-                );
-                for &(a, b) in &members {
-                    assert_eq!((job(a).min(job(b)), job(a).max(job(b))), jobs);
-                }
-                assert_eq!(members.iter().min(), Some(&g.first));
-                // Scored as its first pair's two precedences are.
-                let (x, y) = (
-                    chains.order(g.first.0 as usize, g.first.1 as usize),
-                    chains.order(g.first.1 as usize, g.first.0 as usize),
-                );
-                let rooms = [
-                    p.net.precedence_slack(x.0, x.1),
-                    p.net.precedence_slack(y.0, y.1),
-                ];
-                assert_eq!(g.count as usize, rooms.iter().filter(|r| **r >= 0).count());
-                listed.extend(members);
-            }
-            listed.sort_unstable();
-            let mut all = pairs.clone();
-            all.sort_unstable();
-            assert_eq!(listed, all, "every open pair in exactly one group");
-            seen.push(jp.groups().to_vec());
+        let mut jobs: Vec<_> = pairs
+            .iter()
+            .map(|&(a, b)| {
+                let (ja, jb) = (chains.job(a as usize), chains.job(b as usize));
+                (ja.min(jb), ja.max(jb))
+            })
+            .collect();
+        jobs.sort_unstable();
+        jobs.dedup();
+        assert_eq!(jobs.len(), pairs.len(), "one pair per pair of jobs");
+        assert_eq!(pairs.len(), 6, "every two of the four jobs may overlap");
+        let mut jp = JobPairs::default();
+        jp.survey(&p.net, &chains, &pairs);
+        assert_eq!(jp.scores().len(), pairs.len());
+        for s in jp.scores() {
+            let (a, b) = (s.pair.0 as usize, s.pair.1 as usize);
+            let rooms =
+                [chains.order(a, b), chains.order(b, a)].map(|(x, y)| p.net.precedence_slack(x, y));
+            assert_eq!(s.count as usize, rooms.iter().filter(|r| **r >= 0).count());
+            assert_eq!(s.room, rooms[0].max(rooms[1]));
         }
-        assert_eq!(seen[0], seen[1], "the table and the map group alike");
-        assert!(seen[0].len() < pairs.len(), "some group has several pairs");
     }
 }

@@ -117,7 +117,8 @@ pub struct Instance {
     pub users: Vec<(NodeId, i64)>,
     /// What made each of `users` a user (the decision that posted the use, or the problem).
     pub user_causes: Vec<Cause>,
-    /// Pairs of users that may still overlap (local indices into `users`).
+    /// Pairs of jobs that may still overlap, each as the pair of users that stand for them
+    /// (local indices into `users`; [`super::overlaps`]).
     pub pairs: PairSet,
 }
 

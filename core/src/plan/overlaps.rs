@@ -3,8 +3,8 @@
 //! Resource and spatial conflicts are both built from pairs of members (users of a resource
 //! instance; spatial fluents on a support) that may still overlap. Whether a pair may overlap
 //! only ever goes from yes to no as a branch posts constraints, so each set keeps the pairs
-//! found overlapping so far and how many members it has looked at: [`Network::refresh`] drops
-//! the pairs that no longer overlap and pairs each new member with the older ones. A node's
+//! found overlapping so far and which members it has paired: [`Network::refresh`] drops
+//! the pairs that no longer overlap and pairs each new member with the others. A node's
 //! cost is then the pairs still open plus its new members, not every pair of the network.
 //! Every change goes to the network's trail, so backtracking restores the sets with the rest.
 //!
@@ -14,13 +14,17 @@
 //! again only about pairs with a member that moved since the last one (an undo stamps what it
 //! moves back), whose evidence was a search, or that an undo put back.
 //!
-//! A resource set's members are users, but what may overlap is decided for their jobs
-//! ([`super::chains`]: a pick, the holding it achieves and the place that ends it, each
-//! meeting the next, are one use of the arm): two users of different jobs are an open pair
-//! when their jobs' spans may overlap. The resolvers order jobs, and a pair of jobs is a
-//! conflict as soon as any two of their users may overlap (then so may the jobs); asked of
-//! the jobs, it is one question where there are nine pairs of users, answered once per
-//! refresh for all of them.
+//! A resource set's pairs are pairs of jobs ([`super::chains`]: a pick, the holding it
+//! achieves and the place that ends it, each meeting the next, are one use of the arm). The
+//! resolvers order jobs, and two jobs conflict as soon as their spans may overlap (then some
+//! two of their users may), so the set keeps one pair per pair of jobs, of the users that
+//! stand for them: each job's first user (by local index) that counts. Conflicts come out as
+//! they would from every pair of users, the first in the users' order being the one of the
+//! users that stand for their jobs; there is one pair to keep where there are nine pairs of
+//! users. Jobs change (a `meets` links two, a goal settled joins one), so a user is paired
+//! with every other that stands for a job when it comes to stand for its own or its job's
+//! ends change; that pairing is on the trail, and undone it is done again at the next
+//! refresh (the users it was about may be gone, and their ids taken by new ones).
 //!
 //! A goal or precondition still open does not count yet: it may be unified with a fluent
 //! that does not use what it declares (its uses then go), so a conflict it is in may vanish by
@@ -35,11 +39,30 @@ use crate::temporal::moves::{Apart, Lane, Tick};
 /// The jobs of the resource instances, kept with the network for its pair sets.
 #[derive(Clone, Debug, Default)]
 pub struct InstanceJobs {
-    /// Per instance: its users' jobs, and each user's job's first and last user as they were
-    /// at the last refresh (what the evidence of its pairs is about).
-    of: Vec<(Chains, Vec<(NodeId, NodeId)>)>,
-    /// Within one refresh: whether each pair of jobs asked about may overlap.
+    of: Vec<JobsOf>,
+    /// Within one refresh: whether each pair of jobs asked about may overlap, ...
     asked: PairTable<Option<[Apart; 2]>>,
+    /// ... and which pairs of jobs have their pair in the set.
+    held: PairTable<bool>,
+}
+
+/// No user (in [`JobsOf::first`]).
+const NO_USER: u32 = u32::MAX;
+
+/// One instance's jobs.
+#[derive(Clone, Debug, Default)]
+struct JobsOf {
+    chains: Chains,
+    /// Per user: whether it stands for its job (its first user, by local index, that counts).
+    stands: Vec<bool>,
+    /// Per user as of the last refresh (what the evidence of its pairs is about): its job's
+    /// first and last user, and whether it stood for it.
+    seen: Vec<((NodeId, NodeId), bool)>,
+    /// Per job: its first user that counts (reused buffer).
+    first: Vec<u32>,
+    /// Users that stand for a job they did not stand for at the last refresh, or whose job
+    /// has other ends (reused buffer).
+    entering: Vec<u32>,
 }
 
 /// The open pairs of one set of members (local indices, `a < b`) and how many members have
@@ -109,6 +132,9 @@ pub enum PairUndo {
     Waits(SetRef),
     /// The waiting member at `index` was swap-removed.
     Paired(SetRef, u32, u32),
+    /// User `.1` of instance `.0` was paired with every other that stands for a job: undone,
+    /// it is paired again at the next refresh.
+    Entered(u32, u32),
 }
 
 impl Network {
@@ -149,7 +175,11 @@ impl Network {
                 if !(self.counts(u) && self.counts(v)) {
                     return None;
                 }
-                let jobs = &self.jobs.of[i as usize].0;
+                let of = &self.jobs.of[i as usize];
+                if !(of.stands[a as usize] && of.stands[b as usize]) {
+                    return None; // one pair per pair of jobs, of the users that stand for them
+                }
+                let jobs = &of.chains;
                 let (ja, jb) = (jobs.job(a as usize), jobs.job(b as usize));
                 if ja == jb {
                     return None; // one use, its parts meeting
@@ -204,7 +234,7 @@ impl Network {
     /// jobs are those of the last refresh (nothing that changes jobs may come between).
     pub fn users_may_conflict(&self, i: InstanceId, users: &[NodeId]) -> bool {
         let inst = &self.instances[i as usize];
-        let Some((jobs, _)) = self.jobs.of.get(i as usize) else {
+        let Some(JobsOf { chains: jobs, .. }) = self.jobs.of.get(i as usize) else {
             return false;
         };
         debug_assert!(
@@ -226,19 +256,22 @@ impl Network {
     }
 
     /// Fills `member_moves` for set `r`: when each member's job last moved in a kept
-    /// solution (at its first user's start or its last user's end). A member whose job has
-    /// other ends than at the last refresh, or that is an alias, counts as always moving: its
-    /// pairs are asked again (or go).
+    /// solution (at its first user's start or its last user's end). A member that is an
+    /// alias, that does not stand for its job, or whose job has other ends than at the last
+    /// refresh counts as always moving: its pairs are asked again (or go).
     fn note_member_moves(&mut self, r: SetRef) {
         let mut ticks = std::mem::take(&mut self.member_moves);
         ticks.clear();
         if let SetRef::Resource(i) = r {
             let moves = self.stn.moves();
-            let (jobs, seen) = &self.jobs.of[i as usize];
+            let of = &self.jobs.of[i as usize];
             let users = &self.instances[i as usize].users;
             ticks.extend(users.iter().enumerate().map(|(k, &(n, _))| {
-                let (first, last) = jobs.ends(k);
-                if self.nodes[n as usize].alias.is_some() || seen.get(k) != Some(&(first, last)) {
+                let (first, last) = of.chains.ends(k);
+                if self.nodes[n as usize].alias.is_some()
+                    || !of.stands[k]
+                    || of.seen.get(k) != Some(&((first, last), true))
+                {
                     return Tick::ALWAYS;
                 }
                 let (start, end) = (
@@ -251,23 +284,51 @@ impl Network {
         self.member_moves = ticks;
     }
 
-    /// Brings the jobs of instance `i` up to date with the network, keeping the ends its
-    /// users' jobs had at the last refresh (what [`Network::note_member_moves`] compares).
+    /// Brings the jobs of instance `i` up to date with the network: which user stands for
+    /// each job, and which stand for one they did not stand for at the last refresh (or for
+    /// one with other ends).
     fn refresh_jobs(&mut self, i: usize) {
         if self.jobs.of.len() <= i {
             self.jobs.of.resize_with(i + 1, Default::default);
         }
-        let mut jobs = std::mem::take(&mut self.jobs.of[i].0);
-        jobs.build_for(self, i);
-        self.jobs.of[i].0 = jobs;
+        let mut of = std::mem::take(&mut self.jobs.of[i]);
+        of.chains.build_for(self, i);
+        let users = &self.instances[i].users;
+        of.first.clear();
+        of.first.resize(of.chains.jobs() as usize, NO_USER);
+        for (k, &(u, _)) in users.iter().enumerate() {
+            let first = &mut of.first[of.chains.job(k) as usize];
+            if *first == NO_USER && self.counts(u) {
+                *first = k as u32;
+            }
+        }
+        of.stands.clear();
+        of.stands
+            .extend((0..users.len()).map(|k| of.first[of.chains.job(k) as usize] == k as u32));
+        of.entering.clear();
+        for k in 0..users.len() {
+            if of.stands[k] && of.seen.get(k) != Some(&(of.chains.ends(k), true)) {
+                of.entering.push(k as u32);
+            }
+        }
+        self.jobs.of[i] = of;
     }
 
-    /// Notes the ends of instance `i`'s users' jobs as the evidence of its pairs is now about.
+    /// Notes what the evidence of instance `i`'s pairs is now about.
     fn note_job_ends(&mut self, i: usize) {
-        let n = self.instances[i].users.len();
-        let (jobs, seen) = &mut self.jobs.of[i];
-        seen.clear();
-        seen.extend((0..n).map(|k| jobs.ends(k)));
+        let of = &mut self.jobs.of[i];
+        of.seen.clear();
+        let (chains, stands) = (&of.chains, &of.stands);
+        of.seen
+            .extend((0..stands.len()).map(|k| (chains.ends(k), stands[k])));
+    }
+
+    /// The jobs of instance `i`'s users, as of the last refresh (which nothing that changes
+    /// jobs may have followed).
+    pub fn jobs(&self, i: usize) -> Option<&Chains> {
+        let chains = &self.jobs.of.get(i)?.chains;
+        debug_assert!(chains.is_built_for(self, i), "jobs of the last refresh");
+        Some(chains)
     }
 
     /// A node that stands for itself and is settled: not an alias of another, not an open
@@ -307,13 +368,56 @@ impl Network {
         let mut asked = std::mem::take(&mut self.jobs.asked);
         if let SetRef::Resource(i) = r {
             self.refresh_jobs(i as usize);
-            asked.begin(self.jobs.of[i as usize].0.jobs());
+            asked.begin(self.jobs.of[i as usize].chains.jobs());
         }
         self.refresh_pairs(r, since, &mut asked);
-        self.jobs.asked = asked;
-        if let SetRef::Resource(i) = r {
-            self.note_job_ends(i as usize);
+        match r {
+            SetRef::Resource(i) => {
+                self.pair_entering(i, &mut asked);
+                self.note_job_ends(i as usize);
+            }
+            SetRef::Spatial(_) => self.pair_new_members(r, &mut asked),
         }
+        self.jobs.asked = asked;
+    }
+
+    /// Pairs each user of instance `i` that stands anew for its job (or for one with other
+    /// ends) with every other one that stands for a job, where their pair is not in the set.
+    fn pair_entering(&mut self, i: u32, asked: &mut PairTable<Option<[Apart; 2]>>) {
+        let r = SetRef::Resource(i);
+        let of = &mut self.jobs.of[i as usize];
+        if of.entering.is_empty() {
+            return;
+        }
+        let entering = std::mem::take(&mut of.entering);
+        let mut held = std::mem::take(&mut self.jobs.held);
+        let of = &self.jobs.of[i as usize];
+        held.begin(of.chains.jobs());
+        for &(a, b) in &self.instances[i as usize].pairs.pairs {
+            held.get_or_put(of.chains.job(a as usize), of.chains.job(b as usize), || {
+                true
+            });
+        }
+        let n = self.instances[i as usize].users.len() as u32;
+        for &m in &entering {
+            self.push_pair_undo(PairUndo::Entered(i, m));
+            for x in 0..n {
+                let of = &self.jobs.of[i as usize];
+                if x == m || !of.stands[x as usize] {
+                    continue;
+                }
+                let (jm, jx) = (of.chains.job(m as usize), of.chains.job(x as usize));
+                if held.get(jm, jx).is_some() {
+                    continue;
+                }
+                if let Some(evidence) = self.pair_open(r, m.min(x), m.max(x), asked) {
+                    held.get_or_put(jm, jx, || true);
+                    self.add_pair(r, (m.min(x), m.max(x)), evidence);
+                }
+            }
+        }
+        self.jobs.held = held;
+        self.jobs.of[i as usize].entering = entering;
     }
 
     fn refresh_pairs(&mut self, r: SetRef, since: Tick, asked: &mut PairTable<Option<[Apart; 2]>>) {
@@ -336,6 +440,11 @@ impl Network {
             set.evidence.swap_remove(i);
             self.push_pair_undo(PairUndo::Removed(r, i as u32, (a, b)));
         }
+    }
+
+    /// Pairs the members of spatial set `r` that are new or counted only since the last
+    /// refresh with the others.
+    fn pair_new_members(&mut self, r: SetRef, asked: &mut PairTable<Option<[Apart; 2]>>) {
         // Members that waited and count now: paired with every member scanned so far
         // (another one that counts only now, once).
         let mut w = 0;
@@ -404,6 +513,11 @@ impl Network {
             PairUndo::Paired(r, index, m) => {
                 unswap(&mut self.set_mut(r).waiting, index as usize, m);
             }
+            PairUndo::Entered(i, k) => {
+                if let Some(seen) = self.jobs.of[i as usize].seen.get_mut(k as usize) {
+                    seen.1 = false;
+                }
+            }
         }
     }
 }
@@ -425,6 +539,7 @@ mod tests {
 
     use crate::plan::chains::Chains;
     use crate::plan::fixtures::program;
+    use crate::plan::network::Origin;
     use crate::plan::Planner;
     use crate::temporal::allen::Range;
     use crate::temporal::stn::TimePoint;
@@ -462,8 +577,9 @@ mod tests {
         assert_eq!(pairs(&p), vec![(0, 1), (0, 2), (1, 2)]);
     }
 
-    /// Every pair of users that count, of different jobs that may overlap, found afresh:
-    /// the jobs built anew and each pair's two spans asked of the temporal network.
+    /// Every pair of users that stand for their jobs (each its job's first user that
+    /// counts), of different jobs that may overlap, found afresh: the jobs built anew and
+    /// each pair's two spans asked of the temporal network.
     fn scanned(p: &Planner) -> Vec<(u32, u32)> {
         let inst = &p.net.instances[0];
         let mut jobs = Chains::default();
@@ -480,9 +596,16 @@ mod tests {
             let node = &p.net.nodes[inst.users[k as usize].0 as usize];
             node.alias.is_none() && node.supported
         };
+        let stands = |k: u32| {
+            counts(k)
+                && (0..k).all(|x| !(counts(x) && jobs.job(x as usize) == jobs.job(k as usize)))
+        };
         let mut v = Vec::new();
         for b in 0..n {
             for a in 0..b {
+                if !(stands(a) && stands(b)) {
+                    continue;
+                }
                 let (sa, sb) = (span(a), span(b));
                 let may = |x: (TimePoint, TimePoint), y: (TimePoint, TimePoint)| {
                     !p.net.stn.distance_at_most(x.0, y.1, 0)
@@ -506,7 +629,18 @@ mod tests {
     enum Step {
         Precede(usize, usize),
         Window(usize, i64, i64),
+        /// Holding `k` meets holding `k + 1`: their jobs become one.
+        Link(usize),
+        /// Holding `k` counts from now on (an open goal settled).
+        Support(usize),
+        /// A new holding starting in `[lo, lo + w]`, meeting the last one if `.2`.
+        AddUser(i64, i64, bool),
+        /// A restore and a new holding before the sets are refreshed, as the search tries a
+        /// choice's next resolver (the node and its points take ids the undo freed).
+        RestoreThenAdd(i64, i64, bool),
         Mark,
+        /// A precedence posted and a mark taken before the sets are refreshed.
+        PrecedeThenMark(usize, usize),
         Restore,
     }
 
@@ -514,8 +648,15 @@ mod tests {
         prop_oneof![
             4 => (0usize..9, 0usize..9).prop_map(|(a, b)| Step::Precede(a, b)),
             4 => (0usize..9, 0i64..300, 0i64..300).prop_map(|(a, lo, w)| Step::Window(a, lo, w)),
+            1 => (0usize..8).prop_map(Step::Link),
+            1 => (0usize..9).prop_map(Step::Support),
+            2 => (0i64..300, 0i64..300, proptest::bool::ANY)
+                .prop_map(|(lo, w, link)| Step::AddUser(lo, w, link)),
+            2 => (0i64..300, 0i64..300, proptest::bool::ANY)
+                .prop_map(|(lo, w, link)| Step::RestoreThenAdd(lo, w, link)),
             1 => Just(Step::Mark),
-            1 => Just(Step::Restore),
+            1 => (0usize..9, 0usize..9).prop_map(|(a, b)| Step::PrecedeThenMark(a, b)),
+            2 => Just(Step::Restore),
         ]
     }
 
@@ -528,6 +669,7 @@ mod tests {
         fn kept_pairs_are_the_pairs_a_fresh_scan_finds(
             steps in proptest::collection::vec(step(), 1..120),
             links in proptest::collection::vec(proptest::bool::weighted(0.3), 8),
+            open in proptest::collection::vec(proptest::bool::weighted(0.2), 9),
         ) {
             let mut text = "resource arm = 1\nconcept thing\n".to_string();
             for i in 0..9 {
@@ -550,14 +692,67 @@ mod tests {
                     p.net.note_meets(pair[0], pair[1]);
                 }
             }
+            // Some are open goals: they count only once settled.
+            for (k, &u) in users.iter().enumerate() {
+                if open[k] {
+                    p.net.nodes[u as usize].supported = false;
+                }
+            }
             let mut marks = Vec::new();
             p.net.refresh();
             for s in steps {
+                // The users as they are now (some made by steps, some undone): indices wrap.
+                let users: Vec<u32> = p.net.instances[0].users.iter().map(|u| u.0).collect();
+                let n = users.len();
+                let s = match s {
+                    Step::Precede(a, b) => Step::Precede(a % n, b % n),
+                    Step::PrecedeThenMark(a, b) => Step::PrecedeThenMark(a % n, b % n),
+                    Step::Window(a, lo, w) => Step::Window(a % n, lo, w),
+                    Step::Link(k) => Step::Link(k % (n - 1)),
+                    Step::Support(k) => Step::Support(k % n),
+                    s => s,
+                };
+                let add = |p: &mut Planner, lo: i64, w: i64, link: bool| {
+                    let users: Vec<u32> = p.net.instances[0].users.iter().map(|u| u.0).collect();
+                    let n = users.len();
+                    let kind = p.net.nodes[users[0] as usize].kind.clone();
+                    let u = p.net.add_node(kind, "new".into(), Origin::Effect, None, true);
+                    let start = p.net.nodes[u as usize].start;
+                    let _ = p.net.stn.bound(start, Range::new(lo, lo + w));
+                    p.net.add_user(0, u, 1);
+                    let last = users[n - 1];
+                    let (end, start) = (p.net.nodes[last as usize].end, start);
+                    if link && p.net.stn.constrain(end, start, Range::exact(0)).is_ok() {
+                        p.net.note_meets(last, u);
+                    }
+                };
                 match s {
+                    Step::AddUser(lo, w, link) => add(&mut p, lo, w, link),
+                    Step::RestoreThenAdd(lo, w, link) => {
+                        if let Some(m) = marks.pop() {
+                            p.net.restore(m);
+                            p.net.forget(m);
+                        }
+                        add(&mut p, lo, w, link);
+                    }
                     Step::Precede(a, b) if a != b => {
                         let _ = p.net.precede(users[a], users[b]);
                     }
                     Step::Precede(..) => {}
+                    Step::Link(k) => {
+                        let (end, start) =
+                            (p.net.nodes[users[k] as usize].end, p.net.nodes[users[k + 1] as usize].start);
+                        if p.net.stn.constrain(end, start, Range::exact(0)).is_ok() {
+                            p.net.note_meets(users[k], users[k + 1]);
+                        }
+                    }
+                    Step::Support(k) => p.net.set_supported(users[k]),
+                    Step::PrecedeThenMark(a, b) => {
+                        if a != b {
+                            let _ = p.net.precede(users[a], users[b]);
+                        }
+                        marks.push(p.net.mark());
+                    }
                     Step::Window(a, lo, w) => {
                         let start = p.net.nodes[users[a] as usize].start;
                         let _ = p.net.stn.bound(start, Range::new(lo, lo + w));

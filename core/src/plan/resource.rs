@@ -185,12 +185,11 @@ pub type ScoredVisitor<'a> = dyn FnMut(InstanceId, &[NodeId], usize, i64) -> boo
 /// choose from, each with its [`score`]: every set of an instance in general; for an instance
 /// whose sets are all triples (equal amounts, room for two users but not three: a robot's
 /// two arms), only those selection can pick — a set no precedence resolves, the sets exactly
-/// one resolves (one per set of jobs, the first in the users' order: the others share its
-/// precedence, which takes them all apart), and the set whose best precedence leaves the
-/// least room — found from the
-/// scores of the pairs of jobs the open pairs join ([`JobPairs`]) without listing every
-/// triangle; likewise for an instance whose sets are its open pairs (one arm). Stops when `f`
-/// returns `false`.
+/// one resolves, and the set whose best precedence leaves the least room — found from the
+/// scores of the open pairs ([`JobPairs`]) without listing every triangle; likewise for an
+/// instance whose sets are its open pairs (one arm). Stops when `f` returns `false`. The open
+/// pairs are one per pair of jobs ([`super::overlaps`]), so the sets are one per set of jobs:
+/// the first in the users' order of those a listing of every pair of users would give.
 ///
 /// Unless `best` is set, a caller that only needs the sets no precedence or one precedence
 /// resolves gets no more of such an instance: the least-room survey (a heap of its pairs of
@@ -284,24 +283,18 @@ fn pair_survey(
         out.clear();
         out.extend([users[a as usize].0, users[b as usize].0]);
     };
-    let groups = scratch.jobs.groups();
-    let dead = groups
-        .iter()
-        .filter(|g| g.count == 0)
-        .map(|g| g.first)
-        .min();
+    let scores = scratch.jobs.scores();
+    let dead = scores.iter().filter(|g| g.count == 0).map(|g| g.pair).min();
     if let Some((a, b)) = dead {
         set_of(a, b, &mut scratch.set);
         return f(i as InstanceId, &scratch.set, 0, i64::MIN);
     }
-    // A pair of jobs one order resolves, once: its pairs of users share that order, which
-    // takes them all apart.
     scratch.forced.clear();
     scratch.forced.extend(
-        groups
+        scores
             .iter()
             .filter(|g| g.count == 1)
-            .map(|g| (g.first.0, g.first.1, g.room)),
+            .map(|g| (g.pair.0, g.pair.1, g.room)),
     );
     scratch.forced.sort_unstable();
     for &(a, b, slack) in &scratch.forced {
@@ -312,9 +305,9 @@ fn pair_survey(
     }
     if best {
         // (A least-room pair one order resolves was reported with them.)
-        let least = groups.iter().min_by_key(|g| (g.room, g.first));
+        let least = scores.iter().min_by_key(|g| (g.room, g.pair));
         if let Some(g) = least.filter(|g| g.count != 1) {
-            set_of(g.first.0, g.first.1, &mut scratch.set);
+            set_of(g.pair.0, g.pair.1, &mut scratch.set);
             return f(i as InstanceId, &scratch.set, g.count as usize, g.room);
         }
     }
@@ -337,8 +330,7 @@ fn triangles(
     // Each pair of jobs' admissible precedences and the most room one leaves.
     let pairs = inst.pairs.pairs();
     scratch.jobs.survey(net, &scratch.chains, pairs);
-    let job_pairs = &scratch.jobs;
-    let groups = job_pairs.groups();
+    let scores = scratch.jobs.scores();
     let (adj, must) = (&mut scratch.adj, &mut scratch.must);
     adj.clear();
     adj.resize(n * words, 0);
@@ -383,34 +375,23 @@ fn triangles(
         ix
     };
     // Pairs that must overlap (no order possible): a triangle of them is a dead end.
-    for g in groups.iter().filter(|g| g.count == 0) {
-        for (a, b) in job_pairs.members(g, pairs) {
-            bit(must, a, b);
-        }
+    for g in scores.iter().filter(|g| g.count == 0) {
+        bit(must, g.pair.0, g.pair.1);
     }
     // Forced: one order possible between a and b, and each c both must overlap. In the order
     // of the users, as a listing of every set would give them.
     scratch.triples.clear();
-    for g in groups.iter().filter(|g| g.count == 1) {
-        for (a, b) in job_pairs.members(g, pairs) {
-            let mut next = common(must, a, b);
-            while let Some(c) = next {
-                let mut t = [a, b, c];
-                t.sort_unstable();
-                scratch.triples.push(t);
-                next = common_above(must, a, b, c);
-            }
+    // (Each comes once: its other two pairs must overlap, so only this one counts 1.)
+    for g in scores.iter().filter(|g| g.count == 1) {
+        let (a, b) = g.pair;
+        let mut next = common(must, a, b);
+        while let Some(c) = next {
+            let mut t = [a, b, c];
+            t.sort_unstable();
+            scratch.triples.push(t);
+            next = common_above(must, a, b, c);
         }
     }
-    // One per three jobs, the first in the users' order (they share their one precedence).
-    let chains = &scratch.chains;
-    let jobs_of = |t: &[u32; 3]| {
-        let mut j = t.map(|k| chains.job(k as usize));
-        j.sort_unstable();
-        j
-    };
-    scratch.triples.sort_unstable_by_key(|t| (jobs_of(t), *t));
-    scratch.triples.dedup_by_key(|t| jobs_of(t));
     scratch.triples.sort_unstable();
     for t in &scratch.triples {
         let ix = set_of(t[0], t[1], t[2], &mut scratch.set);
@@ -434,14 +415,13 @@ fn triangles(
         least = Some(i64::MIN);
     }
     // By room alone: which pairs of equal room come first changes neither the room that
-    // closes the first triangle nor the pairs taken up to it. A heap of the pairs of jobs
-    // (made in one pass) gives them in that order for as long as they are needed, each with
-    // all its pairs of users.
+    // closes the first triangle nor the pairs taken up to it. A heap of the pairs (made in
+    // one pass) gives them in that order for as long as they are needed.
     let heap = &mut scratch.by_room;
     heap.clear();
     if best {
         heap.extend(
-            groups
+            scores
                 .iter()
                 .enumerate()
                 .map(|(k, g)| Reverse((g.room, k as u32))),
@@ -451,12 +431,11 @@ fn triangles(
         if least.is_some_and(|v| room > v) {
             break;
         }
-        for (a, b) in job_pairs.members(&groups[k as usize], pairs) {
-            if least.is_none() && common(adj, a, b).is_some() {
-                least = Some(room);
-            }
-            bit(adj, a, b);
+        let (a, b) = scores[k as usize].pair;
+        if least.is_none() && common(adj, a, b).is_some() {
+            least = Some(room);
         }
+        bit(adj, a, b);
     }
     let Some(v) = least else {
         return true;
