@@ -7,6 +7,7 @@
 
 use super::chains::Chains;
 use super::network::Network;
+use super::overlaps::PairSet;
 
 /// An open pair and what its two job precedences leave.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -26,30 +27,44 @@ pub struct JobPairs {
 }
 
 impl JobPairs {
-    /// Scores each of `pairs` (the open pairs of an instance, local indices) by
-    /// [`Network::precedence_slack`] of the two precedences between its jobs (`chains`).
-    pub fn survey(&mut self, net: &Network, chains: &Chains, pairs: &[(u32, u32)]) {
+    /// Scores each pair of `set` (an instance's, just refreshed) by
+    /// [`Network::precedence_slack`] of the two precedences between its jobs (`chains`), whose
+    /// admissibility the refresh found ([`PairSet::orders`]).
+    pub fn survey(&mut self, net: &Network, chains: &Chains, set: &PairSet) {
         self.scores.clear();
-        self.scores.extend(pairs.iter().map(|&(a, b)| {
-            let (a_then_b, b_then_a) = (
-                chains.order(a as usize, b as usize),
-                chains.order(b as usize, a as usize),
-            );
-            let rooms = [
-                net.precedence_slack(a_then_b.0, a_then_b.1),
-                net.precedence_slack(b_then_a.0, b_then_a.1),
-            ];
-            let count = rooms.iter().filter(|r| **r >= 0).count() as u32;
-            PairScore {
-                pair: (a, b),
-                count,
-                room: if count == 0 {
-                    i64::MIN
-                } else {
-                    rooms[0].max(rooms[1])
-                },
-            }
-        }));
+        self.scores.extend(
+            set.pairs()
+                .iter()
+                .zip(set.orders())
+                .map(|(&(a, b), orders)| {
+                    let (a_then_b, b_then_a) = (
+                        chains.order(a as usize, b as usize),
+                        chains.order(b as usize, a as usize),
+                    );
+                    let rooms = [
+                        net.precedence_slack_if(a_then_b.0, a_then_b.1, orders[0].admissible()),
+                        net.precedence_slack_if(b_then_a.0, b_then_a.1, orders[1].admissible()),
+                    ];
+                    debug_assert_eq!(
+                        rooms,
+                        [
+                            net.precedence_slack(a_then_b.0, a_then_b.1),
+                            net.precedence_slack(b_then_a.0, b_then_a.1)
+                        ],
+                        "the refresh's orders are the network's"
+                    );
+                    let count = rooms.iter().filter(|r| **r >= 0).count() as u32;
+                    PairScore {
+                        pair: (a, b),
+                        count,
+                        room: if count == 0 {
+                            i64::MIN
+                        } else {
+                            rooms[0].max(rooms[1])
+                        },
+                    }
+                }),
+        );
     }
 
     /// The scores of the last survey, in the order of the pairs surveyed.
@@ -104,7 +119,7 @@ mod tests {
         assert_eq!(jobs.len(), pairs.len(), "one pair per pair of jobs");
         assert_eq!(pairs.len(), 6, "every two of the four jobs may overlap");
         let mut jp = JobPairs::default();
-        jp.survey(&p.net, &chains, &pairs);
+        jp.survey(&p.net, &chains, &p.net.instances[0].pairs);
         assert_eq!(jp.scores().len(), pairs.len());
         for s in jp.scores() {
             let (a, b) = (s.pair.0 as usize, s.pair.1 as usize);

@@ -72,6 +72,8 @@ pub struct PairSet {
     pairs: Vec<(u32, u32)>,
     /// Per pair: what showed it open when it was last looked at.
     evidence: Vec<Evidence>,
+    /// Per pair of a resource set: its two job precedences as of the last refresh.
+    orders: Vec<[Order; 2]>,
     scanned: u32,
     /// Members scanned while open (unsupported goals), not paired yet.
     waiting: Vec<u32>,
@@ -83,10 +85,44 @@ impl PairSet {
         &self.pairs
     }
 
+    /// Per pair (of a resource set), as of the last refresh: whether the job of its first user
+    /// may come before the job of its second, and the other way round.
+    pub fn orders(&self) -> &[[Order; 2]] {
+        &self.orders
+    }
+
     /// Whether members `a` and `b` (local indices) form an open pair.
     pub fn contains(&self, a: u32, b: u32) -> bool {
         let key = (a.min(b), a.max(b));
         self.pairs.contains(&key)
+    }
+}
+
+/// What the last refresh found of one of the two job precedences of a resource pair.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Order {
+    /// Admissible, shown by a solution the network keeps: it stands while neither the one
+    /// job's end nor the other's start moves in it (admissible only ever turns inadmissible
+    /// as a branch posts constraints, and the solution keeps showing it).
+    Shown(Lane),
+    /// Admissible, shown by a search: as of the last refresh only.
+    Searched,
+    /// Not admissible (or not asked yet): as of the last refresh only.
+    Refused,
+}
+
+impl Order {
+    /// Whether the precedence may be posted.
+    pub fn admissible(self) -> bool {
+        !matches!(self, Order::Refused)
+    }
+
+    fn of(shown: Option<Apart>) -> Order {
+        match shown {
+            Some(Apart::In(lane)) => Order::Shown(lane),
+            Some(Apart::Searched) => Order::Searched,
+            None => Order::Refused,
+        }
     }
 }
 
@@ -374,6 +410,7 @@ impl Network {
         match r {
             SetRef::Resource(i) => {
                 self.pair_entering(i, &mut asked);
+                self.refresh_orders(i, since);
                 self.note_job_ends(i as usize);
             }
             SetRef::Spatial(_) => self.pair_new_members(r, &mut asked),
@@ -420,6 +457,35 @@ impl Network {
         self.jobs.of[i as usize].entering = entering;
     }
 
+    /// Brings the two job precedences of every pair of instance `i` up to date: one shown by
+    /// a kept solution in which neither of its points has moved since `since` stands, the
+    /// others are asked again.
+    fn refresh_orders(&mut self, i: u32, since: Tick) {
+        let mut orders = std::mem::take(&mut self.instances[i as usize].pairs.orders);
+        let jobs = &self.jobs.of[i as usize].chains;
+        let moves = self.stn.moves();
+        for (&(a, b), kept) in self.instances[i as usize]
+            .pairs
+            .pairs
+            .iter()
+            .zip(&mut orders)
+        {
+            let unmoved =
+                self.member_moves[a as usize] <= since && self.member_moves[b as usize] <= since;
+            for (order, (before, after)) in kept.iter_mut().zip([(a, b), (b, a)]) {
+                if let (true, Order::Shown(lane)) = (unmoved, *order) {
+                    if moves.kept(lane, since) {
+                        continue;
+                    }
+                }
+                let (x, y) = jobs.order(before as usize, after as usize);
+                let (x, y) = (self.nodes[x as usize].end, self.nodes[y as usize].start);
+                *order = Order::of(self.stn.apart(x, y, -1));
+            }
+        }
+        self.instances[i as usize].pairs.orders = orders;
+    }
+
     fn refresh_pairs(&mut self, r: SetRef, since: Tick, asked: &mut PairTable<Option<[Apart; 2]>>) {
         self.note_member_moves(r);
         let mut i = 0;
@@ -438,6 +504,7 @@ impl Network {
             let set = self.set_mut(r);
             set.pairs.swap_remove(i);
             set.evidence.swap_remove(i);
+            set.orders.swap_remove(i);
             self.push_pair_undo(PairUndo::Removed(r, i as u32, (a, b)));
         }
     }
@@ -489,6 +556,7 @@ impl Network {
         let set = self.set_mut(r);
         set.pairs.push(pair);
         set.evidence.push(evidence);
+        set.orders.push([Order::Refused; 2]);
         self.push_pair_undo(PairUndo::Added(r));
     }
 
@@ -499,12 +567,14 @@ impl Network {
                 let set = self.set_mut(r);
                 set.pairs.pop();
                 set.evidence.pop();
+                set.orders.pop();
             }
             PairUndo::Removed(r, index, pair) => {
                 let set = self.set_mut(r);
                 unswap(&mut set.pairs, index as usize, pair);
                 // Asked again at the next refresh (every pair is, after a restore).
                 unswap(&mut set.evidence, index as usize, Evidence::Ask);
+                unswap(&mut set.orders, index as usize, [Order::Refused; 2]);
             }
             PairUndo::Scanned(r, old) => self.set_mut(r).scanned = old,
             PairUndo::Waits(r) => {
@@ -769,6 +839,16 @@ mod tests {
                 let mut kept = pairs(&p);
                 kept.dedup();
                 prop_assert_eq!(kept, scanned(&p));
+                // And each pair's two job precedences are as the network has them now.
+                let set = &p.net.instances[0].pairs;
+                let jobs = &p.net.jobs.of[0].chains;
+                for (&(a, b), orders) in set.pairs().iter().zip(set.orders()) {
+                    for (order, (x, y)) in orders.iter().zip([(a, b), (b, a)]) {
+                        let (x, y) = jobs.order(x as usize, y as usize);
+                        let (x, y) = (p.net.nodes[x as usize].end, p.net.nodes[y as usize].start);
+                        prop_assert_eq!(order.admissible(), !p.net.stn.distance_at_most(x, y, -1));
+                    }
+                }
             }
         }
     }

@@ -276,8 +276,9 @@ fn pair_survey(
     best: bool,
     f: &mut ScoredVisitor<'_>,
 ) -> bool {
-    let pairs = net.instances[i].pairs.pairs();
-    scratch.jobs.survey(net, &scratch.chains, pairs);
+    scratch
+        .jobs
+        .survey(net, &scratch.chains, &net.instances[i].pairs);
     let users = &net.instances[i].users;
     let set_of = |a: u32, b: u32, out: &mut Vec<NodeId>| {
         out.clear();
@@ -328,8 +329,7 @@ fn triangles(
     let n = users.len();
     let words = n.div_ceil(64);
     // Each pair of jobs' admissible precedences and the most room one leaves.
-    let pairs = inst.pairs.pairs();
-    scratch.jobs.survey(net, &scratch.chains, pairs);
+    scratch.jobs.survey(net, &scratch.chains, &inst.pairs);
     let scores = scratch.jobs.scores();
     let (adj, must) = (&mut scratch.adj, &mut scratch.must);
     adj.clear();
