@@ -359,12 +359,11 @@ impl Network {
             .extend((0..stands.len()).map(|k| (chains.ends(k), stands[k])));
     }
 
-    /// The jobs of instance `i`'s users, as of the last refresh (which nothing that changes
-    /// jobs may have followed).
+    /// The jobs of instance `i`'s users as the last refresh found them, if nothing that changes
+    /// jobs came since.
     pub fn jobs(&self, i: usize) -> Option<&Chains> {
         let chains = &self.jobs.of.get(i)?.chains;
-        debug_assert!(chains.is_built_for(self, i), "jobs of the last refresh");
-        Some(chains)
+        chains.is_built_for(self, i).then_some(chains)
     }
 
     /// A node that stands for itself and is settled: not an alias of another, not an open

@@ -202,35 +202,39 @@ pub fn for_each_scored(
 ) {
     let pairs = net.instances.iter().map(|i| i.pairs.pairs().len()).sum();
     scratch.slacks.begin(pairs);
+    let mut own = std::mem::take(&mut scratch.chains);
     for (i, inst) in net.instances.iter().enumerate() {
-        if !inst.pairs.pairs().is_empty() {
-            // Only sets of two or more need their jobs ordered.
-            scratch.chains.build_for(net, i);
-        }
-        if triple_sets(inst) {
-            if !triangles(net, i, scratch, best, f) {
-                return;
-            }
-            continue;
-        }
-        if pair_sets(inst) {
-            if !pair_survey(net, i, scratch, best, f) {
-                return;
-            }
-            continue;
-        }
-        let mut go_on = true;
-        let chains = std::mem::take(&mut scratch.chains);
-        let mut slacks = std::mem::take(&mut scratch.slacks);
-        for_each_in(net, i, scratch, &mut |set, local| {
-            let (count, slack) = score(&chains, local, &mut |b, a| slacks.get(net, b, a));
-            go_on = f(i as InstanceId, set, count, slack);
+        let chains = jobs_of(net, i, &mut own);
+        let go_on = if triple_sets(inst) {
+            triangles(net, i, chains, scratch, best, f)
+        } else if pair_sets(inst) {
+            pair_survey(net, i, chains, scratch, best, f)
+        } else {
+            let mut go_on = true;
+            let mut slacks = std::mem::take(&mut scratch.slacks);
+            for_each_in(net, i, scratch, &mut |set, local| {
+                let (count, slack) = score(chains, local, &mut |b, a| slacks.get(net, b, a));
+                go_on = f(i as InstanceId, set, count, slack);
+                go_on
+            });
+            scratch.slacks = slacks;
             go_on
-        });
-        scratch.chains = chains;
-        scratch.slacks = slacks;
+        };
         if !go_on {
-            return;
+            break;
+        }
+    }
+    scratch.chains = own;
+}
+
+/// The jobs of instance `i`: the network's, from its last refresh, while they are current;
+/// else built in `own`.
+fn jobs_of<'a>(net: &'a Network, i: usize, own: &'a mut Chains) -> &'a Chains {
+    match net.jobs(i) {
+        Some(chains) => chains,
+        None => {
+            own.build_for(net, i);
+            own
         }
     }
 }
@@ -272,13 +276,12 @@ fn pair_sets(inst: &super::network::Instance) -> bool {
 fn pair_survey(
     net: &Network,
     i: usize,
+    chains: &Chains,
     scratch: &mut Scratch,
     best: bool,
     f: &mut ScoredVisitor<'_>,
 ) -> bool {
-    scratch
-        .jobs
-        .survey(net, &scratch.chains, &net.instances[i].pairs);
+    scratch.jobs.survey(net, chains, &net.instances[i].pairs);
     let users = &net.instances[i].users;
     let set_of = |a: u32, b: u32, out: &mut Vec<NodeId>| {
         out.clear();
@@ -320,6 +323,7 @@ fn pair_survey(
 fn triangles(
     net: &Network,
     i: usize,
+    chains: &Chains,
     scratch: &mut Scratch,
     best: bool,
     f: &mut ScoredVisitor<'_>,
@@ -329,7 +333,7 @@ fn triangles(
     let n = users.len();
     let words = n.div_ceil(64);
     // Each pair of jobs' admissible precedences and the most room one leaves.
-    scratch.jobs.survey(net, &scratch.chains, &inst.pairs);
+    scratch.jobs.survey(net, chains, &inst.pairs);
     let scores = scratch.jobs.scores();
     let (adj, must) = (&mut scratch.adj, &mut scratch.must);
     adj.clear();
@@ -395,9 +399,7 @@ fn triangles(
     scratch.triples.sort_unstable();
     for t in &scratch.triples {
         let ix = set_of(t[0], t[1], t[2], &mut scratch.set);
-        let (_, slack) = score(&scratch.chains, &ix, &mut |b, a| {
-            scratch.slacks.get(net, b, a)
-        });
+        let (_, slack) = score(chains, &ix, &mut |b, a| scratch.slacks.get(net, b, a));
         if !f(i as InstanceId, &scratch.set, 1, slack) {
             return false;
         }
@@ -455,9 +457,7 @@ fn triangles(
                     let (count, slack) = if v == i64::MIN {
                         (0, i64::MIN)
                     } else {
-                        score(&scratch.chains, &ix, &mut |b, a| {
-                            scratch.slacks.get(net, b, a)
-                        })
+                        score(chains, &ix, &mut |b, a| scratch.slacks.get(net, b, a))
                     };
                     return f(i as InstanceId, &scratch.set, count, slack);
                 }
@@ -547,11 +547,11 @@ pub fn resolvers(
     scratch: &mut Scratch,
     out: &mut Vec<Resolver>,
 ) {
-    scratch.chains.build_for(net, i as usize);
+    let chains = jobs_of(net, i as usize, &mut scratch.chains);
     local_indices(&net.instances[i as usize], users, &mut scratch.local);
     let scored = &mut scratch.precedences;
     scored.clear();
-    for_each_order(&scratch.chains, &scratch.local, |before, after| {
+    for_each_order(chains, &scratch.local, |before, after| {
         let slack = net.precedence_slack(before, after);
         if slack >= 0 {
             scored.push((slack, before, after));
