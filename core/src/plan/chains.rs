@@ -47,6 +47,54 @@ pub struct Chains {
 
 const NONE: u32 = u32::MAX;
 
+/// Per network node, the instances it is a user of and its local index in each (a node that
+/// is an alias is none's): what [`Chains::build_all`] looks the two ends of a `meets` up in.
+#[derive(Clone, Debug, Default)]
+pub struct UserIndex {
+    /// `start[n]..start[n + 1]` into `at`, per node `n`.
+    start: Vec<u32>,
+    /// `(instance, local index)`.
+    at: Vec<(u32, u32)>,
+    /// Where each node's list is being filled.
+    fill: Vec<u32>,
+}
+
+impl UserIndex {
+    fn fill(&mut self, net: &Network) {
+        let nodes = net.nodes.len();
+        self.start.clear();
+        self.start.resize(nodes + 1, 0);
+        let users = || {
+            net.instances.iter().enumerate().flat_map(|(i, inst)| {
+                inst.users
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, &(u, _))| net.nodes[u as usize].alias.is_none())
+                    .map(move |(k, &(u, _))| (u, i as u32, k as u32))
+            })
+        };
+        for (u, _, _) in users() {
+            self.start[u as usize + 1] += 1;
+        }
+        for n in 0..nodes {
+            self.start[n + 1] += self.start[n];
+        }
+        self.at.clear();
+        self.at.resize(self.start[nodes] as usize, (0, 0));
+        self.fill.clear();
+        self.fill.extend_from_slice(&self.start[..nodes]);
+        for (u, i, k) in users() {
+            self.at[self.fill[u as usize] as usize] = (i, k);
+            self.fill[u as usize] += 1;
+        }
+    }
+
+    fn of(&self, n: NodeId) -> &[(u32, u32)] {
+        let (lo, hi) = (self.start[n as usize], self.start[n as usize + 1]);
+        &self.at[lo as usize..hi as usize]
+    }
+}
+
 impl Chains {
     /// Links the users of instance `i` into chains, as the network is now, unless they are
     /// linked for it already (the network's jobs unchanged since).
@@ -66,9 +114,8 @@ impl Chains {
 
     /// Links the users of `inst` into chains, as the network is now.
     pub fn build(&mut self, net: &Network, inst: &Instance) {
-        self.built = None;
         let users = &inst.users;
-        let n = users.len();
+        self.begin(users.len());
         if self.local.len() < net.nodes.len() {
             self.local.resize(net.nodes.len(), NONE);
         }
@@ -77,26 +124,67 @@ impl Chains {
                 self.local[u as usize] = k as u32;
             }
         }
-        self.next.clear();
-        self.next.resize(n, NONE);
-        self.forked.clear();
-        self.forked.resize(n, false);
         for &(a, b, _) in net.meets() {
             let (a, b) = (net.root(a), net.root(b));
             let (ka, kb) = (self.local[a as usize], self.local[b as usize]);
-            if ka == NONE || kb == NONE || ka == kb || users[ka as usize].1 != users[kb as usize].1
-            {
-                continue;
-            }
-            match self.next[ka as usize] {
-                NONE => self.next[ka as usize] = kb,
-                j if j == kb => {}
-                _ => self.forked[ka as usize] = true,
-            }
+            self.link(users, ka, kb);
         }
         for &(u, _) in users {
             self.local[u as usize] = NONE;
         }
+        self.finish(users);
+    }
+
+    /// Links the users of every instance of `net` into chains, `all[i]` for instance `i`, in
+    /// one pass over the `meets` (each found by its two users, through `index`) instead of
+    /// one per instance.
+    pub fn build_all(net: &Network, all: &mut Vec<Chains>, index: &mut UserIndex) {
+        all.resize_with(net.instances.len(), Default::default);
+        index.fill(net);
+        for (chains, inst) in all.iter_mut().zip(&net.instances) {
+            chains.begin(inst.users.len());
+        }
+        for &(a, b, _) in net.meets() {
+            let (a, b) = (net.root(a), net.root(b));
+            for &(i, ka) in index.of(a) {
+                for &(j, kb) in index.of(b) {
+                    if i == j {
+                        all[i as usize].link(&net.instances[i as usize].users, ka, kb);
+                    }
+                }
+            }
+        }
+        for (i, (chains, inst)) in all.iter_mut().zip(&net.instances).enumerate() {
+            chains.finish(&inst.users);
+            chains.built = Some((i, net.shape()));
+        }
+    }
+
+    /// Starts linking `n` users: none linked yet.
+    fn begin(&mut self, n: usize) {
+        self.built = None;
+        self.next.clear();
+        self.next.resize(n, NONE);
+        self.forked.clear();
+        self.forked.resize(n, false);
+    }
+
+    /// A `meets` from the user at local index `ka` to the one at `kb` (`NONE`: not a user
+    /// that stands for itself).
+    fn link(&mut self, users: &[(NodeId, i64)], ka: u32, kb: u32) {
+        if ka == NONE || kb == NONE || ka == kb || users[ka as usize].1 != users[kb as usize].1 {
+            return;
+        }
+        match self.next[ka as usize] {
+            NONE => self.next[ka as usize] = kb,
+            j if j == kb => {}
+            _ => self.forked[ka as usize] = true,
+        }
+    }
+
+    /// Cuts the links at forks and numbers the chains, once every `meets` is linked.
+    fn finish(&mut self, users: &[(NodeId, i64)]) {
+        let n = users.len();
         // A user that meets two others ends its chain; one that two others meet starts one.
         for k in 0..n {
             if self.forked[k] {
@@ -261,5 +349,29 @@ mod tests {
             }
         }
         assert!(jobs >= 2, "exp1 moves the fork and the knife: {jobs} picks");
+    }
+
+    #[test]
+    fn jobs_built_for_every_instance_at_once_are_those_built_one_by_one() {
+        let program = exp1();
+        let mut p = Planner::new(&program).unwrap();
+        let report = search::run(&mut p);
+        assert!(matches!(report.outcome, crate::plan::Outcome::Plan(_)));
+        let (mut all, mut index) = (Vec::new(), UserIndex::default());
+        Chains::build_all(&p.net, &mut all, &mut index);
+        assert_eq!(all.len(), p.net.instances.len());
+        let mut linked = 0;
+        for (i, inst) in p.net.instances.iter().enumerate() {
+            let mut one = Chains::default();
+            one.build(&p.net, inst);
+            assert_eq!(all[i].jobs(), one.jobs(), "instance {i}");
+            for k in 0..inst.users.len() {
+                assert_eq!(all[i].ends(k), one.ends(k), "instance {i}, user {k}");
+                assert_eq!(all[i].job(k), one.job(k), "instance {i}, user {k}");
+                linked += usize::from(one.ends(k).0 != one.ends(k).1);
+            }
+            assert!(all[i].is_built_for(&p.net, i));
+        }
+        assert!(linked > 0, "some job has several users");
     }
 }

@@ -213,8 +213,8 @@ pub struct Network {
     meets: Vec<(NodeId, NodeId, Cause)>,
     /// The derived causes (sets of decision levels) of what was posted.
     reasons: Reasons,
-    /// Bumped at every change to what jobs are made of (users, `meets`, aliases) and at every
-    /// restore; never goes back, so equal values mean the same jobs ([`Network::shape`]).
+    /// Bumped at every change to what jobs are made of (users, `meets`, aliases), made or
+    /// undone; never goes back, so equal values mean the same jobs ([`Network::shape`]).
     shape: u64,
     /// When the pair sets were last brought up to date ([`Network::refresh`]). A restore
     /// leaves it: what it moves back is stamped as moving, and the pairs it puts back are
@@ -276,7 +276,15 @@ impl Network {
 
     /// Undoes everything since `m` (which stays valid for another restore).
     pub fn restore(&mut self, m: Mark) {
-        self.shape += 1;
+        // What jobs are made of changes only with users, instances, aliases and `meets`.
+        if self.trail[m.trail.min(self.trail.len())..].iter().any(|u| {
+            matches!(
+                u,
+                Undo::UserAdded(_) | Undo::InstanceAdded | Undo::Alias(_) | Undo::Meets
+            )
+        }) {
+            self.shape += 1;
+        }
         self.stn.restore(m.stn);
         for (k, s) in self.supports.iter_mut().enumerate() {
             if let Some(cp) = self.layout_marks.get(m.layouts + k) {

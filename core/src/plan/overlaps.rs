@@ -39,6 +39,11 @@ use crate::temporal::moves::{Apart, Lane, Tick};
 /// The jobs of the resource instances, kept with the network for its pair sets.
 #[derive(Clone, Debug, Default)]
 pub struct InstanceJobs {
+    /// Per instance: its users' jobs.
+    chains: Vec<Chains>,
+    /// Built for every instance at once ([`Chains::build_all`]).
+    built: Option<u64>,
+    index: super::chains::UserIndex,
     of: Vec<JobsOf>,
     /// Within one refresh: whether each pair of jobs asked about may overlap, ...
     asked: PairTable<Option<[Apart; 2]>>,
@@ -52,7 +57,6 @@ const NO_USER: u32 = u32::MAX;
 /// One instance's jobs.
 #[derive(Clone, Debug, Default)]
 struct JobsOf {
-    chains: Chains,
     /// Per user: whether it stands for its job (its first user, by local index, that counts).
     stands: Vec<bool>,
     /// Per user as of the last refresh (what the evidence of its pairs is about): its job's
@@ -215,7 +219,7 @@ impl Network {
                 if !(of.stands[a as usize] && of.stands[b as usize]) {
                     return None; // one pair per pair of jobs, of the users that stand for them
                 }
-                let jobs = &of.chains;
+                let jobs = &self.jobs.chains[i as usize];
                 let (ja, jb) = (jobs.job(a as usize), jobs.job(b as usize));
                 if ja == jb {
                     return None; // one use, its parts meeting
@@ -270,7 +274,7 @@ impl Network {
     /// jobs are those of the last refresh (nothing that changes jobs may come between).
     pub fn users_may_conflict(&self, i: InstanceId, users: &[NodeId]) -> bool {
         let inst = &self.instances[i as usize];
-        let Some(JobsOf { chains: jobs, .. }) = self.jobs.of.get(i as usize) else {
+        let Some(jobs) = self.jobs(i as usize) else {
             return false;
         };
         debug_assert!(
@@ -301,9 +305,10 @@ impl Network {
         if let SetRef::Resource(i) = r {
             let moves = self.stn.moves();
             let of = &self.jobs.of[i as usize];
+            let chains = &self.jobs.chains[i as usize];
             let users = &self.instances[i as usize].users;
             ticks.extend(users.iter().enumerate().map(|(k, &(n, _))| {
-                let (first, last) = of.chains.ends(k);
+                let (first, last) = chains.ends(k);
                 if self.nodes[n as usize].alias.is_some()
                     || !of.stands[k]
                     || of.seen.get(k) != Some(&((first, last), true))
@@ -328,22 +333,22 @@ impl Network {
             self.jobs.of.resize_with(i + 1, Default::default);
         }
         let mut of = std::mem::take(&mut self.jobs.of[i]);
-        of.chains.build_for(self, i);
+        let chains = &self.jobs.chains[i];
         let users = &self.instances[i].users;
         of.first.clear();
-        of.first.resize(of.chains.jobs() as usize, NO_USER);
+        of.first.resize(chains.jobs() as usize, NO_USER);
         for (k, &(u, _)) in users.iter().enumerate() {
-            let first = &mut of.first[of.chains.job(k) as usize];
+            let first = &mut of.first[chains.job(k) as usize];
             if *first == NO_USER && self.counts(u) {
                 *first = k as u32;
             }
         }
         of.stands.clear();
         of.stands
-            .extend((0..users.len()).map(|k| of.first[of.chains.job(k) as usize] == k as u32));
+            .extend((0..users.len()).map(|k| of.first[chains.job(k) as usize] == k as u32));
         of.entering.clear();
         for k in 0..users.len() {
-            if of.stands[k] && of.seen.get(k) != Some(&(of.chains.ends(k), true)) {
+            if of.stands[k] && of.seen.get(k) != Some(&(chains.ends(k), true)) {
                 of.entering.push(k as u32);
             }
         }
@@ -354,7 +359,7 @@ impl Network {
     fn note_job_ends(&mut self, i: usize) {
         let of = &mut self.jobs.of[i];
         of.seen.clear();
-        let (chains, stands) = (&of.chains, &of.stands);
+        let (chains, stands) = (&self.jobs.chains[i], &of.stands);
         of.seen
             .extend((0..stands.len()).map(|k| (chains.ends(k), stands[k])));
     }
@@ -362,8 +367,8 @@ impl Network {
     /// The jobs of instance `i`'s users as the last refresh found them, if nothing that changes
     /// jobs came since.
     pub fn jobs(&self, i: usize) -> Option<&Chains> {
-        let chains = &self.jobs.of.get(i)?.chains;
-        chains.is_built_for(self, i).then_some(chains)
+        let chains = self.jobs.chains.get(i)?;
+        (self.jobs.built == Some(self.shape())).then_some(chains)
     }
 
     /// A node that stands for itself and is settled: not an alias of another, not an open
@@ -391,6 +396,14 @@ impl Network {
     pub fn refresh(&mut self) {
         // Nothing moves while the sets are refreshed: only questions are asked.
         let since = std::mem::replace(&mut self.refreshed, self.stn.now());
+        if self.jobs.built != Some(self.shape()) {
+            let mut chains = std::mem::take(&mut self.jobs.chains);
+            let mut index = std::mem::take(&mut self.jobs.index);
+            Chains::build_all(self, &mut chains, &mut index);
+            self.jobs.chains = chains;
+            self.jobs.index = index;
+            self.jobs.built = Some(self.shape());
+        }
         for i in 0..self.instances.len() {
             self.refresh_set(SetRef::Resource(i as u32), since);
         }
@@ -403,7 +416,7 @@ impl Network {
         let mut asked = std::mem::take(&mut self.jobs.asked);
         if let SetRef::Resource(i) = r {
             self.refresh_jobs(i as usize);
-            asked.begin(self.jobs.of[i as usize].chains.jobs());
+            asked.begin(self.jobs.chains[i as usize].jobs());
         }
         self.refresh_pairs(r, since, &mut asked);
         match r {
@@ -427,22 +440,20 @@ impl Network {
         }
         let entering = std::mem::take(&mut of.entering);
         let mut held = std::mem::take(&mut self.jobs.held);
-        let of = &self.jobs.of[i as usize];
-        held.begin(of.chains.jobs());
+        let chains = &self.jobs.chains[i as usize];
+        held.begin(chains.jobs());
         for &(a, b) in &self.instances[i as usize].pairs.pairs {
-            held.get_or_put(of.chains.job(a as usize), of.chains.job(b as usize), || {
-                true
-            });
+            held.get_or_put(chains.job(a as usize), chains.job(b as usize), || true);
         }
         let n = self.instances[i as usize].users.len() as u32;
         for &m in &entering {
             self.push_pair_undo(PairUndo::Entered(i, m));
             for x in 0..n {
-                let of = &self.jobs.of[i as usize];
+                let (of, chains) = (&self.jobs.of[i as usize], &self.jobs.chains[i as usize]);
                 if x == m || !of.stands[x as usize] {
                     continue;
                 }
-                let (jm, jx) = (of.chains.job(m as usize), of.chains.job(x as usize));
+                let (jm, jx) = (chains.job(m as usize), chains.job(x as usize));
                 if held.get(jm, jx).is_some() {
                     continue;
                 }
@@ -461,7 +472,7 @@ impl Network {
     /// others are asked again.
     fn refresh_orders(&mut self, i: u32, since: Tick) {
         let mut orders = std::mem::take(&mut self.instances[i as usize].pairs.orders);
-        let jobs = &self.jobs.of[i as usize].chains;
+        let jobs = &self.jobs.chains[i as usize];
         let moves = self.stn.moves();
         for (&(a, b), kept) in self.instances[i as usize]
             .pairs
@@ -840,7 +851,7 @@ mod tests {
                 prop_assert_eq!(kept, scanned(&p));
                 // And each pair's two job precedences are as the network has them now.
                 let set = &p.net.instances[0].pairs;
-                let jobs = &p.net.jobs.of[0].chains;
+                let jobs = &p.net.jobs.chains[0];
                 for (&(a, b), orders) in set.pairs().iter().zip(set.orders()) {
                     for (order, (x, y)) in orders.iter().zip([(a, b), (b, a)]) {
                         let (x, y) = jobs.order(x as usize, y as usize);
