@@ -75,12 +75,22 @@ pub fn run(args: &PlanArgs) -> u8 {
         _ => None,
     };
     if args.json {
-        let mut v = json::report(&report);
-        if let Some(e) = &explanation {
-            v["explanation"] = crate::explanation::json(e);
-            v["explanation_proven"] = e.proven.into();
+        match &explanation {
+            Some(e) => {
+                let mut v = json::report(&report);
+                v["explanation"] = crate::explanation::json(e);
+                v["explanation_proven"] = e.proven.into();
+                println!("{v}");
+            }
+            // Written as it is serialized, with no tree of values built first.
+            None => match serde_json::to_string(&json::ReportJson(&report)) {
+                Ok(text) => println!("{text}"),
+                Err(e) => {
+                    eprintln!("error: the report could not be written: {e}");
+                    return EXIT_BAD_INPUT;
+                }
+            },
         }
-        println!("{v}");
     } else {
         print!("{}", to_text(&report, explanation.as_ref()));
     }
