@@ -82,6 +82,8 @@ pub struct Grounding {
     domains: Vec<Vec<ObjectId>>,
     pick: Vec<usize>,
     args: Vec<ObjectId>,
+    /// Per object: whether it is a candidate of the parameter being grounded.
+    seen: Vec<bool>,
 }
 
 /// Every resolver of open goal `goal`, unifications first (oldest fluent first), then
@@ -157,7 +159,7 @@ pub fn each_resolver(p: &Planner, goal: NodeId, g: &mut Grounding, f: &mut dyn F
                 d.clear();
                 match g.binding[k] {
                     Some(v) => d.push(v),
-                    None => candidates(p, op_id, k, d),
+                    None => candidates(p, op_id, k, d, &mut g.seen),
                 }
             }
             if domains.iter().any(|d| d.is_empty()) {
@@ -319,8 +321,23 @@ pub fn explain(
 /// position of the network's fluents with the predicate of a precondition using `k`, plus
 /// every support where `k` is the support of `on`; every object if nothing says (into `out`,
 /// sorted, without repeats).
-fn candidates(p: &Planner, op: OperatorId, k: usize, out: &mut Vec<ObjectId>) {
+fn candidates(
+    p: &Planner,
+    op: OperatorId,
+    k: usize,
+    out: &mut Vec<ObjectId>,
+    seen: &mut Vec<bool>,
+) {
     let def = &p.program.operators[op.ix()];
+    let objects = p.program.objects.len();
+    // Marked, then listed in object order: sorted and each once, with no sort.
+    seen.clear();
+    seen.resize(objects, false);
+    let mut mark = |o: ObjectId| {
+        if let Some(s) = seen.get_mut(o.ix()) {
+            *s = true;
+        }
+    };
     let mut constrained = false;
     for t in &def.requires {
         for (pos, a) in t.args.iter().enumerate() {
@@ -329,17 +346,16 @@ fn candidates(p: &Planner, op: OperatorId, k: usize, out: &mut Vec<ObjectId>) {
             }
             constrained = true;
             if Some(t.predicate) == p.program.on && pos == 1 {
-                out.extend(
-                    (0..p.program.objects.len())
-                        .map(|o| ObjectId(o as u32))
-                        .filter(|&o| p.program.is_support(o)),
-                );
+                (0..objects)
+                    .map(|o| ObjectId(o as u32))
+                    .filter(|&o| p.program.is_support(o))
+                    .for_each(&mut mark);
             }
             for n in &p.net.nodes {
                 if let (NodeKind::Fluent(atom), None) = (&n.kind, n.alias) {
                     if atom.predicate == t.predicate {
-                        if let Some(o) = atom.args.get(pos) {
-                            out.push(*o);
+                        if let Some(&o) = atom.args.get(pos) {
+                            mark(o);
                         }
                     }
                 }
@@ -347,10 +363,13 @@ fn candidates(p: &Planner, op: OperatorId, k: usize, out: &mut Vec<ObjectId>) {
         }
     }
     if !constrained {
-        out.extend((0..p.program.objects.len()).map(|o| ObjectId(o as u32)));
+        seen.iter_mut().for_each(|s| *s = true);
     }
-    out.sort();
-    out.dedup();
+    out.extend(
+        (0..objects)
+            .filter(|&o| seen[o])
+            .map(|o| ObjectId(o as u32)),
+    );
 }
 
 /// Does `op(args)` achieve nothing new: one of its effects is one of its own preconditions
