@@ -433,9 +433,12 @@ fn settle(p: &mut Planner, buf: &mut Scratch, stack: &[Choice]) -> Next {
         p.net.refresh();
         match select(p, buf) {
             Selection::Forced(implied) => {
-                // Found in one scan; each is re-checked, as an earlier one may have settled it.
+                // Found in one scan; each is re-checked, as an earlier one may have settled it
+                // (the first needs no check: nothing was posted since the scan).
+                let mut posted = false;
                 for (c, r) in implied {
-                    if still_conflicts(&p.net, &c) {
+                    if !posted || still_conflicts(&p.net, &c) {
+                        posted = true;
                         buf.tmp.clear();
                         explain_conflict(p, &c, stack, &mut buf.resource, &mut buf.tmp);
                         let cause = p.net.derive(&buf.tmp);
