@@ -648,7 +648,9 @@ impl Network {
             // a lasts to the horizon: d(a.end, origin) = -lower(a.end).
             return self.explain_distance(a.end, TimePoint::ORIGIN, out);
         }
-        self.explain_distance(a.end, b.start, out)
+        // (A negative room: d(a.end, b.start) ≤ -1.)
+        self.stn
+            .explain_at_most(a.end, b.start, -1, &mut |c| self.reasons.add_to(c, out))
     }
 
     /// Adds to `out` the levels why the refused constraint `e` could not hold: the path that

@@ -306,11 +306,12 @@ impl Layout {
         b: RectVars,
         f: &mut dyn FnMut(Cause),
     ) -> bool {
+        // (Forbidden: the two sides are at least 1 apart the wrong way, d ≤ -1.)
         match side {
-            Side::Left => self.x.explain(a.x2, b.x1, f),
-            Side::Right => self.x.explain(b.x2, a.x1, f),
-            Side::Below => self.y.explain(a.y2, b.y1, f),
-            Side::Above => self.y.explain(b.y2, a.y1, f),
+            Side::Left => self.x.explain_at_most(a.x2, b.x1, -1, f),
+            Side::Right => self.x.explain_at_most(b.x2, a.x1, -1, f),
+            Side::Below => self.y.explain_at_most(a.y2, b.y1, -1, f),
+            Side::Above => self.y.explain_at_most(b.y2, a.y1, -1, f),
         }
     }
 

@@ -460,6 +460,37 @@ impl SparseStn {
     /// `[0, horizon]` bounds are the problem's own). Returns `false` when `y` cannot be
     /// reached.
     pub fn explain(&self, x: TimePoint, y: TimePoint, f: &mut dyn FnMut(Cause)) -> bool {
+        self.explain_at_most(x, y, i64::MAX, f)
+    }
+
+    /// As [`SparseStn::explain`], knowing that `d(x, y) ≤ k`: the search leaves out every
+    /// point farther than that (on reduced costs, which only grow along a path, no shortest
+    /// path to `y` goes through one), the same path found with less of the network looked at
+    /// (the points' horizon bounds, which the origin offers every point, mostly). Should `k`
+    /// be wrong, the whole search is made.
+    pub fn explain_at_most(
+        &self,
+        x: TimePoint,
+        y: TimePoint,
+        k: i64,
+        f: &mut dyn FnMut(Cause),
+    ) -> bool {
+        let reach =
+            k.saturating_add(i64::from(self.lb[x.0 as usize]) - i64::from(self.lb[y.0 as usize]));
+        if self.explain_within(x, y, reach, f) {
+            return true;
+        }
+        reach != i64::MAX && self.explain_within(x, y, i64::MAX, f)
+    }
+
+    /// [`SparseStn::explain`]'s search, through points at reduced distance `reach` at most.
+    fn explain_within(
+        &self,
+        x: TimePoint,
+        y: TimePoint,
+        reach: i64,
+        f: &mut dyn FnMut(Cause),
+    ) -> bool {
         let n = self.lb.len();
         let h = i64::from(self.horizon);
         let mut scratch = self.explaining.borrow_mut();
@@ -482,7 +513,7 @@ impl SparseStn {
             }
             let mut relax = |b: u32, w: i64, by: u32| {
                 let reduced = key + w + lb(a) - lb(b);
-                if search.relax(b, reduced, reduced) {
+                if reduced <= reach && search.relax(b, reduced, reduced) {
                     via[b as usize] = (by, a);
                 }
             };
@@ -1285,5 +1316,41 @@ mod tests {
         assert!(stn.constrain(c, a, Range::new(-20, 100)).is_ok());
         assert_eq!(stn.distance(a, c), 20);
         assert_eq!(stn.distance(c, a), -2);
+    }
+
+    #[test]
+    fn an_explanation_within_a_known_distance_names_what_the_whole_search_names() {
+        // A chain a -> b -> c of causes 1 and 2, and a looser way round through d (cause 3).
+        let mut stn = SparseStn::witnessed(1000, 8);
+        let p: Vec<_> = (0..4).map(|_| stn.add_point()).collect();
+        let (a, b, c, d) = (p[0], p[1], p[2], p[3]);
+        for (x, y, r, cause) in [
+            (a, b, Range::new(3, 10), 1),
+            (b, c, Range::new(4, 10), 2),
+            (a, d, Range::new(0, 5), 3),
+            (d, c, Range::new(0, 5), 3),
+        ] {
+            stn.set_cause(Cause(cause));
+            assert!(stn.constrain(x, y, r).is_ok());
+        }
+        // d(c, a) = -7: a is at least 7 before c.
+        assert_eq!(stn.distance(c, a), -7);
+        let causes = |k: i64| {
+            let mut out = Vec::new();
+            let found = stn.explain_at_most(c, a, k, &mut |x| out.push(x.0));
+            out.sort_unstable();
+            (found, out)
+        };
+        let mut whole = Vec::new();
+        assert!(stn.explain(c, a, &mut |x| whole.push(x.0)));
+        whole.sort_unstable();
+        assert_eq!(whole, vec![1, 2]);
+        assert_eq!(causes(-1), (true, whole.clone()), "within a true bound");
+        assert_eq!(
+            causes(-7),
+            (true, whole.clone()),
+            "within the distance itself"
+        );
+        assert_eq!(causes(-8), (true, whole), "a wrong bound: the whole search");
     }
 }
