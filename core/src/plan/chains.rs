@@ -37,6 +37,8 @@ pub struct Chains {
     ends: Vec<(NodeId, NodeId)>,
     /// Per local index: its job's number, dense from 0 ([`Chains::job`]).
     job: Vec<u32>,
+    /// Per local index: its place along its chain, from 0 ([`Chains::place`]).
+    place: Vec<u32>,
     /// How many jobs there are.
     jobs: u32,
     /// The users of one job, for [`Chains::explain_job`].
@@ -87,6 +89,11 @@ impl UserIndex {
             self.at[self.fill[u as usize] as usize] = (i, k);
             self.fill[u as usize] += 1;
         }
+    }
+
+    /// Whether `(i, k)` is node `n`'s last use of instance `i`.
+    fn last_use(&self, n: NodeId, i: u32, k: u32) -> bool {
+        !self.of(n).iter().any(|&(j, m)| j == i && m > k)
     }
 
     fn of(&self, n: NodeId) -> &[(u32, u32)] {
@@ -148,7 +155,9 @@ impl Chains {
             let (a, b) = (net.root(a), net.root(b));
             for &(i, ka) in index.of(a) {
                 for &(j, kb) in index.of(b) {
-                    if i == j {
+                    // A node used twice by one instance is linked by its last use, as
+                    // `build` links it.
+                    if i == j && index.last_use(a, i, ka) && index.last_use(b, j, kb) {
                         all[i as usize].link(&net.instances[i as usize].users, ka, kb);
                     }
                 }
@@ -205,6 +214,8 @@ impl Chains {
         self.ends.extend(users.iter().map(|&(u, _)| (u, u)));
         self.job.clear();
         self.job.resize(n, NONE);
+        self.place.clear();
+        self.place.resize(n, 0);
         self.jobs = 0;
         for head in (0..n).filter(|&k| self.preds[k] == 0 && self.next[k] != NONE) {
             let mut last = head;
@@ -213,9 +224,12 @@ impl Chains {
             }
             let ends = (users[head].0, users[last].0);
             let mut at = head;
+            let mut place = 0;
             loop {
                 self.ends[at] = ends;
                 self.job[at] = self.jobs;
+                self.place[at] = place;
+                place += 1;
                 if at == last {
                     break;
                 }
@@ -248,6 +262,11 @@ impl Chains {
     /// and the numbers run from 0 to [`Chains::jobs`] (excluded).
     pub fn job(&self, k: usize) -> u32 {
         self.job[k]
+    }
+
+    /// Where the user at local index `k` comes along its job's chain: 0 for the first.
+    pub fn place(&self, k: usize) -> u32 {
+        self.place[k]
     }
 
     /// How many jobs the users make.
@@ -373,5 +392,40 @@ mod tests {
             assert!(all[i].is_built_for(&p.net, i));
         }
         assert!(linked > 0, "some job has several users");
+    }
+
+    #[test]
+    fn a_node_used_twice_is_linked_by_its_last_use_built_either_way() {
+        // h0 meets h1 meets h2; h1 uses the arm twice (two uses of one instance).
+        let mut text = String::from("resource arm = 3\nconcept thing\n");
+        for i in 0..3 {
+            text += &format!(
+                "object t{i} : thing\nfluent h{i}: holding(t{i}) [[0,50],[10,90]] uses arm 1\n"
+            );
+        }
+        let prog = crate::plan::fixtures::program(&[("p.spl", &text)]);
+        let Ok(mut p) = Planner::new(&prog) else {
+            panic!("the holdings fit");
+        };
+        let users: Vec<NodeId> = p.net.instances[0].users.iter().map(|u| u.0).collect();
+        p.net.add_user(0, users[1], 1);
+        for (a, b) in [(0, 1), (1, 2)] {
+            p.net.note_meets(users[a], users[b]);
+        }
+        let (mut all, mut index) = (Vec::new(), UserIndex::default());
+        Chains::build_all(&p.net, &mut all, &mut index);
+        let mut one = Chains::default();
+        one.build(&p.net, &p.net.instances[0]);
+        let n = p.net.instances[0].users.len();
+        assert_eq!(n, 4);
+        for k in 0..n {
+            assert_eq!(all[0].ends(k), one.ends(k), "user {k}");
+            assert_eq!(all[0].job(k), one.job(k), "user {k}");
+        }
+        assert_eq!(
+            one.ends(0),
+            (users[0], users[2]),
+            "linked through h1's last use"
+        );
     }
 }

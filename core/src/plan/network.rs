@@ -213,7 +213,7 @@ pub struct Network {
     meets: Vec<(NodeId, NodeId, Cause)>,
     /// The derived causes (sets of decision levels) of what was posted.
     reasons: Reasons,
-    /// Bumped at every change to what jobs are made of (users, `meets`, aliases), made or
+    /// Bumped at every change to what jobs are made of (instances, users, `meets`, aliases), made or
     /// undone; never goes back, so equal values mean the same jobs ([`Network::shape`]).
     shape: u64,
     /// When the pair sets were last brought up to date ([`Network::refresh`]). A restore
@@ -430,6 +430,7 @@ impl Network {
             pairs: PairSet::default(),
         });
         self.trail.push(Undo::InstanceAdded);
+        self.shape += 1;
         (self.instances.len() - 1) as InstanceId
     }
 

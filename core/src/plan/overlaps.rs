@@ -51,6 +51,10 @@ pub struct InstanceJobs {
     held: PairTable<bool>,
 }
 
+/// What the evidence of a user's pairs was about at the last refresh: its job's first and
+/// last user, the first and last of them that count, and whether it stood for the job.
+type Seen = ((NodeId, NodeId), (NodeId, NodeId), bool);
+
 /// No user (in [`JobsOf::first`]).
 const NO_USER: u32 = u32::MAX;
 
@@ -61,7 +65,10 @@ struct JobsOf {
     stands: Vec<bool>,
     /// Per user as of the last refresh (what the evidence of its pairs is about): its job's
     /// first and last user, and whether it stood for it.
-    seen: Vec<((NodeId, NodeId), bool)>,
+    seen: Vec<Seen>,
+    /// Per job: its first and last user that counts, along its chain (local indices;
+    /// `NO_USER` if none counts): its span as a conflict sees it.
+    span: Vec<(u32, u32)>,
     /// Per job: its first user that counts (reused buffer).
     first: Vec<u32>,
     /// Users that stand for a job they did not stand for at the last refresh, or whose job
@@ -225,7 +232,7 @@ impl Network {
                     return None; // one use, its parts meeting
                 }
                 asked
-                    .get_or_put(ja, jb, || self.jobs_overlap_shown(jobs, a, b))
+                    .get_or_put(ja, jb, || self.jobs_overlap_shown(i, a, b))
                     .map(Evidence::of)
             }
             SetRef::Spatial(k) => {
@@ -256,17 +263,27 @@ impl Network {
             && moves.kept(second, since)
     }
 
-    /// What shows that the jobs of local users `a` and `b` of an instance may overlap (the
-    /// span from the first user's start to the last one's end), if they may.
-    fn jobs_overlap_shown(&self, jobs: &Chains, a: u32, b: u32) -> Option<[Apart; 2]> {
+    /// What shows that the jobs of local users `a` and `b` of instance `i` may overlap (each
+    /// from its first user that counts to its last: a goal still open is no use yet), if they
+    /// may.
+    fn jobs_overlap_shown(&self, i: u32, a: u32, b: u32) -> Option<[Apart; 2]> {
         let span = |k: u32| {
-            let (first, last) = jobs.ends(k as usize);
-            (
+            let (first, last) = self.counting_span(i as usize, k as usize)?;
+            Some((
                 self.nodes[first as usize].start,
                 self.nodes[last as usize].end,
-            )
+            ))
         };
-        self.spans_overlap_shown(span(a), span(b))
+        self.spans_overlap_shown(span(a)?, span(b)?)
+    }
+
+    /// The first and last user that counts of the job of local user `k` of instance `i`, if
+    /// one does (as of the last refresh).
+    fn counting_span(&self, i: usize, k: usize) -> Option<(NodeId, NodeId)> {
+        let of = &self.jobs.of[i];
+        let (first, last) = *of.span.get(self.jobs.chains[i].job(k) as usize)?;
+        let users = &self.instances[i].users;
+        (first != NO_USER).then(|| (users[first as usize].0, users[last as usize].0))
     }
 
     /// May the users `users` of instance `i` (all at once, pairwise) still conflict: are
@@ -277,10 +294,6 @@ impl Network {
         let Some(jobs) = self.jobs(i as usize) else {
             return false;
         };
-        debug_assert!(
-            jobs.is_built_for(self, i as usize),
-            "jobs of the last refresh"
-        );
         let local = |u: NodeId| inst.users.iter().position(|&(v, _)| v == u);
         users.iter().enumerate().all(|(k, &u)| {
             users[k + 1..].iter().all(|&v| {
@@ -290,7 +303,7 @@ impl Network {
                 self.counts(u)
                     && self.counts(v)
                     && jobs.job(a) != jobs.job(b)
-                    && self.jobs_overlap_shown(jobs, a as u32, b as u32).is_some()
+                    && self.jobs_overlap_shown(i, a as u32, b as u32).is_some()
             })
         })
     }
@@ -309,17 +322,27 @@ impl Network {
             let users = &self.instances[i as usize].users;
             ticks.extend(users.iter().enumerate().map(|(k, &(n, _))| {
                 let (first, last) = chains.ends(k);
+                let Some(span) = self.counting_span(i as usize, k) else {
+                    return Tick::ALWAYS;
+                };
                 if self.nodes[n as usize].alias.is_some()
                     || !of.stands[k]
-                    || of.seen.get(k) != Some(&((first, last), true))
+                    || of.seen.get(k) != Some(&((first, last), span, true))
                 {
                     return Tick::ALWAYS;
                 }
-                let (start, end) = (
+                // The points its pairs' evidence is about: the job's ends (its orders) and the
+                // ends of its part that counts (its overlaps).
+                [
                     self.nodes[first as usize].start,
                     self.nodes[last as usize].end,
-                );
-                moves.last_move(start).max(moves.last_move(end))
+                    self.nodes[span.0 as usize].start,
+                    self.nodes[span.1 as usize].end,
+                ]
+                .into_iter()
+                .map(|p| moves.last_move(p))
+                .max()
+                .unwrap_or(Tick::ALWAYS)
             }));
         }
         self.member_moves = ticks;
@@ -346,22 +369,49 @@ impl Network {
         of.stands.clear();
         of.stands
             .extend((0..users.len()).map(|k| of.first[chains.job(k) as usize] == k as u32));
-        of.entering.clear();
-        for k in 0..users.len() {
-            if of.stands[k] && of.seen.get(k) != Some(&(chains.ends(k), true)) {
-                of.entering.push(k as u32);
+        of.span.clear();
+        of.span.resize(chains.jobs() as usize, (NO_USER, NO_USER));
+        for (k, &(u, _)) in users.iter().enumerate() {
+            if !self.counts(u) {
+                continue;
+            }
+            let span = &mut of.span[chains.job(k) as usize];
+            let place = |x: u32| chains.place(x as usize);
+            if span.0 == NO_USER || place(k as u32) < place(span.0) {
+                span.0 = k as u32;
+            }
+            if span.1 == NO_USER || place(k as u32) > place(span.1) {
+                span.1 = k as u32;
             }
         }
         self.jobs.of[i] = of;
+        // Who stands anew, or for a job with other ends than at the last refresh.
+        let mut entering = std::mem::take(&mut self.jobs.of[i].entering);
+        entering.clear();
+        for k in 0..self.instances[i].users.len() {
+            if !self.jobs.of[i].stands[k] {
+                continue;
+            }
+            let now = self
+                .counting_span(i, k)
+                .map(|span| (self.jobs.chains[i].ends(k), span, true));
+            if now.is_none() || self.jobs.of[i].seen.get(k) != now.as_ref() {
+                entering.push(k as u32);
+            }
+        }
+        self.jobs.of[i].entering = entering;
     }
 
     /// Notes what the evidence of instance `i`'s pairs is now about.
     fn note_job_ends(&mut self, i: usize) {
-        let of = &mut self.jobs.of[i];
-        of.seen.clear();
-        let (chains, stands) = (&self.jobs.chains[i], &of.stands);
-        of.seen
-            .extend((0..stands.len()).map(|k| (chains.ends(k), stands[k])));
+        let mut seen = std::mem::take(&mut self.jobs.of[i].seen);
+        seen.clear();
+        let chains = &self.jobs.chains[i];
+        seen.extend((0..self.instances[i].users.len()).map(|k| {
+            let span = self.counting_span(i, k).unwrap_or((NO_USER, NO_USER));
+            (chains.ends(k), span, self.jobs.of[i].stands[k])
+        }));
+        self.jobs.of[i].seen = seen;
     }
 
     /// The jobs of instance `i`'s users as the last refresh found them, if nothing that changes
@@ -595,7 +645,7 @@ impl Network {
             }
             PairUndo::Entered(i, k) => {
                 if let Some(seen) = self.jobs.of[i as usize].seen.get_mut(k as usize) {
-                    seen.1 = false;
+                    seen.2 = false;
                 }
             }
         }
@@ -658,23 +708,27 @@ mod tests {
     }
 
     /// Every pair of users that stand for their jobs (each its job's first user that
-    /// counts), of different jobs that may overlap, found afresh: the jobs built anew and
-    /// each pair's two spans asked of the temporal network.
+    /// counts), of different jobs that may overlap (each from its first user that counts to
+    /// its last), found afresh: the jobs built anew and each pair's two spans asked of the
+    /// temporal network.
     fn scanned(p: &Planner) -> Vec<(u32, u32)> {
         let inst = &p.net.instances[0];
         let mut jobs = Chains::default();
         jobs.build(&p.net, inst);
         let n = inst.users.len() as u32;
-        let span = |k: u32| {
-            let (first, last) = jobs.ends(k as usize);
-            (
-                p.net.nodes[first as usize].start,
-                p.net.nodes[last as usize].end,
-            )
-        };
         let counts = |k: u32| {
             let node = &p.net.nodes[inst.users[k as usize].0 as usize];
             node.alias.is_none() && node.supported
+        };
+        // A job as a conflict sees it: from its first user that counts to its last.
+        let span = |k: u32| {
+            let mut members: Vec<u32> = (0..n)
+                .filter(|&x| counts(x) && jobs.job(x as usize) == jobs.job(k as usize))
+                .collect();
+            members.sort_by_key(|&x| jobs.place(x as usize));
+            let (first, last) = (members[0], members[members.len() - 1]);
+            let node = |x: u32| &p.net.nodes[inst.users[x as usize].0 as usize];
+            (node(first).start, node(last).end)
         };
         let stands = |k: u32| {
             counts(k)
