@@ -16,14 +16,15 @@
 //!
 //! A resource set's pairs are pairs of jobs ([`super::chains`]: a pick, the holding it
 //! achieves and the place that ends it, each meeting the next, are one use of the arm). The
-//! resolvers order jobs, and two jobs conflict as soon as their spans may overlap (then some
-//! two of their users may), so the set keeps one pair per pair of jobs, of the users that
+//! resolvers order jobs, and two jobs conflict as soon as their spans may overlap, each from
+//! its first user that counts to its last (then some two of their users that count may), so
+//! the set keeps one pair per pair of jobs, of the users that
 //! stand for them: each job's first user (by local index) that counts. Conflicts come out as
 //! they would from every pair of users, the first in the users' order being the one of the
 //! users that stand for their jobs; there is one pair to keep where there are nine pairs of
 //! users. Jobs change (a `meets` links two, a goal settled joins one), so a user is paired
 //! with every other that stands for a job when it comes to stand for its own or its job's
-//! ends change; that pairing is on the trail, and undone it is done again at the next
+//! ends (or those of its part that counts) change; that pairing is on the trail, and undone it is done again at the next
 //! refresh (the users it was about may be gone, and their ids taken by new ones).
 //!
 //! A goal or precondition still open does not count yet: it may be unified with a fluent
