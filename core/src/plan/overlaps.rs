@@ -310,9 +310,10 @@ impl Network {
     }
 
     /// Fills `member_moves` for set `r`: when each member's job last moved in a kept
-    /// solution (at its first user's start or its last user's end). A member that is an
-    /// alias, that does not stand for its job, or whose job has other ends than at the last
-    /// refresh counts as always moving: its pairs are asked again (or go).
+    /// solution (at its ends, or those of its part that counts). A member that is an alias,
+    /// that does not stand for its job, or whose job has other ends (or another part that
+    /// counts) than at the last refresh counts as always moving: its pairs are asked again
+    /// (or go).
     fn note_member_moves(&mut self, r: SetRef) {
         let mut ticks = std::mem::take(&mut self.member_moves);
         ticks.clear();
@@ -350,8 +351,8 @@ impl Network {
     }
 
     /// Brings the jobs of instance `i` up to date with the network: which user stands for
-    /// each job, and which stand for one they did not stand for at the last refresh (or for
-    /// one with other ends).
+    /// each job, each job's part that counts, and which users stand for one they did not
+    /// stand for at the last refresh (or for one with other ends).
     fn refresh_jobs(&mut self, i: usize) {
         if self.jobs.of.len() <= i {
             self.jobs.of.resize_with(i + 1, Default::default);
