@@ -289,7 +289,9 @@ pub fn explain(
     why.taint();
     p.net.add_cause(p.net.nodes[goal as usize].cause, why);
     let predicate = atom.predicate.ix();
+    let mut depth = 0;
     for (level, c) in above {
+        depth = level;
         let matters = match c {
             Conflict::Causal { goal: g } => atom_of(p, *g)
                 .is_none_or(|a| p.domain.reach.may_matter(a.predicate.ix(), predicate)),
@@ -304,6 +306,10 @@ pub fn explain(
         if matters {
             why.insert(level);
         }
+    }
+    if why.covers(depth) {
+        // Every level is in already (the reason is tainted): the fluents could add nothing.
+        return true;
     }
     let mut found = true;
     for i in p.net.fluents_of(atom).filter(|&i| i != goal) {

@@ -136,6 +136,20 @@ impl Levels {
             .is_some_and(|w| w & (1 << (l % 64)) != 0)
     }
 
+    /// Whether every level from 1 to `l` is in the set: nothing more can be added to it
+    /// along this path.
+    pub fn covers(&self, l: u32) -> bool {
+        let (full, rest) = ((l + 1) / 64, (l + 1) % 64);
+        let word = |w: u32| self.words.get(w as usize).copied().unwrap_or(0);
+        // Bit 0 (level 0) never is a member: the first word must hold bits 1 up.
+        let first_missing = |w: u32, mask: u64| {
+            let mask = if w == 0 { mask & !1 } else { mask };
+            word(w) & mask != mask
+        };
+        !((0..full).any(|w| first_missing(w, u64::MAX))
+            || (rest != 0 && first_missing(full, (1 << rest) - 1)))
+    }
+
     /// The only level of the set, when it has exactly one.
     fn single(&self) -> Option<u32> {
         let ones: u32 = self.words.iter().map(|w| w.count_ones()).sum();
@@ -239,6 +253,13 @@ mod tests {
                 }
                 prop_assert_eq!(set.max(), reference.iter().next_back().copied());
                 prop_assert_eq!(set.is_empty(), reference.is_empty());
+                for upto in [0, 1, l.saturating_sub(1), l, l + 1, 63, 64, 127, 128, 299] {
+                    prop_assert_eq!(
+                        set.covers(upto),
+                        (1..=upto).all(|x| reference.contains(&x)),
+                        "covers {}", upto
+                    );
+                }
             }
             // Through the arena and back.
             let mut arena = Reasons::default();

@@ -105,6 +105,32 @@ fn scattered(p: u32, seed: u64, hi: i32) -> i32 {
     (z % (hi.max(0) as u64 + 1)) as i32
 }
 
+/// Which witnesses a repair moves: all of them (after a new constraint) or the one scattered
+/// afresh.
+#[derive(Clone, Copy, Debug)]
+enum Lanes {
+    All,
+    One(usize),
+}
+
+impl Lanes {
+    /// `old` with each of these witnesses no later than `tail`'s plus `w`: what an edge of
+    /// weight `w` from a point at `tail` asks of its head. Times lie in `[0, horizon]` and
+    /// weights in `[-horizon, horizon]` (the horizon at most 2^29), so no sum overflows; the
+    /// whole row is one vector operation.
+    #[inline]
+    fn lowered(self, old: [i32; WITNESSES], tail: &[i32; WITNESSES], w: i32) -> [i32; WITNESSES] {
+        match self {
+            Lanes::All => std::array::from_fn(|i| old[i].min(tail[i] + w)),
+            Lanes::One(i) => {
+                let mut new = old;
+                new[i] = new[i].min(tail[i] + w);
+                new
+            }
+        }
+    }
+}
+
 /// Scratch space of the distance searches, kept between calls so they allocate nothing.
 #[derive(Clone, Debug, Default)]
 struct Search {
@@ -695,13 +721,13 @@ impl SparseStn {
         }
         // First every queued point against its in-edges, then whatever moves along out-edges.
         let pending = self.queue.len();
-        self.lower_witnesses(0..WITNESSES, pending);
+        self.lower_witnesses(Lanes::All, pending);
     }
 
     /// Moves witness points earlier until every edge holds again in the witnesses `which`,
     /// from the points queued: the first `pending` popped are first checked against their
     /// in-edges; every point that moves is checked along its out-edges.
-    fn lower_witnesses(&mut self, which: std::ops::Range<usize>, mut pending: usize) {
+    fn lower_witnesses(&mut self, which: Lanes, mut pending: usize) {
         while let Some(p) = self.queue.pop_front() {
             self.queued[p as usize] = false;
             if pending > 0 {
@@ -711,10 +737,7 @@ impl SparseStn {
                 while e != NONE {
                     let (from, w, next) = self.follow(Dir::Down, e);
                     e = next;
-                    let tail = self.witness[from as usize];
-                    for i in which.clone() {
-                        best[i] = best[i].min(tail[i].saturating_add(w));
-                    }
+                    best = which.lowered(best, &self.witness[from as usize], w);
                 }
                 if best != self.witness[p as usize] {
                     self.witness[p as usize] = best;
@@ -727,10 +750,7 @@ impl SparseStn {
                 let (to, w, next) = self.follow(Dir::Up, e);
                 e = next;
                 let old = self.witness[to as usize];
-                let mut new = old;
-                for i in which.clone() {
-                    new[i] = new[i].min(at[i].saturating_add(w));
-                }
+                let new = which.lowered(old, &at, w);
                 if new != old {
                     self.witness[to as usize] = new;
                     self.moves.moved(to);
@@ -818,7 +838,7 @@ impl SparseStn {
             self.queue.push_back(p as u32);
         }
         // Every point queued: every edge is looked at from its tail.
-        self.lower_witnesses(i..i + 1, 0);
+        self.lower_witnesses(Lanes::One(i), 0);
     }
 
     fn set_upper(&mut self, p: u32, value: i32) {
