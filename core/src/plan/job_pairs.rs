@@ -2,12 +2,15 @@
 //!
 //! Each open pair stands for a pair of jobs ([`super::overlaps`] keeps one pair of users per
 //! pair of jobs that may overlap), and its resolvers are the two job precedences
-//! ([`super::chains`]). A survey asks the temporal network about them once per pair and per
-//! survey; what it reports is then found from these scores.
+//! ([`super::chains`]). A survey scores a pair by how many of the two may be posted and the
+//! most room one leaves. The room is read from the bounds; whether a precedence may be posted
+//! at all is a question to the temporal network ([`JobOrders`]), the costly part, so
+//! it is asked only when the score needs it: not when the bounds already refuse it, and, for
+//! a survey that only needs some of the scores ([`JobPairs::must`], [`JobPairs::room_bound`]),
+//! not when the answer could not change what the survey finds.
 
-use super::chains::Chains;
-use super::network::Network;
-use super::overlaps::PairSet;
+use super::network::NodeId;
+use super::overlaps::JobOrders;
 
 /// An open pair and what its two job precedences leave.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -20,62 +23,177 @@ pub struct PairScore {
     pub room: i64,
 }
 
-/// The scores of one survey, the buffer kept from survey to survey.
+/// One of a pair's two job precedences, as a survey knows it so far.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Room {
+    /// The room it leaves ([`super::network::Network::precedence_slack`]): -1 when it
+    /// cannot be posted.
+    Known(i64),
+    /// Not asked yet: the room it leaves if it can be posted (at least 0), and the users it
+    /// orders ([`JobOrders::ends`]).
+    Unasked(i64, (NodeId, NodeId)),
+}
+
+/// The scores of one survey, the buffers kept from survey to survey.
 #[derive(Clone, Debug, Default)]
 pub struct JobPairs {
+    rooms: Vec<[Room; 2]>,
     scores: Vec<PairScore>,
 }
 
+/// The room side `side` of pair `k` leaves if it may be posted (at least 0), and the users it
+/// orders; `None` when the bounds refuse it.
+fn bound(on: &JobOrders<'_>, k: usize, side: usize) -> Option<(i64, (NodeId, NodeId))> {
+    let ends = on.ends(k, side);
+    let bound = on.net().precedence_slack_if(ends.0, ends.1, true);
+    (bound >= 0).then_some((bound, ends))
+}
+
 impl JobPairs {
-    /// Scores each pair of `set` (an instance's, just refreshed) by
-    /// [`Network::precedence_slack`] of the two precedences between its jobs (`chains`), whose
-    /// admissibility the refresh found ([`PairSet::orders`]).
-    pub fn survey(&mut self, net: &Network, chains: &Chains, set: &PairSet) {
-        self.scores.clear();
-        self.scores.extend(
-            set.pairs()
-                .iter()
-                .zip(set.orders())
-                .map(|(&(a, b), orders)| {
-                    let (a_then_b, b_then_a) = (
-                        chains.order(a as usize, b as usize),
-                        chains.order(b as usize, a as usize),
-                    );
-                    let rooms = [
-                        net.precedence_slack_if(a_then_b.0, a_then_b.1, orders[0].admissible()),
-                        net.precedence_slack_if(b_then_a.0, b_then_a.1, orders[1].admissible()),
-                    ];
-                    debug_assert_eq!(
-                        rooms,
-                        [
-                            net.precedence_slack(a_then_b.0, a_then_b.1),
-                            net.precedence_slack(b_then_a.0, b_then_a.1)
-                        ],
-                        "the refresh's orders are the network's"
-                    );
-                    let count = rooms.iter().filter(|r| **r >= 0).count() as u32;
-                    PairScore {
-                        pair: (a, b),
-                        count,
-                        room: if count == 0 {
-                            i64::MIN
-                        } else {
-                            rooms[0].max(rooms[1])
-                        },
-                    }
-                }),
-        );
+    /// Starts a survey of the open pairs of one instance (just refreshed), whose job
+    /// precedences are `on`: each that the bounds refuse, or that is known since the
+    /// refresh, is known; the others are asked when needed.
+    pub fn begin(&mut self, on: &JobOrders<'_>) {
+        self.rooms.clear();
+        self.rooms.extend((0..on.pairs().len()).map(|k| {
+            [0, 1].map(|side| match bound(on, k, side) {
+                None => Room::Known(-1),
+                Some((room, ends)) => match on.known(k, side) {
+                    Some(true) => Room::Known(room),
+                    Some(false) => Room::Known(-1),
+                    None => Room::Unasked(room, ends),
+                },
+            })
+        }));
     }
 
-    /// The scores of the last survey, in the order of the pairs surveyed.
+    /// The room side `side` of pair `k` leaves, asked (by `ask`) if not known; `None` when
+    /// `ask` does not say.
+    fn resolve(
+        &mut self,
+        on: &JobOrders<'_>,
+        k: usize,
+        side: usize,
+        ask: impl FnOnce(&JobOrders<'_>, usize, usize, (NodeId, NodeId)) -> Option<bool>,
+    ) -> Option<i64> {
+        let room = match self.rooms[k][side] {
+            Room::Known(r) => r,
+            Room::Unasked(bound, ends) => {
+                let r = if ask(on, k, side, ends)? { bound } else { -1 };
+                self.rooms[k][side] = Room::Known(r);
+                r
+            }
+        };
+        debug_assert_eq!(
+            room,
+            checked(on, k, side),
+            "the survey's room is the network's"
+        );
+        Some(room)
+    }
+
+    /// The room side `side` of pair `k` leaves, asked if not known.
+    fn room(&mut self, on: &JobOrders<'_>, k: usize, side: usize) -> i64 {
+        self.resolve(on, k, side, |on, k, side, ends| Some(on.ask(k, side, ends)))
+            .unwrap_or(-1)
+    }
+
+    /// Whether neither job of pair `k` may come before the other (the pair must overlap),
+    /// asking no more than it takes to find one that may: first what the bounds and the
+    /// kept solutions show, then a search.
+    pub fn must(&mut self, on: &JobOrders<'_>, k: usize) -> bool {
+        if self.rooms[k]
+            .iter()
+            .any(|r| matches!(r, Room::Known(r) if *r >= 0))
+        {
+            return false;
+        }
+        let shown = |on: &JobOrders<'_>, k, side, ends| on.shown(k, side, ends);
+        if (0..2).any(|side| self.resolve(on, k, side, shown).is_some_and(|r| r >= 0)) {
+            return false;
+        }
+        !(0..2).any(|side| self.room(on, k, side) >= 0)
+    }
+
+    /// The score of pair `k` after [`JobPairs::begin`], asking whatever is not known.
+    pub fn score(&mut self, on: &JobOrders<'_>, k: usize) -> PairScore {
+        let rooms = [self.room(on, k, 0), self.room(on, k, 1)];
+        score_of(on.pairs()[k], rooms)
+    }
+
+    /// A lower bound on the room of pair `k` ([`PairScore::room`]) from what is known, and
+    /// whether it is the room. After [`JobPairs::must`] for the pair, it is at least 0 unless
+    /// the pair must overlap.
+    pub fn room_bound(&self, k: usize) -> (i64, bool) {
+        let (mut known, mut unasked) = (None, None);
+        for r in self.rooms[k] {
+            match r {
+                Room::Known(r) if r >= 0 => known = known.max(Some(r)),
+                Room::Known(_) => {}
+                Room::Unasked(bound, _) => unasked = unasked.max(Some(bound)),
+            }
+        }
+        match (known, unasked) {
+            (None, None) => (i64::MIN, true),
+            (Some(r), None) => (r, true),
+            // What is not asked could only leave less room than what is known.
+            (Some(r), Some(u)) => (r, u <= r),
+            (None, Some(_)) => (i64::MIN, false),
+        }
+    }
+
+    /// Scores every pair of one instance (just refreshed), asking whatever is not known: the
+    /// scores are then [`JobPairs::scores`].
+    pub fn survey(&mut self, on: &JobOrders<'_>) {
+        let net = on.net();
+        self.scores.clear();
+        self.scores.extend(on.each().map(|(k, ends, known)| {
+            let rooms = [0, 1].map(|side| {
+                let (before, after) = ends[side];
+                let room = net.precedence_slack_if(before, after, true);
+                let admissible = || known[side].unwrap_or_else(|| on.ask(k, side, ends[side]));
+                if room >= 0 && admissible() {
+                    room
+                } else {
+                    -1
+                }
+            });
+            debug_assert_eq!(rooms, [0, 1].map(|side| checked(on, k, side)));
+            score_of(on.pairs()[k], rooms)
+        }));
+    }
+
+    /// The scores of the last [`JobPairs::survey`], in the order of the pairs surveyed.
     pub fn scores(&self) -> &[PairScore] {
         &self.scores
     }
 }
 
+/// The score of `pair` whose two precedences leave `rooms`.
+fn score_of(pair: (u32, u32), rooms: [i64; 2]) -> PairScore {
+    let count = rooms.iter().filter(|r| **r >= 0).count() as u32;
+    PairScore {
+        pair,
+        count,
+        room: if count == 0 {
+            i64::MIN
+        } else {
+            rooms[0].max(rooms[1])
+        },
+    }
+}
+
+/// The room side `side` of pair `k` leaves, asked afresh of the network (for the debug
+/// checks).
+fn checked(on: &JobOrders<'_>, k: usize, side: usize) -> i64 {
+    let (before, after) = on.ends(k, side);
+    on.net().precedence_slack(before, after)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::plan::chains::Chains;
     use crate::plan::fixtures::program;
     use crate::plan::Planner;
     use crate::temporal::allen::Range;
@@ -119,7 +237,7 @@ mod tests {
         assert_eq!(jobs.len(), pairs.len(), "one pair per pair of jobs");
         assert_eq!(pairs.len(), 6, "every two of the four jobs may overlap");
         let mut jp = JobPairs::default();
-        jp.survey(&p.net, &chains, &p.net.instances[0].pairs);
+        jp.survey(&p.net.job_orders(0, &chains));
         assert_eq!(jp.scores().len(), pairs.len());
         for s in jp.scores() {
             let (a, b) = (s.pair.0 as usize, s.pair.1 as usize);
@@ -127,6 +245,27 @@ mod tests {
                 [chains.order(a, b), chains.order(b, a)].map(|(x, y)| p.net.precedence_slack(x, y));
             assert_eq!(s.count as usize, rooms.iter().filter(|r| **r >= 0).count());
             assert_eq!(s.room, rooms[0].max(rooms[1]));
+        }
+        // Asked one at a time, with the network's own jobs (what a survey asks is kept until
+        // the next refresh): the bound never passes the room, and says when it is the room.
+        let exact = jp.scores().to_vec();
+        for _ in 0..2 {
+            p.net.refresh();
+            let Some(own) = p.net.jobs(0) else {
+                panic!("the jobs are current after a refresh");
+            };
+            let on = p.net.job_orders(0, own);
+            jp.begin(&on);
+            for (k, s) in exact.iter().enumerate() {
+                let (least, known) = jp.room_bound(k);
+                assert!(least <= s.room);
+                assert_eq!(jp.must(&on, k), s.count == 0);
+                let (after, _) = jp.room_bound(k);
+                assert!(least <= after && after <= s.room);
+                assert!(!known || least == s.room);
+                assert_eq!(jp.score(&on, k), *s);
+                assert_eq!(jp.room_bound(k), (s.room, true));
+            }
         }
     }
 }

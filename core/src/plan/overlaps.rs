@@ -32,10 +32,13 @@
 //! itself, and an order posted for it would outlive it. It waits, and is paired with the
 //! others once an action achieves it (or leaves the set's concern as an alias).
 
+use std::cell::Cell;
+
 use super::chains::Chains;
 use super::network::{InstanceId, Network, NodeId};
 use super::pair_table::PairTable;
 use crate::temporal::moves::{Apart, Lane, Tick};
+use crate::temporal::stn::TimePoint;
 
 /// The jobs of the resource instances, kept with the network for its pair sets.
 #[derive(Clone, Debug, Default)]
@@ -84,8 +87,9 @@ pub struct PairSet {
     pairs: Vec<(u32, u32)>,
     /// Per pair: what showed it open when it was last looked at.
     evidence: Vec<Evidence>,
-    /// Per pair of a resource set: its two job precedences as of the last refresh.
-    orders: Vec<[Order; 2]>,
+    /// Per pair of a resource set: its two job precedences, as far as they have been asked
+    /// since the last refresh ([`Network::job_orders`]).
+    orders: Vec<[Cell<Order>; 2]>,
     scanned: u32,
     /// Members scanned while open (unsupported goals), not paired yet.
     waiting: Vec<u32>,
@@ -97,12 +101,6 @@ impl PairSet {
         &self.pairs
     }
 
-    /// Per pair (of a resource set), as of the last refresh: whether the job of its first user
-    /// may come before the job of its second, and the other way round.
-    pub fn orders(&self) -> &[[Order; 2]] {
-        &self.orders
-    }
-
     /// Whether members `a` and `b` (local indices) form an open pair.
     pub fn contains(&self, a: u32, b: u32) -> bool {
         let key = (a.min(b), a.max(b));
@@ -110,31 +108,131 @@ impl PairSet {
     }
 }
 
-/// What the last refresh found of one of the two job precedences of a resource pair.
+/// What is known of one of the two job precedences of a resource pair. Asked only when a
+/// survey needs it ([`Network::job_orders`]), and kept from refresh to refresh only while a
+/// solution the network keeps shows it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Order {
+enum Order {
     /// Admissible, shown by a solution the network keeps: it stands while neither the one
     /// job's end nor the other's start moves in it (admissible only ever turns inadmissible
     /// as a branch posts constraints, and the solution keeps showing it).
     Shown(Lane),
-    /// Admissible, shown by a search: as of the last refresh only.
+    /// Admissible, shown by a search: until the next refresh only.
     Searched,
-    /// Not admissible (or not asked yet): as of the last refresh only.
+    /// Not admissible: until the next refresh only.
     Refused,
+    /// Not asked since the last refresh.
+    Unasked,
 }
 
 impl Order {
-    /// Whether the precedence may be posted.
-    pub fn admissible(self) -> bool {
-        !matches!(self, Order::Refused)
-    }
-
     fn of(shown: Option<Apart>) -> Order {
         match shown {
             Some(Apart::In(lane)) => Order::Shown(lane),
             Some(Apart::Searched) => Order::Searched,
             None => Order::Refused,
         }
+    }
+}
+
+/// The two job precedences of each open pair of one resource instance ([`Network::job_orders`]):
+/// whether the job of the pair's first user may end before the job of its second starts
+/// (side 0), and the other way round (side 1). What a refresh kept or a survey asked since
+/// is known; the rest is asked of the temporal network, and remembered until the next
+/// refresh when nothing was posted or undone since.
+#[derive(Clone, Copy, Debug)]
+pub struct JobOrders<'a> {
+    net: &'a Network,
+    set: &'a PairSet,
+    chains: &'a Chains,
+    current: bool,
+}
+
+impl<'a> JobOrders<'a> {
+    /// The network asked.
+    pub fn net(&self) -> &'a Network {
+        self.net
+    }
+
+    /// The open pairs (local indices).
+    pub fn pairs(&self) -> &'a [(u32, u32)] {
+        &self.set.pairs
+    }
+
+    /// The two users side `side` of pair `k` orders: the last of the one job, the first of
+    /// the other.
+    pub fn ends(&self, k: usize, side: usize) -> (NodeId, NodeId) {
+        self.ends_of(self.set.pairs[k], side)
+    }
+
+    /// As [`JobOrders::ends`], for the pair `(a, b)`.
+    fn ends_of(&self, (a, b): (u32, u32), side: usize) -> (NodeId, NodeId) {
+        let (before, after) = if side == 0 { (a, b) } else { (b, a) };
+        self.chains.order(before as usize, after as usize)
+    }
+
+    /// Each pair with the users its two sides order and what is known of them without
+    /// asking ([`JobOrders::known`]).
+    pub fn each(
+        &self,
+    ) -> impl Iterator<Item = (usize, [(NodeId, NodeId); 2], [Option<bool>; 2])> + '_ {
+        self.set
+            .pairs
+            .iter()
+            .zip(&self.set.orders)
+            .enumerate()
+            .map(|(k, (&pair, cells))| {
+                let known = cells.each_ref().map(|c| self.read(c));
+                (k, [0, 1].map(|side| self.ends_of(pair, side)), known)
+            })
+    }
+
+    /// Whether side `side` of pair `k` may be posted, if known without asking.
+    pub fn known(&self, k: usize, side: usize) -> Option<bool> {
+        self.read(&self.set.orders[k][side])
+    }
+
+    /// What `cell` (one of the set's) tells, if it still holds.
+    fn read(&self, cell: &Cell<Order>) -> Option<bool> {
+        match (self.current, cell.get()) {
+            (false, _) | (_, Order::Unasked) => None,
+            (true, order) => Some(!matches!(order, Order::Refused)),
+        }
+    }
+
+    /// Whether side `side` of pair `k`, whose users are `ends` ([`JobOrders::ends`]), may be
+    /// posted, if the bounds or a kept solution show it (no search).
+    pub fn shown(&self, k: usize, side: usize, ends: (NodeId, NodeId)) -> Option<bool> {
+        if let Some(known) = self.known(k, side) {
+            return Some(known);
+        }
+        let (x, y) = self.points(ends);
+        let order = Order::of(self.net.stn.apart_shown(x, y, -1)?);
+        Some(self.keep(k, side, order))
+    }
+
+    /// Whether side `side` of pair `k`, whose users are `ends` ([`JobOrders::ends`]), may be
+    /// posted, asked if not known.
+    pub fn ask(&self, k: usize, side: usize, ends: (NodeId, NodeId)) -> bool {
+        if let Some(known) = self.known(k, side) {
+            return known;
+        }
+        let (x, y) = self.points(ends);
+        let order = Order::of(self.net.stn.apart(x, y, -1));
+        self.keep(k, side, order)
+    }
+
+    /// The end of the one job and the start of the other.
+    fn points(&self, (x, y): (NodeId, NodeId)) -> (TimePoint, TimePoint) {
+        let nodes = &self.net.nodes;
+        (nodes[x as usize].end, nodes[y as usize].start)
+    }
+
+    fn keep(&self, k: usize, side: usize, order: Order) -> bool {
+        if self.current {
+            self.set.orders[k][side].set(order);
+        }
+        !matches!(order, Order::Refused)
     }
 }
 
@@ -519,33 +617,45 @@ impl Network {
         self.jobs.of[i as usize].entering = entering;
     }
 
-    /// Brings the two job precedences of every pair of instance `i` up to date: one shown by
-    /// a kept solution in which neither of its points has moved since `since` stands, the
-    /// others are asked again.
+    /// Forgets what no longer stands of the two job precedences of every pair of instance
+    /// `i`: one shown by a kept solution in which neither of its points has moved since
+    /// `since` stands; the others are asked again when a survey needs them
+    /// ([`Network::job_orders`]).
     fn refresh_orders(&mut self, i: u32, since: Tick) {
-        let mut orders = std::mem::take(&mut self.instances[i as usize].pairs.orders);
-        let jobs = &self.jobs.chains[i as usize];
+        let set = &self.instances[i as usize].pairs;
         let moves = self.stn.moves();
-        for (&(a, b), kept) in self.instances[i as usize]
-            .pairs
-            .pairs
-            .iter()
-            .zip(&mut orders)
-        {
+        for (&(a, b), kept) in set.pairs.iter().zip(&set.orders) {
             let unmoved =
                 self.member_moves[a as usize] <= since && self.member_moves[b as usize] <= since;
-            for (order, (before, after)) in kept.iter_mut().zip([(a, b), (b, a)]) {
-                if let (true, Order::Shown(lane)) = (unmoved, *order) {
-                    if moves.kept(lane, since) {
-                        continue;
-                    }
+            for order in kept {
+                let stands = match order.get() {
+                    Order::Shown(lane) => unmoved && moves.kept(lane, since),
+                    _ => false,
+                };
+                if !stands {
+                    order.set(Order::Unasked);
                 }
-                let (x, y) = jobs.order(before as usize, after as usize);
-                let (x, y) = (self.nodes[x as usize].end, self.nodes[y as usize].start);
-                *order = Order::of(self.stn.apart(x, y, -1));
             }
         }
-        self.instances[i as usize].pairs.orders = orders;
+    }
+
+    /// The job precedences of the pairs of instance `i`, whose jobs are `chains`: what is
+    /// known of them since the last refresh, and the means to ask the rest.
+    pub fn job_orders<'a>(&'a self, i: InstanceId, chains: &'a Chains) -> JobOrders<'a> {
+        JobOrders {
+            net: self,
+            set: &self.instances[i as usize].pairs,
+            chains,
+            // What is known holds while nothing was posted or undone and the jobs are those
+            // of the refresh.
+            current: self.stn.now() == self.refreshed
+                && self.jobs.built == Some(self.shape())
+                && self
+                    .jobs
+                    .chains
+                    .get(i as usize)
+                    .is_some_and(|c| std::ptr::eq(c, chains)),
+        }
     }
 
     fn refresh_pairs(&mut self, r: SetRef, since: Tick, asked: &mut PairTable<Option<[Apart; 2]>>) {
@@ -618,7 +728,8 @@ impl Network {
         let set = self.set_mut(r);
         set.pairs.push(pair);
         set.evidence.push(evidence);
-        set.orders.push([Order::Refused; 2]);
+        set.orders
+            .push([Cell::new(Order::Unasked), Cell::new(Order::Unasked)]);
         self.push_pair_undo(PairUndo::Added(r));
     }
 
@@ -636,7 +747,8 @@ impl Network {
                 unswap(&mut set.pairs, index as usize, pair);
                 // Asked again at the next refresh (every pair is, after a restore).
                 unswap(&mut set.evidence, index as usize, Evidence::Ask);
-                unswap(&mut set.orders, index as usize, [Order::Refused; 2]);
+                let unasked = [Cell::new(Order::Unasked), Cell::new(Order::Unasked)];
+                unswap(&mut set.orders, index as usize, unasked);
             }
             PairUndo::Scanned(r, old) => self.set_mut(r).scanned = old,
             PairUndo::Waits(r) => {
@@ -655,12 +767,11 @@ impl Network {
 }
 
 /// Undoes `v.swap_remove(index)`, which took `item` out.
-fn unswap<T: Copy>(v: &mut Vec<T>, index: usize, item: T) {
+fn unswap<T>(v: &mut Vec<T>, index: usize, item: T) {
     if index == v.len() {
         v.push(item);
     } else {
-        let moved = v[index];
-        v[index] = item;
+        let moved = std::mem::replace(&mut v[index], item);
         v.push(moved);
     }
 }
@@ -669,6 +780,7 @@ fn unswap<T: Copy>(v: &mut Vec<T>, index: usize, item: T) {
 mod tests {
     use proptest::prelude::*;
 
+    use super::Order;
     use crate::plan::chains::Chains;
     use crate::plan::fixtures::program;
     use crate::plan::network::Origin;
@@ -905,14 +1017,23 @@ mod tests {
                 let mut kept = pairs(&p);
                 kept.dedup();
                 prop_assert_eq!(kept, scanned(&p));
-                // And each pair's two job precedences are as the network has them now.
+                // And each pair's two job precedences are as the network has them now: those
+                // the refresh kept, and those asked (twice: the second answer is remembered).
                 let set = &p.net.instances[0].pairs;
                 let jobs = &p.net.jobs.chains[0];
-                for (&(a, b), orders) in set.pairs().iter().zip(set.orders()) {
-                    for (order, (x, y)) in orders.iter().zip([(a, b), (b, a)]) {
+                let orders = p.net.job_orders(0, jobs);
+                for (k, &(a, b)) in set.pairs().iter().enumerate() {
+                    for (side, (x, y)) in [(a, b), (b, a)].into_iter().enumerate() {
+                        let kept = set.orders[k][side].get();
                         let (x, y) = jobs.order(x as usize, y as usize);
                         let (x, y) = (p.net.nodes[x as usize].end, p.net.nodes[y as usize].start);
-                        prop_assert_eq!(order.admissible(), !p.net.stn.distance_at_most(x, y, -1));
+                        let now = !p.net.stn.distance_at_most(x, y, -1);
+                        prop_assert!(matches!(kept, Order::Unasked) || now, "a kept order is admissible");
+                        let ends = orders.ends(k, side);
+                        prop_assert!(orders.shown(k, side, ends).is_none_or(|shown| shown == now));
+                        prop_assert_eq!(orders.ask(k, side, ends), now);
+                        prop_assert!(!matches!(set.orders[k][side].get(), Order::Unasked));
+                        prop_assert_eq!(orders.known(k, side), Some(now));
                     }
                 }
             }

@@ -281,7 +281,9 @@ fn pair_survey(
     best: bool,
     f: &mut ScoredVisitor<'_>,
 ) -> bool {
-    scratch.jobs.survey(net, chains, &net.instances[i].pairs);
+    scratch
+        .jobs
+        .survey(&net.job_orders(i as InstanceId, chains));
     let users = &net.instances[i].users;
     let set_of = |a: u32, b: u32, out: &mut Vec<NodeId>| {
         out.clear();
@@ -332,9 +334,12 @@ fn triangles(
     let users = &inst.users;
     let n = users.len();
     let words = n.div_ceil(64);
-    // Each pair of jobs' admissible precedences and the most room one leaves.
-    scratch.jobs.survey(net, chains, &inst.pairs);
-    let scores = scratch.jobs.scores();
+    // Each pair of jobs' admissible precedences and the most room one leaves, asked as far as
+    // what follows needs them.
+    let on = &net.job_orders(i as InstanceId, chains);
+    let jobs = &mut scratch.jobs;
+    jobs.begin(on);
+    let pairs = inst.pairs.pairs();
     let (adj, must) = (&mut scratch.adj, &mut scratch.must);
     adj.clear();
     adj.resize(n * words, 0);
@@ -379,16 +384,21 @@ fn triangles(
         ix
     };
     // Pairs that must overlap (no order possible): a triangle of them is a dead end.
-    for g in scores.iter().filter(|g| g.count == 0) {
-        bit(must, g.pair.0, g.pair.1);
+    for (k, &(a, b)) in pairs.iter().enumerate() {
+        if jobs.must(on, k) {
+            bit(must, a, b);
+        }
     }
     // Forced: one order possible between a and b, and each c both must overlap. In the order
     // of the users, as a listing of every set would give them.
     scratch.triples.clear();
-    // (Each comes once: its other two pairs must overlap, so only this one counts 1.)
-    for g in scores.iter().filter(|g| g.count == 1) {
-        let (a, b) = g.pair;
+    // (Each comes once: its other two pairs must overlap, so only this one counts 1.) Only a
+    // pair with a neighbour both must overlap needs its count.
+    for (k, &(a, b)) in pairs.iter().enumerate() {
         let mut next = common(must, a, b);
+        if next.is_none() || jobs.must(on, k) || jobs.score(on, k).count != 1 {
+            continue;
+        }
         while let Some(c) = next {
             let mut t = [a, b, c];
             t.sort_unstable();
@@ -418,22 +428,27 @@ fn triangles(
     }
     // By room alone: which pairs of equal room come first changes neither the room that
     // closes the first triangle nor the pairs taken up to it. A heap of the pairs (made in
-    // one pass) gives them in that order for as long as they are needed.
+    // one pass) gives them in that order for as long as they are needed. A pair goes in by
+    // the least room it may have; taken out, its room is asked for and, if more, it goes
+    // back in by it: the pairs come out by increasing room, and those the triangle closes
+    // before are never asked about.
     let heap = &mut scratch.by_room;
     heap.clear();
     if best {
-        heap.extend(
-            scores
-                .iter()
-                .enumerate()
-                .map(|(k, g)| Reverse((g.room, k as u32))),
-        );
+        heap.extend((0..pairs.len()).map(|k| Reverse((jobs.room_bound(k).0, k as u32))));
     }
     while let Some(Reverse((room, k))) = heap.pop() {
         if least.is_some_and(|v| room > v) {
             break;
         }
-        let (a, b) = scores[k as usize].pair;
+        if !jobs.room_bound(k as usize).1 {
+            let exact = jobs.score(on, k as usize).room;
+            if exact > room {
+                heap.push(Reverse((exact, k)));
+                continue;
+            }
+        }
+        let (a, b) = pairs[k as usize];
         if least.is_none() && common(adj, a, b).is_some() {
             least = Some(room);
         }

@@ -970,32 +970,8 @@ impl SparseStn {
     /// `None` when every solution has `t(y) − t(x) ≤ k`, else what showed one that does not
     /// (a kept solution, which stands while `x` and `y` do not move in it: [`SparseStn::unmoved`]).
     pub fn apart(&self, x: TimePoint, y: TimePoint, k: i64) -> Option<Apart> {
-        if x == y {
-            return (k < 0).then_some(Apart::In(Lane::Earliest));
-        }
-        if self.upper(y) - self.lower(x) <= k {
-            return None; // through the origin
-        }
-        // Both extreme solutions are solutions: d(x, y) is at least what each of them gives.
-        if self.lower(y) - self.lower(x) > k {
-            return Some(Apart::In(Lane::Earliest));
-        }
-        if self.upper(y) - self.upper(x) > k {
-            return Some(Apart::In(Lane::Latest));
-        }
-        if x == TimePoint::ORIGIN || y == TimePoint::ORIGIN {
-            // The bounds are exact there (and shown above: the origin is at 0 in both).
-            let lane = if y == TimePoint::ORIGIN {
-                Lane::Earliest
-            } else {
-                Lane::Latest
-            };
-            return Some(Apart::In(lane));
-        }
-        if self.witnessed && self.witnessed_apart(x.0, y.0) > k {
-            let (wx, wy) = (&self.witness[x.0 as usize], &self.witness[y.0 as usize]);
-            let i = (0..WITNESSES).find(|&i| i64::from(wy[i] - wx[i]) > k);
-            return Some(Apart::In(Lane::Witness(i.unwrap_or(0) as u8)));
+        if let Some(shown) = self.apart_shown(x, y, k) {
+            return shown;
         }
         let holds = match self.remembered(x.0, y.0, k) {
             Some(answer) => answer,
@@ -1007,6 +983,40 @@ impl SparseStn {
             }
         };
         (!holds).then_some(Apart::Searched)
+    }
+
+    /// [`SparseStn::apart`] where the bounds and the kept solutions decide it, with no
+    /// search and no memo: `None` when they do not.
+    #[inline(always)]
+    pub fn apart_shown(&self, x: TimePoint, y: TimePoint, k: i64) -> Option<Option<Apart>> {
+        if x == y {
+            return Some((k < 0).then_some(Apart::In(Lane::Earliest)));
+        }
+        if self.upper(y) - self.lower(x) <= k {
+            return Some(None); // through the origin
+        }
+        // Both extreme solutions are solutions: d(x, y) is at least what each of them gives.
+        if self.lower(y) - self.lower(x) > k {
+            return Some(Some(Apart::In(Lane::Earliest)));
+        }
+        if self.upper(y) - self.upper(x) > k {
+            return Some(Some(Apart::In(Lane::Latest)));
+        }
+        if x == TimePoint::ORIGIN || y == TimePoint::ORIGIN {
+            // The bounds are exact there (and shown above: the origin is at 0 in both).
+            let lane = if y == TimePoint::ORIGIN {
+                Lane::Earliest
+            } else {
+                Lane::Latest
+            };
+            return Some(Some(Apart::In(lane)));
+        }
+        if self.witnessed && self.witnessed_apart(x.0, y.0) > k {
+            let (wx, wy) = (&self.witness[x.0 as usize], &self.witness[y.0 as usize]);
+            let i = (0..WITNESSES).find(|&i| i64::from(wy[i] - wx[i]) > k);
+            return Some(Some(Apart::In(Lane::Witness(i.unwrap_or(0) as u8))));
+        }
+        None
     }
 
     /// The tick now: a point [`SparseStn::unmoved`] since it has not moved in any kept
