@@ -114,6 +114,17 @@ enum Lanes {
 }
 
 impl Lanes {
+    /// Notes that point `p` moved in these witnesses. A witness scattered afresh is stamped
+    /// as a whole ([`Moves::scattered`]): what its repair moves needs no stamp of its own,
+    /// and stamped, it would take with it every answer the other solutions showed about the
+    /// point.
+    #[inline]
+    fn stamp(self, moves: &mut Moves, p: u32) {
+        if let Lanes::All = self {
+            moves.moved(p);
+        }
+    }
+
     /// `old` with each of these witnesses no later than `tail`'s plus `w`: what an edge of
     /// weight `w` from a point at `tail` asks of its head. Times lie in `[0, horizon]` and
     /// weights in `[-horizon, horizon]` (the horizon at most 2^29), so no sum overflows; the
@@ -741,7 +752,7 @@ impl SparseStn {
                 }
                 if best != self.witness[p as usize] {
                     self.witness[p as usize] = best;
-                    self.moves.moved(p);
+                    which.stamp(&mut self.moves, p);
                 }
             }
             let at = self.witness[p as usize];
@@ -753,7 +764,7 @@ impl SparseStn {
                 let new = which.lowered(old, &at, w);
                 if new != old {
                     self.witness[to as usize] = new;
-                    self.moves.moved(to);
+                    which.stamp(&mut self.moves, to);
                     if !self.queued[to as usize] {
                         self.queued[to as usize] = true;
                         self.queue.push_back(to);
