@@ -384,17 +384,20 @@ fn triangles(
         ix
     };
     // Pairs that must overlap (no order possible): a triangle of them is a dead end.
+    let mut musts = 0;
     for (k, &(a, b)) in pairs.iter().enumerate() {
         if jobs.must(on, k) {
             bit(must, a, b);
+            musts += 1;
         }
     }
     // Forced: one order possible between a and b, and each c both must overlap. In the order
     // of the users, as a listing of every set would give them.
     scratch.triples.clear();
     // (Each comes once: its other two pairs must overlap, so only this one counts 1.) Only a
-    // pair with a neighbour both must overlap needs its count.
-    for (k, &(a, b)) in pairs.iter().enumerate() {
+    // pair with a neighbour both must overlap needs its count, and there is none unless two
+    // pairs must overlap.
+    for (k, &(a, b)) in pairs.iter().enumerate().filter(|_| musts >= 2) {
         let mut next = common(must, a, b);
         if next.is_none() || jobs.must(on, k) || jobs.score(on, k).count != 1 {
             continue;
