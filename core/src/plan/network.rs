@@ -587,7 +587,7 @@ impl Network {
     }
 
     /// [`Network::precedence_slack`] where whether `a` may end before `b` starts is known
-    /// (`admissible`: as [`super::overlaps::Order`] keeps it).
+    /// (`admissible`: as [`super::overlaps::JobOrders`] tells it).
     pub fn precedence_slack_if(&self, a: NodeId, b: NodeId, admissible: bool) -> i64 {
         self.slack_of(a, b, |_, _| admissible)
     }
