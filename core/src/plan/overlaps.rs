@@ -420,15 +420,16 @@ impl Network {
             let of = &self.jobs.of[i as usize];
             let chains = &self.jobs.chains[i as usize];
             let users = &self.instances[i as usize].users;
-            ticks.extend(users.iter().enumerate().map(|(k, &(n, _))| {
+            ticks.extend((0..users.len()).map(|k| {
+                // (One that stands counts: it is no alias.)
+                if !of.stands[k] {
+                    return Tick::ALWAYS;
+                }
                 let (first, last) = chains.ends(k);
                 let Some(span) = self.counting_span(i as usize, k) else {
                     return Tick::ALWAYS;
                 };
-                if self.nodes[n as usize].alias.is_some()
-                    || !of.stands[k]
-                    || of.seen.get(k) != Some(&((first, last), span, true))
-                {
+                if of.seen.get(k) != Some(&((first, last), span, true)) {
                     return Tick::ALWAYS;
                 }
                 // The points its pairs' evidence is about: the job's ends (its orders) and the
@@ -502,14 +503,19 @@ impl Network {
         self.jobs.of[i].entering = entering;
     }
 
-    /// Notes what the evidence of instance `i`'s pairs is now about.
+    /// Notes what the evidence of instance `i`'s pairs is now about (for a user that does not
+    /// stand for its job, only that: it has no pairs, and standing it will be paired anew).
     fn note_job_ends(&mut self, i: usize) {
         let mut seen = std::mem::take(&mut self.jobs.of[i].seen);
         seen.clear();
         let chains = &self.jobs.chains[i];
+        let stands = &self.jobs.of[i].stands;
         seen.extend((0..self.instances[i].users.len()).map(|k| {
+            if !stands[k] {
+                return ((NO_USER, NO_USER), (NO_USER, NO_USER), false);
+            }
             let span = self.counting_span(i, k).unwrap_or((NO_USER, NO_USER));
-            (chains.ends(k), span, self.jobs.of[i].stands[k])
+            (chains.ends(k), span, true)
         }));
         self.jobs.of[i].seen = seen;
     }
