@@ -143,7 +143,9 @@ impl JobPairs {
     }
 
     /// Scores every pair of one instance (just refreshed), asking whatever is not known: the
-    /// scores are then [`JobPairs::scores`].
+    /// scores are then [`JobPairs::scores`]. One pass over the pairs and what is known of
+    /// them (the one-arm survey needs every score, and keeping what [`JobPairs::begin`]
+    /// keeps for a lazy survey would cost it more than it saves).
     pub fn survey(&mut self, on: &JobOrders<'_>) {
         let net = on.net();
         self.scores.clear();
