@@ -253,6 +253,11 @@ impl Chains {
         }
     }
 
+    /// How many users the jobs were built for (local indices `0..users()`).
+    pub fn users(&self) -> usize {
+        self.ends.len()
+    }
+
     /// The first and last user of the chain of the user at local index `k`.
     pub fn ends(&self, k: usize) -> (NodeId, NodeId) {
         self.ends[k]

@@ -39,14 +39,22 @@ enum Room {
 pub struct JobPairs {
     rooms: Vec<[Room; 2]>,
     scores: Vec<PairScore>,
+    /// Per user: the earliest its job may end and the latest it may start
+    /// ([`JobOrders::job_bounds`]).
+    bounds: Vec<(Option<i64>, i64)>,
 }
 
-/// The room side `side` of pair `k` leaves if it may be posted (at least 0), and the users it
-/// orders; `None` when the bounds refuse it.
-fn bound(on: &JobOrders<'_>, k: usize, side: usize) -> Option<(i64, (NodeId, NodeId))> {
-    let ends = on.ends(k, side);
-    let bound = on.net().precedence_slack_if(ends.0, ends.1, true);
-    (bound >= 0).then_some((bound, ends))
+impl JobPairs {
+    /// The room the job of user `before` ending before the job of user `after` starts leaves
+    /// if it may be posted, by the bounds alone (`None` when they refuse it): as
+    /// [`super::network::Network::precedence_slack_if`], from the survey's per-user bounds.
+    #[inline]
+    fn bound(&self, (a, b): (u32, u32), side: usize) -> Option<i64> {
+        let (before, after) = if side == 0 { (a, b) } else { (b, a) };
+        let end = self.bounds[before as usize].0?;
+        let room = self.bounds[after as usize].1 - end;
+        (room >= 0).then_some(room)
+    }
 }
 
 impl JobPairs {
@@ -54,17 +62,20 @@ impl JobPairs {
     /// precedences are `on`: each that the bounds refuse, or that is known since the
     /// refresh, is known; the others are asked when needed.
     pub fn begin(&mut self, on: &JobOrders<'_>) {
-        self.rooms.clear();
-        self.rooms.extend((0..on.pairs().len()).map(|k| {
-            [0, 1].map(|side| match bound(on, k, side) {
+        on.job_bounds(&mut self.bounds);
+        let mut rooms = std::mem::take(&mut self.rooms);
+        rooms.clear();
+        rooms.extend(on.pairs().iter().enumerate().map(|(k, &pair)| {
+            [0, 1].map(|side| match self.bound(pair, side) {
                 None => Room::Known(-1),
-                Some((room, ends)) => match on.known(k, side) {
+                Some(room) => match on.known(k, side) {
                     Some(true) => Room::Known(room),
                     Some(false) => Room::Known(-1),
-                    None => Room::Unasked(room, ends),
+                    None => Room::Unasked(room, on.ends(k, side)),
                 },
             })
         }));
+        self.rooms = rooms;
     }
 
     /// The room side `side` of pair `k` leaves, asked (by `ask`) if not known; `None` when
@@ -147,22 +158,20 @@ impl JobPairs {
     /// them (the one-arm survey needs every score, and keeping what [`JobPairs::begin`]
     /// keeps for a lazy survey would cost it more than it saves).
     pub fn survey(&mut self, on: &JobOrders<'_>) {
-        let net = on.net();
-        self.scores.clear();
-        self.scores.extend(on.each().map(|(k, ends, known)| {
-            let rooms = [0, 1].map(|side| {
-                let (before, after) = ends[side];
-                let room = net.precedence_slack_if(before, after, true);
-                let admissible = || known[side].unwrap_or_else(|| on.ask(k, side, ends[side]));
-                if room >= 0 && admissible() {
+        on.job_bounds(&mut self.bounds);
+        let mut scores = std::mem::take(&mut self.scores);
+        scores.clear();
+        scores.extend(on.each().map(|(k, pair, known)| {
+            let rooms = [0, 1].map(|side| match self.bound(pair, side) {
+                Some(room) if known[side].unwrap_or_else(|| on.ask(k, side, on.ends(k, side))) => {
                     room
-                } else {
-                    -1
                 }
+                _ => -1,
             });
             debug_assert_eq!(rooms, [0, 1].map(|side| checked(on, k, side)));
-            score_of(on.pairs()[k], rooms)
+            score_of(pair, rooms)
         }));
+        self.scores = scores;
     }
 
     /// The scores of the last [`JobPairs::survey`], in the order of the pairs surveyed.

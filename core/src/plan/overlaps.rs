@@ -171,20 +171,32 @@ impl<'a> JobOrders<'a> {
         self.chains.order(before as usize, after as usize)
     }
 
-    /// Each pair with the users its two sides order and what is known of them without
-    /// asking ([`JobOrders::known`]).
-    pub fn each(
-        &self,
-    ) -> impl Iterator<Item = (usize, [(NodeId, NodeId); 2], [Option<bool>; 2])> + '_ {
+    /// Per user (local index) of the instance, into `out`: the earliest its job may end
+    /// (`None` when not before the horizon) and the latest it may start. Side `(a, b)` of a
+    /// pair then leaves `latest start of b − earliest end of a` if it may be posted
+    /// ([`Network::precedence_slack`]), read from two numbers per user instead of the nodes
+    /// and the network's bounds for every pair.
+    pub fn job_bounds(&self, out: &mut Vec<(Option<i64>, i64)>) {
+        let (stn, nodes, h) = (&self.net.stn, &self.net.nodes, self.net.horizon());
+        out.clear();
+        out.extend((0..self.chains.users()).map(|k| {
+            let (first, last) = self.chains.ends(k);
+            let end = stn.lower(nodes[last as usize].end);
+            (
+                (end < h).then_some(end),
+                stn.upper(nodes[first as usize].start),
+            )
+        }));
+    }
+
+    /// Each pair with what is known of its two sides without asking ([`JobOrders::known`]).
+    pub fn each(&self) -> impl Iterator<Item = (usize, (u32, u32), [Option<bool>; 2])> + '_ {
         self.set
             .pairs
             .iter()
             .zip(&self.set.orders)
             .enumerate()
-            .map(|(k, (&pair, cells))| {
-                let known = cells.each_ref().map(|c| self.read(c));
-                (k, [0, 1].map(|side| self.ends_of(pair, side)), known)
-            })
+            .map(|(k, (&pair, cells))| (k, pair, cells.each_ref().map(|c| self.read(c))))
     }
 
     /// Whether side `side` of pair `k` may be posted, if known without asking.
