@@ -73,6 +73,9 @@ struct JobsOf {
     /// Per job: its first and last user that counts, along its chain (local indices;
     /// `NO_USER` if none counts): its span as a conflict sees it.
     span: Vec<(u32, u32)>,
+    /// Per job: the start of its span and the end (`None` if no user counts), the points
+    /// whether two jobs may overlap is asked about.
+    points: Vec<Option<(TimePoint, TimePoint)>>,
     /// Per job: its first user that counts (reused buffer).
     first: Vec<u32>,
     /// Users that stand for a job they did not stand for at the last refresh, or whose job
@@ -378,13 +381,8 @@ impl Network {
     /// from its first user that counts to its last: a goal still open is no use yet), if they
     /// may.
     fn jobs_overlap_shown(&self, i: u32, a: u32, b: u32) -> Option<[Apart; 2]> {
-        let span = |k: u32| {
-            let (first, last) = self.counting_span(i as usize, k as usize)?;
-            Some((
-                self.nodes[first as usize].start,
-                self.nodes[last as usize].end,
-            ))
-        };
+        let (of, chains) = (&self.jobs.of[i as usize], &self.jobs.chains[i as usize]);
+        let span = |k: u32| *of.points.get(chains.job(k as usize) as usize)?;
         self.spans_overlap_shown(span(a)?, span(b)?)
     }
 
@@ -497,6 +495,13 @@ impl Network {
                 span.1 = k as u32;
             }
         }
+        of.points.clear();
+        of.points.extend(of.span.iter().map(|&(first, last)| {
+            (first != NO_USER).then(|| {
+                let node = |k: u32| &self.nodes[users[k as usize].0 as usize];
+                (node(first).start, node(last).end)
+            })
+        }));
         self.jobs.of[i] = of;
         // Who stands anew, or for a job with other ends than at the last refresh.
         let mut entering = std::mem::take(&mut self.jobs.of[i].entering);
