@@ -308,7 +308,9 @@ pub fn explain(
         }
     }
     if why.covers(depth) {
-        // Every level is in already (the reason is tainted): the fluents could add nothing.
+        // Every level is in already and the reason is tainted: the fluents could add nothing
+        // (`above` gives every level from 1 to `depth`, and nothing in the network was posted
+        // deeper), nor could their not being found (the caller would add every level so far).
         return true;
     }
     let mut found = true;

@@ -47,7 +47,8 @@ pub struct JobPairs {
 impl JobPairs {
     /// The room the job of user `before` ending before the job of user `after` starts leaves
     /// if it may be posted, by the bounds alone (`None` when they refuse it): as
-    /// [`super::network::Network::precedence_slack_if`], from the survey's per-user bounds.
+    /// [`super::network::Network::precedence_slack`] when it may be posted, from the survey's
+    /// per-user bounds.
     #[inline]
     fn bound(&self, (a, b): (u32, u32), side: usize) -> Option<i64> {
         let (before, after) = if side == 0 { (a, b) } else { (b, a) };
@@ -162,11 +163,16 @@ impl JobPairs {
         let mut scores = std::mem::take(&mut self.scores);
         scores.clear();
         scores.extend(on.each().map(|(k, pair, known)| {
-            let rooms = [0, 1].map(|side| match self.bound(pair, side) {
-                Some(room) if known[side].unwrap_or_else(|| on.ask(k, side, on.ends(k, side))) => {
+            let rooms = [0, 1].map(|side| {
+                let Some(room) = self.bound(pair, side) else {
+                    return -1; // the bounds refuse it: nothing to ask
+                };
+                let admissible = known[side].unwrap_or_else(|| on.ask(k, side, on.ends(k, side)));
+                if admissible {
                     room
+                } else {
+                    -1
                 }
-                _ => -1,
             });
             debug_assert_eq!(rooms, [0, 1].map(|side| checked(on, k, side)));
             score_of(pair, rooms)

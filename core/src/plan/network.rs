@@ -583,25 +583,8 @@ impl Network {
     /// Nothing comes after a fluent that must last to the horizon: `b` would be an instant at
     /// the horizon, holding for no time at all, so that order is no way out of a conflict.
     pub fn precedence_slack(&self, a: NodeId, b: NodeId) -> i64 {
-        self.slack_of(a, b, |x, y| !self.stn.distance_at_most(x, y, -1))
-    }
-
-    /// [`Network::precedence_slack`] where whether `a` may end before `b` starts is known
-    /// (`admissible`: as [`super::overlaps::JobOrders`] tells it).
-    pub fn precedence_slack_if(&self, a: NodeId, b: NodeId, admissible: bool) -> i64 {
-        self.slack_of(a, b, |_, _| admissible)
-    }
-
-    /// The room of "`a` before `b`" (as [`SparseStn::room`]), -1 when `a` cannot end before the
-    /// horizon or `admissible(a.end, b.start)` says it cannot end before `b` starts.
-    fn slack_of(
-        &self,
-        a: NodeId,
-        b: NodeId,
-        admissible: impl FnOnce(TimePoint, TimePoint) -> bool,
-    ) -> i64 {
         let (ae, bs) = (self.nodes[a as usize].end, self.nodes[b as usize].start);
-        if self.stn.lower(ae) >= self.horizon() || !admissible(ae, bs) {
+        if self.stn.lower(ae) >= self.horizon() || self.stn.distance_at_most(ae, bs, -1) {
             return -1;
         }
         self.stn.upper(bs) - self.stn.lower(ae)

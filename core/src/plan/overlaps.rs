@@ -56,10 +56,11 @@ pub struct InstanceJobs {
 }
 
 /// What the evidence of a user's pairs was about at the last refresh: its job's first and
-/// last user, the first and last of them that count, and whether it stood for the job.
+/// last user, the first and last of them that count, and whether it stood for the job (a user
+/// that did not has no pairs, and only that is noted: `NO_USER` for the rest).
 type Seen = ((NodeId, NodeId), (NodeId, NodeId), bool);
 
-/// No user (in [`JobsOf::first`]).
+/// No user (in [`JobsOf::first`] and [`JobsOf::span`]; in [`Seen`], no node).
 const NO_USER: u32 = u32::MAX;
 
 /// One instance's jobs.
@@ -67,8 +68,7 @@ const NO_USER: u32 = u32::MAX;
 struct JobsOf {
     /// Per user: whether it stands for its job (its first user, by local index, that counts).
     stands: Vec<bool>,
-    /// Per user as of the last refresh (what the evidence of its pairs is about): its job's
-    /// first and last user, and whether it stood for it.
+    /// Per user as of the last refresh (what the evidence of its pairs is about, [`Seen`]).
     seen: Vec<Seen>,
     /// Per job: its first and last user that counts, along its chain (local indices;
     /// `NO_USER` if none counts): its span as a conflict sees it.
@@ -439,6 +439,11 @@ impl Network {
                 let Some(span) = self.counting_span(i as usize, k) else {
                     return Tick::ALWAYS;
                 };
+                let Some(Some((span_start, span_end))) =
+                    of.points.get(chains.job(k) as usize).copied()
+                else {
+                    return Tick::ALWAYS;
+                };
                 if of.seen.get(k) != Some(&((first, last), span, true)) {
                     return Tick::ALWAYS;
                 }
@@ -447,8 +452,8 @@ impl Network {
                 [
                     self.nodes[first as usize].start,
                     self.nodes[last as usize].end,
-                    self.nodes[span.0 as usize].start,
-                    self.nodes[span.1 as usize].end,
+                    span_start,
+                    span_end,
                 ]
                 .into_iter()
                 .map(|p| moves.last_move(p))

@@ -136,18 +136,17 @@ impl Levels {
             .is_some_and(|w| w & (1 << (l % 64)) != 0)
     }
 
-    /// Whether every level from 1 to `l` is in the set: nothing more can be added to it
-    /// along this path.
+    /// Whether every level from 1 to `l` is in the set (so that, for a caller whose levels go
+    /// no deeper than `l`, nothing more can be added to it).
     pub fn covers(&self, l: u32) -> bool {
         let (full, rest) = ((l + 1) / 64, (l + 1) % 64);
         let word = |w: u32| self.words.get(w as usize).copied().unwrap_or(0);
         // Bit 0 (level 0) never is a member: the first word must hold bits 1 up.
-        let first_missing = |w: u32, mask: u64| {
+        let lacks = |w: u32, mask: u64| {
             let mask = if w == 0 { mask & !1 } else { mask };
             word(w) & mask != mask
         };
-        !((0..full).any(|w| first_missing(w, u64::MAX))
-            || (rest != 0 && first_missing(full, (1 << rest) - 1)))
+        !((0..full).any(|w| lacks(w, u64::MAX)) || (rest != 0 && lacks(full, (1 << rest) - 1)))
     }
 
     /// The only level of the set, when it has exactly one.

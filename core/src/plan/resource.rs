@@ -397,16 +397,19 @@ fn triangles(
     // (Each comes once: its other two pairs must overlap, so only this one counts 1.) Only a
     // pair with a neighbour both must overlap needs its count, and there is none unless two
     // pairs must overlap.
-    for (k, &(a, b)) in pairs.iter().enumerate().filter(|_| musts >= 2) {
-        let mut next = common(must, a, b);
-        if next.is_none() || jobs.must(on, k) || jobs.score(on, k).count != 1 {
-            continue;
-        }
-        while let Some(c) = next {
-            let mut t = [a, b, c];
-            t.sort_unstable();
-            scratch.triples.push(t);
-            next = common_above(must, a, b, c);
+    if musts >= 2 {
+        for (k, &(a, b)) in pairs.iter().enumerate() {
+            let mut next = common(must, a, b);
+            // (A pair that must overlap counts 0.)
+            if next.is_none() || jobs.score(on, k).count != 1 {
+                continue;
+            }
+            while let Some(c) = next {
+                let mut t = [a, b, c];
+                t.sort_unstable();
+                scratch.triples.push(t);
+                next = common_above(must, a, b, c);
+            }
         }
     }
     scratch.triples.sort_unstable();

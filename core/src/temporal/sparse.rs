@@ -22,8 +22,8 @@
 //!   distance to `y` that the kept solutions allow.
 //!
 //! [`SparseStn::apart`] tells which kept solution showed a "no", and the network stamps each
-//! point when it moves in any of them ([`super::moves`]): a caller that keeps the answer knows
-//! when it must ask again.
+//! point when it moves in any of them, and a witness as a whole when it is scattered afresh
+//! ([`super::moves`]): a caller that keeps the answer knows when it must ask again.
 //!
 //! Memory follows what is posted: a few words per point and per edge (and a row per landmark,
 //! of which there are a few dozen at most), never a matrix.
