@@ -325,7 +325,7 @@ impl Chains {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::plan::fixtures::exp1;
+    use crate::plan::fixtures::{exp1, holdings};
     use crate::plan::network::NodeKind;
     use crate::plan::{search, Planner};
 
@@ -402,12 +402,7 @@ mod tests {
     #[test]
     fn a_node_used_twice_is_linked_by_its_last_use_built_either_way() {
         // h0 meets h1 meets h2; h1 uses the arm twice (two uses of one instance).
-        let mut text = String::from("resource arm = 3\nconcept thing\n");
-        for i in 0..3 {
-            text += &format!(
-                "object t{i} : thing\nfluent h{i}: holding(t{i}) [[0,50],[10,90]] uses arm 1\n"
-            );
-        }
+        let text = holdings(3, [[(0, 50), (10, 90)]; 3]);
         let prog = crate::plan::fixtures::program(&[("p.spl", &text)]);
         let Ok(mut p) = Planner::new(&prog) else {
             panic!("the holdings fit");

@@ -24,6 +24,18 @@ pub fn g5_right(problem: &str) -> Program {
     ])
 }
 
+/// A program of holdings of one resource `arm` of capacity `capacity`, one per window (its
+/// start's range, its end's), each of its own object and using one unit: `h0`, `h1`, ...
+pub fn holdings(capacity: i64, windows: impl IntoIterator<Item = [(i64, i64); 2]>) -> String {
+    let mut text = format!("resource arm = {capacity}\nconcept thing\n");
+    for (i, [(lo, hi), (elo, ehi)]) in windows.into_iter().enumerate() {
+        text += &format!(
+            "object t{i} : thing\nfluent h{i}: holding(t{i}) [[{lo},{hi}],[{elo},{ehi}]] uses arm 1\n"
+        );
+    }
+    text
+}
+
 /// Experiment 1 of the paper.
 pub fn exp1() -> Program {
     g5_right(include_str!("../../../examples/domains/exp1.spl"))

@@ -211,19 +211,14 @@ fn checked(on: &JobOrders<'_>, k: usize, side: usize) -> i64 {
 mod tests {
     use super::*;
     use crate::plan::chains::Chains;
-    use crate::plan::fixtures::program;
+    use crate::plan::fixtures::{holdings, program};
     use crate::plan::Planner;
     use crate::temporal::allen::Range;
 
     #[test]
     fn one_pair_per_pair_of_jobs_scored_by_its_two_precedences() {
         // Six overlapping holdings; h0 meets h1 and h3 meets h4: four jobs, all overlapping.
-        let mut text = String::from("resource arm = 1\nconcept thing\n");
-        for i in 0..6 {
-            text += &format!(
-                "object t{i} : thing\nfluent h{i}: holding(t{i}) [[0,50],[10,90]] uses arm 1\n"
-            );
-        }
+        let text = holdings(1, [[(0, 50), (10, 90)]; 6]);
         let prog = program(&[("p.spl", &text)]);
         let Ok(mut p) = Planner::new(&prog) else {
             panic!("the holdings fit");

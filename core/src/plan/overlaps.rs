@@ -810,7 +810,7 @@ mod tests {
 
     use super::Order;
     use crate::plan::chains::Chains;
-    use crate::plan::fixtures::program;
+    use crate::plan::fixtures::{holdings, program};
     use crate::plan::network::Origin;
     use crate::plan::Planner;
     use crate::temporal::allen::Range;
@@ -947,12 +947,7 @@ mod tests {
             links in proptest::collection::vec(proptest::bool::weighted(0.3), 8),
             open in proptest::collection::vec(proptest::bool::weighted(0.2), 9),
         ) {
-            let mut text = "resource arm = 1\nconcept thing\n".to_string();
-            for i in 0..9 {
-                text += &format!(
-                    "object t{i} : thing\nfluent h{i}: holding(t{i}) [[0,400],[0,500]] uses arm 1\n"
-                );
-            }
+            let text = holdings(1, [[(0, 400), (0, 500)]; 9]);
             let prog = program(&[("p.spl", &text)]);
             let mut p = Planner::new(&prog).unwrap();
             let users: Vec<u32> = p.net.instances[0].users.iter().map(|u| u.0).collect();

@@ -589,7 +589,7 @@ pub fn resolvers(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::plan::fixtures::program;
+    use crate::plan::fixtures::{self, program};
     use crate::plan::Planner;
     use crate::temporal::allen::Range;
     use proptest::prelude::*;
@@ -607,13 +607,12 @@ mod tests {
             // holding and its place are): the survey (one arm: the critical sets are the
             // open pairs; two arms: the triples; both score each pair of jobs once) against
             // every set listed and scored one by one.
-            let mut text = format!("resource arm = {arms}\nconcept thing\n");
-            for (i, (lo, slack, len, spread)) in windows.iter().enumerate() {
-                let (hi, elo, ehi) = (lo + slack, lo + len, lo + slack + len + spread);
-                text += &format!(
-                    "object t{i} : thing\nfluent h{i}: holding(t{i}) [[{lo},{hi}],[{elo},{ehi}]] uses arm 1\n"
-                );
-            }
+            let text = fixtures::holdings(
+                arms,
+                windows.iter().map(|&(lo, slack, len, spread)| {
+                    [(lo, lo + slack), (lo + len, lo + slack + len + spread)]
+                }),
+            );
             let prog = program(&[("p.spl", &text)]);
             let Ok(mut p) = Planner::new(&prog) else {
                 return Ok(());
@@ -704,12 +703,7 @@ mod tests {
 
     /// Three holdings of one resource: each `(start lo, start hi)`, ending 50 to 60 after it.
     fn holdings(cap: i64, starts: [(i64, i64); 3]) -> String {
-        let mut s = format!("resource arm = {cap}\nconcept thing\n");
-        for (i, (lo, hi)) in starts.iter().enumerate() {
-            let (elo, ehi) = (lo + 50, hi + 60);
-            s += &format!("object t{i} : thing\nfluent h{i}: holding(t{i}) [[{lo},{hi}],[{elo},{ehi}]] uses arm 1\n");
-        }
-        s
+        fixtures::holdings(cap, starts.map(|(lo, hi)| [(lo, hi), (lo + 50, hi + 60)]))
     }
 
     fn conflicts(p: &mut Planner) -> Vec<Vec<NodeId>> {
