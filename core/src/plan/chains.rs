@@ -45,6 +45,11 @@ pub struct Chains {
     members: Vec<NodeId>,
     /// The instance and [`Network::shape`] they were built for by [`Chains::build_for`].
     built: Option<(usize, u64)>,
+    /// The links of the build before (`next` as it was), to tell whether a build changed them.
+    before: Vec<u32>,
+    /// The [`Network::shape`] of the last build that gave other links than the one before it
+    /// ([`Chains::links_changed`]).
+    links_changed: u64,
 }
 
 const NONE: u32 = u32::MAX;
@@ -109,6 +114,7 @@ impl Chains {
         let now = Some((i, net.shape()));
         if self.built != now {
             self.build(net, &net.instances[i]);
+            self.note_links(net.shape());
             self.built = now;
         }
     }
@@ -165,6 +171,7 @@ impl Chains {
         }
         for (i, (chains, inst)) in all.iter_mut().zip(&net.instances).enumerate() {
             chains.finish(&inst.users);
+            chains.note_links(net.shape());
             chains.built = Some((i, net.shape()));
         }
     }
@@ -172,6 +179,7 @@ impl Chains {
     /// Starts linking `n` users: none linked yet.
     fn begin(&mut self, n: usize) {
         self.built = None;
+        std::mem::swap(&mut self.next, &mut self.before);
         self.next.clear();
         self.next.resize(n, NONE);
         self.forked.clear();
@@ -251,6 +259,19 @@ impl Chains {
                 self.preds[j as usize] += 1;
             }
         }
+    }
+
+    /// Stamps the links just built with `shape` if they differ from those of the build before.
+    fn note_links(&mut self, shape: u64) {
+        if self.next != self.before {
+            self.links_changed = shape;
+        }
+    }
+
+    /// The [`Network::shape`] when the links last changed: while it and the instance's users
+    /// stay the same, so do the jobs (which follow from the users and their links).
+    pub fn links_changed(&self) -> u64 {
+        self.links_changed
     }
 
     /// How many users the jobs were built for (local indices `0..users()`).

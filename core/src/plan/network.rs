@@ -120,6 +120,9 @@ pub struct Instance {
     /// Pairs of jobs that may still overlap, each as the pair of users that stand for them
     /// (local indices into `users`; [`super::overlaps`]).
     pub pairs: PairSet,
+    /// The network's [`Network::shape`] when `users` last changed (a user added or undone, or
+    /// the instance made): equal stamps, the same users.
+    pub(super) users_changed: u64,
 }
 
 /// A spatial fluent on a bounded support: its node, object and rectangle in that layout.
@@ -308,8 +311,11 @@ impl Network {
                 Undo::Origin(n, o) => self.nodes[n as usize].origin = o,
                 Undo::Alias(n) => self.nodes[n as usize].alias = None,
                 Undo::UserAdded(i) => {
-                    self.instances[i as usize].users.pop();
-                    self.instances[i as usize].user_causes.pop();
+                    let inst = &mut self.instances[i as usize];
+                    inst.users.pop();
+                    inst.user_causes.pop();
+                    // (The restore moved the shape on: a stamp no refresh has seen.)
+                    inst.users_changed = self.shape;
                 }
                 Undo::InstanceAdded => {
                     self.instances.pop();
@@ -428,6 +434,7 @@ impl Network {
             users: Vec::new(),
             user_causes: Vec::new(),
             pairs: PairSet::default(),
+            users_changed: self.shape + 1,
         });
         self.trail.push(Undo::InstanceAdded);
         self.shape += 1;
@@ -441,6 +448,7 @@ impl Network {
         self.instances[i as usize].user_causes.push(cause);
         self.trail.push(Undo::UserAdded(i));
         self.shape += 1;
+        self.instances[i as usize].users_changed = self.shape;
     }
 
     /// Registers a spatial fluent on bounded support `k`.
@@ -449,6 +457,11 @@ impl Network {
         let cause = self.stn.cause();
         self.supports[k].fluent_causes.push(cause);
         self.trail.push(Undo::SpatialAdded(k as u32));
+    }
+
+    /// How many changes the trail holds (what a [`Mark`] would keep).
+    pub(super) fn trail_len(&self) -> usize {
+        self.trail.len()
     }
 
     /// Records a change to a pair set, for [`Network::restore`].

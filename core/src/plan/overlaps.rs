@@ -81,7 +81,31 @@ struct JobsOf {
     /// Users that stand for a job they did not stand for at the last refresh, or whose job
     /// has other ends (reused buffer).
     entering: Vec<u32>,
+    /// Left by a refresh that found the instance with no open pair: its users' and links'
+    /// stamps ([`super::network::Instance`]'s `users_changed`, [`Chains::links_changed`]), and
+    /// whether each user counted. While all of it holds and no pair is back, the next refresh
+    /// would find what this one found, and is skipped ([`Network::is_quiet`]).
+    quiet: Option<(u64, u64)>,
+    /// Per user, whether it counted (with `quiet`).
+    counted: Vec<bool>,
 }
+
+/// What the refresh of a quiet resource set must leave as it was (a debug build's check of
+/// [`Network::is_quiet`]): how many changes the trail holds, and what the instance's jobs
+/// were found to be (who stands for each, what was seen of them, their spans and points).
+#[derive(PartialEq)]
+struct QuietState {
+    trail: usize,
+    jobs: Option<JobsFound>,
+}
+
+/// [`JobsOf`]'s `stands`, `seen`, `span` and `points`.
+type JobsFound = (
+    Vec<bool>,
+    Vec<Seen>,
+    Vec<(u32, u32)>,
+    Vec<Option<(TimePoint, TimePoint)>>,
+);
 
 /// The open pairs of one set of members (local indices, `a < b`) and how many members have
 /// been paired so far.
@@ -591,6 +615,15 @@ impl Network {
     }
 
     fn refresh_set(&mut self, r: SetRef, since: Tick) {
+        let quiet = match r {
+            SetRef::Resource(i) => self.is_quiet(i as usize),
+            SetRef::Spatial(_) => false,
+        };
+        // (A debug build refreshes it all the same, to check that nothing comes of it.)
+        if quiet && !cfg!(debug_assertions) {
+            return;
+        }
+        let before = (quiet && cfg!(debug_assertions)).then(|| self.quiet_state(r));
         let mut asked = std::mem::take(&mut self.jobs.asked);
         if let SetRef::Resource(i) = r {
             self.refresh_jobs(i as usize);
@@ -602,10 +635,68 @@ impl Network {
                 self.pair_entering(i, &mut asked);
                 self.refresh_orders(i, since);
                 self.note_job_ends(i as usize);
+                self.note_quiet(i as usize);
             }
             SetRef::Spatial(_) => self.pair_new_members(r, &mut asked),
         }
         self.jobs.asked = asked;
+        if let Some(before) = before {
+            assert!(
+                before == self.quiet_state(r),
+                "a quiet instance changed in its refresh"
+            );
+        }
+    }
+
+    /// What a refresh of a quiet resource set must leave as it was (for a debug build's
+    /// check).
+    fn quiet_state(&self, r: SetRef) -> QuietState {
+        let of = match r {
+            SetRef::Resource(i) => self.jobs.of.get(i as usize),
+            SetRef::Spatial(_) => None,
+        };
+        QuietState {
+            trail: self.trail_len(),
+            jobs: of.map(|of| {
+                (
+                    of.stands.clone(),
+                    of.seen.clone(),
+                    of.span.clone(),
+                    of.points.clone(),
+                )
+            }),
+        }
+    }
+
+    /// Whether the last refresh of instance `i` left it with no open pair and the next would
+    /// find the same: no pair put back, the same users (each counting as it did) and the
+    /// same links between them, so the same jobs and no user that stands anew.
+    fn is_quiet(&self, i: usize) -> bool {
+        let (Some(of), inst) = (self.jobs.of.get(i), &self.instances[i]) else {
+            return false;
+        };
+        of.quiet == Some((inst.users_changed, self.jobs.chains[i].links_changed()))
+            && inst.pairs.pairs.is_empty()
+            && of.counted.len() == inst.users.len()
+            && inst
+                .users
+                .iter()
+                .zip(&of.counted)
+                .all(|(&(u, _), &counted)| self.counts(u) == counted)
+    }
+
+    /// Leaves what [`Network::is_quiet`] needs if instance `i` has no open pair now.
+    fn note_quiet(&mut self, i: usize) {
+        let inst = &self.instances[i];
+        let mut counted = std::mem::take(&mut self.jobs.of[i].counted);
+        counted.clear();
+        let quiet = inst.pairs.pairs.is_empty().then(|| {
+            counted.extend(inst.users.iter().map(|&(u, _)| self.counts(u)));
+            (inst.users_changed, self.jobs.chains[i].links_changed())
+        });
+        let of = &mut self.jobs.of[i];
+        of.counted = counted;
+        of.quiet = quiet;
     }
 
     /// Pairs each user of instance `i` that stands anew for its job (or for one with other
@@ -786,9 +877,11 @@ impl Network {
                 unswap(&mut self.set_mut(r).waiting, index as usize, m);
             }
             PairUndo::Entered(i, k) => {
-                if let Some(seen) = self.jobs.of[i as usize].seen.get_mut(k as usize) {
+                let of = &mut self.jobs.of[i as usize];
+                if let Some(seen) = of.seen.get_mut(k as usize) {
                     seen.2 = false;
                 }
+                of.quiet = None; // it has a user to pair again
             }
         }
     }
@@ -847,6 +940,54 @@ mod tests {
         // A refresh after the undo finds the same as a fresh scan.
         p.net.refresh();
         assert_eq!(pairs(&p), vec![(0, 1), (0, 2), (1, 2)]);
+    }
+
+    #[test]
+    fn an_instance_without_pairs_stays_quiet_until_its_users_change() {
+        // Two holdings far apart, and a third that may overlap the first but is an open goal.
+        let text = holdings(
+            1,
+            [
+                [(0, 10), (20, 30)],
+                [(100, 110), (150, 160)],
+                [(0, 10), (20, 30)],
+            ],
+        );
+        let prog = program(&[("p.spl", &text)]);
+        let mut p = Planner::new(&prog).unwrap();
+        let open = p.net.instances[0].users[2].0;
+        p.net.nodes[open as usize].supported = false;
+        assert!(!p.net.is_quiet(0), "never refreshed");
+        p.net.refresh();
+        assert!(pairs(&p).is_empty());
+        assert!(p.net.is_quiet(0));
+        // Something posted that changes no user: still quiet.
+        let (a, b) = (p.net.instances[0].users[0].0, p.net.instances[0].users[1].0);
+        p.net.precede(a, b).unwrap();
+        assert!(p.net.is_quiet(0));
+        // The open goal settled: it counts now, and pairs with the first.
+        let m = p.net.mark();
+        p.net.set_supported(open);
+        assert!(!p.net.is_quiet(0), "a user counts that did not");
+        p.net.refresh();
+        assert_eq!(pairs(&p), vec![(0, 2)]);
+        assert!(!p.net.is_quiet(0), "a pair is open");
+        p.net.restore(m);
+        p.net.refresh();
+        assert!(pairs(&p).is_empty());
+        assert!(p.net.is_quiet(0));
+        // A new user: not quiet until refreshed.
+        let kind = p.net.nodes[a as usize].kind.clone();
+        let u = p
+            .net
+            .add_node(kind, "new".into(), Origin::Effect, None, true);
+        let start = p.net.nodes[u as usize].start;
+        p.net.stn.bound(start, Range::new(500, 600)).unwrap();
+        p.net.add_user(0, u, 1);
+        assert!(!p.net.is_quiet(0), "a user was added");
+        p.net.refresh();
+        assert!(pairs(&p).is_empty());
+        assert!(p.net.is_quiet(0));
     }
 
     /// Every pair of users that stand for their jobs (each its job's first user that
