@@ -281,6 +281,9 @@ fn pair_survey(
     best: bool,
     f: &mut ScoredVisitor<'_>,
 ) -> bool {
+    if net.instances[i].pairs.pairs().is_empty() {
+        return true; // no open pair, no critical set
+    }
     scratch
         .jobs
         .survey(&net.job_orders(i as InstanceId, chains));
@@ -331,6 +334,9 @@ fn triangles(
     f: &mut ScoredVisitor<'_>,
 ) -> bool {
     let inst = &net.instances[i];
+    if inst.pairs.pairs().is_empty() {
+        return true; // no open pair, no critical set
+    }
     let users = &inst.users;
     let n = users.len();
     let words = n.div_ceil(64);
