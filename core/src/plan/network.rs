@@ -560,8 +560,19 @@ impl Network {
         a: (TimePoint, TimePoint),
         b: (TimePoint, TimePoint),
     ) -> Option<[Apart; 2]> {
-        let first = self.stn.apart(a.0, b.1, 0)?;
-        Some([first, self.stn.apart(b.0, a.1, 0)?])
+        self.spans_overlap_by(a, b, SparseStn::apart)
+    }
+
+    /// As [`Network::spans_overlap_shown`], each side asked by `ask` (one of the temporal
+    /// network's `apart`s).
+    pub(super) fn spans_overlap_by(
+        &self,
+        a: (TimePoint, TimePoint),
+        b: (TimePoint, TimePoint),
+        ask: fn(&SparseStn, TimePoint, TimePoint, i64) -> Option<Apart>,
+    ) -> Option<[Apart; 2]> {
+        let first = ask(&self.stn, a.0, b.1, 0)?;
+        Some([first, ask(&self.stn, b.0, a.1, 0)?])
     }
 
     /// Can `a` and `b` be the same interval (same start, same end)?

@@ -38,6 +38,7 @@ use super::chains::Chains;
 use super::network::{InstanceId, Network, NodeId};
 use super::pair_table::PairTable;
 use crate::temporal::moves::{Apart, Lane, Tick};
+use crate::temporal::sparse::SparseStn;
 use crate::temporal::stn::TimePoint;
 
 /// The jobs of the resource instances, kept with the network for its pair sets.
@@ -405,9 +406,20 @@ impl Network {
     /// from its first user that counts to its last: a goal still open is no use yet), if they
     /// may.
     fn jobs_overlap_shown(&self, i: u32, a: u32, b: u32) -> Option<[Apart; 2]> {
+        self.jobs_overlap_by(i, a, b, SparseStn::apart)
+    }
+
+    /// As [`Network::jobs_overlap_shown`], each side asked by `ask`.
+    fn jobs_overlap_by(
+        &self,
+        i: u32,
+        a: u32,
+        b: u32,
+        ask: fn(&SparseStn, TimePoint, TimePoint, i64) -> Option<Apart>,
+    ) -> Option<[Apart; 2]> {
         let (of, chains) = (&self.jobs.of[i as usize], &self.jobs.chains[i as usize]);
         let span = |k: u32| *of.points.get(chains.job(k as usize) as usize)?;
-        self.spans_overlap_shown(span(a)?, span(b)?)
+        self.spans_overlap_by(span(a)?, span(b)?, ask)
     }
 
     /// The first and last user that counts of the job of local user `k` of instance `i`, if
@@ -421,7 +433,9 @@ impl Network {
 
     /// May the users `users` of instance `i` (all at once, pairwise) still conflict: are
     /// they users that count and may each pair of their jobs overlap, as a refresh asks? The
-    /// jobs are those of the last refresh (nothing that changes jobs may come between).
+    /// jobs are those of the last refresh (nothing that changes jobs may come between). Asked
+    /// after a constraint is posted, of what it may have settled: a path through it is looked
+    /// for first ([`SparseStn::apart_after_newest`]).
     pub fn users_may_conflict(&self, i: InstanceId, users: &[NodeId]) -> bool {
         let inst = &self.instances[i as usize];
         let Some(jobs) = self.jobs(i as usize) else {
@@ -436,7 +450,9 @@ impl Network {
                 self.counts(u)
                     && self.counts(v)
                     && jobs.job(a) != jobs.job(b)
-                    && self.jobs_overlap_shown(i, a as u32, b as u32).is_some()
+                    && self
+                        .jobs_overlap_by(i, a as u32, b as u32, SparseStn::apart_after_newest)
+                        .is_some()
             })
         })
     }

@@ -41,6 +41,8 @@ use super::landmarks::{Landmarks, Side, FAR};
 use super::moves::{Apart, Lane, Moves, Tick};
 use super::stn::{Cause, Inconsistent, TimePoint, MAX_HORIZON};
 
+mod probe;
+
 /// A position in the trail to come back to with [`SparseStn::restore`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub struct Checkpoint(usize);
@@ -249,6 +251,8 @@ pub struct SparseStn {
     scatters: u64,
     /// Answers of [`SparseStn::distance_at_most`] searches, by pair.
     memo: RefCell<Memo>,
+    /// Searches from the newest edge, for [`SparseStn::apart_after_newest`].
+    probe: RefCell<probe::Probe>,
     /// The serial the next edge gets.
     next_serial: u64,
     /// Every edge posted that changed something (bounds included: from or to the origin),
@@ -342,6 +346,7 @@ impl SparseStn {
             search: RefCell::new(Search::default()),
             explaining: RefCell::new(ExplainScratch::default()),
             memo: RefCell::new(Memo { slots: Vec::new() }),
+            probe: RefCell::default(),
             next_serial: 1,
             posted: Vec::new(),
             posted_head: Vec::with_capacity(points),
@@ -996,6 +1001,21 @@ impl SparseStn {
         (!holds).then_some(Apart::Searched)
     }
 
+    /// As [`SparseStn::apart`], for a question about what the newest edge may have settled:
+    /// a path through it is looked for first, by two searches from its ends that the next
+    /// such question goes on with (`probe.rs`), and only then one from `x`.
+    pub fn apart_after_newest(&self, x: TimePoint, y: TimePoint, k: i64) -> Option<Apart> {
+        if let Some(shown) = self.apart_shown(x, y, k) {
+            return shown;
+        }
+        if self.probe.borrow_mut().shows_within(self, x, y, k) {
+            // (A path, as a search would have found: remembered as its answer would be.)
+            self.remember(x.0, y.0, k, true);
+            return None;
+        }
+        self.apart(x, y, k)
+    }
+
     /// [`SparseStn::apart`] where the bounds and the kept solutions decide it, with no
     /// search and no memo: `None` when they do not.
     #[inline(always)]
@@ -1255,8 +1275,8 @@ mod tests {
 
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(200))]
-        /// `apart` says "no" exactly when the reference distance exceeds `k`, and the kept
-        /// solution it names shows it; a point whose place in a kept solution changed is
+        /// `apart` (and `apart_after_newest`) says "no" exactly when the reference distance
+        /// exceeds `k`, and the kept solution it names shows it; a point whose place in a kept solution changed is
         /// never reported unmoved.
         #[test]
         fn evidence_shows_the_answer_and_every_move_is_stamped(
@@ -1314,6 +1334,10 @@ mod tests {
                     for (j, &dij) in row.iter().enumerate() {
                         let (x, y) = (TimePoint(i as u32), TimePoint(j as u32));
                         for k in [dij - 1, dij] {
+                            // (Asked first: the searches through the newest edge decide it
+                            // before a search from x fills the memo.)
+                            let after_newest = stn.apart_after_newest(x, y, k);
+                            prop_assert_eq!(after_newest.is_some(), dij > k, "through the newest edge");
                             let got = stn.apart(x, y, k);
                             prop_assert_eq!(got.is_some(), dij > k);
                             if let Some(Apart::In(lane)) = got {

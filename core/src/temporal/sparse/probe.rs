@@ -1,0 +1,136 @@
+//! Distances through the newest edge: what a constraint just posted may have settled.
+//!
+//! The questions asked right after a constraint is posted are often about what it settled:
+//! pairs of points it ordered, each by a path through it. A search per question walks the same
+//! path again and again (a chain of ordered jobs, each question one job further down it);
+//! instead, one search back from the new edge's tail `u` and one forward from its head `v`,
+//! each resumed where the last question left it, serve them all, as
+//! `d(x, y) ≤ d(x, u) + w + d(v, y)`. What they find are paths, so a yes stands; a no says
+//! nothing (the caller searches as before). Both searches run on costs reduced by the earliest
+//! solution, as [`SparseStn::explain`]'s does, and are made again as soon as anything is posted
+//! or undone.
+
+use std::cmp::Reverse;
+
+use super::{Dir, Search, SparseStn};
+use crate::temporal::stn::TimePoint;
+
+/// The two searches from the newest edge, and what they were made for.
+#[derive(Clone, Debug, Default)]
+pub(super) struct Probe {
+    /// The network they were made for: its points, its edges (how many and the last one's
+    /// serial) and its posted constraints.
+    made_for: Option<(usize, (u32, u64), usize)>,
+    /// The newest edge `u → v` and its weight.
+    edge: (u32, u32, i64),
+    /// `d(p, u)` for the points settled so far, along in-edges.
+    back: Resumed,
+    /// `d(v, p)` for the points settled so far, along out-edges.
+    ahead: Resumed,
+}
+
+/// A single-source search that stops where a question is answered and goes on from there
+/// for the next.
+#[derive(Clone, Debug, Default)]
+struct Resumed {
+    search: Search,
+    /// Per point: settled (its distance final) in the search's generation.
+    settled: Vec<u32>,
+}
+
+impl Probe {
+    /// Whether a path through the network's newest edge shows `d(x, y) ≤ k`.
+    pub(super) fn shows_within(
+        &mut self,
+        stn: &SparseStn,
+        x: TimePoint,
+        y: TimePoint,
+        k: i64,
+    ) -> bool {
+        let now = (stn.lb.len(), stn.edge_top(), stn.posted.len());
+        if self.made_for != Some(now) {
+            let Some(e) = stn.edges.last() else {
+                return false;
+            };
+            self.made_for = Some(now);
+            self.edge = (e.from, e.to, i64::from(e.w));
+            self.back.begin(stn.lb.len(), e.from);
+            self.ahead.begin(stn.lb.len(), e.to);
+        }
+        let (u, v, w) = self.edge;
+        let lb = |p: u32| i64::from(stn.lb[p as usize]);
+        // On reduced costs: the back search's key at `x` is d(x, u) + lb(x) − lb(u), the
+        // forward one's at `y` d(v, y) + lb(v) − lb(y); both are at least 0.
+        let room = k - w + lb(x.0) - lb(u) + lb(v) - lb(y.0);
+        if room < 0 {
+            return false;
+        }
+        let back_key = |p: u32, g: i64| g + lb(p) - lb(u);
+        let Some((to_u, used)) = self.back.reach(stn, Dir::Down, x.0, room, back_key) else {
+            return false;
+        };
+        let ahead_key = |p: u32, g: i64| g + lb(v) - lb(p);
+        let Some((from_v, _)) = self.ahead.reach(stn, Dir::Up, y.0, room - used, ahead_key) else {
+            return false;
+        };
+        to_u + w + from_v <= k
+    }
+}
+
+impl Resumed {
+    fn begin(&mut self, n: usize, source: u32) {
+        self.search.begin(n);
+        if self.settled.len() < n {
+            self.settled.resize(n, 0);
+        }
+        if self.search.generation == 1 {
+            // The generations start again (or for the first time): nothing is settled.
+            self.settled.iter_mut().for_each(|s| *s = 0);
+        }
+        self.search.relax(source, 0, 0);
+    }
+
+    fn is_settled(&self, p: u32) -> bool {
+        self.settled[p as usize] == self.search.generation
+    }
+
+    /// The distance of `target` and its key, settling points in order of key up to `most`
+    /// (those beyond are left queued for the next question); `None` if it is not reached
+    /// within it. `key` turns a point and its distance into its reduced key.
+    fn reach(
+        &mut self,
+        stn: &SparseStn,
+        dir: Dir,
+        target: u32,
+        most: i64,
+        key: impl Fn(u32, i64) -> i64,
+    ) -> Option<(i64, i64)> {
+        loop {
+            if self.is_settled(target) {
+                let g = self.search.get(target)?;
+                return Some((g, key(target, g)));
+            }
+            let &Reverse((k, _, p)) = self.search.heap.peek()?;
+            if k > most {
+                return None;
+            }
+            self.search.heap.pop();
+            let Some(g) = self.search.current(p, k) else {
+                continue; // stale
+            };
+            if self.is_settled(p) {
+                continue;
+            }
+            self.settled[p as usize] = self.search.generation;
+            let mut e = stn.first(dir, p);
+            while e != super::NONE {
+                let (next, w, after) = stn.follow(dir, e);
+                e = after;
+                if !self.is_settled(next) {
+                    let d = g + i64::from(w);
+                    self.search.relax(next, d, key(next, d));
+                }
+            }
+        }
+    }
+}
