@@ -509,7 +509,8 @@ impl SparseStn {
     /// point farther than that (on reduced costs, which only grow along a path, no shortest
     /// path to `y` goes through one), the same path found with less of the network looked at
     /// (the points' horizon bounds, which the origin offers every point, mostly). Should `k`
-    /// be wrong, the whole search is made.
+    /// be wrong, the whole search is made. `k` is first bounded by the path through the
+    /// origin, `ub(y) − lb(x)`.
     pub fn explain_at_most(
         &self,
         x: TimePoint,
@@ -517,6 +518,14 @@ impl SparseStn {
         k: i64,
         f: &mut dyn FnMut(Cause),
     ) -> bool {
+        // The path through the origin bounds d(x, y) too: the tighter bound leaves more out
+        // and the search finds the same path (every point it leaves out would be looked at
+        // only after y).
+        let k = if x == y {
+            k
+        } else {
+            k.min(self.upper(y) - self.lower(x))
+        };
         let reach =
             k.saturating_add(i64::from(self.lb[x.0 as usize]) - i64::from(self.lb[y.0 as usize]));
         if self.explain_within(x, y, reach, f) {
