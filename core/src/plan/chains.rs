@@ -114,7 +114,6 @@ impl Chains {
         let now = Some((i, net.shape()));
         if self.built != now {
             self.build(net, &net.instances[i]);
-            self.note_links(net.shape());
             self.built = now;
         }
     }
@@ -146,6 +145,7 @@ impl Chains {
             self.local[u as usize] = NONE;
         }
         self.finish(users);
+        self.note_links(net.shape());
     }
 
     /// Links the users of every instance of `net` into chains, `all[i]` for instance `i`, in

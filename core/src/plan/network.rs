@@ -101,6 +101,10 @@ pub struct Node {
     pub supported_cause: Cause,
 }
 
+/// One of the temporal network's ways to ask whether `t(y) − t(x) > k` may hold
+/// ([`SparseStn::apart`], [`SparseStn::apart_after_newest`]).
+pub(super) type AskApart = fn(&SparseStn, TimePoint, TimePoint, i64) -> Option<Apart>;
+
 /// A dense id for a ground resource instance (`arm`, `located(cup1)`).
 pub type InstanceId = u32;
 
@@ -113,7 +117,8 @@ pub struct Instance {
     pub args: Vec<ObjectId>,
     /// Capacity.
     pub capacity: i64,
-    /// Users and amounts.
+    /// Users and amounts (changed through [`Network::add_user`] and undone by
+    /// [`Network::restore`] only: `users_changed` stamps each change).
     pub users: Vec<(NodeId, i64)>,
     /// What made each of `users` a user (the decision that posted the use, or the problem).
     pub user_causes: Vec<Cause>,
@@ -434,11 +439,13 @@ impl Network {
             users: Vec::new(),
             user_causes: Vec::new(),
             pairs: PairSet::default(),
-            users_changed: self.shape + 1,
+            users_changed: 0,
         });
         self.trail.push(Undo::InstanceAdded);
         self.shape += 1;
-        (self.instances.len() - 1) as InstanceId
+        let i = self.instances.len() - 1;
+        self.instances[i].users_changed = self.shape;
+        i as InstanceId
     }
 
     /// Records that `n` uses `amount` of instance `i`.
@@ -563,13 +570,12 @@ impl Network {
         self.spans_overlap_by(a, b, SparseStn::apart)
     }
 
-    /// As [`Network::spans_overlap_shown`], each side asked by `ask` (one of the temporal
-    /// network's `apart`s).
+    /// As [`Network::spans_overlap_shown`], each side asked by `ask`.
     pub(super) fn spans_overlap_by(
         &self,
         a: (TimePoint, TimePoint),
         b: (TimePoint, TimePoint),
-        ask: fn(&SparseStn, TimePoint, TimePoint, i64) -> Option<Apart>,
+        ask: AskApart,
     ) -> Option<[Apart; 2]> {
         let first = ask(&self.stn, a.0, b.1, 0)?;
         Some([first, ask(&self.stn, b.0, a.1, 0)?])

@@ -35,7 +35,7 @@
 use std::cell::Cell;
 
 use super::chains::Chains;
-use super::network::{InstanceId, Network, NodeId};
+use super::network::{AskApart, InstanceId, Network, NodeId};
 use super::pair_table::PairTable;
 use crate::temporal::moves::{Apart, Lane, Tick};
 use crate::temporal::sparse::SparseStn;
@@ -410,13 +410,7 @@ impl Network {
     }
 
     /// As [`Network::jobs_overlap_shown`], each side asked by `ask`.
-    fn jobs_overlap_by(
-        &self,
-        i: u32,
-        a: u32,
-        b: u32,
-        ask: fn(&SparseStn, TimePoint, TimePoint, i64) -> Option<Apart>,
-    ) -> Option<[Apart; 2]> {
+    fn jobs_overlap_by(&self, i: u32, a: u32, b: u32, ask: AskApart) -> Option<[Apart; 2]> {
         let (of, chains) = (&self.jobs.of[i as usize], &self.jobs.chains[i as usize]);
         let span = |k: u32| *of.points.get(chains.job(k as usize) as usize)?;
         self.spans_overlap_by(span(a)?, span(b)?, ask)
@@ -977,9 +971,15 @@ mod tests {
         p.net.refresh();
         assert!(pairs(&p).is_empty());
         assert!(p.net.is_quiet(0));
-        // Something posted that changes no user: still quiet.
+        // Something posted that changes no user: still quiet, and a refresh finds nothing
+        // (a debug build refreshes it all the same and checks that nothing changed).
         let (a, b) = (p.net.instances[0].users[0].0, p.net.instances[0].users[1].0);
+        let late = p.net.nodes[b as usize].start;
+        p.net.stn.bound(late, Range::new(105, 110)).unwrap();
         p.net.precede(a, b).unwrap();
+        assert!(p.net.is_quiet(0));
+        p.net.refresh();
+        assert!(pairs(&p).is_empty());
         assert!(p.net.is_quiet(0));
         // The open goal settled: it counts now, and pairs with the first.
         let m = p.net.mark();

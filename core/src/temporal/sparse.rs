@@ -521,11 +521,7 @@ impl SparseStn {
         // The path through the origin bounds d(x, y) too: the tighter bound leaves more out
         // and the search finds the same path (every point it leaves out would be looked at
         // only after y).
-        let k = if x == y {
-            k
-        } else {
-            k.min(self.upper(y) - self.lower(x))
-        };
+        let k = k.min(self.upper(y) - self.lower(x));
         let reach =
             k.saturating_add(i64::from(self.lb[x.0 as usize]) - i64::from(self.lb[y.0 as usize]));
         if self.explain_within(x, y, reach, f) {
@@ -998,10 +994,23 @@ impl SparseStn {
         if let Some(shown) = self.apart_shown(x, y, k) {
             return shown;
         }
+        self.apart_searched(x, y, k, None)
+    }
+
+    /// [`SparseStn::apart`] where the bounds and the kept solutions do not decide it: the
+    /// memo, else the landmarks or a search (`through`, if given, tried before them).
+    fn apart_searched(
+        &self,
+        x: TimePoint,
+        y: TimePoint,
+        k: i64,
+        through: Option<&RefCell<probe::Probe>>,
+    ) -> Option<Apart> {
         let holds = match self.remembered(x.0, y.0, k) {
             Some(answer) => answer,
             None => {
-                let answer = (self.witnessed && self.landmarks.within(x.0, y.0, k))
+                let answer = through.is_some_and(|p| p.borrow_mut().shows_within(self, x, y, k))
+                    || (self.witnessed && self.landmarks.within(x.0, y.0, k))
                     || self.path_search(x, y, k).is_some();
                 self.remember(x.0, y.0, k, answer);
                 answer
@@ -1011,18 +1020,13 @@ impl SparseStn {
     }
 
     /// As [`SparseStn::apart`], for a question about what the newest edge may have settled:
-    /// a path through it is looked for first, by two searches from its ends that the next
-    /// such question goes on with (`probe.rs`), and only then one from `x`.
+    /// unless the memo knows, a path through it is looked for first, by two searches from its
+    /// ends that the next such question goes on with (`probe.rs`), and only then one from `x`.
     pub fn apart_after_newest(&self, x: TimePoint, y: TimePoint, k: i64) -> Option<Apart> {
         if let Some(shown) = self.apart_shown(x, y, k) {
             return shown;
         }
-        if self.probe.borrow_mut().shows_within(self, x, y, k) {
-            // (A path, as a search would have found: remembered as its answer would be.)
-            self.remember(x.0, y.0, k, true);
-            return None;
-        }
-        self.apart(x, y, k)
+        self.apart_searched(x, y, k, Some(&self.probe))
     }
 
     /// [`SparseStn::apart`] where the bounds and the kept solutions decide it, with no
@@ -1285,8 +1289,8 @@ mod tests {
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(200))]
         /// `apart` (and `apart_after_newest`) says "no" exactly when the reference distance
-        /// exceeds `k`, and the kept solution it names shows it; a point whose place in a kept solution changed is
-        /// never reported unmoved.
+        /// exceeds `k`, and the kept solution it names shows it; a point whose place in a
+        /// kept solution changed is never reported unmoved.
         #[test]
         fn evidence_shows_the_answer_and_every_move_is_stamped(
             n0 in 2usize..10,
@@ -1343,10 +1347,10 @@ mod tests {
                     for (j, &dij) in row.iter().enumerate() {
                         let (x, y) = (TimePoint(i as u32), TimePoint(j as u32));
                         for k in [dij - 1, dij] {
-                            // (Asked first: the searches through the newest edge decide it
-                            // before a search from x fills the memo.)
-                            let after_newest = stn.apart_after_newest(x, y, k);
-                            prop_assert_eq!(after_newest.is_some(), dij > k, "through the newest edge");
+                            // (Asked first, before a search from x fills the memo: the
+                            // searches through the newest edge decide it.)
+                            let after_newest = stn.apart_after_newest(x, y, k).is_some();
+                            prop_assert_eq!(after_newest, dij > k, "through the newest edge");
                             let got = stn.apart(x, y, k);
                             prop_assert_eq!(got.is_some(), dij > k);
                             if let Some(Apart::In(lane)) = got {

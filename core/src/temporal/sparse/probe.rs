@@ -8,19 +8,21 @@
 //! `d(x, y) ≤ d(x, u) + w + d(v, y)`. What they find are paths, so a yes stands; a no says
 //! nothing (the caller searches as before). Both searches run on costs reduced by the earliest
 //! solution, as [`SparseStn::explain`]'s does, and are made again as soon as anything is posted
-//! or undone.
+//! or undone. (The newest edge is the newest between two points: a bound posted since is not
+//! one, and the searches then start from the edge before it.)
 
 use std::cmp::Reverse;
 
 use super::{Dir, Search, SparseStn};
+use crate::temporal::moves::Tick;
 use crate::temporal::stn::TimePoint;
 
 /// The two searches from the newest edge, and what they were made for.
 #[derive(Clone, Debug, Default)]
 pub(super) struct Probe {
-    /// The network they were made for: its points, its edges (how many and the last one's
-    /// serial) and its posted constraints.
-    made_for: Option<(usize, (u32, u64), usize)>,
+    /// The moment of the network's history they were made for ([`SparseStn::now`]: it moves
+    /// on with every constraint posted, every undo and every point made).
+    made_for: Option<Tick>,
     /// The newest edge `u → v` and its weight.
     edge: (u32, u32, i64),
     /// `d(p, u)` for the points settled so far, along in-edges.
@@ -39,7 +41,8 @@ struct Resumed {
 }
 
 impl Probe {
-    /// Whether a path through the network's newest edge shows `d(x, y) ≤ k`.
+    /// Whether a path through the network's newest edge between two points (not a bound)
+    /// shows `d(x, y) ≤ k`.
     pub(super) fn shows_within(
         &mut self,
         stn: &SparseStn,
@@ -47,7 +50,7 @@ impl Probe {
         y: TimePoint,
         k: i64,
     ) -> bool {
-        let now = (stn.lb.len(), stn.edge_top(), stn.posted.len());
+        let now = stn.now();
         if self.made_for != Some(now) {
             let Some(e) = stn.edges.last() else {
                 return false;
@@ -132,5 +135,79 @@ impl Resumed {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Probe;
+    use crate::temporal::allen::Range;
+    use crate::temporal::sparse::SparseStn;
+    use crate::temporal::stn::TimePoint;
+
+    /// Points `a0 … a5`, each at least 10 after the one before, and last `b`, at least 10
+    /// before `a0`: the newest edge. `d(a_i, b) = −10 (i + 1)`, each path through it.
+    fn chain() -> (SparseStn, Vec<TimePoint>, TimePoint) {
+        let mut stn = SparseStn::witnessed(1000, 8);
+        let a: Vec<TimePoint> = (0..6).map(|_| stn.add_point()).collect();
+        for w in a.windows(2) {
+            stn.constrain(w[0], w[1], Range::at_least(10)).unwrap();
+        }
+        let b = stn.add_point();
+        stn.constrain(b, a[0], Range::at_least(10)).unwrap();
+        (stn, a, b)
+    }
+
+    #[test]
+    fn each_question_down_a_chain_is_answered_by_the_same_two_searches() {
+        let (stn, a, b) = chain();
+        let mut probe = Probe::default();
+        let mut made_for = None;
+        for (i, &p) in a.iter().enumerate() {
+            let d = -10 * (i as i64 + 1);
+            assert_eq!(stn.distance(p, b), d);
+            assert!(
+                probe.shows_within(&stn, p, b, d),
+                "a{i}: the path through the edge"
+            );
+            assert!(
+                !probe.shows_within(&stn, p, b, d - 1),
+                "a{i}: no shorter path"
+            );
+            assert!(
+                made_for.is_none() || made_for == probe.made_for,
+                "made once"
+            );
+            made_for = probe.made_for;
+        }
+        // A question whose paths do not go through the newest edge: no answer.
+        assert!(!probe.shows_within(&stn, a[0], a[5], 100));
+    }
+
+    #[test]
+    fn an_undo_and_another_bound_make_the_searches_again() {
+        let (mut stn, a, b) = chain();
+        let mut probe = Probe::default();
+        assert!(probe.shows_within(&stn, a[5], b, -60));
+        let before = probe.made_for;
+        // The same points and edges, another bound: the earliest solution the costs are
+        // reduced by is not the one they were made with.
+        let cp = stn.checkpoint();
+        stn.bound(b, Range::new(0, 500)).unwrap();
+        stn.restore(cp);
+        stn.bound(b, Range::new(100, 500)).unwrap();
+        assert!(probe.shows_within(&stn, a[5], b, -60));
+        assert_ne!(probe.made_for, before, "made again");
+        assert!(!probe.shows_within(&stn, a[5], b, -61));
+        // Gone with an undo: the newest edge is the one before it, and the chain no longer
+        // reaches b.
+        let mut stn = SparseStn::witnessed(1000, 8);
+        let p: Vec<TimePoint> = (0..3).map(|_| stn.add_point()).collect();
+        stn.constrain(p[0], p[1], Range::at_least(10)).unwrap();
+        let cp = stn.checkpoint();
+        stn.constrain(p[2], p[0], Range::at_least(10)).unwrap();
+        assert!(probe.shows_within(&stn, p[1], p[2], -20));
+        stn.restore(cp);
+        assert!(!probe.shows_within(&stn, p[1], p[2], -20));
     }
 }
