@@ -685,7 +685,7 @@ impl Network {
         let (Some(of), inst) = (self.jobs.of.get(i), &self.instances[i]) else {
             return false;
         };
-        of.quiet == Some((inst.users_changed, self.jobs.chains[i].links_changed()))
+        of.quiet == Some(self.quiet_key(i))
             && inst.pairs.pairs.is_empty()
             && of.counted.len() == inst.users.len()
             && inst
@@ -695,6 +695,14 @@ impl Network {
                 .all(|(&(u, _), &counted)| self.counts(u) == counted)
     }
 
+    /// What instance `i`'s jobs follow from, as stamps: its users' and their links'.
+    fn quiet_key(&self, i: usize) -> (u64, u64) {
+        (
+            self.instances[i].users_changed,
+            self.jobs.chains[i].links_changed(),
+        )
+    }
+
     /// Leaves what [`Network::is_quiet`] needs if instance `i` has no open pair now.
     fn note_quiet(&mut self, i: usize) {
         let inst = &self.instances[i];
@@ -702,7 +710,7 @@ impl Network {
         counted.clear();
         let quiet = inst.pairs.pairs.is_empty().then(|| {
             counted.extend(inst.users.iter().map(|&(u, _)| self.counts(u)));
-            (inst.users_changed, self.jobs.chains[i].links_changed())
+            self.quiet_key(i)
         });
         let of = &mut self.jobs.of[i];
         of.counted = counted;

@@ -205,10 +205,12 @@ pub fn for_each_scored(
     let mut own = std::mem::take(&mut scratch.chains);
     for (i, inst) in net.instances.iter().enumerate() {
         let chains = jobs_of(net, i, &mut own);
+        // (Where the critical sets are pairs or triples, none without an open pair.)
+        let no_pair = inst.pairs.pairs().is_empty();
         let go_on = if triple_sets(inst) {
-            triangles(net, i, chains, scratch, best, f)
+            no_pair || triangles(net, i, chains, scratch, best, f)
         } else if pair_sets(inst) {
-            pair_survey(net, i, chains, scratch, best, f)
+            no_pair || pair_survey(net, i, chains, scratch, best, f)
         } else {
             let mut go_on = true;
             let mut slacks = std::mem::take(&mut scratch.slacks);
@@ -281,9 +283,6 @@ fn pair_survey(
     best: bool,
     f: &mut ScoredVisitor<'_>,
 ) -> bool {
-    if net.instances[i].pairs.pairs().is_empty() {
-        return true; // no open pair, no critical set
-    }
     scratch
         .jobs
         .survey(&net.job_orders(i as InstanceId, chains));
@@ -334,9 +333,6 @@ fn triangles(
     f: &mut ScoredVisitor<'_>,
 ) -> bool {
     let inst = &net.instances[i];
-    if inst.pairs.pairs().is_empty() {
-        return true; // no open pair, no critical set
-    }
     let users = &inst.users;
     let n = users.len();
     let words = n.div_ceil(64);
