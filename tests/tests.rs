@@ -43,6 +43,8 @@ mod transit;
 mod scaling;
 // The command line (clap): `--help` of every command, `--version`, wrong options exit 2, `--svg`.
 mod cli;
+// The certificate (spatula-validate) on the planner's plans, and on plans broken by hand.
+mod certificate;
 // `spatula validate`: exit statuses, one line per violation, `--json`.
 mod validate_cli;
 // Planner properties over generated problems: certified plans, honest time-outs, determinism.

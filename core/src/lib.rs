@@ -46,8 +46,8 @@
 pub mod budget;
 pub mod check;
 pub mod explain;
-pub mod lang;
-pub mod model;
+pub use spatula_lang as lang;
+pub use spatula_lang::model;
 pub mod plan;
 pub mod scene;
 pub mod spatial;

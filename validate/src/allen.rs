@@ -2,8 +2,8 @@
 //! written here from the table of `language.md` ("Temporal relations") and not taken from the
 //! planner: a wrong line in the planner's table then shows as a rejected plan.
 
-use spatula_core::model::UnaryKind;
-use spatula_core::temporal::allen::{Allen, Range, Relation};
+use spatula_lang::allen::{Allen, Range, Relation};
+use spatula_lang::model::UnaryKind;
 
 /// An end point of `A rel B`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -4,7 +4,7 @@
 //! schedule; then one choice per action such that no fluent is the effect of two actions and
 //! every fluent that is not the problem's is some action's effect.
 
-use spatula_core::model::{Arg, GroundAtom, ObjectId, OperatorDef, Part, UsageTemplate};
+use spatula_lang::model::{Arg, GroundAtom, ObjectId, OperatorDef, Part, UsageTemplate};
 
 use crate::allen::{self, Ends};
 use crate::ctx::{Assignment, Ctx};
@@ -28,7 +28,7 @@ fn ground(args: &[Arg], binding: &[ObjectId]) -> Vec<ObjectId> {
 pub fn ground_uses(cx: &Ctx, uses: &[UsageTemplate], binding: &[ObjectId]) -> Vec<(String, i64)> {
     let mut out: Vec<(String, i64)> = Vec::new();
     for u in uses {
-        let key = cx.program.usage_key(&spatula_core::model::Usage {
+        let key = cx.program.usage_key(&spatula_lang::model::Usage {
             resource: u.resource,
             args: ground(&u.args, binding),
             amount: u.amount,
@@ -218,7 +218,7 @@ fn choices(cx: &mut Ctx, i: usize) -> Vec<Vec<usize>> {
             found: uses_text(&found),
         });
     }
-    let atom = |t: &spatula_core::model::FluentTemplate| GroundAtom {
+    let atom = |t: &spatula_lang::model::FluentTemplate| GroundAtom {
         predicate: t.predicate,
         args: ground(&t.args, &g.args),
     };

@@ -1,8 +1,8 @@
 //! What every check reads: the program, the plan, its actions and fluents resolved to the
 //! program's names (ground), and the violations found so far.
 
-use spatula_core::lang::ast::Span;
-use spatula_core::model::{GroundAtom, ObjectId, OperatorId, PredicateId, Program};
+use spatula_lang::ast::Span;
+use spatula_lang::model::{GroundAtom, ObjectId, OperatorId, PredicateId, Program};
 
 use crate::doc::PlanDoc;
 use crate::violation::{Line, Violation};

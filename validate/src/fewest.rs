@@ -13,7 +13,7 @@
 //! `|M| - 1` are enumerated, within a budget of layout solves; past it the support is
 //! [`Undecided`].
 
-use spatula_core::model::{ConceptKind, ObjectId, RectBounds};
+use spatula_lang::model::{ConceptKind, ObjectId, RectBounds};
 
 use crate::ctx::Ctx;
 use crate::finals::{goal_elsewhere, observations, Final};

@@ -4,7 +4,7 @@
 //! `fixed` objects never move, and the final layout satisfies the general spatial knowledge
 //! (sizes, `spatial` rules with room for the places of absent concepts, `at`).
 
-use spatula_core::model::{ConceptKind, ObjectId};
+use spatula_lang::model::{ConceptKind, ObjectId};
 
 use crate::allen::{self, Ends};
 use crate::ctx::Ctx;

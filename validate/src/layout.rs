@@ -4,7 +4,7 @@
 //! only where the support holds it), each place's size, the support's `at`, every `spatial`
 //! rule reduced by [`crate::allen`], and pins for the objects.
 
-use spatula_core::model::{ConceptId, ObjectId, Program, RectBounds};
+use spatula_lang::model::{ConceptId, ObjectId, Program, RectBounds};
 
 use crate::allen;
 use crate::stp::Stp;

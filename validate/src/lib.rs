@@ -11,7 +11,7 @@
 //! each printing as one sentence), or [`BadPlan`] for JSON that is not a plan.
 //!
 //! ```
-//! use spatula_core::lang::{read, Source};
+//! use spatula_lang::{read, Source};
 //! let program = read(&[Source::new("p.spl", "
 //!     resource arm = 1
 //!     operator wave(?who)
@@ -70,7 +70,7 @@ mod violation;
 
 use std::fmt;
 
-use spatula_core::model::Program;
+use spatula_lang::model::Program;
 
 pub use doc::BadPlan;
 pub use violation::{Line, Violation};

@@ -2,13 +2,13 @@
 //! of the plan is one the problem declares (its bounds, `at` and uses kept), every goal holds
 //! in some fluent at the end, and every `constraint` line holds on the schedule.
 
-use spatula_core::model::{FluentDef, LabelConstraint, LabelRef};
+use spatula_lang::model::{FluentDef, LabelConstraint, LabelRef};
 
 use crate::allen::{self, Ends};
 use crate::ctx::Ctx;
 use crate::violation::Violation;
 
-fn range_text(r: spatula_core::temporal::allen::Range) -> String {
+fn range_text(r: spatula_lang::allen::Range) -> String {
     let (lo, hi) = allen::ends(r);
     allen::bounds_text(lo, hi)
 }
@@ -48,7 +48,7 @@ pub fn match_fluents(cx: &mut Ctx) {
 
 /// Whether `(start, end)` lies in a fluent's declared start and end bounds; the first that fails.
 fn outside(d: &FluentDef, at: (i64, i64)) -> Option<(&'static str, i64)> {
-    let inside = |v: i64, r: spatula_core::temporal::allen::Range| {
+    let inside = |v: i64, r: spatula_lang::allen::Range| {
         let (lo, hi) = allen::ends(r);
         allen::within(i128::from(v), lo, hi)
     };

@@ -3,7 +3,7 @@
 //! support never intersect while both are there (touching rectangles do not intersect, and
 //! intervals that meet do not overlap).
 
-use spatula_core::model::ObjectId;
+use spatula_lang::model::ObjectId;
 
 use crate::allen;
 use crate::ctx::Ctx;

@@ -1,6 +1,7 @@
 //! Time: Allen's relations with metric bounds and the simple temporal network they reduce to.
 
-pub mod allen;
+/// Allen's relations with metric bounds (the language's types, reduced here to differences).
+pub use spatula_lang::allen;
 #[cfg(test)]
 mod conformance;
 mod landmarks;
@@ -8,6 +9,7 @@ pub mod moves;
 pub mod sparse;
 pub mod stn;
 
+pub use allen::UnaryKind;
 use allen::{Difference, End, Relation};
 use stn::{Inconsistent, Stn, TimePoint};
 
@@ -68,17 +70,6 @@ pub fn post(
         stn.constrain(pt(y), pt(x), range)?;
     }
     Ok(())
-}
-
-/// A unary temporal constraint keyword.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum UnaryKind {
-    /// `duration [l,u]`: end − start.
-    Duration,
-    /// `release [l,u]`: the start.
-    Release,
-    /// `deadline [l,u]`: the end.
-    Deadline,
 }
 
 /// Posts a unary constraint on the interval `(s, e)`.

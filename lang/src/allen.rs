@@ -351,6 +351,17 @@ impl fmt::Display for Relation {
     }
 }
 
+/// A unary temporal constraint keyword.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum UnaryKind {
+    /// `duration [l,u]`: end − start.
+    Duration,
+    /// `release [l,u]`: the start.
+    Release,
+    /// `deadline [l,u]`: the end.
+    Deadline,
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

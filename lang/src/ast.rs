@@ -3,7 +3,7 @@
 //! Every node keeps the [`Span`] it was read from, so that the checks of [`super::resolve`] can
 //! point at the file, line and column of a wrong name.
 
-use crate::temporal::allen::{Allen, Range};
+use crate::allen::{Allen, Range};
 
 /// A stretch of the input on one line: which file (index into the sources given to the
 /// parser), line and column where it starts (both counted from 1, columns in characters), and
@@ -170,7 +170,7 @@ pub struct HoldsDecl {
     pub group: Ident,
 }
 
-pub use crate::temporal::UnaryKind;
+pub use crate::allen::UnaryKind;
 
 /// One line of an operator's body.
 #[derive(Clone, Debug, PartialEq, Eq)]

@@ -1,8 +1,8 @@
 //! A checked program: every name resolved to a dense id, every relation checked for convexity.
 //!
-//! [`crate::lang::read`] builds it from `.spl` sources; the checker and the planner read it.
+//! [`crate::read`] builds it from `.spl` sources; the checker and the planner read it.
 
-use crate::temporal::allen::{Range, Relation, INF, NEG_INF};
+use crate::allen::{Range, Relation, INF, NEG_INF};
 
 macro_rules! dense_id {
     ($(#[$doc:meta])* $name:ident) => {
@@ -69,7 +69,7 @@ pub struct Concept {
     /// The group it belongs to (a `spatial` line relates the two), if any.
     pub group: Option<ConceptId>,
     /// Where it was declared (for messages).
-    pub span: crate::lang::ast::Span,
+    pub span: crate::ast::Span,
 }
 
 /// `holds K G`: a support carries `count` instances of group `group`.
@@ -102,7 +102,7 @@ pub struct Object {
     /// The groups it holds instances of, for bounded supports (`holds K G`).
     pub holds: Vec<Holds>,
     /// Where it was declared (for messages).
-    pub span: crate::lang::ast::Span,
+    pub span: crate::ast::Span,
 }
 
 /// A reusable resource.
@@ -124,7 +124,7 @@ pub struct Predicate {
     /// Its arity.
     pub arity: usize,
     /// Where it is first used (predicates are not declared; for messages).
-    pub span: crate::lang::ast::Span,
+    pub span: crate::ast::Span,
 }
 
 /// A ground atom `p(o1, ..., on)`.
@@ -163,7 +163,7 @@ pub struct FluentDef {
     /// What it uses.
     pub uses: Vec<Usage>,
     /// Where it was declared (for messages).
-    pub span: crate::lang::ast::Span,
+    pub span: crate::ast::Span,
 }
 
 /// An argument in an operator: one of its parameters, or a constant.
@@ -211,7 +211,7 @@ pub enum Part {
 }
 
 /// Which bound a unary constraint sets.
-pub use crate::temporal::UnaryKind;
+pub use crate::allen::UnaryKind;
 
 /// An operator (Definition 7 of the paper).
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -231,7 +231,7 @@ pub struct OperatorDef {
     /// Unary constraints on its parts.
     pub unary: Vec<(UnaryKind, Part, Range)>,
     /// Where it was declared (for messages).
-    pub span: crate::lang::ast::Span,
+    pub span: crate::ast::Span,
 }
 
 /// A fluent or goal of the problem, by index.

@@ -2,23 +2,15 @@
 //! certificate checks, each rejected for the right reason (by violation kind).
 
 use serde_json::{json, Value};
-use spatula_core::lang::{read, Source};
-use spatula_core::model::{ConceptKind, Program};
 use spatula_core::plan::{json::report, plan, Options};
+use spatula_lang::model::{ConceptKind, Program};
+use spatula_lang::{read, Source};
 use spatula_validate::{validate, validate_with, BadPlan, Report};
 
-// Shared with the examples and benches; the random tables are beyond the certificate's
-// budget for fewest moves when a plan moves everything, so they are tested through the binary
-// (`tests/scaling.rs`) where "undecided" is told apart from a broken rule.
-#[path = "../../examples/support/scaling_family.rs"]
-#[allow(dead_code)]
-mod scaling_family;
+use crate::scaling::scaling_family;
 
 fn domain(name: &str) -> Source {
-    let path = format!(
-        "{}/../examples/domains/{name}.spl",
-        env!("CARGO_MANIFEST_DIR")
-    );
+    let path = format!("{}/examples/domains/{name}.spl", env!("CARGO_MANIFEST_DIR"));
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
     Source::new(format!("{name}.spl"), text)
 }
@@ -534,7 +526,7 @@ fn reversed_row(k: usize) -> String {
          object table1 : table at [0,200] x [0,100]\nobject tray1 : tray\n",
     );
     let g5 = std::fs::read_to_string(format!(
-        "{}/../examples/domains/g5.spl",
+        "{}/examples/domains/g5.spl",
         env!("CARGO_MANIFEST_DIR")
     ))
     .expect("g5.spl");

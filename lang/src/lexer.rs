@@ -9,7 +9,7 @@ use std::fmt;
 use super::ast::Span;
 use super::error::LangError;
 use super::source::Source;
-use crate::temporal::allen::Allen;
+use crate::allen::Allen;
 
 /// What a token is.
 #[derive(Clone, Debug, PartialEq, Eq)]

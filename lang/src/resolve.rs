@@ -13,8 +13,8 @@ use super::ast::{self, Decl, Ident, RelationExpr, Span, Term};
 use super::error::LangError;
 use super::source::{file_start, Source};
 use super::suggest::did_you_mean;
+use crate::allen::{Range, Relation, INF, NEG_INF};
 use crate::model::*;
-use crate::temporal::allen::{Range, Relation, INF, NEG_INF};
 
 /// Checks `decls` (read from `sources`) and builds the program.
 pub fn resolve(sources: &[Source], decls: &[Decl]) -> Result<Program, LangError> {
@@ -847,9 +847,9 @@ fn rect_bounds(r: &ast::RectBounds) -> RectBounds {
 
 #[cfg(test)]
 mod tests {
-    use crate::lang::{read, Source};
+    use crate::{read, Source};
 
-    fn error(text: &str) -> crate::lang::LangError {
+    fn error(text: &str) -> crate::LangError {
         match read(&[Source::new("t.spl", text)]) {
             Ok(_) => panic!("expected an error for:\n{text}"),
             Err(e) => e,
