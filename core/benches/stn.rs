@@ -2,6 +2,7 @@
 //! across it, propagate, and undo to a checkpoint.
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
+use spatula_core::backtrack::Backtrack;
 use spatula_core::temporal::allen::Range;
 use spatula_core::temporal::stn::{Stn, TimePoint};
 
@@ -24,7 +25,7 @@ fn add_propagate_undo(c: &mut Criterion) {
             let mut k = 0usize;
             b.iter(|| {
                 // Ten constraints as a search node would post them, then backtrack.
-                let cp = stn.checkpoint();
+                let cp = stn.save_state();
                 for step in 0..10 {
                     let i = (k * 7 + step * 13) % (n - 1);
                     let j = (i + 1 + (k + step) % 5).min(n - 1);

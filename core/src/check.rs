@@ -5,6 +5,7 @@
 //! general spatial knowledge; when the observations break it, the fewest objects whose
 //! re-placement restores it are reported (most flexible first).
 
+use crate::backtrack::Backtrack;
 use crate::budget::{Budget, Limit};
 use crate::model::{LabelConstraint, LabelRef, Program};
 use crate::scene::{build_layout, scenes};
@@ -160,7 +161,7 @@ pub fn check(program: &Program, budget: &Budget) -> Result<CheckReport, Limit> {
         };
         // Report the places of the layout as it is, or as the best repair leaves it.
         let moved: Vec<usize> = repairs.first().map(|r| r.moved.clone()).unwrap_or_default();
-        let cp = layout.checkpoint();
+        let cp = layout.save_state();
         let kept: Vec<usize> = (0..sightings.len())
             .filter(|i| !moved.contains(i))
             .collect();

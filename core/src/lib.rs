@@ -8,10 +8,13 @@
 //! - [`lang::read`] turns `.spl` sources into a checked [`model::Program`] (errors carry file,
 //!   line, column and the span's length, and a "did you mean" hint for a misspelt name:
 //!   [`lang::LangError`]);
+//! - [`backtrack::Backtrack`], the one undo mechanism: every reasoner below records its
+//!   changes on a [`backtrack::Trail`] and saves and restores with the rest, so one
+//!   [`backtrack::Level`] undoes a search node;
 //! - [`temporal::sparse::SparseStn`], the simple temporal network every reasoner shares:
 //!   bounds propagated from each new edge, memory linear in what is posted, pairwise
 //!   distances answered from the bounds, witness solutions, remembered answers or a bounded
-//!   search, and trail undo to any [`temporal::sparse::Checkpoint`] ([`temporal::stn::Stn`],
+//!   search, and trail undo to any saved [`backtrack::Level`] ([`temporal::stn::Stn`],
 //!   all pairs kept, serves the world model's small networks and as a second reference in
 //!   tests); [`temporal::allen`] reduces Allen's relations (with bounds, and convex sets) to
 //!   them;
@@ -43,6 +46,7 @@
 
 #![warn(missing_docs)]
 
+pub mod backtrack;
 pub mod budget;
 pub mod check;
 pub mod explain;

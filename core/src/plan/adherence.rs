@@ -15,6 +15,7 @@
 use super::conflict::Resolver;
 use super::network::{NodeKind, Origin, SpatialFluent};
 use super::{Planner, SupportInfo};
+use crate::backtrack::Backtrack;
 use crate::model::GroundAtom;
 use crate::spatial::apart::{each_apart, keep_apart, Apart};
 use crate::spatial::assign::each_keep;
@@ -205,7 +206,7 @@ fn each_arrangement(
         return visit(layout, sides);
     };
     let rects = layout.places_of(g).to_vec();
-    let cp = layout.checkpoint();
+    let cp = layout.save_state();
     // Instance k holds a kept object when some kept sighting's place is its place for the
     // sighting's concept.
     let holds = |layout: &Layout, k: usize| {

@@ -53,6 +53,7 @@ pub mod search;
 pub mod slacks;
 pub mod transit;
 
+use crate::backtrack::Backtrack;
 use std::time::{Duration, Instant};
 
 use crate::budget::{Budget, Interrupt, Limit};
@@ -614,7 +615,7 @@ impl<'p> Planner<'p> {
         }
         let name = &self.program.objects[self.net.supports[k].support.ix()].name;
         let layout = &mut self.net.supports[k].layout;
-        let cp = layout.checkpoint();
+        let cp = layout.save_state();
         // The objects that cannot be re-placed stay where they were seen.
         let unmovable: Vec<usize> = (0..info.sightings.len())
             .filter(|&i| !info.sightings[i].movable)

@@ -1,18 +1,20 @@
 //! The common constraint network of a search (Definition 2 of the paper): fluents and actions
 //! as intervals of one temporal network, spatial fluents as rectangles of their support's
-//! layout, resource users per resource instance, and one trail to undo all of it.
+//! layout, resource users per resource instance.
 //!
-//! Every mutation goes through this module and leaves an undo record, so a search node's
-//! checkpoint is a handful of integers and backtracking costs what the node changed.
+//! Every mutation goes through this module and leaves an event on the trail of the part it
+//! changed ([`crate::backtrack`]); the network saves and restores all parts together, so a
+//! search node's saved state is one [`Level`] and backtracking costs what the node changed.
 
 use super::fluent_index::FluentIndex;
 use super::overlaps::{InstanceJobs, PairSet, PairUndo};
 use super::reason::{Levels, Reasons};
+use crate::backtrack::{Backtrack, Level, Trail};
 use crate::model::{GroundAtom, ObjectId, OperatorId, Program, ResourceId};
-use crate::spatial::layout::{Layout, LayoutCheckpoint, RectVars, Side};
+use crate::spatial::layout::{Layout, RectVars, Side};
 use crate::temporal::allen::Range;
 use crate::temporal::moves::{Apart, Tick};
-use crate::temporal::sparse::{Checkpoint, SparseStn};
+use crate::temporal::sparse::SparseStn;
 use crate::temporal::stn::{Cause, Inconsistent, TimePoint};
 
 /// A node of the network: a fluent or an action, by index.
@@ -118,7 +120,7 @@ pub struct Instance {
     /// Capacity.
     pub capacity: i64,
     /// Users and amounts (changed through [`Network::add_user`] and undone by
-    /// [`Network::restore`] only: `users_changed` stamps each change).
+    /// [`Backtrack::restore`] only: `users_changed` stamps each change).
     pub users: Vec<(NodeId, i64)>,
     /// What made each of `users` a user (the decision that posted the use, or the problem).
     pub user_causes: Vec<Cause>,
@@ -188,15 +190,6 @@ enum Undo {
     Pair(PairUndo),
     Hints(u32),
     Meets,
-    Reason,
-}
-
-/// A checkpoint of the whole network.
-#[derive(Clone, Copy, Debug)]
-pub struct Mark {
-    stn: Checkpoint,
-    trail: usize,
-    layouts: usize,
 }
 
 /// The network.
@@ -214,8 +207,7 @@ pub struct Network {
     pub flags: Vec<bool>,
     /// Implied resolvers applied on the way to this state.
     pub implied: u32,
-    trail: Vec<Undo>,
-    layout_marks: Vec<LayoutCheckpoint>,
+    trail: Trail<Undo>,
     /// `(a, b, cause)`: node `a` ends exactly when node `b` starts, as an operator said
     /// (`meets`), and what posted it.
     meets: Vec<(NodeId, NodeId, Cause)>,
@@ -252,8 +244,7 @@ impl Network {
             supports,
             flags: vec![false; flags],
             implied: 0,
-            trail: Vec::new(),
-            layout_marks: Vec::new(),
+            trail: Trail::default(),
             meets: Vec::new(),
             reasons: Reasons::default(),
             shape: 0,
@@ -269,81 +260,37 @@ impl Network {
         self.stn.horizon()
     }
 
-    /// Where everything is now.
-    pub fn mark(&mut self) -> Mark {
-        let layouts = self.layout_marks.len();
-        for s in &self.supports {
-            self.layout_marks.push(s.layout.checkpoint());
-        }
-        Mark {
-            stn: self.stn.checkpoint(),
-            trail: self.trail.len(),
-            layouts,
-        }
-    }
-
-    /// Undoes everything since `m` (which stays valid for another restore).
-    pub fn restore(&mut self, m: Mark) {
-        // What jobs are made of changes only with users, instances, aliases and `meets`.
-        if self.trail[m.trail.min(self.trail.len())..].iter().any(|u| {
-            matches!(
-                u,
-                Undo::UserAdded(_) | Undo::InstanceAdded | Undo::Alias(_) | Undo::Meets
-            )
-        }) {
-            self.shape += 1;
-        }
-        self.stn.restore(m.stn);
-        for (k, s) in self.supports.iter_mut().enumerate() {
-            if let Some(cp) = self.layout_marks.get(m.layouts + k) {
-                s.layout.restore(*cp);
+    /// Takes back one change of the network's own trail.
+    fn undo(&mut self, u: Undo) {
+        match u {
+            Undo::NodeAdded => {
+                self.nodes.pop();
+            }
+            Undo::Supported(n) => self.nodes[n as usize].supported = false,
+            Undo::Origin(n, o) => self.nodes[n as usize].origin = o,
+            Undo::Alias(n) => self.nodes[n as usize].alias = None,
+            Undo::UserAdded(i) => {
+                let inst = &mut self.instances[i as usize];
+                inst.users.pop();
+                inst.user_causes.pop();
+                // (The restore moved the shape on: a stamp no refresh has seen.)
+                inst.users_changed = self.shape;
+            }
+            Undo::InstanceAdded => {
+                self.instances.pop();
+            }
+            Undo::SpatialAdded(k) => {
+                self.supports[k as usize].fluents.pop();
+                self.supports[k as usize].fluent_causes.pop();
+            }
+            Undo::Flag(k) => self.flags[k as usize] = false,
+            Undo::Implied => self.implied -= 1,
+            Undo::Pair(u) => self.undo_pair(u),
+            Undo::Hints(k) => self.supports[k as usize].hints.clear(),
+            Undo::Meets => {
+                self.meets.pop();
             }
         }
-        while self.trail.len() > m.trail {
-            let Some(u) = self.trail.pop() else { break };
-            match u {
-                Undo::NodeAdded => {
-                    let id = self.nodes.len().saturating_sub(1) as NodeId;
-                    if let Some(Node {
-                        kind: NodeKind::Fluent(atom),
-                        ..
-                    }) = self.nodes.pop()
-                    {
-                        self.fluents.remove_newest(&atom, id);
-                    }
-                }
-                Undo::Supported(n) => self.nodes[n as usize].supported = false,
-                Undo::Origin(n, o) => self.nodes[n as usize].origin = o,
-                Undo::Alias(n) => self.nodes[n as usize].alias = None,
-                Undo::UserAdded(i) => {
-                    let inst = &mut self.instances[i as usize];
-                    inst.users.pop();
-                    inst.user_causes.pop();
-                    // (The restore moved the shape on: a stamp no refresh has seen.)
-                    inst.users_changed = self.shape;
-                }
-                Undo::InstanceAdded => {
-                    self.instances.pop();
-                }
-                Undo::SpatialAdded(k) => {
-                    self.supports[k as usize].fluents.pop();
-                    self.supports[k as usize].fluent_causes.pop();
-                }
-                Undo::Flag(k) => self.flags[k as usize] = false,
-                Undo::Implied => self.implied -= 1,
-                Undo::Pair(u) => self.undo_pair(u),
-                Undo::Hints(k) => self.supports[k as usize].hints.clear(),
-                Undo::Meets => {
-                    self.meets.pop();
-                }
-                Undo::Reason => self.reasons.pop(),
-            }
-        }
-    }
-
-    /// Drops the layout checkpoints taken by `mark` calls after `m` (when `m` is popped).
-    pub fn forget(&mut self, m: Mark) {
-        self.layout_marks.truncate(m.layouts);
     }
 
     /// Adds a node with a fresh interval (`end >= start`).
@@ -466,12 +413,12 @@ impl Network {
         self.trail.push(Undo::SpatialAdded(k as u32));
     }
 
-    /// How many changes the trail holds (what a [`Mark`] would keep).
+    /// How many changes the network's own trail holds (equal counts, nothing changed since).
     pub(super) fn trail_len(&self) -> usize {
         self.trail.len()
     }
 
-    /// Records a change to a pair set, for [`Network::restore`].
+    /// Records a change to a pair set, for [`Backtrack::restore`].
     pub(super) fn push_pair_undo(&mut self, u: PairUndo) {
         self.trail.push(Undo::Pair(u));
     }
@@ -634,13 +581,9 @@ impl Network {
         }
     }
 
-    /// A cause standing for `levels` (undone with the rest on restore).
+    /// A cause standing for `levels` (undone with the rest on [`Backtrack::restore`]).
     pub fn derive(&mut self, levels: &Levels) -> Cause {
-        let (c, made) = self.reasons.derive(levels);
-        if made {
-            self.trail.push(Undo::Reason);
-        }
-        c
+        self.reasons.derive(levels).0
     }
 
     /// Adds the levels of cause `c` to `out`.
@@ -677,6 +620,57 @@ impl Network {
     pub fn interval_bounds(&self, n: NodeId) -> ((i64, i64), (i64, i64)) {
         let node = &self.nodes[n as usize];
         (self.stn.bounds(node.start), self.stn.bounds(node.end))
+    }
+}
+
+/// The network saves and restores every part together: the temporal network, each support's
+/// layout, the fluent index, the reasons and its own trail (nodes, users, pairs, flags) all
+/// save at once, so their levels stay equal and one [`Level`] stands for all of them.
+impl Backtrack for Network {
+    fn save_state(&mut self) -> Level {
+        let level = self.trail.save_state();
+        let stn = self.stn.save_state();
+        debug_assert_eq!(stn, level, "the temporal network saved apart");
+        for s in &mut self.supports {
+            let l = s.layout.save_state();
+            debug_assert_eq!(l, level, "a layout saved apart");
+        }
+        self.fluents.save_state();
+        self.reasons.save_state();
+        level
+    }
+
+    fn num_saved(&self) -> usize {
+        self.trail.num_saved()
+    }
+
+    fn restore_last(&mut self) {
+        if let Some(n) = self.trail.num_saved().checked_sub(1) {
+            self.restore(Level::new(n));
+        }
+    }
+
+    fn restore(&mut self, level: Level) {
+        // What jobs are made of changes only with users, instances, aliases and `meets`.
+        if self.trail.since(level).iter().any(|u| {
+            matches!(
+                u,
+                Undo::UserAdded(_) | Undo::InstanceAdded | Undo::Alias(_) | Undo::Meets
+            )
+        }) {
+            self.shape += 1;
+        }
+        self.stn.restore(level);
+        for s in &mut self.supports {
+            s.layout.restore(level);
+        }
+        self.fluents.restore(level);
+        self.reasons.restore(level);
+        if let Some(to) = self.trail.drop_saves_from(level) {
+            while let Some(u) = self.trail.pop_above(to) {
+                self.undo(u);
+            }
+        }
     }
 }
 

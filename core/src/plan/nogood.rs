@@ -15,6 +15,7 @@
 
 use super::conflict::Resolver;
 use super::reason::Levels;
+use crate::backtrack::{Backtrack, Level};
 
 /// The most nogoods kept: past it the oldest go (each is a linear check at every decision).
 pub const CAPACITY: usize = 256;
@@ -46,9 +47,14 @@ pub struct Decision<'a> {
 }
 
 /// The nogoods learnt so far, and how often they cut a branch.
+///
+/// As a [`Backtrack`], its saved states are the search's choices: restoring to a level keeps
+/// only the nogoods anchored above it (learning is what outlives a backtrack).
 #[derive(Clone, Debug, Default)]
 pub struct Nogoods {
     list: Vec<Nogood>,
+    /// How many choices the stack holds (states saved).
+    depth: usize,
     /// How many were learnt.
     pub learnt: u64,
     /// How many branches they cut.
@@ -74,12 +80,6 @@ impl Nogoods {
         }
         self.list.push(Nogood { literals, anchor });
         self.learnt += 1;
-    }
-
-    /// The search went back to `depth` choices: drops the nogoods whose entities may now mean
-    /// something else.
-    pub fn forget_from(&mut self, depth: usize) {
-        self.list.retain(|g| g.anchor < depth);
     }
 
     /// Whether some nogood is made in full by the decisions of the path (`depth` of them,
@@ -109,6 +109,31 @@ impl Nogoods {
             }
         }
         false
+    }
+}
+
+impl Backtrack for Nogoods {
+    fn save_state(&mut self) -> Level {
+        self.depth += 1;
+        Level::new(self.depth - 1)
+    }
+
+    fn num_saved(&self) -> usize {
+        self.depth
+    }
+
+    fn restore_last(&mut self) {
+        if let Some(d) = self.depth.checked_sub(1) {
+            self.restore(Level::new(d));
+        }
+    }
+
+    /// Back to `level` choices: drops the nogoods whose entities may now mean something else
+    /// (every time, also when that many choices are left already).
+    fn restore(&mut self, level: Level) {
+        self.depth = self.depth.min(level.depth());
+        let depth = self.depth;
+        self.list.retain(|g| g.anchor < depth);
     }
 }
 
@@ -153,7 +178,9 @@ mod tests {
         let path = [at(&a, &[]), at(&b, &[])];
         assert!(!g.violated(path.len(), |i| on(&path, i), &mut Levels::default()));
         // Back above its anchor, it is gone.
-        g.forget_from(1);
+        g.save_state();
+        g.save_state();
+        g.restore(Level::new(1));
         let path = [at(&a, &[]), at(&b, &tried)];
         assert!(!g.violated(path.len(), |i| on(&path, i), &mut Levels::default()));
         assert_eq!((g.learnt, g.pruned), (1, 1));

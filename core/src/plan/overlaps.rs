@@ -870,7 +870,7 @@ impl Network {
         self.push_pair_undo(PairUndo::Added(r));
     }
 
-    /// Undoes one pair-set change (called by [`Network::restore`]).
+    /// Undoes one pair-set change (called when the network restores).
     pub(super) fn undo_pair(&mut self, u: PairUndo) {
         match u {
             PairUndo::Added(r) => {
@@ -917,6 +917,7 @@ fn unswap<T>(v: &mut Vec<T>, index: usize, item: T) {
 
 #[cfg(test)]
 mod tests {
+    use crate::backtrack::Backtrack;
     use proptest::prelude::*;
 
     use super::Order;
@@ -946,7 +947,7 @@ mod tests {
         let mut p = Planner::new(&prog).unwrap();
         p.net.refresh();
         assert_eq!(pairs(&p), vec![(0, 1), (0, 2), (1, 2)]);
-        let m = p.net.mark();
+        let m = p.net.save_state();
         p.net.precede(0, 2).unwrap();
         p.net.refresh();
         assert_eq!(pairs(&p), vec![(0, 1), (1, 2)]);
@@ -990,7 +991,7 @@ mod tests {
         assert!(pairs(&p).is_empty());
         assert!(p.net.is_quiet(0));
         // The open goal settled: it counts now, and pairs with the first.
-        let m = p.net.mark();
+        let m = p.net.save_state();
         p.net.set_supported(open);
         assert!(!p.net.is_quiet(0), "a user counts that did not");
         p.net.refresh();
@@ -1079,9 +1080,9 @@ mod tests {
         /// A restore and a new holding before the sets are refreshed, as the search tries a
         /// choice's next resolver (the node and its points take ids the undo freed).
         RestoreThenAdd(i64, i64, bool),
-        Mark,
-        /// A precedence posted and a mark taken before the sets are refreshed.
-        PrecedeThenMark(usize, usize),
+        Save,
+        /// A precedence posted and the state saved before the sets are refreshed.
+        PrecedeThenSave(usize, usize),
         Restore,
     }
 
@@ -1095,8 +1096,8 @@ mod tests {
                 .prop_map(|(lo, w, link)| Step::AddUser(lo, w, link)),
             2 => (0i64..300, 0i64..300, proptest::bool::ANY)
                 .prop_map(|(lo, w, link)| Step::RestoreThenAdd(lo, w, link)),
-            1 => Just(Step::Mark),
-            1 => (0usize..9, 0usize..9).prop_map(|(a, b)| Step::PrecedeThenMark(a, b)),
+            1 => Just(Step::Save),
+            1 => (0usize..9, 0usize..9).prop_map(|(a, b)| Step::PrecedeThenSave(a, b)),
             2 => Just(Step::Restore),
         ]
     }
@@ -1134,7 +1135,7 @@ mod tests {
                     p.net.nodes[u as usize].supported = false;
                 }
             }
-            let mut marks = Vec::new();
+            let mut saves = Vec::new();
             p.net.refresh();
             for s in steps {
                 // The users as they are now (some made by steps, some undone): indices wrap.
@@ -1142,7 +1143,7 @@ mod tests {
                 let n = users.len();
                 let s = match s {
                     Step::Precede(a, b) => Step::Precede(a % n, b % n),
-                    Step::PrecedeThenMark(a, b) => Step::PrecedeThenMark(a % n, b % n),
+                    Step::PrecedeThenSave(a, b) => Step::PrecedeThenSave(a % n, b % n),
                     Step::Window(a, lo, w) => Step::Window(a % n, lo, w),
                     Step::Link(k) => Step::Link(k % (n - 1)),
                     Step::Support(k) => Step::Support(k % n),
@@ -1165,9 +1166,8 @@ mod tests {
                 match s {
                     Step::AddUser(lo, w, link) => add(&mut p, lo, w, link),
                     Step::RestoreThenAdd(lo, w, link) => {
-                        if let Some(m) = marks.pop() {
+                        if let Some(m) = saves.pop() {
                             p.net.restore(m);
-                            p.net.forget(m);
                         }
                         add(&mut p, lo, w, link);
                     }
@@ -1183,21 +1183,20 @@ mod tests {
                         }
                     }
                     Step::Support(k) => p.net.set_supported(users[k]),
-                    Step::PrecedeThenMark(a, b) => {
+                    Step::PrecedeThenSave(a, b) => {
                         if a != b {
                             let _ = p.net.precede(users[a], users[b]);
                         }
-                        marks.push(p.net.mark());
+                        saves.push(p.net.save_state());
                     }
                     Step::Window(a, lo, w) => {
                         let start = p.net.nodes[users[a] as usize].start;
                         let _ = p.net.stn.bound(start, Range::new(lo, lo + w));
                     }
-                    Step::Mark => marks.push(p.net.mark()),
+                    Step::Save => saves.push(p.net.save_state()),
                     Step::Restore => {
-                        if let Some(m) = marks.pop() {
+                        if let Some(m) = saves.pop() {
                             p.net.restore(m);
-                            p.net.forget(m);
                         }
                     }
                 }

@@ -15,6 +15,7 @@
 //! untainted failure holds wherever its decisions are made again (`nogood.rs`). Taint goes
 //! with a set through unions and through the arena.
 
+use crate::backtrack::{Backtrack, Level};
 use crate::temporal::stn::Cause;
 
 /// Causes at or above this value name a set in the arena; below it, a decision level.
@@ -160,13 +161,15 @@ impl Levels {
     }
 }
 
-/// The arena of the derived causes (sets of levels), kept on the network's trail.
+/// The arena of the derived causes (sets of levels): only ever grown at the end, so a saved
+/// state is how many sets it held.
 #[derive(Clone, Debug, Default)]
 pub struct Reasons {
-    /// Per set: where its words start in `words`, and how many.
     /// Per set: where its words start, how many, and whether it is tainted.
     sets: Vec<(u32, u32, bool)>,
     words: Vec<u64>,
+    /// Per saved state: how many sets there were.
+    saved: Vec<usize>,
 }
 
 impl Reasons {
@@ -176,8 +179,8 @@ impl Reasons {
     }
 
     /// A cause standing for `levels`: the root for none, the decision for one, a new set of
-    /// the arena otherwise or when tainted (undone with [`Reasons::pop`]; returns whether one
-    /// was made).
+    /// the arena otherwise or when tainted (undone by [`Backtrack::restore`]; returns whether
+    /// one was made).
     pub fn derive(&mut self, levels: &Levels) -> (Cause, bool) {
         if !levels.tainted {
             if levels.is_empty() {
@@ -194,13 +197,6 @@ impl Reasons {
         (Cause(DERIVED | (self.sets.len() as u32 - 1)), true)
     }
 
-    /// Drops the newest set (the network's undo).
-    pub fn pop(&mut self) {
-        if let Some((start, _, _)) = self.sets.pop() {
-            self.words.truncate(start as usize);
-        }
-    }
-
     /// Adds the levels of cause `c` to `out`.
     pub fn add_to(&self, c: Cause, out: &mut Levels) {
         if c.0 < DERIVED {
@@ -211,6 +207,34 @@ impl Reasons {
             out.union_words(&self.words[start as usize..(start + len) as usize]);
             out.tainted |= tainted;
         }
+    }
+}
+
+impl Backtrack for Reasons {
+    fn save_state(&mut self) -> Level {
+        self.saved.push(self.sets.len());
+        Level::new(self.saved.len() - 1)
+    }
+
+    fn num_saved(&self) -> usize {
+        self.saved.len()
+    }
+
+    fn restore_last(&mut self) {
+        if let Some(n) = self.saved.len().checked_sub(1) {
+            self.restore(Level::new(n));
+        }
+    }
+
+    fn restore(&mut self, level: Level) {
+        let Some(&sets) = self.saved.get(level.depth()) else {
+            return;
+        };
+        self.saved.truncate(level.depth());
+        if let Some(&(start, _, _)) = self.sets.get(sets) {
+            self.words.truncate(start as usize);
+        }
+        self.sets.truncate(sets);
     }
 }
 

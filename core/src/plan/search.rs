@@ -9,15 +9,17 @@
 //! module's: repairs by size and rigidity, precedences by slack, unifications before
 //! expansions.
 //!
-//! Every resolver is applied to the one network and undone through its trail on backtrack.
+//! Every resolver is applied to the one network and undone through its trails on backtrack
+//! ([`crate::backtrack`]): each choice holds the [`Level`] it saved.
 //! The search is deterministic: the same program gives the same plan.
 
 use super::conflict::{Conflict, Resolver};
-use super::network::{InstanceId, Mark, NodeId, NodeKind};
+use super::network::{InstanceId, NodeId, NodeKind};
 use super::nogood::{Decision, Literal, Nogoods};
 use super::reason::{Levels, Reasons};
 use super::{adherence, causal, extract, feasibility, resource};
 use super::{Outcome, Planner, Progress, Report, Stats};
+use crate::backtrack::{Backtrack, Level};
 
 /// The reason of an infeasible answer when no dead end was met.
 const EXHAUSTED: &str = "no plan: every resolver of every conflict was tried";
@@ -42,7 +44,8 @@ struct Scratch {
 }
 
 struct Choice {
-    mark: Mark,
+    /// The network's state when the choice was made, for each resolver to start from.
+    level: Level,
     conflict: Conflict,
     resolvers: Vec<Resolver>,
     next: usize,
@@ -141,7 +144,8 @@ pub fn run(p: &mut Planner) -> Report {
             }
             Next::Pick(conflict) => {
                 let nodes = p.net.nodes.len();
-                let mark = p.net.mark();
+                let level = p.net.save_state();
+                nogoods.save_state();
                 let mut parts = spare.pop().unwrap_or_default();
                 parts.resolvers.clear();
                 parts.failed.clear();
@@ -151,7 +155,7 @@ pub fn run(p: &mut Planner) -> Report {
                     note(p, &conflict);
                 }
                 stack.push(Choice {
-                    mark,
+                    level,
                     conflict,
                     resolvers: parts.resolvers,
                     next: 0,
@@ -186,14 +190,13 @@ pub fn run(p: &mut Planner) -> Report {
                 };
                 while stack.len() > h as usize {
                     let Some(done) = stack.pop() else { break };
-                    p.net.forget(done.mark);
                     stats.backtracks += 1;
                     spare.push(Spare {
                         resolvers: done.resolvers,
                         failed: done.failed,
                     });
                 }
-                nogoods.forget_from(stack.len());
+                nogoods.restore(Level::new(stack.len()));
                 buf.why.remove(h);
                 if let Some(top) = stack.last_mut() {
                     top.failed.union_with(&buf.why);
@@ -209,7 +212,7 @@ pub fn run(p: &mut Planner) -> Report {
                     &nogoods,
                 );
             };
-            p.net.restore(top.mark);
+            p.net.rewind(top.level);
             if let (true, Some(size)) = (top.next == top.resolvers.len(), top.next_size) {
                 // An adherence decision offers its larger repairs only now.
                 let conflict = top.conflict.clone();
@@ -424,7 +427,7 @@ enum Next {
 }
 
 /// Applies implied resolvers (conflicts with exactly one resolver) until a real choice, a
-/// dead end, or a plan: they are propagation, not choices, and the current node's mark undoes
+/// dead end, or a plan: they are propagation, not choices, and the current node's saved level undoes
 /// them. Each is posted for the reasons its alternatives were impossible (`depth`: the levels
 /// so far).
 fn settle(p: &mut Planner, buf: &mut Scratch, stack: &[Choice]) -> Next {

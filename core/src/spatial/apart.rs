@@ -20,6 +20,7 @@
 
 use super::energy::Energy;
 use super::layout::{Layout, RectVars, Side};
+use crate::backtrack::Backtrack;
 use crate::budget::{Budget, Limit};
 
 /// The most pairs that may intersect for which [`can_be_apart`] searches (beyond: "yes").
@@ -96,7 +97,7 @@ fn search<'a>(
     if open > MAX_OPEN_PAIRS {
         return Ok(None);
     }
-    let cp = layout.checkpoint();
+    let cp = layout.save_state();
     let mut search = Search {
         energy: Energy::new(layout, rects),
         layout,
@@ -202,11 +203,11 @@ impl Search<'_> {
         let (a, b) = (rects[i], rects[j]);
         // Each side in turn, the sides tried before it excluded: the branches partition the
         // layouts, so none is searched twice.
-        let outer = self.layout.checkpoint();
+        let outer = self.layout.save_state();
         let mut result = Ok(Some(false));
         for side in Side::ALL {
             if self.layout.side_possible(a, side, b) {
-                let cp = self.layout.checkpoint();
+                let cp = self.layout.save_state();
                 self.path.push((i, side, j));
                 let found = match self.layout.separate(a, side, b) {
                     Ok(()) => self.step(),
@@ -295,7 +296,7 @@ mod tests {
             .flat_map(|i| (i + 1..rects.len()).map(move |j| (i, j)))
             .collect();
         (0..4usize.pow(pairs.len() as u32)).any(|code| {
-            let cp = layout.checkpoint();
+            let cp = layout.save_state();
             let mut c = code;
             let ok = pairs.iter().all(|&(i, j)| {
                 let side = Side::ALL[c % 4];
@@ -352,7 +353,7 @@ mod tests {
             proptest::prop_assert_eq!(can_be_apart(&mut l, &rects, &Budget::default()), Ok(expected));
             if let Ok(Apart::Found(path)) = keep_apart(&mut l, &rects, &Budget::default()) {
                 // The choice found is a certificate: with its sides no two intersect.
-                let cp = l.checkpoint();
+                let cp = l.save_state();
                 for &(i, side, j) in &path {
                     proptest::prop_assert!(l.separate(rects[i], side, rects[j]).is_ok());
                 }

@@ -6,13 +6,15 @@
 use super::apart::can_be_apart;
 use super::layout::{Layout, RectVars};
 use super::repair::Sighting;
+use crate::backtrack::Backtrack;
 use crate::budget::Budget;
 use crate::model::ConceptId;
 
 /// Keeps every sighting of `kept` (indices) where it was seen, each in a place of its concept,
 /// the instances that hold one of them kept apart; posts it and returns the place of every
 /// sighting (the moved ones keep [`Sighting::place`]). `None`, with nothing left posted, when
-/// no assignment can.
+/// no assignment can. On success the states its search saved stay saved: the caller takes it
+/// back by restoring a level it saved before (which drops them).
 ///
 /// Sightings with one place take it. The others are assigned in index order to the instances
 /// whose place for their concept is still free, lowest first, and to one instance only of
@@ -25,7 +27,7 @@ pub fn keep(
     budget: &Budget,
 ) -> Option<Vec<RectVars>> {
     let mut found = None;
-    let cp = layout.checkpoint();
+    let cp = layout.save_state();
     search(layout, sightings, kept, budget, &mut |_, places| {
         found = Some(places.to_vec());
         true
@@ -46,7 +48,7 @@ pub fn each_keep(
     budget: &Budget,
     visit: &mut dyn FnMut(&mut Layout, &[RectVars]) -> bool,
 ) {
-    let cp = layout.checkpoint();
+    let cp = layout.save_state();
     search(layout, sightings, kept, budget, visit);
     layout.restore(cp);
 }
@@ -118,7 +120,7 @@ impl Search<'_> {
                 break; // a lower empty instance was tried: this one is alike
             }
             let place = self.layout.places_of(s.concept)[k];
-            let cp = self.layout.checkpoint();
+            let cp = self.layout.save_state();
             if self.layout.equal(s.rect, place).is_ok() {
                 self.taken.push((s.group, s.concept, k));
                 self.places[i] = place;

@@ -12,10 +12,11 @@
 //! between every place of each side); on a support that does not hold it, neither the group
 //! nor its concepts have a place. Keeping the instances apart is the caller's.
 
+use crate::backtrack::{Backtrack, Level};
 use crate::model::{ConceptId, ObjectId, Program, RectBounds};
 use crate::temporal::allen::{Range, Relation, NEG_INF};
 use crate::temporal::post;
-use crate::temporal::sparse::{Checkpoint, SparseStn};
+use crate::temporal::sparse::SparseStn;
 use crate::temporal::stn::{Cause, Inconsistent, TimePoint};
 
 /// The four corner coordinates of a rectangle as points of the two axis networks.
@@ -71,9 +72,29 @@ impl Side {
     }
 }
 
-/// A checkpoint of both axis networks.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct LayoutCheckpoint(Checkpoint, Checkpoint);
+/// Both axis networks saved and restored together.
+impl Backtrack for Layout {
+    fn save_state(&mut self) -> Level {
+        let level = self.x.save_state();
+        let y = self.y.save_state();
+        debug_assert_eq!(level, y, "the axes are saved together");
+        level
+    }
+
+    fn num_saved(&self) -> usize {
+        self.x.num_saved()
+    }
+
+    fn restore_last(&mut self) {
+        self.x.restore_last();
+        self.y.restore_last();
+    }
+
+    fn restore(&mut self, level: Level) {
+        self.x.restore(level);
+        self.y.restore(level);
+    }
+}
 
 /// The spatial network of one bounded support.
 #[derive(Clone, Debug)]
@@ -369,17 +390,6 @@ impl Layout {
         }
     }
 
-    /// Where both networks are now.
-    pub fn checkpoint(&self) -> LayoutCheckpoint {
-        LayoutCheckpoint(self.x.checkpoint(), self.y.checkpoint())
-    }
-
-    /// Undoes everything since `cp`.
-    pub fn restore(&mut self, cp: LayoutCheckpoint) {
-        self.x.restore(cp.0);
-        self.y.restore(cp.1);
-    }
-
     /// Rigidity (`language.md`): the root mean square of `1 / (1 + ub − lb)` over the four corner
     /// coordinates of every place, the support's own included. 1 is rigid, near 0 flexible.
     pub fn rigidity(&self) -> f64 {
@@ -472,7 +482,7 @@ mod tests {
             layout.separation_slack(a, Side::Below, b) < 0,
             "same rows: cannot be below"
         );
-        let cp = layout.checkpoint();
+        let cp = layout.save_state();
         layout.separate(a, Side::Left, b).unwrap();
         assert!(!layout.may_intersect(a, b));
         layout.restore(cp);

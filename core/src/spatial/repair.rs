@@ -9,6 +9,7 @@
 use super::assign::keep;
 use super::covers::for_each_cover;
 use super::layout::{Layout, RectVars};
+use crate::backtrack::Backtrack;
 use crate::budget::{Budget, Limit};
 use crate::model::{ConceptId, ObjectId};
 
@@ -48,7 +49,7 @@ pub fn try_keep(
     moved: &[usize],
     budget: &Budget,
 ) -> Option<f64> {
-    let cp = layout.checkpoint();
+    let cp = layout.save_state();
     let kept: Vec<usize> = (0..sightings.len())
         .filter(|i| !moved.contains(i))
         .collect();
@@ -64,7 +65,7 @@ fn try_keep_only(
     kept: &[usize],
     budget: &Budget,
 ) -> Option<()> {
-    let cp = layout.checkpoint();
+    let cp = layout.save_state();
     let ok = keep(layout, sightings, kept, budget).map(drop);
     layout.restore(cp);
     ok

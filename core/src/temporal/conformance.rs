@@ -6,8 +6,9 @@ use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
 
 use super::allen::Range;
-use super::sparse::{self, SparseStn};
-use super::stn::{self, Cause, Inconsistent, Stn, TimePoint};
+use super::sparse::SparseStn;
+use super::stn::{Cause, Inconsistent, Stn, TimePoint};
+use crate::backtrack::Backtrack;
 
 /// How the harness makes an empty network: for `[0, horizon]`, with room for `points`.
 pub type Make<N> = fn(i64, usize) -> N;
@@ -19,20 +20,16 @@ const SPARSE: Make<SparseStn> = SparseStn::with_capacity;
 /// The sparse network as the planner makes it: with witness solutions.
 const WITNESSED: Make<SparseStn> = SparseStn::witnessed;
 
-/// What the harness asks of a network.
-pub trait UnderTest {
-    /// A position to come back to.
-    type Mark: PartialEq + std::fmt::Debug;
+/// What the harness asks of a network, beside saving and restoring its state.
+pub trait UnderTest: Backtrack {
     /// A new point.
     fn add_point(&mut self) -> TimePoint;
     /// Posts `t(v) − t(u) ≤ w`.
     fn add_edge(&mut self, u: TimePoint, v: TimePoint, w: i64) -> Result<(), Inconsistent>;
     /// Posts `t(y) − t(x) ∈ range`.
     fn constrain(&mut self, x: TimePoint, y: TimePoint, range: Range) -> Result<(), Inconsistent>;
-    /// Where it is now.
-    fn mark(&self) -> Self::Mark;
-    /// Back to `mark`.
-    fn undo(&mut self, mark: Self::Mark);
+    /// How many changes it holds (the same after a call that changed nothing).
+    fn changes(&self) -> usize;
     /// How many points.
     fn len(&self) -> usize;
     /// The tightest upper bound on `t(y) − t(x)`.
@@ -62,9 +59,8 @@ pub trait UnderTest {
 }
 
 macro_rules! under_test {
-    ($net:ty, $mark:ty $(, freeze = $freeze:ident)? $(, check = $check:ident)?) => {
+    ($net:ty $(, freeze = $freeze:ident)? $(, check = $check:ident)?) => {
         impl UnderTest for $net {
-            type Mark = $mark;
             $(
                 fn invariants_hold(&self) -> bool {
                     <$net>::$check(self)
@@ -90,11 +86,8 @@ macro_rules! under_test {
             ) -> Result<(), Inconsistent> {
                 <$net>::constrain(self, x, y, range)
             }
-            fn mark(&self) -> Self::Mark {
-                <$net>::checkpoint(self)
-            }
-            fn undo(&mut self, mark: Self::Mark) {
-                <$net>::restore(self, mark)
+            fn changes(&self) -> usize {
+                <$net>::changes(self)
             }
             fn len(&self) -> usize {
                 <$net>::len(self)
@@ -121,8 +114,8 @@ macro_rules! under_test {
     };
 }
 
-under_test!(Stn, stn::Checkpoint, freeze = freeze);
-under_test!(SparseStn, sparse::Checkpoint, check = witnesses_hold);
+under_test!(Stn, freeze = freeze);
+under_test!(SparseStn, check = witnesses_hold);
 
 /// The reference: Floyd–Warshall from scratch over every constraint posted so far (point 0
 /// the origin, every point in `[0, h]`); `None` when they are inconsistent.
@@ -166,9 +159,9 @@ pub enum Op {
     Edge(usize, usize, i64),
     /// A new point.
     AddPoint,
-    /// A mark.
+    /// The state saved.
     Checkpoint,
-    /// Back to the last mark.
+    /// Back to the last state saved.
     Restore,
 }
 
@@ -197,7 +190,7 @@ pub fn matches_floyd_warshall<N: UnderTest>(
     }
     let mut n = n0;
     let mut edges: Vec<(usize, usize, i64)> = Vec::new();
-    let mut saved: Vec<(N::Mark, usize, usize)> = Vec::new();
+    let mut saved: Vec<(crate::backtrack::Level, usize, usize)> = Vec::new();
     for op in script {
         match *op {
             Op::AddPoint => {
@@ -215,10 +208,10 @@ pub fn matches_floyd_warshall<N: UnderTest>(
                     edges = with;
                 }
             }
-            Op::Checkpoint => saved.push((stn.mark(), edges.len(), n)),
+            Op::Checkpoint => saved.push((stn.save_state(), edges.len(), n)),
             Op::Restore => {
                 if let Some((cp, len, points)) = saved.pop() {
-                    stn.undo(cp);
+                    stn.restore(cp);
                     edges.truncate(len);
                     n = points;
                 }
@@ -260,11 +253,11 @@ pub fn bounds_follow_constraints_and_undo_restores_them<N: UnderTest>(make: Make
     let a = stn.add_point();
     let b = stn.add_point();
     assert!(stn.bound(a, Range::new(10, 20)).is_ok());
-    let cp = stn.mark();
+    let cp = stn.save_state();
     assert!(stn.constrain(a, b, Range::new(5, 5)).is_ok());
     assert_eq!(stn.bounds(b), (15, 25));
     assert_eq!(stn.distance(a, b), 5);
-    stn.undo(cp);
+    stn.restore(cp);
     assert_eq!(stn.bounds(b), (0, 100));
     assert_eq!(stn.bounds(a), (10, 20));
 }
@@ -275,10 +268,10 @@ pub fn a_negative_cycle_is_refused_and_leaves_the_network_untouched<N: UnderTest
     let a = stn.add_point();
     let b = stn.add_point();
     assert!(stn.constrain(a, b, Range::at_least(10)).is_ok());
-    let before = stn.mark();
+    let before = stn.changes();
     let err = stn.constrain(b, a, Range::at_least(1)).err();
     assert_eq!(err.map(|e| e.from), Some(a));
-    assert_eq!(stn.mark(), before);
+    assert_eq!(stn.changes(), before);
     assert_eq!(stn.distance(b, a), -10);
 }
 
@@ -391,7 +384,7 @@ pub fn explanations_are_paths<N: UnderTest>(
     let mut mark = None;
     for (k, &(u, v, w, freeze)) in script.iter().enumerate() {
         if k == half {
-            mark = Some((net.mark(), posted.len(), frozen.clone()));
+            mark = Some((net.save_state(), posted.len(), frozen.clone()));
         }
         let (u, v) = (u % n, v % n);
         if u == v || frozen[u] || frozen[v] {
@@ -443,7 +436,7 @@ pub fn explanations_are_paths<N: UnderTest>(
     };
     check(&net, &frozen, posted.len())?;
     if let Some((cp, upto, was_frozen)) = mark {
-        net.undo(cp);
+        net.restore(cp);
         check(&net, &was_frozen, upto)?;
     }
     Ok(())

@@ -27,8 +27,8 @@
 //!
 //! Memory follows what is posted: a few words per point and per edge (and a row per landmark,
 //! of which there are a few dozen at most), never a matrix.
-//! [`SparseStn::restore`] pops the trail back to a [`Checkpoint`]: undo costs what the changes
-//! cost. The witnesses are not on the trail: taking constraints away leaves every solution
+//! Undo is the [`Backtrack`] of [`crate::backtrack`]: restoring a saved [`Level`] pops the
+//! trail back to it, so undo costs what the changes cost. The witnesses are not on the trail: taking constraints away leaves every solution
 //! one. Time points are dense `u32` ids; point 0 is
 //! the origin, and every point lies in `[0, horizon]`, so every distance fits an `i32`.
 
@@ -40,12 +40,9 @@ use super::allen::{Range, INF, NEG_INF};
 use super::landmarks::{Landmarks, Side, FAR};
 use super::moves::{Apart, Lane, Moves, Tick};
 use super::stn::{Cause, Inconsistent, TimePoint, MAX_HORIZON};
+use crate::backtrack::{Backtrack, Level, Trail};
 
 mod probe;
-
-/// A position in the trail to come back to with [`SparseStn::restore`].
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
-pub struct Checkpoint(usize);
 
 /// No edge (end of an adjacency list).
 const NONE: u32 = u32::MAX;
@@ -221,6 +218,31 @@ struct Posted {
     next: u32,
 }
 
+/// Saving and restoring every change: points, edges, bounds and the landmarks' reach (the
+/// witnesses are not restored: taking constraints away leaves every solution one).
+impl Backtrack for SparseStn {
+    fn save_state(&mut self) -> Level {
+        self.trail.save_state()
+    }
+
+    fn num_saved(&self) -> usize {
+        self.trail.num_saved()
+    }
+
+    fn restore_last(&mut self) {
+        if let Some(n) = self.num_saved().checked_sub(1) {
+            self.restore(Level::new(n));
+        }
+    }
+
+    /// One undo back to `level`, however many saves it drops (the moves advance once).
+    fn restore(&mut self, level: Level) {
+        if let Some(to) = self.trail.drop_saves_from(level) {
+            self.undo_to(to);
+        }
+    }
+}
+
 /// A simple temporal network with incremental bounds propagation and trail-based undo.
 #[derive(Clone, Debug)]
 pub struct SparseStn {
@@ -232,7 +254,7 @@ pub struct SparseStn {
     out_head: Vec<u32>,
     in_head: Vec<u32>,
     edges: Vec<Edge>,
-    trail: Vec<Entry>,
+    trail: Trail<Entry>,
     /// Propagation queue and membership, reused.
     queue: VecDeque<u32>,
     queued: Vec<bool>,
@@ -340,7 +362,7 @@ impl SparseStn {
             out_head: Vec::with_capacity(points),
             in_head: Vec::with_capacity(points),
             edges: Vec::with_capacity(2 * points),
-            trail: Vec::new(),
+            trail: Trail::default(),
             queue: VecDeque::new(),
             queued: Vec::with_capacity(points),
             search: RefCell::new(Search::default()),
@@ -436,16 +458,17 @@ impl SparseStn {
         p
     }
 
-    /// Where the trail is now.
-    pub fn checkpoint(&self) -> Checkpoint {
-        Checkpoint(self.trail.len())
+    /// How many changes the trail holds: equal before and after a call that left the network
+    /// as it was.
+    pub fn changes(&self) -> usize {
+        self.trail.len()
     }
 
-    /// Undoes every change since `cp`, points added included.
-    pub fn restore(&mut self, cp: Checkpoint) {
+    /// Undoes every change after the first `to` on the trail, points added included: a
+    /// restore, or a change of its own taken back when it failed half-way.
+    fn undo_to(&mut self, to: usize) {
         self.moves.advance();
-        while self.trail.len() > cp.0 {
-            let Some(e) = self.trail.pop() else { break };
+        while let Some(e) = self.trail.pop_above(to) {
             match e {
                 Entry::Lower(p, old) => {
                     self.lb[p as usize] = old;
@@ -615,7 +638,7 @@ impl SparseStn {
                 bound: range.hi,
             });
         }
-        let cp = self.checkpoint();
+        let at = self.trail.len();
         let posted = (|| {
             if range.hi != INF {
                 self.add_edge(x, y, range.hi)?;
@@ -626,7 +649,7 @@ impl SparseStn {
             Ok(())
         })();
         if posted.is_err() {
-            self.restore(cp);
+            self.undo_to(at);
         }
         posted
     }
@@ -658,7 +681,7 @@ impl SparseStn {
             return Err(refuse);
         }
         let w = w as i32;
-        let cp = self.checkpoint();
+        let at = self.trail.len();
         self.moves.advance();
         self.posted.push(Posted {
             to: v.0,
@@ -697,7 +720,7 @@ impl SparseStn {
                 if u != TimePoint::ORIGIN && v != TimePoint::ORIGIN {
                     self.reach_landmarks(u.0, v.0, w);
                 }
-                self.repair_witnesses(cp.0, v.0);
+                self.repair_witnesses(at, v.0);
                 self.scatter_in -= 1;
                 if self.scatter_in == 0 {
                     self.scatter_in = RESCATTER;
@@ -706,7 +729,7 @@ impl SparseStn {
             }
             Ok(())
         } else {
-            self.restore(cp);
+            self.undo_to(at);
             Err(refuse)
         }
     }
@@ -720,7 +743,7 @@ impl SparseStn {
         let end = self.trail.len();
         self.queue.clear();
         for t in from..end {
-            let p = match self.trail[t] {
+            let p = match self.trail.events()[t] {
                 Entry::Lower(p, _) | Entry::Upper(p, _) => p,
                 _ => continue,
             };
@@ -1307,7 +1330,7 @@ mod tests {
                 stn.add_point();
             }
             let mut edges: Vec<(usize, usize, i64)> = Vec::new();
-            let mut saved: Vec<(Checkpoint, usize)> = Vec::new();
+            let mut saved: Vec<(Level, usize)> = Vec::new();
             for op in &script {
                 let tick = stn.now();
                 let before: Vec<Vec<i64>> = (0..stn.len())
@@ -1324,7 +1347,7 @@ mod tests {
                             edges.push((u, v, w));
                         }
                     }
-                    Op::Checkpoint => saved.push((stn.checkpoint(), edges.len())),
+                    Op::Checkpoint => saved.push((stn.save_state(), edges.len())),
                     Op::Restore => {
                         if let Some((cp, len)) = saved.pop() {
                             stn.restore(cp);
@@ -1363,12 +1386,12 @@ mod tests {
         }
     }
     #[test]
-    fn undo_removes_points_and_edges_added_since_the_checkpoint() {
+    fn restore_removes_points_and_edges_added_since_the_save() {
         let mut stn = SparseStn::with_capacity(100, 4);
         let a = stn.add_point();
         let b = stn.add_point();
         stn.constrain(a, b, Range::exact(0)).unwrap();
-        let cp = stn.checkpoint();
+        let cp = stn.save_state();
         let more: Vec<_> = (0..20).map(|_| stn.add_point()).collect();
         stn.constrain(a, more[19], Range::new(1, 5)).unwrap();
         stn.constrain(more[19], b, Range::new(-3, 50)).unwrap();
@@ -1388,9 +1411,9 @@ mod tests {
         let c = stn.add_point();
         stn.constrain(a, b, Range::new(1, 10)).unwrap();
         stn.constrain(b, c, Range::new(1, 10)).unwrap();
-        let before = stn.checkpoint();
+        let before = stn.changes();
         assert!(stn.constrain(c, a, Range::new(-1, 100)).is_err());
-        assert_eq!(stn.checkpoint(), before, "nothing left behind");
+        assert_eq!(stn.changes(), before, "nothing left behind");
         assert!(stn.constrain(c, a, Range::new(-20, 100)).is_ok());
         assert_eq!(stn.distance(a, c), 20);
         assert_eq!(stn.distance(c, a), -2);

@@ -9,8 +9,9 @@
 //!   columns `v` reaches more cheaply (the standard incremental all-pairs update), writing each
 //!   changed cell's old value to a trail.
 //!
-//! [`Stn::restore`] pops the trail back to a [`Checkpoint`]: undo costs what the changes cost,
-//! never a copy of the network. A cell is saved at most once between two checkpoints (each cell
+//! Undo is the [`Backtrack`] of [`crate::backtrack`]: restoring a saved [`Level`] pops the
+//! trail back to it, so undo costs what the changes cost,
+//! never a copy of the network. A cell is saved at most once between two saves (each cell
 //! carries the epoch in which it was last saved), so a node that tightens one distance many
 //! times trails it once. Points that an edge makes equal (an operator's `meets`) are merged:
 //! the newer stops being updated and the older stands for it ([`Stn::freeze`]). Time points
@@ -18,6 +19,7 @@
 //! every point lies in `[0, horizon]`, so every distance is finite and fits an `i32`.
 
 use super::allen::{Range, INF, NEG_INF};
+use crate::backtrack::{Backtrack, Level, Trail};
 
 /// A time point of a network: a dense index, 0 being the origin.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -54,10 +56,6 @@ struct Posted {
 /// No edge (end of an out-list).
 const NO_EDGE: u32 = u32::MAX;
 
-/// A position in the trail to come back to with [`Stn::restore`].
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
-pub struct Checkpoint(usize);
-
 /// A constraint that would make the network inconsistent; the network is left unchanged.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
 #[error("inconsistent: {to:?} − {from:?} ≤ {bound} closes a negative cycle")]
@@ -93,6 +91,32 @@ const POINT_ADDED: u32 = u32::MAX;
 const POINT_FROZEN: u32 = u32::MAX - 1;
 const EDGE_POSTED: u32 = u32::MAX - 2;
 
+/// Saving and restoring every change: cells, points, edges and frozen points. Both start a new
+/// epoch, so a cell changed after them is saved again.
+impl Backtrack for Stn {
+    fn save_state(&mut self) -> Level {
+        self.epoch.set(self.epoch.get().wrapping_add(1));
+        self.trail.save_state()
+    }
+
+    fn num_saved(&self) -> usize {
+        self.trail.num_saved()
+    }
+
+    fn restore_last(&mut self) {
+        if let Some(n) = self.num_saved().checked_sub(1) {
+            self.restore(Level::new(n));
+        }
+    }
+
+    /// One undo back to `level`, however many saves it drops.
+    fn restore(&mut self, level: Level) {
+        if let Some(to) = self.trail.drop_saves_from(level) {
+            self.undo_to(to);
+        }
+    }
+}
+
 /// A simple temporal network with incremental all-pairs propagation and trail-based undo.
 #[derive(Clone, Debug)]
 pub struct Stn {
@@ -103,9 +127,9 @@ pub struct Stn {
     d: Vec<i32>,
     /// Per cell: the epoch in which its old value was last saved to the trail.
     stamps: Vec<u32>,
-    /// Bumped at every checkpoint and restore.
+    /// Bumped at every save and restore.
     epoch: std::cell::Cell<u32>,
-    trail: Vec<Entry>,
+    trail: Trail<Entry>,
     /// Points no longer kept up to date (see [`Stn::freeze`]).
     frozen: Vec<bool>,
     rows: Vec<u32>,
@@ -153,7 +177,7 @@ impl Stn {
             d,
             stamps: vec![0; cap * cap],
             epoch: std::cell::Cell::new(1),
-            trail: Vec::new(),
+            trail: Trail::default(),
             frozen: vec![false; cap],
             rows: Vec::new(),
             cols: Vec::new(),
@@ -288,7 +312,7 @@ impl Stn {
         }
         // Trail entries name cells by their index in the matrix: re-index them too.
         let old = self.cap;
-        for e in &mut self.trail {
+        for e in self.trail.events_mut() {
             if e.cell < EDGE_POSTED {
                 let (i, j) = (e.cell as usize / old, e.cell as usize % old);
                 e.cell = (i * cap + j) as u32;
@@ -307,16 +331,15 @@ impl Stn {
         self.cap = cap;
     }
 
-    /// Where the trail is now.
-    pub fn checkpoint(&self) -> Checkpoint {
-        self.epoch.set(self.epoch.get().wrapping_add(1));
-        Checkpoint(self.trail.len())
+    /// How many changes the trail holds: equal before and after a call that left the network
+    /// as it was.
+    pub fn changes(&self) -> usize {
+        self.trail.len()
     }
 
-    /// Undoes every change since `cp`, points added included.
-    pub fn restore(&mut self, cp: Checkpoint) {
-        while self.trail.len() > cp.0 {
-            let Some(e) = self.trail.pop() else { break };
+    /// Undoes every change after the first `to` on the trail, points added included.
+    fn undo_to(&mut self, to: usize) {
+        while let Some(e) = self.trail.pop_above(to) {
             if e.cell == POINT_ADDED {
                 self.n -= 1;
             } else if e.cell == POINT_FROZEN {
@@ -334,7 +357,7 @@ impl Stn {
 
     /// Stops keeping `p`'s row and column up to date, to save the work: `same_as` stands for
     /// it from now on, in queries, in constraints and in every shortest path. Only for a point
-    /// made equal to `same_as`; undone by [`Stn::restore`] like any change. Points that an edge
+    /// made equal to `same_as`; undone by a restore like any change. Points that an edge
     /// makes equal are merged so by [`Stn::add_edge`] itself: calling this for them again does
     /// nothing.
     pub fn freeze(&mut self, p: TimePoint, same_as: TimePoint) {
@@ -590,7 +613,7 @@ mod tests {
         let alias = stn.add_point();
         stn.constrain(a, alias, Range::exact(0)).unwrap();
         stn.constrain(alias, b, Range::new(3, 9)).unwrap();
-        let cp = stn.checkpoint();
+        let cp = stn.save_state();
         stn.freeze(alias, a);
         stn.constrain(a, b, Range::new(5, 6)).unwrap();
         assert_eq!(stn.distance(a, b), 6);
@@ -611,7 +634,7 @@ mod tests {
         let a = stn.add_point();
         let b = stn.add_point();
         let c = stn.add_point();
-        let cp = stn.checkpoint();
+        let cp = stn.save_state();
         stn.constrain(a, b, Range::exact(0)).unwrap();
         assert_eq!(
             stn.live(b.0),
@@ -645,7 +668,7 @@ mod tests {
         let a = stn.add_point();
         let b = stn.add_point();
         stn.constrain(a, b, Range::exact(0)).unwrap();
-        let cp = stn.checkpoint();
+        let cp = stn.save_state();
         stn.freeze(b, a);
         let more: Vec<_> = (0..20).map(|_| stn.add_point()).collect();
         stn.constrain(a, more[19], Range::new(1, 5)).unwrap();

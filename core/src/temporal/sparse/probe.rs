@@ -141,6 +141,7 @@ impl Resumed {
 #[cfg(test)]
 mod tests {
     use super::Probe;
+    use crate::backtrack::Backtrack;
     use crate::temporal::allen::Range;
     use crate::temporal::sparse::SparseStn;
     use crate::temporal::stn::TimePoint;
@@ -192,7 +193,7 @@ mod tests {
         let before = probe.made_for;
         // The same points and edges, another bound: the earliest solution the costs are
         // reduced by is not the one they were made with.
-        let cp = stn.checkpoint();
+        let cp = stn.save_state();
         stn.bound(b, Range::new(0, 500)).unwrap();
         stn.restore(cp);
         stn.bound(b, Range::new(100, 500)).unwrap();
@@ -204,7 +205,7 @@ mod tests {
         let mut stn = SparseStn::witnessed(1000, 8);
         let p: Vec<TimePoint> = (0..3).map(|_| stn.add_point()).collect();
         stn.constrain(p[0], p[1], Range::at_least(10)).unwrap();
-        let cp = stn.checkpoint();
+        let cp = stn.save_state();
         stn.constrain(p[2], p[0], Range::at_least(10)).unwrap();
         assert!(probe.shows_within(&stn, p[1], p[2], -20));
         stn.restore(cp);
