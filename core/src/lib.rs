@@ -50,6 +50,7 @@ pub mod backtrack;
 pub mod budget;
 pub mod check;
 pub mod explain;
+pub mod id;
 pub use spatula_lang as lang;
 pub use spatula_lang::model;
 pub mod plan;

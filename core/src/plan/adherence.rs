@@ -13,7 +13,7 @@
 //! found).
 
 use super::conflict::Resolver;
-use super::network::{NodeKind, Origin, SpatialFluent};
+use super::network::{NodeKind, Origin, SpatialFluent, SupportId};
 use super::{Planner, SupportInfo};
 use crate::backtrack::Backtrack;
 use crate::model::GroundAtom;
@@ -25,14 +25,14 @@ use crate::temporal::allen::Range;
 use crate::temporal::stn::Inconsistent;
 
 /// The first bounded support whose adherence is not decided yet.
-pub fn undecided(p: &Planner) -> Option<usize> {
-    (0..p.supports.len()).find(|&k| !p.net.flags[k])
+pub fn undecided(p: &Planner) -> Option<SupportId> {
+    p.supports.keys().find(|&k| !p.net.adherence_decided[k])
 }
 
 /// The repairs of support `k` that re-place exactly `size` objects, in heuristic order;
 /// those whose final layout cannot keep everything apart are left out (no plan could follow
 /// them: everything on the support at the end is there at once).
-pub fn resolvers(p: &mut Planner, k: usize, size: usize, out: &mut Vec<Resolver>) {
+pub fn resolvers(p: &mut Planner, k: SupportId, size: usize, out: &mut Vec<Resolver>) {
     let (program, budget) = (p.program, &p.budget);
     let info = &p.supports[k];
     let layout = &mut p.net.supports[k].layout;
@@ -237,19 +237,19 @@ fn each_arrangement(
 }
 
 /// The largest repair support `k` can need.
-pub fn max_size(p: &Planner, k: usize) -> usize {
+pub fn max_size(p: &Planner, k: SupportId) -> usize {
     p.supports[k].sightings.iter().filter(|s| s.movable).count()
 }
 
 /// The smallest repair support `k` can have.
-pub fn min_size(p: &Planner, k: usize) -> usize {
+pub fn min_size(p: &Planner, k: SupportId) -> usize {
     p.supports[k].forced.len()
 }
 
 /// Applies a repair of support `k`.
 pub fn apply(
     p: &mut Planner,
-    k: usize,
+    k: SupportId,
     moved: &[usize],
     sides: &[(RectVars, Side, RectVars)],
     places: &[RectVars],
@@ -275,7 +275,7 @@ pub fn apply(
         let place = places.get(i).copied().unwrap_or(s.place);
         if !moved.contains(&i) {
             p.net.supports[k].layout.equal(s.rect, place)?;
-            let end = p.net.nodes[obs as usize].end;
+            let end = p.net.nodes[obs].end;
             p.net.stn.bound(end, Range::exact(h))?;
             continue;
         }
@@ -284,7 +284,7 @@ pub fn apply(
             predicate: on,
             args: vec![s.object, support],
         };
-        let label = format!("{}_replaced", p.net.nodes[obs as usize].label);
+        let label = format!("{}_replaced", p.net.nodes[obs].label);
         let goal = p.net.add_node(
             NodeKind::Fluent(atom),
             label,
@@ -292,11 +292,8 @@ pub fn apply(
             None,
             false,
         );
-        let (gs, ge) = (
-            p.net.nodes[goal as usize].start,
-            p.net.nodes[goal as usize].end,
-        );
-        let oe = p.net.nodes[obs as usize].end;
+        let (gs, ge) = (p.net.nodes[goal].start, p.net.nodes[goal].end);
+        let oe = p.net.nodes[obs].end;
         p.net.stn.constrain(oe, gs, Range::POSITIVE)?;
         p.net.stn.bound(ge, Range::exact(h))?;
         p.net.add_spatial(
@@ -308,7 +305,7 @@ pub fn apply(
             },
         );
     }
-    p.net.set_flag(k);
+    p.net.set_adherence_decided(k);
     p.net.set_hints(k, sides);
     Ok(())
 }
@@ -318,7 +315,7 @@ mod tests {
     use super::*;
     use crate::plan::fixtures::{exp1, exp5};
 
-    fn names(p: &Planner, k: usize, r: &Resolver) -> Vec<String> {
+    fn names(p: &Planner, k: SupportId, r: &Resolver) -> Vec<String> {
         match r {
             Resolver::Repair { moved, .. } => moved
                 .iter()
@@ -336,18 +333,18 @@ mod tests {
     fn experiment_1_must_re_place_both_utensils() {
         let program = exp1();
         let mut p = Planner::new(&program).unwrap();
-        assert_eq!(undecided(&p), Some(0));
+        assert_eq!(undecided(&p), Some(SupportId::new(0)));
         assert_eq!(
-            min_size(&p, 0),
+            min_size(&p, SupportId::new(0)),
             2,
             "each utensil alone breaks the knowledge"
         );
         let mut out = Vec::new();
-        resolvers(&mut p, 0, 1, &mut out);
+        resolvers(&mut p, SupportId::new(0), 1, &mut out);
         assert!(out.is_empty(), "no single object repairs experiment 1");
-        resolvers(&mut p, 0, 2, &mut out);
+        resolvers(&mut p, SupportId::new(0), 2, &mut out);
         assert_eq!(out.len(), 1);
-        assert_eq!(names(&p, 0, &out[0]), ["fork1", "knife1"]);
+        assert_eq!(names(&p, SupportId::new(0), &out[0]), ["fork1", "knife1"]);
     }
 
     #[test]
@@ -357,7 +354,6 @@ mod tests {
         let table2 = p
             .net
             .supports
-            .iter()
             .position(|s| program.objects[s.support.ix()].name == "table2")
             .unwrap();
         let mut out = Vec::new();
@@ -376,7 +372,6 @@ mod tests {
         let k = p
             .net
             .supports
-            .iter()
             .position(|s| program.objects[s.support.ix()].name == "table2")
             .unwrap();
         let before = p.net.nodes.len();
@@ -392,10 +387,7 @@ mod tests {
         assert!(!goal.supported);
         // The fork stays: its observation lasts to the horizon.
         let fork = p.supports[k].nodes[1 - knife];
-        assert_eq!(
-            p.net.stn.lower(p.net.nodes[fork as usize].end),
-            program.horizon
-        );
-        assert!(p.net.flags[k], "the decision is taken");
+        assert_eq!(p.net.stn.lower(p.net.nodes[fork].end), program.horizon);
+        assert!(p.net.adherence_decided[k], "the decision is taken");
     }
 }

@@ -28,14 +28,13 @@ use crate::temporal::{post, post_unary};
 pub fn open_goals<'a>(p: &'a Planner<'_>) -> impl Iterator<Item = NodeId> + 'a {
     p.net
         .nodes
-        .iter()
         .enumerate()
         .filter(|(_, n)| !n.supported && n.alias.is_none())
-        .map(|(i, _)| i as NodeId)
+        .map(|(i, _)| i)
 }
 
 fn atom_of<'a>(p: &'a Planner<'_>, n: NodeId) -> Option<&'a GroundAtom> {
-    match &p.net.nodes[n as usize].kind {
+    match &p.net.nodes[n].kind {
         NodeKind::Fluent(a) => Some(a),
         NodeKind::Action { .. } => None,
     }
@@ -108,18 +107,17 @@ pub fn each_resolver(p: &Planner, goal: NodeId, g: &mut Grounding, f: &mut dyn F
         p.net.fluents_of(atom).eq(p
             .net
             .nodes
-            .iter()
             .enumerate()
             .filter(|(_, n)| matches!(&n.kind, NodeKind::Fluent(a) if a == atom))
-            .map(|(i, _)| i as NodeId)),
+            .map(|(i, _)| i)),
         "the index of fluents by atom is a scan of the nodes"
     );
     for i in p.net.fluents_of(atom) {
-        if i != goal && p.net.nodes[i as usize].alias.is_none() && p.net.may_be_equal(goal, i) {
+        if i != goal && p.net.nodes[i].alias.is_none() && p.net.may_be_equal(goal, i) {
             f(Found::Unify { with: i });
         }
     }
-    let node = &p.net.nodes[goal as usize];
+    let node = &p.net.nodes[goal];
     let bounded_place = p
         .program
         .spatial_args(atom)
@@ -287,7 +285,7 @@ pub fn explain(
     };
     // Other decisions may bring the goal a fluent: true along this path only.
     why.taint();
-    p.net.add_cause(p.net.nodes[goal as usize].cause, why);
+    p.net.add_cause(p.net.nodes[goal].cause, why);
     let predicate = atom.predicate.ix();
     let mut depth = 0;
     for (level, c) in above {
@@ -315,7 +313,7 @@ pub fn explain(
     }
     let mut found = true;
     for i in p.net.fluents_of(atom).filter(|&i| i != goal) {
-        let n = &p.net.nodes[i as usize];
+        let n = &p.net.nodes[i];
         if n.alias.is_some() {
             p.net.add_cause(n.alias_cause, why);
         } else if !p.net.may_be_equal(goal, i) {
@@ -410,17 +408,17 @@ fn moves_fixed(p: &Planner, op: OperatorId, args: &[ObjectId]) -> bool {
 /// `place(cup1, table1)` may put the cup down in transit and, later, in its place.
 fn on_regression_chain(p: &Planner, goal: NodeId, op: OperatorId, args: &[ObjectId]) -> bool {
     let in_transit = transit::target(p, goal).is_some();
-    let mut cur = p.net.nodes[goal as usize].parent;
+    let mut cur = p.net.nodes[goal].parent;
     while let Some(action) = cur {
-        let node = &p.net.nodes[action as usize];
+        let node = &p.net.nodes[action];
         if let NodeKind::Action { op: o, args: a } = &node.kind {
-            let served = node.parent.map(|f| p.net.nodes[f as usize].origin);
+            let served = node.parent.map(|f| p.net.nodes[f].origin);
             if *o == op && a == args && (!in_transit || served == Some(Origin::Transit)) {
                 return true;
             }
         }
         // The action's parent is the fluent it serves; that fluent's parent is the next action.
-        cur = node.parent.and_then(|f| p.net.nodes[f as usize].parent);
+        cur = node.parent.and_then(|f| p.net.nodes[f].parent);
     }
     false
 }
@@ -491,10 +489,7 @@ pub fn expand(
             // The goal takes the effect's usage, but for what it already declares.
             for u in &uses {
                 let inst = p.net.instance(program, u.resource, &u.args);
-                let declared = p.net.instances[inst as usize]
-                    .users
-                    .iter()
-                    .any(|(n, _)| *n == goal);
+                let declared = p.net.instances[inst].users.iter().any(|(n, _)| *n == goal);
                 if !declared {
                     p.net.add_user(inst, goal, u.amount);
                 }
@@ -524,8 +519,7 @@ pub fn expand(
         Part::Requires(k) => requires[k],
         Part::Achieves(k) => achieves[k],
     };
-    let interval =
-        |p: &Planner, n: NodeId| (p.net.nodes[n as usize].start, p.net.nodes[n as usize].end);
+    let interval = |p: &Planner, n: NodeId| (p.net.nodes[n].start, p.net.nodes[n].end);
     for (a, rel, b) in &def.relations {
         let (na, nb) = (node(*a), node(*b));
         let (ia, ib) = (interval(p, na), interval(p, nb));
@@ -559,13 +553,13 @@ mod tests {
 
     /// The node labelled `label`.
     fn node(p: &Planner, label: &str) -> NodeId {
-        p.net.nodes.iter().position(|n| n.label == label).unwrap() as NodeId
+        p.net.nodes.position(|n| n.label == label).unwrap()
     }
 
     /// The open goal labelled `label`.
     fn open(p: &Planner, label: &str) -> NodeId {
         open_goals(p)
-            .find(|&g| p.net.nodes[g as usize].label == label)
+            .find(|&g| p.net.nodes[g].label == label)
             .unwrap()
     }
 
@@ -626,7 +620,15 @@ mod tests {
     fn an_observed_placement_is_only_unified_never_invented() {
         let program = exp1();
         let mut p = Planner::new(&program).unwrap();
-        adherence::apply(&mut p, 0, &[0, 1], &[], &[], &[]).unwrap();
+        adherence::apply(
+            &mut p,
+            crate::plan::network::SupportId::new(0),
+            &[0, 1],
+            &[],
+            &[],
+            &[],
+        )
+        .unwrap();
         // The fork's new place is reached by a place, which needs a pick of the fork…
         let fork_goal = node(&p, "fork_replaced");
         expand_first(&mut p, fork_goal);

@@ -18,15 +18,16 @@
 //! `v` is the only user `u` meets and `u` the only one that meets `v`. Unified fluents stand
 //! for the fluent they were unified with. `O(n + links)` per instance.
 
-use super::network::{Instance, Network, NodeId};
+use super::network::{Instance, InstanceId, Network, NodeId};
 use super::reason::Levels;
+use crate::id::{Id, IdVec};
 
 /// The chains of one instance's users: for each user (by local index) the first and last
 /// user of its chain. Keeps its buffers from call to call.
 #[derive(Clone, Debug, Default)]
 pub struct Chains {
     /// Per network node: its local index among the users being linked, or `NONE`.
-    local: Vec<u32>,
+    local: IdVec<NodeId, u32>,
     /// The user that follows each (local index), or `NONE`.
     next: Vec<u32>,
     /// How many users each follows.
@@ -44,7 +45,7 @@ pub struct Chains {
     /// The users of one job, for [`Chains::explain_job`].
     members: Vec<NodeId>,
     /// The instance and [`Network::shape`] they were built for by [`Chains::build_for`].
-    built: Option<(usize, u64)>,
+    built: Option<(InstanceId, u64)>,
     /// The links of the build before (`next` as it was), to tell whether a build changed them.
     before: Vec<u32>,
     /// The [`Network::shape`] of the last build that gave other links than the one before it
@@ -61,7 +62,7 @@ pub struct UserIndex {
     /// `start[n]..start[n + 1]` into `at`, per node `n`.
     start: Vec<u32>,
     /// `(instance, local index)`.
-    at: Vec<(u32, u32)>,
+    at: Vec<(InstanceId, u32)>,
     /// Where each node's list is being filled.
     fill: Vec<u32>,
 }
@@ -72,37 +73,38 @@ impl UserIndex {
         self.start.clear();
         self.start.resize(nodes + 1, 0);
         let users = || {
-            net.instances.iter().enumerate().flat_map(|(i, inst)| {
+            net.instances.enumerate().flat_map(|(i, inst)| {
                 inst.users
                     .iter()
                     .enumerate()
-                    .filter(|(_, &(u, _))| net.nodes[u as usize].alias.is_none())
-                    .map(move |(k, &(u, _))| (u, i as u32, k as u32))
+                    .filter(|(_, &(u, _))| net.nodes[u].alias.is_none())
+                    .map(move |(k, &(u, _))| (u, i, k as u32))
             })
         };
         for (u, _, _) in users() {
-            self.start[u as usize + 1] += 1;
+            self.start[u.index() + 1] += 1;
         }
         for n in 0..nodes {
             self.start[n + 1] += self.start[n];
         }
         self.at.clear();
-        self.at.resize(self.start[nodes] as usize, (0, 0));
+        self.at
+            .resize(self.start[nodes] as usize, (InstanceId::new(0), 0));
         self.fill.clear();
         self.fill.extend_from_slice(&self.start[..nodes]);
         for (u, i, k) in users() {
-            self.at[self.fill[u as usize] as usize] = (i, k);
-            self.fill[u as usize] += 1;
+            self.at[self.fill[u.index()] as usize] = (i, k);
+            self.fill[u.index()] += 1;
         }
     }
 
     /// Whether `(i, k)` is node `n`'s last use of instance `i`.
-    fn last_use(&self, n: NodeId, i: u32, k: u32) -> bool {
+    fn last_use(&self, n: NodeId, i: InstanceId, k: u32) -> bool {
         !self.of(n).iter().any(|&(j, m)| j == i && m > k)
     }
 
-    fn of(&self, n: NodeId) -> &[(u32, u32)] {
-        let (lo, hi) = (self.start[n as usize], self.start[n as usize + 1]);
+    fn of(&self, n: NodeId) -> &[(InstanceId, u32)] {
+        let (lo, hi) = (self.start[n.index()], self.start[n.index() + 1]);
         &self.at[lo as usize..hi as usize]
     }
 }
@@ -110,7 +112,7 @@ impl UserIndex {
 impl Chains {
     /// Links the users of instance `i` into chains, as the network is now, unless they are
     /// linked for it already (the network's jobs unchanged since).
-    pub fn build_for(&mut self, net: &Network, i: usize) {
+    pub fn build_for(&mut self, net: &Network, i: InstanceId) {
         let now = Some((i, net.shape()));
         if self.built != now {
             self.build(net, &net.instances[i]);
@@ -120,7 +122,7 @@ impl Chains {
 
     /// Whether these are the jobs of instance `i` as the network is now (built by
     /// [`Chains::build_for`] since they last changed).
-    pub fn is_built_for(&self, net: &Network, i: usize) -> bool {
+    pub fn is_built_for(&self, net: &Network, i: InstanceId) -> bool {
         self.built == Some((i, net.shape()))
     }
 
@@ -132,17 +134,17 @@ impl Chains {
             self.local.resize(net.nodes.len(), NONE);
         }
         for (k, &(u, _)) in users.iter().enumerate() {
-            if net.nodes[u as usize].alias.is_none() {
-                self.local[u as usize] = k as u32;
+            if net.nodes[u].alias.is_none() {
+                self.local[u] = k as u32;
             }
         }
         for &(a, b, _) in net.meets() {
             let (a, b) = (net.root(a), net.root(b));
-            let (ka, kb) = (self.local[a as usize], self.local[b as usize]);
+            let (ka, kb) = (self.local[a], self.local[b]);
             self.link(users, ka, kb);
         }
         for &(u, _) in users {
-            self.local[u as usize] = NONE;
+            self.local[u] = NONE;
         }
         self.finish(users);
         self.note_links(net.shape());
@@ -151,8 +153,8 @@ impl Chains {
     /// Links the users of every instance of `net` into chains, `all[i]` for instance `i`, in
     /// one pass over the `meets` (each found by its two users, through `index`) instead of
     /// one per instance.
-    pub fn build_all(net: &Network, all: &mut Vec<Chains>, index: &mut UserIndex) {
-        all.resize_with(net.instances.len(), Default::default);
+    pub fn build_all(net: &Network, all: &mut IdVec<InstanceId, Chains>, index: &mut UserIndex) {
+        all.resize(net.instances.len(), Chains::default());
         index.fill(net);
         for (chains, inst) in all.iter_mut().zip(&net.instances) {
             chains.begin(inst.users.len());
@@ -164,12 +166,12 @@ impl Chains {
                     // A node used twice by one instance is linked by its last use, as
                     // `build` links it.
                     if i == j && index.last_use(a, i, ka) && index.last_use(b, j, kb) {
-                        all[i as usize].link(&net.instances[i as usize].users, ka, kb);
+                        all[i].link(&net.instances[i].users, ka, kb);
                     }
                 }
             }
         }
-        for (i, (chains, inst)) in all.iter_mut().zip(&net.instances).enumerate() {
+        for (i, (chains, inst)) in net.instances.keys().zip(all.iter_mut().zip(&net.instances)) {
             chains.finish(&inst.users);
             chains.note_links(net.shape());
             chains.built = Some((i, net.shape()));
@@ -346,7 +348,9 @@ impl Chains {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::id::IdVec;
     use crate::plan::fixtures::{exp1, holdings};
+    use crate::plan::network::InstanceId;
     use crate::plan::network::NodeKind;
     use crate::plan::{search, Planner};
 
@@ -364,7 +368,7 @@ mod tests {
             .unwrap();
         let mut chains = Chains::default();
         chains.build(&p.net, arm);
-        let op = |n: NodeId| match &p.net.nodes[n as usize].kind {
+        let op = |n: NodeId| match &p.net.nodes[n].kind {
             NodeKind::Action { op, args } => {
                 Some((program.operators[op.ix()].name.clone(), args[0]))
             }
@@ -380,7 +384,7 @@ mod tests {
                 );
             }
             assert!(chains.job(k) < chains.jobs());
-            if p.net.nodes[u as usize].alias.is_some() {
+            if p.net.nodes[u].alias.is_some() {
                 continue;
             }
             let (first, last) = chains.ends(k);
@@ -402,11 +406,11 @@ mod tests {
         let mut p = Planner::new(&program).unwrap();
         let report = search::run(&mut p);
         assert!(matches!(report.outcome, crate::plan::Outcome::Plan(_)));
-        let (mut all, mut index) = (Vec::new(), UserIndex::default());
+        let (mut all, mut index) = (IdVec::new(), UserIndex::default());
         Chains::build_all(&p.net, &mut all, &mut index);
         assert_eq!(all.len(), p.net.instances.len());
         let mut linked = 0;
-        for (i, inst) in p.net.instances.iter().enumerate() {
+        for (i, inst) in p.net.instances.enumerate() {
             let mut one = Chains::default();
             one.build(&p.net, inst);
             assert_eq!(all[i].jobs(), one.jobs(), "instance {i}");
@@ -428,20 +432,24 @@ mod tests {
         let Ok(mut p) = Planner::new(&prog) else {
             panic!("the holdings fit");
         };
-        let users: Vec<NodeId> = p.net.instances[0].users.iter().map(|u| u.0).collect();
-        p.net.add_user(0, users[1], 1);
+        let users: Vec<NodeId> = p.net.instances[InstanceId::new(0)]
+            .users
+            .iter()
+            .map(|u| u.0)
+            .collect();
+        p.net.add_user(InstanceId::new(0), users[1], 1);
         for (a, b) in [(0, 1), (1, 2)] {
             p.net.note_meets(users[a], users[b]);
         }
-        let (mut all, mut index) = (Vec::new(), UserIndex::default());
+        let (mut all, mut index) = (IdVec::new(), UserIndex::default());
         Chains::build_all(&p.net, &mut all, &mut index);
         let mut one = Chains::default();
-        one.build(&p.net, &p.net.instances[0]);
-        let n = p.net.instances[0].users.len();
+        one.build(&p.net, &p.net.instances[InstanceId::new(0)]);
+        let n = p.net.instances[InstanceId::new(0)].users.len();
         assert_eq!(n, 4);
         for k in 0..n {
-            assert_eq!(all[0].ends(k), one.ends(k), "user {k}");
-            assert_eq!(all[0].job(k), one.job(k), "user {k}");
+            assert_eq!(all[InstanceId::new(0)].ends(k), one.ends(k), "user {k}");
+            assert_eq!(all[InstanceId::new(0)].job(k), one.job(k), "user {k}");
         }
         assert_eq!(
             one.ends(0),

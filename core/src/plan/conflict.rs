@@ -1,6 +1,6 @@
 //! The decision variables of the search (the paper's conflicts) and their values (resolvers).
 
-use super::network::{InstanceId, NodeId};
+use super::network::{InstanceId, NodeId, SupportId};
 use crate::model::{ObjectId, OperatorId};
 use crate::spatial::layout::{RectVars, Side};
 
@@ -11,12 +11,12 @@ pub enum Conflict {
     /// to re-place so that its layout adheres to the knowledge.
     Adherence {
         /// The support's index.
-        support: usize,
+        support: SupportId,
     },
     /// Two spatial fluents on one support that may overlap in time and in space.
     Spatial {
         /// The support's index.
-        support: usize,
+        support: SupportId,
         /// One fluent.
         a: NodeId,
         /// The other.
@@ -42,7 +42,7 @@ pub enum Resolver {
     /// Re-place these sightings (indices into the support's sightings); keep the others.
     Repair {
         /// The support's index.
-        support: usize,
+        support: SupportId,
         /// Sightings to re-place.
         moved: Vec<usize>,
         /// Sides that keep the final places apart, found when the repair was checked
@@ -64,7 +64,7 @@ pub enum Resolver {
     /// Keep rectangle `a` on `side` of rectangle `b` on support `support`.
     Separate {
         /// The support's index.
-        support: usize,
+        support: SupportId,
         /// One rectangle.
         a: RectVars,
         /// Which side.

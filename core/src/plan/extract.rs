@@ -3,6 +3,7 @@
 
 use super::network::{NodeId, NodeKind, Origin};
 use super::Planner;
+use crate::id::IdVec;
 use crate::spatial::layout::{CornerBounds, Layout, RectVars, Side};
 use crate::spatial::placement::place_most_centred;
 
@@ -148,21 +149,21 @@ pub fn extract(p: &mut Planner) -> Plan {
     let name = |o: &crate::model::ObjectId| program.objects[o.ix()].name.clone();
     // Corner bounds before any placement is fixed, then placements: final fluents first (goals,
     // re-placements, objects that stay), each fixed before the next is chosen.
-    let mut rects: Vec<Option<CornerBounds>> = vec![None; p.net.nodes.len()];
-    let mut placements: Vec<Option<[i64; 4]>> = vec![None; p.net.nodes.len()];
+    let mut rects: IdVec<NodeId, Option<CornerBounds>> = IdVec::from_elem(None, p.net.nodes.len());
+    let mut placements: IdVec<NodeId, Option<[i64; 4]>> = IdVec::from_elem(None, p.net.nodes.len());
     let mut finals = Vec::new();
     let mut instances = Vec::new();
-    for k in 0..p.net.supports.len() {
+    for k in p.net.supports.keys() {
         let support = p.net.supports[k].support;
         let fluents = p.net.supports[k].fluents.clone();
         for f in &fluents {
-            rects[f.node as usize] = Some(p.net.supports[k].layout.bounds(f.rect));
+            rects[f.node] = Some(p.net.supports[k].layout.bounds(f.rect));
         }
         let replaced = |o| {
             fluents.iter().any(|g| {
                 g.object == o
                     && matches!(
-                        p.net.nodes[g.node as usize].origin,
+                        p.net.nodes[g.node].origin,
                         Origin::Replacement | Origin::Goal
                     )
             })
@@ -171,7 +172,7 @@ pub fn extract(p: &mut Planner) -> Plan {
             .iter()
             .enumerate()
             .map(|(i, f)| {
-                let node = &p.net.nodes[f.node as usize];
+                let node = &p.net.nodes[f.node];
                 let is_final = node.alias.is_none()
                     && match node.origin {
                         Origin::Goal | Origin::Replacement => true,
@@ -187,7 +188,7 @@ pub fn extract(p: &mut Planner) -> Plan {
         let mut placed_finals: Vec<RectVars> = Vec::new();
         for (not_final, i) in order {
             let f = fluents[i];
-            let transit = p.net.nodes[f.node as usize].origin == Origin::Transit;
+            let transit = p.net.nodes[f.node].origin == Origin::Transit;
             let layout = &mut p.net.supports[k].layout;
             if transit {
                 keep_off(layout, f.rect, &placed_finals);
@@ -199,9 +200,9 @@ pub fn extract(p: &mut Planner) -> Plan {
                 let b = layout.bounds(f.rect);
                 [b[0].0, b[1].0, b[2].0, b[3].0]
             });
-            placements[f.node as usize] = Some(rect);
+            placements[f.node] = Some(rect);
             if !not_final {
-                let origin = p.net.nodes[f.node as usize].origin;
+                let origin = p.net.nodes[f.node].origin;
                 let concept = program.objects[f.object.ix()].concept;
                 let group = program.concept_of(f.object).group.map(|g| {
                     // The instance whose place it is: the one fixed where it now is.
@@ -244,7 +245,7 @@ pub fn extract(p: &mut Planner) -> Plan {
     for s in &p.net.supports {
         for f in &s.fluents {
             let object = name(&f.object);
-            let observed = p.net.nodes[f.node as usize].origin == Origin::Observed;
+            let observed = p.net.nodes[f.node].origin == Origin::Observed;
             if !observed || finals.iter().any(|pl| pl.object == object) {
                 continue;
             }
@@ -289,8 +290,7 @@ pub fn extract(p: &mut Planner) -> Plan {
     };
     let mut actions = Vec::new();
     let mut fluents = Vec::new();
-    for (i, node) in p.net.nodes.iter().enumerate() {
-        let n = i as NodeId;
+    for (n, node) in p.net.nodes.enumerate() {
         if node.alias.is_some() {
             continue;
         }
@@ -308,8 +308,8 @@ pub fn extract(p: &mut Planner) -> Plan {
                 uses: uses_of(n),
                 at,
                 puts: node.parent.and_then(|g| {
-                    let rect = placements[g as usize]?;
-                    let NodeKind::Fluent(atom) = &p.net.nodes[g as usize].kind else {
+                    let rect = placements[g]?;
+                    let NodeKind::Fluent(atom) = &p.net.nodes[g].kind else {
                         return None;
                     };
                     let (object, support) = program.spatial_args(atom)?;
@@ -323,7 +323,7 @@ pub fn extract(p: &mut Planner) -> Plan {
             NodeKind::Fluent(atom) => {
                 let label = match (node.origin, node.parent) {
                     (Origin::Precondition | Origin::Transit | Origin::Effect, Some(a)) => {
-                        format!("{}#{}.{}", p.net.nodes[a as usize].label, a, node.label)
+                        format!("{}#{}.{}", p.net.nodes[a].label, a, node.label)
                     }
                     _ => node.label.clone(),
                 };
@@ -336,8 +336,8 @@ pub fn extract(p: &mut Planner) -> Plan {
                     start,
                     end,
                     uses: uses_of(n),
-                    rect: rects[i],
-                    placement: placements[i],
+                    rect: rects[n],
+                    placement: placements[n],
                     at,
                 })
             }

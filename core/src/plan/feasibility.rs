@@ -7,7 +7,7 @@
 //! the paper: an object waits for its place to be cleared before it is set down there.
 
 use super::conflict::Resolver;
-use super::network::{Network, NodeId, SpatialFluent};
+use super::network::{Network, NodeId, SpatialFluent, SupportId};
 use super::reason::Levels;
 use crate::spatial::layout::Side;
 
@@ -17,9 +17,9 @@ use crate::spatial::layout::Side;
 pub fn for_each_conflict(
     net: &Network,
     order: &mut Vec<(u32, u32)>,
-    f: &mut dyn FnMut(usize, &SpatialFluent, &SpatialFluent) -> bool,
+    f: &mut dyn FnMut(SupportId, &SpatialFluent, &SpatialFluent) -> bool,
 ) {
-    for (k, s) in net.supports.iter().enumerate() {
+    for (k, s) in net.supports.enumerate() {
         order.clear();
         order.extend_from_slice(s.pairs.pairs());
         order.sort_unstable();
@@ -32,7 +32,7 @@ pub fn for_each_conflict(
 }
 
 /// How many resolvers the pair has, and the most room one of them leaves in time.
-pub fn score(net: &Network, k: usize, a: &SpatialFluent, b: &SpatialFluent) -> (usize, i64) {
+pub fn score(net: &Network, k: SupportId, a: &SpatialFluent, b: &SpatialFluent) -> (usize, i64) {
     let layout = &net.supports[k].layout;
     let times = [
         net.precedence_slack(a.node, b.node),
@@ -51,7 +51,7 @@ pub fn score(net: &Network, k: usize, a: &SpatialFluent, b: &SpatialFluent) -> (
 /// for every time order and side that cannot hold, why not. (In any plan two objects on one
 /// support that are there at once are kept apart on some side.) `false` when a reason is not
 /// found.
-pub fn explain(net: &Network, k: usize, a: NodeId, b: NodeId, why: &mut Levels) -> bool {
+pub fn explain(net: &Network, k: SupportId, a: NodeId, b: NodeId, why: &mut Levels) -> bool {
     let support = &net.supports[k];
     let find = |n: NodeId| support.fluents.iter().position(|f| f.node == n);
     let (Some(ia), Some(ib)) = (find(a), find(b)) else {
@@ -82,7 +82,7 @@ pub fn explain(net: &Network, k: usize, a: NodeId, b: NodeId, why: &mut Levels) 
 
 /// The resolvers of a conflicting pair: time orders, then sides, each most slack first (the
 /// side the repair's packing chose before the others).
-pub fn resolvers(net: &Network, k: usize, a: NodeId, b: NodeId, out: &mut Vec<Resolver>) {
+pub fn resolvers(net: &Network, k: SupportId, a: NodeId, b: NodeId, out: &mut Vec<Resolver>) {
     let find = |n: NodeId| {
         net.supports[k]
             .fluents
@@ -125,16 +125,17 @@ pub fn resolvers(net: &Network, k: usize, a: NodeId, b: NodeId, out: &mut Vec<Re
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::plan::network::SupportId;
     use crate::plan::{adherence, fixtures::exp1, Planner};
 
     #[test]
     fn the_cup_and_the_utensils_it_must_wait_for_conflict_and_time_comes_first() {
         let program = exp1();
         let mut p = Planner::new(&program).unwrap();
-        adherence::apply(&mut p, 0, &[0, 1], &[], &[], &[]).unwrap();
+        adherence::apply(&mut p, SupportId::new(0), &[0, 1], &[], &[], &[]).unwrap();
         // Once an action achieves the cup's placement goal (an open goal does not count yet:
         // it may be unified away).
-        let cup_goal = p.net.nodes.iter().position(|n| n.label == "cup").unwrap() as NodeId;
+        let cup_goal = p.net.nodes.position(|n| n.label == "cup").unwrap();
         p.net.set_supported(cup_goal);
         let mut pairs = Vec::new();
         p.net.refresh();
@@ -142,7 +143,7 @@ mod tests {
             pairs.push((k, a.node, b.node));
             true
         });
-        let fork_obs = p.net.nodes.iter().position(|n| n.label == "fork").unwrap() as NodeId;
+        let fork_obs = p.net.nodes.position(|n| n.label == "fork").unwrap();
         assert!(
             pairs
                 .iter()
@@ -150,7 +151,7 @@ mod tests {
             "the cup's place may meet the observed fork: {pairs:?}"
         );
         let mut out = Vec::new();
-        resolvers(&p.net, 0, fork_obs, cup_goal, &mut out);
+        resolvers(&p.net, SupportId::new(0), fork_obs, cup_goal, &mut out);
         assert!(
             matches!(out[0], Resolver::Precede { before, after } if before == fork_obs && after == cup_goal),
             "first: the fork leaves before the cup arrives ({:?})",
@@ -164,9 +165,9 @@ mod tests {
         );
         let (count, _) = score(
             &p.net,
-            0,
-            &p.net.supports[0].fluents[0].clone(),
-            &p.net.supports[0].fluents[2].clone(),
+            SupportId::new(0),
+            &p.net.supports[SupportId::new(0)].fluents[0].clone(),
+            &p.net.supports[SupportId::new(0)].fluents[2].clone(),
         );
         assert!(count >= 1);
     }
@@ -175,9 +176,8 @@ mod tests {
     fn two_objects_kept_apart_by_the_knowledge_do_not_conflict() {
         let program = exp1();
         let mut p = Planner::new(&program).unwrap();
-        adherence::apply(&mut p, 0, &[0, 1], &[], &[], &[]).unwrap();
-        let goal =
-            |label: &str| p.net.nodes.iter().position(|n| n.label == label).unwrap() as NodeId;
+        adherence::apply(&mut p, SupportId::new(0), &[0, 1], &[], &[], &[]).unwrap();
+        let goal = |label: &str| p.net.nodes.position(|n| n.label == label).unwrap();
         let (fork_goal, cup_goal) = (goal("fork_replaced"), goal("cup"));
         let mut found = false;
         p.net.refresh();

@@ -84,14 +84,14 @@ mod tests {
     #[test]
     fn nodes_come_back_oldest_first_and_go_newest_first() {
         let mut ix = FluentIndex::default();
-        ix.add(&on(1, 2), 0);
-        ix.add(&on(3, 2), 1);
+        ix.add(&on(1, 2), NodeId::new(0));
+        ix.add(&on(3, 2), NodeId::new(1));
         let level = ix.save_state();
-        ix.add(&on(1, 2), 2);
-        assert_eq!(ix.candidates(&on(1, 2)), &[0, 2]);
+        ix.add(&on(1, 2), NodeId::new(2));
+        assert_eq!(ix.candidates(&on(1, 2)), &[NodeId::new(0), NodeId::new(2)]);
         ix.restore(level);
-        assert_eq!(ix.candidates(&on(1, 2)), &[0]);
-        assert_eq!(ix.candidates(&on(3, 2)), &[1]);
+        assert_eq!(ix.candidates(&on(1, 2)), &[NodeId::new(0)]);
+        assert_eq!(ix.candidates(&on(3, 2)), &[NodeId::new(1)]);
         assert!(ix.candidates(&on(2, 1)).is_empty());
     }
 }

@@ -212,6 +212,7 @@ mod tests {
     use super::*;
     use crate::plan::chains::Chains;
     use crate::plan::fixtures::{holdings, program};
+    use crate::plan::network::InstanceId;
     use crate::plan::Planner;
     use crate::temporal::allen::Range;
 
@@ -223,20 +224,21 @@ mod tests {
         let Ok(mut p) = Planner::new(&prog) else {
             panic!("the holdings fit");
         };
-        let users: Vec<_> = p.net.instances[0].users.iter().map(|u| u.0).collect();
+        let users: Vec<_> = p.net.instances[InstanceId::new(0)]
+            .users
+            .iter()
+            .map(|u| u.0)
+            .collect();
         for (a, b) in [(0, 1), (3, 4)] {
-            let (end, start) = (
-                p.net.nodes[users[a] as usize].end,
-                p.net.nodes[users[b] as usize].start,
-            );
+            let (end, start) = (p.net.nodes[users[a]].end, p.net.nodes[users[b]].start);
             assert!(p.net.stn.constrain(end, start, Range::exact(0)).is_ok());
             p.net.note_meets(users[a], users[b]);
         }
         p.net.refresh();
         let mut chains = Chains::default();
-        chains.build(&p.net, &p.net.instances[0]);
+        chains.build(&p.net, &p.net.instances[InstanceId::new(0)]);
         assert_eq!(chains.jobs(), 4);
-        let pairs = p.net.instances[0].pairs.pairs().to_vec();
+        let pairs = p.net.instances[InstanceId::new(0)].pairs.pairs().to_vec();
         let mut jobs: Vec<_> = pairs
             .iter()
             .map(|&(a, b)| {
@@ -249,7 +251,7 @@ mod tests {
         assert_eq!(jobs.len(), pairs.len(), "one pair per pair of jobs");
         assert_eq!(pairs.len(), 6, "every two of the four jobs may overlap");
         let mut jp = JobPairs::default();
-        jp.survey(&p.net.job_orders(0, &chains));
+        jp.survey(&p.net.job_orders(InstanceId::new(0), &chains));
         assert_eq!(jp.scores().len(), pairs.len());
         for s in jp.scores() {
             let (a, b) = (s.pair.0 as usize, s.pair.1 as usize);
@@ -263,10 +265,10 @@ mod tests {
         let exact = jp.scores().to_vec();
         for _ in 0..2 {
             p.net.refresh();
-            let Some(own) = p.net.jobs(0) else {
+            let Some(own) = p.net.jobs(InstanceId::new(0)) else {
                 panic!("the jobs are current after a refresh");
             };
-            let on = p.net.job_orders(0, own);
+            let on = p.net.job_orders(InstanceId::new(0), own);
             jp.begin(&on);
             for (k, s) in exact.iter().enumerate() {
                 let (least, known) = jp.room_bound(k);

@@ -57,6 +57,7 @@ use crate::backtrack::Backtrack;
 use std::time::{Duration, Instant};
 
 use crate::budget::{Budget, Interrupt, Limit};
+use crate::id::IdVec;
 use crate::model::ObjectId;
 use crate::model::{LabelConstraint, LabelRef, Program, Usage};
 use crate::scene::{build_layout, every_scene, has_goal, satisfied, scenes};
@@ -68,7 +69,7 @@ use crate::temporal::allen::Range;
 use crate::temporal::stn::Inconsistent;
 use crate::temporal::{post, post_unary};
 pub use extract::Plan;
-use network::{Network, NodeId, NodeKind, Origin, SpatialFluent, SupportNet};
+use network::{Network, NodeId, NodeKind, Origin, SpatialFluent, SupportId, SupportNet};
 
 /// How to plan.
 #[derive(Clone, Debug, Default)]
@@ -216,8 +217,8 @@ pub struct Planner<'p> {
     pub program: &'p Program,
     /// The common network.
     pub net: Network,
-    /// Per bounded support (same index as `net.supports`).
-    pub supports: Vec<SupportInfo>,
+    /// Per bounded support (the same ids as `net.supports`).
+    pub supports: IdVec<SupportId, SupportInfo>,
     /// When the run must stop (enumerations that may take long look at it too).
     pub budget: Budget<'p>,
     /// What the operators tell: which preconditions each ends, which predicates a goal's
@@ -437,11 +438,10 @@ impl<'p> Planner<'p> {
             });
             sightings_all.push((scene, sightings));
         }
-        let n_supports = nets.len();
         let mut planner = Planner {
             program,
-            net: Network::new(program, nets, n_supports),
-            supports: Vec::new(),
+            net: Network::new(program, nets),
+            supports: IdVec::new(),
             budget,
             domain,
             transit,
@@ -491,7 +491,7 @@ impl<'p> Planner<'p> {
                 continue;
             }
             // A goal holds at the end of the plan.
-            let end = planner.net.nodes[n as usize].end;
+            let end = planner.net.nodes[n].end;
             planner.net.stn.bound(end, Range::exact(h)).map_err(|_| {
                 Inconsistent(format!("goal `{}` cannot hold until the horizon", g.label))
             })?;
@@ -503,8 +503,7 @@ impl<'p> Planner<'p> {
                 LabelRef::Fluent(i) => label_nodes[*i],
                 LabelRef::Goal(i) => label_nodes[program.fluents.len() + *i],
             };
-            let iv =
-                |n: NodeId, net: &Network| (net.nodes[n as usize].start, net.nodes[n as usize].end);
+            let iv = |n: NodeId, net: &Network| (net.nodes[n].start, net.nodes[n].end);
             let ok = match c {
                 LabelConstraint::Relation(a, rel, b) => {
                     let (a, b) = (iv(node(a), &planner.net), iv(node(b), &planner.net));
@@ -522,7 +521,8 @@ impl<'p> Planner<'p> {
             }
         }
         // Spatial fluents and adherence facts per support.
-        for (k, (scene, sightings)) in sightings_all.into_iter().enumerate() {
+        for (scene, sightings) in sightings_all {
+            let k = planner.supports.next_key();
             let mut info = SupportInfo {
                 sightings: Vec::new(),
                 nodes: Vec::new(),
@@ -596,10 +596,7 @@ impl<'p> Planner<'p> {
             None,
             supported,
         );
-        let (s, e) = (
-            self.net.nodes[n as usize].start,
-            self.net.nodes[n as usize].end,
-        );
+        let (s, e) = (self.net.nodes[n].start, self.net.nodes[n].end);
         self.net.stn.bound(s, f.start)?;
         self.net.stn.bound(e, f.end)?;
         self.add_uses(n, &f.uses);
@@ -609,7 +606,7 @@ impl<'p> Planner<'p> {
     /// Refutes, before any search, a support where two of the final places cannot be kept
     /// apart even with every movable object re-placed (keeping an object only adds
     /// constraints). A pair at a time: cheap for any number of objects.
-    fn final_layout_exists(&mut self, k: usize, info: &SupportInfo) -> Result<(), SetupError> {
+    fn final_layout_exists(&mut self, k: SupportId, info: &SupportInfo) -> Result<(), SetupError> {
         if self.program.on.is_none() {
             return Ok(());
         }

@@ -10,6 +10,7 @@ use super::fluent_index::FluentIndex;
 use super::overlaps::{InstanceJobs, PairSet, PairUndo};
 use super::reason::{Levels, Reasons};
 use crate::backtrack::{Backtrack, Level, Trail};
+use crate::id::{typed_id, IdVec};
 use crate::model::{GroundAtom, ObjectId, OperatorId, Program, ResourceId};
 use crate::spatial::layout::{Layout, RectVars, Side};
 use crate::temporal::allen::Range;
@@ -17,8 +18,16 @@ use crate::temporal::moves::{Apart, Tick};
 use crate::temporal::sparse::SparseStn;
 use crate::temporal::stn::{Cause, Inconsistent, TimePoint};
 
-/// A node of the network: a fluent or an action, by index.
-pub type NodeId = u32;
+typed_id!(
+    /// A node of the network: a fluent or an action (its place in [`Network::nodes`]).
+    pub struct NodeId;
+);
+
+typed_id!(
+    /// A bounded support of the network (its place in [`Network::supports`]; not the object,
+    /// which is [`SupportNet::support`]).
+    pub struct SupportId;
+);
 
 /// Where a fluent comes from (the JSON plan's `origin`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -107,8 +116,11 @@ pub struct Node {
 /// ([`SparseStn::apart`], [`SparseStn::apart_after_newest`]).
 pub(super) type AskApart = fn(&SparseStn, TimePoint, TimePoint, i64) -> Option<Apart>;
 
-/// A dense id for a ground resource instance (`arm`, `located(cup1)`).
-pub type InstanceId = u32;
+typed_id!(
+    /// A ground resource instance (`arm`, `located(cup1)`; its place in
+    /// [`Network::instances`]).
+    pub struct InstanceId;
+);
 
 /// A resource instance and the nodes using it.
 #[derive(Clone, Debug)]
@@ -184,11 +196,11 @@ enum Undo {
     Alias(NodeId),
     UserAdded(InstanceId),
     InstanceAdded,
-    SpatialAdded(u32),
-    Flag(u32),
+    SpatialAdded(SupportId),
+    AdherenceDecided(SupportId),
     Implied,
     Pair(PairUndo),
-    Hints(u32),
+    Hints(SupportId),
     Meets,
 }
 
@@ -198,13 +210,13 @@ pub struct Network {
     /// Time.
     pub stn: SparseStn,
     /// Fluents and actions.
-    pub nodes: Vec<Node>,
+    pub nodes: IdVec<NodeId, Node>,
     /// Resource instances.
-    pub instances: Vec<Instance>,
+    pub instances: IdVec<InstanceId, Instance>,
     /// Bounded supports.
-    pub supports: Vec<SupportNet>,
-    /// Small per-problem flags the search sets (e.g. "adherence decided on support k").
-    pub flags: Vec<bool>,
+    pub supports: IdVec<SupportId, SupportNet>,
+    /// Per bounded support: whether adherence to the spatial knowledge was decided on it.
+    pub adherence_decided: IdVec<SupportId, bool>,
     /// Implied resolvers applied on the way to this state.
     pub implied: u32,
     trail: Trail<Undo>,
@@ -231,7 +243,8 @@ pub struct Network {
 
 impl Network {
     /// An empty network for `program`, with the given supports.
-    pub fn new(program: &Program, supports: Vec<SupportNet>, flags: usize) -> Network {
+    pub fn new(program: &Program, supports: Vec<SupportNet>) -> Network {
+        let n_supports = supports.len();
         Network {
             // Room for the problem's fluents (two points each) and some actions.
             stn: SparseStn::witnessed(
@@ -239,10 +252,10 @@ impl Network {
                 (1 + 4 * (program.fluents.len() + program.goals.len() + 8))
                     .min(crate::budget::MAX_POINTS),
             ),
-            nodes: Vec::new(),
-            instances: Vec::new(),
-            supports,
-            flags: vec![false; flags],
+            nodes: IdVec::new(),
+            instances: IdVec::new(),
+            supports: supports.into(),
+            adherence_decided: IdVec::from_elem(false, n_supports),
             implied: 0,
             trail: Trail::default(),
             meets: Vec::new(),
@@ -266,11 +279,11 @@ impl Network {
             Undo::NodeAdded => {
                 self.nodes.pop();
             }
-            Undo::Supported(n) => self.nodes[n as usize].supported = false,
-            Undo::Origin(n, o) => self.nodes[n as usize].origin = o,
-            Undo::Alias(n) => self.nodes[n as usize].alias = None,
+            Undo::Supported(n) => self.nodes[n].supported = false,
+            Undo::Origin(n, o) => self.nodes[n].origin = o,
+            Undo::Alias(n) => self.nodes[n].alias = None,
             Undo::UserAdded(i) => {
-                let inst = &mut self.instances[i as usize];
+                let inst = &mut self.instances[i];
                 inst.users.pop();
                 inst.user_causes.pop();
                 // (The restore moved the shape on: a stamp no refresh has seen.)
@@ -280,13 +293,13 @@ impl Network {
                 self.instances.pop();
             }
             Undo::SpatialAdded(k) => {
-                self.supports[k as usize].fluents.pop();
-                self.supports[k as usize].fluent_causes.pop();
+                self.supports[k].fluents.pop();
+                self.supports[k].fluent_causes.pop();
             }
-            Undo::Flag(k) => self.flags[k as usize] = false,
+            Undo::AdherenceDecided(k) => self.adherence_decided[k] = false,
             Undo::Implied => self.implied -= 1,
             Undo::Pair(u) => self.undo_pair(u),
-            Undo::Hints(k) => self.supports[k as usize].hints.clear(),
+            Undo::Hints(k) => self.supports[k].hints.clear(),
             Undo::Meets => {
                 self.meets.pop();
             }
@@ -306,7 +319,7 @@ impl Network {
         let end = self.stn.add_point();
         // Two fresh points: `end − start >= 0` cannot fail.
         let _ = self.stn.constrain(start, end, Range::at_least(0));
-        let id = self.nodes.len() as NodeId;
+        let id = self.nodes.next_key();
         if let NodeKind::Fluent(atom) = &kind {
             self.fluents.add(atom, id);
         }
@@ -329,23 +342,25 @@ impl Network {
 
     /// The fluent nodes of `atom`, oldest first (aliases included: they keep their atom).
     pub fn fluents_of<'a>(&'a self, atom: &'a GroundAtom) -> impl Iterator<Item = NodeId> + 'a {
-        self.fluents.candidates(atom).iter().copied().filter(
-            move |&i| matches!(&self.nodes[i as usize].kind, NodeKind::Fluent(a) if a == atom),
-        )
+        self.fluents
+            .candidates(atom)
+            .iter()
+            .copied()
+            .filter(move |&i| matches!(&self.nodes[i].kind, NodeKind::Fluent(a) if a == atom))
     }
 
     /// Marks a goal or precondition as supported.
     pub fn set_supported(&mut self, n: NodeId) {
-        if !self.nodes[n as usize].supported {
-            self.nodes[n as usize].supported = true;
-            self.nodes[n as usize].supported_cause = self.stn.cause();
+        if !self.nodes[n].supported {
+            self.nodes[n].supported = true;
+            self.nodes[n].supported_cause = self.stn.cause();
             self.trail.push(Undo::Supported(n));
         }
     }
 
     /// Changes what node `n` is said to come from (a precondition becomes a transit placement).
     pub fn set_origin(&mut self, n: NodeId, origin: Origin) {
-        let old = std::mem::replace(&mut self.nodes[n as usize].origin, origin);
+        let old = std::mem::replace(&mut self.nodes[n].origin, origin);
         if old != origin {
             self.trail.push(Undo::Origin(n, old));
         }
@@ -353,12 +368,12 @@ impl Network {
 
     /// Makes `n` an alias of `target` (unification): same interval, and `n` no longer counts.
     pub fn unify(&mut self, n: NodeId, target: NodeId) -> Result<(), Inconsistent> {
-        let (a, b) = (&self.nodes[n as usize], &self.nodes[target as usize]);
+        let (a, b) = (&self.nodes[n], &self.nodes[target]);
         let (as_, ae, bs, be) = (a.start, a.end, b.start, b.end);
         self.stn.constrain(as_, bs, Range::exact(0))?;
         self.stn.constrain(ae, be, Range::exact(0))?;
-        self.nodes[n as usize].alias = Some(target);
-        self.nodes[n as usize].alias_cause = self.stn.cause();
+        self.nodes[n].alias = Some(target);
+        self.nodes[n].alias_cause = self.stn.cause();
         self.trail.push(Undo::Alias(n));
         self.shape += 1;
         self.set_supported(n);
@@ -374,12 +389,11 @@ impl Network {
     ) -> InstanceId {
         if let Some(i) = self
             .instances
-            .iter()
             .position(|x| x.resource == resource && x.args == args)
         {
-            return i as InstanceId;
+            return i;
         }
-        self.instances.push(Instance {
+        let i = self.instances.push(Instance {
             resource,
             args: args.to_vec(),
             capacity: program.resources[resource.ix()].capacity,
@@ -390,27 +404,26 @@ impl Network {
         });
         self.trail.push(Undo::InstanceAdded);
         self.shape += 1;
-        let i = self.instances.len() - 1;
         self.instances[i].users_changed = self.shape;
-        i as InstanceId
+        i
     }
 
     /// Records that `n` uses `amount` of instance `i`.
     pub fn add_user(&mut self, i: InstanceId, n: NodeId, amount: i64) {
-        self.instances[i as usize].users.push((n, amount));
+        self.instances[i].users.push((n, amount));
         let cause = self.stn.cause();
-        self.instances[i as usize].user_causes.push(cause);
+        self.instances[i].user_causes.push(cause);
         self.trail.push(Undo::UserAdded(i));
         self.shape += 1;
-        self.instances[i as usize].users_changed = self.shape;
+        self.instances[i].users_changed = self.shape;
     }
 
     /// Registers a spatial fluent on bounded support `k`.
-    pub fn add_spatial(&mut self, k: usize, f: SpatialFluent) {
+    pub fn add_spatial(&mut self, k: SupportId, f: SpatialFluent) {
         self.supports[k].fluents.push(f);
         let cause = self.stn.cause();
         self.supports[k].fluent_causes.push(cause);
-        self.trail.push(Undo::SpatialAdded(k as u32));
+        self.trail.push(Undo::SpatialAdded(k));
     }
 
     /// How many changes the network's own trail holds (equal counts, nothing changed since).
@@ -425,13 +438,13 @@ impl Network {
 
     /// Sets the side hints of support `k` (which has none: a support's adherence is decided
     /// once on a branch).
-    pub fn set_hints(&mut self, k: usize, sides: &[(RectVars, Side, RectVars)]) {
+    pub fn set_hints(&mut self, k: SupportId, sides: &[(RectVars, Side, RectVars)]) {
         if sides.is_empty() {
             return;
         }
         self.supports[k].hints.clear();
         self.supports[k].hints.extend_from_slice(sides);
-        self.trail.push(Undo::Hints(k as u32));
+        self.trail.push(Undo::Hints(k));
     }
 
     /// Records that node `a` ends exactly when node `b` starts (an operator's `meets`), for
@@ -459,11 +472,11 @@ impl Network {
         self.trail.push(Undo::Implied);
     }
 
-    /// Sets flag `k`.
-    pub fn set_flag(&mut self, k: usize) {
-        if !self.flags[k] {
-            self.flags[k] = true;
-            self.trail.push(Undo::Flag(k as u32));
+    /// Notes that adherence was decided on support `k`.
+    pub fn set_adherence_decided(&mut self, k: SupportId) {
+        if !self.adherence_decided[k] {
+            self.adherence_decided[k] = true;
+            self.trail.push(Undo::AdherenceDecided(k));
         }
     }
 
@@ -471,7 +484,7 @@ impl Network {
     /// goal or precondition settled by the search, what settled it (another resolver would
     /// have made it an alias).
     pub fn explain_node(&self, n: NodeId, out: &mut Levels) {
-        let node = &self.nodes[n as usize];
+        let node = &self.nodes[n];
         self.reasons.add_to(node.cause, out);
         if node.supported {
             self.reasons.add_to(node.supported_cause, out);
@@ -481,15 +494,15 @@ impl Network {
     /// Adds to `out` the levels that make `n` stand for [`Network::root`]`(n)`: the
     /// unifications on the way.
     pub fn explain_root(&self, mut n: NodeId, out: &mut Levels) {
-        while let Some(a) = self.nodes[n as usize].alias {
-            self.reasons.add_to(self.nodes[n as usize].alias_cause, out);
+        while let Some(a) = self.nodes[n].alias {
+            self.reasons.add_to(self.nodes[n].alias_cause, out);
             n = a;
         }
     }
 
     /// The node a node stands for (itself, or what it was unified with).
     pub fn root(&self, mut n: NodeId) -> NodeId {
-        while let Some(a) = self.nodes[n as usize].alias {
+        while let Some(a) = self.nodes[n].alias {
             n = a;
         }
         n
@@ -503,7 +516,7 @@ impl Network {
     /// As [`Network::may_overlap`], with what shows each side of it: `a` may start before `b`
     /// ends, and `b` before `a` ends. `None` when they cannot overlap.
     pub fn overlap_shown(&self, a: NodeId, b: NodeId) -> Option<[Apart; 2]> {
-        let (a, b) = (&self.nodes[a as usize], &self.nodes[b as usize]);
+        let (a, b) = (&self.nodes[a], &self.nodes[b]);
         self.spans_overlap_shown((a.start, a.end), (b.start, b.end))
     }
 
@@ -530,7 +543,7 @@ impl Network {
 
     /// Can `a` and `b` be the same interval (same start, same end)?
     pub fn may_be_equal(&self, a: NodeId, b: NodeId) -> bool {
-        let (a, b) = (&self.nodes[a as usize], &self.nodes[b as usize]);
+        let (a, b) = (&self.nodes[a], &self.nodes[b]);
         let nonneg = |x, y| !self.stn.distance_at_most(x, y, -1);
         nonneg(a.start, b.start)
             && nonneg(b.start, a.start)
@@ -541,7 +554,7 @@ impl Network {
     /// Adds to `out` the levels why `a` and `b` cannot be the same interval (when
     /// [`Network::may_be_equal`] says so); `false` if they are not found.
     pub fn explain_not_equal(&self, a: NodeId, b: NodeId, out: &mut Levels) -> bool {
-        let (a, b) = (&self.nodes[a as usize], &self.nodes[b as usize]);
+        let (a, b) = (&self.nodes[a], &self.nodes[b]);
         [
             (a.start, b.start),
             (b.start, a.start),
@@ -560,7 +573,7 @@ impl Network {
     /// Nothing comes after a fluent that must last to the horizon: `b` would be an instant at
     /// the horizon, holding for no time at all, so that order is no way out of a conflict.
     pub fn precedence_slack(&self, a: NodeId, b: NodeId) -> i64 {
-        let (ae, bs) = (self.nodes[a as usize].end, self.nodes[b as usize].start);
+        let (ae, bs) = (self.nodes[a].end, self.nodes[b].start);
         if self.stn.lower(ae) >= self.horizon() || self.stn.distance_at_most(ae, bs, -1) {
             return -1;
         }
@@ -569,7 +582,7 @@ impl Network {
 
     /// Posts `a` before `b`: a ends no later than b starts (intervals that meet do not overlap).
     pub fn precede(&mut self, a: NodeId, b: NodeId) -> Result<(), Inconsistent> {
-        let (ae, bs) = (self.nodes[a as usize].end, self.nodes[b as usize].start);
+        let (ae, bs) = (self.nodes[a].end, self.nodes[b].start);
         self.stn.constrain(ae, bs, Range::at_least(0))
     }
 
@@ -600,7 +613,7 @@ impl Network {
     /// Adds to `out` the levels why `a` cannot precede `b` (its [`Network::precedence_slack`]
     /// is negative); `false` if they are not found.
     pub fn explain_no_precedence(&self, a: NodeId, b: NodeId, out: &mut Levels) -> bool {
-        let (a, b) = (&self.nodes[a as usize], &self.nodes[b as usize]);
+        let (a, b) = (&self.nodes[a], &self.nodes[b]);
         if self.stn.lower(a.end) >= self.horizon() {
             // a lasts to the horizon: d(a.end, origin) = -lower(a.end).
             return self.explain_distance(a.end, TimePoint::ORIGIN, out);
@@ -618,7 +631,7 @@ impl Network {
 
     /// Bounds of a node's start and end.
     pub fn interval_bounds(&self, n: NodeId) -> ((i64, i64), (i64, i64)) {
-        let node = &self.nodes[n as usize];
+        let node = &self.nodes[n];
         (self.stn.bounds(node.start), self.stn.bounds(node.end))
     }
 }
@@ -687,14 +700,7 @@ mod tests {
         );
         let program = g5_right(&text);
         let p = Planner::new(&program).unwrap();
-        let node = |label: &str| {
-            p.net
-                .nodes
-                .iter()
-                .position(|n| n.label == label)
-                .map(|i| i as super::NodeId)
-                .unwrap()
-        };
+        let node = |label: &str| p.net.nodes.position(|n| n.label == label).unwrap();
         let (cup, away, knife) = (node("cup"), node("away"), node("knife"));
         // Both goals hold until the horizon: either after the other would be an instant at
         // the horizon, so neither order is a way out; the knife's observation can still come
@@ -703,10 +709,7 @@ mod tests {
         assert!(p.net.precedence_slack(away, cup) < 0);
         assert!(p.net.precedence_slack(knife, cup) >= 0);
         // Without the rule the network itself would allow it (room 0).
-        let (ce, as_) = (
-            p.net.nodes[cup as usize].end,
-            p.net.nodes[away as usize].start,
-        );
+        let (ce, as_) = (p.net.nodes[cup].end, p.net.nodes[away].start);
         assert_eq!(p.net.stn.room(ce, as_), Some(0));
     }
 }

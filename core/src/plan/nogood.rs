@@ -149,6 +149,8 @@ mod tests {
     }
 
     fn precede(before: u32, after: u32) -> Resolver {
+        use crate::plan::network::NodeId;
+        let (before, after) = (NodeId::new(before), NodeId::new(after));
         Resolver::Precede { before, after }
     }
 

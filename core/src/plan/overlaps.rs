@@ -35,8 +35,9 @@
 use std::cell::Cell;
 
 use super::chains::Chains;
-use super::network::{AskApart, InstanceId, Network, NodeId};
+use super::network::{AskApart, InstanceId, Network, NodeId, SupportId};
 use super::pair_table::PairTable;
+use crate::id::{Id, IdVec};
 use crate::temporal::moves::{Apart, Lane, Tick};
 use crate::temporal::sparse::SparseStn;
 use crate::temporal::stn::TimePoint;
@@ -45,11 +46,11 @@ use crate::temporal::stn::TimePoint;
 #[derive(Clone, Debug, Default)]
 pub struct InstanceJobs {
     /// Per instance: its users' jobs.
-    chains: Vec<Chains>,
+    chains: IdVec<InstanceId, Chains>,
     /// Built for every instance at once ([`Chains::build_all`]).
     built: Option<u64>,
     index: super::chains::UserIndex,
-    of: Vec<JobsOf>,
+    of: IdVec<InstanceId, JobsOf>,
     /// Within one refresh: whether each pair of jobs asked about may overlap, ...
     asked: PairTable<Option<[Apart; 2]>>,
     /// ... and which pairs of jobs have their pair in the set.
@@ -61,8 +62,11 @@ pub struct InstanceJobs {
 /// that did not has no pairs, and only that is noted: `NO_USER` for the rest).
 type Seen = ((NodeId, NodeId), (NodeId, NodeId), bool);
 
-/// No user (in [`JobsOf::first`] and [`JobsOf::span`]; in [`Seen`], no node).
+/// No user (in [`JobsOf::first`] and [`JobsOf::span`]).
 const NO_USER: u32 = u32::MAX;
+
+/// No node (in [`Seen`]).
+const NO_NODE: NodeId = NodeId::new(u32::MAX);
 
 /// One instance's jobs.
 #[derive(Clone, Debug, Default)]
@@ -209,11 +213,8 @@ impl<'a> JobOrders<'a> {
         out.clear();
         out.extend((0..self.chains.users()).map(|k| {
             let (first, last) = self.chains.ends(k);
-            let end = stn.lower(nodes[last as usize].end);
-            (
-                (end < h).then_some(end),
-                stn.upper(nodes[first as usize].start),
-            )
+            let end = stn.lower(nodes[last].end);
+            ((end < h).then_some(end), stn.upper(nodes[first].start))
         }));
     }
 
@@ -265,7 +266,7 @@ impl<'a> JobOrders<'a> {
     /// The end of the one job and the start of the other.
     fn points(&self, (x, y): (NodeId, NodeId)) -> (TimePoint, TimePoint) {
         let nodes = &self.net.nodes;
-        (nodes[x as usize].end, nodes[y as usize].start)
+        (nodes[x].end, nodes[y].start)
     }
 
     fn keep(&self, k: usize, side: usize, order: Order) -> bool {
@@ -300,9 +301,9 @@ impl Evidence {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SetRef {
     /// Users of resource instance `i`.
-    Resource(u32),
+    Resource(InstanceId),
     /// Spatial fluents on bounded support `k`.
-    Spatial(u32),
+    Spatial(SupportId),
 }
 
 /// One change to a pair set, as the trail keeps it.
@@ -320,28 +321,28 @@ pub enum PairUndo {
     Paired(SetRef, u32, u32),
     /// User `.1` of instance `.0` was paired with every other that stands for a job: undone,
     /// it is paired again at the next refresh.
-    Entered(u32, u32),
+    Entered(InstanceId, u32),
 }
 
 impl Network {
     fn set_mut(&mut self, r: SetRef) -> &mut PairSet {
         match r {
-            SetRef::Resource(i) => &mut self.instances[i as usize].pairs,
-            SetRef::Spatial(k) => &mut self.supports[k as usize].pairs,
+            SetRef::Resource(i) => &mut self.instances[i].pairs,
+            SetRef::Spatial(k) => &mut self.supports[k].pairs,
         }
     }
 
     fn set(&self, r: SetRef) -> &PairSet {
         match r {
-            SetRef::Resource(i) => &self.instances[i as usize].pairs,
-            SetRef::Spatial(k) => &self.supports[k as usize].pairs,
+            SetRef::Resource(i) => &self.instances[i].pairs,
+            SetRef::Spatial(k) => &self.supports[k].pairs,
         }
     }
 
     fn members(&self, r: SetRef) -> usize {
         match r {
-            SetRef::Resource(i) => self.instances[i as usize].users.len(),
-            SetRef::Spatial(k) => self.supports[k as usize].fluents.len(),
+            SetRef::Resource(i) => self.instances[i].users.len(),
+            SetRef::Spatial(k) => self.supports[k].fluents.len(),
         }
     }
 
@@ -356,16 +357,16 @@ impl Network {
     ) -> Option<Evidence> {
         match r {
             SetRef::Resource(i) => {
-                let users = &self.instances[i as usize].users;
+                let users = &self.instances[i].users;
                 let (u, v) = (users[a as usize].0, users[b as usize].0);
                 if !(self.counts(u) && self.counts(v)) {
                     return None;
                 }
-                let of = &self.jobs.of[i as usize];
+                let of = &self.jobs.of[i];
                 if !(of.stands[a as usize] && of.stands[b as usize]) {
                     return None; // one pair per pair of jobs, of the users that stand for them
                 }
-                let jobs = &self.jobs.chains[i as usize];
+                let jobs = &self.jobs.chains[i];
                 let (ja, jb) = (jobs.job(a as usize), jobs.job(b as usize));
                 if ja == jb {
                     return None; // one use, its parts meeting
@@ -375,7 +376,7 @@ impl Network {
                     .map(Evidence::of)
             }
             SetRef::Spatial(k) => {
-                let s = &self.supports[k as usize];
+                let s = &self.supports[k];
                 let (fa, fb) = (s.fluents[a as usize], s.fluents[b as usize]);
                 (fa.object != fb.object
                     && self.counts(fa.node)
@@ -405,20 +406,20 @@ impl Network {
     /// What shows that the jobs of local users `a` and `b` of instance `i` may overlap (each
     /// from its first user that counts to its last: a goal still open is no use yet), if they
     /// may.
-    fn jobs_overlap_shown(&self, i: u32, a: u32, b: u32) -> Option<[Apart; 2]> {
+    fn jobs_overlap_shown(&self, i: InstanceId, a: u32, b: u32) -> Option<[Apart; 2]> {
         self.jobs_overlap_by(i, a, b, SparseStn::apart)
     }
 
     /// As [`Network::jobs_overlap_shown`], each side asked by `ask`.
-    fn jobs_overlap_by(&self, i: u32, a: u32, b: u32, ask: AskApart) -> Option<[Apart; 2]> {
-        let (of, chains) = (&self.jobs.of[i as usize], &self.jobs.chains[i as usize]);
+    fn jobs_overlap_by(&self, i: InstanceId, a: u32, b: u32, ask: AskApart) -> Option<[Apart; 2]> {
+        let (of, chains) = (&self.jobs.of[i], &self.jobs.chains[i]);
         let span = |k: u32| *of.points.get(chains.job(k as usize) as usize)?;
         self.spans_overlap_by(span(a)?, span(b)?, ask)
     }
 
     /// The first and last user that counts of the job of local user `k` of instance `i`, if
     /// one does (as of the last refresh).
-    fn counting_span(&self, i: usize, k: usize) -> Option<(NodeId, NodeId)> {
+    fn counting_span(&self, i: InstanceId, k: usize) -> Option<(NodeId, NodeId)> {
         let of = &self.jobs.of[i];
         let (first, last) = *of.span.get(self.jobs.chains[i].job(k) as usize)?;
         let users = &self.instances[i].users;
@@ -431,8 +432,8 @@ impl Network {
     /// after a constraint is posted, of what it may have settled: a path through it is looked
     /// for first ([`SparseStn::apart_after_newest`]).
     pub fn users_may_conflict(&self, i: InstanceId, users: &[NodeId]) -> bool {
-        let inst = &self.instances[i as usize];
-        let Some(jobs) = self.jobs(i as usize) else {
+        let inst = &self.instances[i];
+        let Some(jobs) = self.jobs(i) else {
             return false;
         };
         let local = |u: NodeId| inst.users.iter().position(|&(v, _)| v == u);
@@ -461,16 +462,16 @@ impl Network {
         ticks.clear();
         if let SetRef::Resource(i) = r {
             let moves = self.stn.moves();
-            let of = &self.jobs.of[i as usize];
-            let chains = &self.jobs.chains[i as usize];
-            let users = &self.instances[i as usize].users;
+            let of = &self.jobs.of[i];
+            let chains = &self.jobs.chains[i];
+            let users = &self.instances[i].users;
             ticks.extend((0..users.len()).map(|k| {
                 // (One that stands counts: it is no alias.)
                 if !of.stands[k] {
                     return Tick::ALWAYS;
                 }
                 let (first, last) = chains.ends(k);
-                let Some(span) = self.counting_span(i as usize, k) else {
+                let Some(span) = self.counting_span(i, k) else {
                     return Tick::ALWAYS;
                 };
                 let Some(Some((span_start, span_end))) =
@@ -484,8 +485,8 @@ impl Network {
                 // The points its pairs' evidence is about: the job's ends (its orders) and the
                 // ends of its part that counts (its overlaps).
                 [
-                    self.nodes[first as usize].start,
-                    self.nodes[last as usize].end,
+                    self.nodes[first].start,
+                    self.nodes[last].end,
                     span_start,
                     span_end,
                 ]
@@ -501,9 +502,9 @@ impl Network {
     /// Brings the jobs of instance `i` up to date with the network: which user stands for
     /// each job, each job's part that counts, and which users stand for one they did not
     /// stand for at the last refresh (or for one with other ends).
-    fn refresh_jobs(&mut self, i: usize) {
-        if self.jobs.of.len() <= i {
-            self.jobs.of.resize_with(i + 1, Default::default);
+    fn refresh_jobs(&mut self, i: InstanceId) {
+        if self.jobs.of.len() <= i.index() {
+            self.jobs.of.resize(i.index() + 1, JobsOf::default());
         }
         let mut of = std::mem::take(&mut self.jobs.of[i]);
         let chains = &self.jobs.chains[i];
@@ -537,7 +538,7 @@ impl Network {
         of.points.clear();
         of.points.extend(of.span.iter().map(|&(first, last)| {
             (first != NO_USER).then(|| {
-                let node = |k: u32| &self.nodes[users[k as usize].0 as usize];
+                let node = |k: u32| &self.nodes[users[k as usize].0];
                 (node(first).start, node(last).end)
             })
         }));
@@ -561,16 +562,16 @@ impl Network {
 
     /// Notes what the evidence of instance `i`'s pairs is now about (for a user that does not
     /// stand for its job, only that: it has no pairs, and standing it will be paired anew).
-    fn note_job_ends(&mut self, i: usize) {
+    fn note_job_ends(&mut self, i: InstanceId) {
         let mut seen = std::mem::take(&mut self.jobs.of[i].seen);
         seen.clear();
         let chains = &self.jobs.chains[i];
         let stands = &self.jobs.of[i].stands;
         seen.extend((0..self.instances[i].users.len()).map(|k| {
             if !stands[k] {
-                return ((NO_USER, NO_USER), (NO_USER, NO_USER), false);
+                return ((NO_NODE, NO_NODE), (NO_NODE, NO_NODE), false);
             }
-            let span = self.counting_span(i, k).unwrap_or((NO_USER, NO_USER));
+            let span = self.counting_span(i, k).unwrap_or((NO_NODE, NO_NODE));
             (chains.ends(k), span, true)
         }));
         self.jobs.of[i].seen = seen;
@@ -578,7 +579,7 @@ impl Network {
 
     /// The jobs of instance `i`'s users as the last refresh found them, if nothing that changes
     /// jobs came since.
-    pub fn jobs(&self, i: usize) -> Option<&Chains> {
+    pub fn jobs(&self, i: InstanceId) -> Option<&Chains> {
         let chains = self.jobs.chains.get(i)?;
         (self.jobs.built == Some(self.shape())).then_some(chains)
     }
@@ -586,21 +587,21 @@ impl Network {
     /// A node that stands for itself and is settled: not an alias of another, not an open
     /// goal.
     fn counts(&self, n: NodeId) -> bool {
-        let node = &self.nodes[n as usize];
+        let node = &self.nodes[n];
         node.alias.is_none() && node.supported
     }
 
     /// A member that does not count yet but may: an open goal.
     fn waits(&self, r: SetRef, m: u32) -> bool {
         let n = self.member_node(r, m);
-        let node = &self.nodes[n as usize];
+        let node = &self.nodes[n];
         node.alias.is_none() && !node.supported
     }
 
     fn member_node(&self, r: SetRef, m: u32) -> NodeId {
         match r {
-            SetRef::Resource(i) => self.instances[i as usize].users[m as usize].0,
-            SetRef::Spatial(k) => self.supports[k as usize].fluents[m as usize].node,
+            SetRef::Resource(i) => self.instances[i].users[m as usize].0,
+            SetRef::Spatial(k) => self.supports[k].fluents[m as usize].node,
         }
     }
 
@@ -616,17 +617,17 @@ impl Network {
             self.jobs.index = index;
             self.jobs.built = Some(self.shape());
         }
-        for i in 0..self.instances.len() {
-            self.refresh_set(SetRef::Resource(i as u32), since);
+        for i in self.instances.keys() {
+            self.refresh_set(SetRef::Resource(i), since);
         }
-        for k in 0..self.supports.len() {
-            self.refresh_set(SetRef::Spatial(k as u32), since);
+        for k in self.supports.keys() {
+            self.refresh_set(SetRef::Spatial(k), since);
         }
     }
 
     fn refresh_set(&mut self, r: SetRef, since: Tick) {
         let quiet = match r {
-            SetRef::Resource(i) => self.is_quiet(i as usize),
+            SetRef::Resource(i) => self.is_quiet(i),
             SetRef::Spatial(_) => false,
         };
         // (A debug build refreshes it all the same, to check that nothing comes of it.)
@@ -636,16 +637,16 @@ impl Network {
         let before = (quiet && cfg!(debug_assertions)).then(|| self.quiet_state(r));
         let mut asked = std::mem::take(&mut self.jobs.asked);
         if let SetRef::Resource(i) = r {
-            self.refresh_jobs(i as usize);
-            asked.begin(self.jobs.chains[i as usize].jobs());
+            self.refresh_jobs(i);
+            asked.begin(self.jobs.chains[i].jobs());
         }
         self.refresh_pairs(r, since, &mut asked);
         match r {
             SetRef::Resource(i) => {
                 self.pair_entering(i, &mut asked);
                 self.refresh_orders(i, since);
-                self.note_job_ends(i as usize);
-                self.note_quiet(i as usize);
+                self.note_job_ends(i);
+                self.note_quiet(i);
             }
             SetRef::Spatial(_) => self.pair_new_members(r, &mut asked),
         }
@@ -662,7 +663,7 @@ impl Network {
     /// check).
     fn quiet_state(&self, r: SetRef) -> QuietState {
         let of = match r {
-            SetRef::Resource(i) => self.jobs.of.get(i as usize),
+            SetRef::Resource(i) => self.jobs.of.get(i),
             SetRef::Spatial(_) => None,
         };
         QuietState {
@@ -681,7 +682,7 @@ impl Network {
     /// Whether the last refresh of instance `i` left it with no open pair and the next would
     /// find the same: no pair put back, the same users (each counting as it did) and the
     /// same links between them, so the same jobs and no user that stands anew.
-    fn is_quiet(&self, i: usize) -> bool {
+    fn is_quiet(&self, i: InstanceId) -> bool {
         let (Some(of), inst) = (self.jobs.of.get(i), &self.instances[i]) else {
             return false;
         };
@@ -696,7 +697,7 @@ impl Network {
     }
 
     /// What instance `i`'s jobs follow from, as stamps: its users' and their links'.
-    fn quiet_key(&self, i: usize) -> (u64, u64) {
+    fn quiet_key(&self, i: InstanceId) -> (u64, u64) {
         (
             self.instances[i].users_changed,
             self.jobs.chains[i].links_changed(),
@@ -704,7 +705,7 @@ impl Network {
     }
 
     /// Leaves what [`Network::is_quiet`] needs if instance `i` has no open pair now.
-    fn note_quiet(&mut self, i: usize) {
+    fn note_quiet(&mut self, i: InstanceId) {
         let inst = &self.instances[i];
         let mut counted = std::mem::take(&mut self.jobs.of[i].counted);
         counted.clear();
@@ -719,24 +720,24 @@ impl Network {
 
     /// Pairs each user of instance `i` that stands anew for its job (or for one with other
     /// ends) with every other one that stands for a job, where their pair is not in the set.
-    fn pair_entering(&mut self, i: u32, asked: &mut PairTable<Option<[Apart; 2]>>) {
+    fn pair_entering(&mut self, i: InstanceId, asked: &mut PairTable<Option<[Apart; 2]>>) {
         let r = SetRef::Resource(i);
-        let of = &mut self.jobs.of[i as usize];
+        let of = &mut self.jobs.of[i];
         if of.entering.is_empty() {
             return;
         }
         let entering = std::mem::take(&mut of.entering);
         let mut held = std::mem::take(&mut self.jobs.held);
-        let chains = &self.jobs.chains[i as usize];
+        let chains = &self.jobs.chains[i];
         held.begin(chains.jobs());
-        for &(a, b) in &self.instances[i as usize].pairs.pairs {
+        for &(a, b) in &self.instances[i].pairs.pairs {
             held.get_or_put(chains.job(a as usize), chains.job(b as usize), || true);
         }
-        let n = self.instances[i as usize].users.len() as u32;
+        let n = self.instances[i].users.len() as u32;
         for &m in &entering {
             self.push_pair_undo(PairUndo::Entered(i, m));
             for x in 0..n {
-                let (of, chains) = (&self.jobs.of[i as usize], &self.jobs.chains[i as usize]);
+                let (of, chains) = (&self.jobs.of[i], &self.jobs.chains[i]);
                 if x == m || !of.stands[x as usize] {
                     continue;
                 }
@@ -751,15 +752,15 @@ impl Network {
             }
         }
         self.jobs.held = held;
-        self.jobs.of[i as usize].entering = entering;
+        self.jobs.of[i].entering = entering;
     }
 
     /// Forgets what no longer stands of the two job precedences of every pair of instance
     /// `i`: one shown by a kept solution in which neither of its points has moved since
     /// `since` stands; the others are asked again when a survey needs them
     /// ([`Network::job_orders`]).
-    fn refresh_orders(&mut self, i: u32, since: Tick) {
-        let set = &self.instances[i as usize].pairs;
+    fn refresh_orders(&mut self, i: InstanceId, since: Tick) {
+        let set = &self.instances[i].pairs;
         let moves = self.stn.moves();
         for (&(a, b), kept) in set.pairs.iter().zip(&set.orders) {
             let unmoved =
@@ -781,7 +782,7 @@ impl Network {
     pub fn job_orders<'a>(&'a self, i: InstanceId, chains: &'a Chains) -> JobOrders<'a> {
         JobOrders {
             net: self,
-            set: &self.instances[i as usize].pairs,
+            set: &self.instances[i].pairs,
             chains,
             // What is known holds while nothing was posted or undone and the jobs are those
             // of the refresh.
@@ -790,7 +791,7 @@ impl Network {
                 && self
                     .jobs
                     .chains
-                    .get(i as usize)
+                    .get(i)
                     .is_some_and(|c| std::ptr::eq(c, chains)),
         }
     }
@@ -895,7 +896,7 @@ impl Network {
                 unswap(&mut self.set_mut(r).waiting, index as usize, m);
             }
             PairUndo::Entered(i, k) => {
-                let of = &mut self.jobs.of[i as usize];
+                let of = &mut self.jobs.of[i];
                 if let Some(seen) = of.seen.get_mut(k as usize) {
                     seen.2 = false;
                 }
@@ -918,6 +919,8 @@ fn unswap<T>(v: &mut Vec<T>, index: usize, item: T) {
 #[cfg(test)]
 mod tests {
     use crate::backtrack::Backtrack;
+    use crate::plan::network::InstanceId;
+    use crate::plan::network::NodeId;
     use proptest::prelude::*;
 
     use super::Order;
@@ -936,7 +939,7 @@ mod tests {
         fluent h2: holding(t2) [[0,100],[50,200]] uses arm 1\n";
 
     fn pairs(p: &Planner) -> Vec<(u32, u32)> {
-        let mut v = p.net.instances[0].pairs.pairs().to_vec();
+        let mut v = p.net.instances[InstanceId::new(0)].pairs.pairs().to_vec();
         v.sort();
         v
     }
@@ -948,10 +951,10 @@ mod tests {
         p.net.refresh();
         assert_eq!(pairs(&p), vec![(0, 1), (0, 2), (1, 2)]);
         let m = p.net.save_state();
-        p.net.precede(0, 2).unwrap();
+        p.net.precede(NodeId::new(0), NodeId::new(2)).unwrap();
         p.net.refresh();
         assert_eq!(pairs(&p), vec![(0, 1), (1, 2)]);
-        p.net.precede(1, 2).unwrap();
+        p.net.precede(NodeId::new(1), NodeId::new(2)).unwrap();
         p.net.refresh();
         assert_eq!(pairs(&p), vec![(0, 1)]);
         p.net.restore(m);
@@ -974,45 +977,51 @@ mod tests {
         );
         let prog = program(&[("p.spl", &text)]);
         let mut p = Planner::new(&prog).unwrap();
-        let open = p.net.instances[0].users[2].0;
-        p.net.nodes[open as usize].supported = false;
-        assert!(!p.net.is_quiet(0), "never refreshed");
+        let open = p.net.instances[InstanceId::new(0)].users[2].0;
+        p.net.nodes[open].supported = false;
+        assert!(!p.net.is_quiet(InstanceId::new(0)), "never refreshed");
         p.net.refresh();
         assert!(pairs(&p).is_empty());
-        assert!(p.net.is_quiet(0));
+        assert!(p.net.is_quiet(InstanceId::new(0)));
         // Something posted that changes no user: still quiet, and a refresh finds nothing
         // (a debug build refreshes it all the same and checks that nothing changed).
-        let (a, b) = (p.net.instances[0].users[0].0, p.net.instances[0].users[1].0);
-        let late = p.net.nodes[b as usize].start;
+        let (a, b) = (
+            p.net.instances[InstanceId::new(0)].users[0].0,
+            p.net.instances[InstanceId::new(0)].users[1].0,
+        );
+        let late = p.net.nodes[b].start;
         p.net.stn.bound(late, Range::new(105, 110)).unwrap();
         p.net.precede(a, b).unwrap();
-        assert!(p.net.is_quiet(0));
+        assert!(p.net.is_quiet(InstanceId::new(0)));
         p.net.refresh();
         assert!(pairs(&p).is_empty());
-        assert!(p.net.is_quiet(0));
+        assert!(p.net.is_quiet(InstanceId::new(0)));
         // The open goal settled: it counts now, and pairs with the first.
         let m = p.net.save_state();
         p.net.set_supported(open);
-        assert!(!p.net.is_quiet(0), "a user counts that did not");
+        assert!(
+            !p.net.is_quiet(InstanceId::new(0)),
+            "a user counts that did not"
+        );
         p.net.refresh();
         assert_eq!(pairs(&p), vec![(0, 2)]);
-        assert!(!p.net.is_quiet(0), "a pair is open");
+        assert!(!p.net.is_quiet(InstanceId::new(0)), "a pair is open");
         p.net.restore(m);
         p.net.refresh();
         assert!(pairs(&p).is_empty());
-        assert!(p.net.is_quiet(0));
+        assert!(p.net.is_quiet(InstanceId::new(0)));
         // A new user: not quiet until refreshed.
-        let kind = p.net.nodes[a as usize].kind.clone();
+        let kind = p.net.nodes[a].kind.clone();
         let u = p
             .net
             .add_node(kind, "new".into(), Origin::Effect, None, true);
-        let start = p.net.nodes[u as usize].start;
+        let start = p.net.nodes[u].start;
         p.net.stn.bound(start, Range::new(500, 600)).unwrap();
-        p.net.add_user(0, u, 1);
-        assert!(!p.net.is_quiet(0), "a user was added");
+        p.net.add_user(InstanceId::new(0), u, 1);
+        assert!(!p.net.is_quiet(InstanceId::new(0)), "a user was added");
         p.net.refresh();
         assert!(pairs(&p).is_empty());
-        assert!(p.net.is_quiet(0));
+        assert!(p.net.is_quiet(InstanceId::new(0)));
     }
 
     /// Every pair of users that stand for their jobs (each its job's first user that
@@ -1020,12 +1029,12 @@ mod tests {
     /// its last), found afresh: the jobs built anew and each pair's two spans asked of the
     /// temporal network.
     fn scanned(p: &Planner) -> Vec<(u32, u32)> {
-        let inst = &p.net.instances[0];
+        let inst = &p.net.instances[InstanceId::new(0)];
         let mut jobs = Chains::default();
         jobs.build(&p.net, inst);
         let n = inst.users.len() as u32;
         let counts = |k: u32| {
-            let node = &p.net.nodes[inst.users[k as usize].0 as usize];
+            let node = &p.net.nodes[inst.users[k as usize].0];
             node.alias.is_none() && node.supported
         };
         // A job as a conflict sees it: from its first user that counts to its last.
@@ -1035,7 +1044,7 @@ mod tests {
                 .collect();
             members.sort_by_key(|&x| jobs.place(x as usize));
             let (first, last) = (members[0], members[members.len() - 1]);
-            let node = |x: u32| &p.net.nodes[inst.users[x as usize].0 as usize];
+            let node = |x: u32| &p.net.nodes[inst.users[x as usize].0];
             (node(first).start, node(last).end)
         };
         let stands = |k: u32| {
@@ -1116,13 +1125,13 @@ mod tests {
             let text = holdings(1, [[(0, 400), (0, 500)]; 9]);
             let prog = program(&[("p.spl", &text)]);
             let mut p = Planner::new(&prog).unwrap();
-            let users: Vec<u32> = p.net.instances[0].users.iter().map(|u| u.0).collect();
+            let users: Vec<NodeId> = p.net.instances[InstanceId::new(0)].users.iter().map(|u| u.0).collect();
             // Some holdings meet the next: jobs of several users, as a pick, its holding and
             // its place are.
             for (k, pair) in users.windows(2).enumerate() {
                 if links[k] {
                     let (end, start) =
-                        (p.net.nodes[pair[0] as usize].end, p.net.nodes[pair[1] as usize].start);
+                        (p.net.nodes[pair[0]].end, p.net.nodes[pair[1]].start);
                     if p.net.stn.constrain(end, start, Range::exact(0)).is_err() {
                         return Ok(());
                     }
@@ -1132,14 +1141,14 @@ mod tests {
             // Some are open goals: they count only once settled.
             for (k, &u) in users.iter().enumerate() {
                 if open[k] {
-                    p.net.nodes[u as usize].supported = false;
+                    p.net.nodes[u].supported = false;
                 }
             }
             let mut saves = Vec::new();
             p.net.refresh();
             for s in steps {
                 // The users as they are now (some made by steps, some undone): indices wrap.
-                let users: Vec<u32> = p.net.instances[0].users.iter().map(|u| u.0).collect();
+                let users: Vec<NodeId> = p.net.instances[InstanceId::new(0)].users.iter().map(|u| u.0).collect();
                 let n = users.len();
                 let s = match s {
                     Step::Precede(a, b) => Step::Precede(a % n, b % n),
@@ -1150,15 +1159,15 @@ mod tests {
                     s => s,
                 };
                 let add = |p: &mut Planner, lo: i64, w: i64, link: bool| {
-                    let users: Vec<u32> = p.net.instances[0].users.iter().map(|u| u.0).collect();
+                    let users: Vec<NodeId> = p.net.instances[InstanceId::new(0)].users.iter().map(|u| u.0).collect();
                     let n = users.len();
-                    let kind = p.net.nodes[users[0] as usize].kind.clone();
+                    let kind = p.net.nodes[users[0]].kind.clone();
                     let u = p.net.add_node(kind, "new".into(), Origin::Effect, None, true);
-                    let start = p.net.nodes[u as usize].start;
+                    let start = p.net.nodes[u].start;
                     let _ = p.net.stn.bound(start, Range::new(lo, lo + w));
-                    p.net.add_user(0, u, 1);
+                    p.net.add_user(InstanceId::new(0), u, 1);
                     let last = users[n - 1];
-                    let (end, start) = (p.net.nodes[last as usize].end, start);
+                    let (end, start) = (p.net.nodes[last].end, start);
                     if link && p.net.stn.constrain(end, start, Range::exact(0)).is_ok() {
                         p.net.note_meets(last, u);
                     }
@@ -1177,7 +1186,7 @@ mod tests {
                     Step::Precede(..) => {}
                     Step::Link(k) => {
                         let (end, start) =
-                            (p.net.nodes[users[k] as usize].end, p.net.nodes[users[k + 1] as usize].start);
+                            (p.net.nodes[users[k]].end, p.net.nodes[users[k + 1]].start);
                         if p.net.stn.constrain(end, start, Range::exact(0)).is_ok() {
                             p.net.note_meets(users[k], users[k + 1]);
                         }
@@ -1190,7 +1199,7 @@ mod tests {
                         saves.push(p.net.save_state());
                     }
                     Step::Window(a, lo, w) => {
-                        let start = p.net.nodes[users[a] as usize].start;
+                        let start = p.net.nodes[users[a]].start;
                         let _ = p.net.stn.bound(start, Range::new(lo, lo + w));
                     }
                     Step::Save => saves.push(p.net.save_state()),
@@ -1206,14 +1215,14 @@ mod tests {
                 prop_assert_eq!(kept, scanned(&p));
                 // And each pair's two job precedences are as the network has them now: those
                 // the refresh kept, and those asked (twice: the second answer is remembered).
-                let set = &p.net.instances[0].pairs;
-                let jobs = &p.net.jobs.chains[0];
-                let orders = p.net.job_orders(0, jobs);
+                let set = &p.net.instances[InstanceId::new(0)].pairs;
+                let jobs = &p.net.jobs.chains[InstanceId::new(0)];
+                let orders = p.net.job_orders(InstanceId::new(0), jobs);
                 for (k, &(a, b)) in set.pairs().iter().enumerate() {
                     for (side, (x, y)) in [(a, b), (b, a)].into_iter().enumerate() {
                         let kept = set.orders[k][side].get();
                         let (x, y) = jobs.order(x as usize, y as usize);
-                        let (x, y) = (p.net.nodes[x as usize].end, p.net.nodes[y as usize].start);
+                        let (x, y) = (p.net.nodes[x].end, p.net.nodes[y].start);
                         let now = !p.net.stn.distance_at_most(x, y, -1);
                         prop_assert!(matches!(kept, Order::Unasked) || now, "a kept order is admissible");
                         let ends = orders.ends(k, side);

@@ -66,10 +66,10 @@ pub fn for_each_conflict(
     scratch: &mut Scratch,
     f: &mut dyn FnMut(InstanceId, &[NodeId]) -> bool,
 ) {
-    for i in 0..net.instances.len() {
+    for i in net.instances.keys() {
         let mut go_on = true;
         for_each_in(net, i, scratch, &mut |set, _| {
-            go_on = f(i as InstanceId, set);
+            go_on = f(i, set);
             go_on
         });
         if !go_on {
@@ -81,7 +81,7 @@ pub fn for_each_conflict(
 /// The critical sets of instance `i`, as [`for_each_conflict`].
 fn for_each_in(
     net: &Network,
-    i: usize,
+    i: InstanceId,
     scratch: &mut Scratch,
     f: &mut dyn FnMut(&[NodeId], &[u32]) -> bool,
 ) {
@@ -89,7 +89,7 @@ fn for_each_in(
     let users = &inst.users;
     let cap = i128::from(inst.capacity);
     for &(u, amount) in users {
-        if net.nodes[u as usize].alias.is_none() && i128::from(amount) > cap {
+        if net.nodes[u].alias.is_none() && i128::from(amount) > cap {
             scratch.set.clear();
             scratch.set.push(u);
             if !f(&scratch.set, &[]) {
@@ -203,7 +203,7 @@ pub fn for_each_scored(
     let pairs = net.instances.iter().map(|i| i.pairs.pairs().len()).sum();
     scratch.slacks.begin(pairs);
     let mut own = std::mem::take(&mut scratch.chains);
-    for (i, inst) in net.instances.iter().enumerate() {
+    for (i, inst) in net.instances.enumerate() {
         let chains = jobs_of(net, i, &mut own);
         // (Where the critical sets are pairs or triples, none without an open pair.)
         let no_pair = inst.pairs.pairs().is_empty();
@@ -216,7 +216,7 @@ pub fn for_each_scored(
             let mut slacks = std::mem::take(&mut scratch.slacks);
             for_each_in(net, i, scratch, &mut |set, local| {
                 let (count, slack) = score(chains, local, &mut |b, a| slacks.get(net, b, a));
-                go_on = f(i as InstanceId, set, count, slack);
+                go_on = f(i, set, count, slack);
                 go_on
             });
             scratch.slacks = slacks;
@@ -231,7 +231,7 @@ pub fn for_each_scored(
 
 /// The jobs of instance `i`: the network's, from its last refresh, while they are current;
 /// else built in `own`.
-fn jobs_of<'a>(net: &'a Network, i: usize, own: &'a mut Chains) -> &'a Chains {
+fn jobs_of<'a>(net: &'a Network, i: InstanceId, own: &'a mut Chains) -> &'a Chains {
     match net.jobs(i) {
         Some(chains) => chains,
         None => {
@@ -277,15 +277,13 @@ fn pair_sets(inst: &super::network::Instance) -> bool {
 /// would give it first, without listing them. Returns `false` when told to stop.
 fn pair_survey(
     net: &Network,
-    i: usize,
+    i: InstanceId,
     chains: &Chains,
     scratch: &mut Scratch,
     best: bool,
     f: &mut ScoredVisitor<'_>,
 ) -> bool {
-    scratch
-        .jobs
-        .survey(&net.job_orders(i as InstanceId, chains));
+    scratch.jobs.survey(&net.job_orders(i, chains));
     let users = &net.instances[i].users;
     let set_of = |a: u32, b: u32, out: &mut Vec<NodeId>| {
         out.clear();
@@ -295,7 +293,7 @@ fn pair_survey(
     let dead = scores.iter().filter(|g| g.count == 0).map(|g| g.pair).min();
     if let Some((a, b)) = dead {
         set_of(a, b, &mut scratch.set);
-        return f(i as InstanceId, &scratch.set, 0, i64::MIN);
+        return f(i, &scratch.set, 0, i64::MIN);
     }
     scratch.forced.clear();
     scratch.forced.extend(
@@ -307,7 +305,7 @@ fn pair_survey(
     scratch.forced.sort_unstable();
     for &(a, b, slack) in &scratch.forced {
         set_of(a, b, &mut scratch.set);
-        if !f(i as InstanceId, &scratch.set, 1, slack) {
+        if !f(i, &scratch.set, 1, slack) {
             return false;
         }
     }
@@ -316,7 +314,7 @@ fn pair_survey(
         let least = scores.iter().min_by_key(|g| (g.room, g.pair));
         if let Some(g) = least.filter(|g| g.count != 1) {
             set_of(g.pair.0, g.pair.1, &mut scratch.set);
-            return f(i as InstanceId, &scratch.set, g.count as usize, g.room);
+            return f(i, &scratch.set, g.count as usize, g.room);
         }
     }
     true
@@ -326,7 +324,7 @@ fn pair_survey(
 /// stop.
 fn triangles(
     net: &Network,
-    i: usize,
+    i: InstanceId,
     chains: &Chains,
     scratch: &mut Scratch,
     best: bool,
@@ -338,7 +336,7 @@ fn triangles(
     let words = n.div_ceil(64);
     // Each pair of jobs' admissible precedences and the most room one leaves, asked as far as
     // what follows needs them.
-    let on = &net.job_orders(i as InstanceId, chains);
+    let on = &net.job_orders(i, chains);
     let jobs = &mut scratch.jobs;
     jobs.begin(on);
     let pairs = inst.pairs.pairs();
@@ -418,7 +416,7 @@ fn triangles(
     for t in &scratch.triples {
         let ix = set_of(t[0], t[1], t[2], &mut scratch.set);
         let (_, slack) = score(chains, &ix, &mut |b, a| scratch.slacks.get(net, b, a));
-        if !f(i as InstanceId, &scratch.set, 1, slack) {
+        if !f(i, &scratch.set, 1, slack) {
             return false;
         }
     }
@@ -482,7 +480,7 @@ fn triangles(
                     } else {
                         score(chains, &ix, &mut |b, a| scratch.slacks.get(net, b, a))
                     };
-                    return f(i as InstanceId, &scratch.set, count, slack);
+                    return f(i, &scratch.set, count, slack);
                 }
             }
         }
@@ -544,9 +542,9 @@ pub fn explain(
     scratch: &mut Scratch,
     why: &mut Levels,
 ) -> bool {
-    let inst = &net.instances[i as usize];
+    let inst = &net.instances[i];
     let chains = &mut scratch.chains;
-    chains.build_for(net, i as usize);
+    chains.build_for(net, i);
     let local = &mut scratch.local;
     local_indices(inst, users, local);
     for &k in local.iter() {
@@ -570,8 +568,8 @@ pub fn resolvers(
     scratch: &mut Scratch,
     out: &mut Vec<Resolver>,
 ) {
-    let chains = jobs_of(net, i as usize, &mut scratch.chains);
-    local_indices(&net.instances[i as usize], users, &mut scratch.local);
+    let chains = jobs_of(net, i, &mut scratch.chains);
+    local_indices(&net.instances[i], users, &mut scratch.local);
     let scored = &mut scratch.precedences;
     scored.clear();
     for_each_order(chains, &scratch.local, |before, after| {
@@ -592,6 +590,7 @@ pub fn resolvers(
 mod tests {
     use super::*;
     use crate::plan::fixtures::{self, program};
+    use crate::plan::network::InstanceId;
     use crate::plan::Planner;
     use crate::temporal::allen::Range;
     use proptest::prelude::*;
@@ -619,10 +618,10 @@ mod tests {
             let Ok(mut p) = Planner::new(&prog) else {
                 return Ok(());
             };
-            let users: Vec<NodeId> = p.net.instances[0].users.iter().map(|u| u.0).collect();
+            let users: Vec<NodeId> = p.net.instances[InstanceId::new(0)].users.iter().map(|u| u.0).collect();
             for (k, pair) in users.windows(2).enumerate() {
                 if links[k] {
-                    let (a, b) = (p.net.nodes[pair[0] as usize].end, p.net.nodes[pair[1] as usize].start);
+                    let (a, b) = (p.net.nodes[pair[0]].end, p.net.nodes[pair[1]].start);
                     if p.net.stn.constrain(a, b, Range::exact(0)).is_err() {
                         return Ok(());
                     }
@@ -633,10 +632,10 @@ mod tests {
             let mut buf = Scratch::default();
             let mut listed: Vec<(Vec<NodeId>, usize, i64)> = Vec::new();
             let mut chains = Chains::default();
-            chains.build(&p.net, &p.net.instances[0]);
+            chains.build(&p.net, &p.net.instances[InstanceId::new(0)]);
             for_each_conflict(&p.net, &mut buf, &mut |_, users| {
                 let mut local = Vec::new();
-                local_indices(&p.net.instances[0], users, &mut local);
+                local_indices(&p.net.instances[InstanceId::new(0)], users, &mut local);
                 let (count, slack) =
                     score(&chains, &local, &mut |b, a| p.net.precedence_slack(b, a));
                 listed.push((users.to_vec(), count, slack));
@@ -669,7 +668,7 @@ mod tests {
                         .filter(|x| x.1 == 1)
                         .map(|x| {
                             let mut local = Vec::new();
-                            local_indices(&p.net.instances[0], &x.0, &mut local);
+                            local_indices(&p.net.instances[InstanceId::new(0)], &x.0, &mut local);
                             let mut jobs: Vec<u32> =
                                 local.iter().map(|&k| chains.job(k as usize)).collect();
                             jobs.sort_unstable();
@@ -708,12 +707,13 @@ mod tests {
         fixtures::holdings(cap, starts.map(|(lo, hi)| [(lo, hi), (lo + 50, hi + 60)]))
     }
 
-    fn conflicts(p: &mut Planner) -> Vec<Vec<NodeId>> {
+    /// The critical sets, as node numbers.
+    fn conflicts(p: &mut Planner) -> Vec<Vec<u32>> {
         p.net.refresh();
         let mut out = Vec::new();
         let mut buf = Scratch::default();
         for_each_conflict(&p.net, &mut buf, &mut |_, users| {
-            out.push(users.to_vec());
+            out.push(users.iter().map(|u| u.raw()).collect());
             true
         });
         out
@@ -770,16 +770,22 @@ mod tests {
         let prog = program(&[("p.spl", text)]);
         let p = Planner::new(&prog).unwrap();
         let mut out = Vec::new();
-        resolvers(&p.net, 0, &[0, 1], &mut Scratch::default(), &mut out);
+        resolvers(
+            &p.net,
+            InstanceId::new(0),
+            &[NodeId::new(0), NodeId::new(1)],
+            &mut Scratch::default(),
+            &mut out,
+        );
         assert_eq!(
             out.first(),
             Some(&Resolver::Precede {
-                before: 1,
-                after: 0
+                before: NodeId::new(1),
+                after: NodeId::new(0)
             })
         );
         let mut chains = Chains::default();
-        chains.build(&p.net, &p.net.instances[0]);
+        chains.build(&p.net, &p.net.instances[InstanceId::new(0)]);
         let slack = &mut |b, a| p.net.precedence_slack(b, a);
         assert_eq!(score(&chains, &[0, 1], slack).0, out.len());
     }

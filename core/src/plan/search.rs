@@ -20,6 +20,7 @@ use super::reason::{Levels, Reasons};
 use super::{adherence, causal, extract, feasibility, resource};
 use super::{Outcome, Planner, Progress, Report, Stats};
 use crate::backtrack::{Backtrack, Level};
+use crate::id::Id;
 
 /// The reason of an infeasible answer when no dead end was met.
 const EXHAUSTED: &str = "no plan: every resolver of every conflict was tried";
@@ -327,7 +328,7 @@ fn anchor_of(r: &Resolver, at: usize, stack: &[Choice]) -> usize {
     let since = |n: NodeId| {
         stack[..=at]
             .iter()
-            .position(|c| c.nodes > n as usize)
+            .position(|c| c.nodes > n.index())
             .unwrap_or(at)
     };
     match r {
@@ -543,10 +544,7 @@ fn negate(p: &mut Planner, r: &Resolver) -> Result<(), crate::temporal::stn::Inc
     match r {
         Resolver::Precede { before, after } => {
             // not (before.end <= after.start): before.end − after.start >= 1
-            let (be, as_) = (
-                p.net.nodes[*before as usize].end,
-                p.net.nodes[*after as usize].start,
-            );
+            let (be, as_) = (p.net.nodes[*before].end, p.net.nodes[*after].start);
             p.net.stn.constrain(as_, be, after_strictly)
         }
         Resolver::Separate {
@@ -754,7 +752,7 @@ fn still_conflicts(net: &super::network::Network, c: &Conflict) -> bool {
 /// A node as a person reads it: `pick(fork1, table1)`, `holding(cup1)`.
 pub fn node_text(p: &Planner, n: NodeId) -> String {
     let program = p.program;
-    match &p.net.nodes[n as usize].kind {
+    match &p.net.nodes[n].kind {
         NodeKind::Fluent(atom) => program.atom_text(atom),
         NodeKind::Action { op, args } => {
             let names: Vec<&str> = args
@@ -804,7 +802,7 @@ fn name(p: &Planner, c: &Conflict) -> String {
         }
         Conflict::Causal { goal } => format!("causal: {}", node_text(p, *goal)),
         Conflict::Resource { instance, users } => {
-            let inst = &p.net.instances[*instance as usize];
+            let inst = &p.net.instances[*instance];
             let key = program.instance_key(inst.resource, &inst.args);
             let who: Vec<String> = users.iter().map(|u| node_text(p, *u)).collect();
             format!(

@@ -31,7 +31,8 @@ impl Slacks {
         let want = (4 * pairs).next_power_of_two().clamp(64, SLOTS);
         if self.slots.len() < want {
             self.slots.clear();
-            self.slots.resize(want, (0, 0, 0, 0));
+            self.slots
+                .resize(want, (NodeId::default(), NodeId::default(), 0, 0));
         }
         self.stamp = self.stamp.wrapping_add(1);
         if self.stamp == 0 {
@@ -42,7 +43,8 @@ impl Slacks {
 
     /// [`Network::precedence_slack`]`(before, after)`, remembered since [`Slacks::begin`].
     pub fn get(&mut self, net: &Network, before: NodeId, after: NodeId) -> i64 {
-        let h = (u64::from(before) << 32 | u64::from(after)).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+        let h = (u64::from(before.raw()) << 32 | u64::from(after.raw()))
+            .wrapping_mul(0x9E37_79B9_7F4A_7C15);
         let i = (h >> (64 - self.slots.len().trailing_zeros())) as usize;
         let Some(slot) = self.slots.get_mut(i) else {
             return net.precedence_slack(before, after);

@@ -11,7 +11,7 @@
 //! plan with unbounded supports (a tray) only keeps it; transit placements are allowed only
 //! once that search has proved there is none.
 
-use super::network::{NodeId, NodeKind, Origin, SpatialFluent};
+use super::network::{NodeId, NodeKind, Origin, SpatialFluent, SupportId};
 use super::Planner;
 use crate::model::ObjectId;
 use crate::temporal::stn::Inconsistent;
@@ -20,11 +20,11 @@ use crate::temporal::stn::Inconsistent;
 /// when `goal` is a precondition `on(x, s)` with `s` bounded: a goal that a transit
 /// placement may settle.
 /// `None` whenever the planner does not allow transit placements.
-pub fn target(p: &Planner, goal: NodeId) -> Option<(usize, ObjectId)> {
+pub fn target(p: &Planner, goal: NodeId) -> Option<(SupportId, ObjectId)> {
     if !p.transit {
         return None;
     }
-    let node = &p.net.nodes[goal as usize];
+    let node = &p.net.nodes[goal];
     if !matches!(node.origin, Origin::Precondition | Origin::Transit) {
         return None;
     }
@@ -35,7 +35,7 @@ pub fn target(p: &Planner, goal: NodeId) -> Option<(usize, ObjectId)> {
     if !p.program.is_bounded_support(support) {
         return None;
     }
-    let k = p.net.supports.iter().position(|s| s.support == support)?;
+    let k = p.net.supports.position(|s| s.support == support)?;
     Some((k, object))
 }
 
@@ -153,7 +153,9 @@ mod tests {
         let mut p = Planner::new(&program).unwrap();
         assert!(matches!(search::run(&mut p).outcome, Outcome::Plan(_)));
         let count = |p: &Planner| {
-            (0..p.net.nodes.len() as NodeId)
+            p.net
+                .nodes
+                .keys()
                 .filter(|&n| target(p, n).is_some())
                 .count()
         };
