@@ -1,6 +1,6 @@
 //! Dense typed ids and the vector they index, after Aries' `ref_store.rs`.
 //!
-//! An id is a `u32` newtype made by [`typed_id!`]; an [`IdVec<K, V>`] is a `Vec<V>` that is
+//! An id is a `u32` newtype made by the crate's `typed_id!` macro; an [`IdVec<K, V>`] is a `Vec<V>` that is
 //! indexed by `K` only, so a node id cannot index the instances and no `as usize` cast is
 //! written where a table is read.
 

@@ -83,7 +83,7 @@ pub fn role(d: &Decl) -> String {
     }
 }
 
-/// A given fact: "cup1 is seen on table1 at [10,20] × [5,15], using located(cup1) 1".
+/// A given fact: "cup1 is seen on table1 at `[10,20] × [5,15]`, using located(cup1) 1".
 fn fact(f: &FluentDecl) -> String {
     let mut s = match (&f.at, f.atom.args.as_slice()) {
         (Some(r), [Term::Const(o), Term::Const(s)]) => {

@@ -21,7 +21,7 @@ pub fn for_each_conflict(
 ) {
     for (k, s) in net.supports.enumerate() {
         order.clear();
-        order.extend_from_slice(s.pairs.pairs());
+        order.extend_from_slice(net.pairs().of_support(k));
         order.sort_unstable();
         for &(a, b) in order.iter() {
             if !f(k, &s.fluents[a as usize], &s.fluents[b as usize]) {

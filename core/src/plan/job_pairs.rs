@@ -1,6 +1,6 @@
 //! The open pairs of one resource instance, scored.
 //!
-//! Each open pair stands for a pair of jobs ([`super::overlaps`] keeps one pair of users per
+//! Each open pair stands for a pair of jobs ([`super::pairs`] keeps one pair of users per
 //! pair of jobs that may overlap), and its resolvers are the two job precedences
 //! ([`super::chains`]). A survey scores a pair by how many of the two may be posted and the
 //! most room one leaves. The room is read from the bounds; whether a precedence may be posted
@@ -10,7 +10,7 @@
 //! not when the answer could not change what the survey finds.
 
 use super::network::NodeId;
-use super::overlaps::JobOrders;
+use super::pairs::JobOrders;
 
 /// An open pair and what its two job precedences leave.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -238,7 +238,7 @@ mod tests {
         let mut chains = Chains::default();
         chains.build(&p.net, &p.net.instances[InstanceId::new(0)]);
         assert_eq!(chains.jobs(), 4);
-        let pairs = p.net.instances[InstanceId::new(0)].pairs.pairs().to_vec();
+        let pairs = p.net.pairs().of_instance(InstanceId::new(0)).to_vec();
         let mut jobs: Vec<_> = pairs
             .iter()
             .map(|&(a, b)| {

@@ -45,8 +45,8 @@ pub mod job_pairs;
 pub mod json;
 pub mod network;
 pub mod nogood;
-pub mod overlaps;
 pub mod pair_table;
+pub mod pairs;
 pub mod reason;
 pub mod resource;
 pub mod search;
@@ -433,7 +433,6 @@ impl<'p> Planner<'p> {
                 layout,
                 fluents: Vec::new(),
                 fluent_causes: Vec::new(),
-                pairs: Default::default(),
                 hints: Vec::new(),
             });
             sightings_all.push((scene, sightings));

@@ -6,15 +6,16 @@
 //! changed ([`crate::backtrack`]); the network saves and restores all parts together, so a
 //! search node's saved state is one [`Level`] and backtracking costs what the node changed.
 
+use super::chains::Chains;
 use super::fluent_index::FluentIndex;
-use super::overlaps::{InstanceJobs, PairSet, PairUndo};
+use super::pairs::{JobOrders, PairSets};
 use super::reason::{Levels, Reasons};
 use crate::backtrack::{Backtrack, Level, Trail};
 use crate::id::{typed_id, IdVec};
 use crate::model::{GroundAtom, ObjectId, OperatorId, Program, ResourceId};
 use crate::spatial::layout::{Layout, RectVars, Side};
 use crate::temporal::allen::Range;
-use crate::temporal::moves::{Apart, Tick};
+use crate::temporal::moves::Apart;
 use crate::temporal::sparse::SparseStn;
 use crate::temporal::stn::{Cause, Inconsistent, TimePoint};
 
@@ -136,9 +137,6 @@ pub struct Instance {
     pub users: Vec<(NodeId, i64)>,
     /// What made each of `users` a user (the decision that posted the use, or the problem).
     pub user_causes: Vec<Cause>,
-    /// Pairs of jobs that may still overlap, each as the pair of users that stand for them
-    /// (local indices into `users`; [`super::overlaps`]).
-    pub pairs: PairSet,
     /// The network's [`Network::shape`] when `users` last changed (a user added or undone, or
     /// the instance made): equal stamps, the same users.
     pub(super) users_changed: u64,
@@ -164,8 +162,6 @@ pub struct SupportNet {
     pub layout: Layout,
     /// The spatial fluents on it.
     pub fluents: Vec<SpatialFluent>,
-    /// Pairs of fluents that may still meet in space and time (local indices into `fluents`).
-    pub pairs: PairSet,
     /// Sides that keep the final places apart, from the repair chosen (`a` on `side` of `b`):
     /// the side spatial feasibility tries first for such a pair.
     pub hints: Vec<(RectVars, Side, RectVars)>,
@@ -199,7 +195,6 @@ enum Undo {
     SpatialAdded(SupportId),
     AdherenceDecided(SupportId),
     Implied,
-    Pair(PairUndo),
     Hints(SupportId),
     Meets,
 }
@@ -228,15 +223,9 @@ pub struct Network {
     /// Bumped at every change to what jobs are made of (instances, users, `meets`, aliases), made or
     /// undone; never goes back, so equal values mean the same jobs ([`Network::shape`]).
     shape: u64,
-    /// When the pair sets were last brought up to date ([`Network::refresh`]). A restore
-    /// leaves it: what it moves back is stamped as moving, and the pairs it puts back are
-    /// asked about again.
-    pub(super) refreshed: Tick,
-    /// Per member of the set being refreshed: when it last moved (reused buffer).
-    pub(super) member_moves: Vec<Tick>,
-    /// The jobs of each resource instance as the pair sets were last refreshed with
-    /// ([`super::overlaps`]).
-    pub(super) jobs: InstanceJobs,
+    /// The pairs of resource users and of spatial fluents that may still conflict
+    /// ([`super::pairs`]), brought up to date by [`Network::refresh`].
+    pairs: PairSets,
     /// The fluent nodes by atom ([`Network::fluents_of`]).
     fluents: FluentIndex,
 }
@@ -261,9 +250,7 @@ impl Network {
             meets: Vec::new(),
             reasons: Reasons::default(),
             shape: 0,
-            refreshed: Tick::NEVER,
-            member_moves: Vec::new(),
-            jobs: InstanceJobs::default(),
+            pairs: PairSets::default(),
             fluents: FluentIndex::default(),
         }
     }
@@ -298,7 +285,6 @@ impl Network {
             }
             Undo::AdherenceDecided(k) => self.adherence_decided[k] = false,
             Undo::Implied => self.implied -= 1,
-            Undo::Pair(u) => self.undo_pair(u),
             Undo::Hints(k) => self.supports[k].hints.clear(),
             Undo::Meets => {
                 self.meets.pop();
@@ -399,7 +385,6 @@ impl Network {
             capacity: program.resources[resource.ix()].capacity,
             users: Vec::new(),
             user_causes: Vec::new(),
-            pairs: PairSet::default(),
             users_changed: 0,
         });
         self.trail.push(Undo::InstanceAdded);
@@ -426,14 +411,41 @@ impl Network {
         self.trail.push(Undo::SpatialAdded(k));
     }
 
-    /// How many changes the network's own trail holds (equal counts, nothing changed since).
-    pub(super) fn trail_len(&self) -> usize {
-        self.trail.len()
+    /// The pair sets, as the last [`Network::refresh`] left them.
+    pub fn pairs(&self) -> &PairSets {
+        &self.pairs
     }
 
-    /// Records a change to a pair set, for [`Backtrack::restore`].
-    pub(super) fn push_pair_undo(&mut self, u: PairUndo) {
-        self.trail.push(Undo::Pair(u));
+    /// Brings every pair set up to date with the network as it is now.
+    pub fn refresh(&mut self) {
+        let mut pairs = std::mem::take(&mut self.pairs);
+        pairs.refresh(self);
+        self.pairs = pairs;
+    }
+
+    /// The jobs of instance `i`'s users as the last refresh found them, if nothing that
+    /// changes jobs came since.
+    pub fn jobs(&self, i: InstanceId) -> Option<&Chains> {
+        self.pairs.jobs(self, i)
+    }
+
+    /// May the users `users` of instance `i` (all at once, pairwise) still conflict
+    /// ([`PairSets::users_may_conflict`])?
+    pub fn users_may_conflict(&self, i: InstanceId, users: &[NodeId]) -> bool {
+        self.pairs.users_may_conflict(self, i, users)
+    }
+
+    /// The job precedences of the pairs of instance `i`, whose jobs are `chains`
+    /// ([`PairSets::job_orders`]).
+    pub fn job_orders<'a>(&'a self, i: InstanceId, chains: &'a Chains) -> JobOrders<'a> {
+        self.pairs.job_orders(self, i, chains)
+    }
+
+    /// A node that stands for itself and is settled: not an alias of another, not an open
+    /// goal.
+    pub fn counts(&self, n: NodeId) -> bool {
+        let node = &self.nodes[n];
+        node.alias.is_none() && node.supported
     }
 
     /// Sets the side hints of support `k` (which has none: a support's adherence is decided
@@ -650,6 +662,7 @@ impl Backtrack for Network {
         }
         self.fluents.save_state();
         self.reasons.save_state();
+        self.pairs.save_state();
         level
     }
 
@@ -679,6 +692,7 @@ impl Backtrack for Network {
         }
         self.fluents.restore(level);
         self.reasons.restore(level);
+        self.pairs.restore(level);
         if let Some(to) = self.trail.drop_saves_from(level) {
             while let Some(u) = self.trail.pop_above(to) {
                 self.undo(u);

@@ -97,7 +97,7 @@ fn for_each_in(
             }
         }
     }
-    let pairs = inst.pairs.pairs();
+    let pairs = net.pairs().of_instance(i);
     if pairs.is_empty() {
         return;
     }
@@ -188,7 +188,7 @@ pub type ScoredVisitor<'a> = dyn FnMut(InstanceId, &[NodeId], usize, i64) -> boo
 /// one resolves, and the set whose best precedence leaves the least room — found from the
 /// scores of the open pairs ([`JobPairs`]) without listing every triangle; likewise for an
 /// instance whose sets are its open pairs (one arm). Stops when `f` returns `false`. The open
-/// pairs are one per pair of jobs ([`super::overlaps`]), so the sets are one per set of jobs:
+/// pairs are one per pair of jobs ([`super::pairs`]), so the sets are one per set of jobs:
 /// the first in the users' order of those a listing of every pair of users would give.
 ///
 /// Unless `best` is set, a caller that only needs the sets no precedence or one precedence
@@ -200,13 +200,13 @@ pub fn for_each_scored(
     best: bool,
     f: &mut ScoredVisitor<'_>,
 ) {
-    let pairs = net.instances.iter().map(|i| i.pairs.pairs().len()).sum();
+    let pairs = net.pairs().resource_pairs();
     scratch.slacks.begin(pairs);
     let mut own = std::mem::take(&mut scratch.chains);
     for (i, inst) in net.instances.enumerate() {
         let chains = jobs_of(net, i, &mut own);
         // (Where the critical sets are pairs or triples, none without an open pair.)
-        let no_pair = inst.pairs.pairs().is_empty();
+        let no_pair = net.pairs().of_instance(i).is_empty();
         let go_on = if triple_sets(inst) {
             no_pair || triangles(net, i, chains, scratch, best, f)
         } else if pair_sets(inst) {
@@ -339,7 +339,7 @@ fn triangles(
     let on = &net.job_orders(i, chains);
     let jobs = &mut scratch.jobs;
     jobs.begin(on);
-    let pairs = inst.pairs.pairs();
+    let pairs = net.pairs().of_instance(i);
     let (adj, must) = (&mut scratch.adj, &mut scratch.must);
     adj.clear();
     adj.resize(n * words, 0);
