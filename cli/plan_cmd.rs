@@ -4,7 +4,8 @@ use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use spatula_core::explain::{self, Explanation};
-use spatula_core::plan::{json, plan, Options, Outcome, Plan, Report};
+use spatula_core::plan::output::json;
+use spatula_core::plan::{plan, Options, Outcome, Plan, Report};
 
 use crate::common_args::{ExplainArgs, ProgramFiles};
 use crate::out_file::OutFile;

@@ -12,7 +12,8 @@ use std::time::Duration;
 
 use clap::Parser;
 use spatula_core::lang::{read, Source};
-use spatula_core::plan::{json::report, plan, Options};
+use spatula_core::plan::output::json::report;
+use spatula_core::plan::{plan, Options};
 
 /// Plans random crowded tables and prints what it took.
 #[derive(Parser)]

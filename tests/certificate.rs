@@ -2,7 +2,8 @@
 //! certificate checks, each rejected for the right reason (by violation kind).
 
 use serde_json::{json, Value};
-use spatula_core::plan::{json::report, plan, Options};
+use spatula_core::plan::output::json::report;
+use spatula_core::plan::{plan, Options};
 use spatula_lang::model::{ConceptKind, Program};
 use spatula_lang::{read, Source};
 use spatula_validate::{validate, validate_with, BadPlan, Report};

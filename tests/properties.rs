@@ -10,7 +10,8 @@ use proptest::test_runner::TestCaseError;
 use serde_json::Value;
 use spatula_core::lang::{read, Source};
 use spatula_core::model::Program;
-use spatula_core::plan::{json::report, plan, Options};
+use spatula_core::plan::output::json::report;
+use spatula_core::plan::{plan, Options};
 
 /// One object of a generated problem.
 #[derive(Clone, Debug)]

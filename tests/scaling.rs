@@ -287,7 +287,7 @@ fn plan_lib(text: &str, tweak: fn(&mut spatula_core::plan::Options)) -> serde_js
         ..Default::default()
     };
     tweak(&mut options);
-    spatula_core::plan::json::report(&spatula_core::plan::plan(&program, &options))
+    spatula_core::plan::output::json::report(&spatula_core::plan::plan(&program, &options))
 }
 
 /// A report without its statistics: the answer and the plan.

@@ -1,8 +1,8 @@
 //! Picture 2's facts: the timeline's rows, with the bar of every action and fluent on them.
 
 use spatula_core::model::Program;
-use spatula_core::plan::extract::PlanFluent;
-use spatula_core::plan::network::Origin;
+use spatula_core::plan::net::network::Origin;
+use spatula_core::plan::output::extract::PlanFluent;
 use spatula_core::plan::Plan;
 
 use super::bars::Bar;
@@ -64,7 +64,7 @@ pub(super) fn timeline_rows(
         }
     }
     keys.sort();
-    let action_bar = |a: &spatula_core::plan::extract::PlanAction| {
+    let action_bar = |a: &spatula_core::plan::output::extract::PlanAction| {
         let fill = a.args.iter().find_map(|x| colours.of(x)).unwrap_or(NEUTRAL);
         let label = call(&a.name, &a.args);
         Bar {

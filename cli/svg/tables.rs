@@ -2,8 +2,8 @@
 //! from the plan (observations, final placements, regions, transits, group instances).
 
 use spatula_core::model::{ObjectId, Program};
-use spatula_core::plan::extract::PlanFluent;
-use spatula_core::plan::network::Origin;
+use spatula_core::plan::net::network::Origin;
+use spatula_core::plan::output::extract::PlanFluent;
 use spatula_core::plan::Plan;
 use spatula_core::temporal::allen::{INF, NEG_INF};
 

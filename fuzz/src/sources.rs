@@ -11,7 +11,8 @@ use std::time::Duration;
 use spatula_core::check::check;
 use spatula_core::lang::{read, LangError, Source};
 use spatula_core::model::Program;
-use spatula_core::plan::{json, plan, Options};
+use spatula_core::plan::output::json;
+use spatula_core::plan::{plan, Options};
 
 /// The byte between two sources of an input.
 pub const SEPARATOR: u8 = 0xff;

@@ -86,7 +86,7 @@ fn problem(c: &mut Criterion) {
         });
         // What the session reads once instead of at every run.
         group.bench_function(format!("{name}/domain"), |b| {
-            b.iter(|| black_box(spatula_core::plan::domain::Domain::of(p)))
+            b.iter(|| black_box(spatula_core::plan::reasoners::domain::Domain::of(p)))
         });
     }
     group.finish();

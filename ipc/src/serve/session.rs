@@ -10,7 +10,7 @@ use std::fmt::Write as _;
 use std::time::Instant;
 
 use spatula_core::model::{GroundAtom, ObjectId, Program};
-use spatula_core::plan::domain::Domain;
+use spatula_core::plan::reasoners::domain::Domain;
 use spatula_core::plan::{plan_in, Options, Outcome, Plan, Report};
 use spatula_core::world::{Rect, Seen, World};
 
@@ -984,7 +984,9 @@ impl Session {
                         .plan
                         .fluents
                         .iter()
-                        .filter(|f| f.origin == spatula_core::plan::network::Origin::Replacement)
+                        .filter(|f| {
+                            f.origin == spatula_core::plan::net::network::Origin::Replacement
+                        })
                         .filter_map(|f| f.args.first().map(String::as_str))
                         .collect();
                     line(

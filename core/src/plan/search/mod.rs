@@ -13,14 +13,19 @@
 //! ([`crate::backtrack`]): each choice holds the [`Level`] it saved.
 //! The search is deterministic: the same program gives the same plan.
 
-use super::conflict::{Conflict, Resolver};
-use super::network::{InstanceId, NodeId, NodeKind};
-use super::nogood::{Decision, Literal, Nogoods};
-use super::reason::{Levels, Reasons};
-use super::{adherence, causal, extract, feasibility, resource};
-use super::{Outcome, Planner, Progress, Report, Stats};
+pub mod conflict;
+pub mod nogood;
+
 use crate::backtrack::{Backtrack, Level};
 use crate::id::Id;
+use crate::plan::net::network::{InstanceId, NodeId, NodeKind};
+use crate::plan::net::reason::{Levels, Reasons};
+use crate::plan::output::extract;
+use crate::plan::planner::Planner;
+use crate::plan::reasoners::{adherence, causal, feasibility, resource};
+use crate::plan::report::{Outcome, Progress, Report, Stats};
+use crate::plan::search::conflict::{Conflict, Resolver};
+use crate::plan::search::nogood::{Decision, Literal, Nogoods};
 
 /// The reason of an infeasible answer when no dead end was met.
 const EXHAUSTED: &str = "no plan: every resolver of every conflict was tried";
@@ -85,7 +90,7 @@ enum Selection {
 /// search goes back to the deepest of them, past choices that played no part (their other
 /// resolvers would fail the same way), and a choice whose resolvers all failed fails for the
 /// union of its branches' reasons: conflict-directed backjumping. An exhausted choice whose
-/// reason rests on constraints alone is kept as a nogood ([`super::nogood`]) that cuts any
+/// reason rests on constraints alone is kept as a nogood ([`crate::plan::search::nogood`]) that cuts any
 /// later branch making the same decisions ([`Planner::learn`]). With [`Planner::backjump`]
 /// off every failure rests on every level: chronological backtracking.
 pub fn run(p: &mut Planner) -> Report {
@@ -403,8 +408,8 @@ fn explain_refusal(
 }
 
 /// The conflicts the final path settled, by kind.
-fn settled(p: &Planner, stack: &[Choice]) -> super::Settled {
-    let mut s = super::Settled {
+fn settled(p: &Planner, stack: &[Choice]) -> crate::plan::report::Settled {
+    let mut s = crate::plan::report::Settled {
         implied: p.net.implied,
         ..Default::default()
     };
@@ -718,7 +723,7 @@ fn dead_end(p: &Planner, buf: &mut Scratch) -> Option<Conflict> {
 }
 
 /// The room a resolver leaves (its slack), for ordering implied resolvers.
-fn room(net: &super::network::Network, r: &Resolver) -> i64 {
+fn room(net: &crate::plan::net::network::Network, r: &Resolver) -> i64 {
     match r {
         Resolver::Precede { before, after } => net.precedence_slack(*before, *after),
         Resolver::Separate {
@@ -734,7 +739,7 @@ fn room(net: &super::network::Network, r: &Resolver) -> i64 {
 }
 
 /// Does the conflict still hold in the network as it is now?
-fn still_conflicts(net: &super::network::Network, c: &Conflict) -> bool {
+fn still_conflicts(net: &crate::plan::net::network::Network, c: &Conflict) -> bool {
     match c {
         Conflict::Spatial { support, a, b } => {
             let s = &net.supports[*support];

@@ -9,9 +9,9 @@
 use std::collections::HashMap;
 use std::hash::{DefaultHasher, Hash, Hasher};
 
-use super::network::NodeId;
 use crate::backtrack::{Backtrack, Level, Trail};
 use crate::model::GroundAtom;
+use crate::plan::net::network::NodeId;
 
 /// The index: node ids by hash of their atom, undone through a trail of the keys added to.
 #[derive(Clone, Debug, Default)]

@@ -13,9 +13,9 @@
 //! them stays: a nogood is dropped when the search goes back above the choice before which all
 //! its entities existed (its *anchor*).
 
-use super::conflict::Resolver;
-use super::reason::Levels;
 use crate::backtrack::{Backtrack, Level};
+use crate::plan::net::reason::Levels;
+use crate::plan::search::conflict::Resolver;
 
 /// The most nogoods kept: past it the oldest go (each is a linear check at every decision).
 pub const CAPACITY: usize = 256;
@@ -149,7 +149,7 @@ mod tests {
     }
 
     fn precede(before: u32, after: u32) -> Resolver {
-        use crate::plan::network::NodeId;
+        use crate::plan::net::network::NodeId;
         let (before, after) = (NodeId::new(before), NodeId::new(after));
         Resolver::Precede { before, after }
     }

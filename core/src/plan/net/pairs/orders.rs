@@ -4,8 +4,8 @@ use std::cell::Cell;
 
 use super::set::{Order, PairSet};
 use super::PairSets;
-use crate::plan::chains::Chains;
-use crate::plan::network::{InstanceId, Network, NodeId};
+use crate::plan::net::chains::Chains;
+use crate::plan::net::network::{InstanceId, Network, NodeId};
 use crate::temporal::stn::TimePoint;
 
 /// The two job precedences of each open pair of one resource instance ([`Network::job_orders`]):

@@ -3,9 +3,8 @@
 //!
 //! Neither depends on the problem. A robot's planner replans the same domain again and again
 //! from the world as it is: it reads these once ([`Domain::of`]) and hands them to every run
-//! ([`super::plan_in`]) instead of reading every operator's constraints again each time.
+//! ([`crate::plan::plan_in`]) instead of reading every operator's constraints again each time.
 
-use super::causal::Reach;
 use crate::model::Program;
 use crate::world::effects::Deletes;
 
@@ -51,6 +50,74 @@ impl Domain {
             h = (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
         }
         (h, program.horizon)
+    }
+}
+
+/// Which predicates the regression of a goal may bring into the network: for each predicate
+/// `q`, every predicate of an effect or a precondition of an operator that achieves `q`, and
+/// so on through the preconditions (which become goals in turn). Static, per program.
+#[derive(Clone, Debug, Default)]
+pub struct Reach {
+    /// `brings[q][r]`: regressing a goal of predicate `q` may add fluents of predicate `r`.
+    brings: Vec<Vec<bool>>,
+    /// `feeds[q][r]`: a goal of predicate `q` may be settled by a fluent of predicate `r`
+    /// (`r == q`: unification) or have its expansions' arguments drawn from one (a
+    /// precondition of an operator achieving `q`).
+    feeds: Vec<Vec<bool>>,
+}
+
+impl Reach {
+    /// The relation for `program`.
+    pub fn of(program: &crate::model::Program) -> Reach {
+        let n = program.predicates.len();
+        let mut direct = vec![vec![false; n]; n];
+        let mut pre = vec![vec![false; n]; n];
+        let mut feeds = vec![vec![false; n]; n];
+        for (q, row) in feeds.iter_mut().enumerate() {
+            row[q] = true;
+        }
+        for op in &program.operators {
+            for e in &op.achieves {
+                let q = e.predicate.ix();
+                for t in op.achieves.iter().chain(&op.requires) {
+                    direct[q][t.predicate.ix()] = true;
+                }
+                for t in &op.requires {
+                    pre[q][t.predicate.ix()] = true;
+                    feeds[q][t.predicate.ix()] = true;
+                }
+            }
+        }
+        // brings(q) = direct(q) ∪ brings(r) for each precondition r of q: to a fixpoint.
+        let mut brings = direct;
+        let mut changed = true;
+        while changed {
+            changed = false;
+            for q in 0..n {
+                for r in 0..n {
+                    if !pre[q][r] || q == r {
+                        continue;
+                    }
+                    let from = brings[r].clone();
+                    for (t, b) in from.into_iter().enumerate() {
+                        if b && !brings[q][t] {
+                            brings[q][t] = true;
+                            changed = true;
+                        }
+                    }
+                }
+            }
+        }
+        Reach { brings, feeds }
+    }
+
+    /// Whether regressing a goal of predicate `from` (or placing one, for `on`) may bring a
+    /// fluent that could settle a goal of predicate `goal` or feed its expansions.
+    pub fn may_matter(&self, from: usize, goal: usize) -> bool {
+        let (Some(brings), Some(feeds)) = (self.brings.get(from), self.feeds.get(goal)) else {
+            return true;
+        };
+        (0..feeds.len()).any(|r| feeds[r] && (brings[r] || r == from))
     }
 }
 

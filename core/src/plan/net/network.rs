@@ -6,13 +6,13 @@
 //! changed ([`crate::backtrack`]); the network saves and restores all parts together, so a
 //! search node's saved state is one [`Level`] and backtracking costs what the node changed.
 
-use super::chains::Chains;
-use super::fluent_index::FluentIndex;
-use super::pairs::{JobOrders, PairSets};
-use super::reason::{Levels, Reasons};
 use crate::backtrack::{Backtrack, Level, Trail};
 use crate::id::{typed_id, IdVec};
 use crate::model::{GroundAtom, ObjectId, OperatorId, Program, ResourceId};
+use crate::plan::net::chains::Chains;
+use crate::plan::net::fluent_index::FluentIndex;
+use crate::plan::net::pairs::{JobOrders, PairSets};
+use crate::plan::net::reason::{Levels, Reasons};
 use crate::spatial::layout::{Layout, RectVars, Side};
 use crate::temporal::allen::Range;
 use crate::temporal::moves::Apart;
@@ -224,7 +224,7 @@ pub struct Network {
     /// undone; never goes back, so equal values mean the same jobs ([`Network::shape`]).
     shape: u64,
     /// The pairs of resource users and of spatial fluents that may still conflict
-    /// ([`super::pairs`]), brought up to date by [`Network::refresh`].
+    /// ([`crate::plan::net::pairs`]), brought up to date by [`Network::refresh`].
     pairs: PairSets,
     /// The fluent nodes by atom ([`Network::fluents_of`]).
     fluents: FluentIndex,
@@ -460,7 +460,7 @@ impl Network {
     }
 
     /// Records that node `a` ends exactly when node `b` starts (an operator's `meets`), for
-    /// [`super::chains::Chains`].
+    /// [`crate::plan::net::chains::Chains`].
     pub fn note_meets(&mut self, a: NodeId, b: NodeId) {
         self.meets.push((a, b, self.stn.cause()));
         self.trail.push(Undo::Meets);
@@ -468,7 +468,7 @@ impl Network {
     }
 
     /// A stamp of what the resource jobs are made of: the same stamp, the same jobs
-    /// ([`super::chains::Chains::build_for`] builds them again only when it moved).
+    /// ([`crate::plan::net::chains::Chains::build_for`] builds them again only when it moved).
     pub fn shape(&self) -> u64 {
         self.shape
     }
@@ -710,7 +710,7 @@ mod tests {
     fn nothing_is_ordered_after_a_fluent_that_lasts_to_the_horizon() {
         let text = format!(
             "{}goal away: on(fork1, tray1)\n",
-            include_str!("../../../examples/domains/exp1.spl")
+            include_str!("../../../../examples/domains/exp1.spl")
         );
         let program = g5_right(&text);
         let p = Planner::new(&program).unwrap();

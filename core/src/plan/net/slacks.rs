@@ -1,14 +1,14 @@
 //! The room each job precedence leaves, remembered through one survey of the resource
 //! conflicts.
 //!
-//! The resource resolvers order jobs, not users ([`super::chains`]): the sets of users that
+//! The resource resolvers order jobs, not users ([`crate::plan::net::chains`]): the sets of users that
 //! the general survey lists, and the triples the two-arm survey scores, ask about the same job
 //! precedences again and again, and the network does not change while a survey runs. A small
 //! direct-mapped table, stamped per survey, answers the repeats without asking the temporal
 //! network again. (The pairs of the one- and two-arm surveys are scored by pair of jobs,
-//! [`super::job_pairs`].)
+//! [`crate::plan::net::job_pairs`].)
 
-use super::network::{Network, NodeId};
+use crate::plan::net::network::{Network, NodeId};
 
 /// The most slots of the table (a power of two); a survey of fewer pairs gets fewer, so
 /// that a small problem does not clear a large table.

@@ -3,9 +3,9 @@
 
 use super::set::{Evidence, Order, PairSet};
 use super::{PairSets, PairUndo, SetRef};
-use crate::plan::chains::Chains;
-use crate::plan::network::{InstanceId, Network, NodeId};
-use crate::plan::pair_table::PairTable;
+use crate::plan::net::chains::Chains;
+use crate::plan::net::network::{InstanceId, Network, NodeId};
+use crate::plan::net::pair_table::PairTable;
 use crate::temporal::moves::{Apart, Tick};
 
 impl PairSets {

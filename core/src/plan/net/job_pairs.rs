@@ -1,16 +1,16 @@
 //! The open pairs of one resource instance, scored.
 //!
-//! Each open pair stands for a pair of jobs ([`super::pairs`] keeps one pair of users per
+//! Each open pair stands for a pair of jobs ([`crate::plan::net::pairs`] keeps one pair of users per
 //! pair of jobs that may overlap), and its resolvers are the two job precedences
-//! ([`super::chains`]). A survey scores a pair by how many of the two may be posted and the
+//! ([`crate::plan::net::chains`]). A survey scores a pair by how many of the two may be posted and the
 //! most room one leaves. The room is read from the bounds; whether a precedence may be posted
 //! at all is a question to the temporal network ([`JobOrders`]), the costly part, so
 //! it is asked only when the score needs it: not when the bounds already refuse it, and, for
 //! a survey that only needs some of the scores ([`JobPairs::must`], [`JobPairs::room_bound`]),
 //! not when the answer could not change what the survey finds.
 
-use super::network::NodeId;
-use super::pairs::JobOrders;
+use crate::plan::net::network::NodeId;
+use crate::plan::net::pairs::JobOrders;
 
 /// An open pair and what its two job precedences leave.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -26,7 +26,7 @@ pub struct PairScore {
 /// One of a pair's two job precedences, as a survey knows it so far.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Room {
-    /// The room it leaves ([`super::network::Network::precedence_slack`]): -1 when it
+    /// The room it leaves ([`crate::plan::net::network::Network::precedence_slack`]): -1 when it
     /// cannot be posted.
     Known(i64),
     /// Not asked yet: the room it leaves if it can be posted (at least 0), and the users it
@@ -47,7 +47,7 @@ pub struct JobPairs {
 impl JobPairs {
     /// The room the job of user `before` ending before the job of user `after` starts leaves
     /// if it may be posted, by the bounds alone (`None` when they refuse it): as
-    /// [`super::network::Network::precedence_slack`] when it may be posted, from the survey's
+    /// [`crate::plan::net::network::Network::precedence_slack`] when it may be posted, from the survey's
     /// per-user bounds.
     #[inline]
     fn bound(&self, (a, b): (u32, u32), side: usize) -> Option<i64> {
@@ -210,9 +210,9 @@ fn checked(on: &JobOrders<'_>, k: usize, side: usize) -> i64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::plan::chains::Chains;
     use crate::plan::fixtures::{holdings, program};
-    use crate::plan::network::InstanceId;
+    use crate::plan::net::chains::Chains;
+    use crate::plan::net::network::InstanceId;
     use crate::plan::Planner;
     use crate::temporal::allen::Range;
 

@@ -10,8 +10,8 @@ use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
 use serde_json::{json, Value};
 
-use super::extract::{Departure, Instance, Placement, Plan, PlanAction, PlanFluent};
-use super::{Outcome, Report};
+use crate::plan::output::extract::{Departure, Instance, Placement, Plan, PlanAction, PlanFluent};
+use crate::plan::report::{Outcome, Report};
 use crate::spatial::layout::CornerBounds;
 
 /// `{"x1": [lo, hi], ...}`.

@@ -18,9 +18,9 @@
 //! `v` is the only user `u` meets and `u` the only one that meets `v`. Unified fluents stand
 //! for the fluent they were unified with. `O(n + links)` per instance.
 
-use super::network::{Instance, InstanceId, Network, NodeId};
-use super::reason::Levels;
 use crate::id::{Id, IdVec};
+use crate::plan::net::network::{Instance, InstanceId, Network, NodeId};
+use crate::plan::net::reason::Levels;
 
 /// The chains of one instance's users: for each user (by local index) the first and last
 /// user of its chain. Keeps its buffers from call to call.
@@ -350,8 +350,8 @@ mod tests {
     use super::*;
     use crate::id::IdVec;
     use crate::plan::fixtures::{exp1, holdings};
-    use crate::plan::network::InstanceId;
-    use crate::plan::network::NodeKind;
+    use crate::plan::net::network::InstanceId;
+    use crate::plan::net::network::NodeKind;
     use crate::plan::{search, Planner};
 
     #[test]

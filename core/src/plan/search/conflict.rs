@@ -1,7 +1,7 @@
 //! The decision variables of the search (the paper's conflicts) and their values (resolvers).
 
-use super::network::{InstanceId, NodeId, SupportId};
 use crate::model::{ObjectId, OperatorId};
+use crate::plan::net::network::{InstanceId, NodeId, SupportId};
 use crate::spatial::layout::{RectVars, Side};
 
 /// Something the network must settle before it is a feasible plan.

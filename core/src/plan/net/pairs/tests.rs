@@ -1,14 +1,14 @@
 //! The pair sets against the network and against a scan afresh.
 
 use crate::backtrack::Backtrack;
-use crate::plan::network::InstanceId;
-use crate::plan::network::NodeId;
+use crate::plan::net::network::InstanceId;
+use crate::plan::net::network::NodeId;
 use proptest::prelude::*;
 
 use super::Order;
-use crate::plan::chains::Chains;
 use crate::plan::fixtures::{holdings, program};
-use crate::plan::network::Origin;
+use crate::plan::net::chains::Chains;
+use crate::plan::net::network::Origin;
 use crate::plan::Planner;
 use crate::temporal::allen::Range;
 use crate::temporal::stn::TimePoint;

@@ -12,11 +12,11 @@
 //! places, lowest first; a resolver each) and how the instances are kept apart (the first sides
 //! found).
 
-use super::conflict::Resolver;
-use super::network::{NodeKind, Origin, SpatialFluent, SupportId};
-use super::{Planner, SupportInfo};
 use crate::backtrack::Backtrack;
 use crate::model::GroundAtom;
+use crate::plan::net::network::{NodeKind, Origin, SpatialFluent, SupportId};
+use crate::plan::planner::{Planner, SupportInfo};
+use crate::plan::search::conflict::Resolver;
 use crate::spatial::apart::{each_apart, keep_apart, Apart};
 use crate::spatial::assign::each_keep;
 use crate::spatial::layout::{Layout, RectVars, Side};
@@ -383,7 +383,7 @@ mod tests {
         apply(&mut p, k, &[knife], &[], &[], &[]).unwrap();
         assert_eq!(p.net.nodes.len(), before + 1);
         let goal = p.net.nodes.last().unwrap();
-        assert_eq!(goal.origin, crate::plan::network::Origin::Replacement);
+        assert_eq!(goal.origin, crate::plan::net::network::Origin::Replacement);
         assert!(!goal.supported);
         // The fork stays: its observation lasts to the horizon.
         let fork = p.supports[k].nodes[1 - knife];

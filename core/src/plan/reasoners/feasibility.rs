@@ -6,9 +6,9 @@
 //! or keep them apart in space (one of four sides, most room first). Time comes first, as in
 //! the paper: an object waits for its place to be cleared before it is set down there.
 
-use super::conflict::Resolver;
-use super::network::{Network, NodeId, SpatialFluent, SupportId};
-use super::reason::Levels;
+use crate::plan::net::network::{Network, NodeId, SpatialFluent, SupportId};
+use crate::plan::net::reason::Levels;
+use crate::plan::search::conflict::Resolver;
 use crate::spatial::layout::Side;
 
 /// Calls `f(support, a, b)` for every conflicting pair, in the order of the fluents on each
@@ -125,8 +125,8 @@ pub fn resolvers(net: &Network, k: SupportId, a: NodeId, b: NodeId, out: &mut Ve
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::plan::network::SupportId;
-    use crate::plan::{adherence, fixtures::exp1, Planner};
+    use crate::plan::net::network::SupportId;
+    use crate::plan::{fixtures::exp1, reasoners::adherence, Planner};
 
     #[test]
     fn the_cup_and_the_utensils_it_must_wait_for_conflict_and_time_comes_first() {

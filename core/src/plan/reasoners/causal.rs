@@ -15,11 +15,11 @@
 //! bounded is settled only by unification, with an observation or a goal the layout already
 //! accounts for.
 
-use super::conflict::Resolver;
-use super::network::{NodeId, NodeKind, Origin};
-use super::reason::Levels;
-use super::{transit, Planner};
 use crate::model::{Arg, GroundAtom, ObjectId, OperatorId, Part, Usage, UsageTemplate};
+use crate::plan::net::network::{NodeId, NodeKind, Origin};
+use crate::plan::net::reason::Levels;
+use crate::plan::search::conflict::Resolver;
+use crate::plan::{planner::Planner, reasoners::transit};
 use crate::temporal::allen::{End, Range};
 use crate::temporal::stn::Inconsistent;
 use crate::temporal::{post, post_unary};
@@ -199,87 +199,19 @@ pub fn each_resolver(p: &Planner, goal: NodeId, g: &mut Grounding, f: &mut dyn F
     }
 }
 
-/// Which predicates the regression of a goal may bring into the network: for each predicate
-/// `q`, every predicate of an effect or a precondition of an operator that achieves `q`, and
-/// so on through the preconditions (which become goals in turn). Static, per program.
-#[derive(Clone, Debug, Default)]
-pub struct Reach {
-    /// `brings[q][r]`: regressing a goal of predicate `q` may add fluents of predicate `r`.
-    brings: Vec<Vec<bool>>,
-    /// `feeds[q][r]`: a goal of predicate `q` may be settled by a fluent of predicate `r`
-    /// (`r == q`: unification) or have its expansions' arguments drawn from one (a
-    /// precondition of an operator achieving `q`).
-    feeds: Vec<Vec<bool>>,
-}
-
-impl Reach {
-    /// The relation for `program`.
-    pub fn of(program: &crate::model::Program) -> Reach {
-        let n = program.predicates.len();
-        let mut direct = vec![vec![false; n]; n];
-        let mut pre = vec![vec![false; n]; n];
-        let mut feeds = vec![vec![false; n]; n];
-        for (q, row) in feeds.iter_mut().enumerate() {
-            row[q] = true;
-        }
-        for op in &program.operators {
-            for e in &op.achieves {
-                let q = e.predicate.ix();
-                for t in op.achieves.iter().chain(&op.requires) {
-                    direct[q][t.predicate.ix()] = true;
-                }
-                for t in &op.requires {
-                    pre[q][t.predicate.ix()] = true;
-                    feeds[q][t.predicate.ix()] = true;
-                }
-            }
-        }
-        // brings(q) = direct(q) ∪ brings(r) for each precondition r of q: to a fixpoint.
-        let mut brings = direct;
-        let mut changed = true;
-        while changed {
-            changed = false;
-            for q in 0..n {
-                for r in 0..n {
-                    if !pre[q][r] || q == r {
-                        continue;
-                    }
-                    let from = brings[r].clone();
-                    for (t, b) in from.into_iter().enumerate() {
-                        if b && !brings[q][t] {
-                            brings[q][t] = true;
-                            changed = true;
-                        }
-                    }
-                }
-            }
-        }
-        Reach { brings, feeds }
-    }
-
-    /// Whether regressing a goal of predicate `from` (or placing one, for `on`) may bring a
-    /// fluent that could settle a goal of predicate `goal` or feed its expansions.
-    pub fn may_matter(&self, from: usize, goal: usize) -> bool {
-        let (Some(brings), Some(feeds)) = (self.brings.get(from), self.feeds.get(goal)) else {
-            return true;
-        };
-        (0..feeds.len()).any(|r| feeds[r] && (brings[r] || r == from))
-    }
-}
-
 /// Adds to `why` the levels on which it rests that open goal `goal` is there and has no
 /// resolvers but those [`resolvers`] lists: what made the goal, for every other fluent of its
 /// atom the unification that made it an alias or why it cannot be the goal's interval, and
 /// every choice in `above` (the choices above, by level) that, decided otherwise, might have
-/// brought a fluent to unify with or to draw arguments from ([`Reach`]). `false` when a
+/// brought a fluent to unify with or to draw arguments from ([`crate::plan::reasoners::domain::Reach`]). `false` when a
 /// reason is not found.
 pub fn explain(
     p: &Planner,
     goal: NodeId,
-    above: &mut dyn Iterator<Item = (u32, &super::conflict::Conflict)>,
+    above: &mut dyn Iterator<Item = (u32, &crate::plan::search::conflict::Conflict)>,
     why: &mut Levels,
 ) -> bool {
-    use super::conflict::Conflict;
+    use crate::plan::search::conflict::Conflict;
     let Some(atom) = atom_of(p, goal) else {
         return false;
     };
@@ -549,7 +481,7 @@ pub fn unify(p: &mut Planner, goal: NodeId, with: NodeId) -> Result<(), Inconsis
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::plan::{adherence, fixtures::exp1, Planner};
+    use crate::plan::{fixtures::exp1, reasoners::adherence, Planner};
 
     /// The node labelled `label`.
     fn node(p: &Planner, label: &str) -> NodeId {
@@ -622,7 +554,7 @@ mod tests {
         let mut p = Planner::new(&program).unwrap();
         adherence::apply(
             &mut p,
-            crate::plan::network::SupportId::new(0),
+            crate::plan::net::network::SupportId::new(0),
             &[0, 1],
             &[],
             &[],
@@ -685,8 +617,8 @@ mod tests {
     #[test]
     fn a_fixed_object_is_never_taken_from_where_it_is() {
         let program = crate::plan::fixtures::program(&[
-            ("g5.spl", include_str!("../../../examples/domains/g5.spl")),
-            ("left.spl", include_str!("../../../examples/domains/layout-left.spl")),
+            ("g5.spl", include_str!("../../../../examples/domains/g5.spl")),
+            ("left.spl", include_str!("../../../../examples/domains/layout-left.spl")),
             (
                 "lamp.spl",
                 "concept lamp fixed\nsize lamp [4,4] x [4,4]\nobject lamp1 : lamp\n\

@@ -1,9 +1,9 @@
 //! From a network with no conflict left to a plan: most-centred placements, the earliest-time
 //! schedule, and the plan as plain data (names, bounds, usages).
 
-use super::network::{NodeId, NodeKind, Origin};
-use super::Planner;
 use crate::id::IdVec;
+use crate::plan::net::network::{NodeId, NodeKind, Origin};
+use crate::plan::planner::Planner;
 use crate::spatial::layout::{CornerBounds, Layout, RectVars, Side};
 use crate::spatial::placement::place_most_centred;
 
@@ -370,7 +370,7 @@ mod tests {
     fn a_transit_placement_is_kept_off_the_final_places_where_there_is_room() {
         // A table 40 × 20 with a final place fixed in its middle: the most-centred spot for a
         // 10 × 10 object in passing would be on that place; kept off it, it lies beside it.
-        let text = include_str!("../../../examples/domains/side-table.spl");
+        let text = include_str!("../../../../examples/domains/side-table.spl");
         let program = program(&[("side-table.spl", text)]);
         let table = program.object("table1").expect("table1");
         let mut layout = Layout::bare(&program, table).unwrap();

@@ -2,7 +2,7 @@
 //!
 //! A conflict is a minimal critical set: users of one resource instance that may all overlap
 //! in time and together use more than its capacity. Its resolvers are precedences between the
-//! jobs of two of its members (the whole chain of uses each belongs to, [`super::chains`]: the
+//! jobs of two of its members (the whole chain of uses each belongs to, [`crate::plan::net::chains`]: the
 //! last part of one before the first part of the other), tried in the order of the temporal
 //! room they leave (Cesta, Oddi & Smith: most slack first). Detection reads the network's
 //! distances only; it builds nothing. Usage is summed in `i128`, so no set of `i64` amounts can wrap past the capacity
@@ -11,12 +11,12 @@
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
-use super::chains::Chains;
-use super::conflict::Resolver;
-use super::job_pairs::JobPairs;
-use super::network::{Instance, InstanceId, Network, NodeId};
-use super::reason::Levels;
-use super::slacks::Slacks;
+use crate::plan::net::chains::Chains;
+use crate::plan::net::job_pairs::JobPairs;
+use crate::plan::net::network::{Instance, InstanceId, Network, NodeId};
+use crate::plan::net::reason::Levels;
+use crate::plan::net::slacks::Slacks;
+use crate::plan::search::conflict::Resolver;
 
 /// Scratch space of conflict detection, reused from node to node.
 #[derive(Debug, Default)]
@@ -188,7 +188,7 @@ pub type ScoredVisitor<'a> = dyn FnMut(InstanceId, &[NodeId], usize, i64) -> boo
 /// one resolves, and the set whose best precedence leaves the least room — found from the
 /// scores of the open pairs ([`JobPairs`]) without listing every triangle; likewise for an
 /// instance whose sets are its open pairs (one arm). Stops when `f` returns `false`. The open
-/// pairs are one per pair of jobs ([`super::pairs`]), so the sets are one per set of jobs:
+/// pairs are one per pair of jobs ([`crate::plan::net::pairs`]), so the sets are one per set of jobs:
 /// the first in the users' order of those a listing of every pair of users would give.
 ///
 /// Unless `best` is set, a caller that only needs the sets no precedence or one precedence
@@ -243,7 +243,7 @@ fn jobs_of<'a>(net: &'a Network, i: InstanceId, own: &'a mut Chains) -> &'a Chai
 
 /// Whether every user of `inst` uses the same amount `q` and its critical sets are exactly
 /// the triples (`2q ≤ capacity < 3q`).
-fn triple_sets(inst: &super::network::Instance) -> bool {
+fn triple_sets(inst: &crate::plan::net::network::Instance) -> bool {
     let Some(&(_, q)) = inst.users.first() else {
         return false;
     };
@@ -253,7 +253,7 @@ fn triple_sets(inst: &super::network::Instance) -> bool {
 
 /// Whether the critical sets of `inst` are exactly its open pairs: no user over-uses it
 /// alone, any two do (a one-armed robot's arm).
-fn pair_sets(inst: &super::network::Instance) -> bool {
+fn pair_sets(inst: &crate::plan::net::network::Instance) -> bool {
     let cap = i128::from(inst.capacity);
     let (mut least, mut next) = (i128::MAX, i128::MAX);
     for &(_, q) in &inst.users {
@@ -590,7 +590,7 @@ pub fn resolvers(
 mod tests {
     use super::*;
     use crate::plan::fixtures::{self, program};
-    use crate::plan::network::InstanceId;
+    use crate::plan::net::network::InstanceId;
     use crate::plan::Planner;
     use crate::temporal::allen::Range;
     use proptest::prelude::*;

@@ -7,13 +7,13 @@
 //! knowledge binds; spatial feasibility keeps it apart from whatever is on `s` meanwhile, like
 //! any other spatial fluent.
 //!
-//! The planner searches without them first ([`super::plan`]), so that a problem that has a
+//! The planner searches without them first ([`crate::plan::plan`]), so that a problem that has a
 //! plan with unbounded supports (a tray) only keeps it; transit placements are allowed only
 //! once that search has proved there is none.
 
-use super::network::{NodeId, NodeKind, Origin, SpatialFluent, SupportId};
-use super::Planner;
 use crate::model::ObjectId;
+use crate::plan::net::network::{NodeId, NodeKind, Origin, SpatialFluent, SupportId};
+use crate::plan::planner::Planner;
 use crate::temporal::stn::Inconsistent;
 
 /// The bounded support (its index among the network's supports) and the object of `goal`,
@@ -71,7 +71,7 @@ mod tests {
     fn side_table() -> crate::model::Program {
         program(&[(
             "side-table.spl",
-            include_str!("../../../examples/domains/side-table.spl"),
+            include_str!("../../../../examples/domains/side-table.spl"),
         )])
     }
 

@@ -3,9 +3,9 @@
 
 use super::{PairSets, SetRef};
 use crate::id::{Id, IdVec};
-use crate::plan::chains::Chains;
-use crate::plan::network::{AskApart, InstanceId, Network, NodeId};
-use crate::plan::pair_table::PairTable;
+use crate::plan::net::chains::Chains;
+use crate::plan::net::network::{AskApart, InstanceId, Network, NodeId};
+use crate::plan::net::pair_table::PairTable;
 use crate::temporal::moves::{Apart, Tick};
 use crate::temporal::sparse::SparseStn;
 use crate::temporal::stn::TimePoint;
@@ -17,7 +17,7 @@ pub struct InstanceJobs {
     pub(super) chains: IdVec<InstanceId, Chains>,
     /// Built for every instance at once ([`Chains::build_all`]).
     pub(super) built: Option<u64>,
-    pub(super) index: crate::plan::chains::UserIndex,
+    pub(super) index: crate::plan::net::chains::UserIndex,
     pub(super) of: IdVec<InstanceId, JobsOf>,
     /// Within one refresh: whether each pair of jobs asked about may overlap, ...
     pub(super) asked: PairTable<Option<[Apart; 2]>>,
@@ -55,7 +55,7 @@ pub(super) struct JobsOf {
     /// has other ends (reused buffer).
     pub(super) entering: Vec<u32>,
     /// Left by a refresh that found the instance with no open pair: its users' and links'
-    /// stamps ([`crate::plan::network::Instance`]'s `users_changed`, [`Chains::links_changed`]), and
+    /// stamps ([`crate::plan::net::network::Instance`]'s `users_changed`, [`Chains::links_changed`]), and
     /// whether each user counted. While all of it holds and no pair is back, the next refresh
     /// would find what this one found, and is skipped ([`PairSets::is_quiet`]).
     pub(super) quiet: Option<(u64, u64)>,

@@ -1,0 +1,19 @@
+//! The common constraint network (Definition 2 of the paper) and the caches kept with it.
+//!
+//! - [`network`]: fluents and actions as intervals of one temporal network, spatial fluents as
+//!   rectangles of their support's layout, resource users per instance; saved and restored as
+//!   one ([`crate::backtrack`]);
+//! - [`pairs`]: the pairs of users and of spatial fluents that may still conflict;
+//! - [`chains`]: resource users that meet, as jobs;
+//! - [`job_pairs`], [`slacks`], [`pair_table`]: what a survey of a resource's pairs remembers;
+//! - [`fluent_index`]: the fluent nodes by atom;
+//! - [`reason`]: the decision levels each posted constraint rests on.
+
+pub mod chains;
+pub mod fluent_index;
+pub mod job_pairs;
+pub mod network;
+pub mod pair_table;
+pub mod pairs;
+pub mod reason;
+pub mod slacks;
