@@ -11,7 +11,7 @@ use std::hash::{DefaultHasher, Hash, Hasher};
 
 use crate::backtrack::{Backtrack, Level, Trail};
 use crate::model::GroundAtom;
-use crate::plan::net::network::NodeId;
+use crate::plan::net::ids::NodeId;
 
 /// The index: node ids by hash of their atom, undone through a trail of the keys added to.
 #[derive(Clone, Debug, Default)]

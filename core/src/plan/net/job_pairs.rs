@@ -251,7 +251,11 @@ mod tests {
         assert_eq!(jobs.len(), pairs.len(), "one pair per pair of jobs");
         assert_eq!(pairs.len(), 6, "every two of the four jobs may overlap");
         let mut jp = JobPairs::default();
-        jp.survey(&p.net.job_orders(InstanceId::new(0), &chains));
+        jp.survey(
+            &p.net
+                .pairs()
+                .job_orders(&p.net, InstanceId::new(0), &chains),
+        );
         assert_eq!(jp.scores().len(), pairs.len());
         for s in jp.scores() {
             let (a, b) = (s.pair.0 as usize, s.pair.1 as usize);
@@ -265,10 +269,10 @@ mod tests {
         let exact = jp.scores().to_vec();
         for _ in 0..2 {
             p.net.refresh();
-            let Some(own) = p.net.jobs(InstanceId::new(0)) else {
+            let Some(own) = p.net.pairs().jobs(&p.net, InstanceId::new(0)) else {
                 panic!("the jobs are current after a refresh");
             };
-            let on = p.net.job_orders(InstanceId::new(0), own);
+            let on = p.net.pairs().job_orders(&p.net, InstanceId::new(0), own);
             jp.begin(&on);
             for (k, s) in exact.iter().enumerate() {
                 let (least, known) = jp.room_bound(k);

@@ -6,11 +6,13 @@
 //! - [`pairs`]: the pairs of users and of spatial fluents that may still conflict;
 //! - [`chains`]: resource users that meet, as jobs;
 //! - [`job_pairs`], [`slacks`], [`pair_table`]: what a survey of a resource's pairs remembers;
+//! - [`ids`]: the dense ids of nodes, instances and supports;
 //! - [`fluent_index`]: the fluent nodes by atom;
 //! - [`reason`]: the decision levels each posted constraint rests on.
 
 pub mod chains;
 pub mod fluent_index;
+pub mod ids;
 pub mod job_pairs;
 pub mod network;
 pub mod pair_table;

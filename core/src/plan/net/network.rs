@@ -7,28 +7,17 @@
 //! search node's saved state is one [`Level`] and backtracking costs what the node changed.
 
 use crate::backtrack::{Backtrack, Level, Trail};
-use crate::id::{typed_id, IdVec};
+use crate::id::IdVec;
 use crate::model::{GroundAtom, ObjectId, OperatorId, Program, ResourceId};
-use crate::plan::net::chains::Chains;
 use crate::plan::net::fluent_index::FluentIndex;
-use crate::plan::net::pairs::{JobOrders, PairSets};
+pub use crate::plan::net::ids::{InstanceId, NodeId, SupportId};
+use crate::plan::net::pairs::PairSets;
 use crate::plan::net::reason::{Levels, Reasons};
 use crate::spatial::layout::{Layout, RectVars, Side};
 use crate::temporal::allen::Range;
 use crate::temporal::moves::Apart;
 use crate::temporal::sparse::SparseStn;
 use crate::temporal::stn::{Cause, Inconsistent, TimePoint};
-
-typed_id!(
-    /// A node of the network: a fluent or an action (its place in [`Network::nodes`]).
-    pub struct NodeId;
-);
-
-typed_id!(
-    /// A bounded support of the network (its place in [`Network::supports`]; not the object,
-    /// which is [`SupportNet::support`]).
-    pub struct SupportId;
-);
 
 /// Where a fluent comes from (the JSON plan's `origin`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -116,12 +105,6 @@ pub struct Node {
 /// One of the temporal network's ways to ask whether `t(y) − t(x) > k` may hold
 /// ([`SparseStn::apart`], [`SparseStn::apart_after_newest`]).
 pub(super) type AskApart = fn(&SparseStn, TimePoint, TimePoint, i64) -> Option<Apart>;
-
-typed_id!(
-    /// A ground resource instance (`arm`, `located(cup1)`; its place in
-    /// [`Network::instances`]).
-    pub struct InstanceId;
-);
 
 /// A resource instance and the nodes using it.
 #[derive(Clone, Debug)]
@@ -423,22 +406,10 @@ impl Network {
         self.pairs = pairs;
     }
 
-    /// The jobs of instance `i`'s users as the last refresh found them, if nothing that
-    /// changes jobs came since.
-    pub fn jobs(&self, i: InstanceId) -> Option<&Chains> {
-        self.pairs.jobs(self, i)
-    }
-
     /// May the users `users` of instance `i` (all at once, pairwise) still conflict
     /// ([`PairSets::users_may_conflict`])?
     pub fn users_may_conflict(&self, i: InstanceId, users: &[NodeId]) -> bool {
         self.pairs.users_may_conflict(self, i, users)
-    }
-
-    /// The job precedences of the pairs of instance `i`, whose jobs are `chains`
-    /// ([`PairSets::job_orders`]).
-    pub fn job_orders<'a>(&'a self, i: InstanceId, chains: &'a Chains) -> JobOrders<'a> {
-        self.pairs.job_orders(self, i, chains)
     }
 
     /// A node that stands for itself and is settled: not an alias of another, not an open

@@ -232,7 +232,7 @@ pub fn for_each_scored(
 /// The jobs of instance `i`: the network's, from its last refresh, while they are current;
 /// else built in `own`.
 fn jobs_of<'a>(net: &'a Network, i: InstanceId, own: &'a mut Chains) -> &'a Chains {
-    match net.jobs(i) {
+    match net.pairs().jobs(net, i) {
         Some(chains) => chains,
         None => {
             own.build_for(net, i);
@@ -283,7 +283,7 @@ fn pair_survey(
     best: bool,
     f: &mut ScoredVisitor<'_>,
 ) -> bool {
-    scratch.jobs.survey(&net.job_orders(i, chains));
+    scratch.jobs.survey(&net.pairs().job_orders(net, i, chains));
     let users = &net.instances[i].users;
     let set_of = |a: u32, b: u32, out: &mut Vec<NodeId>| {
         out.clear();
@@ -336,7 +336,7 @@ fn triangles(
     let words = n.div_ceil(64);
     // Each pair of jobs' admissible precedences and the most room one leaves, asked as far as
     // what follows needs them.
-    let on = &net.job_orders(i, chains);
+    let on = &net.pairs().job_orders(net, i, chains);
     let jobs = &mut scratch.jobs;
     jobs.begin(on);
     let pairs = net.pairs().of_instance(i);

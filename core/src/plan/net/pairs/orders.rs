@@ -8,7 +8,7 @@ use crate::plan::net::chains::Chains;
 use crate::plan::net::network::{InstanceId, Network, NodeId};
 use crate::temporal::stn::TimePoint;
 
-/// The two job precedences of each open pair of one resource instance ([`Network::job_orders`]):
+/// The two job precedences of each open pair of one resource instance ([`PairSets::job_orders`]):
 /// whether the job of the pair's first user may end before the job of its second starts
 /// (side 0), and the other way round (side 1). What a refresh kept or a survey asked since
 /// is known; the rest is asked of the temporal network, and remembered until the next

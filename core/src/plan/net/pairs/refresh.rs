@@ -200,7 +200,7 @@ impl PairSets {
     /// Forgets what no longer stands of the two job precedences of every pair of instance
     /// `i`: one shown by a kept solution in which neither of its points has moved since
     /// `since` stands; the others are asked again when a survey needs them
-    /// ([`Network::job_orders`]).
+    /// ([`PairSets::job_orders`]).
     fn refresh_orders(&mut self, net: &Network, i: InstanceId, since: Tick) {
         let set = &self.resource[i];
         let moves = net.stn.moves();

@@ -13,7 +13,7 @@ pub struct PairSet {
     /// Per pair: what showed it open when it was last looked at.
     pub(super) evidence: Vec<Evidence>,
     /// Per pair of a resource set: its two job precedences, as far as they have been asked
-    /// since the last refresh ([`crate::plan::net::network::Network::job_orders`]).
+    /// since the last refresh ([`super::PairSets::job_orders`]).
     pub(super) orders: Vec<[Cell<Order>; 2]>,
     pub(super) scanned: u32,
     /// Members scanned while open (unsupported goals), not paired yet.
@@ -34,7 +34,7 @@ impl PairSet {
 }
 
 /// What is known of one of the two job precedences of a resource pair. Asked only when a
-/// survey needs it ([`crate::plan::net::network::Network::job_orders`]), and kept from refresh to refresh only while a
+/// survey needs it ([`super::PairSets::job_orders`]), and kept from refresh to refresh only while a
 /// solution the network keeps shows it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) enum Order {

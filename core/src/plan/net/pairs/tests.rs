@@ -299,8 +299,8 @@ proptest! {
             // And each pair's two job precedences are as the network has them now: those
             // the refresh kept, and those asked (twice: the second answer is remembered).
             let set = &p.net.pairs().resource[InstanceId::new(0)];
-            let jobs = p.net.jobs(InstanceId::new(0)).expect("refreshed");
-            let orders = p.net.job_orders(InstanceId::new(0), jobs);
+            let jobs = p.net.pairs().jobs(&p.net, InstanceId::new(0)).expect("refreshed");
+            let orders = p.net.pairs().job_orders(&p.net, InstanceId::new(0), jobs);
             for (k, &(a, b)) in set.pairs().iter().enumerate() {
                 for (side, (x, y)) in [(a, b), (b, a)].into_iter().enumerate() {
                     let kept = set.orders[k][side].get();
