@@ -14,13 +14,15 @@
 //! one of the job precedences holds in every plan.
 //!
 //! Users `u` and `v` of one instance are linked when they use the same amount, an operator
-//! says that `u` meets `v` (the network records every `meets` it posts, [`Network::meets`]),
+//! says that `u` meets `v` (the network records every `meets` it posts, [`crate::plan::net::network::Network::meets`]),
 //! `v` is the only user `u` meets and `u` the only one that meets `v`. Unified fluents stand
 //! for the fluent they were unified with. `O(n + links)` per instance.
 
 use crate::id::{Id, IdVec};
-use crate::plan::net::network::{Instance, InstanceId, Network, NodeId};
+use crate::plan::net::ids::{InstanceId, NodeId};
+use crate::plan::net::node::Instance;
 use crate::plan::net::reason::Levels;
+use crate::plan::net::view::NetView;
 
 /// The chains of one instance's users: for each user (by local index) the first and last
 /// user of its chain. Keeps its buffers from call to call.
@@ -44,11 +46,11 @@ pub struct Chains {
     jobs: u32,
     /// The users of one job, for [`Chains::explain_job`].
     members: Vec<NodeId>,
-    /// The instance and [`Network::shape`] they were built for by [`Chains::build_for`].
+    /// The instance and [`crate::plan::net::network::Network::shape`] they were built for by [`Chains::build_for`].
     built: Option<(InstanceId, u64)>,
     /// The links of the build before (`next` as it was), to tell whether a build changed them.
     before: Vec<u32>,
-    /// The [`Network::shape`] of the last build that gave other links than the one before it
+    /// The [`crate::plan::net::network::Network::shape`] of the last build that gave other links than the one before it
     /// ([`Chains::links_changed`]).
     links_changed: u64,
 }
@@ -68,7 +70,7 @@ pub struct UserIndex {
 }
 
 impl UserIndex {
-    fn fill(&mut self, net: &Network) {
+    fn fill(&mut self, net: NetView<'_>) {
         let nodes = net.nodes.len();
         self.start.clear();
         self.start.resize(nodes + 1, 0);
@@ -112,7 +114,7 @@ impl UserIndex {
 impl Chains {
     /// Links the users of instance `i` into chains, as the network is now, unless they are
     /// linked for it already (the network's jobs unchanged since).
-    pub fn build_for(&mut self, net: &Network, i: InstanceId) {
+    pub fn build_for(&mut self, net: NetView<'_>, i: InstanceId) {
         let now = Some((i, net.shape()));
         if self.built != now {
             self.build(net, &net.instances[i]);
@@ -122,12 +124,12 @@ impl Chains {
 
     /// Whether these are the jobs of instance `i` as the network is now (built by
     /// [`Chains::build_for`] since they last changed).
-    pub fn is_built_for(&self, net: &Network, i: InstanceId) -> bool {
+    pub fn is_built_for(&self, net: NetView<'_>, i: InstanceId) -> bool {
         self.built == Some((i, net.shape()))
     }
 
     /// Links the users of `inst` into chains, as the network is now.
-    pub fn build(&mut self, net: &Network, inst: &Instance) {
+    pub fn build(&mut self, net: NetView<'_>, inst: &Instance) {
         let users = &inst.users;
         self.begin(users.len());
         if self.local.len() < net.nodes.len() {
@@ -153,10 +155,10 @@ impl Chains {
     /// Links the users of every instance of `net` into chains, `all[i]` for instance `i`, in
     /// one pass over the `meets` (each found by its two users, through `index`) instead of
     /// one per instance.
-    pub fn build_all(net: &Network, all: &mut IdVec<InstanceId, Chains>, index: &mut UserIndex) {
+    pub fn build_all(net: NetView<'_>, all: &mut IdVec<InstanceId, Chains>, index: &mut UserIndex) {
         all.resize(net.instances.len(), Chains::default());
         index.fill(net);
-        for (chains, inst) in all.iter_mut().zip(&net.instances) {
+        for (chains, inst) in all.iter_mut().zip(net.instances) {
             chains.begin(inst.users.len());
         }
         for &(a, b, _) in net.meets() {
@@ -171,7 +173,7 @@ impl Chains {
                 }
             }
         }
-        for (i, (chains, inst)) in net.instances.keys().zip(all.iter_mut().zip(&net.instances)) {
+        for (i, (chains, inst)) in net.instances.keys().zip(all.iter_mut().zip(net.instances)) {
             chains.finish(&inst.users);
             chains.note_links(net.shape());
             chains.built = Some((i, net.shape()));
@@ -270,7 +272,7 @@ impl Chains {
         }
     }
 
-    /// The [`Network::shape`] when the links last changed: while it and the instance's users
+    /// The [`crate::plan::net::network::Network::shape`] when the links last changed: while it and the instance's users
     /// stay the same, so do the jobs (which follow from the users and their links).
     pub fn links_changed(&self) -> u64 {
         self.links_changed
@@ -306,7 +308,7 @@ impl Chains {
     /// its users, each `meets` that links two of them, each unification that maps a linked
     /// node to one of them. (Its users as one continuous use of the resource: what the
     /// resource resolvers' completeness argument needs.)
-    pub fn explain_job(&mut self, net: &Network, inst: &Instance, k: usize, why: &mut Levels) {
+    pub fn explain_job(&mut self, net: NetView<'_>, inst: &Instance, k: usize, why: &mut Levels) {
         let (head, last) = self.ends[k];
         let Some(mut at) = inst.users.iter().position(|&(u, _)| u == head) else {
             return;
@@ -339,7 +341,7 @@ impl Chains {
     }
 
     /// The job precedence for "the job of local user `a` before the job of local user `b`":
-    /// `(before, after)` for [`Network::precede`].
+    /// `(before, after)` for [`crate::plan::net::network::Network::precede`].
     pub fn order(&self, a: usize, b: usize) -> (NodeId, NodeId) {
         (self.ends[a].1, self.ends[b].0)
     }
@@ -367,7 +369,7 @@ mod tests {
             .find(|i| program.resources[i.resource.ix()].name == "arm")
             .unwrap();
         let mut chains = Chains::default();
-        chains.build(&p.net, arm);
+        chains.build(p.net.view(), arm);
         let op = |n: NodeId| match &p.net.nodes[n].kind {
             NodeKind::Action { op, args } => {
                 Some((program.operators[op.ix()].name.clone(), args[0]))
@@ -407,19 +409,19 @@ mod tests {
         let report = search::run(&mut p);
         assert!(matches!(report.outcome, crate::plan::Outcome::Plan(_)));
         let (mut all, mut index) = (IdVec::new(), UserIndex::default());
-        Chains::build_all(&p.net, &mut all, &mut index);
+        Chains::build_all(p.net.view(), &mut all, &mut index);
         assert_eq!(all.len(), p.net.instances.len());
         let mut linked = 0;
         for (i, inst) in p.net.instances.enumerate() {
             let mut one = Chains::default();
-            one.build(&p.net, inst);
+            one.build(p.net.view(), inst);
             assert_eq!(all[i].jobs(), one.jobs(), "instance {i}");
             for k in 0..inst.users.len() {
                 assert_eq!(all[i].ends(k), one.ends(k), "instance {i}, user {k}");
                 assert_eq!(all[i].job(k), one.job(k), "instance {i}, user {k}");
                 linked += usize::from(one.ends(k).0 != one.ends(k).1);
             }
-            assert!(all[i].is_built_for(&p.net, i));
+            assert!(all[i].is_built_for(p.net.view(), i));
         }
         assert!(linked > 0, "some job has several users");
     }
@@ -442,9 +444,9 @@ mod tests {
             p.net.note_meets(users[a], users[b]);
         }
         let (mut all, mut index) = (IdVec::new(), UserIndex::default());
-        Chains::build_all(&p.net, &mut all, &mut index);
+        Chains::build_all(p.net.view(), &mut all, &mut index);
         let mut one = Chains::default();
-        one.build(&p.net, &p.net.instances[InstanceId::new(0)]);
+        one.build(p.net.view(), &p.net.instances[InstanceId::new(0)]);
         let n = p.net.instances[InstanceId::new(0)].users.len();
         assert_eq!(n, 4);
         for k in 0..n {

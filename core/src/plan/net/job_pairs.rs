@@ -236,7 +236,7 @@ mod tests {
         }
         p.net.refresh();
         let mut chains = Chains::default();
-        chains.build(&p.net, &p.net.instances[InstanceId::new(0)]);
+        chains.build(p.net.view(), &p.net.instances[InstanceId::new(0)]);
         assert_eq!(chains.jobs(), 4);
         let pairs = p.net.pairs().of_instance(InstanceId::new(0)).to_vec();
         let mut jobs: Vec<_> = pairs
@@ -254,7 +254,7 @@ mod tests {
         jp.survey(
             &p.net
                 .pairs()
-                .job_orders(&p.net, InstanceId::new(0), &chains),
+                .job_orders(p.net.view(), InstanceId::new(0), &chains),
         );
         assert_eq!(jp.scores().len(), pairs.len());
         for s in jp.scores() {
@@ -269,10 +269,13 @@ mod tests {
         let exact = jp.scores().to_vec();
         for _ in 0..2 {
             p.net.refresh();
-            let Some(own) = p.net.pairs().jobs(&p.net, InstanceId::new(0)) else {
+            let Some(own) = p.net.pairs().jobs(p.net.view(), InstanceId::new(0)) else {
                 panic!("the jobs are current after a refresh");
             };
-            let on = p.net.pairs().job_orders(&p.net, InstanceId::new(0), own);
+            let on = p
+                .net
+                .pairs()
+                .job_orders(p.net.view(), InstanceId::new(0), own);
             jp.begin(&on);
             for (k, s) in exact.iter().enumerate() {
                 let (least, known) = jp.room_bound(k);

@@ -3,6 +3,8 @@
 //! - [`network`]: fluents and actions as intervals of one temporal network, spatial fluents as
 //!   rectangles of their support's layout, resource users per instance; saved and restored as
 //!   one ([`crate::backtrack`]);
+//! - [`node`]: nodes, instances and supports; [`view`]: the parts but the pair sets,
+//!   borrowed together;
 //! - [`pairs`]: the pairs of users and of spatial fluents that may still conflict;
 //! - [`chains`]: resource users that meet, as jobs;
 //! - [`job_pairs`], [`slacks`], [`pair_table`]: what a survey of a resource's pairs remembers;
@@ -15,7 +17,9 @@ pub mod fluent_index;
 pub mod ids;
 pub mod job_pairs;
 pub mod network;
+pub mod node;
 pub mod pair_table;
 pub mod pairs;
 pub mod reason;
 pub mod slacks;
+pub mod view;

@@ -8,164 +8,18 @@
 
 use crate::backtrack::{Backtrack, Level, Trail};
 use crate::id::IdVec;
-use crate::model::{GroundAtom, ObjectId, OperatorId, Program, ResourceId};
+use crate::model::{GroundAtom, ObjectId, Program, ResourceId};
 use crate::plan::net::fluent_index::FluentIndex;
 pub use crate::plan::net::ids::{InstanceId, NodeId, SupportId};
+pub use crate::plan::net::node::{Instance, Node, NodeKind, Origin, SpatialFluent, SupportNet};
 use crate::plan::net::pairs::PairSets;
 use crate::plan::net::reason::{Levels, Reasons};
-use crate::spatial::layout::{Layout, RectVars, Side};
+use crate::plan::net::view::NetView;
+use crate::spatial::layout::{RectVars, Side};
 use crate::temporal::allen::Range;
 use crate::temporal::moves::Apart;
 use crate::temporal::sparse::SparseStn;
 use crate::temporal::stn::{Cause, Inconsistent, TimePoint};
-
-/// Where a fluent comes from (the JSON plan's `origin`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Origin {
-    /// An initial fluent of the problem (no `at`).
-    Initial,
-    /// An observation: a spatial fluent with `at` on a bounded support.
-    Observed,
-    /// A goal of the problem.
-    Goal,
-    /// A precondition of an action in the plan.
-    Precondition,
-    /// An effect of an action in the plan.
-    Effect,
-    /// A new placement goal made by adherence to the spatial knowledge.
-    Replacement,
-    /// A transit placement: a precondition `on(x, s)` on a bounded support that an action
-    /// brings (the object is put down there to be picked up again). It lies inside `s` and
-    /// apart from what is there meanwhile, but takes no place of the layout.
-    Transit,
-    /// An action.
-    Action,
-}
-
-impl Origin {
-    /// The name used in the JSON plan.
-    pub fn name(self) -> &'static str {
-        match self {
-            Origin::Initial => "initial",
-            Origin::Observed => "observed",
-            Origin::Goal => "goal",
-            Origin::Precondition => "precondition",
-            Origin::Effect => "effect",
-            Origin::Replacement => "replacement",
-            Origin::Transit => "transit",
-            Origin::Action => "action",
-        }
-    }
-}
-
-/// What a node stands for.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub enum NodeKind {
-    /// A fluent: what holds.
-    Fluent(GroundAtom),
-    /// An action: a ground operator.
-    Action {
-        /// The operator.
-        op: OperatorId,
-        /// Its arguments, one per parameter.
-        args: Vec<ObjectId>,
-    },
-}
-
-/// A fluent or an action in the network.
-#[derive(Clone, Debug)]
-pub struct Node {
-    /// Fluent or action.
-    pub kind: NodeKind,
-    /// The problem's label, or the operator's local label (`h`, `o`).
-    pub label: String,
-    /// Where it comes from.
-    pub origin: Origin,
-    /// Start point.
-    pub start: TimePoint,
-    /// End point.
-    pub end: TimePoint,
-    /// For a precondition: the action that requires it. For an action: the fluent it was
-    /// added to support. Used to guard against regress loops.
-    pub parent: Option<NodeId>,
-    /// Whether causal support is settled (always true but for goals and preconditions).
-    pub supported: bool,
-    /// When unified with another fluent: that fluent (this node then only aliases it).
-    pub alias: Option<NodeId>,
-    /// What brought it into the network (the decision that made it, or the problem).
-    pub cause: Cause,
-    /// When unified: what unified it.
-    pub alias_cause: Cause,
-    /// For a goal or precondition once supported: what settled it (the expansion or
-    /// unification chosen; a goal left open or unified would count otherwise as a user or a
-    /// spatial fluent).
-    pub supported_cause: Cause,
-}
-
-/// One of the temporal network's ways to ask whether `t(y) − t(x) > k` may hold
-/// ([`SparseStn::apart`], [`SparseStn::apart_after_newest`]).
-pub(super) type AskApart = fn(&SparseStn, TimePoint, TimePoint, i64) -> Option<Apart>;
-
-/// A resource instance and the nodes using it.
-#[derive(Clone, Debug)]
-pub struct Instance {
-    /// The declared resource.
-    pub resource: ResourceId,
-    /// The instance's arguments.
-    pub args: Vec<ObjectId>,
-    /// Capacity.
-    pub capacity: i64,
-    /// Users and amounts (changed through [`Network::add_user`] and undone by
-    /// [`Backtrack::restore`] only: `users_changed` stamps each change).
-    pub users: Vec<(NodeId, i64)>,
-    /// What made each of `users` a user (the decision that posted the use, or the problem).
-    pub user_causes: Vec<Cause>,
-    /// The network's [`Network::shape`] when `users` last changed (a user added or undone, or
-    /// the instance made): equal stamps, the same users.
-    pub(super) users_changed: u64,
-}
-
-/// A spatial fluent on a bounded support: its node, object and rectangle in that layout.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct SpatialFluent {
-    /// The fluent's node.
-    pub node: NodeId,
-    /// The object placed.
-    pub object: ObjectId,
-    /// Its rectangle: an observed rectangle, or the place of the object's concept.
-    pub rect: RectVars,
-}
-
-/// One bounded support's part of the network.
-#[derive(Clone, Debug)]
-pub struct SupportNet {
-    /// The support.
-    pub support: ObjectId,
-    /// Its layout.
-    pub layout: Layout,
-    /// The spatial fluents on it.
-    pub fluents: Vec<SpatialFluent>,
-    /// Sides that keep the final places apart, from the repair chosen (`a` on `side` of `b`):
-    /// the side spatial feasibility tries first for such a pair.
-    pub hints: Vec<(RectVars, Side, RectVars)>,
-    /// What registered each of `fluents` (the decision, or the problem).
-    pub fluent_causes: Vec<Cause>,
-}
-
-impl SupportNet {
-    /// The hinted side for keeping `a` apart from `b`, if any: `a` on that side of `b`.
-    pub fn hint(&self, a: RectVars, b: RectVars) -> Option<Side> {
-        self.hints.iter().find_map(|&(x, side, y)| {
-            if (x, y) == (a, b) {
-                Some(side)
-            } else if (x, y) == (b, a) {
-                Some(side.mirror())
-            } else {
-                None
-            }
-        })
-    }
-}
 
 #[derive(Clone, Copy, Debug)]
 enum Undo {
@@ -235,6 +89,19 @@ impl Network {
             shape: 0,
             pairs: PairSets::default(),
             fluents: FluentIndex::default(),
+        }
+    }
+
+    /// The parts of the network but its pair sets, borrowed together.
+    pub fn view(&self) -> NetView<'_> {
+        NetView {
+            stn: &self.stn,
+            nodes: &self.nodes,
+            instances: &self.instances,
+            supports: &self.supports,
+            meets: &self.meets,
+            reasons: &self.reasons,
+            shape: self.shape,
         }
     }
 
@@ -401,22 +268,27 @@ impl Network {
 
     /// Brings every pair set up to date with the network as it is now.
     pub fn refresh(&mut self) {
-        let mut pairs = std::mem::take(&mut self.pairs);
-        pairs.refresh(self);
-        self.pairs = pairs;
+        let view = NetView {
+            stn: &self.stn,
+            nodes: &self.nodes,
+            instances: &self.instances,
+            supports: &self.supports,
+            meets: &self.meets,
+            reasons: &self.reasons,
+            shape: self.shape,
+        };
+        self.pairs.refresh(view);
     }
 
     /// May the users `users` of instance `i` (all at once, pairwise) still conflict
     /// ([`PairSets::users_may_conflict`])?
     pub fn users_may_conflict(&self, i: InstanceId, users: &[NodeId]) -> bool {
-        self.pairs.users_may_conflict(self, i, users)
+        self.pairs.users_may_conflict(self.view(), i, users)
     }
 
-    /// A node that stands for itself and is settled: not an alias of another, not an open
-    /// goal.
+    /// [`NetView::counts`] of this network.
     pub fn counts(&self, n: NodeId) -> bool {
-        let node = &self.nodes[n];
-        node.alias.is_none() && node.supported
+        self.view().counts(n)
     }
 
     /// Sets the side hints of support `k` (which has none: a support's adherence is decided
@@ -463,65 +335,38 @@ impl Network {
         }
     }
 
-    /// Adds to `out` the levels on which node `n` counts as itself: what made it, and, for a
-    /// goal or precondition settled by the search, what settled it (another resolver would
-    /// have made it an alias).
+    /// [`NetView::explain_node`] of this network.
     pub fn explain_node(&self, n: NodeId, out: &mut Levels) {
-        let node = &self.nodes[n];
-        self.reasons.add_to(node.cause, out);
-        if node.supported {
-            self.reasons.add_to(node.supported_cause, out);
-        }
+        self.view().explain_node(n, out)
     }
 
-    /// Adds to `out` the levels that make `n` stand for [`Network::root`]`(n)`: the
-    /// unifications on the way.
-    pub fn explain_root(&self, mut n: NodeId, out: &mut Levels) {
-        while let Some(a) = self.nodes[n].alias {
-            self.reasons.add_to(self.nodes[n].alias_cause, out);
-            n = a;
-        }
+    /// [`NetView::explain_root`] of this network.
+    pub fn explain_root(&self, n: NodeId, out: &mut Levels) {
+        self.view().explain_root(n, out)
     }
 
-    /// The node a node stands for (itself, or what it was unified with).
-    pub fn root(&self, mut n: NodeId) -> NodeId {
-        while let Some(a) = self.nodes[n].alias {
-            n = a;
-        }
-        n
+    /// [`NetView::root`] of this network.
+    pub fn root(&self, n: NodeId) -> NodeId {
+        self.view().root(n)
     }
 
-    /// Can the intervals of `a` and `b` overlap (each starts before the other ends)?
+    /// [`NetView::may_overlap`] of this network.
     pub fn may_overlap(&self, a: NodeId, b: NodeId) -> bool {
-        self.overlap_shown(a, b).is_some()
+        self.view().may_overlap(a, b)
     }
 
-    /// As [`Network::may_overlap`], with what shows each side of it: `a` may start before `b`
-    /// ends, and `b` before `a` ends. `None` when they cannot overlap.
+    /// [`NetView::overlap_shown`] of this network.
     pub fn overlap_shown(&self, a: NodeId, b: NodeId) -> Option<[Apart; 2]> {
-        let (a, b) = (&self.nodes[a], &self.nodes[b]);
-        self.spans_overlap_shown((a.start, a.end), (b.start, b.end))
+        self.view().overlap_shown(a, b)
     }
 
-    /// As [`Network::overlap_shown`], for the spans from `a.0` to `a.1` and from `b.0` to
-    /// `b.1`.
+    /// [`NetView::spans_overlap_shown`] of this network.
     pub fn spans_overlap_shown(
         &self,
         a: (TimePoint, TimePoint),
         b: (TimePoint, TimePoint),
     ) -> Option<[Apart; 2]> {
-        self.spans_overlap_by(a, b, SparseStn::apart)
-    }
-
-    /// As [`Network::spans_overlap_shown`], each side asked by `ask`.
-    pub(super) fn spans_overlap_by(
-        &self,
-        a: (TimePoint, TimePoint),
-        b: (TimePoint, TimePoint),
-        ask: AskApart,
-    ) -> Option<[Apart; 2]> {
-        let first = ask(&self.stn, a.0, b.1, 0)?;
-        Some([first, ask(&self.stn, b.0, a.1, 0)?])
+        self.view().spans_overlap_shown(a, b)
     }
 
     /// Can `a` and `b` be the same interval (same start, same end)?
@@ -549,18 +394,9 @@ impl Network {
         .is_some_and(|(x, y)| self.explain_distance(x, y, out))
     }
 
-    /// The room `a` before `b` (a ends no later than b starts) would leave: the longest
-    /// `b.start - a.end` may be as the bounds tell it ([`SparseStn::room`]:
-    /// `ub(b.start) − lb(a.end)`, the slack of Cesta, Oddi and Smith). Negative: impossible.
-    ///
-    /// Nothing comes after a fluent that must last to the horizon: `b` would be an instant at
-    /// the horizon, holding for no time at all, so that order is no way out of a conflict.
+    /// [`NetView::precedence_slack`] of this network.
     pub fn precedence_slack(&self, a: NodeId, b: NodeId) -> i64 {
-        let (ae, bs) = (self.nodes[a].end, self.nodes[b].start);
-        if self.stn.lower(ae) >= self.horizon() || self.stn.distance_at_most(ae, bs, -1) {
-            return -1;
-        }
-        self.stn.upper(bs) - self.stn.lower(ae)
+        self.view().precedence_slack(a, b)
     }
 
     /// Posts `a` before `b`: a ends no later than b starts (intervals that meet do not overlap).
@@ -582,9 +418,9 @@ impl Network {
         self.reasons.derive(levels).0
     }
 
-    /// Adds the levels of cause `c` to `out`.
+    /// [`NetView::add_cause`] of this network.
     pub fn add_cause(&self, c: Cause, out: &mut Levels) {
-        self.reasons.add_to(c, out);
+        self.view().add_cause(c, out)
     }
 
     /// Adds to `out` the levels why `t(y) − t(x) ≤ d(x, y)` (the causes on a shortest path);

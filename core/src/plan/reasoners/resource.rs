@@ -232,10 +232,10 @@ pub fn for_each_scored(
 /// The jobs of instance `i`: the network's, from its last refresh, while they are current;
 /// else built in `own`.
 fn jobs_of<'a>(net: &'a Network, i: InstanceId, own: &'a mut Chains) -> &'a Chains {
-    match net.pairs().jobs(net, i) {
+    match net.pairs().jobs(net.view(), i) {
         Some(chains) => chains,
         None => {
-            own.build_for(net, i);
+            own.build_for(net.view(), i);
             own
         }
     }
@@ -283,7 +283,9 @@ fn pair_survey(
     best: bool,
     f: &mut ScoredVisitor<'_>,
 ) -> bool {
-    scratch.jobs.survey(&net.pairs().job_orders(net, i, chains));
+    scratch
+        .jobs
+        .survey(&net.pairs().job_orders(net.view(), i, chains));
     let users = &net.instances[i].users;
     let set_of = |a: u32, b: u32, out: &mut Vec<NodeId>| {
         out.clear();
@@ -336,7 +338,7 @@ fn triangles(
     let words = n.div_ceil(64);
     // Each pair of jobs' admissible precedences and the most room one leaves, asked as far as
     // what follows needs them.
-    let on = &net.pairs().job_orders(net, i, chains);
+    let on = &net.pairs().job_orders(net.view(), i, chains);
     let jobs = &mut scratch.jobs;
     jobs.begin(on);
     let pairs = net.pairs().of_instance(i);
@@ -544,11 +546,11 @@ pub fn explain(
 ) -> bool {
     let inst = &net.instances[i];
     let chains = &mut scratch.chains;
-    chains.build_for(net, i);
+    chains.build_for(net.view(), i);
     let local = &mut scratch.local;
     local_indices(inst, users, local);
     for &k in local.iter() {
-        chains.explain_job(net, inst, k as usize, why);
+        chains.explain_job(net.view(), inst, k as usize, why);
     }
     let mut found = true;
     for_each_order(chains, local, |before, after| {
@@ -632,7 +634,7 @@ mod tests {
             let mut buf = Scratch::default();
             let mut listed: Vec<(Vec<NodeId>, usize, i64)> = Vec::new();
             let mut chains = Chains::default();
-            chains.build(&p.net, &p.net.instances[InstanceId::new(0)]);
+            chains.build(p.net.view(), &p.net.instances[InstanceId::new(0)]);
             for_each_conflict(&p.net, &mut buf, &mut |_, users| {
                 let mut local = Vec::new();
                 local_indices(&p.net.instances[InstanceId::new(0)], users, &mut local);
@@ -785,7 +787,7 @@ mod tests {
             })
         );
         let mut chains = Chains::default();
-        chains.build(&p.net, &p.net.instances[InstanceId::new(0)]);
+        chains.build(p.net.view(), &p.net.instances[InstanceId::new(0)]);
         let slack = &mut |b, a| p.net.precedence_slack(b, a);
         assert_eq!(score(&chains, &[0, 1], slack).0, out.len());
     }

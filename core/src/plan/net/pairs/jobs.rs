@@ -4,8 +4,9 @@
 use super::{PairSets, SetRef};
 use crate::id::{Id, IdVec};
 use crate::plan::net::chains::Chains;
-use crate::plan::net::network::{AskApart, InstanceId, Network, NodeId};
+use crate::plan::net::ids::{InstanceId, NodeId};
 use crate::plan::net::pair_table::PairTable;
+use crate::plan::net::view::{AskApart, NetView};
 use crate::temporal::moves::{Apart, Tick};
 use crate::temporal::sparse::SparseStn;
 use crate::temporal::stn::TimePoint;
@@ -86,7 +87,7 @@ impl PairSets {
     /// may.
     pub(super) fn jobs_overlap_shown(
         &self,
-        net: &Network,
+        net: NetView<'_>,
         i: InstanceId,
         a: u32,
         b: u32,
@@ -97,7 +98,7 @@ impl PairSets {
     /// As [`PairSets::jobs_overlap_shown`], each side asked by `ask`.
     pub(super) fn jobs_overlap_by(
         &self,
-        net: &Network,
+        net: NetView<'_>,
         i: InstanceId,
         a: u32,
         b: u32,
@@ -112,7 +113,7 @@ impl PairSets {
     /// one does (as of the last refresh).
     pub(super) fn counting_span(
         &self,
-        net: &Network,
+        net: NetView<'_>,
         i: InstanceId,
         k: usize,
     ) -> Option<(NodeId, NodeId)> {
@@ -127,7 +128,7 @@ impl PairSets {
     /// jobs are those of the last refresh (nothing that changes jobs may come between). Asked
     /// after a constraint is posted, of what it may have settled: a path through it is looked
     /// for first ([`SparseStn::apart_after_newest`]).
-    pub fn users_may_conflict(&self, net: &Network, i: InstanceId, users: &[NodeId]) -> bool {
+    pub fn users_may_conflict(&self, net: NetView<'_>, i: InstanceId, users: &[NodeId]) -> bool {
         let inst = &net.instances[i];
         let Some(jobs) = self.jobs(net, i) else {
             return false;
@@ -153,7 +154,7 @@ impl PairSets {
     /// that does not stand for its job, or whose job has other ends (or another part that
     /// counts) than at the last refresh counts as always moving: its pairs are asked again
     /// (or go).
-    pub(super) fn note_member_moves(&mut self, net: &Network, r: SetRef) {
+    pub(super) fn note_member_moves(&mut self, net: NetView<'_>, r: SetRef) {
         let mut ticks = std::mem::take(&mut self.member_moves);
         ticks.clear();
         if let SetRef::Resource(i) = r {
@@ -198,7 +199,7 @@ impl PairSets {
     /// Brings the jobs of instance `i` up to date with the network: which user stands for
     /// each job, each job's part that counts, and which users stand for one they did not
     /// stand for at the last refresh (or for one with other ends).
-    pub(super) fn refresh_jobs(&mut self, net: &Network, i: InstanceId) {
+    pub(super) fn refresh_jobs(&mut self, net: NetView<'_>, i: InstanceId) {
         if self.jobs.of.len() <= i.index() {
             self.jobs.of.resize(i.index() + 1, JobsOf::default());
         }
@@ -258,7 +259,7 @@ impl PairSets {
 
     /// Notes what the evidence of instance `i`'s pairs is now about (for a user that does not
     /// stand for its job, only that: it has no pairs, and standing it will be paired anew).
-    pub(super) fn note_job_ends(&mut self, net: &Network, i: InstanceId) {
+    pub(super) fn note_job_ends(&mut self, net: NetView<'_>, i: InstanceId) {
         let mut seen = std::mem::take(&mut self.jobs.of[i].seen);
         seen.clear();
         let chains = &self.jobs.chains[i];
@@ -275,7 +276,7 @@ impl PairSets {
 
     /// The jobs of instance `i`'s users as the last refresh found them, if nothing that changes
     /// jobs came since.
-    pub fn jobs(&self, net: &Network, i: InstanceId) -> Option<&Chains> {
+    pub fn jobs(&self, net: NetView<'_>, i: InstanceId) -> Option<&Chains> {
         let chains = self.jobs.chains.get(i)?;
         (self.jobs.built == Some(net.shape())).then_some(chains)
     }
@@ -303,7 +304,7 @@ impl PairSets {
     /// Whether the last refresh of instance `i` left it with no open pair and the next would
     /// find the same: no pair put back, the same users (each counting as it did) and the
     /// same links between them, so the same jobs and no user that stands anew.
-    pub(super) fn is_quiet(&self, net: &Network, i: InstanceId) -> bool {
+    pub(super) fn is_quiet(&self, net: NetView<'_>, i: InstanceId) -> bool {
         let (Some(of), inst) = (self.jobs.of.get(i), &net.instances[i]) else {
             return false;
         };
@@ -318,7 +319,7 @@ impl PairSets {
     }
 
     /// What instance `i`'s jobs follow from, as stamps: its users' and their links'.
-    pub(super) fn quiet_key(&self, net: &Network, i: InstanceId) -> (u64, u64) {
+    pub(super) fn quiet_key(&self, net: NetView<'_>, i: InstanceId) -> (u64, u64) {
         (
             net.instances[i].users_changed,
             self.jobs.chains[i].links_changed(),
@@ -326,7 +327,7 @@ impl PairSets {
     }
 
     /// Leaves what [`PairSets::is_quiet`] needs if instance `i` has no open pair now.
-    pub(super) fn note_quiet(&mut self, net: &Network, i: InstanceId) {
+    pub(super) fn note_quiet(&mut self, net: NetView<'_>, i: InstanceId) {
         let inst = &net.instances[i];
         let mut counted = std::mem::take(&mut self.jobs.of[i].counted);
         counted.clear();

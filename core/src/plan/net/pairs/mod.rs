@@ -45,7 +45,7 @@ pub use set::PairSet;
 
 use std::cell::Cell;
 
-use super::network::{InstanceId, SupportId};
+use super::ids::{InstanceId, SupportId};
 use crate::backtrack::{Backtrack, Level, Trail};
 use crate::id::IdVec;
 use crate::temporal::moves::Tick;

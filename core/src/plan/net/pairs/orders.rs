@@ -5,7 +5,8 @@ use std::cell::Cell;
 use super::set::{Order, PairSet};
 use super::PairSets;
 use crate::plan::net::chains::Chains;
-use crate::plan::net::network::{InstanceId, Network, NodeId};
+use crate::plan::net::ids::{InstanceId, NodeId};
+use crate::plan::net::view::NetView;
 use crate::temporal::stn::TimePoint;
 
 /// The two job precedences of each open pair of one resource instance ([`PairSets::job_orders`]):
@@ -15,7 +16,7 @@ use crate::temporal::stn::TimePoint;
 /// refresh when nothing was posted or undone since.
 #[derive(Clone, Copy, Debug)]
 pub struct JobOrders<'a> {
-    net: &'a Network,
+    net: NetView<'a>,
     set: &'a PairSet,
     chains: &'a Chains,
     current: bool,
@@ -23,7 +24,7 @@ pub struct JobOrders<'a> {
 
 impl<'a> JobOrders<'a> {
     /// The network asked.
-    pub fn net(&self) -> &'a Network {
+    pub fn net(&self) -> NetView<'a> {
         self.net
     }
 
@@ -47,7 +48,7 @@ impl<'a> JobOrders<'a> {
     /// Per user (local index) of the instance, into `out`: the earliest its job may end
     /// (`None` when not before the horizon) and the latest it may start. Side `(a, b)` of a
     /// pair then leaves `latest start of b − earliest end of a` if it may be posted
-    /// ([`Network::precedence_slack`]), read from two numbers per user instead of the nodes
+    /// ([`NetView::precedence_slack`]), read from two numbers per user instead of the nodes
     /// and the network's bounds for every pair.
     pub fn job_bounds(&self, out: &mut Vec<(Option<i64>, i64)>) {
         let (stn, nodes, h) = (&self.net.stn, &self.net.nodes, self.net.horizon());
@@ -123,7 +124,7 @@ impl PairSets {
     /// known of them since the last refresh, and the means to ask the rest.
     pub fn job_orders<'a>(
         &'a self,
-        net: &'a Network,
+        net: NetView<'a>,
         i: InstanceId,
         chains: &'a Chains,
     ) -> JobOrders<'a> {

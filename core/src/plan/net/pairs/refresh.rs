@@ -4,12 +4,13 @@
 use super::set::{Evidence, Order, PairSet};
 use super::{PairSets, PairUndo, SetRef};
 use crate::plan::net::chains::Chains;
-use crate::plan::net::network::{InstanceId, Network, NodeId};
+use crate::plan::net::ids::{InstanceId, NodeId};
 use crate::plan::net::pair_table::PairTable;
+use crate::plan::net::view::NetView;
 use crate::temporal::moves::{Apart, Tick};
 
 impl PairSets {
-    fn members(&self, net: &Network, r: SetRef) -> usize {
+    fn members(&self, net: NetView<'_>, r: SetRef) -> usize {
         match r {
             SetRef::Resource(i) => net.instances[i].users.len(),
             SetRef::Spatial(k) => net.supports[k].fluents.len(),
@@ -20,7 +21,7 @@ impl PairSets {
     /// a resource set's users are asked about once per refresh (`asked`).
     fn pair_open(
         &self,
-        net: &Network,
+        net: NetView<'_>,
         r: SetRef,
         a: u32,
         b: u32,
@@ -64,7 +65,7 @@ impl PairSets {
     /// `since` ([`PairSets::note_member_moves`] done for `r`)?
     fn still_open(
         &self,
-        net: &Network,
+        net: NetView<'_>,
         r: SetRef,
         a: u32,
         b: u32,
@@ -83,13 +84,13 @@ impl PairSets {
     }
 
     /// A member that does not count yet but may: an open goal.
-    fn waits(&self, net: &Network, r: SetRef, m: u32) -> bool {
+    fn waits(&self, net: NetView<'_>, r: SetRef, m: u32) -> bool {
         let n = self.member_node(net, r, m);
         let node = &net.nodes[n];
         node.alias.is_none() && !node.supported
     }
 
-    fn member_node(&self, net: &Network, r: SetRef, m: u32) -> NodeId {
+    fn member_node(&self, net: NetView<'_>, r: SetRef, m: u32) -> NodeId {
         match r {
             SetRef::Resource(i) => net.instances[i].users[m as usize].0,
             SetRef::Spatial(k) => net.supports[k].fluents[m as usize].node,
@@ -97,7 +98,7 @@ impl PairSets {
     }
 
     /// Brings every pair set up to date with the network as it is now.
-    pub fn refresh(&mut self, net: &Network) {
+    pub fn refresh(&mut self, net: NetView<'_>) {
         // Nothing moves while the sets are refreshed: only questions are asked.
         let since = std::mem::replace(&mut self.refreshed, net.stn.now());
         if self.jobs.built != Some(net.shape()) {
@@ -121,7 +122,7 @@ impl PairSets {
         }
     }
 
-    fn refresh_set(&mut self, net: &Network, r: SetRef, since: Tick) {
+    fn refresh_set(&mut self, net: NetView<'_>, r: SetRef, since: Tick) {
         let quiet = match r {
             SetRef::Resource(i) => self.is_quiet(net, i),
             SetRef::Spatial(_) => false,
@@ -159,7 +160,7 @@ impl PairSets {
     /// ends) with every other one that stands for a job, where their pair is not in the set.
     fn pair_entering(
         &mut self,
-        net: &Network,
+        net: NetView<'_>,
         i: InstanceId,
         asked: &mut PairTable<Option<[Apart; 2]>>,
     ) {
@@ -201,7 +202,7 @@ impl PairSets {
     /// `i`: one shown by a kept solution in which neither of its points has moved since
     /// `since` stands; the others are asked again when a survey needs them
     /// ([`PairSets::job_orders`]).
-    fn refresh_orders(&mut self, net: &Network, i: InstanceId, since: Tick) {
+    fn refresh_orders(&mut self, net: NetView<'_>, i: InstanceId, since: Tick) {
         let set = &self.resource[i];
         let moves = net.stn.moves();
         for (&(a, b), kept) in set.pairs.iter().zip(&set.orders) {
@@ -221,7 +222,7 @@ impl PairSets {
 
     fn refresh_pairs(
         &mut self,
-        net: &Network,
+        net: NetView<'_>,
         r: SetRef,
         since: Tick,
         asked: &mut PairTable<Option<[Apart; 2]>>,
@@ -252,7 +253,7 @@ impl PairSets {
     /// refresh with the others.
     fn pair_new_members(
         &mut self,
-        net: &Network,
+        net: NetView<'_>,
         r: SetRef,
         asked: &mut PairTable<Option<[Apart; 2]>>,
     ) {

@@ -22,7 +22,7 @@ const TEXT: &str = "resource arm = 1\nconcept thing\n\
 
 /// Whether the arm's instance is quiet.
 fn quiet(p: &Planner) -> bool {
-    p.net.pairs().is_quiet(&p.net, InstanceId::new(0))
+    p.net.pairs().is_quiet(p.net.view(), InstanceId::new(0))
 }
 
 fn pairs(p: &Planner) -> Vec<(u32, u32)> {
@@ -115,7 +115,7 @@ fn an_instance_without_pairs_stays_quiet_until_its_users_change() {
 fn scanned(p: &Planner) -> Vec<(u32, u32)> {
     let inst = &p.net.instances[InstanceId::new(0)];
     let mut jobs = Chains::default();
-    jobs.build(&p.net, inst);
+    jobs.build(p.net.view(), inst);
     let n = inst.users.len() as u32;
     let counts = |k: u32| {
         let node = &p.net.nodes[inst.users[k as usize].0];
@@ -299,8 +299,8 @@ proptest! {
             // And each pair's two job precedences are as the network has them now: those
             // the refresh kept, and those asked (twice: the second answer is remembered).
             let set = &p.net.pairs().resource[InstanceId::new(0)];
-            let jobs = p.net.pairs().jobs(&p.net, InstanceId::new(0)).expect("refreshed");
-            let orders = p.net.pairs().job_orders(&p.net, InstanceId::new(0), jobs);
+            let jobs = p.net.pairs().jobs(p.net.view(), InstanceId::new(0)).expect("refreshed");
+            let orders = p.net.pairs().job_orders(p.net.view(), InstanceId::new(0), jobs);
             for (k, &(a, b)) in set.pairs().iter().enumerate() {
                 for (side, (x, y)) in [(a, b), (b, a)].into_iter().enumerate() {
                     let kept = set.orders[k][side].get();
