@@ -1,0 +1,339 @@
+//! Adding points and edges: the incremental propagation of the bounds (and of the
+//! landmarks' distances) from each new edge, and the trail that undoes it all.
+
+use super::explanation::Posted;
+use super::witnesses::{scattered, RESCATTER};
+use super::{Dir, Edge, Entry, SparseStn, NONE};
+use crate::temporal::allen::{Range, INF, NEG_INF};
+use crate::temporal::landmarks::{Side, FAR};
+use crate::temporal::stn::{Inconsistent, TimePoint};
+
+impl SparseStn {
+    /// A new point in `[0, ub]` with no edges (and, when witnessed, scattered places in the
+    /// witnesses and room in the landmarks), not on the trail: [`SparseStn::add_point`] puts
+    /// it there.
+    pub(super) fn push_point(&mut self, ub: i32) -> TimePoint {
+        let p = self.lb.len() as u32;
+        self.moves.advance();
+        self.moves.push_point();
+        self.lb.push(0);
+        self.ub.push(ub);
+        self.out_head.push(NONE);
+        self.in_head.push(NONE);
+        self.posted_head.push(NONE);
+        if self.witnessed {
+            self.witness
+                .push(std::array::from_fn(|i| scattered(p, i as u64, ub)));
+            self.landmarks.add_point(p);
+        }
+        self.queued.push(false);
+        TimePoint(p)
+    }
+
+    /// A new point in `[0, horizon]`, unrelated to the others.
+    pub fn add_point(&mut self) -> TimePoint {
+        let p = self.push_point(self.horizon);
+        self.trail.push(Entry::PointAdded);
+        p
+    }
+
+    /// How many changes the trail holds: equal before and after a call that left the network
+    /// as it was.
+    pub fn changes(&self) -> usize {
+        self.trail.len()
+    }
+
+    /// Undoes every change after the first `to` on the trail, points added included: a
+    /// restore, or a change of its own taken back when it failed half-way.
+    pub(super) fn undo_to(&mut self, to: usize) {
+        self.moves.advance();
+        while let Some(e) = self.trail.pop_above(to) {
+            match e {
+                Entry::Lower(p, old) => {
+                    self.lb[p as usize] = old;
+                    self.moves.moved(p);
+                }
+                Entry::Upper(p, old) => {
+                    self.ub[p as usize] = old;
+                    self.moves.moved(p);
+                }
+                Entry::Reach(l, side, p, old) => {
+                    self.landmarks.set(l as usize, side, p, old);
+                }
+                Entry::EdgeAdded => {
+                    if let Some(e) = self.edges.pop() {
+                        self.out_head[e.from as usize] = e.next_out;
+                        self.in_head[e.to as usize] = e.next_in;
+                    }
+                }
+                Entry::Posted(from) => {
+                    if let Some(c) = self.posted.pop() {
+                        self.posted_head[from as usize] = c.next;
+                    }
+                }
+                Entry::PointAdded => {
+                    self.lb.pop();
+                    self.ub.pop();
+                    self.out_head.pop();
+                    self.in_head.pop();
+                    self.posted_head.pop();
+                    self.moves.pop_point();
+                    if self.witnessed {
+                        self.witness.pop();
+                        self.landmarks.pop_point(self.lb.len() as u32);
+                    }
+                    self.queued.pop();
+                }
+            }
+        }
+    }
+
+    /// Posts `t(y) − t(x) ∈ range` (either side may be unbounded).
+    pub fn constrain(
+        &mut self,
+        x: TimePoint,
+        y: TimePoint,
+        range: Range,
+    ) -> Result<(), Inconsistent> {
+        if range.lo > range.hi {
+            return Err(Inconsistent {
+                from: x,
+                to: y,
+                bound: range.hi,
+            });
+        }
+        let at = self.trail.len();
+        let posted = (|| {
+            if range.hi != INF {
+                self.add_edge(x, y, range.hi)?;
+            }
+            if range.lo != NEG_INF {
+                self.add_edge(y, x, range.lo.saturating_neg())?;
+            }
+            Ok(())
+        })();
+        if posted.is_err() {
+            self.undo_to(at);
+        }
+        posted
+    }
+
+    /// Posts `t(p) ∈ range`.
+    pub fn bound(&mut self, p: TimePoint, range: Range) -> Result<(), Inconsistent> {
+        self.constrain(TimePoint::ORIGIN, p, range)
+    }
+
+    /// Posts `t(v) − t(u) ≤ w` and propagates it to every bound it moves (and the witnesses). Refused (with the
+    /// network unchanged) when it closes a negative cycle.
+    pub fn add_edge(&mut self, u: TimePoint, v: TimePoint, w: i64) -> Result<(), Inconsistent> {
+        let refuse = Inconsistent {
+            from: u,
+            to: v,
+            bound: w,
+        };
+        let h = i64::from(self.horizon);
+        if u == v {
+            return if w >= 0 { Ok(()) } else { Err(refuse) };
+        }
+        // Implied by the bounds (a path through the origin), which covers every w above the
+        // horizon: nothing to post.
+        if w >= self.upper(v) - self.lower(u) {
+            return Ok(());
+        }
+        // Here w < ub(v) − lb(u) <= H; and w < −H could never hold.
+        if w < -h {
+            return Err(refuse);
+        }
+        let w = w as i32;
+        let at = self.trail.len();
+        self.moves.advance();
+        self.posted.push(Posted {
+            to: v.0,
+            w,
+            cause: self.cause,
+            next: self.posted_head[u.0 as usize],
+        });
+        self.posted_head[u.0 as usize] = (self.posted.len() - 1) as u32;
+        self.trail.push(Entry::Posted(u.0));
+        let ok = if u == TimePoint::ORIGIN {
+            self.tighten_upper(v.0, w, NONE)
+        } else if v == TimePoint::ORIGIN {
+            self.tighten_lower(u.0, -w, NONE)
+        } else {
+            let e = self.edges.len() as u32;
+            self.edges.push(Edge {
+                from: u.0,
+                to: v.0,
+                w,
+                next_out: self.out_head[u.0 as usize],
+                next_in: self.in_head[v.0 as usize],
+                serial: self.next_serial,
+            });
+            self.next_serial += 1;
+            self.out_head[u.0 as usize] = e;
+            self.in_head[v.0 as usize] = e;
+            self.trail.push(Entry::EdgeAdded);
+            self.ub[u.0 as usize].checked_add(w).is_some_and(|cand| {
+                cand >= self.ub[v.0 as usize] || self.tighten_upper(v.0, cand, u.0)
+            }) && self.lb[v.0 as usize].checked_sub(w).is_some_and(|cand| {
+                cand <= self.lb[u.0 as usize] || self.tighten_lower(u.0, cand, v.0)
+            })
+        };
+        if ok {
+            if self.witnessed {
+                if u != TimePoint::ORIGIN && v != TimePoint::ORIGIN {
+                    self.reach_landmarks(u.0, v.0, w);
+                }
+                self.repair_witnesses(at, v.0);
+                self.scatter_in -= 1;
+                if self.scatter_in == 0 {
+                    self.scatter_in = RESCATTER;
+                    self.rescatter();
+                }
+            }
+            Ok(())
+        } else {
+            self.undo_to(at);
+            Err(refuse)
+        }
+    }
+
+    /// Carries the new edge `u → v` (weight `w`) into every landmark's distances: from a
+    /// landmark along out-edges past `v`, to a landmark along in-edges before `u`.
+    fn reach_landmarks(&mut self, u: u32, v: u32, w: i32) {
+        for l in 0..self.landmarks.len() {
+            for (side, dir, (at, next)) in
+                [(Side::From, Dir::Up, (u, v)), (Side::To, Dir::Down, (v, u))]
+            {
+                let here = self.landmarks.get(l, side, at);
+                if here == FAR {
+                    continue;
+                }
+                let cand = here.saturating_add(w);
+                if cand >= self.landmarks.get(l, side, next) {
+                    continue;
+                }
+                self.reach(l, side, dir, next, cand);
+            }
+        }
+    }
+
+    /// Lowers landmark `l`'s distance on `side` at `start` to `value` and carries it on along
+    /// the edges `dir` follows (a queue, Bellman–Ford order; the network has no negative
+    /// cycle, so it ends).
+    fn reach(&mut self, l: usize, side: Side, dir: Dir, start: u32, value: i32) {
+        let old = self.landmarks.set(l, side, start, value);
+        self.trail.push(Entry::Reach(l as u32, side, start, old));
+        self.queue.clear();
+        self.queue.push_back(start);
+        self.queued[start as usize] = true;
+        while let Some(p) = self.queue.pop_front() {
+            self.queued[p as usize] = false;
+            let here = self.landmarks.get(l, side, p);
+            let mut e = self.first(dir, p);
+            while e != NONE {
+                let (q, w, next) = self.follow(dir, e);
+                e = next;
+                let cand = here.saturating_add(w);
+                if cand < self.landmarks.get(l, side, q) {
+                    let old = self.landmarks.set(l, side, q, cand);
+                    self.trail.push(Entry::Reach(l as u32, side, q, old));
+                    if !self.queued[q as usize] {
+                        self.queued[q as usize] = true;
+                        self.queue.push_back(q);
+                    }
+                }
+            }
+        }
+    }
+
+    fn set_upper(&mut self, p: u32, value: i32) {
+        self.trail.push(Entry::Upper(p, self.ub[p as usize]));
+        self.ub[p as usize] = value;
+        self.moves.moved(p);
+    }
+
+    fn set_lower(&mut self, p: u32, value: i32) {
+        self.trail.push(Entry::Lower(p, self.lb[p as usize]));
+        self.lb[p as usize] = value;
+        self.moves.moved(p);
+    }
+
+    /// Lowers `ub(start)` to `value` and propagates along out-edges. False on a negative
+    /// cycle: the bounds of a point cross, or the propagation lowers `ub(cycle)` (the tail of
+    /// the new edge: any new negative cycle goes through it).
+    fn tighten_upper(&mut self, start: u32, value: i32, cycle: u32) -> bool {
+        self.tighten(Dir::Up, start, value, cycle)
+    }
+
+    /// Raises `lb(start)` to `value` and propagates along in-edges; as
+    /// [`SparseStn::tighten_upper`] backwards.
+    fn tighten_lower(&mut self, start: u32, value: i32, cycle: u32) -> bool {
+        self.tighten(Dir::Down, start, -value, cycle)
+    }
+
+    /// The bound `dir` tightens, as an upper bound: `ub`, or `−lb` (a lower bound is an upper
+    /// bound of the reversed network).
+    fn near(&self, dir: Dir, p: u32) -> i32 {
+        match dir {
+            Dir::Up => self.ub[p as usize],
+            Dir::Down => -self.lb[p as usize],
+        }
+    }
+
+    /// The opposite bound in the same orientation: `near` may not go below it.
+    fn far(&self, dir: Dir, p: u32) -> i32 {
+        match dir {
+            Dir::Up => self.lb[p as usize],
+            Dir::Down => -self.ub[p as usize],
+        }
+    }
+
+    fn set_near(&mut self, dir: Dir, p: u32, value: i32) {
+        match dir {
+            Dir::Up => self.set_upper(p, value),
+            Dir::Down => self.set_lower(p, -value),
+        }
+    }
+
+    /// Lowers `near(start)` to `value` and propagates it (one queue, Bellman–Ford order);
+    /// false on a negative cycle (see [`SparseStn::tighten_upper`]).
+    fn tighten(&mut self, dir: Dir, start: u32, value: i32, cycle: u32) -> bool {
+        if value >= self.near(dir, start) {
+            return true;
+        }
+        if value < self.far(dir, start) {
+            return false;
+        }
+        self.set_near(dir, start, value);
+        self.queue.clear();
+        self.queue.push_back(start);
+        self.queued[start as usize] = true;
+        let mut ok = true;
+        while let Some(x) = self.queue.pop_front() {
+            self.queued[x as usize] = false;
+            if !ok {
+                continue;
+            }
+            let bx = self.near(dir, x);
+            let mut e = self.first(dir, x);
+            while e != NONE {
+                let (to, w, next) = self.follow(dir, e);
+                e = next;
+                let cand = bx + w;
+                if cand < self.near(dir, to) {
+                    if to == cycle || cand < self.far(dir, to) {
+                        ok = false;
+                        break;
+                    }
+                    self.set_near(dir, to, cand);
+                    if !self.queued[to as usize] {
+                        self.queued[to as usize] = true;
+                        self.queue.push_back(to);
+                    }
+                }
+            }
+        }
+        ok
+    }
+}
