@@ -51,6 +51,7 @@ pub mod budget;
 pub mod check;
 pub mod explain;
 pub mod id;
+pub mod memo;
 pub use spatula_lang as lang;
 pub use spatula_lang::model;
 pub mod plan;

@@ -19,10 +19,12 @@
 //! for the fluent they were unified with. `O(n + links)` per instance.
 
 use crate::id::{Id, IdVec};
+use crate::memo::Memo;
 use crate::plan::net::ids::{InstanceId, NodeId};
 use crate::plan::net::node::Instance;
 use crate::plan::net::reason::Levels;
 use crate::plan::net::view::NetView;
+use crate::temporal::moves::Tick;
 
 /// The chains of one instance's users: for each user (by local index) the first and last
 /// user of its chain. Keeps its buffers from call to call.
@@ -44,15 +46,11 @@ pub struct Chains {
     place: Vec<u32>,
     /// How many jobs there are.
     jobs: u32,
-    /// The users of one job, for [`Chains::explain_job`].
-    members: Vec<NodeId>,
-    /// The instance and [`crate::plan::net::network::Network::shape`] they were built for by [`Chains::build_for`].
-    built: Option<(InstanceId, u64)>,
     /// The links of the build before (`next` as it was), to tell whether a build changed them.
     before: Vec<u32>,
-    /// The [`crate::plan::net::network::Network::shape`] of the last build that gave other links than the one before it
-    /// ([`Chains::links_changed`]).
-    links_changed: u64,
+    /// The network's [`NetView::jobs_changed`] at the last build that gave other links than
+    /// the one before it ([`Chains::links_changed`]).
+    links_changed: Tick,
 }
 
 const NONE: u32 = u32::MAX;
@@ -112,20 +110,14 @@ impl UserIndex {
 }
 
 impl Chains {
-    /// Links the users of instance `i` into chains, as the network is now, unless they are
-    /// linked for it already (the network's jobs unchanged since).
-    pub fn build_for(&mut self, net: NetView<'_>, i: InstanceId) {
-        let now = Some((i, net.shape()));
-        if self.built != now {
-            self.build(net, &net.instances[i]);
-            self.built = now;
-        }
-    }
-
-    /// Whether these are the jobs of instance `i` as the network is now (built by
-    /// [`Chains::build_for`] since they last changed).
-    pub fn is_built_for(&self, net: NetView<'_>, i: InstanceId) -> bool {
-        self.built == Some((i, net.shape()))
+    /// Links the users of instance `i` into `memo`'s chains, as the network is now, unless
+    /// they are linked for it already (the network's jobs unchanged since).
+    pub fn build_for<'m>(
+        memo: &'m mut Memo<(InstanceId, Tick), Chains>,
+        net: NetView<'_>,
+        i: InstanceId,
+    ) -> &'m Chains {
+        memo.ensure((i, net.jobs_changed()), |c| c.build(net, &net.instances[i]))
     }
 
     /// Links the users of `inst` into chains, as the network is now.
@@ -149,7 +141,7 @@ impl Chains {
             self.local[u] = NONE;
         }
         self.finish(users);
-        self.note_links(net.shape());
+        self.note_links(net.jobs_changed());
     }
 
     /// Links the users of every instance of `net` into chains, `all[i]` for instance `i`, in
@@ -173,16 +165,14 @@ impl Chains {
                 }
             }
         }
-        for (i, (chains, inst)) in net.instances.keys().zip(all.iter_mut().zip(net.instances)) {
+        for (chains, inst) in all.iter_mut().zip(net.instances) {
             chains.finish(&inst.users);
-            chains.note_links(net.shape());
-            chains.built = Some((i, net.shape()));
+            chains.note_links(net.jobs_changed());
         }
     }
 
     /// Starts linking `n` users: none linked yet.
     fn begin(&mut self, n: usize) {
-        self.built = None;
         std::mem::swap(&mut self.next, &mut self.before);
         self.next.clear();
         self.next.resize(n, NONE);
@@ -265,16 +255,17 @@ impl Chains {
         }
     }
 
-    /// Stamps the links just built with `shape` if they differ from those of the build before.
-    fn note_links(&mut self, shape: u64) {
+    /// Stamps the links just built with `now` if they differ from those of the build before.
+    fn note_links(&mut self, now: Tick) {
         if self.next != self.before {
-            self.links_changed = shape;
+            self.links_changed = now;
         }
     }
 
-    /// The [`crate::plan::net::network::Network::shape`] when the links last changed: while it and the instance's users
-    /// stay the same, so do the jobs (which follow from the users and their links).
-    pub fn links_changed(&self) -> u64 {
+    /// The network's [`NetView::jobs_changed`] when the links last changed: while it and the
+    /// instance's users stay the same, so do the jobs (which follow from the users and their
+    /// links).
+    pub fn links_changed(&self) -> Tick {
         self.links_changed
     }
 
@@ -308,12 +299,18 @@ impl Chains {
     /// its users, each `meets` that links two of them, each unification that maps a linked
     /// node to one of them. (Its users as one continuous use of the resource: what the
     /// resource resolvers' completeness argument needs.)
-    pub fn explain_job(&mut self, net: NetView<'_>, inst: &Instance, k: usize, why: &mut Levels) {
+    pub fn explain_job(
+        &self,
+        net: NetView<'_>,
+        inst: &Instance,
+        k: usize,
+        members: &mut Vec<NodeId>,
+        why: &mut Levels,
+    ) {
         let (head, last) = self.ends[k];
         let Some(mut at) = inst.users.iter().position(|&(u, _)| u == head) else {
             return;
         };
-        let members = &mut self.members;
         members.clear();
         loop {
             let u = inst.users[at].0;
@@ -421,7 +418,6 @@ mod tests {
                 assert_eq!(all[i].job(k), one.job(k), "instance {i}, user {k}");
                 linked += usize::from(one.ends(k).0 != one.ends(k).1);
             }
-            assert!(all[i].is_built_for(p.net.view(), i));
         }
         assert!(linked > 0, "some job has several users");
     }

@@ -17,7 +17,7 @@ use crate::plan::net::reason::{Levels, Reasons};
 use crate::plan::net::view::NetView;
 use crate::spatial::layout::{RectVars, Side};
 use crate::temporal::allen::Range;
-use crate::temporal::moves::Apart;
+use crate::temporal::moves::{Apart, Tick};
 use crate::temporal::sparse::SparseStn;
 use crate::temporal::stn::{Cause, Inconsistent, TimePoint};
 
@@ -57,9 +57,9 @@ pub struct Network {
     meets: Vec<(NodeId, NodeId, Cause)>,
     /// The derived causes (sets of decision levels) of what was posted.
     reasons: Reasons,
-    /// Bumped at every change to what jobs are made of (instances, users, `meets`, aliases), made or
-    /// undone; never goes back, so equal values mean the same jobs ([`Network::shape`]).
-    shape: u64,
+    /// The tick of the last change to what jobs are made of (instances, users, `meets`,
+    /// aliases), made or undone ([`Network::jobs_changed`]).
+    jobs_changed: Tick,
     /// The pairs of resource users and of spatial fluents that may still conflict
     /// ([`crate::plan::net::pairs`]), brought up to date by [`Network::refresh`].
     pairs: PairSets,
@@ -86,7 +86,7 @@ impl Network {
             trail: Trail::default(),
             meets: Vec::new(),
             reasons: Reasons::default(),
-            shape: 0,
+            jobs_changed: Tick::NEVER,
             pairs: PairSets::default(),
             fluents: FluentIndex::default(),
         }
@@ -101,7 +101,7 @@ impl Network {
             supports: &self.supports,
             meets: &self.meets,
             reasons: &self.reasons,
-            shape: self.shape,
+            jobs_changed: self.jobs_changed,
         }
     }
 
@@ -123,8 +123,8 @@ impl Network {
                 let inst = &mut self.instances[i];
                 inst.users.pop();
                 inst.user_causes.pop();
-                // (The restore moved the shape on: a stamp no refresh has seen.)
-                inst.users_changed = self.shape;
+                // (The restore moved the clock on: a stamp no refresh has seen.)
+                inst.users_changed = self.jobs_changed;
             }
             Undo::InstanceAdded => {
                 self.instances.pop();
@@ -211,7 +211,7 @@ impl Network {
         self.nodes[n].alias = Some(target);
         self.nodes[n].alias_cause = self.stn.cause();
         self.trail.push(Undo::Alias(n));
-        self.shape += 1;
+        self.jobs_changed = self.stn.advance_clock();
         self.set_supported(n);
         Ok(())
     }
@@ -235,11 +235,11 @@ impl Network {
             capacity: program.resources[resource.ix()].capacity,
             users: Vec::new(),
             user_causes: Vec::new(),
-            users_changed: 0,
+            users_changed: Tick::NEVER,
         });
         self.trail.push(Undo::InstanceAdded);
-        self.shape += 1;
-        self.instances[i].users_changed = self.shape;
+        self.jobs_changed = self.stn.advance_clock();
+        self.instances[i].users_changed = self.jobs_changed;
         i
     }
 
@@ -249,8 +249,8 @@ impl Network {
         let cause = self.stn.cause();
         self.instances[i].user_causes.push(cause);
         self.trail.push(Undo::UserAdded(i));
-        self.shape += 1;
-        self.instances[i].users_changed = self.shape;
+        self.jobs_changed = self.stn.advance_clock();
+        self.instances[i].users_changed = self.jobs_changed;
     }
 
     /// Registers a spatial fluent on bounded support `k`.
@@ -275,7 +275,7 @@ impl Network {
             supports: &self.supports,
             meets: &self.meets,
             reasons: &self.reasons,
-            shape: self.shape,
+            jobs_changed: self.jobs_changed,
         };
         self.pairs.refresh(view);
     }
@@ -307,13 +307,13 @@ impl Network {
     pub fn note_meets(&mut self, a: NodeId, b: NodeId) {
         self.meets.push((a, b, self.stn.cause()));
         self.trail.push(Undo::Meets);
-        self.shape += 1;
+        self.jobs_changed = self.stn.advance_clock();
     }
 
-    /// A stamp of what the resource jobs are made of: the same stamp, the same jobs
-    /// ([`crate::plan::net::chains::Chains::build_for`] builds them again only when it moved).
-    pub fn shape(&self) -> u64 {
-        self.shape
+    /// The tick of the last change to what the resource jobs are made of: while it stays,
+    /// so do the jobs ([`crate::memo`]).
+    pub fn jobs_changed(&self) -> Tick {
+        self.jobs_changed
     }
 
     /// Every `meets` recorded on the way to this state, with what posted it.
@@ -491,7 +491,7 @@ impl Backtrack for Network {
                 Undo::UserAdded(_) | Undo::InstanceAdded | Undo::Alias(_) | Undo::Meets
             )
         }) {
-            self.shape += 1;
+            self.jobs_changed = self.stn.advance_clock();
         }
         self.stn.restore(level);
         for s in &mut self.supports {

@@ -4,6 +4,7 @@
 use crate::model::{GroundAtom, ObjectId, OperatorId, ResourceId};
 use crate::plan::net::ids::NodeId;
 use crate::spatial::layout::{Layout, RectVars, Side};
+use crate::temporal::moves::Tick;
 use crate::temporal::stn::{Cause, TimePoint};
 
 /// Where a fluent comes from (the JSON plan's `origin`).
@@ -103,9 +104,9 @@ pub struct Instance {
     pub users: Vec<(NodeId, i64)>,
     /// What made each of `users` a user (the decision that posted the use, or the problem).
     pub user_causes: Vec<Cause>,
-    /// The network's [`crate::plan::net::network::Network::shape`] when `users` last changed (a user added or undone, or
-    /// the instance made): equal stamps, the same users.
-    pub(super) users_changed: u64,
+    /// The tick of the last change to `users` (a user added or undone, or the instance made):
+    /// equal ticks, the same users.
+    pub(super) users_changed: Tick,
 }
 
 /// A spatial fluent on a bounded support: its node, object and rectangle in that layout.

@@ -5,7 +5,7 @@ use crate::id::IdVec;
 use crate::plan::net::ids::{InstanceId, NodeId, SupportId};
 use crate::plan::net::node::{Instance, Node, SupportNet};
 use crate::plan::net::reason::{Levels, Reasons};
-use crate::temporal::moves::Apart;
+use crate::temporal::moves::{Apart, Tick};
 use crate::temporal::sparse::SparseStn;
 use crate::temporal::stn::{Cause, TimePoint};
 
@@ -27,7 +27,7 @@ pub struct NetView<'a> {
     pub supports: &'a IdVec<SupportId, SupportNet>,
     pub(super) meets: &'a [(NodeId, NodeId, Cause)],
     pub(super) reasons: &'a Reasons,
-    pub(super) shape: u64,
+    pub(super) jobs_changed: Tick,
 }
 
 impl<'a> NetView<'a> {
@@ -36,10 +36,10 @@ impl<'a> NetView<'a> {
         self.stn.horizon()
     }
 
-    /// A stamp of what the resource jobs are made of
-    /// ([`crate::plan::net::network::Network::shape`]).
-    pub fn shape(self) -> u64 {
-        self.shape
+    /// The tick of the last change to what the resource jobs are made of
+    /// ([`crate::plan::net::network::Network::jobs_changed`]).
+    pub fn jobs_changed(self) -> Tick {
+        self.jobs_changed
     }
 
     /// Every `meets` recorded on the way to this state, with what posted it.

@@ -11,12 +11,14 @@
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
+use crate::memo::Memo;
 use crate::plan::net::chains::Chains;
 use crate::plan::net::job_pairs::JobPairs;
 use crate::plan::net::network::{Instance, InstanceId, Network, NodeId};
 use crate::plan::net::reason::Levels;
 use crate::plan::net::slacks::Slacks;
 use crate::plan::search::conflict::Resolver;
+use crate::temporal::moves::Tick;
 
 /// Scratch space of conflict detection, reused from node to node.
 #[derive(Debug, Default)]
@@ -41,8 +43,10 @@ pub struct Scratch {
     forced: Vec<(u32, u32, i64)>,
     /// The groups of open pairs by increasing room, for the least-room triangle.
     by_room: BinaryHeap<Reverse<(i64, u32)>>,
-    /// The jobs of the instance being surveyed.
-    chains: Chains,
+    /// The jobs of the instance being surveyed, when the network's are not current.
+    chains: Memo<(InstanceId, Tick), Chains>,
+    /// The users of one job, for [`Chains::explain_job`].
+    members: Vec<NodeId>,
     /// The room of each job precedence asked about in this survey.
     slacks: Slacks,
     /// The admissible precedences of one set with their room ([`resolvers`]).
@@ -231,13 +235,14 @@ pub fn for_each_scored(
 
 /// The jobs of instance `i`: the network's, from its last refresh, while they are current;
 /// else built in `own`.
-fn jobs_of<'a>(net: &'a Network, i: InstanceId, own: &'a mut Chains) -> &'a Chains {
+fn jobs_of<'a>(
+    net: &'a Network,
+    i: InstanceId,
+    own: &'a mut Memo<(InstanceId, Tick), Chains>,
+) -> &'a Chains {
     match net.pairs().jobs(net.view(), i) {
         Some(chains) => chains,
-        None => {
-            own.build_for(net.view(), i);
-            own
-        }
+        None => Chains::build_for(own, net.view(), i),
     }
 }
 
@@ -545,12 +550,11 @@ pub fn explain(
     why: &mut Levels,
 ) -> bool {
     let inst = &net.instances[i];
-    let chains = &mut scratch.chains;
-    chains.build_for(net.view(), i);
+    let chains = Chains::build_for(&mut scratch.chains, net.view(), i);
     let local = &mut scratch.local;
     local_indices(inst, users, local);
     for &k in local.iter() {
-        chains.explain_job(net.view(), inst, k as usize, why);
+        chains.explain_job(net.view(), inst, k as usize, &mut scratch.members, why);
     }
     let mut found = true;
     for_each_order(chains, local, |before, after| {

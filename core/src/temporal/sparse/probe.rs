@@ -14,15 +14,21 @@
 use std::cmp::Reverse;
 
 use super::{Dir, Search, SparseStn};
+use crate::memo::Memo;
 use crate::temporal::moves::Tick;
 use crate::temporal::stn::TimePoint;
 
-/// The two searches from the newest edge, and what they were made for.
+/// The two searches from the newest edge, for the moment of the network's history they were
+/// made for ([`SparseStn::now`]: it moves on with every constraint posted, every undo and
+/// every point made).
 #[derive(Clone, Debug, Default)]
 pub(super) struct Probe {
-    /// The moment of the network's history they were made for ([`SparseStn::now`]: it moves
-    /// on with every constraint posted, every undo and every point made).
-    made_for: Option<Tick>,
+    searches: Memo<Tick, Searches>,
+}
+
+/// The two searches of a [`Probe`].
+#[derive(Clone, Debug, Default)]
+struct Searches {
     /// The newest edge `u → v` and its weight.
     edge: (u32, u32, i64),
     /// `d(p, u)` for the points settled so far, along in-edges.
@@ -51,16 +57,20 @@ impl Probe {
         k: i64,
     ) -> bool {
         let now = stn.now();
-        if self.made_for != Some(now) {
+        if !self.searches.is_for(now) {
             let Some(e) = stn.edges.last() else {
                 return false;
             };
-            self.made_for = Some(now);
-            self.edge = (e.from, e.to, i64::from(e.w));
-            self.back.begin(stn.lb.len(), e.from);
-            self.ahead.begin(stn.lb.len(), e.to);
+            self.searches.set(now, |s| {
+                s.edge = (e.from, e.to, i64::from(e.w));
+                s.back.begin(stn.lb.len(), e.from);
+                s.ahead.begin(stn.lb.len(), e.to);
+            });
         }
-        let (u, v, w) = self.edge;
+        let Some(s) = self.searches.get_mut(now) else {
+            return false;
+        };
+        let (u, v, w) = s.edge;
         let lb = |p: u32| i64::from(stn.lb[p as usize]);
         // On reduced costs: the back search's key at `x` is d(x, u) + lb(x) − lb(u), the
         // forward one's at `y` d(v, y) + lb(v) − lb(y); both are at least 0.
@@ -69,11 +79,11 @@ impl Probe {
             return false;
         }
         let back_key = |p: u32, g: i64| g + lb(p) - lb(u);
-        let Some((to_u, used)) = self.back.reach(stn, Dir::Down, x.0, room, back_key) else {
+        let Some((to_u, used)) = s.back.reach(stn, Dir::Down, x.0, room, back_key) else {
             return false;
         };
         let ahead_key = |p: u32, g: i64| g + lb(v) - lb(p);
-        let Some((from_v, _)) = self.ahead.reach(stn, Dir::Up, y.0, room - used, ahead_key) else {
+        let Some((from_v, _)) = s.ahead.reach(stn, Dir::Up, y.0, room - used, ahead_key) else {
             return false;
         };
         to_u + w + from_v <= k
@@ -163,7 +173,7 @@ mod tests {
     fn each_question_down_a_chain_is_answered_by_the_same_two_searches() {
         let (stn, a, b) = chain();
         let mut probe = Probe::default();
-        let mut made_for = None;
+        let mut made_for: Option<crate::temporal::moves::Tick> = None;
         for (i, &p) in a.iter().enumerate() {
             let d = -10 * (i as i64 + 1);
             assert_eq!(stn.distance(p, b), d);
@@ -176,10 +186,10 @@ mod tests {
                 "a{i}: no shorter path"
             );
             assert!(
-                made_for.is_none() || made_for == probe.made_for,
+                made_for.is_none() || made_for.is_some_and(|t| probe.searches.is_for(t)),
                 "made once"
             );
-            made_for = probe.made_for;
+            made_for = Some(stn.now());
         }
         // A question whose paths do not go through the newest edge: no answer.
         assert!(!probe.shows_within(&stn, a[0], a[5], 100));
@@ -190,7 +200,8 @@ mod tests {
         let (mut stn, a, b) = chain();
         let mut probe = Probe::default();
         assert!(probe.shows_within(&stn, a[5], b, -60));
-        let before = probe.made_for;
+        let before = stn.now();
+        assert!(probe.searches.is_for(before));
         // The same points and edges, another bound: the earliest solution the costs are
         // reduced by is not the one they were made with.
         let cp = stn.save_state();
@@ -198,7 +209,8 @@ mod tests {
         stn.restore(cp);
         stn.bound(b, Range::new(100, 500)).unwrap();
         assert!(probe.shows_within(&stn, a[5], b, -60));
-        assert_ne!(probe.made_for, before, "made again");
+        assert!(!probe.searches.is_for(before), "made again");
+        assert!(probe.searches.is_for(stn.now()));
         assert!(!probe.shows_within(&stn, a[5], b, -61));
         // Gone with an undo: the newest edge is the one before it, and the chain no longer
         // reaches b.

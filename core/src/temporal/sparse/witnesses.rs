@@ -169,6 +169,14 @@ impl SparseStn {
         self.moves.now()
     }
 
+    /// Moves the clock on for a change made beside the temporal network (a resource user
+    /// added, say) that caches stamped with [`SparseStn::now`] must see, and returns the new
+    /// tick: the network's one clock ([`crate::memo`]). No point moves.
+    pub fn advance_clock(&mut self) -> Tick {
+        self.moves.advance();
+        self.moves.now()
+    }
+
     /// Has `p` stayed where it was in `lane` since `since` (so that what `lane` showed about
     /// it then still holds)?
     #[inline]

@@ -3,6 +3,7 @@
 
 use super::{PairSets, SetRef};
 use crate::id::{Id, IdVec};
+use crate::memo::Memo;
 use crate::plan::net::chains::Chains;
 use crate::plan::net::ids::{InstanceId, NodeId};
 use crate::plan::net::pair_table::PairTable;
@@ -14,16 +15,22 @@ use crate::temporal::stn::TimePoint;
 /// The jobs of the resource instances, kept with the network for its pair sets.
 #[derive(Clone, Debug, Default)]
 pub struct InstanceJobs {
-    /// Per instance: its users' jobs.
-    pub(super) chains: IdVec<InstanceId, Chains>,
-    /// Built for every instance at once ([`Chains::build_all`]).
-    pub(super) built: Option<u64>,
+    /// Per instance: its users' jobs, built for every instance at once
+    /// ([`Chains::build_all`]) when what jobs are made of changed.
+    pub(super) built: Memo<Tick, IdVec<InstanceId, Chains>>,
     pub(super) index: crate::plan::net::chains::UserIndex,
     pub(super) of: IdVec<InstanceId, JobsOf>,
     /// Within one refresh: whether each pair of jobs asked about may overlap, ...
     pub(super) asked: PairTable<Option<[Apart; 2]>>,
     /// ... and which pairs of jobs have their pair in the set.
     pub(super) held: PairTable<bool>,
+}
+
+impl InstanceJobs {
+    /// Per instance, its users' jobs as last built (current or not).
+    pub(super) fn chains(&self) -> &IdVec<InstanceId, Chains> {
+        self.built.value()
+    }
 }
 
 /// What the evidence of a user's pairs was about at the last refresh: its job's first and
@@ -55,13 +62,12 @@ pub(super) struct JobsOf {
     /// Users that stand for a job they did not stand for at the last refresh, or whose job
     /// has other ends (reused buffer).
     pub(super) entering: Vec<u32>,
-    /// Left by a refresh that found the instance with no open pair: its users' and links'
-    /// stamps ([`crate::plan::net::network::Instance`]'s `users_changed`, [`Chains::links_changed`]), and
-    /// whether each user counted. While all of it holds and no pair is back, the next refresh
-    /// would find what this one found, and is skipped ([`PairSets::is_quiet`]).
-    pub(super) quiet: Option<(u64, u64)>,
-    /// Per user, whether it counted (with `quiet`).
-    pub(super) counted: Vec<bool>,
+    /// Left by a refresh that found the instance with no open pair: whether each user
+    /// counted, for the instance's users and links as they were (its `users_changed` and
+    /// [`Chains::links_changed`]). While that holds, every user counts as it did and no
+    /// pair is back, the next refresh would find what this one found, and is skipped
+    /// ([`PairSets::is_quiet`]).
+    pub(super) quiet: Memo<(Tick, Tick), Vec<bool>>,
 }
 
 /// What the refresh of a quiet resource set must leave as it was (a debug build's check of
@@ -104,7 +110,7 @@ impl PairSets {
         b: u32,
         ask: AskApart,
     ) -> Option<[Apart; 2]> {
-        let (of, chains) = (&self.jobs.of[i], &self.jobs.chains[i]);
+        let (of, chains) = (&self.jobs.of[i], &self.jobs.chains()[i]);
         let span = |k: u32| *of.points.get(chains.job(k as usize) as usize)?;
         net.spans_overlap_by(span(a)?, span(b)?, ask)
     }
@@ -118,7 +124,7 @@ impl PairSets {
         k: usize,
     ) -> Option<(NodeId, NodeId)> {
         let of = &self.jobs.of[i];
-        let (first, last) = *of.span.get(self.jobs.chains[i].job(k) as usize)?;
+        let (first, last) = *of.span.get(self.jobs.chains()[i].job(k) as usize)?;
         let users = &net.instances[i].users;
         (first != NO_USER).then(|| (users[first as usize].0, users[last as usize].0))
     }
@@ -160,7 +166,7 @@ impl PairSets {
         if let SetRef::Resource(i) = r {
             let moves = net.stn.moves();
             let of = &self.jobs.of[i];
-            let chains = &self.jobs.chains[i];
+            let chains = &self.jobs.chains()[i];
             let users = &net.instances[i].users;
             ticks.extend((0..users.len()).map(|k| {
                 // (One that stands counts: it is no alias.)
@@ -204,7 +210,7 @@ impl PairSets {
             self.jobs.of.resize(i.index() + 1, JobsOf::default());
         }
         let mut of = std::mem::take(&mut self.jobs.of[i]);
-        let chains = &self.jobs.chains[i];
+        let chains = &self.jobs.chains()[i];
         let users = &net.instances[i].users;
         of.first.clear();
         of.first.resize(chains.jobs() as usize, NO_USER);
@@ -249,7 +255,7 @@ impl PairSets {
             }
             let now = self
                 .counting_span(net, i, k)
-                .map(|span| (self.jobs.chains[i].ends(k), span, true));
+                .map(|span| (self.jobs.chains()[i].ends(k), span, true));
             if now.is_none() || self.jobs.of[i].seen.get(k) != now.as_ref() {
                 entering.push(k as u32);
             }
@@ -262,7 +268,7 @@ impl PairSets {
     pub(super) fn note_job_ends(&mut self, net: NetView<'_>, i: InstanceId) {
         let mut seen = std::mem::take(&mut self.jobs.of[i].seen);
         seen.clear();
-        let chains = &self.jobs.chains[i];
+        let chains = &self.jobs.chains()[i];
         let stands = &self.jobs.of[i].stands;
         seen.extend((0..net.instances[i].users.len()).map(|k| {
             if !stands[k] {
@@ -277,8 +283,7 @@ impl PairSets {
     /// The jobs of instance `i`'s users as the last refresh found them, if nothing that changes
     /// jobs came since.
     pub fn jobs(&self, net: NetView<'_>, i: InstanceId) -> Option<&Chains> {
-        let chains = self.jobs.chains.get(i)?;
-        (self.jobs.built == Some(net.shape())).then_some(chains)
+        self.jobs.built.get(net.jobs_changed())?.get(i)
     }
 
     /// What a refresh of a quiet resource set must leave as it was (for a debug build's
@@ -308,36 +313,39 @@ impl PairSets {
         let (Some(of), inst) = (self.jobs.of.get(i), &net.instances[i]) else {
             return false;
         };
-        of.quiet == Some(self.quiet_key(net, i))
-            && self.resource.get(i).is_none_or(|s| s.pairs.is_empty())
-            && of.counted.len() == inst.users.len()
+        let Some(counted) = of.quiet.get(self.quiet_key(net, i)) else {
+            return false;
+        };
+        self.resource.get(i).is_none_or(|s| s.pairs.is_empty())
+            && counted.len() == inst.users.len()
             && inst
                 .users
                 .iter()
-                .zip(&of.counted)
+                .zip(counted)
                 .all(|(&(u, _), &counted)| net.counts(u) == counted)
     }
 
-    /// What instance `i`'s jobs follow from, as stamps: its users' and their links'.
-    pub(super) fn quiet_key(&self, net: NetView<'_>, i: InstanceId) -> (u64, u64) {
+    /// What instance `i`'s jobs follow from, as ticks: its users' and their links' last
+    /// changes.
+    pub(super) fn quiet_key(&self, net: NetView<'_>, i: InstanceId) -> (Tick, Tick) {
         (
             net.instances[i].users_changed,
-            self.jobs.chains[i].links_changed(),
+            self.jobs.chains()[i].links_changed(),
         )
     }
 
     /// Leaves what [`PairSets::is_quiet`] needs if instance `i` has no open pair now.
     pub(super) fn note_quiet(&mut self, net: NetView<'_>, i: InstanceId) {
-        let inst = &net.instances[i];
-        let mut counted = std::mem::take(&mut self.jobs.of[i].counted);
-        counted.clear();
         let no_pair = self.resource.get(i).is_none_or(|s| s.pairs.is_empty());
-        let quiet = no_pair.then(|| {
-            counted.extend(inst.users.iter().map(|&(u, _)| net.counts(u)));
-            self.quiet_key(net, i)
+        if !no_pair {
+            self.jobs.of[i].quiet.forget();
+            return;
+        }
+        let key = self.quiet_key(net, i);
+        let users = &net.instances[i].users;
+        self.jobs.of[i].quiet.set(key, |counted| {
+            counted.clear();
+            counted.extend(users.iter().map(|&(u, _)| net.counts(u)));
         });
-        let of = &mut self.jobs.of[i];
-        of.counted = counted;
-        of.quiet = quiet;
     }
 }

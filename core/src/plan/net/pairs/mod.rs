@@ -178,7 +178,7 @@ impl PairSets {
                 if let Some(seen) = of.seen.get_mut(k as usize) {
                     seen.2 = false;
                 }
-                of.quiet = None; // it has a user to pair again
+                of.quiet.forget(); // it has a user to pair again
             }
         }
     }

@@ -135,11 +135,11 @@ impl PairSets {
             // What is known holds while nothing was posted or undone and the jobs are those
             // of the refresh.
             current: net.stn.now() == self.refreshed
-                && self.jobs.built == Some(net.shape())
                 && self
                     .jobs
-                    .chains
-                    .get(i)
+                    .built
+                    .get(net.jobs_changed())
+                    .and_then(|all| all.get(i))
                     .is_some_and(|c| std::ptr::eq(c, chains)),
         }
     }

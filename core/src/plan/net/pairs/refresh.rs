@@ -38,7 +38,7 @@ impl PairSets {
                 if !(of.stands[a as usize] && of.stands[b as usize]) {
                     return None; // one pair per pair of jobs, of the users that stand for them
                 }
-                let jobs = &self.jobs.chains[i];
+                let jobs = &self.jobs.chains()[i];
                 let (ja, jb) = (jobs.job(a as usize), jobs.job(b as usize));
                 if ja == jb {
                     return None; // one use, its parts meeting
@@ -101,10 +101,10 @@ impl PairSets {
     pub fn refresh(&mut self, net: NetView<'_>) {
         // Nothing moves while the sets are refreshed: only questions are asked.
         let since = std::mem::replace(&mut self.refreshed, net.stn.now());
-        if self.jobs.built != Some(net.shape()) {
-            Chains::build_all(net, &mut self.jobs.chains, &mut self.jobs.index);
-            self.jobs.built = Some(net.shape());
-        }
+        let index = &mut self.jobs.index;
+        self.jobs
+            .built
+            .ensure(net.jobs_changed(), |all| Chains::build_all(net, all, index));
         // A set per instance and support; one of an instance undone since is empty again
         // (its changes were undone with it), ready for the next instance of that id.
         if self.resource.len() < net.instances.len() {
@@ -135,7 +135,7 @@ impl PairSets {
         let mut asked = std::mem::take(&mut self.jobs.asked);
         if let SetRef::Resource(i) = r {
             self.refresh_jobs(net, i);
-            asked.begin(self.jobs.chains[i].jobs());
+            asked.begin(self.jobs.chains()[i].jobs());
         }
         self.refresh_pairs(net, r, since, &mut asked);
         match r {
@@ -171,7 +171,7 @@ impl PairSets {
         }
         let entering = std::mem::take(&mut of.entering);
         let mut held = std::mem::take(&mut self.jobs.held);
-        let chains = &self.jobs.chains[i];
+        let chains = &self.jobs.chains()[i];
         held.begin(chains.jobs());
         for &(a, b) in &self.resource[i].pairs {
             held.get_or_put(chains.job(a as usize), chains.job(b as usize), || true);
@@ -180,7 +180,7 @@ impl PairSets {
         for &m in &entering {
             self.trail.push(PairUndo::Entered(i, m));
             for x in 0..n {
-                let (of, chains) = (&self.jobs.of[i], &self.jobs.chains[i]);
+                let (of, chains) = (&self.jobs.of[i], &self.jobs.chains()[i]);
                 if x == m || !of.stands[x as usize] {
                     continue;
                 }
