@@ -52,6 +52,7 @@ pub mod check;
 pub mod explain;
 pub mod id;
 pub mod memo;
+pub mod pass;
 pub use spatula_lang as lang;
 pub use spatula_lang::model;
 pub mod plan;

@@ -7,6 +7,8 @@
 
 use std::collections::HashMap;
 
+use crate::pass::Pass;
+
 /// The most slots of the dense table: up to 1 024 jobs. Beyond, a hash map.
 const DENSE: usize = 1 << 20;
 
@@ -14,10 +16,10 @@ const DENSE: usize = 1 << 20;
 #[derive(Clone, Debug, Default)]
 pub struct PairTable<T> {
     /// Per pair `lo * jobs + hi`, while few enough: the pass that filled it and its value.
-    dense: Vec<(u32, T)>,
+    dense: Vec<(Pass, T)>,
     /// Per pair beyond.
     sparse: HashMap<u64, T>,
-    stamp: u32,
+    pass: Pass,
     jobs: u64,
     use_dense: bool,
 }
@@ -34,14 +36,13 @@ impl<T: Copy + Default> PairTable<T> {
         let slots = self.jobs * self.jobs;
         self.use_dense = slots <= most as u64;
         if self.use_dense && (self.dense.len() as u64) < slots {
-            self.dense.resize(slots as usize, (0, T::default()));
+            self.dense
+                .resize(slots as usize, (Pass::NONE, T::default()));
         }
         self.sparse.clear();
-        self.stamp = self.stamp.wrapping_add(1);
-        if self.stamp == 0 {
-            self.dense.iter_mut().for_each(|s| s.0 = 0);
-            self.stamp = 1;
-        }
+        let dense = &mut self.dense;
+        self.pass
+            .next(|| dense.iter_mut().for_each(|s| s.0 = Pass::NONE));
     }
 
     fn key(&self, a: u32, b: u32) -> u64 {
@@ -53,7 +54,7 @@ impl<T: Copy + Default> PairTable<T> {
         let key = self.key(a, b);
         if self.use_dense {
             let slot = self.dense[key as usize];
-            (slot.0 == self.stamp).then_some(slot.1)
+            (slot.0 == self.pass).then_some(slot.1)
         } else {
             self.sparse.get(&key).copied()
         }
@@ -64,8 +65,8 @@ impl<T: Copy + Default> PairTable<T> {
         let key = self.key(a, b);
         if self.use_dense {
             let slot = &mut self.dense[key as usize];
-            if slot.0 != self.stamp {
-                *slot = (self.stamp, make());
+            if slot.0 != self.pass {
+                *slot = (self.pass, make());
             }
             slot.1
         } else {

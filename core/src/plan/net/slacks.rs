@@ -8,20 +8,21 @@
 //! network again. (The pairs of the one- and two-arm surveys are scored by pair of jobs,
 //! [`crate::plan::net::job_pairs`].)
 
+use crate::pass::Pass;
 use crate::plan::net::network::{Network, NodeId};
 
 /// The most slots of the table (a power of two); a survey of fewer pairs gets fewer, so
 /// that a small problem does not clear a large table.
 const SLOTS: usize = 4096;
 
-/// One remembered answer: `(before, after, stamp, slack)`.
-type Slot = (NodeId, NodeId, u32, i64);
+/// One remembered answer: `(before, after, the pass that filled it, slack)`.
+type Slot = (NodeId, NodeId, Pass, i64);
 
 /// The table; [`Slacks::begin`] forgets it all at once.
 #[derive(Clone, Debug, Default)]
 pub struct Slacks {
     slots: Vec<Slot>,
-    stamp: u32,
+    pass: Pass,
 }
 
 impl Slacks {
@@ -32,13 +33,11 @@ impl Slacks {
         if self.slots.len() < want {
             self.slots.clear();
             self.slots
-                .resize(want, (NodeId::default(), NodeId::default(), 0, 0));
+                .resize(want, (NodeId::default(), NodeId::default(), Pass::NONE, 0));
         }
-        self.stamp = self.stamp.wrapping_add(1);
-        if self.stamp == 0 {
-            self.slots.iter_mut().for_each(|s| s.2 = 0);
-            self.stamp = 1;
-        }
+        let slots = &mut self.slots;
+        self.pass
+            .next(|| slots.iter_mut().for_each(|s| s.2 = Pass::NONE));
     }
 
     /// [`Network::precedence_slack`]`(before, after)`, remembered since [`Slacks::begin`].
@@ -49,11 +48,11 @@ impl Slacks {
         let Some(slot) = self.slots.get_mut(i) else {
             return net.precedence_slack(before, after);
         };
-        if slot.2 == self.stamp && slot.0 == before && slot.1 == after {
+        if slot.2 == self.pass && slot.0 == before && slot.1 == after {
             return slot.3;
         }
         let slack = net.precedence_slack(before, after);
-        *slot = (before, after, self.stamp, slack);
+        *slot = (before, after, self.pass, slack);
         slack
     }
 }

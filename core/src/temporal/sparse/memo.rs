@@ -12,7 +12,7 @@ use super::{Edge, SparseStn};
 /// a new path through `u → v` would be at least `d(x, u) + w + d(v, y)`, which the bounds
 /// bound from below; when that exceeds `k` for every new edge, the answer stands.
 #[derive(Clone, Debug)]
-pub(super) struct Memo {
+pub(super) struct DistanceMemo {
     pub(super) slots: Vec<MemoSlot>,
 }
 
@@ -40,7 +40,7 @@ const MEMO_BITS: std::ops::RangeInclusive<u32> = 8..=16;
 /// How many edges posted since an answer are checked before searching again instead.
 const RECHECK: usize = 48;
 
-impl Memo {
+impl DistanceMemo {
     /// The slot of a question, if the memo has any.
     fn slot(&mut self, x: u32, y: u32, k: i64) -> Option<&mut MemoSlot> {
         let bits = self.slots.len().trailing_zeros();
@@ -69,7 +69,7 @@ impl SparseStn {
         (n as u32, self.edges.last().map_or(0, |e| e.serial))
     }
 
-    /// The cached answer to "is `d(x, y) ≤ k`?", if it still holds (see [`Memo`]).
+    /// The cached answer to "is `d(x, y) ≤ k`?", if it still holds (see [`DistanceMemo`]).
     pub(super) fn remembered(&self, x: u32, y: u32, k: i64) -> Option<bool> {
         let mut memo = self.memo.borrow_mut();
         let slot = memo.slot(x, y, k)?;
@@ -114,7 +114,7 @@ impl SparseStn {
     }
 
     /// Caches `answer` to "is `d(x, y) ≤ k`?" as found with the edges and points there are
-    /// now (see [`Memo`]).
+    /// now (see [`DistanceMemo`]).
     pub(super) fn remember(&self, x: u32, y: u32, k: i64, answer: bool) {
         let (edges, serial) = self.edge_top();
         let mut memo = self.memo.borrow_mut();

@@ -46,7 +46,7 @@ use super::moves::Moves;
 use super::stn::{Cause, TimePoint, MAX_HORIZON};
 use crate::backtrack::{Backtrack, Level, Trail};
 use explanation::{ExplainScratch, Posted};
-use memo::{Memo, MemoSlot};
+use memo::{DistanceMemo, MemoSlot};
 use search::Search;
 use witnesses::RESCATTER;
 
@@ -71,7 +71,7 @@ struct Edge {
     w: i32,
     next_out: u32,
     next_in: u32,
-    /// Unique over the network's life (see [`Memo`]).
+    /// Unique over the network's life (see [`DistanceMemo`]).
     serial: u64,
 }
 
@@ -157,7 +157,7 @@ pub struct SparseStn {
     scatter_in: u32,
     scatters: u64,
     /// Answers of [`SparseStn::distance_at_most`] searches, by pair.
-    memo: RefCell<Memo>,
+    memo: RefCell<DistanceMemo>,
     /// Searches from the newest edge, for [`SparseStn::apart_after_newest`].
     probe: RefCell<probe::Probe>,
     /// The serial the next edge gets.
@@ -194,7 +194,7 @@ impl SparseStn {
             queued: Vec::with_capacity(points),
             search: RefCell::new(Search::default()),
             explaining: RefCell::new(ExplainScratch::default()),
-            memo: RefCell::new(Memo { slots: Vec::new() }),
+            memo: RefCell::new(DistanceMemo { slots: Vec::new() }),
             probe: RefCell::default(),
             next_serial: 1,
             posted: Vec::new(),
