@@ -1,0 +1,382 @@
+//! The session's unit tests.
+
+use super::*;
+use spatula_core::lang::{read, Source};
+
+fn exp1() -> Program {
+    let files = [
+        (
+            "g5.spl",
+            include_str!("../../../../examples/domains/g5.spl"),
+        ),
+        (
+            "layout-right.spl",
+            include_str!("../../../../examples/domains/layout-right.spl"),
+        ),
+        (
+            "exp1.spl",
+            include_str!("../../../../examples/domains/exp1.spl"),
+        ),
+    ];
+    let sources: Vec<Source> = files.iter().map(|(n, t)| Source::new(*n, *t)).collect();
+    read(&sources).unwrap()
+}
+
+fn plans(out: &[Output]) -> Vec<&PlanMessage> {
+    out.iter()
+        .filter_map(|o| match o {
+            Output::Plan(p) => Some(p.as_ref()),
+            Output::Status(_) => None,
+        })
+        .collect()
+}
+
+fn last_status(out: &[Output]) -> PlannerStatus {
+    out.iter()
+        .rev()
+        .find_map(|o| match o {
+            Output::Status(s) => Some(**s),
+            Output::Plan(_) => None,
+        })
+        .expect("every batch ends with a status")
+}
+
+fn table(p: &Program, fork_x: i64) -> Input {
+    let (fork, knife, table1) = (
+        p.object("fork1").unwrap(),
+        p.object("knife1").unwrap(),
+        p.object("table1").unwrap(),
+    );
+    Input::Observation(Sighting {
+        seq: 1,
+        capture_ns: u64::MAX / 2,
+        received: Instant::now(),
+        support: table1,
+        seen: vec![
+            Seen {
+                object: fork,
+                rect: [fork_x, fork_x + 4, 10, 26],
+            },
+            Seen {
+                object: knife,
+                rect: [32, 36, 10, 26],
+            },
+        ],
+        support_in_robot: Pose::IDENTITY,
+        trace: Default::default(),
+    })
+}
+
+fn started() -> (Program, Session, Vec<Output>) {
+    let p = exp1();
+    let mut s = Session::new(&p, 42, SessionConfig::default());
+    let mut out = Vec::new();
+    s.start(&mut out);
+    (p, s, out)
+}
+
+#[test]
+fn the_first_plan_comes_out_at_start() {
+    let (_, s, out) = started();
+    let ps = plans(&out);
+    assert_eq!(ps.len(), 1);
+    assert_eq!(ps[0].plan_id, 1);
+    assert_eq!(ps[0].n_actions, 7);
+    assert_eq!(ps[0].fingerprint, 42);
+    assert_eq!(s.state(), PlannerState::Executing);
+    let place = ps[0]
+        .actions()
+        .iter()
+        .find(|a| a.has_placement == 1)
+        .expect("a place on the table");
+    assert_eq!(place.support.as_str().unwrap(), "table1");
+    // Only an action that puts something down on a bounded support says where: the picks
+    // (from the table too) and the place on the tray do not.
+    for a in ps[0].actions() {
+        let name = a.name.as_str().unwrap_or_default();
+        let on_table = a.args().get(1).and_then(|s| s.as_str().ok()) == Some("table1");
+        assert_eq!(
+            a.has_placement == 1,
+            name == "place" && on_table,
+            "{name}: has_placement {}",
+            a.has_placement
+        );
+    }
+}
+
+#[test]
+fn observations_that_agree_keep_the_plan_and_a_confirmed_move_replans() {
+    let (p, mut s, _) = started();
+    let mut out = Vec::new();
+    s.handle(vec![table(&p, 24), table(&p, 24)], &mut out);
+    assert!(plans(&out).is_empty());
+    assert_eq!(last_status(&out).plans_kept, 1);
+    assert_eq!(
+        last_status(&out).observations,
+        2,
+        "a burst counts every observation"
+    );
+    out.clear();
+    s.handle(vec![table(&p, 14)], &mut out);
+    assert!(plans(&out).is_empty(), "one observation is not enough");
+    s.handle(vec![table(&p, 14)], &mut out);
+    let ps = plans(&out);
+    assert_eq!(ps.len(), 1, "the second confirms the move");
+    assert_eq!(ps[0].plan_id, 2);
+    assert_eq!(last_status(&out).replans, 1);
+}
+
+#[test]
+fn a_failed_action_replans_and_a_running_action_defers_replanning() {
+    let (_, mut s, _) = started();
+    let mut out = Vec::new();
+    let fb = |action, kind| Input::Feedback {
+        plan_id: 1,
+        action,
+        kind,
+        stamp_ns: 1,
+    };
+    s.handle(vec![fb(0, FeedbackKind::Started)], &mut out);
+    s.handle(
+        vec![Input::Goal {
+            id: 9,
+            atom: None,
+            received: Instant::now(),
+        }],
+        &mut out,
+    );
+    assert!(plans(&out).is_empty());
+    s.handle(
+        vec![fb(0, FeedbackKind::Succeeded), fb(1, FeedbackKind::Started)],
+        &mut out,
+    );
+    assert!(
+        plans(&out).is_empty(),
+        "withdrawing an unknown goal changes nothing"
+    );
+    s.handle(vec![fb(1, FeedbackKind::Failed)], &mut out);
+    let ps = plans(&out);
+    assert_eq!(ps.len(), 1);
+    assert_eq!(
+        ps[0].n_actions, 6,
+        "the cup is on the tray already: six actions are left"
+    );
+    assert!(last_status(&out)
+        .last_reason
+        .as_str()
+        .unwrap()
+        .contains("failed"));
+}
+
+#[test]
+fn the_log_says_what_an_observation_showed_once_the_plan_is_out() {
+    let (p, mut s, _) = started();
+    let _ = s.plan_log_text();
+    // Seen twice (confirmed): the fork 8 units left of where it was put.
+    s.apply(vec![table(&p, 2)]);
+    s.apply(vec![table(&p, 2)]);
+    let text = s.plan_log_text();
+    assert!(
+        text.starts_with("observation #1 of table1: fork1 expected at ["),
+        "{text}"
+    );
+    assert!(text.contains(", seen at [2, 6, 10, 26]"), "{text}");
+    assert!(s.plan_log_text().is_empty(), "said once");
+}
+
+#[test]
+fn an_observation_older_than_the_last_action_is_ignored() {
+    let (p, mut s, _) = started();
+    let mut out = Vec::new();
+    s.handle(
+        vec![Input::Feedback {
+            plan_id: 1,
+            action: 0,
+            kind: FeedbackKind::Started,
+            stamp_ns: 10,
+        }],
+        &mut out,
+    );
+    s.handle(
+        vec![Input::Feedback {
+            plan_id: 1,
+            action: 0,
+            kind: FeedbackKind::Succeeded,
+            stamp_ns: u64::MAX,
+        }],
+        &mut out,
+    );
+    out.clear();
+    s.handle(vec![table(&p, 0), table(&p, 0)], &mut out);
+    s.handle(vec![table(&p, 0)], &mut out);
+    assert!(plans(&out).is_empty());
+}
+
+#[test]
+fn a_rejected_message_is_counted_and_reported() {
+    let (_, mut s, _) = started();
+    let mut out = Vec::new();
+    s.handle(
+        vec![Input::Rejected {
+            reason: "observation #3: objects[0].pose is not finite".into(),
+        }],
+        &mut out,
+    );
+    let st = last_status(&out);
+    assert_eq!(st.rejected, 1);
+    assert!(st.last_reason.as_str().unwrap().contains("not finite"));
+}
+
+#[test]
+fn losses_and_numbers_that_go_back_are_counted_in_the_status() {
+    use crate::serve::sequence::Step;
+    let (_, mut s, _) = started();
+    let mut out = Vec::new();
+    let seqd = |step| Input::Sequence {
+        topic: crate::Topic::Goal,
+        publisher: 3,
+        seq: 10,
+        step,
+    };
+    s.handle(
+        vec![
+            seqd(Step::Gap { after: 2, lost: 7 }),
+            seqd(Step::Back { after: 12 }),
+            seqd(Step::Gap { after: 10, lost: 5 }),
+        ],
+        &mut out,
+    );
+    let st = last_status(&out);
+    assert_eq!((st.dropped, st.out_of_order), (12, 1));
+    assert_eq!((st.rejected, st.replans), (0, 0), "nothing else changes");
+    assert!(plans(&out).is_empty());
+}
+
+#[test]
+fn the_history_taken_in_at_start_is_believed_at_once() {
+    let p = exp1();
+    let (fork, table1) = (p.object("fork1").unwrap(), p.object("table1").unwrap());
+    let fork_at = |s: &Session| {
+        s.world()
+            .on_support(table1)
+            .iter()
+            .find(|x| x.object == fork)
+            .map(|x| x.rect)
+    };
+    let mut s = Session::new(&p, 42, SessionConfig::default());
+    s.resume(vec![table(&p, 14)]);
+    assert_eq!(
+        fork_at(&s),
+        Some([14, 18, 10, 26]),
+        "one observation is enough"
+    );
+    let mut out = Vec::new();
+    s.start(&mut out);
+    let ps = plans(&out);
+    assert_eq!(ps.len(), 1);
+    assert_eq!(ps[0].observation_seq, 1, "the first plan is made from it");
+    // Afterwards, a change needs confirming again.
+    out.clear();
+    s.handle(vec![table(&p, 2)], &mut out);
+    assert!(plans(&out).is_empty());
+    assert_eq!(fork_at(&s), Some([14, 18, 10, 26]));
+}
+
+#[test]
+fn executing_every_action_ends_done() {
+    let (_, mut s, out) = started();
+    let n = plans(&out)[0].n_actions;
+    let mut out = Vec::new();
+    for i in 0..n {
+        s.handle(
+            vec![Input::Feedback {
+                plan_id: 1,
+                action: i,
+                kind: FeedbackKind::Started,
+                stamp_ns: 1,
+            }],
+            &mut out,
+        );
+        s.handle(
+            vec![Input::Feedback {
+                plan_id: 1,
+                action: i,
+                kind: FeedbackKind::Succeeded,
+                stamp_ns: 2,
+            }],
+            &mut out,
+        );
+    }
+    assert_eq!(s.state(), PlannerState::Done);
+    assert!(plans(&out).is_empty(), "no replan along the way");
+}
+
+#[test]
+fn an_action_that_never_ends_is_taken_as_failed_by_the_watchdog() {
+    let p = exp1();
+    let config = SessionConfig {
+        action_timeout: std::time::Duration::ZERO,
+        ..SessionConfig::default()
+    };
+    let mut s = Session::new(&p, 42, config);
+    let mut out = Vec::new();
+    s.start(&mut out);
+    out.clear();
+    s.handle(
+        vec![Input::Feedback {
+            plan_id: 1,
+            action: 0,
+            kind: FeedbackKind::Started,
+            stamp_ns: 1,
+        }],
+        &mut out,
+    );
+    assert!(plans(&out).is_empty());
+    s.watchdog(&mut out);
+    assert_eq!(plans(&out).len(), 1, "replanned without the lost action");
+    assert!(last_status(&out)
+        .last_reason
+        .as_str()
+        .unwrap()
+        .contains("never ended"));
+}
+
+#[test]
+fn feedback_for_a_plan_never_issued_is_refused_and_changes_nothing() {
+    let (_, mut s, _) = started();
+    let mut out = Vec::new();
+    for plan_id in [0, 999] {
+        s.handle(
+            vec![Input::Feedback {
+                plan_id,
+                action: 0,
+                kind: FeedbackKind::Failed,
+                stamp_ns: 1,
+            }],
+            &mut out,
+        );
+    }
+    assert!(plans(&out).is_empty());
+    let st = last_status(&out);
+    assert_eq!((st.rejected, st.replans), (2, 0));
+    assert!(st.last_reason.as_str().unwrap().contains("plan 999"));
+}
+
+#[test]
+fn an_identical_goal_is_a_no_op_and_goals_past_the_maximum_are_refused() {
+    let (p, mut s, _) = started();
+    let atom = spatula_core::world::atom(&p, "on", &["cup1", "table1"]).unwrap();
+    let goal = |id| Input::Goal {
+        id,
+        atom: Some(atom.clone()),
+        received: Instant::now(),
+    };
+    let mut out = Vec::new();
+    s.handle(vec![goal(0)], &mut out);
+    assert!(plans(&out).is_empty(), "the problem's goal again");
+    let held = s.world().goals().len() as u64;
+    let burst: Vec<Input> = (1..=MAX_GOALS as u64 + 3).map(goal).collect();
+    s.handle(burst, &mut out);
+    assert_eq!(s.world().goals().len(), MAX_GOALS);
+    assert_eq!(last_status(&out).rejected, held + 3);
+}

@@ -1,0 +1,78 @@
+//! The session's messages: the plan it publishes and its status.
+
+use spatula_core::plan::Plan;
+
+use super::{Output, Session};
+use crate::geometry::rect_centre_in_robot;
+use crate::{Name, PlanMessage, PlannedAction, PlannerState, PlannerStatus, Pose};
+
+impl Session {
+    pub(super) fn message(&mut self, id: u64, p: &Plan) -> Box<PlanMessage> {
+        let mut msg = PlanMessage::boxed(self.fingerprint, id, self.last_obs_seq);
+        msg.incarnation = self.incarnation;
+        if p.actions.len() > crate::limits::MAX_ACTIONS {
+            self.reason = format!(
+                "plan {id} has {} actions; the message carries the first {}",
+                p.actions.len(),
+                crate::limits::MAX_ACTIONS
+            );
+        }
+        let program = self.world.program();
+        for a in p.actions.iter().take(crate::limits::MAX_ACTIONS) {
+            let name = |s: &str| Name::new(s).unwrap_or(Name::EMPTY);
+            let mut args = [Name::EMPTY; crate::limits::MAX_ARGS];
+            for (slot, s) in args.iter_mut().zip(&a.args) {
+                *slot = name(s);
+            }
+            let Ok(mut action) = PlannedAction::new(
+                name(&a.name),
+                &args[..a.args.len().min(crate::limits::MAX_ARGS)],
+                [a.start.0, a.start.1],
+                [a.end.0, a.end.1],
+                [a.at.0, a.at.1],
+            ) else {
+                continue;
+            };
+            if let Some(pl) = &a.puts {
+                let support = program.object(&pl.support);
+                let pose = support
+                    .and_then(|s| self.support_poses.iter().find(|(k, _)| *k == s))
+                    .map_or(Pose::IDENTITY, |(_, p)| *p);
+                let target = rect_centre_in_robot(pl.rect, &pose, self.config.units_per_metre);
+                action = action.with_placement(name(&pl.support), pl.rect, target);
+            }
+            let _ = msg.push(action);
+        }
+        msg
+    }
+
+    /// Appends the status as it is now.
+    pub fn status(&mut self, out: &mut Vec<Output>) {
+        if self.state == PlannerState::Executing {
+            let finished = self
+                .current
+                .as_ref()
+                .is_some_and(|c| c.done.iter().all(|d| *d));
+            if finished && self.world.goals_hold() {
+                self.state = PlannerState::Done;
+            }
+        }
+        self.status_seq += 1;
+        let mut s = PlannerStatus::new(self.fingerprint, self.status_seq, self.state);
+        s.plan_id = self.current.as_ref().map_or(0, |c| c.id);
+        s.next_action = self.current.as_ref().map_or(0, |c| {
+            c.done.iter().position(|d| !d).unwrap_or(c.done.len()) as u32
+        });
+        s.last_latency_us = self.counters.last_latency_us;
+        s.last_planning_us = self.counters.last_planning_us;
+        s.observations = self.counters.observations;
+        s.replans = self.counters.replans;
+        s.plans_kept = self.counters.plans_kept;
+        s.rejected = self.counters.rejected;
+        s.incarnation = self.incarnation;
+        s.dropped = self.counters.dropped;
+        s.out_of_order = self.counters.out_of_order;
+        s.set_reason(&self.reason);
+        out.push(Output::Status(Box::new(s)));
+    }
+}
