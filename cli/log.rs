@@ -1,5 +1,6 @@
-//! Log lines of the robot processes: `[role] message` on standard output, so that the three
-//! processes of `spatula demo` read as one story.
+//! Log lines of the robot processes: `[role] message` on standard error (standard output is
+//! left to what a process reports), so that the three processes of `spatula demo` read as one
+//! story.
 
 use std::io::Write;
 
@@ -16,16 +17,16 @@ impl Write for Prefixed {
             text.extend_from_slice(b"] ");
             text.extend_from_slice(line);
         }
-        std::io::stdout().lock().write_all(&text)?;
+        std::io::stderr().lock().write_all(&text)?;
         Ok(buf.len())
     }
 
     fn flush(&mut self) -> std::io::Result<()> {
-        std::io::stdout().flush()
+        std::io::stderr().flush()
     }
 }
 
-/// Sends `tracing` events to standard output as `[role] message`.
+/// Sends `tracing` events to standard error as `[role] message`.
 pub fn init(role: &str) {
     let role: &'static str = Box::leak(role.to_string().into_boxed_str());
     let _ = tracing_subscriber::fmt()

@@ -50,6 +50,20 @@ pub struct ServeArgs {
     /// joiners)
     #[arg(long, value_name = "MS", default_value_t = history_wait_ms_default())]
     pub history_wait_ms: u64,
+    /// The cap of every action's watchdog: an action started and not ended after this many
+    /// milliseconds is taken as failed
+    #[arg(long, value_name = "MS", value_parser = clap::value_parser!(u64).range(1..),
+          default_value_t = action_timeout_ms_default())]
+    pub action_timeout_ms: u64,
+    /// Wall milliseconds per unit of plan time, as control executes it: each action's
+    /// watchdog is then twice its scheduled duration plus a second (within
+    /// --action-timeout-ms) [default: the cap alone]
+    #[arg(long, value_name = "MS", value_parser = clap::value_parser!(u64).range(1..))]
+    pub tick_ms: Option<u64>,
+}
+
+fn action_timeout_ms_default() -> u64 {
+    u64::try_from(defaults().action_timeout.as_millis()).unwrap_or(u64::MAX)
 }
 
 fn history_wait_ms_default() -> u64 {
@@ -66,6 +80,8 @@ impl ServeArgs {
         c.session.planning_timeout = Some(Duration::from_millis(self.timeout_ms));
         c.run_for = self.run_ms.map(Duration::from_millis);
         c.history_wait = Duration::from_millis(self.history_wait_ms);
+        c.session.action_timeout = Duration::from_millis(self.action_timeout_ms);
+        c.session.tick = self.tick_ms.map(Duration::from_millis);
         c
     }
 }
@@ -99,14 +115,15 @@ pub fn run(args: &ServeArgs) -> u8 {
             let c = summary.counters;
             tracing::info!(
                 "stopped: {} observations, {} goals, {} feedback, {} replans, {} plans kept, {} \
-                 rejected, {} lost in transport, {} out of order, {} planning time-outs, {} \
-                 planning runs cancelled",
+                 rejected, {} stale, {} lost in transport, {} out of order, {} planning \
+                 time-outs, {} planning runs cancelled",
                 c.observations,
                 c.goals,
                 c.feedback,
                 c.replans,
                 c.plans_kept,
                 c.rejected,
+                c.stale,
                 c.dropped,
                 c.out_of_order,
                 c.timeouts,

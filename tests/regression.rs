@@ -187,6 +187,7 @@ fn an_unknown_support_pose_keeps_the_last_known() {
         Input::Observation(Sighting {
             seq,
             capture_ns: u64::MAX / 2,
+            clock_gap_ns: 0,
             received: Instant::now(),
             support: table1,
             seen: vec![

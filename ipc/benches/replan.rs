@@ -29,6 +29,7 @@ fn sighting(p: &Program, session: &Session, dx: i64) -> Input {
     Input::Observation(Sighting {
         seq: 1,
         capture_ns: u64::MAX / 2,
+        clock_gap_ns: 0,
         received: Instant::now(),
         support,
         seen,

@@ -273,12 +273,16 @@ class PlannerStatus(ctypes.Structure):
         ("incarnation", ctypes.c_uint64),  # as the planner's plans carry it
         ("dropped", ctypes.c_uint64),  # messages lost in transport (sequence gaps)
         ("out_of_order", ctypes.c_uint64),  # sequence numbers that went back or repeated
+        ("stale", ctypes.c_uint64),  # observations refused as captured too early
+        ("clock_skew_us", ctypes.c_int64),  # planner's clock ahead of perception's
+        ("control", ctypes.c_uint32),  # 0 never seen, 1 alive, 2 gone
+        ("reserved", ctypes.c_uint32),
         ("last_reason", ctypes.c_uint8 * REASON_LEN),
     ]
 
     @staticmethod
     def type_name() -> str:
-        return "spatula_PlannerStatus_v3"
+        return "spatula_PlannerStatus_v4"
 
 
 MESSAGES = (Observation, GoalRequest, PlanMessage, ActionFeedback, PlannerStatus)

@@ -100,6 +100,9 @@ def filled_status():
         incarnation=0x1122334455667788,
         dropped=70,
         out_of_order=2,
+        stale=5,
+        clock_skew_us=-1234,
+        control=1,
     )
     s.last_reason = m.make_text("kept plan 3")
     return s

@@ -30,6 +30,7 @@ pub mod geometry;
 pub mod joined;
 pub mod limits;
 pub mod name;
+pub mod peers;
 pub mod perception_to_planner;
 pub mod planner_status;
 pub mod planner_to_control;
@@ -42,7 +43,7 @@ pub use control_to_planner::{ActionFeedback, FeedbackKind};
 pub use error::MessageError;
 pub use name::{Name, Text};
 pub use perception_to_planner::{Frame, Observation, ObservedObject, Pose};
-pub use planner_status::{PlannerState, PlannerStatus};
+pub use planner_status::{PeerState, PlannerState, PlannerStatus};
 pub use planner_to_control::{PlanMessage, PlannedAction};
 pub use services::{with_waitset, Inbox, IpcError, Outbox, Qos, Topic, Transport};
 

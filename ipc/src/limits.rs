@@ -30,3 +30,9 @@ pub const MAX_GOALS: usize = 32;
 /// refused; a time ahead within the window counts as the planner's own "now", so no time from
 /// outside ever orders later messages beyond the planner's clock.
 pub const MAX_FUTURE_NS: u64 = 10_000_000_000;
+
+/// How far behind the planner's clock an observation's capture time may be, ns: 10 s. An older
+/// view (an hour old, say, from a process whose clock is far off) is refused; the skew the
+/// planner measures ([`PlannerStatus::clock_skew_us`](crate::PlannerStatus::clock_skew_us))
+/// shows how far off the clocks are.
+pub const MAX_AGE_NS: u64 = 10_000_000_000;

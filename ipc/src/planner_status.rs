@@ -49,7 +49,7 @@ impl PlannerState {
 /// The planner's status and counters.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, ZeroCopySend, bytemuck::Pod, bytemuck::Zeroable)]
-#[type_name("spatula_PlannerStatus_v3")]
+#[type_name("spatula_PlannerStatus_v4")]
 pub struct PlannerStatus {
     /// Domain fingerprint ([`crate::fingerprint::fingerprint`]).
     pub fingerprint: u64,
@@ -83,16 +83,50 @@ pub struct PlannerStatus {
     pub dropped: u64,
     /// Sequence numbers that went back (or repeated) from the same publisher: a publisher that
     /// started its numbers again, or messages out of order. Never counted as drops. (New in
-    /// `_v3`.)
+    /// `_v3`.) A jump forward by more than 2^32 counts here too (a publisher restarted with
+    /// other numbers), not as drops (`_v4`).
     pub out_of_order: u64,
+    /// Observations refused as stale: captured before the view already believed of their
+    /// support, or before the last action ended. (New in `_v4`.)
+    pub stale: u64,
+    /// How far the planner's clock is ahead of perception's, microseconds (negative: behind),
+    /// measured as the smallest gap between an observation's capture stamp and its reading
+    /// over the latest 64 observations (0 before any). (New in `_v4`.)
+    pub clock_skew_us: i64,
+    /// [`PeerState`] of control: 0 never seen, 1 alive, 2 gone (its process died or left while
+    /// a plan was out). (New in `_v4`.)
+    pub control: u32,
+    /// Zero (keeps the layout free of padding).
+    pub reserved: u32,
     /// Why the last plan failed or was replaced (free text, may be empty).
     pub last_reason: Text<REASON_LEN>,
 }
 
-const _: () = assert!(core::mem::size_of::<PlannerStatus>() == 264);
+const _: () = assert!(core::mem::size_of::<PlannerStatus>() == 288);
 const _: () = assert!(core::mem::align_of::<PlannerStatus>() == 8);
 
+/// What the planner knows of a peer process (the status' `control`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u32)]
+pub enum PeerState {
+    /// No such process seen since the planner started.
+    Unseen = 0,
+    /// It runs.
+    Alive = 1,
+    /// It was seen and is gone: its process died, or it left.
+    Gone = 2,
+}
+
 impl PlannerStatus {
+    /// What the status says of control (an unknown value reads as [`PeerState::Unseen`]).
+    pub fn control(&self) -> PeerState {
+        match self.control {
+            1 => PeerState::Alive,
+            2 => PeerState::Gone,
+            _ => PeerState::Unseen,
+        }
+    }
+
     /// A status in `state` with all counters zero.
     pub fn new(fingerprint: u64, seq: u64, state: PlannerState) -> Self {
         let mut s: PlannerStatus = bytemuck::Zeroable::zeroed();

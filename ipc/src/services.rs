@@ -123,6 +123,9 @@ pub enum IpcError {
     /// A thread could not be started.
     #[error("cannot start a thread: {0}")]
     Thread(String),
+    /// The node list could not be read (see [`crate::peers`]).
+    #[error("cannot list the nodes: {0}")]
+    NodeList(String),
 }
 
 /// The five topics.

@@ -25,7 +25,8 @@ fn input(selector: u8, msg: &impl bytemuck::Pod) -> Vec<u8> {
 fn the_target_reaches_the_reader() {
     let fp = messages::DOMAIN.fingerprint;
     let name = |s: &str| spatula_ipc::Name::new(s).unwrap();
-    let mut obs = spatula_ipc::Observation::new(fp, 1, 0, name("table1"));
+    // Stamped now: a view stamped 0 (not stamped), or older than 10 s, is refused.
+    let mut obs = spatula_ipc::Observation::new(fp, 1, spatula_ipc::sim::now_ns(), name("table1"));
     let fork = spatula_ipc::Pose::from_xyz_yaw(0.26, 0.18, 0.0, 0.0);
     obs.push(spatula_ipc::ObservedObject::new(
         name("fork1"),

@@ -206,7 +206,7 @@ fn action_feedback_layout() {
 fn planner_status_layout() {
     assert_eq!(
         (size_of::<PlannerStatus>(), align_of::<PlannerStatus>()),
-        (264, 8)
+        (288, 8)
     );
     golden!(PlannerStatus, filled_status(), {
         fingerprint: h("efcdab8967452301"),
@@ -223,6 +223,10 @@ fn planner_status_layout() {
         incarnation: h("8877665544332211"),
         dropped: h("4600000000000000"),
         out_of_order: h("0200000000000000"),
+        stale: h("0500000000000000"),
+        clock_skew_us: h("2efbffffffffffff"),
+        control: h("01000000"),
+        reserved: h("00000000"),
         last_reason: h(concat!(
             "6b65707420706c616e2033000000000000000000000000000000000000000000",
             "0000000000000000000000000000000000000000000000000000000000000000",
@@ -269,7 +273,7 @@ fn type_names() {
     );
     assert_eq!(
         <PlannerStatus as Message>::type_name(),
-        "spatula_PlannerStatus_v3"
+        "spatula_PlannerStatus_v4"
     );
 }
 
@@ -383,6 +387,10 @@ fn write_layout_json() {
                 incarnation,
                 dropped,
                 out_of_order,
+                stale,
+                clock_skew_us,
+                control,
+                reserved,
                 last_reason
             ]
         ),

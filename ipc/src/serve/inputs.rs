@@ -9,7 +9,7 @@ use spatula_core::world::Seen;
 
 use super::session::{Input, Sighting};
 use crate::geometry::footprint_on_support;
-use crate::limits::MAX_FUTURE_NS;
+use crate::limits::{MAX_AGE_NS, MAX_FUTURE_NS};
 use crate::{ActionFeedback, GoalOp, GoalRequest, MessageError, Observation};
 
 /// Converts messages for one domain.
@@ -41,7 +41,19 @@ impl Reader<'_> {
         now_ns: u64,
     ) -> Result<Input, String> {
         msg.validate(self.fingerprint).map_err(|e| e.to_string())?;
+        if msg.capture_ns == 0 {
+            return Err("capture_ns is 0: the view is not stamped".into());
+        }
         let capture_ns = sane_time("capture_ns", msg.capture_ns, now_ns)?;
+        let clock_gap_ns =
+            i64::try_from(i128::from(now_ns) - i128::from(msg.capture_ns)).unwrap_or(i64::MIN);
+        if clock_gap_ns > MAX_AGE_NS as i64 {
+            return Err(format!(
+                "captured {:.1} s before the planner's clock (at most {} s allowed)",
+                clock_gap_ns as f64 / 1e9,
+                MAX_AGE_NS / 1_000_000_000
+            ));
+        }
         let support_name = msg.support.as_str().map_err(|e| e.to_string())?;
         let support = self
             .program
@@ -89,6 +101,7 @@ impl Reader<'_> {
         Ok(Input::Observation(Sighting {
             seq: msg.seq,
             capture_ns,
+            clock_gap_ns,
             received,
             support,
             seen,

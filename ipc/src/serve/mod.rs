@@ -10,6 +10,7 @@
 //! Stale resources of dead processes are cleaned at start; a perception or control process that
 //! dies and comes back is picked up again by the same services.
 
+pub mod clock;
 pub mod inputs;
 pub mod intake;
 pub mod log_limit;
@@ -25,6 +26,7 @@ use spatula_core::model::Program;
 
 use crate::fingerprint::fingerprint;
 use crate::joined::Joined;
+use crate::peers::{node_name, Role};
 use crate::services::{config_with_prefix, node, Transport};
 use crate::{ActionFeedback, GoalRequest, Inbox, IpcError, Observation, Outbox};
 use intake::Inboxes;
@@ -95,6 +97,20 @@ pub fn serve(program: &Program, config: &ServeConfig) -> Result<ServeSummary, Ip
     // command line checks first, with the file names, to exit 2.)
     crate::fits::check(program, &[] as &[&str])?;
     let iox = config_with_prefix(&config.prefix)?;
+    let summary = serve_locked(program, config, &iox);
+    if crate::peers::tidy_shm(&iox, &config.prefix) > 0 {
+        tracing::debug!("removed the prefix' node counter from /dev/shm: no process left");
+    }
+    summary
+}
+
+/// [`serve`], the planner's lock taken.
+fn serve_locked(
+    program: &Program,
+    config: &ServeConfig,
+    iox: &iceoryx2::config::Config,
+) -> Result<ServeSummary, IpcError> {
+    let iox = iox.clone();
     let cleaned = clean_dead_nodes(&iox);
     if cleaned > 0 {
         tracing::info!("cleaned {cleaned} dead node(s) left by earlier processes");
@@ -103,7 +119,7 @@ pub fn serve(program: &Program, config: &ServeConfig) -> Result<ServeSummary, Ip
     let incarnation = session::new_incarnation();
     // The inputs are open before the first plan goes out, so that no early feedback or goal
     // (their services keep no history) is lost.
-    let node = node("spatula_planner", &iox)?;
+    let node = node(&node_name(Role::Planner, &config.robot), &iox)?;
     let inboxes = Inboxes {
         observations: Inbox::<Observation>::open(&node, &config.robot)?,
         goals: Inbox::<GoalRequest>::open(&node, &config.robot)?,
@@ -123,6 +139,6 @@ pub fn serve(program: &Program, config: &ServeConfig) -> Result<ServeSummary, Ip
         incarnation,
         resume,
     };
-    let counters = planning::run(program, &start, config, &inboxes, &ports)?;
+    let counters = planning::run(program, &start, config, &iox, &inboxes, &ports)?;
     Ok(ServeSummary { cleaned, counters })
 }

@@ -46,6 +46,35 @@ pub const PLANNING_STATUS_DELAY: Duration = Duration::from_millis(5);
 /// does (its plan comes first), and a newer input waits at most this long past a search step.
 pub const POLL_PERIOD: Duration = Duration::from_micros(500);
 
+/// How often the planner looks at the node list for control's process: a control that dies is
+/// noticed within this (iceoryx2 sees a dead node at once by the lock its process held).
+pub const PEER_LOOK_PERIOD: Duration = Duration::from_millis(200);
+
+/// When the planner looks at its peers next, and how.
+struct Peers<'c> {
+    config: &'c iceoryx2::config::Config,
+    robot: &'c str,
+    next: Instant,
+}
+
+impl Peers<'_> {
+    /// Looks at control's node if it is time; true if what the session knows changed.
+    fn look(&mut self, session: &mut Session) -> bool {
+        let now = Instant::now();
+        if now < self.next {
+            return false;
+        }
+        self.next = now + PEER_LOOK_PERIOD;
+        match crate::peers::look(self.config, crate::peers::Role::Control, self.robot) {
+            Ok(seen) => session.control_seen(!seen.alive.is_empty()),
+            Err(e) => {
+                tracing::debug!("no look at the peers: {e}");
+                false
+            }
+        }
+    }
+}
+
 /// The planner's outputs.
 pub(super) struct Ports {
     /// The plans.
@@ -231,9 +260,15 @@ pub(super) fn run(
     program: &Program,
     start: &Start,
     config: &ServeConfig,
+    iox: &iceoryx2::config::Config,
     inboxes: &Inboxes,
     ports: &Ports,
 ) -> Result<Counters, IpcError> {
+    let mut peers = Peers {
+        config: iox,
+        robot: &config.robot,
+        next: Instant::now(),
+    };
     let reader = Reader {
         program,
         fingerprint: start.fingerprint,
@@ -290,7 +325,10 @@ pub(super) fn run(
                 open = false;
                 break;
             }
-            let until = [session.watchdog_due(), deadline]
+            if peers.look(&mut session) {
+                break;
+            }
+            let until = [session.watchdog_due(), deadline, Some(peers.next)]
                 .into_iter()
                 .flatten()
                 .min();

@@ -12,6 +12,8 @@
 //!   nothing: what it sent before the planner listened was never meant for it;
 //! * the next number (wrapping from `u64::MAX` to 0) counts nothing;
 //! * a jump forward by `k + 1` counts `k` lost;
+//! * a jump forward by more than [`MAX_GAP`] (2^32) is a publisher that restarted its numbering
+//!   elsewhere (or numbers wildly): counted out of order, never as that many losses;
 //! * a number that repeats or goes back (by up to half the number space) is a restart of the
 //!   publisher's numbering or a reorder: counted [out of order](SeqTracker::out_of_order), never
 //!   as negative losses, and the publisher is followed from that number on. (After a lone late
@@ -47,7 +49,17 @@ pub enum Step {
         /// The last number seen before.
         after: u64,
     },
+    /// The number jumped forward by more than [`MAX_GAP`]: no transport loses that many; the
+    /// publisher restarted with other numbers (counted as out of order, not as drops).
+    Jump {
+        /// The last number seen before.
+        after: u64,
+    },
 }
+
+/// The largest jump forward counted as messages lost (2^32): more is a publisher that
+/// restarted its numbering elsewhere (a wild number), never billions of drops.
+pub const MAX_GAP: u64 = 1 << 32;
 
 #[derive(Clone, Copy, Debug)]
 struct Entry {
@@ -130,6 +142,9 @@ impl SeqTracker {
         } else if ahead == 0 || ahead > u64::MAX / 2 {
             self.out_of_order += 1;
             Step::Back { after }
+        } else if ahead > MAX_GAP {
+            self.out_of_order += 1;
+            Step::Jump { after }
         } else {
             let lost = ahead - 1;
             self.dropped = self.dropped.saturating_add(lost);
@@ -172,6 +187,27 @@ mod tests {
         assert_eq!(t.step(OBS, 1, 15), Step::Gap { after: 11, lost: 3 });
         assert_eq!(t.step(OBS, 1, 16), Step::Next);
         assert_eq!((t.dropped(), t.out_of_order()), (3, 0));
+    }
+
+    #[test]
+    fn a_wild_jump_is_a_restart_not_drops() {
+        let mut t = SeqTracker::new();
+        t.step(OBS, 1, 5);
+        assert_eq!(t.step(OBS, 1, 5 + (1 << 40)), Step::Jump { after: 5 });
+        assert_eq!(
+            t.step(OBS, 1, 6 + (1 << 40)),
+            Step::Next,
+            "followed from there"
+        );
+        assert_eq!(
+            t.step(OBS, 1, 6 + (1 << 40) + MAX_GAP),
+            Step::Gap {
+                after: 6 + (1 << 40),
+                lost: MAX_GAP - 1
+            },
+            "2^32 ahead is still a gap"
+        );
+        assert_eq!((t.dropped(), t.out_of_order()), (MAX_GAP - 1, 1));
     }
 
     #[test]

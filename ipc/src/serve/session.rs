@@ -22,8 +22,12 @@ use plan_log::PlanLog;
 pub struct Sighting {
     /// The observation's sequence number.
     pub seq: u64,
-    /// When it was captured (ns since the Unix epoch, the sender's clock).
+    /// When it was captured (ns since the Unix epoch, the sender's clock; a stamp ahead of
+    /// the planner's clock within the tolerance is taken as the planner's "now").
     pub capture_ns: u64,
+    /// The planner's clock when it was read, less the stamp as sent (ns): the transport's
+    /// delay plus the skew between the two clocks (negative when the sender's clock is ahead).
+    pub clock_gap_ns: i64,
     /// When it was received, for the latency figure.
     pub received: Instant,
     /// The support.
@@ -79,8 +83,9 @@ pub enum Input {
         publisher: u128,
         /// The message's number.
         seq: u64,
-        /// What it shows: [`Step::Gap`](super::sequence::Step::Gap) or
-        /// [`Step::Back`](super::sequence::Step::Back) (the others are not sent).
+        /// What it shows: [`Step::Gap`](super::sequence::Step::Gap),
+        /// [`Step::Back`](super::sequence::Step::Back) or
+        /// [`Step::Jump`](super::sequence::Step::Jump) (the others are not sent).
         step: super::sequence::Step,
     },
 }
@@ -107,9 +112,13 @@ pub struct SessionConfig {
     /// How many observations in a row must show a change before the plan is redone (1: the
     /// first; 2, the default, rides out a single glitch of perception).
     pub confirmations: u32,
-    /// An action reported started and not ended after this long is taken as failed (control
-    /// may have died mid-action), so replanning is not held up for ever.
+    /// The cap of every action's watchdog: an action reported started and not ended after
+    /// this long is taken as failed (control may be stuck), so replanning is not held up for
+    /// ever.
     pub action_timeout: std::time::Duration,
+    /// Wall time of one unit of plan time, when known: an action's watchdog is then twice its
+    /// scheduled duration plus a second, within `action_timeout` (`None`: the cap alone).
+    pub tick: Option<std::time::Duration>,
 }
 
 impl Default for SessionConfig {
@@ -120,6 +129,7 @@ impl Default for SessionConfig {
             planning_timeout: Some(std::time::Duration::from_secs(5)),
             confirmations: 2,
             action_timeout: std::time::Duration::from_secs(60),
+            tick: None,
         }
     }
 }
@@ -131,6 +141,13 @@ struct Current {
     running: Option<usize>,
     /// When the running action started (for the watchdog).
     running_since: Option<Instant>,
+}
+
+impl Current {
+    /// The index of the first action not done.
+    fn next_action(&self) -> usize {
+        self.done.iter().position(|d| !d).unwrap_or(self.done.len())
+    }
 }
 
 /// Counters and figures, as the status message reports them.
@@ -158,8 +175,12 @@ pub struct Counters {
     pub cancelled: u64,
     /// Messages lost in transport: the gaps in the publishers' sequence numbers.
     pub dropped: u64,
-    /// Sequence numbers that went back or repeated (a publisher restarted, or a reorder).
+    /// Sequence numbers that went back or repeated, or jumped too far forward to be losses
+    /// (a publisher restarted, or a reorder).
     pub out_of_order: u64,
+    /// Observations refused as stale: captured before the view already believed of their
+    /// support, or before the last action ended.
+    pub stale: u64,
 }
 
 /// A planning run handed out by [`Session::take_run`]: the problem as the world is now, and
@@ -227,12 +248,20 @@ pub struct Session {
     resuming: bool,
     /// Warnings about messages lost in transport or out of order, rate-limited.
     loss_log: super::log_limit::RejectLog,
+    /// The capture time of the view last taken in, per support: an older one is stale.
+    believed_ns: Vec<(ObjectId, u64)>,
+    /// Warnings about stale observations, rate-limited.
+    stale_log: super::log_limit::RejectLog,
+    /// The clock skew between perception and the planner, estimated from the observations.
+    skew: super::clock::Skew,
     /// The way of the first observation that made the plan unfit, while a plan is due.
     trace: Option<super::stages::Trace>,
     /// The way of the observation behind the last plan made, with the plan's id.
     last_trace: Option<(u64, super::stages::Trace)>,
     /// What to log about the plans made, once they are out ([`flush_plan_log`](Self::flush_plan_log)).
     plan_log: Vec<PlanLog>,
+    /// What the planner knows of control's process.
+    control: crate::PeerState,
     /// Counters and figures.
     pub counters: Counters,
 }
@@ -278,9 +307,13 @@ impl Session {
             reject_log: super::log_limit::RejectLog::default(),
             resuming: false,
             loss_log: super::log_limit::RejectLog::new("lost in transport", "reports of losses"),
+            believed_ns: Vec::new(),
+            stale_log: super::log_limit::RejectLog::new("stale observation", "stale observations"),
+            skew: super::clock::Skew::default(),
             trace: None,
             last_trace: None,
             plan_log: Vec::new(),
+            control: crate::PeerState::Unseen,
             counters: Counters::default(),
             spare_problem: None,
         }
@@ -338,8 +371,10 @@ impl Session {
     /// Takes a batch of inputs in, all of them, without planning: a burst is applied whole
     /// before the next planning run.
     pub fn apply(&mut self, inputs: Vec<Input>) {
-        self.reject_log.flush(Instant::now());
-        self.loss_log.flush(Instant::now());
+        let now = Instant::now();
+        self.reject_log.flush(now);
+        self.loss_log.flush(now);
+        self.stale_log.flush(now);
         // A burst of observations of one support: only the latest counts.
         let latest: Vec<usize> = inputs
             .iter()
@@ -362,8 +397,11 @@ impl Session {
                     self.counters.observations += 1;
                     self.last_obs_seq = self.last_obs_seq.max(s.seq);
                     if latest.contains(&i) {
-                        observed = true;
+                        let stale = self.counters.stale;
                         changed |= self.observe(s);
+                        // A stale view is counted as such, not as one after which the plan
+                        // was kept.
+                        observed |= self.counters.stale == stale;
                     }
                 }
                 Input::Goal { id, atom, received } => {
@@ -463,6 +501,13 @@ impl Session {
                      (restarted its numbering, or out of order)"
                 )
             }
+            Step::Jump { after } => {
+                self.counters.out_of_order += 1;
+                format!(
+                    "none, but publisher {publisher:#x} jumped from #{after} to #{seq}, more \
+                     than 2^32 ahead (taken as a restart of its numbering, not as losses)"
+                )
+            }
             Step::First | Step::Next => return,
         };
         let reason = format!("{}: {what}", topic.suffix());
@@ -537,8 +582,17 @@ impl Session {
 
     /// Takes in one observation; true if it makes the plan unfit.
     fn observe(&mut self, s: Sighting) -> bool {
-        if s.capture_ns < self.settled_ns {
-            return false; // taken before the last action ended: the world has moved on
+        self.skew.sample(s.clock_gap_ns);
+        if let Some(why) = self.stale(&s) {
+            self.counters.stale += 1;
+            let name = &self.world.program().objects[s.support.ix()].name;
+            let reason = format!("observation #{} of {name}: {why}", s.seq);
+            self.stale_log.reject(&reason, Instant::now());
+            return false;
+        }
+        match self.believed_ns.iter_mut().find(|(k, _)| *k == s.support) {
+            Some(b) => b.1 = s.capture_ns,
+            None => self.believed_ns.push((s.support, s.capture_ns)),
         }
         // An all-zero pose means "not known" (allowed when poses are in the support's frame):
         // keep the last one known.
@@ -619,6 +673,33 @@ impl Session {
         true
     }
 
+    /// Why observation `s` is stale, if it is: captured before the view already taken in of
+    /// its support (it came late: the newer one stands), or before the last action ended (it
+    /// shows the world before that action).
+    fn stale(&self, s: &Sighting) -> Option<String> {
+        let ms = |a: u64, b: u64| (a - b) as f64 / 1e6;
+        if let Some(&(_, t)) = self.believed_ns.iter().find(|(k, _)| *k == s.support) {
+            if s.capture_ns < t {
+                return Some(format!(
+                    "captured {:.1} ms before the view already believed",
+                    ms(t, s.capture_ns)
+                ));
+            }
+        }
+        if s.capture_ns < self.settled_ns {
+            return Some(format!(
+                "captured {:.1} ms before the last action ended",
+                ms(self.settled_ns, s.capture_ns)
+            ));
+        }
+        None
+    }
+
+    /// The clock skew between perception and the planner, µs (see [`super::clock::Skew`]).
+    pub fn clock_skew_us(&self) -> i64 {
+        self.skew.estimate_ns().map_or(0, |ns| ns / 1000)
+    }
+
     /// Takes the answer of the run `ticket` back. A run that was `cancelled`, or whose world
     /// changed while it ran, is dropped and due again; a plan is published; a time-out is
     /// logged and counted.
@@ -659,6 +740,8 @@ impl Session {
                 self.plans_made += 1;
                 self.state = if p.actions.is_empty() {
                     PlannerState::Done
+                } else if self.control == crate::PeerState::Gone {
+                    PlannerState::Idle // out and latched: the next control takes it
                 } else {
                     PlannerState::Executing
                 };
@@ -718,6 +801,7 @@ impl Session {
     pub fn flush_log(&mut self) {
         self.reject_log.flush_all();
         self.loss_log.flush_all();
+        self.stale_log.flush_all();
     }
 }
 

@@ -56,7 +56,23 @@ struct Running {
 /// Runs the simulator; returns how many actions it completed.
 pub fn run_control(program: &Program, cfg: &ControlConfig) -> Result<u64, IpcError> {
     let iox = config_with_prefix(&cfg.prefix)?;
-    let node = node("spatula_control", &iox)?;
+    let r = control(program, cfg, &iox);
+    // The last process of the prefix to leave leaves nothing in /dev/shm.
+    crate::peers::tidy_shm(&iox, &cfg.prefix);
+    r
+}
+
+/// [`run_control`] under the iceoryx2 configuration `iox`, until its node is dropped.
+fn control(
+    program: &Program,
+    cfg: &ControlConfig,
+    iox: &iceoryx2::config::Config,
+) -> Result<u64, IpcError> {
+    let iox = iox.clone();
+    let node = node(
+        &crate::peers::node_name(crate::peers::Role::Control, &cfg.robot),
+        &iox,
+    )?;
     let plans = Inbox::<PlanMessage>::open(&node, &cfg.robot)?;
     // The planner's status says which actions of its plan are done: a restarted control
     // resumes at the first one that is not.
@@ -64,7 +80,7 @@ pub fn run_control(program: &Program, cfg: &ControlConfig) -> Result<u64, IpcErr
     let out = Outbox::<ActionFeedback>::open(&node, &cfg.robot)?;
     let fp = fingerprint(program);
     with_waitset(&[plans.listener(), statuses.listener()], |waitset| {
-        drive(cfg, fp, &out, &plans, &statuses, waitset)
+        drive(cfg, fp, &iox, &out, &plans, &statuses, waitset)
     })
 }
 
@@ -72,6 +88,7 @@ pub fn run_control(program: &Program, cfg: &ControlConfig) -> Result<u64, IpcErr
 fn drive(
     cfg: &ControlConfig,
     fp: u64,
+    iox: &iceoryx2::config::Config,
     out: &Outbox<ActionFeedback>,
     plans: &Inbox<PlanMessage>,
     statuses: &Inbox<PlannerStatus>,
@@ -82,8 +99,10 @@ fn drive(
     let mut sim = Sim {
         cfg,
         fp,
+        iox,
         out,
         started,
+        orphaned: false,
         plan: None,
         next: 0,
         running: None,
@@ -135,6 +154,9 @@ fn drive(
 struct Sim<'a> {
     cfg: &'a ControlConfig,
     fp: u64,
+    iox: &'a iceoryx2::config::Config,
+    /// The plan's planner is gone: no action of it is started; the next plan is waited for.
+    orphaned: bool,
     out: &'a Outbox<ActionFeedback>,
     started: Instant,
     plan: Option<PlanMessage>,
@@ -250,6 +272,19 @@ impl Sim<'_> {
         let Some(a) = p.actions().get(self.next) else {
             return Ok(());
         };
+        // A plan whose planner died is not followed further: the planner that comes next knows
+        // better (what was done, what changed meanwhile) and sends its own.
+        let planner = crate::peers::look(self.iox, crate::peers::Role::Planner, &self.cfg.robot);
+        if planner.is_ok_and(|seen| seen.alive.is_empty()) {
+            if !std::mem::replace(&mut self.orphaned, true) && self.cfg.verbose {
+                println!(
+                    "[control] plan {}: its planner is gone; waiting for the next plan",
+                    p.plan_id
+                );
+            }
+            return Ok(());
+        }
+        self.orphaned = false;
         let text = action_text(a);
         let fails = !self.failed_once && self.cfg.fail_once.as_deref() == Some(text.as_str());
         self.failed_once |= fails;

@@ -127,7 +127,23 @@ fn apply(program: &Program, world: &mut World, a: &crate::PlannedAction) {
 /// Runs the simulator; returns how many observations it published.
 pub fn run_perception(program: &Program, cfg: &PerceptionConfig) -> Result<u64, IpcError> {
     let iox = config_with_prefix(&cfg.prefix)?;
-    let node = node("spatula_perception", &iox)?;
+    let r = perceive(program, cfg, &iox);
+    // The last process of the prefix to leave leaves nothing in /dev/shm.
+    crate::peers::tidy_shm(&iox, &cfg.prefix);
+    r
+}
+
+/// [`run_perception`] under the iceoryx2 configuration `iox`, until its node is dropped.
+fn perceive(
+    program: &Program,
+    cfg: &PerceptionConfig,
+    iox: &iceoryx2::config::Config,
+) -> Result<u64, IpcError> {
+    let iox = iox.clone();
+    let node = node(
+        &crate::peers::node_name(crate::peers::Role::Perception, &cfg.robot),
+        &iox,
+    )?;
     let out = Outbox::<Observation>::open(&node, &cfg.robot)?;
     let plans = Inbox::<PlanMessage>::open(&node, &cfg.robot)?;
     let feedback = Inbox::<ActionFeedback>::open(&node, &cfg.robot)?;
@@ -187,7 +203,7 @@ pub fn run_perception(program: &Program, cfg: &PerceptionConfig) -> Result<u64, 
             {
                 let r = plans.drain_checked(fp, |m| {
                     if let Ok(m) = m {
-                        known.retain(|k| k.plan_id != m.plan_id);
+                        known.retain(|k| k.plan_id != m.plan_id || k.incarnation != m.incarnation);
                         known.push(*m);
                         if known.len() > 8 {
                             known.remove(0);
@@ -207,7 +223,12 @@ pub fn run_perception(program: &Program, cfg: &PerceptionConfig) -> Result<u64, 
                 failure = r.err().or(failure.take());
                 // Feedback on a plan not received yet waits for it.
                 pending.retain(|m| {
-                    let Some(plan) = known.iter().find(|k| k.plan_id == m.plan_id) else {
+                    // Matched by planner incarnation and plan id: plan ids start at 1
+                    // again with every planner.
+                    let Some(plan) = known
+                        .iter()
+                        .find(|k| k.plan_id == m.plan_id && k.incarnation == m.incarnation)
+                    else {
                         return true;
                     };
                     if let Some(a) = plan.actions().get(m.action as usize) {

@@ -90,6 +90,9 @@ pub fn filled_status() -> PlannerStatus {
     s.incarnation = 0x1122_3344_5566_7788;
     s.dropped = 70;
     s.out_of_order = 2;
+    s.stale = 5;
+    s.clock_skew_us = -1234;
+    s.control = 1;
     s.set_reason("kept plan 3");
     s
 }

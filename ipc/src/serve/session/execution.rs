@@ -1,12 +1,17 @@
 //! The plan's execution as control reports it: feedback on its actions, and the watchdog
 //! of an action that never ends.
 
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use spatula_core::model::ObjectId;
 
 use super::{Output, Session};
-use crate::FeedbackKind;
+use crate::{FeedbackKind, PlannerState};
+
+/// `name(arg, ...)` of a planned action.
+fn action_text(a: &spatula_core::plan::extract::PlanAction) -> String {
+    format!("{}({})", a.name, a.args.join(", "))
+}
 
 impl Session {
     /// Takes an action that ran past the action timeout as failed; call it now and then (the
@@ -19,41 +24,119 @@ impl Session {
         }
     }
 
-    /// When the running action will have run past the action timeout, if one runs.
+    /// When the running action will have run past its watchdog, if one runs.
     pub fn watchdog_due(&self) -> Option<Instant> {
         self.current
             .iter()
             .chain(&self.earlier)
-            .filter_map(|c| c.running_since)
+            .filter_map(|c| Some(c.running_since? + self.action_bound(c, c.running?)))
             .min()
-            .map(|t| t + self.config.action_timeout)
     }
 
-    /// Takes an action that ran past the action timeout as failed; true if one did (a plan is
-    /// due then).
+    /// How long action `i` of `c` may run before it is taken as failed: twice its scheduled
+    /// duration plus a second when the wall time of a plan tick is known, never more than the
+    /// cap ([`SessionConfig::action_timeout`](super::SessionConfig::action_timeout)).
+    fn action_bound(&self, c: &super::Current, i: usize) -> Duration {
+        let cap = self.config.action_timeout;
+        let (Some(tick), Some(a)) = (self.config.tick, c.plan.actions.get(i)) else {
+            return cap;
+        };
+        let units = u32::try_from((a.at.1 - a.at.0).max(1)).unwrap_or(u32::MAX);
+        tick.saturating_mul(units)
+            .saturating_mul(2)
+            .saturating_add(Duration::from_secs(1))
+            .min(cap)
+    }
+
+    /// Takes an action that ran past its watchdog as failed; true if one did (a plan is due
+    /// then).
     pub fn expire(&mut self) -> bool {
-        let limit = self.config.action_timeout;
+        let now = Instant::now();
         let mut expired = None;
-        for c in self.current.iter_mut().chain(self.earlier.iter_mut()) {
-            if let (Some(i), Some(t)) = (c.running, c.running_since) {
-                if t.elapsed() >= limit {
+        let bounds: Vec<Option<Duration>> = self
+            .current
+            .iter()
+            .chain(&self.earlier)
+            .map(|c| c.running.map(|i| self.action_bound(c, i)))
+            .collect();
+        for (c, bound) in self
+            .current
+            .iter_mut()
+            .chain(self.earlier.iter_mut())
+            .zip(bounds)
+        {
+            if let (Some(i), Some(t), Some(limit)) = (c.running, c.running_since, bound) {
+                if now.duration_since(t) >= limit {
                     c.running = None;
                     c.running_since = None;
-                    expired = c
-                        .plan
-                        .actions
-                        .get(i)
-                        .map(|a| format!("{}({})", a.name, a.args.join(", ")));
+                    expired = c.plan.actions.get(i).map(|a| (action_text(a), limit));
                 }
             }
         }
-        let Some(a) = expired else { return false };
+        let Some((a, limit)) = expired else {
+            return false;
+        };
         self.reason = format!(
-            "action {a} started {} s ago and never ended: taken as failed",
-            limit.as_secs()
+            "action {a} started {:.1} s ago and never ended: taken as failed",
+            limit.as_secs_f64()
         );
         tracing::warn!("{}; replanning", self.reason);
-        self.unfit(Instant::now());
+        self.unfit(now);
+        true
+    }
+
+    /// Control's process was found alive (`true`) or gone (`false`) by the planner's look at
+    /// the nodes; true when that changes what the planner knows (a status is due, and a plan
+    /// may be). Gone, the action
+    /// it was running is taken as not done (what it did is unknown; its effects never
+    /// counted) and a plan is made again from the world as it is; the status leaves
+    /// `Executing` and says that control is gone. Goals still come and go, and the plans made
+    /// meanwhile wait, latched, for the next control, which resumes the plan.
+    pub fn control_seen(&mut self, alive: bool) -> bool {
+        use crate::PeerState;
+        let now = if alive {
+            PeerState::Alive
+        } else if self.control == PeerState::Unseen {
+            return false; // never seen: nothing to say
+        } else {
+            PeerState::Gone
+        };
+        if now == self.control {
+            return false;
+        }
+        self.control = now;
+        if alive {
+            self.reason = "control is back: it resumes the plan".into();
+            tracing::info!("{}", self.reason);
+            let unfinished = self
+                .current
+                .as_ref()
+                .is_some_and(|c| c.next_action() < c.done.len());
+            if self.state == PlannerState::Idle && unfinished {
+                self.state = PlannerState::Executing;
+            }
+        } else {
+            let mut running = None;
+            for c in self.current.iter_mut().chain(self.earlier.iter_mut()) {
+                if let Some(i) = c.running.take() {
+                    c.running_since = None;
+                    running = c.plan.actions.get(i).map(action_text);
+                }
+            }
+            self.reason = match &running {
+                Some(a) => format!(
+                    "control is gone (its process ended) while running {a}: taken as not done"
+                ),
+                None => "control is gone (its process ended)".to_string(),
+            };
+            tracing::warn!("{}", self.reason);
+            if running.is_some() {
+                self.unfit(Instant::now());
+            }
+            if self.state == PlannerState::Executing {
+                self.state = PlannerState::Idle;
+            }
+        }
         true
     }
 
@@ -79,6 +162,17 @@ impl Session {
             Some(c) if c.done[action as usize] => Some(format!(
                 "feedback {kind:?} for action {action} of plan {plan_id}, done already"
             )),
+            Some(c) if c.next_action() < action as usize => Some(format!(
+                "feedback {kind:?} for action {action} of plan {plan_id} out of plan order: \
+                 action {} is not done",
+                c.next_action()
+            )),
+            Some(c) if kind != FeedbackKind::Started && c.running != Some(action as usize) => {
+                Some(format!(
+                    "feedback {kind:?} for action {action} of plan {plan_id}, which was not \
+                     reported started"
+                ))
+            }
             Some(_) => None,
         };
         if let Some(reason) = fault {
@@ -121,7 +215,7 @@ impl Session {
                     })
                     .collect();
                 let (op, objects) = (a.op, a.objects.clone());
-                tracing::info!("done: {}({})", a.name, a.args.join(", "));
+                tracing::info!("done: {}", action_text(a));
                 let all_done = cur.done.iter().all(|d| *d);
                 self.world.action_succeeded(op, &objects, &placed);
                 self.generation += 1;
@@ -131,7 +225,7 @@ impl Session {
             }
             FeedbackKind::Failed => {
                 cur.running = None;
-                self.reason = format!("action {}({}) failed", a.name, a.args.join(", "));
+                self.reason = format!("action {} failed", action_text(a));
                 tracing::warn!("{}: replanning", self.reason);
                 self.unfit(Instant::now());
             }

@@ -50,6 +50,7 @@ fn table(p: &Program, fork_x: i64) -> Input {
     Input::Observation(Sighting {
         seq: 1,
         capture_ns: u64::MAX / 2,
+        clock_gap_ns: 0,
         received: Instant::now(),
         support: table1,
         seen: vec![
@@ -379,4 +380,128 @@ fn an_identical_goal_is_a_no_op_and_goals_past_the_maximum_are_refused() {
     s.handle(burst, &mut out);
     assert_eq!(s.world().goals().len(), MAX_GOALS);
     assert_eq!(last_status(&out).rejected, held + 3);
+}
+
+/// `table(p, fork_x)` captured at `capture_ns`.
+fn table_at(p: &Program, fork_x: i64, seq: u64, capture_ns: u64) -> Input {
+    let mut input = table(p, fork_x);
+    if let Input::Observation(s) = &mut input {
+        s.seq = seq;
+        s.capture_ns = capture_ns;
+    }
+    input
+}
+
+fn feedback(plan_id: u64, action: u32, kind: FeedbackKind, stamp_ns: u64) -> Input {
+    Input::Feedback {
+        plan_id,
+        action,
+        kind,
+        stamp_ns,
+    }
+}
+
+#[test]
+fn a_view_older_than_the_one_believed_is_stale_and_changes_nothing() {
+    let (p, mut s, _) = started();
+    let mut out = Vec::new();
+    let base = 1_000_000_000_000;
+    // Two confirming views of the fork moved, then one captured 2 s before them, showing it
+    // back where it was: arrival order must not win.
+    s.handle(vec![table_at(&p, 14, 1, base)], &mut out);
+    s.handle(vec![table_at(&p, 14, 2, base + 1)], &mut out);
+    let moved = s.world().on_support(p.object("table1").unwrap()).to_vec();
+    out.clear();
+    s.handle(vec![table_at(&p, 9, 3, base - 2_000_000_000)], &mut out);
+    s.handle(vec![table_at(&p, 9, 4, base - 1_999_000_000)], &mut out);
+    assert_eq!(s.world().on_support(p.object("table1").unwrap()), moved);
+    let st = last_status(&out);
+    assert_eq!(st.stale, 2, "both counted stale");
+    assert!(plans(&out).is_empty());
+}
+
+#[test]
+fn a_view_captured_before_the_last_action_ended_is_stale_not_kept() {
+    let (p, mut s, _) = started();
+    let mut out = Vec::new();
+    s.handle(vec![feedback(1, 0, FeedbackKind::Started, 10)], &mut out);
+    s.handle(
+        vec![feedback(1, 0, FeedbackKind::Succeeded, 5_000)],
+        &mut out,
+    );
+    let kept = s.counters.plans_kept;
+    s.handle(vec![table_at(&p, 9, 1, 4_000)], &mut out);
+    assert_eq!(s.counters.stale, 1);
+    assert_eq!(s.counters.plans_kept, kept, "not counted as a plan kept");
+}
+
+#[test]
+fn feedback_out_of_plan_order_is_refused() {
+    let (_, mut s, _) = started();
+    let mut out = Vec::new();
+    // Action 1 before action 0 is done: refused, whatever the kind.
+    for kind in [FeedbackKind::Started, FeedbackKind::Succeeded] {
+        s.handle(vec![feedback(1, 1, kind, 1)], &mut out);
+    }
+    assert_eq!(s.counters.rejected, 2);
+    assert!(last_status(&out)
+        .last_reason
+        .as_str()
+        .unwrap()
+        .contains("out of plan order"));
+    // An end never started is refused too; in order, all is taken.
+    s.handle(vec![feedback(1, 0, FeedbackKind::Succeeded, 1)], &mut out);
+    assert_eq!(s.counters.rejected, 3);
+    s.handle(vec![feedback(1, 0, FeedbackKind::Started, 1)], &mut out);
+    s.handle(vec![feedback(1, 0, FeedbackKind::Succeeded, 2)], &mut out);
+    s.handle(vec![feedback(1, 1, FeedbackKind::Started, 3)], &mut out);
+    assert_eq!(s.counters.rejected, 3);
+    assert_eq!(last_status(&out).next_action, 1);
+}
+
+#[test]
+fn control_gone_mid_action_leaves_executing_and_replans_without_it() {
+    let (_, mut s, _) = started();
+    let mut out = Vec::new();
+    assert!(!s.control_seen(false), "never seen: nothing to say");
+    assert!(s.control_seen(true));
+    s.handle(vec![feedback(1, 0, FeedbackKind::Started, 1)], &mut out);
+    assert_eq!(s.state(), PlannerState::Executing);
+    out.clear();
+    assert!(s.control_seen(false));
+    s.handle(Vec::new(), &mut out);
+    let st = last_status(&out);
+    assert_eq!(st.control(), crate::PeerState::Gone);
+    assert_ne!(s.state(), PlannerState::Executing);
+    assert!(st.last_reason.as_str().unwrap().contains("control is gone"));
+    assert_eq!(
+        plans(&out).len(),
+        1,
+        "a new plan, the running action taken as not done"
+    );
+    assert_eq!(plans(&out)[0].plan_id, 2);
+    // The next control resumes it.
+    assert!(s.control_seen(true));
+    s.handle(Vec::new(), &mut out);
+    assert_eq!(s.state(), PlannerState::Executing);
+    assert_eq!(last_status(&out).control(), crate::PeerState::Alive);
+}
+
+#[test]
+fn the_watchdog_of_an_action_follows_its_duration_within_the_cap() {
+    let p = exp1();
+    let config = SessionConfig {
+        tick: Some(std::time::Duration::from_millis(10)),
+        action_timeout: std::time::Duration::from_secs(30),
+        ..SessionConfig::default()
+    };
+    let mut s = Session::new(&p, 42, config);
+    let mut out = Vec::new();
+    s.start(&mut out);
+    let before = Instant::now();
+    s.handle(vec![feedback(1, 0, FeedbackKind::Started, 1)], &mut out);
+    let due = s.watchdog_due().expect("an action runs");
+    // Each action of exp1 lasts a few units: 2 × units × 10 ms + 1 s, far below the cap.
+    assert!(due < before + std::time::Duration::from_secs(3), "{due:?}");
+    assert!(due >= before + std::time::Duration::from_secs(1));
 }

@@ -60,9 +60,7 @@ impl Session {
         self.status_seq += 1;
         let mut s = PlannerStatus::new(self.fingerprint, self.status_seq, self.state);
         s.plan_id = self.current.as_ref().map_or(0, |c| c.id);
-        s.next_action = self.current.as_ref().map_or(0, |c| {
-            c.done.iter().position(|d| !d).unwrap_or(c.done.len()) as u32
-        });
+        s.next_action = self.current.as_ref().map_or(0, |c| c.next_action() as u32);
         s.last_latency_us = self.counters.last_latency_us;
         s.last_planning_us = self.counters.last_planning_us;
         s.observations = self.counters.observations;
@@ -72,6 +70,9 @@ impl Session {
         s.incarnation = self.incarnation;
         s.dropped = self.counters.dropped;
         s.out_of_order = self.counters.out_of_order;
+        s.stale = self.counters.stale;
+        s.clock_skew_us = self.clock_skew_us();
+        s.control = self.control as u32;
         s.set_reason(&self.reason);
         out.push(Output::Status(Box::new(s)));
     }
