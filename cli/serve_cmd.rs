@@ -131,6 +131,10 @@ pub fn run(args: &ServeArgs) -> u8 {
             );
             EXIT_OK
         }
+        Err(e @ spatula_ipc::IpcError::TwinPlanner { .. }) => {
+            eprintln!("error: {e}");
+            EXIT_BAD_INPUT
+        }
         Err(e) => {
             eprintln!("error: {e}");
             EXIT_NO

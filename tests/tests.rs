@@ -35,6 +35,8 @@ mod ipc_resume;
 mod ipc_restart;
 // The three robot processes: an action failure replans; `spatula demo` sets the table.
 mod ipc_failure;
+// The robot survives its own processes: twin planners, a dead control, clean exits (issue 25).
+mod ipc_survival;
 // The Python client (tests/python/client.py) against the Rust planner.
 mod ipc_python;
 // Transit placements: objects put down on a table to be picked up again, certified.

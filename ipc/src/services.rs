@@ -126,6 +126,29 @@ pub enum IpcError {
     /// The node list could not be read (see [`crate::peers`]).
     #[error("cannot list the nodes: {0}")]
     NodeList(String),
+    /// Another planner runs for this robot and prefix (see [`crate::serve::lock`]).
+    #[error(
+        "another planner (pid {pid}) serves robot `{robot}` under prefix `{prefix}` (it holds \
+         {path}); stop it first, or use another --robot or --prefix"
+    )]
+    TwinPlanner {
+        /// The other planner's process id, as its lock file says (0: not written yet).
+        pid: u32,
+        /// The robot.
+        robot: String,
+        /// The prefix.
+        prefix: String,
+        /// The lock file.
+        path: String,
+    },
+    /// The planner's lock file could not be made or taken.
+    #[error("cannot take the planner lock {path}: {source}")]
+    Lock {
+        /// The lock file.
+        path: String,
+        /// Why.
+        source: std::io::Error,
+    },
 }
 
 /// The five topics.

@@ -13,6 +13,7 @@
 pub mod clock;
 pub mod inputs;
 pub mod intake;
+pub mod lock;
 pub mod log_limit;
 pub mod planning;
 pub mod sequence;
@@ -97,7 +98,11 @@ pub fn serve(program: &Program, config: &ServeConfig) -> Result<ServeSummary, Ip
     // command line checks first, with the file names, to exit 2.)
     crate::fits::check(program, &[] as &[&str])?;
     let iox = config_with_prefix(&config.prefix)?;
+    // One planner per robot and prefix: a second one is refused here, before it touches a
+    // service; the lock of a planner that died is free again.
+    let lock = lock::PlannerLock::take(&iox, &config.robot, &config.prefix)?;
     let summary = serve_locked(program, config, &iox);
+    drop(lock);
     if crate::peers::tidy_shm(&iox, &config.prefix) > 0 {
         tracing::debug!("removed the prefix' node counter from /dev/shm: no process left");
     }

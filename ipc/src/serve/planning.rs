@@ -58,10 +58,16 @@ struct Peers<'c> {
 }
 
 impl Peers<'_> {
-    /// Looks at control's node if it is time; true if what the session knows changed.
-    fn look(&mut self, session: &mut Session) -> bool {
+    /// When the next look is due, if the session wants looks.
+    fn due(&self, session: &Session) -> Option<Instant> {
+        session.wants_peer_looks().then_some(self.next)
+    }
+
+    /// Looks at control's node if it is time (or `now_anyway`: a subscriber joined); true if
+    /// what the session knows changed.
+    fn look(&mut self, session: &mut Session, now_anyway: bool) -> bool {
         let now = Instant::now();
-        if now < self.next {
+        if !now_anyway && self.due(session).is_none_or(|t| now < t) {
             return false;
         }
         self.next = now + PEER_LOOK_PERIOD;
@@ -299,6 +305,9 @@ pub(super) fn run(
         Some(wait) => resume(&mut session, &waiting, inboxes, &mut intake, ports, wait)?,
         None => true,
     };
+    // Whether to look at control's node at the next chance (at start, and when a subscriber
+    // joined), whether the session wants looks or not.
+    let mut joined = true;
     while open {
         while let Some(run) = session.take_run() {
             let inputs = Inputs {
@@ -318,17 +327,18 @@ pub(super) fn run(
             break;
         }
         // Idle: wait for inputs, for a subscriber that joined, for the running action's
-        // watchdog or for the end; nothing else wakes the thread.
+        // watchdog, for a look at control's node while it executes, or for the end; nothing
+        // else wakes the thread.
         loop {
             let now = Instant::now();
             if deadline.is_some_and(|d| now >= d) {
                 open = false;
                 break;
             }
-            if peers.look(&mut session) {
+            if peers.look(&mut session, std::mem::take(&mut joined)) {
                 break;
             }
-            let until = [session.watchdog_due(), deadline, Some(peers.next)]
+            let until = [session.watchdog_due(), deadline, peers.due(&session)]
                 .into_iter()
                 .flatten()
                 .min();
@@ -336,6 +346,8 @@ pub(super) fn run(
             let mut woken = waiting.wait(inboxes, &mut intake, timeout)?;
             if woken.joined {
                 ports.hand_history()?;
+                // Maybe control (re)joined: look at once.
+                joined = true;
             }
             if woken.ended {
                 open = false;

@@ -85,6 +85,24 @@ impl Session {
         true
     }
 
+    /// Whether the planner should look at control's node now and then: while a plan is
+    /// executed by a control seen before, or while control is gone (to see it come back). At
+    /// other times the planner sleeps; a control that joins wakes it through the plans'
+    /// subscribers joining.
+    pub fn wants_peer_looks(&self) -> bool {
+        use crate::PeerState;
+        let running = self
+            .current
+            .iter()
+            .chain(&self.earlier)
+            .any(|c| c.running.is_some());
+        match self.control {
+            PeerState::Unseen => false,
+            PeerState::Gone => true,
+            PeerState::Alive => running || self.state == PlannerState::Executing,
+        }
+    }
+
     /// Control's process was found alive (`true`) or gone (`false`) by the planner's look at
     /// the nodes; true when that changes what the planner knows (a status is due, and a plan
     /// may be). Gone, the action
@@ -104,10 +122,13 @@ impl Session {
         if now == self.control {
             return false;
         }
+        let back = self.control == PeerState::Gone;
         self.control = now;
         if alive {
-            self.reason = "control is back: it resumes the plan".into();
-            tracing::info!("{}", self.reason);
+            if back {
+                self.reason = "control is back: it resumes the plan".into();
+                tracing::info!("{}", self.reason);
+            }
             let unfinished = self
                 .current
                 .as_ref()
@@ -167,7 +188,7 @@ impl Session {
                  action {} is not done",
                 c.next_action()
             )),
-            Some(c) if kind != FeedbackKind::Started && c.running != Some(action as usize) => {
+            Some(c) if kind == FeedbackKind::Succeeded && c.running != Some(action as usize) => {
                 Some(format!(
                     "feedback {kind:?} for action {action} of plan {plan_id}, which was not \
                      reported started"
