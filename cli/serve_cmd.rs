@@ -60,6 +60,11 @@ pub struct ServeArgs {
     /// --action-timeout-ms) [default: the cap alone]
     #[arg(long, value_name = "MS", value_parser = clap::value_parser!(u64).range(1..))]
     pub tick_ms: Option<u64>,
+    /// Keep the planner's journal in this directory (`<robot>.journal`): what no peer can tell
+    /// a restarted planner (the actions done, the goals, the plan and how far it got), written
+    /// atomically after every change and taken over at start [default: no journal]
+    #[arg(long, value_name = "DIR")]
+    pub state: Option<std::path::PathBuf>,
 }
 
 fn action_timeout_ms_default() -> u64 {
@@ -82,6 +87,7 @@ impl ServeArgs {
         c.history_wait = Duration::from_millis(self.history_wait_ms);
         c.session.action_timeout = Duration::from_millis(self.action_timeout_ms);
         c.session.tick = self.tick_ms.map(Duration::from_millis);
+        c.state_dir = self.state.clone();
         c
     }
 }

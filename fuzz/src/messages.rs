@@ -80,7 +80,6 @@ pub fn message_input(data: &[u8]) -> bool {
         program: &domain.program,
         fingerprint: domain.fingerprint,
         units_per_metre: UNITS_PER_METRE,
-        incarnation: 0,
     };
     match (selector & 0x07) % 5 {
         0 => {

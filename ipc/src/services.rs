@@ -141,6 +141,15 @@ pub enum IpcError {
         /// The lock file.
         path: String,
     },
+    /// The planner's journal (`--state DIR`) could not be read, written, or taken over (see
+    /// [`crate::serve::journal`]).
+    #[error("journal {path}: {reason}")]
+    Journal {
+        /// The journal file (or its directory).
+        path: String,
+        /// What is wrong.
+        reason: String,
+    },
     /// The planner's lock file could not be made or taken.
     #[error("cannot take the planner lock {path}: {source}")]
     Lock {

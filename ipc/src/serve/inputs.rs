@@ -21,8 +21,6 @@ pub struct Reader<'p> {
     pub fingerprint: u64,
     /// Domain units per metre.
     pub units_per_metre: f64,
-    /// This planner's incarnation: feedback about another one's plans is refused.
-    pub incarnation: u64,
 }
 
 impl Reader<'_> {
@@ -147,13 +145,10 @@ impl Reader<'_> {
         let now_ns = crate::sim::now_ns();
         let go = || -> Result<Input, String> {
             msg.validate(self.fingerprint).map_err(|e| e.to_string())?;
-            if msg.incarnation != self.incarnation {
-                return Err(format!(
-                    "made by another planner (incarnation {:#x}; this one is {:#x})",
-                    msg.incarnation, self.incarnation
-                ));
-            }
+            // Which planner's plan it is about is for the session to say: its own, or one of
+            // the planner whose journal it took over.
             Ok(Input::Feedback {
+                incarnation: msg.incarnation,
                 plan_id: msg.plan_id,
                 action: msg.action,
                 kind: msg.kind().map_err(|e| e.to_string())?,

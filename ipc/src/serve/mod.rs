@@ -13,6 +13,7 @@
 pub mod clock;
 pub mod inputs;
 pub mod intake;
+pub mod journal;
 pub mod lock;
 pub mod log_limit;
 pub mod planning;
@@ -47,6 +48,10 @@ pub struct ServeConfig {
     /// How long the first plan waits, when perception is running at start, for the
     /// observations it published before (its history, see [`DEFAULT_HISTORY_WAIT`]).
     pub history_wait: Duration,
+    /// Where the planner keeps its journal ([`journal`]; `--state DIR`): replayed at start,
+    /// rewritten after every change. `None`: no journal; a restarted planner starts from the
+    /// problem file and what perception shows.
+    pub state_dir: Option<std::path::PathBuf>,
 }
 
 /// How long a starting planner waits for perception's history before its first plan, when the
@@ -64,6 +69,7 @@ impl ServeConfig {
             session: SessionConfig::default(),
             run_for: None,
             history_wait: DEFAULT_HISTORY_WAIT,
+            state_dir: None,
         }
     }
 }
@@ -122,6 +128,16 @@ fn serve_locked(
     }
     let fp = fingerprint(program);
     let incarnation = session::new_incarnation();
+    // The journal is read before any service is opened: one that cannot be taken over stops
+    // the planner before it says anything to the robot.
+    let mut journal = match &config.state_dir {
+        Some(dir) => {
+            let mut store = journal::Store::open(dir, &config.robot)?;
+            let read = store.read()?;
+            Some((store, read))
+        }
+        None => None,
+    };
     // The inputs are open before the first plan goes out, so that no early feedback or goal
     // (their services keep no history) is lost.
     let node = node(&node_name(Role::Planner, &config.robot), &iox)?;
@@ -144,6 +160,14 @@ fn serve_locked(
         incarnation,
         resume,
     };
-    let counters = planning::run(program, &start, config, &iox, &inboxes, &ports)?;
+    let counters = planning::run(
+        program,
+        &start,
+        config,
+        &iox,
+        &inboxes,
+        &ports,
+        journal.as_mut().map(|(s, j)| (s, j.take())),
+    )?;
     Ok(ServeSummary { cleaned, counters })
 }

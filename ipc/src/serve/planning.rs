@@ -28,6 +28,7 @@ use spatula_core::plan::plan_in;
 
 use super::inputs::Reader;
 use super::intake::{Inboxes, Intake, Which};
+use super::journal::{Journal, Store};
 use super::session::{Counters, Input, Output, Run, Session, Ticket};
 use super::stages::mono_ns;
 use super::ServeConfig;
@@ -261,7 +262,35 @@ fn resume(
     Ok(open)
 }
 
-/// Runs until SIGINT/SIGTERM (or `config.run_for`); returns the session's counters.
+/// Writes the journal if what it holds changed (a failure is logged, once per kind of
+/// failure: the robot goes on, with a journal that may be behind).
+fn save(session: &mut Session, journal: &mut Option<&mut Store>, failed: &mut Option<String>) {
+    let Some(store) = journal.as_deref_mut() else {
+        return;
+    };
+    if !session.journal_due() {
+        return;
+    }
+    match store.write(&session.journal()) {
+        Ok(_) => {
+            session.journal_written();
+            if failed.take().is_some() {
+                tracing::info!("journal {} written again", store.path().display());
+            }
+        }
+        Err(e) => {
+            let text = e.to_string();
+            if failed.as_deref() != Some(text.as_str()) {
+                tracing::error!("{text}: a planner restarted now would not know all of it");
+                *failed = Some(text);
+            }
+        }
+    }
+}
+
+/// Runs until SIGINT/SIGTERM (or `config.run_for`); returns the session's counters. With a
+/// journal (`journal`: its store, and what it held at start), the session takes it over first
+/// and it is written before anything is published.
 pub(super) fn run(
     program: &Program,
     start: &Start,
@@ -269,6 +298,7 @@ pub(super) fn run(
     iox: &iceoryx2::config::Config,
     inboxes: &Inboxes,
     ports: &Ports,
+    journal: Option<(&mut Store, Option<Journal>)>,
 ) -> Result<Counters, IpcError> {
     let mut peers = Peers {
         config: iox,
@@ -279,7 +309,6 @@ pub(super) fn run(
         program,
         fingerprint: start.fingerprint,
         units_per_metre: config.session.units_per_metre,
-        incarnation: start.incarnation,
     };
     let mut intake = Intake::new(reader, start.resume.is_some());
     let waitset = WaitSetBuilder::new()
@@ -300,6 +329,18 @@ pub(super) fn run(
         config.session.clone(),
         start.incarnation,
     );
+    let (mut journal, held) = match journal {
+        Some((store, held)) => (Some(store), held),
+        None => (None, None),
+    };
+    if let (Some(store), Some(held)) = (journal.as_deref(), held) {
+        let line = session.restore(&held).map_err(|reason| IpcError::Journal {
+            path: store.path().display().to_string(),
+            reason: format!("cannot be taken over: {reason}"),
+        })?;
+        tracing::info!("{line}");
+    }
+    let mut journal_failed = None;
     let mut out = Vec::new();
     let mut open = match start.resume {
         Some(wait) => resume(&mut session, &waiting, inboxes, &mut intake, ports, wait)?,
@@ -315,12 +356,14 @@ pub(super) fn run(
                 intake: &mut intake,
                 deadline,
             };
-            open = plan_watching(&mut session, run, inputs, ports, &mut out)?;
+            let journaling = (&mut journal, &mut journal_failed);
+            open = plan_watching(&mut session, run, inputs, ports, &mut out, journaling)?;
             if !open {
                 break;
             }
         }
         session.status(&mut out);
+        save(&mut session, &mut journal, &mut journal_failed);
         ports.publish(&mut out)?;
         session.flush_plan_log();
         if !open {
@@ -459,6 +502,7 @@ fn plan_watching(
     inputs: Inputs<'_, '_>,
     ports: &Ports,
     out: &mut Vec<Output>,
+    (journal, failed): (&mut Option<&mut Store>, &mut Option<String>),
 ) -> Result<bool, IpcError> {
     let Run {
         problem,
@@ -497,6 +541,8 @@ fn plan_watching(
     }
     session.finish(ticket, report, cancelled, out);
     session.give_back(problem);
+    // The plan is in the journal before control can start it.
+    save(session, journal, failed);
     let published = ports.publish(out)?;
     log_stages(session, published);
     session.flush_plan_log();

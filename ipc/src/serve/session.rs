@@ -57,6 +57,9 @@ pub enum Input {
     },
     /// Control reports on an action.
     Feedback {
+        /// The incarnation of the planner that made the plan: this one's, or the one whose
+        /// journal this planner took over ([`Session::restore`]).
+        incarnation: u64,
         /// The plan it belongs to.
         plan_id: u64,
         /// The action's index in that plan.
@@ -135,6 +138,8 @@ impl Default for SessionConfig {
 }
 
 struct Current {
+    /// The planner that made it: this one, or the one whose journal this one took over.
+    incarnation: u64,
     id: u64,
     plan: Plan,
     done: Vec<bool>,
@@ -262,6 +267,11 @@ pub struct Session {
     plan_log: Vec<PlanLog>,
     /// What the planner knows of control's process.
     control: crate::PeerState,
+    /// The actions that succeeded, in order, since the problem file's world (the journal's
+    /// `done` lines).
+    done_steps: Vec<super::journal::Step>,
+    /// Something the journal holds changed since it was last written.
+    journal_due: bool,
     /// Counters and figures.
     pub counters: Counters,
 }
@@ -314,6 +324,8 @@ impl Session {
             last_trace: None,
             plan_log: Vec::new(),
             control: crate::PeerState::Unseen,
+            done_steps: Vec::new(),
+            journal_due: true,
             counters: Counters::default(),
             spare_problem: None,
         }
@@ -407,6 +419,7 @@ impl Session {
                 Input::Goal { id, atom, received } => {
                     let refused = self.counters.rejected;
                     if self.goal(id, atom) {
+                        self.journal_due = true;
                         self.unfit(received);
                     }
                     if self.counters.rejected == refused {
@@ -414,6 +427,7 @@ impl Session {
                     }
                 }
                 Input::Feedback {
+                    incarnation,
                     plan_id,
                     action,
                     kind,
@@ -423,7 +437,7 @@ impl Session {
                         self.settled_ns = self.settled_ns.max(stamp_ns);
                     }
                     let refused = self.counters.rejected;
-                    self.feedback(plan_id, action, kind);
+                    self.feedback(incarnation, plan_id, action, kind);
                     if self.counters.rejected == refused {
                         self.counters.feedback += 1;
                     }
@@ -768,7 +782,9 @@ impl Session {
                 // now, then a new plan from the world they leave.
                 let mut p = p;
                 p.actions.truncate(crate::limits::MAX_ACTIONS);
+                self.journal_due = true;
                 self.current = Some(Current {
+                    incarnation: self.incarnation,
                     id,
                     done: vec![false; p.actions.len()],
                     plan: p,
@@ -818,6 +834,7 @@ pub fn new_incarnation() -> u64 {
 }
 
 mod execution;
+mod journaling;
 mod plan_log;
 mod wire;
 

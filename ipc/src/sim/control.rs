@@ -110,6 +110,9 @@ fn drive(
         completed: 0,
         done_through: None,
         seq: 0,
+        planner_pids: Vec::new(),
+        last_end: None,
+        told: 0,
     };
     // Woken by a plan (the planner also wakes us with the latched one when we join), or when
     // the running action ends; otherwise asleep. SIGINT/SIGTERM end the wait.
@@ -132,11 +135,17 @@ fn drive(
         ) {
             break;
         }
+        let mut told = None;
         statuses.drain_checked(fp, |s| {
             if let Ok(s) = s {
-                sim.status(s);
+                if let Err(e) = sim.status(s) {
+                    told.get_or_insert(e);
+                }
             }
         })?;
+        if let Some(e) = told {
+            return Err(e);
+        }
         plans.drain_checked(fp, |m| {
             if let Ok(m) = m {
                 sim.offer(m);
@@ -169,6 +178,13 @@ struct Sim<'a> {
     done_through: Option<(u64, u64, usize)>,
     /// The sequence number of the last feedback sent.
     seq: u64,
+    /// The planner processes alive when the plan came: its planner is among them. A plan is
+    /// followed only while one of them lives (a planner started meanwhile did not make it).
+    planner_pids: Vec<u32>,
+    /// How the last action that ended, ended: told again to a planner that (re)joins.
+    last_end: Option<ActionFeedback>,
+    /// The planner incarnation last told of it.
+    told: u64,
 }
 
 impl Sim<'_> {
@@ -190,14 +206,44 @@ impl Sim<'_> {
             }
             self.plan = Some(*m);
             self.next = 0;
+            self.planner_pids =
+                crate::peers::look(self.iox, crate::peers::Role::Planner, &self.cfg.robot)
+                    .map(|seen| seen.alive)
+                    .unwrap_or_default();
             self.resume();
         }
     }
 
-    /// Takes the planner's status in.
-    fn status(&mut self, s: &PlannerStatus) {
+    /// Takes the planner's status in. A planner not told yet how the last action ended (a
+    /// planner that started since, maybe taking over the journal of the one that made the
+    /// plan) is told: control knows what it did.
+    fn status(&mut self, s: &PlannerStatus) -> Result<(), IpcError> {
         self.done_through = Some((s.incarnation, s.plan_id, s.next_action as usize));
         self.resume();
+        let Some(end) = self.last_end else {
+            return Ok(());
+        };
+        if self.running.is_none() && end.incarnation != s.incarnation && self.told != s.incarnation
+        {
+            self.told = s.incarnation;
+            let fb = end.with_seq(self.next_seq());
+            self.out.send(&fb)?;
+            if self.cfg.verbose {
+                println!(
+                    "[control] told planner {:#x}: action {} of plan {} (planner {:#x}) {}",
+                    s.incarnation,
+                    end.action,
+                    end.plan_id,
+                    end.incarnation,
+                    if end.kind == FeedbackKind::Failed as u32 {
+                        "failed"
+                    } else {
+                        "succeeded"
+                    }
+                );
+            }
+        }
+        Ok(())
     }
 
     /// With nothing running, skips the actions of the plan the planner has seen done (after a
@@ -241,6 +287,7 @@ impl Sim<'_> {
             // Logged once sent: a line in the log means the planner has the feedback coming
             // (a test that kills control on seeing it relies on that).
             self.out.send(&fb)?;
+            self.last_end = Some(fb);
             if self.cfg.verbose {
                 println!(
                     "[control] {} {}",
@@ -275,7 +322,11 @@ impl Sim<'_> {
         // A plan whose planner died is not followed further: the planner that comes next knows
         // better (what was done, what changed meanwhile) and sends its own.
         let planner = crate::peers::look(self.iox, crate::peers::Role::Planner, &self.cfg.robot);
-        if planner.is_ok_and(|seen| seen.alive.is_empty()) {
+        let made_by = &self.planner_pids;
+        if planner.is_ok_and(|seen| {
+            seen.alive.is_empty()
+                || (!made_by.is_empty() && !made_by.iter().any(|p| seen.alive.contains(p)))
+        }) {
             if !std::mem::replace(&mut self.orphaned, true) && self.cfg.verbose {
                 println!(
                     "[control] plan {}: its planner is gone; waiting for the next plan",

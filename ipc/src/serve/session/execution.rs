@@ -9,7 +9,7 @@ use super::{Output, Session};
 use crate::{FeedbackKind, PlannerState};
 
 /// `name(arg, ...)` of a planned action.
-fn action_text(a: &spatula_core::plan::extract::PlanAction) -> String {
+pub(super) fn action_text(a: &spatula_core::plan::extract::PlanAction) -> String {
     format!("{}({})", a.name, a.args.join(", "))
 }
 
@@ -67,6 +67,7 @@ impl Session {
         {
             if let (Some(i), Some(t), Some(limit)) = (c.running, c.running_since, bound) {
                 if now.duration_since(t) >= limit {
+                    self.journal_due = true;
                     c.running = None;
                     c.running_since = None;
                     expired = c.plan.actions.get(i).map(|a| (action_text(a), limit));
@@ -138,6 +139,7 @@ impl Session {
             }
         } else {
             let mut running = None;
+            self.journal_due = true;
             for c in self.current.iter_mut().chain(self.earlier.iter_mut()) {
                 if let Some(i) = c.running.take() {
                     c.running_since = None;
@@ -161,17 +163,45 @@ impl Session {
         true
     }
 
-    pub(super) fn feedback(&mut self, plan_id: u64, action: u32, kind: FeedbackKind) {
+    pub(super) fn feedback(
+        &mut self,
+        incarnation: u64,
+        plan_id: u64,
+        action: u32,
+        kind: FeedbackKind,
+    ) {
         // Feedback must name a plan this planner issued (the current one, or one replaced
-        // recently whose running action control may still report on) and one of its actions;
-        // anything else is refused and changes nothing.
-        let is_current = self.current.as_ref().is_some_and(|c| c.id == plan_id);
+        // recently whose running action control may still report on), or one of the plans
+        // of the planner whose journal it took over, and one of its actions; anything else is
+        // refused and changes nothing. Plans are told apart by incarnation and id.
+        let ours = incarnation == self.incarnation;
+        let is_current = self
+            .current
+            .as_ref()
+            .is_some_and(|c| c.incarnation == incarnation && c.id == plan_id);
         let known = self
             .current
             .iter()
             .chain(&self.earlier)
-            .find(|c| c.id == plan_id);
+            .find(|c| c.incarnation == incarnation && c.id == plan_id);
+        // Control tells a (re)joining planner how the last action it ran ended; of a plan
+        // taken over from the journal, that may be an action the journal has done already.
+        if !ours && kind != FeedbackKind::Started {
+            if let Some(c) = known.filter(|c| c.done.get(action as usize) == Some(&true)) {
+                tracing::debug!(
+                    "control's report: action {action} of plan {} of the planner before \
+                     (incarnation {incarnation:#x}) ended; the journal has it done already",
+                    c.id
+                );
+                return;
+            }
+        }
         let fault = match known {
+            None if !ours => Some(format!(
+                "feedback for plan {plan_id}: made by another planner (incarnation \
+                 {incarnation:#x}; this one is {:#x})",
+                self.incarnation
+            )),
             None => Some(format!(
                 "feedback for plan {plan_id}: not issued by this planner (current plan: {})",
                 self.current.as_ref().map_or(0, |c| c.id)
@@ -188,7 +218,13 @@ impl Session {
                  action {} is not done",
                 c.next_action()
             )),
-            Some(c) if kind == FeedbackKind::Succeeded && c.running != Some(action as usize) => {
+            // Of a plan taken over from the journal, the start may have reached the planner
+            // before: control's word on the end is taken.
+            Some(c)
+                if ours
+                    && kind == FeedbackKind::Succeeded
+                    && c.running != Some(action as usize) =>
+            {
                 Some(format!(
                     "feedback {kind:?} for action {action} of plan {plan_id}, which was not \
                      reported started"
@@ -200,6 +236,7 @@ impl Session {
             self.reject(reason);
             return;
         }
+        self.journal_due = true;
         let cur = if is_current {
             self.current.as_mut()
         } else {
@@ -208,7 +245,9 @@ impl Session {
             if kind != FeedbackKind::Started {
                 self.unfit(Instant::now());
             }
-            self.earlier.iter_mut().find(|c| c.id == plan_id)
+            self.earlier
+                .iter_mut()
+                .find(|c| c.incarnation == incarnation && c.id == plan_id)
         };
         let Some(cur) = cur else { return };
         let i = action as usize;
@@ -237,6 +276,7 @@ impl Session {
                     .collect();
                 let (op, objects) = (a.op, a.objects.clone());
                 tracing::info!("done: {}", action_text(a));
+                self.done_steps.push(super::journaling::step_of(a));
                 let all_done = cur.done.iter().all(|d| *d);
                 self.world.action_succeeded(op, &objects, &placed);
                 self.generation += 1;

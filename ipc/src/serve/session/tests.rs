@@ -3,6 +3,9 @@
 use super::*;
 use spatula_core::lang::{read, Source};
 
+/// The incarnation of the sessions under test.
+const INC: u64 = 0x5eed;
+
 fn exp1() -> Program {
     let files = [
         (
@@ -70,7 +73,7 @@ fn table(p: &Program, fork_x: i64) -> Input {
 
 fn started() -> (Program, Session, Vec<Output>) {
     let p = exp1();
-    let mut s = Session::new(&p, 42, SessionConfig::default());
+    let mut s = Session::with_incarnation(&p, 42, SessionConfig::default(), INC);
     let mut out = Vec::new();
     s.start(&mut out);
     (p, s, out)
@@ -132,6 +135,7 @@ fn a_failed_action_replans_and_a_running_action_defers_replanning() {
     let (_, mut s, _) = started();
     let mut out = Vec::new();
     let fb = |action, kind| Input::Feedback {
+        incarnation: INC,
         plan_id: 1,
         action,
         kind,
@@ -191,6 +195,7 @@ fn an_observation_older_than_the_last_action_is_ignored() {
     let mut out = Vec::new();
     s.handle(
         vec![Input::Feedback {
+            incarnation: INC,
             plan_id: 1,
             action: 0,
             kind: FeedbackKind::Started,
@@ -200,6 +205,7 @@ fn an_observation_older_than_the_last_action_is_ignored() {
     );
     s.handle(
         vec![Input::Feedback {
+            incarnation: INC,
             plan_id: 1,
             action: 0,
             kind: FeedbackKind::Succeeded,
@@ -264,7 +270,7 @@ fn the_history_taken_in_at_start_is_believed_at_once() {
             .find(|x| x.object == fork)
             .map(|x| x.rect)
     };
-    let mut s = Session::new(&p, 42, SessionConfig::default());
+    let mut s = Session::with_incarnation(&p, 42, SessionConfig::default(), INC);
     s.resume(vec![table(&p, 14)]);
     assert_eq!(
         fork_at(&s),
@@ -291,6 +297,7 @@ fn executing_every_action_ends_done() {
     for i in 0..n {
         s.handle(
             vec![Input::Feedback {
+                incarnation: INC,
                 plan_id: 1,
                 action: i,
                 kind: FeedbackKind::Started,
@@ -300,6 +307,7 @@ fn executing_every_action_ends_done() {
         );
         s.handle(
             vec![Input::Feedback {
+                incarnation: INC,
                 plan_id: 1,
                 action: i,
                 kind: FeedbackKind::Succeeded,
@@ -319,12 +327,13 @@ fn an_action_that_never_ends_is_taken_as_failed_by_the_watchdog() {
         action_timeout: std::time::Duration::ZERO,
         ..SessionConfig::default()
     };
-    let mut s = Session::new(&p, 42, config);
+    let mut s = Session::with_incarnation(&p, 42, config, INC);
     let mut out = Vec::new();
     s.start(&mut out);
     out.clear();
     s.handle(
         vec![Input::Feedback {
+            incarnation: INC,
             plan_id: 1,
             action: 0,
             kind: FeedbackKind::Started,
@@ -349,6 +358,7 @@ fn feedback_for_a_plan_never_issued_is_refused_and_changes_nothing() {
     for plan_id in [0, 999] {
         s.handle(
             vec![Input::Feedback {
+                incarnation: INC,
                 plan_id,
                 action: 0,
                 kind: FeedbackKind::Failed,
@@ -394,6 +404,7 @@ fn table_at(p: &Program, fork_x: i64, seq: u64, capture_ns: u64) -> Input {
 
 fn feedback(plan_id: u64, action: u32, kind: FeedbackKind, stamp_ns: u64) -> Input {
     Input::Feedback {
+        incarnation: INC,
         plan_id,
         action,
         kind,
@@ -495,7 +506,7 @@ fn the_watchdog_of_an_action_follows_its_duration_within_the_cap() {
         action_timeout: std::time::Duration::from_secs(30),
         ..SessionConfig::default()
     };
-    let mut s = Session::new(&p, 42, config);
+    let mut s = Session::with_incarnation(&p, 42, config, INC);
     let mut out = Vec::new();
     s.start(&mut out);
     let before = Instant::now();
@@ -504,4 +515,106 @@ fn the_watchdog_of_an_action_follows_its_duration_within_the_cap() {
     // Each action of exp1 lasts a few units: 2 × units × 10 ms + 1 s, far below the cap.
     assert!(due < before + std::time::Duration::from_secs(3), "{due:?}");
     assert!(due >= before + std::time::Duration::from_secs(1));
+}
+
+#[test]
+fn a_planner_that_takes_over_the_journal_knows_what_was_done_and_waits_for_the_running_action() {
+    let (p, mut a, out) = started();
+    let first = *plans(&out)[0];
+    assert!(first.n_actions >= 2, "exp1's plan has actions");
+    let mut out = Vec::new();
+    for input in [
+        feedback(1, 0, FeedbackKind::Started, 1),
+        feedback(1, 0, FeedbackKind::Succeeded, 2),
+        feedback(1, 1, FeedbackKind::Started, 3),
+    ] {
+        a.handle(vec![input], &mut out);
+    }
+    // Through its text, as the file holds it.
+    let text = a.journal().to_text();
+    let journal = crate::serve::journal::Journal::parse(&text).expect("reads back");
+    assert_eq!(journal.done.len(), 1, "{text}");
+    // The next planner: another incarnation, the same problem file.
+    let mut b = Session::with_incarnation(&p, 42, SessionConfig::default(), INC + 1);
+    b.restore(&journal).expect("taken over");
+    let mut out = Vec::new();
+    b.start(&mut out);
+    assert!(
+        plans(&out).is_empty(),
+        "no plan while the action the planner before saw started has not ended"
+    );
+    // Control's word on it: the action succeeded (feedback for the old planner's plan).
+    let ended = Input::Feedback {
+        incarnation: INC,
+        plan_id: 1,
+        action: 1,
+        kind: FeedbackKind::Succeeded,
+        stamp_ns: 4,
+    };
+    a.handle(vec![ended.clone()], &mut Vec::new());
+    b.handle(vec![ended.clone()], &mut out);
+    assert_eq!(
+        b.counters.rejected,
+        0,
+        "{:?}",
+        last_status(&out).last_reason.as_str()
+    );
+    assert_eq!(
+        b.world().facts(),
+        a.world().facts(),
+        "the same world as the planner before"
+    );
+    let ps = plans(&out);
+    assert_eq!(
+        ps.len(),
+        1,
+        "planned once control said how the action ended"
+    );
+    assert_eq!(ps[0].incarnation, INC + 1);
+    let texts = |m: &PlanMessage| -> Vec<String> {
+        m.actions().iter().map(crate::sim::action_text).collect()
+    };
+    let done: Vec<String> = texts(&first)[..2].to_vec();
+    for t in texts(ps[0]) {
+        assert!(!done.contains(&t), "{t} done already, planned again");
+    }
+    // Told again (control tells every new planner): nothing changes, nothing refused.
+    let facts = b.world().facts().to_vec();
+    b.handle(vec![ended], &mut Vec::new());
+    assert_eq!(b.counters.rejected, 0);
+    assert_eq!(b.world().facts(), &facts[..]);
+    // Feedback for a plan of a planner it never heard of is refused.
+    b.handle(
+        vec![Input::Feedback {
+            incarnation: INC + 9,
+            plan_id: 1,
+            action: 0,
+            kind: FeedbackKind::Started,
+            stamp_ns: 5,
+        }],
+        &mut out,
+    );
+    assert_eq!(b.counters.rejected, 1);
+    assert!(last_status(&out)
+        .last_reason
+        .as_str()
+        .unwrap_or("")
+        .contains("another planner"));
+}
+
+#[test]
+fn a_journal_of_another_domain_or_with_unknown_names_is_not_taken_over() {
+    let (p, a, _) = started();
+    let mut j = a.journal();
+    let mut b = Session::with_incarnation(&p, 42, SessionConfig::default(), INC + 1);
+    j.fingerprint ^= 1;
+    assert!(b.restore(&j).unwrap_err().contains("another domain"));
+    j.fingerprint ^= 1;
+    j.done.push(crate::serve::journal::Step {
+        op: "teleport".into(),
+        args: vec![],
+        at: (0, 1),
+        put: None,
+    });
+    assert!(b.restore(&j).unwrap_err().contains("teleport"));
 }
