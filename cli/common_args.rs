@@ -107,6 +107,10 @@ pub struct PerceptionArgs {
     #[arg(long, value_name = "U", value_parser = positive, allow_negative_numbers = true,
           default_value_t = perception_defaults().units_per_metre)]
     pub units_per_metre: f64,
+    /// Show the world of the simulated robot's record (kept by `sim control --record`), read
+    /// again whenever control adds an action [default: follow the plans and feedback]
+    #[arg(long, value_name = "FILE")]
+    pub record: Option<std::path::PathBuf>,
 }
 
 impl PerceptionArgs {
@@ -118,6 +122,7 @@ impl PerceptionArgs {
         c.robot_frame = self.robot_frame;
         c.rounds = self.rounds;
         c.units_per_metre = self.units_per_metre;
+        c.record = self.record.clone();
         c
     }
 }
@@ -144,6 +149,10 @@ pub struct ControlArgs {
     /// Stop after this many milliseconds [default: until SIGINT/SIGTERM]
     #[arg(long, value_name = "MS")]
     pub run_ms: Option<u64>,
+    /// Keep the simulated robot's record in FILE: every action completed, appended before its
+    /// end is reported (read at start: a restarted control goes on with it)
+    #[arg(long, value_name = "FILE")]
+    pub record: Option<std::path::PathBuf>,
 }
 
 impl ControlArgs {
@@ -153,6 +162,7 @@ impl ControlArgs {
         c.tick = Duration::from_millis(self.tick_ms);
         c.fail_once = self.fail.clone();
         c.run_for = self.run_ms.map(Duration::from_millis);
+        c.record = self.record.clone();
         c
     }
 }

@@ -150,6 +150,15 @@ pub enum IpcError {
         /// What is wrong.
         reason: String,
     },
+    /// The simulated robot's record (`sim --record FILE`) could not be read or written (see
+    /// [`crate::sim::record`]).
+    #[error("record {path}: {reason}")]
+    Record {
+        /// The record file.
+        path: String,
+        /// What is wrong.
+        reason: String,
+    },
     /// The planner's lock file could not be made or taken.
     #[error("cannot take the planner lock {path}: {source}")]
     Lock {

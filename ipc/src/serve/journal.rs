@@ -100,7 +100,8 @@ pub struct Journal {
     pub plans: Vec<JournalPlan>,
 }
 
-fn step_text(s: &Step) -> String {
+/// A step as one line's text (`pick cup1 table1 @ 0 5 ; put ...`).
+pub fn step_text(s: &Step) -> String {
     let mut t = s.op.clone();
     for a in &s.args {
         t.push(' ');
@@ -129,7 +130,11 @@ fn hex(word: Option<&str>, what: &str) -> Result<u64, String> {
         .map_err(|_| format!("{what} `{w}` is not a hexadecimal number"))
 }
 
-fn parse_step(text: &str) -> Result<Step, String> {
+/// Reads a step's text as [`step_text`] writes it.
+///
+/// # Errors
+/// What is not as [`step_text`] writes it.
+pub fn parse_step(text: &str) -> Result<Step, String> {
     let (action, put) = match text.split_once(" ; ") {
         Some((a, p)) => (a, Some(p)),
         None => (text, None),

@@ -621,14 +621,17 @@ impl Session {
             .world
             .compare(s.support, &s.seen, self.config.tolerance);
         // What the running action does is expected: a pick empties a place, a place fills one.
-        let running = self
+        // (It may be an action of a plan replaced, or of the planner before.)
+        let running: Vec<&spatula_core::plan::extract::PlanAction> = self
             .current
-            .as_ref()
-            .and_then(|c| c.running.map(|i| &c.plan.actions[i]));
+            .iter()
+            .chain(&self.earlier)
+            .filter_map(|c| c.running.and_then(|i| c.plan.actions.get(i)))
+            .collect();
         let explained = |obj: ObjectId| {
-            running.is_some_and(|a| {
-                a.objects.first() == Some(&obj) && a.objects.get(1) == Some(&s.support)
-            })
+            running
+                .iter()
+                .any(|a| a.objects.first() == Some(&obj) && a.objects.get(1) == Some(&s.support))
         };
         let differs: Vec<ObjectId> = change
             .moved

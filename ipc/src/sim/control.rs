@@ -28,6 +28,9 @@ pub struct ControlConfig {
     pub run_for: Option<Duration>,
     /// Print each action as it starts and ends.
     pub verbose: bool,
+    /// The simulated robot's record ([`crate::sim::record`]): every action completed is
+    /// appended, before its end is reported.
+    pub record: Option<std::path::PathBuf>,
 }
 
 impl ControlConfig {
@@ -40,6 +43,7 @@ impl ControlConfig {
             fail_once: None,
             run_for: None,
             verbose: true,
+            record: None,
         }
     }
 }
@@ -51,6 +55,7 @@ struct Running {
     ends: Instant,
     fails: bool,
     text: String,
+    step: crate::serve::journal::Step,
 }
 
 /// Runs the simulator; returns how many actions it completed.
@@ -96,6 +101,16 @@ fn drive(
 ) -> Result<u64, IpcError> {
     let started = Instant::now();
     let stop_at = cfg.run_for.map(|d| started + d);
+    let record = match &cfg.record {
+        Some(path) => Some(super::record::Record::open(path)?),
+        None => None,
+    };
+    if let (Some(r), true) = (&record, cfg.verbose) {
+        println!(
+            "[control] record: {} action(s) done before",
+            r.steps().len()
+        );
+    }
     let mut sim = Sim {
         cfg,
         fp,
@@ -113,6 +128,7 @@ fn drive(
         planner_pids: Vec::new(),
         last_end: None,
         told: 0,
+        record,
     };
     // Woken by a plan (the planner also wakes us with the latched one when we join), or when
     // the running action ends; otherwise asleep. SIGINT/SIGTERM end the wait.
@@ -185,6 +201,8 @@ struct Sim<'a> {
     last_end: Option<ActionFeedback>,
     /// The planner incarnation last told of it.
     told: u64,
+    /// The simulated robot's record, if kept.
+    record: Option<super::record::Record>,
 }
 
 impl Sim<'_> {
@@ -284,6 +302,10 @@ impl Sim<'_> {
                 now_ns(),
             )
             .with_seq(self.next_seq());
+            // In the record before the end is told: perception, woken by it, shows it done.
+            if let (Some(rec), false) = (self.record.as_mut(), r.fails) {
+                rec.push(r.step.clone())?;
+            }
             // Logged once sent: a line in the log means the planner has the feedback coming
             // (a test that kills control on seeing it relies on that).
             self.out.send(&fb)?;
@@ -362,6 +384,7 @@ impl Sim<'_> {
             ends: now + self.cfg.tick * ticks,
             fails,
             text,
+            step: super::record::step_of(a),
         });
         self.next += 1;
         Ok(())

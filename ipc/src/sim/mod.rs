@@ -2,10 +2,12 @@
 //!
 //! - [`perception`] publishes what is on each table at a rate, with noise, from a simulated
 //!   world that follows the plans control carries out;
-//! - [`control`] executes plans in simulated time and reports each action's start and end.
+//! - [`control`] executes plans in simulated time and reports each action's start and end;
+//! - [`record`] keeps what control did in one file, the simulated world both follow.
 
 pub mod control;
 pub mod perception;
+pub mod record;
 
 use spatula_core::model::{ObjectId, OperatorId, Program};
 

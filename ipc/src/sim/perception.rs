@@ -39,6 +39,10 @@ pub struct PerceptionConfig {
     pub rounds: Option<u64>,
     /// Seed of the noise.
     pub seed: u64,
+    /// The simulated robot's record ([`crate::sim::record`]): when given, the world shown is
+    /// the files' with the recorded actions done, read again whenever control adds one
+    /// (rather than followed from the plans and feedback on the bus).
+    pub record: Option<std::path::PathBuf>,
 }
 
 impl PerceptionConfig {
@@ -54,6 +58,7 @@ impl PerceptionConfig {
             robot_frame: false,
             rounds: None,
             seed: 7,
+            record: None,
         }
     }
 }
@@ -152,7 +157,14 @@ fn perceive(
     let joined = Joined::open(&node, &cfg.robot)?;
     let fp = fingerprint(program);
     let supports: Vec<ObjectId> = scenes(program).iter().map(|s| s.support).collect();
-    let mut world = World::new(program);
+    let mut record = match &cfg.record {
+        Some(path) => Some(super::record::Record::open(path)?),
+        None => None,
+    };
+    let mut world = match &record {
+        Some(r) => super::record::world_of(program, r.steps()),
+        None => World::new(program),
+    };
     let mut known: Vec<PlanMessage> = Vec::new();
     let mut pending: Vec<ActionFeedback> = Vec::new();
     let mut rng = Noise(cfg.seed.max(1));
@@ -221,6 +233,15 @@ fn perceive(
                     }
                 });
                 failure = r.err().or(failure.take());
+                // With a record, the world is control's: read again when it changed.
+                if let Some(rec) = record.as_mut() {
+                    pending.clear();
+                    match rec.reload() {
+                        Ok(true) => world = super::record::world_of(program, rec.steps()),
+                        Ok(false) => {}
+                        Err(e) => failure = Some(e),
+                    }
+                }
                 // Feedback on a plan not received yet waits for it.
                 pending.retain(|m| {
                     // Matched by planner incarnation and plan id: plan ids start at 1
