@@ -78,6 +78,11 @@ pub struct World {
     seen: Vec<(ObjectId, Vec<Seen>)>,
     /// Goals by id.
     goals: Vec<(u64, GroundAtom)>,
+    /// Objects an action took off a support and nothing put anywhere since (held), each with
+    /// the placement it left: it is to be put back there unless a goal says where it goes
+    /// (a fact that holds now may end at any time in the problem, so without a goal the plan
+    /// could leave an object in the gripper for ever).
+    taken: Vec<(ObjectId, GroundAtom)>,
 }
 
 /// A goal refers to an object or predicate the domain does not have.
@@ -103,6 +108,7 @@ impl World {
             facts: Vec::new(),
             seen: Vec::new(),
             goals: Vec::new(),
+            taken: Vec::new(),
         };
         for f in &program.fluents {
             match (program.spatial_args(&f.atom), &f.at) {
@@ -213,6 +219,8 @@ impl World {
             facts.retain(|f| !self.competes(f, &here));
             self.facts = facts;
         }
+        self.taken
+            .retain(|(o, _)| !seen.iter().any(|x| x.object == *o));
         *self.support_mut(support) = seen;
         Ok(change)
     }
@@ -254,6 +262,22 @@ impl World {
                 predicate: t.predicate,
                 args: ground(&t.args),
             });
+        }
+        for atom in &removed {
+            if let Some((obj, _)) = self.base.spatial_args(atom) {
+                let put = added
+                    .iter()
+                    .any(|a| self.base.spatial_args(a).is_some_and(|(o, _)| o == obj));
+                if !put {
+                    self.taken.retain(|(o, _)| *o != obj);
+                    self.taken.push((obj, atom.clone()));
+                }
+            }
+        }
+        for atom in &added {
+            if let Some((obj, _)) = self.base.spatial_args(atom) {
+                self.taken.retain(|(o, _)| *o != obj);
+            }
         }
         for atom in removed {
             match self.base.spatial_args(&atom) {
@@ -421,12 +445,42 @@ impl World {
                 span: Default::default(),
             });
         }
+        // An object taken off a support goes back there, unless a goal says where it goes.
+        for (obj, atom) in self.to_put_back() {
+            p.goals.push(FluentDef {
+                label: format!("back_{}", self.base.objects[obj.ix()].name),
+                atom: atom.clone(),
+                start: Range::new(0, INF),
+                end: Range::new(0, INF),
+                at: None,
+                uses: Vec::new(),
+                span: Default::default(),
+            });
+        }
+    }
+
+    /// The objects an action took off a support and nothing has put anywhere since, each with
+    /// the placement it left (the plan puts them back there unless a goal says otherwise).
+    pub fn taken(&self) -> &[(ObjectId, GroundAtom)] {
+        &self.taken
     }
 
     /// Whether every goal holds in the world as it is (a placement goal holds when its object
     /// is seen on its support).
+    /// (Nor is an object taken off a support left held: see [`World::taken`].)
     pub fn goals_hold(&self) -> bool {
-        self.goals.iter().all(|(_, g)| self.goal_holds(g))
+        self.goals.iter().all(|(_, g)| self.goal_holds(g)) && self.to_put_back().next().is_none()
+    }
+
+    /// The objects taken off a support that no goal places, and not back yet.
+    fn to_put_back(&self) -> impl Iterator<Item = (ObjectId, &GroundAtom)> + '_ {
+        self.taken.iter().filter_map(|(obj, atom)| {
+            let placed_by_goal = self
+                .goals
+                .iter()
+                .any(|(_, g)| self.base.spatial_args(g).is_some_and(|(o, _)| o == *obj));
+            (!placed_by_goal && !self.goal_holds(atom)).then_some((*obj, atom))
+        })
     }
 
     fn goal_holds(&self, g: &GroundAtom) -> bool {
