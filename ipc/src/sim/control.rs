@@ -48,6 +48,19 @@ impl ControlConfig {
     }
 }
 
+/// The most action ends kept for a planner that may need telling.
+const MAX_ENDS: usize = 64;
+
+/// Whether status `s` shows the end `e` in its planner's journal: an action of its plan before
+/// the first not done, or of an earlier plan of it once an action of this one is done (control
+/// ends an action before it starts one of another plan, and the planner takes feedback in
+/// order).
+fn journaled(e: &ActionFeedback, s: &PlannerStatus) -> bool {
+    e.incarnation == s.incarnation
+        && ((e.plan_id == s.plan_id && e.action < s.next_action)
+            || (e.plan_id < s.plan_id && s.next_action > 0))
+}
+
 struct Running {
     incarnation: u64,
     plan_id: u64,
@@ -126,7 +139,7 @@ fn drive(
         done_through: None,
         seq: 0,
         planner_pids: Vec::new(),
-        last_end: None,
+        ends: Vec::new(),
         told: 0,
         record,
     };
@@ -197,9 +210,11 @@ struct Sim<'a> {
     /// The planner processes alive when the plan came: its planner is among them. A plan is
     /// followed only while one of them lives (a planner started meanwhile did not make it).
     planner_pids: Vec<u32>,
-    /// How the last action that ended, ended: told again to a planner that (re)joins.
-    last_end: Option<ActionFeedback>,
-    /// The planner incarnation last told of it.
+    /// The ends of actions (oldest first) that no status has shown in their planner's
+    /// journal yet: told again to a planner that (re)joins, which may have taken over a
+    /// journal written before them.
+    ends: Vec<ActionFeedback>,
+    /// The planner incarnation last told of them.
     told: u64,
     /// The simulated robot's record, if kept.
     record: Option<super::record::Record>,
@@ -232,32 +247,67 @@ impl Sim<'_> {
         }
     }
 
-    /// Takes the planner's status in. A planner not told yet how the last action ended (a
-    /// planner that started since, maybe taking over the journal of the one that made the
-    /// plan) is told: control knows what it did.
+    /// Takes the planner's status in. A planner not told yet what control did (a planner
+    /// that started since, maybe taking over the journal of the one that made the plan) is
+    /// told: control knows what it did.
     fn status(&mut self, s: &PlannerStatus) -> Result<(), IpcError> {
         self.done_through = Some((s.incarnation, s.plan_id, s.next_action as usize));
+        // A status goes out once the journal is written (but the `Planning` ones, sent while
+        // a search runs): the ends it counts done are in it.
+        if s.state != crate::PlannerState::Planning as u32 {
+            self.ends.retain(|e| !journaled(e, s));
+        }
         self.resume();
-        let Some(end) = self.last_end else {
+        self.tell(s)
+    }
+
+    /// Tells the planner of status `s`, once, how the actions of other planners' plans
+    /// ended that no status showed journaled, and which one runs: in order, as control sent
+    /// them, with fresh sequence numbers. A planner that took over the journal applies what
+    /// it had not (the rest it has done already); one that has no journal cannot place them.
+    fn tell(&mut self, s: &PlannerStatus) -> Result<(), IpcError> {
+        if self.told == s.incarnation {
             return Ok(());
-        };
-        if self.running.is_none() && end.incarnation != s.incarnation && self.told != s.incarnation
-        {
-            self.told = s.incarnation;
+        }
+        let ends: Vec<ActionFeedback> = self
+            .ends
+            .iter()
+            .filter(|e| e.incarnation != s.incarnation)
+            .copied()
+            .collect();
+        let running = self
+            .running
+            .as_ref()
+            .filter(|r| r.incarnation != s.incarnation)
+            .map(|r| (r.incarnation, r.plan_id, r.index));
+        if ends.is_empty() && running.is_none() {
+            return Ok(());
+        }
+        self.told = s.incarnation;
+        let t = self.started.elapsed().as_millis() as i64;
+        let started = running.map(|(incarnation, plan_id, index)| {
+            ActionFeedback::new(
+                self.fp,
+                incarnation,
+                plan_id,
+                index as u32,
+                FeedbackKind::Started,
+                t,
+                now_ns(),
+            )
+        });
+        for end in ends.into_iter().chain(started) {
             let fb = end.with_seq(self.next_seq());
             self.out.send(&fb)?;
             if self.cfg.verbose {
+                let how = match FeedbackKind::from_u32(end.kind) {
+                    Ok(FeedbackKind::Failed) => "failed",
+                    Ok(FeedbackKind::Started) => "runs",
+                    _ => "succeeded",
+                };
                 println!(
-                    "[control] told planner {:#x}: action {} of plan {} (planner {:#x}) {}",
-                    s.incarnation,
-                    end.action,
-                    end.plan_id,
-                    end.incarnation,
-                    if end.kind == FeedbackKind::Failed as u32 {
-                        "failed"
-                    } else {
-                        "succeeded"
-                    }
+                    "[control] told planner {:#x}: action {} of plan {} (planner {:#x}) {how}",
+                    s.incarnation, end.action, end.plan_id, end.incarnation,
                 );
             }
         }
@@ -309,7 +359,10 @@ impl Sim<'_> {
             // Logged once sent: a line in the log means the planner has the feedback coming
             // (a test that kills control on seeing it relies on that).
             self.out.send(&fb)?;
-            self.last_end = Some(fb);
+            if self.ends.len() >= MAX_ENDS {
+                self.ends.remove(0);
+            }
+            self.ends.push(fb);
             if self.cfg.verbose {
                 println!(
                     "[control] {} {}",
@@ -317,10 +370,19 @@ impl Sim<'_> {
                     r.text
                 );
             }
-            if r.fails {
-                // Wait for the plan that takes the failure into account.
+            let replaced = self
+                .plan
+                .as_ref()
+                .is_some_and(|p| (p.incarnation, p.plan_id) != (r.incarnation, r.plan_id));
+            if r.fails || replaced {
+                // Wait for the plan that takes the end into account (a plan that came while
+                // the action ran was made without its effects: the planner makes another).
+                if replaced && self.cfg.verbose {
+                    println!("[control] a plan came while it ran: waiting for the next one");
+                }
                 self.next = usize::MAX;
-            } else {
+            }
+            if !r.fails {
                 self.completed += 1;
             }
         }
@@ -332,10 +394,11 @@ impl Sim<'_> {
         };
         // Only once the planner's status names the plan: it says which actions are done (the
         // plan may reach a restarted control a moment before the status does).
-        if !self
-            .done_through
-            .is_some_and(|(inc, id, _)| inc == p.incarnation && id == p.plan_id)
-        {
+        // And only once it counts the actions before this one done: control never runs ahead
+        // of what the planner knows (and has journaled), whoever dies meanwhile.
+        if !self.done_through.is_some_and(|(inc, id, next)| {
+            inc == p.incarnation && id == p.plan_id && next >= self.next
+        }) {
             return Ok(());
         }
         let Some(a) = p.actions().get(self.next) else {

@@ -232,8 +232,16 @@ impl Session {
             }
             Some(_) => None,
         };
+        let unplaced = !ours && known.is_none() && kind == FeedbackKind::Succeeded;
         if let Some(reason) = fault {
             self.reject(reason);
+            // Control did something this planner cannot place (an action of a plan of a
+            // planner before it, without its journal, done): the plan out may have been made
+            // without it, and control waits for the next one. What changed, perception will
+            // tell. (A failed action is taken as not done: nothing to redo.)
+            if unplaced {
+                self.unfit(Instant::now());
+            }
             return;
         }
         self.journal_due = true;
