@@ -37,6 +37,9 @@ mod ipc_restart;
 mod ipc_failure;
 // The robot survives its own processes: twin planners, a dead control, clean exits (issue 25).
 mod ipc_survival;
+// Fault injection: each robot process killed at every action boundary and within every
+// action, restarted at once and after a second; the simulated robot's record is the oracle.
+mod ipc_faults;
 // The Python client (tests/python/client.py) against the Rust planner.
 mod ipc_python;
 // Transit placements: objects put down on a table to be picked up again, certified.

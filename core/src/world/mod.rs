@@ -666,4 +666,34 @@ mod tests {
         assert_eq!(change.appeared, vec![cup]);
         assert!(world.facts().is_empty());
     }
+
+    #[test]
+    fn an_object_left_held_by_a_pick_is_put_back_by_the_next_plan() {
+        let p = exp1();
+        let mut world = World::new(&p);
+        let first = plan_of(&world.problem());
+        // Done up to the pick of the second utensil: it is in the gripper, its place not done.
+        let k = first
+            .actions
+            .iter()
+            .rposition(|a| a.name == "pick" && a.args[1] == "table1")
+            .expect("a utensil picked from the table");
+        let held = first.actions[k].args[0].clone();
+        let mut head = first.clone();
+        head.actions.truncate(k + 1);
+        execute(&mut world, &head);
+        assert_eq!(world.taken().len(), 1, "{held} taken off table1");
+        assert!(!world.goals_hold(), "{held} is still held");
+        let rest = plan_of(&world.problem());
+        let first_rest = &rest.actions[0];
+        assert_eq!(
+            (first_rest.name.as_str(), first_rest.args[0].as_str()),
+            ("place", held.as_str()),
+            "the held object is put down before anything is picked: {:?}",
+            rest.actions
+        );
+        execute(&mut world, &rest);
+        assert!(world.taken().is_empty());
+        assert!(world.goals_hold());
+    }
 }

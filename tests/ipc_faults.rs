@@ -1,0 +1,282 @@
+//! Fault injection (issue 25): the three robot processes of experiment 1 (`serve --state`,
+//! `sim perception --record`, `sim control --record`), and one of them killed with SIGKILL at
+//! an action boundary (just after control reported an action's end) or in the middle of an
+//! action, then started again at once or after a second. The oracle is the simulated robot's
+//! own record (`sim/record.rs`: every action control completed, in order), replayed on the
+//! problem file's world: every action was possible when it ran (its preconditions held, the arm
+//! held at most one object), the run took no more actions than a run without faults, and the
+//! goals hold when the planner says `Done`. An action control was interrupted in never
+//! completed, so it is in the record once at most, when it was done again.
+//!
+//! `fault_count` says how many cases each test ran (printed, with `--nocapture`).
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use spatula_core::model::{Arg, Program};
+use spatula_core::world::World;
+use spatula_ipc::sim::record::{apply, parse, step_call};
+use spatula_ipc::{PeerState, PlannerState};
+
+use crate::ipc_util::*;
+
+/// Wall milliseconds per plan tick: an action of exp1 (5 ticks) lasts 200 ms.
+const TICK_MS: &str = "40";
+
+/// A directory of one case, removed on drop.
+struct Scratch(PathBuf);
+
+impl Scratch {
+    fn new(prefix: &str) -> Scratch {
+        let dir = std::env::temp_dir().join(format!("{prefix}state"));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).expect("scratch directory");
+        Scratch(dir)
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// Which process is killed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Victim {
+    Planner,
+    Control,
+    Perception,
+}
+
+/// Where in the run.
+#[derive(Clone, Copy, Debug)]
+pub enum Point {
+    /// Just after control reported the end of its `k`-th action (from 1).
+    After(usize),
+    /// Half-way through control's `k`-th action (from 1).
+    Within(usize),
+}
+
+/// The number of actions exp1's plan has, without faults.
+fn plan_length(program: &Program) -> usize {
+    use spatula_core::plan::{plan_in, Options, Outcome};
+    match plan_in(program, None, &Options::default(), None).outcome {
+        Outcome::Plan(p) => p.actions.len(),
+        other => panic!("exp1 has a plan: {other:?}"),
+    }
+}
+
+/// Replays the record on the problem's world; panics naming the first impossible action.
+/// Returns the world at the end.
+fn replay(program: &Program, record: &Path, context: &str) -> (World, Vec<String>) {
+    let text = std::fs::read_to_string(record).unwrap_or_else(|e| panic!("record: {e}"));
+    let steps = parse(&text).unwrap_or_else(|e| panic!("record: {e}\n{text}"));
+    let mut world = World::new(program);
+    let holding = program
+        .predicates
+        .iter()
+        .position(|p| p.name == "holding")
+        .expect("the domain has holding/1");
+    let mut done = Vec::new();
+    for s in &steps {
+        let call = step_call(s);
+        let op = program
+            .operators
+            .iter()
+            .find(|o| o.name == s.op)
+            .unwrap_or_else(|| panic!("{call}: no such operator"));
+        let args: Vec<_> = s
+            .args
+            .iter()
+            .map(|a| program.object(a).expect("a known object"))
+            .collect();
+        for t in &op.requires {
+            let ground: Vec<_> = t
+                .args
+                .iter()
+                .map(|a| match a {
+                    Arg::Const(c) => *c,
+                    Arg::Param(k) => args[*k],
+                })
+                .collect();
+            let atom = spatula_core::model::GroundAtom {
+                predicate: t.predicate,
+                args: ground.clone(),
+            };
+            let holds = match program.spatial_args(&atom) {
+                Some((obj, sup)) if program.is_bounded_support(sup) => {
+                    world.on_support(sup).iter().any(|x| x.object == obj)
+                }
+                _ => world.facts().contains(&atom),
+            };
+            assert!(
+                holds,
+                "{context}: {call} (action {} of the record) was impossible: {} did not hold; \
+                 done before: {done:?}",
+                done.len() + 1,
+                program.predicates[t.predicate.ix()].name,
+            );
+        }
+        apply(program, &mut world, s);
+        let held = world
+            .facts()
+            .iter()
+            .filter(|f| f.predicate.ix() == holding)
+            .count();
+        assert!(
+            held <= 1,
+            "{context}: after {call} the arm holds {held} objects; done before: {done:?}"
+        );
+        done.push(call);
+    }
+    (world, done)
+}
+
+/// Waits until `proc`'s log has `needle` `n` times; false if the time ran out.
+fn wait_count(bus: &mut Bus, proc: usize, needle: &str, n: usize, timeout: Duration) -> bool {
+    let until = Instant::now() + timeout;
+    while Instant::now() < until {
+        if bus.proc(proc).log().matches(needle).count() >= n {
+            return true;
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    false
+}
+
+/// Runs one case: `victim` killed at `point`, restarted after `delay`. Returns a line about it.
+pub fn case(victim: Victim, point: Point, delay: Duration) -> String {
+    let files = exp1();
+    let program = program(&files);
+    let fp = fingerprint_of(&files);
+    let context = format!("{victim:?} killed {point:?}, restarted after {delay:?}");
+    let mut bus = Bus::new("fault");
+    let scratch = Scratch::new(&bus.prefix);
+    let state = scratch.0.join("planner");
+    let record = scratch.0.join("robot.record");
+    let state_s = state.to_string_lossy().into_owned();
+    let record_s = record.to_string_lossy().into_owned();
+    let serve_args = ["--state", &state_s, "--tick-ms", TICK_MS];
+    let perception_args = ["--rate", "20", "--record", &record_s];
+    let control_args = ["--tick-ms", TICK_MS, "--record", &record_s];
+    let serve = bus.serve(&files, &serve_args);
+    let perception = bus.sim("perception", &files, &perception_args);
+    let control = bus.sim("control", &files, &control_args);
+    let (needle, k) = match point {
+        Point::After(k) => ("[control] done", k),
+        Point::Within(k) => ("[control] start", k),
+    };
+    assert!(
+        wait_count(&mut bus, control, needle, k, Duration::from_secs(20)),
+        "{context}: control never got there\n{}",
+        bus.logs()
+    );
+    if matches!(point, Point::Within(_)) {
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    let victim_proc = match victim {
+        Victim::Planner => serve,
+        Victim::Control => control,
+        Victim::Perception => perception,
+    };
+    bus.proc(victim_proc).kill9();
+    std::thread::sleep(delay);
+    match victim {
+        Victim::Planner => bus.serve(&files, &serve_args),
+        Victim::Control => bus.sim("control", &files, &control_args),
+        Victim::Perception => bus.sim("perception", &files, &perception_args),
+    };
+    // The planner that runs now, through a peer that joins now (the latched status first).
+    let mut peer = Peer::new(&bus, fp);
+    let done = peer.status_where(&format!("{context}: Done"), Duration::from_secs(30), |s| {
+        is(s, PlannerState::Done) && s.control() == PeerState::Alive
+    });
+    let (world, actions) = replay(&program, &record, &context);
+    assert!(
+        world.goals_hold(),
+        "{context}: the planner says Done ({}) but the robot's world does not hold the goals; \
+         done: {actions:?}",
+        state_of(&done)
+    );
+    let most = plan_length(&program);
+    assert!(
+        actions.len() <= most,
+        "{context}: {} actions where a run without faults takes {most}: {actions:?}",
+        actions.len()
+    );
+    format!("{context}: {} actions, ok", actions.len())
+}
+
+/// Every kill point of a run of `n` actions: after each action but the last, and within each.
+fn points(n: usize) -> Vec<Point> {
+    let mut v = Vec::new();
+    for k in 1..=n {
+        v.push(Point::Within(k));
+        if k < n {
+            v.push(Point::After(k));
+        }
+    }
+    v
+}
+
+/// Runs every point for `victim` with restart `delay`, each case to its end whatever the
+/// others did; panics listing the cases that failed. Returns how many cases ran.
+fn sweep(victim: Victim, delay: Duration) -> usize {
+    let n = plan_length(&program(&exp1()));
+    let pts = points(n);
+    let mut failed = Vec::new();
+    for &p in &pts {
+        match std::panic::catch_unwind(|| case(victim, p, delay)) {
+            Ok(line) => eprintln!("{line}"),
+            Err(e) => failed.push(
+                e.downcast_ref::<String>()
+                    .cloned()
+                    .unwrap_or_else(|| format!("{victim:?} {p:?}: failed")),
+            ),
+        }
+    }
+    eprintln!(
+        "fault_count {victim:?} {delay:?}: {} cases, {} failed",
+        pts.len(),
+        failed.len()
+    );
+    assert!(
+        failed.is_empty(),
+        "{} of {} cases failed:\n{}",
+        failed.len(),
+        pts.len(),
+        failed.join("\n")
+    );
+    pts.len()
+}
+
+#[test]
+fn ipc_faults_planner_killed_and_restarted_at_once() {
+    assert!(sweep(Victim::Planner, Duration::ZERO) > 0);
+}
+
+#[test]
+fn ipc_faults_planner_killed_and_restarted_after_a_second() {
+    assert!(sweep(Victim::Planner, Duration::from_secs(1)) > 0);
+}
+
+#[test]
+fn ipc_faults_control_killed_and_restarted_at_once() {
+    assert!(sweep(Victim::Control, Duration::ZERO) > 0);
+}
+
+#[test]
+fn ipc_faults_control_killed_and_restarted_after_a_second() {
+    assert!(sweep(Victim::Control, Duration::from_secs(1)) > 0);
+}
+
+#[test]
+fn ipc_faults_perception_killed_and_restarted_at_once() {
+    assert!(sweep(Victim::Perception, Duration::ZERO) > 0);
+}
+
+#[test]
+fn ipc_faults_perception_killed_and_restarted_after_a_second() {
+    assert!(sweep(Victim::Perception, Duration::from_secs(1)) > 0);
+}
