@@ -111,6 +111,15 @@ pub struct PerceptionArgs {
     /// again whenever control adds an action [default: follow the plans and feedback]
     #[arg(long, value_name = "FILE")]
     pub record: Option<std::path::PathBuf>,
+    /// Stamp the views with a clock this many milliseconds off (negative: behind), to try the
+    /// planner against a clock that is not its own
+    #[arg(
+        long,
+        value_name = "MS",
+        allow_negative_numbers = true,
+        default_value_t = 0
+    )]
+    pub clock_skew_ms: i64,
 }
 
 impl PerceptionArgs {
@@ -123,6 +132,7 @@ impl PerceptionArgs {
         c.rounds = self.rounds;
         c.units_per_metre = self.units_per_metre;
         c.record = self.record.clone();
+        c.clock_skew_ns = self.clock_skew_ms.saturating_mul(1_000_000);
         c
     }
 }

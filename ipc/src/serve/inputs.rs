@@ -42,7 +42,10 @@ impl Reader<'_> {
         if msg.capture_ns == 0 {
             return Err("capture_ns is 0: the view is not stamped".into());
         }
-        let capture_ns = sane_time("capture_ns", msg.capture_ns, now_ns)?;
+        // Refused far in the future; kept as stamped (the stale rule brings it to the
+        // planner's clock by the skew measured).
+        sane_time("capture_ns", msg.capture_ns, now_ns)?;
+        let capture_ns = msg.capture_ns;
         let clock_gap_ns =
             i64::try_from(i128::from(now_ns) - i128::from(msg.capture_ns)).unwrap_or(i64::MIN);
         if clock_gap_ns > MAX_AGE_NS as i64 {
@@ -152,7 +155,7 @@ impl Reader<'_> {
                 plan_id: msg.plan_id,
                 action: msg.action,
                 kind: msg.kind().map_err(|e| e.to_string())?,
-                stamp_ns: sane_time("stamp_ns", msg.stamp_ns, now_ns)?,
+                read_ns: sane_time("stamp_ns", msg.stamp_ns, now_ns).map(|()| now_ns)?,
             })
         };
         go().unwrap_or_else(|reason| Input::Rejected {
@@ -162,9 +165,8 @@ impl Reader<'_> {
 }
 
 /// A time from outside, checked against the planner's clock `now_ns`: refused when more than
-/// [`MAX_FUTURE_NS`] ahead; a time ahead within the window is taken as `now_ns`, so that no
-/// sender's clock orders later messages past the planner's own.
-fn sane_time(field: &str, t: u64, now_ns: u64) -> Result<u64, String> {
+/// [`MAX_FUTURE_NS`] ahead.
+fn sane_time(field: &str, t: u64, now_ns: u64) -> Result<(), String> {
     if t > now_ns.saturating_add(MAX_FUTURE_NS) {
         return Err(format!(
             "{field} {t} is {:.1} s in the future of the planner's clock (at most {} s allowed)",
@@ -172,5 +174,5 @@ fn sane_time(field: &str, t: u64, now_ns: u64) -> Result<u64, String> {
             MAX_FUTURE_NS / 1_000_000_000
         ));
     }
-    Ok(t.min(now_ns))
+    Ok(())
 }

@@ -22,8 +22,8 @@ use plan_log::PlanLog;
 pub struct Sighting {
     /// The observation's sequence number.
     pub seq: u64,
-    /// When it was captured (ns since the Unix epoch, the sender's clock; a stamp ahead of
-    /// the planner's clock within the tolerance is taken as the planner's "now").
+    /// When it was captured (ns since the Unix epoch, on the sender's clock, which may be off
+    /// the planner's: see `clock_gap_ns`).
     pub capture_ns: u64,
     /// The planner's clock when it was read, less the stamp as sent (ns): the transport's
     /// delay plus the skew between the two clocks (negative when the sender's clock is ahead).
@@ -66,8 +66,9 @@ pub enum Input {
         action: u32,
         /// Started, succeeded or failed.
         kind: FeedbackKind,
-        /// When control sent it (ns since the Unix epoch).
-        stamp_ns: u64,
+        /// When the planner read it, on its own clock (ns since the Unix epoch; control's
+        /// stamp is only checked, its clock may be off).
+        read_ns: u64,
     },
     /// A message that was refused, and why.
     Rejected {
@@ -239,8 +240,9 @@ pub struct Session {
     state: PlannerState,
     reason: String,
     support_poses: Vec<(ObjectId, Pose)>,
-    /// When the last action ended: an observation captured before it shows the world before
-    /// that action and says nothing new.
+    /// When the last action ended (when the planner read its end, on the planner's clock): an
+    /// observation captured before it (its capture brought to the planner's clock by the skew
+    /// measured) shows the world before that action and says nothing new.
     settled_ns: u64,
     /// Supports whose last observation differed from what was expected: a change counts only
     /// when the next observation confirms it (a single glitch of perception is not a reason to
@@ -253,7 +255,8 @@ pub struct Session {
     resuming: bool,
     /// Warnings about messages lost in transport or out of order, rate-limited.
     loss_log: super::log_limit::RejectLog,
-    /// The capture time of the view last taken in, per support: an older one is stale.
+    /// The capture time of the view last taken in, per support, on the planner's clock: an
+    /// older one is stale.
     believed_ns: Vec<(ObjectId, u64)>,
     /// Warnings about stale observations, rate-limited.
     stale_log: super::log_limit::RejectLog,
@@ -431,10 +434,10 @@ impl Session {
                     plan_id,
                     action,
                     kind,
-                    stamp_ns,
+                    read_ns,
                 } => {
                     if kind != FeedbackKind::Started {
-                        self.settled_ns = self.settled_ns.max(stamp_ns);
+                        self.settled_ns = self.settled_ns.max(read_ns);
                     }
                     let refused = self.counters.rejected;
                     self.feedback(incarnation, plan_id, action, kind);
@@ -604,9 +607,10 @@ impl Session {
             self.stale_log.reject(&reason, Instant::now());
             return false;
         }
+        let here = self.captured_here(&s);
         match self.believed_ns.iter_mut().find(|(k, _)| *k == s.support) {
-            Some(b) => b.1 = s.capture_ns,
-            None => self.believed_ns.push((s.support, s.capture_ns)),
+            Some(b) => b.1 = here,
+            None => self.believed_ns.push((s.support, here)),
         }
         // An all-zero pose means "not known" (allowed when poses are in the support's frame):
         // keep the last one known.
@@ -690,23 +694,31 @@ impl Session {
         true
     }
 
+    /// When `s` was captured, on the planner's clock: its stamp plus the skew measured
+    /// (perception's clock may be off by seconds either way; never later than its reading).
+    fn captured_here(&self, s: &Sighting) -> u64 {
+        let skew = self.skew.estimate_ns().unwrap_or(0).min(s.clock_gap_ns);
+        u64::try_from(i128::from(s.capture_ns) + i128::from(skew)).unwrap_or(0)
+    }
+
     /// Why observation `s` is stale, if it is: captured before the view already taken in of
     /// its support (it came late: the newer one stands), or before the last action ended (it
-    /// shows the world before that action).
+    /// shows the world before that action). Both on the planner's clock.
     fn stale(&self, s: &Sighting) -> Option<String> {
-        let ms = |a: u64, b: u64| (a - b) as f64 / 1e6;
+        let ms = |a: u64, b: u64| a.saturating_sub(b) as f64 / 1e6;
+        let here = self.captured_here(s);
         if let Some(&(_, t)) = self.believed_ns.iter().find(|(k, _)| *k == s.support) {
-            if s.capture_ns < t {
+            if here < t {
                 return Some(format!(
                     "captured {:.1} ms before the view already believed",
-                    ms(t, s.capture_ns)
+                    ms(t, here)
                 ));
             }
         }
-        if s.capture_ns < self.settled_ns {
+        if here < self.settled_ns {
             return Some(format!(
                 "captured {:.1} ms before the last action ended",
-                ms(self.settled_ns, s.capture_ns)
+                ms(self.settled_ns, here)
             ));
         }
         None

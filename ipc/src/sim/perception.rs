@@ -39,6 +39,9 @@ pub struct PerceptionConfig {
     pub rounds: Option<u64>,
     /// Seed of the noise.
     pub seed: u64,
+    /// How far this perception's clock is off (ns, negative: behind): added to every
+    /// capture stamp, to try the planner against a clock that is not its own.
+    pub clock_skew_ns: i64,
     /// The simulated robot's record ([`crate::sim::record`]): when given, the world shown is
     /// the files' with the recorded actions done, read again whenever control adds one
     /// (rather than followed from the plans and feedback on the bus).
@@ -58,6 +61,7 @@ impl PerceptionConfig {
             robot_frame: false,
             rounds: None,
             seed: 7,
+            clock_skew_ns: 0,
             record: None,
         }
     }
@@ -87,7 +91,8 @@ pub fn observe(
 ) -> Observation {
     let fp = fingerprint(program);
     let name = |s: &str| Name::new(s).unwrap_or(Name::EMPTY);
-    let mut msg = Observation::new(fp, seq, now_ns(), name(&program.objects[support.ix()].name));
+    let stamp = u64::try_from(i128::from(now_ns()) + i128::from(cfg.clock_skew_ns)).unwrap_or(1);
+    let mut msg = Observation::new(fp, seq, stamp, name(&program.objects[support.ix()].name));
     msg.support_in_robot = cfg.support_in_robot;
     msg.frame = u32::from(cfg.robot_frame);
     let upm = cfg.units_per_metre;

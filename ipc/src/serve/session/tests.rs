@@ -139,7 +139,7 @@ fn a_failed_action_replans_and_a_running_action_defers_replanning() {
         plan_id: 1,
         action,
         kind,
-        stamp_ns: 1,
+        read_ns: 1,
     };
     s.handle(vec![fb(0, FeedbackKind::Started)], &mut out);
     s.handle(
@@ -199,7 +199,7 @@ fn an_observation_older_than_the_last_action_is_ignored() {
             plan_id: 1,
             action: 0,
             kind: FeedbackKind::Started,
-            stamp_ns: 10,
+            read_ns: 10,
         }],
         &mut out,
     );
@@ -209,7 +209,7 @@ fn an_observation_older_than_the_last_action_is_ignored() {
             plan_id: 1,
             action: 0,
             kind: FeedbackKind::Succeeded,
-            stamp_ns: u64::MAX,
+            read_ns: u64::MAX,
         }],
         &mut out,
     );
@@ -301,7 +301,7 @@ fn executing_every_action_ends_done() {
                 plan_id: 1,
                 action: i,
                 kind: FeedbackKind::Started,
-                stamp_ns: 1,
+                read_ns: 1,
             }],
             &mut out,
         );
@@ -311,7 +311,7 @@ fn executing_every_action_ends_done() {
                 plan_id: 1,
                 action: i,
                 kind: FeedbackKind::Succeeded,
-                stamp_ns: 2,
+                read_ns: 2,
             }],
             &mut out,
         );
@@ -337,7 +337,7 @@ fn an_action_that_never_ends_is_taken_as_failed_by_the_watchdog() {
             plan_id: 1,
             action: 0,
             kind: FeedbackKind::Started,
-            stamp_ns: 1,
+            read_ns: 1,
         }],
         &mut out,
     );
@@ -362,7 +362,7 @@ fn feedback_for_a_plan_never_issued_is_refused_and_changes_nothing() {
                 plan_id,
                 action: 0,
                 kind: FeedbackKind::Failed,
-                stamp_ns: 1,
+                read_ns: 1,
             }],
             &mut out,
         );
@@ -402,13 +402,13 @@ fn table_at(p: &Program, fork_x: i64, seq: u64, capture_ns: u64) -> Input {
     input
 }
 
-fn feedback(plan_id: u64, action: u32, kind: FeedbackKind, stamp_ns: u64) -> Input {
+fn feedback(plan_id: u64, action: u32, kind: FeedbackKind, read_ns: u64) -> Input {
     Input::Feedback {
         incarnation: INC,
         plan_id,
         action,
         kind,
-        stamp_ns,
+        read_ns,
     }
 }
 
@@ -444,6 +444,32 @@ fn a_view_captured_before_the_last_action_ended_is_stale_not_kept() {
     s.handle(vec![table_at(&p, 9, 1, 4_000)], &mut out);
     assert_eq!(s.counters.stale, 1);
     assert_eq!(s.counters.plans_kept, kept, "not counted as a plan kept");
+}
+
+#[test]
+fn a_perception_clock_seconds_behind_is_brought_to_the_planners_before_the_stale_rule() {
+    let (p, mut s, _) = started();
+    let mut out = Vec::new();
+    // The planner reads the end at `t`; perception's clock is 2 s behind the planner's.
+    let t = 1_000_000_000_000;
+    let behind = 2_000_000_000;
+    s.handle(vec![feedback(1, 0, FeedbackKind::Started, t - 5)], &mut out);
+    s.handle(vec![feedback(1, 0, FeedbackKind::Succeeded, t)], &mut out);
+    let read_at = |seq, planner_ns: u64| {
+        let mut input = table_at(&p, 9, seq, planner_ns - behind);
+        if let Input::Observation(o) = &mut input {
+            o.clock_gap_ns = behind as i64;
+        }
+        input
+    };
+    s.handle(vec![read_at(1, t - 10_000_000)], &mut out);
+    assert_eq!(s.counters.stale, 1, "captured 10 ms before the end ended");
+    s.handle(vec![read_at(2, t + 10_000_000)], &mut out);
+    assert_eq!(
+        s.counters.stale, 1,
+        "captured 10 ms after the end (1.99 s before it on perception's clock): not stale"
+    );
+    assert_eq!(last_status(&out).clock_skew_us, 2_000_000);
 }
 
 #[test]
@@ -549,7 +575,7 @@ fn a_planner_that_takes_over_the_journal_knows_what_was_done_and_waits_for_the_r
         plan_id: 1,
         action: 1,
         kind: FeedbackKind::Succeeded,
-        stamp_ns: 4,
+        read_ns: 4,
     };
     a.handle(vec![ended.clone()], &mut Vec::new());
     b.handle(vec![ended.clone()], &mut out);
@@ -590,7 +616,7 @@ fn a_planner_that_takes_over_the_journal_knows_what_was_done_and_waits_for_the_r
             plan_id: 1,
             action: 0,
             kind: FeedbackKind::Started,
-            stamp_ns: 5,
+            read_ns: 5,
         }],
         &mut out,
     );
