@@ -8,7 +8,12 @@
 //! goals hold when the planner says `Done`. An action control was interrupted in never
 //! completed, so it is in the record once at most, when it was done again.
 //!
-//! `fault_count` says how many cases each test ran (printed, with `--nocapture`).
+//! Also a twin planner started at every point (refused, exit 2, naming the first's pid), and
+//! perception's clock 2 s behind and ahead of the planner's (the skew measured, the views
+//! after an action not taken as stale), alone and with the planner killed.
+//!
+//! `fault_count` says how many cases each test ran (printed, with `--nocapture`): 78 kills,
+//! 13 twins, 6 skewed clocks.
 
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -145,20 +150,48 @@ fn wait_count(bus: &mut Bus, proc: usize, needle: &str, n: usize, timeout: Durat
     false
 }
 
-/// Runs one case: `victim` killed at `point`, restarted after `delay`. Returns a line about it.
-pub fn case(victim: Victim, point: Point, delay: Duration) -> String {
+/// What goes wrong in a case.
+#[derive(Clone, Copy, Debug)]
+pub enum Fault {
+    /// Nothing but the clocks (the run of a skewed clock alone).
+    None,
+    /// This process killed with SIGKILL, started again after the delay.
+    Kill(Victim, Duration),
+    /// A second planner started on the same robot, prefix and state directory: it must exit
+    /// 2 at once naming the first one's pid, and the first must go on.
+    Twin,
+}
+
+/// Runs one case: `fault` at `point` of a run of exp1 whose perception's clock is `skew_ms`
+/// off the planner's. Returns a line about it.
+pub fn case(fault: Fault, point: Point, skew_ms: i64) -> String {
     let files = exp1();
     let program = program(&files);
     let fp = fingerprint_of(&files);
-    let context = format!("{victim:?} killed {point:?}, restarted after {delay:?}");
+    let context = match fault {
+        Fault::None => format!("perception's clock {skew_ms} ms off"),
+        Fault::Kill(victim, delay) => format!(
+            "{victim:?} killed {point:?}, restarted after {delay:?} (perception's clock \
+             {skew_ms} ms off)"
+        ),
+        Fault::Twin => format!("a twin planner started {point:?}"),
+    };
     let mut bus = Bus::new("fault");
     let scratch = Scratch::new(&bus.prefix);
     let state = scratch.0.join("planner");
     let record = scratch.0.join("robot.record");
     let state_s = state.to_string_lossy().into_owned();
     let record_s = record.to_string_lossy().into_owned();
+    let skew_s = skew_ms.to_string();
     let serve_args = ["--state", &state_s, "--tick-ms", TICK_MS];
-    let perception_args = ["--rate", "20", "--record", &record_s];
+    let perception_args = [
+        "--rate",
+        "20",
+        "--record",
+        &record_s,
+        "--clock-skew-ms",
+        &skew_s,
+    ];
     let control_args = ["--tick-ms", TICK_MS, "--record", &record_s];
     let serve = bus.serve(&files, &serve_args);
     let perception = bus.sim("perception", &files, &perception_args);
@@ -175,18 +208,41 @@ pub fn case(victim: Victim, point: Point, delay: Duration) -> String {
     if matches!(point, Point::Within(_)) {
         std::thread::sleep(Duration::from_millis(100));
     }
-    let victim_proc = match victim {
-        Victim::Planner => serve,
-        Victim::Control => control,
-        Victim::Perception => perception,
-    };
-    bus.proc(victim_proc).kill9();
-    std::thread::sleep(delay);
-    match victim {
-        Victim::Planner => bus.serve(&files, &serve_args),
-        Victim::Control => bus.sim("control", &files, &control_args),
-        Victim::Perception => bus.sim("perception", &files, &perception_args),
-    };
+    match fault {
+        Fault::None => {}
+        Fault::Kill(victim, delay) => {
+            let victim_proc = match victim {
+                Victim::Planner => serve,
+                Victim::Control => control,
+                Victim::Perception => perception,
+            };
+            bus.proc(victim_proc).kill9();
+            std::thread::sleep(delay);
+            match victim {
+                Victim::Planner => bus.serve(&files, &serve_args),
+                Victim::Control => bus.sim("control", &files, &control_args),
+                Victim::Perception => bus.sim("perception", &files, &perception_args),
+            };
+        }
+        Fault::Twin => {
+            let twin = bus.serve(&files, &serve_args);
+            let status = bus.proc(twin).wait_exit(Duration::from_secs(10));
+            assert_eq!(
+                status.and_then(|s| s.code()),
+                Some(2),
+                "{context}: the twin must exit 2\n{}",
+                bus.logs()
+            );
+            let first = bus.proc(serve).pid().to_string();
+            bus.proc(twin).wait_output(Duration::from_secs(2));
+            let said = bus.proc(twin).log();
+            assert!(
+                said.contains(&first),
+                "{context}: the twin names the planner serving (pid {first}): {said}"
+            );
+            bus.assert_alive(serve);
+        }
+    }
     // The planner that runs now, through a peer that joins now (the latched status first).
     let mut peer = Peer::new(&bus, fp);
     let done = peer.status_where(&format!("{context}: Done"), Duration::from_secs(30), |s| {
@@ -205,7 +261,28 @@ pub fn case(victim: Victim, point: Point, delay: Duration) -> String {
         "{context}: {} actions where a run without faults takes {most}: {actions:?}",
         actions.len()
     );
-    format!("{context}: {} actions, ok", actions.len())
+    if skew_ms != 0 {
+        // The planner measured the skew (its clock is ahead by -skew), and did not take the
+        // views that follow an action for stale ones (at most one in flight per action end).
+        let measured_ms = done.clock_skew_us / 1000;
+        assert!(
+            (measured_ms + skew_ms).abs() < 100,
+            "{context}: clock_skew_us {} measured",
+            done.clock_skew_us
+        );
+        assert!(
+            done.stale as usize <= most,
+            "{context}: {} views stale: {}",
+            done.stale,
+            state_of(&done)
+        );
+    }
+    format!(
+        "{context}: {} actions, {} views stale, clock_skew_us {}, ok",
+        actions.len(),
+        done.stale,
+        done.clock_skew_us
+    )
 }
 
 /// Every kill point of a run of `n` actions: after each action but the last, and within each.
@@ -220,24 +297,24 @@ fn points(n: usize) -> Vec<Point> {
     v
 }
 
-/// Runs every point for `victim` with restart `delay`, each case to its end whatever the
+/// Runs `fault` at every point (perception's clock `skew_ms` off), each case to its end whatever the
 /// others did; panics listing the cases that failed. Returns how many cases ran.
-fn sweep(victim: Victim, delay: Duration) -> usize {
+fn sweep(fault: Fault, skew_ms: i64) -> usize {
     let n = plan_length(&program(&exp1()));
     let pts = points(n);
     let mut failed = Vec::new();
     for &p in &pts {
-        match std::panic::catch_unwind(|| case(victim, p, delay)) {
+        match std::panic::catch_unwind(|| case(fault, p, skew_ms)) {
             Ok(line) => eprintln!("{line}"),
             Err(e) => failed.push(
                 e.downcast_ref::<String>()
                     .cloned()
-                    .unwrap_or_else(|| format!("{victim:?} {p:?}: failed")),
+                    .unwrap_or_else(|| format!("{fault:?} {p:?}: failed")),
             ),
         }
     }
     eprintln!(
-        "fault_count {victim:?} {delay:?}: {} cases, {} failed",
+        "fault_count {fault:?}, clock {skew_ms} ms off: {} cases, {} failed",
         pts.len(),
         failed.len()
     );
@@ -253,30 +330,72 @@ fn sweep(victim: Victim, delay: Duration) -> usize {
 
 #[test]
 fn ipc_faults_planner_killed_and_restarted_at_once() {
-    assert!(sweep(Victim::Planner, Duration::ZERO) > 0);
+    assert!(sweep(Fault::Kill(Victim::Planner, Duration::ZERO), 0) > 0);
 }
 
 #[test]
 fn ipc_faults_planner_killed_and_restarted_after_a_second() {
-    assert!(sweep(Victim::Planner, Duration::from_secs(1)) > 0);
+    assert!(sweep(Fault::Kill(Victim::Planner, Duration::from_secs(1)), 0) > 0);
 }
 
 #[test]
 fn ipc_faults_control_killed_and_restarted_at_once() {
-    assert!(sweep(Victim::Control, Duration::ZERO) > 0);
+    assert!(sweep(Fault::Kill(Victim::Control, Duration::ZERO), 0) > 0);
 }
 
 #[test]
 fn ipc_faults_control_killed_and_restarted_after_a_second() {
-    assert!(sweep(Victim::Control, Duration::from_secs(1)) > 0);
+    assert!(sweep(Fault::Kill(Victim::Control, Duration::from_secs(1)), 0) > 0);
 }
 
 #[test]
 fn ipc_faults_perception_killed_and_restarted_at_once() {
-    assert!(sweep(Victim::Perception, Duration::ZERO) > 0);
+    assert!(sweep(Fault::Kill(Victim::Perception, Duration::ZERO), 0) > 0);
 }
 
 #[test]
 fn ipc_faults_perception_killed_and_restarted_after_a_second() {
-    assert!(sweep(Victim::Perception, Duration::from_secs(1)) > 0);
+    assert!(sweep(Fault::Kill(Victim::Perception, Duration::from_secs(1)), 0) > 0);
+}
+
+#[test]
+fn ipc_faults_a_twin_planner_is_refused_at_every_point() {
+    assert!(sweep(Fault::Twin, 0) > 0);
+}
+
+/// Perception's clock 2 s behind and 2 s ahead of the planner's: the run alone, and the
+/// planner killed and restarted within an action and after one.
+#[test]
+fn ipc_faults_skewed_clocks() {
+    let mut failed = Vec::new();
+    let mut n = 0;
+    for skew_ms in [-2000, 2000] {
+        let cases = [
+            (Fault::None, Point::After(1)),
+            (
+                Fault::Kill(Victim::Planner, Duration::ZERO),
+                Point::Within(3),
+            ),
+            (
+                Fault::Kill(Victim::Planner, Duration::ZERO),
+                Point::After(4),
+            ),
+        ];
+        for (fault, p) in cases {
+            n += 1;
+            match std::panic::catch_unwind(|| case(fault, p, skew_ms)) {
+                Ok(line) => eprintln!("{line}"),
+                Err(e) => failed.push(
+                    e.downcast_ref::<String>()
+                        .cloned()
+                        .unwrap_or_else(|| format!("{fault:?} {p:?} {skew_ms}: failed")),
+                ),
+            }
+        }
+    }
+    eprintln!(
+        "fault_count skewed clocks: {n} cases, {} failed",
+        failed.len()
+    );
+    assert!(failed.is_empty(), "{}", failed.join("\n"));
 }
