@@ -30,7 +30,8 @@ pub struct ServeArgs {
           default_value_t = defaults().units_per_metre)]
     pub units_per_metre: f64,
     /// How far (domain units, any corner) an object may be seen from where it is expected
-    /// before the plan is redone
+    /// before the plan is redone, and beyond the edges of its support before the view is
+    /// refused
     #[arg(long, value_name = "T", value_parser = clap::value_parser!(i64).range(0..), allow_negative_numbers = true,
           default_value_t = defaults().tolerance)]
     pub tolerance: i64,

@@ -162,6 +162,36 @@ fn ipc_bad_messages_are_refused_and_good_ones_still_plan() {
         &["`fork1` is a `fork`, not a `knife`"],
     );
 
+    // An object seen 4.4 m off its 58 cm table, and one 2 cm past its edge (the tolerance is
+    // 1): refused, naming the support's extent; one 1 cm past it is taken.
+    for (x, words) in [
+        (440, &["`knife1`", "is off `table1`", "x [0, 58]"]),
+        (
+            56,
+            &[
+                "`knife1` at x [56, 60]",
+                "is off `table1`",
+                "1 allowed beyond its edges",
+            ],
+        ),
+    ] {
+        let seq = peer.next_seq();
+        let mut o = table1(fp, seq, 0);
+        o.objects[1] = object_at("knife1", "knife", [x, x + 4, 10, 26]);
+        peer.send_obs(&o);
+        n += 1;
+        refused(&mut peer, n, &format!("a knife at x = {x} cm"), words);
+    }
+    let seq = peer.next_seq();
+    let mut o = table1(fp, seq, 0);
+    o.objects[1] = object_at("knife1", "knife", [55, 59, 10, 26]);
+    peer.send_obs(&o);
+    let s = peer.observe_until_counted();
+    assert_eq!(
+        s.rejected, n,
+        "a knife 1 cm over the edge is within the tolerance"
+    );
+
     let g = GoalRequest::add(fp, 10, name("under"), &[name("cup1"), name("table1")]).unwrap();
     peer.send_goal(&g);
     n += 1;

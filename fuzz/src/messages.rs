@@ -80,6 +80,7 @@ pub fn message_input(data: &[u8]) -> bool {
         program: &domain.program,
         fingerprint: domain.fingerprint,
         units_per_metre: UNITS_PER_METRE,
+        tolerance: 1,
     };
     match (selector & 0x07) % 5 {
         0 => {

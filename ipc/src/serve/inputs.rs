@@ -21,6 +21,17 @@ pub struct Reader<'p> {
     pub fingerprint: u64,
     /// Domain units per metre.
     pub units_per_metre: f64,
+    /// How far (domain units) an object may be seen beyond the edges of its support.
+    pub tolerance: i64,
+}
+
+/// The rectangle `[x1, x2, y1, y2]` a support's `at` declares, when all four edges are bounded.
+fn support_extent(program: &Program, support: spatula_core::model::ObjectId) -> Option<[i64; 4]> {
+    let at = program.objects.get(support.ix())?.at.as_ref()?;
+    let extent = [at[0].lo, at[1].hi, at[2].lo, at[3].hi];
+    // An unbounded edge is ±i64::MAX (the language's infinity).
+    let unbounded = |v: i64| v.unsigned_abs() >= i64::MAX.unsigned_abs();
+    (!extent.iter().any(|&v| unbounded(v))).then_some(extent)
 }
 
 impl Reader<'_> {
@@ -96,6 +107,17 @@ impl Reader<'_> {
                     "objects[{i}] `{name}` at x [{x1}, {x2}] y [{y1}, {y2}] is outside the \
                      space bound [0, {space}]"
                 ));
+            }
+            if let Some([sx1, sx2, sy1, sy2]) = support_extent(self.program, support) {
+                let t = self.tolerance;
+                let [x1, x2, y1, y2] = rect;
+                if x1 < sx1 - t || x2 > sx2 + t || y1 < sy1 - t || y2 > sy2 + t {
+                    return Err(format!(
+                        "objects[{i}] `{name}` at x [{x1}, {x2}] y [{y1}, {y2}] is off \
+                         `{support_name}` (x [{sx1}, {sx2}] y [{sy1}, {sy2}], {t} allowed \
+                         beyond its edges)"
+                    ));
+                }
             }
             seen.push(Seen { object, rect });
         }

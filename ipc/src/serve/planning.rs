@@ -309,6 +309,7 @@ pub(super) fn run(
         program,
         fingerprint: start.fingerprint,
         units_per_metre: config.session.units_per_metre,
+        tolerance: config.session.tolerance,
     };
     let mut intake = Intake::new(reader, start.resume.is_some());
     let waitset = WaitSetBuilder::new()
