@@ -46,10 +46,7 @@ pub fn run(role: &Role) -> u8 {
     let outcome = match role {
         Role::Perception(a) => {
             let c = a.config();
-            println!(
-                "[perception] publishing at {} Hz, noise ±{} m",
-                c.rate_hz, c.noise_m
-            );
+            tracing::info!("publishing at {} Hz, noise ±{} m", c.rate_hz, c.noise_m);
             run_perception(&program, &c).map(|n| format!("published {n} observations"))
         }
         Role::Control(a) => {
@@ -58,11 +55,11 @@ pub fn run(role: &Role) -> u8 {
     };
     match outcome {
         Ok(summary) => {
-            println!("[{name}] stopped: {summary}");
+            tracing::info!("stopped: {summary}");
             EXIT_OK
         }
         Err(e) => {
-            eprintln!("[{name}] error: {e}");
+            tracing::error!("error: {e}");
             EXIT_NO
         }
     }

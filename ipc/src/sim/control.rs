@@ -119,10 +119,7 @@ fn drive(
         None => None,
     };
     if let (Some(r), true) = (&record, cfg.verbose) {
-        println!(
-            "[control] record: {} action(s) done before",
-            r.steps().len()
-        );
+        tracing::info!("record: {} action(s) done before", r.steps().len());
     }
     let mut sim = Sim {
         cfg,
@@ -232,10 +229,7 @@ impl Sim<'_> {
         let same = |p: &PlanMessage| p.plan_id == m.plan_id && p.incarnation == m.incarnation;
         if !self.plan.as_ref().is_some_and(same) {
             if self.cfg.verbose {
-                println!(
-                    "[control] plan {} received: {} actions",
-                    m.plan_id, m.n_actions
-                );
+                tracing::info!("plan {} received: {} actions", m.plan_id, m.n_actions);
             }
             self.plan = Some(*m);
             self.next = 0;
@@ -305,9 +299,12 @@ impl Sim<'_> {
                     Ok(FeedbackKind::Started) => "runs",
                     _ => "succeeded",
                 };
-                println!(
-                    "[control] told planner {:#x}: action {} of plan {} (planner {:#x}) {how}",
-                    s.incarnation, end.action, end.plan_id, end.incarnation,
+                tracing::info!(
+                    "told planner {:#x}: action {} of plan {} (planner {:#x}) {how}",
+                    s.incarnation,
+                    end.action,
+                    end.plan_id,
+                    end.incarnation,
                 );
             }
         }
@@ -325,8 +322,8 @@ impl Sim<'_> {
         let same = p.incarnation == incarnation && p.plan_id == plan_id;
         if same && next > self.next && self.next != usize::MAX {
             if self.cfg.verbose {
-                println!(
-                    "[control] plan {plan_id}: actions before {next} done already, resuming there"
+                tracing::info!(
+                    "plan {plan_id}: actions before {next} done already, resuming there"
                 );
             }
             self.next = next;
@@ -378,7 +375,7 @@ impl Sim<'_> {
                 // Wait for the plan that takes the end into account (a plan that came while
                 // the action ran was made without its effects: the planner makes another).
                 if replaced && self.cfg.verbose {
-                    println!("[control] a plan came while it ran: waiting for the next one");
+                    tracing::info!("a plan came while it ran: waiting for the next one");
                 }
                 self.next = usize::MAX;
             }
@@ -413,8 +410,8 @@ impl Sim<'_> {
                 || (!made_by.is_empty() && !made_by.iter().any(|p| seen.alive.contains(p)))
         }) {
             if !std::mem::replace(&mut self.orphaned, true) && self.cfg.verbose {
-                println!(
-                    "[control] plan {}: its planner is gone; waiting for the next plan",
+                tracing::info!(
+                    "plan {}: its planner is gone; waiting for the next plan",
                     p.plan_id
                 );
             }
