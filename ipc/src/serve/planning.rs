@@ -382,10 +382,15 @@ pub(super) fn run(
             if peers.look(&mut session, std::mem::take(&mut joined)) {
                 break;
             }
-            let until = [session.watchdog_due(), deadline, peers.due(&session)]
-                .into_iter()
-                .flatten()
-                .min();
+            let until = [
+                session.watchdog_due(),
+                deadline,
+                peers.due(&session),
+                session.control_word_due(),
+            ]
+            .into_iter()
+            .flatten()
+            .min();
             let timeout = until.map_or(Duration::MAX, |t| t.saturating_duration_since(now));
             let mut woken = waiting.wait(inboxes, &mut intake, timeout)?;
             if woken.joined {
@@ -401,8 +406,10 @@ pub(super) fn run(
                 session.apply(woken.batch);
                 break;
             }
+            let now = Instant::now();
             if !open
-                || (session.watchdog_due().is_some_and(|t| Instant::now() >= t) && session.expire())
+                || session.control_word_due().is_some_and(|t| now >= t)
+                || (session.watchdog_due().is_some_and(|t| now >= t) && session.expire())
             {
                 break;
             }

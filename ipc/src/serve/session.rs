@@ -17,6 +17,11 @@ use crate::limits::MAX_GOALS;
 use crate::{FeedbackKind, PlanMessage, PlannerState, PlannerStatus, Pose};
 use plan_log::PlanLog;
 
+/// How long, at most, a planner that took over a journal with plans waits for control's word
+/// before its first plan (control tells it at once what it did since; this bounds the wait for
+/// a control that says nothing).
+pub const CONTROL_WORD_WAIT: std::time::Duration = std::time::Duration::from_millis(500);
+
 /// What one support looked like, already checked and converted to the domain's units.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Sighting {
@@ -231,6 +236,9 @@ pub struct Session {
     /// earlier process whose ids were the same.
     incarnation: u64,
     dirty: Option<Instant>,
+    /// Until when the first plan waits for control's word, after taking over a journal with
+    /// plans control may have acted on since (see [`Session::restore`]).
+    awaiting_control: Option<Instant>,
     /// Counts every change of the world or the goals: a planning run made from an older
     /// generation is moot.
     generation: u64,
@@ -308,6 +316,7 @@ impl Session {
             // to act by itself (`spatula plan` repairs a table that breaks it), and a problem
             // with nothing to do plans to the empty plan.
             dirty: Some(Instant::now()),
+            awaiting_control: None,
             generation: 0,
             plans_made: 0,
             last_obs_seq: 0,
@@ -436,6 +445,8 @@ impl Session {
                     kind,
                     read_ns,
                 } => {
+                    // Control has spoken: what it tells a new planner comes first.
+                    self.awaiting_control = None;
                     if kind != FeedbackKind::Started {
                         self.settled_ns = self.settled_ns.max(read_ns);
                     }
@@ -561,6 +572,10 @@ impl Session {
             .iter()
             .chain(&self.earlier)
             .any(|c| c.running.is_some());
+        if self.awaiting_control.is_some_and(|t| Instant::now() < t) {
+            return None;
+        }
+        self.awaiting_control = None;
         let since = self.dirty.filter(|_| !running)?;
         self.dirty = None;
         self.state = PlannerState::Planning;

@@ -137,6 +137,7 @@ fn drive(
         seq: 0,
         planner_pids: Vec::new(),
         ends: Vec::new(),
+        last_end: None,
         told: 0,
         record,
     };
@@ -211,6 +212,9 @@ struct Sim<'a> {
     /// journal yet: told again to a planner that (re)joins, which may have taken over a
     /// journal written before them.
     ends: Vec<ActionFeedback>,
+    /// The last end sent: told a new planner when nothing else is (a planner that took over
+    /// a journal waits for control's word before its first plan).
+    last_end: Option<ActionFeedback>,
     /// The planner incarnation last told of them.
     told: u64,
     /// The simulated robot's record, if kept.
@@ -263,7 +267,7 @@ impl Sim<'_> {
         if self.told == s.incarnation {
             return Ok(());
         }
-        let ends: Vec<ActionFeedback> = self
+        let mut ends: Vec<ActionFeedback> = self
             .ends
             .iter()
             .filter(|e| e.incarnation != s.incarnation)
@@ -275,7 +279,11 @@ impl Sim<'_> {
             .filter(|r| r.incarnation != s.incarnation)
             .map(|r| (r.incarnation, r.plan_id, r.index));
         if ends.is_empty() && running.is_none() {
-            return Ok(());
+            // All it did is journaled: the last end says so (the planner has it done).
+            match self.last_end.filter(|e| e.incarnation != s.incarnation) {
+                Some(e) => ends.push(e),
+                None => return Ok(()),
+            }
         }
         self.told = s.incarnation;
         let t = self.started.elapsed().as_millis() as i64;
@@ -360,6 +368,7 @@ impl Sim<'_> {
                 self.ends.remove(0);
             }
             self.ends.push(fb);
+            self.last_end = Some(fb);
             if self.cfg.verbose {
                 println!(
                     "[control] {} {}",

@@ -24,6 +24,12 @@ impl Session {
         }
     }
 
+    /// Until when the first plan waits for control's word, if it does (after taking over a
+    /// journal with plans).
+    pub fn control_word_due(&self) -> Option<Instant> {
+        self.awaiting_control
+    }
+
     /// When the running action will have run past its watchdog, if one runs.
     pub fn watchdog_due(&self) -> Option<Instant> {
         self.current
@@ -92,6 +98,9 @@ impl Session {
     /// subscribers joining.
     pub fn wants_peer_looks(&self) -> bool {
         use crate::PeerState;
+        if self.awaiting_control.is_some() {
+            return true;
+        }
         let running = self
             .current
             .iter()
@@ -113,10 +122,12 @@ impl Session {
     /// meanwhile wait, latched, for the next control, which resumes the plan.
     pub fn control_seen(&mut self, alive: bool) -> bool {
         use crate::PeerState;
+        // No control: nobody to wait for.
+        let waited = !alive && self.awaiting_control.take().is_some();
         let now = if alive {
             PeerState::Alive
         } else if self.control == PeerState::Unseen {
-            return false; // never seen: nothing to say
+            return waited; // never seen: nothing to say, but the first plan may go
         } else {
             PeerState::Gone
         };

@@ -198,6 +198,12 @@ impl Session {
             // the action's end unknown.
             self.control = crate::PeerState::Alive;
         }
+        if !plans.is_empty() {
+            // Control may have done more of them since the journal was written (the planner
+            // died before writing the next one): the first plan waits for its word, or for it
+            // to be seen gone, or for CONTROL_WORD_WAIT.
+            self.awaiting_control = Some(now + super::CONTROL_WORD_WAIT);
+        }
         self.world = world;
         self.earlier = plans;
         self.done_steps = j.done.clone();
