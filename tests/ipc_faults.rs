@@ -12,8 +12,11 @@
 //! perception's clock 2 s behind and ahead of the planner's (the skew measured, the views
 //! after an action not taken as stale), alone and with the planner killed.
 //!
-//! `fault_count` says how many cases each test ran (printed, with `--nocapture`): 78 kills,
-//! 13 twins, 6 skewed clocks.
+//! Experiment 4 (PR2: two arms, a move between tables) has each process killed at its 13
+//! points and restarted at once.
+//!
+//! `fault_count` says how many cases each test ran (printed, with `--nocapture`): 78 kills of
+//! exp1, 39 of exp4, 13 twins, 6 skewed clocks: 136.
 
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -24,9 +27,21 @@ use spatula_ipc::sim::record::{apply, parse, step_call};
 use spatula_ipc::{PeerState, PlannerState};
 
 use crate::ipc_util::*;
+use crate::util::experiment;
 
-/// Wall milliseconds per plan tick: an action of exp1 (5 ticks) lasts 200 ms.
-const TICK_MS: &str = "40";
+/// An experiment to run, and the wall milliseconds of its plan tick.
+#[derive(Clone, Copy, Debug)]
+pub struct Exp {
+    /// Its number (`examples/domains/expN.spl`).
+    pub n: u32,
+    /// Wall milliseconds per plan tick.
+    pub tick_ms: u64,
+}
+
+/// Experiment 1 (7 actions of 5 ticks: 200 ms each).
+const EXP1: Exp = Exp { n: 1, tick_ms: 40 };
+/// Experiment 4 (7 actions, 44 ticks in all, a move of 20: 1.1 s).
+const EXP4: Exp = Exp { n: 4, tick_ms: 25 };
 
 /// A directory of one case, removed on drop.
 struct Scratch(PathBuf);
@@ -63,12 +78,12 @@ pub enum Point {
     Within(usize),
 }
 
-/// The number of actions exp1's plan has, without faults.
-fn plan_length(program: &Program) -> usize {
+/// The scheduled duration (ticks) of each action of the plan made without faults.
+fn fault_free(program: &Program) -> Vec<i64> {
     use spatula_core::plan::{plan_in, Options, Outcome};
     match plan_in(program, None, &Options::default(), None).outcome {
-        Outcome::Plan(p) => p.actions.len(),
-        other => panic!("exp1 has a plan: {other:?}"),
+        Outcome::Plan(p) => p.actions.iter().map(|a| a.at.1 - a.at.0).collect(),
+        other => panic!("the experiment has a plan: {other:?}"),
     }
 }
 
@@ -83,6 +98,11 @@ fn replay(program: &Program, record: &Path, context: &str) -> (World, Vec<String
         .iter()
         .position(|p| p.name == "holding")
         .expect("the domain has holding/1");
+    let arms = program
+        .resources
+        .iter()
+        .find(|r| r.name == "arm")
+        .map_or(1, |r| r.capacity) as usize;
     let mut done = Vec::new();
     for s in &steps {
         let call = step_call(s);
@@ -130,8 +150,9 @@ fn replay(program: &Program, record: &Path, context: &str) -> (World, Vec<String
             .filter(|f| f.predicate.ix() == holding)
             .count();
         assert!(
-            held <= 1,
-            "{context}: after {call} the arm holds {held} objects; done before: {done:?}"
+            held <= arms,
+            "{context}: after {call} the {arms} arm(s) hold {held} objects; done before: \
+             {done:?}"
         );
         done.push(call);
     }
@@ -164,17 +185,18 @@ pub enum Fault {
 
 /// Runs one case: `fault` at `point` of a run of exp1 whose perception's clock is `skew_ms`
 /// off the planner's. Returns a line about it.
-pub fn case(fault: Fault, point: Point, skew_ms: i64) -> String {
-    let files = exp1();
+pub fn case(exp: Exp, fault: Fault, point: Point, skew_ms: i64) -> String {
+    let files = experiment(exp.n);
     let program = program(&files);
     let fp = fingerprint_of(&files);
     let context = match fault {
-        Fault::None => format!("perception's clock {skew_ms} ms off"),
+        Fault::None => format!("exp{}: perception's clock {skew_ms} ms off", exp.n),
         Fault::Kill(victim, delay) => format!(
-            "{victim:?} killed {point:?}, restarted after {delay:?} (perception's clock \
-             {skew_ms} ms off)"
+            "exp{}: {victim:?} killed {point:?}, restarted after {delay:?} (perception's \
+             clock {skew_ms} ms off)",
+            exp.n
         ),
-        Fault::Twin => format!("a twin planner started {point:?}"),
+        Fault::Twin => format!("exp{}: a twin planner started {point:?}", exp.n),
     };
     let mut bus = Bus::new("fault");
     let scratch = Scratch::new(&bus.prefix);
@@ -183,7 +205,9 @@ pub fn case(fault: Fault, point: Point, skew_ms: i64) -> String {
     let state_s = state.to_string_lossy().into_owned();
     let record_s = record.to_string_lossy().into_owned();
     let skew_s = skew_ms.to_string();
-    let serve_args = ["--state", &state_s, "--tick-ms", TICK_MS];
+    let tick_s = exp.tick_ms.to_string();
+    let durations = fault_free(&program);
+    let serve_args = ["--state", &state_s, "--tick-ms", &tick_s];
     let perception_args = [
         "--rate",
         "20",
@@ -192,7 +216,7 @@ pub fn case(fault: Fault, point: Point, skew_ms: i64) -> String {
         "--clock-skew-ms",
         &skew_s,
     ];
-    let control_args = ["--tick-ms", TICK_MS, "--record", &record_s];
+    let control_args = ["--tick-ms", &tick_s, "--record", &record_s];
     let serve = bus.serve(&files, &serve_args);
     let perception = bus.sim("perception", &files, &perception_args);
     let control = bus.sim("control", &files, &control_args);
@@ -205,8 +229,10 @@ pub fn case(fault: Fault, point: Point, skew_ms: i64) -> String {
         "{context}: control never got there\n{}",
         bus.logs()
     );
-    if matches!(point, Point::Within(_)) {
-        std::thread::sleep(Duration::from_millis(100));
+    if let Point::Within(k) = point {
+        // Half-way through (the first plan is the fault-free one).
+        let ticks = durations.get(k - 1).copied().unwrap_or(1).max(1) as u64;
+        std::thread::sleep(Duration::from_millis(exp.tick_ms * ticks / 2));
     }
     match fault {
         Fault::None => {}
@@ -255,7 +281,7 @@ pub fn case(fault: Fault, point: Point, skew_ms: i64) -> String {
          done: {actions:?}",
         state_of(&done)
     );
-    let most = plan_length(&program);
+    let most = durations.len();
     assert!(
         actions.len() <= most,
         "{context}: {} actions where a run without faults takes {most}: {actions:?}",
@@ -299,12 +325,12 @@ fn points(n: usize) -> Vec<Point> {
 
 /// Runs `fault` at every point (perception's clock `skew_ms` off), each case to its end whatever the
 /// others did; panics listing the cases that failed. Returns how many cases ran.
-fn sweep(fault: Fault, skew_ms: i64) -> usize {
-    let n = plan_length(&program(&exp1()));
+fn sweep(exp: Exp, fault: Fault, skew_ms: i64) -> usize {
+    let n = fault_free(&program(&experiment(exp.n))).len();
     let pts = points(n);
     let mut failed = Vec::new();
     for &p in &pts {
-        match std::panic::catch_unwind(|| case(fault, p, skew_ms)) {
+        match std::panic::catch_unwind(|| case(exp, fault, p, skew_ms)) {
             Ok(line) => eprintln!("{line}"),
             Err(e) => failed.push(
                 e.downcast_ref::<String>()
@@ -314,7 +340,8 @@ fn sweep(fault: Fault, skew_ms: i64) -> usize {
         }
     }
     eprintln!(
-        "fault_count {fault:?}, clock {skew_ms} ms off: {} cases, {} failed",
+        "fault_count exp{} {fault:?}, clock {skew_ms} ms off: {} cases, {} failed",
+        exp.n,
         pts.len(),
         failed.len()
     );
@@ -330,37 +357,55 @@ fn sweep(fault: Fault, skew_ms: i64) -> usize {
 
 #[test]
 fn ipc_faults_planner_killed_and_restarted_at_once() {
-    assert!(sweep(Fault::Kill(Victim::Planner, Duration::ZERO), 0) > 0);
+    assert!(sweep(EXP1, Fault::Kill(Victim::Planner, Duration::ZERO), 0) > 0);
 }
 
 #[test]
 fn ipc_faults_planner_killed_and_restarted_after_a_second() {
-    assert!(sweep(Fault::Kill(Victim::Planner, Duration::from_secs(1)), 0) > 0);
+    assert!(
+        sweep(
+            EXP1,
+            Fault::Kill(Victim::Planner, Duration::from_secs(1)),
+            0
+        ) > 0
+    );
 }
 
 #[test]
 fn ipc_faults_control_killed_and_restarted_at_once() {
-    assert!(sweep(Fault::Kill(Victim::Control, Duration::ZERO), 0) > 0);
+    assert!(sweep(EXP1, Fault::Kill(Victim::Control, Duration::ZERO), 0) > 0);
 }
 
 #[test]
 fn ipc_faults_control_killed_and_restarted_after_a_second() {
-    assert!(sweep(Fault::Kill(Victim::Control, Duration::from_secs(1)), 0) > 0);
+    assert!(
+        sweep(
+            EXP1,
+            Fault::Kill(Victim::Control, Duration::from_secs(1)),
+            0
+        ) > 0
+    );
 }
 
 #[test]
 fn ipc_faults_perception_killed_and_restarted_at_once() {
-    assert!(sweep(Fault::Kill(Victim::Perception, Duration::ZERO), 0) > 0);
+    assert!(sweep(EXP1, Fault::Kill(Victim::Perception, Duration::ZERO), 0) > 0);
 }
 
 #[test]
 fn ipc_faults_perception_killed_and_restarted_after_a_second() {
-    assert!(sweep(Fault::Kill(Victim::Perception, Duration::from_secs(1)), 0) > 0);
+    assert!(
+        sweep(
+            EXP1,
+            Fault::Kill(Victim::Perception, Duration::from_secs(1)),
+            0
+        ) > 0
+    );
 }
 
 #[test]
 fn ipc_faults_a_twin_planner_is_refused_at_every_point() {
-    assert!(sweep(Fault::Twin, 0) > 0);
+    assert!(sweep(EXP1, Fault::Twin, 0) > 0);
 }
 
 /// Perception's clock 2 s behind and 2 s ahead of the planner's: the run alone, and the
@@ -383,7 +428,7 @@ fn ipc_faults_skewed_clocks() {
         ];
         for (fault, p) in cases {
             n += 1;
-            match std::panic::catch_unwind(|| case(fault, p, skew_ms)) {
+            match std::panic::catch_unwind(|| case(EXP1, fault, p, skew_ms)) {
                 Ok(line) => eprintln!("{line}"),
                 Err(e) => failed.push(
                     e.downcast_ref::<String>()
@@ -398,4 +443,19 @@ fn ipc_faults_skewed_clocks() {
         failed.len()
     );
     assert!(failed.is_empty(), "{}", failed.join("\n"));
+}
+
+#[test]
+fn ipc_faults_exp4_planner_killed_and_restarted_at_once() {
+    assert!(sweep(EXP4, Fault::Kill(Victim::Planner, Duration::ZERO), 0) > 0);
+}
+
+#[test]
+fn ipc_faults_exp4_control_killed_and_restarted_at_once() {
+    assert!(sweep(EXP4, Fault::Kill(Victim::Control, Duration::ZERO), 0) > 0);
+}
+
+#[test]
+fn ipc_faults_exp4_perception_killed_and_restarted_at_once() {
+    assert!(sweep(EXP4, Fault::Kill(Victim::Perception, Duration::ZERO), 0) > 0);
 }
