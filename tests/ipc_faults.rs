@@ -13,10 +13,10 @@
 //! after an action not taken as stale), alone and with the planner killed.
 //!
 //! Experiment 4 (PR2: two arms, a move between tables) has each process killed at its 13
-//! points and restarted at once.
+//! points and restarted at once, and the planner restarted after a second too.
 //!
 //! `fault_count` says how many cases each test ran (printed, with `--nocapture`): 78 kills of
-//! exp1, 39 of exp4, 13 twins, 6 skewed clocks: 136.
+//! exp1, 52 of exp4, 13 twins, 6 skewed clocks: 149.
 
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -458,4 +458,15 @@ fn ipc_faults_exp4_control_killed_and_restarted_at_once() {
 #[test]
 fn ipc_faults_exp4_perception_killed_and_restarted_at_once() {
     assert!(sweep(EXP4, Fault::Kill(Victim::Perception, Duration::ZERO), 0) > 0);
+}
+
+#[test]
+fn ipc_faults_exp4_planner_killed_and_restarted_after_a_second() {
+    assert!(
+        sweep(
+            EXP4,
+            Fault::Kill(Victim::Planner, Duration::from_secs(1)),
+            0
+        ) > 0
+    );
 }
