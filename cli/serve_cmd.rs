@@ -30,7 +30,8 @@ pub struct ServeArgs {
           default_value_t = defaults().units_per_metre)]
     pub units_per_metre: f64,
     /// How far (domain units, any corner) an object may be seen from where it is expected
-    /// before the plan is redone
+    /// before the plan is redone, and beyond the edges of its support before the view is
+    /// refused
     #[arg(long, value_name = "T", value_parser = clap::value_parser!(i64).range(0..), allow_negative_numbers = true,
           default_value_t = defaults().tolerance)]
     pub tolerance: i64,
@@ -50,6 +51,25 @@ pub struct ServeArgs {
     /// joiners)
     #[arg(long, value_name = "MS", default_value_t = history_wait_ms_default())]
     pub history_wait_ms: u64,
+    /// The cap of every action's watchdog: an action started and not ended after this many
+    /// milliseconds is taken as failed
+    #[arg(long, value_name = "MS", value_parser = clap::value_parser!(u64).range(1..),
+          default_value_t = action_timeout_ms_default())]
+    pub action_timeout_ms: u64,
+    /// Wall milliseconds per unit of plan time, as control executes it: each action's
+    /// watchdog is then twice its scheduled duration plus a second (within
+    /// --action-timeout-ms) [default: the cap alone]
+    #[arg(long, value_name = "MS", value_parser = clap::value_parser!(u64).range(1..))]
+    pub tick_ms: Option<u64>,
+    /// Keep the planner's journal in this directory (`<robot>.journal`): what no peer can tell
+    /// a restarted planner (the actions done, the goals, the plan and how far it got), written
+    /// atomically after every change and taken over at start [default: no journal]
+    #[arg(long, value_name = "DIR")]
+    pub state: Option<std::path::PathBuf>,
+}
+
+fn action_timeout_ms_default() -> u64 {
+    u64::try_from(defaults().action_timeout.as_millis()).unwrap_or(u64::MAX)
 }
 
 fn history_wait_ms_default() -> u64 {
@@ -66,6 +86,9 @@ impl ServeArgs {
         c.session.planning_timeout = Some(Duration::from_millis(self.timeout_ms));
         c.run_for = self.run_ms.map(Duration::from_millis);
         c.history_wait = Duration::from_millis(self.history_wait_ms);
+        c.session.action_timeout = Duration::from_millis(self.action_timeout_ms);
+        c.session.tick = self.tick_ms.map(Duration::from_millis);
+        c.state_dir = self.state.clone();
         c
     }
 }
@@ -99,20 +122,25 @@ pub fn run(args: &ServeArgs) -> u8 {
             let c = summary.counters;
             tracing::info!(
                 "stopped: {} observations, {} goals, {} feedback, {} replans, {} plans kept, {} \
-                 rejected, {} lost in transport, {} out of order, {} planning time-outs, {} \
-                 planning runs cancelled",
+                 rejected, {} stale, {} lost in transport, {} out of order, {} planning \
+                 time-outs, {} planning runs cancelled",
                 c.observations,
                 c.goals,
                 c.feedback,
                 c.replans,
                 c.plans_kept,
                 c.rejected,
+                c.stale,
                 c.dropped,
                 c.out_of_order,
                 c.timeouts,
                 c.cancelled
             );
             EXIT_OK
+        }
+        Err(e @ spatula_ipc::IpcError::TwinPlanner { .. }) => {
+            eprintln!("error: {e}");
+            EXIT_BAD_INPUT
         }
         Err(e) => {
             eprintln!("error: {e}");

@@ -123,6 +123,50 @@ pub enum IpcError {
     /// A thread could not be started.
     #[error("cannot start a thread: {0}")]
     Thread(String),
+    /// The node list could not be read (see [`crate::peers`]).
+    #[error("cannot list the nodes: {0}")]
+    NodeList(String),
+    /// Another planner runs for this robot and prefix (see [`crate::serve::lock`]).
+    #[error(
+        "another planner (pid {pid}) serves robot `{robot}` under prefix `{prefix}` (it holds \
+         {path}); stop it first, or use another --robot or --prefix"
+    )]
+    TwinPlanner {
+        /// The other planner's process id, as its lock file says (0: not written yet).
+        pid: u32,
+        /// The robot.
+        robot: String,
+        /// The prefix.
+        prefix: String,
+        /// The lock file.
+        path: String,
+    },
+    /// The planner's journal (`--state DIR`) could not be read, written, or taken over (see
+    /// [`crate::serve::journal`]).
+    #[error("journal {path}: {reason}")]
+    Journal {
+        /// The journal file (or its directory).
+        path: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// The simulated robot's record (`sim --record FILE`) could not be read or written (see
+    /// [`crate::sim::record`]).
+    #[error("record {path}: {reason}")]
+    Record {
+        /// The record file.
+        path: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// The planner's lock file could not be made or taken.
+    #[error("cannot take the planner lock {path}: {source}")]
+    Lock {
+        /// The lock file.
+        path: String,
+        /// Why.
+        source: std::io::Error,
+    },
 }
 
 /// The five topics.

@@ -9,7 +9,7 @@ use spatula_core::world::Seen;
 
 use super::session::{Input, Sighting};
 use crate::geometry::footprint_on_support;
-use crate::limits::MAX_FUTURE_NS;
+use crate::limits::{MAX_AGE_NS, MAX_FUTURE_NS};
 use crate::{ActionFeedback, GoalOp, GoalRequest, MessageError, Observation};
 
 /// Converts messages for one domain.
@@ -21,8 +21,17 @@ pub struct Reader<'p> {
     pub fingerprint: u64,
     /// Domain units per metre.
     pub units_per_metre: f64,
-    /// This planner's incarnation: feedback about another one's plans is refused.
-    pub incarnation: u64,
+    /// How far (domain units) an object may be seen beyond the edges of its support.
+    pub tolerance: i64,
+}
+
+/// The rectangle `[x1, x2, y1, y2]` a support's `at` declares, when all four edges are bounded.
+fn support_extent(program: &Program, support: spatula_core::model::ObjectId) -> Option<[i64; 4]> {
+    let at = program.objects.get(support.ix())?.at.as_ref()?;
+    let extent = [at[0].lo, at[1].hi, at[2].lo, at[3].hi];
+    // An unbounded edge is ±i64::MAX (the language's infinity).
+    let unbounded = |v: i64| v.unsigned_abs() >= i64::MAX.unsigned_abs();
+    (!extent.iter().any(|&v| unbounded(v))).then_some(extent)
 }
 
 impl Reader<'_> {
@@ -41,7 +50,22 @@ impl Reader<'_> {
         now_ns: u64,
     ) -> Result<Input, String> {
         msg.validate(self.fingerprint).map_err(|e| e.to_string())?;
-        let capture_ns = sane_time("capture_ns", msg.capture_ns, now_ns)?;
+        if msg.capture_ns == 0 {
+            return Err("capture_ns is 0: the view is not stamped".into());
+        }
+        // Refused far in the future; kept as stamped (the stale rule brings it to the
+        // planner's clock by the skew measured).
+        sane_time("capture_ns", msg.capture_ns, now_ns)?;
+        let capture_ns = msg.capture_ns;
+        let clock_gap_ns =
+            i64::try_from(i128::from(now_ns) - i128::from(msg.capture_ns)).unwrap_or(i64::MIN);
+        if clock_gap_ns > MAX_AGE_NS as i64 {
+            return Err(format!(
+                "captured {:.1} s before the planner's clock (at most {} s allowed)",
+                clock_gap_ns as f64 / 1e9,
+                MAX_AGE_NS / 1_000_000_000
+            ));
+        }
         let support_name = msg.support.as_str().map_err(|e| e.to_string())?;
         let support = self
             .program
@@ -84,11 +108,23 @@ impl Reader<'_> {
                      space bound [0, {space}]"
                 ));
             }
+            if let Some([sx1, sx2, sy1, sy2]) = support_extent(self.program, support) {
+                let t = self.tolerance;
+                let [x1, x2, y1, y2] = rect;
+                if x1 < sx1 - t || x2 > sx2 + t || y1 < sy1 - t || y2 > sy2 + t {
+                    return Err(format!(
+                        "objects[{i}] `{name}` at x [{x1}, {x2}] y [{y1}, {y2}] is off \
+                         `{support_name}` (x [{sx1}, {sx2}] y [{sy1}, {sy2}], {t} allowed \
+                         beyond its edges)"
+                    ));
+                }
+            }
             seen.push(Seen { object, rect });
         }
         Ok(Input::Observation(Sighting {
             seq: msg.seq,
             capture_ns,
+            clock_gap_ns,
             received,
             support,
             seen,
@@ -134,17 +170,14 @@ impl Reader<'_> {
         let now_ns = crate::sim::now_ns();
         let go = || -> Result<Input, String> {
             msg.validate(self.fingerprint).map_err(|e| e.to_string())?;
-            if msg.incarnation != self.incarnation {
-                return Err(format!(
-                    "made by another planner (incarnation {:#x}; this one is {:#x})",
-                    msg.incarnation, self.incarnation
-                ));
-            }
+            // Which planner's plan it is about is for the session to say: its own, or one of
+            // the planner whose journal it took over.
             Ok(Input::Feedback {
+                incarnation: msg.incarnation,
                 plan_id: msg.plan_id,
                 action: msg.action,
                 kind: msg.kind().map_err(|e| e.to_string())?,
-                stamp_ns: sane_time("stamp_ns", msg.stamp_ns, now_ns)?,
+                read_ns: sane_time("stamp_ns", msg.stamp_ns, now_ns).map(|()| now_ns)?,
             })
         };
         go().unwrap_or_else(|reason| Input::Rejected {
@@ -154,9 +187,8 @@ impl Reader<'_> {
 }
 
 /// A time from outside, checked against the planner's clock `now_ns`: refused when more than
-/// [`MAX_FUTURE_NS`] ahead; a time ahead within the window is taken as `now_ns`, so that no
-/// sender's clock orders later messages past the planner's own.
-fn sane_time(field: &str, t: u64, now_ns: u64) -> Result<u64, String> {
+/// [`MAX_FUTURE_NS`] ahead.
+fn sane_time(field: &str, t: u64, now_ns: u64) -> Result<(), String> {
     if t > now_ns.saturating_add(MAX_FUTURE_NS) {
         return Err(format!(
             "{field} {t} is {:.1} s in the future of the planner's clock (at most {} s allowed)",
@@ -164,5 +196,5 @@ fn sane_time(field: &str, t: u64, now_ns: u64) -> Result<u64, String> {
             MAX_FUTURE_NS / 1_000_000_000
         ));
     }
-    Ok(t.min(now_ns))
+    Ok(())
 }

@@ -10,8 +10,11 @@
 //! Stale resources of dead processes are cleaned at start; a perception or control process that
 //! dies and comes back is picked up again by the same services.
 
+pub mod clock;
 pub mod inputs;
 pub mod intake;
+pub mod journal;
+pub mod lock;
 pub mod log_limit;
 pub mod planning;
 pub mod sequence;
@@ -25,6 +28,7 @@ use spatula_core::model::Program;
 
 use crate::fingerprint::fingerprint;
 use crate::joined::Joined;
+use crate::peers::{node_name, Role};
 use crate::services::{config_with_prefix, node, Transport};
 use crate::{ActionFeedback, GoalRequest, Inbox, IpcError, Observation, Outbox};
 use intake::Inboxes;
@@ -44,6 +48,10 @@ pub struct ServeConfig {
     /// How long the first plan waits, when perception is running at start, for the
     /// observations it published before (its history, see [`DEFAULT_HISTORY_WAIT`]).
     pub history_wait: Duration,
+    /// Where the planner keeps its journal ([`journal`]; `--state DIR`): replayed at start,
+    /// rewritten after every change. `None`: no journal; a restarted planner starts from the
+    /// problem file and what perception shows.
+    pub state_dir: Option<std::path::PathBuf>,
 }
 
 /// How long a starting planner waits for perception's history before its first plan, when the
@@ -61,6 +69,7 @@ impl ServeConfig {
             session: SessionConfig::default(),
             run_for: None,
             history_wait: DEFAULT_HISTORY_WAIT,
+            state_dir: None,
         }
     }
 }
@@ -95,15 +104,43 @@ pub fn serve(program: &Program, config: &ServeConfig) -> Result<ServeSummary, Ip
     // command line checks first, with the file names, to exit 2.)
     crate::fits::check(program, &[] as &[&str])?;
     let iox = config_with_prefix(&config.prefix)?;
+    // One planner per robot and prefix: a second one is refused here, before it touches a
+    // service; the lock of a planner that died is free again.
+    let lock = lock::PlannerLock::take(&iox, &config.robot, &config.prefix)?;
+    let summary = serve_locked(program, config, &iox);
+    drop(lock);
+    if crate::peers::tidy_shm(&iox, &config.prefix) > 0 {
+        tracing::debug!("removed the prefix' node counter from /dev/shm: no process left");
+    }
+    summary
+}
+
+/// [`serve`], the planner's lock taken.
+fn serve_locked(
+    program: &Program,
+    config: &ServeConfig,
+    iox: &iceoryx2::config::Config,
+) -> Result<ServeSummary, IpcError> {
+    let iox = iox.clone();
     let cleaned = clean_dead_nodes(&iox);
     if cleaned > 0 {
         tracing::info!("cleaned {cleaned} dead node(s) left by earlier processes");
     }
     let fp = fingerprint(program);
     let incarnation = session::new_incarnation();
+    // The journal is read before any service is opened: one that cannot be taken over stops
+    // the planner before it says anything to the robot.
+    let mut journal = match &config.state_dir {
+        Some(dir) => {
+            let mut store = journal::Store::open(dir, &config.robot)?;
+            let read = store.read()?;
+            Some((store, read))
+        }
+        None => None,
+    };
     // The inputs are open before the first plan goes out, so that no early feedback or goal
     // (their services keep no history) is lost.
-    let node = node("spatula_planner", &iox)?;
+    let node = node(&node_name(Role::Planner, &config.robot), &iox)?;
     let inboxes = Inboxes {
         observations: Inbox::<Observation>::open(&node, &config.robot)?,
         goals: Inbox::<GoalRequest>::open(&node, &config.robot)?,
@@ -123,6 +160,14 @@ pub fn serve(program: &Program, config: &ServeConfig) -> Result<ServeSummary, Ip
         incarnation,
         resume,
     };
-    let counters = planning::run(program, &start, config, &inboxes, &ports)?;
+    let counters = planning::run(
+        program,
+        &start,
+        config,
+        &iox,
+        &inboxes,
+        &ports,
+        journal.as_mut().map(|(s, j)| (s, j.take())),
+    )?;
     Ok(ServeSummary { cleaned, counters })
 }

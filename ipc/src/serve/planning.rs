@@ -28,6 +28,7 @@ use spatula_core::plan::plan_in;
 
 use super::inputs::Reader;
 use super::intake::{Inboxes, Intake, Which};
+use super::journal::{Journal, Store};
 use super::session::{Counters, Input, Output, Run, Session, Ticket};
 use super::stages::mono_ns;
 use super::ServeConfig;
@@ -45,6 +46,41 @@ pub const PLANNING_STATUS_DELAY: Duration = Duration::from_millis(5);
 /// How often, at most, a planning run looks at the inputs: a run shorter than this never
 /// does (its plan comes first), and a newer input waits at most this long past a search step.
 pub const POLL_PERIOD: Duration = Duration::from_micros(500);
+
+/// How often the planner looks at the node list for control's process: a control that dies is
+/// noticed within this (iceoryx2 sees a dead node at once by the lock its process held).
+pub const PEER_LOOK_PERIOD: Duration = Duration::from_millis(200);
+
+/// When the planner looks at its peers next, and how.
+struct Peers<'c> {
+    config: &'c iceoryx2::config::Config,
+    robot: &'c str,
+    next: Instant,
+}
+
+impl Peers<'_> {
+    /// When the next look is due, if the session wants looks.
+    fn due(&self, session: &Session) -> Option<Instant> {
+        session.wants_peer_looks().then_some(self.next)
+    }
+
+    /// Looks at control's node if it is time (or `now_anyway`: a subscriber joined); true if
+    /// what the session knows changed.
+    fn look(&mut self, session: &mut Session, now_anyway: bool) -> bool {
+        let now = Instant::now();
+        if !now_anyway && self.due(session).is_none_or(|t| now < t) {
+            return false;
+        }
+        self.next = now + PEER_LOOK_PERIOD;
+        match crate::peers::look(self.config, crate::peers::Role::Control, self.robot) {
+            Ok(seen) => session.control_seen(!seen.alive.is_empty()),
+            Err(e) => {
+                tracing::debug!("no look at the peers: {e}");
+                false
+            }
+        }
+    }
+}
 
 /// The planner's outputs.
 pub(super) struct Ports {
@@ -226,19 +262,54 @@ fn resume(
     Ok(open)
 }
 
-/// Runs until SIGINT/SIGTERM (or `config.run_for`); returns the session's counters.
+/// Writes the journal if what it holds changed (a failure is logged, once per kind of
+/// failure: the robot goes on, with a journal that may be behind).
+fn save(session: &mut Session, journal: &mut Option<&mut Store>, failed: &mut Option<String>) {
+    let Some(store) = journal.as_deref_mut() else {
+        return;
+    };
+    if !session.journal_due() {
+        return;
+    }
+    match store.write(&session.journal()) {
+        Ok(_) => {
+            session.journal_written();
+            if failed.take().is_some() {
+                tracing::info!("journal {} written again", store.path().display());
+            }
+        }
+        Err(e) => {
+            let text = e.to_string();
+            if failed.as_deref() != Some(text.as_str()) {
+                tracing::error!("{text}: a planner restarted now would not know all of it");
+                *failed = Some(text);
+            }
+        }
+    }
+}
+
+/// Runs until SIGINT/SIGTERM (or `config.run_for`); returns the session's counters. With a
+/// journal (`journal`: its store, and what it held at start), the session takes it over first
+/// and it is written before anything is published.
 pub(super) fn run(
     program: &Program,
     start: &Start,
     config: &ServeConfig,
+    iox: &iceoryx2::config::Config,
     inboxes: &Inboxes,
     ports: &Ports,
+    journal: Option<(&mut Store, Option<Journal>)>,
 ) -> Result<Counters, IpcError> {
+    let mut peers = Peers {
+        config: iox,
+        robot: &config.robot,
+        next: Instant::now(),
+    };
     let reader = Reader {
         program,
         fingerprint: start.fingerprint,
         units_per_metre: config.session.units_per_metre,
-        incarnation: start.incarnation,
+        tolerance: config.session.tolerance,
     };
     let mut intake = Intake::new(reader, start.resume.is_some());
     let waitset = WaitSetBuilder::new()
@@ -259,11 +330,26 @@ pub(super) fn run(
         config.session.clone(),
         start.incarnation,
     );
+    let (mut journal, held) = match journal {
+        Some((store, held)) => (Some(store), held),
+        None => (None, None),
+    };
+    if let (Some(store), Some(held)) = (journal.as_deref(), held) {
+        let line = session.restore(&held).map_err(|reason| IpcError::Journal {
+            path: store.path().display().to_string(),
+            reason: format!("cannot be taken over: {reason}"),
+        })?;
+        tracing::info!("{line}");
+    }
+    let mut journal_failed = None;
     let mut out = Vec::new();
     let mut open = match start.resume {
         Some(wait) => resume(&mut session, &waiting, inboxes, &mut intake, ports, wait)?,
         None => true,
     };
+    // Whether to look at control's node at the next chance (at start, and when a subscriber
+    // joined), whether the session wants looks or not.
+    let mut joined = true;
     while open {
         while let Some(run) = session.take_run() {
             let inputs = Inputs {
@@ -271,33 +357,46 @@ pub(super) fn run(
                 intake: &mut intake,
                 deadline,
             };
-            open = plan_watching(&mut session, run, inputs, ports, &mut out)?;
+            let journaling = (&mut journal, &mut journal_failed);
+            open = plan_watching(&mut session, run, inputs, ports, &mut out, journaling)?;
             if !open {
                 break;
             }
         }
         session.status(&mut out);
+        save(&mut session, &mut journal, &mut journal_failed);
         ports.publish(&mut out)?;
         session.flush_plan_log();
         if !open {
             break;
         }
         // Idle: wait for inputs, for a subscriber that joined, for the running action's
-        // watchdog or for the end; nothing else wakes the thread.
+        // watchdog, for a look at control's node while it executes, or for the end; nothing
+        // else wakes the thread.
         loop {
             let now = Instant::now();
             if deadline.is_some_and(|d| now >= d) {
                 open = false;
                 break;
             }
-            let until = [session.watchdog_due(), deadline]
-                .into_iter()
-                .flatten()
-                .min();
+            if peers.look(&mut session, std::mem::take(&mut joined)) {
+                break;
+            }
+            let until = [
+                session.watchdog_due(),
+                deadline,
+                peers.due(&session),
+                session.control_word_due(),
+            ]
+            .into_iter()
+            .flatten()
+            .min();
             let timeout = until.map_or(Duration::MAX, |t| t.saturating_duration_since(now));
             let mut woken = waiting.wait(inboxes, &mut intake, timeout)?;
             if woken.joined {
                 ports.hand_history()?;
+                // Maybe control (re)joined: look at once.
+                joined = true;
             }
             if woken.ended {
                 open = false;
@@ -307,8 +406,10 @@ pub(super) fn run(
                 session.apply(woken.batch);
                 break;
             }
+            let now = Instant::now();
             if !open
-                || (session.watchdog_due().is_some_and(|t| Instant::now() >= t) && session.expire())
+                || session.control_word_due().is_some_and(|t| now >= t)
+                || (session.watchdog_due().is_some_and(|t| now >= t) && session.expire())
             {
                 break;
             }
@@ -409,6 +510,7 @@ fn plan_watching(
     inputs: Inputs<'_, '_>,
     ports: &Ports,
     out: &mut Vec<Output>,
+    (journal, failed): (&mut Option<&mut Store>, &mut Option<String>),
 ) -> Result<bool, IpcError> {
     let Run {
         problem,
@@ -447,6 +549,8 @@ fn plan_watching(
     }
     session.finish(ticket, report, cancelled, out);
     session.give_back(problem);
+    // The plan is in the journal before control can start it.
+    save(session, journal, failed);
     let published = ports.publish(out)?;
     log_stages(session, published);
     session.flush_plan_log();

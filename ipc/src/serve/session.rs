@@ -6,25 +6,33 @@
 //! failed, or what is seen differs from what is expected by more than the tolerance. While an
 //! action runs, replanning waits for its end, so a new plan always starts from a settled world.
 
-use std::fmt::Write as _;
 use std::time::Instant;
 
 use spatula_core::model::{GroundAtom, ObjectId, Program};
 use spatula_core::plan::reasoners::domain::Domain;
 use spatula_core::plan::{plan_in, Options, Outcome, Plan, Report};
-use spatula_core::world::{Rect, Seen, World};
+use spatula_core::world::{Seen, World};
 
-use crate::geometry::rect_centre_in_robot;
 use crate::limits::MAX_GOALS;
-use crate::{FeedbackKind, Name, PlanMessage, PlannedAction, PlannerState, PlannerStatus, Pose};
+use crate::{FeedbackKind, PlanMessage, PlannerState, PlannerStatus, Pose};
+use plan_log::PlanLog;
+
+/// How long, at most, a planner that took over a journal with plans waits for control's word
+/// before its first plan (control tells it at once what it did since; this bounds the wait for
+/// a control that says nothing).
+pub const CONTROL_WORD_WAIT: std::time::Duration = std::time::Duration::from_millis(500);
 
 /// What one support looked like, already checked and converted to the domain's units.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Sighting {
     /// The observation's sequence number.
     pub seq: u64,
-    /// When it was captured (ns since the Unix epoch, the sender's clock).
+    /// When it was captured (ns since the Unix epoch, on the sender's clock, which may be off
+    /// the planner's: see `clock_gap_ns`).
     pub capture_ns: u64,
+    /// The planner's clock when it was read, less the stamp as sent (ns): the transport's
+    /// delay plus the skew between the two clocks (negative when the sender's clock is ahead).
+    pub clock_gap_ns: i64,
     /// When it was received, for the latency figure.
     pub received: Instant,
     /// The support.
@@ -54,14 +62,18 @@ pub enum Input {
     },
     /// Control reports on an action.
     Feedback {
+        /// The incarnation of the planner that made the plan: this one's, or the one whose
+        /// journal this planner took over ([`Session::restore`]).
+        incarnation: u64,
         /// The plan it belongs to.
         plan_id: u64,
         /// The action's index in that plan.
         action: u32,
         /// Started, succeeded or failed.
         kind: FeedbackKind,
-        /// When control sent it (ns since the Unix epoch).
-        stamp_ns: u64,
+        /// When the planner read it, on its own clock (ns since the Unix epoch; control's
+        /// stamp is only checked, its clock may be off).
+        read_ns: u64,
     },
     /// A message that was refused, and why.
     Rejected {
@@ -80,8 +92,9 @@ pub enum Input {
         publisher: u128,
         /// The message's number.
         seq: u64,
-        /// What it shows: [`Step::Gap`](super::sequence::Step::Gap) or
-        /// [`Step::Back`](super::sequence::Step::Back) (the others are not sent).
+        /// What it shows: [`Step::Gap`](super::sequence::Step::Gap),
+        /// [`Step::Back`](super::sequence::Step::Back) or
+        /// [`Step::Jump`](super::sequence::Step::Jump) (the others are not sent).
         step: super::sequence::Step,
     },
 }
@@ -108,9 +121,13 @@ pub struct SessionConfig {
     /// How many observations in a row must show a change before the plan is redone (1: the
     /// first; 2, the default, rides out a single glitch of perception).
     pub confirmations: u32,
-    /// An action reported started and not ended after this long is taken as failed (control
-    /// may have died mid-action), so replanning is not held up for ever.
+    /// The cap of every action's watchdog: an action reported started and not ended after
+    /// this long is taken as failed (control may be stuck), so replanning is not held up for
+    /// ever.
     pub action_timeout: std::time::Duration,
+    /// Wall time of one unit of plan time, when known: an action's watchdog is then twice its
+    /// scheduled duration plus a second, within `action_timeout` (`None`: the cap alone).
+    pub tick: Option<std::time::Duration>,
 }
 
 impl Default for SessionConfig {
@@ -121,11 +138,14 @@ impl Default for SessionConfig {
             planning_timeout: Some(std::time::Duration::from_secs(5)),
             confirmations: 2,
             action_timeout: std::time::Duration::from_secs(60),
+            tick: None,
         }
     }
 }
 
 struct Current {
+    /// The planner that made it: this one, or the one whose journal this one took over.
+    incarnation: u64,
     id: u64,
     plan: Plan,
     done: Vec<bool>,
@@ -134,25 +154,11 @@ struct Current {
     running_since: Option<Instant>,
 }
 
-/// Something to log once the plans are out.
-enum PlanLog {
-    /// A line as it is.
-    Line(String),
-    /// Observation `seq` of `support` differed from what was expected: each object that
-    /// differs, where it was expected and where it was seen.
-    Observed {
-        seq: u64,
-        support: ObjectId,
-        differs: Vec<(ObjectId, Option<Rect>, Option<Rect>)>,
-    },
-    /// Plan `id` (found among the current and earlier plans when logged): how many actions it
-    /// had, how long it took, the search's effort.
-    Plan {
-        id: u64,
-        actions: usize,
-        planning_us: u64,
-        stats: spatula_core::plan::Stats,
-    },
+impl Current {
+    /// The index of the first action not done.
+    fn next_action(&self) -> usize {
+        self.done.iter().position(|d| !d).unwrap_or(self.done.len())
+    }
 }
 
 /// Counters and figures, as the status message reports them.
@@ -180,8 +186,12 @@ pub struct Counters {
     pub cancelled: u64,
     /// Messages lost in transport: the gaps in the publishers' sequence numbers.
     pub dropped: u64,
-    /// Sequence numbers that went back or repeated (a publisher restarted, or a reorder).
+    /// Sequence numbers that went back or repeated, or jumped too far forward to be losses
+    /// (a publisher restarted, or a reorder).
     pub out_of_order: u64,
+    /// Observations refused as stale: captured before the view already believed of their
+    /// support, or before the last action ended.
+    pub stale: u64,
 }
 
 /// A planning run handed out by [`Session::take_run`]: the problem as the world is now, and
@@ -226,6 +236,9 @@ pub struct Session {
     /// earlier process whose ids were the same.
     incarnation: u64,
     dirty: Option<Instant>,
+    /// Until when the first plan waits for control's word, after taking over a journal with
+    /// plans control may have acted on since (see [`Session::restore`]).
+    awaiting_control: Option<Instant>,
     /// Counts every change of the world or the goals: a planning run made from an older
     /// generation is moot.
     generation: u64,
@@ -235,8 +248,9 @@ pub struct Session {
     state: PlannerState,
     reason: String,
     support_poses: Vec<(ObjectId, Pose)>,
-    /// When the last action ended: an observation captured before it shows the world before
-    /// that action and says nothing new.
+    /// When the last action ended (when the planner read its end, on the planner's clock): an
+    /// observation captured before it (its capture brought to the planner's clock by the skew
+    /// measured) shows the world before that action and says nothing new.
     settled_ns: u64,
     /// Supports whose last observation differed from what was expected: a change counts only
     /// when the next observation confirms it (a single glitch of perception is not a reason to
@@ -249,12 +263,26 @@ pub struct Session {
     resuming: bool,
     /// Warnings about messages lost in transport or out of order, rate-limited.
     loss_log: super::log_limit::RejectLog,
+    /// The capture time of the view last taken in, per support, on the planner's clock: an
+    /// older one is stale.
+    believed_ns: Vec<(ObjectId, u64)>,
+    /// Warnings about stale observations, rate-limited.
+    stale_log: super::log_limit::RejectLog,
+    /// The clock skew between perception and the planner, estimated from the observations.
+    skew: super::clock::Skew,
     /// The way of the first observation that made the plan unfit, while a plan is due.
     trace: Option<super::stages::Trace>,
     /// The way of the observation behind the last plan made, with the plan's id.
     last_trace: Option<(u64, super::stages::Trace)>,
     /// What to log about the plans made, once they are out ([`flush_plan_log`](Self::flush_plan_log)).
     plan_log: Vec<PlanLog>,
+    /// What the planner knows of control's process.
+    control: crate::PeerState,
+    /// The actions that succeeded, in order, since the problem file's world (the journal's
+    /// `done` lines).
+    done_steps: Vec<super::journal::Step>,
+    /// Something the journal holds changed since it was last written.
+    journal_due: bool,
     /// Counters and figures.
     pub counters: Counters,
 }
@@ -288,6 +316,7 @@ impl Session {
             // to act by itself (`spatula plan` repairs a table that breaks it), and a problem
             // with nothing to do plans to the empty plan.
             dirty: Some(Instant::now()),
+            awaiting_control: None,
             generation: 0,
             plans_made: 0,
             last_obs_seq: 0,
@@ -300,9 +329,15 @@ impl Session {
             reject_log: super::log_limit::RejectLog::default(),
             resuming: false,
             loss_log: super::log_limit::RejectLog::new("lost in transport", "reports of losses"),
+            believed_ns: Vec::new(),
+            stale_log: super::log_limit::RejectLog::new("stale observation", "stale observations"),
+            skew: super::clock::Skew::default(),
             trace: None,
             last_trace: None,
             plan_log: Vec::new(),
+            control: crate::PeerState::Unseen,
+            done_steps: Vec::new(),
+            journal_due: true,
             counters: Counters::default(),
             spare_problem: None,
         }
@@ -321,54 +356,6 @@ impl Session {
     /// The plan being executed, with its id.
     pub fn plan(&self) -> Option<(u64, &Plan)> {
         self.current.as_ref().map(|c| (c.id, &c.plan))
-    }
-
-    /// Takes an action that ran past the action timeout as failed; call it now and then (the
-    /// planner does, when the running action's time is up). Plans then if a plan
-    /// is due.
-    pub fn watchdog(&mut self, out: &mut Vec<Output>) {
-        if self.expire() {
-            self.plan_now(out);
-            self.status(out);
-        }
-    }
-
-    /// When the running action will have run past the action timeout, if one runs.
-    pub fn watchdog_due(&self) -> Option<Instant> {
-        self.current
-            .iter()
-            .chain(&self.earlier)
-            .filter_map(|c| c.running_since)
-            .min()
-            .map(|t| t + self.config.action_timeout)
-    }
-
-    /// Takes an action that ran past the action timeout as failed; true if one did (a plan is
-    /// due then).
-    pub fn expire(&mut self) -> bool {
-        let limit = self.config.action_timeout;
-        let mut expired = None;
-        for c in self.current.iter_mut().chain(self.earlier.iter_mut()) {
-            if let (Some(i), Some(t)) = (c.running, c.running_since) {
-                if t.elapsed() >= limit {
-                    c.running = None;
-                    c.running_since = None;
-                    expired = c
-                        .plan
-                        .actions
-                        .get(i)
-                        .map(|a| format!("{}({})", a.name, a.args.join(", ")));
-                }
-            }
-        }
-        let Some(a) = expired else { return false };
-        self.reason = format!(
-            "action {a} started {} s ago and never ended: taken as failed",
-            limit.as_secs()
-        );
-        tracing::warn!("{}; replanning", self.reason);
-        self.unfit(Instant::now());
-        true
     }
 
     /// Plans if a plan is due (at start: the problem's goals).
@@ -408,8 +395,10 @@ impl Session {
     /// Takes a batch of inputs in, all of them, without planning: a burst is applied whole
     /// before the next planning run.
     pub fn apply(&mut self, inputs: Vec<Input>) {
-        self.reject_log.flush(Instant::now());
-        self.loss_log.flush(Instant::now());
+        let now = Instant::now();
+        self.reject_log.flush(now);
+        self.loss_log.flush(now);
+        self.stale_log.flush(now);
         // A burst of observations of one support: only the latest counts.
         let latest: Vec<usize> = inputs
             .iter()
@@ -432,13 +421,17 @@ impl Session {
                     self.counters.observations += 1;
                     self.last_obs_seq = self.last_obs_seq.max(s.seq);
                     if latest.contains(&i) {
-                        observed = true;
+                        let stale = self.counters.stale;
                         changed |= self.observe(s);
+                        // A stale view is counted as such, not as one after which the plan
+                        // was kept.
+                        observed |= self.counters.stale == stale;
                     }
                 }
                 Input::Goal { id, atom, received } => {
                     let refused = self.counters.rejected;
                     if self.goal(id, atom) {
+                        self.journal_due = true;
                         self.unfit(received);
                     }
                     if self.counters.rejected == refused {
@@ -446,16 +439,19 @@ impl Session {
                     }
                 }
                 Input::Feedback {
+                    incarnation,
                     plan_id,
                     action,
                     kind,
-                    stamp_ns,
+                    read_ns,
                 } => {
+                    // Control has spoken: what it tells a new planner comes first.
+                    self.awaiting_control = None;
                     if kind != FeedbackKind::Started {
-                        self.settled_ns = self.settled_ns.max(stamp_ns);
+                        self.settled_ns = self.settled_ns.max(read_ns);
                     }
                     let refused = self.counters.rejected;
-                    self.feedback(plan_id, action, kind);
+                    self.feedback(incarnation, plan_id, action, kind);
                     if self.counters.rejected == refused {
                         self.counters.feedback += 1;
                     }
@@ -533,6 +529,13 @@ impl Session {
                      (restarted its numbering, or out of order)"
                 )
             }
+            Step::Jump { after } => {
+                self.counters.out_of_order += 1;
+                format!(
+                    "none, but publisher {publisher:#x} jumped from #{after} to #{seq}, more \
+                     than 2^32 ahead (taken as a restart of its numbering, not as losses)"
+                )
+            }
             Step::First | Step::Next => return,
         };
         let reason = format!("{}: {what}", topic.suffix());
@@ -569,6 +572,10 @@ impl Session {
             .iter()
             .chain(&self.earlier)
             .any(|c| c.running.is_some());
+        if self.awaiting_control.is_some_and(|t| Instant::now() < t) {
+            return None;
+        }
+        self.awaiting_control = None;
         let since = self.dirty.filter(|_| !running)?;
         self.dirty = None;
         self.state = PlannerState::Planning;
@@ -607,8 +614,18 @@ impl Session {
 
     /// Takes in one observation; true if it makes the plan unfit.
     fn observe(&mut self, s: Sighting) -> bool {
-        if s.capture_ns < self.settled_ns {
-            return false; // taken before the last action ended: the world has moved on
+        self.skew.sample(s.clock_gap_ns);
+        if let Some(why) = self.stale(&s) {
+            self.counters.stale += 1;
+            let name = &self.world.program().objects[s.support.ix()].name;
+            let reason = format!("observation #{} of {name}: {why}", s.seq);
+            self.stale_log.reject(&reason, Instant::now());
+            return false;
+        }
+        let here = self.captured_here(&s);
+        match self.believed_ns.iter_mut().find(|(k, _)| *k == s.support) {
+            Some(b) => b.1 = here,
+            None => self.believed_ns.push((s.support, here)),
         }
         // An all-zero pose means "not known" (allowed when poses are in the support's frame):
         // keep the last one known.
@@ -623,14 +640,17 @@ impl Session {
             .world
             .compare(s.support, &s.seen, self.config.tolerance);
         // What the running action does is expected: a pick empties a place, a place fills one.
-        let running = self
+        // (It may be an action of a plan replaced, or of the planner before.)
+        let running: Vec<&spatula_core::plan::output::extract::PlanAction> = self
             .current
-            .as_ref()
-            .and_then(|c| c.running.map(|i| &c.plan.actions[i]));
+            .iter()
+            .chain(&self.earlier)
+            .filter_map(|c| c.running.and_then(|i| c.plan.actions.get(i)))
+            .collect();
         let explained = |obj: ObjectId| {
-            running.is_some_and(|a| {
-                a.objects.first() == Some(&obj) && a.objects.get(1) == Some(&s.support)
-            })
+            running
+                .iter()
+                .any(|a| a.objects.first() == Some(&obj) && a.objects.get(1) == Some(&s.support))
         };
         let differs: Vec<ObjectId> = change
             .moved
@@ -689,85 +709,39 @@ impl Session {
         true
     }
 
-    fn feedback(&mut self, plan_id: u64, action: u32, kind: FeedbackKind) {
-        // Feedback must name a plan this planner issued (the current one, or one replaced
-        // recently whose running action control may still report on) and one of its actions;
-        // anything else is refused and changes nothing.
-        let is_current = self.current.as_ref().is_some_and(|c| c.id == plan_id);
-        let known = self
-            .current
-            .iter()
-            .chain(&self.earlier)
-            .find(|c| c.id == plan_id);
-        let fault = match known {
-            None => Some(format!(
-                "feedback for plan {plan_id}: not issued by this planner (current plan: {})",
-                self.current.as_ref().map_or(0, |c| c.id)
-            )),
-            Some(c) if action as usize >= c.plan.actions.len() => Some(format!(
-                "feedback for action {action} of plan {plan_id}, which has {} actions",
-                c.plan.actions.len()
-            )),
-            Some(c) if c.done[action as usize] => Some(format!(
-                "feedback {kind:?} for action {action} of plan {plan_id}, done already"
-            )),
-            Some(_) => None,
-        };
-        if let Some(reason) = fault {
-            self.reject(reason);
-            return;
-        }
-        let cur = if is_current {
-            self.current.as_mut()
-        } else {
-            // An action of a replaced plan, started just before its replacement came out: its
-            // effects count, and the plan made without them is redone once it ends.
-            if kind != FeedbackKind::Started {
-                self.unfit(Instant::now());
-            }
-            self.earlier.iter_mut().find(|c| c.id == plan_id)
-        };
-        let Some(cur) = cur else { return };
-        let i = action as usize;
-        let Some(a) = cur.plan.actions.get(i) else {
-            return;
-        };
-        match kind {
-            FeedbackKind::Started => {
-                cur.running = Some(i);
-                cur.running_since = Some(Instant::now());
-            }
-            FeedbackKind::Succeeded => {
-                cur.running = None;
-                cur.done[i] = true;
-                let program = self.world.program();
-                let placed: Vec<(ObjectId, ObjectId, [i64; 4])> = a
-                    .puts
-                    .iter()
-                    .filter_map(|p| {
-                        Some((
-                            program.object(&p.object)?,
-                            program.object(&p.support)?,
-                            p.rect,
-                        ))
-                    })
-                    .collect();
-                let (op, objects) = (a.op, a.objects.clone());
-                tracing::info!("done: {}({})", a.name, a.args.join(", "));
-                let all_done = cur.done.iter().all(|d| *d);
-                self.world.action_succeeded(op, &objects, &placed);
-                self.generation += 1;
-                if is_current && all_done && !self.world.goals_hold() {
-                    self.unfit(Instant::now());
-                }
-            }
-            FeedbackKind::Failed => {
-                cur.running = None;
-                self.reason = format!("action {}({}) failed", a.name, a.args.join(", "));
-                tracing::warn!("{}: replanning", self.reason);
-                self.unfit(Instant::now());
+    /// When `s` was captured, on the planner's clock: its stamp plus the skew measured
+    /// (perception's clock may be off by seconds either way; never later than its reading).
+    fn captured_here(&self, s: &Sighting) -> u64 {
+        let skew = self.skew.estimate_ns().unwrap_or(0).min(s.clock_gap_ns);
+        u64::try_from(i128::from(s.capture_ns) + i128::from(skew)).unwrap_or(0)
+    }
+
+    /// Why observation `s` is stale, if it is: captured before the view already taken in of
+    /// its support (it came late: the newer one stands), or before the last action ended (it
+    /// shows the world before that action). Both on the planner's clock.
+    fn stale(&self, s: &Sighting) -> Option<String> {
+        let ms = |a: u64, b: u64| a.saturating_sub(b) as f64 / 1e6;
+        let here = self.captured_here(s);
+        if let Some(&(_, t)) = self.believed_ns.iter().find(|(k, _)| *k == s.support) {
+            if here < t {
+                return Some(format!(
+                    "captured {:.1} ms before the view already believed",
+                    ms(t, here)
+                ));
             }
         }
+        if here < self.settled_ns {
+            return Some(format!(
+                "captured {:.1} ms before the last action ended",
+                ms(self.settled_ns, here)
+            ));
+        }
+        None
+    }
+
+    /// The clock skew between perception and the planner, µs (see [`super::clock::Skew`]).
+    pub fn clock_skew_us(&self) -> i64 {
+        self.skew.estimate_ns().map_or(0, |ns| ns / 1000)
     }
 
     /// Takes the answer of the run `ticket` back. A run that was `cancelled`, or whose world
@@ -810,6 +784,8 @@ impl Session {
                 self.plans_made += 1;
                 self.state = if p.actions.is_empty() {
                     PlannerState::Done
+                } else if self.control == crate::PeerState::Gone {
+                    PlannerState::Idle // out and latched: the next control takes it
                 } else {
                     PlannerState::Executing
                 };
@@ -836,7 +812,9 @@ impl Session {
                 // now, then a new plan from the world they leave.
                 let mut p = p;
                 p.actions.truncate(crate::limits::MAX_ACTIONS);
+                self.journal_due = true;
                 self.current = Some(Current {
+                    incarnation: self.incarnation,
                     id,
                     done: vec![false; p.actions.len()],
                     plan: p,
@@ -865,202 +843,11 @@ impl Session {
         }
     }
 
-    fn message(&mut self, id: u64, p: &Plan) -> Box<PlanMessage> {
-        let mut msg = PlanMessage::boxed(self.fingerprint, id, self.last_obs_seq);
-        msg.incarnation = self.incarnation;
-        if p.actions.len() > crate::limits::MAX_ACTIONS {
-            self.reason = format!(
-                "plan {id} has {} actions; the message carries the first {}",
-                p.actions.len(),
-                crate::limits::MAX_ACTIONS
-            );
-        }
-        let program = self.world.program();
-        for a in p.actions.iter().take(crate::limits::MAX_ACTIONS) {
-            let name = |s: &str| Name::new(s).unwrap_or(Name::EMPTY);
-            let mut args = [Name::EMPTY; crate::limits::MAX_ARGS];
-            for (slot, s) in args.iter_mut().zip(&a.args) {
-                *slot = name(s);
-            }
-            let Ok(mut action) = PlannedAction::new(
-                name(&a.name),
-                &args[..a.args.len().min(crate::limits::MAX_ARGS)],
-                [a.start.0, a.start.1],
-                [a.end.0, a.end.1],
-                [a.at.0, a.at.1],
-            ) else {
-                continue;
-            };
-            if let Some(pl) = &a.puts {
-                let support = program.object(&pl.support);
-                let pose = support
-                    .and_then(|s| self.support_poses.iter().find(|(k, _)| *k == s))
-                    .map_or(Pose::IDENTITY, |(_, p)| *p);
-                let target = rect_centre_in_robot(pl.rect, &pose, self.config.units_per_metre);
-                action = action.with_placement(name(&pl.support), pl.rect, target);
-            }
-            let _ = msg.push(action);
-        }
-        msg
-    }
-
-    /// The way of the observation behind the last plan made, with the plan's id, once: the
-    /// planner adds the time of publication and logs it ([`Trace::line`]).
-    ///
-    /// [`Trace::line`]: super::stages::Trace::line
-    pub fn take_trace(&mut self) -> Option<(u64, super::stages::Trace)> {
-        self.last_trace.take()
-    }
-
-    /// Logs what the plans made since the last call came from (the observations that showed a
-    /// change), and the plans (each and its actions): the planner calls it once they
-    /// are published, so that logging never delays a plan.
-    pub fn flush_plan_log(&mut self) {
-        if self.plan_log.is_empty() {
-            return;
-        }
-        if !tracing::enabled!(tracing::Level::INFO) {
-            self.plan_log.clear(); // nobody reads it: make none of it
-            return;
-        }
-        // One event, one string: one write for the lot.
-        let text = self.plan_log_text();
-        if !text.is_empty() {
-            tracing::info!("{text}");
-        }
-    }
-
-    /// The lines [`flush_plan_log`](Self::flush_plan_log) logs, made now (the log emptied).
-    fn plan_log_text(&mut self) -> String {
-        let mut text = String::new();
-        fn line(text: &mut String, args: std::fmt::Arguments<'_>) {
-            if !text.is_empty() {
-                text.push('\n');
-            }
-            let _ = text.write_fmt(args);
-        }
-        for entry in std::mem::take(&mut self.plan_log) {
-            match entry {
-                PlanLog::Line(l) => line(&mut text, format_args!("{l}")),
-                PlanLog::Observed {
-                    seq,
-                    support,
-                    differs,
-                } => {
-                    let objects = &self.world.program().objects;
-                    line(
-                        &mut text,
-                        format_args!("observation #{seq} of {}: ", objects[support.ix()].name),
-                    );
-                    for (k, (o, was, now)) in differs.into_iter().enumerate() {
-                        let name = &objects[o.ix()].name;
-                        let sep = if k == 0 { "" } else { "; " };
-                        let _ = match (was, now) {
-                            (Some(w), Some(n)) => {
-                                write!(text, "{sep}{name} expected at {w:?}, seen at {n:?}")
-                            }
-                            (None, Some(n)) => {
-                                write!(text, "{sep}{name} seen at {n:?}, not expected")
-                            }
-                            _ => write!(text, "{sep}{name} expected, not seen"),
-                        };
-                    }
-                }
-                PlanLog::Plan {
-                    id,
-                    actions,
-                    planning_us,
-                    stats,
-                } => {
-                    let Some(c) = self
-                        .current
-                        .iter()
-                        .chain(&self.earlier)
-                        .find(|c| c.id == id)
-                    else {
-                        continue;
-                    };
-                    let moved: Vec<&str> = c
-                        .plan
-                        .fluents
-                        .iter()
-                        .filter(|f| {
-                            f.origin == spatula_core::plan::net::network::Origin::Replacement
-                        })
-                        .filter_map(|f| f.args.first().map(String::as_str))
-                        .collect();
-                    line(
-                        &mut text,
-                        format_args!(
-                            "plan {id}: {actions} actions in {planning_us} µs ({} search nodes; {})",
-                            stats.nodes, stats.settled
-                        ),
-                    );
-                    if !moved.is_empty() {
-                        let _ = write!(
-                            text,
-                            "; re-places {} to adhere to the layout knowledge",
-                            moved.join(", ")
-                        );
-                    }
-                    for (k, a) in c.plan.actions.iter().enumerate() {
-                        line(
-                            &mut text,
-                            format_args!(
-                                "  a{:<2} [{:>3}, {:>3}] {}({})",
-                                k + 1,
-                                a.at.0,
-                                a.at.1,
-                                a.name,
-                                a.args.join(", ")
-                            ),
-                        );
-                    }
-                }
-            }
-        }
-        text
-    }
-
-    /// Adds a line to what [`flush_plan_log`](Self::flush_plan_log) logs next.
-    pub fn log_later(&mut self, line: String) {
-        self.plan_log.push(PlanLog::Line(line));
-    }
-
     /// Logs what the rate limit of warnings still holds back (call it at the end).
     pub fn flush_log(&mut self) {
         self.reject_log.flush_all();
         self.loss_log.flush_all();
-    }
-
-    /// Appends the status as it is now.
-    pub fn status(&mut self, out: &mut Vec<Output>) {
-        if self.state == PlannerState::Executing {
-            let finished = self
-                .current
-                .as_ref()
-                .is_some_and(|c| c.done.iter().all(|d| *d));
-            if finished && self.world.goals_hold() {
-                self.state = PlannerState::Done;
-            }
-        }
-        self.status_seq += 1;
-        let mut s = PlannerStatus::new(self.fingerprint, self.status_seq, self.state);
-        s.plan_id = self.current.as_ref().map_or(0, |c| c.id);
-        s.next_action = self.current.as_ref().map_or(0, |c| {
-            c.done.iter().position(|d| !d).unwrap_or(c.done.len()) as u32
-        });
-        s.last_latency_us = self.counters.last_latency_us;
-        s.last_planning_us = self.counters.last_planning_us;
-        s.observations = self.counters.observations;
-        s.replans = self.counters.replans;
-        s.plans_kept = self.counters.plans_kept;
-        s.rejected = self.counters.rejected;
-        s.incarnation = self.incarnation;
-        s.dropped = self.counters.dropped;
-        s.out_of_order = self.counters.out_of_order;
-        s.set_reason(&self.reason);
-        out.push(Output::Status(Box::new(s)));
+        self.stale_log.flush_all();
     }
 }
 
@@ -1076,383 +863,10 @@ pub fn new_incarnation() -> u64 {
     crate::fingerprint::fnv1a64(&bytes).max(1)
 }
 
+mod execution;
+mod journaling;
+mod plan_log;
+mod wire;
+
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use spatula_core::lang::{read, Source};
-
-    fn exp1() -> Program {
-        let files = [
-            ("g5.spl", include_str!("../../../examples/domains/g5.spl")),
-            (
-                "layout-right.spl",
-                include_str!("../../../examples/domains/layout-right.spl"),
-            ),
-            (
-                "exp1.spl",
-                include_str!("../../../examples/domains/exp1.spl"),
-            ),
-        ];
-        let sources: Vec<Source> = files.iter().map(|(n, t)| Source::new(*n, *t)).collect();
-        read(&sources).unwrap()
-    }
-
-    fn plans(out: &[Output]) -> Vec<&PlanMessage> {
-        out.iter()
-            .filter_map(|o| match o {
-                Output::Plan(p) => Some(p.as_ref()),
-                Output::Status(_) => None,
-            })
-            .collect()
-    }
-
-    fn last_status(out: &[Output]) -> PlannerStatus {
-        out.iter()
-            .rev()
-            .find_map(|o| match o {
-                Output::Status(s) => Some(**s),
-                Output::Plan(_) => None,
-            })
-            .expect("every batch ends with a status")
-    }
-
-    fn table(p: &Program, fork_x: i64) -> Input {
-        let (fork, knife, table1) = (
-            p.object("fork1").unwrap(),
-            p.object("knife1").unwrap(),
-            p.object("table1").unwrap(),
-        );
-        Input::Observation(Sighting {
-            seq: 1,
-            capture_ns: u64::MAX / 2,
-            received: Instant::now(),
-            support: table1,
-            seen: vec![
-                Seen {
-                    object: fork,
-                    rect: [fork_x, fork_x + 4, 10, 26],
-                },
-                Seen {
-                    object: knife,
-                    rect: [32, 36, 10, 26],
-                },
-            ],
-            support_in_robot: Pose::IDENTITY,
-            trace: Default::default(),
-        })
-    }
-
-    fn started() -> (Program, Session, Vec<Output>) {
-        let p = exp1();
-        let mut s = Session::new(&p, 42, SessionConfig::default());
-        let mut out = Vec::new();
-        s.start(&mut out);
-        (p, s, out)
-    }
-
-    #[test]
-    fn the_first_plan_comes_out_at_start() {
-        let (_, s, out) = started();
-        let ps = plans(&out);
-        assert_eq!(ps.len(), 1);
-        assert_eq!(ps[0].plan_id, 1);
-        assert_eq!(ps[0].n_actions, 7);
-        assert_eq!(ps[0].fingerprint, 42);
-        assert_eq!(s.state(), PlannerState::Executing);
-        let place = ps[0]
-            .actions()
-            .iter()
-            .find(|a| a.has_placement == 1)
-            .expect("a place on the table");
-        assert_eq!(place.support.as_str().unwrap(), "table1");
-        // Only an action that puts something down on a bounded support says where: the picks
-        // (from the table too) and the place on the tray do not.
-        for a in ps[0].actions() {
-            let name = a.name.as_str().unwrap_or_default();
-            let on_table = a.args().get(1).and_then(|s| s.as_str().ok()) == Some("table1");
-            assert_eq!(
-                a.has_placement == 1,
-                name == "place" && on_table,
-                "{name}: has_placement {}",
-                a.has_placement
-            );
-        }
-    }
-
-    #[test]
-    fn observations_that_agree_keep_the_plan_and_a_confirmed_move_replans() {
-        let (p, mut s, _) = started();
-        let mut out = Vec::new();
-        s.handle(vec![table(&p, 24), table(&p, 24)], &mut out);
-        assert!(plans(&out).is_empty());
-        assert_eq!(last_status(&out).plans_kept, 1);
-        assert_eq!(
-            last_status(&out).observations,
-            2,
-            "a burst counts every observation"
-        );
-        out.clear();
-        s.handle(vec![table(&p, 14)], &mut out);
-        assert!(plans(&out).is_empty(), "one observation is not enough");
-        s.handle(vec![table(&p, 14)], &mut out);
-        let ps = plans(&out);
-        assert_eq!(ps.len(), 1, "the second confirms the move");
-        assert_eq!(ps[0].plan_id, 2);
-        assert_eq!(last_status(&out).replans, 1);
-    }
-
-    #[test]
-    fn a_failed_action_replans_and_a_running_action_defers_replanning() {
-        let (_, mut s, _) = started();
-        let mut out = Vec::new();
-        let fb = |action, kind| Input::Feedback {
-            plan_id: 1,
-            action,
-            kind,
-            stamp_ns: 1,
-        };
-        s.handle(vec![fb(0, FeedbackKind::Started)], &mut out);
-        s.handle(
-            vec![Input::Goal {
-                id: 9,
-                atom: None,
-                received: Instant::now(),
-            }],
-            &mut out,
-        );
-        assert!(plans(&out).is_empty());
-        s.handle(
-            vec![fb(0, FeedbackKind::Succeeded), fb(1, FeedbackKind::Started)],
-            &mut out,
-        );
-        assert!(
-            plans(&out).is_empty(),
-            "withdrawing an unknown goal changes nothing"
-        );
-        s.handle(vec![fb(1, FeedbackKind::Failed)], &mut out);
-        let ps = plans(&out);
-        assert_eq!(ps.len(), 1);
-        assert_eq!(
-            ps[0].n_actions, 6,
-            "the cup is on the tray already: six actions are left"
-        );
-        assert!(last_status(&out)
-            .last_reason
-            .as_str()
-            .unwrap()
-            .contains("failed"));
-    }
-
-    #[test]
-    fn the_log_says_what_an_observation_showed_once_the_plan_is_out() {
-        let (p, mut s, _) = started();
-        let _ = s.plan_log_text();
-        // Seen twice (confirmed): the fork 8 units left of where it was put.
-        s.apply(vec![table(&p, 2)]);
-        s.apply(vec![table(&p, 2)]);
-        let text = s.plan_log_text();
-        assert!(
-            text.starts_with("observation #1 of table1: fork1 expected at ["),
-            "{text}"
-        );
-        assert!(text.contains(", seen at [2, 6, 10, 26]"), "{text}");
-        assert!(s.plan_log_text().is_empty(), "said once");
-    }
-
-    #[test]
-    fn an_observation_older_than_the_last_action_is_ignored() {
-        let (p, mut s, _) = started();
-        let mut out = Vec::new();
-        s.handle(
-            vec![Input::Feedback {
-                plan_id: 1,
-                action: 0,
-                kind: FeedbackKind::Started,
-                stamp_ns: 10,
-            }],
-            &mut out,
-        );
-        s.handle(
-            vec![Input::Feedback {
-                plan_id: 1,
-                action: 0,
-                kind: FeedbackKind::Succeeded,
-                stamp_ns: u64::MAX,
-            }],
-            &mut out,
-        );
-        out.clear();
-        s.handle(vec![table(&p, 0), table(&p, 0)], &mut out);
-        s.handle(vec![table(&p, 0)], &mut out);
-        assert!(plans(&out).is_empty());
-    }
-
-    #[test]
-    fn a_rejected_message_is_counted_and_reported() {
-        let (_, mut s, _) = started();
-        let mut out = Vec::new();
-        s.handle(
-            vec![Input::Rejected {
-                reason: "observation #3: objects[0].pose is not finite".into(),
-            }],
-            &mut out,
-        );
-        let st = last_status(&out);
-        assert_eq!(st.rejected, 1);
-        assert!(st.last_reason.as_str().unwrap().contains("not finite"));
-    }
-
-    #[test]
-    fn losses_and_numbers_that_go_back_are_counted_in_the_status() {
-        use crate::serve::sequence::Step;
-        let (_, mut s, _) = started();
-        let mut out = Vec::new();
-        let seqd = |step| Input::Sequence {
-            topic: crate::Topic::Goal,
-            publisher: 3,
-            seq: 10,
-            step,
-        };
-        s.handle(
-            vec![
-                seqd(Step::Gap { after: 2, lost: 7 }),
-                seqd(Step::Back { after: 12 }),
-                seqd(Step::Gap { after: 10, lost: 5 }),
-            ],
-            &mut out,
-        );
-        let st = last_status(&out);
-        assert_eq!((st.dropped, st.out_of_order), (12, 1));
-        assert_eq!((st.rejected, st.replans), (0, 0), "nothing else changes");
-        assert!(plans(&out).is_empty());
-    }
-
-    #[test]
-    fn the_history_taken_in_at_start_is_believed_at_once() {
-        let p = exp1();
-        let (fork, table1) = (p.object("fork1").unwrap(), p.object("table1").unwrap());
-        let fork_at = |s: &Session| {
-            s.world()
-                .on_support(table1)
-                .iter()
-                .find(|x| x.object == fork)
-                .map(|x| x.rect)
-        };
-        let mut s = Session::new(&p, 42, SessionConfig::default());
-        s.resume(vec![table(&p, 14)]);
-        assert_eq!(
-            fork_at(&s),
-            Some([14, 18, 10, 26]),
-            "one observation is enough"
-        );
-        let mut out = Vec::new();
-        s.start(&mut out);
-        let ps = plans(&out);
-        assert_eq!(ps.len(), 1);
-        assert_eq!(ps[0].observation_seq, 1, "the first plan is made from it");
-        // Afterwards, a change needs confirming again.
-        out.clear();
-        s.handle(vec![table(&p, 2)], &mut out);
-        assert!(plans(&out).is_empty());
-        assert_eq!(fork_at(&s), Some([14, 18, 10, 26]));
-    }
-
-    #[test]
-    fn executing_every_action_ends_done() {
-        let (_, mut s, out) = started();
-        let n = plans(&out)[0].n_actions;
-        let mut out = Vec::new();
-        for i in 0..n {
-            s.handle(
-                vec![Input::Feedback {
-                    plan_id: 1,
-                    action: i,
-                    kind: FeedbackKind::Started,
-                    stamp_ns: 1,
-                }],
-                &mut out,
-            );
-            s.handle(
-                vec![Input::Feedback {
-                    plan_id: 1,
-                    action: i,
-                    kind: FeedbackKind::Succeeded,
-                    stamp_ns: 2,
-                }],
-                &mut out,
-            );
-        }
-        assert_eq!(s.state(), PlannerState::Done);
-        assert!(plans(&out).is_empty(), "no replan along the way");
-    }
-
-    #[test]
-    fn an_action_that_never_ends_is_taken_as_failed_by_the_watchdog() {
-        let p = exp1();
-        let config = SessionConfig {
-            action_timeout: std::time::Duration::ZERO,
-            ..SessionConfig::default()
-        };
-        let mut s = Session::new(&p, 42, config);
-        let mut out = Vec::new();
-        s.start(&mut out);
-        out.clear();
-        s.handle(
-            vec![Input::Feedback {
-                plan_id: 1,
-                action: 0,
-                kind: FeedbackKind::Started,
-                stamp_ns: 1,
-            }],
-            &mut out,
-        );
-        assert!(plans(&out).is_empty());
-        s.watchdog(&mut out);
-        assert_eq!(plans(&out).len(), 1, "replanned without the lost action");
-        assert!(last_status(&out)
-            .last_reason
-            .as_str()
-            .unwrap()
-            .contains("never ended"));
-    }
-
-    #[test]
-    fn feedback_for_a_plan_never_issued_is_refused_and_changes_nothing() {
-        let (_, mut s, _) = started();
-        let mut out = Vec::new();
-        for plan_id in [0, 999] {
-            s.handle(
-                vec![Input::Feedback {
-                    plan_id,
-                    action: 0,
-                    kind: FeedbackKind::Failed,
-                    stamp_ns: 1,
-                }],
-                &mut out,
-            );
-        }
-        assert!(plans(&out).is_empty());
-        let st = last_status(&out);
-        assert_eq!((st.rejected, st.replans), (2, 0));
-        assert!(st.last_reason.as_str().unwrap().contains("plan 999"));
-    }
-
-    #[test]
-    fn an_identical_goal_is_a_no_op_and_goals_past_the_maximum_are_refused() {
-        let (p, mut s, _) = started();
-        let atom = spatula_core::world::atom(&p, "on", &["cup1", "table1"]).unwrap();
-        let goal = |id| Input::Goal {
-            id,
-            atom: Some(atom.clone()),
-            received: Instant::now(),
-        };
-        let mut out = Vec::new();
-        s.handle(vec![goal(0)], &mut out);
-        assert!(plans(&out).is_empty(), "the problem's goal again");
-        let held = s.world().goals().len() as u64;
-        let burst: Vec<Input> = (1..=MAX_GOALS as u64 + 3).map(goal).collect();
-        s.handle(burst, &mut out);
-        assert_eq!(s.world().goals().len(), MAX_GOALS);
-        assert_eq!(last_status(&out).rejected, held + 3);
-    }
-}
+mod tests;

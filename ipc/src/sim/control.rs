@@ -13,6 +13,9 @@ use crate::fingerprint::fingerprint;
 use crate::services::{config_with_prefix, node, with_waitset, Transport};
 use crate::{ActionFeedback, FeedbackKind, Inbox, IpcError, Outbox, PlanMessage, PlannerStatus};
 
+mod word;
+use word::{journaled, MAX_ENDS};
+
 /// How the simulated robot behaves.
 #[derive(Clone, Debug)]
 pub struct ControlConfig {
@@ -28,6 +31,9 @@ pub struct ControlConfig {
     pub run_for: Option<Duration>,
     /// Print each action as it starts and ends.
     pub verbose: bool,
+    /// The simulated robot's record ([`crate::sim::record`]): every action completed is
+    /// appended, before its end is reported.
+    pub record: Option<std::path::PathBuf>,
 }
 
 impl ControlConfig {
@@ -40,6 +46,7 @@ impl ControlConfig {
             fail_once: None,
             run_for: None,
             verbose: true,
+            record: None,
         }
     }
 }
@@ -51,12 +58,29 @@ struct Running {
     ends: Instant,
     fails: bool,
     text: String,
+    step: crate::serve::journal::Step,
 }
 
 /// Runs the simulator; returns how many actions it completed.
 pub fn run_control(program: &Program, cfg: &ControlConfig) -> Result<u64, IpcError> {
     let iox = config_with_prefix(&cfg.prefix)?;
-    let node = node("spatula_control", &iox)?;
+    let r = control(program, cfg, &iox);
+    // The last process of the prefix to leave leaves nothing in /dev/shm.
+    crate::peers::tidy_shm(&iox, &cfg.prefix);
+    r
+}
+
+/// [`run_control`] under the iceoryx2 configuration `iox`, until its node is dropped.
+fn control(
+    program: &Program,
+    cfg: &ControlConfig,
+    iox: &iceoryx2::config::Config,
+) -> Result<u64, IpcError> {
+    let iox = iox.clone();
+    let node = node(
+        &crate::peers::node_name(crate::peers::Role::Control, &cfg.robot),
+        &iox,
+    )?;
     let plans = Inbox::<PlanMessage>::open(&node, &cfg.robot)?;
     // The planner's status says which actions of its plan are done: a restarted control
     // resumes at the first one that is not.
@@ -64,7 +88,7 @@ pub fn run_control(program: &Program, cfg: &ControlConfig) -> Result<u64, IpcErr
     let out = Outbox::<ActionFeedback>::open(&node, &cfg.robot)?;
     let fp = fingerprint(program);
     with_waitset(&[plans.listener(), statuses.listener()], |waitset| {
-        drive(cfg, fp, &out, &plans, &statuses, waitset)
+        drive(cfg, fp, &iox, &out, &plans, &statuses, waitset)
     })
 }
 
@@ -72,6 +96,7 @@ pub fn run_control(program: &Program, cfg: &ControlConfig) -> Result<u64, IpcErr
 fn drive(
     cfg: &ControlConfig,
     fp: u64,
+    iox: &iceoryx2::config::Config,
     out: &Outbox<ActionFeedback>,
     plans: &Inbox<PlanMessage>,
     statuses: &Inbox<PlannerStatus>,
@@ -79,11 +104,20 @@ fn drive(
 ) -> Result<u64, IpcError> {
     let started = Instant::now();
     let stop_at = cfg.run_for.map(|d| started + d);
+    let record = match &cfg.record {
+        Some(path) => Some(super::record::Record::open(path)?),
+        None => None,
+    };
+    if let (Some(r), true) = (&record, cfg.verbose) {
+        tracing::info!("record: {} action(s) done before", r.steps().len());
+    }
     let mut sim = Sim {
         cfg,
         fp,
+        iox,
         out,
         started,
+        orphaned: false,
         plan: None,
         next: 0,
         running: None,
@@ -91,6 +125,11 @@ fn drive(
         completed: 0,
         done_through: None,
         seq: 0,
+        planner_pids: Vec::new(),
+        ends: Vec::new(),
+        last_end: None,
+        told: 0,
+        record,
     };
     // Woken by a plan (the planner also wakes us with the latched one when we join), or when
     // the running action ends; otherwise asleep. SIGINT/SIGTERM end the wait.
@@ -113,11 +152,17 @@ fn drive(
         ) {
             break;
         }
+        let mut told = None;
         statuses.drain_checked(fp, |s| {
             if let Ok(s) = s {
-                sim.status(s);
+                if let Err(e) = sim.status(s) {
+                    told.get_or_insert(e);
+                }
             }
         })?;
+        if let Some(e) = told {
+            return Err(e);
+        }
         plans.drain_checked(fp, |m| {
             if let Ok(m) = m {
                 sim.offer(m);
@@ -135,6 +180,9 @@ fn drive(
 struct Sim<'a> {
     cfg: &'a ControlConfig,
     fp: u64,
+    iox: &'a iceoryx2::config::Config,
+    /// The plan's planner is gone: no action of it is started; the next plan is waited for.
+    orphaned: bool,
     out: &'a Outbox<ActionFeedback>,
     started: Instant,
     plan: Option<PlanMessage>,
@@ -147,6 +195,20 @@ struct Sim<'a> {
     done_through: Option<(u64, u64, usize)>,
     /// The sequence number of the last feedback sent.
     seq: u64,
+    /// The planner processes alive when the plan came: its planner is among them. A plan is
+    /// followed only while one of them lives (a planner started meanwhile did not make it).
+    planner_pids: Vec<u32>,
+    /// The ends of actions (oldest first) that no status has shown in their planner's
+    /// journal yet: told again to a planner that (re)joins, which may have taken over a
+    /// journal written before them.
+    ends: Vec<ActionFeedback>,
+    /// The last end sent: told a new planner when nothing else is (a planner that took over
+    /// a journal waits for control's word before its first plan).
+    last_end: Option<ActionFeedback>,
+    /// The planner incarnation last told of them.
+    told: u64,
+    /// The simulated robot's record, if kept.
+    record: Option<super::record::Record>,
 }
 
 impl Sim<'_> {
@@ -161,21 +223,30 @@ impl Sim<'_> {
         let same = |p: &PlanMessage| p.plan_id == m.plan_id && p.incarnation == m.incarnation;
         if !self.plan.as_ref().is_some_and(same) {
             if self.cfg.verbose {
-                println!(
-                    "[control] plan {} received: {} actions",
-                    m.plan_id, m.n_actions
-                );
+                tracing::info!("plan {} received: {} actions", m.plan_id, m.n_actions);
             }
             self.plan = Some(*m);
             self.next = 0;
+            self.planner_pids =
+                crate::peers::look(self.iox, crate::peers::Role::Planner, &self.cfg.robot)
+                    .map(|seen| seen.alive)
+                    .unwrap_or_default();
             self.resume();
         }
     }
 
-    /// Takes the planner's status in.
-    fn status(&mut self, s: &PlannerStatus) {
+    /// Takes the planner's status in. A planner not told yet what control did (a planner
+    /// that started since, maybe taking over the journal of the one that made the plan) is
+    /// told: control knows what it did.
+    fn status(&mut self, s: &PlannerStatus) -> Result<(), IpcError> {
         self.done_through = Some((s.incarnation, s.plan_id, s.next_action as usize));
+        // A status goes out once the journal is written (but the `Planning` ones, sent while
+        // a search runs): the ends it counts done are in it.
+        if s.state != crate::PlannerState::Planning as u32 {
+            self.ends.retain(|e| !journaled(e, s));
+        }
         self.resume();
+        self.tell(s)
     }
 
     /// With nothing running, skips the actions of the plan the planner has seen done (after a
@@ -189,8 +260,8 @@ impl Sim<'_> {
         let same = p.incarnation == incarnation && p.plan_id == plan_id;
         if same && next > self.next && self.next != usize::MAX {
             if self.cfg.verbose {
-                println!(
-                    "[control] plan {plan_id}: actions before {next} done already, resuming there"
+                tracing::info!(
+                    "plan {plan_id}: actions before {next} done already, resuming there"
                 );
             }
             self.next = next;
@@ -216,9 +287,18 @@ impl Sim<'_> {
                 now_ns(),
             )
             .with_seq(self.next_seq());
+            // In the record before the end is told: perception, woken by it, shows it done.
+            if let (Some(rec), false) = (self.record.as_mut(), r.fails) {
+                rec.push(r.step.clone())?;
+            }
             // Logged once sent: a line in the log means the planner has the feedback coming
             // (a test that kills control on seeing it relies on that).
             self.out.send(&fb)?;
+            if self.ends.len() >= MAX_ENDS {
+                self.ends.remove(0);
+            }
+            self.ends.push(fb);
+            self.last_end = Some(fb);
             if self.cfg.verbose {
                 println!(
                     "[control] {} {}",
@@ -226,10 +306,19 @@ impl Sim<'_> {
                     r.text
                 );
             }
-            if r.fails {
-                // Wait for the plan that takes the failure into account.
+            let replaced = self
+                .plan
+                .as_ref()
+                .is_some_and(|p| (p.incarnation, p.plan_id) != (r.incarnation, r.plan_id));
+            if r.fails || replaced {
+                // Wait for the plan that takes the end into account (a plan that came while
+                // the action ran was made without its effects: the planner makes another).
+                if replaced && self.cfg.verbose {
+                    tracing::info!("a plan came while it ran: waiting for the next one");
+                }
                 self.next = usize::MAX;
-            } else {
+            }
+            if !r.fails {
                 self.completed += 1;
             }
         }
@@ -241,15 +330,33 @@ impl Sim<'_> {
         };
         // Only once the planner's status names the plan: it says which actions are done (the
         // plan may reach a restarted control a moment before the status does).
-        if !self
-            .done_through
-            .is_some_and(|(inc, id, _)| inc == p.incarnation && id == p.plan_id)
-        {
+        // And only once it counts the actions before this one done: control never runs ahead
+        // of what the planner knows (and has journaled), whoever dies meanwhile.
+        if !self.done_through.is_some_and(|(inc, id, next)| {
+            inc == p.incarnation && id == p.plan_id && next >= self.next
+        }) {
             return Ok(());
         }
         let Some(a) = p.actions().get(self.next) else {
             return Ok(());
         };
+        // A plan whose planner died is not followed further: the planner that comes next knows
+        // better (what was done, what changed meanwhile) and sends its own.
+        let planner = crate::peers::look(self.iox, crate::peers::Role::Planner, &self.cfg.robot);
+        let made_by = &self.planner_pids;
+        if planner.is_ok_and(|seen| {
+            seen.alive.is_empty()
+                || (!made_by.is_empty() && !made_by.iter().any(|p| seen.alive.contains(p)))
+        }) {
+            if !std::mem::replace(&mut self.orphaned, true) && self.cfg.verbose {
+                tracing::info!(
+                    "plan {}: its planner is gone; waiting for the next plan",
+                    p.plan_id
+                );
+            }
+            return Ok(());
+        }
+        self.orphaned = false;
         let text = action_text(a);
         let fails = !self.failed_once && self.cfg.fail_once.as_deref() == Some(text.as_str());
         self.failed_once |= fails;
@@ -276,6 +383,7 @@ impl Sim<'_> {
             ends: now + self.cfg.tick * ticks,
             fails,
             text,
+            step: super::record::step_of(a),
         });
         self.next += 1;
         Ok(())

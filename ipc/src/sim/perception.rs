@@ -39,6 +39,13 @@ pub struct PerceptionConfig {
     pub rounds: Option<u64>,
     /// Seed of the noise.
     pub seed: u64,
+    /// How far this perception's clock is off (ns, negative: behind): added to every
+    /// capture stamp, to try the planner against a clock that is not its own.
+    pub clock_skew_ns: i64,
+    /// The simulated robot's record ([`crate::sim::record`]): when given, the world shown is
+    /// the files' with the recorded actions done, read again whenever control adds one
+    /// (rather than followed from the plans and feedback on the bus).
+    pub record: Option<std::path::PathBuf>,
 }
 
 impl PerceptionConfig {
@@ -54,6 +61,8 @@ impl PerceptionConfig {
             robot_frame: false,
             rounds: None,
             seed: 7,
+            clock_skew_ns: 0,
+            record: None,
         }
     }
 }
@@ -82,7 +91,8 @@ pub fn observe(
 ) -> Observation {
     let fp = fingerprint(program);
     let name = |s: &str| Name::new(s).unwrap_or(Name::EMPTY);
-    let mut msg = Observation::new(fp, seq, now_ns(), name(&program.objects[support.ix()].name));
+    let stamp = u64::try_from(i128::from(now_ns()) + i128::from(cfg.clock_skew_ns)).unwrap_or(1);
+    let mut msg = Observation::new(fp, seq, stamp, name(&program.objects[support.ix()].name));
     msg.support_in_robot = cfg.support_in_robot;
     msg.frame = u32::from(cfg.robot_frame);
     let upm = cfg.units_per_metre;
@@ -127,7 +137,23 @@ fn apply(program: &Program, world: &mut World, a: &crate::PlannedAction) {
 /// Runs the simulator; returns how many observations it published.
 pub fn run_perception(program: &Program, cfg: &PerceptionConfig) -> Result<u64, IpcError> {
     let iox = config_with_prefix(&cfg.prefix)?;
-    let node = node("spatula_perception", &iox)?;
+    let r = perceive(program, cfg, &iox);
+    // The last process of the prefix to leave leaves nothing in /dev/shm.
+    crate::peers::tidy_shm(&iox, &cfg.prefix);
+    r
+}
+
+/// [`run_perception`] under the iceoryx2 configuration `iox`, until its node is dropped.
+fn perceive(
+    program: &Program,
+    cfg: &PerceptionConfig,
+    iox: &iceoryx2::config::Config,
+) -> Result<u64, IpcError> {
+    let iox = iox.clone();
+    let node = node(
+        &crate::peers::node_name(crate::peers::Role::Perception, &cfg.robot),
+        &iox,
+    )?;
     let out = Outbox::<Observation>::open(&node, &cfg.robot)?;
     let plans = Inbox::<PlanMessage>::open(&node, &cfg.robot)?;
     let feedback = Inbox::<ActionFeedback>::open(&node, &cfg.robot)?;
@@ -136,7 +162,14 @@ pub fn run_perception(program: &Program, cfg: &PerceptionConfig) -> Result<u64, 
     let joined = Joined::open(&node, &cfg.robot)?;
     let fp = fingerprint(program);
     let supports: Vec<ObjectId> = scenes(program).iter().map(|s| s.support).collect();
-    let mut world = World::new(program);
+    let mut record = match &cfg.record {
+        Some(path) => Some(super::record::Record::open(path)?),
+        None => None,
+    };
+    let mut world = match &record {
+        Some(r) => super::record::world_of(program, r.steps()),
+        None => World::new(program),
+    };
     let mut known: Vec<PlanMessage> = Vec::new();
     let mut pending: Vec<ActionFeedback> = Vec::new();
     let mut rng = Noise(cfg.seed.max(1));
@@ -187,7 +220,7 @@ pub fn run_perception(program: &Program, cfg: &PerceptionConfig) -> Result<u64, 
             {
                 let r = plans.drain_checked(fp, |m| {
                     if let Ok(m) = m {
-                        known.retain(|k| k.plan_id != m.plan_id);
+                        known.retain(|k| k.plan_id != m.plan_id || k.incarnation != m.incarnation);
                         known.push(*m);
                         if known.len() > 8 {
                             known.remove(0);
@@ -205,9 +238,23 @@ pub fn run_perception(program: &Program, cfg: &PerceptionConfig) -> Result<u64, 
                     }
                 });
                 failure = r.err().or(failure.take());
+                // With a record, the world is control's: read again when it changed.
+                if let Some(rec) = record.as_mut() {
+                    pending.clear();
+                    match rec.reload() {
+                        Ok(true) => world = super::record::world_of(program, rec.steps()),
+                        Ok(false) => {}
+                        Err(e) => failure = Some(e),
+                    }
+                }
                 // Feedback on a plan not received yet waits for it.
                 pending.retain(|m| {
-                    let Some(plan) = known.iter().find(|k| k.plan_id == m.plan_id) else {
+                    // Matched by planner incarnation and plan id: plan ids start at 1
+                    // again with every planner.
+                    let Some(plan) = known
+                        .iter()
+                        .find(|k| k.plan_id == m.plan_id && k.incarnation == m.incarnation)
+                    else {
                         return true;
                     };
                     if let Some(a) = plan.actions().get(m.action as usize) {
