@@ -225,6 +225,17 @@ impl World {
         Ok(change)
     }
 
+    /// A placement given by names (`object` put on `support` at `rect`), as
+    /// [`World::action_succeeded`] takes it; `None` if either is no object of the program.
+    pub fn placement(
+        &self,
+        object: &str,
+        support: &str,
+        rect: Rect,
+    ) -> Option<(ObjectId, ObjectId, Rect)> {
+        Some((self.base.object(object)?, self.base.object(support)?, rect))
+    }
+
     /// Records that the ground action `op(args)` succeeded; `placed` gives the rectangle of
     /// each object it put on a bounded support (its planned placement).
     pub fn action_succeeded(

@@ -84,13 +84,7 @@ pub fn apply(program: &Program, world: &mut World, s: &Step) {
     let placed: Vec<_> = s
         .put
         .iter()
-        .filter_map(|p| {
-            Some((
-                program.object(&p.object)?,
-                program.object(&p.support)?,
-                p.rect,
-            ))
-        })
+        .filter_map(|p| world.placement(&p.object, &p.support, p.rect))
         .collect();
     world.action_succeeded(spatula_core::model::OperatorId(op as u32), &args, &placed);
 }

@@ -36,6 +36,21 @@ enum Undo {
     Meets,
 }
 
+/// The [`NetView`] of a network, borrowing its fields one by one.
+macro_rules! view_of {
+    ($net:expr) => {
+        NetView {
+            stn: &$net.stn,
+            nodes: &$net.nodes,
+            instances: &$net.instances,
+            supports: &$net.supports,
+            meets: &$net.meets,
+            reasons: &$net.reasons,
+            jobs_changed: $net.jobs_changed,
+        }
+    };
+}
+
 /// The network.
 #[derive(Clone, Debug)]
 pub struct Network {
@@ -94,15 +109,7 @@ impl Network {
 
     /// The parts of the network but its pair sets, borrowed together.
     pub fn view(&self) -> NetView<'_> {
-        NetView {
-            stn: &self.stn,
-            nodes: &self.nodes,
-            instances: &self.instances,
-            supports: &self.supports,
-            meets: &self.meets,
-            reasons: &self.reasons,
-            jobs_changed: self.jobs_changed,
-        }
+        view_of!(self)
     }
 
     /// The horizon.
@@ -268,15 +275,8 @@ impl Network {
 
     /// Brings every pair set up to date with the network as it is now.
     pub fn refresh(&mut self) {
-        let view = NetView {
-            stn: &self.stn,
-            nodes: &self.nodes,
-            instances: &self.instances,
-            supports: &self.supports,
-            meets: &self.meets,
-            reasons: &self.reasons,
-            jobs_changed: self.jobs_changed,
-        };
+        // (Field by field, so that the pair sets can be changed meanwhile.)
+        let view = view_of!(self);
         self.pairs.refresh(view);
     }
 

@@ -281,17 +281,10 @@ impl Session {
             FeedbackKind::Succeeded => {
                 cur.running = None;
                 cur.done[i] = true;
-                let program = self.world.program();
                 let placed: Vec<(ObjectId, ObjectId, [i64; 4])> = a
                     .puts
                     .iter()
-                    .filter_map(|p| {
-                        Some((
-                            program.object(&p.object)?,
-                            program.object(&p.support)?,
-                            p.rect,
-                        ))
-                    })
+                    .filter_map(|p| self.world.placement(&p.object, &p.support, p.rect))
                     .collect();
                 let (op, objects) = (a.op, a.objects.clone());
                 tracing::info!("done: {}", action_text(a));
