@@ -63,9 +63,9 @@ pub struct Network {
     /// Bounded supports.
     pub supports: IdVec<SupportId, SupportNet>,
     /// Per bounded support: whether adherence to the spatial knowledge was decided on it.
-    pub adherence_decided: IdVec<SupportId, bool>,
+    adherence_decided: IdVec<SupportId, bool>,
     /// Implied resolvers applied on the way to this state.
-    pub implied: u32,
+    implied: u32,
     trail: Trail<Undo>,
     /// `(a, b, cause)`: node `a` ends exactly when node `b` starts, as an operator said
     /// (`meets`), and what posted it.
@@ -325,6 +325,16 @@ impl Network {
     pub fn note_implied(&mut self) {
         self.implied += 1;
         self.trail.push(Undo::Implied);
+    }
+
+    /// Whether adherence was decided on support `k` on the way to this state.
+    pub fn adherence_decided(&self, k: SupportId) -> bool {
+        self.adherence_decided[k]
+    }
+
+    /// How many implied resolvers were applied on the way to this state.
+    pub fn implied(&self) -> u32 {
+        self.implied
     }
 
     /// Notes that adherence was decided on support `k`.

@@ -26,7 +26,7 @@ use crate::temporal::stn::Inconsistent;
 
 /// The first bounded support whose adherence is not decided yet.
 pub fn undecided(p: &Planner) -> Option<SupportId> {
-    p.supports.keys().find(|&k| !p.net.adherence_decided[k])
+    p.supports.keys().find(|&k| !p.net.adherence_decided(k))
 }
 
 /// The repairs of support `k` that re-place exactly `size` objects, in heuristic order;
@@ -388,6 +388,6 @@ mod tests {
         // The fork stays: its observation lasts to the horizon.
         let fork = p.supports[k].nodes[1 - knife];
         assert_eq!(p.net.stn.lower(p.net.nodes[fork].end), program.horizon);
-        assert!(p.net.adherence_decided[k], "the decision is taken");
+        assert!(p.net.adherence_decided(k), "the decision is taken");
     }
 }

@@ -410,7 +410,7 @@ fn explain_refusal(
 /// The conflicts the final path settled, by kind.
 fn settled(p: &Planner, stack: &[Choice]) -> crate::plan::report::Settled {
     let mut s = crate::plan::report::Settled {
-        implied: p.net.implied,
+        implied: p.net.implied(),
         ..Default::default()
     };
     for c in stack {
