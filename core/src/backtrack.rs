@@ -9,7 +9,8 @@
 //!
 //! The shape is Aries' (`solver/src/backtrack/`): [`Backtrack::save_state`] returns the level
 //! of the state saved, [`Backtrack::restore`] comes back to exactly that state and drops the
-//! save and every later one.
+//! save and every later one. Unlike Aries', `restore` is the one to implement (every part
+//! here undoes many saves in one pass) and `restore_last` follows from it.
 
 /// A saved state: how many states were saved before it (the root's first save is level 0).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
@@ -39,13 +40,14 @@ pub trait Backtrack {
     /// How many states are saved.
     fn num_saved(&self) -> usize;
 
-    /// Undoes everything since the last saved state, and drops that save.
-    fn restore_last(&mut self);
+    /// Undoes everything since `level` was saved, and drops that save and every later one
+    /// (one undo, however many saves it drops).
+    fn restore(&mut self, level: Level);
 
-    /// Undoes everything since `level` was saved, and drops that save and every later one.
-    fn restore(&mut self, level: Level) {
-        while self.num_saved() > level.depth() {
-            self.restore_last();
+    /// Undoes everything since the last saved state, and drops that save.
+    fn restore_last(&mut self) {
+        if let Some(n) = self.num_saved().checked_sub(1) {
+            self.restore(Level::new(n));
         }
     }
 
@@ -152,14 +154,6 @@ impl<E> Trail<E> {
         }
     }
 
-    /// Pops the events since the last saved state, newest first, handing each to `undo`, and
-    /// drops that save. Without a saved state, nothing happens.
-    pub fn restore_last_with(&mut self, undo: impl FnMut(E)) {
-        if let Some(n) = self.saved.len().checked_sub(1) {
-            self.restore_with(Level::new(n), undo);
-        }
-    }
-
     /// Pops every event back to where `level` was saved (newest first, through `undo`), and
     /// drops that save and every later one.
     pub fn restore_with(&mut self, level: Level, mut undo: impl FnMut(E)) {
@@ -202,9 +196,9 @@ mod tests {
         fn num_saved(&self) -> usize {
             self.trail.num_saved()
         }
-        fn restore_last(&mut self) {
+        fn restore(&mut self, level: Level) {
             let items = &mut self.items;
-            self.trail.restore_last_with(|()| {
+            self.trail.restore_with(level, |()| {
                 items.pop();
             });
         }

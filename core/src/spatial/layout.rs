@@ -85,11 +85,6 @@ impl Backtrack for Layout {
         self.x.num_saved()
     }
 
-    fn restore_last(&mut self) {
-        self.x.restore_last();
-        self.y.restore_last();
-    }
-
     fn restore(&mut self, level: Level) {
         self.x.restore(level);
         self.y.restore(level);

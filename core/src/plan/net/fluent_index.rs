@@ -50,15 +50,6 @@ impl Backtrack for FluentIndex {
         self.trail.num_saved()
     }
 
-    fn restore_last(&mut self) {
-        let by_key = &mut self.by_key;
-        self.trail.restore_last_with(|k| {
-            if let Some(ids) = by_key.get_mut(&k) {
-                ids.pop();
-            }
-        });
-    }
-
     fn restore(&mut self, level: Level) {
         let by_key = &mut self.by_key;
         self.trail.restore_with(level, |k| {

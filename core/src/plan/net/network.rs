@@ -487,12 +487,6 @@ impl Backtrack for Network {
         self.trail.num_saved()
     }
 
-    fn restore_last(&mut self) {
-        if let Some(n) = self.trail.num_saved().checked_sub(1) {
-            self.restore(Level::new(n));
-        }
-    }
-
     fn restore(&mut self, level: Level) {
         // What jobs are made of changes only with users, instances, aliases and `meets`.
         if self.trail.since(level).iter().any(|u| {

@@ -220,12 +220,6 @@ impl Backtrack for Reasons {
         self.saved.len()
     }
 
-    fn restore_last(&mut self) {
-        if let Some(n) = self.saved.len().checked_sub(1) {
-            self.restore(Level::new(n));
-        }
-    }
-
     fn restore(&mut self, level: Level) {
         let Some(&sets) = self.saved.get(level.depth()) else {
             return;

@@ -122,12 +122,6 @@ impl Backtrack for Nogoods {
         self.depth
     }
 
-    fn restore_last(&mut self) {
-        if let Some(d) = self.depth.checked_sub(1) {
-            self.restore(Level::new(d));
-        }
-    }
-
     /// Back to `level` choices: drops the nogoods whose entities may now mean something else
     /// (every time, also when that many choices are left already).
     fn restore(&mut self, level: Level) {

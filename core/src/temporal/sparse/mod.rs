@@ -114,12 +114,6 @@ impl Backtrack for SparseStn {
         self.trail.num_saved()
     }
 
-    fn restore_last(&mut self) {
-        if let Some(n) = self.num_saved().checked_sub(1) {
-            self.restore(Level::new(n));
-        }
-    }
-
     /// One undo back to `level`, however many saves it drops (the moves advance once).
     fn restore(&mut self, level: Level) {
         if let Some(to) = self.trail.drop_saves_from(level) {

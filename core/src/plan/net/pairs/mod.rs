@@ -193,12 +193,6 @@ impl Backtrack for PairSets {
         self.trail.num_saved()
     }
 
-    fn restore_last(&mut self) {
-        if let Some(n) = self.trail.num_saved().checked_sub(1) {
-            self.restore(Level::new(n));
-        }
-    }
-
     fn restore(&mut self, level: Level) {
         if let Some(to) = self.trail.drop_saves_from(level) {
             while let Some(u) = self.trail.pop_above(to) {
