@@ -52,27 +52,25 @@ pub fn run(args: &PlanArgs) -> u8 {
         }
     };
     let program = &input.program;
+    // The limit is the whole run's: the time spent reading the files is gone from it.
+    let limit = args.timeout_ms.map(Duration::from_millis);
     let options = Options {
-        timeout: args.timeout_ms.map(Duration::from_millis),
+        timeout: limit.map(|t| t.saturating_sub(started.elapsed())),
         memory: args.memory_mib.map(|m| (m as usize) << 20),
         ..Options::default()
     };
     let report = plan(program, &options);
     let explanation = match &report.outcome {
-        Outcome::Infeasible { reason } => {
-            args.explain
-                .deadline(started, options.timeout)
-                .map(|deadline| {
-                    explain::no_plan(
-                        &input.sources,
-                        &input.decls,
-                        reason,
-                        Duration::from_micros(report.stats.micros),
-                        &options,
-                        deadline,
-                    )
-                })
-        }
+        Outcome::Infeasible { reason } => args.explain.deadline(started, limit).map(|deadline| {
+            explain::no_plan(
+                &input.sources,
+                &input.decls,
+                reason,
+                Duration::from_micros(report.stats.micros),
+                &options,
+                deadline,
+            )
+        }),
         _ => None,
     };
     if args.json {

@@ -386,3 +386,28 @@ fn nogoods_cut_branches_that_remake_a_failure_and_change_no_plan() {
         "{cut} branches cut, {fewer} tables in fewer nodes"
     );
 }
+
+#[test]
+fn a_time_limit_holds_while_the_failure_is_explained() {
+    // 500 independent choices behind a lift the arm cannot fit: the failure is found at once,
+    // and its explanation (a trial per stretch of 1 500 lines) would take seconds. The limit
+    // is the whole run's, explanation included; the explanation it leaves is unproven.
+    let text = scaling_family::behind_choices(500);
+    let file = util::write_spl("limit_explained", "problem.spl", &text);
+    let started = std::time::Instant::now();
+    let run = util::spatula_on(
+        "plan",
+        std::slice::from_ref(&file),
+        &["--json", "--timeout-ms", "200"],
+    );
+    let took = started.elapsed();
+    let out = run.json();
+    // Found within the limit (infeasible, explained as far as time allowed) or not (timeout).
+    match out["status"].as_str() {
+        Some("infeasible") => assert_eq!(out["explanation_proven"], false, "{out}"),
+        Some("timeout") => {}
+        _ => panic!("{out}\n{}", run.stderr),
+    }
+    // The process's own start-up and exit are outside the limit: a margin for a busy machine.
+    assert!(took.as_millis() < 200 + 400, "the run took {took:?}");
+}

@@ -46,15 +46,22 @@ pub struct Explanation {
 }
 
 /// Explains a failure of the program read from `sources` as `decls`: `same` says of a
-/// program with some lines dropped whether it fails for the same reason.
+/// program with some lines dropped whether it fails for the same reason. No trial starts
+/// after `deadline` (reading a program again takes time of its own: a trial past it is
+/// [`Trial::Unknown`] at once).
 pub fn explain(
     sources: &[Source],
     decls: &[Decl],
+    deadline: Instant,
     mut same: impl FnMut(&Program) -> Trial,
 ) -> Explanation {
     let candidates = relax::candidates(decls);
     let mut trials = 0;
+    let out_of_time = || Instant::now() >= deadline;
     let kept = filter::filter(candidates.len(), |dropped| {
+        if out_of_time() {
+            return Trial::Unknown;
+        }
         trials += 1;
         let started = Instant::now();
         let verdict =
@@ -82,7 +89,7 @@ pub fn explain(
         .iter()
         .copied()
         .filter(|&i| {
-            relax::bare(&decls[candidates[i].decl]).is_some() && {
+            !out_of_time() && relax::bare(&decls[candidates[i].decl]).is_some() && {
                 dropped[i] = true;
                 let unread =
                     resolve::resolve(sources, &relax::without(decls, &candidates, &dropped, None))
@@ -141,11 +148,8 @@ pub fn no_plan(
     deadline: Instant,
 ) -> Explanation {
     let cap = (spent * 10).max(MIN_TRIAL);
-    explain(sources, decls, |program| {
+    explain(sources, decls, deadline, |program| {
         let left = deadline.saturating_duration_since(Instant::now());
-        if left.is_zero() {
-            return Trial::Unknown;
-        }
         let trial = Options {
             timeout: Some(left.min(cap)),
             ..options.clone()
@@ -188,7 +192,7 @@ pub fn no_repair(
     failure: &str,
     deadline: Instant,
 ) -> Explanation {
-    explain(sources, decls, |program| {
+    explain(sources, decls, deadline, |program| {
         let budget = Budget {
             deadline: Some(deadline),
             ..Budget::default()
