@@ -191,16 +191,19 @@ fn two_swaps() -> String {
 }
 
 #[test]
-fn a_full_table_parks_two_objects_on_the_side_table_one_after_the_other() {
+fn two_swaps_on_a_full_table_wait_twice() {
     let file = util::write_spl("transit_two_swaps", "two-swaps.spl", &two_swaps());
     let (run, plan) = util::plan_json(std::slice::from_ref(&file));
     assert_eq!(plan["status"], "plan", "{}", run.stderr);
     let t = transits(&plan);
     assert_eq!(t.len(), 2, "{t:?}");
-    assert!(t.iter().all(|f| f["args"][1] == "table2"), "{t:?}");
-    // The side table holds one block: the two waits do not overlap in time.
-    let (a, b) = (scheduled(&plan, &t[0]["id"]), scheduled(&plan, &t[1]["id"]));
-    assert!(a.1 <= b.0 || b.1 <= a.0, "{a:?} {b:?}");
+    // The side table holds one block: two waits there do not overlap in time. (A block may
+    // also wait on a free part of its own table, once the block seen there has left it.)
+    let side: Vec<_> = t.iter().filter(|f| f["args"][1] == "table2").collect();
+    if let [x, y] = side[..] {
+        let (a, b) = (scheduled(&plan, &x["id"]), scheduled(&plan, &y["id"]));
+        assert!(a.1 <= b.0 || b.1 <= a.0, "{a:?} {b:?}");
+    }
     assert_eq!(
         util::moved_observed(&plan),
         ["a1", "b1", "c1", "d1"].map(String::from).to_vec()
@@ -215,4 +218,46 @@ fn a_full_table_parks_two_objects_on_the_side_table_one_after_the_other() {
         reason.contains("`table2`") && reason.contains("space"),
         "{reason}"
     );
+}
+
+/// The side-table example with no side table, a table with room to spare above the two places,
+/// and `a`'s place pinned to the table's left edge: the blocks still swap.
+fn swap_with_room() -> String {
+    let text = std::fs::read_to_string(util::domain("side-table")).expect("side-table.spl");
+    let pinned = "spatial a <d[0,0][0,inf), d[0,0][0,inf)> table";
+    let out: String = text
+        .lines()
+        .filter(|l| !l.contains("table2"))
+        .map(|l| match l {
+            l if l.starts_with("spatial a <d") => pinned.to_string(),
+            l if l.starts_with("object table1") => {
+                "object table1 : table at [0,40] x [0,45]".to_string()
+            }
+            l => l.to_string(),
+        })
+        .map(|l| l + "\n")
+        .collect();
+    assert!(out.contains(pinned) && out.contains("x [0,45]"), "{out}");
+    out
+}
+
+#[test]
+fn an_object_waits_on_a_free_part_of_its_own_table() {
+    let file = util::write_spl("transit_own_table", "swap.spl", &swap_with_room());
+    let (run, plan) = util::plan_json(std::slice::from_ref(&file));
+    assert_eq!(plan["status"], "plan", "{plan}\n{}", run.stderr);
+    let t = transits(&plan);
+    assert_eq!(t.len(), 1, "one wait: {t:?}");
+    assert_eq!(t[0]["args"][1], "table1", "{t:?}");
+    // It waits above the two places (y from 20 up), where neither block ends.
+    assert!(t[0]["placement"]["y1"].as_i64() >= Some(20), "{t:?}");
+    assert_eq!(
+        util::moved_observed(&plan),
+        ["a1", "b1"].map(String::from).to_vec()
+    );
+    // Without the room there is nowhere to wait: no plan, and the reason says so.
+    let full = swap_with_room().replace("x [0,45]", "x [0,20]");
+    let file = util::write_spl("transit_own_table", "full.spl", &full);
+    let (_, plan) = util::plan_json(&[file]);
+    assert_eq!(plan["status"], "infeasible", "{plan}");
 }

@@ -47,7 +47,7 @@ use crate::budget::{Budget, Interrupt};
 use crate::model::Program;
 pub use output::extract::Plan;
 pub use planner::{Planner, SetupError, SupportInfo};
-use reasoners::domain;
+use reasoners::{domain, transit};
 pub use report::{Outcome, Progress, Report, Settled, Stats};
 
 /// How to plan.
@@ -122,8 +122,9 @@ pub fn plan_in(
         SetupError::Inconsistent(reason) => Outcome::Infeasible { reason },
         SetupError::Stopped(limit) => Outcome::Stopped(limit, Progress::default()),
     };
-    // The report, and whether transit placements were denied somewhere.
-    let run = |transit: bool| match Planner::build_in(
+    // The report, whether transit placements were denied somewhere, and whether the plan
+    // took a later repair than the first offered somewhere.
+    let run = |transit: u32| match Planner::build_in(
         program,
         std::borrow::Cow::Borrowed(domain),
         options.budget(started, interrupt),
@@ -133,36 +134,75 @@ pub fn plan_in(
             planner.backjump = !options.chronological;
             planner.learn = !options.forget;
             let report = search::run(&mut planner);
-            (report, planner.transit_denied.get())
+            (report, planner.transit_denied.get(), planner.later_repair)
         }
         Err(e) => {
             let report = Report {
                 outcome: outcome(e),
                 stats: Stats::default(),
             };
-            (report, false)
+            (report, false, false)
         }
     };
-    // Without transit placements first: where a plan exists with the unbounded supports only,
-    // it is the plan (the paper's experiments keep theirs). Only a proof that there is none
-    // lets objects be put down in transit on a bounded support, and only if the proof denied
-    // some goal an expansion for want of them (else the search with them is the same search).
-    let (mut report, denied) = run(false);
-    if matches!(report.outcome, Outcome::Infeasible { .. }) && denied && allows_transit(program) {
-        let first = report.stats;
-        tracing::debug!(
-            nodes = first.nodes,
-            "no plan without transit placements; searching with them"
-        );
-        report = run(true).0;
-        report.stats.nodes += first.nodes;
-        report.stats.backtracks += first.backtracks;
-        report.stats.nogoods += first.nogoods;
-        report.stats.cut += first.cut;
+    // With no transit placement first, then with at most 1, 2, ... of them. A plan that takes
+    // the first repair offered on every support re-places as few objects as any plan can:
+    // found with the fewest transit placements that allow it, it is the plan (the paper's
+    // experiments keep theirs, with none). Otherwise a larger limit may give a plan that
+    // re-places fewer, or a plan at all; but only if the search denied some goal an expansion
+    // for want of more (else the search with more is the same search). Past a few, the limit
+    // goes: as many as the regression allows.
+    let (mut report, mut denied, mut later) = run(0);
+    let mut spent = report.stats;
+    let mut limit = 0;
+    let open = |r: &Report, later: bool| match &r.outcome {
+        Outcome::Infeasible { .. } => true,
+        Outcome::Plan(_) => later,
+        Outcome::Stopped(..) => false,
+    };
+    while open(&report, later) && denied && allows_transit(program) && limit < transit::UNLIMITED {
+        limit = if limit < DEEPENING {
+            limit + 1
+        } else {
+            transit::UNLIMITED
+        };
+        tracing::debug!(limit, "searching with more transit placements");
+        let (r, d, l) = run(limit);
+        add_search(&mut spent, &r.stats);
+        let better = match (&r.outcome, &report.outcome) {
+            (Outcome::Plan(a), Outcome::Plan(b)) => a.replaced() < b.replaced(),
+            (Outcome::Plan(_), _) => true,
+            // Stopped or infeasible: the plan so far stands.
+            (_, Outcome::Plan(_)) => false,
+            // No plan either way: the answer with more allowed is the one to give.
+            _ => true,
+        };
+        let stopped = matches!(r.outcome, Outcome::Stopped(..));
+        if better {
+            (report, later) = (r, l);
+        }
+        if stopped {
+            break;
+        }
+        denied = d;
     }
+    report.stats.nodes = spent.nodes;
+    report.stats.backtracks = spent.backtracks;
+    report.stats.nogoods = spent.nogoods;
+    report.stats.cut = spent.cut;
     report.stats.micros = started.elapsed().as_micros() as u64;
     report
 }
+/// How many transit placements [`plan`] allows one by one before it allows any number.
+const DEEPENING: u32 = 4;
+
+/// Adds the search counts of `more` to `to`.
+fn add_search(to: &mut Stats, more: &Stats) {
+    to.nodes += more.nodes;
+    to.backtracks += more.backtracks;
+    to.nogoods += more.nogoods;
+    to.cut += more.cut;
+}
+
 /// Whether a transit placement could serve a plan of `program`: some operator achieves `on` and
 /// some support is bounded.
 fn allows_transit(program: &Program) -> bool {

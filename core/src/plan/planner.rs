@@ -51,9 +51,11 @@ pub struct Planner<'p> {
     /// What the operators tell: which preconditions each ends, which predicates a goal's
     /// regression may bring (read for this run, or once for the domain).
     pub domain: std::borrow::Cow<'p, domain::Domain>,
-    /// Whether an action may put an object down on a bounded support to pick it up again
-    /// ([`crate::plan::reasoners::transit`]); every bounded support then has its layout, the empty ones too.
-    pub transit: bool,
+    /// How many times a plan may put an object down on a bounded support to pick it up again
+    /// ([`crate::plan::reasoners::transit`]; 0: never, [`crate::plan::reasoners::transit::UNLIMITED`]: as often as
+    /// the regression allows). Above 0, every bounded support has its layout, the empty ones
+    /// too.
+    pub transit: u32,
     /// Whether the search jumps back past choices that played no part in a failure
     /// ([`crate::plan::search::run`]); off, it backtracks chronologically. On by default.
     pub backjump: bool,
@@ -61,9 +63,14 @@ pub struct Planner<'p> {
     /// branches making the same decisions ([`crate::plan::search::nogood`]; only when it backjumps). On by
     /// default.
     pub learn: bool,
-    /// Set when, transit placements not allowed, an open goal was denied the expansions a
-    /// transit placement would have given it: only then can allowing them change the answer.
+    /// Set when an open goal was denied the expansions a transit placement would have given
+    /// it (none allowed, or [`Planner::transit`] of them made already): only then can allowing
+    /// more change the answer.
     pub transit_denied: std::cell::Cell<bool>,
+    /// Set by the search when the plan it found re-places other objects than the first
+    /// repair offered on some support (that repair failed): with more transit placements,
+    /// a plan may re-place fewer.
+    pub later_repair: bool,
 }
 
 /// Why the initial network could not be built.
@@ -104,14 +111,15 @@ impl<'p> Planner<'p> {
         program: &'p Program,
         budget: Budget<'p>,
     ) -> Result<Planner<'p>, SetupError> {
-        Planner::build(program, budget, false)
+        Planner::build(program, budget, 0)
     }
 
-    /// As [`Planner::with_budget`], allowing transit placements when `transit` is set.
+    /// As [`Planner::with_budget`], allowing up to `transit` transit placements
+    /// ([`Planner::transit`]).
     pub fn build(
         program: &'p Program,
         budget: Budget<'p>,
-        transit: bool,
+        transit: u32,
     ) -> Result<Planner<'p>, SetupError> {
         let domain = std::borrow::Cow::Owned(domain::Domain::of(program));
         Planner::build_in(program, domain, budget, transit)
@@ -123,7 +131,7 @@ impl<'p> Planner<'p> {
         program: &'p Program,
         domain: std::borrow::Cow<'p, domain::Domain>,
         budget: Budget<'p>,
-        transit: bool,
+        transit: u32,
     ) -> Result<Planner<'p>, SetupError> {
         debug_assert!(domain.fits(program), "a domain read from another program");
         use SetupError::Inconsistent;
@@ -139,7 +147,7 @@ impl<'p> Planner<'p> {
         };
         let mut nets = Vec::new();
         let mut sightings_all = Vec::new();
-        let all = if transit {
+        let all = if transit > 0 {
             every_scene(program)
         } else {
             scenes(program)
@@ -182,6 +190,7 @@ impl<'p> Planner<'p> {
             backjump: true,
             learn: true,
             transit_denied: std::cell::Cell::new(false),
+            later_repair: false,
         };
         let h = program.horizon;
         let bad = |what: &str, label: &str| {

@@ -66,6 +66,8 @@ pub struct Network {
     adherence_decided: IdVec<SupportId, bool>,
     /// Implied resolvers applied on the way to this state.
     implied: u32,
+    /// How many nodes are transit placements ([`Origin::Transit`]).
+    transits: u32,
     trail: Trail<Undo>,
     /// `(a, b, cause)`: node `a` ends exactly when node `b` starts, as an operator said
     /// (`meets`), and what posted it.
@@ -98,6 +100,7 @@ impl Network {
             supports: supports.into(),
             adherence_decided: IdVec::from_elem(false, n_supports),
             implied: 0,
+            transits: 0,
             trail: Trail::default(),
             meets: Vec::new(),
             reasons: Reasons::default(),
@@ -124,7 +127,10 @@ impl Network {
                 self.nodes.pop();
             }
             Undo::Supported(n) => self.nodes[n].supported = false,
-            Undo::Origin(n, o) => self.nodes[n].origin = o,
+            Undo::Origin(n, o) => {
+                let now = std::mem::replace(&mut self.nodes[n].origin, o);
+                self.count_transit(now, o);
+            }
             Undo::Alias(n) => self.nodes[n].alias = None,
             Undo::UserAdded(i) => {
                 let inst = &mut self.instances[i];
@@ -205,8 +211,23 @@ impl Network {
     pub fn set_origin(&mut self, n: NodeId, origin: Origin) {
         let old = std::mem::replace(&mut self.nodes[n].origin, origin);
         if old != origin {
+            self.count_transit(old, origin);
             self.trail.push(Undo::Origin(n, old));
         }
+    }
+
+    /// Keeps the count of transit placements as a node's origin goes from `old` to `new`.
+    fn count_transit(&mut self, old: Origin, new: Origin) {
+        match (old == Origin::Transit, new == Origin::Transit) {
+            (false, true) => self.transits += 1,
+            (true, false) => self.transits -= 1,
+            _ => {}
+        }
+    }
+
+    /// How many transit placements the network holds.
+    pub fn transits(&self) -> u32 {
+        self.transits
     }
 
     /// Makes `n` an alias of `target` (unification): same interval, and `n` no longer counts.

@@ -127,6 +127,22 @@ pub struct Plan {
     pub instances: Vec<Instance>,
 }
 
+impl Plan {
+    /// How many objects the plan re-places: put in a new place on a bounded support, or taken
+    /// from one to end elsewhere.
+    pub fn replaced(&self) -> usize {
+        self.placements.iter().filter(|p| p.moved).count() + self.departures.len()
+    }
+
+    /// How many transit placements it makes ([`Origin::Transit`]).
+    pub fn transits(&self) -> usize {
+        self.fluents
+            .iter()
+            .filter(|f| f.origin == Origin::Transit)
+            .count()
+    }
+}
+
 /// Keeps the transit placement `r` off each of the final places `finals` (already fixed) where
 /// the layout lets it, on the side with the most room: an object put down in passing is best
 /// left where no later step needs to put anything. Where no side is possible it stays as the

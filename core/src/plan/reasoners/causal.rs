@@ -336,19 +336,24 @@ fn moves_fixed(p: &Planner, op: OperatorId, args: &[ObjectId]) -> bool {
 
 /// Is the ground action `op(args)` already on the regression chain above `goal`?
 ///
-/// For a transit placement, only the actions that brought transit placements count: the same
-/// `place(cup1, table1)` may put the cup down in transit and, later, in its place.
+/// Above a transit placement (the goal's own, or one the chain passes through), only the
+/// actions that brought transit placements count: the object was put down and is taken up
+/// again, so the same `pick(b1, table1)` may take it from where it was seen and, later, from
+/// where it waited on the same table; and the same `place(cup1, table1)` may put the cup down
+/// in transit and, later, in its place. A transit-bringing action still never repeats on one
+/// chain, which bounds the regress.
 fn on_regression_chain(p: &Planner, goal: NodeId, op: OperatorId, args: &[ObjectId]) -> bool {
-    let in_transit = transit::target(p, goal).is_some();
+    let mut past_transit = transit::target(p, goal).is_some();
     let mut cur = p.net.nodes[goal].parent;
     while let Some(action) = cur {
         let node = &p.net.nodes[action];
+        let served = node.parent.map(|f| p.net.nodes[f].origin);
         if let NodeKind::Action { op: o, args: a } = &node.kind {
-            let served = node.parent.map(|f| p.net.nodes[f].origin);
-            if *o == op && a == args && (!in_transit || served == Some(Origin::Transit)) {
+            if *o == op && a == args && (!past_transit || served == Some(Origin::Transit)) {
                 return true;
             }
         }
+        past_transit |= served == Some(Origin::Transit);
         // The action's parent is the fluent it serves; that fluent's parent is the next action.
         cur = node.parent.and_then(|f| p.net.nodes[f].parent);
     }

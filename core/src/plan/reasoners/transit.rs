@@ -7,26 +7,28 @@
 //! knowledge binds; spatial feasibility keeps it apart from whatever is on `s` meanwhile, like
 //! any other spatial fluent.
 //!
-//! The planner searches without them first ([`crate::plan::plan`]), so that a problem that has a
-//! plan with unbounded supports (a tray) only keeps it; transit placements are allowed only
-//! once that search has proved there is none.
+//! A plan is judged by the objects it re-places first, then by how many transit placements it
+//! makes ([`crate::plan::plan`] searches with a limit on them: [`Planner::transit`]).
 
 use crate::model::ObjectId;
 use crate::plan::net::network::{NodeId, NodeKind, Origin, SpatialFluent, SupportId};
 use crate::plan::planner::Planner;
 use crate::temporal::stn::Inconsistent;
 
+/// No limit on the transit placements of a plan but the regression's own (no action that
+/// brought one repeats on its chain).
+pub const UNLIMITED: u32 = u32::MAX;
+
 /// The bounded support (its index among the network's supports) and the object of `goal`,
 /// when `goal` is a precondition `on(x, s)` with `s` bounded: a goal that a transit
 /// placement may settle.
-/// `None` whenever the planner does not allow transit placements.
+/// `None` for a precondition whenever the planner allows no more transit placements.
 pub fn target(p: &Planner, goal: NodeId) -> Option<(SupportId, ObjectId)> {
-    if !p.transit {
-        return None;
-    }
     let node = &p.net.nodes[goal];
-    if !matches!(node.origin, Origin::Precondition | Origin::Transit) {
-        return None;
+    match node.origin {
+        Origin::Transit => {}
+        Origin::Precondition if p.net.transits() < p.transit => {}
+        _ => return None,
     }
     let NodeKind::Fluent(atom) = &node.kind else {
         return None;
@@ -90,16 +92,23 @@ mod tests {
             without.transit_denied.get(),
             "for want of transit placements"
         );
-        let mut with = Planner::build(&program, Default::default(), true).unwrap();
+        let mut with = Planner::build(&program, Default::default(), UNLIMITED).unwrap();
         assert_eq!(
             with.net.supports.len(),
             2,
             "the empty side table has a layout"
         );
         let report = search::run(&mut with);
-        let Outcome::Plan(plan) = report.outcome else {
-            panic!("a plan with a transit placement: {:?}", report.outcome)
+        let Outcome::Plan(first) = report.outcome else {
+            panic!("a plan with transit placements: {:?}", report.outcome)
         };
+        // The first plan found with no limit waits twice (on the side table, then in a spot
+        // of its own table); planning proper finds the one that waits once.
+        let Outcome::Plan(plan) = crate::plan::plan(&program, &Default::default()).outcome else {
+            panic!("a plan")
+        };
+        assert_eq!(plan.replaced(), first.replaced());
+        assert!(plan.transits() <= first.transits());
         let transit: Vec<_> = plan
             .fluents
             .iter()
@@ -160,7 +169,7 @@ mod tests {
                 .count()
         };
         assert_eq!(count(&p), 0);
-        p.transit = true;
+        p.transit = UNLIMITED;
         assert!(count(&p) >= 2, "the picks of the fork and the knife");
     }
 }

@@ -57,6 +57,8 @@ struct Choice {
     next: usize,
     /// For an adherence decision: the repair size to offer once these run out.
     next_size: Option<usize>,
+    /// For an adherence decision: whether the repairs of its first size ran out.
+    grown: bool,
     /// The levels the failures of its branches so far rest on, its own left out.
     failed: Levels,
     /// How many nodes the network had when the choice was made (they outlive its branches).
@@ -133,6 +135,9 @@ pub fn run(p: &mut Planner) -> Report {
         match settle(p, &mut buf, &stack) {
             Next::Done => {
                 stats.settled = settled(p, &stack);
+                p.later_repair = stack.iter().any(|c| {
+                    matches!(c.conflict, Conflict::Adherence { .. }) && (c.grown || c.next > 1)
+                });
                 return finish(Outcome::Plan(extract::extract(p)), stats, &nogoods);
             }
             Next::DeadEnd(c) if stack.is_empty() => {
@@ -166,6 +171,7 @@ pub fn run(p: &mut Planner) -> Report {
                     resolvers: parts.resolvers,
                     next: 0,
                     next_size,
+                    grown: false,
                     failed: parts.failed,
                     nodes,
                 });
@@ -229,6 +235,7 @@ pub fn run(p: &mut Planner) -> Report {
                     t.resolvers = fresh;
                     t.next = 0;
                     t.next_size = next_size;
+                    t.grown = true;
                 }
                 continue;
             }
