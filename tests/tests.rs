@@ -44,6 +44,8 @@ mod ipc_faults;
 mod ipc_python;
 // Transit placements: objects put down on a table to be picked up again, certified.
 mod transit;
+/// Transit placements against a brute force on small tables.
+mod transit_brute;
 // The scaling family: every object moves, the tray once, accepted by the checker.
 mod scaling;
 // The command line (clap): `--help` of every command, `--version`, wrong options exit 2, `--svg`.

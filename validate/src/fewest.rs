@@ -18,6 +18,7 @@ use spatula_lang::model::{ConceptKind, ObjectId, RectBounds};
 use crate::ctx::Ctx;
 use crate::finals::{goal_elsewhere, observations, Final};
 use crate::layout::{Axis, Layout};
+use crate::reach::{reachable, Move, Rect};
 use crate::Undecided;
 
 /// One support's problem: objects that end there and how each may be placed.
@@ -30,6 +31,8 @@ struct Scene<'a> {
     seen: Vec<Option<RectBounds>>,
     /// Layout solves left.
     budget: u64,
+    /// The rectangle of each object in the last layout [`Scene::feasible`] found.
+    last: Vec<Rect>,
 }
 
 /// Out of budget.
@@ -163,6 +166,10 @@ impl Scene<'_> {
             ra[0].0 < rb[1].1 && rb[0].0 < ra[1].1 && ra[2].0 < rb[3].1 && rb[2].0 < ra[3].1
         };
         let Some(k) = pairs.iter().position(|&(a, b)| may_overlap(a, b)) else {
+            // The least value of every coordinate is a solution of each axis.
+            self.last = (0..self.objects.len())
+                .map(|i| l.bounds(places[i]).map(|(lo, _)| lo))
+                .collect();
             return Ok(true);
         };
         let (a, b) = pairs[k];
@@ -253,7 +260,14 @@ pub fn check(cx: &mut Ctx, finals: &[Final], budget: u64) -> Vec<Undecided> {
     let mut found = Vec::new();
     for f in finals {
         match support(cx, f, budget) {
-            Ok(Some(v)) => found.push(v),
+            Ok(Some(Found::Fewer(v))) => found.push(v),
+            Ok(Some(Found::OutOfReach(fewer))) => undecided.push(Undecided {
+                support: cx.name(f.support).into(),
+                reason: format!(
+                    "a layout with fewer objects re-placed ({}) exists, but no sequence of moves to it was found",
+                    fewer.join(", ")
+                ),
+            }),
             Ok(None) => {}
             Err(Spent) => undecided.push(Undecided {
                 support: cx.name(f.support).into(),
@@ -267,7 +281,7 @@ pub fn check(cx: &mut Ctx, finals: &[Final], budget: u64) -> Vec<Undecided> {
     undecided
 }
 
-fn support(cx: &Ctx, f: &Final, budget: u64) -> Result<Option<crate::Violation>, Spent> {
+fn support(cx: &Ctx, f: &Final, budget: u64) -> Result<Option<Found>, Spent> {
     let program = cx.program;
     let mut objects = Vec::new();
     let mut seen = Vec::new();
@@ -306,6 +320,7 @@ fn support(cx: &Ctx, f: &Final, budget: u64) -> Result<Option<crate::Violation>,
         objects,
         seen,
         budget,
+        last: Vec::new(),
     };
     let with = |extra: &[usize]| -> Vec<usize> { always.iter().chain(extra).copied().collect() };
     let mut forced = Vec::new();
@@ -338,6 +353,17 @@ fn support(cx: &Ctx, f: &Final, budget: u64) -> Result<Option<crate::Violation>,
         moved = moved.len(),
         "fewest"
     );
+    let area = program.objects[f.support.ix()]
+        .at
+        .map_or([0, program.space, 0, program.space], |a| a.map(|r| r.lo));
+    let exact = |r: &RectBounds| -> Rect { r.map(|b| b.lo) };
+    let names = |v: &mut dyn Iterator<Item = usize>, sc: &Scene| -> Vec<String> {
+        let mut n: Vec<String> = v.map(|i| cx.name(sc.objects[i]).to_string()).collect();
+        n.sort();
+        n
+    };
+    // A smaller repair whose layout no plan was shown to reach, if any.
+    let mut unreached: Option<Vec<String>> = None;
     for size in lower..moved.len() {
         let r = size - forced.len();
         let pick = combinations(&open, r, &mut |free: &[usize]| {
@@ -348,20 +374,44 @@ fn support(cx: &Ctx, f: &Final, budget: u64) -> Result<Option<crate::Violation>,
                 return Ok(false);
             }
             let stay: Vec<usize> = open.iter().copied().filter(|c| !free.contains(c)).collect();
-            sc.feasible(&with(&stay))
+            let pinned = with(&stay);
+            if !sc.feasible(&pinned)? {
+                return Ok(false);
+            }
+            let staying: Vec<Rect> = pinned
+                .iter()
+                .filter_map(|&i| sc.seen[i].as_ref().map(exact))
+                .collect();
+            let moves: Vec<Move> = (0..sc.objects.len())
+                .filter(|i| !pinned.contains(i))
+                .map(|i| Move {
+                    seen: sc.seen[i].as_ref().map(exact),
+                    to: sc.last[i],
+                })
+                .collect();
+            if reachable(program, area, &staying, &moves) {
+                return Ok(true);
+            }
+            if unreached.is_none() {
+                unreached = Some(names(&mut forced.iter().chain(free).copied(), &sc));
+            }
+            Ok(false)
         })?;
         if let Some(free) = pick {
-            let names = |v: &mut dyn Iterator<Item = usize>| -> Vec<String> {
-                let mut n: Vec<String> = v.map(|i| cx.name(sc.objects[i]).to_string()).collect();
-                n.sort();
-                n
-            };
-            return Ok(Some(crate::Violation::NotFewest {
+            return Ok(Some(Found::Fewer(crate::Violation::NotFewest {
                 support: cx.name(f.support).into(),
-                moved: names(&mut moved.iter().copied()),
-                fewer: names(&mut forced.iter().chain(&free).copied()),
-            }));
+                moved: names(&mut moved.iter().copied(), &sc),
+                fewer: names(&mut forced.iter().chain(&free).copied(), &sc),
+            })));
         }
     }
-    Ok(None)
+    Ok(unreached.map(Found::OutOfReach))
+}
+
+/// What a support's check found against the plan.
+enum Found {
+    /// A smaller repair that a plan reaches.
+    Fewer(crate::Violation),
+    /// A smaller repair's layout (these objects re-placed) that no plan was shown to reach.
+    OutOfReach(Vec<String>),
 }

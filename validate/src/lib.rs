@@ -62,6 +62,7 @@ pub mod fewest;
 pub mod finals;
 pub mod layout;
 pub mod problem;
+pub mod reach;
 pub mod resources;
 pub mod schedule;
 pub mod space;
