@@ -42,6 +42,12 @@ fn problems() -> Vec<(String, Program)> {
                 all.push((name, text(scaling_family::settings(k, arms, separate))));
             }
         }
+        for k in [4, 8] {
+            all.push((
+                format!("settings-mixed-{k}-{arms}"),
+                text(scaling_family::mixed_settings(k, arms)),
+            ));
+        }
     }
     for n in [2, 4, 8, 16] {
         all.push((format!("held-{n}"), text(scaling_family::held(n, 1))));

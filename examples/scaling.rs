@@ -3,7 +3,8 @@
 //! `-- 8 --held` for the held family, `-- 12 --random 16` for random crowded table 16 with 12
 //! objects (`--width`, `--max-size`), `-- 16 --behind` for a resource no order fixes behind 16
 //! independent choices, `-- 4 --settings` for four place settings on one table that holds
-//! four instances of a group (`--separate`: each on a table of its own, no group).
+//! four instances of a group (`--separate`: each on a table of its own, no group; `--mixed`:
+//! each setting disturbed its own way).
 
 #[path = "support/scaling_family.rs"]
 mod scaling_family;
@@ -42,6 +43,10 @@ struct Cli {
     /// With `--settings`: each setting on a table of its own, with no group
     #[arg(long, requires = "settings")]
     separate: bool,
+    /// With `--settings`: each setting disturbed its own way in turn (the knife left of its
+    /// fork, the cup in hand, the fork on the tray, the knife missing, the cup on the far side)
+    #[arg(long, requires = "settings", conflicts_with = "separate")]
+    mixed: bool,
     /// The random objects' largest side (the smallest is 5)
     #[arg(long, value_name = "S", default_value_t = 10, value_parser = clap::value_parser!(i64).range(5..=100))]
     max_size: i64,
@@ -60,6 +65,8 @@ fn main() {
                 std::process::exit(2);
             }
         }
+    } else if cli.settings && cli.mixed {
+        scaling_family::mixed_settings(cli.n, cli.arms)
     } else if cli.settings {
         scaling_family::settings(cli.n, cli.arms, cli.separate)
     } else if cli.behind {

@@ -405,3 +405,29 @@ fn serve_plans_a_table_for_two_as_plan_does() {
     assert_eq!(action_texts(&p), expected, "serve plans what `plan` plans");
     bus.assert_alive(serve);
 }
+
+#[test]
+fn five_settings_each_disturbed_its_own_way_are_each_mended() {
+    // `scaling 5 ARMS --settings --mixed`: the knife of the first left of its fork, the second
+    // cup in hand, the third fork on the tray, the fourth knife missing, the fifth cup on the
+    // far side. The plan mends each and nothing else; it is certified.
+    use crate::scaling::scaling_family::mixed_settings;
+    for arms in [1, 2] {
+        let file = util::write_spl(
+            "settings_mixed",
+            &format!("m{arms}.spl"),
+            &mixed_settings(5, arms),
+        );
+        let (run, plan) = util::plan_json(&[file]);
+        assert_eq!(run.code, 0, "{}", run.stderr);
+        let mut moved: Vec<&str> = plan["placements"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .filter(|x| x["moved"] == true)
+            .filter_map(|x| x["object"].as_str())
+            .collect();
+        moved.sort_unstable();
+        assert_eq!(moved, ["cup2", "cup5", "fork3", "knife1"], "{plan}");
+    }
+}

@@ -121,6 +121,11 @@ fn settings(c: &mut Criterion) {
             let name = if separate { "tables" } else { "groups" };
             family(c, &format!("plan/settings-{name}/{arms}-arm"), cases);
         }
+        // Each setting disturbed its own way (`scaling K --settings --mixed`). (Twelve take
+        // seconds: every repair of the fewest objects is tried, and their number grows as a
+        // product over the settings; left out.)
+        let cases = [4usize, 8].map(|k| (k.to_string(), scaling_family::mixed_settings(k, arms)));
+        family(c, &format!("plan/settings-mixed/{arms}-arm"), cases);
     }
 }
 

@@ -225,6 +225,33 @@ pub fn random_table(seed: u64, n: usize, arms: u32, width: i64, max: i64) -> Opt
 /// `separate`, each on a table 50 × 40 of its own with the concepts placed in the table as
 /// they are in a setting (no group).
 pub fn settings(k: usize, arms: u32, separate: bool) -> String {
+    settings_disturbed(k, arms, separate, false)
+}
+
+/// How one setting of [`mixed_settings`] is disturbed.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Disturbed {
+    /// The knife seen left of its fork.
+    KnifeLeft,
+    /// The cup in hand (only as many as there are arms), wanted on the table.
+    CupInHand,
+    /// The fork on the tray, wanted on the table.
+    ForkOnTray,
+    /// No knife at all (its place stays empty).
+    KnifeMissing,
+    /// The cup seen on the far side of the fork.
+    CupFarSide,
+}
+
+/// `k` place settings on one table that holds `k` instances of `setting`, as [`settings`],
+/// each disturbed its own way in turn: the knife left of its fork, the cup in hand (while an
+/// arm is free; else as the last), the fork on the tray, the knife missing, the cup on the far
+/// side of the fork.
+pub fn mixed_settings(k: usize, arms: u32) -> String {
+    settings_disturbed(k, arms, false, true)
+}
+
+fn settings_disturbed(k: usize, arms: u32, separate: bool, mixed: bool) -> String {
     let mut s = format!(
         "# settings family, k = {k}{}\nhorizon 1000\nspace 1000\n\
          resource arm = {arms}\nresource located(?obj) = 1\n\
@@ -254,6 +281,7 @@ pub fn settings(k: usize, arms: u32, separate: bool) -> String {
         ));
     }
     s.push_str(PICK_AND_PLACE);
+    let mut held = 0;
     for i in 1..=k {
         let (table, x) = if separate {
             s.push_str(&format!("object table{i} : table at [0,50] x [0,40]\n"));
@@ -270,9 +298,54 @@ pub fn settings(k: usize, arms: u32, separate: bool) -> String {
                 y.1
             ));
         };
-        seen(&mut s, "cup", "c", x + 22, (18, 23));
-        seen(&mut s, "fork", "f", x + 16, (10, 26));
-        seen(&mut s, "knife", "k", x + 8, (10, 26));
+        use Disturbed::*;
+        let kinds = [KnifeLeft, CupInHand, ForkOnTray, KnifeMissing, CupFarSide];
+        let mut kind = if mixed {
+            kinds[(i - 1) % kinds.len()]
+        } else {
+            KnifeLeft
+        };
+        if kind == CupInHand && held >= arms as usize {
+            kind = CupFarSide;
+        }
+        let tidy_knife = if kind == KnifeLeft { x + 8 } else { x + 24 };
+        let tidy_cup = if kind == CupFarSide { x + 1 } else { x + 32 };
+        match kind {
+            CupInHand => {
+                held += 1;
+                s.push_str(&format!(
+                    "object cup{i} : cup
+fluent c{i}: holding(cup{i}) [[0,0],[1,inf)] uses arm 1, located(cup{i}) 1
+                     goal gc{i}: on(cup{i}, {table})
+"
+                ));
+            }
+            _ => seen(
+                &mut s,
+                "cup",
+                "c",
+                if mixed { tidy_cup } else { x + 22 },
+                (18, 23),
+            ),
+        }
+        match kind {
+            ForkOnTray => s.push_str(&format!(
+                "object fork{i} : fork
+fluent f{i}: on(fork{i}, tray1) [[0,0],[1,inf)] uses located(fork{i}) 1
+                 goal gf{i}: on(fork{i}, {table})
+"
+            )),
+            _ => seen(&mut s, "fork", "f", x + 16, (10, 26)),
+        }
+        if kind != KnifeMissing {
+            seen(
+                &mut s,
+                "knife",
+                "k",
+                if mixed { tidy_knife } else { x + 8 },
+                (10, 26),
+            );
+        }
     }
     s
 }

@@ -208,14 +208,15 @@ pub fn for_each_scored(
     scratch.slacks.begin(pairs);
     let mut own = std::mem::take(&mut scratch.chains);
     for (i, inst) in net.instances.enumerate() {
-        let chains = jobs_of(net, i, &mut own);
-        // (Where the critical sets are pairs or triples, none without an open pair.)
+        // (Where the critical sets are pairs or triples, none without an open pair: such an
+        // instance needs no jobs.)
         let no_pair = net.pairs().of_instance(i).is_empty();
         let go_on = if triple_sets(inst) {
-            no_pair || triangles(net, i, chains, scratch, best, f)
+            no_pair || triangles(net, i, jobs_of(net, i, &mut own), scratch, best, f)
         } else if pair_sets(inst) {
-            no_pair || pair_survey(net, i, chains, scratch, best, f)
+            no_pair || pair_survey(net, i, jobs_of(net, i, &mut own), scratch, best, f)
         } else {
+            let chains = jobs_of(net, i, &mut own);
             let mut go_on = true;
             let mut slacks = std::mem::take(&mut scratch.slacks);
             for_each_in(net, i, scratch, &mut |set, local| {
