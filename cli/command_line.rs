@@ -7,6 +7,7 @@ use clap::{Parser, Subcommand};
 use crate::common_args::{ExplainArgs, ProgramFiles};
 use crate::demo_cmd::DemoArgs;
 use crate::plan_cmd::PlanArgs;
+use crate::replay_cmd::ReplayArgs;
 use crate::serve_cmd::ServeArgs;
 use crate::sim_cmd::Role;
 use crate::{EXIT_BAD_INPUT, EXIT_NO, EXIT_OK, EXIT_TIMEOUT};
@@ -39,6 +40,14 @@ fn validate_exit_status() -> String {
     format!(
         "Exit status: {EXIT_OK} the plan is valid, {EXIT_NO} it is not, {EXIT_BAD_INPUT} bad input, \
          {EXIT_TIMEOUT} the fewest-objects check ran out of its budget (undecided)"
+    )
+}
+
+/// The exit statuses of `replay`.
+fn replay_exit_status() -> String {
+    format!(
+        "Exit status: {EXIT_OK} every plan the same, {EXIT_NO} a plan differs, {EXIT_BAD_INPUT} \
+         bad input (an unreadable recording, another domain's, one that dropped records)"
     )
 }
 
@@ -86,6 +95,10 @@ pub enum Command {
     /// sharing no reasoning with the planner, and print every violation
     #[command(after_help = validate_exit_status())]
     Validate(ValidateArgs),
+    /// Play a recording of `serve --record` back through the planner's session and check
+    /// that every plan comes out as recorded
+    #[command(after_help = replay_exit_status())]
+    Replay(ReplayArgs),
 }
 
 impl Command {

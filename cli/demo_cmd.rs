@@ -46,6 +46,10 @@ pub struct DemoArgs {
     /// Give up when the table is not set after this many milliseconds
     #[arg(long, value_name = "MS", default_value_t = 60_000)]
     pub timeout_ms: u64,
+    /// Record the planner's run to this MCAP file (`serve --record`); `spatula replay`
+    /// plays it back
+    #[arg(long, value_name = "RUN.mcap")]
+    pub record: Option<PathBuf>,
 }
 
 /// The files of an experiment, found under `examples/domains/` of the working directory or of
@@ -117,6 +121,13 @@ pub fn run(args: &DemoArgs) -> u8 {
     let mut serve_args = vec!["serve"];
     serve_args.extend(files.iter().map(String::as_str));
     serve_args.extend(common);
+    let record = args
+        .record
+        .as_ref()
+        .map(|p| p.to_string_lossy().into_owned());
+    if let Some(r) = &record {
+        serve_args.extend(["--record", r.as_str()]);
+    }
     let mut perception_args = vec!["sim", "perception"];
     perception_args.extend(files.iter().map(String::as_str));
     perception_args.extend(common);
@@ -145,6 +156,9 @@ pub fn run(args: &DemoArgs) -> u8 {
     match outcome {
         Ok(true) => {
             println!("[demo] the table is set");
+            if let Some(r) = &record {
+                println!("[demo] recorded in {r}: `spatula replay {r}` plays it back");
+            }
             EXIT_OK
         }
         Ok(false) => EXIT_NO,

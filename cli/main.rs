@@ -11,6 +11,7 @@ mod inputs;
 mod log;
 mod out_file;
 mod plan_cmd;
+mod replay_cmd;
 mod serve_cmd;
 mod sim_cmd;
 mod svg;
@@ -48,6 +49,7 @@ fn main() -> ExitCode {
         Command::Sim { role } => sim_cmd::run(role),
         Command::Demo(a) => demo_cmd::run(a),
         Command::Validate(a) => validate_cmd::run(&a.plan, &a.files, a.json),
+        Command::Replay(a) => replay_cmd::run(a),
     };
     ExitCode::from(code)
 }

@@ -2,6 +2,7 @@
 
 use std::time::Duration;
 
+use spatula_ipc::record::writer::{DomainFile, RecordConfig};
 use spatula_ipc::serve::session::SessionConfig;
 use spatula_ipc::serve::{serve, ServeConfig};
 
@@ -66,6 +67,19 @@ pub struct ServeArgs {
     /// atomically after every change and taken over at start [default: no journal]
     #[arg(long, value_name = "DIR")]
     pub state: Option<std::path::PathBuf>,
+    /// Record every input (accepted or refused), plan, status and step of the planner to this
+    /// MCAP file, the domain files attached; `spatula replay` plays it back
+    #[arg(long, value_name = "RUN.mcap")]
+    pub record: Option<std::path::PathBuf>,
+    /// With --record: finish a file past this many MiB and go on in the next (RUN.1.mcap,
+    /// RUN.2.mcap, ...) [default: one file]
+    #[arg(long, value_name = "N", requires = "record",
+          value_parser = clap::value_parser!(u64).range(1..))]
+    pub record_max_mib: Option<u64>,
+    /// After each input, poll the inputs for up to this many microseconds before blocking
+    /// again: an input that comes meanwhile is taken without a wake-up (0: never spin)
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub spin_us: u64,
 }
 
 fn action_timeout_ms_default() -> u64 {
@@ -89,8 +103,30 @@ impl ServeArgs {
         c.session.action_timeout = Duration::from_millis(self.action_timeout_ms);
         c.session.tick = self.tick_ms.map(Duration::from_millis);
         c.state_dir = self.state.clone();
+        c.spin = Duration::from_micros(self.spin_us);
         c
     }
+}
+
+/// What `--record` records, the domain files read to be attached.
+fn record_config(path: &std::path::Path, args: &ServeArgs) -> Result<RecordConfig, String> {
+    let files = args
+        .files
+        .iter()
+        .map(|f| {
+            std::fs::read(f)
+                .map(|bytes| DomainFile {
+                    name: f.clone(),
+                    bytes,
+                })
+                .map_err(|e| format!("{f}: {e}"))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(RecordConfig {
+        path: path.to_path_buf(),
+        max_bytes: args.record_max_mib.map(|m| m.saturating_mul(1 << 20)),
+        files,
+    })
 }
 
 /// Runs the command; returns the exit status.
@@ -106,7 +142,16 @@ pub fn run(args: &ServeArgs) -> u8 {
         eprintln!("error: {e}");
         return EXIT_BAD_INPUT;
     }
-    let config = args.config();
+    let mut config = args.config();
+    if let Some(path) = &args.record {
+        match record_config(path, args) {
+            Ok(rc) => config.record = Some(rc),
+            Err(msg) => {
+                eprintln!("error: {msg}");
+                return EXIT_BAD_INPUT;
+            }
+        }
+    }
     log::init("planner");
     tracing::info!(
         "serving robot `{}` (prefix `{}`): {} objects, {} operators, a move believed after {} \
@@ -136,6 +181,15 @@ pub fn run(args: &ServeArgs) -> u8 {
                 c.timeouts,
                 c.cancelled
             );
+            if let Some(w) = summary.recorded {
+                let files: Vec<String> = w.files.iter().map(|f| f.display().to_string()).collect();
+                tracing::info!(
+                    "recorded {} records ({} dropped) in {}",
+                    w.records,
+                    w.dropped,
+                    files.join(", ")
+                );
+            }
             EXIT_OK
         }
         Err(e @ spatula_ipc::IpcError::TwinPlanner { .. }) => {

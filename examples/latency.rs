@@ -16,7 +16,10 @@
 //! ```sh
 //! cargo build --release && cargo run --release --example latency
 //! cargo run --release --example latency -- --seconds 3 --share 0.2 --rates 10,100,1000
+//! cargo run --release --example latency -- --spin-us 1000 --record /tmp/latency.mcap
 //! ```
+//!
+//! `--spin-us` and `--record` are passed to the planner (`serve --spin-us`, `serve --record`).
 
 #[path = "support/wake.rs"]
 mod wake;
@@ -127,6 +130,13 @@ struct Cli {
     /// The planner binary
     #[arg(long, value_name = "PATH", default_value = "target/release/spatula")]
     spatula: PathBuf,
+    /// The planner's `--spin-us`: after each input it polls for this many microseconds before
+    /// it blocks again
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    spin_us: u64,
+    /// The planner's `--record`: record the run to this MCAP file
+    #[arg(long, value_name = "RUN.mcap")]
+    record: Option<PathBuf>,
 }
 
 /// The stages of one plan, µs, in the order printed.
@@ -158,6 +168,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         share,
         rates,
         spatula: exe,
+        spin_us,
+        record,
     } = Cli::parse();
 
     let texts: Vec<Source> = FILES
@@ -179,7 +191,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .arg("serve")
             .args(FILES)
             .args(["--robot", robot, "--prefix", &prefix, "--confirm", "1"])
-            .stdout(Stdio::from(log))
+            .args(["--spin-us", &spin_us.to_string()])
+            .args(
+                record
+                    .iter()
+                    .flat_map(|r| [std::ffi::OsStr::new("--record"), r.as_os_str()]),
+            )
+            // The log goes to standard error (`docs/cli.md`).
+            .stderr(Stdio::from(log))
             .spawn()
             .map_err(|e| {
                 format!(

@@ -45,15 +45,31 @@ const QUIET: u64 = 2;
 
 #[test]
 fn ipc_idle_serve_sleeps_when_nothing_arrives() {
+    serve_sleeps("idsv", &[], false);
+}
+
+/// `--spin-us`: the planner polls a millisecond after each input, then sleeps as before; the
+/// input taken while it spins is taken in.
+#[test]
+fn ipc_idle_serve_spinning_after_an_input_sleeps_when_nothing_arrives() {
+    serve_sleeps("idspin", &["--spin-us", "1000"], true);
+}
+
+/// Serve with `extra` (and, if `observe`, an observation taken in after the first plan) is not
+/// woken in a quiet second, and hands its latched plan and status to a late joiner.
+fn serve_sleeps(tag: &str, extra: &[&str], observe: bool) {
     let files = exp1();
     let fp = fingerprint_of(&files);
-    let mut bus = Bus::new("idsv");
+    let mut bus = Bus::new(tag);
     let mut peer = Peer::new(&bus, fp);
-    let serve = bus.serve(&files, &[]);
+    let serve = bus.serve(&files, extra);
     let first = peer.plan_after(0, SECS(10));
     peer.status_where("the status of the first plan", SECS(10), |s| {
         s.plan_id == first.plan_id
     });
+    if observe {
+        peer.observe_until_counted();
+    }
     peer.pump(Duration::from_millis(300));
     let n = wakeups_while_quiet(&mut bus, serve, SECS(1));
     assert!(n <= QUIET, "serve woke {n} times in a quiet second");

@@ -42,6 +42,8 @@ mod ipc_survival;
 mod ipc_faults;
 // The Python client (tests/python/client.py) against the Rust planner.
 mod ipc_python;
+// The flight recorder: a recorded demo read by Foxglove's reader, replayed, cut by SIGKILL.
+mod ipc_record;
 // Transit placements: objects put down on a table to be picked up again, certified.
 mod transit;
 /// Transit placements against a brute force on small tables.

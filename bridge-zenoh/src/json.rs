@@ -1,189 +1,26 @@
-//! The messages as JSON, and goals from JSON.
+//! The messages as JSON (the form is [`spatula_ipc::json`]'s, shared with the flight
+//! recorder), and goals from JSON.
 //!
-//! Every function takes a message that passed its `validate`; names that would not decode are
-//! written lossily rather than refused (see [`spatula_ipc::Name`]'s `Display`).
-//!
-//! * [`plan_json`] follows the shape of `spatula plan --json` (see the CLI spec) as far as a
-//!   [`PlanMessage`] carries it: `status`, `plan_id`, `observation_seq`, `actions` (`id`
-//!   `a1`.., `name`, `args`, `start`/`end` bounds), `schedule`, `placements` (one per action
-//!   that places an object: `action`, `object`, `support`, `x1 x2 y1 y2`, `moved`, and the
-//!   `target` pose in the robot frame). It has no `fluents`, `horizon`, `uses` or `stats`:
-//!   the message does not carry them.
-//! * [`status_json`], [`observation_json`], [`feedback_json`]: one object per message.
+//! * [`plan_json`], [`status_json`], [`observation_json`], [`feedback_json`]: see
+//!   [`spatula_ipc::json`].
+//! * [`state_json`]: the answer of the `state` queryable.
 //! * [`parse_goal`]: `{"id": 7, "op": "add", "predicate": "on", "args": ["cup1", "table1"]}`
-//!   or `{"id": 7, "op": "withdraw"}` → a [`GoalRequest`].
+//!   or `{"id": 7, "op": "withdraw"}` → a [`GoalRequest`], checked against the domain.
 
-use serde::Deserialize;
-use serde_json::{json, Map, Value};
+use serde_json::{json, Value};
 use spatula_core::model::Program;
-use spatula_ipc::{
-    ActionFeedback, FeedbackKind, Frame, GoalRequest, Name, Observation, PlanMessage, PlannerState,
-    PlannerStatus, Pose,
+use spatula_ipc::json::JsonError;
+pub use spatula_ipc::json::{
+    action_id, feedback_json, observation_json, plan_json, pose_json, state_name, status_json,
 };
+use spatula_ipc::GoalRequest;
 
 use crate::error::GoalError;
-
-/// `{"translation": [x, y, z], "rotation": [x, y, z, w]}`.
-pub fn pose_json(p: &Pose) -> Value {
-    json!({"translation": p.translation, "rotation": p.rotation})
-}
-
-fn names(ns: &[Name]) -> Vec<String> {
-    ns.iter().map(Name::to_string).collect()
-}
-
-/// The id of action `index` (0-based) of a plan: `a1`, `a2`, ... as in `spatula plan --json`.
-pub fn action_id(index: usize) -> String {
-    format!("a{}", index + 1)
-}
-
-/// A plan (see the [module docs](self)).
-pub fn plan_json(p: &PlanMessage) -> Value {
-    let mut actions = Vec::new();
-    let mut schedule = Map::new();
-    let mut placements = Vec::new();
-    for (i, a) in p.actions().iter().enumerate() {
-        let id = action_id(i);
-        actions.push(json!({
-            "id": id,
-            "name": a.name.to_string(),
-            "args": names(a.args()),
-            "start": a.start,
-            "end": a.end,
-        }));
-        schedule.insert(
-            id.clone(),
-            json!({"start": a.scheduled[0], "end": a.scheduled[1]}),
-        );
-        if a.has_placement == 1 {
-            let [x1, x2, y1, y2] = a.rect;
-            placements.push(json!({
-                "action": id,
-                "object": a.args().first().map(Name::to_string),
-                "support": a.support.to_string(),
-                "x1": x1, "x2": x2, "y1": y1, "y2": y2,
-                "moved": true,
-                "target": pose_json(&a.target_in_robot),
-            }));
-        }
-    }
-    json!({
-        "status": "plan",
-        "plan_id": p.plan_id,
-        "observation_seq": p.observation_seq,
-        "actions": actions,
-        "schedule": schedule,
-        "placements": placements,
-    })
-}
-
-/// The name of a planner state: `idle`, `planning`, `executing`, `done`, `infeasible`.
-pub fn state_name(s: PlannerState) -> &'static str {
-    match s {
-        PlannerState::Idle => "idle",
-        PlannerState::Planning => "planning",
-        PlannerState::Executing => "executing",
-        PlannerState::Done => "done",
-        PlannerState::Infeasible => "infeasible",
-    }
-}
-
-/// A status: `seq`, `state` (by name), `plan_id`, the counters (`observations`, `replans`,
-/// `plans_kept`, `rejected`, `dropped`, `out_of_order`), `last_latency_us`, `last_planning_us`,
-/// `last_reason`.
-pub fn status_json(s: &PlannerStatus) -> Value {
-    let state = s.state().map_or("unknown", state_name);
-    let reason = match s.last_reason.as_str() {
-        Ok(r) => r.to_string(),
-        Err(_) => String::from_utf8_lossy(&s.last_reason.0)
-            .trim_end_matches('\0')
-            .to_string(),
-    };
-    json!({
-        "seq": s.seq,
-        "state": state,
-        "plan_id": s.plan_id,
-        "observations": s.observations,
-        "replans": s.replans,
-        "plans_kept": s.plans_kept,
-        "rejected": s.rejected,
-        "dropped": s.dropped,
-        "out_of_order": s.out_of_order,
-        "last_latency_us": s.last_latency_us,
-        "last_planning_us": s.last_planning_us,
-        "last_reason": reason,
-    })
-}
-
-/// An observation: `seq`, `capture_ns`, `support`, `frame` (`support` or `robot`),
-/// `support_in_robot` (a pose, or `null` when unknown), `objects` (`name`, `concept`, `pose`,
-/// `size` `[width, depth]` in metres).
-pub fn observation_json(o: &Observation) -> Value {
-    let frame = match o.frame() {
-        Ok(Frame::Support) => "support",
-        Ok(Frame::Robot) => "robot",
-        Err(_) => "unknown",
-    };
-    let objects: Vec<Value> = o
-        .objects()
-        .iter()
-        .map(|x| {
-            json!({
-                "name": x.name.to_string(),
-                "concept": x.concept.to_string(),
-                "pose": pose_json(&x.pose),
-                "size": x.size,
-            })
-        })
-        .collect();
-    json!({
-        "seq": o.seq,
-        "capture_ns": o.capture_ns,
-        "support": o.support.to_string(),
-        "frame": frame,
-        "support_in_robot": if o.support_in_robot.is_zero() {
-            Value::Null
-        } else {
-            pose_json(&o.support_in_robot)
-        },
-        "objects": objects,
-    })
-}
-
-/// Action feedback: `plan_id`, `action` (index in the plan), `action_id` (`a1`..), `kind`
-/// (`started`, `succeeded`, `failed`), `time` (plan ticks), `stamp_ns`.
-pub fn feedback_json(f: &ActionFeedback) -> Value {
-    let kind = match f.kind() {
-        Ok(FeedbackKind::Started) => "started",
-        Ok(FeedbackKind::Succeeded) => "succeeded",
-        Ok(FeedbackKind::Failed) => "failed",
-        Err(_) => "unknown",
-    };
-    json!({
-        "plan_id": f.plan_id,
-        "action": f.action,
-        "action_id": action_id(f.action as usize),
-        "kind": kind,
-        "time": f.time,
-        "stamp_ns": f.stamp_ns,
-    })
-}
 
 /// The answer of the `state` queryable: `{"plan": <plan or null>, "status": <status or
 /// null>}`.
 pub fn state_json(plan: Option<&Value>, status: Option<&Value>) -> Value {
     json!({"plan": plan, "status": status})
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct GoalJson {
-    id: u64,
-    op: String,
-    #[serde(default)]
-    predicate: Option<String>,
-    #[serde(default)]
-    args: Vec<String>,
 }
 
 /// A goal request from its JSON (see the [module docs](self)), checked against `program`
@@ -197,167 +34,33 @@ pub fn parse_goal(
     program: &Program,
     fingerprint: u64,
 ) -> Result<GoalRequest, GoalError> {
-    let g: GoalJson = serde_json::from_slice(payload)?;
-    match g.op.as_str() {
-        "withdraw" => Ok(GoalRequest::withdraw(fingerprint, g.id)),
-        "add" => {
-            let predicate = g.predicate.ok_or(GoalError::MissingPredicate)?;
-            let args: Vec<&str> = g.args.iter().map(String::as_str).collect();
-            spatula_core::world::atom(program, &predicate, &args)
-                .map_err(|e| GoalError::Domain(e.to_string()))?;
-            let arg_names = args
-                .iter()
-                .map(|a| Name::new(a))
-                .collect::<Result<Vec<Name>, _>>()?;
-            Ok(GoalRequest::add(
-                fingerprint,
-                g.id,
-                Name::new(&predicate)?,
-                &arg_names,
-            )?)
-        }
-        other => Err(GoalError::BadOp(other.to_string())),
+    let value: Value = serde_json::from_slice(payload)?;
+    let goal = spatula_ipc::json::goal_from_json(value, fingerprint).map_err(|e| match e {
+        JsonError::Json(e) => GoalError::Json(e),
+        JsonError::BadOp(op) => GoalError::BadOp(op),
+        JsonError::MissingPredicate => GoalError::MissingPredicate,
+        JsonError::Message(e) => GoalError::Message(e),
+        e @ JsonError::BadValue { .. } => GoalError::Domain(e.to_string()),
+    })?;
+    if goal.op == spatula_ipc::GoalOp::Add as u32 {
+        let predicate = goal.predicate.to_string();
+        let args: Vec<String> = goal.args().iter().map(ToString::to_string).collect();
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        spatula_core::world::atom(program, &predicate, &args)
+            .map_err(|e| GoalError::Domain(e.to_string()))?;
     }
+    Ok(goal)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use spatula_ipc::{ObservedObject, PlannedAction};
+    use spatula_ipc::Name;
 
     const FP: u64 = 0xfeed;
 
-    fn name(s: &str) -> Name {
-        Name::new(s).unwrap()
-    }
-
-    fn plan() -> PlanMessage {
-        let mut p = PlanMessage::new(FP, 3, 7);
-        p.push(PlannedAction::new(name("pick"), &[name("cup1")], [0, 5], [2, 9], [0, 2]).unwrap())
-            .unwrap();
-        p.push(
-            PlannedAction::new(
-                name("place"),
-                &[name("cup1"), name("table1")],
-                [2, 10],
-                [4, 20],
-                [2, 4],
-            )
-            .unwrap()
-            .with_placement(
-                name("table1"),
-                [27, 33, 14, 20],
-                Pose::from_xyz_yaw(0.9, -0.13, 0.7, 0.0),
-            ),
-        )
-        .unwrap();
-        p
-    }
-
-    #[test]
-    fn plan_follows_the_cli_shape() {
-        let p = plan();
-        p.validate(FP).unwrap();
-        let j = plan_json(&p);
-        assert_eq!(j["status"], "plan");
-        assert_eq!(j["plan_id"], 3);
-        assert_eq!(j["observation_seq"], 7);
-        assert_eq!(
-            j["actions"],
-            json!([
-                {"id": "a1", "name": "pick", "args": ["cup1"], "start": [0, 5], "end": [2, 9]},
-                {"id": "a2", "name": "place", "args": ["cup1", "table1"], "start": [2, 10], "end": [4, 20]},
-            ])
-        );
-        assert_eq!(
-            j["schedule"],
-            json!({"a1": {"start": 0, "end": 2}, "a2": {"start": 2, "end": 4}})
-        );
-        let pl = &j["placements"];
-        assert_eq!(pl.as_array().map(Vec::len), Some(1));
-        assert_eq!(pl[0]["action"], "a2");
-        assert_eq!(pl[0]["object"], "cup1");
-        assert_eq!(pl[0]["support"], "table1");
-        assert_eq!(
-            (&pl[0]["x1"], &pl[0]["x2"], &pl[0]["y1"], &pl[0]["y2"]),
-            (&json!(27), &json!(33), &json!(14), &json!(20))
-        );
-        assert_eq!(pl[0]["target"]["translation"], json!([0.9, -0.13, 0.7]));
-        assert_eq!(pl[0]["target"]["rotation"], json!([0.0, 0.0, 0.0, 1.0]));
-
-        let empty = plan_json(&PlanMessage::new(FP, 4, 8));
-        assert_eq!(empty["actions"], json!([]));
-        assert_eq!(empty["schedule"], json!({}));
-    }
-
-    #[test]
-    fn status() {
-        let mut s = PlannerStatus::new(FP, 9, PlannerState::Executing);
-        s.plan_id = 3;
-        s.observations = 100;
-        s.replans = 4;
-        s.plans_kept = 96;
-        s.rejected = 1;
-        s.dropped = 70;
-        s.out_of_order = 2;
-        s.last_latency_us = 1500;
-        s.last_planning_us = 1200;
-        s.set_reason("kept plan 3");
-        assert_eq!(
-            status_json(&s),
-            json!({"seq": 9, "state": "executing", "plan_id": 3, "observations": 100,
-                   "replans": 4, "plans_kept": 96, "rejected": 1, "dropped": 70,
-                   "out_of_order": 2, "last_latency_us": 1500,
-                   "last_planning_us": 1200, "last_reason": "kept plan 3"})
-        );
-        for (st, n) in [
-            (PlannerState::Idle, "idle"),
-            (PlannerState::Planning, "planning"),
-            (PlannerState::Done, "done"),
-            (PlannerState::Infeasible, "infeasible"),
-        ] {
-            assert_eq!(status_json(&PlannerStatus::new(FP, 1, st))["state"], n);
-        }
-    }
-
-    #[test]
-    fn observation_and_feedback() {
-        let mut o = Observation::new(FP, 12, 99, name("table1"));
-        o.push(ObservedObject::new(
-            name("fork1"),
-            name("fork"),
-            Pose::from_xyz_yaw(0.26, 0.18, 0.0, 0.0),
-            0.04,
-            0.16,
-        ))
-        .unwrap();
-        let j = observation_json(&o);
-        assert_eq!(j["seq"], 12);
-        assert_eq!(j["support"], "table1");
-        assert_eq!(j["frame"], "support");
-        assert_eq!(j["support_in_robot"], Value::Null);
-        assert_eq!(j["objects"][0]["name"], "fork1");
-        assert_eq!(j["objects"][0]["concept"], "fork");
-        assert_eq!(j["objects"][0]["size"], json!([0.04, 0.16]));
-        assert_eq!(
-            j["objects"][0]["pose"]["translation"],
-            json!([0.26, 0.18, 0.0])
-        );
-        o.frame = 1;
-        o.support_in_robot = Pose::from_xyz_yaw(0.6, -0.3, 0.7, 0.0);
-        let j = observation_json(&o);
-        assert_eq!(j["frame"], "robot");
-        assert_eq!(
-            j["support_in_robot"]["translation"],
-            json!([0.6, -0.3, 0.7])
-        );
-
-        let f = ActionFeedback::new(FP, 9, 3, 1, FeedbackKind::Failed, 17, 5);
-        assert_eq!(
-            feedback_json(&f),
-            json!({"plan_id": 3, "action": 1, "action_id": "a2", "kind": "failed",
-                   "time": 17, "stamp_ns": 5})
-        );
+    fn names(ns: &[Name]) -> Vec<String> {
+        ns.iter().map(Name::to_string).collect()
     }
 
     #[test]

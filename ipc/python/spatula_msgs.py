@@ -276,7 +276,7 @@ class PlannerStatus(ctypes.Structure):
         ("stale", ctypes.c_uint64),  # observations refused as captured too early
         ("clock_skew_us", ctypes.c_int64),  # planner's clock ahead of perception's
         ("control", ctypes.c_uint32),  # 0 never seen, 1 alive, 2 gone
-        ("reserved", ctypes.c_uint32),
+        ("recorder_dropped", ctypes.c_uint32),
         ("last_reason", ctypes.c_uint8 * REASON_LEN),
     ]
 

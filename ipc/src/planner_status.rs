@@ -96,8 +96,10 @@ pub struct PlannerStatus {
     /// [`PeerState`] of control: 0 never seen, 1 alive, 2 gone (its process died or left while
     /// a plan was out). (New in `_v4`.)
     pub control: u32,
-    /// Zero (keeps the layout free of padding).
-    pub reserved: u32,
+    /// Records the flight recorder (`serve --record`) dropped so far because its writer fell
+    /// behind, saturating at `u32::MAX`; 0 when the run is not recorded. (Was `reserved`,
+    /// always 0, in earlier `_v4` planners: an old planner reads as one that dropped none.)
+    pub recorder_dropped: u32,
     /// Why the last plan failed or was replaced (free text, may be empty).
     pub last_reason: Text<REASON_LEN>,
 }

@@ -120,6 +120,9 @@ pub enum IpcError {
     /// A WaitSet could not be created, attached to, or run.
     #[error("waitset: {0}")]
     WaitSet(String),
+    /// The flight recorder could not write its file (see [`crate::record`]).
+    #[error("{0}")]
+    Recording(#[from] crate::record::writer::RecordError),
     /// A thread could not be started.
     #[error("cannot start a thread: {0}")]
     Thread(String),

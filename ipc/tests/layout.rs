@@ -226,7 +226,7 @@ fn planner_status_layout() {
         stale: h("0500000000000000"),
         clock_skew_us: h("2efbffffffffffff"),
         control: h("01000000"),
-        reserved: h("00000000"),
+        recorder_dropped: h("00000000"),
         last_reason: h(concat!(
             "6b65707420706c616e2033000000000000000000000000000000000000000000",
             "0000000000000000000000000000000000000000000000000000000000000000",
@@ -390,7 +390,7 @@ fn write_layout_json() {
                 stale,
                 clock_skew_us,
                 control,
-                reserved,
+                recorder_dropped,
                 last_reason
             ]
         ),

@@ -2,7 +2,7 @@
 //! repository, set up by the test command itself.
 //!
 //! One job today: [`python()`] gives a Python interpreter that has the pinned [`PACKAGES`] of the
-//! interop tests (the `iceoryx2` and `eclipse-zenoh` wheels), so `cargo test --workspace` passes
+//! interop tests (the `iceoryx2`, `eclipse-zenoh`, `mcap` and `jsonschema` wheels), so `cargo test --workspace` passes
 //! on a machine with only Python 3 and pip. On first use it creates a virtual environment under
 //! the workspace's target directory (`target/py-venv`) and installs the pins into it; later runs,
 //! and other test binaries running at the same time, reuse it.
@@ -27,9 +27,19 @@ use std::sync::OnceLock;
 
 pub use error::PythonError;
 
-/// The Python packages the interop tests need, pinned to the versions of the Rust crates
-/// (`iceoryx2` refuses services of another version; the Zenoh wire protocol follows the release).
-pub const PACKAGES: &[(&str, &str)] = &[("iceoryx2", "0.10.0"), ("eclipse-zenoh", "1.10.2")];
+/// The Python packages the interop tests need, pinned: `iceoryx2` and `eclipse-zenoh` to the
+/// versions of the Rust crates (`iceoryx2` refuses services of another version; the Zenoh wire
+/// protocol follows the release); `mcap` (Foxglove's reader, not ours), `jsonschema` and
+/// `foxglove-schemas-protobuf` (Foxglove's published message definitions) to read the flight
+/// recorder's files back and check them against their schemas.
+pub const PACKAGES: &[(&str, &str)] = &[
+    ("iceoryx2", "0.10.0"),
+    ("eclipse-zenoh", "1.10.2"),
+    ("mcap", "1.6.0"),
+    ("jsonschema", "4.26.0"),
+    ("foxglove-schemas-protobuf", "0.4.0"),
+    ("protobuf", "7.37.1"),
+];
 
 /// The environment variable that names an interpreter to use instead of the virtual environment.
 pub const OVERRIDE_VAR: &str = "SPATULA_PYTHON";

@@ -26,7 +26,10 @@ pub struct Reader<'p> {
 }
 
 /// The rectangle `[x1, x2, y1, y2]` a support's `at` declares, when all four edges are bounded.
-fn support_extent(program: &Program, support: spatula_core::model::ObjectId) -> Option<[i64; 4]> {
+pub fn support_extent(
+    program: &Program,
+    support: spatula_core::model::ObjectId,
+) -> Option<[i64; 4]> {
     let at = program.objects.get(support.ix())?.at.as_ref()?;
     let extent = [at[0].lo, at[1].hi, at[2].lo, at[3].hi];
     // An unbounded edge is ±i64::MAX (the language's infinity).
@@ -35,9 +38,15 @@ fn support_extent(program: &Program, support: spatula_core::model::ObjectId) -> 
 }
 
 impl Reader<'_> {
-    /// An observation, or why it is refused.
+    /// An observation, or why it is refused, read now.
     pub fn observation(&self, msg: &Observation, received: Instant) -> Input {
-        self.try_observation(msg, received, crate::sim::now_ns())
+        self.observation_at(msg, received, crate::sim::now_ns())
+    }
+
+    /// An observation, or why it is refused, read at `now_ns` (the planner's clock, ns since
+    /// the Unix epoch).
+    pub fn observation_at(&self, msg: &Observation, received: Instant, now_ns: u64) -> Input {
+        self.try_observation(msg, received, now_ns)
             .unwrap_or_else(|reason| Input::Rejected {
                 reason: format!("observation #{}: {reason}", msg.seq),
             })
@@ -165,9 +174,14 @@ impl Reader<'_> {
         })
     }
 
-    /// Action feedback, or why it is refused.
+    /// Action feedback, or why it is refused, read now.
     pub fn feedback(&self, msg: &ActionFeedback) -> Input {
-        let now_ns = crate::sim::now_ns();
+        self.feedback_at(msg, crate::sim::now_ns())
+    }
+
+    /// Action feedback, or why it is refused, read at `now_ns` (the planner's clock, ns since
+    /// the Unix epoch).
+    pub fn feedback_at(&self, msg: &ActionFeedback, now_ns: u64) -> Input {
         let go = || -> Result<Input, String> {
             msg.validate(self.fingerprint).map_err(|e| e.to_string())?;
             // Which planner's plan it is about is for the session to say: its own, or one of

@@ -2,13 +2,16 @@
 //! buffers lost is counted whatever the messages' faults, [`super::sequence`]), then the sample
 //! checked and converted ([`Reader`]), in the order taken.
 
+use std::sync::Arc;
 use std::time::Instant;
 
+use super::clock::Clock;
 use super::inputs::Reader;
 use super::sequence::{SeqTracker, Step};
 use super::session::Input;
 use super::stages::mono_ns;
 use crate::joined::Joined;
+use crate::record::{Received, Recorder, What};
 use crate::{ActionFeedback, GoalRequest, Inbox, IpcError, Observation, Topic};
 
 /// The planner's inputs: the three topics it subscribes to, and the joiners' event.
@@ -34,6 +37,57 @@ pub struct Which {
     pub feedback: bool,
 }
 
+/// One message as drained from an inbox (or read back from a recording).
+#[derive(Clone, Copy, Debug)]
+pub enum Sample<'m> {
+    /// An observation.
+    Observation(&'m Observation),
+    /// A goal request.
+    Goal(&'m GoalRequest),
+    /// Action feedback.
+    Feedback(&'m ActionFeedback),
+}
+
+impl Sample<'_> {
+    /// The topic it came on.
+    pub fn topic(&self) -> Topic {
+        match self {
+            Sample::Observation(_) => Topic::Observation,
+            Sample::Goal(_) => Topic::Goal,
+            Sample::Feedback(_) => Topic::Feedback,
+        }
+    }
+
+    /// Its publisher's sequence number.
+    pub fn seq(&self) -> u64 {
+        match self {
+            Sample::Observation(m) => m.seq,
+            Sample::Goal(m) => m.seq,
+            Sample::Feedback(m) => m.seq,
+        }
+    }
+
+    /// A copy, to record.
+    fn received(&self) -> Received {
+        match self {
+            Sample::Observation(m) => Received::Observation(Box::new(**m)),
+            Sample::Goal(m) => Received::Goal(Box::new(**m)),
+            Sample::Feedback(m) => Received::Feedback(**m),
+        }
+    }
+}
+
+/// When a drain happened.
+#[derive(Clone, Copy, Debug)]
+pub struct At {
+    /// On the monotonic clock.
+    pub now: Instant,
+    /// ns since the Unix epoch (what the messages' stamps are checked against).
+    pub wall_ns: u64,
+    /// [`mono_ns`], for the stages' figures.
+    pub mono_ns: u64,
+}
+
 /// Turns samples into [`Input`]s.
 pub struct Intake<'p> {
     reader: Reader<'p>,
@@ -41,17 +95,35 @@ pub struct Intake<'p> {
     /// Until the first drain of the observations after start (perception's history, maybe
     /// nothing): then [`Input::HistoryDone`] follows it.
     awaiting_history: bool,
+    clock: Arc<dyn Clock>,
+    recorder: Option<Recorder>,
 }
 
 impl<'p> Intake<'p> {
     /// Takes inputs for `reader`'s domain; `awaiting_history` when perception was running at
-    /// start.
+    /// start. The time comes from the system clock; nothing is recorded.
     pub fn new(reader: Reader<'p>, awaiting_history: bool) -> Intake<'p> {
         Intake {
             reader,
             seqs: SeqTracker::new(),
             awaiting_history,
+            clock: super::clock::system(),
+            recorder: None,
         }
+    }
+
+    /// The same, taking the time from `clock`.
+    #[must_use]
+    pub fn clocked(mut self, clock: Arc<dyn Clock>) -> Intake<'p> {
+        self.clock = clock;
+        self
+    }
+
+    /// The same, recording every sample it reads, with the verdict, to `recorder`.
+    #[must_use]
+    pub fn recording(mut self, recorder: Option<Recorder>) -> Intake<'p> {
+        self.recorder = recorder;
+        self
     }
 
     /// Which inboxes have samples waiting (a look at shared memory: no system call).
@@ -66,6 +138,68 @@ impl<'p> Intake<'p> {
         })
     }
 
+    /// Reads one sample of `publisher`, taken at `at`: its sequence number followed, then the
+    /// message checked and converted, appended to `batch` (and recorded, with the verdict).
+    pub fn read(&mut self, publisher: u128, sample: Sample<'_>, at: At, batch: &mut Vec<Input>) {
+        self.follow(sample.topic(), publisher, sample.seq(), batch);
+        let input = match sample {
+            Sample::Observation(m) => {
+                let mut input = self.reader.observation_at(m, at.now, at.wall_ns);
+                if let Input::Observation(s) = &mut input {
+                    s.trace.seq = s.seq;
+                    s.trace.received_ns = at.mono_ns;
+                    s.trace.validated_ns = mono_ns();
+                }
+                input
+            }
+            Sample::Goal(m) => self.reader.goal(m, at.now),
+            Sample::Feedback(m) => self.reader.feedback_at(m, at.wall_ns),
+        };
+        if let Some(r) = &self.recorder {
+            let refused = match &input {
+                Input::Rejected { reason } => Some(reason.clone()),
+                _ => None,
+            };
+            let message = sample.received();
+            r.record(
+                at.wall_ns,
+                What::Input {
+                    publisher,
+                    message,
+                    refused,
+                },
+            );
+        }
+        batch.push(input);
+    }
+
+    /// Takes a message on `topic` of `publisher`, numbered `seq`, as refused for `reason` (a
+    /// replay of a message refused then): its sequence number followed, the refusal appended.
+    pub fn refuse(
+        &mut self,
+        topic: Topic,
+        publisher: u128,
+        seq: u64,
+        reason: String,
+        batch: &mut Vec<Input>,
+    ) {
+        self.follow(topic, publisher, seq, batch);
+        batch.push(Input::Rejected { reason });
+    }
+
+    /// Follows a sequence number: what it shows of losses or order is appended to `batch`.
+    fn follow(&mut self, topic: Topic, publisher: u128, seq: u64, batch: &mut Vec<Input>) {
+        let step = self.seqs.step(topic, publisher, seq);
+        if !matches!(step, Step::First | Step::Next) {
+            batch.push(Input::Sequence {
+                topic,
+                publisher,
+                seq,
+                step,
+            });
+        }
+    }
+
     /// Appends to `batch` every sample waiting in the inboxes `which` names, as inputs.
     ///
     /// # Errors
@@ -76,50 +210,28 @@ impl<'p> Intake<'p> {
         which: Which,
         batch: &mut Vec<Input>,
     ) -> Result<(), IpcError> {
-        let now = Instant::now();
-        let now_ns = mono_ns();
-        let Intake {
-            reader,
-            seqs,
-            awaiting_history,
-        } = self;
-        let mut follow = |batch: &mut Vec<Input>, topic: Topic, publisher: u128, seq: u64| {
-            let step = seqs.step(topic, publisher, seq);
-            if !matches!(step, Step::First | Step::Next) {
-                batch.push(Input::Sequence {
-                    topic,
-                    publisher,
-                    seq,
-                    step,
-                });
-            }
+        let at = At {
+            now: self.clock.now(),
+            wall_ns: self.clock.wall_ns(),
+            mono_ns: mono_ns(),
         };
         if which.observations {
-            inboxes.observations.drain_from(|from, m| {
-                follow(batch, Topic::Observation, from, m.seq);
-                let mut input = reader.observation(m, now);
-                if let Input::Observation(s) = &mut input {
-                    s.trace.seq = s.seq;
-                    s.trace.received_ns = now_ns;
-                    s.trace.validated_ns = mono_ns();
-                }
-                batch.push(input);
-            })?;
-            if std::mem::take(awaiting_history) {
+            inboxes
+                .observations
+                .drain_from(|from, m| self.read(from, Sample::Observation(m), at, batch))?;
+            if std::mem::take(&mut self.awaiting_history) {
                 batch.push(Input::HistoryDone);
             }
         }
         if which.goals {
-            inboxes.goals.drain_from(|from, m| {
-                follow(batch, Topic::Goal, from, m.seq);
-                batch.push(reader.goal(m, now));
-            })?;
+            inboxes
+                .goals
+                .drain_from(|from, m| self.read(from, Sample::Goal(m), at, batch))?;
         }
         if which.feedback {
-            inboxes.feedback.drain_from(|from, m| {
-                follow(batch, Topic::Feedback, from, m.seq);
-                batch.push(reader.feedback(m));
-            })?;
+            inboxes
+                .feedback
+                .drain_from(|from, m| self.read(from, Sample::Feedback(m), at, batch))?;
         }
         Ok(())
     }

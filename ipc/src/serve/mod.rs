@@ -52,6 +52,12 @@ pub struct ServeConfig {
     /// rewritten after every change. `None`: no journal; a restarted planner starts from the
     /// problem file and what perception shows.
     pub state_dir: Option<std::path::PathBuf>,
+    /// Where to record the run (`--record`, [`crate::record`]); `None`: not recorded.
+    pub record: Option<crate::record::writer::RecordConfig>,
+    /// After each pass, how long the planning thread polls its inputs before it blocks
+    /// (`--spin-us`): an input that comes meanwhile costs no wake-up. Zero (the default):
+    /// nothing keeps an idle planner awake.
+    pub spin: Duration,
 }
 
 /// How long a starting planner waits for perception's history before its first plan, when the
@@ -70,17 +76,21 @@ impl ServeConfig {
             run_for: None,
             history_wait: DEFAULT_HISTORY_WAIT,
             state_dir: None,
+            record: None,
+            spin: Duration::ZERO,
         }
     }
 }
 
 /// What the process did, when it stops.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Debug, Default)]
 pub struct ServeSummary {
     /// Dead nodes cleaned at start.
     pub cleaned: usize,
     /// The session's counters at the end.
     pub counters: session::Counters,
+    /// What the recorder wrote, when the run was recorded.
+    pub recorded: Option<crate::record::writer::Written>,
 }
 
 /// Removes what dead processes left under this prefix; returns how many nodes were cleaned.
@@ -147,9 +157,29 @@ fn serve_locked(
         feedback: Inbox::<ActionFeedback>::open(&node, &config.robot)?,
         joined: Joined::open(&node, &config.robot)?,
     };
+    let plans = Outbox::open(&node, &config.robot)?;
+    let status = Outbox::open(&node, &config.robot)?;
+    // The recorder starts before anything is taken in, and after the last step that may fail
+    // before the planning thread runs: its file is finished once that thread has dropped its
+    // end (SIGTERM included).
+    let (recorder, writing) = match &config.record {
+        Some(rc) => {
+            let header = crate::record::writer::Header {
+                robot: config.robot.clone(),
+                fingerprint: fp,
+                incarnation,
+                session: config.session.clone(),
+            };
+            let program = std::sync::Arc::new(program.clone());
+            let (recorder, writing) = crate::record::writer::start(rc.clone(), header, program)?;
+            (Some(recorder), Some(writing))
+        }
+        None => (None, None),
+    };
     let ports = planning::Ports {
-        plans: Outbox::open(&node, &config.robot)?,
-        status: Outbox::open(&node, &config.robot)?,
+        plans,
+        status,
+        recorder,
     };
     // Perception running already: its last observations (the topic's history) come as soon as
     // it hears that we joined; the first plan waits for them, so that a restarted planner
@@ -168,6 +198,15 @@ fn serve_locked(
         &inboxes,
         &ports,
         journal.as_mut().map(|(s, j)| (s, j.take())),
-    )?;
-    Ok(ServeSummary { cleaned, counters })
+    );
+    drop(ports);
+    let recorded = match writing {
+        Some(w) => Some(w.finish()?),
+        None => None,
+    };
+    Ok(ServeSummary {
+        cleaned,
+        counters: counters?,
+        recorded,
+    })
 }

@@ -32,6 +32,7 @@ use super::journal::{Journal, Store};
 use super::session::{Counters, Input, Output, Run, Session, Ticket};
 use super::stages::mono_ns;
 use super::ServeConfig;
+use crate::record::{Recorder, What};
 use crate::services::Transport;
 use crate::{IpcError, Outbox, PlanMessage, PlannerStatus};
 
@@ -88,6 +89,8 @@ pub(super) struct Ports {
     pub plans: Outbox<PlanMessage>,
     /// The status.
     pub status: Outbox<PlannerStatus>,
+    /// Where what is published is recorded, if it is.
+    pub recorder: Option<Recorder>,
 }
 
 impl Ports {
@@ -107,9 +110,15 @@ impl Ports {
                     self.plans.publish(&p)?;
                     published = Some(mono_ns());
                     self.plans.notify()?;
+                    if let Some(r) = &self.recorder {
+                        r.record(crate::sim::now_ns(), What::Plan(p));
+                    }
                 }
                 Output::Status(s) => {
                     self.status.send(&s)?;
+                    if let Some(r) = &self.recorder {
+                        r.record(crate::sim::now_ns(), What::Status(s));
+                    }
                 }
             }
         }
@@ -300,6 +309,7 @@ pub(super) fn run(
     ports: &Ports,
     journal: Option<(&mut Store, Option<Journal>)>,
 ) -> Result<Counters, IpcError> {
+    let recorder = ports.recorder.clone();
     let mut peers = Peers {
         config: iox,
         robot: &config.robot,
@@ -311,7 +321,7 @@ pub(super) fn run(
         units_per_metre: config.session.units_per_metre,
         tolerance: config.session.tolerance,
     };
-    let mut intake = Intake::new(reader, start.resume.is_some());
+    let mut intake = Intake::new(reader, start.resume.is_some()).recording(recorder.clone());
     let waitset = WaitSetBuilder::new()
         .create::<Transport>()
         .map_err(IpcError::waitset)?;
@@ -329,7 +339,8 @@ pub(super) fn run(
         start.fingerprint,
         config.session.clone(),
         start.incarnation,
-    );
+    )
+    .recording(recorder);
     let (mut journal, held) = match journal {
         Some((store, held)) => (Some(store), held),
         None => (None, None),
@@ -372,7 +383,9 @@ pub(super) fn run(
         }
         // Idle: wait for inputs, for a subscriber that joined, for the running action's
         // watchdog, for a look at control's node while it executes, or for the end; nothing
-        // else wakes the thread.
+        // else wakes the thread. Once after each pass (`--spin-us`), the inputs are polled a
+        // while first: one that comes meanwhile costs no wake-up.
+        let mut spin = config.spin;
         loop {
             let now = Instant::now();
             if deadline.is_some_and(|d| now >= d) {
@@ -392,7 +405,14 @@ pub(super) fn run(
             .flatten()
             .min();
             let timeout = until.map_or(Duration::MAX, |t| t.saturating_duration_since(now));
-            let mut woken = waiting.wait(inboxes, &mut intake, timeout)?;
+            let spun = match std::mem::take(&mut spin).min(timeout) {
+                d if d.is_zero() => None,
+                d => spin_for(inboxes, &mut intake, d)?,
+            };
+            let mut woken = match spun {
+                Some(w) => w,
+                None => waiting.wait(inboxes, &mut intake, timeout)?,
+            };
             if woken.joined {
                 ports.hand_history()?;
                 // Maybe control (re)joined: look at once.
@@ -417,6 +437,27 @@ pub(super) fn run(
     }
     session.flush_log();
     Ok(session.counters.clone())
+}
+
+/// Polls the inboxes (a look at shared memory: no system call) for up to `spin`; what comes
+/// meanwhile is taken at once, without the wake-up of a blocked thread. `None` when nothing
+/// came (or SIGINT/SIGTERM did: the wait that follows sees it).
+fn spin_for(
+    inboxes: &Inboxes,
+    intake: &mut Intake<'_>,
+    spin: Duration,
+) -> Result<Option<Woken>, IpcError> {
+    let until = Instant::now() + spin;
+    while Instant::now() < until && !SignalHandler::termination_requested() {
+        let which = Intake::waiting(inboxes)?;
+        if which != Which::default() {
+            let mut woken = Woken::default();
+            intake.take(inboxes, which, &mut woken.batch)?;
+            return Ok(Some(woken));
+        }
+        std::hint::spin_loop();
+    }
+    Ok(None)
 }
 
 /// Where a planning run takes inputs from meanwhile.

@@ -283,6 +283,10 @@ pub struct Session {
     done_steps: Vec<super::journal::Step>,
     /// Something the journal holds changed since it was last written.
     journal_due: bool,
+    /// Where the time comes from ([`Session::clocked`]).
+    clock: std::sync::Arc<dyn super::clock::Clock>,
+    /// Where its steps are recorded, if they are ([`Session::recording`]).
+    recorder: Option<crate::record::Recorder>,
     /// Counters and figures.
     pub counters: Counters,
 }
@@ -340,6 +344,32 @@ impl Session {
             journal_due: true,
             counters: Counters::default(),
             spare_problem: None,
+            clock: super::clock::system(),
+            recorder: None,
+        }
+    }
+
+    /// The same session, taking the time from `clock` (a replay's recorded moments).
+    #[must_use]
+    pub fn clocked(mut self, clock: std::sync::Arc<dyn super::clock::Clock>) -> Session {
+        if self.dirty.is_some() {
+            self.dirty = Some(clock.now());
+        }
+        self.clock = clock;
+        self
+    }
+
+    /// The same session, recording each of its steps ([`crate::record::Event`]) to `recorder`.
+    #[must_use]
+    pub fn recording(mut self, recorder: Option<crate::record::Recorder>) -> Session {
+        self.recorder = recorder;
+        self
+    }
+
+    /// Records a step, if the session is recorded.
+    fn note(&self, event: crate::record::Event) {
+        if let Some(r) = &self.recorder {
+            r.record(self.clock.wall_ns(), crate::record::What::Event(event));
         }
     }
 
@@ -395,7 +425,13 @@ impl Session {
     /// Takes a batch of inputs in, all of them, without planning: a burst is applied whole
     /// before the next planning run.
     pub fn apply(&mut self, inputs: Vec<Input>) {
-        let now = Instant::now();
+        self.note(crate::record::Event::Apply);
+        self.apply_inputs(inputs);
+    }
+
+    /// [`apply`](Self::apply), not recorded (the caller records the step).
+    fn apply_inputs(&mut self, inputs: Vec<Input>) {
+        let now = self.clock.now();
         self.reject_log.flush(now);
         self.loss_log.flush(now);
         self.stale_log.flush(now);
@@ -480,8 +516,9 @@ impl Session {
     /// is out yet to be kept from a glitch, and these are the latest world there is: a restarted
     /// planner resumes from it.
     pub fn resume(&mut self, inputs: Vec<Input>) {
+        self.note(crate::record::Event::Resume);
         self.resuming = true;
-        self.apply(inputs);
+        self.apply_inputs(inputs);
         self.resuming = false;
     }
 
@@ -499,7 +536,7 @@ impl Session {
     /// Counts a refused message and reports it.
     fn reject(&mut self, reason: String) {
         self.counters.rejected += 1;
-        self.reject_log.reject(&reason, Instant::now());
+        self.reject_log.reject(&reason, self.clock.now());
         self.reason = reason;
     }
 
@@ -539,7 +576,7 @@ impl Session {
             Step::First | Step::Next => return,
         };
         let reason = format!("{}: {what}", topic.suffix());
-        self.loss_log.reject(&reason, Instant::now());
+        self.loss_log.reject(&reason, self.clock.now());
     }
 
     /// Adds (`Some`) or withdraws (`None`) goal `id`; true if the goals changed. Re-adding a
@@ -567,17 +604,14 @@ impl Session {
     /// The planning run due now, if one is: the plan is unfit and no action runs (a new plan
     /// always starts from a settled world). The state is `Planning` until [`finish`](Self::finish).
     pub fn take_run(&mut self) -> Option<Run> {
-        let running = self
-            .current
-            .iter()
-            .chain(&self.earlier)
-            .any(|c| c.running.is_some());
-        if self.awaiting_control.is_some_and(|t| Instant::now() < t) {
+        if self.awaiting_control.is_some_and(|t| self.clock.now() < t) {
             return None;
         }
         self.awaiting_control = None;
+        let running = self.action_running();
         let since = self.dirty.filter(|_| !running)?;
         self.dirty = None;
+        self.note(crate::record::Event::Run);
         self.state = PlannerState::Planning;
         let problem = match self.spare_problem.take() {
             Some(mut p) => {
@@ -592,10 +626,24 @@ impl Session {
             ticket: Ticket {
                 since,
                 generation: self.generation,
-                started: Instant::now(),
+                started: self.clock.now(),
                 trace: self.trace.take(),
             },
         })
+    }
+
+    /// Whether [`take_run`](Self::take_run) would hand out a run now (it changes nothing).
+    pub fn run_due(&self) -> bool {
+        let waiting = self.awaiting_control.is_some_and(|t| self.clock.now() < t);
+        !waiting && self.dirty.is_some() && !self.action_running()
+    }
+
+    /// Whether an action of a plan (this one or one replaced) is running.
+    fn action_running(&self) -> bool {
+        self.current
+            .iter()
+            .chain(&self.earlier)
+            .any(|c| c.running.is_some())
     }
 
     /// Takes back the problem of a run that is over, to be written over for the next
@@ -608,7 +656,11 @@ impl Session {
     /// taken so far as the planning time.
     pub fn planning_status(&mut self, ticket: &Ticket, out: &mut Vec<Output>) {
         self.state = PlannerState::Planning;
-        self.counters.last_planning_us = ticket.started.elapsed().as_micros() as u64;
+        self.counters.last_planning_us = self
+            .clock
+            .now()
+            .saturating_duration_since(ticket.started)
+            .as_micros() as u64;
         self.status(out);
     }
 
@@ -619,7 +671,7 @@ impl Session {
             self.counters.stale += 1;
             let name = &self.world.program().objects[s.support.ix()].name;
             let reason = format!("observation #{} of {name}: {why}", s.seq);
-            self.stale_log.reject(&reason, Instant::now());
+            self.stale_log.reject(&reason, self.clock.now());
             return false;
         }
         let here = self.captured_here(&s);
@@ -754,7 +806,8 @@ impl Session {
         cancelled: bool,
         out: &mut Vec<Output>,
     ) {
-        let took = ticket.started.elapsed();
+        self.note(crate::record::Event::Finish { cancelled });
+        let took = self.clock.now().saturating_duration_since(ticket.started);
         self.counters.last_planning_us = took.as_micros() as u64;
         if cancelled || self.moot(&ticket) {
             self.counters.cancelled += 1;
@@ -773,7 +826,11 @@ impl Session {
             return;
         }
         let since = ticket.since;
-        self.counters.last_latency_us = since.elapsed().as_micros() as u64;
+        self.counters.last_latency_us = self
+            .clock
+            .now()
+            .saturating_duration_since(since)
+            .as_micros() as u64;
         match report.outcome {
             Outcome::Plan(p) => {
                 let id = self.next_plan_id;

@@ -57,7 +57,7 @@ impl Session {
     /// Takes an action that ran past its watchdog as failed; true if one did (a plan is due
     /// then).
     pub fn expire(&mut self) -> bool {
-        let now = Instant::now();
+        let now = self.clock.now();
         let mut expired = None;
         let bounds: Vec<Option<Duration>> = self
             .current
@@ -83,6 +83,7 @@ impl Session {
         let Some((a, limit)) = expired else {
             return false;
         };
+        self.note(crate::record::Event::Expire);
         self.reason = format!(
             "action {a} started {:.1} s ago and never ended: taken as failed",
             limit.as_secs_f64()
@@ -122,6 +123,7 @@ impl Session {
     /// meanwhile wait, latched, for the next control, which resumes the plan.
     pub fn control_seen(&mut self, alive: bool) -> bool {
         use crate::PeerState;
+        self.note(crate::record::Event::Control { alive });
         // No control: nobody to wait for.
         let waited = !alive && self.awaiting_control.take().is_some();
         let now = if alive {
@@ -165,7 +167,7 @@ impl Session {
             };
             tracing::warn!("{}", self.reason);
             if running.is_some() {
-                self.unfit(Instant::now());
+                self.unfit(self.clock.now());
             }
             if self.state == PlannerState::Executing {
                 self.state = PlannerState::Idle;
@@ -251,7 +253,7 @@ impl Session {
             // without it, and control waits for the next one. What changed, perception will
             // tell. (A failed action is taken as not done: nothing to redo.)
             if unplaced {
-                self.unfit(Instant::now());
+                self.unfit(self.clock.now());
             }
             return;
         }
@@ -262,7 +264,7 @@ impl Session {
             // An action of a replaced plan, started just before its replacement came out: its
             // effects count, and the plan made without them is redone once it ends.
             if kind != FeedbackKind::Started {
-                self.unfit(Instant::now());
+                self.unfit(self.clock.now());
             }
             self.earlier
                 .iter_mut()
@@ -276,7 +278,7 @@ impl Session {
         match kind {
             FeedbackKind::Started => {
                 cur.running = Some(i);
-                cur.running_since = Some(Instant::now());
+                cur.running_since = Some(self.clock.now());
             }
             FeedbackKind::Succeeded => {
                 cur.running = None;
@@ -293,14 +295,14 @@ impl Session {
                 self.world.action_succeeded(op, &objects, &placed);
                 self.generation += 1;
                 if is_current && all_done && !self.world.goals_hold() {
-                    self.unfit(Instant::now());
+                    self.unfit(self.clock.now());
                 }
             }
             FeedbackKind::Failed => {
                 cur.running = None;
                 self.reason = format!("action {} failed", action_text(a));
                 tracing::warn!("{}: replanning", self.reason);
-                self.unfit(Instant::now());
+                self.unfit(self.clock.now());
             }
         }
     }

@@ -1,8 +1,6 @@
 //! The session and its journal ([`crate::serve::journal`]): what it writes, and how a session
 //! takes over the journal of the planner before it.
 
-use std::time::Instant;
-
 use spatula_core::model::{ObjectId, OperatorId, Program};
 use spatula_core::plan::output::extract::PlanAction;
 use spatula_core::plan::Plan;
@@ -143,6 +141,7 @@ impl Session {
     /// The journal is of another domain, or names what the domain has not; nothing is
     /// taken over then.
     pub fn restore(&mut self, j: &Journal) -> Result<String, String> {
+        self.note(crate::record::Event::Restore);
         if j.fingerprint != self.fingerprint {
             return Err(format!(
                 "written for another domain (fingerprint {:#x}; this one is {:#x})",
@@ -165,7 +164,7 @@ impl Session {
                 .map_err(|e| e.to_string())?;
             world.add_goal(g.id, atom);
         }
-        let now = Instant::now();
+        let now = self.clock.now();
         let mut plans = Vec::new();
         for p in &j.plans {
             let actions = p

@@ -73,6 +73,10 @@ impl Session {
         s.stale = self.counters.stale;
         s.clock_skew_us = self.clock_skew_us();
         s.control = self.control as u32;
+        s.recorder_dropped = self
+            .recorder
+            .as_ref()
+            .map_or(0, |r| u32::try_from(r.dropped()).unwrap_or(u32::MAX));
         s.set_reason(&self.reason);
         out.push(Output::Status(Box::new(s)));
     }
