@@ -20,7 +20,7 @@ use crate::plan::search::conflict::Resolver;
 use crate::spatial::apart::{each_apart, keep_apart, Apart};
 use crate::spatial::assign::each_keep;
 use crate::spatial::layout::{Layout, RectVars, Side};
-use crate::spatial::repair::repairs_of_size;
+use crate::spatial::repair::{repairs_of_size, Repair};
 use crate::temporal::allen::Range;
 use crate::temporal::stn::Inconsistent;
 
@@ -33,46 +33,57 @@ pub fn undecided(p: &Planner) -> Option<SupportId> {
 /// those whose final layout cannot keep everything apart are left out (no plan could follow
 /// them: everything on the support at the end is there at once).
 pub fn resolvers(p: &mut Planner, k: SupportId, size: usize, out: &mut Vec<Resolver>) {
+    for r in repairs(p, k, size) {
+        resolvers_of(p, k, &r, out);
+    }
+}
+
+/// The repairs of support `k` that re-place exactly `size` objects, in heuristic order
+/// (fewest objects, then most flexible first): each gives the resolvers [`resolvers_of`] lists.
+pub fn repairs(p: &mut Planner, k: SupportId, size: usize) -> Vec<Repair> {
+    let info = &p.supports[k];
+    let layout = &mut p.net.supports[k].layout;
+    repairs_of_size(layout, &info.sightings, &info.forced, size, &p.budget)
+}
+
+/// The resolvers of repair `r` of support `k`, in the order [`resolvers`] lists them (none
+/// when its final layout cannot keep everything apart), into `out`.
+pub fn resolvers_of(p: &mut Planner, k: SupportId, r: &Repair, out: &mut Vec<Resolver>) {
     let (program, budget) = (p.program, &p.budget);
     let info = &p.supports[k];
     let layout = &mut p.net.supports[k].layout;
-    let repairs = repairs_of_size(layout, &info.sightings, &info.forced, size, budget);
     let n = info.sightings.len();
-    for r in repairs {
-        let kept: Vec<usize> = (0..n).filter(|i| !r.moved.contains(i)).collect();
-        // Each assignment that keeps the kept objects, the instances of each group apart, then
-        // each way to give the others free places: a resolver each.
-        each_keep(
-            layout,
-            &info.sightings,
-            &kept,
-            budget,
-            &mut |layout, assigned| {
-                let groups = layout.groups().to_vec();
-                let mut push = |layout: &mut Layout, apart: &[(RectVars, Side, RectVars)]| {
-                    for places in final_places(program, info, layout, &r.moved, assigned) {
-                        if let Some(sides) =
-                            packed(program, budget, info, layout, &r.moved, &places)
-                        {
-                            out.push(Resolver::Repair {
-                                support: k,
-                                moved: r.moved.clone(),
-                                sides,
-                                places,
-                                apart: apart.to_vec(),
-                            });
-                        }
+    let kept: Vec<usize> = (0..n).filter(|i| !r.moved.contains(i)).collect();
+    // Each assignment that keeps the kept objects, the instances of each group apart, then
+    // each way to give the others free places: a resolver each.
+    each_keep(
+        layout,
+        &info.sightings,
+        &kept,
+        budget,
+        &mut |layout, assigned| {
+            let groups = layout.groups().to_vec();
+            let mut push = |layout: &mut Layout, apart: &[(RectVars, Side, RectVars)]| {
+                for places in final_places(program, info, layout, &r.moved, assigned) {
+                    if let Some(sides) = packed(program, budget, info, layout, &r.moved, &places) {
+                        out.push(Resolver::Repair {
+                            support: k,
+                            moved: r.moved.clone(),
+                            sides,
+                            places,
+                            apart: apart.to_vec(),
+                        });
                     }
-                    budget.out_of_time().is_some()
-                };
-                let mut sides = Vec::new();
-                each_arrangement(
-                    layout, info, assigned, &groups, budget, &mut sides, &mut push,
-                );
+                }
                 budget.out_of_time().is_some()
-            },
-        );
-    }
+            };
+            let mut sides = Vec::new();
+            each_arrangement(
+                layout, info, assigned, &groups, budget, &mut sides, &mut push,
+            );
+            budget.out_of_time().is_some()
+        },
+    );
 }
 
 /// The sides that keep the final `places` apart, as the fluents that hold them (`None`: no

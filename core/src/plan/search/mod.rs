@@ -49,15 +49,28 @@ struct Scratch {
     grounding: causal::Grounding,
 }
 
+/// The repairs an adherence decision has not offered yet: those of the size at hand, in order,
+/// then each larger size. Each repair's resolvers are listed only when the search reaches
+/// it, from the state the decision was made in: the same resolvers, in the same order, as a
+/// list made at once.
+struct Repairs {
+    /// The next size to list.
+    size: usize,
+    /// The largest size.
+    max: usize,
+    /// The repairs of the size before `size` not yet offered.
+    pending: std::vec::IntoIter<crate::spatial::repair::Repair>,
+}
+
 struct Choice {
     /// The network's state when the choice was made, for each resolver to start from.
     level: Level,
     conflict: Conflict,
     resolvers: Vec<Resolver>,
     next: usize,
-    /// For an adherence decision: the repair size to offer once these run out.
-    next_size: Option<usize>,
-    /// For an adherence decision: whether the repairs of its first size ran out.
+    /// For an adherence decision: the repairs to offer once these resolvers run out.
+    more: Option<Repairs>,
+    /// For an adherence decision: whether its first repair's resolvers ran out.
     grown: bool,
     /// The levels the failures of its branches so far rest on, its own left out.
     failed: Levels,
@@ -135,9 +148,9 @@ pub fn run(p: &mut Planner) -> Report {
         match settle(p, &mut buf, &stack) {
             Next::Done => {
                 stats.settled = settled(p, &stack);
-                p.later_repair = stack.iter().any(|c| {
-                    matches!(c.conflict, Conflict::Adherence { .. }) && (c.grown || c.next > 1)
-                });
+                p.later_repair = stack
+                    .iter()
+                    .any(|c| matches!(c.conflict, Conflict::Adherence { .. }) && c.grown);
                 return finish(Outcome::Plan(extract::extract(p)), stats, &nogoods);
             }
             Next::DeadEnd(c) if stack.is_empty() => {
@@ -160,8 +173,7 @@ pub fn run(p: &mut Planner) -> Report {
                 let mut parts = spare.pop().unwrap_or_default();
                 parts.resolvers.clear();
                 parts.failed.clear();
-                let next_size =
-                    generate(p, &conflict, &mut parts.resolvers, None, &mut buf.resource);
+                let more = generate(p, &conflict, &mut parts.resolvers, None, &mut buf.resource);
                 if parts.resolvers.is_empty() {
                     note(p, &conflict);
                 }
@@ -170,7 +182,7 @@ pub fn run(p: &mut Planner) -> Report {
                     conflict,
                     resolvers: parts.resolvers,
                     next: 0,
-                    next_size,
+                    more,
                     grown: false,
                     failed: parts.failed,
                     nodes,
@@ -225,16 +237,17 @@ pub fn run(p: &mut Planner) -> Report {
                 );
             };
             p.net.rewind(top.level);
-            if let (true, Some(size)) = (top.next == top.resolvers.len(), top.next_size) {
-                // An adherence decision offers its larger repairs only now.
+            if top.next == top.resolvers.len() && top.more.is_some() {
+                // An adherence decision offers its next repair only now.
                 let conflict = top.conflict.clone();
+                let more = top.more.take();
                 let mut fresh = std::mem::take(&mut top.resolvers);
                 fresh.clear();
-                let next_size = generate(p, &conflict, &mut fresh, Some(size), &mut buf.resource);
+                let more = generate(p, &conflict, &mut fresh, more, &mut buf.resource);
                 if let Some(t) = stack.last_mut() {
                     t.resolvers = fresh;
                     t.next = 0;
-                    t.next_size = next_size;
+                    t.more = more;
                     t.grown = true;
                 }
                 continue;
@@ -484,28 +497,38 @@ fn settle(p: &mut Planner, buf: &mut Scratch, stack: &[Choice]) -> Next {
     }
 }
 
-/// Fills `out` with the conflict's resolvers; for adherence, those of repair size `size`
-/// (default: the smallest possible). Returns the next repair size to offer, if any.
+/// Fills `out` with the conflict's resolvers; for adherence, those of the next repair of
+/// `more` (default: from the smallest size possible) that has any. Returns the repairs left
+/// to offer, if any.
 fn generate(
     p: &mut Planner,
     c: &Conflict,
     out: &mut Vec<Resolver>,
-    size: Option<usize>,
+    more: Option<Repairs>,
     scratch: &mut resource::Scratch,
-) -> Option<usize> {
+) -> Option<Repairs> {
     match c {
         Conflict::Adherence { support } => {
-            let max = adherence::max_size(p, *support);
-            let mut size = size.unwrap_or_else(|| adherence::min_size(p, *support));
-            // Skip sizes with no repair at all.
-            while size <= max {
-                adherence::resolvers(p, *support, size, out);
-                size += 1;
-                if !out.is_empty() {
-                    break;
+            let k = *support;
+            let mut left = more.unwrap_or_else(|| Repairs {
+                size: adherence::min_size(p, k),
+                max: adherence::max_size(p, k),
+                pending: Vec::new().into_iter(),
+            });
+            // Skip repairs with no resolver, and sizes with no repair at all.
+            loop {
+                if let Some(r) = left.pending.next() {
+                    adherence::resolvers_of(p, k, &r, out);
+                    if !out.is_empty() {
+                        return Some(left);
+                    }
+                } else if left.size <= left.max && p.budget.out_of_time().is_none() {
+                    left.pending = adherence::repairs(p, k, left.size).into_iter();
+                    left.size += 1;
+                } else {
+                    return None;
                 }
             }
-            (size <= max).then_some(size)
         }
         Conflict::Spatial { support, a, b } => {
             feasibility::resolvers(&p.net, *support, *a, *b, out);
