@@ -14,6 +14,7 @@ pub mod clock;
 pub mod inputs;
 pub mod intake;
 pub mod journal;
+pub mod latency_window;
 pub mod lock;
 pub mod log_limit;
 pub mod planning;
