@@ -31,6 +31,12 @@ fn ipc_stream_agreeing_observations_keep_the_plan_and_a_confirmed_move_replans()
         peer.seen.summary()
     );
     assert!(status.last_planning_us > 0, "{}", peer.seen.summary());
+    // One plan: the window's percentiles are its latency.
+    assert_eq!(status.latency_plans, 1, "{}", peer.seen.summary());
+    assert_eq!(
+        (status.latency_p50_us, status.latency_p99_us),
+        (status.last_latency_us, status.last_latency_us)
+    );
 
     // Observations that agree with the world: counted, the plan kept, no new plan.
     let stream = |p: &mut Peer| {
@@ -102,6 +108,24 @@ fn ipc_stream_agreeing_observations_keep_the_plan_and_a_confirmed_move_replans()
         "the new plan should account for the confirming observation"
     );
     assert!(s.last_planning_us > 0, "{}", peer.seen.summary());
+    // Two plans made (the kept ones do not count): the latency over the window.
+    assert_eq!(s.latency_plans, 2, "{}", peer.seen.summary());
+    assert!(
+        0 < s.latency_p50_us && s.latency_p50_us <= s.latency_p99_us,
+        "p50 {} p99 {}",
+        s.latency_p50_us,
+        s.latency_p99_us
+    );
+    assert!(
+        (1..=1000).contains(&s.search_permille),
+        "search {}‰",
+        s.search_permille
+    );
+    assert!(
+        s.latency_p99_us >= s.last_latency_us,
+        "{}",
+        peer.seen.summary()
+    );
     assert!(
         second.n_actions > 0,
         "the cup is still held: {:?}",

@@ -115,6 +115,10 @@ fn check_status_shape(status: &Value) {
         "rejected",
         "last_latency_us",
         "last_planning_us",
+        "latency_p50_us",
+        "latency_p99_us",
+        "latency_plans",
+        "search_permille",
     ] {
         assert!(status[k].is_u64(), "{k} in {status}");
     }

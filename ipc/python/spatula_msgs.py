@@ -277,12 +277,16 @@ class PlannerStatus(ctypes.Structure):
         ("clock_skew_us", ctypes.c_int64),  # planner's clock ahead of perception's
         ("control", ctypes.c_uint32),  # 0 never seen, 1 alive, 2 gone
         ("recorder_dropped", ctypes.c_uint32),
+        ("latency_p50_us", ctypes.c_uint64),  # observation -> plan, last latency_plans plans
+        ("latency_p99_us", ctypes.c_uint64),  # nearest-rank percentiles
+        ("latency_plans", ctypes.c_uint32),  # the last 100 plans, or all if fewer
+        ("search_permille", ctypes.c_uint32),  # sum of search / sum of latency, per mille
         ("last_reason", ctypes.c_uint8 * REASON_LEN),
     ]
 
     @staticmethod
     def type_name() -> str:
-        return "spatula_PlannerStatus_v4"
+        return "spatula_PlannerStatus_v5"
 
 
 MESSAGES = (Observation, GoalRequest, PlanMessage, ActionFeedback, PlannerStatus)

@@ -103,6 +103,10 @@ def filled_status():
         stale=5,
         clock_skew_us=-1234,
         control=1,
+        latency_p50_us=1400,
+        latency_p99_us=2600,
+        latency_plans=100,
+        search_permille=800,
     )
     s.last_reason = m.make_text("kept plan 3")
     return s

@@ -118,7 +118,9 @@ pub fn state_name(s: PlannerState) -> &'static str {
 
 /// A status: `seq`, `state` (by name), `plan_id`, the counters (`observations`, `replans`,
 /// `plans_kept`, `rejected`, `dropped`, `out_of_order`, `recorder_dropped`),
-/// `last_latency_us`, `last_planning_us`, `last_reason`.
+/// `last_latency_us`, `last_planning_us`, the latency over the last plans (`latency_p50_us`,
+/// `latency_p99_us`, `latency_plans`, `search_permille`; see [`PlannerStatus`]),
+/// `last_reason`.
 pub fn status_json(s: &PlannerStatus) -> Value {
     let state = s.state().map_or("unknown", state_name);
     let reason = match s.last_reason.as_str() {
@@ -140,6 +142,10 @@ pub fn status_json(s: &PlannerStatus) -> Value {
         "recorder_dropped": s.recorder_dropped,
         "last_latency_us": s.last_latency_us,
         "last_planning_us": s.last_planning_us,
+        "latency_p50_us": s.latency_p50_us,
+        "latency_p99_us": s.latency_p99_us,
+        "latency_plans": s.latency_plans,
+        "search_permille": s.search_permille,
         "last_reason": reason,
     })
 }
@@ -445,13 +451,19 @@ mod tests {
         s.out_of_order = 2;
         s.last_latency_us = 1500;
         s.last_planning_us = 1200;
+        s.latency_p50_us = 1400;
+        s.latency_p99_us = 2600;
+        s.latency_plans = 100;
+        s.search_permille = 800;
         s.set_reason("kept plan 3");
         assert_eq!(
             status_json(&s),
             json!({"seq": 9, "state": "executing", "plan_id": 3, "observations": 100,
                    "replans": 4, "plans_kept": 96, "rejected": 1, "dropped": 70,
                    "out_of_order": 2, "recorder_dropped": 0, "last_latency_us": 1500,
-                   "last_planning_us": 1200, "last_reason": "kept plan 3"})
+                   "last_planning_us": 1200, "latency_p50_us": 1400, "latency_p99_us": 2600,
+                   "latency_plans": 100, "search_permille": 800,
+                   "last_reason": "kept plan 3"})
         );
         for (st, n) in [
             (PlannerState::Idle, "idle"),

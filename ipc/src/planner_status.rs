@@ -8,6 +8,7 @@ use crate::error::MessageError;
 use crate::limits::REASON_LEN;
 use crate::name::Text;
 use crate::perception_to_planner::check_fingerprint;
+use crate::serve::latency_window::LatencySummary;
 
 /// The planner's state.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -49,7 +50,7 @@ impl PlannerState {
 /// The planner's status and counters.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, ZeroCopySend, bytemuck::Pod, bytemuck::Zeroable)]
-#[type_name("spatula_PlannerStatus_v4")]
+#[type_name("spatula_PlannerStatus_v5")]
 pub struct PlannerStatus {
     /// Domain fingerprint ([`crate::fingerprint::fingerprint`]).
     pub fingerprint: u64,
@@ -100,11 +101,23 @@ pub struct PlannerStatus {
     /// behind, saturating at `u32::MAX`; 0 when the run is not recorded. (Was `reserved`,
     /// always 0, in earlier `_v4` planners: an old planner reads as one that dropped none.)
     pub recorder_dropped: u32,
+    /// Observation-to-plan latency (as `last_latency_us`), nearest-rank median over the last
+    /// `latency_plans` plans, microseconds (0 before any plan). (New in `_v5`, as the three
+    /// after it; see [`LatencyWindow`](crate::serve::latency_window::LatencyWindow).)
+    pub latency_p50_us: u64,
+    /// The same latency's nearest-rank 99th percentile over those plans, microseconds (with
+    /// fewer than 100 plans, the largest).
+    pub latency_p99_us: u64,
+    /// How many plans the latency figures are over: the last 100, or all so far if fewer.
+    pub latency_plans: u32,
+    /// The search's share of those plans' latency: their planning times (`last_planning_us`)
+    /// summed over their latencies summed, per mille (0..=1000).
+    pub search_permille: u32,
     /// Why the last plan failed or was replaced (free text, may be empty).
     pub last_reason: Text<REASON_LEN>,
 }
 
-const _: () = assert!(core::mem::size_of::<PlannerStatus>() == 288);
+const _: () = assert!(core::mem::size_of::<PlannerStatus>() == 312);
 const _: () = assert!(core::mem::align_of::<PlannerStatus>() == 8);
 
 /// What the planner knows of a peer process (the status' `control`).
@@ -127,6 +140,25 @@ impl PlannerStatus {
             2 => PeerState::Gone,
             _ => PeerState::Unseen,
         }
+    }
+
+    /// The latency figures (`latency_p50_us`, `latency_p99_us`, `latency_plans`,
+    /// `search_permille`) together.
+    pub fn latency(&self) -> LatencySummary {
+        LatencySummary {
+            plans: self.latency_plans,
+            p50_us: self.latency_p50_us,
+            p99_us: self.latency_p99_us,
+            search_permille: self.search_permille,
+        }
+    }
+
+    /// Sets the latency figures from `latency`.
+    pub fn set_latency(&mut self, latency: LatencySummary) {
+        self.latency_plans = latency.plans;
+        self.latency_p50_us = latency.p50_us;
+        self.latency_p99_us = latency.p99_us;
+        self.search_permille = latency.search_permille;
     }
 
     /// A status in `state` with all counters zero.

@@ -206,7 +206,7 @@ fn action_feedback_layout() {
 fn planner_status_layout() {
     assert_eq!(
         (size_of::<PlannerStatus>(), align_of::<PlannerStatus>()),
-        (288, 8)
+        (312, 8)
     );
     golden!(PlannerStatus, filled_status(), {
         fingerprint: h("efcdab8967452301"),
@@ -227,6 +227,10 @@ fn planner_status_layout() {
         clock_skew_us: h("2efbffffffffffff"),
         control: h("01000000"),
         recorder_dropped: h("00000000"),
+        latency_p50_us: h("7805000000000000"),
+        latency_p99_us: h("280a000000000000"),
+        latency_plans: h("64000000"),
+        search_permille: h("20030000"),
         last_reason: h(concat!(
             "6b65707420706c616e2033000000000000000000000000000000000000000000",
             "0000000000000000000000000000000000000000000000000000000000000000",
@@ -273,7 +277,7 @@ fn type_names() {
     );
     assert_eq!(
         <PlannerStatus as Message>::type_name(),
-        "spatula_PlannerStatus_v4"
+        "spatula_PlannerStatus_v5"
     );
 }
 
@@ -391,6 +395,10 @@ fn write_layout_json() {
                 clock_skew_us,
                 control,
                 recorder_dropped,
+                latency_p50_us,
+                latency_p99_us,
+                latency_plans,
+                search_permille,
                 last_reason
             ]
         ),

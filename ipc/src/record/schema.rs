@@ -268,6 +268,10 @@ fn status() -> Value {
         "recorder_dropped",
         "last_latency_us",
         "last_planning_us",
+        "latency_p50_us",
+        "latency_p99_us",
+        "latency_plans",
+        "search_permille",
     ];
     let mut props = serde_json::Map::new();
     for c in counters {

@@ -180,6 +180,9 @@ pub struct Counters {
     pub last_latency_us: u64,
     /// Planning time of the last plan, µs.
     pub last_planning_us: u64,
+    /// The latencies and planning times of the last plans made (the status' p50, p99 and
+    /// search share).
+    pub latency: super::latency_window::LatencyWindow,
     /// Planning runs that ran out of time.
     pub timeouts: u64,
     /// Planning runs cancelled (a newer input made them moot, or the process was ending).
@@ -833,6 +836,10 @@ impl Session {
             .as_micros() as u64;
         match report.outcome {
             Outcome::Plan(p) => {
+                self.counters.latency.push(
+                    self.counters.last_latency_us,
+                    self.counters.last_planning_us,
+                );
                 let id = self.next_plan_id;
                 self.next_plan_id += 1;
                 if self.plans_made > 0 {

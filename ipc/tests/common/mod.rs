@@ -93,6 +93,10 @@ pub fn filled_status() -> PlannerStatus {
     s.stale = 5;
     s.clock_skew_us = -1234;
     s.control = 1;
+    s.latency_p50_us = 1400;
+    s.latency_p99_us = 2600;
+    s.latency_plans = 100;
+    s.search_permille = 800;
     s.set_reason("kept plan 3");
     s
 }

@@ -131,6 +131,34 @@ fn observations_that_agree_keep_the_plan_and_a_confirmed_move_replans() {
 }
 
 #[test]
+fn the_status_carries_the_latency_of_the_plans_made_not_of_those_kept() {
+    let (p, mut s, out) = started();
+    let first = last_status(&out);
+    assert_eq!(first.latency_plans, 1);
+    assert_eq!(first.latency_p50_us, first.last_latency_us);
+    assert_eq!(first.latency_p99_us, first.last_latency_us);
+    assert!(first.search_permille <= 1000);
+    let mut out = Vec::new();
+    s.handle(vec![table(&p, 24)], &mut out);
+    assert_eq!(
+        last_status(&out).latency_plans,
+        1,
+        "a plan kept is no plan made"
+    );
+    s.handle(vec![table(&p, 14)], &mut out);
+    s.handle(vec![table(&p, 14)], &mut out);
+    assert_eq!(plans(&out).len(), 1);
+    let second = last_status(&out);
+    assert_eq!(second.latency_plans, 2);
+    let (l1, l2) = (first.last_latency_us, second.last_latency_us);
+    // Nearest rank of two: p50 is the smaller, p99 the larger.
+    assert_eq!(
+        (second.latency_p50_us, second.latency_p99_us),
+        (l1.min(l2), l1.max(l2))
+    );
+}
+
+#[test]
 fn a_failed_action_replans_and_a_running_action_defers_replanning() {
     let (_, mut s, _) = started();
     let mut out = Vec::new();

@@ -77,6 +77,7 @@ impl Session {
             .recorder
             .as_ref()
             .map_or(0, |r| u32::try_from(r.dropped()).unwrap_or(u32::MAX));
+        s.set_latency(self.counters.latency.summary());
         s.set_reason(&self.reason);
         out.push(Output::Status(Box::new(s)));
     }
