@@ -196,8 +196,8 @@ fn watch(prefix: &str, timeout: Duration) -> Result<bool, String> {
                         last = Some(key);
                         let state = s.state().map_or("?".into(), |st| format!("{st:?}"));
                         println!(
-                            "[demo] planner: {state}, plan {}, {} observations, {} replans, {} kept, last plan in {} µs",
-                            s.plan_id, s.observations, s.replans, s.plans_kept, s.last_planning_us
+                            "[demo] planner: {state}, plan {}, {} observations, {} replans, {} kept, last plan in {} µs; latency {}",
+                            s.plan_id, s.observations, s.replans, s.plans_kept, s.last_planning_us, s.latency()
                         );
                     }
                     match s.state() {

@@ -168,7 +168,7 @@ pub fn run(args: &ServeArgs) -> u8 {
             tracing::info!(
                 "stopped: {} observations, {} goals, {} feedback, {} replans, {} plans kept, {} \
                  rejected, {} stale, {} lost in transport, {} out of order, {} planning \
-                 time-outs, {} planning runs cancelled",
+                 time-outs, {} planning runs cancelled; latency {}",
                 c.observations,
                 c.goals,
                 c.feedback,
@@ -179,7 +179,8 @@ pub fn run(args: &ServeArgs) -> u8 {
                 c.dropped,
                 c.out_of_order,
                 c.timeouts,
-                c.cancelled
+                c.cancelled,
+                c.latency.summary()
             );
             if let Some(w) = summary.recorded {
                 let files: Vec<String> = w.files.iter().map(|f| f.display().to_string()).collect();

@@ -123,6 +123,8 @@ fn demo(args: &[&str]) -> String {
 fn ipc_failure_demo_sets_the_table() {
     let log = demo(&[]);
     assert!(log.contains("[demo] the table is set"), "{log}");
+    // The planner's lines carry the latency over the plans made (one at least by then).
+    assert!(log.contains("; latency p50 "), "{log}");
     assert!(
         log.contains("[control] done    place(cup1, table1)"),
         "{log}"

@@ -30,6 +30,25 @@ pub struct LatencySummary {
     pub search_permille: u32,
 }
 
+impl std::fmt::Display for LatencySummary {
+    /// `p50 1200 µs, p99 3400 µs over 100 plans, 85.3% searching`, or `no plan yet`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.plans == 0 {
+            return f.write_str("no plan yet");
+        }
+        write!(
+            f,
+            "p50 {} µs, p99 {} µs over {} plan{}, {}.{}% searching",
+            self.p50_us,
+            self.p99_us,
+            self.plans,
+            if self.plans == 1 { "" } else { "s" },
+            self.search_permille / 10,
+            self.search_permille % 10
+        )
+    }
+}
+
 /// The last [`WINDOW`] plans' latencies and search times, in a ring.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct LatencyWindow {
@@ -178,6 +197,16 @@ mod tests {
         let s = window_of(&[(100, 500)]).summary();
         assert_eq!(s.search_permille, 1000);
         assert_eq!(window_of(&[(0, 0)]).summary().search_permille, 0);
+    }
+
+    #[test]
+    fn the_summary_reads_in_percent() {
+        assert_eq!(LatencySummary::default().to_string(), "no plan yet");
+        let s = window_of(&[(1200, 1024), (3400, 2900)]).summary();
+        assert_eq!(
+            s.to_string(),
+            "p50 1200 µs, p99 3400 µs over 2 plans, 85.3% searching"
+        );
     }
 
     #[test]
