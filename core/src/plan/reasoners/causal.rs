@@ -403,21 +403,21 @@ pub fn expand(
     );
     let uses = ground_uses(&def.uses, args);
     p.add_uses(action, &uses);
-    let mut requires = Vec::with_capacity(def.requires.len());
-    for t in &def.requires {
+    // A part of the operator, ground with `args`, as a fluent node of the action.
+    let fluent = |p: &mut Planner, t: &crate::model::FluentTemplate, origin, supported| {
         let atom = GroundAtom {
             predicate: t.predicate,
             args: ground(&t.args, args),
         };
-        let n = p.net.add_node(
-            NodeKind::Fluent(atom),
-            t.label.clone(),
-            Origin::Precondition,
-            Some(action),
-            false,
-        );
-        requires.push(n);
-    }
+        let kind = NodeKind::Fluent(atom);
+        p.net
+            .add_node(kind, t.label.clone(), origin, Some(action), supported)
+    };
+    let requires: Vec<NodeId> = def
+        .requires
+        .iter()
+        .map(|t| fluent(p, t, Origin::Precondition, false))
+        .collect();
     let mut achieves = Vec::with_capacity(def.achieves.len());
     for (i, t) in def.achieves.iter().enumerate() {
         let uses = ground_uses(&t.uses, args);
@@ -433,17 +433,7 @@ pub fn expand(
             }
             goal
         } else {
-            let atom = GroundAtom {
-                predicate: t.predicate,
-                args: ground(&t.args, args),
-            };
-            let n = p.net.add_node(
-                NodeKind::Fluent(atom),
-                t.label.clone(),
-                Origin::Effect,
-                Some(action),
-                true,
-            );
+            let n = fluent(p, t, Origin::Effect, true);
             p.add_uses(n, &uses);
             n
         };
