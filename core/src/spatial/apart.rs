@@ -57,7 +57,7 @@ pub fn keep_apart(
     rects: &[RectVars],
     budget: &Budget,
 ) -> Result<Apart, Limit> {
-    Ok(match search(layout, rects, budget, None)? {
+    Ok(match search(layout, rects, budget, None, false)? {
         Some((Some(true), path)) => Apart::Found(path),
         Some((Some(false), _)) => Apart::Impossible,
         _ => Apart::Unknown,
@@ -75,26 +75,29 @@ pub fn each_apart(
     budget: &Budget,
     visit: &mut ApartVisit<'_>,
 ) -> Result<(), Limit> {
-    search(layout, rects, budget, Some(visit)).map(drop)
+    search(layout, rects, budget, Some(visit), false).map(drop)
 }
 
 /// What the search found (`None`: its steps ran out) and, when found, the side of every pair.
 type Searched = (Option<bool>, Vec<(usize, Side, usize)>);
 
 /// The search of [`keep_apart`] and [`each_apart`]: `None` beyond [`MAX_OPEN_PAIRS`], else
-/// what it found (`None`: the steps ran out) and, when found, the side of every pair.
+/// what it found (`None`: the steps ran out) and, when found, the side of every pair. With
+/// `decide_only`, it branches on the first pair with one side left it meets, not the first
+/// with the fewest.
 fn search<'a>(
     layout: &'a mut Layout,
     rects: &'a [RectVars],
     budget: &'a Budget<'a>,
     visit: Option<&'a mut ApartVisit<'a>>,
+    decide_only: bool,
 ) -> Result<Option<Searched>, Limit> {
-    let open = (0..rects.len())
-        .flat_map(|i| (i + 1..rects.len()).map(move |j| (i, j)))
-        .filter(|&(i, j)| layout.may_intersect(rects[i], rects[j]))
+    let open: Vec<(u32, u32)> = (0..rects.len() as u32)
+        .flat_map(|i| (i + 1..rects.len() as u32).map(move |j| (i, j)))
+        .filter(|&(i, j)| layout.may_intersect(rects[i as usize], rects[j as usize]))
         .take(MAX_OPEN_PAIRS + 1)
-        .count();
-    if open > MAX_OPEN_PAIRS {
+        .collect();
+    if open.len() > MAX_OPEN_PAIRS {
         return Ok(None);
     }
     let cp = layout.save_state();
@@ -106,8 +109,10 @@ fn search<'a>(
         steps: 0,
         path: Vec::new(),
         visit,
+        decide_only,
+        open,
     };
-    let found = search.step();
+    let found = search.step(0);
     let path = std::mem::take(&mut search.path);
     search.layout.restore(cp);
     Ok(Some((found?, path)))
@@ -120,17 +125,22 @@ pub fn can_be_apart(
     rects: &[RectVars],
     budget: &Budget,
 ) -> Result<bool, Limit> {
-    keep_apart(layout, rects, budget).map(|a| a != Apart::Impossible)
+    // Only the answer is wanted: the search may branch on any pair with one side left (the
+    // answer is the same; the sides found would not be the ones `keep_apart` gives).
+    let found = search(layout, rects, budget, None, true)?;
+    Ok(!matches!(found, Some((Some(false), _))))
 }
 
 /// The first pair of `rects` (by index) that no side can keep apart even alone.
 pub fn stuck_pair(layout: &Layout, rects: &[RectVars]) -> Option<(usize, usize)> {
     (0..rects.len())
         .flat_map(|i| (i + 1..rects.len()).map(move |j| (i, j)))
-        .find(|&(i, j)| {
-            let (a, b) = (rects[i], rects[j]);
-            layout.may_intersect(a, b) && Side::ALL.iter().all(|&s| !layout.side_possible(a, s, b))
-        })
+        .find(|&(i, j)| stuck(layout, rects[i], rects[j]))
+}
+
+/// Whether no side can keep `a` and `b` apart in `layout`, even alone.
+pub fn stuck(layout: &Layout, a: RectVars, b: RectVars) -> bool {
+    layout.may_intersect(a, b) && Side::ALL.iter().all(|&s| !layout.side_possible(a, s, b))
 }
 
 /// The search's state.
@@ -144,11 +154,16 @@ struct Search<'a> {
     path: Vec<(usize, Side, usize)>,
     /// Called at each way found ([`each_apart`]): true stops there; without, the first stops.
     visit: Option<&'a mut ApartVisit<'a>>,
+    /// Whether only the answer is wanted ([`can_be_apart`]).
+    decide_only: bool,
+    /// The pairs that may intersect, as `(i, j)` with `i < j`, step by step: each step's
+    /// after the one before's.
+    open: Vec<(u32, u32)>,
 }
 
 impl Search<'_> {
     /// `Some(found)`, or `None` when the steps ran out. When found, `path` is the choice.
-    fn step(&mut self) -> Result<Option<bool>, Limit> {
+    fn step(&mut self, from: usize) -> Result<Option<bool>, Limit> {
         if let Some(limit) = self.budget.out_of_time() {
             return Err(limit);
         }
@@ -157,26 +172,50 @@ impl Search<'_> {
             return Ok(None);
         }
         let (layout, rects) = (&*self.layout, self.rects);
-        // The pair that may intersect with the fewest admissible sides.
+        // The pair that may intersect with the fewest admissible sides, among those that
+        // could at the step before (a pair kept apart stays apart): they are carried on to
+        // the next step in their order.
+        let (here, end) = (from, self.open.len());
         let mut best: Option<(usize, usize, usize)> = None;
-        for i in 0..rects.len() {
-            for j in i + 1..rects.len() {
-                let (a, b) = (rects[i], rects[j]);
-                if !layout.may_intersect(a, b) {
-                    continue;
-                }
-                let sides = Side::ALL
-                    .iter()
-                    .filter(|&&s| layout.side_possible(a, s, b))
-                    .count();
-                if sides == 0 {
-                    return Ok(Some(false));
-                }
-                if best.is_none_or(|(n, _, _)| sides < n) {
-                    best = Some((sides, i, j));
-                }
+        let mut q = here;
+        while q < end {
+            let (i, j) = self.open[q];
+            q += 1;
+            let (i, j) = (i as usize, j as usize);
+            let (a, b) = (rects[i], rects[j]);
+            if !layout.may_intersect(a, b) {
+                continue;
+            }
+            self.open.push((i as u32, j as u32));
+            let sides = Side::ALL
+                .iter()
+                .filter(|&&s| layout.side_possible(a, s, b))
+                .count();
+            if sides == 0 {
+                self.open.truncate(end);
+                return Ok(Some(false));
+            }
+            if best.is_none_or(|(n, _, _)| sides < n) {
+                best = Some((sides, i, j));
+            }
+            if sides == 1 && self.decide_only {
+                break;
             }
         }
+        self.open.extend_from_within(q..end);
+        let result = self.branch(best, end);
+        self.open.truncate(end);
+        result
+    }
+
+    /// Branches on pair `best` (`(sides, i, j)`; none: every pair is apart), the pairs that
+    /// may intersect from `open[from..]` on.
+    fn branch(
+        &mut self,
+        best: Option<(usize, usize, usize)>,
+        from: usize,
+    ) -> Result<Option<bool>, Limit> {
+        let (layout, rects) = (&*self.layout, self.rects);
         let Some((_, i, j)) = best else {
             // Apart: record the side every pair now lies on (the sides chosen and those the
             // exclusions imply), so that posting them alone keeps everything apart.
@@ -210,7 +249,7 @@ impl Search<'_> {
                 let cp = self.layout.save_state();
                 self.path.push((i, side, j));
                 let found = match self.layout.separate(a, side, b) {
-                    Ok(()) => self.step(),
+                    Ok(()) => self.step(from),
                     Err(_) => Ok(Some(false)),
                 };
                 self.layout.restore(cp);

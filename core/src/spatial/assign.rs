@@ -3,7 +3,7 @@
 //! seen (`language.md`, Extension 1). For an object whose concept has a single place (every
 //! concept outside groups, and one instance) there is nothing to choose.
 
-use super::apart::can_be_apart;
+use super::apart::{can_be_apart, stuck};
 use super::layout::{Layout, RectVars};
 use super::repair::Sighting;
 use crate::backtrack::Backtrack;
@@ -121,7 +121,7 @@ impl Search<'_> {
             }
             let place = self.layout.places_of(s.concept)[k];
             let cp = self.layout.save_state();
-            if self.layout.equal(s.rect, place).is_ok() {
+            if self.layout.equal(s.rect, place).is_ok() && self.apart_from_others(s.group, k) {
                 self.taken.push((s.group, s.concept, k));
                 self.places[i] = place;
                 if self.assign(at + 1) {
@@ -133,6 +133,22 @@ impl Search<'_> {
             self.layout.restore(cp);
         }
         false
+    }
+
+    /// Whether instance `k` of `group` may still be kept apart from each other instance of it
+    /// that holds a kept object, pair by pair: what no side can keep apart now, no later
+    /// assignment can (the whole is checked at the end, [`Search::instances_apart`]).
+    fn apart_from_others(&self, group: Option<ConceptId>, k: usize) -> bool {
+        let Some(g) = group else {
+            return true;
+        };
+        let rects = self.layout.places_of(g);
+        let Some(&own) = rects.get(k) else {
+            return true;
+        };
+        self.taken
+            .iter()
+            .all(|&(other, _, j)| other != group || j == k || !stuck(self.layout, rects[j], own))
     }
 
     /// Whether the instances that hold a kept object may still be kept apart, group by group.

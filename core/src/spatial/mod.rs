@@ -7,5 +7,6 @@ pub mod assign;
 pub mod covers;
 pub mod energy;
 pub mod layout;
+pub mod parts;
 pub mod placement;
 pub mod repair;

@@ -7,8 +7,8 @@
 //! repair, in order, as the resolvers of an adherence conflict).
 
 use super::assign::keep;
-use super::covers::for_each_cover;
 use super::layout::{Layout, RectVars};
+use super::parts::Parts;
 use crate::backtrack::Backtrack;
 use crate::budget::{Budget, Limit};
 use crate::model::{ConceptId, ObjectId};
@@ -49,26 +49,47 @@ pub fn try_keep(
     moved: &[usize],
     budget: &Budget,
 ) -> Option<f64> {
-    let cp = layout.save_state();
     let kept: Vec<usize> = (0..sightings.len())
         .filter(|i| !moved.contains(i))
         .collect();
-    let rigidity = keep(layout, sightings, &kept, budget).map(|_| layout.rigidity());
-    layout.restore(cp);
-    rigidity
+    keep_only(layout, sightings, &kept, budget)
 }
 
-/// Keeps only the sightings `kept` ([`keep`]); as [`try_keep`] otherwise.
-fn try_keep_only(
+/// Keeps only the sightings `kept` ([`keep`]) and reports the rigidity if the layout is
+/// consistent; the layout is left as it was.
+pub(super) fn keep_only(
     layout: &mut Layout,
     sightings: &[Sighting],
     kept: &[usize],
     budget: &Budget,
-) -> Option<()> {
+) -> Option<f64> {
+    kept_then(layout, sightings, kept, budget, Layout::rigidity)
+}
+
+/// Whether keeping only the sightings `kept` ([`keep`]) leaves a consistent layout; the
+/// layout is left as it was.
+pub(super) fn holds(
+    layout: &mut Layout,
+    sightings: &[Sighting],
+    kept: &[usize],
+    budget: &Budget,
+) -> bool {
+    kept_then(layout, sightings, kept, budget, |_| ()).is_some()
+}
+
+/// Keeps only the sightings `kept` and, if the layout is consistent, reads it with `read`;
+/// the layout is left as it was.
+fn kept_then<T>(
+    layout: &mut Layout,
+    sightings: &[Sighting],
+    kept: &[usize],
+    budget: &Budget,
+    read: impl FnOnce(&Layout) -> T,
+) -> Option<T> {
     let cp = layout.save_state();
-    let ok = keep(layout, sightings, kept, budget).map(drop);
+    let out = keep(layout, sightings, kept, budget).map(|_| read(layout));
     layout.restore(cp);
-    ok
+    out
 }
 
 /// Sightings that cannot stay even alone: every repair contains them. Stops at the budget's
@@ -83,65 +104,17 @@ pub fn forced(
         if let Some(limit) = budget.out_of_time() {
             return Err(limit);
         }
-        if try_keep_only(layout, sightings, &[i], budget).is_none() {
+        if !holds(layout, sightings, &[i], budget) {
             out.push(i);
         }
     }
     Ok(out)
 }
 
-/// Pairs of free sightings (positions in `free`) that cannot both stay: every repair moves one
-/// of each pair. Found by trying each pair alone; `None` past the budget's limit.
-fn clashes(
-    layout: &mut Layout,
-    sightings: &[Sighting],
-    free: &[usize],
-    budget: &Budget,
-) -> Option<Vec<(usize, usize)>> {
-    let mut out = Vec::new();
-    for a in 0..free.len() {
-        if budget.out_of_time().is_some() {
-            return None;
-        }
-        for b in a + 1..free.len() {
-            if try_keep_only(layout, sightings, &[free[a], free[b]], budget).is_none() {
-                out.push((a, b));
-            }
-        }
-    }
-    Some(out)
-}
-
-/// A lower bound on how many free sightings any repair moves: a greedy matching of the clashes
-/// (each matched pair needs one of its own).
-fn at_least(clashes: &[(usize, usize)], n: usize) -> usize {
-    let mut used = vec![false; n];
-    clashes
-        .iter()
-        .filter(|&&(a, b)| {
-            let fresh = !used[a] && !used[b];
-            if fresh {
-                used[a] = true;
-                used[b] = true;
-            }
-            fresh
-        })
-        .count()
-}
-
-fn by_rigidity(out: &mut [Repair]) {
-    out.sort_by(|a, b| {
-        a.rigidity
-            .total_cmp(&b.rigidity)
-            .then_with(|| a.moved.cmp(&b.moved))
-    });
-}
-
 /// Every repair that moves exactly `k` objects, most flexible first (ties: lowest indices
-/// first). A repair must contain every `forced` index and only movable sightings. Sets that
-/// leave two clashing sightings in place are skipped without a trial; still, the number of sets
-/// grows as a binomial: past the budget's limit, the ones found so far are returned (a list
-/// cut short proves nothing: the caller looks at the budget too).
+/// first). A repair must contain every `forced` index and only movable sightings. The sets are
+/// found part by part ([`Parts`]); past the budget's limit, the ones found so far are returned
+/// (a list cut short proves nothing: the caller looks at the budget too).
 pub fn repairs_of_size(
     layout: &mut Layout,
     sightings: &[Sighting],
@@ -149,42 +122,10 @@ pub fn repairs_of_size(
     k: usize,
     budget: &Budget,
 ) -> Vec<Repair> {
-    let mut out = Vec::new();
-    if forced.len() > k || forced.iter().any(|&i| !sightings[i].movable) {
-        return out;
+    match Parts::new(layout, sightings, forced, budget) {
+        Ok(mut parts) => parts.repairs_of_size(layout, sightings, k, budget),
+        Err(_) => Vec::new(),
     }
-    let free: Vec<usize> = (0..sightings.len())
-        .filter(|i| sightings[*i].movable && !forced.contains(i))
-        .collect();
-    let extra = k - forced.len();
-    if extra > free.len() {
-        return out;
-    }
-    let Some(clashes) = clashes(layout, sightings, &free, budget) else {
-        return out;
-    };
-    if extra < at_least(&clashes, free.len()) {
-        return out;
-    }
-    // The sets of `extra` among `free` that move one of every clashing pair, in
-    // lexicographic order.
-    let mut moved: Vec<usize> = Vec::with_capacity(k);
-    let stop = || budget.out_of_time().is_some();
-    for_each_cover(free.len(), &clashes, extra, &stop, &mut |chosen| {
-        moved.clear();
-        moved.extend_from_slice(forced);
-        moved.extend((0..free.len()).filter(|&p| chosen[p]).map(|p| free[p]));
-        moved.sort_unstable();
-        if let Some(rigidity) = try_keep(layout, sightings, &moved, budget) {
-            out.push(Repair {
-                moved: moved.clone(),
-                rigidity,
-            });
-        }
-        budget.out_of_time().is_none()
-    });
-    by_rigidity(&mut out);
-    out
 }
 
 /// The repairs with the fewest objects, most flexible first; `Ok(None)` when even re-placing
@@ -196,8 +137,9 @@ pub fn minimal_repairs(
     budget: &Budget,
 ) -> Result<Option<Vec<Repair>>, Limit> {
     let forced = forced(layout, sightings, budget)?;
-    for k in forced.len()..=sightings.len() {
-        let found = repairs_of_size(layout, sightings, &forced, k, budget);
+    let mut parts = Parts::new(layout, sightings, &forced, budget)?;
+    for k in parts.least()..=sightings.len() {
+        let found = parts.repairs_of_size(layout, sightings, k, budget);
         if let Some(limit) = budget.out_of_time() {
             return Err(limit);
         }
@@ -285,7 +227,8 @@ mod tests {
         let p = read(&[Source::new("many.spl", text)]).unwrap();
         let (mut layout, s) = build_layout(&p, &scenes(&p)[0]).unwrap();
         let free: Vec<usize> = (0..s.len()).collect();
-        let all = clashes(&mut layout, &s, &free, &Budget::default()).unwrap_or_default();
+        let all = crate::spatial::parts::clashes(&mut layout, &s, &free, &Budget::default())
+            .unwrap_or_default();
         assert_eq!(all.len(), n * (n - 1) / 2);
         let best = minimal_repairs(&mut layout, &s, &Budget::default())
             .unwrap()

@@ -13,6 +13,7 @@
 //! found).
 
 use crate::backtrack::Backtrack;
+use crate::budget::Limit;
 use crate::model::GroundAtom;
 use crate::plan::net::network::{NodeKind, Origin, SpatialFluent, SupportId};
 use crate::plan::planner::{Planner, SupportInfo};
@@ -20,7 +21,8 @@ use crate::plan::search::conflict::Resolver;
 use crate::spatial::apart::{each_apart, keep_apart, Apart};
 use crate::spatial::assign::each_keep;
 use crate::spatial::layout::{Layout, RectVars, Side};
-use crate::spatial::repair::{repairs_of_size, Repair};
+use crate::spatial::parts::Parts;
+use crate::spatial::repair::Repair;
 use crate::temporal::allen::Range;
 use crate::temporal::stn::Inconsistent;
 
@@ -33,17 +35,30 @@ pub fn undecided(p: &Planner) -> Option<SupportId> {
 /// those whose final layout cannot keep everything apart are left out (no plan could follow
 /// them: everything on the support at the end is there at once).
 pub fn resolvers(p: &mut Planner, k: SupportId, size: usize, out: &mut Vec<Resolver>) {
-    for r in repairs(p, k, size) {
+    let Ok(mut parts) = parts(p, k) else {
+        return;
+    };
+    for r in repairs(p, k, &mut parts, size) {
         resolvers_of(p, k, &r, out);
     }
 }
 
-/// The repairs of support `k` that re-place exactly `size` objects, in heuristic order
-/// (fewest objects, then most flexible first): each gives the resolvers [`resolvers_of`] lists.
-pub fn repairs(p: &mut Planner, k: SupportId, size: usize) -> Vec<Repair> {
+/// The free objects seen on support `k`, in the parts its repairs are listed by
+/// ([`Parts`]); the limit when the budget ran out first. They hold while the support's
+/// layout is as it is now.
+pub fn parts(p: &mut Planner, k: SupportId) -> Result<Parts, Limit> {
     let info = &p.supports[k];
     let layout = &mut p.net.supports[k].layout;
-    repairs_of_size(layout, &info.sightings, &info.forced, size, &p.budget)
+    Parts::new(layout, &info.sightings, &info.forced, &p.budget)
+}
+
+/// The repairs of support `k` that re-place exactly `size` objects, in heuristic order
+/// (fewest objects, then most flexible first), from its `parts` ([`parts`], its layout as it
+/// was then): each gives the resolvers [`resolvers_of`] lists.
+pub fn repairs(p: &mut Planner, k: SupportId, parts: &mut Parts, size: usize) -> Vec<Repair> {
+    let info = &p.supports[k];
+    let layout = &mut p.net.supports[k].layout;
+    parts.repairs_of_size(layout, &info.sightings, size, &p.budget)
 }
 
 /// The resolvers of repair `r` of support `k`, in the order [`resolvers`] lists them (none

@@ -60,6 +60,9 @@ struct Repairs {
     max: usize,
     /// The repairs of the size before `size` not yet offered.
     pending: std::vec::IntoIter<crate::spatial::repair::Repair>,
+    /// The parts the repairs are listed by, once the first size is listed (from the layout
+    /// at the choice, which each listing starts from again).
+    parts: Option<crate::spatial::parts::Parts>,
 }
 
 struct Choice {
@@ -514,6 +517,7 @@ fn generate(
                 size: adherence::min_size(p, k),
                 max: adherence::max_size(p, k),
                 pending: Vec::new().into_iter(),
+                parts: None,
             });
             // Skip repairs with no resolver, and sizes with no repair at all.
             loop {
@@ -523,7 +527,11 @@ fn generate(
                         return Some(left);
                     }
                 } else if left.size <= left.max && p.budget.out_of_time().is_none() {
-                    left.pending = adherence::repairs(p, k, left.size).into_iter();
+                    let parts = match left.parts.as_mut() {
+                        Some(parts) => parts,
+                        None => left.parts.insert(adherence::parts(p, k).ok()?),
+                    };
+                    left.pending = adherence::repairs(p, k, parts, left.size).into_iter();
                     left.size += 1;
                 } else {
                     return None;
