@@ -8,18 +8,22 @@
 //! Pruning, a necessary condition of this module's own: an object that cannot stay even with
 //! every other movable object free must be in `C` (forced); two that cannot both stay (their
 //! sightings intersect, or pinning both is inconsistent) need one of them in `C`, so `C` covers
-//! these pairs, and disjoint cliques of such pairs bound `|C|` from below
-//! (all but one object of each clique moves). Sizes from that bound up to
-//! `|M| - 1` are enumerated, within a budget of layout solves; past it the support is
-//! [`Undecided`].
+//! these pairs, and disjoint cliques of such pairs bound `|C|` from below (all but one object of
+//! each clique moves). Then part by part ([`parts`]): each part's least count is a bound that
+//! the plan's count may meet at once; below it, the candidate sets are combinations of each
+//! part's own sets, a combination dropped as soon as its parts so far cannot stay. Within a
+//! budget of layout solves; past it the support is [`Undecided`].
 
-use spatula_lang::model::{ConceptKind, ObjectId, RectBounds};
+use spatula_lang::model::{ConceptId, ConceptKind, ObjectId, RectBounds};
 
 use crate::ctx::Ctx;
 use crate::finals::{goal_elsewhere, observations, Final};
 use crate::layout::{Axis, Layout};
 use crate::reach::{reachable, Move, Rect};
 use crate::Undecided;
+use parts::Parts;
+
+mod parts;
 
 /// One support's problem: objects that end there and how each may be placed.
 struct Scene<'a> {
@@ -38,6 +42,9 @@ struct Scene<'a> {
 /// Out of budget.
 struct Spent;
 
+/// The place of an object that takes none ([`Scene::layout_with`]).
+const NO_PLACE: usize = usize::MAX;
+
 /// What [`Scene::assign`] asks of each complete assignment: `(scene, pinned, instances)`.
 type Leaf = fn(&mut Scene, &[usize], &[u32]) -> Result<bool, Spent>;
 
@@ -53,8 +60,15 @@ impl Scene<'_> {
     /// Tries every way to put the objects of groups' concepts in instances (1-based, per
     /// object; 1 for any other) until `leaf` accepts one: an instance holds one object of a
     /// concept, of the instances still empty only the lowest is tried (they are alike), and a
-    /// way is dropped as soon as the objects of `pinned` assigned so far cannot stay.
-    fn assign(&mut self, pinned: &[usize], cur: &mut Vec<u32>, leaf: Leaf) -> Result<bool, Spent> {
+    /// way is dropped as soon as the objects of `pinned` assigned so far cannot stay. Unless
+    /// `place_free`, an object not in `pinned` takes no instance (0: it gets no place).
+    fn assign(
+        &mut self,
+        pinned: &[usize],
+        cur: &mut Vec<u32>,
+        leaf: Leaf,
+        place_free: bool,
+    ) -> Result<bool, Spent> {
         let at = cur.len();
         if at == self.objects.len() {
             return leaf(self, pinned, cur);
@@ -67,9 +81,9 @@ impl Scene<'_> {
             .collect();
         let concept = |i: usize| concepts[i];
         let count = program.places_on(concept(at), self.support);
-        if count <= 1 {
-            cur.push(1);
-            let found = self.assign(pinned, cur, leaf)?;
+        if count <= 1 || (!place_free && !pinned.contains(&at)) {
+            cur.push(if count <= 1 { 1 } else { 0 });
+            let found = self.assign(pinned, cur, leaf, place_free)?;
             cur.pop();
             return Ok(found);
         }
@@ -84,9 +98,15 @@ impl Scene<'_> {
             if !used(cur, k) && (1..k).any(|j| !used(cur, j)) {
                 break;
             }
+            let fresh = !used(cur, k);
             cur.push(k);
-            let prefix_ok = !pinned.contains(&at) || self.layout_with(pinned, cur)?.is_some();
-            let found = prefix_ok && self.assign(pinned, cur, leaf)?;
+            let prefix_ok = !pinned.contains(&at)
+                || match self.layout_with(pinned, cur)? {
+                    None => false,
+                    // A new instance that no side keeps apart from one in use: no way on.
+                    Some((l, _)) => !fresh || self.instance_apart(&l, group, k, cur),
+                };
+            let found = prefix_ok && self.assign(pinned, cur, leaf, place_free)?;
             cur.pop();
             if found {
                 return Ok(true);
@@ -95,12 +115,43 @@ impl Scene<'_> {
         Ok(false)
     }
 
+    /// Whether instance `k` of `group` may be kept apart, on some side, from each other
+    /// instance of it that `inst` uses, in the solved layout `l`.
+    fn instance_apart(&self, l: &Layout, group: Option<ConceptId>, k: u32, inst: &[u32]) -> bool {
+        let Some(g) = group else {
+            return true;
+        };
+        let program = self.cx.program;
+        let Some(own) = l.place_in(g, k) else {
+            return true;
+        };
+        let mut others: Vec<u32> = (0..inst.len())
+            .filter(|&i| program.group_of(program.objects[self.objects[i].ix()].concept) == group)
+            .map(|i| inst[i])
+            .filter(|&j| j != k)
+            .collect();
+        others.sort_unstable();
+        others.dedup();
+        others.into_iter().all(|j| {
+            let Some(other) = l.place_in(g, j) else {
+                return true;
+            };
+            [
+                (own, other, Axis::X),
+                (other, own, Axis::X),
+                (own, other, Axis::Y),
+                (other, own, Axis::Y),
+            ]
+            .into_iter()
+            .any(|(first, second, axis)| l.clone().separate(first, second, axis))
+        })
+    }
+
     /// Whether a consistent layout exists with the objects at `pinned` (indices into
     /// `objects`) where they were seen, under some assignment to instances.
     fn layout(&mut self, pinned: &[usize]) -> Result<bool, Spent> {
-        self.assign(pinned, &mut Vec::new(), |sc, pinned, inst| {
-            Ok(sc.layout_with(pinned, inst)?.is_some())
-        })
+        let leaf: Leaf = |sc, pinned, inst| Ok(sc.layout_with(pinned, inst)?.is_some());
+        self.assign(pinned, &mut Vec::new(), leaf, false)
     }
 
     /// The layout with the objects at `pinned` where they were seen, each of the first
@@ -116,17 +167,27 @@ impl Scene<'_> {
         let mut l = Layout::new(program, self.support, &self.objects);
         let mut places = Vec::with_capacity(inst.len());
         for (i, &o) in self.objects.iter().enumerate().take(inst.len()) {
+            if inst[i] == 0 {
+                places.push(NO_PLACE); // a free object that takes no instance
+                continue;
+            }
             match l.place_in(program.objects[o.ix()].concept, inst[i]) {
                 Some(p) => places.push(p),
                 None => return Ok(None),
             }
         }
         for (k, &o) in self.objects.iter().enumerate().take(inst.len()) {
+            if places[k] == NO_PLACE {
+                continue;
+            }
             if let Some(at) = &program.objects[o.ix()].at {
                 l.pin_bounds(places[k], at);
             }
         }
-        for &k in pinned.iter().filter(|&&k| k < inst.len()) {
+        for &k in pinned
+            .iter()
+            .filter(|&&k| k < inst.len() && places[k] != NO_PLACE)
+        {
             if let Some(at) = &self.seen[k] {
                 l.pin_bounds(places[k], at);
             }
@@ -134,25 +195,77 @@ impl Scene<'_> {
         Ok(l.solve().then_some((l, places)))
     }
 
+    /// Whether objects `a` and `b` could stay where they were seen in one instance of their
+    /// group (the first: before any is assigned, the instances are alike).
+    fn share(&mut self, a: usize, b: usize) -> Result<bool, Spent> {
+        let inst = vec![1; a.max(b) + 1];
+        Ok(self.layout_with(&[a, b], &inst)?.is_some())
+    }
+
+    /// Whether the objects of `pinned` can stay where they were seen, apart from each other,
+    /// in instances that can be kept apart, under some assignment: what [`Scene::feasible`]
+    /// asks with the free objects left out (a necessary condition, far cheaper: it places
+    /// nothing but what stays).
+    fn stays(&mut self, pinned: &[usize]) -> Result<bool, Spent> {
+        let leaf: Leaf = |sc, pinned, inst| {
+            let Some((l, places)) = sc.layout_with(pinned, inst)? else {
+                return Ok(false);
+            };
+            sc.apart_placed(l, places, inst)
+        };
+        self.assign(pinned, &mut Vec::new(), leaf, false)
+    }
+
     /// Whether a final layout exists with `pinned` kept, no two objects intersecting and no two
     /// instances of a group either, under some assignment to instances.
     fn feasible(&mut self, pinned: &[usize]) -> Result<bool, Spent> {
-        self.assign(pinned, &mut Vec::new(), |sc, pinned, inst| {
-            let Some((l, mut places)) = sc.layout_with(pinned, inst)? else {
+        let leaf: Leaf = |sc, pinned, inst| {
+            let Some((l, places)) = sc.layout_with(pinned, inst)? else {
                 return Ok(false);
             };
-            let n = sc.objects.len();
-            let mut pairs: Vec<(usize, usize)> = (0..n)
-                .flat_map(|a| (a + 1..n).map(move |b| (a, b)))
-                .collect();
-            for h in &sc.cx.program.objects[sc.support.ix()].holds {
-                let first = places.len();
-                places.extend((1..=h.count).filter_map(|k| l.place_in(h.group, k)));
-                let last = places.len();
-                pairs.extend((first..last).flat_map(|a| (a + 1..last).map(move |b| (a, b))));
-            }
-            sc.apart(l, &places, &pairs)
-        })
+            sc.apart_placed(l, places, inst)
+        };
+        self.assign(pinned, &mut Vec::new(), leaf, true)
+    }
+
+    /// Whether the placed objects (`places`, [`NO_PLACE`] for those that take none) can be kept
+    /// apart in `l`, and the instances of each group, all of them where every object is
+    /// placed, else those `inst` uses.
+    fn apart_placed(
+        &mut self,
+        l: Layout,
+        mut places: Vec<usize>,
+        inst: &[u32],
+    ) -> Result<bool, Spent> {
+        let placed: Vec<usize> = (0..places.len())
+            .filter(|&i| places[i] != NO_PLACE)
+            .collect();
+        let all = placed.len() == self.objects.len();
+        let mut pairs: Vec<(usize, usize)> = placed
+            .iter()
+            .enumerate()
+            .flat_map(|(k, &a)| placed[k + 1..].iter().map(move |&b| (a, b)))
+            .collect();
+        for h in &self.cx.program.objects[self.support.ix()].holds {
+            let first = places.len();
+            let program = self.cx.program;
+            let objects = &self.objects;
+            let holds_one = |k: u32| {
+                (0..inst.len()).any(|i| {
+                    inst[i] == k
+                        && program.group_of(program.objects[objects[i].ix()].concept)
+                            == Some(h.group)
+                })
+            };
+            places.extend(
+                (1..=h.count)
+                    .filter(|&k| all || holds_one(k))
+                    .filter_map(|k| l.place_in(h.group, k)),
+            );
+            let last = places.len();
+            pairs.extend((first..last).flat_map(|a| (a + 1..last).map(move |b| (a, b))));
+        }
+        self.apart(l, &places, &pairs)
     }
 
     fn apart(
@@ -167,8 +280,12 @@ impl Scene<'_> {
         };
         let Some(k) = pairs.iter().position(|&(a, b)| may_overlap(a, b)) else {
             // The least value of every coordinate is a solution of each axis.
+            // (Meant after [`Scene::feasible`], where every object has a place.)
             self.last = (0..self.objects.len())
-                .map(|i| l.bounds(places[i]).map(|(lo, _)| lo))
+                .map(|i| match places[i] {
+                    NO_PLACE => [0; 4],
+                    p => l.bounds(p).map(|(lo, _)| lo),
+                })
                 .collect();
             return Ok(true);
         };
@@ -362,17 +479,15 @@ fn support(cx: &Ctx, f: &Final, budget: u64) -> Result<Option<Found>, Spent> {
         n.sort();
         n
     };
+    // Part by part: a bound that the plan's count may already meet, else the sets below it.
+    let mut parts = Parts::new(&mut sc, &open, &edges)?;
+    let floor = forced.len() + parts.bound(&mut sc, &always, moved.len() - forced.len())?;
+    tracing::debug!(parts = parts.count(), floor, "fewest by parts");
     // A smaller repair whose layout no plan was shown to reach, if any.
     let mut unreached: Option<Vec<String>> = None;
-    for size in lower..moved.len() {
+    for size in lower.max(floor)..moved.len() {
         let r = size - forced.len();
-        let pick = combinations(&open, r, &mut |free: &[usize]| {
-            if !edges
-                .iter()
-                .all(|(a, b)| free.contains(a) || free.contains(b))
-            {
-                return Ok(false);
-            }
+        let pick = parts.each_of_size(&mut sc, &always, r, &mut |sc, free: &[usize]| {
             let stay: Vec<usize> = open.iter().copied().filter(|c| !free.contains(c)).collect();
             let pinned = with(&stay);
             if !sc.feasible(&pinned)? {
@@ -393,11 +508,12 @@ fn support(cx: &Ctx, f: &Final, budget: u64) -> Result<Option<Found>, Spent> {
                 return Ok(true);
             }
             if unreached.is_none() {
-                unreached = Some(names(&mut forced.iter().chain(free).copied(), &sc));
+                unreached = Some(names(&mut forced.iter().chain(free).copied(), sc));
             }
             Ok(false)
         })?;
-        if let Some(free) = pick {
+        if let Some(mut free) = pick {
+            free.sort_unstable();
             return Ok(Some(Found::Fewer(crate::Violation::NotFewest {
                 support: cx.name(f.support).into(),
                 moved: names(&mut moved.iter().copied(), &sc),
