@@ -9,7 +9,7 @@
 //! every other movable object free must be in `C` (forced); two that cannot both stay (their
 //! sightings intersect, or pinning both is inconsistent) need one of them in `C`, so `C` covers
 //! these pairs, and disjoint cliques of such pairs bound `|C|` from below (all but one object of
-//! each clique moves). Then part by part ([`parts`]): each part's least count is a bound that
+//! each clique moves). Then part by part (the `parts` module): each part's least count is a bound that
 //! the plan's count may meet at once; below it, the candidate sets are combinations of each
 //! part's own sets, a combination dropped as soon as its parts so far cannot stay. Within a
 //! budget of layout solves; past it the support is [`Undecided`].
