@@ -203,7 +203,32 @@ fn is_empty_list(config: &zenoh::Config, key: &str) -> bool {
 /// # Errors
 /// [`BridgeError::ZenohConfig`] if the file cannot be read, or an endpoint is not valid.
 pub fn zenoh_config(bridge: &BridgeConfig) -> Result<zenoh::Config, BridgeError> {
-    let mut c = match &bridge.config_file {
+    session_config(&Endpoints {
+        listen: &bridge.listen,
+        connect: &bridge.connect,
+        config_file: bridge.config_file.as_deref(),
+    })
+}
+
+/// Where a Zenoh session listens and connects, as a command line gives it: the part of
+/// [`BridgeConfig`] that `spatula-monitor` shares.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Endpoints<'a> {
+    /// `--listen` endpoints (replace the file's).
+    pub listen: &'a [String],
+    /// `--connect` endpoints (replace the file's).
+    pub connect: &'a [String],
+    /// `--config FILE.json5`.
+    pub config_file: Option<&'a std::path::Path>,
+}
+
+/// The Zenoh session configuration for `endpoints`, by the rules of the [module docs](self):
+/// the one function behind the bridge's and the monitor's sessions.
+///
+/// # Errors
+/// [`BridgeError::ZenohConfig`] if the file cannot be read, or an endpoint is not valid.
+pub fn session_config(endpoints: &Endpoints<'_>) -> Result<zenoh::Config, BridgeError> {
+    let mut c = match endpoints.config_file {
         Some(path) => {
             zenoh::Config::from_file(path).map_err(|source| BridgeError::ZenohConfig {
                 what: path.display().to_string(),
@@ -212,7 +237,7 @@ pub fn zenoh_config(bridge: &BridgeConfig) -> Result<zenoh::Config, BridgeError>
         }
         None => zenoh::Config::default(),
     };
-    let from_file = bridge.config_file.is_some();
+    let from_file = endpoints.config_file.is_some();
     if !from_file || is_default(&c, "mode") {
         insert(&mut c, "mode", r#""peer""#)?;
     }
@@ -222,12 +247,12 @@ pub fn zenoh_config(bridge: &BridgeConfig) -> Result<zenoh::Config, BridgeError>
         }
     }
     let list = |v: &[String]| serde_json::Value::from(v.to_vec()).to_string();
-    if !bridge.connect.is_empty() {
-        insert(&mut c, "connect/endpoints", &list(&bridge.connect))?;
+    if !endpoints.connect.is_empty() {
+        insert(&mut c, "connect/endpoints", &list(endpoints.connect))?;
     }
     let connects = !is_empty_list(&c, "connect/endpoints");
-    if !bridge.listen.is_empty() {
-        insert(&mut c, "listen/endpoints", &list(&bridge.listen))?;
+    if !endpoints.listen.is_empty() {
+        insert(&mut c, "listen/endpoints", &list(endpoints.listen))?;
     } else if !from_file || is_default(&c, "listen/endpoints") {
         let listen = if connects {
             Vec::new()
