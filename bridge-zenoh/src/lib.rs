@@ -21,7 +21,8 @@
 //!
 //! Modules: [`config`] (command line, Zenoh configuration, keys), [`domain`] (reading the
 //! domain files, refused if they do not fit the messages), [`json`] (messages ↔ JSON),
-//! [`rate`] (the observation limiter), [`bridge`] (the loop), [`error`].
+//! [`rate`] (the observation limiter), [`bridge`] (the loop), [`error`]; [`monitor`] is
+//! `spatula-monitor`, the fleet's live web page.
 
 #![warn(missing_docs)]
 
@@ -30,10 +31,11 @@ pub mod config;
 pub mod domain;
 pub mod error;
 pub mod json;
+pub mod monitor;
 pub mod rate;
 
 pub use bridge::{run, Counters};
-pub use config::{zenoh_config, BridgeConfig, Keys};
+pub use config::{session_config, zenoh_config, BridgeConfig, Endpoints, Keys};
 pub use domain::{read_domain, Domain};
 pub use error::{BridgeError, GoalError};
 
