@@ -116,7 +116,9 @@ pub fn state_name(s: PlannerState) -> &'static str {
     }
 }
 
-/// A status: `seq`, `state` (by name), `plan_id`, the counters (`observations`, `replans`,
+/// A status: `seq`, `state` (by name), `plan_id`, `incarnation` (the planner's, as its plans
+/// carry it), `next_action` (the index of the plan's first action not reported done), the
+/// counters (`observations`, `replans`,
 /// `plans_kept`, `rejected`, `dropped`, `out_of_order`, `recorder_dropped`),
 /// `last_latency_us`, `last_planning_us`, the latency over the last plans (`latency_p50_us`,
 /// `latency_p99_us`, `latency_plans`, `search_permille`; see [`PlannerStatus`]),
@@ -133,6 +135,8 @@ pub fn status_json(s: &PlannerStatus) -> Value {
         "seq": s.seq,
         "state": state,
         "plan_id": s.plan_id,
+        "incarnation": s.incarnation,
+        "next_action": s.next_action,
         "observations": s.observations,
         "replans": s.replans,
         "plans_kept": s.plans_kept,
@@ -458,7 +462,8 @@ mod tests {
         s.set_reason("kept plan 3");
         assert_eq!(
             status_json(&s),
-            json!({"seq": 9, "state": "executing", "plan_id": 3, "observations": 100,
+            json!({"seq": 9, "state": "executing", "plan_id": 3, "incarnation": 0,
+                   "next_action": 0, "observations": 100,
                    "replans": 4, "plans_kept": 96, "rejected": 1, "dropped": 70,
                    "out_of_order": 2, "recorder_dropped": 0, "last_latency_us": 1500,
                    "last_planning_us": 1200, "latency_p50_us": 1400, "latency_p99_us": 2600,

@@ -7,7 +7,8 @@
 //! * A message that cannot be read becomes an error on the robot's card; nothing else
 //!   changes.
 //! * Feedback ticks the actions of the plan it names (incarnation and plan id); feedback that
-//!   comes before its plan waits for it (a few at most).
+//!   comes before its plan waits for it (a few at most). The status's `next_action` ticks the
+//!   actions before it too, so that a monitor started late knows which are done.
 
 use std::collections::{BTreeMap, VecDeque};
 
@@ -153,6 +154,7 @@ impl Robot {
         for f in pending {
             self.feedback(f);
         }
+        self.done_by_status();
         self.update_running();
     }
 
@@ -180,6 +182,29 @@ impl Robot {
         self.update_running();
     }
 
+    fn set_status(&mut self, status: Status) {
+        self.status = Some(status);
+        self.done_by_status();
+    }
+
+    /// Ticks the actions that the status says are done (before its `next_action`), if it is
+    /// about the plan shown.
+    fn done_by_status(&mut self) {
+        let (Some(p), Some(s)) = (&self.plan, &self.status) else {
+            return;
+        };
+        let (Some(incarnation), Some(next)) = (s.incarnation, s.next_action) else {
+            return;
+        };
+        if (incarnation, s.plan_id) != (p.incarnation, p.plan_id) {
+            return;
+        }
+        for a in p.actions.iter().take(next as usize) {
+            self.progress.insert(a.id.clone(), Progress::Succeeded);
+        }
+        self.update_running();
+    }
+
     fn update_running(&mut self) {
         self.running = self.plan.as_ref().and_then(|p| {
             p.actions
@@ -192,7 +217,7 @@ impl Robot {
     fn sample(&mut self, topic: Topic, payload: &[u8]) -> Result<(), BadMessage> {
         match topic {
             Topic::Plan => self.set_plan(messages::plan(payload)?),
-            Topic::Status => self.status = Some(messages::status(payload)?),
+            Topic::Status => self.set_status(messages::status(payload)?),
             Topic::Feedback => self.feedback(messages::feedback(payload)?),
             Topic::Observation => {
                 let t = messages::observation(payload)?;
@@ -226,7 +251,7 @@ impl Robot {
             self.set_plan(p);
         }
         if let (Some(st), None) = (s.status, &self.status) {
-            self.status = Some(st);
+            self.set_status(st);
         }
         if s.bridge.is_some() {
             self.bridge = s.bridge;
@@ -446,6 +471,28 @@ mod tests {
             9,
         );
         assert_eq!(f.robot("r").unwrap().running, None);
+    }
+
+    #[test]
+    fn a_late_monitor_ticks_what_the_status_says_is_done() {
+        let mut f = Fleet::new();
+        let status = |plan: u64, next: u32| {
+            format!(
+                r#"{{"seq": 4, "state": "executing", "plan_id": {plan}, "incarnation": 5,
+                "next_action": {next}, "observations": 9, "replans": 0, "plans_kept": 7,
+                "rejected": 0, "dropped": 0, "out_of_order": 0, "last_latency_us": 900,
+                "last_planning_us": 800, "latency_p50_us": 700, "latency_p99_us": 1200,
+                "latency_plans": 2, "search_permille": 640, "last_reason": ""}}"#
+            )
+        };
+        f.apply(sample("r", Topic::Status, &status(1, 1)), 1);
+        f.apply(sample("r", Topic::Plan, &plan_json(1)), 2);
+        let r = f.robot("r").unwrap();
+        assert_eq!(r.progress.get("a1"), Some(&Progress::Succeeded));
+        assert_eq!(r.progress.get("a2"), None);
+        // A status of another plan ticks nothing.
+        f.apply(sample("r", Topic::Status, &status(2, 2)), 3);
+        assert_eq!(f.robot("r").unwrap().progress.len(), 1);
     }
 
     #[test]

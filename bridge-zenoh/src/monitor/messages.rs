@@ -126,6 +126,12 @@ pub struct Status {
     pub state: String,
     /// The current plan.
     pub plan_id: u64,
+    /// The planner's incarnation (absent from older bridges).
+    #[serde(default)]
+    pub incarnation: Option<u64>,
+    /// The index of the plan's first action not reported done (absent from older bridges).
+    #[serde(default)]
+    pub next_action: Option<u32>,
     /// Observations taken.
     pub observations: u64,
     /// Plans made again.

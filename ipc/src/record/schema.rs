@@ -259,6 +259,8 @@ fn status() -> Value {
     let counters = [
         "seq",
         "plan_id",
+        "incarnation",
+        "next_action",
         "observations",
         "replans",
         "plans_kept",
