@@ -16,8 +16,9 @@
 //! * The liveliness token `spatula/<robot>/alive` shows the bridge is up.
 //! * With [`BridgeConfig::allow_goals`], a **goal thread** takes JSON goals from a Zenoh
 //!   subscriber on `spatula/<robot>/goal`, checks them ([`crate::json::parse_goal`]) and
-//!   publishes [`GoalRequest`]s to the planner through its own iceoryx2 node. Without it, no
-//!   goal subscriber is declared at all.
+//!   publishes [`GoalRequest`]s to the planner through its own iceoryx2 node; a goal it
+//!   refuses is counted, logged and answered on `spatula/<robot>/goal_refused` with
+//!   `{"id": N or null, "reason": "..."}`. Without it, no goal subscriber is declared at all.
 
 use std::sync::{Arc, Mutex, PoisonError};
 use std::time::Instant;
@@ -233,6 +234,10 @@ fn run_session(
             config.robot.clone(),
             domain.clone(),
             shared.clone(),
+            Refusals {
+                session: session.clone(),
+                key: keys.goal_refused.clone(),
+            },
         )?)
     } else {
         None
@@ -417,6 +422,31 @@ fn forward(
     Ok(())
 }
 
+/// Where the goal thread says why it refused a goal.
+struct Refusals {
+    session: Session,
+    key: String,
+}
+
+impl Refusals {
+    /// Puts `{"id": id, "reason": reason}` on `spatula/<robot>/goal_refused`.
+    fn tell(&self, id: Option<u64>, reason: &str, shared: &SharedState) {
+        put_on(
+            &self.session,
+            &self.key,
+            &json!({"id": id, "reason": reason}),
+            shared,
+        );
+    }
+}
+
+/// The id of a goal that was refused, if its JSON has one.
+fn goal_id(payload: &[u8]) -> Option<u64> {
+    serde_json::from_slice::<Value>(payload)
+        .ok()
+        .and_then(|v| v.get("id").and_then(Value::as_u64))
+}
+
 /// The thread that hands goals from Zenoh to the planner.
 struct GoalThread {
     handle: std::thread::JoinHandle<()>,
@@ -430,6 +460,7 @@ impl GoalThread {
         robot: String,
         domain: Domain,
         shared: SharedState,
+        refusals: Refusals,
     ) -> Result<GoalThread, BridgeError> {
         let (ready_tx, ready_rx) = std::sync::mpsc::sync_channel::<Result<(), BridgeError>>(1);
         let handle = std::thread::Builder::new()
@@ -451,7 +482,7 @@ impl GoalThread {
                 // them (the planner counts the gaps as lost).
                 let mut seq = 0u64;
                 while let Ok(sample) = subscriber.recv() {
-                    hand_goal(&sample, &domain, &outbox, &shared, &mut seq);
+                    hand_goal(&sample, &domain, &outbox, &shared, &refusals, &mut seq);
                 }
             })
             .map_err(|e| BridgeError::Thread {
@@ -485,6 +516,7 @@ fn hand_goal(
     domain: &Domain,
     outbox: &Outbox<GoalRequest>,
     shared: &SharedState,
+    refusals: &Refusals,
     seq: &mut u64,
 ) {
     let payload = sample.payload().to_bytes();
@@ -493,6 +525,7 @@ fn hand_goal(
         Err(e) => {
             lock(shared).counters.goals_refused += 1;
             tracing::warn!("goal refused: {e}");
+            refusals.tell(goal_id(&payload), &e.to_string(), shared);
             return;
         }
     };
@@ -517,6 +550,11 @@ fn hand_goal(
         Err(e) => {
             lock(shared).counters.goals_refused += 1;
             tracing::warn!("goal {}: cannot publish it: {e}", goal.id);
+            refusals.tell(
+                Some(goal.id),
+                &format!("cannot hand it to the planner: {e}"),
+                shared,
+            );
         }
     }
 }

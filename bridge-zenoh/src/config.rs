@@ -145,6 +145,9 @@ pub struct Keys {
     pub feedback: String,
     /// `spatula/<robot>/goal`: goals in (only with `--allow-goals`).
     pub goal: String,
+    /// `spatula/<robot>/goal_refused`: why a goal from Zenoh was refused,
+    /// `{"id": N or null, "reason": "..."}` (only with `--allow-goals`).
+    pub goal_refused: String,
     /// `spatula/<robot>/state`: the queryable answering with the last plan and status.
     pub state: String,
     /// `spatula/<robot>/alive`: the bridge's liveliness token.
@@ -168,6 +171,7 @@ impl Keys {
             observation: key("observation"),
             feedback: key("feedback"),
             goal: key("goal"),
+            goal_refused: key("goal_refused"),
             state: key("state"),
             alive: key("alive"),
         })
@@ -420,6 +424,7 @@ mod tests {
         assert_eq!(k.plan, "spatula/r-2_b/plan");
         assert_eq!(k.state, "spatula/r-2_b/state");
         assert_eq!(k.alive, "spatula/r-2_b/alive");
+        assert_eq!(k.goal_refused, "spatula/r-2_b/goal_refused");
         for bad in ["", "a/b", "a*", "ä", &"x".repeat(65)] {
             assert!(matches!(Keys::new(bad), Err(BridgeError::BadRobot(_))));
         }

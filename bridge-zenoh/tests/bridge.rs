@@ -335,7 +335,8 @@ fn queryable_answers_with_the_current_plan_and_status() {
 }
 
 /// (d) With `--allow-goals`, a goal put over Zenoh reaches the planner: withdrawing goal 0
-/// makes a new plan. Garbage is refused and counted.
+/// makes a new plan. Garbage and a goal the domain has not are refused, counted and answered
+/// on `goal_refused`.
 #[test]
 fn goals_reach_the_planner_with_allow_goals() {
     let _serial = serial();
@@ -345,6 +346,7 @@ fn goals_reach_the_planner_with_allow_goals() {
     rig.bridge("bridge", p, &["--allow-goals"]);
     let session = session_connecting_to(p);
     let statuses = subscribe(&session, "spatula/rz_d/status");
+    let refused = subscribe(&session, "spatula/rz_d/goal_refused");
     // The first status may be "planning" (plan 0) while the first plan is being made.
     let first = wait_for(&mut rig, &statuses, WAIT, "first plan's status", |s| {
         s["plan_id"].as_u64().is_some_and(|id| id >= 1) && s["state"] != "planning"
@@ -364,6 +366,9 @@ fn goals_reach_the_planner_with_allow_goals() {
         std::thread::sleep(Duration::from_millis(50));
     }
     goal.put("not json").wait().expect("put");
+    goal.put(r#"{"id": 4, "op": "add", "predicate": "under", "args": ["cup1", "table1"]}"#)
+        .wait()
+        .expect("put");
     goal.put(r#"{"id": 0, "op": "withdraw"}"#)
         .wait()
         .expect("put");
@@ -377,7 +382,18 @@ fn goals_reach_the_planner_with_allow_goals() {
     check_status_shape(&changed);
     let s = query_state(&session, "rz_d").unwrap_or_default();
     assert_eq!(s["bridge"]["goals"], 1, "{s}");
-    assert_eq!(s["bridge"]["goals_refused"], 1, "{s}");
+    assert_eq!(s["bridge"]["goals_refused"], 2, "{s}");
+    // Each refusal is answered, with the goal's id when it had one.
+    let no_id = wait_for(&mut rig, &refused, WAIT, "the refusal of garbage", |_| true);
+    assert!(no_id["id"].is_null(), "{no_id}");
+    let under = wait_for(&mut rig, &refused, WAIT, "the refusal of goal 4", |_| true);
+    assert_eq!(under["id"], 4, "{under}");
+    assert!(
+        under["reason"]
+            .as_str()
+            .is_some_and(|r| r.contains("under")),
+        "{under}"
+    );
     // The goal thread ends with the session: SIGTERM still stops the bridge cleanly.
     let t = Instant::now();
     let status = rig.stop("bridge");
