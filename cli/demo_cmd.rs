@@ -50,6 +50,13 @@ pub struct DemoArgs {
     /// plays it back
     #[arg(long, value_name = "RUN.mcap")]
     pub record: Option<PathBuf>,
+    /// Also run `spatula-bridge` (beside this executable) listening on ENDPOINT, e.g.
+    /// tcp/127.0.0.1:7447, to watch the run with `spatula-monitor --connect ENDPOINT`
+    #[arg(long, value_name = "ENDPOINT")]
+    pub bridge: Option<String>,
+    /// Wall time of one plan tick for control, in milliseconds (slower is easier to watch)
+    #[arg(long, value_name = "MS")]
+    pub tick_ms: Option<u64>,
 }
 
 /// The files of an experiment, found under `examples/domains/` of the working directory or of
@@ -138,6 +145,24 @@ pub fn run(args: &DemoArgs) -> u8 {
     if let Some(f) = &args.fail {
         control_args.extend(["--fail", f.as_str()]);
     }
+    let tick = args.tick_ms.map(|t| t.to_string());
+    if let Some(t) = &tick {
+        control_args.extend(["--tick-ms", t.as_str()]);
+    }
+    // The bridge: its own binary (the CLI has no Zenoh), beside ours.
+    let bridge = exe.with_file_name("spatula-bridge");
+    let mut bridge_args: Vec<&str> = files.iter().map(String::as_str).collect();
+    bridge_args.extend(common);
+    if let Some(endpoint) = &args.bridge {
+        if !bridge.is_file() {
+            eprintln!(
+                "spatula: --bridge needs {} (cargo build -p spatula-bridge-zenoh)",
+                bridge.display()
+            );
+            return EXIT_BAD_INPUT;
+        }
+        bridge_args.extend(["--listen", endpoint.as_str()]);
+    }
     println!("[demo] {exp}: planner, perception and control on prefix `{prefix}`");
     let mut children = Vec::new();
     for args in [serve_args, perception_args, control_args] {
@@ -150,7 +175,24 @@ pub fn run(args: &DemoArgs) -> u8 {
             }
         }
     }
+    if let Some(endpoint) = &args.bridge {
+        match Command::new(&bridge).args(&bridge_args).spawn() {
+            Ok(c) => children.push(c),
+            Err(e) => {
+                eprintln!("spatula: cannot start {}: {e}", bridge.display());
+                terminate(&mut children);
+                return EXIT_NO;
+            }
+        }
+        println!(
+            "[demo] bridge on {endpoint}: `spatula-monitor --connect {endpoint}` shows the run"
+        );
+    }
     let outcome = watch(&prefix, timeout);
+    if args.bridge.is_some() {
+        // The last status and feedback reach the bridge's watchers before it stops.
+        std::thread::sleep(Duration::from_secs(1));
+    }
     terminate(&mut children);
     let _ = remove_shm_files(&prefix);
     match outcome {
