@@ -52,6 +52,11 @@ pub fn bridge_bin() -> PathBuf {
     PathBuf::from(env!("CARGO_BIN_EXE_spatula-bridge"))
 }
 
+/// The monitor binary.
+pub fn monitor_bin() -> PathBuf {
+    PathBuf::from(env!("CARGO_BIN_EXE_spatula-monitor"))
+}
+
 /// The planner binary, `target/debug/spatula` beside the bridge (or `$SPATULA_BIN`).
 pub fn spatula_bin() -> PathBuf {
     let path = std::env::var_os("SPATULA_BIN")
@@ -127,6 +132,26 @@ impl Rig {
         args.extend(self.common());
         args.extend(["--rate".into(), rate_hz.to_string()]);
         self.spawn("perception", &spatula_bin(), &args);
+    }
+
+    /// Starts `spatula sim control` with `tick_ms` milliseconds per plan tick.
+    pub fn control(&mut self, tick_ms: u64) {
+        let mut args = vec!["sim".to_string(), "control".to_string()];
+        args.extend(self.common());
+        args.extend(["--tick-ms".into(), tick_ms.to_string()]);
+        self.spawn("control", &spatula_bin(), &args);
+    }
+
+    /// Ends child `name` at once (SIGKILL, as a crash would), and reaps it.
+    pub fn kill(&mut self, name: &str) {
+        let i = self
+            .children
+            .iter()
+            .position(|(n, _)| n == name)
+            .unwrap_or_else(|| panic!("no child {name}"));
+        let (_, mut child) = self.children.remove(i);
+        let _ = child.kill();
+        let _ = child.wait();
     }
 
     /// Starts the bridge as `name`, listening on `port`, with `extra` arguments.

@@ -162,7 +162,8 @@ function drawTimeline(card) {
   const actions = plan.actions || [];
   const progress = card.progress || {};
   const done = actions.filter((a) => progress[a.id] === "succeeded").length;
-  box.appendChild(el("h3", {}, `Plan ${plan.plan_id} (incarnation ${plan.incarnation}, from observation ${plan.observation_seq}): ` +
+  // (The incarnation is a 64-bit number, more than a JS number holds exactly: not shown.)
+  box.appendChild(el("h3", {}, `Plan ${plan.plan_id} (from observation ${plan.observation_seq}): ` +
     `${actions.length} action${actions.length === 1 ? "" : "s"}, ${done} done`));
   const sched = plan.schedule || {};
   let end = 1;
