@@ -141,7 +141,9 @@ impl Robot {
         });
     }
 
-    fn set_plan(&mut self, plan: Plan) {
+    /// Takes a plan, and the feedback that waited for it; returns the first error of that
+    /// feedback, if any.
+    fn set_plan(&mut self, plan: Plan) -> Result<(), BadMessage> {
         let same = self
             .plan
             .as_ref()
@@ -150,17 +152,39 @@ impl Robot {
             self.progress.clear();
         }
         self.plan = Some(plan);
-        let pending = std::mem::take(&mut self.pending);
-        for f in pending {
-            self.feedback(f);
+        let mut first_error = Ok(());
+        for f in std::mem::take(&mut self.pending) {
+            if let Err(e) = self.feedback(f) {
+                if first_error.is_ok() {
+                    first_error = Err(e);
+                }
+            }
         }
         self.done_by_status();
         self.update_running();
+        first_error
     }
 
-    fn feedback(&mut self, f: Feedback) {
+    /// Takes feedback; an action the plan it names does not have is an error (the feedback
+    /// is not this plan's, whatever its ids say).
+    fn feedback(&mut self, f: Feedback) -> Result<(), BadMessage> {
         match &self.plan {
             Some(p) if (p.incarnation, p.plan_id) == (f.incarnation, f.plan_id) => {
+                if !p.actions.iter().any(|a| a.id == f.action_id) {
+                    return Err(BadMessage::Meaning {
+                        topic: "feedback",
+                        what: format!(
+                            "{} {} of plan {}, which has {} actions",
+                            f.action_id,
+                            serde_json::to_value(f.kind)
+                                .ok()
+                                .and_then(|v| v.as_str().map(String::from))
+                                .unwrap_or_default(),
+                            p.plan_id,
+                            p.actions.len()
+                        ),
+                    });
+                }
                 let ended = matches!(
                     self.progress.get(&f.action_id),
                     Some(Progress::Succeeded | Progress::Failed)
@@ -170,8 +194,10 @@ impl Robot {
                     self.progress.insert(f.action_id, f.kind);
                 }
             }
-            // Feedback on an older plan is history; on a plan not seen yet, it waits.
-            Some(p) if (f.incarnation, f.plan_id) < (p.incarnation, p.plan_id) => {}
+            // Feedback on an older plan of the same planner is history. (Incarnations are
+            // not ordered: another one's feedback may be ahead of its plan.)
+            Some(p) if f.incarnation == p.incarnation && f.plan_id < p.plan_id => {}
+            // On a plan not seen yet, it waits.
             _ => {
                 if self.pending.len() == MAX_PENDING {
                     self.pending.remove(0);
@@ -180,6 +206,7 @@ impl Robot {
             }
         }
         self.update_running();
+        Ok(())
     }
 
     fn set_status(&mut self, status: Status) {
@@ -216,9 +243,9 @@ impl Robot {
 
     fn sample(&mut self, topic: Topic, payload: &[u8]) -> Result<(), BadMessage> {
         match topic {
-            Topic::Plan => self.set_plan(messages::plan(payload)?),
+            Topic::Plan => self.set_plan(messages::plan(payload)?)?,
             Topic::Status => self.set_status(messages::status(payload)?),
-            Topic::Feedback => self.feedback(messages::feedback(payload)?),
+            Topic::Feedback => self.feedback(messages::feedback(payload)?)?,
             Topic::Observation => {
                 let t = messages::observation(payload)?;
                 if self.tables.len() >= MAX_TABLES && !self.tables.contains_key(&t.support) {
@@ -248,7 +275,7 @@ impl Robot {
         let s = messages::state(payload)?;
         // What came live is newer than the answer, or as new.
         if let (Some(p), None) = (s.plan, &self.plan) {
-            self.set_plan(p);
+            self.set_plan(p)?;
         }
         if let (Some(st), None) = (s.status, &self.status) {
             self.set_status(st);
@@ -471,6 +498,36 @@ mod tests {
             9,
         );
         assert_eq!(f.robot("r").unwrap().running, None);
+    }
+
+    #[test]
+    fn feedback_that_is_not_the_plans_is_an_error() {
+        let mut f = Fleet::new();
+        f.apply(sample("r", Topic::Plan, &plan_json(1)), 1);
+        f.apply(
+            sample("r", Topic::Feedback, &feedback_json(1, "a9", "succeeded")),
+            2,
+        );
+        let r = f.robot("r").unwrap();
+        assert_eq!(r.error_count, 1);
+        assert_eq!(
+            r.errors[0].what,
+            "feedback: a9 succeeded of plan 1, which has 2 actions"
+        );
+        assert!(r.progress.is_empty());
+        // Waiting for its plan, then found wrong when it comes.
+        f.apply(
+            sample("r", Topic::Feedback, &feedback_json(2, "a7", "started")),
+            3,
+        );
+        f.apply(sample("r", Topic::Plan, &plan_json(2)), 4);
+        let r = f.robot("r").unwrap();
+        assert_eq!(r.error_count, 2);
+        assert_eq!(
+            r.plan.as_ref().map(|p| p.plan_id),
+            Some(2),
+            "the plan is taken"
+        );
     }
 
     #[test]
