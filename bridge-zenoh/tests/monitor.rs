@@ -215,7 +215,6 @@ fn the_page_follows_two_robots_live() {
     let url = format!("http://127.0.0.1:{http}/");
     tab.navigate_to(&url).expect("navigate");
     tab.wait_until_navigated().expect("the page loads");
-    let opened = Instant::now();
 
     // Robot B's bridge comes after the page: it appears too. Both within 3 s.
     b.bridge("bridge", port_b, &[]);
@@ -229,10 +228,7 @@ fn the_page_follows_two_robots_live() {
         &mut [&mut a, &mut b, &mut monitor],
     );
     println!(
-        "both robots listed {:.2} s after the page opened ({:.2} s after B's bridge started)",
-        (opened.elapsed() - t.saturating_sub(t))
-            .as_secs_f64()
-            .min(t.as_secs_f64() + 0.5),
+        "both robots listed {:.2} s after B's bridge started (right after the page opened)",
         t.as_secs_f64()
     );
 

@@ -91,6 +91,16 @@ impl Hub {
         self.lock().fleet.robots().map(Fleet::card).collect()
     }
 
+    /// The robots whose bridge is up, by name.
+    pub fn alive(&self) -> Vec<String> {
+        self.lock()
+            .fleet
+            .robots()
+            .filter(|r| r.alive)
+            .map(|r| r.name.clone())
+            .collect()
+    }
+
     /// Whether `robot` has been seen.
     pub fn knows(&self, robot: &str) -> bool {
         self.lock().fleet.robot(robot).is_some()
@@ -118,5 +128,6 @@ mod tests {
         assert_eq!(changed[0]["name"], "b");
         assert_eq!(changed[0]["alive"], false);
         assert!(hub.knows("a") && !hub.knows("c"));
+        assert_eq!(hub.alive(), ["a"]);
     }
 }

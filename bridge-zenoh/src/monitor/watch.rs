@@ -1,7 +1,8 @@
 //! The monitor's Zenoh side: one session (the bridge's configuration rules), a liveliness
 //! subscriber on `spatula/*/alive` (with history: bridges already up are found at once), a
 //! subscriber on `spatula/*/*` for the messages, and a `state` query for each robot that
-//! appears. Everything goes into the [`Hub`] as [`Input`]s.
+//! appears, and again every [`REFRESH`] for the bridge's counters (which are on no key).
+//! Everything goes into the [`Hub`] as [`Input`]s.
 
 use std::sync::Arc;
 use std::time::Duration;
@@ -20,11 +21,40 @@ use super::MonitorConfig;
 /// How long a `state` query waits for the bridge.
 const STATE_TIMEOUT: Duration = Duration::from_secs(3);
 
+/// How often each robot's `state` is asked again (its bridge's counters).
+pub const REFRESH: Duration = Duration::from_secs(5);
+
 /// The Zenoh session and what is declared on it; dropping it undeclares them.
 pub struct Watch {
     session: Session,
     _alive: Subscriber<()>,
     _data: Subscriber<()>,
+    /// Dropped to stop the refresh thread.
+    stop: Option<std::sync::mpsc::Sender<()>>,
+    refresh: Option<std::thread::JoinHandle<()>>,
+}
+
+/// Asks every live robot's `state` every [`REFRESH`] until `stop` is dropped.
+fn start_refresh(
+    session: &Session,
+    hub: &Arc<Hub>,
+) -> Result<(std::sync::mpsc::Sender<()>, std::thread::JoinHandle<()>), MonitorError> {
+    let (tx, rx) = std::sync::mpsc::channel::<()>();
+    let (session, hub) = (session.clone(), hub.clone());
+    let handle = std::thread::Builder::new()
+        .name("state-refresh".into())
+        .spawn(move || {
+            while let Err(std::sync::mpsc::RecvTimeoutError::Timeout) = rx.recv_timeout(REFRESH) {
+                for robot in hub.alive() {
+                    ask_state(&session, &hub, &robot);
+                }
+            }
+        })
+        .map_err(|source| MonitorError::Thread {
+            name: "state-refresh",
+            source,
+        })?;
+    Ok((tx, handle))
 }
 
 fn zerr(what: &str) -> impl FnOnce(zenoh::Error) -> MonitorError + '_ {
@@ -147,10 +177,13 @@ impl Watch {
                 .wait()
                 .map_err(zerr("declare the subscriber on spatula/*/*"))?
         };
+        let (stop, refresh) = start_refresh(&session, &hub)?;
         Ok(Watch {
             session,
             _alive: alive,
             _data: data,
+            stop: Some(stop),
+            refresh: Some(refresh),
         })
     }
 
@@ -161,8 +194,12 @@ impl Watch {
         }
     }
 
-    /// Closes the session.
-    pub fn close(self) {
+    /// Stops the refresh and closes the session.
+    pub fn close(mut self) {
+        drop(self.stop.take());
+        if let Some(h) = self.refresh.take() {
+            let _ = h.join();
+        }
         if let Err(e) = self.session.close().wait() {
             tracing::warn!("closing the Zenoh session: {e}");
         }
