@@ -277,10 +277,14 @@ fn the_page_follows_two_robots_live() {
         &mut [&mut a, &mut b, &mut monitor],
     );
     // Bad HTTP is refused, and the page goes on.
-    let big = format!("GET / HTTP/1.1\r\nX: {}\r\n\r\n", "a".repeat(10_000));
+    let host = format!("Host: 127.0.0.1:{http}\r\n");
+    let big = format!("GET / HTTP/1.1\r\n{host}X: {}\r\n\r\n", "a".repeat(10_000));
     assert_eq!(raw_status(http, big.as_bytes()), 431);
-    assert_eq!(raw_status(http, b"BREW / HTTP/1.1\r\n\r\n"), 405);
+    let brew = format!("BREW / HTTP/1.1\r\n{host}\r\n");
+    assert_eq!(raw_status(http, brew.as_bytes()), 405);
     assert_eq!(raw_status(http, b"nonsense\r\n\r\n"), 400);
+    let rebound = "GET /api/fleet HTTP/1.1\r\nHost: evil.example\r\n\r\n";
+    assert_eq!(raw_status(http, rebound.as_bytes()), 403);
     let post = "POST /api/goal HTTP/1.1\r\nContent-Type: application/json\r\n\
                 Content-Length: 99999\r\n\r\n";
     assert_eq!(raw_status(http, post.as_bytes()), 413);

@@ -63,7 +63,11 @@ pub fn run(config: &MonitorConfig) -> Result<(), MonitorError> {
     } else {
         None
     };
-    let routes = Arc::new(Routes::new(hub, goals, config.units_per_metre));
+    let mut routes = Routes::new(hub, goals, config.units_per_metre);
+    if addr.ip().is_loopback() {
+        routes = routes.only_hosts(Routes::loopback_hosts(addr));
+    }
+    let routes = Arc::new(routes);
     tracing::info!(
         "watching spatula/*/alive on {}; page on http://{addr}/ ({})",
         if config.connect.is_empty() {

@@ -8,7 +8,10 @@
 //! | `/api/config` | GET, HEAD | `{"allow_goals", "units_per_metre"}` |
 //! | `/api/goal` | POST | a goal (`application/json`, [`super::goal`]); 403 unless `--allow-goals` |
 //!
-//! Any other path is 404; a known path with another method 405 (with `Allow`).
+//! Any other path is 404; a known path with another method 405 (with `Allow`). Served on
+//! loopback, a request must name the monitor's own address in `Host` (403 otherwise, 400
+//! without one): a page of another site that got its name pointed at 127.0.0.1 (DNS
+//! rebinding) reads nothing and sends no goal.
 
 use std::net::TcpStream;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -38,6 +41,7 @@ pub struct Routes {
     goals: Option<Arc<dyn GoalSink>>,
     units_per_metre: f64,
     streams: AtomicUsize,
+    hosts: Option<Vec<String>>,
 }
 
 impl Routes {
@@ -48,11 +52,41 @@ impl Routes {
             goals,
             units_per_metre,
             streams: AtomicUsize::new(0),
+            hosts: None,
         }
+    }
+
+    /// Only requests whose `Host` is one of `hosts` (compared without case) are served.
+    pub fn only_hosts(mut self, hosts: Vec<String>) -> Routes {
+        self.hosts = Some(hosts.into_iter().map(|h| h.to_ascii_lowercase()).collect());
+        self
+    }
+
+    /// The `Host` names a monitor on loopback `addr` answers to.
+    pub fn loopback_hosts(addr: std::net::SocketAddr) -> Vec<String> {
+        let p = addr.port();
+        vec![
+            format!("127.0.0.1:{p}"),
+            format!("localhost:{p}"),
+            format!("[::1]:{p}"),
+            addr.to_string(),
+        ]
     }
 
     /// The answer to `request`, or `None` for the event stream.
     pub fn answer(&self, request: &Request) -> Option<Response> {
+        if let Some(hosts) = &self.hosts {
+            match request.header("host") {
+                None => return Some(Response::error(400, "no Host header")),
+                Some(h) if !hosts.contains(&h.to_ascii_lowercase()) => {
+                    return Some(Response::error(
+                        403,
+                        &format!("Host {h:?} is not this monitor's address"),
+                    ))
+                }
+                Some(_) => {}
+            }
+        }
         let get = matches!(request.method.as_str(), "GET" | "HEAD");
         let not_allowed = |allow: &str| {
             Response::error(405, &format!("{} is not allowed here", request.method))
@@ -190,6 +224,25 @@ mod tests {
             .headers
             .iter()
             .any(|(n, _)| *n == "Content-Security-Policy"));
+    }
+
+    #[test]
+    fn on_loopback_only_its_own_host() {
+        let addr: std::net::SocketAddr = "127.0.0.1:8080".parse().unwrap();
+        let r =
+            Routes::new(Arc::new(Hub::new()), None, 100.0).only_hosts(Routes::loopback_hosts(addr));
+        let with_host = |h: Option<&str>| {
+            let mut q = req("GET", "/api/fleet", "", false);
+            if let Some(h) = h {
+                q.headers.push(("host".into(), h.into()));
+            }
+            r.answer(&q).map(|x| x.status)
+        };
+        assert_eq!(with_host(Some("127.0.0.1:8080")), Some(200));
+        assert_eq!(with_host(Some("LOCALHOST:8080")), Some(200));
+        assert_eq!(with_host(Some("evil.example:8080")), Some(403));
+        assert_eq!(with_host(Some("127.0.0.1:9999")), Some(403));
+        assert_eq!(with_host(None), Some(400));
     }
 
     #[test]
