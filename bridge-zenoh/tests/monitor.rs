@@ -1,7 +1,7 @@
 //! `spatula-monitor` in a real browser: two robots (each `spatula serve` + `spatula sim
 //! perception` + `spatula sim control` + `spatula-bridge`, on their own iceoryx2 prefix and
-//! loopback port), one monitor, and headless Chromium driven over the DevTools protocol. Every
-//! check reads the page's DOM in the browser.
+//! loopback port), one monitor (`--allow-goals`), and headless Chromium driven over the
+//! DevTools protocol. Every check reads the page's DOM in the browser.
 //!
 //! Needs the planner binary (`cargo build -p spatula`) and Chromium (`apt-get install
 //! chromium`; `.ci/run` installs it). Without Chromium the test fails, unless
@@ -194,6 +194,7 @@ fn the_page_follows_two_robots_live() {
             endpoint(extra),
             "--http".into(),
             format!("127.0.0.1:{http}"),
+            "--allow-goals".into(),
         ],
     );
     wait_for_http(http, &mut monitor);
@@ -216,8 +217,9 @@ fn the_page_follows_two_robots_live() {
     tab.navigate_to(&url).expect("navigate");
     tab.wait_until_navigated().expect("the page loads");
 
-    // Robot B's bridge comes after the page: it appears too. Both within 3 s.
-    b.bridge("bridge", port_b, &[]);
+    // Robot B's bridge comes after the page: it appears too. Both within 3 s. (B takes
+    // goals, A does not.)
+    b.bridge("bridge", port_b, &["--allow-goals"]);
     let (_, t) = until(
         &tab,
         Duration::from_secs(3),
@@ -254,6 +256,54 @@ fn the_page_follows_two_robots_live() {
         let (fx, _) = centre(fork);
         assert!((fx - 0.26).abs() < 0.01, "{r}: fork at {fork}");
     }
+
+    // A goal from B's form that the domain has not: sent, refused by the bridge, and the
+    // reason shown on B's card.
+    let submitted = eval(
+        &tab,
+        &format!(
+            r#"const f = {}.querySelector("form.goal-form");
+            f.querySelector('[name="id"]').value = "42";
+            f.querySelector('[name="predicate"]').value = "under";
+            f.querySelector('[name="args"]').value = "cup1 table1";
+            f.requestSubmit();
+            return true;"#,
+            card("mon_b")
+        ),
+    );
+    assert_eq!(submitted, true);
+    let goal_view = format!(
+        r#"const c = {};
+        return {{ sent: c.querySelector(".goal-result").textContent,
+                  refused: [...c.querySelectorAll("ul.refusals li")].map((l) => l.textContent) }};"#,
+        card("mon_b")
+    );
+    let (v, t) = until(
+        &tab,
+        Duration::from_secs(5),
+        "mon_b: the refusal of goal 42 on its card",
+        &goal_view,
+        |v| {
+            v["refused"].as_array().is_some_and(|r| {
+                r.iter().any(|x| {
+                    x.as_str()
+                        .is_some_and(|x| x.contains("goal 42 refused") && x.contains("under"))
+                })
+            })
+        },
+        &mut [&mut a, &mut b, &mut monitor],
+    );
+    assert!(
+        v["sent"]
+            .as_str()
+            .is_some_and(|s| s.contains("sent on spatula/mon_b/goal")),
+        "{v}"
+    );
+    println!(
+        "goal 42 refused on mon_b's card {:.0} ms after the form was sent: {}",
+        t.as_secs_f64() * 1000.0,
+        v["refused"][0]
+    );
 
     // A broken robot: bad JSON on its keys shows on its card; the others go on.
     let session = session_connecting_to(extra);
@@ -360,11 +410,11 @@ fn the_page_follows_two_robots_live() {
     let (v, t) = until(
         &tab,
         Duration::from_secs(20),
-        "mon_a: every action ticked",
+        "mon_a: every action ticked, the cup seen on the table",
         &view("mon_a"),
         |v| {
             let s = states(v);
-            !s.is_empty() && s.iter().all(|(_, st)| st == "done")
+            !s.is_empty() && s.iter().all(|(_, st)| st == "done") && objects(v).len() == 3
         },
         &mut [&mut a, &mut b, &mut monitor],
     );
