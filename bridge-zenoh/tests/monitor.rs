@@ -5,8 +5,9 @@
 //!
 //! Needs the planner binary (`cargo build -p spatula`) and Chromium (`apt-get install
 //! chromium`; `.ci/run` installs it). Without Chromium the test fails, unless
-//! `SPATULA_SKIP_BROWSER=1`, when it says it skipped. It saves a screenshot as
-//! `<target>/monitor-screenshot.png`.
+//! `SPATULA_SKIP_BROWSER=1`, when it says it skipped. It saves screenshots as
+//! `<target>/monitor-screenshot.png` (at the end) and `monitor-screenshot-running.png`
+//! (while robot A's plan runs).
 
 mod common;
 
@@ -133,6 +134,20 @@ fn states(v: &Value) -> Vec<(String, String)> {
 fn centre(r: &Value) -> (f64, f64) {
     let f = |k: &str| r[k].as_f64().unwrap_or(f64::NAN);
     ((f("x1") + f("x2")) / 2.0, (f("y1") + f("y2")) / 2.0)
+}
+
+/// Saves a PNG of the page as `<target>/<name>`; returns its path.
+fn screenshot(tab: &Tab, name: &str) -> PathBuf {
+    let png = tab
+        .capture_screenshot(CaptureScreenshotFormatOption::Png, None, None, true)
+        .expect("a screenshot");
+    let tmp = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+    let path = tmp
+        .parent()
+        .map_or_else(|| tmp.clone(), PathBuf::from)
+        .join(name);
+    std::fs::write(&path, &png).expect("write the screenshot");
+    path
 }
 
 /// One raw HTTP request to the monitor; the status code of its answer.
@@ -350,6 +365,7 @@ fn the_page_follows_two_robots_live() {
         |v| states(v).iter().any(|(_, s)| s == "running"),
         &mut [&mut a, &mut b, &mut monitor],
     );
+    let running_shot = screenshot(&tab, "monitor-screenshot-running.png");
     // The first placement on table1 not done yet: when its action is ticked, the object is
     // seen in its new place within 1 s.
     let (v, _) = until(
@@ -442,18 +458,11 @@ fn the_page_follows_two_robots_live() {
     let b_view = eval(&tab, &view("mon_b"));
     assert_eq!(b_view["alive"], true, "{b_view}");
 
-    let png = tab
-        .capture_screenshot(CaptureScreenshotFormatOption::Png, None, None, true)
-        .expect("a screenshot");
-    let target_dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
-        .parent()
-        .map_or_else(|| PathBuf::from(env!("CARGO_TARGET_TMPDIR")), PathBuf::from);
-    let shot = target_dir.join("monitor-screenshot.png");
-    std::fs::write(&shot, &png).expect("write the screenshot");
+    let shot = screenshot(&tab, "monitor-screenshot.png");
     println!(
-        "screenshot: {} ({} bytes); the whole test took {:.1} s",
+        "screenshots: {} (robot A gone, B done) and {} (A running); the whole test took {:.1} s",
         shot.display(),
-        png.len(),
+        running_shot.display(),
         started.elapsed().as_secs_f64()
     );
     let _ = session.close().wait();

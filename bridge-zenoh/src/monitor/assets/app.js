@@ -343,6 +343,11 @@ function render(card) {
     if (b.goals_refused !== undefined) {
       refusals.appendChild(el("li", { class: "counts" }, `bridge: ${b.goals || 0} goals handed to the planner, ${b.goals_refused} refused (at its last state answer)`));
     }
+    // A robot that is gone takes no goal.
+    const form = section.querySelector("form.goal-form");
+    if (form) {
+      for (const x of form.elements) x.disabled = !card.alive;
+    }
     parts.refusals.replaceWith(refusals);
     parts.refusals = refusals;
   }
