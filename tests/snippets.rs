@@ -9,8 +9,9 @@
 //!   whose `--help` lists every option they use; `cargo run --release -- ARGS` is `spatula ARGS`;
 //! - `cargo` lines must name packages, examples and benches that exist;
 //! - `target/release/examples/NAME` lines: the example exists and declares every option used;
-//! - `spatula-bridge` and `python3 bridge-zenoh/...` lines are parsed by the bridge's own tests
-//!   (`bridge-zenoh/tests/snippets.rs`: the bridge's parser, the monitor's `argparse` options);
+//! - `spatula-bridge`, `spatula-monitor` and `python3 bridge-zenoh/...` lines are parsed by the
+//!   bridge's own tests (`bridge-zenoh/tests/snippets.rs`: the bridge's and the monitor's
+//!   parsers, the Python monitor's `argparse` options);
 //! - anything else fails this test, until it is tested or listed in [`NOT_TESTED`] with why.
 //!
 //! The README's Python subscriber is `bridge-zenoh/tests/python/subscriber.py`, checked
@@ -266,7 +267,10 @@ fn example(name: &str, words: &[&str]) -> Result<(), String> {
 fn check(line: &str, dir: &Path) -> Result<bool, String> {
     let words: Vec<&str> = line.split_whitespace().collect();
     let first = words.first().copied().unwrap_or("");
-    if first.ends_with("spatula-bridge") || line.starts_with("python3 bridge-zenoh/") {
+    if first.ends_with("spatula-bridge")
+        || first.ends_with("spatula-monitor")
+        || line.starts_with("python3 bridge-zenoh/")
+    {
         return Ok(false); // bridge-zenoh/tests/snippets.rs
     }
     if let Some((_, why)) = NOT_TESTED.iter().find(|(start, _)| line.starts_with(start)) {

@@ -1,5 +1,6 @@
 //! The bridge's shell snippets in `README.md` and `bridge-zenoh/README.md` (the ```sh blocks):
-//! every `spatula-bridge` line parses with the bridge's own command line, and every
+//! every `spatula-bridge` line parses with the bridge's own command line, every
+//! `spatula-monitor` line with the monitor's (a trailing `&` dropped), and every
 //! `python3 bridge-zenoh/tests/python/monitor.py` line uses only options the monitor declares.
 //! (The other snippets are the root package's `tests/snippets.rs`. Neither runs these two: they
 //! name a robot's address on another network.)
@@ -7,6 +8,7 @@
 use std::path::{Path, PathBuf};
 
 use clap::Parser;
+use spatula_bridge_zenoh::monitor::MonitorConfig;
 use spatula_bridge_zenoh::BridgeConfig;
 
 fn root() -> PathBuf {
@@ -58,6 +60,7 @@ fn snippets_of_the_bridge_parse_with_its_command_line_and_the_monitors() {
         .expect("the monitor");
     let mut bridge_lines = 0;
     let mut monitor_lines = 0;
+    let mut web_monitor_lines = 0;
     for doc in ["README.md", "bridge-zenoh/README.md"] {
         let text = std::fs::read_to_string(root().join(doc)).expect("the README");
         for line in command_lines(&text) {
@@ -67,6 +70,12 @@ fn snippets_of_the_bridge_parse_with_its_command_line_and_the_monitors() {
                 bridge_lines += 1;
                 // The files are named from the repository's root, as the README runs them.
                 if let Err(e) = BridgeConfig::try_parse_from(&words) {
+                    panic!("{doc}: `{line}` does not parse:\n{e}");
+                }
+            } else if first.ends_with("spatula-monitor") {
+                web_monitor_lines += 1;
+                let args: Vec<&str> = words.iter().copied().filter(|w| *w != "&").collect();
+                if let Err(e) = MonitorConfig::try_parse_from(&args) {
                     panic!("{doc}: `{line}` does not parse:\n{e}");
                 }
             } else if line.starts_with("python3 bridge-zenoh/tests/python/monitor.py") {
@@ -83,4 +92,8 @@ fn snippets_of_the_bridge_parse_with_its_command_line_and_the_monitors() {
     }
     assert!(bridge_lines >= 2, "{bridge_lines} spatula-bridge lines");
     assert!(monitor_lines >= 2, "{monitor_lines} monitor lines");
+    assert!(
+        web_monitor_lines >= 2,
+        "{web_monitor_lines} spatula-monitor lines"
+    );
 }
