@@ -193,7 +193,9 @@ impl PlanMessage {
         p
     }
 
-    fn head(&mut self, fingerprint: u64, plan_id: u64, observation_seq: u64) {
+    /// Writes the header of plan `plan_id` over this message: for one written in place (a
+    /// loaned sample, [`crate::services::Outbox::loan`]).
+    pub fn head(&mut self, fingerprint: u64, plan_id: u64, observation_seq: u64) {
         self.fingerprint = fingerprint;
         self.plan_id = plan_id;
         self.observation_seq = observation_seq;

@@ -520,6 +520,23 @@ impl<T: Message> Outbox<T> {
         Ok(sample.send()?)
     }
 
+    /// Loans a sample for a message written in place ([`Loan::payload_mut`], then
+    /// [`Loan::send`]): no message is built elsewhere and copied in. Its payload is all zeros
+    /// (every byte written: a reused chunk keeps nothing of the previous message). The
+    /// publisher lends one sample at a time.
+    ///
+    /// # Errors
+    /// [`IpcError::Loan`] (one is loaned already, or the segment is exhausted).
+    pub fn loan(&self) -> Result<Loan<T>, IpcError> {
+        let mut sample = self.publisher.loan_uninit()?;
+        // SAFETY: the pointer is the loaned chunk's payload, valid for one `T`, written by
+        // nobody else while it is loaned.
+        unsafe { sample.payload_mut().as_mut_ptr().write_bytes(0, 1) };
+        // SAFETY: every byte was just written, and all zeros is a valid `T` (`Message: Pod`).
+        let sample = unsafe { sample.assume_init() };
+        Ok(Loan(sample))
+    }
+
     /// Wakes the listeners: the subscribers then take in what was published.
     ///
     /// # Errors
@@ -548,6 +565,31 @@ impl<T: Message> Outbox<T> {
         self.update_connections()?;
         self.notifier.notify()?;
         Ok(())
+    }
+}
+
+/// A sample loaned from an [`Outbox`] ([`Outbox::loan`]): the message is written in its
+/// payload, in shared memory, then sent (or, dropped unsent, given back).
+pub struct Loan<T: Message>(iceoryx2::sample_mut::SampleMut<Transport, T, ()>);
+
+impl<T: Message> Loan<T> {
+    /// The message, as written so far.
+    pub fn payload(&self) -> &T {
+        self.0.payload()
+    }
+
+    /// The message, to write.
+    pub fn payload_mut(&mut self) -> &mut T {
+        self.0.payload_mut()
+    }
+
+    /// Delivers the message to the subscribers, without waking them ([`Outbox::notify`]).
+    /// Returns how many got it.
+    ///
+    /// # Errors
+    /// [`IpcError::Send`].
+    pub fn send(self) -> Result<usize, IpcError> {
+        Ok(self.0.send()?)
     }
 }
 

@@ -17,6 +17,7 @@ pub mod journal;
 pub mod latency_window;
 pub mod lock;
 pub mod log_limit;
+mod outgoing;
 pub mod planning;
 pub mod sequence;
 pub mod session;
@@ -177,7 +178,7 @@ fn serve_locked(
         }
         None => (None, None),
     };
-    let ports = planning::Ports {
+    let ports = outgoing::Ports {
         plans,
         status,
         recorder,

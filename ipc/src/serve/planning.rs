@@ -29,12 +29,12 @@ use spatula_core::plan::plan_in;
 use super::inputs::Reader;
 use super::intake::{Inboxes, Intake, Which};
 use super::journal::{Journal, Store};
-use super::session::{Counters, Input, Output, Run, Session, Ticket};
+use super::outgoing::{Outgoing, Ports};
+use super::session::{Counters, Input, Run, Session, Ticket};
 use super::stages::mono_ns;
 use super::ServeConfig;
-use crate::record::{Recorder, What};
 use crate::services::Transport;
-use crate::{IpcError, Outbox, PlanMessage, PlannerStatus};
+use crate::IpcError;
 
 /// How often the status is published while a planning run lasts.
 pub const PLANNING_STATUS_PERIOD: Duration = Duration::from_millis(100);
@@ -80,49 +80,6 @@ impl Peers<'_> {
                 false
             }
         }
-    }
-}
-
-/// The planner's outputs.
-pub(super) struct Ports {
-    /// The plans.
-    pub plans: Outbox<PlanMessage>,
-    /// The status.
-    pub status: Outbox<PlannerStatus>,
-    /// Where what is published is recorded, if it is.
-    pub recorder: Option<Recorder>,
-}
-
-impl Ports {
-    /// Hands the latched plan and status to subscribers that joined since they were sent.
-    fn hand_history(&self) -> Result<(), IpcError> {
-        self.plans.hand_history()?;
-        self.status.hand_history()
-    }
-
-    /// Publishes `out`; returns when the last plan was in its subscribers' buffers
-    /// ([`mono_ns`], before they are woken), if there was a plan.
-    fn publish(&self, out: &mut Vec<Output>) -> Result<Option<u64>, IpcError> {
-        let mut published = None;
-        for o in out.drain(..) {
-            match o {
-                Output::Plan(p) => {
-                    self.plans.publish(&p)?;
-                    published = Some(mono_ns());
-                    self.plans.notify()?;
-                    if let Some(r) = &self.recorder {
-                        r.record(crate::sim::now_ns(), What::Plan(p));
-                    }
-                }
-                Output::Status(s) => {
-                    self.status.send(&s)?;
-                    if let Some(r) = &self.recorder {
-                        r.record(crate::sim::now_ns(), What::Status(s));
-                    }
-                }
-            }
-        }
-        Ok(published)
     }
 }
 
@@ -353,7 +310,7 @@ pub(super) fn run(
         tracing::info!("{line}");
     }
     let mut journal_failed = None;
-    let mut out = Vec::new();
+    let mut out = Outgoing::new(ports);
     let mut open = match start.resume {
         Some(wait) => resume(&mut session, &waiting, inboxes, &mut intake, ports, wait)?,
         None => true,
@@ -369,14 +326,14 @@ pub(super) fn run(
                 deadline,
             };
             let journaling = (&mut journal, &mut journal_failed);
-            open = plan_watching(&mut session, run, inputs, ports, &mut out, journaling)?;
+            open = plan_watching(&mut session, run, inputs, &mut out, journaling)?;
             if !open {
                 break;
             }
         }
         session.status(&mut out);
         save(&mut session, &mut journal, &mut journal_failed);
-        ports.publish(&mut out)?;
+        out.publish()?;
         session.flush_plan_log();
         if !open {
             break;
@@ -468,14 +425,13 @@ struct Inputs<'a, 'p> {
     deadline: Option<Instant>,
 }
 
-/// What a run asks between its steps ([`Watch::go_on`]): the inputs, the ports, and what was
+/// What a run asks between its steps ([`Watch::go_on`]): the inputs, the outputs, and what was
 /// seen meanwhile.
-struct Watch<'a, 'p> {
+struct Watch<'a, 'p, 'o> {
     session: &'a mut Session,
     ticket: &'a Ticket,
     inputs: Inputs<'a, 'p>,
-    ports: &'a Ports,
-    out: &'a mut Vec<Output>,
+    out: &'a mut Outgoing<'o>,
     /// When the inputs were last looked at.
     polled: Instant,
     /// When the next `Planning` status is due.
@@ -488,7 +444,7 @@ struct Watch<'a, 'p> {
     failure: Option<IpcError>,
 }
 
-impl Watch<'_, '_> {
+impl Watch<'_, '_, '_> {
     /// Takes in what came since the last look, at most every [`POLL_PERIOD`]; `false` once
     /// the run is moot.
     fn go_on(&mut self) -> bool {
@@ -529,7 +485,7 @@ impl Watch<'_, '_> {
         }
         if !self.cancelled && now >= self.next_status {
             self.session.planning_status(self.ticket, self.out);
-            keep(&mut self.failure, self.ports.publish(self.out).map(drop));
+            keep(&mut self.failure, self.out.publish().map(drop));
             self.next_status += PLANNING_STATUS_PERIOD;
         }
         !self.cancelled
@@ -549,8 +505,7 @@ fn plan_watching(
     session: &mut Session,
     run: Run,
     inputs: Inputs<'_, '_>,
-    ports: &Ports,
-    out: &mut Vec<Output>,
+    out: &mut Outgoing<'_>,
     (journal, failed): (&mut Option<&mut Store>, &mut Option<String>),
 ) -> Result<bool, IpcError> {
     let Run {
@@ -567,7 +522,6 @@ fn plan_watching(
             session: &mut *session,
             ticket: &ticket,
             inputs,
-            ports,
             out: &mut *out,
             polled: Instant::now(),
             next_status,
@@ -592,7 +546,7 @@ fn plan_watching(
     session.give_back(problem);
     // The plan is in the journal before control can start it.
     save(session, journal, failed);
-    let published = ports.publish(out)?;
+    let published = out.publish()?;
     log_stages(session, published);
     session.flush_plan_log();
     Ok(open)

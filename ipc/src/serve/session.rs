@@ -99,13 +99,36 @@ pub enum Input {
     },
 }
 
-/// What the session publishes.
+/// What the session publishes, as a list of them holds it ([`Outputs`] for `Vec<Output>`: in
+/// tests and replays).
 #[derive(Clone, Debug)]
 pub enum Output {
     /// A new plan.
     Plan(Box<PlanMessage>),
     /// The status after a batch.
     Status(Box<PlannerStatus>),
+}
+
+/// Where the session puts what it publishes: the planner's ports (a plan written straight into
+/// the loaned sample, `super::outgoing`), or a list of [`Output`]s.
+pub trait Outputs {
+    /// A new plan: `write` writes it into a message of all zeros (the one piece of code that
+    /// writes plan messages, whatever their destination).
+    fn plan(&mut self, write: impl FnOnce(&mut PlanMessage));
+    /// A status.
+    fn status(&mut self, status: &PlannerStatus);
+}
+
+impl Outputs for Vec<Output> {
+    fn plan(&mut self, write: impl FnOnce(&mut PlanMessage)) {
+        let mut msg: Box<PlanMessage> = bytemuck::zeroed_box();
+        write(&mut msg);
+        self.push(Output::Plan(msg));
+    }
+
+    fn status(&mut self, status: &PlannerStatus) {
+        self.push(Output::Status(Box::new(*status)));
+    }
 }
 
 /// Knobs of a session.
@@ -392,7 +415,7 @@ impl Session {
     }
 
     /// Plans if a plan is due (at start: the problem's goals).
-    pub fn start(&mut self, out: &mut Vec<Output>) {
+    pub fn start(&mut self, out: &mut impl Outputs) {
         self.handle(Vec::new(), out);
     }
 
@@ -400,14 +423,14 @@ impl Session {
     /// and appends what to publish. The planner process does the same in steps, so that a run
     /// can be cancelled: [`apply`](Self::apply), [`take_run`](Self::take_run),
     /// [`finish`](Self::finish).
-    pub fn handle(&mut self, inputs: Vec<Input>, out: &mut Vec<Output>) {
+    pub fn handle(&mut self, inputs: Vec<Input>, out: &mut impl Outputs) {
         self.apply(inputs);
         self.plan_now(out);
         self.status(out);
     }
 
     /// Plans while a plan is due, in this thread.
-    fn plan_now(&mut self, out: &mut Vec<Output>) {
+    fn plan_now(&mut self, out: &mut impl Outputs) {
         while let Some(run) = self.take_run() {
             let report = plan_in(&run.problem, Some(&run.domain), &self.options(), None);
             self.finish(run.ticket, report, false, out);
@@ -657,7 +680,7 @@ impl Session {
 
     /// A status while the run `ticket` is under way: state `Planning`, and how long it has
     /// taken so far as the planning time.
-    pub fn planning_status(&mut self, ticket: &Ticket, out: &mut Vec<Output>) {
+    pub fn planning_status(&mut self, ticket: &Ticket, out: &mut impl Outputs) {
         self.state = PlannerState::Planning;
         self.counters.last_planning_us = self
             .clock
@@ -807,7 +830,7 @@ impl Session {
         ticket: Ticket,
         report: Report,
         cancelled: bool,
-        out: &mut Vec<Output>,
+        out: &mut impl Outputs,
     ) {
         self.note(crate::record::Event::Finish { cancelled });
         let took = self.clock.now().saturating_duration_since(ticket.started);
@@ -853,7 +876,7 @@ impl Session {
                 } else {
                     PlannerState::Executing
                 };
-                out.push(Output::Plan(self.message(id, &p)));
+                out.plan(|msg| self.write_message(id, &p, msg));
                 if let Some(mut t) = ticket.trace {
                     t.message_ns = super::stages::mono_ns();
                     self.last_trace = Some((id, t));

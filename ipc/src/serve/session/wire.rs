@@ -2,13 +2,15 @@
 
 use spatula_core::plan::Plan;
 
-use super::{Output, Session};
+use super::{Outputs, Session};
 use crate::geometry::rect_centre_in_robot;
 use crate::{Name, PlanMessage, PlannedAction, PlannerState, PlannerStatus, Pose};
 
 impl Session {
-    pub(super) fn message(&mut self, id: u64, p: &Plan) -> Box<PlanMessage> {
-        let mut msg = PlanMessage::boxed(self.fingerprint, id, self.last_obs_seq);
+    /// Writes plan `id`, `p`, into `msg` (all zeros): in the loaned sample of the planner's
+    /// port, or a box ([`Outputs::plan`]).
+    pub(super) fn write_message(&mut self, id: u64, p: &Plan, msg: &mut PlanMessage) {
+        msg.head(self.fingerprint, id, self.last_obs_seq);
         msg.incarnation = self.incarnation;
         if p.actions.len() > crate::limits::MAX_ACTIONS {
             self.reason = format!(
@@ -43,11 +45,10 @@ impl Session {
             }
             let _ = msg.push(action);
         }
-        msg
     }
 
     /// Appends the status as it is now.
-    pub fn status(&mut self, out: &mut Vec<Output>) {
+    pub fn status(&mut self, out: &mut impl Outputs) {
         if self.state == PlannerState::Executing {
             let finished = self
                 .current
@@ -79,6 +80,6 @@ impl Session {
             .map_or(0, |r| u32::try_from(r.dropped()).unwrap_or(u32::MAX));
         s.set_latency(self.counters.latency.summary());
         s.set_reason(&self.reason);
-        out.push(Output::Status(Box::new(s)));
+        out.status(&s);
     }
 }
