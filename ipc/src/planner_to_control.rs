@@ -201,6 +201,27 @@ impl PlanMessage {
         self.observation_seq = observation_seq;
     }
 
+    /// Makes the message all zeros again, writing only its header and the actions it holds:
+    /// past them, a message filled by [`push`](Self::push) from all zeros is zero already (as
+    /// every message the planner writes is). One whose `n_actions` is past [`MAX_ACTIONS`] is
+    /// zeroed whole. For a message written in place, in a loaned sample that held the last one
+    /// ([`crate::services::Outbox::loan`]): for a plan of 7 actions, 2.4 KB written, not 21.5 KB.
+    pub fn clear(&mut self) {
+        let n = self.n_actions as usize;
+        let used = if n > MAX_ACTIONS {
+            &mut self.actions[..]
+        } else {
+            &mut self.actions[..n]
+        };
+        bytemuck::fill_zeroes(used);
+        self.fingerprint = 0;
+        self.plan_id = 0;
+        self.observation_seq = 0;
+        self.n_actions = 0;
+        self._pad = 0;
+        self.incarnation = 0;
+    }
+
     /// The used actions (at most [`MAX_ACTIONS`] even if `n_actions` says more).
     pub fn actions(&self) -> &[PlannedAction] {
         &self.actions[..(self.n_actions as usize).min(MAX_ACTIONS)]

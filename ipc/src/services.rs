@@ -471,6 +471,9 @@ fn open_services<T: Message>(
 /// The sending end of a topic: a publisher and a notifier on the same service name.
 pub struct Outbox<T: Message> {
     publisher: Publisher<Transport, T, ()>,
+    /// The chunks [`loan`](Self::loan) handed out (their payloads' addresses): each holds the
+    /// message last written in it through a [`Loan`].
+    loaned: std::cell::RefCell<Vec<usize>>,
     notifier: Notifier<Transport>,
     _event: Event,
     _pubsub: PubSub<T>,
@@ -487,6 +490,7 @@ impl<T: Message> Outbox<T> {
         let notifier = event.notifier_builder().create()?;
         Ok(Outbox {
             publisher,
+            loaned: std::cell::RefCell::new(Vec::new()),
             notifier,
             _event: event,
             _pubsub: pubsub,
@@ -514,6 +518,10 @@ impl<T: Message> Outbox<T> {
     /// [`IpcError::Loan`], [`IpcError::Send`].
     pub fn publish(&self, msg: &T) -> Result<usize, IpcError> {
         let sample = self.publisher.loan_uninit()?;
+        // What `loan` hands out next in this chunk is no longer known to be empty but for what
+        // `clear` writes over.
+        let chunk = sample.payload().as_ptr() as usize;
+        self.loaned.borrow_mut().retain(|&c| c != chunk);
         // write_payload copies every byte of `T`, padding included (there is none: Pod), so a
         // reused chunk keeps nothing of the previous message.
         let sample = sample.write_payload(*msg);
@@ -521,19 +529,33 @@ impl<T: Message> Outbox<T> {
     }
 
     /// Loans a sample for a message written in place ([`Loan::payload_mut`], then
-    /// [`Loan::send`]): no message is built elsewhere and copied in. Its payload is all zeros
-    /// (every byte written: a reused chunk keeps nothing of the previous message). The
-    /// publisher lends one sample at a time.
+    /// [`Loan::send`]): no message is built elsewhere and copied in. Its payload is an empty
+    /// message, all zeros: a chunk this outbox never loaned is zeroed whole; one it loaned
+    /// before still holds the message last written in it there (nobody else writes in this
+    /// publisher's chunks), which `clear` makes all zeros again, writing only what that message
+    /// used (for a plan, [`PlanMessage::clear`](crate::PlanMessage::clear)). The publisher lends
+    /// one sample at a time.
     ///
     /// # Errors
     /// [`IpcError::Loan`] (one is loaned already, or the segment is exhausted).
-    pub fn loan(&self) -> Result<Loan<T>, IpcError> {
+    pub fn loan(&self, clear: impl FnOnce(&mut T)) -> Result<Loan<T>, IpcError> {
         let mut sample = self.publisher.loan_uninit()?;
-        // SAFETY: the pointer is the loaned chunk's payload, valid for one `T`, written by
-        // nobody else while it is loaned.
-        unsafe { sample.payload_mut().as_mut_ptr().write_bytes(0, 1) };
-        // SAFETY: every byte was just written, and all zeros is a valid `T` (`Message: Pod`).
-        let sample = unsafe { sample.assume_init() };
+        let chunk = sample.payload().as_ptr() as usize;
+        let mut loaned = self.loaned.borrow_mut();
+        let reused = loaned.contains(&chunk);
+        if !reused {
+            // SAFETY: the pointer is the loaned chunk's payload, valid for one `T`, written by
+            // nobody else while it is loaned.
+            unsafe { sample.payload_mut().as_mut_ptr().write_bytes(0, 1) };
+            loaned.push(chunk);
+        }
+        // SAFETY: every byte is initialised: just zeroed, or, in a chunk loaned before, a whole
+        // message written there through a `Loan` (a chunk `publish` wrote in is forgotten, see
+        // there), which nobody else writes in; and any bytes are a valid `T` (`Message: Pod`).
+        let mut sample = unsafe { sample.assume_init() };
+        if reused {
+            clear(sample.payload_mut());
+        }
         Ok(Loan(sample))
     }
 

@@ -104,6 +104,60 @@ fn every_topic_round_trips() {
     }
 }
 
+/// A plan of `n` actions, as made from an empty message.
+fn plan_of(id: u64, n: usize) -> PlanMessage {
+    let mut p = PlanMessage::new(FP, id, 7);
+    for _ in 0..n {
+        p.push(filled_action()).unwrap();
+    }
+    p
+}
+
+#[test]
+fn plans_written_in_loaned_samples_are_whole_whatever_the_chunk_held() {
+    let iso = Isolated::new("loan");
+    {
+        let n = node("loan", &iso.config).unwrap();
+        let inbox = Inbox::<PlanMessage>::open(&n, ROBOT).unwrap();
+        let outbox = Outbox::<PlanMessage>::open(&n, ROBOT).unwrap();
+        // Long and short plans in turn, more than the segment has chunks, so that chunks are
+        // loaned again over a longer plan; and one sent by copy in between (its chunk is
+        // zeroed whole when loaned next).
+        let sizes = [limits::MAX_ACTIONS, 1, 7, 0, 3, limits::MAX_ACTIONS, 2];
+        for round in 0..6u64 {
+            for (k, &size) in sizes.iter().enumerate() {
+                let id = round * 100 + k as u64;
+                let want = plan_of(id, size);
+                if round == 3 && k == 2 {
+                    let mut odd = want;
+                    odd.actions[limits::MAX_ACTIONS - 1] = filled_action();
+                    outbox.send(&odd).unwrap();
+                } else {
+                    let mut loan = outbox.loan(PlanMessage::clear).unwrap();
+                    assert_eq!(
+                        bytemuck::bytes_of(loan.payload()),
+                        bytemuck::bytes_of(&PlanMessage::new(0, 0, 0)),
+                        "a loaned plan is empty, all zeros"
+                    );
+                    let msg = loan.payload_mut();
+                    msg.head(FP, id, 7);
+                    for _ in 0..size {
+                        msg.push(filled_action()).unwrap();
+                    }
+                    loan.send().unwrap();
+                    outbox.notify().unwrap();
+                }
+                let mut got = Vec::new();
+                inbox.drain(|p| got.push(*p)).unwrap();
+                assert_eq!(got.len(), 1);
+                if !(round == 3 && k == 2) {
+                    assert_eq!(bytemuck::bytes_of(&got[0]), bytemuck::bytes_of(&want));
+                }
+            }
+        }
+    }
+}
+
 #[test]
 fn a_late_subscriber_gets_the_latched_plan() {
     let iso = Isolated::new("latch");

@@ -88,7 +88,7 @@ impl<'p> Outgoing<'p> {
 
 impl Outputs for Outgoing<'_> {
     fn plan(&mut self, write: impl FnOnce(&mut PlanMessage)) {
-        match self.ports.plans.loan() {
+        match self.ports.plans.loan(PlanMessage::clear) {
             Ok(mut loan) => {
                 write(loan.payload_mut());
                 self.plan = Some(loan);
