@@ -10,9 +10,7 @@
 
 pub mod effects;
 
-use crate::model::{
-    Arg, FluentDef, GroundAtom, ObjectId, OperatorId, PredicateId, Program, RectBounds, Usage,
-};
+use crate::model::{Arg, FluentDef, GroundAtom, ObjectId, OperatorId, PredicateId, Program, Usage};
 use crate::temporal::allen::{Range, INF};
 use effects::Deletes;
 
@@ -341,39 +339,54 @@ impl World {
     /// The usage a fluent of this atom has: that of the first operator effect with its
     /// predicate (a place's `on(?obj, ?loc) uses located(?obj) 1`), ground with its arguments.
     fn usage_of(&self, atom: &GroundAtom) -> Vec<Usage> {
-        for op in &self.base.operators {
-            for t in &op.achieves {
-                if t.predicate != atom.predicate || t.args.len() != atom.args.len() {
+        let mut uses = Vec::new();
+        self.usage_into(atom.predicate, &atom.args, &mut uses);
+        uses
+    }
+
+    /// [`usage_of`](Self::usage_of) `predicate(args)`, written over `uses` (the buffers of the
+    /// usages there kept).
+    fn usage_into(&self, predicate: PredicateId, args: &[ObjectId], uses: &mut Vec<Usage>) {
+        let mut n = 0;
+        let effect = self
+            .base
+            .operators
+            .iter()
+            .flat_map(|op| &op.achieves)
+            .find(|t| t.predicate == predicate && t.args.len() == args.len());
+        if let Some(t) = effect {
+            // The object a parameter of the effect is bound to (its last place wins).
+            let bound = |k: usize| {
+                t.args
+                    .iter()
+                    .zip(args)
+                    .rev()
+                    .find_map(|(a, v)| (*a == Arg::Param(k)).then_some(*v))
+            };
+            let value = |a: &Arg| match a {
+                Arg::Const(c) => Some(*c),
+                Arg::Param(k) => bound(*k),
+            };
+            for u in &t.uses {
+                if u.args.iter().any(|a| value(a).is_none()) {
                     continue;
                 }
-                let mut binding: Vec<Option<ObjectId>> = vec![None; op.params.len()];
-                for (a, v) in t.args.iter().zip(&atom.args) {
-                    if let Arg::Param(k) = a {
-                        binding[*k] = Some(*v);
-                    }
+                if n == uses.len() {
+                    uses.push(Usage {
+                        resource: u.resource,
+                        args: Vec::new(),
+                        amount: u.amount,
+                    });
                 }
-                return t
-                    .uses
-                    .iter()
-                    .filter_map(|u| {
-                        let args = u
-                            .args
-                            .iter()
-                            .map(|a| match a {
-                                Arg::Const(c) => Some(*c),
-                                Arg::Param(k) => binding[*k],
-                            })
-                            .collect::<Option<Vec<_>>>()?;
-                        Some(Usage {
-                            resource: u.resource,
-                            args,
-                            amount: u.amount,
-                        })
-                    })
-                    .collect();
+                let slot = &mut uses[n];
+                slot.resource = u.resource;
+                slot.amount = u.amount;
+                slot.args.clear();
+                slot.args.extend(u.args.iter().filter_map(value));
+                n += 1;
             }
         }
-        Vec::new()
+        uses.truncate(n);
     }
 
     /// Whether fact `f` uses a unit-capacity resource instance that `usage` uses too.
@@ -396,78 +409,66 @@ impl World {
 
     /// Writes the problem to plan from now over `p`, a problem this world made before
     /// ([`World::problem`]): its domain stays as it is (nothing in the world changes it), and
-    /// what holds now, what is seen and the goals are made again. A planner that replans at
-    /// every observation keeps one problem and does not copy the domain each time.
+    /// what holds now, what is seen and the goals are written over the last ones, their buffers
+    /// kept (labels, arguments, usages). A planner that replans at every observation keeps one
+    /// problem: it neither copies the domain nor allocates the problem's fluents each time.
     pub fn refill_problem(&self, p: &mut Program) {
         debug_assert!(
             p.objects.len() == self.base.objects.len()
                 && p.operators.len() == self.base.operators.len(),
             "a problem of another domain"
         );
-        p.fluents.clear();
-        p.goals.clear();
         p.constraints.clear();
-        let now =
-            |atom: GroundAtom, at: Option<RectBounds>, label: String, uses: Vec<Usage>| FluentDef {
-                label,
-                atom,
-                start: Range::exact(0),
-                end: Range::new(1, INF),
-                at,
-                uses,
-                span: Default::default(),
-            };
+        let (from_now, until_any) = (Range::exact(0), Range::new(1, INF));
+        let mut k = 0;
         for (i, f) in self.facts.iter().enumerate() {
-            let uses = self.usage_of(f);
-            p.fluents
-                .push(now(f.clone(), None, format!("now{i}"), uses));
+            let atom = (f.predicate, f.args.as_slice());
+            let def = write_fluent(&mut p.fluents, k, format_args!("now{i}"), atom);
+            (def.start, def.end, def.at) = (from_now, until_any, None);
+            self.usage_into(f.predicate, &f.args, &mut def.uses);
+            k += 1;
         }
-        let Some(on) = self.base.on else { return };
+        let Some(on) = self.base.on else {
+            p.fluents.truncate(k);
+            p.goals.clear();
+            return;
+        };
         for (s, objects) in &self.seen {
             for o in objects {
-                let atom = GroundAtom {
-                    predicate: on,
-                    args: vec![o.object, *s],
-                };
-                let uses = self.usage_of(&atom);
-                let at = [
-                    Range::exact(o.rect[0]),
-                    Range::exact(o.rect[1]),
-                    Range::exact(o.rect[2]),
-                    Range::exact(o.rect[3]),
-                ];
-                let label = format!("seen_{}", self.base.objects[o.object.ix()].name);
-                p.fluents.push(now(atom, Some(at), label, uses));
+                let args = [o.object, *s];
+                let name = &self.base.objects[o.object.ix()].name;
+                let def = write_fluent(&mut p.fluents, k, format_args!("seen_{name}"), (on, &args));
+                let at = o.rect.map(Range::exact);
+                (def.start, def.end, def.at) = (from_now, until_any, Some(at));
+                self.usage_into(on, &args, &mut def.uses);
+                k += 1;
             }
         }
+        p.fluents.truncate(k);
+        let any = Range::new(0, INF);
+        let mut k = 0;
         for (id, g) in &self.goals {
             // A placement goal already true of what is seen needs no plan: the object is an
             // observation like any other (and re-placed if it breaks the layout).
             if self.goal_holds(g) {
                 continue;
             }
-            p.goals.push(FluentDef {
-                label: format!("goal{id}"),
-                atom: g.clone(),
-                start: Range::new(0, INF),
-                end: Range::new(0, INF),
-                at: None,
-                uses: Vec::new(),
-                span: Default::default(),
-            });
+            let atom = (g.predicate, g.args.as_slice());
+            let def = write_fluent(&mut p.goals, k, format_args!("goal{id}"), atom);
+            (def.start, def.end, def.at) = (any, any, None);
+            def.uses.clear();
+            k += 1;
         }
         // An object taken off a support goes back there, unless a goal says where it goes.
         for (obj, atom) in self.to_put_back() {
-            p.goals.push(FluentDef {
-                label: format!("back_{}", self.base.objects[obj.ix()].name),
-                atom: atom.clone(),
-                start: Range::new(0, INF),
-                end: Range::new(0, INF),
-                at: None,
-                uses: Vec::new(),
-                span: Default::default(),
-            });
+            let name = &self.base.objects[obj.ix()].name;
+            let args = (atom.predicate, atom.args.as_slice());
+            let def = write_fluent(&mut p.goals, k, format_args!("back_{name}"), args);
+            (def.start, def.end, def.at) = (any, any, None);
+            def.uses.clear();
+            k += 1;
         }
+        p.goals.truncate(k);
     }
 
     /// The objects an action took off a support and nothing has put anywhere since, each with
@@ -502,6 +503,41 @@ impl World {
             _ => self.facts.contains(g),
         }
     }
+}
+
+/// Entry `k` of `list` (appended when `k` is its length), with `label` and `atom` written over
+/// what it held, the buffers of its label and arguments kept; the rest is the caller's to write
+/// (its bounds, placement and usages).
+fn write_fluent<'l>(
+    list: &'l mut Vec<FluentDef>,
+    k: usize,
+    label: std::fmt::Arguments<'_>,
+    (predicate, args): (PredicateId, &[ObjectId]),
+) -> &'l mut FluentDef {
+    use std::fmt::Write as _;
+    if k == list.len() {
+        list.push(FluentDef {
+            label: String::new(),
+            atom: GroundAtom {
+                predicate,
+                args: Vec::new(),
+            },
+            start: Range::exact(0),
+            end: Range::exact(0),
+            at: None,
+            uses: Vec::new(),
+            span: Default::default(),
+        });
+    }
+    let def = &mut list[k];
+    def.label.clear();
+    // Writing to a String cannot fail.
+    let _ = def.label.write_fmt(label);
+    def.atom.predicate = predicate;
+    def.atom.args.clear();
+    def.atom.args.extend_from_slice(args);
+    def.span = Default::default();
+    def
 }
 
 #[cfg(test)]
