@@ -683,14 +683,34 @@ impl<T: Message> Inbox<T> {
     ///
     /// # Errors
     /// As [`drain`](Self::drain).
-    pub fn drain_from(&self, mut f: impl FnMut(u128, &T)) -> Result<usize, IpcError> {
-        self.listener.try_wait(|_| {})?;
+    pub fn drain_from(&self, f: impl FnMut(u128, &T)) -> Result<usize, IpcError> {
+        self.consume_events()?;
+        self.receive_from(f)
+    }
+
+    /// Hands every pending sample to `f` with its sender, as [`drain_from`](Self::drain_from)
+    /// does, but leaves the events (their system calls) for later: the caller must
+    /// [`consume_events`](Self::consume_events), then look for samples once more
+    /// ([`has_samples`](Self::has_samples)), before it blocks on the listener again.
+    ///
+    /// # Errors
+    /// [`IpcError::Receive`].
+    pub fn receive_from(&self, mut f: impl FnMut(u128, &T)) -> Result<usize, IpcError> {
         let mut n = 0;
         while let Some(sample) = self.subscriber.receive()? {
             f(sample.header().publisher_id().value(), sample.payload());
             n += 1;
         }
         Ok(n)
+    }
+
+    /// Consumes the listener's pending events (without blocking).
+    ///
+    /// # Errors
+    /// [`IpcError::Wait`].
+    pub fn consume_events(&self) -> Result<(), IpcError> {
+        self.listener.try_wait(|_| {})?;
+        Ok(())
     }
 
     /// As [`drain`](Self::drain), but hands `f` each sample validated against

@@ -97,6 +97,9 @@ pub struct Intake<'p> {
     awaiting_history: bool,
     clock: Arc<dyn Clock>,
     recorder: Option<Recorder>,
+    /// The inboxes taken from since their events were last consumed
+    /// ([`consume_events`](Self::consume_events)).
+    events_due: Which,
 }
 
 impl<'p> Intake<'p> {
@@ -109,6 +112,7 @@ impl<'p> Intake<'p> {
             awaiting_history,
             clock: super::clock::system(),
             recorder: None,
+            events_due: Which::default(),
         }
     }
 
@@ -200,7 +204,9 @@ impl<'p> Intake<'p> {
         }
     }
 
-    /// Appends to `batch` every sample waiting in the inboxes `which` names, as inputs.
+    /// Appends to `batch` every sample waiting in the inboxes `which` names, as inputs. Their
+    /// events are left for [`consume_events`](Self::consume_events), once what the samples
+    /// bring is handled: the system calls of the events are not on the way of the plan.
     ///
     /// # Errors
     /// [`IpcError`] from a port; what was taken before it is in `batch`.
@@ -215,10 +221,13 @@ impl<'p> Intake<'p> {
             wall_ns: self.clock.wall_ns(),
             mono_ns: mono_ns(),
         };
+        self.events_due.observations |= which.observations;
+        self.events_due.goals |= which.goals;
+        self.events_due.feedback |= which.feedback;
         if which.observations {
             inboxes
                 .observations
-                .drain_from(|from, m| self.read(from, Sample::Observation(m), at, batch))?;
+                .receive_from(|from, m| self.read(from, Sample::Observation(m), at, batch))?;
             if std::mem::take(&mut self.awaiting_history) {
                 batch.push(Input::HistoryDone);
             }
@@ -226,12 +235,32 @@ impl<'p> Intake<'p> {
         if which.goals {
             inboxes
                 .goals
-                .drain_from(|from, m| self.read(from, Sample::Goal(m), at, batch))?;
+                .receive_from(|from, m| self.read(from, Sample::Goal(m), at, batch))?;
         }
         if which.feedback {
             inboxes
                 .feedback
-                .drain_from(|from, m| self.read(from, Sample::Feedback(m), at, batch))?;
+                .receive_from(|from, m| self.read(from, Sample::Feedback(m), at, batch))?;
+        }
+        Ok(())
+    }
+
+    /// Consumes the events of the inboxes taken from since the last call: before blocking on
+    /// them again, then looking for samples once more ([`waiting`](Self::waiting)): a sample
+    /// whose event is consumed here is seen there, and one sent after has its event pending.
+    ///
+    /// # Errors
+    /// [`IpcError::Wait`].
+    pub fn consume_events(&mut self, inboxes: &Inboxes) -> Result<(), IpcError> {
+        let due = std::mem::take(&mut self.events_due);
+        if due.observations {
+            inboxes.observations.consume_events()?;
+        }
+        if due.goals {
+            inboxes.goals.consume_events()?;
+        }
+        if due.feedback {
+            inboxes.feedback.consume_events()?;
         }
         Ok(())
     }

@@ -4,7 +4,8 @@
 //! It waits in one WaitSet on the observation, goal and feedback services, the joiners' event,
 //! the running action's watchdog and the end of `run_for` (no busy polling; SIGINT/SIGTERM end
 //! the wait cleanly), takes every sample waiting ([`Intake`]: sequence numbers followed,
-//! checked, converted) and applies them whole (a burst is planned once). The search runs here
+//! checked, converted) and applies them whole (a burst is planned once); the samples' events
+//! (system calls) are consumed only before the next wait, once the plan is out. The search runs here
 //! too, so that no hand-off to another thread is waited for either way, and takes inputs in
 //! while it lasts: the planner asks, wherever it looks at its time limit
 //! ([`plan_in`]: in set-up and between search nodes), whether to go on. Asked, at
@@ -136,7 +137,9 @@ struct Woken {
 }
 
 impl<'w> Waiting<'w> {
-    /// Waits for inputs (at most `timeout`), takes every sample waiting.
+    /// Waits for inputs (at most `timeout`), takes every sample waiting. The events of the
+    /// samples taken before are consumed first ([`Intake::take`] leaves them): a sample that
+    /// came meanwhile is taken without blocking (the WaitSet is only asked what else is due).
     fn wait(
         &self,
         inboxes: &Inboxes,
@@ -144,19 +147,19 @@ impl<'w> Waiting<'w> {
         timeout: Duration,
     ) -> Result<Woken, IpcError> {
         let mut woken = Woken::default();
+        intake.consume_events(inboxes)?;
+        let mut which = Intake::waiting(inboxes)?;
+        let timeout = if which == Which::default() {
+            timeout
+        } else {
+            Duration::ZERO
+        };
         let mut failure = None;
         let result = self.waitset.wait_and_process_once_with_timeout(
             |id| {
-                let which = Which {
-                    observations: id.has_event_from(&self.observations),
-                    goals: id.has_event_from(&self.goals),
-                    feedback: id.has_event_from(&self.feedback),
-                };
-                if which != Which::default() {
-                    if let Err(e) = intake.take(inboxes, which, &mut woken.batch) {
-                        failure.get_or_insert(e);
-                    }
-                }
+                which.observations |= id.has_event_from(&self.observations);
+                which.goals |= id.has_event_from(&self.goals);
+                which.feedback |= id.has_event_from(&self.feedback);
                 if id.has_event_from(&self.joined) {
                     match inboxes.joined.take() {
                         Ok(any) => woken.joined |= any,
@@ -167,6 +170,11 @@ impl<'w> Waiting<'w> {
             },
             timeout,
         );
+        if which != Which::default() {
+            if let Err(e) = intake.take(inboxes, which, &mut woken.batch) {
+                failure.get_or_insert(e);
+            }
+        }
         if let Some(e) = failure {
             return Err(e);
         }
