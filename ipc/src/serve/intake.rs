@@ -206,7 +206,8 @@ impl<'p> Intake<'p> {
 
     /// Appends to `batch` every sample waiting in the inboxes `which` names, as inputs. Their
     /// events are left for [`consume_events`](Self::consume_events), once what the samples
-    /// bring is handled: the system calls of the events are not on the way of the plan.
+    /// bring is handled: the system calls of the events are not on the way of the plan (the
+    /// caller consumes them soon: a listener's queue holds few).
     ///
     /// # Errors
     /// [`IpcError`] from a port; what was taken before it is in `batch`.

@@ -5,7 +5,8 @@
 //! the running action's watchdog and the end of `run_for` (no busy polling; SIGINT/SIGTERM end
 //! the wait cleanly), takes every sample waiting ([`Intake`]: sequence numbers followed,
 //! checked, converted) and applies them whole (a burst is planned once); the samples' events
-//! (system calls) are consumed only before the next wait, once the plan is out. The search runs here
+//! (system calls) are consumed once the plan is out, or while a search goes on, not on the
+//! plan's way. The search runs here
 //! too, so that no hand-off to another thread is waited for either way, and takes inputs in
 //! while it lasts: the planner asks, wherever it looks at its time limit
 //! ([`plan_in`]: in set-up and between search nodes), whether to go on. Asked, at
@@ -370,6 +371,9 @@ pub(super) fn run(
             .flatten()
             .min();
             let timeout = until.map_or(Duration::MAX, |t| t.saturating_duration_since(now));
+            // The plan and status are out: the events of the samples taken are consumed now
+            // (a listener's queue holds few: a sender's notification would fail on a full one).
+            intake.consume_events(inboxes)?;
             let spun = match std::mem::take(&mut spin).min(timeout) {
                 d if d.is_zero() => None,
                 d => spin_for(inboxes, &mut intake, d)?,
@@ -477,6 +481,8 @@ impl Watch<'_, '_, '_> {
                     .intake
                     .take(self.inputs.inboxes, which, &mut batch)?;
             }
+            // The search goes on for a while (or is moot): nothing waits for these calls.
+            self.inputs.intake.consume_events(self.inputs.inboxes)?;
             Ok(batch)
         });
         match taken {
