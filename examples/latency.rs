@@ -8,7 +8,8 @@
 //! time goes, stage by stage (p50 and p99, µs): from this process's send to the planner's
 //! wake-up (`receive`), the planner's own stages (its `stages of plan ...` log line, see
 //! `spatula_ipc::serve::stages`), and from the plan's publication to its reception here
-//! (`deliver`); and everything but the search itself.
+//! (`deliver`); everything but the search itself; and the planner's own stages but the search,
+//! summed plan by plan (`validate … publish`).
 //!
 //! Every receiver blocks on its event: the planner's threads, and this process, which waits in
 //! a WaitSet on the plan and status events until the next observation is due.
@@ -139,13 +140,18 @@ struct Cli {
     record: Option<PathBuf>,
 }
 
-/// The stages of one plan, µs, in the order printed.
+/// The row of the planner's own stages but the search, summed plan by plan: from its wake-up
+/// to the plan's publication (from the line's nanoseconds, not the stages' rounded figures),
+/// less the search.
+const OURS: &str = "validate … publish";
+
 /// The columns of the stage breakdown: this process's send to the planner's reception, the
-/// planner's own stages, its publication to this process's reception, and all but the search.
+/// planner's own stages, its publication to this process's reception, all but the search, and
+/// the planner's own stages but the search summed ([`OURS`]).
 fn stages() -> Vec<&'static str> {
     let mut names = vec!["receive"];
     names.extend(STAGE_NAMES);
-    names.extend(["deliver", "all but the search"]);
+    names.extend(["deliver", "all but the search", OURS]);
     names
 }
 
@@ -159,6 +165,7 @@ fn breakdown(line: &StageLine, sent_ns: u64, received_ns: u64) -> Option<Vec<u64
     let total = us(sent_ns, received_ns)?;
     let search = line.stages.iter().find(|(n, _)| n == "search")?.1;
     v.push(total.saturating_sub(search));
+    v.push(us(line.received_ns, line.published_ns)?.saturating_sub(search));
     (v.len() == stages().len()).then_some(v)
 }
 
