@@ -257,6 +257,9 @@ pub struct Session {
     current: Option<Current>,
     /// Plans replaced recently: control may still report on the action it was running.
     earlier: Vec<Current>,
+    /// The plan last dropped from `earlier`, freed once the plan that pushed it out is
+    /// published ([`flush_plan_log`](Self::flush_plan_log)): a plan is a hundred allocations.
+    retired: Option<Current>,
     next_plan_id: u64,
     /// Drawn at start, carried by every plan: tells this planner's plans from those of an
     /// earlier process whose ids were the same.
@@ -340,6 +343,7 @@ impl Session {
             config,
             current: None,
             earlier: Vec::new(),
+            retired: None,
             next_plan_id: 1,
             incarnation,
             // A plan is due at start, goals or not: adhering to the layout knowledge is a reason
@@ -892,7 +896,7 @@ impl Session {
                 if let Some(old) = self.current.take() {
                     self.earlier.push(old);
                     if self.earlier.len() > 4 {
-                        self.earlier.remove(0);
+                        self.retired = Some(self.earlier.remove(0));
                     }
                 }
                 // A plan longer than a message carries is executed in slices: the actions sent

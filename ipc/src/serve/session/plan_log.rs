@@ -40,8 +40,10 @@ impl Session {
 
     /// Logs what the plans made since the last call came from (the observations that showed a
     /// change), and the plans (each and its actions): the planner calls it once they
-    /// are published, so that logging never delays a plan.
+    /// are published, so that logging never delays a plan. The plan they replaced for good is
+    /// freed here too.
     pub fn flush_plan_log(&mut self) {
+        self.retired = None;
         if self.plan_log.is_empty() {
             return;
         }
