@@ -191,17 +191,26 @@ impl World {
         seen: Vec<Seen>,
         tolerance: i64,
     ) -> Result<Change, WorldError> {
+        let change = self.compare(support, &seen, tolerance);
+        self.replace_seen(support, seen)?;
+        Ok(change)
+    }
+
+    /// As [`observe`](Self::observe), without saying how it differs: for a caller that
+    /// compared already ([`compare`](Self::compare)).
+    pub fn replace_seen(&mut self, support: ObjectId, seen: Vec<Seen>) -> Result<(), WorldError> {
         if !self.base.is_bounded_support(support) {
             return Err(WorldError::NotABoundedSupport(
                 self.base.objects[support.ix()].name.clone(),
             ));
         }
-        let change = self.compare(support, &seen, tolerance);
         // An object seen here is nowhere else: it left its other supports, and every fact that
         // competes with its being here for a unit resource (being held: `located(x)`) is over.
         let Some(on) = self.base.on else {
             return Err(WorldError::UnknownPredicate("on".into(), 2));
         };
+        // The usages of being here and of each fact, in buffers kept from object to object.
+        let (mut here, mut theirs) = (Vec::new(), Vec::new());
         for s in &seen {
             let obj = s.object;
             for (k, v) in self.seen.iter_mut() {
@@ -209,18 +218,15 @@ impl World {
                     v.retain(|x| x.object != obj);
                 }
             }
-            let here = self.usage_of(&GroundAtom {
-                predicate: on,
-                args: vec![obj, support],
-            });
+            self.usage_into(on, &[obj, support], &mut here);
             let mut facts = std::mem::take(&mut self.facts);
-            facts.retain(|f| !self.competes(f, &here));
+            facts.retain(|f| !self.competes(f, &here, &mut theirs));
             self.facts = facts;
         }
         self.taken
             .retain(|(o, _)| !seen.iter().any(|x| x.object == *o));
         *self.support_mut(support) = seen;
-        Ok(change)
+        Ok(())
     }
 
     /// A placement given by names (`object` put on `support` at `rect`), as
@@ -336,16 +342,9 @@ impl World {
         atom(&self.base, predicate, args)
     }
 
-    /// The usage a fluent of this atom has: that of the first operator effect with its
-    /// predicate (a place's `on(?obj, ?loc) uses located(?obj) 1`), ground with its arguments.
-    fn usage_of(&self, atom: &GroundAtom) -> Vec<Usage> {
-        let mut uses = Vec::new();
-        self.usage_into(atom.predicate, &atom.args, &mut uses);
-        uses
-    }
-
-    /// [`usage_of`](Self::usage_of) `predicate(args)`, written over `uses` (the buffers of the
-    /// usages there kept).
+    /// The usage a fluent of `predicate(args)` has, written over `uses` (the buffers of the
+    /// usages there kept): that of the first operator effect with its predicate (a place's
+    /// `on(?obj, ?loc) uses located(?obj) 1`), ground with its arguments.
     fn usage_into(&self, predicate: PredicateId, args: &[ObjectId], uses: &mut Vec<Usage>) {
         let mut n = 0;
         let effect = self
@@ -389,9 +388,11 @@ impl World {
         uses.truncate(n);
     }
 
-    /// Whether fact `f` uses a unit-capacity resource instance that `usage` uses too.
-    fn competes(&self, f: &GroundAtom, usage: &[Usage]) -> bool {
-        self.usage_of(f).iter().any(|u| {
+    /// Whether fact `f` uses a unit-capacity resource instance that `usage` uses too (its own
+    /// usages written in `buffer`).
+    fn competes(&self, f: &GroundAtom, usage: &[Usage], buffer: &mut Vec<Usage>) -> bool {
+        self.usage_into(f.predicate, &f.args, buffer);
+        buffer.iter().any(|u| {
             self.base.resources[u.resource.ix()].capacity == 1
                 && usage
                     .iter()

@@ -777,11 +777,8 @@ impl Session {
                 .collect(),
         });
         let support = s.support;
-        if self
-            .world
-            .observe(support, s.seen, self.config.tolerance)
-            .is_err()
-        {
+        // Compared above: taken in without comparing again.
+        if self.world.replace_seen(support, s.seen).is_err() {
             return false;
         }
         if self.trace.is_none() && self.dirty.is_none() {
