@@ -471,6 +471,9 @@ fn open_services<T: Message>(
 /// The sending end of a topic: a publisher and a notifier on the same service name.
 pub struct Outbox<T: Message> {
     publisher: Publisher<Transport, T, ()>,
+    /// The chunks [`loan`](Self::loan) handed out (their payloads' addresses): each holds the
+    /// message last written in it through a [`Loan`].
+    loaned: std::cell::RefCell<Vec<usize>>,
     notifier: Notifier<Transport>,
     _event: Event,
     _pubsub: PubSub<T>,
@@ -487,6 +490,7 @@ impl<T: Message> Outbox<T> {
         let notifier = event.notifier_builder().create()?;
         Ok(Outbox {
             publisher,
+            loaned: std::cell::RefCell::new(Vec::new()),
             notifier,
             _event: event,
             _pubsub: pubsub,
@@ -514,10 +518,45 @@ impl<T: Message> Outbox<T> {
     /// [`IpcError::Loan`], [`IpcError::Send`].
     pub fn publish(&self, msg: &T) -> Result<usize, IpcError> {
         let sample = self.publisher.loan_uninit()?;
+        // What `loan` hands out next in this chunk is no longer known to be empty but for what
+        // `clear` writes over.
+        let chunk = sample.payload().as_ptr() as usize;
+        self.loaned.borrow_mut().retain(|&c| c != chunk);
         // write_payload copies every byte of `T`, padding included (there is none: Pod), so a
         // reused chunk keeps nothing of the previous message.
         let sample = sample.write_payload(*msg);
         Ok(sample.send()?)
+    }
+
+    /// Loans a sample for a message written in place ([`Loan::payload_mut`], then
+    /// [`Loan::send`]): no message is built elsewhere and copied in. Its payload is an empty
+    /// message, all zeros: a chunk this outbox never loaned is zeroed whole; one it loaned
+    /// before still holds the message last written in it there (nobody else writes in this
+    /// publisher's chunks), which `clear` makes all zeros again, writing only what that message
+    /// used (for a plan, [`PlanMessage::clear`](crate::PlanMessage::clear)). The publisher lends
+    /// one sample at a time.
+    ///
+    /// # Errors
+    /// [`IpcError::Loan`] (one is loaned already, or the segment is exhausted).
+    pub fn loan(&self, clear: impl FnOnce(&mut T)) -> Result<Loan<T>, IpcError> {
+        let mut sample = self.publisher.loan_uninit()?;
+        let chunk = sample.payload().as_ptr() as usize;
+        let mut loaned = self.loaned.borrow_mut();
+        let reused = loaned.contains(&chunk);
+        if !reused {
+            // SAFETY: the pointer is the loaned chunk's payload, valid for one `T`, written by
+            // nobody else while it is loaned.
+            unsafe { sample.payload_mut().as_mut_ptr().write_bytes(0, 1) };
+            loaned.push(chunk);
+        }
+        // SAFETY: every byte is initialised: just zeroed, or, in a chunk loaned before, a whole
+        // message written there through a `Loan` (a chunk `publish` wrote in is forgotten, see
+        // there), which nobody else writes in; and any bytes are a valid `T` (`Message: Pod`).
+        let mut sample = unsafe { sample.assume_init() };
+        if reused {
+            clear(sample.payload_mut());
+        }
+        Ok(Loan(sample))
     }
 
     /// Wakes the listeners: the subscribers then take in what was published.
@@ -548,6 +587,31 @@ impl<T: Message> Outbox<T> {
         self.update_connections()?;
         self.notifier.notify()?;
         Ok(())
+    }
+}
+
+/// A sample loaned from an [`Outbox`] ([`Outbox::loan`]): the message is written in its
+/// payload, in shared memory, then sent (or, dropped unsent, given back).
+pub struct Loan<T: Message>(iceoryx2::sample_mut::SampleMut<Transport, T, ()>);
+
+impl<T: Message> Loan<T> {
+    /// The message, as written so far.
+    pub fn payload(&self) -> &T {
+        self.0.payload()
+    }
+
+    /// The message, to write.
+    pub fn payload_mut(&mut self) -> &mut T {
+        self.0.payload_mut()
+    }
+
+    /// Delivers the message to the subscribers, without waking them ([`Outbox::notify`]).
+    /// Returns how many got it.
+    ///
+    /// # Errors
+    /// [`IpcError::Send`].
+    pub fn send(self) -> Result<usize, IpcError> {
+        Ok(self.0.send()?)
     }
 }
 
@@ -619,14 +683,34 @@ impl<T: Message> Inbox<T> {
     ///
     /// # Errors
     /// As [`drain`](Self::drain).
-    pub fn drain_from(&self, mut f: impl FnMut(u128, &T)) -> Result<usize, IpcError> {
-        self.listener.try_wait(|_| {})?;
+    pub fn drain_from(&self, f: impl FnMut(u128, &T)) -> Result<usize, IpcError> {
+        self.consume_events()?;
+        self.receive_from(f)
+    }
+
+    /// Hands every pending sample to `f` with its sender, as [`drain_from`](Self::drain_from)
+    /// does, but leaves the events (their system calls) for later: the caller must
+    /// [`consume_events`](Self::consume_events), then look for samples once more
+    /// ([`has_samples`](Self::has_samples)), before it blocks on the listener again.
+    ///
+    /// # Errors
+    /// [`IpcError::Receive`].
+    pub fn receive_from(&self, mut f: impl FnMut(u128, &T)) -> Result<usize, IpcError> {
         let mut n = 0;
         while let Some(sample) = self.subscriber.receive()? {
             f(sample.header().publisher_id().value(), sample.payload());
             n += 1;
         }
         Ok(n)
+    }
+
+    /// Consumes the listener's pending events (without blocking).
+    ///
+    /// # Errors
+    /// [`IpcError::Wait`].
+    pub fn consume_events(&self) -> Result<(), IpcError> {
+        self.listener.try_wait(|_| {})?;
+        Ok(())
     }
 
     /// As [`drain`](Self::drain), but hands `f` each sample validated against

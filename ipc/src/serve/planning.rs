@@ -4,7 +4,9 @@
 //! It waits in one WaitSet on the observation, goal and feedback services, the joiners' event,
 //! the running action's watchdog and the end of `run_for` (no busy polling; SIGINT/SIGTERM end
 //! the wait cleanly), takes every sample waiting ([`Intake`]: sequence numbers followed,
-//! checked, converted) and applies them whole (a burst is planned once). The search runs here
+//! checked, converted) and applies them whole (a burst is planned once); the samples' events
+//! (system calls) are consumed once the plan is out, or while a search goes on, not on the
+//! plan's way. The search runs here
 //! too, so that no hand-off to another thread is waited for either way, and takes inputs in
 //! while it lasts: the planner asks, wherever it looks at its time limit
 //! ([`plan_in`]: in set-up and between search nodes), whether to go on. Asked, at
@@ -29,12 +31,12 @@ use spatula_core::plan::plan_in;
 use super::inputs::Reader;
 use super::intake::{Inboxes, Intake, Which};
 use super::journal::{Journal, Store};
-use super::session::{Counters, Input, Output, Run, Session, Ticket};
+use super::outgoing::{Outgoing, Ports};
+use super::session::{Counters, Input, Run, Session, Ticket};
 use super::stages::mono_ns;
 use super::ServeConfig;
-use crate::record::{Recorder, What};
 use crate::services::Transport;
-use crate::{IpcError, Outbox, PlanMessage, PlannerStatus};
+use crate::IpcError;
 
 /// How often the status is published while a planning run lasts.
 pub const PLANNING_STATUS_PERIOD: Duration = Duration::from_millis(100);
@@ -80,49 +82,6 @@ impl Peers<'_> {
                 false
             }
         }
-    }
-}
-
-/// The planner's outputs.
-pub(super) struct Ports {
-    /// The plans.
-    pub plans: Outbox<PlanMessage>,
-    /// The status.
-    pub status: Outbox<PlannerStatus>,
-    /// Where what is published is recorded, if it is.
-    pub recorder: Option<Recorder>,
-}
-
-impl Ports {
-    /// Hands the latched plan and status to subscribers that joined since they were sent.
-    fn hand_history(&self) -> Result<(), IpcError> {
-        self.plans.hand_history()?;
-        self.status.hand_history()
-    }
-
-    /// Publishes `out`; returns when the last plan was in its subscribers' buffers
-    /// ([`mono_ns`], before they are woken), if there was a plan.
-    fn publish(&self, out: &mut Vec<Output>) -> Result<Option<u64>, IpcError> {
-        let mut published = None;
-        for o in out.drain(..) {
-            match o {
-                Output::Plan(p) => {
-                    self.plans.publish(&p)?;
-                    published = Some(mono_ns());
-                    self.plans.notify()?;
-                    if let Some(r) = &self.recorder {
-                        r.record(crate::sim::now_ns(), What::Plan(p));
-                    }
-                }
-                Output::Status(s) => {
-                    self.status.send(&s)?;
-                    if let Some(r) = &self.recorder {
-                        r.record(crate::sim::now_ns(), What::Status(s));
-                    }
-                }
-            }
-        }
-        Ok(published)
     }
 }
 
@@ -179,7 +138,9 @@ struct Woken {
 }
 
 impl<'w> Waiting<'w> {
-    /// Waits for inputs (at most `timeout`), takes every sample waiting.
+    /// Waits for inputs (at most `timeout`), takes every sample waiting. The events of the
+    /// samples taken before are consumed first ([`Intake::take`] leaves them): a sample that
+    /// came meanwhile is taken without blocking (the WaitSet is only asked what else is due).
     fn wait(
         &self,
         inboxes: &Inboxes,
@@ -187,19 +148,19 @@ impl<'w> Waiting<'w> {
         timeout: Duration,
     ) -> Result<Woken, IpcError> {
         let mut woken = Woken::default();
+        intake.consume_events(inboxes)?;
+        let mut which = Intake::waiting(inboxes)?;
+        let timeout = if which == Which::default() {
+            timeout
+        } else {
+            Duration::ZERO
+        };
         let mut failure = None;
         let result = self.waitset.wait_and_process_once_with_timeout(
             |id| {
-                let which = Which {
-                    observations: id.has_event_from(&self.observations),
-                    goals: id.has_event_from(&self.goals),
-                    feedback: id.has_event_from(&self.feedback),
-                };
-                if which != Which::default() {
-                    if let Err(e) = intake.take(inboxes, which, &mut woken.batch) {
-                        failure.get_or_insert(e);
-                    }
-                }
+                which.observations |= id.has_event_from(&self.observations);
+                which.goals |= id.has_event_from(&self.goals);
+                which.feedback |= id.has_event_from(&self.feedback);
                 if id.has_event_from(&self.joined) {
                     match inboxes.joined.take() {
                         Ok(any) => woken.joined |= any,
@@ -210,6 +171,11 @@ impl<'w> Waiting<'w> {
             },
             timeout,
         );
+        if which != Which::default() {
+            if let Err(e) = intake.take(inboxes, which, &mut woken.batch) {
+                failure.get_or_insert(e);
+            }
+        }
         if let Some(e) = failure {
             return Err(e);
         }
@@ -353,7 +319,7 @@ pub(super) fn run(
         tracing::info!("{line}");
     }
     let mut journal_failed = None;
-    let mut out = Vec::new();
+    let mut out = Outgoing::new(ports);
     let mut open = match start.resume {
         Some(wait) => resume(&mut session, &waiting, inboxes, &mut intake, ports, wait)?,
         None => true,
@@ -369,14 +335,14 @@ pub(super) fn run(
                 deadline,
             };
             let journaling = (&mut journal, &mut journal_failed);
-            open = plan_watching(&mut session, run, inputs, ports, &mut out, journaling)?;
+            open = plan_watching(&mut session, run, inputs, &mut out, journaling)?;
             if !open {
                 break;
             }
         }
         session.status(&mut out);
         save(&mut session, &mut journal, &mut journal_failed);
-        ports.publish(&mut out)?;
+        out.publish()?;
         session.flush_plan_log();
         if !open {
             break;
@@ -405,6 +371,9 @@ pub(super) fn run(
             .flatten()
             .min();
             let timeout = until.map_or(Duration::MAX, |t| t.saturating_duration_since(now));
+            // The plan and status are out: the events of the samples taken are consumed now
+            // (a listener's queue holds few: a sender's notification would fail on a full one).
+            intake.consume_events(inboxes)?;
             let spun = match std::mem::take(&mut spin).min(timeout) {
                 d if d.is_zero() => None,
                 d => spin_for(inboxes, &mut intake, d)?,
@@ -468,14 +437,13 @@ struct Inputs<'a, 'p> {
     deadline: Option<Instant>,
 }
 
-/// What a run asks between its steps ([`Watch::go_on`]): the inputs, the ports, and what was
+/// What a run asks between its steps ([`Watch::go_on`]): the inputs, the outputs, and what was
 /// seen meanwhile.
-struct Watch<'a, 'p> {
+struct Watch<'a, 'p, 'o> {
     session: &'a mut Session,
     ticket: &'a Ticket,
     inputs: Inputs<'a, 'p>,
-    ports: &'a Ports,
-    out: &'a mut Vec<Output>,
+    out: &'a mut Outgoing<'o>,
     /// When the inputs were last looked at.
     polled: Instant,
     /// When the next `Planning` status is due.
@@ -488,7 +456,7 @@ struct Watch<'a, 'p> {
     failure: Option<IpcError>,
 }
 
-impl Watch<'_, '_> {
+impl Watch<'_, '_, '_> {
     /// Takes in what came since the last look, at most every [`POLL_PERIOD`]; `false` once
     /// the run is moot.
     fn go_on(&mut self) -> bool {
@@ -513,6 +481,8 @@ impl Watch<'_, '_> {
                     .intake
                     .take(self.inputs.inboxes, which, &mut batch)?;
             }
+            // The search goes on for a while (or is moot): nothing waits for these calls.
+            self.inputs.intake.consume_events(self.inputs.inboxes)?;
             Ok(batch)
         });
         match taken {
@@ -529,7 +499,7 @@ impl Watch<'_, '_> {
         }
         if !self.cancelled && now >= self.next_status {
             self.session.planning_status(self.ticket, self.out);
-            keep(&mut self.failure, self.ports.publish(self.out).map(drop));
+            keep(&mut self.failure, self.out.publish().map(drop));
             self.next_status += PLANNING_STATUS_PERIOD;
         }
         !self.cancelled
@@ -549,8 +519,7 @@ fn plan_watching(
     session: &mut Session,
     run: Run,
     inputs: Inputs<'_, '_>,
-    ports: &Ports,
-    out: &mut Vec<Output>,
+    out: &mut Outgoing<'_>,
     (journal, failed): (&mut Option<&mut Store>, &mut Option<String>),
 ) -> Result<bool, IpcError> {
     let Run {
@@ -567,7 +536,6 @@ fn plan_watching(
             session: &mut *session,
             ticket: &ticket,
             inputs,
-            ports,
             out: &mut *out,
             polled: Instant::now(),
             next_status,
@@ -592,7 +560,7 @@ fn plan_watching(
     session.give_back(problem);
     // The plan is in the journal before control can start it.
     save(session, journal, failed);
-    let published = ports.publish(out)?;
+    let published = out.publish()?;
     log_stages(session, published);
     session.flush_plan_log();
     Ok(open)
