@@ -137,6 +137,20 @@ impl Layout {
         self.y.post(end(place), 0, lo, hi);
     }
 
+    /// On a solved layout: bounds each corner of a place and keeps it solved; whether it
+    /// stays consistent.
+    pub fn pin_solved(&mut self, place: usize, at: &RectBounds) -> bool {
+        let bound = |stp: &mut Stp, p: usize, r| {
+            let (lo, hi) = allen::ends(r);
+            lo.is_none_or(|lo| stp.add_at_least(p, 0, lo))
+                && hi.is_none_or(|hi| stp.add_at_least(0, p, hi.saturating_neg()))
+        };
+        bound(&mut self.x, start(place), at[0])
+            && bound(&mut self.x, end(place), at[1])
+            && bound(&mut self.y, start(place), at[2])
+            && bound(&mut self.y, end(place), at[3])
+    }
+
     /// Fixes a place to the rectangle `[x1, x2, y1, y2]` (before solving).
     pub fn pin(&mut self, place: usize, r: &[i64; 4]) {
         self.x.post(start(place), 0, Some(r[0]), Some(r[0]));
@@ -158,6 +172,16 @@ impl Layout {
             self.y.bounds(start(place)),
             self.y.bounds(end(place)),
         ]
+    }
+
+    /// On a solved layout: whether place `first` may be kept entirely before (or touching)
+    /// `second` on `axis` ([`Layout::separate`] would succeed).
+    pub fn may_separate(&self, first: usize, second: usize, axis: Axis) -> bool {
+        let stp = match axis {
+            Axis::X => &self.x,
+            Axis::Y => &self.y,
+        };
+        stp.admits_at_least(start(second), end(first), 0)
     }
 
     /// On a solved layout: keeps place `first` entirely before (or touching) `second` on `axis`;

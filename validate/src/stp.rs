@@ -78,6 +78,11 @@ impl Stp {
         (0..self.n).all(|i| self.d[i * self.n + i] >= 0)
     }
 
+    /// On a solved problem: whether `x − y ≥ lo` may be added (it closes no negative cycle).
+    pub fn admits_at_least(&self, x: usize, y: usize, lo: i64) -> bool {
+        plus(self.d[y * self.n + x], lo.saturating_neg()) >= 0
+    }
+
     /// On a solved problem: adds `x − y ≥ lo` and keeps it solved; whether still consistent.
     pub fn add_at_least(&mut self, x: usize, y: usize, lo: i64) -> bool {
         // The edge x → y of weight −lo: x_y − x_x ≤ −lo.

@@ -37,16 +37,30 @@ struct Scene<'a> {
     budget: u64,
     /// The rectangle of each object in the last layout [`Scene::feasible`] found.
     last: Vec<Rect>,
+    /// The layout of the knowledge alone (`objects` on `support`), solved; `None` when it
+    /// does not hold.
+    knowledge: Option<Layout>,
 }
 
 /// Out of budget.
 struct Spent;
 
-/// The place of an object that takes none ([`Scene::layout_with`]).
+/// The place of an object that takes none ([`Scene::places`]).
 const NO_PLACE: usize = usize::MAX;
 
-/// What [`Scene::assign`] asks of each complete assignment: `(scene, pinned, instances)`.
-type Leaf = fn(&mut Scene, &[usize], &[u32]) -> Result<bool, Spent>;
+/// What [`Scene::assign`] asks of each complete assignment: `(scene, pinned, instances,
+/// layout)`, the layout solved with every pinned object in its place.
+type Leaf = fn(&mut Scene, &[usize], &[u32], &Layout) -> Result<bool, Spent>;
+
+/// An object put in an instance ([`Scene::placed`]).
+enum Placed {
+    /// Nothing to pin: the layout is as it was.
+    Same,
+    /// The layout with the object pinned, solved.
+    New(Layout),
+    /// The object cannot go there.
+    Impossible,
+}
 
 impl Scene<'_> {
     fn spend(&mut self) -> Result<(), Spent> {
@@ -68,10 +82,11 @@ impl Scene<'_> {
         cur: &mut Vec<u32>,
         leaf: Leaf,
         place_free: bool,
+        l: &Layout,
     ) -> Result<bool, Spent> {
         let at = cur.len();
         if at == self.objects.len() {
-            return leaf(self, pinned, cur);
+            return leaf(self, pinned, cur, l);
         }
         let program = self.cx.program;
         let concepts: Vec<_> = self
@@ -82,8 +97,13 @@ impl Scene<'_> {
         let concept = |i: usize| concepts[i];
         let count = program.places_on(concept(at), self.support);
         if count <= 1 || (!place_free && !pinned.contains(&at)) {
-            cur.push(if count <= 1 { 1 } else { 0 });
-            let found = self.assign(pinned, cur, leaf, place_free)?;
+            let k = if count <= 1 { 1 } else { 0 };
+            cur.push(k);
+            let found = match self.placed(l, pinned, at, k)? {
+                Placed::Same => self.assign(pinned, cur, leaf, place_free, l)?,
+                Placed::New(next) => self.assign(pinned, cur, leaf, place_free, &next)?,
+                Placed::Impossible => false,
+            };
             cur.pop();
             return Ok(found);
         }
@@ -100,19 +120,73 @@ impl Scene<'_> {
             }
             let fresh = !used(cur, k);
             cur.push(k);
-            let prefix_ok = !pinned.contains(&at)
-                || match self.layout_with(pinned, cur)? {
-                    None => false,
-                    // A new instance that no side keeps apart from one in use: no way on.
-                    Some((l, _)) => !fresh || self.instance_apart(&l, group, k, cur),
-                };
-            let found = prefix_ok && self.assign(pinned, cur, leaf, place_free)?;
+            let found = match self.placed(l, pinned, at, k)? {
+                Placed::Same => self.assign(pinned, cur, leaf, place_free, l)?,
+                // A new instance that no side keeps apart from one in use: no way on.
+                Placed::New(next) => {
+                    (!fresh || !pinned.contains(&at) || self.instance_apart(&next, group, k, cur))
+                        && self.assign(pinned, cur, leaf, place_free, &next)?
+                }
+                Placed::Impossible => false,
+            };
             cur.pop();
             if found {
                 return Ok(true);
             }
         }
         Ok(false)
+    }
+
+    /// Object `i` in instance `k` (0: none) of the solved layout `l`: its place pinned where
+    /// it was seen when it is in `pinned`, and where the program fixes it.
+    fn placed(&mut self, l: &Layout, pinned: &[usize], i: usize, k: u32) -> Result<Placed, Spent> {
+        if k == 0 {
+            return Ok(Placed::Same);
+        }
+        let program = self.cx.program;
+        let o = &program.objects[self.objects[i].ix()];
+        let Some(place) = l.place_in(o.concept, k) else {
+            return Ok(Placed::Impossible);
+        };
+        let seen = if pinned.contains(&i) {
+            self.seen[i]
+        } else {
+            None
+        };
+        if o.at.is_none() && seen.is_none() {
+            return Ok(Placed::Same);
+        }
+        self.spend()?;
+        let mut next = l.clone();
+        let ok =
+            o.at.iter()
+                .chain(&seen)
+                .all(|at| next.pin_solved(place, at));
+        Ok(if ok {
+            Placed::New(next)
+        } else {
+            Placed::Impossible
+        })
+    }
+
+    /// The layout of the knowledge alone, solved (`None`: it does not hold).
+    fn base(&mut self) -> Result<Option<Layout>, Spent> {
+        self.spend()?;
+        Ok(self.knowledge.clone())
+    }
+
+    /// The place of each object `inst` puts in an instance, [`NO_PLACE`] for the others.
+    fn places(&self, l: &Layout, inst: &[u32]) -> Vec<usize> {
+        let program = self.cx.program;
+        inst.iter()
+            .enumerate()
+            .map(|(i, &k)| match k {
+                0 => NO_PLACE,
+                k => l
+                    .place_in(program.objects[self.objects[i].ix()].concept, k)
+                    .unwrap_or(NO_PLACE),
+            })
+            .collect()
     }
 
     /// Whether instance `k` of `group` may be kept apart, on some side, from each other
@@ -143,63 +217,35 @@ impl Scene<'_> {
                 (other, own, Axis::Y),
             ]
             .into_iter()
-            .any(|(first, second, axis)| l.clone().separate(first, second, axis))
+            .any(|(first, second, axis)| l.may_separate(first, second, axis))
         })
     }
 
     /// Whether a consistent layout exists with the objects at `pinned` (indices into
     /// `objects`) where they were seen, under some assignment to instances.
     fn layout(&mut self, pinned: &[usize]) -> Result<bool, Spent> {
-        let leaf: Leaf = |sc, pinned, inst| Ok(sc.layout_with(pinned, inst)?.is_some());
-        self.assign(pinned, &mut Vec::new(), leaf, false)
-    }
-
-    /// The layout with the objects at `pinned` where they were seen, each of the first
-    /// `inst.len()` objects in the instance `inst` gives it (the others not placed yet), and
-    /// the place of each placed object.
-    fn layout_with(
-        &mut self,
-        pinned: &[usize],
-        inst: &[u32],
-    ) -> Result<Option<(Layout, Vec<usize>)>, Spent> {
-        self.spend()?;
-        let program = self.cx.program;
-        let mut l = Layout::new(program, self.support, &self.objects);
-        let mut places = Vec::with_capacity(inst.len());
-        for (i, &o) in self.objects.iter().enumerate().take(inst.len()) {
-            if inst[i] == 0 {
-                places.push(NO_PLACE); // a free object that takes no instance
-                continue;
-            }
-            match l.place_in(program.objects[o.ix()].concept, inst[i]) {
-                Some(p) => places.push(p),
-                None => return Ok(None),
-            }
-        }
-        for (k, &o) in self.objects.iter().enumerate().take(inst.len()) {
-            if places[k] == NO_PLACE {
-                continue;
-            }
-            if let Some(at) = &program.objects[o.ix()].at {
-                l.pin_bounds(places[k], at);
-            }
-        }
-        for &k in pinned
-            .iter()
-            .filter(|&&k| k < inst.len() && places[k] != NO_PLACE)
-        {
-            if let Some(at) = &self.seen[k] {
-                l.pin_bounds(places[k], at);
-            }
-        }
-        Ok(l.solve().then_some((l, places)))
+        let leaf: Leaf = |_, _, _, _| Ok(true);
+        let Some(base) = self.base()? else {
+            return Ok(false);
+        };
+        self.assign(pinned, &mut Vec::new(), leaf, false, &base)
     }
 
     /// Whether objects `a` and `b` could stay where they were seen in one instance of their
     /// group (the first: before any is assigned, the instances are alike).
     fn share(&mut self, a: usize, b: usize) -> Result<bool, Spent> {
-        let inst = vec![1; a.max(b) + 1];
-        Ok(self.layout_with(&[a, b], &inst)?.is_some())
+        let Some(base) = self.base()? else {
+            return Ok(false);
+        };
+        let first = match self.placed(&base, &[a, b], a, 1)? {
+            Placed::Impossible => return Ok(false),
+            Placed::Same => base,
+            Placed::New(l) => l,
+        };
+        Ok(!matches!(
+            self.placed(&first, &[a, b], b, 1)?,
+            Placed::Impossible
+        ))
     }
 
     /// Whether the objects of `pinned` can stay where they were seen, apart from each other,
@@ -207,25 +253,27 @@ impl Scene<'_> {
     /// asks with the free objects left out (a necessary condition, far cheaper: it places
     /// nothing but what stays).
     fn stays(&mut self, pinned: &[usize]) -> Result<bool, Spent> {
-        let leaf: Leaf = |sc, pinned, inst| {
-            let Some((l, places)) = sc.layout_with(pinned, inst)? else {
-                return Ok(false);
-            };
-            sc.apart_placed(l, places, inst)
+        let leaf: Leaf = |sc, _, inst, l| {
+            let places = sc.places(l, inst);
+            sc.apart_placed(l.clone(), places, inst)
         };
-        self.assign(pinned, &mut Vec::new(), leaf, false)
+        let Some(base) = self.base()? else {
+            return Ok(false);
+        };
+        self.assign(pinned, &mut Vec::new(), leaf, false, &base)
     }
 
     /// Whether a final layout exists with `pinned` kept, no two objects intersecting and no two
     /// instances of a group either, under some assignment to instances.
     fn feasible(&mut self, pinned: &[usize]) -> Result<bool, Spent> {
-        let leaf: Leaf = |sc, pinned, inst| {
-            let Some((l, places)) = sc.layout_with(pinned, inst)? else {
-                return Ok(false);
-            };
-            sc.apart_placed(l, places, inst)
+        let leaf: Leaf = |sc, _, inst, l| {
+            let places = sc.places(l, inst);
+            sc.apart_placed(l.clone(), places, inst)
         };
-        self.assign(pinned, &mut Vec::new(), leaf, true)
+        let Some(base) = self.base()? else {
+            return Ok(false);
+        };
+        self.assign(pinned, &mut Vec::new(), leaf, true, &base)
     }
 
     /// Whether the placed objects (`places`, [`NO_PLACE`] for those that take none) can be kept
@@ -431,9 +479,11 @@ fn support(cx: &Ctx, f: &Final, budget: u64) -> Result<Option<Found>, Spent> {
     if moved.is_empty() {
         return Ok(None);
     }
+    let mut knowledge = Layout::new(program, f.support, &objects);
     let mut sc = Scene {
         cx,
         support: f.support,
+        knowledge: knowledge.solve().then_some(knowledge),
         objects,
         seen,
         budget,
@@ -479,13 +529,16 @@ fn support(cx: &Ctx, f: &Final, budget: u64) -> Result<Option<Found>, Spent> {
         n.sort();
         n
     };
+    if lower >= moved.len() {
+        return Ok(None); // the clique bound alone: no smaller set
+    }
     // Part by part: a bound that the plan's count may already meet, else the sets below it.
     let mut parts = Parts::new(&mut sc, &open, &edges)?;
     let floor = forced.len() + parts.bound(&mut sc, &always, moved.len() - forced.len())?;
     tracing::debug!(parts = parts.count(), floor, "fewest by parts");
     // A smaller repair whose layout no plan was shown to reach, if any.
     let mut unreached: Option<Vec<String>> = None;
-    for size in lower.max(floor)..moved.len() {
+    for size in floor.max(lower)..moved.len() {
         let r = size - forced.len();
         let pick = parts.each_of_size(&mut sc, &always, r, &mut |sc, free: &[usize]| {
             let stay: Vec<usize> = open.iter().copied().filter(|c| !free.contains(c)).collect();

@@ -12,7 +12,7 @@
 //! part when they cannot both stay, when they could stand in the same instance of their group,
 //! or when their concepts have one place each (one layout relates them all).
 
-use super::{combinations, Scene, Spent};
+use super::{clique_bound, combinations, Scene, Spent};
 
 /// What [`Parts::each_of_size`] asks of each candidate set of free objects: `true` stops.
 pub(super) type Candidate<'f> = dyn FnMut(&mut Scene, &[usize]) -> Result<bool, Spent> + 'f;
@@ -157,8 +157,9 @@ impl Parts {
             return Ok(least);
         }
         let n = self.parts[p].members.len();
+        let start = clique_bound(&self.parts[p].members, &self.parts[p].edges);
         let mut least = n + 1;
-        for r in 0..=n {
+        for r in start..=n {
             if !self.sets(sc, always, p, r)?.is_empty() {
                 least = r;
                 break;
