@@ -253,19 +253,21 @@ impl Scene<'_> {
     /// asks with the free objects left out (a necessary condition, far cheaper: it places
     /// nothing but what stays).
     fn stays(&mut self, pinned: &[usize]) -> Result<bool, Spent> {
-        let leaf: Leaf = |sc, _, inst, l| {
-            let places = sc.places(l, inst);
-            sc.apart_placed(l.clone(), places, inst)
-        };
-        let Some(base) = self.base()? else {
-            return Ok(false);
-        };
-        self.assign(pinned, &mut Vec::new(), leaf, false, &base)
+        self.apart_under_assignment(pinned, false)
     }
 
     /// Whether a final layout exists with `pinned` kept, no two objects intersecting and no two
     /// instances of a group either, under some assignment to instances.
     fn feasible(&mut self, pinned: &[usize]) -> Result<bool, Spent> {
+        self.apart_under_assignment(pinned, true)
+    }
+
+    /// [`Scene::feasible`] when `place_free`, else [`Scene::stays`].
+    fn apart_under_assignment(
+        &mut self,
+        pinned: &[usize],
+        place_free: bool,
+    ) -> Result<bool, Spent> {
         let leaf: Leaf = |sc, _, inst, l| {
             let places = sc.places(l, inst);
             sc.apart_placed(l.clone(), places, inst)
@@ -273,7 +275,7 @@ impl Scene<'_> {
         let Some(base) = self.base()? else {
             return Ok(false);
         };
-        self.assign(pinned, &mut Vec::new(), leaf, true, &base)
+        self.assign(pinned, &mut Vec::new(), leaf, place_free, &base)
     }
 
     /// Whether the placed objects (`places`, [`NO_PLACE`] for those that take none) can be kept
