@@ -262,10 +262,21 @@ pub fn goal_from_json(value: Value, fingerprint: u64) -> Result<GoalRequest, Jso
     Ok(request.with_seq(g.seq))
 }
 
+/// A pose as [`pose_json`] writes it.
 #[derive(Deserialize)]
-struct PoseForm {
-    translation: [f64; 3],
-    rotation: [f64; 4],
+pub struct PoseForm {
+    /// Translation, m.
+    pub translation: [f64; 3],
+    /// Rotation, a quaternion `[x, y, z, w]`.
+    pub rotation: [f64; 4],
+}
+
+impl PoseForm {
+    /// Rotation about z (the quaternion's yaw), radians.
+    pub fn yaw(&self) -> f64 {
+        let [x, y, z, w] = self.rotation;
+        (2.0 * (w * z + x * y)).atan2(1.0 - 2.0 * (y * y + z * z))
+    }
 }
 
 impl From<PoseForm> for Pose {
@@ -277,22 +288,35 @@ impl From<PoseForm> for Pose {
     }
 }
 
+/// One object of an observation as [`observation_json`] writes it.
 #[derive(Deserialize)]
-struct ObjectForm {
-    name: String,
-    concept: String,
-    pose: PoseForm,
-    size: [f64; 2],
+pub struct ObjectForm {
+    /// Its name.
+    pub name: String,
+    /// Its concept.
+    pub concept: String,
+    /// Its pose, in the observation's frame.
+    pub pose: PoseForm,
+    /// Width and depth, m.
+    pub size: [f64; 2],
 }
 
+/// An observation as [`observation_json`] writes it: what [`observation_from_json`] and any
+/// other reader of the bridge's JSON read it into.
 #[derive(Deserialize)]
-struct ObservationForm {
-    seq: u64,
-    capture_ns: u64,
-    support: String,
-    frame: String,
-    support_in_robot: Option<PoseForm>,
-    objects: Vec<ObjectForm>,
+pub struct ObservationForm {
+    /// Its sequence number.
+    pub seq: u64,
+    /// When it was captured, ns.
+    pub capture_ns: u64,
+    /// The support seen.
+    pub support: String,
+    /// `"support"` or `"robot"`.
+    pub frame: String,
+    /// The support's pose in the robot frame, for a robot-frame observation.
+    pub support_in_robot: Option<PoseForm>,
+    /// What stands on it.
+    pub objects: Vec<ObjectForm>,
 }
 
 /// An observation from its JSON ([`observation_json`]), stamped with `fingerprint`.

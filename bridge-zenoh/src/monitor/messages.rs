@@ -6,6 +6,7 @@
 use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
+use spatula_ipc::json::ObservationForm;
 
 /// The largest payload read (a plan of the message's 64 actions is a few kB).
 pub const MAX_PAYLOAD: usize = 256 * 1024;
@@ -199,37 +200,6 @@ pub struct Feedback {
 /// [`BadMessage`] if it is not the bridge's feedback JSON.
 pub fn feedback(payload: &[u8]) -> Result<Feedback, BadMessage> {
     read("feedback", payload)
-}
-
-#[derive(Deserialize)]
-struct PoseForm {
-    translation: [f64; 3],
-    rotation: [f64; 4],
-}
-
-impl PoseForm {
-    /// Rotation about z (the quaternion's yaw).
-    fn yaw(&self) -> f64 {
-        let [x, y, z, w] = self.rotation;
-        (2.0 * (w * z + x * y)).atan2(1.0 - 2.0 * (y * y + z * z))
-    }
-}
-
-#[derive(Deserialize)]
-struct ObjectForm {
-    name: String,
-    concept: String,
-    pose: PoseForm,
-    size: [f64; 2],
-}
-
-#[derive(Deserialize)]
-struct ObservationForm {
-    seq: u64,
-    support: String,
-    frame: String,
-    support_in_robot: Option<PoseForm>,
-    objects: Vec<ObjectForm>,
 }
 
 /// An object as seen: its rectangle on the support, in metres, support frame (centre ± half
