@@ -44,12 +44,13 @@ pub enum Apart {
     Searched,
 }
 
-/// Per point, the tick of its last move in any kept solution; per witness, the tick it was
-/// last scattered afresh (which moves every point in it).
+/// Per point, the tick of its last move in any kept solution and the tick it was made; per
+/// witness, the tick it was last scattered afresh (which moves every point in it).
 #[derive(Clone, Debug)]
 pub struct Moves {
     now: u64,
     at: Vec<u64>,
+    made: Vec<u64>,
     scattered: [u64; WITNESSES],
 }
 
@@ -58,6 +59,7 @@ impl Default for Moves {
         Moves {
             now: 1,
             at: Vec::new(),
+            made: Vec::new(),
             scattered: [0; WITNESSES],
         }
     }
@@ -77,11 +79,19 @@ impl Moves {
     /// A new point (moved now: it was not there before).
     pub(super) fn push_point(&mut self) {
         self.at.push(self.now);
+        self.made.push(self.now);
     }
 
     /// The last point goes.
     pub(super) fn pop_point(&mut self) {
         self.at.pop();
+        self.made.pop();
+    }
+
+    /// When `p` was made (a point undone and made again is made anew).
+    #[inline]
+    pub fn made(&self, p: TimePoint) -> Tick {
+        Tick(self.made[p.0 as usize])
     }
 
     /// Point `p` moved in some kept solution.

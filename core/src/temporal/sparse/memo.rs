@@ -2,6 +2,7 @@
 //! there and no edge posted since can open a path short enough.
 
 use super::{Edge, SparseStn};
+use crate::temporal::moves::Tick;
 
 /// A direct-mapped cache of search answers, kept across changes.
 ///
@@ -24,8 +25,8 @@ pub(super) struct MemoSlot {
     k: i64,
     /// How many edges there were when the answer was found or last confirmed (0: none).
     edges: u32,
-    /// The serial of the last of them (0 with no edges; serials start at 1).
-    serial: u64,
+    /// When the last of them was posted ([`Tick::NEVER`] with no edges).
+    posted: Tick,
     /// How many points there were: a point made since has no edge the answer saw.
     points: u32,
     /// Filled at all.
@@ -63,10 +64,13 @@ impl DistanceMemo {
 }
 
 impl SparseStn {
-    /// How many edges there are and the serial of the last (0 with none).
-    fn edge_top(&self) -> (u32, u64) {
+    /// How many edges there are and when the last was posted ([`Tick::NEVER`] with none).
+    fn edge_top(&self) -> (u32, Tick) {
         let n = self.edges.len();
-        (n as u32, self.edges.last().map_or(0, |e| e.serial))
+        (
+            n as u32,
+            self.edges.last().map_or(Tick::NEVER, |e| e.posted),
+        )
     }
 
     /// The cached answer to "is `d(x, y) ≤ k`?", if it still holds (see [`DistanceMemo`]).
@@ -78,7 +82,7 @@ impl SparseStn {
         }
         let seen = slot.edges as usize;
         let intact =
-            seen <= self.edges.len() && (seen == 0 || self.edges[seen - 1].serial == slot.serial);
+            seen <= self.edges.len() && (seen == 0 || self.edges[seen - 1].posted == slot.posted);
         if !intact {
             return None;
         }
@@ -108,7 +112,7 @@ impl SparseStn {
         if new.len() > RECHECK || new.iter().any(opens) {
             return None;
         }
-        (slot.edges, slot.serial) = self.edge_top();
+        (slot.edges, slot.posted) = self.edge_top();
         slot.points = self.lb.len() as u32;
         Some(false)
     }
@@ -116,7 +120,7 @@ impl SparseStn {
     /// Caches `answer` to "is `d(x, y) ≤ k`?" as found with the edges and points there are
     /// now (see [`DistanceMemo`]).
     pub(super) fn remember(&self, x: u32, y: u32, k: i64, answer: bool) {
-        let (edges, serial) = self.edge_top();
+        let (edges, posted) = self.edge_top();
         let mut memo = self.memo.borrow_mut();
         memo.fit(self.lb.len());
         if let Some(slot) = memo.slot(x, y, k) {
@@ -125,7 +129,7 @@ impl SparseStn {
                 y,
                 k,
                 edges,
-                serial,
+                posted,
                 points: self.lb.len() as u32,
                 filled: true,
                 answer,

@@ -42,7 +42,7 @@ use std::cell::RefCell;
 use std::collections::VecDeque;
 
 use super::landmarks::{Landmarks, Side};
-use super::moves::Moves;
+use super::moves::{Moves, Tick};
 use super::stn::{Cause, TimePoint, MAX_HORIZON};
 use crate::backtrack::{Backtrack, Level, Trail};
 use explanation::{ExplainScratch, Posted};
@@ -71,8 +71,10 @@ struct Edge {
     w: i32,
     next_out: u32,
     next_in: u32,
-    /// Unique over the network's life (see [`DistanceMemo`]).
-    serial: u64,
+    /// When it was posted: unique over the network's life, as the clock never goes back
+    /// and each edge is posted by a change of its own (see [`DistanceMemo`] and
+    /// [`SparseStn::edges_since`]).
+    posted: Tick,
 }
 
 /// Which bounds a propagation tightens: upper bounds along out-edges, or lower bounds along
@@ -154,8 +156,6 @@ pub struct SparseStn {
     memo: RefCell<DistanceMemo>,
     /// Searches from the newest edge, for [`SparseStn::apart_after_newest`].
     probe: RefCell<probe::Probe>,
-    /// The serial the next edge gets.
-    next_serial: u64,
     /// Every edge posted that changed something (bounds included: from or to the origin),
     /// with its cause, for [`SparseStn::explain`].
     posted: Vec<Posted>,
@@ -190,7 +190,6 @@ impl SparseStn {
             explaining: RefCell::new(ExplainScratch::default()),
             memo: RefCell::new(DistanceMemo { slots: Vec::new() }),
             probe: RefCell::default(),
-            next_serial: 1,
             posted: Vec::new(),
             posted_head: Vec::with_capacity(points),
             witness: Vec::new(),

@@ -6,6 +6,7 @@ use super::witnesses::{scattered, RESCATTER};
 use super::{Dir, Edge, Entry, SparseStn, NONE};
 use crate::temporal::allen::{Range, INF, NEG_INF};
 use crate::temporal::landmarks::{Side, FAR};
+use crate::temporal::moves::Tick;
 use crate::temporal::stn::{Inconsistent, TimePoint};
 
 impl SparseStn {
@@ -123,6 +124,27 @@ impl SparseStn {
         self.constrain(TimePoint::ORIGIN, p, range)
     }
 
+    /// The edges posted since `since` that may be the first one posted since on a path
+    /// between two points that were there at `since`: those out of such a point (a path from
+    /// one reaches a point made since only by an edge posted since), as `(u, v, w)` for
+    /// `t(v) − t(u) ≤ w`, newest first. Constraints to or from the origin are bounds, not
+    /// edges: a caller that kept an answer about `d(x, y)` checks the bounds again
+    /// ([`SparseStn::upper`] − [`SparseStn::lower`]) and asks whether one of these edges may
+    /// be on a shorter path ([`SparseStn::distance_at_least`]). Only the caller knows whether
+    /// a restore since went back past `since` (the network it had then may have lost edges,
+    /// and its points' ids may be taken by new ones): then these edges tell nothing.
+    pub fn edges_since(
+        &self,
+        since: Tick,
+    ) -> impl Iterator<Item = (TimePoint, TimePoint, i64)> + '_ {
+        self.edges
+            .iter()
+            .rev()
+            .take_while(move |e| e.posted > since)
+            .filter(move |e| self.moves.made(TimePoint(e.from)) <= since)
+            .map(|e| (TimePoint(e.from), TimePoint(e.to), i64::from(e.w)))
+    }
+
     /// Posts `t(v) − t(u) ≤ w` and propagates it to every bound it moves (and the witnesses). Refused (with the
     /// network unchanged) when it closes a negative cycle.
     pub fn add_edge(&mut self, u: TimePoint, v: TimePoint, w: i64) -> Result<(), Inconsistent> {
@@ -167,9 +189,8 @@ impl SparseStn {
                 w,
                 next_out: self.out_head[u.0 as usize],
                 next_in: self.in_head[v.0 as usize],
-                serial: self.next_serial,
+                posted: self.moves.now(),
             });
-            self.next_serial += 1;
             self.out_head[u.0 as usize] = e;
             self.in_head[v.0 as usize] = e;
             self.trail.push(Entry::EdgeAdded);

@@ -122,6 +122,15 @@ impl SparseStn {
         i64::from(most)
     }
 
+    /// A lower bound on `d(x, y)`, the most `t(y) − t(x)` in a solution the network keeps
+    /// (the two extreme ones and the witnesses): no search. A path through an edge
+    /// `u → v` of weight `w` is at least `distance_at_least(x, u) + w + distance_at_least(v, y)`
+    /// long.
+    #[inline]
+    pub fn distance_at_least(&self, x: TimePoint, y: TimePoint) -> i64 {
+        self.at_least(x.0, y.0)
+    }
+
     /// A lower bound on `d(p, q)` from the two extreme solutions and the witnesses.
     #[inline]
     pub(super) fn at_least(&self, p: u32, q: u32) -> i64 {

@@ -1,6 +1,7 @@
 //! The jobs of each resource instance as the pair sets see them: who stands for each job,
 //! each job's part that counts, and when an instance is quiet (a refresh would find nothing).
 
+use super::openings::MemberPoints;
 use super::{PairSets, SetRef};
 use crate::id::{Id, IdVec};
 use crate::memo::Memo;
@@ -278,6 +279,29 @@ impl PairSets {
             (chains.ends(k), span, true)
         }));
         self.jobs.of[i].seen = seen;
+    }
+
+    /// Marks, for the users of instance `i` (after [`PairSets::note_member_moves`]), which
+    /// answers kept about their pairs the edges posted since `since` may have changed
+    /// ([`Openings`]): only users whose points are those of the last refresh keep any.
+    pub(super) fn note_openings(&mut self, net: NetView<'_>, i: InstanceId, since: Tick) {
+        let (of, chains) = (&self.jobs.of[i], &self.jobs.chains()[i]);
+        let nodes = &net.nodes;
+        let points = self.member_moves.iter().enumerate().map(|(k, &moved)| {
+            if moved == Tick::ALWAYS {
+                return None; // not a user whose points are those of the last refresh
+            }
+            let (span_start, span_end) = (*of.points.get(chains.job(k) as usize)?)?;
+            let (first, last) = chains.ends(k);
+            Some(MemberPoints {
+                span_start,
+                job_end: nodes[last].end,
+                span_end,
+                job_start: nodes[first].start,
+            })
+        });
+        self.openings
+            .find(net.stn, since, self.answers_hold, points);
     }
 
     /// The jobs of instance `i`'s users as the last refresh found them, if nothing that changes

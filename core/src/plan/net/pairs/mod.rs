@@ -10,9 +10,10 @@
 //!
 //! Most open pairs do not even need asking again: a resource pair was found open by two
 //! answers of the temporal network, each shown by a solution it keeps ([`crate::temporal::moves::Apart::In`]), and
-//! such an answer stands while neither member has moved in that solution. A refresh asks
-//! again only about pairs with a member that moved since the last one (an undo stamps what it
-//! moves back), whose evidence was a search, or that an undo put back.
+//! such an answer stands while neither member has moved in that solution. With no restore
+//! since the last refresh, an answer also stands when no edge posted since may be on a path
+//! short enough to change it (`openings.rs`), whatever moved. A refresh asks again only about
+//! the others (and every pair after a restore or one that an undo put back).
 //!
 //! A resource set's pairs are pairs of jobs ([`super::chains`]: a pick, the holding it
 //! achieves and the place that ends it, each meeting the next, are one use of the arm). The
@@ -33,6 +34,7 @@
 //! others once an action achieves it (or leaves the set's concern as an alias).
 
 mod jobs;
+mod openings;
 mod orders;
 mod refresh;
 mod set;
@@ -49,6 +51,7 @@ use super::ids::{InstanceId, SupportId};
 use crate::backtrack::{Backtrack, Level, Trail};
 use crate::id::IdVec;
 use crate::temporal::moves::Tick;
+use openings::Openings;
 use set::{Evidence, Order};
 
 /// The pair sets of the network: one per resource instance, one per bounded support, with
@@ -67,6 +70,12 @@ pub struct PairSets {
     refreshed: Tick,
     /// Per member of the set being refreshed: when it last moved (reused buffer).
     member_moves: Vec<Tick>,
+    /// Per member of the resource set being refreshed: which of the answers kept about its
+    /// pairs the edges posted since the last refresh may have changed.
+    openings: Openings,
+    /// Whether the answers the last refresh kept were about the network as it is now, grown
+    /// by what was posted since: no restore went back past that refresh ([`PairUndo::Refreshed`]).
+    answers_hold: bool,
     trail: Trail<PairUndo>,
 }
 
@@ -78,6 +87,8 @@ impl Default for PairSets {
             jobs: InstanceJobs::default(),
             refreshed: Tick::NEVER,
             member_moves: Vec::new(),
+            openings: Openings::default(),
+            answers_hold: false,
             trail: Trail::default(),
         }
     }
@@ -108,6 +119,8 @@ pub enum PairUndo {
     /// User `.1` of instance `.0` was paired with every other that stands for a job: undone,
     /// it is paired again at the next refresh.
     Entered(InstanceId, u32),
+    /// A refresh: undone, the network goes back past it, and what it kept holds no more.
+    Refreshed,
 }
 
 impl PairSets {
@@ -180,6 +193,7 @@ impl PairSets {
                 }
                 of.quiet.forget(); // it has a user to pair again
             }
+            PairUndo::Refreshed => self.answers_hold = false,
         }
     }
 }

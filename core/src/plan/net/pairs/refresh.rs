@@ -101,6 +101,7 @@ impl PairSets {
     pub fn refresh(&mut self, net: NetView<'_>) {
         // Nothing moves while the sets are refreshed: only questions are asked.
         let since = std::mem::replace(&mut self.refreshed, net.stn.now());
+        self.trail.push(PairUndo::Refreshed);
         let index = &mut self.jobs.index;
         self.jobs
             .built
@@ -120,6 +121,7 @@ impl PairSets {
         for k in net.supports.keys() {
             self.refresh_set(net, SetRef::Spatial(k), since);
         }
+        self.answers_hold = true;
     }
 
     fn refresh_set(&mut self, net: NetView<'_>, r: SetRef, since: Tick) {
@@ -208,14 +210,23 @@ impl PairSets {
         for (&(a, b), kept) in set.pairs.iter().zip(&set.orders) {
             let unmoved =
                 self.member_moves[a as usize] <= since && self.member_moves[b as usize] <= since;
-            for order in kept {
-                let stands = match order.get() {
-                    Order::Shown(lane) => unmoved && moves.kept(lane, since),
-                    _ => false,
+            for (side, order) in kept.iter().enumerate() {
+                let (before, after) = if side == 0 { (a, b) } else { (b, a) };
+                let now = match order.get() {
+                    Order::Shown(lane) if unmoved && moves.kept(lane, since) => continue,
+                    Order::Unasked => None,
+                    o => self.openings.order_now(
+                        net.stn,
+                        before,
+                        after,
+                        !matches!(o, Order::Refused),
+                    ),
                 };
-                if !stands {
-                    order.set(Order::Unasked);
-                }
+                order.set(match now {
+                    Some(true) => Order::Searched,
+                    Some(false) => Order::Refused,
+                    None => Order::Unasked,
+                });
             }
         }
     }
@@ -228,11 +239,20 @@ impl PairSets {
         asked: &mut PairTable<Option<[Apart; 2]>>,
     ) {
         self.note_member_moves(net, r);
+        if let SetRef::Resource(i) = r {
+            self.note_openings(net, i, since);
+        }
         let mut i = 0;
         while i < self.set(r).pairs.len() {
             let (a, b) = self.set(r).pairs[i];
             let evidence = self.set(r).evidence[i];
             if self.still_open(net, r, a, b, evidence, since) {
+                i += 1;
+                continue;
+            }
+            if matches!(r, SetRef::Resource(_)) && self.openings.still_overlap(net.stn, a, b) {
+                // Open as it was, though no kept solution may show it any more.
+                self.set_mut(r).evidence[i] = Evidence::Ask;
                 i += 1;
                 continue;
             }

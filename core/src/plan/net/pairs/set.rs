@@ -34,17 +34,18 @@ impl PairSet {
 }
 
 /// What is known of one of the two job precedences of a resource pair. Asked only when a
-/// survey needs it ([`super::PairSets::job_orders`]), and kept from refresh to refresh only while a
-/// solution the network keeps shows it.
+/// survey needs it ([`super::PairSets::job_orders`]), and kept from refresh to refresh while
+/// a solution the network keeps shows it or, with no restore between, while no edge posted
+/// since may have changed it (`openings.rs`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) enum Order {
     /// Admissible, shown by a solution the network keeps: it stands while neither the one
     /// job's end nor the other's start moves in it (admissible only ever turns inadmissible
     /// as a branch posts constraints, and the solution keeps showing it).
     Shown(Lane),
-    /// Admissible, shown by a search: until the next refresh only.
+    /// Admissible, shown by a search or kept from an earlier refresh.
     Searched,
-    /// Not admissible: until the next refresh only.
+    /// Not admissible.
     Refused,
     /// Not asked since the last refresh.
     Unasked,
@@ -66,8 +67,9 @@ pub(super) enum Evidence {
     /// Both sides of the overlap shown in solutions the temporal network keeps: it stands
     /// while neither member moves in them.
     Lanes(Lane, Lane),
-    /// Nothing to trust later (a search's answer, a layout's, or a pair put back by a
-    /// restore): asked again at every refresh.
+    /// No kept solution to trust later (a search's answer, a layout's, an answer kept from
+    /// an earlier refresh, or a pair put back by a restore): asked again at the next refresh
+    /// unless no edge posted since may have changed it (`openings.rs`).
     Ask,
 }
 

@@ -198,7 +198,8 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(96))]
     /// Refreshing keeps exactly the pairs a scan of every pair would find, whatever was
     /// posted and undone in between: an open pair kept without being asked again (its
-    /// members did not move in the solution that showed it open) is still open.
+    /// members did not move in the solution that showed it open, or no edge posted since
+    /// may have closed it) is still open, and a job order kept is as the network has it.
     #[test]
     fn kept_pairs_are_the_pairs_a_fresh_scan_finds(
         steps in proptest::collection::vec(step(), 1..120),
@@ -307,7 +308,13 @@ proptest! {
                     let (x, y) = jobs.order(x as usize, y as usize);
                     let (x, y) = (p.net.nodes[x].end, p.net.nodes[y].start);
                     let now = !p.net.stn.distance_at_most(x, y, -1);
-                    prop_assert!(matches!(kept, Order::Unasked) || now, "a kept order is admissible");
+                    // (A refused one stays refused until a restore.)
+                    let kept_now = match kept {
+                        Order::Unasked => now,
+                        Order::Refused => false,
+                        Order::Shown(_) | Order::Searched => true,
+                    };
+                    prop_assert_eq!(kept_now, now, "a kept order is as the network has it");
                     let ends = orders.ends(k, side);
                     prop_assert!(orders.shown(k, side, ends).is_none_or(|shown| shown == now));
                     prop_assert_eq!(orders.ask(k, side, ends), now);
