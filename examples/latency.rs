@@ -12,12 +12,21 @@
 //! summed plan by plan (`validate … publish`).
 //!
 //! Every receiver blocks on its event: the planner's threads, and this process, which waits in
-//! a WaitSet on the plan and status events until the next observation is due.
+//! a WaitSet on the plan and status events until the next observation is due. With `--spin-us N`
+//! both poll instead for up to N µs after each input (the planner) or send (this process,
+//! `--listen-spin-us` to set it apart), and block only then. `--cpus P,E` pins the planner to
+//! CPU P and this process to CPU E; `--fifo PRIO` runs both under SCHED_FIFO.
+//!
+//! Per rate it also says how the plans were found here: polling, woken by the plans' event or
+//! only by the status's, or on this process's timer (the WaitSet woke for the next send, not
+//! for the plan: its notification did not wake it). `--show-late-us` and `--show-slowest` name
+//! the plans of the tail, to look them up in a trace.
 //!
 //! ```sh
 //! cargo build --release && cargo run --release --example latency
 //! cargo run --release --example latency -- --seconds 3 --share 0.2 --rates 10,100,1000
 //! cargo run --release --example latency -- --spin-us 1000 --record /tmp/latency.mcap
+//! target/release/examples/latency --rates 1000 --spin-us 1000 --cpus 1,0 --fifo 1
 //! ```
 //!
 //! `--spin-us` and `--record` are passed to the planner (`serve --spin-us`, `serve --record`).
@@ -26,17 +35,18 @@
 mod wake;
 
 use std::collections::HashMap;
+use std::os::unix::process::CommandExt;
 use std::path::PathBuf;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
 use clap::Parser;
+use iceoryx2::prelude::*;
+use iceoryx2::waitset::WaitSetGuard;
 use spatula_core::lang::{read, Source};
 use spatula_ipc::fingerprint::fingerprint;
 use spatula_ipc::serve::stages::{mono_ns, StageLine, STAGE_NAMES};
-use spatula_ipc::services::{
-    config_with_prefix, node, remove_shm_files, unique_prefix, with_waitset,
-};
+use spatula_ipc::services::{config_with_prefix, node, remove_shm_files, unique_prefix, Transport};
 use spatula_ipc::sim::now_ns;
 use spatula_ipc::{
     Inbox, IpcError, Name, Observation, ObservedObject, Outbox, PlanMessage, PlannerStatus, Pose,
@@ -135,9 +145,149 @@ struct Cli {
     /// it blocks again
     #[arg(long, value_name = "N", default_value_t = 0)]
     spin_us: u64,
+    /// How long this process polls for plans after each send before it blocks on its WaitSet,
+    /// in microseconds (default: `--spin-us`)
+    #[arg(long, value_name = "N")]
+    listen_spin_us: Option<u64>,
+    /// Pin the planner to CPU P and this process to CPU E (the same CPU may be given twice)
+    #[arg(long, value_name = "P,E", value_delimiter = ',')]
+    cpus: Option<Vec<usize>>,
+    /// Run the planner and this process under SCHED_FIFO at this priority (1–99; needs the
+    /// right to, CAP_SYS_NICE): a process woken preempts the other processes' at once, instead
+    /// of waiting up to their time slice (about a millisecond) on a CPU they hold
+    #[arg(long, value_name = "PRIO")]
+    fifo: Option<i32>,
+    /// Print each plan whose `deliver` took longer than this many microseconds, with the
+    /// planner's publication and this process's reception (CLOCK_MONOTONIC ns, as `perf record
+    /// -k CLOCK_MONOTONIC` stamps events), to find it in a trace
+    #[arg(long, value_name = "N")]
+    show_late_us: Option<u64>,
+    /// Print the K plans whose way took longest but for the search, stage by stage
+    #[arg(long, value_name = "K", default_value_t = 0)]
+    show_slowest: usize,
     /// The planner's `--record`: record the run to this MCAP file
     #[arg(long, value_name = "RUN.mcap")]
     record: Option<PathBuf>,
+}
+
+/// Restricts the calling thread (and what it starts or execs later) to `cpu`.
+fn pin_to(cpu: usize) -> std::io::Result<()> {
+    // SAFETY: a zeroed cpu_set_t is the empty set; CPU_SET writes within it (`cpu` is checked
+    // against its size first); sched_setaffinity(0, ..) reads it for the calling thread.
+    unsafe {
+        let mut set: libc::cpu_set_t = std::mem::zeroed();
+        if cpu >= 8 * std::mem::size_of::<libc::cpu_set_t>() {
+            return Err(std::io::Error::from_raw_os_error(libc::EINVAL));
+        }
+        libc::CPU_SET(cpu, &mut set);
+        if libc::sched_setaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &set) != 0 {
+            return Err(std::io::Error::last_os_error());
+        }
+    }
+    Ok(())
+}
+
+/// Puts the calling thread (and what it starts or execs later) under SCHED_FIFO at `priority`.
+fn run_fifo(priority: i32) -> std::io::Result<()> {
+    let param = libc::sched_param {
+        sched_priority: priority,
+    };
+    // SAFETY: sched_setscheduler(0, ..) reads one sched_param through a valid pointer.
+    if unsafe { libc::sched_setscheduler(0, libc::SCHED_FIFO, &param) } != 0 {
+        return Err(std::io::Error::last_os_error());
+    }
+    Ok(())
+}
+
+/// How a plan was found here.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Found {
+    /// Polling, after a send.
+    Polling,
+    /// Woken by the plans' event.
+    PlanEvent,
+    /// Woken by the status's event only.
+    StatusEvent,
+    /// Woken by the timer of the next send: no event woke this process for it.
+    Timer,
+}
+
+/// Blocks until the plans' or the status's event comes or `until`, whichever is first; says
+/// which woke this process. The WaitSet's epoll timeout is whole milliseconds, rounded up
+/// (iceoryx2-bb-linux's `Epoll::timed_wait`): without an event this returns up to a millisecond
+/// after `until`.
+fn wait_until(
+    waitset: &WaitSet<Transport>,
+    plans: &WaitSetGuard<'_, '_, Transport>,
+    until: Instant,
+) -> Result<Found, IpcError> {
+    let left = until.saturating_duration_since(Instant::now());
+    let mut found = Found::Timer;
+    if !left.is_zero() {
+        waitset
+            .wait_and_process_once_with_timeout(
+                |id| {
+                    if id.has_event_from(plans) {
+                        found = Found::PlanEvent;
+                    } else if found == Found::Timer {
+                        found = Found::StatusEvent;
+                    }
+                    CallbackProgression::Continue
+                },
+                left,
+            )
+            .map_err(IpcError::waitset)?;
+    }
+    Ok(found)
+}
+
+/// What one rate's run took in.
+#[derive(Default)]
+struct Taken {
+    /// Observation seq → when it was sent (ns since the epoch).
+    sent_at: HashMap<u64, u64>,
+    /// Plan id → when it was received here ([`mono_ns`]) and how it was found.
+    got_mono: HashMap<u64, (u64, Found)>,
+    /// Observation published → plan received, µs.
+    latencies: Vec<u64>,
+    /// The planner's search per plan, from its status.
+    planning: Vec<u64>,
+    /// The plan id of the last status seen.
+    last_plan: u64,
+}
+
+impl Taken {
+    /// Takes every plan and status waiting, the plans first, then consumes their events (their
+    /// system calls after the plans are stamped), and looks again, until none is left.
+    fn take(
+        &mut self,
+        plans: &Inbox<PlanMessage>,
+        status: &Inbox<PlannerStatus>,
+        found: Found,
+    ) -> Result<(), IpcError> {
+        loop {
+            plans.receive_from(|_, p| {
+                let (now, mono) = (now_ns(), mono_ns());
+                self.got_mono.insert(p.plan_id, (mono, found));
+                if let Some(t) = self.sent_at.get(&p.observation_seq) {
+                    self.latencies.push(now.saturating_sub(*t) / 1000);
+                }
+            })?;
+            status.receive_from(|_, s| {
+                if s.plan_id != self.last_plan {
+                    self.last_plan = s.plan_id;
+                    self.planning.push(s.last_planning_us);
+                }
+            })?;
+            // A sample that lands after its look but before its event is consumed is seen by
+            // the look below; one that lands after has its event pending.
+            plans.consume_events()?;
+            status.consume_events()?;
+            if !plans.has_samples()? && !status.has_samples()? {
+                return Ok(());
+            }
+        }
+    }
 }
 
 /// The row of the planner's own stages but the search, summed plan by plan: from its wake-up
@@ -145,17 +295,23 @@ struct Cli {
 /// less the search.
 const OURS: &str = "validate … publish";
 
+/// The column of `deliver` in a [`breakdown`]: after `receive` and the planner's stages.
+const DELIVER: usize = 1 + STAGE_NAMES.len();
+
+/// The column of "all but the search" in a [`breakdown`]: after `deliver`.
+const ALL_BUT_SEARCH: usize = DELIVER + 1;
+
 /// The columns of the stage breakdown: this process's send to the planner's reception, the
 /// planner's own stages, its publication to this process's reception, all but the search, and
 /// the planner's own stages but the search summed ([`OURS`]).
-fn stages() -> Vec<&'static str> {
+fn stage_names() -> Vec<&'static str> {
     let mut names = vec!["receive"];
     names.extend(STAGE_NAMES);
     names.extend(["deliver", "all but the search", OURS]);
     names
 }
 
-/// One plan's way, stage by stage (µs, in the order of [`stages`]), from the planner's line and
+/// One plan's way, stage by stage (µs, in the order of [`stage_names`]), from the planner's line and
 /// this process's clocks; `None` when a time is missing.
 fn breakdown(line: &StageLine, sent_ns: u64, received_ns: u64) -> Option<Vec<u64>> {
     let us = |from: u64, to: u64| to.checked_sub(from).map(|d| d / 1000);
@@ -166,7 +322,7 @@ fn breakdown(line: &StageLine, sent_ns: u64, received_ns: u64) -> Option<Vec<u64
     let search = line.stages.iter().find(|(n, _)| n == "search")?.1;
     v.push(total.saturating_sub(search));
     v.push(us(line.received_ns, line.published_ns)?.saturating_sub(search));
-    (v.len() == stages().len()).then_some(v)
+    (v.len() == stage_names().len()).then_some(v)
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -176,8 +332,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         rates,
         spatula: exe,
         spin_us,
+        listen_spin_us,
+        cpus,
+        fifo,
+        show_late_us,
+        show_slowest,
         record,
     } = Cli::parse();
+    let listen_spin = Duration::from_micros(listen_spin_us.unwrap_or(spin_us));
+    let (planner_cpu, own_cpu) = match cpus.as_deref() {
+        Some(&[p, e]) => (Some(p), Some(e)),
+        Some(_) => return Err("--cpus takes two CPUs: the planner's, this process's".into()),
+        None => (None, None),
+    };
 
     let texts: Vec<Source> = FILES
         .iter()
@@ -193,34 +360,56 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let log_path = std::env::temp_dir().join(format!("{prefix}.log"));
     let _log_cleanup = RemoveFile(log_path.clone());
     let log = std::fs::File::create(&log_path)?;
-    let _planner = Planner(
-        Command::new(&exe)
-            .arg("serve")
-            .args(FILES)
-            .args(["--robot", robot, "--prefix", &prefix, "--confirm", "1"])
-            .args(["--spin-us", &spin_us.to_string()])
-            .args(
-                record
-                    .iter()
-                    .flat_map(|r| [std::ffi::OsStr::new("--record"), r.as_os_str()]),
-            )
-            // The log goes to standard error (`docs/cli.md`).
-            .stderr(Stdio::from(log))
-            .spawn()
-            .map_err(|e| {
-                format!(
-                    "cannot start {} (build it with `cargo build --release`): {e}",
-                    exe.display()
-                )
-            })?,
-    );
+    // Counted before this process is pinned to one.
+    let cpus_online = std::thread::available_parallelism().map_or(0, |n| n.get());
+    if let Some(priority) = fifo {
+        // Before the planner starts and before any other thread of this process: they inherit
+        // it.
+        run_fifo(priority)
+            .map_err(|e| format!("cannot run under SCHED_FIFO at priority {priority}: {e}"))?;
+    }
+    let mut command = Command::new(&exe);
+    command
+        .arg("serve")
+        .args(FILES)
+        .args(["--robot", robot, "--prefix", &prefix, "--confirm", "1"])
+        .args(["--spin-us", &spin_us.to_string()])
+        .args(
+            record
+                .iter()
+                .flat_map(|r| [std::ffi::OsStr::new("--record"), r.as_os_str()]),
+        )
+        // The log goes to standard error (`docs/cli.md`).
+        .stderr(Stdio::from(log));
+    if let Some(cpu) = planner_cpu {
+        // SAFETY: the closure runs in the child between fork and exec and only makes the
+        // sched_setaffinity system call (async-signal-safe), which exec keeps.
+        unsafe {
+            command.pre_exec(move || pin_to(cpu));
+        }
+    }
+    let _planner = Planner(command.spawn().map_err(|e| {
+        format!(
+            "cannot start {} (build it with `cargo build --release`): {e}",
+            exe.display()
+        )
+    })?);
+    if let Some(cpu) = own_cpu {
+        // Before any other thread of this process starts: they inherit it.
+        pin_to(cpu).map_err(|e| format!("cannot pin this process to CPU {cpu}: {e}"))?;
+    }
     let iox = config_with_prefix(&prefix)?;
     let node = node("latency_bench", &iox)?;
     let plans = Inbox::<PlanMessage>::open(&node, robot)?;
     let status = Inbox::<PlannerStatus>::open(&node, robot)?;
-    with_waitset(&[plans.listener(), status.listener()], |waitset| {
-        // Blocks until a plan or status event comes or `until`, whichever is first.
-        let wait_until = |until: Instant| wake::wait_until(waitset, until);
+    let waitset = WaitSetBuilder::new()
+        .create::<Transport>()
+        .map_err(IpcError::waitset)?;
+    let attach = |l| waitset.attach_notification(l).map_err(IpcError::waitset);
+    let plan_event = attach(plans.listener())?;
+    let _status_event = attach(status.listener())?;
+    {
+        let waitset = &waitset;
         // Wait for the first plan: the planner is up.
         wake::first_plan(waitset, &plans, Duration::from_secs(10))?;
         // Opened once the planner runs: a planner that finds an observation publisher at start
@@ -229,7 +418,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
         println!(
             "machine: {} logical CPUs; planner `spatula serve` on exp1 in its own process",
-            std::thread::available_parallelism().map_or(0, |n| n.get())
+            cpus_online
+        );
+        let cpu = |c: Option<usize>| c.map_or("any CPU".to_string(), |c| format!("CPU {c}"));
+        let policy = fifo.map_or("SCHED_OTHER".to_string(), |p| format!("SCHED_FIFO {p}"));
+        println!(
+            "planner: --spin-us {spin_us}, {}; this process: polls {} µs after each send, {}; \
+             both {policy}",
+            cpu(planner_cpu),
+            listen_spin.as_micros(),
+            cpu(own_cpu)
         );
         println!(
             "{:>8} {:>8} {:>8} {:>10} {:>10} {:>10} {:>10} {:>12}",
@@ -239,39 +437,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let mut fork_x = 24.0;
         let mut last_plan = 0u64;
         let mut breakdowns: Vec<(f64, Vec<Vec<u64>>)> = Vec::new();
+        let mut ways: Vec<(f64, [usize; 4])> = Vec::new();
         for rate in rates {
             let period = Duration::from_secs_f64(1.0 / rate);
-            let mut sent_at: HashMap<u64, u64> = HashMap::new();
+            let mut taken = Taken {
+                last_plan,
+                ..Taken::default()
+            };
             let mut sent_mono: HashMap<u64, u64> = HashMap::new();
-            // Plan id → when it was received here (mono_ns).
-            let mut got_mono: HashMap<u64, u64> = HashMap::new();
-            let mut latencies: Vec<u64> = Vec::new();
-            let mut planning: Vec<u64> = Vec::new();
             let start = Instant::now();
             let mut next = start;
             let mut sent = 0u64;
             let mut accumulated = 0.0;
-            let mut receive = |plans: &Inbox<PlanMessage>,
-                               status: &Inbox<PlannerStatus>,
-                               latencies: &mut Vec<u64>,
-                               got_mono: &mut HashMap<u64, u64>,
-                               sent_at: &HashMap<u64, u64>|
-             -> Result<(), IpcError> {
-                plans.drain(|p| {
-                    let (now, mono) = (now_ns(), mono_ns());
-                    got_mono.insert(p.plan_id, mono);
-                    if let Some(t) = sent_at.get(&p.observation_seq) {
-                        latencies.push(now.saturating_sub(*t) / 1000);
-                    }
-                })?;
-                status.drain(|s| {
-                    if s.plan_id != last_plan {
-                        last_plan = s.plan_id;
-                        planning.push(s.last_planning_us);
-                    }
-                })?;
-                Ok(())
-            };
             while start.elapsed() < Duration::from_secs_f64(seconds) {
                 seq += 1;
                 accumulated += share;
@@ -280,34 +457,63 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     fork_x = if fork_x == 24.0 { 20.0 } else { 24.0 };
                 }
                 let msg = observation(fp, seq, fork_x);
-                sent_at.insert(seq, msg.capture_ns);
+                taken.sent_at.insert(seq, msg.capture_ns);
                 sent_mono.insert(seq, mono_ns());
                 observations.send(&msg)?;
                 sent += 1;
                 next += period;
-                // Receive while waiting for the next send, blocked on the events.
-                while Instant::now() < next {
-                    wait_until(next)?;
-                    receive(&plans, &status, &mut latencies, &mut got_mono, &sent_at)?;
+                // Receive while waiting for the next send: polling for `listen_spin` first,
+                // then blocked on the events.
+                let spin_until = (Instant::now() + listen_spin).min(next);
+                loop {
+                    let now = Instant::now();
+                    if now >= next {
+                        break;
+                    }
+                    if now < spin_until {
+                        if plans.has_samples()? || status.has_samples()? {
+                            taken.take(&plans, &status, Found::Polling)?;
+                        } else {
+                            std::hint::spin_loop();
+                        }
+                        continue;
+                    }
+                    let found = wait_until(waitset, &plan_event, next)?;
+                    taken.take(&plans, &status, found)?;
                 }
             }
             let end = Instant::now() + Duration::from_millis(200);
             while Instant::now() < end {
-                wait_until(end)?;
-                receive(&plans, &status, &mut latencies, &mut got_mono, &sent_at)?;
+                let found = wait_until(waitset, &plan_event, end)?;
+                taken.take(&plans, &status, found)?;
             }
+            last_plan = taken.last_plan;
             let mut stages: Vec<Vec<u64>> = Vec::new();
+            let mut way = [0usize; 4];
             let text = std::fs::read_to_string(&log_path)?;
             for line in text.lines().filter_map(StageLine::parse) {
-                let (Some(&sent), Some(&got)) =
-                    (sent_mono.get(&line.seq), got_mono.get(&line.plan_id))
+                let (Some(&sent), Some(&(got, found))) =
+                    (sent_mono.get(&line.seq), taken.got_mono.get(&line.plan_id))
                 else {
                     continue;
                 };
                 if let Some(b) = breakdown(&line, sent, got) {
+                    if show_late_us.is_some_and(|late| b[DELIVER] > late) {
+                        println!(
+                            "late: plan {} (observation #{}) published at {} ns, received at {} \
+                             ns (CLOCK_MONOTONIC), {found:?}",
+                            line.plan_id, line.seq, line.published_ns, got
+                        );
+                    }
                     stages.push(b);
+                    way[found as usize] += 1;
                 }
             }
+            let Taken {
+                mut latencies,
+                mut planning,
+                ..
+            } = taken;
             latencies.sort_unstable();
             planning.sort_unstable();
             println!(
@@ -321,18 +527,31 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 latencies.last().copied().unwrap_or(0),
                 percentile(&planning, 0.5)
             );
+            if show_slowest > 0 {
+                let mut slowest: Vec<&Vec<u64>> = stages.iter().collect();
+                slowest.sort_unstable_by_key(|b| std::cmp::Reverse(b[ALL_BUT_SEARCH]));
+                for b in slowest.into_iter().take(show_slowest) {
+                    let named: Vec<String> = stage_names()
+                        .iter()
+                        .zip(b)
+                        .map(|(n, t)| format!("{n} {t}"))
+                        .collect();
+                    println!("slow: {}", named.join(", "));
+                }
+            }
             breakdowns.push((rate, stages));
+            ways.push((rate, way));
         }
         println!();
         println!(
-        "stages, µs (p50 / p99 of each stage on its own, over the plans an observation caused):"
-    );
+            "stages, µs (p50 / p99 of each stage on its own, over the plans an observation caused):"
+        );
         print!("{:>20}", "stage");
         for (rate, stages) in &breakdowns {
             print!(" {:>16}", format!("{rate} Hz ({})", stages.len()));
         }
         println!();
-        for (k, name) in stages().iter().enumerate() {
+        for (k, name) in stage_names().iter().enumerate() {
             print!("{name:>20}");
             for (_, stages) in &breakdowns {
                 let mut v: Vec<u64> = stages.iter().map(|b| b[k]).collect();
@@ -344,6 +563,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
             println!();
         }
-        Ok(())
-    })
+        println!();
+        for (rate, [polling, plan, status, timer]) in ways {
+            println!(
+                "{rate} Hz: plans found polling {polling}, woken by the plans' event {plan}, \
+                 by the status's only {status}, on the timer (no event woke this process) {timer}"
+            );
+        }
+    }
+    Ok(())
 }

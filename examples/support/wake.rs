@@ -6,7 +6,9 @@ use std::time::{Duration, Instant};
 use iceoryx2::prelude::*;
 use spatula_ipc::{Inbox, IpcError, PlanMessage, Transport};
 
-/// Blocks until one of `waitset`'s attachments fires or `until`, whichever is first.
+/// Blocks until one of `waitset`'s attachments fires or `until`, whichever is first. The
+/// WaitSet's epoll timeout is whole milliseconds, rounded up (iceoryx2-bb-linux's
+/// `Epoll::timed_wait`): without an event this returns up to a millisecond after `until`.
 pub fn wait_until(waitset: &WaitSet<Transport>, until: Instant) -> Result<(), IpcError> {
     let left = until.saturating_duration_since(Instant::now());
     if !left.is_zero() {
