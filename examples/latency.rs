@@ -13,8 +13,8 @@
 //!
 //! Every receiver blocks on its event: the planner's threads, and this process, which waits in
 //! a WaitSet on the plan and status events until the next observation is due. With `--spin-us N`
-//! both poll instead for up to N µs after each input (the planner) or send (this process,
-//! `--listen-spin-us` to set it apart), and block only then. `--cpus P,E` pins the planner to
+//! the planner polls instead for up to N µs after each input, and with `--listen-spin-us N`
+//! this process after each send, and each blocks only then. `--cpus P,E` pins the planner to
 //! CPU P and this process to CPU E; `--fifo PRIO` runs both under SCHED_FIFO.
 //!
 //! Per rate it also says how the plans were found here: polling, woken by the plans' event or
@@ -26,7 +26,7 @@
 //! cargo build --release && cargo run --release --example latency
 //! cargo run --release --example latency -- --seconds 3 --share 0.2 --rates 10,100,1000
 //! cargo run --release --example latency -- --spin-us 1000 --record /tmp/latency.mcap
-//! target/release/examples/latency --rates 1000 --spin-us 1000 --cpus 1,0 --fifo 1
+//! target/release/examples/latency --rates 1000 --spin-us 1000 --listen-spin-us 1000 --cpus 1,0 --fifo 1
 //! ```
 //!
 //! `--spin-us` and `--record` are passed to the planner (`serve --spin-us`, `serve --record`).
@@ -146,9 +146,11 @@ struct Cli {
     #[arg(long, value_name = "N", default_value_t = 0)]
     spin_us: u64,
     /// How long this process polls for plans after each send before it blocks on its WaitSet,
-    /// in microseconds (default: `--spin-us`)
-    #[arg(long, value_name = "N")]
-    listen_spin_us: Option<u64>,
+    /// in microseconds (0: it blocks at once). Polling pays only on a CPU of its own
+    /// (`--cpus`, `--fifo`): on CPUs shared with other work a poller holds the CPU the planner
+    /// needs, or waits behind that work itself
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    listen_spin_us: u64,
     /// Pin the planner to CPU P and this process to CPU E (the same CPU may be given twice)
     #[arg(long, value_name = "P,E", value_delimiter = ',')]
     cpus: Option<Vec<usize>>,
@@ -339,7 +341,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         show_slowest,
         record,
     } = Cli::parse();
-    let listen_spin = Duration::from_micros(listen_spin_us.unwrap_or(spin_us));
+    let listen_spin = Duration::from_micros(listen_spin_us);
     let (planner_cpu, own_cpu) = match cpus.as_deref() {
         Some(&[p, e]) => (Some(p), Some(e)),
         Some(_) => return Err("--cpus takes two CPUs: the planner's, this process's".into()),
