@@ -130,14 +130,14 @@ impl Openings {
 
     /// Whether what the last refresh found of "may the jobs of members `a` and `b` overlap"
     /// (yes) still holds without asking: no new edge may close either side, and the bounds
-    /// still allow both.
-    pub(super) fn still_overlap(&self, stn: &SparseStn, a: u32, b: u32) -> bool {
+    /// still allow both (as they did, when neither member's points have moved since: `unmoved`).
+    pub(super) fn still_overlap(&self, stn: &SparseStn, a: u32, b: u32, unmoved: bool) -> bool {
         let (Some(pa), Some(pb)) = (self.kept(a), self.kept(b)) else {
             return false;
         };
         let (ma, mb) = (self.marks[a as usize], self.marks[b as usize]);
         let side = |x: TimePoint, y: TimePoint, x_marked: bool, y_marked: bool| {
-            !(x_marked && y_marked) && stn.upper(y) - stn.lower(x) > 0
+            !(x_marked && y_marked) && (unmoved || stn.upper(y) - stn.lower(x) > 0)
         };
         side(pa.span_start, pb.span_end, ma[0], mb[2])
             && side(pb.span_start, pa.span_end, mb[0], ma[2])
@@ -145,13 +145,14 @@ impl Openings {
 
     /// What the last refresh's answer `admissible` to "may the job of member `before` end
     /// before the job of member `after` starts" is now, if it can be told without asking: a
-    /// no stays a no; a yes stays one while no new edge may close it and the bounds allow it.
+    /// no stays a no; a yes stays one while no new edge may close it and the bounds allow it
+    /// (as they did, when neither member's points have moved since: `unmoved`).
     pub(super) fn order_now(
         &self,
         stn: &SparseStn,
-        before: u32,
-        after: u32,
+        (before, after): (u32, u32),
         admissible: bool,
+        unmoved: bool,
     ) -> Option<bool> {
         let (pb, pa) = (self.kept(before)?, self.kept(after)?);
         if !admissible {
@@ -159,6 +160,6 @@ impl Openings {
         }
         let marked = self.marks[before as usize][1] && self.marks[after as usize][3];
         let (x, y) = (pb.job_end, pa.job_start);
-        (!marked && stn.upper(y) - stn.lower(x) > -1).then_some(true)
+        (!marked && (unmoved || stn.upper(y) - stn.lower(x) > -1)).then_some(true)
     }
 }

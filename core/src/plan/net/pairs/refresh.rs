@@ -217,9 +217,9 @@ impl PairSets {
                     Order::Unasked => None,
                     o => self.openings.order_now(
                         net.stn,
-                        before,
-                        after,
+                        (before, after),
                         !matches!(o, Order::Refused),
+                        unmoved,
                     ),
                 };
                 order.set(match now {
@@ -250,7 +250,11 @@ impl PairSets {
                 i += 1;
                 continue;
             }
-            if matches!(r, SetRef::Resource(_)) && self.openings.still_overlap(net.stn, a, b) {
+            let unmoved =
+                || self.member_moves[a as usize] <= since && self.member_moves[b as usize] <= since;
+            if matches!(r, SetRef::Resource(_))
+                && self.openings.still_overlap(net.stn, a, b, unmoved())
+            {
                 // Open as it was, though no kept solution may show it any more.
                 self.set_mut(r).evidence[i] = Evidence::Ask;
                 i += 1;
