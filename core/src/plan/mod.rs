@@ -148,9 +148,12 @@ pub fn plan_in(
     // the first repair offered on every support re-places as few objects as any plan can:
     // found with the fewest transit placements that allow it, it is the plan (the paper's
     // experiments keep theirs, with none). Otherwise a larger limit may give a plan that
-    // re-places fewer, or a plan at all; but only if the search denied some goal an expansion
-    // for want of more (else the search with more is the same search). Past a few, the limit
-    // goes: as many as the regression allows.
+    // re-places fewer, or a plan at all; but only if the search branched on some goal that the
+    // limit denied an expansion (else every branch fails with more allowed as it failed with
+    // these). Under a finite limit an object may wait on one support any number of times (the
+    // limit bounds the regress), so each of these searches is complete for its limit. Past
+    // `DEEPENING`, the limit goes and the regression bounds itself: an object waits at most
+    // once on a support per chain (`causal::on_regression_chain`).
     let (mut report, mut denied, mut later) = run(0);
     let mut spent = report.stats;
     let mut limit = 0;
@@ -192,7 +195,9 @@ pub fn plan_in(
     report.stats.micros = started.elapsed().as_micros() as u64;
     report
 }
-/// How many transit placements [`plan`] allows one by one before it allows any number.
+
+/// How many transit placements [`plan`] allows one by one, each search complete for its
+/// limit, before it allows any number.
 const DEEPENING: u32 = 4;
 
 /// Adds the search counts of `more` to `to`.

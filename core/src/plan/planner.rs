@@ -63,9 +63,9 @@ pub struct Planner<'p> {
     /// branches making the same decisions ([`crate::plan::search::nogood`]; only when it backjumps). On by
     /// default.
     pub learn: bool,
-    /// Set when an open goal was denied the expansions a transit placement would have given
-    /// it (none allowed, or [`Planner::transit`] of them made already): only then can allowing
-    /// more change the answer.
+    /// Set when the search branched on an open goal that was denied the expansions a transit
+    /// placement would have given it (none allowed, or [`Planner::transit`] of them made
+    /// already): only then can allowing more change the answer.
     pub transit_denied: std::cell::Cell<bool>,
     /// Set by the search when the plan it found re-places other objects than the first
     /// repair offered on some support (that repair failed): with more transit placements,

@@ -86,8 +86,14 @@ pub struct Grounding {
 }
 
 /// Every resolver of open goal `goal`, unifications first (oldest fluent first), then
-/// expansions (operators in declaration order, arguments in object order).
+/// expansions (operators in declaration order, arguments in object order): the branches of
+/// the search on it. Notes in [`Planner::transit_denied`] when the limit on transit
+/// placements took some away ([`transit::denied`]); counting them ([`count_resolvers`]) does
+/// not, since only a goal branched on can make the search with a larger limit another one.
 pub fn resolvers(p: &Planner, goal: NodeId, out: &mut Vec<Resolver>) {
+    if transit::denied(p, goal) {
+        p.transit_denied.set(true);
+    }
     each_resolver(p, goal, &mut Grounding::default(), &mut |r| {
         out.push(r.resolver(goal));
     });
@@ -117,13 +123,7 @@ pub fn each_resolver(p: &Planner, goal: NodeId, g: &mut Grounding, f: &mut dyn F
             f(Found::Unify { with: i });
         }
     }
-    let node = &p.net.nodes[goal];
-    let bounded_place = p
-        .program
-        .spatial_args(atom)
-        .is_some_and(|(_, s)| p.program.is_bounded_support(s));
-    if bounded_place && node.origin == Origin::Precondition && transit::target(p, goal).is_none() {
-        p.transit_denied.set(true);
+    if transit::denied(p, goal) {
         return;
     }
     for (oi, op) in p.program.operators.iter().enumerate() {
@@ -336,16 +336,24 @@ fn moves_fixed(p: &Planner, op: OperatorId, args: &[ObjectId]) -> bool {
 
 /// Is the ground action `op(args)` already on the regression chain above `goal`?
 ///
-/// Above a transit placement (the goal's own, or one the chain passes through), only the
-/// actions that brought transit placements count: the object was put down and is taken up
-/// again, so the same `pick(b1, table1)` may take it from where it was seen and, later, from
-/// where it waited on the same table; and the same `place(cup1, table1)` may put the cup down
-/// in transit and, later, in its place. A transit-bringing action still never repeats on one
-/// chain, which bounds the regress.
+/// Above a transit placement (the goal's own, or one the chain passes through), the object
+/// was put down and is taken up again, so the same `pick(b1, table1)` may take it from where
+/// it was seen and, later, from where it waited on the same table; and the same
+/// `place(cup1, table1)` may put the cup down in transit and, later, in its place. Between two
+/// transit placements of a chain no action repeats. What bounds the regress across them:
+/// - with a finite [`Planner::transit`], the limit itself (each transit placement counts
+///   against it), so nothing above a transit placement counts: an object may wait on the same
+///   support as often as the limit allows, again and again;
+/// - with [`transit::UNLIMITED`], a transit-bringing action never repeats on one chain (an
+///   object waits at most once on a support per chain), and only those count above one.
 fn on_regression_chain(p: &Planner, goal: NodeId, op: OperatorId, args: &[ObjectId]) -> bool {
+    let limited = p.transit < transit::UNLIMITED;
     let mut past_transit = transit::target(p, goal).is_some();
     let mut cur = p.net.nodes[goal].parent;
     while let Some(action) = cur {
+        if past_transit && limited {
+            return false;
+        }
         let node = &p.net.nodes[action];
         let served = node.parent.map(|f| p.net.nodes[f].origin);
         if let NodeKind::Action { op: o, args: a } = &node.kind {

@@ -41,6 +41,21 @@ pub fn target(p: &Planner, goal: NodeId) -> Option<(SupportId, ObjectId)> {
     Some((k, object))
 }
 
+/// Whether `goal` is a precondition `on(x, s)` with `s` bounded that only the limit on transit
+/// placements keeps from being one ([`target`] says no: none allowed, or as many as allowed
+/// made already). Such a goal is settled by unification alone.
+pub fn denied(p: &Planner, goal: NodeId) -> bool {
+    let node = &p.net.nodes[goal];
+    let NodeKind::Fluent(atom) = &node.kind else {
+        return false;
+    };
+    node.origin == Origin::Precondition
+        && p.program
+            .spatial_args(atom)
+            .is_some_and(|(_, s)| p.program.is_bounded_support(s))
+        && target(p, goal).is_none()
+}
+
 /// Makes `goal`, which an action now brings, a transit placement: a rectangle of its
 /// object's size inside the support, registered for spatial feasibility. Does nothing for a
 /// goal that is not a [`target`].
@@ -171,5 +186,56 @@ mod tests {
         assert_eq!(count(&p), 0);
         p.transit = UNLIMITED;
         assert!(count(&p) >= 2, "the picks of the fork and the knife");
+    }
+
+    /// A 5 × 1 table: a unit block `o0` seen at 4 that may end anywhere, a unit block `o1` seen
+    /// at 2 that must end at 0, a block `o2` two wide seen at 0 that must end at 3. Every plan
+    /// has `o2` wait twice on the table (`tests/transit_brute.rs`, its saved case).
+    fn five_by_one() -> crate::model::Program {
+        let side = include_str!("../../../../examples/domains/side-table.spl");
+        let operators: String = side
+            .split_inclusive('\n')
+            .skip_while(|l| !l.starts_with("operator"))
+            .take_while(|l| !l.starts_with("object"))
+            .collect();
+        let mut text = format!(
+            "horizon 100000\nspace 100\nresource arm = 1\nresource located(?obj) = 1\n\
+             concept table support\n{operators}object table1 : table at [0,5] x [0,1]\n"
+        );
+        for (i, w, window, seen) in [(0, 1, "[0,4]", 4), (1, 1, "[0,0]", 2), (2, 2, "[3,3]", 0)] {
+            text += &format!(
+                "concept c{i}\nsize c{i} [{w},{w}] x [1,1]\n\
+                 spatial c{i} <d{window}[0,inf), d[0,0][0,inf)> table\nobject o{i} : c{i}\n\
+                 fluent s{i}: on(o{i}, table1) [[0,0],[1,inf)] at [{seen},{}] x [0,1] uses located(o{i}) 1\n",
+                seen + w
+            );
+        }
+        program(&[("five.spl", &text)])
+    }
+
+    #[test]
+    fn under_a_finite_limit_an_object_waits_twice_on_the_same_support() {
+        let program = five_by_one();
+        let mut three = Planner::build(&program, Default::default(), 3).unwrap();
+        let Outcome::Plan(plan) = search::run(&mut three).outcome else {
+            panic!("a plan within three transit placements")
+        };
+        assert_eq!((plan.replaced(), plan.transits()), (3, 3));
+        let o2 = plan
+            .fluents
+            .iter()
+            .filter(|f| f.origin == Origin::Transit && f.args[0] == "o2")
+            .count();
+        assert_eq!(o2, 2, "o2 waits twice on table1");
+        // With any number, a transit-bringing action never repeats on a chain: no plan.
+        let mut any = Planner::build(&program, Default::default(), UNLIMITED).unwrap();
+        let report = search::run(&mut any);
+        assert!(matches!(report.outcome, Outcome::Infeasible { .. }));
+        // Planning proper deepens to three.
+        let Outcome::Plan(planned) = crate::plan::plan(&program, &Default::default()).outcome
+        else {
+            panic!("a plan")
+        };
+        assert_eq!(planned.transits(), 3);
     }
 }
