@@ -2,12 +2,11 @@
 //! arm and no tray, every object of a concept of its own whose place is a window of the table:
 //! a breadth-first search over the integer positions of every object says whether any plan of
 //! picks and places ends with every object in its window, and with how few objects re-placed
-//! and, for those, how few transit placements. It counts the plans in the planner's reach:
-//! those in which no object waits twice on the same support (`docs/architecture.md`, Known
-//! limits; the saved case of a 5 × 1 table where every plan has one block wait twice is one
-//! the planner does not plan). The planner must agree: "infeasible" only when
-//! there is no plan, and otherwise a plan (certified) that re-places the fewest objects with
-//! the fewest transit placements, which the certificate finds no fault in.
+//! and, for those, how few transit placements, over every plan: an object may wait on the same
+//! support twice or more (the saved case of a 5 × 1 table, where every plan has one block wait
+//! twice on it). The planner must agree: "infeasible" only when there is no plan, and
+//! otherwise a plan that re-places the fewest objects with the fewest transit placements,
+//! which the certificate finds no fault in.
 
 use std::collections::{HashSet, VecDeque};
 use std::time::Duration;
@@ -107,14 +106,11 @@ impl Scene {
     }
 
     /// The fewest actions of a plan that picks only the objects of `movable` (a bit set), and
-    /// each of them at least once, in which no object waits twice on the same support (the
-    /// planner's reach: a transit-bringing action never repeats on a chain of regression);
-    /// `None` if no such plan does.
+    /// each of them at least once; `None` if no such plan does.
     fn shortest(&self, movable: u32) -> Option<usize> {
-        // A state: each thing's support (0: table, 1: side table, 2: in hand) and corner,
-        // which things were picked, which lie where a place put them, and on which supports
-        // each has waited (bit `2 · thing + support`: a place followed by a pick).
-        type State = (Vec<(u8, i64, i64)>, u32, u32, u32);
+        // A state: each thing's support (0: table, 1: side table, 2: in hand) and corner, and
+        // which things were picked.
+        type State = (Vec<(u8, i64, i64)>, u32);
         let start: Vec<(u8, i64, i64)> = self
             .things
             .iter()
@@ -129,7 +125,7 @@ impl Scene {
         };
         let mut seen: HashSet<State> = HashSet::new();
         let mut queue = VecDeque::new();
-        let first = (start, 0u32, 0u32, 0u32);
+        let first = (start, 0u32);
         seen.insert(first.clone());
         queue.push_back((first, 0usize));
         while let Some((state, depth)) = queue.pop_front() {
@@ -143,17 +139,8 @@ impl Scene {
                     for i in 0..self.things.len() {
                         if movable & (1 << i) != 0 {
                             let mut s = state.clone();
-                            if s.2 & (1 << i) != 0 {
-                                // Picked from where a place put it: that place was a wait.
-                                let wait = 1 << (2 * i + usize::from(s.0[i].0));
-                                if s.3 & wait != 0 {
-                                    continue;
-                                }
-                                s.3 |= wait;
-                            }
                             s.0[i].0 = 2;
                             s.1 |= 1 << i;
-                            s.2 &= !(1 << i);
                             next.push(s);
                         }
                     }
@@ -175,7 +162,6 @@ impl Scene {
                                 if clear {
                                     let mut s = state.clone();
                                     s.0[i] = (on, x, y);
-                                    s.2 |= 1 << i;
                                     next.push(s);
                                 }
                             }
@@ -237,36 +223,86 @@ fn scene() -> impl Strategy<Value = Scene> {
         })
 }
 
+/// Plans scene `s` and compares the outcome with the brute force's: "infeasible" only when it
+/// finds no plan, else a plan the certificate finds no fault in that re-places as few objects
+/// and makes as few transit placements as its best. A run stopped by its time limit passes.
+fn agrees(s: &Scene) -> Result<(), TestCaseError> {
+    let text = s.text();
+    let program = read(&[Source::new("small.spl", &text)])
+        .unwrap_or_else(|e| panic!("the scene reads: {e}\n{text}"));
+    let options = Options {
+        timeout: Some(Duration::from_secs(5)),
+        ..Options::default()
+    };
+    let planned = plan(&program, &options);
+    match (&planned.outcome, s.best()) {
+        (Outcome::Stopped(..), _) | (Outcome::Infeasible { .. }, None) => {}
+        (Outcome::Infeasible { reason }, Some(b)) => {
+            prop_assert!(
+                false,
+                "infeasible ({reason}), but a plan re-places {} with {} waits\n{text}",
+                b.0,
+                b.1
+            );
+        }
+        (Outcome::Plan(_), None) => {
+            prop_assert!(false, "a plan where the brute force finds none\n{text}");
+        }
+        (Outcome::Plan(p), Some((objects, waits))) => {
+            let json = report(&planned);
+            let r =
+                spatula_validate::validate(&program, &json).expect("the planner's JSON is a plan");
+            // The certificate finds no fault. It may leave "fewest" undecided, where a layout
+            // with fewer objects re-placed exists that it finds no moves to (the brute force
+            // decides those).
+            prop_assert!(r.violations.is_empty(), "{r:#?}\n{text}\n{json}");
+            prop_assert_eq!(
+                p.replaced(),
+                objects,
+                "objects re-placed\n{}\n{}",
+                text,
+                json
+            );
+            prop_assert_eq!(
+                p.transits(),
+                waits,
+                "transit placements\n{}\n{}",
+                text,
+                json
+            );
+        }
+    }
+    Ok(())
+}
+
+#[test]
+fn on_a_five_by_one_table_one_block_waits_twice() {
+    // The saved case: a unit block seen at 4 that may end anywhere, one seen at 2 that must
+    // end at 0, a block two wide seen at 0 that must end at 3. The wide block must leave
+    // 0–1 before the others can take them, and 3–4 must be clear before it can end there:
+    // every plan has it wait twice, and three transit placements in all.
+    let thing = |size, window, seen| Thing { size, window, seen };
+    let s = Scene {
+        w: 5,
+        h: 1,
+        side: None,
+        things: vec![
+            thing((1, 1), (0, 4, 0, 0), (4, 0)),
+            thing((1, 1), (0, 0, 0, 0), (2, 0)),
+            thing((2, 1), (3, 3, 0, 0), (0, 0)),
+        ],
+    };
+    assert_eq!(s.best(), Some((3, 3)));
+    if let Err(e) = agrees(&s) {
+        panic!("{e}");
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 128, ..ProptestConfig::default() })]
 
     #[test]
     fn infeasible_only_when_no_plan_and_else_the_fewest_moves_and_waits(s in scene()) {
-        let text = s.text();
-        let program = read(&[Source::new("small.spl", &text)])
-            .unwrap_or_else(|e| panic!("the scene reads: {e}\n{text}"));
-        let options = Options { timeout: Some(Duration::from_secs(5)), ..Options::default() };
-        let planned = plan(&program, &options);
-        let best = s.best();
-        match (&planned.outcome, best) {
-            (Outcome::Stopped(..), _) => {}
-            (Outcome::Infeasible { reason }, Some(b)) => {
-                prop_assert!(false, "infeasible ({reason}), but a plan re-places {} with {} waits\n{text}", b.0, b.1);
-            }
-            (Outcome::Infeasible { .. }, None) => {}
-            (Outcome::Plan(_), None) => {
-                prop_assert!(false, "a plan where the brute force finds none\n{text}");
-            }
-            (Outcome::Plan(p), Some((objects, waits))) => {
-                let json = report(&planned);
-                let r = spatula_validate::validate(&program, &json).expect("the planner's JSON is a plan");
-                // The certificate finds no fault. It may leave "fewest" undecided, where a
-                // layout with fewer objects re-placed exists that it finds no moves to (the
-                // brute force below decides those).
-                prop_assert!(r.violations.is_empty(), "{r:#?}\n{text}\n{json}");
-                prop_assert_eq!(p.replaced(), objects, "objects re-placed\n{}\n{}", text, json);
-                prop_assert_eq!(p.transits(), waits, "transit placements\n{}\n{}", text, json);
-            }
-        }
+        agrees(&s)?;
     }
 }
