@@ -50,7 +50,9 @@
 //! - the final placements: truthful `moved` flags, unmoved objects where they were seen, `fixed`
 //!   objects unmoved, the general spatial knowledge ([`finals`]);
 //! - the fewest objects re-placed, by its own enumeration ([`fewest`]); an enumeration that
-//!   exceeds its budget is reported as [`Undecided`], never passed.
+//!   exceeds its budget is reported as [`Undecided`], never passed;
+//! - then no more transit placements than moves of its own need to reach the same final
+//!   layouts ([`waits`]: a refutation, not a proof of the fewest).
 
 #![warn(missing_docs)]
 
@@ -68,6 +70,7 @@ pub mod schedule;
 pub mod space;
 pub mod stp;
 mod violation;
+pub mod waits;
 
 use std::fmt;
 
@@ -159,6 +162,9 @@ pub fn validate_with(
     let mut undecided = Vec::new();
     if cx.out.is_empty() {
         undecided = fewest::check(&mut cx, &finals, options.budget);
+    }
+    if cx.out.is_empty() {
+        waits::check(&mut cx, &finals);
     }
     tracing::debug!(
         violations = cx.out.len(),

@@ -27,14 +27,38 @@ pub struct Move {
     pub to: Rect,
 }
 
+/// The rectangle of bounded support `support` (the whole space when its `at` leaves it open).
+pub fn area(program: &Program, support: ObjectId) -> Rect {
+    program.objects[support.ix()]
+        .at
+        .map_or([0, program.space, 0, program.space], |a| a.map(|r| r.lo))
+}
+
 fn intersects(a: &Rect, b: &Rect) -> bool {
     a[0] < b[1] && b[0] < a[1] && a[2] < b[3] && b[2] < a[3]
 }
 
 /// Whether some sequence of picks and places takes every object of `moves` to its final
-/// rectangle on `support` (`area`: its rectangle) while the objects at `staying` keep theirs.
+/// rectangle on `support` (`area`: its rectangle) while the objects at `staying` keep theirs,
+/// within the horizon.
 pub fn reachable(program: &Program, area: Rect, staying: &[Rect], moves: &[Move]) -> bool {
+    reach(program, area, staying, moves).is_some_and(|r| fits_in_time(program, r.steps))
+}
+
+/// The moves [`reach`] found.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Reached {
+    /// Steps, each a pick and a place: one per object to its place, one per wait.
+    pub steps: usize,
+    /// Waits on a free part of the support: transit placements (a wait on a support without
+    /// bounds is none).
+    pub waits: usize,
+}
+
+/// The sequence of [`reachable`], if this module's argument finds one, whatever its length.
+pub fn reach(program: &Program, area: Rect, staying: &[Rect], moves: &[Move]) -> Option<Reached> {
     let tray = has_unbounded_support(program);
+    let mut waits = 0;
     let mut now: Vec<Option<Rect>> = moves.iter().map(|m| m.seen).collect();
     let mut done = vec![false; moves.len()];
     let mut steps = 0usize;
@@ -59,7 +83,7 @@ pub fn reachable(program: &Program, area: Rect, staying: &[Rect], moves: &[Move]
             continue;
         }
         if waits_left == 0 {
-            return false;
+            return None;
         }
         waits_left -= 1;
         // Some blocked object on the support waits elsewhere.
@@ -81,13 +105,12 @@ pub fn reachable(program: &Program, area: Rect, staying: &[Rect], moves: &[Move]
             })?;
             Some((i, Some(spot)))
         });
-        let Some((i, spot)) = waited else {
-            return false;
-        };
+        let (i, spot) = waited?;
+        waits += usize::from(spot.is_some());
         now[i] = spot;
         steps += 1;
     }
-    fits_in_time(program, steps)
+    Some(Reached { steps, waits })
 }
 
 /// A rectangle of `size` inside `area` that `taken` does not refuse, if any. Slid left and
@@ -136,7 +159,7 @@ fn has_unbounded_support(program: &Program) -> bool {
 
 /// Whether `steps` picks and places, one after another at the operators' least durations,
 /// end within the horizon.
-fn fits_in_time(program: &Program, steps: usize) -> bool {
+pub fn fits_in_time(program: &Program, steps: usize) -> bool {
     let longest = program
         .operators
         .iter()
@@ -165,5 +188,34 @@ mod tests {
             Some([4, 6, 0, 2])
         );
         assert_eq!(free_spot([0, 5, 0, 2], (2, 2), &[blocked], taken), None);
+    }
+
+    #[test]
+    fn two_blocks_in_each_others_places_swap_with_one_wait_where_there_is_room() {
+        let text = "resource arm = 1\n\
+            operator pick(?obj, ?loc)\n duration [5, inf)\n uses arm 1\n\
+             requires o: on(?obj, ?loc)\n achieves h: holding(?obj)\nend\n\
+            operator place(?obj, ?loc)\n duration [5, inf)\n uses arm 1\n\
+             requires h: holding(?obj)\n achieves o: on(?obj, ?loc)\nend\n\
+            concept table support\nobject table1 : table at [0,40] x [0,45]\n";
+        let program = spatula_lang::read(&[spatula_lang::Source::new("p.spl", text)]).unwrap();
+        let (left, right) = ([0, 20, 0, 20], [20, 40, 0, 20]);
+        let swap = [
+            Move {
+                seen: Some(left),
+                to: right,
+            },
+            Move {
+                seen: Some(right),
+                to: left,
+            },
+        ];
+        let room = [0, 40, 0, 45];
+        assert_eq!(
+            reach(&program, room, &[], &swap),
+            Some(Reached { steps: 3, waits: 1 })
+        );
+        assert!(reachable(&program, room, &[], &swap));
+        assert_eq!(reach(&program, [0, 40, 0, 20], &[], &swap), None);
     }
 }

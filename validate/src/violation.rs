@@ -338,6 +338,14 @@ pub enum Violation {
         /// A smaller set that suffices.
         fewer: Vec<String>,
     },
+    /// The plan makes more transit placements than a plan re-placing the same objects to the
+    /// same final places needs (`language.md`, Extension 2: the fewest, after the objects).
+    NotFewestTransits {
+        /// How many the plan makes.
+        transits: usize,
+        /// How many a plan the certificate found makes.
+        fewer: usize,
+    },
 }
 
 fn list(v: &[String]) -> String {
@@ -393,6 +401,7 @@ impl Violation {
             FinalAt { .. } => "final_at",
             FinalLayout { .. } => "final_layout",
             NotFewest { .. } => "not_fewest",
+            NotFewestTransits { .. } => "not_fewest_transits",
         }
     }
 }
@@ -544,6 +553,11 @@ impl fmt::Display for Violation {
                 "the plan re-places {} on {support}, but re-placing {} suffices",
                 list(moved),
                 list(fewer)
+            ),
+            NotFewestTransits { transits, fewer } => write!(
+                f,
+                "the plan makes {transits} transit placement(s), but re-placing the same objects \
+                 to the same places takes {fewer}"
             ),
         }
     }

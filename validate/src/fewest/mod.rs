@@ -19,7 +19,7 @@ use spatula_lang::model::{ConceptId, ConceptKind, ObjectId, RectBounds};
 use crate::ctx::Ctx;
 use crate::finals::{goal_elsewhere, observations, Final};
 use crate::layout::{Axis, Layout};
-use crate::reach::{reachable, Move, Rect};
+use crate::reach::{area, reachable, Move, Rect};
 use crate::Undecided;
 use parts::Parts;
 
@@ -522,9 +522,7 @@ fn support(cx: &Ctx, f: &Final, budget: u64) -> Result<Option<Found>, Spent> {
         moved = moved.len(),
         "fewest"
     );
-    let area = program.objects[f.support.ix()]
-        .at
-        .map_or([0, program.space, 0, program.space], |a| a.map(|r| r.lo));
+    let area = area(program, f.support);
     let exact = |r: &RectBounds| -> Rect { r.map(|b| b.lo) };
     let names = |v: &mut dyn Iterator<Item = usize>, sc: &Scene| -> Vec<String> {
         let mut n: Vec<String> = v.map(|i| cx.name(sc.objects[i]).to_string()).collect();
