@@ -261,3 +261,107 @@ fn an_object_waits_on_a_free_part_of_its_own_table() {
     let (_, plan) = util::plan_json(&[file]);
     assert_eq!(plan["status"], "infeasible", "{plan}");
 }
+
+/// `plan` with one more wait of the object of its first transit placement: picked up from
+/// there and put down in the same spot again before the pick that ended it, everything from
+/// that pick on ten ticks later.
+fn wait_once_more(plan: &mut Value) {
+    const D: i64 = 10;
+    let horizon = plan["horizon"].as_i64().unwrap_or(0);
+    let t = transits(plan)[0].clone();
+    let object = t["args"][0].clone();
+    let end = scheduled(plan, &t["id"]).1;
+    let pick = plan["actions"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .filter(|a| a["name"] == "pick" && a["args"][0] == object)
+        .map(|a| (scheduled(plan, &a["id"]).0, a.clone()))
+        .filter(|(start, _)| *start < end)
+        .max_by_key(|(start, _)| *start);
+    let Some((s0, pick)) = pick else {
+        panic!("the pick that ends {t}")
+    };
+    let later = |x: i64| if x < horizon { x + D } else { x };
+    let bounds = |b: &Value| {
+        let (lo, hi) = (b[0].as_i64().unwrap_or(0), b[1].as_i64().unwrap_or(0));
+        if lo < horizon {
+            serde_json::json!([lo + D, (hi + D).min(horizon)])
+        } else {
+            b.clone()
+        }
+    };
+    let mut schedule = plan["schedule"].clone();
+    for kind in ["actions", "fluents"] {
+        for x in plan[kind].as_array_mut().into_iter().flatten() {
+            let id = x["id"].as_str().unwrap_or_default().to_string();
+            if id == t["id"] {
+                continue;
+            }
+            let s = &mut schedule[&id];
+            let (start, stop) = (
+                s["start"].as_i64().unwrap_or(0),
+                s["end"].as_i64().unwrap_or(0),
+            );
+            if start >= s0 {
+                s["start"] = later(start).into();
+                x["start"] = bounds(&x["start"]);
+            }
+            if stop > s0 {
+                s["end"] = later(stop).into();
+                x["end"] = bounds(&x["end"]);
+            }
+        }
+    }
+    let at = |a: i64, b: i64| serde_json::json!({"start": a, "end": b});
+    let exact = |a: i64| serde_json::json!([a, a]);
+    let holding = plan["fluents"]
+        .as_array()
+        .and_then(|fs| {
+            fs.iter()
+                .find(|f| f["predicate"] == "holding" && f["args"][0] == object)
+        })
+        .cloned()
+        .expect("a holding of the object");
+    let mut added = [
+        ("a90", pick.clone(), "pick", s0, s0 + 5),
+        ("a91", pick, "place", s0 + 5, s0 + 10),
+        ("f90", holding, "", s0 + 5, s0 + 5),
+        ("f91", t, "", s0 + 5, s0 + D + 1),
+    ];
+    for (id, x, name, start, stop) in &mut added {
+        x["id"] = (*id).into();
+        if !name.is_empty() {
+            x["name"] = (*name).into();
+        } else {
+            x["label"] = format!("again.{id}").into();
+        }
+        x["start"] = exact(*start);
+        x["end"] = exact(*stop);
+        schedule[*id] = at(*start, *stop);
+        let kind = if id.starts_with('a') {
+            "actions"
+        } else {
+            "fluents"
+        };
+        if let Some(list) = plan[kind].as_array_mut() {
+            list.push(x.clone());
+        }
+    }
+    plan["schedule"] = schedule;
+}
+
+#[test]
+fn a_plan_that_waits_more_than_needed_is_not_the_fewest() {
+    let file = util::write_spl("transit_waits", "swap.spl", &swap_with_room());
+    let (_, mut plan) = util::plan_json(std::slice::from_ref(&file));
+    wait_once_more(&mut plan);
+    assert_eq!(transits(&plan).len(), 2);
+    let out = util::write_spl("transit_waits", "plan.json", &plan.to_string());
+    let v = util::spatula_on("validate", &[out, file], &["--json"]).json();
+    let kinds: Vec<&str> = v["violations"]
+        .as_array()
+        .map(|vs| vs.iter().filter_map(|x| x["kind"].as_str()).collect())
+        .unwrap_or_default();
+    assert_eq!(kinds, ["not_fewest_transits"], "{v}");
+}
