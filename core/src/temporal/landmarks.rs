@@ -20,8 +20,9 @@ const FIRST: u32 = 64;
 #[cfg(test)]
 const FIRST: u32 = 2;
 
-/// The most landmarks a network keeps.
+/// The most landmarks a network keeps (each named by a byte on the trail).
 const MAX: usize = 32;
+const _: () = assert!(MAX <= u8::MAX as usize + 1);
 
 /// Whether point `p` becomes a landmark: about four per doubling of the points (64, 128,
 /// 192, 256, 320, …, 512, 640, …, 1024, 1280, …), so their number grows with the logarithm

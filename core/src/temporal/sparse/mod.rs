@@ -85,7 +85,8 @@ enum Dir {
     Down,
 }
 
-/// One undoable change.
+/// One undoable change: twelve bytes (every bound a propagation moves is one, and the trail
+/// of a long search holds millions).
 #[derive(Clone, Copy, Debug)]
 enum Entry {
     Lower(u32, i32),
@@ -95,8 +96,10 @@ enum Entry {
     /// A constraint recorded for [`SparseStn::explain`], out of this point.
     Posted(u32),
     /// Landmark `.0`'s distance on side `.1` for point `.2` was `.3`.
-    Reach(u32, Side, u32, i32),
+    Reach(u8, Side, u32, i32),
 }
+
+const _: () = assert!(std::mem::size_of::<Entry>() == 12);
 
 /// How many solutions the network keeps besides its two extreme ones (earliest and latest).
 /// Each is a schedule of every point that satisfies every constraint, so the difference it

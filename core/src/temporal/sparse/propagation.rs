@@ -244,7 +244,7 @@ impl SparseStn {
     /// cycle, so it ends).
     fn reach(&mut self, l: usize, side: Side, dir: Dir, start: u32, value: i32) {
         let old = self.landmarks.set(l, side, start, value);
-        self.trail.push(Entry::Reach(l as u32, side, start, old));
+        self.trail.push(Entry::Reach(l as u8, side, start, old));
         self.queue.clear();
         self.queue.push_back(start);
         self.queued[start as usize] = true;
@@ -258,7 +258,7 @@ impl SparseStn {
                 let cand = here.saturating_add(w);
                 if cand < self.landmarks.get(l, side, q) {
                     let old = self.landmarks.set(l, side, q, cand);
-                    self.trail.push(Entry::Reach(l as u32, side, q, old));
+                    self.trail.push(Entry::Reach(l as u8, side, q, old));
                     if !self.queued[q as usize] {
                         self.queued[q as usize] = true;
                         self.queue.push_back(q);
