@@ -144,12 +144,7 @@ impl Rig {
 
     /// Ends child `name` at once (SIGKILL, as a crash would), and reaps it.
     pub fn kill(&mut self, name: &str) {
-        let i = self
-            .children
-            .iter()
-            .position(|(n, _)| n == name)
-            .unwrap_or_else(|| panic!("no child {name}"));
-        let (_, mut child) = self.children.remove(i);
+        let mut child = self.take(name);
         let _ = child.kill();
         let _ = child.wait();
     }
@@ -173,13 +168,18 @@ impl Rig {
 
     /// Sends SIGTERM to `name` and waits (at most 10 s) for it to exit.
     pub fn stop(&mut self, name: &str) -> ExitStatus {
+        let mut child = self.take(name);
+        terminate(&mut child, Duration::from_secs(10))
+    }
+
+    /// Takes child `name` out of the children (panics if there is none).
+    fn take(&mut self, name: &str) -> Child {
         let i = self
             .children
             .iter()
             .position(|(n, _)| n == name)
             .unwrap_or_else(|| panic!("no child {name}"));
-        let (_, mut child) = self.children.remove(i);
-        terminate(&mut child, Duration::from_secs(10))
+        self.children.remove(i).1
     }
 
     /// Panics unless every child is still running (a bridge that could not bind its port,
