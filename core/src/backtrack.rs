@@ -12,6 +12,9 @@
 //! save and every later one. Unlike Aries', `restore` is the one to implement (every part
 //! here undoes many saves in one pass) and `restore_last` follows from it.
 
+/// No position on a trail: what [`Trail::push_once`] is given for a thing never recorded.
+pub const NOWHERE: u32 = u32::MAX;
+
 /// A saved state: how many states were saved before it (the root's first save is level 0).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
 pub struct Level(u32);
@@ -112,6 +115,28 @@ impl<E> Trail<E> {
         let level = Level::new(self.saved.len());
         self.saved.push(self.events.len());
         level
+    }
+
+    /// Records `event`, the old value of one thing, unless that thing's old value is on the
+    /// trail since the last save already: a restore needs only the oldest, so a value that
+    /// changes many times between two saves takes one event. `at` is where the caller keeps
+    /// the position of its last event for that thing ([`NOWHERE`] for none) and
+    /// `same` recognises that event; the position is checked against the trail, so one
+    /// popped since, or taken by another event, is never trusted. Returns whether `event` was
+    /// recorded.
+    ///
+    /// A change that may fail half-way and must then be taken back keeps its own list of
+    /// what it changed: what this leaves off the trail a failed change cannot pop.
+    #[inline]
+    pub fn push_once(&mut self, at: &mut u32, event: E, same: impl FnOnce(&E) -> bool) -> bool {
+        let from = self.saved.last().copied().unwrap_or(0);
+        let i = *at as usize;
+        if i >= from && self.events.get(i).is_some_and(same) {
+            return false;
+        }
+        *at = u32::try_from(self.events.len()).unwrap_or(NOWHERE);
+        self.events.push(event);
+        true
     }
 
     /// How many states are saved.
@@ -223,6 +248,36 @@ mod tests {
         // Nothing saved: nothing to undo.
         s.restore_last();
         assert_eq!(s.items, [1]);
+    }
+
+    /// A value changed many times between two saves is recorded once per save, and a
+    /// restore still comes back to it.
+    #[test]
+    fn push_once_records_a_value_once_per_save() {
+        let mut trail: Trail<(u8, i32)> = Trail::default();
+        let mut at = [NOWHERE; 2];
+        let mut value = [0i32; 2];
+        let mut set = |trail: &mut Trail<(u8, i32)>, value: &mut [i32; 2], k: u8, v: i32| {
+            let old = std::mem::replace(&mut value[k as usize], v);
+            trail.push_once(&mut at[k as usize], (k, old), |e| e.0 == k)
+        };
+        trail.save_state();
+        assert!(set(&mut trail, &mut value, 0, 1));
+        assert!(!set(&mut trail, &mut value, 0, 2));
+        assert!(set(&mut trail, &mut value, 1, 5));
+        let inner = trail.save_state();
+        assert!(
+            set(&mut trail, &mut value, 0, 3),
+            "a new save records it again"
+        );
+        assert!(!set(&mut trail, &mut value, 0, 4));
+        trail.restore_with(inner, |(k, old)| value[k as usize] = old);
+        assert_eq!(value, [2, 5]);
+        // Its event popped, the position is not trusted: recorded again.
+        assert!(set(&mut trail, &mut value, 0, 6));
+        trail.restore_with(Level::ROOT, |(k, old)| value[k as usize] = old);
+        assert_eq!(value, [0, 0]);
+        assert!(trail.is_empty());
     }
 
     #[test]

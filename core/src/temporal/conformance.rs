@@ -157,6 +157,8 @@ pub fn floyd_warshall(n: usize, h: i64, edges: &[(usize, usize, i64)]) -> Option
 pub enum Op {
     /// `t(v) − t(u) ≤ w` (indices taken modulo the points there are).
     Edge(usize, usize, i64),
+    /// `t(v) − t(u) ∈ [lo, hi]`: two edges posted as one change, all or nothing.
+    Constrain(usize, usize, i64, i64),
     /// A new point.
     AddPoint,
     /// The state saved.
@@ -169,6 +171,8 @@ pub enum Op {
 pub fn ops(n: usize) -> impl Strategy<Value = Vec<Op>> {
     let op = prop_oneof![
         6 => (0..n, 0..n, -5i64..40).prop_map(|(u, v, w)| Op::Edge(u, v, w)),
+        2 => (0..n, 0..n, -5i64..20, 0i64..20)
+            .prop_map(|(u, v, lo, span)| Op::Constrain(u, v, lo, lo + span)),
         1 => Just(Op::Checkpoint),
         1 => Just(Op::AddPoint),
         1 => Just(Op::Restore),
@@ -203,6 +207,18 @@ pub fn matches_floyd_warshall<N: UnderTest>(
                 with.push((u, v, w));
                 let reference = floyd_warshall(n, h, &with);
                 let got = stn.add_edge(TimePoint(u as u32), TimePoint(v as u32), w);
+                prop_assert_eq!(got.is_ok(), reference.is_some());
+                if got.is_ok() {
+                    edges = with;
+                }
+            }
+            Op::Constrain(u, v, lo, hi) => {
+                let (u, v) = (u % n, v % n);
+                let mut with = edges.clone();
+                with.extend([(u, v, hi), (v, u, -lo)]);
+                let reference = floyd_warshall(n, h, &with);
+                let got =
+                    stn.constrain(TimePoint(u as u32), TimePoint(v as u32), Range::new(lo, hi));
                 prop_assert_eq!(got.is_ok(), reference.is_some());
                 if got.is_ok() {
                     edges = with;

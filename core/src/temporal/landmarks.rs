@@ -10,6 +10,8 @@
 //! upper bound on the true distance, which is all a yes needs; they change only by getting
 //! shorter, each change goes to the network's trail, and undo restores them.
 
+use crate::backtrack::NOWHERE;
+
 /// No path known.
 pub(super) const FAR: i32 = i32::MAX;
 
@@ -53,6 +55,10 @@ pub(super) struct Landmarks {
     from: Vec<Vec<i32>>,
     /// Per landmark: `d(p, L)` for every point (or [`FAR`]).
     to: Vec<Vec<i32>>,
+    /// Per landmark and side, for every point: where on the network's trail the distance's
+    /// old value last went (`Trail::push_once`).
+    from_at: Vec<Vec<u32>>,
+    to_at: Vec<Vec<u32>>,
 }
 
 impl Landmarks {
@@ -62,7 +68,14 @@ impl Landmarks {
             .iter()
             .chain(&self.to)
             .map(|row| row.len() * 4)
-            .sum()
+            .sum::<usize>()
+            * 2
+    }
+
+    /// Landmark `l`'s point (for tests).
+    #[cfg(test)]
+    pub(super) fn point(&self, l: usize) -> u32 {
+        self.points[l]
     }
 
     /// How many landmarks there are.
@@ -75,12 +88,18 @@ impl Landmarks {
         for row in self.from.iter_mut().chain(self.to.iter_mut()) {
             row.push(FAR);
         }
+        for row in self.from_at.iter_mut().chain(self.to_at.iter_mut()) {
+            row.push(NOWHERE);
+        }
         if is_landmark(p) && self.points.len() < MAX {
             let mut row = vec![FAR; p as usize + 1];
             row[p as usize] = 0;
             self.points.push(p);
             self.from.push(row.clone());
             self.to.push(row);
+            let at = vec![NOWHERE; p as usize + 1];
+            self.from_at.push(at.clone());
+            self.to_at.push(at);
         }
     }
 
@@ -90,8 +109,13 @@ impl Landmarks {
             self.points.pop();
             self.from.pop();
             self.to.pop();
+            self.from_at.pop();
+            self.to_at.pop();
         }
         for row in self.from.iter_mut().chain(self.to.iter_mut()) {
+            row.pop();
+        }
+        for row in self.from_at.iter_mut().chain(self.to_at.iter_mut()) {
             row.pop();
         }
     }
@@ -112,6 +136,16 @@ impl Landmarks {
             Side::To => &mut self.to[l],
         };
         std::mem::replace(&mut row[p as usize], value)
+    }
+
+    /// Where on the trail the old value of landmark `l`'s distance on `side` for `p` last
+    /// went.
+    pub(super) fn trailed_at(&mut self, l: usize, side: Side, p: u32) -> &mut u32 {
+        let row = match side {
+            Side::From => &mut self.from_at[l],
+            Side::To => &mut self.to_at[l],
+        };
+        &mut row[p as usize]
     }
 
     /// Whether some landmark puts `y` within `k` of `x` (`d(x, L) + d(L, y) ≤ k`).

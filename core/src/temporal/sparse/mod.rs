@@ -85,8 +85,10 @@ enum Dir {
     Down,
 }
 
-/// One undoable change: twelve bytes (every bound a propagation moves is one, and the trail
-/// of a long search holds millions).
+/// One undoable change: twelve bytes (the trail of a long search holds millions). A bound or
+/// a landmark's distance is put on the trail once between two saves, with the value it had
+/// at the first ([`Trail::push_once`]); the change in progress lists the others it makes, so
+/// that it can be taken back when it fails ([`SparseStn::changing`]).
 #[derive(Clone, Copy, Debug)]
 enum Entry {
     Lower(u32, i32),
@@ -139,6 +141,16 @@ pub struct SparseStn {
     in_head: Vec<u32>,
     edges: Vec<Edge>,
     trail: Trail<Entry>,
+    /// Per point: where on the trail the old value of its lower and upper bound last went
+    /// ([`Trail::push_once`]).
+    lower_at: Vec<u32>,
+    upper_at: Vec<u32>,
+    /// Every bound and landmark distance the change in progress ([`SparseStn::constrain`],
+    /// [`SparseStn::add_edge`]) moved that the trail does not hold (it holds only the first
+    /// change between two saves), with its old value, oldest first: what takes the change
+    /// back if it fails. With the trail since the change began, which points the witnesses
+    /// must be repaired at.
+    changing: Vec<Entry>,
     /// Propagation queue and membership, reused.
     queue: VecDeque<u32>,
     queued: Vec<bool>,
@@ -187,6 +199,9 @@ impl SparseStn {
             in_head: Vec::with_capacity(points),
             edges: Vec::with_capacity(2 * points),
             trail: Trail::default(),
+            lower_at: Vec::with_capacity(points),
+            upper_at: Vec::with_capacity(points),
+            changing: Vec::new(),
             queue: VecDeque::new(),
             queued: Vec::with_capacity(points),
             search: RefCell::new(Search::default()),
@@ -282,10 +297,10 @@ impl SparseStn {
     /// The bytes its points, edges and undo trail use.
     pub fn bytes(&self) -> usize {
         use std::mem::size_of;
-        self.lb.len() * (5 * size_of::<u32>() + 1)
+        self.lb.len() * (7 * size_of::<u32>() + 1)
             + self.witness.len() * size_of::<[i32; WITNESSES]>()
             + self.edges.len() * size_of::<Edge>()
-            + self.trail.len() * size_of::<Entry>()
+            + (self.trail.len() + self.changing.capacity()) * size_of::<Entry>()
             + self.posted.len() * size_of::<Posted>()
             + self.memo.borrow().slots.len() * size_of::<MemoSlot>()
             + self.landmarks.bytes()

@@ -4,6 +4,7 @@
 use super::explanation::Posted;
 use super::witnesses::{scattered, RESCATTER};
 use super::{Dir, Edge, Entry, SparseStn, NONE};
+use crate::backtrack::{Trail, NOWHERE};
 use crate::temporal::allen::{Range, INF, NEG_INF};
 use crate::temporal::landmarks::{Side, FAR};
 use crate::temporal::moves::Tick;
@@ -22,6 +23,8 @@ impl SparseStn {
         self.out_head.push(NONE);
         self.in_head.push(NONE);
         self.posted_head.push(NONE);
+        self.lower_at.push(NOWHERE);
+        self.upper_at.push(NOWHERE);
         if self.witnessed {
             self.witness
                 .push(std::array::from_fn(|i| scattered(p, i as u64, ub)));
@@ -45,22 +48,12 @@ impl SparseStn {
     }
 
     /// Undoes every change after the first `to` on the trail, points added included: a
-    /// restore, or a change of its own taken back when it failed half-way.
+    /// restore, or the end of a change taken back ([`SparseStn::change`]).
     pub(super) fn undo_to(&mut self, to: usize) {
         self.moves.advance();
         while let Some(e) = self.trail.pop_above(to) {
             match e {
-                Entry::Lower(p, old) => {
-                    self.lb[p as usize] = old;
-                    self.moves.moved(p);
-                }
-                Entry::Upper(p, old) => {
-                    self.ub[p as usize] = old;
-                    self.moves.moved(p);
-                }
-                Entry::Reach(l, side, p, old) => {
-                    self.landmarks.set(l as usize, side, p, old);
-                }
+                Entry::Lower(..) | Entry::Upper(..) | Entry::Reach(..) => self.put_back(e),
                 Entry::EdgeAdded => {
                     if let Some(e) = self.edges.pop() {
                         self.out_head[e.from as usize] = e.next_out;
@@ -78,6 +71,8 @@ impl SparseStn {
                     self.out_head.pop();
                     self.in_head.pop();
                     self.posted_head.pop();
+                    self.lower_at.pop();
+                    self.upper_at.pop();
                     self.moves.pop_point();
                     if self.witnessed {
                         self.witness.pop();
@@ -87,6 +82,60 @@ impl SparseStn {
                 }
             }
         }
+    }
+
+    /// Puts back the old value a bound's or a landmark distance's entry holds.
+    fn put_back(&mut self, e: Entry) {
+        match e {
+            Entry::Lower(p, old) => {
+                self.lb[p as usize] = old;
+                self.moves.moved(p);
+            }
+            Entry::Upper(p, old) => {
+                self.ub[p as usize] = old;
+                self.moves.moved(p);
+            }
+            Entry::Reach(l, side, p, old) => {
+                self.landmarks.set(l as usize, side, p, old);
+            }
+            Entry::EdgeAdded | Entry::PointAdded | Entry::Posted(_) => {}
+        }
+    }
+
+    /// Records the old value of a bound or a landmark's distance, `e`, whose position on the
+    /// trail is kept at `at`: on the trail unless it went there since the last save, else in
+    /// the change in progress (which a failure puts back, as the trail cannot).
+    #[inline]
+    fn record(
+        trail: &mut Trail<Entry>,
+        changing: &mut Vec<Entry>,
+        at: &mut u32,
+        e: Entry,
+        same: impl FnOnce(&Entry) -> bool,
+    ) {
+        if !trail.push_once(at, e, same) {
+            changing.push(e);
+        }
+    }
+
+    /// Makes one change (`post` posting edges): all of it, or, when it fails, none of it.
+    /// The trail holds only a value's first change since the last save, so a value that an
+    /// earlier change moved is put back from the change's own list ([`SparseStn::changing`]),
+    /// newest first, before the trail is popped back.
+    fn change(
+        &mut self,
+        post: impl FnOnce(&mut SparseStn) -> Result<(), Inconsistent>,
+    ) -> Result<(), Inconsistent> {
+        let at = self.trail.len();
+        self.changing.clear();
+        let done = post(self);
+        if done.is_err() {
+            while let Some(e) = self.changing.pop() {
+                self.put_back(e);
+            }
+            self.undo_to(at);
+        }
+        done
     }
 
     /// Posts `t(y) − t(x) ∈ range` (either side may be unbounded).
@@ -103,20 +152,15 @@ impl SparseStn {
                 bound: range.hi,
             });
         }
-        let at = self.trail.len();
-        let posted = (|| {
+        self.change(|stn| {
             if range.hi != INF {
-                self.add_edge(x, y, range.hi)?;
+                stn.post_edge(x, y, range.hi)?;
             }
             if range.lo != NEG_INF {
-                self.add_edge(y, x, range.lo.saturating_neg())?;
+                stn.post_edge(y, x, range.lo.saturating_neg())?;
             }
             Ok(())
-        })();
-        if posted.is_err() {
-            self.undo_to(at);
-        }
-        posted
+        })
     }
 
     /// Posts `t(p) ∈ range`.
@@ -145,9 +189,14 @@ impl SparseStn {
             .map(|e| (TimePoint(e.from), TimePoint(e.to), i64::from(e.w)))
     }
 
-    /// Posts `t(v) − t(u) ≤ w` and propagates it to every bound it moves (and the witnesses). Refused (with the
-    /// network unchanged) when it closes a negative cycle.
+    /// Posts `t(v) − t(u) ≤ w` and propagates it to every bound it moves (and the
+    /// witnesses). Refused (with the network unchanged) when it closes a negative cycle.
     pub fn add_edge(&mut self, u: TimePoint, v: TimePoint, w: i64) -> Result<(), Inconsistent> {
+        self.change(|stn| stn.post_edge(u, v, w))
+    }
+
+    /// [`SparseStn::add_edge`] within a change: on a refusal, the change takes it back.
+    fn post_edge(&mut self, u: TimePoint, v: TimePoint, w: i64) -> Result<(), Inconsistent> {
         let refuse = Inconsistent {
             from: u,
             to: v,
@@ -167,7 +216,7 @@ impl SparseStn {
             return Err(refuse);
         }
         let w = w as i32;
-        let at = self.trail.len();
+        let moved_from = (self.trail.len(), self.changing.len());
         self.moves.advance();
         self.posted.push(Posted {
             to: v.0,
@@ -205,7 +254,7 @@ impl SparseStn {
                 if u != TimePoint::ORIGIN && v != TimePoint::ORIGIN {
                     self.reach_landmarks(u.0, v.0, w);
                 }
-                self.repair_witnesses(at, v.0);
+                self.repair_witnesses(moved_from, v.0);
                 self.scatter_in -= 1;
                 if self.scatter_in == 0 {
                     self.scatter_in = RESCATTER;
@@ -214,7 +263,6 @@ impl SparseStn {
             }
             Ok(())
         } else {
-            self.undo_to(at);
             Err(refuse)
         }
     }
@@ -244,7 +292,7 @@ impl SparseStn {
     /// cycle, so it ends).
     fn reach(&mut self, l: usize, side: Side, dir: Dir, start: u32, value: i32) {
         let old = self.landmarks.set(l, side, start, value);
-        self.trail.push(Entry::Reach(l as u8, side, start, old));
+        self.record_reach(l, side, start, old);
         self.queue.clear();
         self.queue.push_back(start);
         self.queued[start as usize] = true;
@@ -258,7 +306,7 @@ impl SparseStn {
                 let cand = here.saturating_add(w);
                 if cand < self.landmarks.get(l, side, q) {
                     let old = self.landmarks.set(l, side, q, cand);
-                    self.trail.push(Entry::Reach(l as u8, side, q, old));
+                    self.record_reach(l, side, q, old);
                     if !self.queued[q as usize] {
                         self.queued[q as usize] = true;
                         self.queue.push_back(q);
@@ -268,15 +316,31 @@ impl SparseStn {
         }
     }
 
+    fn record_reach(&mut self, l: usize, side: Side, p: u32, old: i32) {
+        let at = self.landmarks.trailed_at(l, side, p);
+        let l = l as u8;
+        let e = Entry::Reach(l, side, p, old);
+        let same = |e: &Entry| matches!(*e, Entry::Reach(m, t, q, _) if (m, t, q) == (l, side, p));
+        SparseStn::record(&mut self.trail, &mut self.changing, at, e, same);
+    }
+
+    #[inline]
     fn set_upper(&mut self, p: u32, value: i32) {
-        self.trail.push(Entry::Upper(p, self.ub[p as usize]));
-        self.ub[p as usize] = value;
+        let old = std::mem::replace(&mut self.ub[p as usize], value);
+        let at = &mut self.upper_at[p as usize];
+        let same = |e: &Entry| matches!(*e, Entry::Upper(q, _) if q == p);
+        let e = Entry::Upper(p, old);
+        SparseStn::record(&mut self.trail, &mut self.changing, at, e, same);
         self.moves.moved(p);
     }
 
+    #[inline]
     fn set_lower(&mut self, p: u32, value: i32) {
-        self.trail.push(Entry::Lower(p, self.lb[p as usize]));
-        self.lb[p as usize] = value;
+        let old = std::mem::replace(&mut self.lb[p as usize], value);
+        let at = &mut self.lower_at[p as usize];
+        let same = |e: &Entry| matches!(*e, Entry::Lower(q, _) if q == p);
+        let e = Entry::Lower(p, old);
+        SparseStn::record(&mut self.trail, &mut self.changing, at, e, same);
         self.moves.moved(p);
     }
 

@@ -55,6 +55,8 @@ proptest! {
                         edges.push((u, v, w));
                     }
                 }
+                // (One edge at a time here: what "the newest edge" is asked about.)
+                Op::Constrain(..) => {}
                 Op::Checkpoint => saved.push((stn.save_state(), edges.len())),
                 Op::Restore => {
                     if let Some((cp, len)) = saved.pop() {

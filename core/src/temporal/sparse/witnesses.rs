@@ -62,15 +62,21 @@ impl Lanes {
 
 impl SparseStn {
     /// Brings the witness solutions back to solutions after a constraint was posted: every
-    /// point whose bounds moved (the trail since `from`) is put back in its bounds, and then
-    /// points are moved earlier, never later, until every edge holds again (into `head`, the
-    /// new edge's head, and out of every point moved earlier). Moving earlier never passes a
-    /// point's earliest time, which is itself a solution, so this always ends with a solution.
-    pub(super) fn repair_witnesses(&mut self, from: usize, head: u32) {
-        let end = self.trail.len();
+    /// point whose bounds moved (on the trail since `trailed`, in the change's list since
+    /// `changed`) is put back in its bounds, and then points are moved earlier, never later,
+    /// until every edge holds again (into `head`, the new edge's head, and out of every point
+    /// moved earlier). Moving earlier never passes a point's earliest time, which is itself a
+    /// solution, so this always ends with a solution.
+    pub(super) fn repair_witnesses(&mut self, (trailed, changed): (usize, usize), head: u32) {
         self.queue.clear();
-        for t in from..end {
-            let p = match self.trail.events()[t] {
+        let (on_trail, in_change) = (self.trail.len() - trailed, self.changing.len() - changed);
+        for t in 0..on_trail + in_change {
+            let e = if t < on_trail {
+                self.trail.events()[trailed + t]
+            } else {
+                self.changing[changed + t - on_trail]
+            };
+            let p = match e {
                 Entry::Lower(p, _) | Entry::Upper(p, _) => p,
                 _ => continue,
             };
@@ -205,7 +211,38 @@ impl SparseStn {
             let (a, b) = (self.witness[e.from as usize], self.witness[e.to as usize]);
             (0..WITNESSES).all(|i| b[i] - a[i] <= e.w)
         });
-        within && along && self.witness[0] == [0; WITNESSES]
+        within && along && self.witness[0] == [0; WITNESSES] && self.landmarks_exact()
+    }
+
+    /// Whether every landmark's distances are the shortest along the posted edges, both
+    /// ways (for tests: a plain Bellman–Ford from each landmark).
+    #[cfg(test)]
+    fn landmarks_exact(&self) -> bool {
+        use crate::temporal::landmarks::{Side, FAR};
+        let n = self.lb.len();
+        (0..self.landmarks.len()).all(|l| {
+            [Side::From, Side::To].into_iter().all(|side| {
+                let mut d = vec![i64::MAX; n];
+                d[self.landmarks.point(l) as usize] = 0;
+                for _ in 0..n {
+                    for e in &self.edges {
+                        let (a, b) = match side {
+                            Side::From => (e.from, e.to),
+                            Side::To => (e.to, e.from),
+                        };
+                        if d[a as usize] != i64::MAX {
+                            let cand = d[a as usize] + i64::from(e.w);
+                            d[b as usize] = d[b as usize].min(cand);
+                        }
+                    }
+                }
+                (0..n).all(|p| {
+                    let got = self.landmarks.get(l, side, p as u32);
+                    let want = d[p];
+                    (got == FAR && want == i64::MAX) || i64::from(got) == want
+                })
+            })
+        })
     }
 
     /// Where `p` lies in the kept solution `lane` (for tests).
