@@ -7,7 +7,10 @@ use crate::temporal::moves::{Lane, Moves, Tick};
 use crate::temporal::stn::TimePoint;
 
 /// After how many edges posted one witness is scattered afresh ([`SparseStn::rescatter`]).
-pub(super) const RESCATTER: u32 = 64;
+/// A scatter costs a pass over every point and edge; 128 rather than 64 halves that, and the
+/// witnesses drift no further than the one-arm survey can bear (callgrind, shift N = 64 one
+/// arm: 425 M -> 389 M instructions; two arms: +0.4 %).
+pub(super) const RESCATTER: u32 = 128;
 
 /// A witness scattered afresh puts the points of each run of `2^SCATTER_BLOCK` consecutive
 /// ones at the same fraction of their ranges ([`SparseStn::rescatter`]).
