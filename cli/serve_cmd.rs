@@ -80,6 +80,14 @@ pub struct ServeArgs {
     /// again: an input that comes meanwhile is taken without a wake-up (0: never spin)
     #[arg(long, value_name = "N", default_value_t = 0)]
     pub spin_us: u64,
+    /// Run the planning thread under SCHED_FIFO at this priority (1-99; needs CAP_SYS_NICE or
+    /// an RLIMIT_RTPRIO of at least it): woken, it preempts the processes of the normal policy
+    /// at once instead of waiting up to their time slice [default: the normal policy]
+    #[arg(long, value_name = "PRIO", value_parser = clap::value_parser!(i32).range(1..=99))]
+    pub fifo: Option<i32>,
+    /// Pin the planning thread to this CPU [default: any CPU the process may use]
+    #[arg(long, value_name = "N")]
+    pub cpu: Option<usize>,
 }
 
 fn action_timeout_ms_default() -> u64 {
@@ -104,6 +112,10 @@ impl ServeArgs {
         c.session.tick = self.tick_ms.map(Duration::from_millis);
         c.state_dir = self.state.clone();
         c.spin = Duration::from_micros(self.spin_us);
+        c.sched = spatula_ipc::sched::Sched {
+            fifo: self.fifo,
+            cpu: self.cpu,
+        };
         c
     }
 }

@@ -15,7 +15,9 @@
 //! a WaitSet on the plan and status events until the next observation is due. With `--spin-us N`
 //! the planner polls instead for up to N µs after each input, and with `--listen-spin-us N`
 //! this process after each send, and each blocks only then. `--cpus P,E` pins the planner to
-//! CPU P and this process to CPU E; `--fifo PRIO` runs both under SCHED_FIFO.
+//! CPU P and this process to CPU E; `--fifo PRIO` runs both under SCHED_FIFO: the planner's
+//! planning thread by its own options (`serve --cpu P --fifo PRIO`, as a robot would start it),
+//! this process's thread by the same code (`spatula_ipc::sched`).
 //!
 //! Per rate it also says how the plans were found here: polling, woken by the plans' event or
 //! only by the status's, or on this process's timer (the WaitSet woke for the next send, not
@@ -29,13 +31,14 @@
 //! target/release/examples/latency --rates 1000 --spin-us 1000 --listen-spin-us 1000 --cpus 1,0 --fifo 1
 //! ```
 //!
-//! `--spin-us` and `--record` are passed to the planner (`serve --spin-us`, `serve --record`).
+//! `--spin-us` and `--record` are passed to the planner (`serve --spin-us`, `serve --record`),
+//! and so are `--fifo` and the planner's CPU of `--cpus` (`serve --fifo`, `serve --cpu`): a
+//! planner binary older than those options (`--spatula`) can be driven without them only.
 
 #[path = "support/wake.rs"]
 mod wake;
 
 use std::collections::HashMap;
-use std::os::unix::process::CommandExt;
 use std::path::PathBuf;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
@@ -45,6 +48,7 @@ use iceoryx2::prelude::*;
 use iceoryx2::waitset::WaitSetGuard;
 use spatula_core::lang::{read, Source};
 use spatula_ipc::fingerprint::fingerprint;
+use spatula_ipc::sched::{pin_to, run_fifo};
 use spatula_ipc::serve::stages::{mono_ns, StageLine, STAGE_NAMES};
 use spatula_ipc::services::{config_with_prefix, node, remove_shm_files, unique_prefix, Transport};
 use spatula_ipc::sim::now_ns;
@@ -170,35 +174,6 @@ struct Cli {
     /// The planner's `--record`: record the run to this MCAP file
     #[arg(long, value_name = "RUN.mcap")]
     record: Option<PathBuf>,
-}
-
-/// Restricts the calling thread (and what it starts or execs later) to `cpu`.
-fn pin_to(cpu: usize) -> std::io::Result<()> {
-    // SAFETY: a zeroed cpu_set_t is the empty set; CPU_SET writes within it (`cpu` is checked
-    // against its size first); sched_setaffinity(0, ..) reads it for the calling thread.
-    unsafe {
-        let mut set: libc::cpu_set_t = std::mem::zeroed();
-        if cpu >= 8 * std::mem::size_of::<libc::cpu_set_t>() {
-            return Err(std::io::Error::from_raw_os_error(libc::EINVAL));
-        }
-        libc::CPU_SET(cpu, &mut set);
-        if libc::sched_setaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &set) != 0 {
-            return Err(std::io::Error::last_os_error());
-        }
-    }
-    Ok(())
-}
-
-/// Puts the calling thread (and what it starts or execs later) under SCHED_FIFO at `priority`.
-fn run_fifo(priority: i32) -> std::io::Result<()> {
-    let param = libc::sched_param {
-        sched_priority: priority,
-    };
-    // SAFETY: sched_setscheduler(0, ..) reads one sched_param through a valid pointer.
-    if unsafe { libc::sched_setscheduler(0, libc::SCHED_FIFO, &param) } != 0 {
-        return Err(std::io::Error::last_os_error());
-    }
-    Ok(())
 }
 
 /// How a plan was found here.
@@ -364,12 +339,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let log = std::fs::File::create(&log_path)?;
     // Counted before this process is pinned to one.
     let cpus_online = std::thread::available_parallelism().map_or(0, |n| n.get());
-    if let Some(priority) = fifo {
-        // Before the planner starts and before any other thread of this process: they inherit
-        // it.
-        run_fifo(priority)
-            .map_err(|e| format!("cannot run under SCHED_FIFO at priority {priority}: {e}"))?;
-    }
     let mut command = Command::new(&exe);
     command
         .arg("serve")
@@ -383,12 +352,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         )
         // The log goes to standard error (`docs/cli.md`).
         .stderr(Stdio::from(log));
+    // The planner sets its planning thread's scheduling itself, as on a robot.
+    if let Some(priority) = fifo {
+        command.args(["--fifo", &priority.to_string()]);
+    }
     if let Some(cpu) = planner_cpu {
-        // SAFETY: the closure runs in the child between fork and exec and only makes the
-        // sched_setaffinity system call (async-signal-safe), which exec keeps.
-        unsafe {
-            command.pre_exec(move || pin_to(cpu));
-        }
+        command.args(["--cpu", &cpu.to_string()]);
     }
     let _planner = Planner(command.spawn().map_err(|e| {
         format!(
@@ -396,9 +365,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             exe.display()
         )
     })?);
+    // Before any other thread of this process starts: they inherit the CPU (not SCHED_FIFO,
+    // which this thread alone needs).
     if let Some(cpu) = own_cpu {
-        // Before any other thread of this process starts: they inherit it.
-        pin_to(cpu).map_err(|e| format!("cannot pin this process to CPU {cpu}: {e}"))?;
+        pin_to(cpu).map_err(|e| format!("this process: {e}"))?;
+    }
+    if let Some(priority) = fifo {
+        run_fifo(priority).map_err(|e| format!("this process: {e}"))?;
     }
     let iox = config_with_prefix(&prefix)?;
     let node = node("latency_bench", &iox)?;

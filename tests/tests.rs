@@ -25,6 +25,8 @@ mod ipc_abuse;
 mod ipc_planning;
 // Processes with nothing to do sleep; late joiners still get the latched plan and status.
 mod ipc_idle;
+// The planning thread's own scheduling: SCHED_FIFO and a CPU, or a clear refusal.
+mod ipc_sched;
 // A flood of bad messages: each counted, logged at a bounded rate with a summary.
 mod ipc_flood;
 // Messages lost in transport (a flood faster than the buffer): counted from sequence gaps.

@@ -16,6 +16,7 @@
 //! * [`geometry`]: observed poses → integer rectangles on a support, and back.
 //! * [`services`]: service names and QoS per topic, isolated configs, typed [`Outbox`] /
 //!   [`Inbox`] ports.
+//! * [`sched`]: a thread's scheduling (SCHED_FIFO, a CPU), for `serve --fifo` and `--cpu`.
 //!
 //! All numbers are little-endian native layout (the peers share memory on one machine).
 
@@ -36,6 +37,7 @@ pub mod perception_to_planner;
 pub mod planner_status;
 pub mod planner_to_control;
 pub mod record;
+pub mod sched;
 pub mod serve;
 pub mod services;
 pub mod sim;

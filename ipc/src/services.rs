@@ -170,6 +170,9 @@ pub enum IpcError {
         /// Why.
         source: std::io::Error,
     },
+    /// The planning thread's scheduling (`serve --fifo`, `--cpu`) was refused.
+    #[error("the planning thread: {0}")]
+    Sched(#[from] crate::sched::SchedError),
 }
 
 /// The five topics.

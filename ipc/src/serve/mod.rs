@@ -60,6 +60,10 @@ pub struct ServeConfig {
     /// (`--spin-us`): an input that comes meanwhile costs no wake-up. Zero (the default):
     /// nothing keeps an idle planner awake.
     pub spin: Duration,
+    /// The planning thread's scheduling (`--fifo`, `--cpu`; [`crate::sched`]), set once the
+    /// recorder's thread has started (it keeps the process's) and before the first plan:
+    /// refused, the planner stops ([`IpcError::Sched`]) before it has published anything.
+    pub sched: crate::sched::Sched,
 }
 
 /// How long a starting planner waits for perception's history before its first plan, when the
@@ -80,6 +84,7 @@ impl ServeConfig {
             state_dir: None,
             record: None,
             spin: Duration::ZERO,
+            sched: crate::sched::Sched::default(),
         }
     }
 }
@@ -187,6 +192,15 @@ fn serve_locked(
     // it hears that we joined; the first plan waits for them, so that a restarted planner
     // resumes from the world as perception last saw it.
     let resume = (inboxes.observations.publishers() > 0).then_some(config.history_wait);
+    // This thread plans from here on; the recorder's, started above, stays as the process is.
+    if !config.sched.is_default() {
+        if let Err(e) = config.sched.apply() {
+            let e = IpcError::from(e);
+            tracing::error!("{e}");
+            return Err(e);
+        }
+        tracing::info!("the planning thread runs under {}", config.sched);
+    }
     let start = planning::Start {
         fingerprint: fp,
         incarnation,
