@@ -1,6 +1,7 @@
 //! The latency of the last plans: observation → plan p50 and p99, and the search's share.
 //!
-//! [`LatencyWindow`] keeps, in a fixed array (nothing is allocated per plan), the last
+//! [`LatencyWindow`] keeps, in a fixed array (nothing is allocated per plan, nothing sorted on
+//! a plan's way: the figures are computed for the status that follows it), the last
 //! [`WINDOW`] plans' latencies (from the input that made the plan due, usually an observation,
 //! to the plan made: the status' `last_latency_us`) and the time their search took (the
 //! planning call: `last_planning_us`). Its [`LatencySummary`] is what the status carries:
@@ -50,7 +51,7 @@ impl std::fmt::Display for LatencySummary {
 }
 
 /// The last [`WINDOW`] plans' latencies and search times, in a ring.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug)]
 pub struct LatencyWindow {
     /// Latency of each plan, µs; the first `len` slots are filled.
     latency_us: [u64; WINDOW],
@@ -60,9 +61,12 @@ pub struct LatencyWindow {
     next: usize,
     /// Slots filled.
     len: usize,
-    /// The figures of the window as it is, computed when a plan comes in (plans are fewer
-    /// than statuses).
-    summary: LatencySummary,
+    /// The figures of the window as it is: computed at the first [`summary`] after a plan
+    /// came in (for the status that follows the plan, once the plan is out: not on its way)
+    /// and kept for the statuses after it (plans are fewer than statuses).
+    ///
+    /// [`summary`]: LatencyWindow::summary
+    summary: std::cell::Cell<Option<LatencySummary>>,
 }
 
 impl Default for LatencyWindow {
@@ -72,10 +76,21 @@ impl Default for LatencyWindow {
             search_us: [0; WINDOW],
             next: 0,
             len: 0,
-            summary: LatencySummary::default(),
+            summary: std::cell::Cell::new(None),
         }
     }
 }
+
+/// Two windows are equal when they hold the same plans in the same slots, whether their
+/// figures were computed yet or not.
+impl PartialEq for LatencyWindow {
+    fn eq(&self, other: &Self) -> bool {
+        (self.latency_us, self.search_us, self.next, self.len)
+            == (other.latency_us, other.search_us, other.next, other.len)
+    }
+}
+
+impl Eq for LatencyWindow {}
 
 impl LatencyWindow {
     /// Takes one plan in: `latency_us` from its input to it, `search_us` in its search (counted
@@ -85,12 +100,19 @@ impl LatencyWindow {
         self.search_us[self.next] = search_us.min(latency_us);
         self.next = (self.next + 1) % WINDOW;
         self.len = (self.len + 1).min(WINDOW);
-        self.summary = self.compute();
+        self.summary.set(None);
     }
 
     /// The figures of the plans in the window.
     pub fn summary(&self) -> LatencySummary {
-        self.summary
+        match self.summary.get() {
+            Some(s) => s,
+            None => {
+                let s = self.compute();
+                self.summary.set(Some(s));
+                s
+            }
+        }
     }
 
     fn compute(&self) -> LatencySummary {
