@@ -81,6 +81,13 @@ pub struct World {
     /// (a fact that holds now may end at any time in the problem, so without a goal the plan
     /// could leave an object in the gripper for ever).
     taken: Vec<(ObjectId, GroundAtom)>,
+    /// By predicate: the first operator effect of it (operator, effect) with as many arguments
+    /// as the predicate has, whose usages a fluent of it has ([`World::usage_into`]); looked
+    /// up, not searched for, at every observation and refill.
+    first_effect: Vec<Option<(usize, usize)>>,
+    /// The usages of the objects seen and of each fact, kept from observation to observation
+    /// ([`World::replace_seen`]).
+    scratch: (Vec<Usage>, Vec<Usage>),
 }
 
 /// A goal refers to an object or predicate the domain does not have.
@@ -107,6 +114,8 @@ impl World {
             seen: Vec::new(),
             goals: Vec::new(),
             taken: Vec::new(),
+            first_effect: first_effects(program),
+            scratch: (Vec::new(), Vec::new()),
         };
         for f in &program.fluents {
             match (program.spatial_args(&f.atom), &f.at) {
@@ -209,8 +218,11 @@ impl World {
         let Some(on) = self.base.on else {
             return Err(WorldError::UnknownPredicate("on".into(), 2));
         };
-        // The usages of being here and of each fact, in buffers kept from object to object.
-        let (mut here, mut theirs) = (Vec::new(), Vec::new());
+        // The usages of being here, of all the objects seen, and of each fact, in buffers kept
+        // from observation to observation: a fact that competes with one object's is over,
+        // so the facts are gone through once.
+        let (mut here, mut theirs) = std::mem::take(&mut self.scratch);
+        let mut n = 0;
         for s in &seen {
             let obj = s.object;
             for (k, v) in self.seen.iter_mut() {
@@ -218,11 +230,14 @@ impl World {
                     v.retain(|x| x.object != obj);
                 }
             }
-            self.usage_into(on, &[obj, support], &mut here);
+            n = self.usage_at(on, &[obj, support], &mut here, n);
+        }
+        if n > 0 {
             let mut facts = std::mem::take(&mut self.facts);
-            facts.retain(|f| !self.competes(f, &here, &mut theirs));
+            facts.retain(|f| !self.competes(f, &here[..n], &mut theirs));
             self.facts = facts;
         }
+        self.scratch = (here, theirs);
         self.taken
             .retain(|(o, _)| !seen.iter().any(|x| x.object == *o));
         *self.support_mut(support) = seen;
@@ -346,13 +361,35 @@ impl World {
     /// usages there kept): that of the first operator effect with its predicate (a place's
     /// `on(?obj, ?loc) uses located(?obj) 1`), ground with its arguments.
     fn usage_into(&self, predicate: PredicateId, args: &[ObjectId], uses: &mut Vec<Usage>) {
-        let mut n = 0;
-        let effect = self
-            .base
-            .operators
-            .iter()
-            .flat_map(|op| &op.achieves)
-            .find(|t| t.predicate == predicate && t.args.len() == args.len());
+        let n = self.usage_at(predicate, args, uses, 0);
+        uses.truncate(n);
+    }
+
+    /// As [`usage_into`](Self::usage_into), written over `uses` from slot `from` on (the slots
+    /// after those written are left as they are); returns the end of those written.
+    fn usage_at(
+        &self,
+        predicate: PredicateId,
+        args: &[ObjectId],
+        uses: &mut Vec<Usage>,
+        from: usize,
+    ) -> usize {
+        let mut n = from;
+        let looked_up = self
+            .first_effect
+            .get(predicate.ix())
+            .copied()
+            .flatten()
+            .map(|(op, e)| &self.base.operators[op].achieves[e])
+            .filter(|t| t.args.len() == args.len());
+        // An atom of another arity than its predicate's: searched for, as the look-up has not.
+        let effect = looked_up.or_else(|| {
+            self.base
+                .operators
+                .iter()
+                .flat_map(|op| &op.achieves)
+                .find(|t| t.predicate == predicate && t.args.len() == args.len())
+        });
         if let Some(t) = effect {
             // The object a parameter of the effect is bound to (its last place wins).
             let bound = |k: usize| {
@@ -385,14 +422,14 @@ impl World {
                 n += 1;
             }
         }
-        uses.truncate(n);
+        n
     }
 
     /// Whether fact `f` uses a unit-capacity resource instance that `usage` uses too (its own
     /// usages written in `buffer`).
     fn competes(&self, f: &GroundAtom, usage: &[Usage], buffer: &mut Vec<Usage>) -> bool {
-        self.usage_into(f.predicate, &f.args, buffer);
-        buffer.iter().any(|u| {
+        let n = self.usage_at(f.predicate, &f.args, buffer, 0);
+        buffer[..n].iter().any(|u| {
             self.base.resources[u.resource.ix()].capacity == 1
                 && usage
                     .iter()
@@ -424,7 +461,7 @@ impl World {
         let mut k = 0;
         for (i, f) in self.facts.iter().enumerate() {
             let atom = (f.predicate, f.args.as_slice());
-            let def = write_fluent(&mut p.fluents, k, format_args!("now{i}"), atom);
+            let def = write_fluent(&mut p.fluents, k, ("now", Tail::Number(i as u64)), atom);
             (def.start, def.end, def.at) = (from_now, until_any, None);
             self.usage_into(f.predicate, &f.args, &mut def.uses);
             k += 1;
@@ -438,7 +475,7 @@ impl World {
             for o in objects {
                 let args = [o.object, *s];
                 let name = &self.base.objects[o.object.ix()].name;
-                let def = write_fluent(&mut p.fluents, k, format_args!("seen_{name}"), (on, &args));
+                let def = write_fluent(&mut p.fluents, k, ("seen_", Tail::Name(name)), (on, &args));
                 let at = o.rect.map(Range::exact);
                 (def.start, def.end, def.at) = (from_now, until_any, Some(at));
                 self.usage_into(on, &args, &mut def.uses);
@@ -455,7 +492,7 @@ impl World {
                 continue;
             }
             let atom = (g.predicate, g.args.as_slice());
-            let def = write_fluent(&mut p.goals, k, format_args!("goal{id}"), atom);
+            let def = write_fluent(&mut p.goals, k, ("goal", Tail::Number(*id)), atom);
             (def.start, def.end, def.at) = (any, any, None);
             def.uses.clear();
             k += 1;
@@ -464,7 +501,7 @@ impl World {
         for (obj, atom) in self.to_put_back() {
             let name = &self.base.objects[obj.ix()].name;
             let args = (atom.predicate, atom.args.as_slice());
-            let def = write_fluent(&mut p.goals, k, format_args!("back_{name}"), args);
+            let def = write_fluent(&mut p.goals, k, ("back_", Tail::Name(name)), args);
             (def.start, def.end, def.at) = (any, any, None);
             def.uses.clear();
             k += 1;
@@ -506,16 +543,69 @@ impl World {
     }
 }
 
-/// Entry `k` of `list` (appended when `k` is its length), with `label` and `atom` written over
-/// what it held, the buffers of its label and arguments kept; the rest is the caller's to write
-/// (its bounds, placement and usages).
+/// By predicate, the first operator effect of it with as many arguments as the predicate has
+/// (see [`World::usage_into`]).
+fn first_effects(program: &Program) -> Vec<Option<(usize, usize)>> {
+    let mut first = vec![None; program.predicates.len()];
+    for (o, op) in program.operators.iter().enumerate() {
+        for (e, t) in op.achieves.iter().enumerate() {
+            let arity = program.predicates.get(t.predicate.ix()).map(|p| p.arity);
+            if let Some(slot) = first.get_mut(t.predicate.ix()) {
+                if slot.is_none() && arity == Some(t.args.len()) {
+                    *slot = Some((o, e));
+                }
+            }
+        }
+    }
+    first
+}
+
+/// What follows a label's prefix: `now3`, `seen_fork1`.
+#[derive(Clone, Copy)]
+enum Tail<'a> {
+    Number(u64),
+    Name(&'a str),
+}
+
+/// `prefix` and `tail` written over `label` (its buffer kept), unless it says that already: a
+/// problem refilled keeps most of its labels (no formatting machinery either way).
+fn write_label(label: &mut String, prefix: &str, tail: Tail<'_>) {
+    let mut digits = [0u8; 20];
+    let tail = match tail {
+        Tail::Name(name) => name,
+        Tail::Number(mut n) => {
+            let mut at = digits.len();
+            loop {
+                at -= 1;
+                digits[at] = b'0' + (n % 10) as u8;
+                n /= 10;
+                if n == 0 {
+                    break;
+                }
+            }
+            // ASCII digits.
+            std::str::from_utf8(&digits[at..]).unwrap_or_default()
+        }
+    };
+    let same = label.len() == prefix.len() + tail.len()
+        && label.starts_with(prefix)
+        && label.ends_with(tail);
+    if !same {
+        label.clear();
+        label.push_str(prefix);
+        label.push_str(tail);
+    }
+}
+
+/// Entry `k` of `list` (appended when `k` is its length), with its label (`prefix` and `tail`)
+/// and `atom` written over what it held, the buffers of its label and arguments kept; the rest
+/// is the caller's to write (its bounds, placement and usages).
 fn write_fluent<'l>(
     list: &'l mut Vec<FluentDef>,
     k: usize,
-    label: std::fmt::Arguments<'_>,
+    (prefix, tail): (&str, Tail<'_>),
     (predicate, args): (PredicateId, &[ObjectId]),
 ) -> &'l mut FluentDef {
-    use std::fmt::Write as _;
     if k == list.len() {
         list.push(FluentDef {
             label: String::new(),
@@ -531,9 +621,7 @@ fn write_fluent<'l>(
         });
     }
     let def = &mut list[k];
-    def.label.clear();
-    // Writing to a String cannot fail.
-    let _ = def.label.write_fmt(label);
+    write_label(&mut def.label, prefix, tail);
     def.atom.predicate = predicate;
     def.atom.args.clear();
     def.atom.args.extend_from_slice(args);
@@ -631,6 +719,24 @@ mod tests {
             "a finished world needs no action: {:?}",
             rest.actions
         );
+    }
+
+    #[test]
+    fn a_label_is_written_over_unless_it_says_so_already() {
+        let mut label = String::from("seen_knife1");
+        for (prefix, tail, want) in [
+            ("now", Tail::Number(0), "now0"),
+            ("now", Tail::Number(10), "now10"),
+            ("goal", Tail::Number(u64::MAX), "goal18446744073709551615"),
+            ("seen_", Tail::Name("fork1"), "seen_fork1"),
+            ("seen_", Tail::Name("fork1"), "seen_fork1"),
+            ("back_", Tail::Name(""), "back_"),
+            ("now", Tail::Number(1), "now1"),
+            ("now1", Tail::Number(1), "now11"),
+        ] {
+            write_label(&mut label, prefix, tail);
+            assert_eq!(label, want);
+        }
     }
 
     #[test]
