@@ -32,6 +32,9 @@ pub(super) struct Outgoing<'p> {
     ports: &'p Ports,
     /// The plan, written in its loaned sample, not sent yet.
     plan: Option<Loan<PlanMessage>>,
+    /// A sample loaned for the next plan while nothing waited ([`Outgoing::prepare`]), cleared
+    /// already: the plan is written in it on its way, without the loan's work.
+    spare: Option<Loan<PlanMessage>>,
     /// The statuses, in order.
     statuses: Vec<PlannerStatus>,
     /// A loan that failed, for the next [`publish`](Outgoing::publish) to return.
@@ -44,6 +47,7 @@ impl<'p> Outgoing<'p> {
         Outgoing {
             ports,
             plan: None,
+            spare: None,
             statuses: Vec::new(),
             failure: None,
         }
@@ -86,9 +90,24 @@ impl<'p> Outgoing<'p> {
     }
 }
 
+impl Outgoing<'_> {
+    /// Loans the sample the next plan will be written in, and clears it, now that nothing
+    /// waits (the planner is about to wait for inputs): that work is then off the plan's way.
+    /// A loan refused here is asked again for the plan, whose own failure is then reported.
+    pub fn prepare(&mut self) {
+        if self.spare.is_none() && self.plan.is_none() {
+            self.spare = self.ports.plans.loan(PlanMessage::clear).ok();
+        }
+    }
+}
+
 impl Outputs for Outgoing<'_> {
     fn plan(&mut self, write: impl FnOnce(&mut PlanMessage)) {
-        match self.ports.plans.loan(PlanMessage::clear) {
+        let loaned = match self.spare.take() {
+            Some(loan) => Ok(loan),
+            None => self.ports.plans.loan(PlanMessage::clear),
+        };
+        match loaned {
             Ok(mut loan) => {
                 write(loan.payload_mut());
                 self.plan = Some(loan);

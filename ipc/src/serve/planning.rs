@@ -347,6 +347,7 @@ pub(super) fn run(
         if !open {
             break;
         }
+        out.prepare();
         // Idle: wait for inputs, for a subscriber that joined, for the running action's
         // watchdog, for a look at control's node while it executes, or for the end; nothing
         // else wakes the thread. Once after each pass (`--spin-us`), the inputs are polled a
