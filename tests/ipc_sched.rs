@@ -30,11 +30,12 @@ fn ipc_sched_the_planning_thread_alone_runs_under_fifo_on_its_cpu() {
     let serve = bus.serve(&files, &["--fifo", "1", "--cpu", "0"]);
     let _ = peer.plan_after(0, SECS(10));
     let pid = bus.proc(serve).pid();
-    let log = bus.proc(serve).log();
-    assert!(
-        log.contains("the planning thread runs under SCHED_FIFO 1 on CPU 0"),
-        "{log}"
+    // The log comes through a pipe, read by another thread: it may follow the plan.
+    let said = bus.proc(serve).wait_log(
+        "the planning thread runs under SCHED_FIFO 1 on CPU 0",
+        SECS(5),
     );
+    assert!(said, "{}", bus.logs());
     // The planning thread is the process's first; no other is real-time.
     let tasks: Vec<String> = std::fs::read_dir(format!("/proc/{pid}/task"))
         .expect("the planner's tasks")
