@@ -21,18 +21,42 @@ fn task_field(pid: libc::pid_t, tid: &str, file: &str, name: &str) -> Option<Str
     )
 }
 
+/// The first CPU this process may run on, if SCHED_FIFO is permitted here (tried on a thread
+/// of its own): a machine or container without CAP_SYS_NICE cannot run the test.
+fn fifo_cpu() -> Option<usize> {
+    let permitted = std::thread::spawn(|| spatula_ipc::sched::run_fifo(1).is_ok());
+    if !permitted.join().unwrap_or(false) {
+        return None;
+    }
+    // SAFETY: a zeroed cpu_set_t is a valid empty set; sched_getaffinity writes at most its
+    // size through the valid pointer, and CPU_ISSET reads it below CPU_SETSIZE.
+    unsafe {
+        let mut set: libc::cpu_set_t = std::mem::zeroed();
+        let size = std::mem::size_of::<libc::cpu_set_t>();
+        if libc::sched_getaffinity(0, size, &mut set) != 0 {
+            return None;
+        }
+        (0..libc::CPU_SETSIZE as usize).find(|&c| libc::CPU_ISSET(c, &set))
+    }
+}
+
 #[test]
 fn ipc_sched_the_planning_thread_alone_runs_under_fifo_on_its_cpu() {
+    let Some(cpu) = fifo_cpu() else {
+        eprintln!("SCHED_FIFO is not permitted here: not tried");
+        return;
+    };
+    let cpu_arg = cpu.to_string();
     let files = exp1();
     let fp = fingerprint_of(&files);
     let mut bus = Bus::new("schd");
     let mut peer = Peer::new(&bus, fp);
-    let serve = bus.serve(&files, &["--fifo", "1", "--cpu", "0"]);
+    let serve = bus.serve(&files, &["--fifo", "1", "--cpu", &cpu_arg]);
     let _ = peer.plan_after(0, SECS(10));
     let pid = bus.proc(serve).pid();
     // The log comes through a pipe, read by another thread: it may follow the plan.
     let said = bus.proc(serve).wait_log(
-        "the planning thread runs under SCHED_FIFO 1 on CPU 0",
+        &format!("the planning thread runs under SCHED_FIFO 1 on CPU {cpu}"),
         SECS(5),
     );
     assert!(said, "{}", bus.logs());
@@ -48,7 +72,7 @@ fn ipc_sched_the_planning_thread_alone_runs_under_fifo_on_its_cpu() {
         let cpus = task_field(pid, tid, "status", "Cpus_allowed_list").unwrap_or_default();
         if *tid == pid.to_string() {
             assert_eq!(policy, "1", "the planning thread's policy\n{}", bus.logs());
-            assert_eq!(cpus, "0", "the planning thread's CPUs\n{}", bus.logs());
+            assert_eq!(cpus, cpu_arg, "the planning thread's CPUs\n{}", bus.logs());
         } else {
             assert_eq!(policy, "0", "thread {tid} of the planner\n{}", bus.logs());
         }
