@@ -81,33 +81,79 @@ pub struct Grounding {
     domains: Vec<Vec<ObjectId>>,
     pick: Vec<usize>,
     args: Vec<ObjectId>,
-    /// Per object: whether it is a candidate of the parameter being grounded.
+    /// What each operator's parameters may be, as far as the pass asked ([`Pass`]).
+    known: Candidates,
+}
+
+/// The [`candidates`] of operators' parameters found in one [`Pass`]: each is a scan of the
+/// network's nodes, and the goals of one look at the planner ask the same ones.
+#[derive(Clone, Debug, Default)]
+struct Candidates {
+    /// Operator, parameter, and where its objects lie in `objects`.
+    found: Vec<(OperatorId, usize, usize, usize)>,
+    objects: Vec<ObjectId>,
+    /// Per object: whether it is a candidate of the parameter being found.
     seen: Vec<bool>,
+}
+
+impl Candidates {
+    /// The candidates of parameter `k` of `op` (into `out`): found before in this pass, or
+    /// found now.
+    fn fill(&mut self, p: &Planner, op: OperatorId, k: usize, out: &mut Vec<ObjectId>) {
+        if let Some(&(_, _, from, to)) = self.found.iter().find(|f| (f.0, f.1) == (op, k)) {
+            out.extend_from_slice(&self.objects[from..to]);
+            return;
+        }
+        let start = out.len();
+        candidates(p, op, k, out, &mut self.seen);
+        let from = self.objects.len();
+        self.objects.extend_from_slice(&out[start..]);
+        self.found.push((op, k, from, self.objects.len()));
+    }
+}
+
+/// One look at the planner's open goals, asking about each the resolvers it has: what each
+/// operator's parameters may be is found once for all the goals asked about. It borrows the
+/// planner, so nothing can change while it lives: what it found holds.
+pub struct Pass<'a, 'p> {
+    p: &'a Planner<'p>,
+    g: &'a mut Grounding,
+}
+
+impl<'a, 'p> Pass<'a, 'p> {
+    /// A pass over `p`, working in `g` (what a pass before found is forgotten).
+    pub fn new(p: &'a Planner<'p>, g: &'a mut Grounding) -> Pass<'a, 'p> {
+        g.known.found.clear();
+        g.known.objects.clear();
+        Pass { p, g }
+    }
+
+    /// How many resolvers open goal `goal` has (what [`resolvers`] would list).
+    pub fn count_resolvers(&mut self, goal: NodeId) -> usize {
+        let mut n = 0;
+        each_resolver(self, goal, &mut |_| n += 1);
+        n
+    }
 }
 
 /// Every resolver of open goal `goal`, unifications first (oldest fluent first), then
 /// expansions (operators in declaration order, arguments in object order): the branches of
 /// the search on it. Notes in [`Planner::transit_denied`] when the limit on transit
-/// placements took some away ([`transit::denied`]); counting them ([`count_resolvers`]) does
+/// placements took some away ([`transit::denied`]); counting them ([`Pass::count_resolvers`]) does
 /// not, since only a goal branched on can make the search with a larger limit another one.
 pub fn resolvers(p: &Planner, goal: NodeId, out: &mut Vec<Resolver>) {
     if transit::denied(p, goal) {
         p.transit_denied.set(true);
     }
-    each_resolver(p, goal, &mut Grounding::default(), &mut |r| {
+    let mut g = Grounding::default();
+    each_resolver(&mut Pass::new(p, &mut g), goal, &mut |r| {
         out.push(r.resolver(goal));
     });
 }
 
-/// How many resolvers open goal `goal` has (what [`resolvers`] would list).
-pub fn count_resolvers(p: &Planner, goal: NodeId, g: &mut Grounding) -> usize {
-    let mut n = 0;
-    each_resolver(p, goal, g, &mut |_| n += 1);
-    n
-}
-
 /// Calls `f` with every resolver of open goal `goal`, in the order of [`resolvers`].
-pub fn each_resolver(p: &Planner, goal: NodeId, g: &mut Grounding, f: &mut dyn FnMut(Found<'_>)) {
+fn each_resolver(pass: &mut Pass<'_, '_>, goal: NodeId, f: &mut dyn FnMut(Found<'_>)) {
+    let (p, g) = (pass.p, &mut *pass.g);
     let Some(atom) = atom_of(p, goal) else { return };
     debug_assert!(
         p.net.fluents_of(atom).eq(p
@@ -157,7 +203,7 @@ pub fn each_resolver(p: &Planner, goal: NodeId, g: &mut Grounding, f: &mut dyn F
                 d.clear();
                 match g.binding[k] {
                     Some(v) => d.push(v),
-                    None => candidates(p, op_id, k, d, &mut g.seen),
+                    None => g.known.fill(p, op_id, k, d),
                 }
             }
             if domains.iter().any(|d| d.is_empty()) {

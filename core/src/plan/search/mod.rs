@@ -705,8 +705,9 @@ fn select(p: &Planner, buf: &mut Scratch) -> Selection {
     let mut best_goal: Option<(usize, NodeId)> = None;
     buf.open.clear();
     buf.open.extend(causal::open_goals(p));
+    let mut pass = causal::Pass::new(p, &mut buf.grounding);
     for &goal in buf.open.iter().rev() {
-        let n = causal::count_resolvers(p, goal, &mut buf.grounding);
+        let n = pass.count_resolvers(goal);
         if best_goal.is_none_or(|(m, _)| n < m) {
             best_goal = Some((n, goal));
         }
