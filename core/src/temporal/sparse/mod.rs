@@ -39,7 +39,8 @@
 //! distance holds; `probe.rs` searches from the newest edge.
 
 use std::cell::RefCell;
-use std::collections::VecDeque;
+use std::cmp::Reverse;
+use std::collections::{BinaryHeap, VecDeque};
 
 use super::landmarks::{Landmarks, Side};
 use super::moves::{Moves, Tick};
@@ -154,6 +155,8 @@ pub struct SparseStn {
     /// Propagation queue and membership, reused.
     queue: VecDeque<u32>,
     queued: Vec<bool>,
+    /// The landmarks' propagation heap, reused ([`SparseStn::reach`]).
+    reaching: BinaryHeap<Reverse<(i64, u32)>>,
     search: RefCell<Search>,
     /// Scratch of [`SparseStn::explain`], kept between calls so it allocates nothing.
     explaining: RefCell<ExplainScratch>,
@@ -203,6 +206,7 @@ impl SparseStn {
             upper_at: Vec::with_capacity(points),
             changing: Vec::new(),
             queue: VecDeque::new(),
+            reaching: BinaryHeap::new(),
             queued: Vec::with_capacity(points),
             search: RefCell::new(Search::default()),
             explaining: RefCell::new(ExplainScratch::default()),

@@ -4,6 +4,8 @@
 use super::explanation::Posted;
 use super::witnesses::{scattered, RESCATTER};
 use super::{Dir, Edge, Entry, SparseStn, NONE};
+use std::cmp::Reverse;
+
 use crate::backtrack::{Trail, NOWHERE};
 use crate::temporal::allen::{Range, INF, NEG_INF};
 use crate::temporal::landmarks::{Side, FAR};
@@ -288,16 +290,39 @@ impl SparseStn {
     }
 
     /// Lowers landmark `l`'s distance on `side` at `start` to `value` and carries it on along
-    /// the edges `dir` follows (a queue, Bellman–Ford order; the network has no negative
-    /// cycle, so it ends).
+    /// the edges `dir` follows, each point's distance set once: Dijkstra's order, over the
+    /// edges' costs reduced by the earliest solution (`w + lb(u) − lb(v) ≥ 0` for an edge
+    /// `u → v` of weight `w`, which every solution satisfies). Most reduced costs are zero
+    /// (the edges tight in the earliest solution): the points reached at the key being done
+    /// wait in a queue, the others in a heap. (A queue alone, in the order points were
+    /// reached, lowered each about ten times at shift N = 64 with one arm.)
     fn reach(&mut self, l: usize, side: Side, dir: Dir, start: u32, value: i32) {
         let old = self.landmarks.set(l, side, start, value);
         self.record_reach(l, side, start, old);
+        // A distance less this potential orders the points as the reduced costs do.
+        let key = |lb: &[i32], p: u32, d: i32| match side {
+            Side::From => i64::from(d) - i64::from(lb[p as usize]),
+            Side::To => i64::from(d) + i64::from(lb[p as usize]),
+        };
+        let mut later = std::mem::take(&mut self.reaching);
+        later.clear();
         self.queue.clear();
         self.queue.push_back(start);
-        self.queued[start as usize] = true;
-        while let Some(p) = self.queue.pop_front() {
-            self.queued[p as usize] = false;
+        let mut now = key(&self.lb, start, value);
+        loop {
+            let p = match self.queue.pop_front() {
+                Some(p) => p,
+                None => match later.pop() {
+                    Some(Reverse((k, p))) => {
+                        if key(&self.lb, p, self.landmarks.get(l, side, p)) != k {
+                            continue; // lowered again since: done at its lower key
+                        }
+                        now = k;
+                        p
+                    }
+                    None => break,
+                },
+            };
             let here = self.landmarks.get(l, side, p);
             let mut e = self.first(dir, p);
             while e != NONE {
@@ -307,13 +332,16 @@ impl SparseStn {
                 if cand < self.landmarks.get(l, side, q) {
                     let old = self.landmarks.set(l, side, q, cand);
                     self.record_reach(l, side, q, old);
-                    if !self.queued[q as usize] {
-                        self.queued[q as usize] = true;
+                    let k = key(&self.lb, q, cand);
+                    if k == now {
                         self.queue.push_back(q);
+                    } else {
+                        later.push(Reverse((k, q)));
                     }
                 }
             }
         }
+        self.reaching = later;
     }
 
     fn record_reach(&mut self, l: usize, side: Side, p: u32, old: i32) {
