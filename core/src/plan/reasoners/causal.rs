@@ -40,7 +40,8 @@ fn atom_of<'a>(p: &'a Planner<'_>, n: NodeId) -> Option<&'a GroundAtom> {
     }
 }
 
-/// A resolver of an open goal as [`each_resolver`] finds it, its arguments borrowed.
+/// A resolver of an open goal as [`resolvers`] and [`Pass::count_resolvers`] find it, its
+/// arguments borrowed.
 #[derive(Clone, Copy, Debug)]
 pub enum Found<'a> {
     /// Unify the goal with fluent `with`.
@@ -74,7 +75,7 @@ impl Found<'_> {
     }
 }
 
-/// What [`each_resolver`] works in, kept from call to call so that it allocates nothing.
+/// What a [`Pass`] works in, kept from pass to pass so that it allocates nothing.
 #[derive(Clone, Debug, Default)]
 pub struct Grounding {
     binding: Vec<Option<ObjectId>>,
