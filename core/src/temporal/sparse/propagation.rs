@@ -1,11 +1,11 @@
 //! Adding points and edges: the incremental propagation of the bounds (and of the
 //! landmarks' distances) from each new edge, and the trail that undoes it all.
 
+use std::cmp::Reverse;
+
 use super::explanation::Posted;
 use super::witnesses::{scattered, RESCATTER};
 use super::{Dir, Edge, Entry, SparseStn, NONE};
-use std::cmp::Reverse;
-
 use crate::backtrack::{Trail, NOWHERE};
 use crate::temporal::allen::{Range, INF, NEG_INF};
 use crate::temporal::landmarks::{Side, FAR};
