@@ -598,6 +598,42 @@ mod tests {
             .all(|r| matches!(r, Resolver::Expand { .. })));
     }
 
+    /// One pass asked about every open goal, in turn and again, counts what a listing made
+    /// afresh for each lists: the candidates it keeps are those a fresh scan finds.
+    #[test]
+    fn one_pass_over_the_goals_counts_what_fresh_listings_list() {
+        let program = exp1();
+        let mut p = Planner::new(&program).unwrap();
+        adherence::apply(
+            &mut p,
+            crate::plan::net::network::SupportId::new(0),
+            &[0, 1],
+            &[],
+            &[],
+            &[],
+        )
+        .unwrap();
+        let fork_goal = node(&p, "fork_replaced");
+        expand_first(&mut p, fork_goal);
+        let goals: Vec<NodeId> = open_goals(&p).collect();
+        assert!(goals.len() >= 2, "{goals:?}");
+        let fresh: Vec<usize> = goals
+            .iter()
+            .map(|&g| {
+                let mut out = Vec::new();
+                resolvers(&p, g, &mut out);
+                out.len()
+            })
+            .collect();
+        assert!(fresh.iter().any(|&n| n > 1), "{fresh:?}");
+        let mut g = Grounding::default();
+        let mut pass = Pass::new(&p, &mut g);
+        for _ in 0..2 {
+            let counted: Vec<usize> = goals.iter().map(|&n| pass.count_resolvers(n)).collect();
+            assert_eq!(counted, fresh);
+        }
+    }
+
     #[test]
     fn an_observed_placement_is_only_unified_never_invented() {
         let program = exp1();
