@@ -127,6 +127,9 @@ fn to_text(r: &Report, explanation: Option<&Explanation>) -> String {
                 .unwrap_or_default();
             let _ = writeln!(s, "infeasible: {reason}\n{because}({stats})");
         }
+        Outcome::Stopped(limit @ spatula_core::budget::Limit::Transit { .. }, _) => {
+            let _ = writeln!(s, "undecided: {limit}\n({stats})");
+        }
         Outcome::Stopped(limit, progress) => {
             let _ = writeln!(
                 s,

@@ -115,7 +115,9 @@ fn two_blocks_in_each_others_places_swap_through_the_empty_side_table() {
     assert_eq!(t[0]["args"][1], "table2", "no room on table1: {t:?}");
     let acts = util::actions(&plan);
     assert_eq!(acts.len(), 6, "{acts:?}");
-    // Without the side table there is no plan, with transit placements or without.
+    // Without the side table there is no plan, with transit placements or without; the
+    // planner finds none with up to four and, the search past them being incomplete, says
+    // no more than that.
     let text = std::fs::read_to_string(&files[0]).expect("side-table.spl");
     let alone: String = text
         .lines()
@@ -124,8 +126,19 @@ fn two_blocks_in_each_others_places_swap_through_the_empty_side_table() {
         .collect();
     let file = util::write_spl("transit_alone", "one-table.spl", &alone);
     let (run, plan) = util::plan_json(&[file]);
-    assert_eq!(plan["status"], "infeasible", "{plan}");
-    assert_ne!(run.code, 0);
+    assert_undecided_past_four(&run, &plan);
+}
+
+/// Asserts that `plan` (of `run`) is no plan and no proof of none: none makes at most four
+/// transit placements, and the search past that cut waits it could have made.
+fn assert_undecided_past_four(run: &util::Run, plan: &Value) {
+    assert_eq!(plan["status"], "timeout", "{plan}");
+    assert_eq!(
+        plan["reason"],
+        "no plan makes at most 4 transit placements; plans with more were not all searched",
+        "{plan}"
+    );
+    assert_eq!(run.code, 3, "{}", run.stderr);
 }
 
 #[test]
@@ -255,11 +268,12 @@ fn an_object_waits_on_a_free_part_of_its_own_table() {
         util::moved_observed(&plan),
         ["a1", "b1"].map(String::from).to_vec()
     );
-    // Without the room there is nowhere to wait: no plan, and the reason says so.
+    // Without the room there is nowhere to wait but where a block was: no plan, and no
+    // proof of none past four transit placements.
     let full = swap_with_room().replace("x [0,45]", "x [0,20]");
     let file = util::write_spl("transit_own_table", "full.spl", &full);
-    let (_, plan) = util::plan_json(&[file]);
-    assert_eq!(plan["status"], "infeasible", "{plan}");
+    let (run, plan) = util::plan_json(&[file]);
+    assert_undecided_past_four(&run, &plan);
 }
 
 /// `plan` with one more wait of the object of its first transit placement: picked up from

@@ -28,6 +28,12 @@ pub enum Limit {
         /// The limit ([`Budget::memory`]).
         limit: usize,
     },
+    /// No plan makes at most `most` transit placements (`language.md`, Extension 2), and
+    /// whether one with more exists was not decided: the searches past it were not complete.
+    Transit {
+        /// The most transit placements searched for completely.
+        most: u32,
+    },
 }
 
 impl std::fmt::Display for Limit {
@@ -44,6 +50,10 @@ impl std::fmt::Display for Limit {
                 "the temporal network and its undo trail reached {} MiB; the limit is {} MiB",
                 bytes >> 20,
                 limit >> 20
+            ),
+            Limit::Transit { most } => write!(
+                f,
+                "no plan makes at most {most} transit placements; plans with more were not all searched"
             ),
         }
     }

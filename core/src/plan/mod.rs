@@ -43,7 +43,7 @@ pub mod search;
 
 use std::time::{Duration, Instant};
 
-use crate::budget::{Budget, Interrupt};
+use crate::budget::{Budget, Interrupt, Limit};
 use crate::model::Program;
 pub use output::extract::Plan;
 pub use planner::{Planner, SetupError, SupportInfo};
@@ -122,8 +122,7 @@ pub fn plan_in(
         SetupError::Inconsistent(reason) => Outcome::Infeasible { reason },
         SetupError::Stopped(limit) => Outcome::Stopped(limit, Progress::default()),
     };
-    // The report, whether transit placements were denied somewhere, and whether the plan
-    // took a later repair than the first offered somewhere.
+    // The report, and what the search noted for the next limit ([`Noted`]).
     let run = |transit: u32| match Planner::build_in(
         program,
         std::borrow::Cow::Borrowed(domain),
@@ -134,59 +133,65 @@ pub fn plan_in(
             planner.backjump = !options.chronological;
             planner.learn = !options.forget;
             let report = search::run(&mut planner);
-            (report, planner.transit_denied.get(), planner.later_repair)
+            let noted = Noted {
+                denied: planner.transit_denied.get(),
+                cut: planner.transit_cut.get(),
+                later: planner.later_repair,
+            };
+            (report, noted)
         }
         Err(e) => {
             let report = Report {
                 outcome: outcome(e),
                 stats: Stats::default(),
             };
-            (report, false, false)
+            (report, Noted::default())
         }
     };
-    // With no transit placement first, then with at most 1, 2, ... of them. A plan that takes
-    // the first repair offered on every support re-places as few objects as any plan can:
-    // found with the fewest transit placements that allow it, it is the plan (the paper's
-    // experiments keep theirs, with none). Otherwise a larger limit may give a plan that
-    // re-places fewer, or a plan at all; but only if the search branched on some goal that the
-    // limit denied an expansion (else every branch fails with more allowed as it failed with
-    // these). Under a finite limit an object may wait on one support any number of times (the
-    // limit bounds the regress), so each of these searches is complete for its limit. Past
-    // `DEEPENING`, the limit goes and the regression bounds itself: an object waits at most
-    // once on a support per chain (`causal::on_regression_chain`).
-    let (mut report, mut denied, mut later) = run(0);
+    // With no transit placement first, then with at most 1, 2, ... of them ([`next_limit`]).
+    // A plan that takes the first repair offered on every support re-places as few objects
+    // as any plan can: found with the fewest transit placements that allow it, it is the plan
+    // (the paper's experiments keep theirs, with none). Otherwise a larger limit may give a
+    // plan that re-places fewer, or a plan at all; but only if the search branched on some
+    // goal that the limit denied an expansion (else every branch fails with more allowed as
+    // it failed with these). Under a finite limit an object may wait on one support any
+    // number of times (the limit bounds the regress), so each of these searches is complete
+    // for its limit.
+    let (mut report, mut noted) = run(0);
     let mut spent = report.stats;
     let mut limit = 0;
-    let open = |r: &Report, later: bool| match &r.outcome {
-        Outcome::Infeasible { .. } => true,
-        Outcome::Plan(_) => later,
-        Outcome::Stopped(..) => false,
-    };
-    while open(&report, later) && denied && allows_transit(program) && limit < transit::UNLIMITED {
-        limit = if limit < DEEPENING {
-            limit + 1
-        } else {
-            transit::UNLIMITED
-        };
+    let transit = allows_transit(program);
+    while let Some(next) = next_limit(limit, &report, &noted).filter(|_| transit) {
+        limit = next;
         tracing::debug!(limit, "searching with more transit placements");
-        let (r, d, l) = run(limit);
+        let (r, n) = run(limit);
         add_search(&mut spent, &r.stats);
+        let stopped = matches!(r.outcome, Outcome::Stopped(..));
         let better = match (&r.outcome, &report.outcome) {
-            (Outcome::Plan(a), Outcome::Plan(b)) => a.replaced() < b.replaced(),
+            (Outcome::Plan(a), Outcome::Plan(b)) => {
+                (a.replaced(), a.transits()) < (b.replaced(), b.transits())
+            }
             (Outcome::Plan(_), _) => true,
             // Stopped or infeasible: the plan so far stands.
             (_, Outcome::Plan(_)) => false,
             // No plan either way: the answer with more allowed is the one to give.
             _ => true,
         };
-        let stopped = matches!(r.outcome, Outcome::Stopped(..));
+        noted.denied = n.denied;
+        noted.cut = n.cut;
         if better {
-            (report, later) = (r, l);
+            report = r;
+            noted.later = n.later;
         }
         if stopped {
             break;
         }
-        denied = d;
+    }
+    // "Infeasible" is a proof only if more transit placements could not help: none possible,
+    // or no goal was denied one, or the search with no limit cut no wait it could have made.
+    if matches!(report.outcome, Outcome::Infeasible { .. }) && transit && noted.cut {
+        let most = DEEPENING;
+        report.outcome = Outcome::Stopped(Limit::Transit { most }, Progress::default());
     }
     report.stats.nodes = spent.nodes;
     report.stats.backtracks = spent.backtracks;
@@ -194,6 +199,49 @@ pub fn plan_in(
     report.stats.cut = spent.cut;
     report.stats.micros = started.elapsed().as_micros() as u64;
     report
+}
+
+/// What a search noted that says whether one with more transit placements may do better.
+#[derive(Clone, Copy, Debug, Default)]
+struct Noted {
+    /// It branched on a goal that its limit denied a transit placement
+    /// ([`Planner::transit_denied`]).
+    denied: bool,
+    /// With no limit, it left out a second wait of an object on a support
+    /// ([`Planner::transit_cut`]).
+    cut: bool,
+    /// Its plan re-places other objects than the first repair offered somewhere
+    /// ([`Planner::later_repair`]).
+    later: bool,
+}
+
+/// The limit on transit placements to search with after one with `limit` (the best answer so
+/// far `report`, what the last search noted `noted`), if any: 1, 2, …, [`DEEPENING`] one by one,
+/// then no limit. With no limit the regression bounds itself: an object waits at most once on
+/// a support per chain (`causal::on_regression_chain`). That finds most plans that need more
+/// at once, but it is no proof that there is none: where it cut a wait, a run with no plan
+/// ends undecided ([`Limit::Transit`]). A plan found with no limit that makes more transit
+/// placements than [`DEEPENING`] + 1 is checked against every limit below its own, each search
+/// complete for its limit, so that the plan kept makes the fewest.
+fn next_limit(limit: u32, report: &Report, noted: &Noted) -> Option<u32> {
+    match &report.outcome {
+        Outcome::Stopped(..) => None,
+        // The first repair everywhere, with the fewest transit placements up to this limit.
+        Outcome::Plan(p) if !noted.later => {
+            let fewer = if limit == transit::UNLIMITED {
+                DEEPENING + 1
+            } else {
+                limit + 1
+            };
+            (limit >= DEEPENING && (fewer as usize) < p.transits()).then_some(fewer)
+        }
+        // Infeasible, or a plan that a larger limit may better.
+        _ => match limit {
+            l if l < DEEPENING => noted.denied.then_some(l + 1),
+            DEEPENING => noted.denied.then_some(transit::UNLIMITED),
+            _ => None,
+        },
+    }
 }
 
 /// How many transit placements [`plan`] allows one by one, each search complete for its

@@ -67,6 +67,12 @@ pub struct Planner<'p> {
     /// placement would have given it (none allowed, or [`Planner::transit`] of them made
     /// already): only then can allowing more change the answer.
     pub transit_denied: std::cell::Cell<bool>,
+    /// Set when, with no limit on transit placements
+    /// ([`crate::plan::reasoners::transit::UNLIMITED`]), the regression left out an action
+    /// because it waited its object on the same support already on the chain: a rule that
+    /// bounds the search, not one that keeps every plan, so an "infeasible" found with it is
+    /// no proof.
+    pub transit_cut: std::cell::Cell<bool>,
     /// Set by the search when the plan it found re-places other objects than the first
     /// repair offered on some support (that repair failed): with more transit placements,
     /// a plan may re-place fewer.
@@ -190,6 +196,7 @@ impl<'p> Planner<'p> {
             backjump: true,
             learn: true,
             transit_denied: std::cell::Cell::new(false),
+            transit_cut: std::cell::Cell::new(false),
             later_repair: false,
         };
         let h = program.horizon;

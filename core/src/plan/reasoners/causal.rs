@@ -405,6 +405,9 @@ fn on_regression_chain(p: &Planner, goal: NodeId, op: OperatorId, args: &[Object
         let served = node.parent.map(|f| p.net.nodes[f].origin);
         if let NodeKind::Action { op: o, args: a } = &node.kind {
             if *o == op && a == args && (!past_transit || served == Some(Origin::Transit)) {
+                if past_transit {
+                    p.transit_cut.set(true); // a second wait, left out unproven
+                }
                 return true;
             }
         }
