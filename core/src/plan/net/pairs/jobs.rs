@@ -23,8 +23,8 @@ pub struct InstanceJobs {
     pub(super) of: IdVec<InstanceId, JobsOf>,
     /// Within one refresh: whether each pair of jobs asked about may overlap, ...
     pub(super) asked: PairTable<Option<[Apart; 2]>>,
-    /// ... and which pairs of jobs have their pair in the set.
-    pub(super) held: PairTable<bool>,
+    /// ... and which jobs the entering users' jobs have their pair in the set with.
+    pub(super) held: super::held::Held,
 }
 
 impl InstanceJobs {

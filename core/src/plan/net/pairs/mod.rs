@@ -33,6 +33,7 @@
 //! itself, and an order posted for it would outlive it. It waits, and is paired with the
 //! others once an action achieves it (or leaves the set's concern as an alias).
 
+mod held;
 mod jobs;
 mod openings;
 mod orders;

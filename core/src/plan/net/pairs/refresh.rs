@@ -174,9 +174,10 @@ impl PairSets {
         let entering = std::mem::take(&mut of.entering);
         let mut held = std::mem::take(&mut self.jobs.held);
         let chains = &self.jobs.chains()[i];
-        held.begin(chains.jobs());
+        let jobs = entering.iter().map(|&m| chains.job(m as usize));
+        held.begin(chains.jobs() as usize, jobs);
         for &(a, b) in &self.resource[i].pairs {
-            held.get_or_put(chains.job(a as usize), chains.job(b as usize), || true);
+            held.put(chains.job(a as usize), chains.job(b as usize));
         }
         let n = net.instances[i].users.len() as u32;
         for &m in &entering {
@@ -187,11 +188,11 @@ impl PairSets {
                     continue;
                 }
                 let (jm, jx) = (chains.job(m as usize), chains.job(x as usize));
-                if held.get(jm, jx).is_some() {
+                if held.get(jm, jx) {
                     continue;
                 }
                 if let Some(evidence) = self.pair_open(net, r, m.min(x), m.max(x), asked) {
-                    held.get_or_put(jm, jx, || true);
+                    held.put(jm, jx);
                     self.add_pair(r, (m.min(x), m.max(x)), evidence);
                 }
             }
