@@ -38,7 +38,6 @@ enum Room {
 #[derive(Clone, Debug, Default)]
 pub struct JobPairs {
     rooms: Vec<[Room; 2]>,
-    scores: Vec<PairScore>,
     /// Per user: the earliest its job may end and the latest it may start
     /// ([`JobOrders::job_bounds`]).
     bounds: Vec<(Option<i64>, i64)>,
@@ -154,35 +153,25 @@ impl JobPairs {
         }
     }
 
-    /// Scores every pair of one instance (just refreshed), asking whatever is not known: the
-    /// scores are then [`JobPairs::scores`]. One pass over the pairs and what is known of
-    /// them (the one-arm survey needs every score, and keeping what [`JobPairs::begin`]
-    /// keeps for a lazy survey would cost it more than it saves).
-    pub fn survey(&mut self, on: &JobOrders<'_>) {
+    /// Scores every pair of one instance (just refreshed), asking whatever is not known, and
+    /// calls `f` with each score in the order of the pairs. One pass over the pairs and what
+    /// is known of them, nothing kept (the one-arm survey needs every score once, and keeping
+    /// what [`JobPairs::begin`] keeps for a lazy survey would cost it more than it saves).
+    pub fn survey(&mut self, on: &JobOrders<'_>, mut f: impl FnMut(PairScore)) {
         on.job_bounds(&mut self.bounds);
-        let mut scores = std::mem::take(&mut self.scores);
-        scores.clear();
-        scores.extend(on.each().map(|(k, pair, known)| {
-            let rooms = [0, 1].map(|side| {
-                let Some(room) = self.bound(pair, side) else {
-                    return -1; // the bounds refuse it: nothing to ask
-                };
-                let admissible = known[side].unwrap_or_else(|| on.ask(k, side, on.ends(k, side)));
-                if admissible {
-                    room
-                } else {
-                    -1
+        for (k, &pair) in on.pairs().iter().enumerate() {
+            let mut rooms = [-1; 2];
+            for (side, room) in rooms.iter_mut().enumerate() {
+                // (What the bounds refuse needs no asking.)
+                if let Some(bound) = self.bound(pair, side) {
+                    if on.admissible(k, side) {
+                        *room = bound;
+                    }
                 }
-            });
+            }
             debug_assert_eq!(rooms, [0, 1].map(|side| checked(on, k, side)));
-            score_of(pair, rooms)
-        }));
-        self.scores = scores;
-    }
-
-    /// The scores of the last [`JobPairs::survey`], in the order of the pairs surveyed.
-    pub fn scores(&self) -> &[PairScore] {
-        &self.scores
+            f(score_of(pair, rooms));
+        }
     }
 }
 
@@ -251,13 +240,15 @@ mod tests {
         assert_eq!(jobs.len(), pairs.len(), "one pair per pair of jobs");
         assert_eq!(pairs.len(), 6, "every two of the four jobs may overlap");
         let mut jp = JobPairs::default();
+        let mut exact = Vec::new();
         jp.survey(
             &p.net
                 .pairs()
                 .job_orders(p.net.view(), InstanceId::new(0), &chains),
+            |s| exact.push(s),
         );
-        assert_eq!(jp.scores().len(), pairs.len());
-        for s in jp.scores() {
+        assert_eq!(exact.len(), pairs.len());
+        for s in &exact {
             let (a, b) = (s.pair.0 as usize, s.pair.1 as usize);
             let rooms =
                 [chains.order(a, b), chains.order(b, a)].map(|(x, y)| p.net.precedence_slack(x, y));
@@ -266,7 +257,6 @@ mod tests {
         }
         // Asked one at a time, with the network's own jobs (what a survey asks is kept until
         // the next refresh): the bound never passes the room, and says when it is the room.
-        let exact = jp.scores().to_vec();
         for _ in 0..2 {
             p.net.refresh();
             let Some(own) = p.net.pairs().jobs(p.net.view(), InstanceId::new(0)) else {

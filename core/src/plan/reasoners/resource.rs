@@ -13,7 +13,7 @@ use std::collections::BinaryHeap;
 
 use crate::memo::Memo;
 use crate::plan::net::chains::Chains;
-use crate::plan::net::job_pairs::JobPairs;
+use crate::plan::net::job_pairs::{JobPairs, PairScore};
 use crate::plan::net::network::{Instance, InstanceId, Network, NodeId};
 use crate::plan::net::reason::Levels;
 use crate::plan::net::slacks::Slacks;
@@ -289,27 +289,30 @@ fn pair_survey(
     best: bool,
     f: &mut ScoredVisitor<'_>,
 ) -> bool {
-    scratch
-        .jobs
-        .survey(&net.pairs().job_orders(net.view(), i, chains));
+    // One pass: the first pair no order resolves, the pairs one resolves, the least room.
+    let (mut dead, mut least) = (None::<(u32, u32)>, None::<PairScore>);
+    let forced = &mut scratch.forced;
+    forced.clear();
+    let on = net.pairs().job_orders(net.view(), i, chains);
+    scratch.jobs.survey(&on, |g| {
+        match g.count {
+            0 => dead = Some(dead.map_or(g.pair, |d| d.min(g.pair))),
+            1 => forced.push((g.pair.0, g.pair.1, g.room)),
+            _ => {}
+        }
+        if least.is_none_or(|l| (g.room, g.pair) < (l.room, l.pair)) {
+            least = Some(g);
+        }
+    });
     let users = &net.instances[i].users;
     let set_of = |a: u32, b: u32, out: &mut Vec<NodeId>| {
         out.clear();
         out.extend([users[a as usize].0, users[b as usize].0]);
     };
-    let scores = scratch.jobs.scores();
-    let dead = scores.iter().filter(|g| g.count == 0).map(|g| g.pair).min();
     if let Some((a, b)) = dead {
         set_of(a, b, &mut scratch.set);
         return f(i, &scratch.set, 0, i64::MIN);
     }
-    scratch.forced.clear();
-    scratch.forced.extend(
-        scores
-            .iter()
-            .filter(|g| g.count == 1)
-            .map(|g| (g.pair.0, g.pair.1, g.room)),
-    );
     scratch.forced.sort_unstable();
     for &(a, b, slack) in &scratch.forced {
         set_of(a, b, &mut scratch.set);
@@ -319,7 +322,6 @@ fn pair_survey(
     }
     if best {
         // (A least-room pair one order resolves was reported with them.)
-        let least = scores.iter().min_by_key(|g| (g.room, g.pair));
         if let Some(g) = least.filter(|g| g.count != 1) {
             set_of(g.pair.0, g.pair.1, &mut scratch.set);
             return f(i, &scratch.set, g.count as usize, g.room);

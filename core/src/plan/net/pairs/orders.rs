@@ -60,26 +60,31 @@ impl<'a> JobOrders<'a> {
         }));
     }
 
-    /// Each pair with what is known of its two sides without asking ([`JobOrders::known`]).
-    pub fn each(&self) -> impl Iterator<Item = (usize, (u32, u32), [Option<bool>; 2])> + '_ {
-        self.set
-            .pairs
-            .iter()
-            .zip(&self.set.orders)
-            .enumerate()
-            .map(|(k, (&pair, cells))| (k, pair, cells.each_ref().map(|c| self.read(c))))
+    /// Whether side `side` of pair `k` may be posted: known, or asked.
+    #[inline]
+    pub fn admissible(&self, k: usize, side: usize) -> bool {
+        match self.known(k, side) {
+            Some(known) => known,
+            None => self.ask(k, side, self.ends(k, side)),
+        }
     }
 
     /// Whether side `side` of pair `k` may be posted, if known without asking.
+    #[inline]
     pub fn known(&self, k: usize, side: usize) -> Option<bool> {
         self.read(&self.set.orders[k][side])
     }
 
     /// What `cell` (one of the set's) tells, if it still holds.
+    #[inline]
     fn read(&self, cell: &Cell<Order>) -> Option<bool> {
-        match (self.current, cell.get()) {
-            (false, _) | (_, Order::Unasked) => None,
-            (true, order) => Some(!matches!(order, Order::Refused)),
+        if !self.current {
+            return None;
+        }
+        match cell.get() {
+            Order::Unasked => None,
+            Order::Refused => Some(false),
+            Order::Shown(_) | Order::Searched => Some(true),
         }
     }
 
