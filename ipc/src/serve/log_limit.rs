@@ -5,6 +5,11 @@
 //! rejected in the last second"), at the next refusal or [`flush`](RejectLog::flush). Every
 //! refusal is still counted in the status. The same limiter, with its own words
 //! ([`RejectLog::new`]), bounds the warnings about messages lost in transport.
+//!
+//! The lines are not written where a refusal is counted, which is on the way of a plan (a
+//! burst after the planner was kept off its CPU loses observations, and its plan would wait
+//! for the write): they wait in the limiter until the caller takes them
+//! ([`RejectLog::take_lines`]), once the plan is out.
 
 use std::time::{Duration, Instant};
 
@@ -31,6 +36,8 @@ pub struct RejectLog {
     label: &'static str,
     /// What the summary line counts (`N similar rejected in the last second`).
     noun: &'static str,
+    /// The lines due, oldest first ([`take_lines`](Self::take_lines)).
+    pending: Vec<String>,
 }
 
 impl Default for RejectLog {
@@ -48,10 +55,12 @@ impl RejectLog {
             kinds: Vec::new(),
             label,
             noun,
+            pending: Vec::new(),
         }
     }
 
-    /// Logs (or counts) the refusal `reason` at `now`.
+    /// Logs (or counts) the refusal `reason` at `now`: its line, if it has one, waits for
+    /// [`take_lines`](Self::take_lines).
     pub fn reject(&mut self, reason: &str, now: Instant) {
         self.flush(now);
         let name = reason.split([' ', ':']).next().unwrap_or_default();
@@ -71,30 +80,37 @@ impl RejectLog {
         let k = &mut self.kinds[i];
         if k.logged < PER_WINDOW {
             k.logged += 1;
-            tracing::warn!("{}: {reason}", self.label);
+            self.pending.push(format!("{}: {reason}", self.label));
         } else {
             k.suppressed += 1;
             k.last = reason.to_string();
         }
     }
 
-    /// Ends the windows over at `now`, logging the summary of each that suppressed lines.
+    /// Ends the windows over at `now`, the summary of each that suppressed lines made a line
+    /// due ([`take_lines`](Self::take_lines)).
     pub fn flush(&mut self, now: Instant) {
         let noun = self.noun;
+        let pending = &mut self.pending;
         self.kinds.retain(|k| {
             if now.duration_since(k.since) < WINDOW {
                 return true;
             }
             if k.suppressed > 0 {
-                tracing::warn!(
+                pending.push(format!(
                     "{} similar {noun} in the last second ({} messages; the last: {})",
                     grouped(k.suppressed),
                     k.name,
                     k.last
-                );
+                ));
             }
             false
         });
+    }
+
+    /// The lines due since the last call, oldest first, for the caller to log (as warnings).
+    pub fn take_lines(&mut self) -> std::vec::Drain<'_, String> {
+        self.pending.drain(..)
     }
 
     /// Logs the summaries of every window still open (at the end).
@@ -142,5 +158,13 @@ mod tests {
         log.reject("goal 4: bad", t + WINDOW);
         assert_eq!(log.kinds.len(), 1, "both windows ended, a new one began");
         assert_eq!((log.kinds[0].logged, log.kinds[0].suppressed), (1, 0));
+        let lines: Vec<String> = log.take_lines().collect();
+        assert_eq!(lines.len(), 3 + 1 + 1 + 1, "{lines:?}");
+        assert_eq!(lines[0], "rejected: goal 3: bad");
+        assert!(
+            lines[4].starts_with("7 similar rejected in the last second (goal messages"),
+            "{lines:?}"
+        );
+        assert_eq!(log.take_lines().count(), 0, "taken once");
     }
 }

@@ -838,7 +838,8 @@ impl Session {
         self.counters.last_planning_us = took.as_micros() as u64;
         if cancelled || self.moot(&ticket) {
             self.counters.cancelled += 1;
-            tracing::info!(
+            // Logged once the plan that follows is out (flush_plan_log).
+            let line = format!(
                 "planning run cancelled after {} µs: {}",
                 took.as_micros(),
                 if self.moot(&ticket) {
@@ -847,6 +848,7 @@ impl Session {
                     "the process is ending"
                 }
             );
+            self.log_later(line);
             let since = self.dirty.map_or(ticket.since, |d| d.min(ticket.since));
             self.dirty = Some(since);
             self.trace = ticket.trace.or(self.trace);
@@ -911,7 +913,7 @@ impl Session {
                 });
             }
             Outcome::Infeasible { reason } => {
-                tracing::warn!("no plan: {reason}");
+                self.warn_later(format!("no plan: {reason}"));
                 self.state = PlannerState::Infeasible;
                 self.reason = reason;
                 self.current = None;
@@ -925,7 +927,7 @@ impl Session {
                     self.counters.timeouts,
                     if self.counters.timeouts == 1 { "" } else { "s" }
                 );
-                tracing::warn!("{}; the search was {progress}", self.reason);
+                self.warn_later(format!("{}; the search was {progress}", self.reason));
                 self.current = None;
             }
         }
@@ -936,6 +938,7 @@ impl Session {
         self.reject_log.flush_all();
         self.loss_log.flush_all();
         self.stale_log.flush_all();
+        self.flush_plan_log();
     }
 }
 

@@ -12,6 +12,8 @@ use super::Session;
 pub(super) enum PlanLog {
     /// A line as it is.
     Line(String),
+    /// A warning as it is.
+    Warn(String),
     /// Observation `seq` of `support` differed from what was expected: each object that
     /// differs, where it was expected and where it was seen.
     Observed {
@@ -42,8 +44,13 @@ impl Session {
     /// change), and the plans (each and its actions): the planner calls it once they
     /// are published, so that logging never delays a plan. The plan they replaced for good is
     /// freed here too.
+    ///
+    /// The warnings of the inputs taken since the last call (refused, lost in transport, stale:
+    /// [`RejectLog::take_lines`](crate::serve::log_limit::RejectLog::take_lines)) and of the
+    /// runs that found no plan are written first, here too: the plan does not wait for them.
     pub fn flush_plan_log(&mut self) {
         self.retired = None;
+        self.write_warnings();
         if self.plan_log.is_empty() {
             return;
         }
@@ -58,6 +65,30 @@ impl Session {
         }
     }
 
+    /// Writes the warnings due: the rate limiters' lines, then the runs' (taken out of the plan
+    /// log, in order).
+    pub(super) fn write_warnings(&mut self) {
+        let limited = [
+            &mut self.reject_log,
+            &mut self.loss_log,
+            &mut self.stale_log,
+        ];
+        for log in limited {
+            for line in log.take_lines() {
+                tracing::warn!("{line}");
+            }
+        }
+        if self.plan_log.iter().any(|e| matches!(e, PlanLog::Warn(_))) {
+            self.plan_log.retain(|e| match e {
+                PlanLog::Warn(line) => {
+                    tracing::warn!("{line}");
+                    false
+                }
+                _ => true,
+            });
+        }
+    }
+
     /// The lines [`flush_plan_log`](Self::flush_plan_log) logs, made now (the log emptied).
     pub(super) fn plan_log_text(&mut self) -> String {
         let mut text = String::new();
@@ -69,7 +100,7 @@ impl Session {
         }
         for entry in std::mem::take(&mut self.plan_log) {
             match entry {
-                PlanLog::Line(l) => line(&mut text, format_args!("{l}")),
+                PlanLog::Line(l) | PlanLog::Warn(l) => line(&mut text, format_args!("{l}")),
                 PlanLog::Observed {
                     seq,
                     support,
@@ -153,5 +184,10 @@ impl Session {
     /// Adds a line to what [`flush_plan_log`](Self::flush_plan_log) logs next.
     pub fn log_later(&mut self, line: String) {
         self.plan_log.push(PlanLog::Line(line));
+    }
+
+    /// Adds a warning to what [`flush_plan_log`](Self::flush_plan_log) logs next.
+    pub(super) fn warn_later(&mut self, line: String) {
+        self.plan_log.push(PlanLog::Warn(line));
     }
 }
