@@ -21,8 +21,14 @@
 //!
 //! Per rate it also says how the plans were found here: polling, woken by the plans' event or
 //! only by the status's, or on this process's timer (the WaitSet woke for the next send, not
-//! for the plan: its notification did not wake it). `--show-late-us` and `--show-slowest` name
-//! the plans of the tail, to look them up in a trace.
+//! for the plan: its notification did not wake it). `--show-late-us` and `--show-slowest K`
+//! (`--slowest-by latency|all|ours`) name the plans of the tail, each with its id, its
+//! observations, its stages and its CLOCK_MONOTONIC times, to look them up in a trace; `--csv`
+//! writes every plan so. A plan's latency starts at its observation, the last the planner took
+//! in: a planner kept away for milliseconds plans once for the burst it finds, with a short
+//! latency. The line `move → plan` starts at each move of the fork instead, and counts the
+//! moves that had no plan of their own. Nothing on the way of a plan allocates here: the
+//! records of a rate are made room for, and their pages written, before it starts.
 //!
 //! ```sh
 //! cargo build --release && cargo run --release --example latency
@@ -39,6 +45,7 @@
 mod wake;
 
 use std::collections::HashMap;
+use std::io::Write;
 use std::path::PathBuf;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
@@ -168,12 +175,33 @@ struct Cli {
     /// -k CLOCK_MONOTONIC` stamps events), to find it in a trace
     #[arg(long, value_name = "N")]
     show_late_us: Option<u64>,
-    /// Print the K plans whose way took longest but for the search, stage by stage
+    /// Print the K slowest plans of each rate, stage by stage, with their ids, observations and
+    /// CLOCK_MONOTONIC times (slowest by what `--slowest-by` says)
     #[arg(long, value_name = "K", default_value_t = 0)]
     show_slowest: usize,
+    /// What `--show-slowest` ranks by: `latency` (observation published → plan received; every
+    /// plan received, those without a stage breakdown too), `all` (all but the search) or `ours`
+    /// (validate … publish)
+    #[arg(long, value_name = "WHAT", default_value = "latency")]
+    slowest_by: SlowestBy,
+    /// Write every plan received (each rate's, one line each) to this CSV file: ids, its
+    /// observations, CLOCK_MONOTONIC times (ns) and stages (µs), to put beside a trace
+    #[arg(long, value_name = "PATH")]
+    csv: Option<PathBuf>,
     /// The planner's `--record`: record the run to this MCAP file
     #[arg(long, value_name = "RUN.mcap")]
     record: Option<PathBuf>,
+}
+
+/// What `--show-slowest` ranks the plans by.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum SlowestBy {
+    /// Observation published → plan received.
+    Latency,
+    /// All but the search.
+    All,
+    /// The planner's own stages but the search (validate … publish).
+    Ours,
 }
 
 /// How a plan was found here.
@@ -218,15 +246,59 @@ fn wait_until(
     Ok(found)
 }
 
-/// What one rate's run took in.
-#[derive(Default)]
+/// When one observation was sent ([`mono_ns`] but `capture_ns`).
+#[derive(Clone, Copy, Debug, Default)]
+struct Sent {
+    /// Its capture stamp (ns since the epoch): the plan's latency is measured from it.
+    capture_ns: u64,
+    /// Just before the send.
+    mono_ns: u64,
+    /// The send returned (the sample published, the planner notified).
+    returned_ns: u64,
+}
+
+/// A plan as this process received it.
+#[derive(Clone, Copy, Debug)]
+struct Got {
+    /// Its id.
+    plan_id: u64,
+    /// Its observation: the last one the planner had taken in when it planned.
+    observation_seq: u64,
+    /// When it was received here.
+    mono_ns: u64,
+    /// When it was received here (ns since the epoch, the clock of the observations' stamps).
+    wall_ns: u64,
+    /// Observation published → plan received, µs; `None` when that observation was not sent at
+    /// this rate.
+    latency_us: Option<u64>,
+    /// How it was found.
+    found: Found,
+}
+
+/// An empty vector with room for `n`, its pages written once (with `fill`): pushing up to `n`
+/// items allocates nothing and faults no page in on the way of a plan.
+fn touched<T: Copy>(n: usize, fill: T) -> Vec<T> {
+    let mut v = Vec::with_capacity(n);
+    v.resize(n, fill);
+    std::hint::black_box(&mut v);
+    v.clear();
+    v
+}
+
+/// What one rate's run took in; nothing on the way of a plan allocates while the run lasts
+/// within the room made at start ([`touched`]).
 struct Taken {
-    /// Observation seq → when it was sent (ns since the epoch).
-    sent_at: HashMap<u64, u64>,
-    /// Plan id → when it was received here ([`mono_ns`]) and how it was found.
-    got_mono: HashMap<u64, (u64, Found)>,
-    /// Observation published → plan received, µs.
-    latencies: Vec<u64>,
+    /// The first observation sent at this rate: `sent[k]` is observation `first_seq + k`.
+    first_seq: u64,
+    /// The observations sent, in order.
+    sent: Vec<Sent>,
+    /// The plans received, in order.
+    got: Vec<Got>,
+    /// The observations that moved the fork, in order.
+    moves: Vec<u64>,
+    /// The planner's count of observations lost in transport, in the first status and the
+    /// last seen.
+    dropped: Option<(u64, u64)>,
     /// The planner's search per plan, from its status.
     planning: Vec<u64>,
     /// The plan id of the last status seen.
@@ -234,6 +306,35 @@ struct Taken {
 }
 
 impl Taken {
+    /// Room for `sends` observations from `first_seq` on, and their plans.
+    fn new(first_seq: u64, sends: usize, last_plan: u64) -> Taken {
+        Taken {
+            first_seq,
+            sent: touched(sends, Sent::default()),
+            got: touched(
+                sends,
+                Got {
+                    plan_id: 0,
+                    observation_seq: 0,
+                    mono_ns: 0,
+                    wall_ns: 0,
+                    latency_us: None,
+                    found: Found::Timer,
+                },
+            ),
+            planning: touched(sends, 0),
+            moves: touched(sends, 0),
+            dropped: None,
+            last_plan,
+        }
+    }
+
+    /// When observation `seq` was sent, if at this rate.
+    fn sent(&self, seq: u64) -> Option<&Sent> {
+        let k = usize::try_from(seq.checked_sub(self.first_seq)?).ok()?;
+        self.sent.get(k)
+    }
+
     /// Takes every plan and status waiting, the plans first, then consumes their events (their
     /// system calls after the plans are stamped), and looks again, until none is left.
     fn take(
@@ -245,12 +346,21 @@ impl Taken {
         loop {
             plans.receive_from(|_, p| {
                 let (now, mono) = (now_ns(), mono_ns());
-                self.got_mono.insert(p.plan_id, (mono, found));
-                if let Some(t) = self.sent_at.get(&p.observation_seq) {
-                    self.latencies.push(now.saturating_sub(*t) / 1000);
-                }
+                let latency_us = self
+                    .sent(p.observation_seq)
+                    .map(|s| now.saturating_sub(s.capture_ns) / 1000);
+                self.got.push(Got {
+                    plan_id: p.plan_id,
+                    observation_seq: p.observation_seq,
+                    mono_ns: mono,
+                    wall_ns: now,
+                    latency_us,
+                    found,
+                });
             })?;
             status.receive_from(|_, s| {
+                let first = self.dropped.map_or(s.dropped, |(f, _)| f);
+                self.dropped = Some((first, s.dropped));
                 if s.plan_id != self.last_plan {
                     self.last_plan = s.plan_id;
                     self.planning.push(s.last_planning_us);
@@ -267,22 +377,55 @@ impl Taken {
     }
 }
 
+/// The `k` largest keys offered, with their items, largest first (the first offered first
+/// among equals); it never holds more than `k`.
+struct TopK<T> {
+    k: usize,
+    items: Vec<(u64, T)>,
+}
+
+impl<T> TopK<T> {
+    fn new(k: usize) -> TopK<T> {
+        TopK {
+            k,
+            items: Vec::with_capacity(k),
+        }
+    }
+
+    fn offer(&mut self, key: u64, item: T) {
+        if self.items.len() == self.k {
+            match self.items.last() {
+                Some((least, _)) if key > *least => drop(self.items.pop()),
+                _ => return,
+            }
+        }
+        let at = self.items.partition_point(|(m, _)| *m >= key);
+        self.items.insert(at, (key, item));
+    }
+}
+
 /// The row of the planner's own stages but the search, summed plan by plan: from its wake-up
 /// to the plan's publication (from the line's nanoseconds, not the stages' rounded figures),
 /// less the search.
 const OURS: &str = "validate … publish";
 
+/// The column of `receive` in a [`breakdown`]: after `send` (which it includes).
+const RECEIVE: usize = 1;
+
 /// The column of `deliver` in a [`breakdown`]: after `receive` and the planner's stages.
-const DELIVER: usize = 1 + STAGE_NAMES.len();
+const DELIVER: usize = RECEIVE + 1 + STAGE_NAMES.len();
 
 /// The column of "all but the search" in a [`breakdown`]: after `deliver`.
 const ALL_BUT_SEARCH: usize = DELIVER + 1;
 
-/// The columns of the stage breakdown: this process's send to the planner's reception, the
-/// planner's own stages, its publication to this process's reception, all but the search, and
-/// the planner's own stages but the search summed ([`OURS`]).
+/// The column of [`OURS`] in a [`breakdown`]: the last.
+const OURS_COLUMN: usize = ALL_BUT_SEARCH + 1;
+
+/// The columns of the stage breakdown: this process's send call (part of `receive`), its send
+/// to the planner's reception, the planner's own stages, its publication to this process's
+/// reception, all but the search, and the planner's own stages but the search summed ([`OURS`]).
 fn stage_names() -> Vec<&'static str> {
-    let mut names = vec!["receive"];
+    let mut names = vec!["send", "receive"];
     names.extend(STAGE_NAMES);
     names.extend(["deliver", "all but the search", OURS]);
     names
@@ -290,16 +433,114 @@ fn stage_names() -> Vec<&'static str> {
 
 /// One plan's way, stage by stage (µs, in the order of [`stage_names`]), from the planner's line and
 /// this process's clocks; `None` when a time is missing.
-fn breakdown(line: &StageLine, sent_ns: u64, received_ns: u64) -> Option<Vec<u64>> {
+fn breakdown(line: &StageLine, sent: &Sent, received_ns: u64) -> Option<Vec<u64>> {
     let us = |from: u64, to: u64| to.checked_sub(from).map(|d| d / 1000);
-    let mut v = vec![us(sent_ns, line.received_ns)?];
+    let mut v = vec![us(sent.mono_ns, sent.returned_ns)?];
+    v.push(us(sent.mono_ns, line.received_ns)?);
     v.extend(line.stages.iter().map(|(_, t)| *t));
     v.push(us(line.published_ns, received_ns)?);
-    let total = us(sent_ns, received_ns)?;
+    let total = us(sent.mono_ns, received_ns)?;
     let search = line.stages.iter().find(|(n, _)| n == "search")?.1;
     v.push(total.saturating_sub(search));
     v.push(us(line.received_ns, line.published_ns)?.saturating_sub(search));
     (v.len() == stage_names().len()).then_some(v)
+}
+
+/// How the moves of the fork were answered ([`move_to_plan`]).
+struct Moved {
+    /// Move captured → the first plan made from it or a later observation received, µs,
+    /// sorted.
+    latencies: Vec<u64>,
+    /// Moves whose first plan was made from a later move's observation (the planner was away
+    /// for both, or lost the first in transport).
+    merged: usize,
+    /// Moves no plan answered.
+    unanswered: usize,
+}
+
+/// For each move of the fork, the first plan that knows of it: made from its observation or
+/// a later one. Unlike the latency of the plans, which starts at the plan's observation (the
+/// last the planner took in), this starts at the move: a planner kept off its CPU for 50 ms
+/// takes a burst in at once and plans once, its plan's own latency short.
+fn move_to_plan(taken: &Taken) -> Moved {
+    let mut moved = Moved {
+        latencies: Vec::new(),
+        merged: 0,
+        unanswered: 0,
+    };
+    let mut plans = taken.got.iter().peekable();
+    for (k, &m) in taken.moves.iter().enumerate() {
+        while plans.next_if(|g| g.observation_seq < m).is_some() {}
+        let (Some(g), Some(sent)) = (plans.peek(), taken.sent(m)) else {
+            moved.unanswered += 1;
+            continue;
+        };
+        moved
+            .latencies
+            .push(g.wall_ns.saturating_sub(sent.capture_ns) / 1000);
+        if taken
+            .moves
+            .get(k + 1)
+            .is_some_and(|&next| g.observation_seq >= next)
+        {
+            moved.merged += 1;
+        }
+    }
+    moved.latencies.sort_unstable();
+    moved
+}
+
+/// Why a plan received has no [`breakdown`], when it has none.
+fn no_breakdown(line: Option<&StageLine>, taken: &Taken) -> &'static str {
+    match line {
+        None => "no stages line (no observation made it due, or the log was cut)",
+        Some(l) if taken.sent(l.seq).is_none() => "its observation was not sent at this rate",
+        Some(l) if l.published_ns == 0 => "no publication time",
+        Some(_) => "a time out of order",
+    }
+}
+
+/// One of the slowest plans, as `--show-slowest` prints it.
+fn slow_line(
+    by: SlowestBy,
+    g: &Got,
+    line: Option<&StageLine>,
+    b: Option<&[u64]>,
+    taken: &Taken,
+) -> String {
+    let latency = g
+        .latency_us
+        .map_or("latency not known".to_string(), |l| format!("{l} µs"));
+    let first = line.map_or(String::new(), |l| format!("observation #{}, ", l.seq));
+    let mut text = format!(
+        "slowest by {by:?}: plan {} ({first}the plan's #{}), {latency}, {:?}",
+        g.plan_id, g.observation_seq, g.found
+    );
+    match (line, b) {
+        (Some(l), Some(b)) => {
+            let named: Vec<String> = stage_names()
+                .iter()
+                .zip(b)
+                .map(|(n, t)| format!("{n} {t}"))
+                .collect();
+            text += &format!(
+                "; at {} ns, woke {}, published {}, received {} (CLOCK_MONOTONIC): {}",
+                taken.sent(l.seq).map_or(0, |s| s.mono_ns),
+                l.received_ns,
+                l.published_ns,
+                g.mono_ns,
+                named.join(", ")
+            );
+        }
+        _ => {
+            text += &format!(
+                "; received at {} ns (CLOCK_MONOTONIC): {}",
+                g.mono_ns,
+                no_breakdown(line, taken)
+            );
+        }
+    }
+    text
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -314,6 +555,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         fifo,
         show_late_us,
         show_slowest,
+        slowest_by,
+        csv,
         record,
     } = Cli::parse();
     let listen_spin = Duration::from_micros(listen_spin_us);
@@ -408,6 +651,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "{:>8} {:>8} {:>8} {:>10} {:>10} {:>10} {:>10} {:>12}",
             "rate Hz", "sent", "plans", "p50 µs", "p99 µs", "p99.9 µs", "max µs", "planning µs"
         );
+        let mut csv = match &csv {
+            Some(path) => {
+                let mut f = std::io::BufWriter::new(std::fs::File::create(path)?);
+                writeln!(
+                    f,
+                    "rate,plan,plan_seq,seq,found,latency_us,sent_ns,send_returned_ns,woke_ns,\
+                     published_ns,received_ns,{}",
+                    stage_names().join(",").replace(' ', "_").replace('…', "to")
+                )?;
+                Some(f)
+            }
+            None => None,
+        };
         let mut seq = 0u64;
         let mut fork_x = 24.0;
         let mut last_plan = 0u64;
@@ -415,11 +671,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let mut ways: Vec<(f64, [usize; 4])> = Vec::new();
         for rate in rates {
             let period = Duration::from_secs_f64(1.0 / rate);
-            let mut taken = Taken {
-                last_plan,
-                ..Taken::default()
-            };
-            let mut sent_mono: HashMap<u64, u64> = HashMap::new();
+            // Room for every send of the rate (one per period, a late one caught up at once:
+            // never more), and a margin.
+            let sends = (seconds * rate).ceil() as usize + 16;
+            let mut taken = Taken::new(seq + 1, sends, last_plan);
             let start = Instant::now();
             let mut next = start;
             let mut sent = 0u64;
@@ -430,11 +685,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 if accumulated >= 1.0 {
                     accumulated -= 1.0;
                     fork_x = if fork_x == 24.0 { 20.0 } else { 24.0 };
+                    taken.moves.push(seq);
                 }
                 let msg = observation(fp, seq, fork_x);
-                taken.sent_at.insert(seq, msg.capture_ns);
-                sent_mono.insert(seq, mono_ns());
+                let mono = mono_ns();
                 observations.send(&msg)?;
+                taken.sent.push(Sent {
+                    capture_ns: msg.capture_ns,
+                    mono_ns: mono,
+                    returned_ns: mono_ns(),
+                });
                 sent += 1;
                 next += period;
                 // Receive while waiting for the next send: polling for `listen_spin` first,
@@ -463,32 +723,65 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 taken.take(&plans, &status, found)?;
             }
             last_plan = taken.last_plan;
+            let text = std::fs::read_to_string(&log_path)?;
+            let lines: HashMap<u64, StageLine> = text
+                .lines()
+                .filter_map(StageLine::parse)
+                .map(|l| (l.plan_id, l))
+                .collect();
             let mut stages: Vec<Vec<u64>> = Vec::new();
             let mut way = [0usize; 4];
-            let text = std::fs::read_to_string(&log_path)?;
-            for line in text.lines().filter_map(StageLine::parse) {
-                let (Some(&sent), Some(&(got, found))) =
-                    (sent_mono.get(&line.seq), taken.got_mono.get(&line.plan_id))
-                else {
-                    continue;
-                };
-                if let Some(b) = breakdown(&line, sent, got) {
+            let mut latencies: Vec<u64> = Vec::new();
+            let mut slowest = TopK::new(show_slowest);
+            for g in &taken.got {
+                latencies.extend(g.latency_us);
+                let line = lines.get(&g.plan_id);
+                let b = line.and_then(|l| breakdown(l, taken.sent(l.seq)?, g.mono_ns));
+                if let (Some(l), Some(b)) = (line, &b) {
                     if show_late_us.is_some_and(|late| b[DELIVER] > late) {
                         println!(
                             "late: plan {} (observation #{}) published at {} ns, received at {} \
-                             ns (CLOCK_MONOTONIC), {found:?}",
-                            line.plan_id, line.seq, line.published_ns, got
+                             ns (CLOCK_MONOTONIC), {:?}",
+                            l.plan_id, l.seq, l.published_ns, g.mono_ns, g.found
                         );
                     }
-                    stages.push(b);
-                    way[found as usize] += 1;
+                    way[g.found as usize] += 1;
                 }
+                let key = match slowest_by {
+                    SlowestBy::Latency => g.latency_us,
+                    SlowestBy::All => b.as_ref().map(|b| b[ALL_BUT_SEARCH]),
+                    SlowestBy::Ours => b.as_ref().map(|b| b[OURS_COLUMN]),
+                };
+                if let Some(key) = key {
+                    slowest.offer(key, (g, line, b.clone()));
+                }
+                if let Some(f) = csv.as_mut() {
+                    let sent = line.and_then(|l| taken.sent(l.seq));
+                    let opt = |v: Option<u64>| v.map_or(String::new(), |v| v.to_string());
+                    let stages = b.as_ref().map_or(String::new(), |b| {
+                        b.iter()
+                            .map(|t| t.to_string())
+                            .collect::<Vec<_>>()
+                            .join(",")
+                    });
+                    writeln!(
+                        f,
+                        "{rate},{},{},{},{:?},{},{},{},{},{},{},{stages}",
+                        g.plan_id,
+                        g.observation_seq,
+                        opt(line.map(|l| l.seq)),
+                        g.found,
+                        opt(g.latency_us),
+                        opt(sent.map(|s| s.mono_ns)),
+                        opt(sent.map(|s| s.returned_ns)),
+                        opt(line.map(|l| l.received_ns)),
+                        opt(line.map(|l| l.published_ns)),
+                        g.mono_ns,
+                    )?;
+                }
+                stages.extend(b);
             }
-            let Taken {
-                mut latencies,
-                mut planning,
-                ..
-            } = taken;
+            let mut planning = taken.planning.clone();
             latencies.sort_unstable();
             planning.sort_unstable();
             println!(
@@ -502,17 +795,24 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 latencies.last().copied().unwrap_or(0),
                 percentile(&planning, 0.5)
             );
-            if show_slowest > 0 {
-                let mut slowest: Vec<&Vec<u64>> = stages.iter().collect();
-                slowest.sort_unstable_by_key(|b| std::cmp::Reverse(b[ALL_BUT_SEARCH]));
-                for b in slowest.into_iter().take(show_slowest) {
-                    let named: Vec<String> = stage_names()
-                        .iter()
-                        .zip(b)
-                        .map(|(n, t)| format!("{n} {t}"))
-                        .collect();
-                    println!("slow: {}", named.join(", "));
-                }
+            let moved = move_to_plan(&taken);
+            println!(
+                "{:>8} move → plan µs: p50 {}, p99 {}, max {} over {} moves; {} without a plan \
+                 of their own (a later one came first), {} unanswered; {} observations lost in \
+                 transport",
+                "",
+                percentile(&moved.latencies, 0.5),
+                percentile(&moved.latencies, 0.99),
+                moved.latencies.last().copied().unwrap_or(0),
+                taken.moves.len(),
+                moved.merged,
+                moved.unanswered,
+                taken
+                    .dropped
+                    .map_or(0, |(first, last)| last.saturating_sub(first))
+            );
+            for (_, (g, line, b)) in &slowest.items {
+                println!("{}", slow_line(slowest_by, g, *line, b.as_deref(), &taken));
             }
             breakdowns.push((rate, stages));
             ways.push((rate, way));
