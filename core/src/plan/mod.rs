@@ -327,6 +327,46 @@ mod tests {
     }
 
     #[test]
+    fn the_limits_deepen_one_by_one_then_go_and_stop_where_no_more_can_help() {
+        let none = Report {
+            outcome: Outcome::Infeasible {
+                reason: String::new(),
+            },
+            stats: Stats::default(),
+        };
+        let noted = |denied, cut| Noted {
+            denied,
+            cut,
+            later: false,
+        };
+        for l in 0..DEEPENING {
+            assert_eq!(next_limit(l, &none, &noted(true, false)), Some(l + 1));
+            assert_eq!(
+                next_limit(l, &none, &noted(false, false)),
+                None,
+                "none denied"
+            );
+        }
+        let (denied, quiet) = (noted(true, false), noted(false, false));
+        assert_eq!(
+            next_limit(DEEPENING, &none, &denied),
+            Some(transit::UNLIMITED)
+        );
+        assert_eq!(next_limit(DEEPENING, &none, &quiet), None);
+        // With no limit, nothing is denied; a cut wait makes the answer undecided, not a
+        // larger search.
+        assert_eq!(
+            next_limit(transit::UNLIMITED, &none, &noted(false, true)),
+            None
+        );
+        let stopped = Report {
+            outcome: Outcome::Stopped(Limit::Time, Progress::default()),
+            stats: Stats::default(),
+        };
+        assert_eq!(next_limit(0, &stopped, &denied), None, "out of time");
+    }
+
+    #[test]
     fn the_time_limit_holds_from_the_first_instruction() {
         // A limit that has run out before planning starts ends the run in set-up, before
         // any search node.
