@@ -117,6 +117,12 @@ impl Moves {
         Tick(self.at[p.0 as usize])
     }
 
+    /// Has no witness been scattered afresh since `since` (every lane [`Moves::kept`])?
+    #[inline]
+    pub fn all_kept(&self, since: Tick) -> bool {
+        self.scattered.iter().all(|&s| s <= since.0)
+    }
+
     /// Has `lane` not been scattered afresh since `since`?
     #[inline]
     pub fn kept(&self, lane: Lane, since: Tick) -> bool {

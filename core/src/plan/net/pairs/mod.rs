@@ -74,6 +74,9 @@ pub struct PairSets {
     /// Per member of the resource set being refreshed: which of the answers kept about its
     /// pairs the edges posted since the last refresh may have changed.
     openings: Openings,
+    /// Per member of the resource set being refreshed: whether its pairs may need a look
+    /// ([`PairSets::note_untouched`]; empty when every pair does).
+    touched: Vec<bool>,
     /// Whether the answers the last refresh kept were about the network as it is now, grown
     /// by what was posted since: no restore went back past that refresh ([`PairUndo::Refreshed`]).
     answers_hold: bool,
@@ -89,6 +92,7 @@ impl Default for PairSets {
             refreshed: Tick::NEVER,
             member_moves: Vec::new(),
             openings: Openings::default(),
+            touched: Vec::new(),
             answers_hold: false,
             trail: Trail::default(),
         }

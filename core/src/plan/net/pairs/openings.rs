@@ -120,6 +120,15 @@ impl Openings {
         }
     }
 
+    /// Whether every answer kept about member `m`'s pairs stands as far as `m` is concerned:
+    /// the answers may be kept, its points are those they were about, and no new edge may
+    /// start or end a path at one of them. A pair of two such members needs no look, when
+    /// neither has moved either.
+    #[inline]
+    pub(super) fn settled(&self, m: u32) -> bool {
+        self.kept(m).is_some() && self.marks[m as usize] == [false; 4]
+    }
+
     /// The points of member `m`, if its answers may be kept.
     fn kept(&self, m: u32) -> Option<&MemberPoints> {
         if !self.usable {

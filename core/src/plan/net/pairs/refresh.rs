@@ -83,6 +83,32 @@ impl PairSets {
             && moves.kept(second, since)
     }
 
+    /// Notes, for resource set `r` (after [`PairSets::note_member_moves`] and the openings),
+    /// which members' pairs may need a look: where no restore came since the last refresh, no
+    /// witness was scattered afresh and the new edges were few enough to mark, a pair of two
+    /// members that have not moved and are [settled](Openings::settled) would be found open
+    /// as it was by the same evidence, and each of its orders as it was: it needs none.
+    fn note_untouched(&mut self, net: NetView<'_>, r: SetRef, since: Tick) {
+        let mut touched = std::mem::take(&mut self.touched);
+        touched.clear();
+        if matches!(r, SetRef::Resource(_)) && net.stn.moves().all_kept(since) {
+            let openings = &self.openings;
+            touched.extend(
+                self.member_moves
+                    .iter()
+                    .enumerate()
+                    .map(|(m, &moved)| moved > since || !openings.settled(m as u32)),
+            );
+        }
+        self.touched = touched;
+    }
+
+    /// Whether the pair of members `a` and `b` needs no look ([`PairSets::note_untouched`]).
+    #[inline]
+    fn untouched(&self, a: u32, b: u32) -> bool {
+        !self.touched.is_empty() && !self.touched[a as usize] && !self.touched[b as usize]
+    }
+
     /// A member that does not count yet but may: an open goal.
     fn waits(&self, net: NetView<'_>, r: SetRef, m: u32) -> bool {
         let n = self.member_node(net, r, m);
@@ -209,6 +235,9 @@ impl PairSets {
         let set = &self.resource[i];
         let moves = net.stn.moves();
         for (&(a, b), kept) in set.pairs.iter().zip(&set.orders) {
+            if self.untouched(a, b) {
+                continue;
+            }
             let unmoved =
                 self.member_moves[a as usize] <= since && self.member_moves[b as usize] <= since;
             for (side, order) in kept.iter().enumerate() {
@@ -243,9 +272,14 @@ impl PairSets {
         if let SetRef::Resource(i) = r {
             self.note_openings(net, i, since);
         }
+        self.note_untouched(net, r, since);
         let mut i = 0;
         while i < self.set(r).pairs.len() {
             let (a, b) = self.set(r).pairs[i];
+            if self.untouched(a, b) {
+                i += 1;
+                continue; // open as it was, its orders as they were
+            }
             let evidence = self.set(r).evidence[i];
             if self.still_open(net, r, a, b, evidence, since) {
                 i += 1;
