@@ -548,6 +548,24 @@ mod tests {
             .unwrap()
     }
 
+    /// Experiment 1 with the repair of the fork and the knife applied, and the fork's new
+    /// place brought by its first expansion (a place, whose holding is open).
+    fn fork_brought(program: &crate::model::Program) -> Planner<'_> {
+        let mut p = Planner::new(program).unwrap();
+        adherence::apply(
+            &mut p,
+            crate::plan::net::network::SupportId::new(0),
+            &[0, 1],
+            &[],
+            &[],
+            &[],
+        )
+        .unwrap();
+        let fork_goal = node(&p, "fork_replaced");
+        expand_first(&mut p, fork_goal);
+        p
+    }
+
     /// Applies the first expansion among `goal`'s resolvers.
     fn expand_first(p: &mut Planner, goal: NodeId) {
         let mut out = Vec::new();
@@ -606,18 +624,7 @@ mod tests {
     #[test]
     fn one_pass_over_the_goals_counts_what_fresh_listings_list() {
         let program = exp1();
-        let mut p = Planner::new(&program).unwrap();
-        adherence::apply(
-            &mut p,
-            crate::plan::net::network::SupportId::new(0),
-            &[0, 1],
-            &[],
-            &[],
-            &[],
-        )
-        .unwrap();
-        let fork_goal = node(&p, "fork_replaced");
-        expand_first(&mut p, fork_goal);
+        let p = fork_brought(&program);
         let goals: Vec<NodeId> = open_goals(&p).collect();
         assert!(goals.len() >= 2, "{goals:?}");
         let fresh: Vec<usize> = goals
@@ -640,19 +647,8 @@ mod tests {
     #[test]
     fn an_observed_placement_is_only_unified_never_invented() {
         let program = exp1();
-        let mut p = Planner::new(&program).unwrap();
-        adherence::apply(
-            &mut p,
-            crate::plan::net::network::SupportId::new(0),
-            &[0, 1],
-            &[],
-            &[],
-            &[],
-        )
-        .unwrap();
         // The fork's new place is reached by a place, which needs a pick of the fork…
-        let fork_goal = node(&p, "fork_replaced");
-        expand_first(&mut p, fork_goal);
+        let mut p = fork_brought(&program);
         let holding = open(&p, "h");
         expand_first(&mut p, holding);
         // …whose on(fork1, table1) precondition can only be what was seen.
