@@ -120,6 +120,13 @@ impl Openings {
         }
     }
 
+    /// Whether the answers of the last refresh may be kept at all (no restore since, not too
+    /// many edges): else no member is [settled](Openings::settled).
+    #[inline]
+    pub(super) fn usable(&self) -> bool {
+        self.usable
+    }
+
     /// Whether every answer kept about member `m`'s pairs stands as far as `m` is concerned:
     /// the answers may be kept, its points are those they were about, and no new edge may
     /// start or end a path at one of them. A pair of two such members needs no look, when

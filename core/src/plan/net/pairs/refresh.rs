@@ -91,7 +91,11 @@ impl PairSets {
     fn note_untouched(&mut self, net: NetView<'_>, r: SetRef, since: Tick) {
         let mut touched = std::mem::take(&mut self.touched);
         touched.clear();
-        if matches!(r, SetRef::Resource(_)) && net.stn.moves().all_kept(since) {
+        // (After a restore, or past the edges marked, every pair needs a look: no flags.)
+        if matches!(r, SetRef::Resource(_))
+            && self.openings.usable()
+            && net.stn.moves().all_kept(since)
+        {
             let openings = &self.openings;
             touched.extend(
                 self.member_moves
